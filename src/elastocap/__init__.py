@@ -1,0 +1,46 @@
+"""elastocap: elasto-capillary adhesion of a tense, clamped membrane.
+
+The reference implementation of Butler, Box, Robert & Vella, "Elasto-capillary
+adhesion: the effect of deformability on adhesion strength and detachment",
+Phys. Rev. Fluids 4, 033601 (2019).  Equation labels in docstrings (e.g.
+``eq:RmTrans``) refer to the LaTeX source of that paper.
+
+Public names are imported lazily so that ``import elastocap`` is cheap; the
+solvers load on first use.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from ._version import __version__
+
+_LAZY = {
+    # statics
+    "equilibria": "elastocap.statics",
+    "Equilibrium": "elastocap.statics",
+    "flooded": "elastocap.statics",
+    "rigid_force": "elastocap.statics",
+    "branch_table": "elastocap.statics",
+    "fold_points": "elastocap.statics",
+    "regime_map": "elastocap.statics",
+    # dynamics
+    "simulate": "elastocap.dynamics",
+    "Result": "elastocap.dynamics",
+    "load": "elastocap.dynamics",
+    "growth_rate": "elastocap.dynamics",
+}
+
+__all__ = ["__version__", *_LAZY]
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'elastocap' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(__all__)

@@ -1,0 +1,33 @@
+"""One function per paper figure, each returning a :class:`matplotlib.figure.Figure`.
+
+``FIGURES`` maps the command-line name (``elastocap figure NAME``) to
+``"module:function"`` inside this package; modules are imported on demand so
+that asking for one figure does not import every solver.  Figures never solve
+equations themselves: they call the library.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+FIGURES: dict[str, str] = {
+    "2a": "statics_figs:figure_2a",
+    "2b": "statics_figs:figure_2b",
+    "3a": "statics_figs:figure_3a",
+    "3b": "statics_figs:figure_3b",
+    "4": "statics_figs:figure_4",
+}
+
+#: keyword arguments a figure accepts for a quicker, coarser rendering
+QUICK_OPTIONS: dict[str, dict] = {}
+
+
+def make_figure(name: str, *, quick: bool = False):
+    """Build figure ``name`` (see :data:`FIGURES`) and return it."""
+    if name not in FIGURES:
+        allowed = ", ".join(FIGURES)
+        raise ValueError(f"unknown figure {name!r}; allowed: {allowed}.")
+    module, func = FIGURES[name].split(":")
+    fn = getattr(importlib.import_module(f"{__name__}.{module}"), func)
+    kwargs = QUICK_OPTIONS.get(name, {}) if quick else {}
+    return fn(**kwargs)
