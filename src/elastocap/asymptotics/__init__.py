@@ -1,0 +1,12 @@
+"""Late-time asymptotics of dimple drainage (section 'Trapped liquid slows contact').
+
+- :mod:`.jones_wilson`: the neck similarity solution (appendix ``Ap:SimSoln``);
+- :mod:`.dimple`: the dimple volume, the first-order corrections and the
+  ``t^{-1/4}`` force law (appendix ``Ap:Force Evolution``), and power-law fits.
+"""
+
+from __future__ import annotations
+
+from .jones_wilson import JonesWilson, jones_wilson, left_asymptote, similarity_constants
+
+__all__ = ["JonesWilson", "jones_wilson", "left_asymptote", "similarity_constants"]
