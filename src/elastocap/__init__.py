@@ -22,6 +22,7 @@ _LAZY = {
     "flooded": "elastocap.statics",
     "rigid_force": "elastocap.statics",
     "branch_table": "elastocap.statics",
+    "branch_table_gamma": "elastocap.statics",
     "fold_points": "elastocap.statics",
     "regime_map": "elastocap.statics",
     # dynamics

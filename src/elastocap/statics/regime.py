@@ -1,0 +1,185 @@
+"""The regime map of `fig:Multiple Solns`: number and type of equilibria over (Gamma, H_inf).
+
+The region boundaries are computed as curves, not read off a grid:
+
+* the two **fold curves** (lower fold = minimum of ``H_inf`` along the
+  equilibrium curve, upper fold = maximum), each point located to machine
+  precision by :func:`elastocap.statics.fold_points`, continued in ``Gamma``
+  from the **cusp** where they are born (a double zero of ``dH_inf/dR_M``,
+  located by :func:`cusp`);
+* the **contact-onset curve** ``H(0) -> 0`` meets ``C -> 0``:
+  ``R_M^6 = 8 / (pi^2 Gamma)``, explicit (:func:`onset_curve`);
+* the **flooding curve** ``R_M = 1``: on the non-contacting branch
+  ``H_inf = H_M = (1 + sqrt(1 + pi^2 Gamma)) / (2 pi)`` for ``Gamma <= 8/pi^2``,
+  and on the contacting branch the explicit parametrisation
+  ``Gamma = a / (2 pi^2 b^2)``, ``H_inf = a / (2 pi b)`` in ``s = C / R_M``
+  (:func:`flood_curve`).
+
+:func:`regime_map` fills a grid with the counts, vectorised along each row of
+fixed ``Gamma`` using the cached piece structure (the same pieces that
+:func:`elastocap.statics.equilibria` solves on, so the two always agree).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+from scipy.optimize import brentq, minimize_scalar
+
+from ..params import check_positive
+from . import branches as br
+from .solve import BRANCH_CONTACT, structure
+
+#: contact exists only above this deformability (onset radius = 1)
+GAMMA_CONTACT_MIN = 8.0 / br.PI2
+
+
+def _max_nc_slope(gamma):
+    """Maximum of ``dH_inf/dR_M`` over the non-contacting branch and where it occurs."""
+    r_end = min(1.0, br.onset_radius(gamma))
+    res = minimize_scalar(
+        lambda r: -br.noncontact_dhinf(r, gamma),
+        bounds=(0.3 * r_end, r_end),
+        method="bounded",
+        options={"xatol": 1e-13},
+    )
+    return -res.fun, res.x
+
+
+def cusp() -> dict:
+    """The cusp where the two folds are born: ``dH_inf/dR_M = d^2 H_inf/dR_M^2 = 0``.
+
+    Returns a dict with ``gamma``, ``hinf`` and ``r_m`` of the cusp.
+    """
+    g = brentq(lambda g: _max_nc_slope(g)[0], 5.0, 10.0, xtol=1e-14, rtol=1e-15)
+    r = _max_nc_slope(g)[1]
+    return {"gamma": g, "hinf": br.noncontact_state(r, g)[1], "r_m": r}
+
+
+def fold_curves(gamma_max: float = 1e5, n: int = 200) -> pd.DataFrame:
+    """Lower and upper fold curves for ``cusp < Gamma <= gamma_max``.
+
+    Returns a DataFrame with columns ``fold`` ("lower"/"upper"), ``gamma``,
+    ``hinf``, ``r_m``, ``h_m``, ``c``, ``branch``; the cusp is the first row of
+    both curves.
+    """
+    gamma_max = check_positive("gamma_max", gamma_max)
+    cp = cusp()
+    if gamma_max <= cp["gamma"]:
+        raise ValueError(f"`gamma_max` must exceed the cusp deformability {cp['gamma']:.6g}.")
+    # cluster near the cusp, where the folds move fastest
+    x = np.linspace(0.0, 1.0, n)[1:]
+    gammas = cp["gamma"] * (gamma_max / cp["gamma"]) ** (x**1.5)
+    h_c, _ = br.noncontact_state(cp["r_m"], cp["gamma"])
+    rows = [
+        {"fold": f, "gamma": cp["gamma"], "hinf": cp["hinf"], "r_m": cp["r_m"], "h_m": h_c, "c": 0.0,
+         "branch": "non-contact"}
+        for f in ("lower", "upper")
+    ]
+    for g in gammas:
+        for fold in structure(float(g)).folds:
+            rows.append({"fold": "lower" if fold.kind == "min" else "upper", "gamma": fold.gamma,
+                         "hinf": fold.hinf, "r_m": fold.r_m, "h_m": fold.h_m, "c": fold.c,
+                         "branch": fold.branch})
+    return pd.DataFrame(rows).sort_values(["fold", "gamma"], kind="stable").reset_index(drop=True)
+
+
+def onset_curve(gammas) -> pd.DataFrame:
+    """Contact-onset curve: ``H_inf`` at which ``H(0) = 0`` and ``C = 0`` (``R_M^6 = 8/(pi^2 Gamma)``)."""
+    g = np.asarray(gammas, dtype=float)
+    g = g[g > GAMMA_CONTACT_MIN]
+    r = br.onset_radius(g)
+    h_m, hinf = br.noncontact_state(r, g)
+    return pd.DataFrame({"gamma": g, "hinf": hinf, "r_m": r, "h_m": h_m})
+
+
+def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300) -> pd.DataFrame:
+    """Flooding curve ``R_M = 1`` in the (Gamma, H_inf) plane (explicit, see module docstring)."""
+    gamma_min = check_positive("gamma_min", gamma_min)
+    gamma_max = check_positive("gamma_max", gamma_max)
+    rows = []
+    g_nc = np.geomspace(gamma_min, min(gamma_max, GAMMA_CONTACT_MIN), n // 3)
+    g_nc = g_nc[g_nc <= GAMMA_CONTACT_MIN]
+    h_nc = (1.0 + np.sqrt(1.0 + br.PI2 * g_nc)) / (2.0 * br.PI)
+    rows.append(pd.DataFrame({"gamma": g_nc, "hinf": h_nc, "c": 0.0, "branch": "non-contact"}))
+    if gamma_max > GAMMA_CONTACT_MIN:
+        from .solve import contact_flood_parameter
+
+        s_hi = contact_flood_parameter(gamma_max)
+        s_lo = contact_flood_parameter(max(gamma_min, GAMMA_CONTACT_MIN * (1 + 1e-12)))
+        s = np.linspace(s_lo, s_hi, n - n // 3)
+        _, a, b = br.contact_ab(s)
+        rows.append(pd.DataFrame({"gamma": a / (2 * br.PI2 * b * b), "hinf": a / (2 * br.PI * b), "c": s,
+                                  "branch": "contact"}))
+    return pd.concat(rows, ignore_index=True)
+
+
+def _row_counts(gamma: float, hinfs: np.ndarray):
+    """Counts of (non-contacting, contacting, stable) equilibria at each ``H_inf`` of a row."""
+    st = structure(gamma)
+    n_nc = np.zeros(hinfs.shape, dtype=np.int8)
+    n_c = np.zeros(hinfs.shape, dtype=np.int8)
+    n_st = np.zeros(hinfs.shape, dtype=np.int8)
+    for k, p in enumerate(st.pieces):
+        lo, hi = min(p.h_lo, p.h_hi), max(p.h_lo, p.h_hi)
+        inside = (hinfs >= lo) & (hinfs <= hi)
+        if k > 0:  # the start of a piece is the end of the previous one: count it once
+            inside &= hinfs != p.h_lo
+        if p.p_hi_open:
+            inside &= hinfs != p.h_hi
+        if p.branch == BRANCH_CONTACT:
+            n_c += inside
+        else:
+            n_nc += inside
+        n_st += inside & p.stable
+    return n_nc, n_c, n_st
+
+
+def regime_map(gammas, hinfs) -> xr.Dataset:
+    """Number and type of equilibria on a (Gamma, H_inf) grid (`fig:Multiple Solns`).
+
+    Returns an :class:`xarray.Dataset` with variables ``n_noncontact``,
+    ``n_contact``, ``n_stable`` and ``n_total`` on dims ``(gamma, hinf)``.
+    Generic grid points (off the boundary curves) agree exactly with
+    ``len(equilibria(gamma, hinf))``.
+    """
+    g = np.asarray(gammas, dtype=float)
+    h = np.asarray(hinfs, dtype=float)
+    if g.ndim != 1 or h.ndim != 1 or not (np.all(g > 0) and np.all(h > 0)):
+        raise ValueError("`gammas` and `hinfs` must be 1-D sequences of positive numbers.")
+    shape = (g.size, h.size)
+    nnc, nc, nst = (np.zeros(shape, np.int8) for _ in range(3))
+    for i, gi in enumerate(g):
+        nnc[i], nc[i], nst[i] = _row_counts(float(gi), h)
+    ds = xr.Dataset(
+        {
+            "n_noncontact": (("gamma", "hinf"), nnc, {"long_name": "non-contacting equilibria"}),
+            "n_contact": (("gamma", "hinf"), nc, {"long_name": "contacting equilibria"}),
+            "n_stable": (("gamma", "hinf"), nst, {"long_name": "stable equilibria"}),
+        },
+        coords={"gamma": ("gamma", g, {"long_name": "deformability Gamma"}),
+                "hinf": ("hinf", h, {"long_name": "clamp height H_inf"})},
+        attrs={"description": "number and type of equilibria (Butler et al. 2019, fig:Multiple Solns)"},
+    )
+    ds["n_total"] = ds.n_noncontact + ds.n_contact
+    return ds
+
+
+def classify(gamma, hinf) -> str:
+    """Regime label at one point, e.g. ``"1 C"``, ``"3 (2 C + 1 NC)"``, ``"flooded"``."""
+    nnc, nc, _ = _row_counts(check_positive("gamma", gamma), np.array([check_positive("hinf", hinf)]))
+    return label(int(nnc[0]), int(nc[0]))
+
+
+def label(n_noncontact: int, n_contact: int) -> str:
+    """Readable label for a pair of counts."""
+    total = n_noncontact + n_contact
+    if total == 0:
+        return "flooded"
+    if n_contact == 0:
+        return f"{total} NC"
+    if n_noncontact == 0:
+        return f"{total} C"
+    return f"{total} ({n_contact} C + {n_noncontact} NC)"
+
