@@ -1,0 +1,100 @@
+"""``elastocap sweep``: run a task over a parameter grid into a crash-safe store."""
+
+from __future__ import annotations
+
+import json
+
+from . import UsageError
+
+HELP = "run a function over a parameter grid (local processes or a Dask cluster)"
+
+EPILOG = """\
+parameter syntax (--param NAME=SPEC, repeat for each grid axis; the grid is their product):
+  gamma=logspace:0:4:50    50 values 10^0 .. 10^4         hinf=linspace:1:20:40  40 values 1 .. 20
+  gamma=1,10,100           explicit values                n=arange:0:10:2        0, 2, 4, 6, 8
+--set NAME=VALUE passes a fixed argument to every call (e.g. --set t_end=1000).
+--points FILE.json runs an explicit list of parameter dicts instead of a grid.
+
+examples:
+  elastocap sweep equilibria --param gamma=logspace:0:4:50 --param hinf=linspace:1:20:40 -o eq.sweep
+  elastocap sweep --resume -o eq.sweep                      # continue after a crash or kill
+  elastocap sweep simulate --param gamma=1,10 --param hinf=5 --set t_end=100 -o dyn.sweep \\
+      --scheduler tcp://10.0.0.1:8786                       # on a running dask cluster
+Load the result with elastocap.sweep.load_sweep(STORE) (an xarray.Dataset).
+Exit status: 0 all points ok, 1 some points failed (see the status and error variables), 2 bad usage.
+"""
+
+
+def register(subparsers) -> None:
+    import argparse
+
+    from ..sweep.tasks import TASKS
+
+    names = ", ".join(f"{k} ({v.doc})" if v.doc else k for k, v in TASKS.items())
+    p = subparsers.add_parser("sweep", help=HELP, description=HELP, epilog=EPILOG,
+                              formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("function", nargs="?", help=f"task: {names}; or module:function (optional with --resume)")
+    p.add_argument("--param", action="append", default=[], metavar="NAME=SPEC", help="a grid axis (see below)")
+    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="fixed",
+                   help="fixed argument for every call")
+    p.add_argument("--points", metavar="FILE", help="JSON file with a list of parameter dicts")
+    p.add_argument("-o", "--output", required=True, metavar="STORE", help="store directory")
+    p.add_argument("--workers", type=int, help="local worker processes (default: CPU count)")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="address of a running dask scheduler")
+    p.add_argument("--batch-size", type=int, help="points per dask task (default: the task's)")
+    p.add_argument("--resume", action="store_true", help="continue the sweep in STORE; finished points are kept")
+    p.add_argument("--retry-failed", action="store_true", help="with --resume, rerun failed points")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--json", action="store_true", help="print the report as JSON")
+    p.set_defaults(func=run)
+
+
+def _parse(args):
+    from ..sweep.spec import parse_param, parse_value
+
+    grid = dict(parse_param(t) for t in args.param) if args.param else None
+    fixed = {}
+    for text in args.fixed:
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip().isidentifier():
+            raise UsageError(f"`--set` must look like NAME=VALUE, got {text!r}.")
+        fixed[name.strip()] = parse_value(value)
+    points = None
+    if args.points:
+        try:
+            with open(args.points) as fh:
+                points = json.load(fh)
+        except (OSError, ValueError) as exc:
+            raise UsageError(f"`--points` {args.points!r}: {exc}") from exc
+    if grid is not None and points is not None:
+        raise UsageError("give either --param axes or --points, not both.")
+    if args.function and grid is None and points is None:
+        raise UsageError("give the grid with --param NAME=SPEC (or --points FILE).")
+    if not args.function and not args.resume:
+        raise UsageError("FUNCTION is required unless --resume is given.")
+    if args.retry_failed and not args.resume:
+        raise UsageError("--retry-failed needs --resume.")
+    return grid, points, fixed
+
+
+def run(args) -> int:
+    grid, points, fixed = _parse(args)
+    from ..sweep import run_sweep
+
+    report = run_sweep(args.function, grid=grid, points=points, fixed=fixed or None, store=args.output,
+                       workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                       retry_failed=args.retry_failed, batch_size=args.batch_size,
+                       progress=False if args.no_progress else None)
+    d = report.to_dict()
+    if args.json:
+        print(json.dumps(d, indent=1))
+    else:
+        rows = [("store", d["store"]), ("function", d["function"]), ("scheduler", d["scheduler"]),
+                ("workers", d["workers"]), ("points", d["n_total"]), ("run now", d["n_run"]),
+                ("failed", d["n_failed"]), ("already done", d["n_skipped"]), ("pending", d["n_pending"]),
+                ("batches", d["n_batches"]), ("elapsed [s]", f"{d['elapsed']:.3f}"),
+                ("start-up [s]", f"{d['startup']:.3f}"), ("tasks/s", f"{d['rate']:.1f}")]
+        width = max(len(k) for k, _ in rows)
+        for k, v in rows:
+            print(f"{k:<{width}}  {v}")
+    return 1 if d["n_failed"] else 0

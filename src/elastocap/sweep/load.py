@@ -1,0 +1,128 @@
+"""Loading a sweep store as one :class:`xarray.Dataset`.
+
+A grid sweep has one dimension per axis (coordinates = the axis values), a list
+sweep has a ``task`` dimension with the parameters as coordinates along it.
+Every dataset carries
+
+* one variable per task output (float; bools as 0/1; NaN where absent, failed
+  or not run yet -- the ``status`` variable tells which);
+* ``status`` (``"ok"``, ``"failed"`` or ``"pending"``), ``error`` (the error
+  text of failed points, else ``""``), ``elapsed`` (seconds per point) and
+  ``task_id``;
+* attrs: ``function``, ``kind``, the axes/points and fixed arguments (JSON),
+  counts ``n_ok / n_failed / n_pending``, store format and versions.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from .store import NETCDF_ENGINE, load_meta, read_manifest
+from .tasks import ABSENT_NOTE, get_task
+
+__all__ = ["load_sweep"]
+
+_BOOKKEEPING = ("status", "error", "elapsed")
+
+
+def _read_shards(path: Path, records: list[dict]) -> dict[str, dict]:
+    """Row per task id (the last record of an id wins)."""
+    import xarray as xr
+
+    rows: dict[str, dict] = {}
+    for rec in records:
+        with xr.open_dataset(path / rec["shard"], engine=NETCDF_ENGINE) as ds:
+            ds = ds.load()
+        ids = [str(p) for p in ds["point"].values]
+        cols = {name: ds[name].values for name in ds.data_vars}
+        for i, pid in enumerate(ids):
+            rows[pid] = {name: col[i] for name, col in cols.items()}
+    return rows
+
+
+def load_sweep(path):
+    """Load the sweep store at ``path`` as an :class:`xarray.Dataset` (see module docstring).
+
+    Points not finished yet have ``status="pending"``; a partially run sweep
+    therefore loads too.
+    """
+    import xarray as xr
+
+    from .spec import SweepSpec
+
+    path = Path(path)
+    meta = load_meta(path)
+    spec = SweepSpec.from_json(meta["spec"])
+    records, _ = read_manifest(path)
+    rows = _read_shards(path, records)
+    ids = spec.ids()
+    n = len(ids)
+
+    out_names = []
+    for row in rows.values():
+        for k in row:
+            if k.startswith("out_") and k not in out_names:
+                out_names.append(k)
+    string_outs = {k for k in out_names if any(isinstance(r.get(k), str) for r in rows.values())}
+
+    status = np.full(n, "pending", dtype=object)
+    error = np.full(n, "", dtype=object)
+    elapsed = np.full(n, np.nan)
+    outs = {k: (np.full(n, "", dtype=object) if k in string_outs else np.full(n, np.nan)) for k in out_names}
+    for i, pid in enumerate(ids):
+        row = rows.get(pid)
+        if row is None:
+            continue
+        status[i], error[i], elapsed[i] = str(row["status"]), str(row["error"]), float(row["elapsed"])
+        for k in out_names:
+            if k in row:
+                outs[k][i] = row[k]
+
+    shape = spec.shape
+    if spec.kind == "grid":
+        dims = tuple(spec.axes)
+        coords = {name: np.asarray(vals) for name, vals in spec.axes.items()}
+    else:
+        dims = ("task",)
+        coords = {"task": np.arange(n)}
+        for name in {k for p in spec.points for k in p}:
+            vals = [p.get(name) for p in spec.points]
+            if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
+                coords[name] = ("task", np.asarray(vals, dtype=float))
+            else:
+                coords[name] = ("task", np.asarray(["" if v is None else str(v) for v in vals], dtype=object))
+
+    def var(arr, attrs=None):
+        return (dims, arr.reshape(shape), attrs or {})
+
+    try:
+        described = get_task(spec.function).outputs
+    except ValueError:  # a task registered at run time in another process
+        described = {}
+    data = {}
+    for k in out_names:
+        name = k[len("out_"):]
+        if name in coords or name in _BOOKKEEPING or name == "task_id":
+            name = k
+        data[name] = var(outs[k], {"description": described.get(k[len("out_"):], "")})
+    data["status"] = var(status, {"description": "ok, failed (see error) or pending (not run yet)"})
+    data["error"] = var(error, {"description": "error text of a failed point"})
+    data["elapsed"] = var(elapsed, {"description": "wall time of the point on its worker", "units": "s"})
+    data["task_id"] = var(np.asarray(ids, dtype=object), {"description": "deterministic id of the point"})
+
+    counts = {s: int(np.sum(status == s)) for s in ("ok", "failed", "pending")}
+    attrs = {
+        "function": spec.function,
+        "kind": spec.kind,
+        "fixed": json.dumps(spec.fixed),
+        "parameters": json.dumps(meta["spec"].get("axes") or meta["spec"].get("points")),
+        "n_ok": counts["ok"], "n_failed": counts["failed"], "n_pending": counts["pending"],
+        "store_format": meta["format"], "elastocap_version": meta.get("elastocap_version", ""),
+        "created": meta.get("created", ""),
+        "nan_means": "absent (e.g. fewer equilibria than the branch index), failed or pending; "
+                     f"see status. {ABSENT_NOTE}",
+    }
+    return xr.Dataset(data, coords=coords, attrs=attrs)

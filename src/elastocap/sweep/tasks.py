@@ -1,0 +1,220 @@
+"""The task registry: what a sweep can compute at one parameter point.
+
+A task is a function ``f(**params) -> dict`` returning a *flat* dict of scalars
+(numbers, bools or short strings).  The registry maps a name to a
+:class:`TaskSpec` holding a lazy ``"module:function"`` reference, so that the
+driver never imports a solver it does not need and worker processes import it
+by name.  Registering a task is one line::
+
+    register_task("detachment", "elastocap.detachment:sweep_point", batch_size=1)
+
+or one entry in :data:`TASKS` below.  A sweep may also name any importable
+``"module:function"`` directly.
+
+Built-in tasks
+--------------
+``equilibria``
+    All static equilibria at ``(gamma, hinf)`` (``eq:RmTrans``, ``eq:AdhesForce``,
+    ``eq:QSEnergy``) via :func:`elastocap.statics.equilibria`.
+``simulate``
+    A summary of one dynamic run, :func:`elastocap.dynamics.simulate`.
+``selftest``
+    Cheap arithmetic that can sleep, fail on purpose and log its calls;
+    used to check a cluster set-up and by the test-suite.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import os
+import time
+from dataclasses import dataclass, field
+
+__all__ = ["TaskSpec", "TASKS", "register_task", "get_task", "resolve", "equilibria_task",
+           "simulate_task", "selftest_task", "MAX_BRANCHES", "ABSENT_NOTE"]
+
+#: the number of equilibria reported per point (at most 3 coexist, see the folds of ``eq:RmTrans``)
+MAX_BRANCHES = 3
+#: how padding is documented in every dataset
+ABSENT_NOTE = "NaN = absent: fewer equilibria exist at this point than this branch index"
+#: environment variable naming the file ``selftest`` appends one line per call to
+SELFTEST_LOG_ENV = "ELASTOCAP_SELFTEST_LOG"
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """One registered task.
+
+    Parameters
+    ----------
+    target : str or callable
+        ``"module:function"`` (imported lazily, on the worker) or the function.
+    batch_size : int
+        Default number of points per dask task (cheap tasks are batched).
+    outputs : dict of str to str
+        Description of each output key, copied into the dataset's attrs.
+    doc : str
+        One-line description shown by ``elastocap sweep --help``.
+    """
+
+    target: object
+    batch_size: int = 1
+    outputs: dict = field(default_factory=dict)
+    doc: str = ""
+
+
+def _branch_outputs():
+    out = {"n_equilibria": "number of equilibria at (gamma, hinf)",
+           "flooded": "1 if the clamp floods (no equilibrium meniscus), else 0"}
+    for k in range(MAX_BRANCHES):
+        out |= {
+            f"r_m_{k}": f"meniscus radius R_M of equilibrium {k} (sorted by R_M); {ABSENT_NOTE}",
+            f"h_m_{k}": f"meniscus height H_M of equilibrium {k}; {ABSENT_NOTE}",
+            f"c_{k}": f"contact radius C of equilibrium {k} (0 if not touching); {ABSENT_NOTE}",
+            f"force_{k}": f"adhesion force F (eq:AdhesForce) of equilibrium {k}; {ABSENT_NOTE}",
+            f"stable_{k}": f"1 if equilibrium {k} is stable, 0 if unstable; {ABSENT_NOTE}",
+            f"energy_{k}": f"energy U (eq:QSEnergy) of equilibrium {k}; {ABSENT_NOTE}",
+        }
+    return out
+
+
+TASKS: dict[str, TaskSpec] = {
+    "equilibria": TaskSpec("elastocap.sweep.tasks:equilibria_task", batch_size=200,
+                           outputs=_branch_outputs(),
+                           doc="all static equilibria at (gamma, hinf)"),
+    "simulate": TaskSpec("elastocap.sweep.tasks:simulate_task", batch_size=1,
+                         outputs={"force": "final adhesion force F", "r_m": "final meniscus radius R_M",
+                                  "h_min": "final minimum film thickness", "status": "integrator status",
+                                  "success": "1 if the run succeeded", "wall_time": "run time [s]",
+                                  "t_final": "last time reached"},
+                         doc="one dynamic run of the lubrication model, summarised"),
+    "selftest": TaskSpec("elastocap.sweep.tasks:selftest_task", batch_size=1,
+                         outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
+                         doc="cheap arithmetic for checking a cluster (fails for x < 0)"),
+}
+
+
+def register_task(name: str, target, *, batch_size: int = 1, outputs: dict | None = None,
+                  doc: str = "") -> TaskSpec:
+    """Register (or replace) task ``name``; returns its :class:`TaskSpec`.
+
+    ``target`` is ``"module:function"`` or a callable.  Callables registered
+    at run time reach the workers by pickling, so prefer the string form.
+    """
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ValueError(f"task `name` must be an identifier, got {name!r}.")
+    if not (callable(target) or (isinstance(target, str) and ":" in target)):
+        raise ValueError(f"task `target` must be 'module:function' or a callable, got {target!r}.")
+    if isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1:
+        raise ValueError(f"`batch_size` must be a positive integer, got {batch_size!r}.")
+    spec = TaskSpec(target, batch_size, dict(outputs or {}), doc)
+    TASKS[name] = spec
+    return spec
+
+
+def get_task(function: str) -> TaskSpec:
+    """The :class:`TaskSpec` for a registered name or a ``"module:function"`` string."""
+    if function in TASKS:
+        return TASKS[function]
+    if isinstance(function, str) and ":" in function:
+        return TaskSpec(function)
+    raise ValueError(f"unknown sweep function {function!r}; registered: {', '.join(sorted(TASKS))} "
+                     "(or give 'module:function').")
+
+
+def resolve(target):
+    """Import a ``"module:function"`` reference (callables pass through)."""
+    if callable(target):
+        return target
+    module, _, name = target.partition(":")
+    try:
+        return getattr(importlib.import_module(module), name)
+    except (ImportError, AttributeError) as exc:
+        raise ValueError(f"sweep task {target!r} is not available: {exc}") from exc
+
+
+# --------------------------------------------------------------------------- built-in tasks
+
+def equilibria_task(gamma, hinf) -> dict:
+    """All equilibria at ``(gamma, hinf)`` as a flat dict, padded with NaN ('absent').
+
+    Keys are ``n_equilibria``, ``flooded`` and, for ``k < MAX_BRANCHES`` in
+    order of increasing R_M, ``r_m_k, h_m_k, c_k, force_k, stable_k, energy_k``
+    (``eq:RmTrans``, ``eq:AdhesForce``, ``eq:QSEnergy``).  NaN means the
+    equilibrium is absent, never that a computation failed (failures are
+    recorded as the point's status and error).
+    """
+    from elastocap import statics
+
+    eqs = statics.equilibria(gamma, hinf)
+    if len(eqs) > MAX_BRANCHES:
+        raise RuntimeError(f"{len(eqs)} equilibria at gamma={gamma}, hinf={hinf}; at most {MAX_BRANCHES} expected")
+    out = {"n_equilibria": len(eqs), "flooded": float(bool(statics.flooded(gamma, hinf)))}
+    nan = math.nan
+    for k in range(MAX_BRANCHES):
+        e = eqs[k] if k < len(eqs) else None
+        out[f"r_m_{k}"] = float(e.r_m) if e else nan
+        out[f"h_m_{k}"] = float(e.h_m) if e else nan
+        out[f"c_{k}"] = float(e.c) if e else nan
+        out[f"force_{k}"] = float(e.force) if e else nan
+        out[f"stable_{k}"] = float(bool(e.stable)) if e else nan
+        out[f"energy_{k}"] = float(e.energy) if e else nan
+    return out
+
+
+def _last(x):
+    """Last element of an array-like, or the scalar itself."""
+    try:
+        return float(x[-1])
+    except (TypeError, IndexError):
+        return float(x)
+
+
+def simulate_task(**kwargs) -> dict:
+    """Run :func:`elastocap.dynamics.simulate` and summarise the final state.
+
+    Every keyword (e.g. ``gamma, hinf, t_end``) is passed to ``simulate``.
+    Returns ``force, r_m, h_min, t_final`` (last values), ``status``, ``success``
+    and ``wall_time``; an integrator failure is a status, not an error.
+    """
+    from elastocap import dynamics
+
+    t0 = time.perf_counter()
+    res = dynamics.simulate(**kwargs)
+    wall = time.perf_counter() - t0
+    out = {}
+    for key, names in {"force": ("force", "F"), "r_m": ("r_m", "R_M"), "h_min": ("h_min",),
+                       "t_final": ("t", "time")}.items():
+        value = math.nan
+        for n in names:
+            if hasattr(res, n):
+                value = _last(getattr(res, n))
+                break
+        out[key] = value
+    status = getattr(res, "status", "")
+    out["status"] = str(status)
+    out["success"] = float(bool(getattr(res, "success", status in (0, "success", "ok"))))
+    out["wall_time"] = wall
+    return out
+
+
+def selftest_task(x, y=0.0, sleep=0.0) -> dict:
+    """``x + y``, ``x * y`` and ``sin(x)``; raises ``ValueError`` for ``x < 0``.
+
+    Sleeps ``sleep`` seconds first.  If the environment variable
+    ``ELASTOCAP_SELFTEST_LOG`` names a file, one line ``x y pid`` is appended
+    per finished call (used to count executions across a kill and resume).
+    """
+    if sleep:
+        time.sleep(float(sleep))
+    if x < 0:
+        raise ValueError(f"selftest fails on purpose for x < 0 (x={x!r})")
+    log = os.environ.get(SELFTEST_LOG_ENV)
+    if log:
+        fd = os.open(log, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            os.write(fd, f"{x!r} {y!r} {os.getpid()}\n".encode())
+        finally:
+            os.close(fd)
+    return {"sum": x + y, "product": x * y, "sin_x": math.sin(x)}
