@@ -18,6 +18,7 @@ from .._version import __version__
 COMMANDS = [
     "equilibria",
     "figure",
+    "sweep",
 ]
 
 
