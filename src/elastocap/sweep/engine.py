@@ -211,7 +211,7 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
         if scheduler is None:
             n_workers = workers or os.cpu_count() or 1
             cluster = LocalCluster(n_workers=n_workers, processes=True, threads_per_worker=1,
-                                   dashboard_address=None, silence_logs=CLUSTER_LOG_LEVEL)
+                                   dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
             client = Client(cluster, set_as_default=False)
         else:
             client = Client(scheduler, set_as_default=False)

@@ -88,10 +88,13 @@ def load_sweep(path):
     else:
         dims = ("task",)
         coords = {"task": np.arange(n)}
-        for name in {k for p in spec.points for k in p}:
+        names = []
+        for p in spec.points:
+            names += [k for k in p if k not in names]
+        for name in names:  # a parameter missing from a point is NaN (numbers) or "" (strings)
             vals = [p.get(name) for p in spec.points]
-            if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
-                coords[name] = ("task", np.asarray(vals, dtype=float))
+            if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in vals):
+                coords[name] = ("task", np.asarray([np.nan if v is None else v for v in vals], dtype=float))
             else:
                 coords[name] = ("task", np.asarray(["" if v is None else str(v) for v in vals], dtype=object))
 

@@ -1,0 +1,123 @@
+"""Sweeps on dask.distributed: scheduler path == local run, failures, resume, equilibria."""
+
+import math
+
+import numpy as np
+import pytest
+
+from elastocap.sweep import load_sweep, run_sweep
+from elastocap.sweep.store import read_manifest
+
+GRID = {"x": [-2.0, -0.5, 0.0, 0.3, 1.0, 2.5, 4.0], "y": [1.0, 2.0, 3.0]}
+EQ_GRID = {"gamma": [1.0, 10.0, 100.0], "hinf": [0.5, 2.5, 5.0, 7.0, 8.0, 9.0]}
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0",
+                      host="127.0.0.1", silence_logs=50) as c:
+        yield c
+
+
+def _outputs(ds):
+    return {k: ds[k].values for k in ds.data_vars if k != "elapsed"}
+
+
+def _assert_same(a, b):
+    assert set(a.data_vars) == set(b.data_vars)
+    for k, v in _outputs(a).items():
+        np.testing.assert_array_equal(v, b[k].values, err_msg=k)
+
+
+def test_scheduler_address_matches_local_run_selftest(tmp_path, cluster):
+    assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+    local = run_sweep("selftest", grid=GRID, store=tmp_path / "local", workers=2, batch_size=2)
+    remote = run_sweep("selftest", grid=GRID, store=tmp_path / "remote", scheduler=cluster.scheduler_address,
+                       batch_size=5)
+    assert local.scheduler == "local" and remote.scheduler == cluster.scheduler_address
+    assert remote.workers == 2 and local.workers == 2
+    a, b = load_sweep(tmp_path / "local"), load_sweep(tmp_path / "remote")
+    _assert_same(a, b)
+    # a failing point does not stop the others, and its error is recorded
+    bad = np.broadcast_to(a.x.values[:, None] < 0, a.status.shape)
+    assert local.n_failed == 2 * 3 == a.attrs["n_failed"] and local.n_run == 21
+    assert (a.status.values[bad] == "failed").all() and (a.status.values[~bad] == "ok").all()
+    assert all("fails on purpose" in e for e in a.error.values[bad])
+    xx, yy = np.meshgrid(a.x, a.y, indexing="ij")
+    np.testing.assert_array_equal(a["sum"].values[~bad], (xx + yy)[~bad])
+    np.testing.assert_array_equal(a["sin_x"].values[~bad], np.sin(xx)[~bad])
+
+
+def test_equilibria_scheduler_matches_local_and_statics(tmp_path, cluster):
+    from elastocap import statics
+
+    local = run_sweep("equilibria", grid=EQ_GRID, store=tmp_path / "l", workers=2, batch_size=5)
+    run_sweep("equilibria", grid=EQ_GRID, store=tmp_path / "r", scheduler=cluster.scheduler_address)
+    a, b = load_sweep(tmp_path / "l"), load_sweep(tmp_path / "r")
+    assert local.n_failed == 0 and local.n_batches == 4
+    _assert_same(a, b)
+    for g in EQ_GRID["gamma"]:
+        for h in EQ_GRID["hinf"]:
+            p = a.sel(gamma=g, hinf=h)
+            eqs = statics.equilibria(g, h)
+            assert int(p.n_equilibria) == len(eqs) and bool(p.flooded) == statics.flooded(g, h)
+            for k in range(3):
+                if k < len(eqs):
+                    assert float(p[f"r_m_{k}"]) == eqs[k].r_m and float(p[f"force_{k}"]) == eqs[k].force
+                    assert float(p[f"stable_{k}"]) == float(eqs[k].stable)
+                    # eq:AdhesForce, second form, from the stored r_m and h_m: an independent identity
+                    rm, hm = float(p[f"r_m_{k}"]), float(p[f"h_m_{k}"])
+                    assert math.isclose(float(p[f"force_{k}"]), 2 * math.pi / g * (hm - h) / math.log(rm),
+                                        rel_tol=1e-8)
+                else:
+                    assert all(np.isnan(float(p[f"{v}_{k}"])) for v in ("r_m", "h_m", "c", "force", "stable"))
+    # the paper's numbers: three equilibria at Gamma = 100 for 6.7086 < H_inf < 8.3427, one at Gamma = 1
+    np.testing.assert_array_equal(a.n_equilibria.sel(gamma=100.0).values, [0, 1, 1, 3, 3, 1])
+    # ... none at Gamma = 100 below 2.1838 nor at Gamma = 1 below 0.6757, one at Gamma = 1 above
+    np.testing.assert_array_equal(a.n_equilibria.sel(gamma=1.0).values, [0, 1, 1, 1, 1, 1])
+    assert "absent" in a["r_m_2"].attrs["description"]
+
+
+def test_resume_recomputes_nothing_and_retry_failed(tmp_path, cluster):
+    path = tmp_path / "s"
+    first = run_sweep("selftest", grid=GRID, store=path, scheduler=cluster.scheduler_address)
+    again = run_sweep("selftest", grid=GRID, store=path, scheduler=cluster.scheduler_address, resume=True)
+    assert first.n_run == 21 and again.n_run == 0 and again.n_skipped == 21 and again.n_batches == 0
+    retry = run_sweep(store=path, scheduler=cluster.scheduler_address, resume=True, retry_failed=True)
+    assert retry.n_run == 6 and retry.n_failed == 6  # still failing, recorded again, last record wins
+    records, _ = read_manifest(path)
+    assert sum(len(r["points"]) for r in records) == 27
+    ds = load_sweep(path)
+    assert ds.attrs["n_failed"] == 6 and ds.attrs["n_ok"] == 15
+    with pytest.raises(ValueError, match="already holds"):
+        run_sweep("selftest", grid=GRID, store=path, scheduler=cluster.scheduler_address)
+    with pytest.raises(ValueError, match="differs"):
+        run_sweep("selftest", grid={"x": [1.0]}, store=path, scheduler=cluster.scheduler_address, resume=True)
+
+
+def test_list_sweep_with_fixed_arguments(tmp_path, cluster):
+    pts = [{"x": 1.0, "y": 2.0}, {"x": -1.0}, {"x": 3.0, "y": 0.5}]
+    run_sweep("selftest", points=pts, fixed={"sleep": 0.0}, store=tmp_path / "s",
+              scheduler=cluster.scheduler_address)
+    ds = load_sweep(tmp_path / "s")
+    assert ds.sizes["task"] == 3 and ds.attrs["kind"] == "list"
+    np.testing.assert_array_equal(ds["product"].values, [2.0, np.nan, 1.5])
+    assert list(ds.status.values) == ["ok", "failed", "ok"]
+    np.testing.assert_array_equal(ds.x.values, [1.0, -1.0, 3.0])
+    assert np.isnan(ds.y.values[1])
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(grid=GRID), "function"),
+    (dict(function="selftest", grid=GRID, workers=0), "workers"),
+    (dict(function="selftest", grid=GRID, scheduler="localhost:8786"), "scheduler"),
+    (dict(function="selftest", grid=GRID, scheduler="tcp://127.0.0.1:1", workers=2), "either"),
+    (dict(function="selftest", grid=GRID, batch_size=0), "batch_size"),
+    (dict(function="nosuchtask", grid=GRID), "unknown sweep function"),
+    (dict(resume=True), "no sweep to resume"),
+])
+def test_bad_arguments(tmp_path, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        run_sweep(store=tmp_path / "s", **kwargs)
