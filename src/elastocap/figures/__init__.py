@@ -31,3 +31,10 @@ def make_figure(name: str, *, quick: bool = False):
     fn = getattr(importlib.import_module(f"{__name__}.{module}"), func)
     kwargs = QUICK_OPTIONS.get(name, {}) if quick else {}
     return fn(**kwargs)
+
+
+def save_figure(name: str, path: str, *, quick: bool = False, dpi: int = 200) -> str:
+    """Build figure ``name`` and write it to ``path`` (format from the extension)."""
+    fig = make_figure(name, quick=quick)
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    return path

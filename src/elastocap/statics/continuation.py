@@ -159,7 +159,9 @@ def branch_table_gamma(hinf, *, gamma_min: float = 1e-2, gamma_max: float = 1e5,
     rows = []
     # non-contacting: R_M from the rigid value 1/sqrt(pi H_inf) (Gamma -> 0) up to onset or R_M = 1
     r0 = 1.0 / math.sqrt(math.pi * hinf)
-    r_grid = r0 + (1.0 - r0) * (0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, n)))[1:-1]
+    # Gamma grows like (R_M - r0) near the rigid end: geometric there, clustered at the ends elsewhere
+    x = np.union1d(np.geomspace(1e-12, 1.0, n // 2), 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, n)))
+    r_grid = (r0 + (1.0 - r0) * x)[1:-1]
     g_nc, hm_nc = _nc_gamma(r_grid, hinf)
     valid = (g_nc > 0) & (r_grid**6 <= 8.0 / (br.PI2 * np.where(g_nc > 0, g_nc, 1.0)))
     for r, g in zip(r_grid[valid], g_nc[valid]):
