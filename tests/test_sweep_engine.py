@@ -121,3 +121,23 @@ def test_list_sweep_with_fixed_arguments(tmp_path, cluster):
 def test_bad_arguments(tmp_path, kwargs, match):
     with pytest.raises(ValueError, match=match):
         run_sweep(store=tmp_path / "s", **kwargs)
+
+
+def test_simulate_sweep_relaxes_to_the_static_force(tmp_path, cluster):
+    pytest.importorskip("elastocap.dynamics")
+    from elastocap import dynamics, statics
+
+    pts = [{"gamma": 1.0, "hinf": 2.0}, {"gamma": 10.0, "hinf": 5.0}, {"gamma": 1.0, "hinf": 0.2}]
+    rep = run_sweep("simulate", points=pts, fixed={"t_end": 10.0, "mesh": 60}, store=tmp_path / "s",
+                    scheduler=cluster.scheduler_address)
+    ds = load_sweep(tmp_path / "s")
+    assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "ok", "failed"]
+    assert "floods" in ds.error.values[2]  # pi*H_inf < 1: simulate refuses, the sweep goes on
+    direct = dynamics.simulate(1.0, 2.0, 10.0, mesh=60)
+    assert float(ds.force[0]) == float(direct.force[-1]) and ds.run_status.values[0] == direct.status
+    for i in (0, 1):
+        (eq,) = statics.equilibria(pts[i]["gamma"], pts[i]["hinf"])
+        assert math.isclose(float(ds.force[i]), eq.force, rel_tol=1e-4)  # t = 10 >> 1/|sigma|
+        assert math.isclose(float(ds.r_m[i]), eq.r_m, rel_tol=1e-4)
+    assert (ds.t_final.values[:2] == 10.0).all() and (ds.success.values[:2] == 1).all()
+    assert ds.nsteps.values[0] > 0 and ds.wall_time.values[0] > 0

@@ -79,7 +79,7 @@ def load_sweep(path):
         status[i], error[i], elapsed[i] = str(row["status"]), str(row["error"]), float(row["elapsed"])
         for k in out_names:
             if k in row:
-                outs[k][i] = row[k]
+                outs[k][i] = str(row[k]) if k in string_outs else row[k]
 
     shape = spec.shape
     if spec.kind == "grid":

@@ -84,11 +84,16 @@ TASKS: dict[str, TaskSpec] = {
                            outputs=_branch_outputs(),
                            doc="all static equilibria at (gamma, hinf)"),
     "simulate": TaskSpec("elastocap.sweep.tasks:simulate_task", batch_size=1,
-                         outputs={"force": "final adhesion force F", "r_m": "final meniscus radius R_M",
-                                  "h_min": "final minimum film thickness", "status": "integrator status",
-                                  "success": "1 if the run succeeded", "wall_time": "run time [s]",
-                                  "t_final": "last time reached"},
-                         doc="one dynamic run of the lubrication model, summarised"),
+                         outputs={"force": "final adhesion force F (eq:AdhesForce)",
+                                  "r_m": "final meniscus radius R_M", "h_m": "final meniscus height H_M",
+                                  "h_min": "final minimum film thickness", "h_center": "final H(0)",
+                                  "t_final": "time the run stopped", "volume_error": "max |volume error|",
+                                  "run_status": "completed, flooded, detached or failed",
+                                  "message": "why the run stopped", "success": "1 unless the integrator failed",
+                                  "nsteps": "BDF steps", "nfev": "residual evaluations",
+                                  "njev": "Jacobian evaluations", "nlu": "LU factorisations",
+                                  "wall_time": "run time on the worker [s]"},
+                         doc="one dynamic run (gamma, hinf, t_end, ...), summarised"),
     "selftest": TaskSpec("elastocap.sweep.tasks:selftest_task", batch_size=1,
                          outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
                          doc="cheap arithmetic for checking a cluster (fails for x < 0)"),
@@ -163,38 +168,35 @@ def equilibria_task(gamma, hinf) -> dict:
     return out
 
 
-def _last(x):
-    """Last element of an array-like, or the scalar itself."""
-    try:
-        return float(x[-1])
-    except (TypeError, IndexError):
-        return float(x)
+#: time series of :class:`elastocap.dynamics.Result` summarised by their last value
+SIMULATE_FINAL = ("force", "r_m", "h_m", "h_min", "h_center")
+#: solver counters copied from ``Result.stats``
+SIMULATE_STATS = ("nsteps", "nfev", "njev", "nlu")
 
 
-def simulate_task(**kwargs) -> dict:
-    """Run :func:`elastocap.dynamics.simulate` and summarise the final state.
+def simulate_task(gamma, hinf, t_end, **kwargs) -> dict:
+    """Run :func:`elastocap.dynamics.simulate` (``eq:PDE``) and summarise the final state.
 
-    Every keyword (e.g. ``gamma, hinf, t_end``) is passed to ``simulate``.
-    Returns ``force, r_m, h_min, t_final`` (last values), ``status``, ``success``
-    and ``wall_time``; an integrator failure is a status, not an error.
+    All arguments are passed to ``simulate``.  Returns the last values of
+    ``force, r_m, h_m, h_min, h_center``, ``t_final`` (where the run stopped),
+    ``volume_error`` (largest absolute value over the run), ``run_status`` and
+    ``message`` (strings), ``success`` (1/0), the solver counters and
+    ``wall_time``.  An integrator failure or flooding is a status, not an error.
     """
     from elastocap import dynamics
 
     t0 = time.perf_counter()
-    res = dynamics.simulate(**kwargs)
+    res = dynamics.simulate(gamma, hinf, t_end, **kwargs)
     wall = time.perf_counter() - t0
-    out = {}
-    for key, names in {"force": ("force", "F"), "r_m": ("r_m", "R_M"), "h_min": ("h_min",),
-                       "t_final": ("t", "time")}.items():
-        value = math.nan
-        for n in names:
-            if hasattr(res, n):
-                value = _last(getattr(res, n))
-                break
-        out[key] = value
-    status = getattr(res, "status", "")
-    out["status"] = str(status)
-    out["success"] = float(bool(getattr(res, "success", status in (0, "success", "ok"))))
+    out = {k: float(getattr(res, k)[-1]) for k in SIMULATE_FINAL}
+    out["t_final"] = float(res.t[-1])
+    vol = [abs(float(v)) for v in res.volume_error if math.isfinite(v)]
+    out["volume_error"] = max(vol) if vol else math.nan
+    out["run_status"] = str(res.status)
+    out["message"] = str(res.message)
+    out["success"] = float(bool(res.success))
+    for k in SIMULATE_STATS:
+        out[k] = float(res.stats.get(k, math.nan))
     out["wall_time"] = wall
     return out
 
