@@ -7,6 +7,27 @@
 
 from __future__ import annotations
 
+from .dimple import (
+    DimplePrediction,
+    PowerLawFit,
+    contact_jacobian,
+    contact_residuals,
+    dimple_prediction,
+    fit_power_law,
+    paper_matrix,
+)
 from .jones_wilson import JonesWilson, jones_wilson, left_asymptote, similarity_constants
 
-__all__ = ["JonesWilson", "jones_wilson", "left_asymptote", "similarity_constants"]
+__all__ = [
+    "JonesWilson",
+    "jones_wilson",
+    "left_asymptote",
+    "similarity_constants",
+    "DimplePrediction",
+    "PowerLawFit",
+    "dimple_prediction",
+    "fit_power_law",
+    "contact_residuals",
+    "contact_jacobian",
+    "paper_matrix",
+]
