@@ -145,13 +145,13 @@ def test_known_structure_from_the_paper():
 
 
 def test_series_and_closed_forms_of_contact_functions_agree():
-    for s in (0.86, 0.87, 0.9):  # either side of the switch at delta = 0.25 (s ~ 0.866)
+    for s in (0.94, 0.95, 0.96):  # either side of the switch at delta = 0.1 (s ~ 0.949)
         u = s * s
         a = 1 - u + u * math.log(u)
         b = (1 - u * u) / 4 + u / 2 * math.log(u)
         _, a2, b2 = br.contact_ab(s)
         assert a2 == pytest.approx(a, rel=1e-12) and b2 == pytest.approx(b, rel=1e-11)
-    s = np.array([0.3, 0.86, 0.9])
+    s = np.array([0.3, 0.94, 0.96])
     np.testing.assert_allclose(br.contact_ab(s)[1], [br.contact_ab(float(x))[1] for x in s], rtol=1e-15)
 
 

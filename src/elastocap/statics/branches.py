@@ -39,9 +39,9 @@ PI = math.pi
 PI2 = PI * PI
 
 #: below this ``delta = 1 - s^2`` the series forms of a(u), b(u) are used
-SERIES_DELTA = 0.25
-#: number of series terms (0.25**40 ~ 1e-24)
-SERIES_TERMS = 40
+SERIES_DELTA = 0.1
+#: number of series terms (0.1**20 = 1e-20)
+SERIES_TERMS = 20
 
 _A_COEF = [0.0, 0.0] + [1.0 / (n * (n - 1)) for n in range(2, SERIES_TERMS)]
 _B_COEF = [0.0, 0.0, 0.0] + [1.0 / (2 * n * (n - 1)) for n in range(3, SERIES_TERMS)]

@@ -44,7 +44,7 @@ from ..params import check_positive
 from . import branches as br
 
 #: samples of the exact derivative used to bracket folds on each branch
-FOLD_SAMPLES = 97
+FOLD_SAMPLES = 49
 #: smallest R_M / R_end sampled on the non-contacting branch (folds lie near 0.5)
 NC_SAMPLE_MIN = 0.02
 #: Brent tolerances

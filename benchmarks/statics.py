@@ -1,0 +1,82 @@
+"""Statics benchmarks: medians of (1) all equilibria at one point, (2) a 200 x 200 regime map,
+(3) the fold curves over Gamma in [1, 1e4], and the naive multi-start fsolve baseline.
+
+Run: ``python benchmarks/statics.py``.  Targets (issue 2): <= 100 us per point for all
+equilibria; the full regime-map computation in under 5 s on 2 cores.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+from _timing import median_time, print_table  # noqa: E402
+
+from elastocap.statics import equilibria, fold_curves, regime_map  # noqa: E402
+from elastocap.statics.solve import structure  # noqa: E402
+
+
+def naive_point(gamma, hinf, starts=np.linspace(0.02, 0.98, 25)):
+    """A new user's approach: multi-start fsolve on eq:RmTrans (non-contacting roots only)."""
+    from scipy.optimize import fsolve
+
+    def f(r):
+        r = np.clip(r, 1e-6, 1 - 1e-9)
+        x = np.pi * hinf * r * r - 1
+        l = 1 - 4 * np.log(r)
+        return x * x + l * x - np.pi**2 / 4 * gamma * l * l * r**6
+
+    roots = set()
+    for r0 in starts:
+        r, info, ier, _ = fsolve(f, r0, full_output=True)
+        if ier == 1 and 0 < r[0] < 1:
+            roots.add(round(float(r[0]), 10))
+    return sorted(roots)
+
+
+def main():
+    rng = np.random.default_rng(1)
+    pts = list(zip(10 ** rng.uniform(-2, 5, 400), 10 ** rng.uniform(-0.4, 2.5, 400)))
+
+    def cold():
+        structure.cache_clear()
+        for g, h in pts:
+            equilibria(float(g), float(h))
+
+    def warm_row():  # a sweep along H_inf at fixed Gamma reuses the cached branch structure
+        for h in np.geomspace(0.5, 300, 400):
+            equilibria(100.0, float(h))
+
+    rows = []
+    t = median_time(cold, repeats=5) / len(pts)
+    rows.append(["all equilibria, one point (new Gamma each call)", f"{t * 1e6:.1f} us", "<= 100 us"])
+    t = median_time(warm_row, repeats=5) / 400
+    rows.append(["all equilibria, one point (same Gamma, cached)", f"{t * 1e6:.1f} us", ""])
+    t = median_time(lambda: naive_point(100.0, 8.0), repeats=5)
+    rows.append(["naive multi-start fsolve on eq:RmTrans", f"{t * 1e6:.0f} us", "(baseline)"])
+
+    g = np.geomspace(1e-2, 1e5, 200)
+    h = np.geomspace(0.3, 300, 200)
+
+    def full_map():
+        structure.cache_clear()
+        regime_map(g, h)
+        fold_curves(1e5, 200)
+
+    t = median_time(full_map, repeats=3)
+    rows.append(["regime map 200 x 200 + fold curves (cold)", f"{t:.3f} s", "< 5 s"])
+
+    def folds():
+        structure.cache_clear()
+        fold_curves(1e4, 200)
+
+    t = median_time(folds, repeats=3)
+    rows.append(["fold curves, 200 Gamma in [cusp, 1e4]", f"{t * 1e3:.1f} ms", ""])
+    print_table(rows, ["case", "median", "target"])
+
+
+if __name__ == "__main__":
+    main()
