@@ -1,0 +1,504 @@
+"""Experiment protocols: parsed steps compiled to controls and run through the dynamics.
+
+A :class:`Protocol` joins a :class:`~elastocap.lab.system.PhysicalSystem` and a
+list of steps (strings, see :mod:`elastocap.lab.steps`, or :class:`Step`).  It
+
+* compiles the gap and tension steps into piecewise-linear controls
+  ``hinf(t)`` (``H_inf = L^2 h_inf / V``) and ``gamma(t)`` (``eq:DimlessVars``
+  with ``T(t)``) of the dimensionless time ``t = time / t*`` (section
+  'Dynamics'), which declare their ``breakpoints`` for the integrator
+  (:meth:`Protocol.compile`);
+* runs them through :func:`elastocap.dynamics.simulate` step by step,
+  continuing each run from the previous one's last state, and records which step
+  produced every output time (:meth:`Protocol.run`).
+
+Stop conditions
+---------------
+``until detached``
+    The thin-gap model has no rupture: the bridge is taken to break when the
+    clamp reaches ``h_inf = DETACH_ASPECT * L`` (the aspect ratio at which the
+    paper's experiments leave the small-slope regime and the drop necks,
+    section 'Experiments'); this is passed to ``simulate`` as ``stop_hinf`` and
+    shows as its status ``"detached"``.  ``run(detach_gap=...)`` overrides it.
+``until the force rises sharply``
+    (stepwise lowering, section 'Experiments', 'Loading protocol': lower "until
+    the force began to evolve dynamically").  After each stair the gap is fixed
+    for one period; away from a fold the membrane relaxes in a time much
+    shorter than a period, so the force is flat over the second half of the
+    period.  The rise is "sharp" when the force at the end of a period exceeds
+    the force at its midpoint by more than ``SHARP_RISE`` (10 %): the approach to
+    contact (``fig:Experiment``) has begun.  Lowering stops after that stair.
+Open-ended steps without ``or TIME`` are capped at ``DEFAULT_MAX_DURATION``;
+lowering also stops before the gap would reach zero.
+
+Gap changes are never jumps: a stair ("lower 5 um every 100 s") and the move of
+"hold at GAP" run at the stage speed ``STAGE_SPEED`` (at most half the step; 5 um/s, the retraction
+speed of the paper's linear stage) and "set tension to T" takes ``SET_TIME``.
+A jump would be inconsistent with the meniscus condition (like the flat start,
+it creates an arbitrarily stiff layer at the meniscus).
+
+Load steps ("lift a 2.7 g load ...") parse, but running them needs force control
+in the dynamics (``simulate(controls=...)``), which does not exist yet:
+:meth:`Protocol.run` raises ``NotImplementedError`` for them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .steps import Step, parse_step
+from .system import PhysicalSystem
+
+__all__ = ["Protocol", "CompiledProtocol", "PiecewiseLinear", "ProtocolResult", "sharp_rise",
+           "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION"]
+
+#: clamp height / clamp radius at which "until detached" stops (see module docstring)
+DETACH_ASPECT = 0.15
+#: relative force increase over the second half of a stair period that counts as sharp
+SHARP_RISE = 0.10
+#: seconds; cap for open-ended steps without an explicit limit
+DEFAULT_MAX_DURATION = 3600.0
+#: m/s; speed of the linear stage for stepwise moves and "hold at GAP" (a jump in the gap is
+#: inconsistent with the meniscus condition and stalls the integrator, like the flat start)
+STAGE_SPEED = 5e-6
+#: seconds over which "set tension to ..." changes the tension (not instantaneous, as above)
+SET_TIME = 0.1
+#: output samples per step (per stair for stepwise moves), linearly spaced
+SAMPLES_PER_STEP = 40
+SAMPLES_PER_STAIR = 10
+
+
+@dataclass(frozen=True)
+class PiecewiseLinear:
+    """A control ``v(t)``, linear on each piece ``[t0[k], t1[k])``, right-continuous.
+
+    Before the first piece it takes the first value, after the last the last.
+    ``breakpoints`` (the piece starts after ``t = 0``) tell the integrator where to
+    restart (:mod:`elastocap.dynamics.controls`).
+    """
+
+    t0: tuple
+    t1: tuple
+    v0: tuple
+    v1: tuple
+    name: str = "control"
+
+    def __call__(self, t):
+        k = int(np.searchsorted(self.t0, t, side="right")) - 1
+        if k < 0:
+            return self.v0[0]
+        a, b = self.t0[k], self.t1[k]
+        if t >= b or b <= a:
+            return self.v1[k]
+        return self.v0[k] + (self.v1[k] - self.v0[k]) * (t - a) / (b - a)
+
+    @property
+    def breakpoints(self) -> tuple:
+        return tuple(sorted({float(t) for t in (*self.t0, *self.t1) if t > 0.0}))
+
+    def __repr__(self) -> str:
+        return f"PiecewiseLinear({self.name}, {len(self.t0)} pieces)"
+
+
+@dataclass(frozen=True)
+class _Program:
+    """A step's SI programme: pieces (t_a, t_b, gap_a, gap_b, T_a, T_b) in local seconds."""
+
+    pieces: tuple
+    duration: float
+    gap_end: float
+    tension_end: float
+    stairs: int = 0
+
+
+def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
+             detach_gap: float, stairs: int | None = None) -> _Program:
+    """The gap/tension programme of ``step`` starting from gap ``gap0`` and tension ``t0``."""
+    limit = step.si("duration")
+    if step.kind == "hold":
+        g = step.si("gap") if step.gap is not None else gap0
+        d = limit if limit is not None else DEFAULT_MAX_DURATION
+        tm = min(abs(g - gap0) / STAGE_SPEED, 0.5 * d)
+        pieces = ((0.0, tm, gap0, g, t0, t0),) if tm > 0 else ()
+        return _Program(pieces + ((tm, d, g, g, t0, t0),), d, g, t0)
+    if step.kind == "tension":
+        t1 = step.si("tension")
+        d = limit if limit is not None else SET_TIME
+        return _Program(((0.0, d, gap0, gap0, t0, t1),), d, gap0, t1)
+    if step.kind == "stairs":
+        dz, period = step.si("distance"), step.si("period")
+        if stairs is None:
+            if step.count is not None:
+                stairs = step.count
+            else:
+                cap = limit if limit is not None else DEFAULT_MAX_DURATION
+                stairs = max(1, int(math.floor(cap / period + 1e-9)))
+            if step.direction < 0:
+                stairs = min(stairs, max(0, int(math.ceil(gap0 / dz)) - 1))
+            if stairs == 0:
+                raise ValueError(f"step {step.text!r}: cannot lower {dz:g} m from a gap of "
+                                 f"{gap0:g} m.")
+        tm = min(dz / STAGE_SPEED, 0.5 * period)
+        pieces = []
+        for k in range(stairs):
+            ga, gb = gap0 + step.direction * dz * k, gap0 + step.direction * dz * (k + 1)
+            pieces += [(k * period, k * period + tm, ga, gb, t0, t0),
+                       (k * period + tm, (k + 1) * period, gb, gb, t0, t0)]
+        return _Program(tuple(pieces), stairs * period, pieces[-1][3], t0, stairs)
+    if step.kind == "move":
+        speed = step.si("speed")
+        if step.gap is not None:
+            target = step.si("gap")
+            if (target - gap0) * step.direction < 0:
+                raise ValueError(f"step {step.text!r}: the target gap {target:g} m is on the "
+                                 f"wrong side of the current gap {gap0:g} m.")
+            d = abs(target - gap0) / speed if speed is not None else limit
+        else:
+            if limit is not None:
+                d = limit
+            elif step.direction > 0:
+                d = max(detach_gap - gap0, 0.0) / speed * (1 + 1e-9) if step.until else \
+                    DEFAULT_MAX_DURATION
+            else:
+                d = min(DEFAULT_MAX_DURATION, 0.999 * gap0 / speed)
+            target = gap0 + step.direction * speed * d
+        if target <= 0:
+            raise ValueError(f"step {step.text!r}: the gap would reach {target:g} m <= 0.")
+        return _Program(((0.0, d, gap0, target, t0, t0),), d, target, t0)
+    raise NotImplementedError(
+        f"step {step.text!r}: a hanging load needs force control (H_inf(t) an unknown with "
+        "F = load) in elastocap.dynamics.simulate(controls=...), which is not available yet.")
+
+
+def _controls(programs, starts, system, name_suffix=""):
+    """Dimensionless piecewise controls from SI programmes starting at ``starts`` (s)."""
+    t0s, t1s, h0s, h1s, T0s, T1s = [], [], [], [], [], []
+    ts = system.time_scale
+    for prog, start in zip(programs, starts):
+        for a, b, ga, gb, ta, tb in prog.pieces:
+            t0s.append((start + a) / ts)
+            t1s.append((start + b) / ts)
+            h0s.append(float(system.gap_to_hinf(ga)))
+            h1s.append(float(system.gap_to_hinf(gb)))
+            T0s.append(ta)
+            T1s.append(tb)
+    hinf = PiecewiseLinear(tuple(t0s), tuple(t1s), tuple(h0s), tuple(h1s), "hinf" + name_suffix)
+    # the tension is linear in time within a piece; Gamma = c / T(t) exactly (eq:DimlessVars)
+    tension = PiecewiseLinear(tuple(t0s), tuple(t1s), tuple(T0s), tuple(T1s), "T" + name_suffix)
+    return hinf, _GammaOfTension(tension, float(system.gamma_from_tension(1.0)))
+
+
+@dataclass(frozen=True)
+class _GammaOfTension:
+    """``Gamma(t) = c / T(t)`` with ``T`` piecewise linear (``eq:DimlessVars``)."""
+
+    tension: PiecewiseLinear
+    c: float
+
+    def __call__(self, t):
+        return self.c / self.tension(t)
+
+    @property
+    def breakpoints(self):
+        return self.tension.breakpoints
+
+    def __repr__(self):
+        return f"Gamma(t) = {self.c:.6g}/T(t) [{len(self.tension.t0)} pieces]"
+
+
+@dataclass(frozen=True)
+class CompiledProtocol:
+    """Controls of a whole protocol in dimensionless time.
+
+    Attributes
+    ----------
+    hinf, gamma : callable
+        ``H_inf(t)`` and ``Gamma(t)`` with ``breakpoints``.
+    boundaries : ndarray
+        Dimensionless start times of the steps followed by the end time.
+    steps : tuple of Step
+    """
+
+    hinf: PiecewiseLinear
+    gamma: _GammaOfTension
+    boundaries: np.ndarray
+    steps: tuple
+
+    @property
+    def t_end(self) -> float:
+        return float(self.boundaries[-1])
+
+    def step_index(self, t):
+        """Index of the step active at dimensionless time(s) ``t`` (right-continuous)."""
+        b = self.boundaries
+        k = np.searchsorted(b[:-1], np.asarray(t, dtype=float), side="right") - 1
+        return np.clip(k, 0, len(self.steps) - 1)
+
+
+def sharp_rise(t, force, t_start: float, t_end: float, tol: float = SHARP_RISE) -> bool:
+    """True if the force rises "sharply" during the period ``[t_start, t_end]``.
+
+    The force at the last sample of the period is compared with the force at
+    the sample nearest the period's midpoint: a rise by more than ``tol``
+    (relative) means the membrane is still moving long after the gap stopped
+    changing, i.e. the approach to contact has begun (module docstring).
+    """
+    t, force = np.asarray(t, float), np.asarray(force, float)
+    inside = (t >= t_start) & (t <= t_end)
+    if inside.sum() < 2:
+        return False
+    ti, fi = t[inside], force[inside]
+    f_mid = fi[np.argmin(np.abs(ti - 0.5 * (t_start + t_end)))]
+    return bool(fi[-1] > (1.0 + tol) * f_mid)
+
+
+@dataclass
+class ProtocolResult:
+    """Output of :meth:`Protocol.run`: one continuous record, SI and dimensionless.
+
+    ``t`` and the series are dimensionless (``eq:NonDim``); ``step`` is the index of
+    the step that produced each sample.  ``segments`` are the underlying
+    :class:`elastocap.dynamics.Result` objects; ``status`` is the last one's.
+    """
+
+    protocol: "Protocol"
+    t: np.ndarray
+    step: np.ndarray
+    force: np.ndarray
+    r_m: np.ndarray
+    h_m: np.ndarray
+    hinf: np.ndarray
+    gamma: np.ndarray
+    status: str
+    message: str
+    segments: list = field(default_factory=list, repr=False)
+    events: list = field(default_factory=list)
+
+    @property
+    def system(self) -> PhysicalSystem:
+        return self.protocol.system
+
+    @property
+    def time_s(self):
+        return self.system.time_to_si(self.t)
+
+    @property
+    def force_N(self):
+        return self.system.force_to_si(self.force)
+
+    @property
+    def gap_m(self):
+        return self.system.hinf_to_gap(self.hinf)
+
+    @property
+    def radius_m(self):
+        return self.system.radius_to_si(self.r_m)
+
+    @property
+    def tension_N_per_m(self):
+        return self.system.tension_from_gamma(self.gamma)
+
+    def to_dataset(self):
+        """An :class:`xarray.Dataset` with SI variables (units in attrs) and the inputs."""
+        import xarray as xr
+
+        s = self.system
+        data = {
+            "force": (self.force_N, "N", "adhesion force (eq:AdhesForce)"),
+            "meniscus_radius": (self.radius_m, "m", "meniscus radius r_M"),
+            "meniscus_height": (s.hinf_to_gap(self.h_m), "m", "meniscus height h_M"),
+            "gap": (self.gap_m, "m", "clamp height h_inf"),
+            "tension": (self.tension_N_per_m, "N/m", "membrane tension T"),
+            "F": (self.force, "1", "dimensionless force F"),
+            "Gamma": (self.gamma, "1", "deformability Gamma (eq:DimlessVars)"),
+            "H_inf": (self.hinf, "1", "dimensionless clamp height H_inf"),
+            "t_dimensionless": (self.t, "1", "time / t*"),
+            "step": (self.step.astype("int32"), "1", "index of the protocol step"),
+        }
+        ds = xr.Dataset({k: ("time", np.asarray(v), {"units": u, "long_name": n})
+                         for k, (v, u, n) in data.items()},
+                        coords={"time": ("time", self.time_s, {"units": "s", "long_name": "time"})})
+        ds.attrs.update({"status": self.status, "message": self.message,
+                         "steps": "\n".join(st.text for st in self.protocol.steps),
+                         "events": "\n".join(self.events),
+                         "time_scale_s": s.time_scale})
+        for k, v in s.summary().items():
+            if not isinstance(v, dict):
+                ds.attrs[f"system_{k}"] = "None" if v is None else v
+        return ds
+
+    def to_netcdf(self, path) -> None:
+        self.to_dataset().to_netcdf(path)
+
+
+class Protocol:
+    """A list of experiment steps applied to a :class:`PhysicalSystem`.
+
+    Parameters
+    ----------
+    steps : sequence of str or Step
+        Parsed once with :func:`~elastocap.lab.steps.parse_step`.
+    system : PhysicalSystem
+        Needs ``gap`` (the starting clamp height) and ``viscosity`` (for ``t*``).
+
+    Examples
+    --------
+    >>> from elastocap.lab import Protocol, preset
+    >>> p = Protocol(["hold for 60 s", "ramp tension to 7.1 N/m over 10 s",
+    ...               "hold for 60 s"], preset("tension-change"))
+    >>> c = p.compile()
+    >>> round(c.t_end * p.system.time_scale, 6)
+    130.0
+    """
+
+    def __init__(self, steps, system: PhysicalSystem):
+        if isinstance(steps, (str, Step)):
+            steps = [steps]
+        self.steps = tuple(parse_step(s) for s in steps)
+        if not self.steps:
+            raise ValueError("`steps` must contain at least one step.")
+        if not isinstance(system, PhysicalSystem):
+            raise ValueError(f"`system` must be a PhysicalSystem, got {type(system).__name__}.")
+        if system.gap is None:
+            raise ValueError("`system.gap` (the starting clamp height) must be set for a protocol.")
+        if system.viscosity is None:
+            raise ValueError("`system.viscosity` must be set: it fixes the time scale t*.")
+        self.system = system
+
+    def __repr__(self) -> str:
+        return f"Protocol({[s.text for s in self.steps]!r})"
+
+    def _detach_gap(self, detach_gap):
+        if detach_gap is None:
+            return DETACH_ASPECT * self.system.radius
+        from .units import to_si
+
+        return to_si("detach_gap", detach_gap, "length", positive=True)
+
+    def compile(self, *, stairs: dict | None = None, detach_gap=None) -> CompiledProtocol:
+        """Piecewise controls of the whole protocol with nominal step lengths.
+
+        Open-ended steps take their limits (module docstring); ``stairs`` maps a
+        step index to the number of stairs to use for it.
+        """
+        dg = self._detach_gap(detach_gap)
+        gap, tension, start = self.system.gap, self.system.tension, 0.0
+        programs, starts = [], []
+        for i, step in enumerate(self.steps):
+            prog = _program(step, gap, tension, self.system, detach_gap=dg,
+                            stairs=(stairs or {}).get(i))
+            programs.append(prog)
+            starts.append(start)
+            start += prog.duration
+            gap, tension = prog.gap_end, prog.tension_end
+        hinf, gamma = _controls(programs, starts, self.system)
+        b = np.array([*starts, start]) / self.system.time_scale
+        return CompiledProtocol(hinf, gamma, b, self.steps)
+
+    def run(self, *, initial="flat", detach_gap=None, samples: int = SAMPLES_PER_STEP,
+            **simulate_kwargs) -> ProtocolResult:
+        """Run the protocol with :func:`elastocap.dynamics.simulate`, step by step.
+
+        Parameters
+        ----------
+        initial : "flat", "contact", "noncontact", Equilibrium or Result
+            Starting state; "contact"/"noncontact" pick the stable equilibrium
+            of that kind at the starting gap and tension.
+        detach_gap : quantity, optional
+            Clamp height at which "until detached" stops (default
+            ``DETACH_ASPECT * L``).
+        samples : int
+            Output samples per step (``SAMPLES_PER_STAIR`` per stair).
+        **simulate_kwargs
+            Passed on (``mesh``, ``rtol``, ``atol``, ``progress``).
+        """
+        for step in self.steps:
+            if step.kind == "load":
+                _program(step, 0.0, 0.0, self.system, detach_gap=0.0)  # raises
+        from elastocap.dynamics import simulate
+
+        s = self.system
+        dg = self._detach_gap(detach_gap)
+        stop_hinf = float(s.gap_to_hinf(dg))
+        state = self._initial(initial)
+        gap, tension, start = s.gap, s.tension, 0.0
+        segments, steps_of, events = [], [], []
+        status, message = "completed", ""
+
+        def advance(prog, idx, n):
+            nonlocal state, start
+            hinf, gamma = _controls([prog], [start], s, f"[{idx}]")
+            t0, dur = start / s.time_scale, prog.duration / s.time_scale
+            times = t0 + dur * np.linspace(0.0, 1.0, n + 1)[1:]
+            res = simulate(gamma, hinf, dur, initial=state, times=times,
+                           stop_hinf=stop_hinf, **simulate_kwargs)
+            segments.append(res)
+            steps_of.append(idx)
+            state, start = res, start + prog.duration
+            return res
+
+        for i, step in enumerate(self.steps):
+            if step.until == "sharp_rise":
+                cap = _program(step, gap, tension, s, detach_gap=dg)
+                one = _program(step, gap, tension, s, detach_gap=dg, stairs=1)
+                rose = False
+                for k in range(cap.stairs):
+                    res = advance(one, i, SAMPLES_PER_STAIR)
+                    gap = one.gap_end
+                    if res.status != "completed":
+                        break
+                    if sharp_rise(res.t, res.force, res.t[0], res.t[-1]):
+                        rose = True
+                        events.append(f"step {i}: force rose sharply after stair {k + 1} "
+                                      f"at t = {s.time_to_si(res.t[-1]):.6g} s, "
+                                      f"gap {gap * 1e3:.6g} mm")
+                        break
+                    one = _program(step, gap, tension, s, detach_gap=dg, stairs=1)
+                if not rose and res.status == "completed":
+                    events.append(f"step {i}: no sharp force rise within {cap.stairs} stairs")
+            else:
+                prog = _program(step, gap, tension, s, detach_gap=dg)
+                gap, tension = prog.gap_end, prog.tension_end
+                if prog.duration <= 0:
+                    continue
+                res = advance(prog, i, samples)
+            status, message = res.status, res.message
+            if status != "completed":
+                if status == "detached" and step.until == "detached":
+                    events.append(f"step {i}: detached at t = {s.time_to_si(res.t[-1]):.6g} s")
+                break
+        return self._collect(segments, steps_of, status, message, events)
+
+    def _initial(self, initial):
+        if isinstance(initial, str) and initial in ("contact", "noncontact"):
+            from elastocap.statics import equilibria
+
+            want = initial == "contact"
+            eqs = [e for e in equilibria(self.system.gamma, self.system.hinf)
+                   if e.stable and bool(e.contact) == want]
+            if not eqs:
+                raise ValueError(f"`initial`: no stable {initial} equilibrium at the starting "
+                                 f"gap and tension (Gamma = {self.system.gamma:.4g}, "
+                                 f"H_inf = {self.system.hinf:.4g}).")
+            return eqs[0]
+        return initial
+
+    def _collect(self, segments, steps_of, status, message, events):
+        names = ("t", "force", "r_m", "h_m", "hinf", "gamma")
+        cols = {k: [] for k in names}
+        idx = []
+        last = -np.inf
+        for res, i in zip(segments, steps_of):
+            keep = res.t > last
+            for k in names:
+                cols[k].append(np.asarray(getattr(res, k))[keep])
+            idx.append(np.full(int(keep.sum()), i))
+            if keep.any():
+                last = res.t[keep][-1]
+        arr = {k: np.concatenate(v) if v else np.empty(0) for k, v in cols.items()}
+        return ProtocolResult(self, step=np.concatenate(idx) if idx else np.empty(0, int),
+                              status=status, message=message, segments=segments,
+                              events=events, **arr)
