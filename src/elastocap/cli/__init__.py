@@ -19,6 +19,7 @@ COMMANDS = [
     "equilibria",
     "figure",
     "sweep",
+    "asymptotics",
 ]
 
 
