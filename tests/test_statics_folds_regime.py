@@ -134,3 +134,11 @@ def test_regime_map_agrees_with_equilibria_and_boundaries():
     assert ec.statics.classify(100, 5) == "1 C"
     assert ec.statics.classify(1, 5) == "1 NC"
     assert ec.statics.classify(100, 1) == "flooded"
+
+
+@pytest.mark.parametrize("gamma", [16.3, 16.36, 16.3612, 16.362, 16.4, 17.0])
+def test_upper_fold_crossing_the_contact_onset(gamma):
+    """Near Gamma ~ 16.36 the upper fold moves from the non-contacting to the contacting branch."""
+    lo, hi = (f.hinf for f in ec.fold_points(gamma))
+    for hinf in np.linspace(lo, hi, 9)[1:-1]:
+        assert len(ec.equilibria(gamma, hinf)) == 3 == brute_force_count(gamma, hinf, 100_001)

@@ -43,8 +43,8 @@ from scipy.optimize import brentq, minimize_scalar
 from ..params import check_positive
 from . import branches as br
 
-#: samples of the exact derivative used to bracket folds on each branch
-FOLD_SAMPLES = 49
+#: contacting-branch end points are taken this fraction inside (s = 0 is singular)
+CONTACT_END_OFFSET = 1e-9
 #: smallest R_M / R_end sampled on the non-contacting branch (folds lie near 0.5)
 NC_SAMPLE_MIN = 0.02
 #: Brent tolerances
@@ -204,33 +204,34 @@ def _branch_intervals(gamma):
     ]
 
 
-def _sample_grid(branch, lo, hi):
-    x = np.linspace(0.0, 1.0, FOLD_SAMPLES)
-    if branch == BRANCH_NONCONTACT:
-        return hi * NC_SAMPLE_MIN ** (1.0 - x)  # geometric towards small R_M
-    # cosine clustering at both ends; the end points themselves are excluded
-    # (the derivative is singular at s = 0, and s = hi is the flooding point)
-    return lo + (hi - lo) * (0.5 - 0.5 * np.cos(np.pi * x))[1:-1]
-
-
 def _fold_parameters(branch, lo, hi, gamma):
-    """Exact zeros of ``dH_inf/dp`` on ``(lo, hi)`` by bracketing sampled signs.
+    """Exact zeros of ``dH_inf/dp`` on ``(lo, hi)``, and the derivative signs at both ends.
 
-    Just above the cusp the two non-contacting folds can fall between two
-    samples; there the maximum of ``dH_inf/dR_M`` (a single interior maximum)
-    is located and, if positive, brackets both folds.
+    The shape of ``dH_inf/dp`` is known (and checked against dense scans in the
+    tests): on the non-contacting branch it is negative at small ``R_M`` and has
+    a single interior maximum, so there are no folds, one (if it is positive at
+    the onset end) or two (if its maximum is positive while both ends are
+    negative, which happens only just above the cusp); on the contacting branch
+    it has at most one zero, present when it is positive at ``s -> 0``.  Each
+    fold is then bracketed and solved with Brent's method to machine precision.
     """
-    p = _sample_grid(branch, lo, hi)
-    d = _dhinf(branch, p, gamma)
-    sign_change = np.nonzero(np.sign(d[1:]) * np.sign(d[:-1]) < 0)[0]
-    brackets = [(float(p[i]), float(p[i + 1])) for i in sign_change]
-    if branch == BRANCH_NONCONTACT and not brackets and gamma > CUSP_GAMMA_BELOW:
-        res = minimize_scalar(lambda r: -br.noncontact_dhinf(r, gamma), bounds=(float(p[0]), hi),
-                              method="bounded", options={"xatol": 1e-14})
-        if -res.fun > 0.0:
-            brackets = [(float(p[0]), float(res.x)), (float(res.x), hi)]
-    out = [brentq(lambda q: _dhinf(branch, q, gamma), a, b, xtol=XTOL, rtol=RTOL) for a, b in brackets]
-    return out, float(np.sign(d[0])), float(np.sign(d[-1]))
+    if branch == BRANCH_NONCONTACT:
+        a = hi * NC_SAMPLE_MIN
+        d_lo, d_hi = br.noncontact_dhinf(a, gamma), br.noncontact_dhinf(hi, gamma)
+        brackets = []
+        if d_lo < 0.0 < d_hi:
+            brackets = [(a, hi)]
+        elif d_lo < 0.0 and d_hi < 0.0 and gamma > CUSP_GAMMA_BELOW:
+            res = minimize_scalar(lambda r: -br.noncontact_dhinf(r, gamma), bounds=(a, hi), method="bounded",
+                                  options={"xatol": 1e-14})
+            if -res.fun > 0.0:
+                brackets = [(a, float(res.x)), (float(res.x), hi)]
+    else:
+        a, b = lo + CONTACT_END_OFFSET * (hi - lo), hi - CONTACT_END_OFFSET * (hi - lo)
+        d_lo, d_hi = br.contact_dhinf(a, gamma), br.contact_dhinf(b, gamma)
+        brackets = [(a, b)] if d_lo * d_hi < 0.0 else []
+    out = [brentq(lambda q: _dhinf(branch, q, gamma), x0, x1, xtol=XTOL, rtol=RTOL) for x0, x1 in brackets]
+    return out, math.copysign(1.0, d_lo), math.copysign(1.0, d_hi)
 
 
 @lru_cache(maxsize=4096)
