@@ -16,6 +16,7 @@ FIGURES: dict[str, str] = {
     "3a": "statics_figs:figure_3a",
     "3b": "statics_figs:figure_3b",
     "4": "statics_figs:figure_4",
+    "jones-wilson": "asymptotics_figs:figure_jones_wilson",
 }
 
 #: keyword arguments a figure accepts for a quicker, coarser rendering
