@@ -1,0 +1,60 @@
+"""Figure of the Jones-Wilson neck similarity solution (appendix ``Ap:SimSoln``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .style import new_figure
+
+#: plotted range of z in panel (a) and (b)
+Z_PROFILE = 8.0
+Z_DERIV = 60.0
+
+
+def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, n: int = 600):
+    """``g(z)`` of ``g^3 g''' = 1`` with its asymptotes; its slope and curvature.
+
+    (a) ``g`` with the far-left line ``-z + c`` (and its logarithmic correction
+    ``-z + c - log(-z)/2``) and the far-right parabola ``k z^2/2 + b z + d``;
+    (b) the approach of ``g'`` to ``-1`` (left) and of ``g''`` to ``k`` (right) on
+    log-log axes, against the leading far-field corrections ``1/(2|z|)`` and
+    ``8/(5 k^3 z^5)``.
+    """
+    from ..asymptotics import jones_wilson
+
+    jw = jones_wilson()
+    fig, (ax, bx) = new_figure(1, 2, size=(8.6, 3.6))
+    z = np.linspace(-z_profile, z_profile, n)
+    ax.plot(z, jw(z), color="k", lw=2.0, label=r"$g(z)$")
+    zl = z[z < -0.5]
+    ax.plot(z[z < 2], -z[z < 2] + jw.c_left, color="tab:blue", ls="--", lw=1.1,
+            label=rf"$-z + c$, $c = {jw.c_left:.4f}$")
+    ax.plot(zl, -zl + jw.c_left - 0.5 * np.log(-zl), color="tab:blue", ls=":", lw=1.3,
+            label=r"$-z + c - \frac{1}{2}\ln(-z)$")
+    zr = z[z > -1.0]
+    ax.plot(zr, 0.5 * jw.k * zr**2 + jw.b_right * zr + jw.d_right, color="tab:red", ls="--", lw=1.1,
+            label=rf"$\frac{{k}}{{2}} z^2 + b z + d$, $k = {jw.k:.6f}$")
+    ax.plot([0.0], [jw.g_min], "o", color="k", ms=4)
+    ax.annotate(rf"$g_{{\min}} = {jw.g_min:.4f}$", (0.0, jw.g_min), xytext=(0.8, 0.4),
+                fontsize=8)
+    ax.set_xlim(-z_profile, z_profile)
+    ax.set_ylim(0.0, 2.0 * z_profile)
+    ax.set_xlabel(r"$z$")
+    ax.set_ylabel(r"$g$")
+    ax.legend(loc="upper center", frameon=False, fontsize=7)
+    ax.set_title(r"(a) $g^3 g''' = 1$: profile and asymptotes", fontsize=10)
+
+    u = np.geomspace(1.0, z_deriv, n)
+    left = 1.0 + jw(-u, 1)
+    right = jw.k - jw(u, 2)
+    bx.loglog(u, left, color="tab:blue", lw=1.8, label=r"$1 + g'(-|z|)$")
+    bx.loglog(u, 0.5 / u, color="tab:blue", ls="--", lw=1.0, label=r"$1/(2|z|)$")
+    bx.loglog(u, right, color="tab:red", lw=1.8, label=r"$k - g''(|z|)$")
+    bx.loglog(u, 8.0 / (5.0 * jw.k**3 * u**5), color="tab:red", ls="--", lw=1.0,
+              label=r"$8/(5 k^3 |z|^5)$")
+    bx.set_xlim(1.0, z_deriv)
+    bx.set_xlabel(r"$|z|$")
+    bx.set_ylabel(r"distance to the far field")
+    bx.legend(loc="lower left", frameon=False, fontsize=7)
+    bx.set_title(rf"(b) $g' \to -1$, $g'' \to k$ ($A = (2^9 k)^{{-1/4}} = {jw.A:.5f}$)", fontsize=10)
+    return fig
