@@ -20,6 +20,7 @@ COMMANDS = [
     "figure",
     "sweep",
     "asymptotics",
+    "lab",
 ]
 
 
