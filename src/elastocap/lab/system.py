@@ -375,6 +375,21 @@ class PhysicalSystem:
         }
         return d
 
+    def report(self) -> dict:
+        """Everything about the system as a JSON-ready dict (SI units).
+
+        Keys: ``system`` (:meth:`summary`), ``validity``
+        (:meth:`ValidityReport.to_dict`) and ``equilibria`` (list of dicts with
+        ``force_N, r_m_m, h_m_m, c_m, contact, stable``; empty without ``gap``).
+        """
+        eqs = self.equilibria() if self.gap is not None else []
+        return {
+            "system": self.summary(),
+            "validity": self.validity(warn=False).to_dict(),
+            "equilibria": [{"force_N": e.force, "r_m_m": e.r_m, "h_m_m": e.h_m, "c_m": e.c,
+                            "contact": e.contact, "stable": e.stable} for e in eqs],
+        }
+
     def describe(self) -> str:
         """A short human-readable table of the parameters."""
         rows = [("gamma_s", format_si(self.surface_tension, "tension", "mN/m")),
