@@ -17,10 +17,11 @@ FIGURES: dict[str, str] = {
     "3b": "statics_figs:figure_3b",
     "4": "statics_figs:figure_4",
     "jones-wilson": "asymptotics_figs:figure_jones_wilson",
+    "6": "lab_figs:figure_6",
 }
 
 #: keyword arguments a figure accepts for a quicker, coarser rendering
-QUICK_OPTIONS: dict[str, dict] = {}
+QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}}
 
 
 def make_figure(name: str, *, quick: bool = False):
