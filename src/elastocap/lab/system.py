@@ -359,6 +359,40 @@ class PhysicalSystem:
                              float(self.hinf_to_gap(h_m)), float(self.radius_to_si(c)),
                              bool(contact), bool(stable), raw)
 
+    def branch_table(self, gap_max=None, n: int = 400):
+        """The equilibrium curve at this tension in SI units, as a :class:`pandas.DataFrame`.
+
+        Columns ``gap`` [m], ``force`` [N], ``r_m``, ``c``, ``h_m`` [m], ``contact``,
+        ``stable`` and the dimensionless ``hinf``, ``F``; ordered along the curve from
+        ``gap_max`` (default ``0.15 L``) down to flooding.  Uses
+        :func:`elastocap.statics.branch_table` when available, else the closed forms.
+        """
+        import pandas as pd
+
+        gmax = 0.15 * self.radius if gap_max is None else to_si("gap_max", gap_max, "length",
+                                                                  positive=True)
+        hmax = float(self.gap_to_hinf(gmax))
+        try:
+            from elastocap.statics import branch_table as _bt
+        except ImportError:
+            _bt = None
+        if _bt is not None:
+            df = _bt(self.gamma, hinf_max=hmax, n=n)
+            tab = {k: df[k].to_numpy() for k in ("hinf", "force", "r_m", "c", "h_m", "contact",
+                                                 "stable")}
+        else:
+            from ._branches import branch_curve
+
+            tab = branch_curve(self.gamma)
+            keep = tab["hinf"] <= hmax
+            tab = {k: v[keep] for k, v in tab.items()}
+        return pd.DataFrame({
+            "gap": self.hinf_to_gap(tab["hinf"]), "force": self.force_to_si(tab["force"]),
+            "r_m": self.radius_to_si(tab["r_m"]), "c": self.radius_to_si(tab["c"]),
+            "h_m": self.hinf_to_gap(tab["h_m"]), "contact": tab["contact"].astype(bool),
+            "stable": tab["stable"].astype(bool), "hinf": tab["hinf"], "F": tab["force"],
+        })
+
     # ----------------------------------------------------------------- summary
     def summary(self) -> dict:
         """Parameters, dimensionless groups and scales as a JSON-ready dict (SI)."""
