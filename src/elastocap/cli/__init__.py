@@ -21,6 +21,7 @@ COMMANDS = [
     "sweep",
     "asymptotics",
     "lab",
+    "paper",
 ]
 
 
