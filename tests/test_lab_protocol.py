@@ -166,3 +166,18 @@ def test_tension_change_run_records_steps_and_si():
     ds = res.to_dataset()
     assert ds["force"].attrs["units"] == "N" and ds["time"].attrs["units"] == "s"
     assert ds.attrs["steps"].splitlines()[1] == "ramp tension to 7.1 N/m over 10 s"
+
+
+def test_staircase_stops_when_the_force_rises_near_the_static_fold():
+    """Stepwise lowering (section 'Experiments') snaps towards contact at the lower fold of
+    the equilibrium curve (located independently by the closed-form branches)."""
+    from elastocap.lab._branches import branch_curve
+
+    s = preset("experiment-1").with_(gap="0.6 mm")
+    tab = branch_curve(s.gamma)
+    d = np.diff(tab["hinf"])
+    fold_gap = s.hinf_to_gap(tab["hinf"][1:-1][np.sign(d[:-1]) != np.sign(d[1:])].min())
+    res = Protocol(["lower 5 um every 100 s until the force rises sharply"], s).run(mesh=120)
+    assert any("rose" in e for e in res.events), res.events
+    assert fold_gap <= res.gap_m[-1] <= fold_gap + 10e-6
+    assert res.force_N[-1] > 5 * res.force_N[res.time_s < 100][-1]

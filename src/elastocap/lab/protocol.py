@@ -430,14 +430,18 @@ class Protocol:
 
         def advance(prog, idx, n):
             nonlocal state, start
+            # continue from the previous run's last time exactly (simulate counts from it)
+            t0 = float(state.t[-1]) if hasattr(state, "t") else 0.0
+            start = t0 * s.time_scale
             hinf, gamma = _controls([prog], [start], s, f"[{idx}]")
-            t0, dur = start / s.time_scale, prog.duration / s.time_scale
+            dur = prog.duration / s.time_scale
             times = t0 + dur * np.linspace(0.0, 1.0, n + 1)[1:]
+            times[-1] = t0 + dur
             res = simulate(gamma, hinf, dur, initial=state, times=times,
                            stop_hinf=stop_hinf, **simulate_kwargs)
             segments.append(res)
             steps_of.append(idx)
-            state, start = res, start + prog.duration
+            state = res
             return res
 
         for i, step in enumerate(self.steps):
@@ -449,6 +453,12 @@ class Protocol:
                     res = advance(one, i, SAMPLES_PER_STAIR)
                     gap = one.gap_end
                     if res.status != "completed":
+                        f0, f1 = s.force_to_si(res.force[0]), s.force_to_si(res.force[-1])
+                        if f1 > (1.0 + SHARP_RISE) * f0:
+                            events.append(f"step {i}: force rose from {f0 * 1e3:.4g} to "
+                                          f"{f1 * 1e3:.4g} mN during stair {k + 1} (gap "
+                                          f"{gap * 1e3:.6g} mm) before the run stopped "
+                                          f"({res.status})")
                         break
                     if sharp_rise(res.t, res.force, res.t[0], res.t[-1]):
                         rose = True
