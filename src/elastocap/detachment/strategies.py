@@ -1,0 +1,257 @@
+"""Quasi-static detachment strategies of `fig:WorkofAdhesion` and `fig:DetachPaths`.
+
+Starting from a stable contacting equilibrium ``(Gamma_0, H_inf^0)``:
+
+* :func:`yank` -- pull off at fixed tension, ``H_inf -> inf`` (dashed path of
+  `fig:DetachPaths`);
+* :func:`peel_then_yank` -- first lower ``Gamma`` by ``delta_gamma`` at fixed
+  ``H_inf`` (raise the tension), then pull off (solid path);
+* :func:`optimal_detachment` -- the ``delta_gamma`` that minimises the work of
+  separation ``eq:Wadh`` (dotted path).
+
+Because the equilibrium energy ``U`` (``eq:QSEnergy``) is a state function and
+ends at ``U = 0`` when ``H_inf = inf``, every path has
+``W = -U(Gamma_0, H_inf^0) + (energy lost in snaps)``: the strategies differ only
+in what the snap from contact to non-contact dissipates.  That loss grows with
+``Gamma`` along the upper fold curve, so lowering ``Gamma`` before the pull helps
+until contact is lost; beyond the contact-loss point the state is already out of
+contact, the path has no further snap and ``W`` is constant (a plateau).  The
+optimum reported is the smallest minimising ``delta_gamma`` -- the contact-loss
+point, as the paper states.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import brentq, minimize_scalar
+
+from ..params import check_positive
+from ..statics import branches as br
+from .quasistatic import CUSP_OFFSET, PathWork, _fold, cusp, follow_path, gamma_to, hinf_to, initial_state
+
+__all__ = ["Detachment", "OptimalDetachment", "ContactLoss", "yank", "peel_then_yank", "optimal_detachment",
+           "contact_loss_gamma"]
+
+#: points of the delta_gamma scan (guards the bounded minimisation against local minima)
+SCAN_POINTS = 33
+#: the scan stops at Gamma_0 * (1 - DELTA_GAMMA_MAX_FRAC) ... Gamma must stay positive
+DELTA_GAMMA_MAX_FRAC = 0.999
+#: absolute tolerance of the bounded minimisation, relative to Gamma_0
+MIN_XTOL = 1e-10
+#: works within this relative distance of the minimum count as minimal (plateau detection)
+PLATEAU_RTOL = 1e-10
+
+
+@dataclass(frozen=True)
+class ContactLoss:
+    """Where contact is lost when ``Gamma`` is lowered at fixed ``H_inf``.
+
+    ``kind`` is "fold" (the contacting state ends at the upper fold and snaps off)
+    or "onset" (the contact disc shrinks continuously to ``C = 0``).
+    """
+
+    gamma: float
+    hinf: float
+    kind: str
+
+    def as_dict(self) -> dict:
+        return {"gamma": self.gamma, "hinf": self.hinf, "kind": self.kind}
+
+
+@dataclass(frozen=True)
+class Detachment:
+    """A detachment strategy and its quasi-static work of separation ``eq:Wadh``."""
+
+    strategy: str
+    gamma0: float
+    hinf0: float
+    delta_gamma: float
+    path: PathWork
+    yank_work: float
+
+    @property
+    def work(self) -> float:
+        return self.path.work
+
+    @property
+    def parts(self) -> dict:
+        return self.path.parts
+
+    @property
+    def saving_vs_yank(self) -> float:
+        """Relative saving ``(W_yank - W) / W_yank``."""
+        return (self.yank_work - self.work) / self.yank_work
+
+    def as_dict(self) -> dict:
+        return {"strategy": self.strategy, "gamma": self.gamma0, "hinf": self.hinf0,
+                "delta_gamma": self.delta_gamma, "work": self.work, "parts": self.parts,
+                "saving_vs_yank": self.saving_vs_yank, "yank_work": self.yank_work,
+                "status": self.path.status, "path": self.path.as_dict()}
+
+
+@dataclass(frozen=True)
+class OptimalDetachment:
+    """The optimal peel-then-yank strategy found by :func:`optimal_detachment`."""
+
+    gamma0: float
+    hinf0: float
+    delta_gamma: float
+    best: Detachment
+    contact_loss: ContactLoss
+    plateau: bool
+    scan: tuple[tuple[float, float], ...]
+
+    strategy = "optimal"
+
+    @property
+    def work(self) -> float:
+        return self.best.work
+
+    @property
+    def parts(self) -> dict:
+        return self.best.parts
+
+    @property
+    def yank_work(self) -> float:
+        return self.best.yank_work
+
+    @property
+    def saving_vs_yank(self) -> float:
+        return self.best.saving_vs_yank
+
+    @property
+    def path(self) -> PathWork:
+        return self.best.path
+
+    def as_dict(self) -> dict:
+        d = self.best.as_dict()
+        d.update({"strategy": "optimal", "contact_loss": self.contact_loss.as_dict(),
+                  "contact_loss_delta_gamma": self.gamma0 - self.contact_loss.gamma,
+                  "plateau": self.plateau, "scan": [list(p) for p in self.scan]})
+        return d
+
+
+def _check_start(gamma, hinf0):
+    gamma = check_positive("gamma", gamma)
+    hinf0 = check_positive("hinf", hinf0)
+    initial_state(gamma, hinf0, "contact")  # ValueError naming `hinf` when not in contact
+    return gamma, hinf0
+
+
+def yank(gamma, hinf0) -> Detachment:
+    """Pull off at fixed ``Gamma``: ``H_inf: hinf0 -> inf`` (`fig:WorkofAdhesion` a).
+
+    ``W = int_{H_inf^0}^inf F dH_inf`` along the followed branch, computed from
+    ``eq:QSEnergy`` (the snap at the upper fold is reported in ``parts``).
+    """
+    gamma, hinf0 = _check_start(gamma, hinf0)
+    pw = follow_path(gamma, hinf0, [hinf_to(math.inf)])
+    return Detachment("yank", gamma, hinf0, 0.0, pw, pw.work)
+
+
+def peel_then_yank(gamma, hinf0, delta_gamma, *, yank_work=None) -> Detachment:
+    """Lower ``Gamma`` by ``delta_gamma`` at fixed ``H_inf``, then pull off (`fig:WorkofAdhesion` b).
+
+    Parameters
+    ----------
+    gamma, hinf0 : float
+        Start, a stable contacting equilibrium.
+    delta_gamma : float
+        ``0 <= delta_gamma < gamma``.
+    yank_work : float, optional
+        Work of :func:`yank` from the same start, if already known.
+    """
+    gamma, hinf0 = _check_start(gamma, hinf0)
+    dg = _check_delta(delta_gamma, gamma)
+    if yank_work is None:
+        yank_work = yank(gamma, hinf0).work
+    segs = [hinf_to(math.inf)] if dg == 0.0 else [gamma_to(gamma - dg), hinf_to(math.inf)]
+    pw = follow_path(gamma, hinf0, segs)
+    return Detachment("peel", gamma, hinf0, dg, pw, float(yank_work))
+
+
+def _check_delta(delta_gamma, gamma):
+    if isinstance(delta_gamma, bool) or not isinstance(delta_gamma, (int, float, np.floating, np.integer)):
+        raise ValueError(f"`delta_gamma` must be a number in [0, gamma), got {delta_gamma!r}.")
+    dg = float(delta_gamma)
+    if not math.isfinite(dg) or dg < 0.0 or dg >= gamma:
+        raise ValueError(f"`delta_gamma` must satisfy 0 <= delta_gamma < gamma = {gamma:g}, got {delta_gamma!r}.")
+    return dg
+
+
+def _onset_hinf(g):
+    return br.noncontact_state(br.onset_radius(g), g)[1]
+
+
+def contact_loss_gamma(gamma, hinf0) -> ContactLoss:
+    """Where the stable contacting state at fixed ``hinf0`` loses contact as ``Gamma`` decreases from ``gamma``.
+
+    Either the upper fold curve crosses ``hinf0`` with the fold on the
+    contacting branch (a snap; Brent's method on ``fold(Gamma).hinf - hinf0``),
+    or, where the upper fold is non-contacting, the contact-onset curve
+    ``R_M^6 = 8/(pi^2 Gamma)`` crosses it (continuous loss).
+    """
+    gamma, hinf0 = _check_start(gamma, hinf0)
+    g_lo = cusp()["gamma"] * (1.0 + CUSP_OFFSET)
+
+    def f_max(g):
+        return _fold(g, "max").hinf - hinf0
+
+    if gamma > g_lo and f_max(g_lo) < 0.0 < f_max(gamma):
+        g_f = brentq(f_max, g_lo, gamma, xtol=1e-13, rtol=1e-14)
+        fold = _fold(g_f, "max")
+        if fold.branch == "contact":
+            return ContactLoss(g_f, hinf0, "fold")
+        g_lo = g_f
+    else:
+        g_lo = (8.0 / br.PI2) * (1.0 + CUSP_OFFSET)
+    g_on = brentq(lambda g: _onset_hinf(g) - hinf0, g_lo, gamma, xtol=1e-13, rtol=1e-14)
+    return ContactLoss(g_on, hinf0, "onset")
+
+
+def optimal_detachment(gamma, hinf0, *, n_scan: int = SCAN_POINTS) -> OptimalDetachment:
+    """The peel-then-yank ``delta_gamma`` with the least work of separation ``eq:Wadh``.
+
+    A scan of ``n_scan`` values of ``delta_gamma`` in ``[0, 0.999 gamma]``
+    guards against local minima; a bounded scalar minimisation refines the
+    best bracket.  When the minimum is a plateau (``W`` constant once contact is
+    lost) the smallest minimiser is located by Brent's method on
+    ``W(delta_gamma) - W_min`` and reported.
+
+    Returns
+    -------
+    OptimalDetachment
+        The optimum, its saving relative to :func:`yank`, the contact-loss point
+        (:func:`contact_loss_gamma`) and the scan.
+    """
+    gamma, hinf0 = _check_start(gamma, hinf0)
+    if int(n_scan) < 5:
+        raise ValueError("`n_scan` must be at least 5.")
+    w_yank = yank(gamma, hinf0).work
+
+    def work(dg):
+        return peel_then_yank(gamma, hinf0, float(dg), yank_work=w_yank).work
+
+    grid = np.linspace(0.0, DELTA_GAMMA_MAX_FRAC * gamma, int(n_scan))
+    vals = np.array([w_yank] + [work(x) for x in grid[1:]])
+    i = int(np.argmin(vals))
+    a, b = grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]
+    res = minimize_scalar(work, bounds=(a, b), method="bounded", options={"xatol": MIN_XTOL * gamma})
+    w_min = min(float(res.fun), float(vals[i]))
+    tol = PLATEAU_RTOL * abs(w_min)
+    near = np.nonzero(vals <= w_min + tol)[0]
+    plateau = len(near) >= 2
+    if plateau:
+        j = int(near[0])
+        if j > 0:
+            dg_opt = brentq(lambda x: work(x) - w_min - tol, grid[j - 1], grid[j], xtol=MIN_XTOL * gamma)
+        else:
+            dg_opt = 0.0
+    else:
+        dg_opt = float(res.x) if res.fun <= vals[i] else float(grid[i])
+    best = peel_then_yank(gamma, hinf0, dg_opt, yank_work=w_yank)
+    return OptimalDetachment(gamma, hinf0, float(dg_opt), best, contact_loss_gamma(gamma, hinf0), plateau,
+                             tuple((float(x), float(v)) for x, v in zip(grid, vals)))
