@@ -169,8 +169,9 @@ def test_tension_change_run_records_steps_and_si():
 
 
 def test_staircase_stops_when_the_force_rises_near_the_static_fold():
-    """Stepwise lowering (section 'Experiments') snaps towards contact at the lower fold of
-    the equilibrium curve (located independently by the closed-form branches)."""
+    """Stepwise lowering (section 'Experiments') snaps towards contact on the first stair past
+    the lower fold of the equilibrium curve (located independently by the closed-form
+    branches: 0.5729 mm here), where the non-contacting equilibrium disappears."""
     from elastocap.lab._branches import branch_curve
 
     s = preset("experiment-1").with_(gap="0.6 mm")
@@ -179,5 +180,5 @@ def test_staircase_stops_when_the_force_rises_near_the_static_fold():
     fold_gap = s.hinf_to_gap(tab["hinf"][1:-1][np.sign(d[:-1]) != np.sign(d[1:])].min())
     res = Protocol(["lower 5 um every 100 s until the force rises sharply"], s).run(mesh=120)
     assert any("rose" in e for e in res.events), res.events
-    assert fold_gap <= res.gap_m[-1] <= fold_gap + 10e-6
+    assert fold_gap - 5e-6 - 1e-12 <= res.gap_m[-1] < fold_gap
     assert res.force_N[-1] > 5 * res.force_N[res.time_s < 100][-1]
