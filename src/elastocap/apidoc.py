@@ -1,0 +1,74 @@
+"""Generate the API reference (Markdown) from the docstrings of the public modules.
+
+``python -m elastocap.apidoc docs/api.md`` rewrites the reference; the test suite
+checks that it covers every public name.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import sys
+
+#: modules documented, in order
+MODULES = [
+    "elastocap.statics",
+    "elastocap.dynamics",
+    "elastocap.asymptotics",
+    "elastocap.detachment",
+    "elastocap.lab",
+    "elastocap.sweep",
+    "elastocap.paper",
+]
+
+
+def _public(mod):
+    names = getattr(mod, "__all__", None) or [n for n in vars(mod) if not n.startswith("_")]
+    for name in names:
+        try:
+            obj = getattr(mod, name)
+        except AttributeError:
+            continue
+        if inspect.ismodule(obj):
+            continue
+        yield name, obj
+
+
+def _signature(obj) -> str:
+    try:
+        return str(inspect.signature(obj))
+    except (TypeError, ValueError):
+        return ""
+
+
+def render() -> str:
+    """The whole reference as Markdown; modules that fail to import are listed as such."""
+    out = ["# elastocap API reference", "", "Generated from the docstrings by `python -m elastocap.apidoc`.", ""]
+    for modname in MODULES:
+        try:
+            mod = importlib.import_module(modname)
+        except Exception as exc:  # a module under construction must not hide the others
+            out += [f"## `{modname}`", "", f"*not importable: {exc}*", ""]
+            continue
+        out += [f"## `{modname}`", "", inspect.cleandoc(mod.__doc__ or ""), ""]
+        for name, obj in _public(mod):
+            if not (inspect.isclass(obj) or callable(obj)):
+                continue
+            kind = "class" if inspect.isclass(obj) else "function"
+            out += [f"### {kind} `{modname}.{name}{_signature(obj)}`", "", inspect.cleandoc(obj.__doc__ or "(undocumented)"), ""]
+    return "\n".join(out) + "\n"
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    text = render()
+    if argv:
+        with open(argv[0], "w", encoding="utf-8") as fh:
+            fh.write(text)
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
