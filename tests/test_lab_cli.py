@@ -91,3 +91,9 @@ def test_lab_run_writes_netcdf_with_units(tmp_path, capsys):
         np.testing.assert_allclose(ds["time"].values[-1], 30.0)
         np.testing.assert_allclose(ds["tension"].values[-1], 7.1)
         assert list(np.unique(ds["step"].values)) == [0, 1]
+
+
+def test_lab_run_load_step_is_a_usage_error(tmp_path, capsys):
+    p = _write(tmp_path, '[system]\npreset = "load-test"\n')  # the preset's protocol lifts a load
+    assert main(["lab", "run", str(p), "-o", str(tmp_path / "x.nc")]) == 2
+    assert "force control" in capsys.readouterr().err

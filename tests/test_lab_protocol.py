@@ -182,3 +182,20 @@ def test_staircase_stops_when_the_force_rises_near_the_static_fold():
     assert any("rose" in e for e in res.events), res.events
     assert fold_gap - 5e-6 - 1e-12 <= res.gap_m[-1] < fold_gap
     assert res.force_N[-1] > 5 * res.force_N[res.time_s < 100][-1]
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_mag = st.floats(1e-3, 1e4, allow_nan=False).map(lambda x: float(f"{x:.6g}"))
+
+
+@settings(max_examples=60, deadline=None)
+@given(x=_mag, y=_mag, tu=st.sampled_from(["s", "min", "hour", "ms"]),
+       lu=st.sampled_from(["um", "mm", "nm", "µm"]))
+def test_parse_round_trips_quantities(x, y, tu, lu):
+    step = parse_step(f"lower {x} {lu} every {y} {tu} until the force rises sharply")
+    assert step.si("distance") == pytest.approx(Q(x, lu).to("m").magnitude, rel=1e-12)
+    assert step.si("period") == pytest.approx(Q(y, tu).to("s").magnitude, rel=1e-12)
+    hold = parse_step(f"hold at {x} {lu} for {y} {tu}")
+    assert hold.si("gap") == step.si("distance") and hold.si("duration") == step.si("period")

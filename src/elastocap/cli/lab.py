@@ -74,6 +74,8 @@ def show(args) -> int:
                 stab = "stable" if e["stable"] else "unstable"
                 print(f"{i:>2} {state:<12} {stab:<9} {e['force_N'] * 1e3:>11.5g} "
                       f"{e['r_m_m'] * 1e3:>9.4g} {e['c_m'] * 1e3:>8.4g} {e['h_m_m'] * 1e6:>9.4g}")
+    if p.protocol:
+        print("\nprotocol: " + "; ".join(p.protocol))
     if p.extras.get("load_mass"):
         print(f"\nload {p.extras['load_mass'] * 1e3:g} g weighs {p.load_force * 1e3:.4g} mN")
     return 0
@@ -95,6 +97,10 @@ def run(args) -> int:
         progress = lambda t: bar.update(1)  # noqa: E731
     try:
         res = run_protocol_file(args.file, progress=progress)
+    except NotImplementedError as exc:  # load steps need force control in the dynamics
+        from . import UsageError
+
+        raise UsageError(str(exc)) from None
     finally:
         if bar is not None:
             bar.close()
