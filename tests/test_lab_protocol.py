@@ -199,3 +199,16 @@ def test_parse_round_trips_quantities(x, y, tu, lu):
     assert step.si("period") == pytest.approx(Q(y, tu).to("s").magnitude, rel=1e-12)
     hold = parse_step(f"hold at {x} {lu} for {y} {tu}")
     assert hold.si("gap") == step.si("distance") and hold.si("duration") == step.si("period")
+
+
+def test_stepwise_run_equals_one_simulation_with_compiled_controls():
+    """Continuing step by step is the same as one run with the compiled hinf(t), Gamma(t)."""
+    p = PRESETS["tension-change"]
+    proto = Protocol(p.protocol, p.system)
+    c = proto.compile()
+    res = proto.run(samples=8)
+    ref = dynamics.simulate(c.gamma, c.hinf, c.t_end, times=res.t[1:])
+    assert ref.status == "completed"
+    np.testing.assert_allclose(ref.t, res.t, rtol=1e-12)
+    np.testing.assert_allclose(ref.force[1:], res.force[1:], rtol=1e-4)  # integrator tolerance
+    np.testing.assert_allclose(ref.r_m, res.r_m, rtol=1e-5)
