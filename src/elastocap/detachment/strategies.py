@@ -43,6 +43,9 @@ DELTA_GAMMA_MAX_FRAC = 0.999
 MIN_XTOL = 1e-10
 #: works within this relative distance of the minimum count as minimal (plateau detection)
 PLATEAU_RTOL = 1e-10
+#: the reported optimum on a plateau: this far (relative to Gamma_0) past its located left edge,
+#: so that the optimal path loses contact during the peel, not in the pull that follows
+PLATEAU_STEP = 1e-8
 
 
 @dataclass(frozen=True)
@@ -219,7 +222,8 @@ def optimal_detachment(gamma, hinf0, *, n_scan: int = SCAN_POINTS) -> OptimalDet
     guards against local minima; a bounded scalar minimisation refines the
     best bracket.  When the minimum is a plateau (``W`` constant once contact is
     lost) the smallest minimiser is located by Brent's method on
-    ``W(delta_gamma) - W_min`` and reported.
+    ``W(delta_gamma) - W_min``; the optimum reported lies ``PLATEAU_STEP * gamma``
+    past it, so that its path loses contact while peeling.
 
     Returns
     -------
@@ -247,7 +251,8 @@ def optimal_detachment(gamma, hinf0, *, n_scan: int = SCAN_POINTS) -> OptimalDet
     if plateau:
         j = int(near[0])
         if j > 0:
-            dg_opt = brentq(lambda x: work(x) - w_min - tol, grid[j - 1], grid[j], xtol=MIN_XTOL * gamma)
+            edge = brentq(lambda x: work(x) - w_min - tol, grid[j - 1], grid[j], xtol=MIN_XTOL * gamma)
+            dg_opt = min(edge + PLATEAU_STEP * gamma, float(grid[j]))
         else:
             dg_opt = 0.0
     else:

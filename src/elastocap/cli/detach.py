@@ -1,0 +1,99 @@
+"""``elastocap detach``: the work of separation ``eq:Wadh`` of one detachment strategy."""
+
+from __future__ import annotations
+
+import math
+
+from ._common import positive_float, print_json
+
+STRATEGIES = ("yank", "peel", "optimal", "dynamic")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("detach", help="work of separation: yank, peel-then-yank, optimal or dynamic yank")
+    p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
+    p.add_argument("--hinf", type=positive_float("hinf"), required=True,
+                   help="initial clamp height H_inf (a stable contacting state)")
+    p.add_argument("--strategy", choices=STRATEGIES, default="yank", help="detachment strategy (default yank)")
+    p.add_argument("--delta-gamma", type=float, default=None,
+                   help="peel: decrease of Gamma before the pull, 0 <= D < Gamma")
+    p.add_argument("--rate", type=positive_float("rate"), default=None, help="dynamic: pulling rate dH_inf/dt > 0")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    p.set_defaults(func=run)
+
+
+def _clean(obj):
+    """JSON-safe copy: non-finite floats become the strings 'inf', '-inf', 'nan'."""
+    if isinstance(obj, dict):
+        return {k: _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+    return obj
+
+
+def _compute(args):
+    from . import UsageError
+
+    if args.strategy != "peel" and args.delta_gamma is not None:
+        raise UsageError("--delta-gamma is only used with --strategy peel")
+    if args.strategy != "dynamic" and args.rate is not None:
+        raise UsageError("--rate is only used with --strategy dynamic")
+    if args.strategy == "yank":
+        from ..detachment import yank
+
+        return yank(args.gamma, args.hinf)
+    if args.strategy == "peel":
+        from ..detachment import peel_then_yank
+
+        if args.delta_gamma is None:
+            raise UsageError("--strategy peel needs --delta-gamma D with 0 <= D < Gamma")
+        return peel_then_yank(args.gamma, args.hinf, args.delta_gamma)
+    if args.strategy == "optimal":
+        from ..detachment import optimal_detachment
+
+        return optimal_detachment(args.gamma, args.hinf)
+    if args.rate is None:
+        raise UsageError("--strategy dynamic needs --rate R > 0")
+    try:
+        from ..detachment.dynamic import dynamic_yank
+    except ImportError as exc:  # pragma: no cover - the dynamics package is missing
+        raise UsageError(f"--strategy dynamic is unavailable: {exc}") from None
+    return dynamic_yank(args.gamma, args.hinf, args.rate)
+
+
+def run(args) -> int:
+    res = _compute(args)
+    d = res.as_dict()
+    if args.json:
+        print_json(_clean(d))
+        return 0
+    print(f"strategy {d['strategy']}: Gamma = {args.gamma:g}, H_inf = {args.hinf:g}")
+    print(f"  work of separation W        {d['work']:.8g}   (units of gamma cos(theta) L^2)")
+    for key, label in (("before_snap", "before the snap"), ("lost_in_snap", "lost in the snap (not work)"),
+                       ("after_snap", "after the snap")):
+        if key in d.get("parts", {}):
+            print(f"  {label:<28}{d['parts'][key]:.8g}")
+    if d.get("saving_vs_yank") is not None and d["strategy"] != "yank":
+        print(f"  saving vs yank              {100 * d['saving_vs_yank']:.4g} %  (yank W = {d['yank_work']:.8g})")
+    if "delta_gamma" in d and d["strategy"] in ("peel", "optimal"):
+        print(f"  delta Gamma                 {d['delta_gamma']:.8g}")
+    if "contact_loss" in d:
+        cl = d["contact_loss"]
+        print(f"  contact lost at Gamma       {cl['gamma']:.8g} ({cl['kind']})")
+    for key in ("h_star", "peak_force", "peak_hinf", "rate", "status"):
+        if key in d and not isinstance(d[key], (dict, list)):
+            print(f"  {key:<28}{d[key]}")
+    path = d.get("path")
+    if isinstance(path, dict) and path.get("pieces") is not None:
+        print("  path (continuous pieces, then snaps):")
+        print(f"    {'seg':>3} {'vary':<5} {'Gamma':>10} {'H_inf':>10} -> {'Gamma':>10} {'H_inf':>10} {'dU':>12} contact")
+        for p in path["pieces"]:
+            c = f"{'yes' if p['contact_start'] else 'no'}->{'yes' if p['contact_end'] else 'no'}"
+            print(f"    {p['segment']:>3} {p['variable']:<5} {p['gamma_start']:>10.6g} {p['hinf_start']:>10.6g} -> "
+                  f"{p['gamma_end']:>10.6g} {p['hinf_end']:>10.6g} {p['work']:>12.6g} {c}")
+        for s in path["snaps"]:
+            print(f"    snap at Gamma = {s['gamma']:.6g}, H_inf = {s['hinf']:.6g} ({s['fold']} fold): "
+                  f"U {s['u_before']:.6g} -> {s['u_after']:.6g}, lost {s['loss']:.6g}")
+    return 0
