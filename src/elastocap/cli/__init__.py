@@ -22,6 +22,7 @@ COMMANDS = [
     "asymptotics",
     "lab",
     "paper",
+    "detach",
 ]
 
 
