@@ -193,3 +193,14 @@ def test_lab_equilibria_agree_with_closed_forms():
         assert e.force == pytest.approx(s.force_to_si(r["force"]), rel=1e-3)
         assert e.r_m == pytest.approx(s.radius_to_si(r["r_m"]), rel=1e-3)
         assert e.contact == r["contact"]
+
+
+def test_docstring_examples_run():
+    import doctest
+
+    import elastocap.lab.protocol
+    import elastocap.lab.units
+
+    for mod in (elastocap.lab.units, elastocap.lab.protocol):
+        result = doctest.testmod(mod)
+        assert result.attempted > 0 and result.failed == 0, mod.__name__

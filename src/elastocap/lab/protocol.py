@@ -415,6 +415,8 @@ class Protocol:
         **simulate_kwargs
             Passed on (``mesh``, ``rtol``, ``atol``, ``progress``).
         """
+        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+            raise ValueError(f"`samples` must be a positive integer, got {samples!r}.")
         for step in self.steps:
             if step.kind == "load":
                 _program(step, 0.0, 0.0, self.system, detach_gap=0.0)  # raises
