@@ -38,10 +38,11 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import minimize_scalar
 
 from ..params import check_positive
 from . import branches as br
+from ._roots import brent as brentq
 
 #: contacting-branch end points are taken this fraction inside (s = 0 is singular)
 CONTACT_END_OFFSET = 1e-9
@@ -302,7 +303,7 @@ def _solve_piece(piece: Piece, gamma: float, hinf: float):
         return b
     if fa * fb > 0.0:
         return None
-    return brentq(lambda q: hinf_at(piece.branch, q, gamma) - hinf, a, b, xtol=XTOL, rtol=RTOL)
+    return brentq(lambda q: hinf_at(piece.branch, q, gamma) - hinf, a, b, xtol=XTOL, rtol=RTOL, fa=fa, fb=fb)
 
 
 def equilibria(gamma, hinf) -> list[Equilibrium]:
