@@ -19,7 +19,7 @@ CASES = [
 @pytest.mark.parametrize("f,a,b", CASES)
 def test_matches_scipy(f, a, b):
     ours = brent(f, a, b, xtol=1e-15)
-    ref = scipy_brentq(f, a, b, xtol=1e-15, rtol=4 * 2.22e-16)
+    ref = scipy_brentq(f, a, b, xtol=1e-15, rtol=4 * 2.220446049250313e-16)
     assert ours == pytest.approx(ref, rel=1e-12, abs=1e-14)
 
 
