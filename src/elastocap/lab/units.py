@@ -31,7 +31,6 @@ __all__ = ["ureg", "Q_", "KINDS", "to_si", "as_quantity", "si_unit", "format_si"
 
 #: The package's unit registry (shared by every module of elastocap).
 ureg = pint.UnitRegistry()
-ureg.formatter.default_format = "~P"
 Q_ = ureg.Quantity
 
 #: kind -> (pint dimensionality, SI unit, human-readable dimension)
