@@ -77,7 +77,8 @@ def test_read_protocol_errors(tmp_path, text, msg):
 
 
 def test_lab_run_writes_netcdf_with_units(tmp_path, capsys):
-    pytest.importorskip("elastocap.dynamics")
+    if not hasattr(pytest.importorskip("elastocap.dynamics"), "simulate"):
+        pytest.skip("elastocap.dynamics.simulate missing")
     import xarray as xr
 
     p = _write(tmp_path, 'steps = ["hold for 20 s", "ramp tension to 7.1 N/m over 10 s"]\n'

@@ -138,14 +138,19 @@ def test_sharp_rise_detection():
 
 
 # ------------------------------------------------------------------- runs
-dynamics = pytest.importorskip("elastocap.dynamics")
+try:
+    from elastocap.dynamics import simulate
+except ImportError:  # the dynamics solver is optional for the lab's parsing and compiling
+    simulate = None
+needs_dynamics = pytest.mark.skipif(simulate is None, reason="elastocap.dynamics.simulate missing")
 
 
+@needs_dynamics
 def test_single_hold_equals_plain_simulation():
     s = preset("experiment-1")
     res = Protocol(["hold for 60 s"], s).run(samples=12)
     tau = 60 / s.time_scale
-    ref = dynamics.simulate(s.gamma, s.hinf, tau, times=tau * np.linspace(0, 1, 13)[1:])
+    ref = simulate(s.gamma, s.hinf, tau, times=tau * np.linspace(0, 1, 13)[1:])
     assert res.status == ref.status == "completed"
     np.testing.assert_allclose(res.t, ref.t, rtol=1e-14)
     np.testing.assert_allclose(res.force, ref.force, rtol=1e-10)
@@ -153,6 +158,7 @@ def test_single_hold_equals_plain_simulation():
     assert np.all(res.step == 0)
 
 
+@needs_dynamics
 def test_tension_change_run_records_steps_and_si():
     p = PRESETS["tension-change"]
     res = Protocol(p.protocol, p.system).run(samples=8)
@@ -168,6 +174,7 @@ def test_tension_change_run_records_steps_and_si():
     assert ds.attrs["steps"].splitlines()[1] == "ramp tension to 7.1 N/m over 10 s"
 
 
+@needs_dynamics
 def test_staircase_stops_when_the_force_rises_near_the_static_fold():
     """Stepwise lowering (section 'Experiments') snaps towards contact on the first stair past
     the lower fold of the equilibrium curve (located independently by the closed-form
@@ -201,13 +208,14 @@ def test_parse_round_trips_quantities(x, y, tu, lu):
     assert hold.si("gap") == step.si("distance") and hold.si("duration") == step.si("period")
 
 
+@needs_dynamics
 def test_stepwise_run_equals_one_simulation_with_compiled_controls():
     """Continuing step by step is the same as one run with the compiled hinf(t), Gamma(t)."""
     p = PRESETS["tension-change"]
     proto = Protocol(p.protocol, p.system)
     c = proto.compile()
     res = proto.run(samples=8)
-    ref = dynamics.simulate(c.gamma, c.hinf, c.t_end, times=res.t[1:])
+    ref = simulate(c.gamma, c.hinf, c.t_end, times=res.t[1:])
     assert ref.status == "completed"
     np.testing.assert_allclose(ref.t, res.t, rtol=1e-12)
     np.testing.assert_allclose(ref.force[1:], res.force[1:], rtol=1e-4)  # integrator tolerance
