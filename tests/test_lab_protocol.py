@@ -172,6 +172,8 @@ def test_tension_change_run_records_steps_and_si():
     ds = res.to_dataset()
     assert ds["force"].attrs["units"] == "N" and ds["time"].attrs["units"] == "s"
     assert ds.attrs["steps"].splitlines()[1] == "ramp tension to 7.1 N/m over 10 s"
+    df = res.to_dataframe()
+    np.testing.assert_allclose(df["force"].to_numpy(), res.force_N)
 
 
 @needs_dynamics

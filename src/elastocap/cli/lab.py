@@ -93,7 +93,7 @@ def run(args) -> int:
     if sys.stderr.isatty():
         from tqdm import tqdm
 
-        bar = tqdm(desc="lab run", unit="step", file=sys.stderr)
+        bar = tqdm(desc="lab run", unit=" solver steps", file=sys.stderr)
         progress = lambda t: bar.update(1)  # noqa: E731
     try:
         res = run_protocol_file(args.file, progress=progress)

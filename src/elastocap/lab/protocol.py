@@ -331,7 +331,12 @@ class ProtocolResult:
         return ds
 
     def to_netcdf(self, path) -> None:
+        """Write :meth:`to_dataset` to a NetCDF file."""
         self.to_dataset().to_netcdf(path)
+
+    def to_dataframe(self):
+        """The time series of :meth:`to_dataset` as a :class:`pandas.DataFrame` (SI columns)."""
+        return self.to_dataset().to_dataframe()
 
 
 class Protocol:
