@@ -20,7 +20,8 @@ _LAZY = {
     "EquilibriumSI": "system",
     "PRESETS": "presets", "Preset": "presets", "preset": "presets", "preset_names": "presets",
     "Step": "protocol", "Protocol": "protocol", "parse_step": "protocol",
-    "ProtocolResult": "protocol",
+    "ProtocolResult": "protocol", "CompiledProtocol": "protocol", "sharp_rise": "protocol",
+    "read_protocol": "files", "run_protocol_file": "files",
 }
 
 __all__ = list(_LAZY)
