@@ -162,9 +162,12 @@ def test_paper_experiments_are_valid():
 
 
 def test_validity_warns_when_violated_and_reports_unknown():
-    s = base(tension="0.05 N/m")  # gamma_s/T = 0.64
-    with pytest.warns(ValidityWarning, match="gamma_s/T"):
+    s = base(tension="0.05 N/m")  # gamma_s/T = 0.64, E tau (h/L)^2 / T = 1
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         rep = s.validity()
+    texts = [str(w.message) for w in caught if issubclass(w.category, ValidityWarning)]
+    assert len(texts) == 2 and any("gamma_s/T" in t for t in texts)
     assert rep["surface_tension"].verdict == "violated"
     assert not rep.ok
     rep = base(youngs_modulus=None, thickness=None, gap=None).validity()
