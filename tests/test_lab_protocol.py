@@ -181,7 +181,7 @@ def test_staircase_stops_when_the_force_rises_near_the_static_fold():
     """Stepwise lowering (section 'Experiments') snaps towards contact on the first stair past
     the lower fold of the equilibrium curve (located independently by the closed-form
     branches: 0.5729 mm here), where the non-contacting equilibrium disappears."""
-    from elastocap.lab._branches import branch_curve
+    from closed_form_branches import branch_curve
 
     s = preset("experiment-1").with_(gap="0.6 mm")
     tab = branch_curve(s.gamma)

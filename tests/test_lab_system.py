@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from elastocap.lab import PRESETS, PhysicalSystem, preset, ureg
-from elastocap.lab._branches import branch_curve, equilibria_closed_form
+from closed_form_branches import branch_curve, equilibria_closed_form
 from elastocap.lab.presets import STANDARD_GRAVITY
 from elastocap.lab.system import ValidityWarning
 from elastocap.lab.units import to_si

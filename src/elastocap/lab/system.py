@@ -333,26 +333,13 @@ class PhysicalSystem:
         """Static equilibria at this system's tension and gap, in SI units.
 
         Uses :func:`elastocap.statics.equilibria` (``eq:RmTrans``,
-        ``eq:ContactCondition``-``eq:ContactVol``, ``eq:AdhesForce``); if that
-        module is not available, the closed-form branches of
-        :mod:`elastocap.lab._branches`.  Sorted by meniscus radius.
+        ``eq:ContactCondition``-``eq:ContactVol``, ``eq:AdhesForce``).  Sorted by
+        meniscus radius.
         """
-        gamma, hinf = self.gamma, self.hinf
-        try:
-            from elastocap.statics import equilibria as _eq
-        except ImportError:
-            _eq = None
-        out = []
-        if _eq is not None:
-            for e in _eq(gamma, hinf):
-                out.append(self._to_si_eq(e.force, e.r_m, e.h_m, e.c, e.contact, e.stable, e))
-        else:
-            from ._branches import equilibria_closed_form
+        from elastocap.statics import equilibria
 
-            for e in equilibria_closed_form(gamma, hinf):
-                out.append(self._to_si_eq(e["force"], e["r_m"], e["h_m"], e["c"], e["contact"],
-                                          e["stable"], e))
-        return out
+        return [self._to_si_eq(e.force, e.r_m, e.h_m, e.c, e.contact, e.stable, e)
+                for e in equilibria(self.gamma, self.hinf)]
 
     def _to_si_eq(self, force, r_m, h_m, c, contact, stable, raw) -> EquilibriumSI:
         return EquilibriumSI(float(self.force_to_si(force)), float(self.radius_to_si(r_m)),
@@ -364,28 +351,18 @@ class PhysicalSystem:
 
         Columns ``gap`` [m], ``force`` [N], ``r_m``, ``c``, ``h_m`` [m], ``contact``,
         ``stable`` and the dimensionless ``hinf``, ``F``; ordered along the curve from
-        ``gap_max`` (default ``0.15 L``) down to flooding.  Uses
-        :func:`elastocap.statics.branch_table` when available, else the closed forms.
+        ``gap_max`` (default ``0.15 L``) down to flooding, from
+        :func:`elastocap.statics.branch_table`.
         """
         import pandas as pd
 
         gmax = 0.15 * self.radius if gap_max is None else to_si("gap_max", gap_max, "length",
                                                                   positive=True)
         hmax = float(self.gap_to_hinf(gmax))
-        try:
-            from elastocap.statics import branch_table as _bt
-        except ImportError:
-            _bt = None
-        if _bt is not None:
-            df = _bt(self.gamma, hinf_max=hmax, n=n)
-            tab = {k: df[k].to_numpy() for k in ("hinf", "force", "r_m", "c", "h_m", "contact",
-                                                 "stable")}
-        else:
-            from ._branches import branch_curve
+        from elastocap.statics import branch_table
 
-            tab = branch_curve(self.gamma)
-            keep = tab["hinf"] <= hmax
-            tab = {k: v[keep] for k, v in tab.items()}
+        df = branch_table(self.gamma, hinf_max=hmax, n=n)
+        tab = {k: df[k].to_numpy() for k in ("hinf", "force", "r_m", "c", "h_m", "contact", "stable")}
         return pd.DataFrame({
             "gap": self.hinf_to_gap(tab["hinf"]), "force": self.force_to_si(tab["force"]),
             "r_m": self.radius_to_si(tab["r_m"]), "c": self.radius_to_si(tab["c"]),

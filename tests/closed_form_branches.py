@@ -1,4 +1,4 @@
-"""Closed-form equilibrium branches, used by the lab when ``elastocap.statics`` is absent.
+"""Closed-form equilibrium branches on a dense grid: an independent reference for the lab tests.
 
 Both branches are explicit in one curve parameter (see ``eq:RmTrans``,
 ``eq:ContactCondition``-``eq:ContactVol`` and ``eq:AdhesForce``):
