@@ -15,8 +15,8 @@ Both branches are explicit in one curve parameter (see ``eq:RmTrans``,
 The two branches meet at touchdown (``s -> 0``); ``R_M -> 1`` is flooding.  Along
 the joined curve (ordered from small ``R_M`` to flooding) stability changes at the
 folds of ``H_inf`` (Maddocks); the large-``H_inf`` end is stable, so a point is
-stable where ``H_inf`` decreases along the curve.  This module is a lightweight
-stand-in; the package's reference solver is :mod:`elastocap.statics`.
+stable where ``H_inf`` decreases along the curve.  It samples densely instead of
+bracketing exact folds, so it is a check on :mod:`elastocap.statics`, not a copy.
 """
 
 from __future__ import annotations

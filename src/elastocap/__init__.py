@@ -30,6 +30,9 @@ _LAZY = {
     "Result": "elastocap.dynamics",
     "load": "elastocap.dynamics",
     "growth_rate": "elastocap.dynamics",
+    # laboratory (SI units)
+    "PhysicalSystem": "elastocap.lab",
+    "preset": "elastocap.lab",
 }
 
 __all__ = ["__version__", *_LAZY]
