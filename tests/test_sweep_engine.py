@@ -141,3 +141,17 @@ def test_simulate_sweep_relaxes_to_the_static_force(tmp_path, cluster):
         assert math.isclose(float(ds.r_m[i]), eq.r_m, rel_tol=1e-4)
     assert (ds.t_final.values[:2] == 10.0).all() and (ds.success.values[:2] == 1).all()
     assert ds.nsteps.values[0] > 0 and ds.wall_time.values[0] > 0
+
+
+def test_worker_crash_loses_only_its_batch(tmp_path):
+    import dask
+
+    pts = [{"x": 1.0}, {"x": 2.0, "crash": True}, {"x": 3.0}, {"x": 4.0}]
+    # the crashing task is retried on a fresh worker `allowed-failures` times, then given up;
+    # the local cluster queues no task behind a running one, so no other batch is lost with it
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        rep = run_sweep("selftest", points=pts, store=tmp_path / "s", workers=2)
+    ds = load_sweep(tmp_path / "s")
+    assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "failed", "ok", "ok"]
+    assert ds.error.values[1].startswith("batch lost:")
+    np.testing.assert_array_equal(ds["sum"].values, [1.0, np.nan, 3.0, 4.0])

@@ -13,9 +13,9 @@ from elastocap.sweep.spec import parse_param, point_id
 from elastocap.sweep.store import read_manifest
 from elastocap.sweep.tasks import SELFTEST_LOG_ENV
 
-N = 40
+N = 60
 PARAM = f"x=linspace:0:1:{N}"
-KILL_AFTER = 6  # finished batches seen in the manifest before the kill
+KILL_AFTER = 6  # finished points seen in the manifest before the kill
 TIMEOUT = 25.0
 
 
@@ -34,8 +34,8 @@ def test_sigkill_then_resume_runs_every_task_exactly_once(tmp_path, monkeypatch)
                             start_new_session=True)
     try:
         t0 = time.monotonic()
-        while len(read_manifest(store)[0]) < KILL_AFTER:
-            assert proc.poll() is None, proc.stderr.read().decode()
+        while sum(len(r["points"]) for r in read_manifest(store)[0]) < KILL_AFTER:
+            assert proc.poll() is None, f"sweep ended before the kill: {proc.stderr.read().decode()}"
             assert time.monotonic() - t0 < TIMEOUT, "sweep made no progress"
             time.sleep(0.02)
         os.kill(proc.pid, signal.SIGKILL)

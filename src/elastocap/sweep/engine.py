@@ -2,7 +2,9 @@
 
 The driver (this process) splits the points that are not yet in the store into
 batches, submits one dask task per batch and records each batch in the store
-as soon as it completes (:func:`dask.distributed.as_completed`).  The code path
+as soon as it completes (:func:`dask.distributed.as_completed`); batches that
+finish while the previous shard is being written are committed together as one
+shard, so that the store's fsyncs never throttle the workers.  The code path
 is the same for a :class:`~dask.distributed.LocalCluster` started here
 (``processes=True, threads_per_worker=1``) and for an existing scheduler given
 as ``scheduler="tcp://HOST:PORT"``; only the client differs.
@@ -35,6 +37,9 @@ SCHEDULER_SCHEMES = ("tcp://", "tls://", "ucx://", "inproc://")
 MAX_ERROR_CHARS = 2000
 #: dask log level while a local cluster runs (its INFO lines would drown the progress bar)
 CLUSTER_LOG_LEVEL = logging.ERROR
+#: scheduler settings of the local cluster: no tasks queued on a busy worker, so that a
+#: worker that dies (segfault, out of memory) takes only its running batch with it
+LOCAL_SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
 
 
 @dataclass(frozen=True)
@@ -210,8 +215,11 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
     try:
         if scheduler is None:
             n_workers = workers or os.cpu_count() or 1
-            cluster = LocalCluster(n_workers=n_workers, processes=True, threads_per_worker=1,
-                                   dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
+            import dask
+
+            with dask.config.set(LOCAL_SCHEDULER_CONFIG):
+                cluster = LocalCluster(n_workers=n_workers, processes=True, threads_per_worker=1,
+                                       dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
             client = Client(cluster, set_as_default=False)
         else:
             client = Client(scheduler, set_as_default=False)
@@ -227,16 +235,22 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
                                     pure=False)
                 futures.append(fut)
                 batch_of[fut.key] = (bid, chunk)
-            for fut in as_completed(futures, loop=client.loop):
-                bid, chunk = batch_of[fut.key]
-                try:
-                    rows = fut.result()
-                except Exception as exc:  # noqa: BLE001 - the batch is lost, its points recorded as failed
-                    err = f"batch lost: {_error_text(exc)}"
-                    rows = [{"id": pid, "params": p, "status": "failed", "error": err, "elapsed": float("nan"),
-                             "outputs": {}} for pid, p in chunk]
-                fut.release()
-                st.write_batch(bid, rows)
+            # group commit: whatever finished while the last shard was written goes into one shard
+            done = as_completed(futures, loop=client.loop, with_results=True, raise_errors=False)
+            for group in done.batches():
+                bids, rows = [], []
+                for fut, res in group:
+                    bid, chunk = batch_of[fut.key]
+                    bids.append(bid)
+                    if fut.status == "error":  # the batch is lost, its points are recorded as failed
+                        exc = res[1] if isinstance(res, tuple) else res
+                        err = f"batch lost: {_error_text(exc)}"
+                        rows += [{"id": pid, "params": p, "status": "failed", "error": err,
+                                  "elapsed": float("nan"), "outputs": {}} for pid, p in chunk]
+                    else:
+                        rows += res
+                    fut.release()
+                st.write_batch(bids[0] if len(bids) == 1 else _batch_id(bids), rows, bids)
                 n_run += len(rows)
                 n_failed += sum(r["status"] != "ok" for r in rows)
                 bar.update(len(rows))

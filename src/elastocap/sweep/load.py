@@ -28,19 +28,29 @@ __all__ = ["load_sweep"]
 _BOOKKEEPING = ("status", "error", "elapsed")
 
 
-def _read_shards(path: Path, records: list[dict]) -> dict[str, dict]:
-    """Row per task id (the last record of an id wins)."""
+def _read_shards(path: Path, records: list[dict]) -> tuple[dict[str, dict], list[str], list[str]]:
+    """Row per task id (the last record of an id wins), numeric and string output names."""
     import xarray as xr
 
     rows: dict[str, dict] = {}
+    numeric: list[str] = []
+    strings: list[str] = []
     for rec in records:
         with xr.open_dataset(path / rec["shard"], engine=NETCDF_ENGINE) as ds:
             ds = ds.load()
         ids = [str(p) for p in ds["point"].values]
-        cols = {name: ds[name].values for name in ds.data_vars}
+        names = [str(o) for o in ds["output"].values] if "output" in ds.coords else []
+        numeric += [k for k in names if k not in numeric]
+        str_cols = {name[4:]: ds[name].values for name in ds.data_vars if name.startswith("str_")}
+        strings += [k for k in str_cols if k not in strings]
+        status, error, elapsed = ds["status"].values, ds["error"].values, ds["elapsed"].values
+        values = ds["values"].values if "values" in ds else np.empty((len(ids), 0))
         for i, pid in enumerate(ids):
-            rows[pid] = {name: col[i] for name, col in cols.items()}
-    return rows
+            out = dict(zip(names, values[i]))
+            out |= {k: str(col[i]) for k, col in str_cols.items()}
+            rows[pid] = {"status": str(status[i]), "error": str(error[i]), "elapsed": float(elapsed[i]),
+                         "outputs": out}
+    return rows, numeric, strings
 
 
 def load_sweep(path):
@@ -57,29 +67,22 @@ def load_sweep(path):
     meta = load_meta(path)
     spec = SweepSpec.from_json(meta["spec"])
     records, _ = read_manifest(path)
-    rows = _read_shards(path, records)
+    rows, numeric, strings = _read_shards(path, records)
     ids = spec.ids()
     n = len(ids)
-
-    out_names = []
-    for row in rows.values():
-        for k in row:
-            if k.startswith("out_") and k not in out_names:
-                out_names.append(k)
-    string_outs = {k for k in out_names if any(isinstance(r.get(k), str) for r in rows.values())}
+    out_names = numeric + [k for k in strings if k not in numeric]
 
     status = np.full(n, "pending", dtype=object)
     error = np.full(n, "", dtype=object)
     elapsed = np.full(n, np.nan)
-    outs = {k: (np.full(n, "", dtype=object) if k in string_outs else np.full(n, np.nan)) for k in out_names}
+    outs = {k: (np.full(n, "", dtype=object) if k in strings else np.full(n, np.nan)) for k in out_names}
     for i, pid in enumerate(ids):
         row = rows.get(pid)
         if row is None:
             continue
-        status[i], error[i], elapsed[i] = str(row["status"]), str(row["error"]), float(row["elapsed"])
-        for k in out_names:
-            if k in row:
-                outs[k][i] = str(row[k]) if k in string_outs else row[k]
+        status[i], error[i], elapsed[i] = row["status"], row["error"], row["elapsed"]
+        for k, v in row["outputs"].items():
+            outs[k][i] = v
 
     shape = spec.shape
     if spec.kind == "grid":
@@ -107,10 +110,8 @@ def load_sweep(path):
         described = {}
     data = {}
     for k in out_names:
-        name = k[len("out_"):]
-        if name in coords or name in _BOOKKEEPING or name == "task_id":
-            name = k
-        data[name] = var(outs[k], {"description": described.get(k[len("out_"):], "")})
+        name = k if k not in coords and k not in _BOOKKEEPING and k != "task_id" else f"out_{k}"
+        data[name] = var(outs[k], {"description": described.get(k, "")})
     data["status"] = var(status, {"description": "ok, failed (see error) or pending (not run yet)"})
     data["error"] = var(error, {"description": "error text of a failed point"})
     data["elapsed"] = var(elapsed, {"description": "wall time of the point on its worker", "units": "s"})

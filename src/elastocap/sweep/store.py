@@ -4,7 +4,9 @@ Layout of a store directory::
 
     sweep.json        the SweepSpec (task name, axes or points, fixed arguments)
     manifest.jsonl    append-only; one JSON line per finished batch
-    shards/<id>.nc    one small NetCDF file per finished batch (dimension ``point``)
+    shards/<id>.nc    one small NetCDF file per finished batch: ``status, error, elapsed``
+                      (point), numeric outputs packed in ``values`` (point, output) and
+                      string outputs as ``str_<name>`` (point)
     .lock             held (flock) by the process running the sweep
 
 Crash safety: a shard is written to a temporary name, fsync'ed and renamed into
@@ -186,11 +188,13 @@ class SweepStore:
         return done
 
     # ------------------------------------------------------------ writing
-    def write_batch(self, batch_id: str, rows: list[dict]) -> dict:
-        """Write one finished batch: shard first, then its manifest line (fsync'ed).
+    def write_batch(self, batch_id: str, rows: list[dict], batches: list[str] | None = None) -> dict:
+        """Write finished points as one shard, then its manifest line (both fsync'ed).
 
         ``rows`` are dicts with keys ``id, params, status, error, elapsed, outputs``.
-        Returns the manifest record.
+        ``batch_id`` names the shard; when several dask tasks finished together
+        (a group commit, one shard and one fsync'ed line for all), ``batches``
+        lists their ids.  Returns the manifest record.
         """
         import xarray as xr
 
@@ -205,13 +209,24 @@ class SweepStore:
             for k in r["outputs"]:
                 if k not in keys:
                     keys.append(k)
+        # numbers packed in one (point, output) array: one variable per shard, not one per output
+        numeric, strings = [], []
         for k in keys:
             vals = [r["outputs"].get(k) for r in rows]
-            if any(isinstance(v, str) for v in vals):
-                data[f"out_{k}"] = ("point", np.array(["" if v is None else str(v) for v in vals], dtype=object))
-            else:
-                data[f"out_{k}"] = ("point", np.array([math.nan if v is None else float(v) for v in vals]))
-        ds = xr.Dataset(data, coords={"point": np.array([r["id"] for r in rows], dtype=object)})
+            (strings if any(isinstance(v, str) for v in vals) else numeric).append(k)
+        values = np.full((n, len(numeric)), math.nan)
+        for i, r in enumerate(rows):
+            for j, k in enumerate(numeric):
+                v = r["outputs"].get(k)
+                if v is not None:
+                    values[i, j] = float(v)
+        data["values"] = (("point", "output"), values)
+        for k in strings:
+            data[f"str_{k}"] = ("point", np.array(["" if r["outputs"].get(k) is None
+                                                   else str(r["outputs"][k]) for r in rows], dtype=object))
+        coords = {"point": np.array([r["id"] for r in rows], dtype=object),
+                  "output": np.array(numeric, dtype=object)}
+        ds = xr.Dataset(data, coords=coords)
         ds.attrs["batch"] = batch_id
         rel = f"{SHARD_DIR}/{batch_id}.nc"
         final = self.path / rel
@@ -221,7 +236,7 @@ class SweepStore:
             os.fsync(fh.fileno())
         os.replace(tmp, final)
         _fsync_dir(final.parent)
-        rec = {"batch": batch_id, "shard": rel, "points": [r["id"] for r in rows],
+        rec = {"batch": batch_id, "batches": batches or [batch_id], "shard": rel, "points": [r["id"] for r in rows],
                "status": [r["status"] for r in rows],
                "n_failed": sum(r["status"] != "ok" for r in rows), "n": n,
                "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}

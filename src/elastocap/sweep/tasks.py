@@ -201,15 +201,18 @@ def simulate_task(gamma, hinf, t_end, **kwargs) -> dict:
     return out
 
 
-def selftest_task(x, y=0.0, sleep=0.0) -> dict:
+def selftest_task(x, y=0.0, sleep=0.0, crash=False) -> dict:
     """``x + y``, ``x * y`` and ``sin(x)``; raises ``ValueError`` for ``x < 0``.
 
-    Sleeps ``sleep`` seconds first.  If the environment variable
+    Sleeps ``sleep`` seconds first.  ``crash=True`` kills the worker process
+    (``os._exit``) to check that a lost batch is recorded and the sweep goes on.  If the environment variable
     ``ELASTOCAP_SELFTEST_LOG`` names a file, one line ``x y pid`` is appended
     per finished call (used to count executions across a kill and resume).
     """
     if sleep:
         time.sleep(float(sleep))
+    if crash:
+        os._exit(3)
     if x < 0:
         raise ValueError(f"selftest fails on purpose for x < 0 (x={x!r})")
     log = os.environ.get(SELFTEST_LOG_ENV)
