@@ -47,6 +47,32 @@ def test_dimple_height_and_neck_gap_short_horizon(short_run):
     assert np.all(np.diff(scaled) < 0) and np.all(scaled > p.f1)
 
 
+def test_force_approach_short_horizon():
+    from elastocap.asymptotics.compare import force_approach
+
+    fa = force_approach(GAMMA, HINF, 1e4, cells=120)
+    assert fa.status == "completed"
+    np.testing.assert_allclose(fa.deficit, fa.deficit_fine + (fa.deficit_fine - fa.deficit_coarse) / 3)
+    np.testing.assert_allclose(fa.error, fa.deficit - fa.prediction.f1 * fa.t**-0.25)
+    late = fa.t >= 1e3
+    assert np.all(np.abs(fa.h_center[late] / fa.prediction.h_center(fa.t[late]) - 1) < 0.06)
+    # refinement moves the force towards the extrapolated value (fine closer than coarse)
+    assert np.all(np.abs(fa.deficit_fine - fa.deficit)[late] < np.abs(fa.deficit_coarse - fa.deficit)[late])
+
+
+@pytest.mark.slow
+def test_force_converges_at_second_order():
+    """(F_240 - F_120)/(F_480 - F_240) ~ 4 at t = 1e5 (justifies the Richardson factor 1/3)."""
+    from elastocap.asymptotics.compare import force_approach
+
+    a = force_approach(GAMMA, HINF, 1e5, cells=120)
+    b = force_approach(GAMMA, HINF, 1e5, cells=240)
+    ratio = (a.deficit_fine[-1] - a.deficit_coarse[-1]) / (b.deficit_fine[-1] - b.deficit_coarse[-1])
+    assert 3.0 < ratio < 6.0
+    # the two extrapolations agree to ~1 % of the deficit
+    assert abs(a.deficit[-1] - b.deficit[-1]) < 0.03 * b.deficit[-1]
+
+
 @pytest.mark.slow
 def test_late_time_laws_to_1e7_with_mesh_extrapolation():
     """Exponents on [1e5, 1e7]; (F_inf - F) t^1/4 -> F1 with a residual ~ t^-1/4.
@@ -55,16 +81,16 @@ def test_late_time_laws_to_1e7_with_mesh_extrapolation():
     on 240 cells, so the force is Richardson-extrapolated from 240 and 480 cells
     (second-order scheme).  About 2.5 minutes on one core.
     """
-    p, t, f1, hc, hmin = _run(1e7, 240)
-    _, t2, f2, _, _ = _run(1e7, 480)
-    np.testing.assert_allclose(t2, t)
+    from elastocap.asymptotics.compare import force_approach
+
+    fa = force_approach(GAMMA, HINF, 1e7, cells=240)
+    assert fa.status == "completed"
+    p, t = fa.prediction, fa.t
     for lo, hi in [(1e5, 1e6), (1e6, 1e7), (1e5, 1e7)]:
-        assert abs(fit_power_law(t, hc, (lo, hi)).exponent + 0.25) < 0.03
-        assert abs(fit_power_law(t, hmin, (lo, hi)).exponent + 0.5) < 0.03
-    f_ext = f2 + (f2 - f1) / 3.0
-    resid = (p.force_inf - f_ext) * t**0.25 - p.f1
+        assert abs(fit_power_law(t, fa.h_center, (lo, hi)).exponent + 0.25) < 0.03
+        assert abs(fit_power_law(t, fa.h_min, (lo, hi)).exponent + 0.5) < 0.03
+    resid = fa.deficit * t**0.25 - p.f1
     fit = fit_power_law(t, resid, (1e5, 1e7))
     assert abs(fit.exponent + 0.25) < 0.05
     # the paper's inset: F - (F_inf - F1 t^-1/4) is O(t^-1/2)
-    err = p.force_inf - p.f1 * t**-0.25 - f_ext
-    assert abs(fit_power_law(t, err, (1e5, 1e7)).exponent + 0.5) < 0.05
+    assert abs(fit_power_law(t, fa.error, (1e5, 1e7)).exponent + 0.5) < 0.05

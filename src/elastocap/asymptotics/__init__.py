@@ -2,11 +2,14 @@
 
 - :mod:`.jones_wilson`: the neck similarity solution (appendix ``Ap:SimSoln``);
 - :mod:`.dimple`: the dimple volume, the first-order corrections and the
-  ``t^{-1/4}`` force law (appendix ``Ap:Force Evolution``), and power-law fits.
+  ``t^{-1/4}`` force law (appendix ``Ap:Force Evolution``), and power-law fits;
+- :mod:`.compare`: the lubrication numerics on two meshes, extrapolated, for
+  comparison with the theory (``fig:ForceDynamics``).
 """
 
 from __future__ import annotations
 
+from .compare import ForceApproach, force_approach
 from .dimple import (
     DimplePrediction,
     PowerLawFit,
@@ -30,4 +33,6 @@ __all__ = [
     "contact_residuals",
     "contact_jacobian",
     "paper_matrix",
+    "ForceApproach",
+    "force_approach",
 ]

@@ -58,3 +58,58 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     bx.legend(loc="lower left", frameon=False, fontsize=7)
     bx.set_title(rf"(b) $g' \to -1$, $g'' \to k$ ($A = (2^9 k)^{{-1/4}} = {jw.A:.5f}$)", fontsize=10)
     return fig
+
+
+#: figure 11 defaults: the paper's inset case, and a horizon that shows the t^-1/4 law
+GAMMA_11, HINF_11 = 10.0, 2.5
+T_END_11 = 1e7
+CELLS_11 = 160
+#: earliest time used in the inset (late-time regime)
+T_INSET = 1e4
+
+
+def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11,
+              cells: int = CELLS_11):
+    """`fig:ForceDynamics`: ``F_inf - F(t)`` from the numerics against ``F1 t^{-1/4}``.
+
+    The numerics (``elastocap.asymptotics.compare.force_approach``: two meshes,
+    ``cells`` and ``2 cells``, refined at the neck, Richardson-extrapolated) are
+    solid; the asymptotic theory ``eq:algFdecay`` is dashed.  Inset: the error of
+    the two-term expansion, ``(F_inf - F1 t^{-1/4}) - F``, against ``t^{-1/2}``,
+    with the line through the origin fitted to it.  About a minute at the
+    defaults (``t_end = 1e7``, 160 + 320 cells).
+    """
+    from ..asymptotics.compare import force_approach
+
+    fa = force_approach(gamma, hinf, t_end, cells=cells)
+    p = fa.prediction
+    fig, ax = new_figure(size=(5.4, 4.0))
+    t = fa.t
+    ax.loglog(t, fa.deficit_coarse, color="0.65", lw=0.9, label=f"numerics, {cells} cells")
+    ax.loglog(t, fa.deficit_fine, color="0.35", lw=0.9, label=f"numerics, {2 * cells} cells")
+    ax.loglog(t, fa.deficit, color="k", lw=2.0, label="numerics, extrapolated")
+    tt = t[t >= 1.0]
+    ax.loglog(tt, p.f1 * tt**-0.25, color="tab:red", ls="--", lw=1.4,
+              label=rf"theory $F_1 t^{{-1/4}}$, $F_1 = {p.f1:.4g}$")
+    ax.set_xlabel(r"time $t$")
+    ax.set_ylabel(r"$F_\infty - F(t)$")
+    ax.set_xlim(t[0], t[-1])
+    ax.legend(loc="lower left", frameon=False, fontsize=7)
+    ax.set_title(rf"$\Gamma = {gamma:g}$, $H_\infty = {hinf:g}$, $F_\infty = {p.force_inf:.5g}$",
+                 fontsize=10)
+    late = t >= min(T_INSET, t[-1] / 10.0)
+    x = t[late] ** -0.5
+    err = fa.error[late]
+    ins = ax.inset_axes([0.58, 0.58, 0.38, 0.36])
+    ins.plot(x, err, color="k", lw=1.5)
+    slope = float(x @ err / (x @ x))
+    xs = np.array([0.0, x.max()])
+    ins.plot(xs, slope * xs, color="k", lw=0.7, ls="-", alpha=0.6)
+    ins.set_xlim(0.0, x.max() * 1.05)
+    ins.set_xlabel(r"$t^{-1/2}$", fontsize=7, labelpad=0)
+    ins.set_ylabel(r"$F_\infty - F_1 t^{-1/4} - F$", fontsize=7, labelpad=1)
+    ins.tick_params(labelsize=6)
+    ins.ticklabel_format(axis="both", style="sci", scilimits=(-2, 2))
+    ins.xaxis.get_offset_text().set_fontsize(6)
+    ins.yaxis.get_offset_text().set_fontsize(6)
+    return fig
