@@ -17,13 +17,14 @@ FIGURES: dict[str, str] = {
     "3b": "statics_figs:figure_3b",
     "4": "statics_figs:figure_4",
     "jones-wilson": "asymptotics_figs:figure_jones_wilson",
+    "11": "asymptotics_figs:figure_11",
     "6": "lab_figs:figure_6",
     "12": "detachment_figs:figure_12",
     "13": "detachment_figs:figure_13",
 }
 
 #: keyword arguments a figure accepts for a quicker, coarser rendering
-QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "13": {"n": 80}}
+QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}}
 
 
 def make_figure(name: str, *, quick: bool = False):
