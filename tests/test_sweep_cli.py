@@ -39,3 +39,18 @@ def test_cli_usage_errors(tmp_path, monkeypatch, capsys, argv, match):
     err = capsys.readouterr().err
     assert match in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "X" / "sweep.json").exists()
+
+
+def test_cli_scheduler_path(tmp_path, capsys):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, processes=True, threads_per_worker=1, dashboard_address=":0",
+                      host="127.0.0.1", silence_logs=50) as c:
+        rc = main(["sweep", "equilibria", "--param", "gamma=logspace:0:2:3", "--param", "hinf=2,5,8",
+                   "-o", str(tmp_path / "s"), "--scheduler", c.scheduler_address, "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["scheduler"] == c.scheduler_address and out["workers"] == 1 and out["n_run"] == 9
+    ds = load_sweep(tmp_path / "s")
+    np.testing.assert_allclose(ds.gamma.values, [1, 10, 100], rtol=1e-15)
+    # Gamma = 100: three equilibria only inside the folds 6.7086 < H_inf < 8.3427
+    np.testing.assert_array_equal(ds.n_equilibria.sel(gamma=100.0).values, [0, 1, 3])

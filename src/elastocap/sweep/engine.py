@@ -121,7 +121,7 @@ def _progress_bar(total: int, initial: int, enabled):
     from tqdm.auto import tqdm
 
     return tqdm(total=total, initial=initial, disable=not enabled, file=sys.stderr,
-                unit="task", desc="sweep", dynamic_ncols=True)
+                unit="task", desc="sweep")
 
 
 def run_sweep(function: str | None = None, *, grid: dict | None = None, points: list | None = None,
@@ -162,6 +162,17 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
     Returns
     -------
     SweepReport
+
+    Notes
+    -----
+    ``resume=True`` on a path without a sweep simply starts it.  Local workers
+    are spawned processes: a script calling :func:`run_sweep` needs the usual
+    ``if __name__ == "__main__":`` guard (as for :mod:`multiprocessing`), and
+    a task given as a function defined in such a script reaches the workers by
+    pickling.  A worker that dies (segfault, out of memory) loses its running
+    batch: after dask's ``distributed.scheduler.allowed-failures`` retries its
+    points are recorded as failed with ``"batch lost: ..."``; rerun them with
+    ``resume=True, retry_failed=True, batch_size=1`` to isolate the culprit.
     """
     if not resume and function is None:
         raise ValueError("`function` is required unless resume=True.")
@@ -229,6 +240,7 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
             t0 = time.perf_counter()
             bar = _progress_bar(n_total, skipped, progress)
             failed_before = sum(1 for s in st.finished().values() if s != "ok") if not retry_failed else 0
+            bar.set_postfix(done=skipped - failed_before, failed=failed_before, remaining=len(pending))
             futures, batch_of = [], {}
             for bid, chunk in batches:
                 fut = client.submit(run_batch, target, chunk, spec.fixed, key=f"elastocap-sweep-{bid}",
