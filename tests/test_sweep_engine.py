@@ -85,6 +85,7 @@ def test_resume_recomputes_nothing_and_retry_failed(tmp_path, cluster):
     first = run_sweep("selftest", grid=GRID, store=path, scheduler=cluster.scheduler_address)
     again = run_sweep("selftest", grid=GRID, store=path, scheduler=cluster.scheduler_address, resume=True)
     assert first.n_run == 21 and again.n_run == 0 and again.n_skipped == 21 and again.n_batches == 0
+    assert again.workers == 0  # nothing to do: no cluster contacted
     retry = run_sweep(store=path, scheduler=cluster.scheduler_address, resume=True, retry_failed=True)
     assert retry.n_run == 6 and retry.n_failed == 6  # still failing, recorded again, last record wins
     records, _ = read_manifest(path)
@@ -155,3 +156,12 @@ def test_worker_crash_loses_only_its_batch(tmp_path):
     assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "failed", "ok", "ok"]
     assert ds.error.values[1].startswith("batch lost:")
     np.testing.assert_array_equal(ds["sum"].values, [1.0, np.nan, 3.0, 4.0])
+
+
+def test_unreachable_scheduler_is_a_value_error(tmp_path, monkeypatch):
+    from elastocap.sweep import engine
+
+    monkeypatch.setattr(engine, "SCHEDULER_TIMEOUT", 1)
+    with pytest.raises(ValueError, match="not reachable"):
+        run_sweep("selftest", grid=GRID, store=tmp_path / "s", scheduler="tcp://127.0.0.1:9")
+    assert load_sweep(tmp_path / "s").attrs["n_pending"] == 21  # the store is there, resumable

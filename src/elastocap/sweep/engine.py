@@ -33,6 +33,8 @@ __all__ = ["run_sweep", "SweepReport", "run_batch"]
 
 #: schemes accepted in ``scheduler`` addresses
 SCHEDULER_SCHEMES = ("tcp://", "tls://", "ucx://", "inproc://")
+#: seconds to wait for a connection to a ``scheduler`` address
+SCHEDULER_TIMEOUT = 10
 #: longest error text kept per point (the traceback's last lines)
 MAX_ERROR_CHARS = 2000
 #: dask log level while a local cluster runs (its INFO lines would drown the progress bar)
@@ -78,7 +80,7 @@ def _error_text(exc: BaseException) -> str:
 def run_batch(target, points: list, fixed: dict) -> list[dict]:
     """Evaluate ``target(**point, **fixed)`` for each ``(id, point)``; runs on a worker.
 
-    Returns rows ``{id, params, status, error, elapsed, outputs}``; exceptions
+    Returns rows ``{id, status, error, elapsed, outputs}``; exceptions
     of single points become ``status="failed"`` rows.
     """
     func = resolve(target)
@@ -92,7 +94,7 @@ def run_batch(target, points: list, fixed: dict) -> list[dict]:
             status, error = "ok", ""
         except Exception as exc:  # noqa: BLE001 - recorded, the sweep goes on
             out, status, error = {}, "failed", _error_text(exc)
-        rows.append({"id": pid, "params": params, "status": status, "error": error,
+        rows.append({"id": pid, "status": status, "error": error,
                      "elapsed": time.perf_counter() - t0, "outputs": out})
     return rows
 
@@ -217,6 +219,11 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
     batches = _batches(pending, batch_size or task.batch_size)
     n_total = skipped + len(pending)
 
+    if not batches:  # nothing left to do: no cluster needed
+        return SweepReport(store=str(st.path), function=spec.function, n_total=n_total, n_run=0, n_failed=0,
+                           n_skipped=skipped, n_pending=0, n_batches=0, workers=0,
+                           scheduler=scheduler or "local", elapsed=0.0, startup=0.0, rate=float("nan"))
+
     from dask.distributed import Client, LocalCluster, as_completed
 
     t_start = time.perf_counter()
@@ -233,7 +240,10 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
                                        dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
             client = Client(cluster, set_as_default=False)
         else:
-            client = Client(scheduler, set_as_default=False)
+            try:
+                client = Client(scheduler, set_as_default=False, timeout=SCHEDULER_TIMEOUT)
+            except (OSError, TimeoutError) as exc:
+                raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
         with client:
             n_workers_seen = len(client.scheduler_info().get("workers", {}))
             startup = time.perf_counter() - t_start
@@ -257,8 +267,8 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
                     if fut.status == "error":  # the batch is lost, its points are recorded as failed
                         exc = res[1] if isinstance(res, tuple) else res
                         err = f"batch lost: {_error_text(exc)}"
-                        rows += [{"id": pid, "params": p, "status": "failed", "error": err,
-                                  "elapsed": float("nan"), "outputs": {}} for pid, p in chunk]
+                        rows += [{"id": pid, "status": "failed", "error": err, "elapsed": float("nan"),
+                                  "outputs": {}} for pid, _ in chunk]
                     else:
                         rows += res
                     fut.release()

@@ -191,7 +191,7 @@ class SweepStore:
     def write_batch(self, batch_id: str, rows: list[dict], batches: list[str] | None = None) -> dict:
         """Write finished points as one shard, then its manifest line (both fsync'ed).
 
-        ``rows`` are dicts with keys ``id, params, status, error, elapsed, outputs``.
+        ``rows`` are dicts with keys ``id, status, error, elapsed, outputs``.
         ``batch_id`` names the shard; when several dask tasks finished together
         (a group commit, one shard and one fsync'ed line for all), ``batches``
         lists their ids.  Returns the manifest record.
