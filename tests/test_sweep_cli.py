@@ -32,9 +32,14 @@ def test_cli_run_json_and_resume(tmp_path, capsys):
     (["sweep", "selftest", "--param", "x=1", "--set", "oops", "-o", "X"], "NAME=VALUE"),
     (["sweep", "selftest", "--param", "x=1", "-o", "X", "--retry-failed"], "needs --resume"),
     (["sweep", "selftest", "--param", "x=1", "-o", "X", "--scheduler", "nowhere"], "tcp://HOST:PORT"),
+    (["sweep", "selftest", "--param", "x=1", "--points", "pts.json", "-o", "X"], "not both"),
+    (["sweep", "selftest", "--points", "missing.json", "-o", "X"], "missing.json"),
+    (["sweep", "selftest", "--points", "bad.json", "-o", "X"], "list of parameter dicts"),
 ])
 def test_cli_usage_errors(tmp_path, monkeypatch, capsys, argv, match):
     monkeypatch.chdir(tmp_path)
+    (tmp_path / "pts.json").write_text('[{"x": 1.0}, {"x": 2.0}]')
+    (tmp_path / "bad.json").write_text('{"x": 1.0}')
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert match in err and len(err.strip().splitlines()) == 1
