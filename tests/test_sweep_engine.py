@@ -67,12 +67,13 @@ def test_equilibria_scheduler_matches_local_and_statics(tmp_path, cluster):
                 if k < len(eqs):
                     assert float(p[f"r_m_{k}"]) == eqs[k].r_m and float(p[f"force_{k}"]) == eqs[k].force
                     assert float(p[f"stable_{k}"]) == float(eqs[k].stable)
+                    assert float(p[f"contact_{k}"]) == float(eqs[k].contact) == float(eqs[k].c > 0)
                     # eq:AdhesForce, second form, from the stored r_m and h_m: an independent identity
                     rm, hm = float(p[f"r_m_{k}"]), float(p[f"h_m_{k}"])
                     assert math.isclose(float(p[f"force_{k}"]), 2 * math.pi / g * (hm - h) / math.log(rm),
                                         rel_tol=1e-8)
                 else:
-                    assert all(np.isnan(float(p[f"{v}_{k}"])) for v in ("r_m", "h_m", "c", "force", "stable"))
+                    assert all(np.isnan(float(p[f"{v}_{k}"])) for v in ("r_m", "h_m", "c", "force", "stable", "contact"))
     # the paper's numbers: three equilibria at Gamma = 100 for 6.7086 < H_inf < 8.3427, one at Gamma = 1
     np.testing.assert_array_equal(a.n_equilibria.sel(gamma=100.0).values, [0, 1, 1, 3, 3, 1])
     # ... none at Gamma = 100 below 2.1838 nor at Gamma = 1 below 0.6757, one at Gamma = 1 above
@@ -165,3 +166,25 @@ def test_unreachable_scheduler_is_a_value_error(tmp_path, monkeypatch):
     with pytest.raises(ValueError, match="not reachable"):
         run_sweep("selftest", grid=GRID, store=tmp_path / "s", scheduler="tcp://127.0.0.1:9")
     assert load_sweep(tmp_path / "s").attrs["n_pending"] == 21  # the store is there, resumable
+
+
+def test_register_task_one_liner(tmp_path, cluster):
+    from elastocap.sweep import TASKS, register_task
+
+    def cube(a, shift=0.0):
+        return {"cube": a**3 + shift}
+
+    try:
+        register_task("cube", cube, batch_size=3, outputs={"cube": "a^3 + shift"})
+        rep = run_sweep("cube", grid={"a": [1.0, 2.0, 3.0, 4.0]}, fixed={"shift": 0.5}, store=tmp_path / "s",
+                        scheduler=cluster.scheduler_address)
+    finally:
+        TASKS.pop("cube", None)
+    ds = load_sweep(tmp_path / "s")
+    assert rep.n_batches == 2 and rep.n_failed == 0
+    np.testing.assert_array_equal(ds["cube"].values, np.array([1.0, 2.0, 3.0, 4.0]) ** 3 + 0.5)
+    with pytest.raises(ValueError, match="batch_size"):
+        register_task("cube", cube, batch_size=0)
+    with pytest.raises(ValueError, match="target"):
+        register_task("cube", "no_colon")
+    assert "cube" not in TASKS

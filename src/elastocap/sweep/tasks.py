@@ -74,6 +74,7 @@ def _branch_outputs():
             f"c_{k}": f"contact radius C of equilibrium {k} (0 if not touching); {ABSENT_NOTE}",
             f"force_{k}": f"adhesion force F (eq:AdhesForce) of equilibrium {k}; {ABSENT_NOTE}",
             f"stable_{k}": f"1 if equilibrium {k} is stable, 0 if unstable; {ABSENT_NOTE}",
+            f"contact_{k}": f"1 if equilibrium {k} touches the plate (C > 0), else 0; {ABSENT_NOTE}",
             f"energy_{k}": f"energy U (eq:QSEnergy) of equilibrium {k}; {ABSENT_NOTE}",
         }
     return out
@@ -145,7 +146,7 @@ def equilibria_task(gamma, hinf) -> dict:
     """All equilibria at ``(gamma, hinf)`` as a flat dict, padded with NaN ('absent').
 
     Keys are ``n_equilibria``, ``flooded`` and, for ``k < MAX_BRANCHES`` in
-    order of increasing R_M, ``r_m_k, h_m_k, c_k, force_k, stable_k, energy_k``
+    order of increasing R_M, ``r_m_k, h_m_k, c_k, force_k, stable_k, contact_k, energy_k``
     (``eq:RmTrans``, ``eq:AdhesForce``, ``eq:QSEnergy``).  NaN means the
     equilibrium is absent, never that a computation failed (failures are
     recorded as the point's status and error).
@@ -164,6 +165,7 @@ def equilibria_task(gamma, hinf) -> dict:
         out[f"c_{k}"] = float(e.c) if e else nan
         out[f"force_{k}"] = float(e.force) if e else nan
         out[f"stable_{k}"] = float(bool(e.stable)) if e else nan
+        out[f"contact_{k}"] = float(bool(e.contact)) if e else nan
         out[f"energy_{k}"] = float(e.energy) if e else nan
     return out
 
