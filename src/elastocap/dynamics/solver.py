@@ -1,0 +1,188 @@
+"""Implicit adaptive time integration of the semi-discrete lubrication model.
+
+The method-of-lines system of :mod:`.discretization` is integrated with scipy's variable-order
+BDF (``scipy.integrate.BDF``, stepped by hand) using the exact sparse Jacobian (band + dense
+``R_M`` column + rank-one border; ``splu`` fill-in stays in the last rows/columns because the
+bordered unknowns come last).  Stepping by hand gives: log-spaced output through the dense
+output, restarts at the declared breakpoints of time-dependent controls, the flooding stop at
+``R_M = 1`` located by root finding on the interpolant, and a positivity guard: a step that
+makes any ``H <= 0`` is rejected and retried from the previous state with a quarter of the step.
+
+Choice of integrator (measured on this 2-core machine, n = 240 graded cells, rtol = 1e-6):
+case (b) Gamma = 100, H_inf = 5 to t = 1e4 takes ~0.4 s and ~400 steps with this driver
+(see ``benchmarks/dynamics.py`` for the current table).  The Python overhead per step of scipy's
+BDF is small against the LU of a 241x241 sparse matrix, so a SUNDIALS binding (CVODE via
+scikit-sundae) was not needed to meet the targets (b) < 2 s, (c) < 10 s; it would add a compiled
+dependency for no measured gain, and scipy's counters (nfev, njev, nlu) are reported as-is.
+Volume: the scheme conserves it exactly, and after every accepted step the state is rescaled
+onto ``V = 1`` to remove the round-off drift of the ill-conditioned Newton solves.
+The flat start is inconsistent with the meniscus curvature condition, so the first step is tiny
+(``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
+"""
+
+from __future__ import annotations
+
+import time as _time
+
+import numpy as np
+from scipy.integrate import BDF
+from scipy.optimize import brentq
+
+__all__ = ["integrate", "FIRST_STEP", "FLOOD_RADIUS", "DEFAULT_RTOL", "DEFAULT_ATOL"]
+
+#: first trial step after a (re)start; the meniscus layer of the flat start is very stiff
+FIRST_STEP = 1e-12
+#: the drop floods the clamp when R_M reaches this radius
+FLOOD_RADIUS = 1.0 - 1e-9
+#: default relative / absolute tolerances of the BDF error control
+DEFAULT_RTOL = 1e-6
+DEFAULT_ATOL = 1e-10
+#: number of positivity rejections tolerated before the run is declared failed
+MAX_REJECTIONS = 40
+
+
+class _Recorder:
+    """Collects states at output times and the final stop point."""
+
+    def __init__(self, weights):
+        self.t, self.y, self.w = [], [], weights
+
+    def add(self, t, y):
+        """Store a state; interpolated states are projected onto volume 1 like the steps."""
+        if self.t and t <= self.t[-1]:
+            return
+        y = np.array(y, dtype=float)
+        n = y.size - 1
+        y[:n] *= 1.0 / (self.w @ y)
+        self.t.append(float(t))
+        self.y.append(y)
+
+
+def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
+              atol=DEFAULT_ATOL, first_step=FIRST_STEP, breakpoints=(), stop_hinf=None,
+              progress=None):
+    """Integrate ``dy/dt = disc.rhs(y; gamma(t), hinf(t))`` from ``times[0]`` to ``t_end``.
+
+    Parameters
+    ----------
+    disc : Discretization
+    y0 : ndarray
+        Initial state ``(alpha_0..alpha_{n-1}, R_M)``.
+    gamma_fn, hinf_fn : callable
+        Controls as functions of ``t``.
+    t_end : float
+    times : ndarray
+        Increasing output times, ``times[0]`` is the start time and ``times[-1] == t_end``.
+    breakpoints : sequence of float
+        Times where the controls are not smooth; the integrator restarts there.
+    stop_hinf : float, optional
+        Stop with status ``"detached"`` once ``H_inf(t)`` reaches this value.
+    progress : callable(t), optional
+        Called after every accepted step.
+
+    Returns
+    -------
+    t, Y, status, message, stats
+        Output times, states (nt, n+1), status string, message and counters.
+    """
+    n = disc.n
+    rec = _Recorder(disc.weights)
+    t0 = float(times[0])
+    rec.add(t0, y0)
+    out_times = [float(s) for s in times[1:]]
+    k_out = 0
+    seg_ends = [b for b in breakpoints if t0 < b < t_end] + [t_end]
+    stats = {"nfev": 0, "njev": 0, "nlu": 0, "nsteps": 0, "nrejected_positivity": 0}
+    status, message = "completed", f"reached t_end = {t_end:g}"
+    wall0 = _time.perf_counter()
+
+    def fun(t, y):
+        return disc.rhs(y, gamma_fn(t), hinf_fn(t))
+
+    def jac(t, y):
+        return disc.jacobian(y, gamma_fn(t), hinf_fn(t))
+
+    t, y = t0, np.asarray(y0, dtype=float)
+    rejections = 0
+    for seg_end in seg_ends:
+        if status != "completed":
+            break
+        step0 = first_step
+        solver = None
+        while t < seg_end:
+            if solver is None:
+                solver = BDF(fun, t, y, seg_end, rtol=rtol, atol=atol, jac=jac,
+                             first_step=min(step0, seg_end - t), vectorized=False)
+            t_old, y_old = t, y
+            try:
+                msg = solver.step()
+            except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
+                _count(stats, solver)
+                solver = None
+                status, message = "failed", f"integrator error at t = {t_old:.6g}: {exc}"
+                break
+            if solver.status == "failed":
+                status, message = "failed", f"BDF failed at t = {t_old:.6g}: {msg}"
+                break
+            t_new, y_new = solver.t, solver.y
+            if np.min(y_new[:n]) <= 0.0 or not np.all(np.isfinite(y_new)):
+                _count(stats, solver)
+                rejections += 1
+                stats["nrejected_positivity"] = rejections
+                if rejections > MAX_REJECTIONS:
+                    status = "failed"
+                    message = (f"gap closed (H <= 0) near t = {t_new:.6g}; "
+                               f"{MAX_REJECTIONS} rejected steps")
+                    break
+                step0 = 0.25 * (t_new - t_old)
+                solver = None
+                continue
+            stats["nsteps"] += 1
+            _project_volume(solver, disc)
+            t_new, y_new = solver.t, solver.y
+            dense = solver.dense_output()
+            while k_out < len(out_times) and out_times[k_out] <= t_new:
+                rec.add(out_times[k_out], dense(out_times[k_out]))
+                k_out += 1
+            t, y = t_new, y_new
+            if y[n] >= FLOOD_RADIUS:
+                tf = brentq(lambda s: dense(s)[n] - FLOOD_RADIUS, t_old, t_new) \
+                    if y_old[n] < FLOOD_RADIUS else t_old
+                rec.t = [s for s in rec.t if s <= tf]
+                rec.y = rec.y[: len(rec.t)]
+                rec.add(tf, dense(tf))
+                status, message = "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
+            elif stop_hinf is not None and hinf_fn(t) >= stop_hinf:
+                rec.add(t, y)
+                status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {t:.6g}"
+            if progress is not None:
+                progress(t)
+            if status != "completed":
+                break
+        if solver is not None:
+            _count(stats, solver)
+    if status in ("completed", "failed"):
+        rec.add(t, y)
+    stats["wall_time"] = _time.perf_counter() - wall0
+    return np.array(rec.t), np.array(rec.y), status, message, stats
+
+
+def _project_volume(solver, disc):
+    """Rescale alpha so the volume is exactly 1 again (BDF keeps ``D[0] == y``).
+
+    The scheme conserves volume exactly, but the Newton corrections are solved with matrices of
+    condition ~1e13 (stiff meniscus cells), whose round-off drifts the volume by ~1e-12 per
+    step; this projection (a change far below the error tolerance) removes the drift.
+    """
+    n = disc.n
+    vol = disc.weights @ solver.y
+    if vol > 0:
+        solver.D[0][:n] *= 1.0 / vol
+        solver.y = solver.D[0].copy()
+
+
+def _count(stats, solver):
+    stats["nfev"] += solver.nfev
+    stats["njev"] += solver.njev
+    stats["nlu"] += solver.nlu
+    solver.nfev = solver.njev = solver.nlu = 0
