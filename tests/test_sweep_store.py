@@ -95,3 +95,23 @@ def test_run_batch_records_errors_and_non_dict_results():
     assert [r["status"] for r in rows] == ["failed", "ok", "failed"]
     assert rows[0]["error"].startswith("ZeroDivisionError") and "expected a dict" in rows[2]["error"]
     assert rows[1]["outputs"] == {"v": 1.0} and all(math.isfinite(r["elapsed"]) for r in rows)
+
+
+def test_kill_at_every_byte_of_the_manifest_leaves_a_consistent_store(tmp_path):
+    """Truncate the manifest at every length a kill could leave: a prefix of the records survives."""
+    path = tmp_path / "s"
+    pts = _points(SPEC)
+    with SweepStore.create(path, SPEC) as st:
+        for i in range(0, len(pts), 2):
+            _write(st, pts[i:i + 2])
+    full = (path / MANIFEST_FILE).read_bytes()
+    ends = [i + 1 for i, b in enumerate(full) if b == ord("\n")]
+    for cut in range(len(full) + 1):
+        (path / MANIFEST_FILE).write_bytes(full[:cut])
+        records, size = read_manifest(path)
+        n_complete = sum(e <= cut for e in ends)
+        assert len(records) == n_complete and size == (ends[n_complete - 1] if n_complete else 0)
+        if any(abs(cut - e) <= 1 for e in [0, *ends]):  # loading is slower: only around line ends
+            assert load_sweep(path).attrs["n_pending"] == len(pts) - 2 * n_complete
+    with SweepStore.open(path, SPEC) as st:  # the last cut is the full file: nothing to repair
+        assert len(st.finished()) == len(pts)

@@ -171,7 +171,8 @@ class SweepSpec:
             size = len(pts)
         if size > MAX_POINTS:
             raise ValueError(f"a sweep may hold at most {MAX_POINTS} points, this one has {size}.")
-        ids = self.ids()
+        ids = [point_id(self.function, p) for p in self.iter_points()]
+        object.__setattr__(self, "_ids", ids)  # computed once: hashing 1e6 points takes seconds
         if len(set(ids)) != len(ids):
             raise ValueError("`points` contains the same parameters more than once.")
 
@@ -198,7 +199,7 @@ class SweepSpec:
 
     def ids(self) -> list[str]:
         """Task ids of all points, in :meth:`iter_points` order."""
-        return [point_id(self.function, p) for p in self.iter_points()]
+        return list(self._ids)
 
     def to_json(self) -> dict:
         """JSON-able description (axes as an ordered list of pairs)."""
