@@ -188,3 +188,20 @@ def test_register_task_one_liner(tmp_path, cluster):
     with pytest.raises(ValueError, match="target"):
         register_task("cube", "no_colon")
     assert "cube" not in TASKS
+
+
+def test_detachment_sweep_matches_direct_call(tmp_path, cluster):
+    from elastocap.detachment import optimal_detachment
+
+    pts = [{"gamma": 100.0, "hinf": 7.0}, {"gamma": 1.0, "hinf": 2.0}]
+    rep = run_sweep("detachment", points=pts, store=tmp_path / "s", scheduler=cluster.scheduler_address)
+    ds = load_sweep(tmp_path / "s")
+    assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "failed"]
+    assert "no stable contacting equilibrium" in ds.error.values[1]  # Gamma = 1 never touches
+    opt = optimal_detachment(100.0, 7.0)
+    assert float(ds.work[0]) == opt.work and float(ds.yank_work[0]) == opt.yank_work
+    w, wy = float(ds.work[0]), float(ds.yank_work[0])
+    assert 0 < w < wy and math.isclose(float(ds.saving_vs_yank[0]), (wy - w) / wy, rel_tol=1e-12)
+    # the optimum is the contact-loss point (the paper's statement), up to the plateau step
+    assert math.isclose(float(ds.contact_loss_gamma[0]), 100.0 - float(ds.delta_gamma[0]), rel_tol=1e-6)
+    assert ds.contact_loss_kind.values[0] in ("fold", "onset")

@@ -18,6 +18,9 @@ Built-in tasks
     ``eq:QSEnergy``) via :func:`elastocap.statics.equilibria`.
 ``simulate``
     A summary of one dynamic run, :func:`elastocap.dynamics.simulate`.
+``detachment``
+    The optimal quasi-static detachment (``eq:Wadh``) from a contacting
+    state, :func:`elastocap.detachment.optimal_detachment`.
 ``selftest``
     Cheap arithmetic that can sleep, fail on purpose and log its calls;
     used to check a cluster set-up and by the test-suite.
@@ -32,7 +35,7 @@ import time
 from dataclasses import dataclass, field
 
 __all__ = ["TaskSpec", "TASKS", "register_task", "get_task", "resolve", "equilibria_task",
-           "simulate_task", "selftest_task", "MAX_BRANCHES", "ABSENT_NOTE"]
+           "simulate_task", "detachment_task", "selftest_task", "MAX_BRANCHES", "ABSENT_NOTE"]
 
 #: the number of equilibria reported per point (at most 3 coexist, see the folds of ``eq:RmTrans``)
 MAX_BRANCHES = 3
@@ -95,6 +98,16 @@ TASKS: dict[str, TaskSpec] = {
                                   "njev": "Jacobian evaluations", "nlu": "LU factorisations",
                                   "wall_time": "run time on the worker [s]"},
                          doc="one dynamic run (gamma, hinf, t_end, ...), summarised"),
+    "detachment": TaskSpec("elastocap.sweep.tasks:detachment_task", batch_size=4,
+                           outputs={"work": "work of separation W (eq:Wadh) of the optimal peel-then-yank",
+                                    "yank_work": "work of separation of a straight yank",
+                                    "saving_vs_yank": "(W_yank - W) / W_yank",
+                                    "delta_gamma": "optimal decrease of Gamma before the pull",
+                                    "contact_loss_gamma": "Gamma at which contact is lost at fixed H_inf",
+                                    "contact_loss_kind": "fold (snap off) or onset (C -> 0 continuously)",
+                                    "plateau": "1 if W is flat beyond the contact-loss point",
+                                    "path_status": "status of the optimal quasi-static path"},
+                           doc="optimal quasi-static detachment from a contacting state (gamma, hinf)"),
     "selftest": TaskSpec("elastocap.sweep.tasks:selftest_task", batch_size=1,
                          outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
                          doc="cheap arithmetic for checking a cluster (fails for x < 0)"),
@@ -201,6 +214,24 @@ def simulate_task(gamma, hinf, t_end, **kwargs) -> dict:
         out[k] = float(res.stats.get(k, math.nan))
     out["wall_time"] = wall
     return out
+
+
+def detachment_task(gamma, hinf) -> dict:
+    """Optimal quasi-static detachment from the contacting state at ``(gamma, hinf)``.
+
+    Calls :func:`elastocap.detachment.optimal_detachment` and returns the work
+    of separation ``eq:Wadh`` of the optimal peel-then-yank path and of a
+    straight yank, the relative saving, the optimal ``delta_gamma`` and where
+    contact is lost.  A start without a stable contacting equilibrium raises
+    (recorded as the point's error).
+    """
+    from elastocap import detachment
+
+    opt = detachment.optimal_detachment(gamma, hinf)
+    return {"work": float(opt.work), "yank_work": float(opt.yank_work),
+            "saving_vs_yank": float(opt.saving_vs_yank), "delta_gamma": float(opt.delta_gamma),
+            "contact_loss_gamma": float(opt.contact_loss.gamma), "contact_loss_kind": str(opt.contact_loss.kind),
+            "plateau": float(bool(opt.plateau)), "path_status": str(opt.path.status)}
 
 
 def selftest_task(x, y=0.0, sleep=0.0, crash=False) -> dict:
