@@ -14,10 +14,25 @@
 
 from __future__ import annotations
 
-from .engine import SweepReport, run_sweep
-from .load import load_sweep
-from .spec import SweepSpec, parse_param, point_id
-from .tasks import TASKS, TaskSpec, register_task
+import importlib
 
-__all__ = ["run_sweep", "load_sweep", "SweepReport", "SweepSpec", "parse_param", "point_id",
-           "TASKS", "TaskSpec", "register_task"]
+_LAZY = {
+    "run_sweep": "engine", "SweepReport": "engine",
+    "load_sweep": "load",
+    "SweepSpec": "spec", "parse_param": "spec", "point_id": "spec",
+    "TASKS": "tasks", "TaskSpec": "tasks", "register_task": "tasks",
+}
+
+__all__ = list(_LAZY)
+
+
+def __getattr__(name):  # lazy, so that building the CLI parser does not import numpy or dask
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f"{__name__}.{_LAZY[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(__all__)

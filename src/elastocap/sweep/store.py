@@ -40,12 +40,10 @@ LOCK_FILE = ".lock"
 
 
 def _netcdf_engine() -> str:
-    """netCDF4 if importable, else h5netcdf (which needs h5py)."""
-    try:
-        import netCDF4  # noqa: F401
-        return "netcdf4"
-    except ImportError:
-        return "h5netcdf"
+    """netCDF4 if installed, else h5netcdf (which needs h5py); found without importing either."""
+    import importlib.util
+
+    return "netcdf4" if importlib.util.find_spec("netCDF4") is not None else "h5netcdf"
 
 
 #: xarray engine used to write and read shards
