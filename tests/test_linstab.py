@@ -129,3 +129,21 @@ def test_bad_input():
         growth_rate(SimpleNamespace(gamma=1.0, hinf=1.0, r_m=1.2, h_m=1.0))
     with pytest.raises(ValueError, match="n"):
         spectral_modes(_nc_state(1.0, 0.3), 20)
+
+
+@pytest.mark.parametrize(
+    "gamma,hinf",
+    [
+        (1e-3, 94.86832980505136),  # weak meniscus coupling, sigma ~ -4e14
+        (1e4, 57.326567532262025),  # middle branch with Hbar(0) ~ 0.1 H_M
+        (1.0, 0.7535659294528739),  # R_M ~ 0.95, near flooding, Hbar(0) ~ 0.03 H_M
+        (1e5, 150.3561700881818),
+    ],
+)
+def test_extreme_parameters_both_methods_agree(gamma, hinf):
+    eqs = [e for e in equilibria(gamma, hinf) if not e.contact]
+    assert eqs
+    for eq in eqs:
+        s_bvp, s_spec = growth_rate(eq), growth_rate(eq, method="spectral")
+        assert s_spec == pytest.approx(s_bvp, rel=1e-6)
+        assert (s_bvp < 0) == eq.stable

@@ -26,9 +26,10 @@ independent methods:
 ``"spectral"``
     Chebyshev collocation of the even function ``f(x)`` (folded grid, no node at
     the origin, so regularity is built in) as a generalised eigenproblem
-    ``A v = sigma B v`` for ``v = (f_j, delta)``: the two meniscus conditions
-    replace the rows of the two outermost nodes and the kinematic condition is
-    the evolution equation of ``delta``.  Converges spectrally in ``N``.
+    ``A v = sigma B v`` for ``v = (f_j, lap f_j, delta)``: the two meniscus
+    conditions replace the rows of the outermost node and the volume condition
+    closes the system for ``delta`` (all quantities scaled by ``H_M`` and ``Rbar``).
+    Converges spectrally in ``N``.
 ``"bvp"``
     ``scipy.integrate.solve_bvp`` on ``y = (f, f', lap f, Hbar^3 (lap f)', I)`` with
     the singular term at ``x = 0`` handled by ``S``, ``sigma`` an unknown
@@ -45,10 +46,17 @@ import math
 
 import numpy as np
 
-__all__ = ["growth_rate", "spectral_modes", "bvp_growth_rate", "meniscus_conditions"]
+__all__ = ["growth_rate", "spectral_growth_rate", "spectral_modes", "bvp_growth_rate",
+           "meniscus_conditions"]
 
 #: Chebyshev points on [-1, 1] (odd, so that x = 0 is not a node) for method="spectral"
 N_CHEB = 41
+#: successive sizes tried by method="spectral" until the leading eigenvalue settles
+SPECTRAL_SIZES = (41, 61, 81, 121, 161)
+#: relative change between two sizes accepted as converged
+SPECTRAL_RTOL = 1.0e-7
+#: absolute floor of that change, in units of the natural rate H_M^3/(Gamma Rbar^4)
+SPECTRAL_ATOL = 1.0e-8
 #: default number of Chebyshev points used to seed the BVP
 N_CHEB_GUESS = 41
 #: solve_bvp tolerance and node cap
@@ -60,9 +68,6 @@ BVP_NODES = 201
 #: accepted as "the same mode" (otherwise the BVP converged to another mode)
 MODE_MATCH_RTOL = 1.0e-3
 METHODS = ("bvp", "spectral")
-#: relative volume change above which an eigenvector is the inadmissible
-#: volume-changing sigma = 0 mode
-VOLUME_RTOL = 1.0e-3
 #: rates below this multiple of H_M^3/(Gamma Rbar^4) count as zero when matching modes
 ZERO_RATE = 1.0e-6
 
@@ -183,44 +188,45 @@ def spectral_modes(equilibrium, n: int = N_CHEB):
     xp, d1, lap = _even_operators(int(n))
     m = xp.size
     h, hx = _hbar(xp, gamma, rbar, hm)
-    # Unknowns v = (f_j, L_j, delta) with L = lap f (a first-order-in-lap split:
-    # collocating lap^2 directly has entries ~N^8 and loses ~1e-4 at N = 61).
+    # Unknowns v = (f_j, L_j, d) with L = lap f (a first-order-in-lap split:
+    # collocating lap^2 directly has entries ~N^8 and loses ~1e-4 at N = 61) and the
+    # scaled meniscus amplitude d = (2 Gamma Rbar / H_M) delta; eigenvalue
+    # s = sigma Gamma Rbar^4 / H_M^3, heights h = Hbar/H_M.  All entries are O(1)-O(N^4).
     #   rows 0..m-1   : L - lap f = 0      (row 0 -> slope condition at x = 1)
-    #   rows m..2m-1  : sigma f = -(Gamma Rbar^4)^{-1} [H^3 lap L + 3 H^2 H_x L_x]
+    #   rows m..2m-1  : s f = -[h^3 lap L + 3 h^2 h_x L_x]
     #                   (row m -> curvature condition at x = 1)
-    #   row 2m        : kinematics sigma delta = H_M^2 (lap f)'(Rbar) / Gamma
-    scale = 1.0 / (gamma * rbar**4)
+    #   row 2m        : volume (eq:VolND) Rbar^2 int_0^1 x f dx + Rbar H_M delta = 0, i.e.
+    #                   (2 Gamma Rbar^2 / H_M^2) int_0^1 x f dx + d = 0  (B = 0).
+    # The volume row (not the kinematic condition sigma delta = H_M^2 (lap f)'(Rbar)/Gamma,
+    # which it implies for sigma != 0) excludes the sigma = 0 static mode that changes
+    # the drop volume: with the kinematic row that mode is an exact eigenvalue and
+    # would have to be filtered out, which fails when the meniscus coupling is weak.
+    h, hx = h / hm, hx / hm
     eye = np.eye(m)
     a = np.zeros((2 * m + 1, 2 * m + 1))
     b = np.zeros((2 * m + 1, 2 * m + 1))
     fs, ls, dl = slice(0, m), slice(m, 2 * m), 2 * m
     a[fs, fs] = -lap
     a[fs, ls] = eye
-    a[ls, ls] = -scale * ((h**3)[:, None] * lap + (3.0 * h**2 * hx)[:, None] * d1)
+    a[ls, ls] = -((h**3)[:, None] * lap + (3.0 * h**2 * hx)[:, None] * d1)
     b[ls, fs] = eye
-    log_r = math.log(rbar)
+    coupling = 2.0 * gamma * rbar**2 / hm**2
     a[0, :] = 0.0
-    a[0, fs] = d1[0] / rbar
-    a[0, 0] -= 1.0 / (rbar * log_r)
-    a[0, dl] = 2.0 * gamma / hm
+    a[0, fs] = d1[0]
+    a[0, 0] -= 1.0 / math.log(rbar)
+    a[0, dl] = 1.0
     a[m, :] = 0.0
-    a[m, m] = 1.0 / rbar**2
-    a[m, 0] = 2.0 * gamma / hm**2
-    a[m, dl] = 2.0 * gamma * grad / hm**2
+    a[m, m] = 1.0
+    a[m, 0] = coupling
+    a[m, dl] = rbar * grad / hm
     b[m, :] = 0.0
-    a[dl, ls] = hm**2 * d1[0] / (gamma * rbar**3)
-    b[dl, dl] = 1.0
+    a[dl, fs] = coupling * _volume_weights(n)
+    a[dl, dl] = 1.0
     w, v = eig(a, b)
-    ok = np.isfinite(w) & (np.abs(v[2 * m, :]) > 0.0)
-    w, v = w[ok], v[:, ok]
-    vec = v[:m, :] / v[2 * m, :]
-    # The linearised flow conserves volume, so the static perturbation that
-    # changes the drop volume is an exact sigma = 0 mode of this eigenproblem.
-    # It is not admissible (eq:VolND): drop modes whose volume change
-    # Rbar^2 int_0^1 x f dx + Rbar H_M (delta = 1) does not vanish.
-    vol = rbar**2 * (_volume_weights(n) @ vec) + rbar * hm
-    keep = np.abs(vol) < VOLUME_RTOL * rbar * hm
-    w, vec = w[keep], vec[:, keep]
+    delta = v[2 * m, :] * hm / (2.0 * gamma * rbar)
+    ok = np.isfinite(w) & (np.abs(delta) > 0.0)
+    w = w[ok] * hm**3 / (gamma * rbar**4)
+    vec = v[:m, ok] / delta[ok]
     if w.size == 0:
         raise RuntimeError(f"no admissible mode resolved with n = {n}; increase n.")
     order = np.argsort(-w.real)
@@ -280,7 +286,8 @@ def bvp_growth_rate(equilibrium, *, n_guess: int = N_CHEB_GUESS, tol: float = BV
         ``solve_bvp`` tolerance.
     full_output : bool
         Also return the ``solve_bvp`` result (``x = R/Rbar``, ``y = (f, f_x, lap_x f,
-        Hbar^3 (lap_x f)_x, I_x)`` in scaled units).
+        Hbar^3 (lap_x f)_x, I_x)`` in units of ``Rbar``; ``p`` is the internal scaled
+        parameter ``sigma Gamma Rbar^4 / H_M^3``).
 
     Returns
     -------
@@ -296,23 +303,24 @@ def bvp_growth_rate(equilibrium, *, n_guess: int = N_CHEB_GUESS, tol: float = BV
     gap = abs(sig_spec[1] - sigma0) if sig_spec.size > 1 else abs(sigma0)
     # floor: the natural rate H_M^3/(Gamma Rbar^4); mode spacings are O(10) of it
     gap = max(gap, ZERO_RATE * hm**3 / (gamma * rbar**4))
-    scale = gamma * rbar**4  # s = sigma Gamma Rbar^4 is the parameter
+    # Scaled unknowns: F/fs, F_x/fs, lap F/fs, q/(H_M^3 fs), I/fs and the parameter
+    # sigma Gamma Rbar^4 / H_M^3 are O(1) whatever (Gamma, H_inf) (unscaled, |q| and
+    # sigma reach 1e8 at H_inf ~ 100 and solve_bvp then refines without end).
+    fs = max(float(np.max(np.abs(y0[0]))), np.finfo(float).tiny)
+    factors = np.array([fs, fs, fs, hm**3 * fs, fs])
+    y0 = y0 / factors[:, None]
+    scale = gamma * rbar**4 / hm**3
     smat = np.diag([0.0, -1.0, 0.0, -1.0, 0.0])
+    norms = np.array([rbar * hm, fs / rbar, fs / rbar**2])
 
     def fun(xx, y, p):
         h, _ = _hbar(xx, gamma, rbar, hm)
-        return np.vstack([y[1], y[2], y[3] / h**3, -p[0] * y[0], xx * y[0]])
+        return np.vstack([y[1], y[2], y[3] / (h / hm) ** 3, -p[0] * y[0], xx * y[0]])
 
     def bc(ya, yb, p):
-        return np.array(
-            [
-                ya[1],
-                ya[3],
-                ya[4],
-                *meniscus_conditions(equilibrium, yb[0], yb[1] / rbar, yb[2] / rbar**2,
-                                     rbar**2 * yb[4]),
-            ]
-        )
+        yb = yb * factors
+        res = meniscus_conditions(equilibrium, yb[0], yb[1] / rbar, yb[2] / rbar**2, rbar**2 * yb[4])
+        return np.array([ya[1], ya[3], ya[4], *(res / norms)])
 
     sol = solve_bvp(fun, bc, x, y0, p=[sigma0 * scale], S=smat, tol=tol, max_nodes=BVP_MAX_NODES)
     if not sol.success:
@@ -323,7 +331,37 @@ def bvp_growth_rate(equilibrium, *, n_guess: int = N_CHEB_GUESS, tol: float = BV
             f"solve_bvp converged to sigma = {sigma:.6g}, not the leading spectral mode "
             f"{sigma0:.6g}; increase n_guess."
         )
+    if full_output:
+        scaled = sol.sol
+        sol.y, sol.yp = sol.y * factors[:, None], sol.yp * factors[:, None]
+        sol.sol = lambda xx: scaled(xx) * factors[:, None]
     return (sigma, sol) if full_output else sigma
+
+
+def spectral_growth_rate(equilibrium, sizes=SPECTRAL_SIZES, rtol: float = SPECTRAL_RTOL) -> float:
+    """Leading eigenvalue of :func:`spectral_modes`, refined until converged.
+
+    The size grows through ``sizes`` until two successive leading eigenvalues agree
+    to ``rtol`` (relative; a profile with ``Hbar(0) << H_M`` needs ~80 points), or
+    to ``SPECTRAL_ATOL`` times the natural rate ``H_M^3/(Gamma Rbar^4)`` near a fold.
+
+    Raises
+    ------
+    RuntimeError
+        If the largest size is reached without convergence.
+    """
+    gamma, _hinf, rbar, hm, _grad = _base(equilibrium)
+    floor = SPECTRAL_ATOL * hm**3 / (gamma * rbar**4)  # sigma ~ 0 near a fold
+    prev = None
+    for n in sizes:
+        try:
+            sig = float(spectral_modes(equilibrium, n)[0][0])
+        except RuntimeError:  # no admissible mode resolved yet
+            continue
+        if prev is not None and abs(sig - prev) <= max(rtol * abs(sig), floor):
+            return sig
+        prev = sig
+    raise RuntimeError(f"spectral growth rate not converged to {rtol:g} with n <= {sizes[-1]}.")
 
 
 def growth_rate(equilibrium, *, method: str = "bvp") -> float:
@@ -347,5 +385,5 @@ def growth_rate(equilibrium, *, method: str = "bvp") -> float:
     if method not in METHODS:
         raise ValueError(f"`method` must be one of {', '.join(METHODS)}, got {method!r}.")
     if method == "spectral":
-        return float(spectral_modes(equilibrium)[0][0])
+        return spectral_growth_rate(equilibrium)
     return bvp_growth_rate(equilibrium)
