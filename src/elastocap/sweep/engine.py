@@ -245,7 +245,7 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
             except (OSError, TimeoutError) as exc:
                 raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
         with client:
-            n_workers_seen = len(client.scheduler_info().get("workers", {}))
+            n_workers_seen = len(client.nthreads())
             startup = time.perf_counter() - t_start
             t0 = time.perf_counter()
             bar = _progress_bar(n_total, skipped, progress)
