@@ -147,3 +147,19 @@ def test_extreme_parameters_both_methods_agree(gamma, hinf):
         s_bvp, s_spec = growth_rate(eq), growth_rate(eq, method="spectral")
         assert s_spec == pytest.approx(s_bvp, rel=1e-6)
         assert (s_bvp < 0) == eq.stable
+
+
+def test_matches_decay_of_a_simulation():
+    # independent: the lubrication solver relaxing from the flat start (Gamma = 1, H_inf = 1)
+    from elastocap import simulate
+
+    (eq,) = equilibria(1.0, 1.0)
+    sigma = growth_rate(eq)
+    times = np.linspace(0.5, 2.0, 31)
+    res = simulate(1.0, 1.0, 2.0, times=times, rtol=1e-10, atol=1e-13)
+    assert res.status == "completed"
+    t, r_m = np.asarray(res.t), np.asarray(res.r_m)
+    sel = (t >= 0.6) & (t <= 1.0)
+    d = np.abs(r_m - r_m[-1])[sel]  # r_m(2) is converged to ~1e-11
+    rate = np.polyfit(t[sel], np.log(d), 1)[0]
+    assert rate == pytest.approx(sigma, rel=1e-3)
