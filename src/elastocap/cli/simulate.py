@@ -1,0 +1,107 @@
+"""``elastocap simulate``: one lubrication-dynamics run from the flat start (``eq:PDE``)."""
+
+from __future__ import annotations
+
+import sys
+
+from ._common import positive_float, print_json
+
+
+def register(sub) -> None:
+    p = sub.add_parser("simulate", help="lubrication dynamics from the flat start H = H_inf")
+    p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
+    p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0 (pi*H_inf > 1)")
+    p.add_argument("--t-end", type=positive_float("t-end"), required=True, help="final time t > 0")
+    p.add_argument("--cells", type=int, default=None, help="number of mesh cells (default 160)")
+    p.add_argument("--rtol", type=positive_float("rtol"), default=None, help="BDF relative tolerance")
+    p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
+    p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
+    p.set_defaults(func=run)
+
+
+def _progress(t_end):
+    if not sys.stderr.isatty():
+        return None, None
+    import math
+
+    from tqdm import tqdm
+
+    lo = math.log10(min(1e-12, t_end))
+    bar = tqdm(total=1000, file=sys.stderr, desc="simulate", unit="", leave=False,
+               bar_format="{l_bar}{bar}| t={postfix}")
+
+    def update(t):
+        frac = (math.log10(max(t, 1e-300)) - lo) / (math.log10(t_end) - lo)
+        bar.n = int(1000 * min(max(frac, 0.0), 1.0))
+        bar.set_postfix_str(f"{t:.3g}", refresh=False)
+        bar.refresh()
+
+    return update, bar
+
+
+def summary(res) -> dict:
+    """JSON-able summary of a Result, with the stable static equilibrium nearest in R_M."""
+    from ..statics import equilibria
+
+    g, h = res.gamma[-1], res.hinf[-1]
+    eqs = [e for e in equilibria(float(g), float(h)) if e.stable]
+    target = min(eqs, key=lambda e: abs(e.r_m - res.r_m[-1])) if eqs else None
+    out = {
+        "gamma": float(g), "hinf": float(h), "t_end": float(res.t[-1]),
+        "status": res.status, "message": res.message,
+        "force": float(res.force[-1]), "r_m": float(res.r_m[-1]), "h_m": float(res.h_m[-1]),
+        "h_min": float(res.h_min[-1]), "h_center": float(res.h_center[-1]),
+        "volume_error": float(abs(res.volume_error).max()),
+        "cells": int(res.mesh.n),
+        "wall_time": float(res.stats.get("wall_time", 0.0)),
+        "steps": int(res.stats.get("nsteps", 0)),
+        "nfev": int(res.stats.get("nfev", 0)), "njev": int(res.stats.get("njev", 0)),
+        "equilibrium": None,
+    }
+    if target is not None:
+        out["equilibrium"] = {
+            "contact": bool(target.contact), "r_m": target.r_m, "h_m": target.h_m, "c": target.c,
+            "force": target.force, "force_rel_diff": float(res.force[-1] / target.force - 1),
+        }
+    return out
+
+
+def run(args) -> int:
+    from ..dynamics import simulate
+
+    kwargs = {}
+    if args.cells is not None:
+        if args.cells < 10:
+            from . import UsageError
+
+            raise UsageError(f"--cells must be an integer >= 10, got {args.cells}")
+        kwargs["mesh"] = args.cells
+    if args.rtol is not None:
+        kwargs["rtol"] = args.rtol
+    update, bar = _progress(args.t_end)
+    try:
+        res = simulate(args.gamma, args.hinf, args.t_end, progress=update, **kwargs)
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.output:
+        res.to_netcdf(args.output)
+    info = summary(res)
+    if args.json:
+        print_json(info)
+        return 0 if res.status != "failed" else 1
+    print(f"Gamma = {info['gamma']:g}, H_inf = {info['hinf']:g}: {info['status']} ({info['message']})")
+    rows = [("t", info["t_end"]), ("force F", info["force"]), ("R_M", info["r_m"]),
+            ("H_M", info["h_m"]), ("H_min", info["h_min"]), ("H(0)", info["h_center"]),
+            ("|volume error|", info["volume_error"]), ("wall time [s]", info["wall_time"]),
+            ("steps", info["steps"])]
+    eq = info["equilibrium"]
+    if eq is not None:
+        state = "contacting" if eq["contact"] else "non-contacting"
+        rows += [(f"static F ({state})", eq["force"]), ("static R_M", eq["r_m"]),
+                 ("F/F_static - 1", eq["force_rel_diff"])]
+    for name, val in rows:
+        print(f"  {name:<26} {val:>14.8g}")
+    if args.output:
+        print(f"  written to {args.output}")
+    return 0 if res.status != "failed" else 1
