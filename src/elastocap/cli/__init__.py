@@ -23,6 +23,7 @@ COMMANDS = [
     "lab",
     "paper",
     "detach",
+    "simulate",
 ]
 
 
