@@ -264,13 +264,16 @@ def jones_wilson(u_start: float = U_START, z_end: float = Z_END, rtol: float = R
         ]
     )
     a, alpha, beta = similarity_constants(k)
+    g_profile = shifted(zs)[0]
+    zs.setflags(write=False)  # the result is cached: keep it immutable
+    g_profile.setflags(write=False)
     return JonesWilson(
         k=float(k),
         A=float(a),
         alpha=float(alpha),
         beta=float(beta),
         z=zs,
-        g=shifted(zs)[0],
+        g=g_profile,
         g_min=float(dense(z_min)[0]),
         c_left=float(-z_min),
         b_right=float(b_end),

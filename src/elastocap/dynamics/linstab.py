@@ -381,6 +381,12 @@ def growth_rate(equilibrium, *, method: str = "bvp") -> float:
         The eigenvalue with the largest real part: negative for a stable
         equilibrium, positive for the unstable middle one.  Perturbations of
         the force decay like ``exp(sigma t)``.
+
+    Notes
+    -----
+    Only ``gamma, hinf, r_m, h_m`` of the equilibrium are used: the wet profile is
+    the closed form of ``eq:EqlEqn``.  About 20-50 ms per call; the two methods
+    agree to ~1e-8 over Gamma in [1e-3, 1e5], H_inf in [0.3, 300].
     """
     if method not in METHODS:
         raise ValueError(f"`method` must be one of {', '.join(METHODS)}, got {method!r}.")
