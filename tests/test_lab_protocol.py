@@ -216,9 +216,11 @@ def test_stepwise_run_equals_one_simulation_with_compiled_controls():
     p = PRESETS["tension-change"]
     proto = Protocol(p.protocol, p.system)
     c = proto.compile()
-    res = proto.run(samples=8)
-    ref = simulate(c.gamma, c.hinf, c.t_end, times=res.t[1:])
+    # the two runs take different steps (restarts at step boundaries, constants passed as
+    # numbers), so they agree to the integrator's accuracy: run both tightly
+    res = proto.run(samples=8, rtol=1e-8)
+    ref = simulate(c.gamma, c.hinf, c.t_end, times=res.t[1:], rtol=1e-8)
     assert ref.status == "completed"
     np.testing.assert_allclose(ref.t, res.t, rtol=1e-12)
-    np.testing.assert_allclose(ref.force[1:], res.force[1:], rtol=1e-4)  # integrator tolerance
+    np.testing.assert_allclose(ref.force[1:], res.force[1:], rtol=1e-4)
     np.testing.assert_allclose(ref.r_m, res.r_m, rtol=1e-5)

@@ -191,6 +191,17 @@ def _controls(programs, starts, system, name_suffix=""):
     return hinf, _GammaOfTension(tension, float(system.gamma_from_tension(1.0)))
 
 
+def _simplify(hinf, gamma, system):
+    """Constant controls as plain numbers, so that a hold is exactly a plain simulation."""
+    if len({*hinf.v0, *hinf.v1}) == 1:
+        hinf = hinf.v0[0]
+    tensions = {*gamma.tension.v0, *gamma.tension.v1}
+    if len(tensions) == 1:
+        (t,) = tensions
+        gamma = system.gamma if t == system.tension else gamma.c / t
+    return hinf, gamma
+
+
 @dataclass(frozen=True)
 class _GammaOfTension:
     """``Gamma(t) = c / T(t)`` with ``T`` piecewise linear (``eq:DimlessVars``)."""
@@ -440,12 +451,14 @@ class Protocol:
             # continue from the previous run's last time exactly (simulate counts from it)
             t0 = float(state.t[-1]) if hasattr(state, "t") else 0.0
             start = t0 * s.time_scale
-            hinf, gamma = _controls([prog], [start], s, f"[{idx}]")
+            hinf, gamma = _simplify(*_controls([prog], [start], s, f"[{idx}]"), s)
             dur = prog.duration / s.time_scale
             times = t0 + dur * np.linspace(0.0, 1.0, n + 1)[1:]
             times[-1] = t0 + dur
-            res = simulate(gamma, hinf, dur, initial=state, times=times,
-                           stop_hinf=stop_hinf, **simulate_kwargs)
+            kwargs = dict(simulate_kwargs)
+            if hasattr(state, "t"):  # a continued Result keeps its own mesh
+                kwargs.pop("mesh", None)
+            res = simulate(gamma, hinf, dur, initial=state, times=times, stop_hinf=stop_hinf, **kwargs)
             segments.append(res)
             steps_of.append(idx)
             state = res
