@@ -22,14 +22,14 @@ def random_state(disc, hinf, rng, dimple=False):
 
 
 def test_mesh_geometry():
-    m = Mesh.graded(50)
+    m = Mesh.graded(50, refinement=12.0)
     assert m.faces[0] == 0 and m.faces[-1] == 1 and m.nodes[0] == 0
     assert np.isclose(m.areas.sum(), 0.5, rtol=0, atol=1e-15)
     h = np.diff(m.faces)
     assert h[-1] < h[1] / 5  # graded towards the meniscus
     # smooth grading: neighbouring width ratios tend to 1 like 1/n
     dev = [np.max(np.abs(np.diff(mm.faces)[2:] / np.diff(mm.faces)[1:-1] - 1))
-           for mm in (m, Mesh.graded(200))]
+           for mm in (m, Mesh.graded(200, refinement=12.0))]
     assert dev[0] < 0.2 and dev[1] < dev[0] / 3
     u = Mesh.uniform(50)
     assert np.allclose(np.diff(u.nodes), np.diff(u.nodes)[0])

@@ -24,9 +24,9 @@ from ..params import check_positive
 __all__ = ["Mesh", "DEFAULT_CELLS", "MENISCUS_REFINEMENT", "MENISCUS_WIDTH"]
 
 #: default number of cells
-DEFAULT_CELLS = 160
+DEFAULT_CELLS = 320
 #: ratio of cell density at the meniscus to that at the centre (default grading)
-MENISCUS_REFINEMENT = 12.0
+MENISCUS_REFINEMENT = 3.0
 #: e-folding width (in xi) of the meniscus refinement
 MENISCUS_WIDTH = 0.06
 #: resolution of the tabulated map s(xi) used to invert it
