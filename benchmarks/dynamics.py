@@ -103,6 +103,10 @@ def main(argv=None):
               f"{st['njev']:>6}{st['nfev']:>8}{t_end:>11.3g}{F:>13.8f}"
               f"{abs(F / f_stat - 1):>12.2e}{abs(F / fine.force[-1] - 1):>11.2e}")
         if key == "b":
+            fine4, _, _ = run_ours(g, h, t_end, 1, mesh=res.mesh.refined(4))
+            f_ref = fine4.force[-1] + (fine4.force[-1] - fine.force[-1]) / 3.0  # Richardson, p = 2
+            print(f"{'':<5}Richardson reference F({res.mesh.n * 2}, {res.mesh.n * 4} cells) = "
+                  f"{f_ref:.10f}; error of the row above: {abs(F / f_ref - 1):.2e}")
             up, wall_u, t_u = run_ours(g, h, t_end, 1, mesh=Mesh.uniform(PAPER_CELLS), cap=args.cap)
             if up is None:
                 print(f"{key:<5}{'uniform, exact jac':<24}{PAPER_CELLS:>6}{wall_u:>10.1f}"
@@ -113,6 +117,8 @@ def main(argv=None):
                       f"{up.stats['nsteps']:>7}{up.stats['njev']:>6}{up.stats['nfev']:>8}"
                       f"{t_end:>11.3g}{Fu:>13.8f}{abs(Fu / f_stat - 1):>12.2e}"
                       f"{abs(Fu / fine.force[-1] - 1):>11.2e}")
+                print(f"{'':<5}error of the paper's uniform {PAPER_CELLS}-cell mesh vs the "
+                      f"Richardson reference: {abs(Fu / f_ref - 1):.2e}")
         nv = run_naive(g, h, t_end, args.cap)
         extra = (f"{nv['force']:>13.8f}{abs(nv['force'] / f_stat - 1):>12.2e}"
                  if nv["force"] is not None else "   (capped)")

@@ -8,12 +8,24 @@ output, restarts at the declared breakpoints of time-dependent controls, the flo
 ``R_M = 1`` located by root finding on the interpolant, and a positivity guard: a step that
 makes any ``H <= 0`` is rejected and retried from the previous state with a quarter of the step.
 
-Choice of integrator (measured on this 2-core machine, n = 240 graded cells, rtol = 1e-6):
-case (b) Gamma = 100, H_inf = 5 to t = 1e4 takes ~0.4 s and ~400 steps with this driver
-(see ``benchmarks/dynamics.py`` for the current table).  The Python overhead per step of scipy's
-BDF is small against the LU of a 241x241 sparse matrix, so a SUNDIALS binding (CVODE via
-scikit-sundae) was not needed to meet the targets (b) < 2 s, (c) < 10 s; it would add a compiled
-dependency for no measured gain, and scipy's counters (nfev, njev, nlu) are reported as-is.
+Choice of integrator, by measurement (this 2-core machine, shared; default 320-cell mesh,
+rtol = 1e-6, exact Jacobian in every variant; ``benchmarks/dynamics.py``):
+
+==========================================  ===========  ===========
+integrator                                  case (b)     case (c)
+==========================================  ===========  ===========
+scipy BDF, stepped here, sparse ``splu``     0.50 s       0.51 s
+SUNDIALS CVODE (scikit-sundae 1.2.0, dense)  1.64 s       0.68 s
+scipy Radau (``solve_ivp``), sparse [*]      > 200 s      --
+==========================================  ===========  ===========
+
+([*] on the earlier 240-cell mesh with x12 meniscus grading.  Case (b): Gamma = 100,
+H_inf = 5 to t = 1e4, 477 steps; (c): Gamma = 10, H_inf = 2.5 to
+t = 1e6, 570 steps).  scipy's BDF with the sparse LU is the fastest measured, needs no compiled
+dependency, and its counters (nfev, njev, nlu) are reported as-is; CVODE's sparse SuperLU_MT
+solver was not tried.  Most Jacobian evaluations come from Newton failures at the dimple neck
+(njev/steps ~ 0.8); the step count is insensitive to n once the meniscus grading is mild.
+
 Volume: the scheme conserves it exactly, and after every accepted step the state is rescaled
 onto ``V = 1`` to remove the round-off drift of the ill-conditioned Newton solves.
 The flat start is inconsistent with the meniscus curvature condition, so the first step is tiny

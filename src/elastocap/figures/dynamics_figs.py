@@ -75,7 +75,8 @@ def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cel
         dF = (eq.force - res.force) / eq.force
         keep = (res.t > 1e-4) & (dF > 0)
         ax.loglog(res.t[keep], dF[keep], color=f"C{k}", lw=1.4,
-                  label=rf"$\Gamma = {g:g}$" + ("" if res.status == "completed" else f" ({res.status})"))
+                  label=rf"$\Gamma = {g:g}$" + ("" if res.status == "completed"
+                                                 else f" ({res.status} at t = {res.t[-1]:.2g})"))
     tt = np.array([1e2, t_end])
     ax.loglog(tt, 0.3 * (tt / tt[0]) ** -0.25 * 1e-1, "k:", lw=1.0, label=r"$\propto t^{-1/4}$")
     ax.set_xlabel(r"time $t$")
