@@ -132,6 +132,8 @@ def test_netcdf_round_trip(tmp_path, run_contact):
                  "gamma", "hinf"):
         np.testing.assert_array_equal(getattr(back, name), getattr(run_contact, name))
     np.testing.assert_array_equal(back.mesh.faces, run_contact.mesh.faces)
+    assert back.mesh.spec == run_contact.mesh.spec  # incl. the neck refinement tuple
+    assert back.mesh.refined().n == 2 * back.mesh.n
     assert back.params["gamma"] == 100.0 and back.stats["nsteps"] == run_contact.stats["nsteps"]
     ds = back.to_dataset()
     assert ds["h"].dims == ("time", "xi") and ds["force"].attrs["long_name"].startswith("adhesion")
@@ -154,3 +156,34 @@ def test_netcdf_round_trip(tmp_path, run_contact):
 def test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         simulate(**kwargs)
+
+
+def test_discrete_growth_rate_signs_in_the_three_solution_region():
+    """Gamma = 100, H_inf = 7.5: stable and unstable non-contacting equilibria (fig:Multiple Solns)."""
+    eqs = [e for e in equilibria(100.0, 7.5) if not e.contact]
+    assert [e.stable for e in eqs] == [True, False]
+    s_stable, s_unstable = (discrete_growth_rate(e, 160) for e in eqs)
+    assert s_stable < 0 < s_unstable
+    try:
+        from elastocap.dynamics import growth_rate
+    except (ImportError, AttributeError):
+        pytest.skip("linstab BVP not available")
+    assert abs(s_unstable / growth_rate(eqs[1]) - 1) < 1e-3
+    assert abs(s_stable / growth_rate(eqs[0]) - 1) < 1e-3
+
+
+@pytest.mark.slow
+def test_long_contacting_run_case_c():
+    """Gamma = 10, H_inf = 2.5 to t = 1e6 (benchmark case c): neck ~ t^(-1/2), volume exact."""
+    eq = [e for e in equilibria(10.0, 2.5) if e.stable][0]
+    r = simulate(10.0, 2.5, 1e6)
+    assert r.status == "completed" and eq.contact
+    assert np.max(np.abs(r.volume_error)) < 1e-10 and np.min(r.h) > 0
+    late = r.t > 100
+    assert np.all(np.diff(r.h_min[late]) < 0) and np.all(np.diff(r.force[late]) > 0)
+    assert abs(r.force[-1] / eq.force - 1) < 1e-4
+    fine = simulate(10.0, 2.5, 1e6, mesh=r.mesh.refined(2), times=[1e6])
+    assert abs(fine.force[-1] / r.force[-1] - 1) < 1e-5
+    i, j = np.searchsorted(r.t, [1e4, 1e6])
+    slope = np.log(r.h_min[j] / r.h_min[i]) / np.log(r.t[j] / r.t[i])
+    assert -0.6 < slope < -0.4

@@ -184,6 +184,13 @@ def _unattr(val):
         return None
     if val in ("True", "False"):
         return val == "True"
+    if isinstance(val, str) and val.startswith("(") and val.endswith(")"):
+        import ast
+
+        try:
+            return ast.literal_eval(val)
+        except (ValueError, SyntaxError):
+            return val
     return val
 
 
