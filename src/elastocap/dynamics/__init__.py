@@ -87,7 +87,7 @@ def _mesh_from(mesh, gamma=None, hinf=None) -> Mesh:
 
 def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mesh=None,
-             stop_hinf: float | None = None, progress=None) -> Result:
+             stop_hinf: float | None = None, progress=None, adapt: bool = True) -> Result:
     """Evolve the membrane from ``initial`` until ``t_end`` (``eq:PDE``-``eq:BCmeniscus``).
 
     Parameters
@@ -113,6 +113,9 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
         Stop with status ``"detached"`` when ``H_inf(t)`` reaches this value.
     progress : callable(t), optional
         Called after every step (the CLI passes a progress bar).
+    adapt : bool
+        Refine the mesh where a neck closes (:mod:`.remesh`, same number of cells, conservative
+        remap); the mesh of every output is kept in the Result (``nodes``, ``faces``).
 
     Returns
     -------
@@ -170,29 +173,34 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
             raise ValueError(f"`times` must increase strictly within ({t0:g}, {t_stop:g}].")
         out = np.concatenate([[t0], out] + ([[t_stop]] if out[-1] < t_stop else []))
 
-    ts, Y, status, message, stats = integrate(
+    ts, Y, discs, status, message, stats = integrate(
         disc, y0, gamma_fn, hinf_fn, t_stop, out, rtol=rtol, atol=atol,
-        breakpoints=breakpoints_of(gamma_fn, hinf_fn), stop_hinf=stop_hinf, progress=progress)
+        breakpoints=breakpoints_of(gamma_fn, hinf_fn), stop_hinf=stop_hinf, progress=progress,
+        adapt=adapt)
     params = {"gamma": gamma if not callable(gamma) else repr(gamma),
               "hinf": hinf if not callable(hinf) else repr(hinf),
               "t_end": t_end, "t_start": t0, "rtol": rtol, "atol": atol, "cells": msh.n,
               "initial": initial if isinstance(initial, str) else type(initial).__name__,
-              "first_step": FIRST_STEP}
-    return _make_result(disc, ts, Y, gamma_fn, hinf_fn, status, message, params, stats)
+              "first_step": FIRST_STEP, "adapt": adapt}
+    return _make_result(discs, ts, Y, gamma_fn, hinf_fn, status, message, params, stats)
 
 
-def _make_result(disc, ts, Y, gamma_fn, hinf_fn, status, message, params, stats) -> Result:
+def _make_result(discs, ts, Y, gamma_fn, hinf_fn, status, message, params, stats) -> Result:
     keys = ("force", "r_m", "h_m", "h_center", "h_min")
     series = {k: np.empty(len(ts)) for k in (*keys, "volume_error", "gamma", "hinf")}
-    for k, (t, y) in enumerate(zip(ts, Y)):
+    for k, (t, y, disc) in enumerate(zip(ts, Y, discs)):
         g, h = gamma_fn(t), hinf_fn(t)
         d = disc.diagnostics(y, g, h)
         for key in keys:
             series[key][k] = d[key]
         series["volume_error"][k] = d["volume"] - 1.0
         series["gamma"][k], series["hinf"][k] = g, h
-    return Result(t=ts, alpha=Y[:, : disc.n].copy(), mesh=disc.mesh, status=status,
-                  message=message, params=params, stats=stats, **series)
+    n = discs[-1].n
+    nodes = np.array([d.mesh.nodes for d in discs])
+    faces = np.array([d.mesh.faces for d in discs])
+    return Result(t=ts, alpha=Y[:, :n].copy(), mesh=discs[-1].mesh, status=status,
+                  message=message, params=params, stats=stats, nodes=nodes, faces=faces,
+                  **series)
 
 
 # ---------------------------------------------------------------- linearisation

@@ -34,6 +34,8 @@ VARIABLES = {
     "hinf": (("time",), "clamp height H_inf(t)", "1"),
     "alpha": (("time", "xi"), "cell values of alpha = R_M^2 H (solver state)", "1"),
     "h": (("time", "xi"), "membrane height H at R = R_M xi", "1"),
+    "nodes": (("time", "xi"), "node positions xi of the mesh of each output (adaptive)", "1"),
+    "faces": (("time", "xi_face"), "cell faces in xi of the mesh of each output", "1"),
 }
 _SERIES = ("force", "r_m", "h_m", "h_center", "h_min", "volume_error", "gamma", "hinf")
 
@@ -73,10 +75,17 @@ class Result:
     message: str = ""
     params: dict = field(default_factory=dict)
     stats: dict = field(default_factory=dict)
+    nodes: np.ndarray | None = None
+    faces: np.ndarray | None = None
 
     def __post_init__(self):
         if self.status not in STATUSES:
             raise ValueError(f"`status` must be one of {STATUSES}, got {self.status!r}.")
+        nt = len(self.t)
+        if self.nodes is None:
+            self.nodes = np.broadcast_to(self.mesh.nodes, (nt, self.mesh.n)).copy()
+        if self.faces is None:
+            self.faces = np.broadcast_to(self.mesh.faces, (nt, self.mesh.n + 1)).copy()
 
     # ------------------------------------------------------------------ access
     @property
@@ -86,7 +95,7 @@ class Result:
 
     @property
     def xi(self) -> np.ndarray:
-        """Node positions ``xi = R / R_M``."""
+        """Node positions ``xi = R / R_M`` of the final mesh (``nodes[k]`` for output k)."""
         return self.mesh.nodes
 
     @property
@@ -96,7 +105,7 @@ class Result:
 
     def radii(self) -> np.ndarray:
         """Node radii ``R = R_M xi`` at every output time, shape (nt, n)."""
-        return self.r_m[:, None] * self.xi[None, :]
+        return self.r_m[:, None] * self.nodes
 
     def final_state(self) -> np.ndarray:
         """Last state vector ``(alpha, R_M)`` (to continue the run)."""
@@ -109,7 +118,7 @@ class Result:
         ``R_M < R <= 1`` is the quasi-static log profile of ``eq:PDE``'s outer solution.
         """
         rm, hm, hi = self.r_m[k], self.h_m[k], self.hinf[k]
-        r_in = np.concatenate([self.xi * rm, [rm]])
+        r_in = np.concatenate([self.nodes[k] * rm, [rm]])
         h_in = np.concatenate([self.h[k], [hm]])
         r_out = np.linspace(rm, 1.0, 60)
         h_out = hi + (hm - hi) * np.log(r_out) / np.log(rm)
@@ -158,6 +167,9 @@ class Result:
         spec = {k[5:]: _unattr(v) for k, v in ds.attrs.items() if k.startswith("mesh_")}
         mesh = Mesh(ds["xi"].values.copy(), ds["xi_face"].values.copy(), spec or None)
         kwargs = {name: ds[name].values.copy() for name in (*_SERIES, "alpha")}
+        for name in ("nodes", "faces"):
+            if name in ds:
+                kwargs[name] = ds[name].values.copy()
         return cls(
             t=ds["time"].values.copy(), mesh=mesh, status=str(ds.attrs["status"]),
             message=str(ds.attrs.get("message", "")),

@@ -40,6 +40,9 @@ import numpy as np
 from scipy.integrate import BDF
 from scipy.optimize import brentq
 
+from .discretization import Discretization
+from .remesh import MAX_REMESHES, neck_mesh, remap
+
 __all__ = ["integrate", "FIRST_STEP", "FLOOD_RADIUS", "DEFAULT_RTOL", "DEFAULT_ATOL"]
 
 #: first trial step after a (re)start; the meniscus layer of the flat start is very stiff
@@ -56,23 +59,28 @@ MAX_REJECTIONS = 40
 class _Recorder:
     """Collects states at output times and the final stop point."""
 
-    def __init__(self, weights):
-        self.t, self.y, self.w = [], [], weights
+    def __init__(self):
+        self.t, self.y, self.disc = [], [], []
 
-    def add(self, t, y):
+    def add(self, t, y, disc):
         """Store a state; interpolated states are projected onto volume 1 like the steps."""
         if self.t and t <= self.t[-1]:
             return
         y = np.array(y, dtype=float)
         n = y.size - 1
-        y[:n] *= 1.0 / (self.w @ y)
+        y[:n] *= 1.0 / (disc.weights @ y)
         self.t.append(float(t))
         self.y.append(y)
+        self.disc.append(disc)
+
+    def truncate(self, t):
+        keep = sum(1 for s in self.t if s <= t)
+        del self.t[keep:], self.y[keep:], self.disc[keep:]
 
 
 def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
               atol=DEFAULT_ATOL, first_step=FIRST_STEP, breakpoints=(), stop_hinf=None,
-              progress=None):
+              progress=None, adapt=True):
     """Integrate ``dy/dt = disc.rhs(y; gamma(t), hinf(t))`` from ``times[0]`` to ``t_end``.
 
     Parameters
@@ -91,28 +99,33 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
         Stop with status ``"detached"`` once ``H_inf(t)`` reaches this value.
     progress : callable(t), optional
         Called after every accepted step.
+    adapt : bool
+        Refine the mesh at an under-resolved closing neck (:mod:`.remesh`), restarting BDF.
 
     Returns
     -------
-    t, Y, status, message, stats
-        Output times, states (nt, n+1), status string, message and counters.
+    t, Y, discs, status, message, stats
+        Output times, states (nt, n+1), the discretisation (mesh) of each state, status
+        string, message and counters.
     """
     n = disc.n
-    rec = _Recorder(disc.weights)
+    rec = _Recorder()
     t0 = float(times[0])
-    rec.add(t0, y0)
+    rec.add(t0, y0, disc)
     out_times = [float(s) for s in times[1:]]
     k_out = 0
     seg_ends = [b for b in breakpoints if t0 < b < t_end] + [t_end]
-    stats = {"nfev": 0, "njev": 0, "nlu": 0, "nsteps": 0, "nrejected_positivity": 0}
+    stats = {"nfev": 0, "njev": 0, "nlu": 0, "nsteps": 0, "nrejected_positivity": 0,
+             "nremesh": 0}
+    cur = {"disc": disc}
     status, message = "completed", f"reached t_end = {t_end:g}"
     wall0 = _time.perf_counter()
 
     def fun(t, y):
-        return disc.rhs(y, gamma_fn(t), hinf_fn(t))
+        return cur["disc"].rhs(y, gamma_fn(t), hinf_fn(t))
 
     def jac(t, y):
-        return disc.jacobian(y, gamma_fn(t), hinf_fn(t))
+        return cur["disc"].jacobian(y, gamma_fn(t), hinf_fn(t))
 
     t, y = t0, np.asarray(y0, dtype=float)
     rejections = 0
@@ -150,23 +163,33 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
                 solver = None
                 continue
             stats["nsteps"] += 1
+            disc = cur["disc"]
             _project_volume(solver, disc)
             t_new, y_new = solver.t, solver.y
             dense = solver.dense_output()
             while k_out < len(out_times) and out_times[k_out] <= t_new:
-                rec.add(out_times[k_out], dense(out_times[k_out]))
+                rec.add(out_times[k_out], dense(out_times[k_out]), disc)
                 k_out += 1
             t, y = t_new, y_new
             if y[n] >= FLOOD_RADIUS:
                 tf = brentq(lambda s: dense(s)[n] - FLOOD_RADIUS, t_old, t_new) \
                     if y_old[n] < FLOOD_RADIUS else t_old
-                rec.t = [s for s in rec.t if s <= tf]
-                rec.y = rec.y[: len(rec.t)]
-                rec.add(tf, dense(tf))
+                rec.truncate(tf)
+                rec.add(tf, dense(tf), disc)
                 status, message = "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
             elif stop_hinf is not None and hinf_fn(t) >= stop_hinf:
-                rec.add(t, y)
+                rec.add(t, y, disc)
                 status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {t:.6g}"
+            elif adapt and stats["nremesh"] < MAX_REMESHES:
+                a_m = disc.meniscus_height(y[:n, None], y[n:], hinf_fn(t))[0][0]
+                new = neck_mesh(disc.mesh, y[:n], a_m)
+                if new is not None:
+                    _count(stats, solver)
+                    y = np.concatenate([remap(disc.mesh, y[:n], new), y[n:]])
+                    cur["disc"] = Discretization(new)
+                    stats["nremesh"] += 1
+                    step0 = first_step  # the remapped state has a stiff layer, like the flat start
+                    solver = None
             if progress is not None:
                 progress(t)
             if status != "completed":
@@ -174,9 +197,9 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
         if solver is not None:
             _count(stats, solver)
     if status in ("completed", "failed"):
-        rec.add(t, y)
+        rec.add(t, y, cur["disc"])
     stats["wall_time"] = _time.perf_counter() - wall0
-    return np.array(rec.t), np.array(rec.y), status, message, stats
+    return np.array(rec.t), np.array(rec.y), rec.disc, status, message, stats
 
 
 def _project_volume(solver, disc):

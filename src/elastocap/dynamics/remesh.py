@@ -1,0 +1,85 @@
+"""Adaptive refinement at a closing neck, with a conservative, positive remap.
+
+A gap that closes (the dimple neck of ``eq:DimpleScaling``, or a transient neck next to the
+meniscus at large Gamma) narrows like ``X_* ~ t^(-1/4)``; on a fixed mesh it ends up a couple of
+cells wide and then closes spuriously in finite time.  :func:`neck_mesh` detects an
+under-resolved neck in a state and returns a new :class:`~.mesh.Mesh` (same number of cells,
+same meniscus grading) with a Gaussian refinement centred on it; :func:`remap` transfers the
+cell averages conservatively: the cumulative volume ``V(xi) = 2 pi int_0^xi x alpha dx`` is
+interpolated monotonically (PCHIP) at the new faces, so the volume is unchanged to round-off and
+the new averages stay positive.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.interpolate import PchipInterpolator
+
+from .mesh import Mesh
+
+__all__ = ["neck_mesh", "remap", "NECK_CELLS", "NECK_DEPTH", "MAX_REMESHES"]
+
+#: a neck is resolved when the region where H < 2 H_min spans at least this many cells
+NECK_CELLS = 6
+#: ... and after refinement it should span this many
+NECK_TARGET_CELLS = 14
+#: only minima deeper than this fraction of the meniscus height count as necks
+NECK_DEPTH = 0.1
+#: Gaussian width of the refinement in units of the neck half-width
+NECK_SPREAD = 3.0
+#: cap on remeshings per run
+MAX_REMESHES = 60
+
+
+def _neck(alpha, a_m):
+    """Index and half-width (in cells, and as xi-interval bounds) of the deepest minimum."""
+    k = int(np.argmin(alpha))
+    a_min = alpha[k]
+    if a_min > NECK_DEPTH * a_m or k == 0:
+        return None
+    lo = k
+    while lo > 0 and alpha[lo - 1] < 2 * a_min:
+        lo -= 1
+    hi = k
+    while hi < alpha.size - 1 and alpha[hi + 1] < 2 * a_min:
+        hi += 1
+    return k, lo, hi
+
+
+def neck_mesh(mesh: Mesh, alpha, a_m) -> Mesh | None:
+    """A refined mesh if the state ``alpha`` (cell values, meniscus value ``a_m``) has an
+    under-resolved neck, else ``None``."""
+    found = _neck(np.asarray(alpha), a_m)
+    if found is None:
+        return None
+    k, lo, hi = found
+    if hi - lo + 1 >= NECK_CELLS:
+        return None
+    x = mesh.nodes
+    # half-width: from the neck node to where H reaches 2 H_min (interpolated one cell further)
+    left = x[max(lo - 1, 0)]
+    right = x[min(hi + 1, mesh.n - 1)] if hi + 1 < mesh.n else 1.0
+    half = max(0.5 * (right - left), 1e-6)
+    spec = dict(mesh.spec or {})
+    ref, width = spec.get("refinement", 3.0), spec.get("width", 0.06)
+    base = 1.0 + (ref - 1.0) * width * (1.0 - math.exp(-1.0 / width))
+    w0 = NECK_SPREAD * half
+    target = NECK_TARGET_CELLS / (2.0 * half)  # cells per unit xi wanted at the neck
+    n = mesh.n
+    denom = n - target * w0 * math.sqrt(2.0 * math.pi)
+    if denom <= 0:
+        return None  # the neck is too narrow for this number of cells
+    fac = max((target * base - n) / denom, 0.0)
+    new = Mesh.graded(n, refinement=ref, width=width, neck=(float(x[k]), w0, fac))
+    return new
+
+
+def remap(old: Mesh, alpha, new: Mesh) -> np.ndarray:
+    """Conservative, positivity-preserving transfer of cell averages from ``old`` to ``new``."""
+    vol = np.concatenate([[0.0], np.cumsum(old.areas * np.asarray(alpha))])
+    interp = PchipInterpolator(0.5 * old.faces**2, vol)  # V is piecewise linear in xi^2/2
+    vnew = interp(0.5 * new.faces**2)
+    vnew[0], vnew[-1] = 0.0, vol[-1]
+    return np.diff(vnew) / new.areas
