@@ -1,0 +1,270 @@
+"""Dynamic detachment: yanking at a constant rate (section 'Detachment', appendix ``Ap:Dynamic Work Calc``).
+
+Protocol (as in the paper): evolve the flat start ``H = H_inf`` at ``(Gamma, H_inf^0)``
+for ``t = 1e3`` (the membrane is then close to its contacting equilibrium, with a
+slowly draining dimple), then raise the clamp at the constant rate
+``H_inf(t) = H_inf^0 + rate (t - 1e3)`` with :func:`elastocap.dynamics.simulate`.
+The work of separation ``eq:Wadh`` (no stretching term, ``Delta U_elast = 0``) is
+
+    ``W = int_{H_inf^0}^{H*} F dH_inf + (quasi-static work from H* to infinity)``,
+
+where ``H*`` is the smallest sampled clamp height satisfying the paper's two 1 %
+criteria: (i) ``|F(H*) - F_eq(H*)| <= 1 % F_eq(H*)`` and (ii) the dynamic work
+from ``H*/5`` to ``H*`` is within 1 % of the quasi-static work over the same
+interval (the quasi-static state followed from the contacting start, see
+:mod:`.quasistatic`).  The tail is the quasi-static work from ``H*`` to infinity, ``-U_eq(H*)``
+exactly once out of contact (``U -> 0``).  The integral is the trapezoidal rule on a dense output grid that
+is uniform in ``H_inf``.
+
+The run is advanced in stages (:data:`STAGES`), each continuing the previous
+:class:`~elastocap.dynamics.Result`, and stops as soon as the criteria hold.  A
+failed solver stage (status "failed", or an exception from the linear algebra)
+ends the run with status "failed"; the work up to the last height reached plus
+the quasi-static tail from there is still reported, with the criteria marked
+unmet.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from ..params import check_positive
+from .quasistatic import LARGE, SMALL, follow_path, hinf_to, state_on
+from .strategies import yank
+
+__all__ = ["DynamicDetachment", "dynamic_yank", "settled_state"]
+
+#: settling time of the flat start before the pull (Ap:Dynamic Work Calc)
+T_SETTLE = 1e3
+#: tolerances of the two H* criteria (Ap:Dynamic Work Calc)
+FORCE_RTOL = 0.01
+WORK_RTOL = 0.01
+#: ratio H* / (start of the work window) of criterion (ii)
+WINDOW_RATIO = 5.0
+#: clamp heights at which the staged run pauses to test the criteria (multiples of H_inf^0 from 5)
+STAGES = (5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 12.0, 14.0, 17.0, 20.0, 25.0, 30.0, 40.0)
+#: output spacing in H_inf (relative to H_inf^0) for the trapezoidal rule
+DH_REL = 2e-3
+#: candidate H* values tested per stage (a stride through the new samples)
+CHECKS_PER_STAGE = 200
+#: meshes tried in turn until a run does not fail (measured at Gamma=100, H_inf=5: a pull at rate
+#: 10 closes the film at the neck on 100 cells, rate 100 on 320, rate 1000 on 640; 320 vs 640
+#: cells changes int F dH to H_inf=12 by 1e-4 relative at rate 10)
+CELL_LADDER = (320, 640, 1280)
+#: BDF relative tolerance of the runs
+RTOL = 1e-6
+
+STATUS_DETACHED = "detached"
+STATUS_UNCONVERGED = "unconverged"
+STATUS_FAILED = "failed"
+
+
+@dataclass(frozen=True)
+class DynamicDetachment:
+    """Work of separation of a constant-rate yank (``eq:Wadh``, ``Ap:Dynamic Work Calc``).
+
+    Attributes
+    ----------
+    work : float
+        ``work_dynamic + work_tail``.
+    work_dynamic, work_tail : float
+        ``int_{H_inf^0}^{H*} F dH_inf`` from the simulation; the quasi-static work from ``H*`` to infinity.
+    h_star : float
+        Cut-off height (the last height reached when the criteria were not met).
+    force_error, work_error : float
+        Relative errors of criteria (i) and (ii) at ``h_star``.
+    peak_force, peak_hinf : float
+        Largest force during the pull and the clamp height where it occurs.
+    quasi_static_work : float
+        Quasi-static yank work from the equilibrium at ``(gamma, hinf0)``.
+    status : str
+        "detached" (criteria met), "unconverged" (last stage reached without
+        meeting them) or "failed" (solver failure; partial results).
+    hinf, force : ndarray
+        The sampled pull, for plots (`fig:DynamicEnergy` a).
+    """
+
+    gamma: float
+    hinf0: float
+    rate: float
+    work_dynamic: float
+    work_tail: float
+    h_star: float
+    force_error: float
+    work_error: float
+    peak_force: float
+    peak_hinf: float
+    quasi_static_work: float
+    status: str
+    message: str = ""
+    hinf: np.ndarray = field(default=None, repr=False, compare=False)
+    force: np.ndarray = field(default=None, repr=False, compare=False)
+    stats: dict = field(default_factory=dict, repr=False, compare=False)
+
+    strategy = "dynamic"
+
+    @property
+    def work(self) -> float:
+        return self.work_dynamic + self.work_tail
+
+    @property
+    def parts(self) -> dict:
+        return {"dynamic_to_h_star": self.work_dynamic, "quasi_static_tail": self.work_tail}
+
+    @property
+    def gap_vs_quasi_static(self) -> float:
+        """``(W - W_qs) / W_qs`` against the quasi-static yank."""
+        return (self.work - self.quasi_static_work) / self.quasi_static_work
+
+    @property
+    def saving_vs_yank(self) -> float:
+        return -self.gap_vs_quasi_static
+
+    def as_dict(self) -> dict:
+        return {"strategy": "dynamic", "gamma": self.gamma, "hinf": self.hinf0, "rate": self.rate,
+                "work": self.work, "parts": self.parts, "saving_vs_yank": self.saving_vs_yank,
+                "yank_work": self.quasi_static_work, "h_star": self.h_star, "force_error": self.force_error,
+                "work_error": self.work_error, "peak_force": self.peak_force, "peak_hinf": self.peak_hinf,
+                "status": self.status, "message": self.message, "stats": dict(self.stats)}
+
+
+@lru_cache(maxsize=8)
+def settled_state(gamma: float, hinf0: float, t_settle: float = T_SETTLE, cells: int = CELL_LADDER[0],
+                  rtol: float = RTOL):
+    """The flat start evolved for ``t_settle`` at fixed ``(gamma, hinf0)`` (cached ``Result``)."""
+    from ..dynamics import simulate
+
+    res = simulate(gamma, hinf0, t_settle, initial="flat", mesh=cells, rtol=rtol)
+    if res.status != "completed":
+        raise ValueError(f"`hinf` = {hinf0:g}: the settling run at gamma = {gamma:g} ended with status "
+                         f"{res.status!r} ({res.message}).")
+    return res
+
+
+def _qs_state(gamma, hinf0, h):
+    """The quasi-static state followed from the contacting start at ``(gamma, hinf0)`` to ``h``."""
+    pw = follow_path(gamma, hinf0, [hinf_to(h)])
+    return state_on(gamma, h, SMALL if pw.snaps else LARGE)
+
+
+def _qs_work(gamma, hinf0, a, b):
+    """Quasi-static work from ``a`` to ``b`` (``b`` may be inf) on the state followed from the start."""
+    pw = follow_path(gamma, hinf0, [hinf_to(a), hinf_to(b)])
+    return float(sum(p.work for p in pw.pieces if p.segment == 1))
+
+
+def _criteria(gamma, hinf0, h, f, cum, k):
+    """Relative errors of criteria (i) and (ii) at sample ``k`` (``h[k]`` is the candidate H*)."""
+    hs = float(h[k])
+    f_eq = _qs_state(gamma, hinf0, hs).force
+    a = hs / WINDOW_RATIO
+    w_dyn = float(cum[k] - np.interp(a, h, cum))
+    w_qs = _qs_work(gamma, hinf0, a, hs)
+    return abs(f[k] - f_eq) / f_eq, abs(w_dyn - w_qs) / abs(w_qs)
+
+
+def _cumulative(hs, fs):
+    h, f = np.asarray(hs), np.asarray(fs)
+    return h, f, np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(h))])
+
+
+def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, rtol: float = RTOL,
+                 stages=STAGES) -> DynamicDetachment:
+    """Constant-rate pull-off from the settled contacting start (``Ap:Dynamic Work Calc``).
+
+    Parameters
+    ----------
+    gamma, hinf0 : float
+        Deformability and initial clamp height; the quasi-static state there must be in contact.
+    rate : float
+        Pulling rate ``dH_inf/dt > 0``.
+    t_settle : float
+        Settling time of the flat start.
+    cells : int, optional
+        Mesh cells.  Default: the first of :data:`CELL_LADDER` whose run does
+        not fail; fast pulls thin the film at the neck and need finer meshes.
+    rtol : float
+        BDF tolerance.
+    stages : sequence of float
+        Pause heights (multiples of ``hinf0``) at which the H* criteria are tested.
+
+    Returns
+    -------
+    DynamicDetachment
+    """
+    gamma = check_positive("gamma", gamma)
+    hinf0 = check_positive("hinf", hinf0)
+    rate = check_positive("rate", rate)
+    rtol = check_positive("rtol", rtol)
+    t_settle = check_positive("t_settle", t_settle)
+    ladder = CELL_LADDER if cells is None else (int(cells),)
+    if any(c < 10 for c in ladder):
+        raise ValueError("`cells` must be at least 10.")
+    w_qs = yank(gamma, hinf0).work  # also rejects a start that is not in contact
+    for n in ladder:
+        out = _pull(gamma, hinf0, rate, n, rtol, tuple(stages), t_settle, w_qs)
+        if out.status != STATUS_FAILED:
+            break
+    return out
+
+
+def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, w_qs) -> DynamicDetachment:
+    from ..dynamics import Ramp, simulate
+
+    prev = settled_state(gamma, hinf0, float(t_settle), int(cells), float(rtol))
+    t0 = float(prev.t[-1])
+    ramp = Ramp(hinf0, rate, t_start=t0)
+    hs, fs = [hinf0], [float(prev.force[-1])]
+    status, message, h_reached = STATUS_UNCONVERGED, "criteria not met by the last stage", hinf0
+    stats = {"nsteps": 0, "nfev": 0, "wall_time": 0.0}
+    k_star = None
+    h_checked = hinf0
+    for mult in sorted(float(m) for m in stages):
+        h_end = mult * hinf0
+        if h_end <= h_reached:
+            continue
+        grid = np.linspace(h_reached, h_end, max(2, int(math.ceil((h_end - h_reached) / (DH_REL * hinf0)))) + 1)[1:]
+        times = t0 + (grid - hinf0) / rate
+        try:
+            res = simulate(gamma, ramp, float(times[-1] - prev.t[-1]), initial=prev, times=times,
+                           stop_hinf=h_end, rtol=rtol)
+        except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
+            status, message = STATUS_FAILED, f"solver raised {type(exc).__name__}: {exc}"
+            break
+        for key in stats:
+            stats[key] += res.stats.get(key, 0)
+        keep = res.hinf > h_reached
+        hs.extend(res.hinf[keep].tolist())
+        fs.extend(res.force[keep].tolist())
+        h_reached = float(res.hinf[-1])
+        if res.status not in ("detached", "completed"):
+            status, message = STATUS_FAILED, f"stage to H_inf = {h_end:g}: {res.status}: {res.message}"
+            break
+        h, f, cum = _cumulative(hs, fs)
+        cand = np.nonzero((h >= WINDOW_RATIO * hinf0) & (h > h_checked))[0]
+        for k in cand[:: max(1, len(cand) // CHECKS_PER_STAGE)]:
+            e_f, e_w = _criteria(gamma, hinf0, h, f, cum, int(k))
+            if e_f <= FORCE_RTOL and e_w <= WORK_RTOL:
+                k_star = int(k)
+                break
+        h_checked = h_reached
+        if k_star is not None:
+            status, message = STATUS_DETACHED, "both 1 % criteria met"
+            break
+        prev = res
+    stats["cells"] = int(cells)
+    h, f, cum = _cumulative(hs, fs)
+    k = k_star if k_star is not None else len(h) - 1
+    if h[k] >= WINDOW_RATIO * hinf0:
+        e_f, e_w = _criteria(gamma, hinf0, h, f, cum, k)
+    else:
+        e_f = e_w = math.nan
+    tail = _qs_work(gamma, hinf0, float(h[k]), math.inf)
+    i_peak = int(np.argmax(f[: k + 1]))
+    return DynamicDetachment(gamma, hinf0, rate, float(cum[k]), tail, float(h[k]), float(e_f), float(e_w),
+                             float(f[i_peak]), float(h[i_peak]), w_qs, status, message, h[: k + 1], f[: k + 1],
+                             stats)
