@@ -65,8 +65,7 @@ class Mesh:
     # ----------------------------------------------------------------- factories
     @classmethod
     def graded(cls, n: int = DEFAULT_CELLS, *, refinement: float = MENISCUS_REFINEMENT,
-               width: float = MENISCUS_WIDTH, neck: tuple[float, float, float] | None = None
-               ) -> "Mesh":
+               width: float = MENISCUS_WIDTH, neck=None) -> "Mesh":
         """Mesh with ``n`` cells graded towards the meniscus.
 
         Parameters
@@ -77,7 +76,7 @@ class Mesh:
             Cell density at ``xi = 1`` relative to the centre (1 gives a uniform mesh).
         width : float
             Width in ``xi`` of the refined meniscus layer.
-        neck : (xi0, width, factor), optional
+        neck : (xi0, width, factor) or sequence of them, optional
             Extra Gaussian refinement of relative density ``factor`` around ``xi0``.
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
@@ -86,10 +85,10 @@ class Mesh:
         width = check_positive("width", width)
         xi = np.linspace(0.0, 1.0, _MAP_POINTS)
         rho = 1.0 + (refinement - 1.0) * np.exp((xi - 1.0) / width)
-        if neck is not None:
-            x0, w0, fac = (float(v) for v in neck)
+        for x0, w0, fac in _necks(neck):
             if not (0.0 < x0 < 1.0 and w0 > 0.0 and fac >= 0.0):
-                raise ValueError("`neck` must be (xi0 in (0,1), width > 0, factor >= 0).")
+                raise ValueError("`neck` must be (xi0 in (0,1), width > 0, factor >= 0) "
+                                 "or a sequence of such triples.")
             rho = rho + fac * np.exp(-0.5 * ((xi - x0) / w0) ** 2)
         s = np.concatenate([[0.0], np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(xi))])
         s /= s[-1]
@@ -100,7 +99,9 @@ class Mesh:
         nodes = np.interp(s_nodes, s, xi)
         faces = np.interp(s_faces, s, xi)
         nodes[0], faces[0], faces[-1] = 0.0, 0.0, 1.0
-        return cls(nodes, faces, dict(refinement=refinement, width=width, neck=neck))
+        necks = _necks(neck)
+        spec_neck = None if not necks else necks[0] if len(necks) == 1 else tuple(necks)
+        return cls(nodes, faces, dict(refinement=refinement, width=width, neck=spec_neck))
 
     @classmethod
     def uniform(cls, n: int = DEFAULT_CELLS) -> "Mesh":
@@ -151,3 +152,23 @@ class Mesh:
     def __repr__(self) -> str:
         h = np.diff(self.faces)
         return f"Mesh(n={self.n}, min width={h.min():.3g}, max width={h.max():.3g})"
+
+
+def _necks(neck) -> list[tuple[float, float, float]]:
+    """Normalise ``neck`` (None, one triple or a sequence of triples) to a list of triples."""
+    if neck is None:
+        return []
+    try:
+        items = list(neck)
+    except TypeError:
+        raise ValueError("`neck` must be a (xi0, width, factor) triple or a sequence of them.") \
+            from None
+    if len(items) == 3 and all(np.ndim(v) == 0 for v in items):
+        items = [items]
+    out = []
+    for item in items:
+        vals = tuple(float(v) for v in item)
+        if len(vals) != 3:
+            raise ValueError("`neck` must be a (xi0, width, factor) triple or a sequence of them.")
+        out.append(vals)
+    return out

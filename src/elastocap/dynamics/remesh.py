@@ -17,18 +17,20 @@ import math
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from .mesh import Mesh
+from .mesh import Mesh, _necks
 
 __all__ = ["neck_mesh", "remap", "NECK_CELLS", "NECK_DEPTH", "MAX_REMESHES"]
 
 #: a neck is resolved when the region where H < 2 H_min spans at least this many cells
 NECK_CELLS = 6
 #: ... and after refinement it should span this many
-NECK_TARGET_CELLS = 14
+NECK_TARGET_CELLS = 24
 #: only minima deeper than this fraction of the meniscus height count as necks
 NECK_DEPTH = 0.1
 #: Gaussian width of the refinement in units of the neck half-width
-NECK_SPREAD = 3.0
+NECK_SPREAD = 4.0
+#: refined necks kept at once (older, distant ones are dropped first)
+MAX_NECKS = 3
 #: cap on remeshings per run
 MAX_REMESHES = 60
 
@@ -71,9 +73,11 @@ def neck_mesh(mesh: Mesh, alpha, a_m) -> Mesh | None:
     denom = n - target * w0 * math.sqrt(2.0 * math.pi)
     if denom <= 0:
         return None  # the neck is too narrow for this number of cells
+    others = [nk for nk in _necks(spec.get("neck"))
+              if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1):]
+    base += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in others)
     fac = max((target * base - n) / denom, 0.0)
-    new = Mesh.graded(n, refinement=ref, width=width, neck=(float(x[k]), w0, fac))
-    return new
+    return Mesh.graded(n, refinement=ref, width=width, neck=[*others, (float(x[k]), w0, fac)])
 
 
 def remap(old: Mesh, alpha, new: Mesh) -> np.ndarray:

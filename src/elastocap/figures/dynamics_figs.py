@@ -14,7 +14,7 @@ __all__ = ["figure_9a", "figure_9b", "figure_10"]
 
 HINF = 5.0
 GAMMAS_9A = (0.5, 1.0, 2.0, 5.0)
-GAMMAS_9B = (20.0, 50.0, 100.0, 200.0, 1000.0)  # 20 is non-contacting at H_inf = 5: skipped
+GAMMAS_9B = (20.0, 50.0, 100.0, 150.0, 1000.0)  # 20 is non-contacting at H_inf = 5: skipped
 T_END_9B = 1e5
 TIMES_10 = (0.0, 1e-3, 1e-2, 0.1, 1.0, 100.0)
 #: |F - F_inf|/F_inf below this is mesh error, not dynamics: not plotted in 9a
