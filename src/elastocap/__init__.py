@@ -30,6 +30,12 @@ _LAZY = {
     "Result": "elastocap.dynamics",
     "load": "elastocap.dynamics",
     "growth_rate": "elastocap.dynamics",
+    # asymptotics
+    "jones_wilson": "elastocap.asymptotics",
+    "dimple_prediction": "elastocap.asymptotics",
+    # sweeps
+    "run_sweep": "elastocap.sweep",
+    "load_sweep": "elastocap.sweep",
     # laboratory (SI units)
     "PhysicalSystem": "elastocap.lab",
     "preset": "elastocap.lab",
