@@ -74,9 +74,17 @@ class Discretization:
         slope = (a_m - R**2 * hinf) / L
         return a_m, slope
 
+    def meniscus_condition(self, alpha, R, gamma, hinf):
+        """``(alpha_M, alpha_xi(1))`` of the meniscus closure; the gap-controlled one here.
+
+        Hook for other boundary conditions at the meniscus (force control,
+        :mod:`.force_control`, overrides it); the default ignores ``gamma``.
+        """
+        return self.meniscus_height(alpha, R, hinf)
+
     def pressure(self, alpha, R, gamma, hinf):
         """Cell pressures ``Phat_i`` (eq. for Phat in ``Ap:Numerics``), ``alpha_M`` and slope."""
-        a_m, slope = self.meniscus_height(alpha, R, hinf)
+        a_m, slope = self.meniscus_condition(alpha, R, gamma, hinf)
         flux = np.empty((self.n + 1,) + alpha.shape[1:], dtype=np.result_type(alpha, R))
         flux[0] = 0.0
         flux[1:-1] = self._fi * (alpha[1:] - alpha[:-1]) / self._dx
