@@ -5,9 +5,8 @@ meniscus at large Gamma) narrows like ``X_* ~ t^(-1/4)``; on a fixed mesh it end
 cells wide and then closes spuriously in finite time.  :func:`neck_mesh` detects an
 under-resolved neck in a state and returns a new :class:`~.mesh.Mesh` (same number of cells,
 same meniscus grading) with a Gaussian refinement centred on it; :func:`remap` transfers the
-cell averages conservatively: the cumulative volume ``V(xi) = 2 pi int_0^xi x alpha dx`` is
-interpolated monotonically (PCHIP) at the new faces, so the volume is unchanged to round-off and
-the new averages stay positive.
+node values by monotone (PCHIP) interpolation and rescales them so that the volume is unchanged
+to round-off; the values stay positive.
 """
 
 from __future__ import annotations
@@ -80,10 +79,19 @@ def neck_mesh(mesh: Mesh, alpha, a_m) -> Mesh | None:
     return Mesh.graded(n, refinement=ref, width=width, neck=[*others, (float(x[k]), w0, fac)])
 
 
-def remap(old: Mesh, alpha, new: Mesh) -> np.ndarray:
-    """Conservative, positivity-preserving transfer of cell averages from ``old`` to ``new``."""
-    vol = np.concatenate([[0.0], np.cumsum(old.areas * np.asarray(alpha))])
-    interp = PchipInterpolator(0.5 * old.faces**2, vol)  # V is piecewise linear in xi^2/2
-    vnew = interp(0.5 * new.faces**2)
-    vnew[0], vnew[-1] = 0.0, vol[-1]
-    return np.diff(vnew) / new.areas
+def remap(old: Mesh, alpha, new: Mesh, a_m: float | None = None) -> np.ndarray:
+    """Conservative, positivity-preserving transfer of the state from ``old`` to ``new``.
+
+    The scheme reads cell values as node values (to second order), so the node values are
+    interpolated monotonically (PCHIP through the old nodes and, if given, the meniscus value
+    ``a_m`` at xi = 1) and then rescaled by the factor that restores the volume exactly.
+    Transferring cell *averages* instead would shift the node values by O(h^2 H'') where the
+    meniscus curvature 2 Gamma / H_M is large, a visible jump in the force.
+    """
+    x = old.nodes
+    y = np.asarray(alpha, dtype=float)
+    if a_m is not None and a_m > 0:
+        x, y = np.concatenate([x, [1.0]]), np.concatenate([y, [a_m]])
+    out = PchipInterpolator(x, y, extrapolate=True)(new.nodes)
+    out = np.maximum(out, np.min(y) * 0.5)
+    return out * ((old.areas @ np.asarray(alpha)) / (new.areas @ out))

@@ -185,7 +185,7 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
                 new = neck_mesh(disc.mesh, y[:n], a_m)
                 if new is not None:
                     _count(stats, solver)
-                    y = np.concatenate([remap(disc.mesh, y[:n], new), y[n:]])
+                    y = np.concatenate([remap(disc.mesh, y[:n], new, a_m), y[n:]])
                     cur["disc"] = Discretization(new)
                     stats["nremesh"] += 1
                     step0 = first_step  # the remapped state has a stiff layer, like the flat start

@@ -21,7 +21,7 @@ TIMES_10 = (0.0, 1e-3, 1e-2, 0.1, 1.0, 100.0)
 FLOOR_9A = 1e-7
 
 
-def figure_9a(gammas=GAMMAS_9A, hinf: float = HINF, cells: int = 160):
+def figure_9a(gammas=GAMMAS_9A, hinf: float = HINF, cells: int | None = None):
     """``fig:DynamicForce`` (a): exponential approach F - F_inf, non-contacting, with sigma slopes."""
     from ..dynamics import simulate
     from ..statics import equilibria
@@ -60,7 +60,7 @@ def figure_9a(gammas=GAMMAS_9A, hinf: float = HINF, cells: int = 160):
     return fig
 
 
-def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cells: int = 160):
+def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cells: int | None = None):
     """``fig:DynamicForce`` (b): power-law approach F_inf - F in the contacting regime."""
     from ..dynamics import simulate
     from ..statics import equilibria
@@ -86,7 +86,7 @@ def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cel
     return fig
 
 
-def figure_10(gamma: float = 100.0, hinf: float = HINF, times=TIMES_10, cells: int = 160):
+def figure_10(gamma: float = 100.0, hinf: float = HINF, times=TIMES_10, cells: int | None = None):
     """``fig:DimpleFormation``: membrane and drop cross-sections at six times (dimple trapping)."""
     from ..dynamics import simulate
 
