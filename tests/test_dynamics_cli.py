@@ -37,3 +37,13 @@ def test_simulate_bad_input(capsys):
     assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "--cells", "2"]) == 2
     err = capsys.readouterr().err
     assert err.count("elastocap: error:") == 3 and "--cells" in err
+
+
+def test_simulate_progress_bar_on_a_terminal(monkeypatch, capsys):
+    import sys
+
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
+    assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--cells", "40",
+                 "--json"]) == 0
+    out = capsys.readouterr()
+    assert json.loads(out.out)["status"] == "completed"  # stdout stays pure JSON

@@ -187,3 +187,11 @@ def test_long_contacting_run_case_c():
     i, j = np.searchsorted(r.t, [1e4, 1e6])
     slope = np.log(r.h_min[j] / r.h_min[i]) / np.log(r.t[j] / r.t[i])
     assert -0.6 < slope < -0.4
+
+
+def test_meniscus_touchdown_is_a_failed_status_not_an_exception():
+    """Gamma = 1000, H_inf = 5: the gap closes at the meniscus at t ~ 1e-3 (see the report);
+    the run must end with status 'failed', a message and its data, and no warning/exception."""
+    r = simulate(1000.0, 5.0, 1.0, mesh=120)
+    assert r.status == "failed" and "H <= 0" in r.message
+    assert len(r.t) > 10 and np.all(np.isfinite(r.force)) and np.all(r.h > 0)

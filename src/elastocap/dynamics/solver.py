@@ -121,11 +121,15 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
     status, message = "completed", f"reached t_end = {t_end:g}"
     wall0 = _time.perf_counter()
 
+    # trial Newton iterates may be unphysical (R_M <= 0, alpha <= 0): BDF sees the non-finite
+    # values and shrinks the step, so floating-point warnings are silenced here only
     def fun(t, y):
-        return cur["disc"].rhs(y, gamma_fn(t), hinf_fn(t))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return cur["disc"].rhs(y, gamma_fn(t), hinf_fn(t))
 
     def jac(t, y):
-        return cur["disc"].jacobian(y, gamma_fn(t), hinf_fn(t))
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            return cur["disc"].jacobian(y, gamma_fn(t), hinf_fn(t))
 
     t, y = t0, np.asarray(y0, dtype=float)
     rejections = 0
