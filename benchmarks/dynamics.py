@@ -1,5 +1,8 @@
 """Benchmark of the lubrication-dynamics solver (issue 3), printing a table of medians.
 
+nfev counts every right-hand-side call (for the naive variant that includes the dense
+finite-difference Jacobians).  Wall times on the shared 2-core machine vary with load.
+
 Cases: (a) Gamma = 1, H_inf = 5 to t = 100; (b) Gamma = 100, H_inf = 5 to t = 1e4 (the dimple);
 (c) Gamma = 10, H_inf = 2.5 to t = 1e6.  For each: median wall time over ``--repeat`` runs,
 steps, Jacobian evaluations, final force error against the statics package (F_inf; for the
@@ -74,7 +77,7 @@ def run_naive(g, h, t_end, cap):
         sol = solve_ivp(fun, (0.0, t_end), y0, method="BDF", rtol=1e-6, atol=1e-10,
                         first_step=FIRST_STEP)
         force = disc.diagnostics(sol.y[:, -1], g, h)["force"]
-        return dict(wall=time.perf_counter() - t0, t=t_end, nfev=sol.nfev, njev=sol.njev,
+        return dict(wall=time.perf_counter() - t0, t=t_end, nfev=state["nfev"], njev=sol.njev,
                     steps=len(sol.t) - 1, force=force)
     except _Cap:
         return dict(wall=time.perf_counter() - t0, t=state["t"], nfev=state["nfev"],
