@@ -1,0 +1,124 @@
+"""Force control (hanging load): scheme identities, consistency with gap control, fates."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from elastocap.dynamics import Mesh, simulate
+from elastocap.dynamics.discretization import Discretization
+from elastocap.dynamics.force_control import (LoadDiscretization, hinf_under_load,
+                                              load_growth_rate, simulate_load)
+from elastocap.statics import equilibria
+
+
+def _wavy_state(n=40, hinf=3.0):
+    m = Mesh.graded(n)
+    g = Discretization(m)
+    y = g.flat_state(hinf)
+    y[:n] *= 1.0 + 0.1 * np.cos(3.0 * m.nodes) + 0.05 * m.nodes**2
+    y[:n] /= g.volume(y)
+    return m, y
+
+
+@pytest.fixture(scope="module")
+def settled():
+    """Gap-controlled run at Gamma = 1, H_inf = 1 relaxed onto its equilibrium (rate -12.4)."""
+    return simulate(1.0, 1.0, 3.0, mesh=120)
+
+
+@pytest.mark.parametrize("gamma, load", [(50.0, 0.3), (1.0, 4.0), (1000.0, 0.02)])
+def test_sparse_jacobian_equals_dense_complex_step(gamma, load):
+    m, y = _wavy_state()
+    d = LoadDiscretization(m)
+    J, D = d.jacobian(y, gamma, load).toarray(), d.dense_jacobian(y, gamma, load)
+    assert np.abs(J - D).max() <= 1e-12 * np.abs(D).max()
+
+
+def test_load_closure_is_gap_closure_at_the_balancing_height():
+    """rhs under load L == rhs under gap control at H_inf = H_M - Gamma L log R_M/(2 pi)."""
+    m, y = _wavy_state()
+    gamma, load = 50.0, 0.3
+    d = LoadDiscretization(m)
+    h = d.hinf_of(y, gamma, load)
+    a, b = d.rhs(y, gamma, load), Discretization(m).rhs(y, gamma, h)
+    assert np.abs(a - b).max() <= 1e-13 * np.abs(b).max()
+    diag = d.diagnostics(y, gamma, load)
+    assert diag["force"] == pytest.approx(load, rel=1e-13)  # eq:AdhesForce gives back L
+    assert diag["hinf"] == h and h > diag["h_m"]  # log R_M < 0: plate above the meniscus
+    assert abs(d.weights @ a) <= 1e-13 * np.abs(d.weights[:-1] * a[:-1]).sum()  # conservative
+
+
+def test_static_equilibrium_is_steady_under_its_own_load(settled):
+    """Switching a relaxed gap-controlled state to L = F_eq leaves H_inf (and F) in place."""
+    F = settled.force[-1]
+    assert F == pytest.approx(equilibria(1.0, 1.0)[0].force, rel=1e-4)
+    res = simulate(1.0, None, 0.05, initial=settled, controls={"load": F})
+    assert res.status == "completed"
+    assert np.abs(res.hinf - 1.0).max() < 1e-8
+    assert np.abs(res.force - F).max() < 1e-12 * F
+    assert np.abs(res.volume_error).max() < 1e-10
+    assert res.t[0] == settled.t[-1] and res.t[-1] == pytest.approx(settled.t[-1] + 0.05)
+
+
+def test_load_above_the_force_detaches(settled):
+    F = settled.force[-1]
+    res = simulate(1.0, None, 10.0, initial=settled, controls={"load": 1.5 * F}, stop_hinf=10.0)
+    assert res.status == "detached" and "H_inf reached 10" in res.message
+    assert res.hinf[-1] == pytest.approx(10.0, rel=1e-6)  # stop located on the interpolant
+    assert res.t[-1] < settled.t[-1] + 10.0  # partial result kept
+    assert np.all(np.diff(res.hinf) >= 0) and res.hinf[0] > 1.0  # jump, then runaway
+    assert np.all(np.diff(res.r_m) <= 0)  # the bridge thins
+    assert np.abs(res.volume_error).max() < 1e-10
+    assert np.abs(res.force / (1.5 * F) - 1).max() < 1e-10
+
+
+def test_load_below_the_force_pulls_the_plate_down(settled):
+    F = settled.force[-1]
+    res = simulate(1.0, None, 0.02, initial=settled, controls={"load": 0.5 * F})
+    assert res.hinf[0] < 1.0 and np.all(np.diff(res.hinf) <= 0)
+    assert res.hinf[-1] < 0.6  # 0.89 -> 0.52 by t = 0.02 (it floods at t ~ 0.06)
+    assert np.all(np.diff(res.r_m) >= 0)
+    assert np.abs(res.volume_error).max() < 1e-10
+
+
+def test_growth_rate_matches_a_simulated_perturbation():
+    """All equilibria are unstable under load; the measured rate equals the eigenvalue."""
+    eq = equilibria(1.0, 1.0)[0]
+    lam = load_growth_rate(eq, 120)
+    assert eq.stable and lam > 0  # stable at fixed gap, unstable at fixed force
+    assert load_growth_rate(eq, 240) == pytest.approx(lam, rel=1e-5)  # mesh-converged
+    base = simulate(1.0, 1.0, 1e-12, initial=eq, mesh=120)  # the discrete equilibrium, as a Result
+    F = base.force[-1]
+    ts = np.linspace(0.1, 0.3, 5)
+    res = simulate(1.0, None, 0.3, initial=base, controls={"load": F * (1 + 1e-7)},
+                   times=base.t[-1] + ts, rtol=1e-9, atol=1e-13)
+    dev = np.abs(res.hinf[1:] - 1.0)
+    rate = np.polyfit(ts, np.log(dev), 1)[0]
+    assert rate == pytest.approx(lam, rel=0.02)
+
+
+def test_unstable_equilibria_too():
+    for eq in [e for e in equilibria(100.0, 7.5) if not e.contact]:
+        assert load_growth_rate(eq, 80) > 0
+
+
+def test_flat_start_and_hinf_under_load():
+    res = simulate_load(10.0, 0.05, 1e-3, hinf=3.0, mesh=60)
+    assert res.status == "completed"
+    k = -1
+    assert res.hinf[k] == pytest.approx(hinf_under_load(res.h_m[k], res.r_m[k], 10.0, 0.05))
+
+
+@pytest.mark.parametrize("controls, match", [
+    ({"load": -1.0}, "load"), ({"load": float("nan")}, "load"), ({"weight": 1.0}, "controls"),
+    ("load", "controls"),
+])
+def test_bad_controls(controls, match):
+    with pytest.raises(ValueError, match=match):
+        simulate(1.0, 5.0, 1.0, controls=controls)
+
+
+def test_flat_start_needs_hinf():
+    with pytest.raises(ValueError, match="hinf"):
+        simulate_load(1.0, 1.0, 1.0)
