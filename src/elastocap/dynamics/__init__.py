@@ -103,8 +103,11 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
         or a previous :class:`Result` (continued from its last state and mesh).
     times : array_like, optional
         Output times in ``(t0, t_end]``; default: log-spaced from 1e-10.
-    controls : None
-        Reserved for force control (a hanging load making H_inf an unknown).
+    controls : dict, optional
+        ``{"load": L}``: force control (a hanging load ``L > 0``, number or function of ``t``;
+        :mod:`.force_control`).  ``H_inf`` is then an output (the Result's ``hinf``) and the
+        ``hinf`` argument only sets the flat start (it is ignored when continuing a Result);
+        ``stop_hinf`` defaults to ``force_control.DEFAULT_STOP_FACTOR`` times its start value.
     rtol, atol : float
         BDF tolerances.
     mesh : Mesh or int, optional
@@ -127,7 +130,12 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
     rtol = check_positive("rtol", rtol)
     atol = check_positive("atol", atol)
     if controls is not None:
-        raise ValueError("`controls` is reserved for force control; only None is allowed yet.")
+        from .force_control import load_from_controls, simulate_load
+
+        return simulate_load(gamma, load_from_controls(controls), t_end, initial=initial,
+                             hinf=None if isinstance(initial, Result) else hinf, times=times,
+                             rtol=rtol, atol=atol, mesh=mesh, stop_hinf=stop_hinf,
+                             progress=progress, adapt=adapt)
     if stop_hinf is not None:
         stop_hinf = check_positive("stop_hinf", stop_hinf)
     gamma_fn, hinf_fn = as_control("gamma", gamma), as_control("hinf", hinf)
