@@ -185,7 +185,7 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
                 rec.add(t, y, disc)
                 status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {t:.6g}"
             elif adapt and stats["nremesh"] < MAX_REMESHES:
-                a_m = disc.meniscus_height(y[:n, None], y[n:], hinf_fn(t))[0][0]
+                a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), hinf_fn(t))[0][0]
                 new = neck_mesh(disc.mesh, y[:n], a_m)
                 if new is not None:
                     _count(stats, solver)
