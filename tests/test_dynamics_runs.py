@@ -149,7 +149,7 @@ def test_netcdf_round_trip(tmp_path, run_contact):
     (dict(gamma=1.0, hinf=float("nan"), t_end=1.0), "hinf"),
     (dict(gamma=1.0, hinf=0.3, t_end=1.0), "floods"),
     (dict(gamma=1.0, hinf=5.0, t_end=1.0, initial="round"), "initial"),
-    (dict(gamma=1.0, hinf=5.0, t_end=1.0, controls={"load": 1}), "controls"),
+    (dict(gamma=1.0, hinf=5.0, t_end=1.0, controls={"torque": 1}), "controls"),
     (dict(gamma=1.0, hinf=5.0, t_end=1.0, times=[0.5, 0.2]), "times"),
     (dict(gamma=1.0, hinf=5.0, t_end=1.0, mesh="fine"), "mesh"),
 ])
