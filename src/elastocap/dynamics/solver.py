@@ -26,6 +26,12 @@ dependency, and its counters (nfev, njev, nlu) are reported as-is; CVODE's spars
 solver was not tried.  Most Jacobian evaluations come from Newton failures at the dimple neck
 (njev/steps ~ 0.8); the step count is insensitive to n once the meniscus grading is mild.
 
+Meniscus touchdown: from the flat start at large Gamma the meniscus height itself goes to zero
+in finite time (Gamma = 1000, H_inf = 5: t* = 9.76e-4, 9.57e-4, 9.48e-4, 9.43e-4 on 160, 320,
+640, 1280 cells, H_M at the stop ~ the last cell width: a converged singularity of the model
+with P = -2/H_M, not a resolution artefact; Gamma = 200: t* ~ 0.011; Gamma = 150 survives).
+Such runs end with status "failed" ("gap closed") and keep their data.
+
 Volume: the scheme conserves it exactly, and after every accepted step the state is rescaled
 onto ``V = 1`` to remove the round-off drift of the ill-conditioned Newton solves.
 The flat start is inconsistent with the meniscus curvature condition, so the first step is tiny
