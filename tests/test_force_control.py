@@ -122,3 +122,11 @@ def test_bad_controls(controls, match):
 def test_flat_start_needs_hinf():
     with pytest.raises(ValueError, match="hinf"):
         simulate_load(1.0, 1.0, 1.0)
+
+
+def test_jump_past_the_threshold_detaches_at_once(settled):
+    F = settled.force[-1]
+    res = simulate(1.0, None, 1.0, initial=settled, controls={"load": 20 * F}, stop_hinf=5.0)
+    assert res.status == "detached" and len(res.t) == 1 and res.t[0] == settled.t[-1]
+    # the jump: H_inf - H_M grows by the factor L/F (eq:AdhesForce at fixed state)
+    assert res.hinf[0] - res.h_m[0] == pytest.approx(20 * (1.0 - settled.h_m[-1]), rel=1e-10)

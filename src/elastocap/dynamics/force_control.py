@@ -231,6 +231,13 @@ def _integrate(disc, y0, gamma_fn, load_fn, t_end, times, *, rtol, atol, breakpo
         return cur["disc"].hinf_of(y, gamma_fn(t), load_fn(t))
 
     t, y = t0, np.asarray(y0, dtype=float)
+    h0 = hinf_at(t0, y)
+    if h0 >= stop_hinf:  # the load exceeds what the state holds by far: the plate jumps off
+        status = "detached"
+        message = (f"H_inf = {h0:.6g} >= {stop_hinf:g} already at t = {t0:.6g} (the load "
+                   "exceeds the state's force so much that the plate jumps past the threshold)")
+        stats["wall_time"] = _time.perf_counter() - wall0
+        return np.array(rec.t), np.array(rec.y), rec.disc, status, message, stats
     rejections = 0
     for seg_end in [b for b in breakpoints if t0 < b < t_end] + [t_end]:
         if status != "completed":
