@@ -58,8 +58,8 @@ FLOOD_RADIUS = 1.0 - 1e-9
 #: default relative / absolute tolerances of the BDF error control
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-10
-#: number of positivity rejections tolerated before the run is declared failed
-MAX_REJECTIONS = 40
+#: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
+MAX_REJECTIONS = 12
 
 
 class _Recorder:
@@ -163,16 +163,17 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
             if np.min(y_new[:n]) <= 0.0 or not np.all(np.isfinite(y_new)):
                 _count(stats, solver)
                 rejections += 1
-                stats["nrejected_positivity"] = rejections
+                stats["nrejected_positivity"] += 1
                 if rejections > MAX_REJECTIONS:
                     status = "failed"
                     message = (f"gap closed (H <= 0) near t = {t_new:.6g}; "
-                               f"{MAX_REJECTIONS} rejected steps")
+                               f"{MAX_REJECTIONS} consecutive rejected steps")
                     break
                 step0 = 0.25 * (t_new - t_old)
                 solver = None
                 continue
             stats["nsteps"] += 1
+            rejections = 0
             disc = cur["disc"]
             _project_volume(solver, disc)
             t_new, y_new = solver.t, solver.y
