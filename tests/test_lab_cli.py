@@ -94,7 +94,18 @@ def test_lab_run_writes_netcdf_with_units(tmp_path, capsys):
         assert list(np.unique(ds["step"].values)) == [0, 1]
 
 
-def test_lab_run_load_step_is_a_usage_error(tmp_path, capsys):
-    p = _write(tmp_path, '[system]\npreset = "load-test"\n')  # the preset's protocol lifts a load
-    assert main(["lab", "run", str(p), "-o", str(tmp_path / "x.nc")]) == 2
-    assert "force control" in capsys.readouterr().err
+def test_lab_run_load_step_runs_under_force_control(tmp_path, capsys):
+    """A load step runs (force control): the load-test sheet at T = 22 N/m drops 2.7 g after
+    a 0.5 s wait, and the record shows the gap as an output."""
+    import xarray as xr
+
+    p = _write(tmp_path, 'steps = ["hold for 0.5 s", "lift a 2.7 g load until detached or 1 hour"]'
+                         '\n[system]\npreset = "load-test"\ntension = "22.02 N/m"\n'
+                         '[run]\nsamples = 4\ncells = 80\n')
+    out = tmp_path / "x.nc"
+    assert main(["lab", "run", str(p), "-o", str(out), "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["status"] == "detached" and len(summary["steps"]) == 2
+    assert summary["steps"][1]["force_mN"] == pytest.approx(2.7 * 9.80665, rel=1e-9)
+    with xr.open_dataset(out) as ds:
+        assert ds["gap"].values[-1] == pytest.approx(0.15 * 15e-3, rel=1e-6)

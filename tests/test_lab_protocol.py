@@ -124,8 +124,14 @@ def test_compile_errors():
         Protocol(["hold for 1 s"], s.with_(gap=None))
     with pytest.raises(ValueError, match="viscosity"):
         Protocol(["hold for 1 s"], s.with_(viscosity=None))
-    with pytest.raises(NotImplementedError, match="force control"):
-        Protocol(PRESETS["load-test"].protocol, PRESETS["load-test"].system).compile()
+
+
+def test_compiled_load_test_holds_the_gap_nominally():
+    """A load step compiles with its nominal length; its gap is an output (held nominally)."""
+    p = PRESETS["load-test"]
+    c = Protocol(p.protocol, p.system).compile()
+    np.testing.assert_allclose(c.boundaries * p.system.time_scale, [0.0, 15.0, 3615.0])
+    assert c.hinf(0.0) == c.hinf(c.t_end) == pytest.approx(p.system.hinf)
 
 
 def test_sharp_rise_detection():

@@ -287,8 +287,12 @@ def _integrate(disc, y0, gamma_fn, load_fn, t_end, times, *, rtol, atol, breakpo
                 rec.add(tf, dense(tf), d)
                 status, message = "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
             elif h_new >= stop_hinf:
-                g = lambda s: hinf_at(s, dense(s)) - stop_hinf  # noqa: E731
-                td = brentq(g, t_old, t_new) if g(t_old) < 0 else t_old
+                def g(s, d=d, dense=dense):  # on the volume-projected state, as recorded
+                    ys = np.array(dense(s))
+                    ys[:n] /= d.weights @ ys
+                    return hinf_at(s, ys) - stop_hinf
+
+                td = brentq(g, t_old, t_new, xtol=1e-18) if g(t_old) < 0 else t_old
                 rec.truncate(td)
                 rec.add(td, dense(td), d)
                 status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {td:.6g}"

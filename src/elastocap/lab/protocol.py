@@ -37,9 +37,14 @@ speed of the paper's linear stage) and "set tension to T" takes ``SET_TIME``.
 A jump would be inconsistent with the meniscus condition (like the flat start,
 it creates an arbitrarily stiff layer at the meniscus).
 
-Load steps ("lift a 2.7 g load ...") parse, but running them needs force control
-in the dynamics (``simulate(controls=...)``), which does not exist yet:
-:meth:`Protocol.run` raises ``NotImplementedError`` for them.
+Load steps ("lift a 2.7 g load until detached or 1 hour") run under force
+control (``simulate(controls={"load": L})``, :mod:`elastocap.dynamics.force_control`):
+the load (a mass times ``STANDARD_GRAVITY``, or a force) is made dimensionless with
+the system's force scale, the clamp height becomes an output and the step ends
+with status ``"detached"`` when it reaches the detach gap.  In :meth:`Protocol.compile`
+the gap of a load step is nominal (held at its start value).  :func:`adhesion_test`
+is the test of ``sec:AdhesionTest`` (hold for ``t_wait``, lift the load, return
+``t_hold``, ``fig:WaitExpt``).
 """
 
 from __future__ import annotations
@@ -53,7 +58,7 @@ from .steps import Step, parse_step
 from .system import PhysicalSystem
 
 __all__ = ["Protocol", "CompiledProtocol", "PiecewiseLinear", "ProtocolResult", "sharp_rise",
-           "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION"]
+           "adhesion_test", "AdhesionTest", "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION"]
 
 #: clamp height / clamp radius at which "until detached" stops (see module docstring)
 DETACH_ASPECT = 0.15
@@ -69,6 +74,8 @@ SET_TIME = 0.1
 #: output samples per step (per stair for stepwise moves), linearly spaced
 SAMPLES_PER_STEP = 40
 SAMPLES_PER_STAIR = 10
+#: load steps sample log-spaced from this fraction of their duration (detachment can be fast)
+LOAD_FIRST_SAMPLE = 1e-7
 
 
 @dataclass(frozen=True)
@@ -112,6 +119,7 @@ class _Program:
     gap_end: float
     tension_end: float
     stairs: int = 0
+    load: float | None = None  # N, for force-controlled (load) steps
 
 
 def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
@@ -168,9 +176,18 @@ def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
         if target <= 0:
             raise ValueError(f"step {step.text!r}: the gap would reach {target:g} m <= 0.")
         return _Program(((0.0, d, gap0, target, t0, t0),), d, target, t0)
-    raise NotImplementedError(
-        f"step {step.text!r}: a hanging load needs force control (H_inf(t) an unknown with "
-        "F = load) in elastocap.dynamics.simulate(controls=...), which is not available yet.")
+    if step.kind == "load":
+        d = limit if limit is not None else DEFAULT_MAX_DURATION
+        return _Program(((0.0, d, gap0, gap0, t0, t0),), d, gap0, t0, load=_load_newtons(step))
+    raise ValueError(f"step {step.text!r}: unknown step kind {step.kind!r}.")
+
+
+def _load_newtons(step: Step) -> float:
+    """The step's load as a force [N] (a mass weighs ``mass * STANDARD_GRAVITY``)."""
+    from .presets import STANDARD_GRAVITY
+
+    value = step.si("load")
+    return value * STANDARD_GRAVITY if step.load_is_mass else value
 
 
 def _controls(programs, starts, system, name_suffix=""):
@@ -433,9 +450,6 @@ class Protocol:
         """
         if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
             raise ValueError(f"`samples` must be a positive integer, got {samples!r}.")
-        for step in self.steps:
-            if step.kind == "load":
-                _program(step, 0.0, 0.0, self.system, detach_gap=0.0)  # raises
         from elastocap.dynamics import simulate
 
         s = self.system
@@ -458,7 +472,15 @@ class Protocol:
             kwargs = dict(simulate_kwargs)
             if hasattr(state, "t"):  # a continued Result keeps its own mesh
                 kwargs.pop("mesh", None)
-            res = simulate(gamma, hinf, dur, initial=state, times=times, stop_hinf=stop_hinf, **kwargs)
+            if prog.load is not None:  # force control: the gap is an output
+                times = t0 + dur * np.geomspace(LOAD_FIRST_SAMPLE, 1.0, n)
+                times[-1] = t0 + dur
+                res = simulate(gamma, None if hasattr(state, "t") else hinf, dur, initial=state,
+                               times=times, controls={"load": float(s.force_from_si(prog.load))},
+                               stop_hinf=stop_hinf, **kwargs)
+            else:
+                res = simulate(gamma, hinf, dur, initial=state, times=times, stop_hinf=stop_hinf,
+                               **kwargs)
             segments.append(res)
             steps_of.append(idx)
             state = res
@@ -495,6 +517,8 @@ class Protocol:
                 if prog.duration <= 0:
                     continue
                 res = advance(prog, i, samples)
+                if prog.load is not None:
+                    gap = float(s.hinf_to_gap(res.hinf[-1]))
             status, message = res.status, res.message
             if status != "completed":
                 if status == "detached" and step.until == "detached":
@@ -532,3 +556,109 @@ class Protocol:
         return ProtocolResult(self, step=np.concatenate(idx) if idx else np.empty(0, int),
                               status=status, message=message, segments=segments,
                               events=events, **arr)
+
+
+@dataclass
+class AdhesionTest:
+    """Outcome of :func:`adhesion_test` (``sec:AdhesionTest``, ``fig:WaitExpt``).
+
+    Attributes
+    ----------
+    t_wait : float
+        Seconds the gap was held before the load was lifted.
+    t_hold : float
+        Seconds from lifting the load to detachment; ``inf`` if it stayed attached until
+        ``t_max``; ``nan`` if the simulation failed before the outcome was known.
+    outcome : str
+        ``"detached"``; ``"held"`` (attached until ``t_max``); ``"attached"`` (the load
+        pulled the plate down until the sheet touched the substrate or the drop reached the
+        clamp, where the model ends: stuck, ``t_hold = inf``); ``"failed"`` (the simulation
+        stopped before the outcome was known, e.g. during the wait).  ``message`` says why.
+    force_at_lift : float
+        Adhesive force [N] at the end of the wait (to compare with the load).
+    load : float
+        The load [N].
+    hinf_at_lift, hinf_end : float
+        Dimensionless clamp height just after lifting (the plate's jump) and at the end.
+    """
+
+    t_wait: float
+    t_hold: float
+    outcome: str
+    force_at_lift: float
+    load: float
+    hinf_at_lift: float
+    hinf_end: float
+    message: str
+    result: ProtocolResult = field(repr=False)
+
+
+def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATION, *,
+                  initial="flat", detach_gap=None, **run_kwargs) -> AdhesionTest:
+    """Hold the gap for ``t_wait``, lift ``load``, return how long it stays (``fig:WaitExpt``).
+
+    The protocol ``["hold for t_wait", "hang a LOAD load until detached or t_max"]`` on
+    ``system`` (its ``gap`` is the hold gap), with the load step under force control.
+
+    Parameters
+    ----------
+    system : PhysicalSystem
+        With ``gap`` and ``viscosity`` set (e.g. ``preset("load-test")``).
+    load : quantity or float
+        Mass or force (pint quantity or string such as ``"2.7 g"``), or a force in N.
+    t_wait, t_max : quantity or float
+        Hold time (>= 0) and the longest load step (> 0), seconds if floats.
+    initial : "flat", "contact", ...
+        Starting state, as in :meth:`Protocol.run`.
+    detach_gap : quantity, optional
+        Clamp height counted as detached (default ``DETACH_ASPECT * L``).
+    """
+    from .units import to_si
+
+    if isinstance(load, (int, float)) and not isinstance(load, bool):
+        load_n = to_si("load", load, "force", positive=True)
+    else:
+        from .units import ureg
+
+        q = ureg.Quantity(load) if isinstance(load, str) else load
+        if not hasattr(q, "check") or not (q.check("[mass]") or q.check("[force]")):
+            raise ValueError(f"`load` must be a mass or a force, got {load!r}.")
+        from .presets import STANDARD_GRAVITY
+
+        load_n = float(q.to("kg").magnitude) * STANDARD_GRAVITY if q.check("[mass]") \
+            else float(q.to("N").magnitude)
+        if not (math.isfinite(load_n) and load_n > 0):
+            raise ValueError(f"`load` must be positive and finite, got {load!r}.")
+    wait = to_si("t_wait", t_wait, "time", positive=False)
+    if not (math.isfinite(wait) and wait >= 0):
+        raise ValueError(f"`t_wait` must be a finite time >= 0, got {t_wait!r}.")
+    t_max = to_si("t_max", t_max, "time", positive=True)
+    steps = ([f"hold for {wait!r} s"] if wait > 0 else []) + \
+        [f"hang a {load_n!r} N load until detached or {t_max!r} s"]
+    res = Protocol(steps, system).run(initial=initial, detach_gap=detach_gap, **run_kwargs)
+    seg = res.segments[-1] if res.segments else None
+    if seg is None or seg.params.get("control") != "load":  # the wait did not finish
+        f = float(res.force_N[-1]) if res.force.size else float("nan")
+        return AdhesionTest(wait, float("nan"), "failed", f, load_n, float("nan"), float("nan"),
+                            f"during the wait: {res.message}", res)
+    s = system
+    t_lift = float(s.time_to_si(seg.t[0]))
+    # the load step's first state is the wait's last one: its force is the force at lift
+    prev = res.segments[-2] if len(res.segments) > 1 else None
+    if prev is not None:
+        f_lift = float(s.force_to_si(prev.force[-1]))
+    else:
+        start = res.protocol._initial(initial)
+        f_lift = float(s.force_to_si(getattr(start, "force", 0.0)))
+    h_lift, h_end = float(seg.hinf[0]), float(seg.hinf[-1])
+    if seg.status == "detached":
+        outcome, t_hold = "detached", float(s.time_to_si(seg.t[-1])) - t_lift
+    elif seg.status == "completed":
+        outcome, t_hold = "held", math.inf
+    elif seg.status == "flooded" or (seg.status == "failed" and h_end < h_lift):
+        outcome, t_hold = "attached", math.inf
+    else:
+        outcome, t_hold = "failed", float("nan")
+    return AdhesionTest(t_wait=wait, t_hold=t_hold, outcome=outcome, force_at_lift=f_lift,
+                        load=load_n, hinf_at_lift=h_lift, hinf_end=h_end,
+                        message=seg.message, result=res)
