@@ -17,13 +17,13 @@ from .._version import __version__
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS = [
     "equilibria",
-    "figure",
-    "sweep",
-    "asymptotics",
-    "lab",
-    "paper",
-    "detach",
     "simulate",
+    "asymptotics",
+    "detach",
+    "lab",
+    "sweep",
+    "figure",
+    "paper",
 ]
 
 
@@ -36,10 +36,16 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
+def _one_line_help(prog):
+    """Help formatter wide enough that every subcommand fits on one line."""
+    return argparse.HelpFormatter(prog, max_help_position=22, width=120)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="elastocap",
         description="Elasto-capillary adhesion of a tense clamped membrane (Butler et al. 2019).",
+        formatter_class=_one_line_help,
     )
     parser.add_argument("--version", action="version", version=f"elastocap {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)

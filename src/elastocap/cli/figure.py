@@ -8,7 +8,7 @@ import os
 def register(sub) -> None:
     from ..figures import FIGURES
 
-    p = sub.add_parser("figure", help="draw one of the paper's figures (" + ", ".join(FIGURES) + ")")
+    p = sub.add_parser("figure", help="draw one of the paper's figures (NAME: see 'elastocap figure --help')")
     p.add_argument("name", help="figure name: " + ", ".join(FIGURES))
     p.add_argument("-o", "--output", default=None, help="output file (.png, .pdf or .svg); default fig<NAME>.png")
     p.add_argument("--quick", action="store_true", help="coarser, faster rendering")
