@@ -36,9 +36,12 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-def _one_line_help(prog):
-    """Help formatter wide enough that every subcommand fits on one line."""
-    return argparse.HelpFormatter(prog, max_help_position=22, width=120)
+class _one_line_help(argparse.HelpFormatter):
+    """Help formatter wide enough that every subcommand and its help fit on one line."""
+
+    def __init__(self, prog):
+        super().__init__(prog, max_help_position=22, width=120)
+        self._action_max_length = 20  # argparse under-counts the indent of subcommands
 
 
 def build_parser() -> argparse.ArgumentParser:
