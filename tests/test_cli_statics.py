@@ -18,8 +18,11 @@ def test_version_and_help():
     assert r.returncode == 0 and r.stdout.startswith("elastocap ")
     r = run("--help")
     assert r.returncode == 0
-    for cmd in ("equilibria", "figure"):
-        assert cmd in r.stdout
+    from elastocap.cli import COMMANDS
+
+    lines = r.stdout.splitlines()
+    for cmd in COMMANDS:  # one line per subcommand: its name followed by its help
+        assert any(line.split()[:1] == [cmd] and len(line.split()) > 1 for line in lines), cmd
 
 
 def test_equilibria_json_exact_keys(capsys):
