@@ -41,3 +41,15 @@ def test_detach_usage_errors(capsys, argv, needle):
 def test_detach_start_not_in_contact(capsys):
     assert main(["detach", "--gamma", "100", "--hinf", "10"]) == 2
     assert "`hinf`" in capsys.readouterr().err
+
+
+def test_detach_dynamic_json(capsys, monkeypatch):
+    import elastocap.detachment.dynamic as dyn
+
+    monkeypatch.setattr(dyn, "CELL_LADDER", (100,))  # coarse mesh: a quick CLI check
+    assert main(["detach", "--gamma", "100", "--hinf", "5", "--strategy", "dynamic", "--rate", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["strategy"] == "dynamic" and out["status"] == "detached"
+    assert out["work"] == pytest.approx(out["parts"]["dynamic_to_h_star"] + out["parts"]["quasi_static_tail"])
+    assert out["saving_vs_yank"] < 0  # a dynamic pull costs more than the quasi-static yank
+    assert out["h_star"] >= 25.0

@@ -38,3 +38,24 @@ def test_figure_13_paths_over_regime_map():
     assert any(lab.startswith("optimal") for lab in labels)
     styles = {line.get_label().split(",")[0]: line.get_linestyle() for line in ax.get_lines()}
     assert styles["yank"] == "--" and styles["optimal $\\Delta\\Gamma$ = 65.55"] == ":"
+
+
+def test_figures_14a_14b_from_dynamic_runs():
+    from elastocap.detachment import optimal_detachment
+    from elastocap.detachment.dynamic import dynamic_yank
+    from elastocap.figures.detachment_figs import figure_14a, figure_14b
+
+    fig_b = figure_14b(rates=(0.5, 1.0), cells=100)
+    ax = fig_b.axes[0]
+    assert ax.get_xscale() == "log" and "W" in ax.get_ylabel()
+    lines = {line.get_label(): line for line in ax.get_lines()}
+    assert lines["quasi-static yank"].get_ydata()[0] == pytest.approx(yank(100.0, 5.0).work)
+    assert lines["optimal quasi-static (peel to contact loss)"].get_ydata()[0] == pytest.approx(
+        optimal_detachment(100.0, 5.0).work)
+    xs = lines["dynamic yank"]
+    assert list(xs.get_xdata()) == [0.5, 1.0]
+    assert xs.get_ydata()[1] == pytest.approx(dynamic_yank(100.0, 5.0, 1.0, cells=100).work, rel=1e-12)
+    assert xs.get_ydata()[1] > xs.get_ydata()[0] > 0
+    fig_a = figure_14a(rates=(1.0,), cells=100)  # reuses the cached run
+    labels = [line.get_label() for line in fig_a.axes[0].get_lines()]
+    assert labels[0].startswith("quasi-static") and "1" in labels[1]

@@ -7,6 +7,9 @@ import math
 from ._common import positive_float, print_json
 
 STRATEGIES = ("yank", "peel", "optimal", "dynamic")
+PART_LABELS = {"before_snap": "before the snap", "lost_in_snap": "lost in the snap (not work)",
+               "after_snap": "after the snap", "dynamic_to_h_star": "dynamic, H_inf0 to H*",
+               "quasi_static_tail": "quasi-static, H* to inf"}
 
 
 def register(sub) -> None:
@@ -71,10 +74,8 @@ def run(args) -> int:
         return 0
     print(f"strategy {d['strategy']}: Gamma = {args.gamma:g}, H_inf = {args.hinf:g}")
     print(f"  work of separation W        {d['work']:.8g}   (units of gamma cos(theta) L^2)")
-    for key, label in (("before_snap", "before the snap"), ("lost_in_snap", "lost in the snap (not work)"),
-                       ("after_snap", "after the snap")):
-        if key in d.get("parts", {}):
-            print(f"  {label:<28}{d['parts'][key]:.8g}")
+    for key, value in d.get("parts", {}).items():
+        print(f"  {PART_LABELS.get(key, key):<28}{value:.8g}")
     if d.get("saving_vs_yank") is not None and d["strategy"] != "yank":
         print(f"  saving vs yank              {100 * d['saving_vs_yank']:.4g} %  (yank W = {d['yank_work']:.8g})")
     if "delta_gamma" in d and d["strategy"] in ("peel", "optimal"):
@@ -82,9 +83,10 @@ def run(args) -> int:
     if "contact_loss" in d:
         cl = d["contact_loss"]
         print(f"  contact lost at Gamma       {cl['gamma']:.8g} ({cl['kind']})")
-    for key in ("h_star", "peak_force", "peak_hinf", "rate", "status"):
-        if key in d and not isinstance(d[key], (dict, list)):
-            print(f"  {key:<28}{d[key]}")
+    for key in ("rate", "h_star", "force_error", "work_error", "peak_force", "peak_hinf", "status", "message"):
+        if key in d and d[key] not in ("", None) and not isinstance(d[key], (dict, list)):
+            val = f"{d[key]:.8g}" if isinstance(d[key], float) else d[key]
+            print(f"  {key:<28}{val}")
     path = d.get("path")
     if isinstance(path, dict) and path.get("pieces") is not None:
         print("  path (continuous pieces, then snaps):")

@@ -26,6 +26,7 @@ unmet.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -51,9 +52,8 @@ STAGES = (5.0, 6.0, 7.0, 8.0, 9.0, 10.0, 12.0, 14.0, 17.0, 20.0, 25.0, 30.0, 40.
 DH_REL = 2e-3
 #: candidate H* values tested per stage (a stride through the new samples)
 CHECKS_PER_STAGE = 200
-#: meshes tried in turn until a run does not fail (measured at Gamma=100, H_inf=5: a pull at rate
-#: 10 closes the film at the neck on 100 cells, rate 100 on 320, rate 1000 on 640; 320 vs 640
-#: cells changes int F dH to H_inf=12 by 1e-4 relative at rate 10)
+#: meshes tried in turn until a run does not fail (at Gamma=100, H_inf=5, int F dH to H_inf=12
+#: changes by 1e-4 (rate 10) to 6e-4 (rate 1000) relative between 320 and 640/1280 cells)
 CELL_LADDER = (320, 640, 1280)
 #: BDF relative tolerance of the runs
 RTOL = 1e-6
@@ -185,8 +185,8 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     t_settle : float
         Settling time of the flat start.
     cells : int, optional
-        Mesh cells.  Default: the first of :data:`CELL_LADDER` whose run does
-        not fail; fast pulls thin the film at the neck and need finer meshes.
+        Mesh cells.  Default: the first of :data:`CELL_LADDER` on which the
+        film does not close (a fast pull thins it at the neck).
     rtol : float
         BDF tolerance.
     stages : sequence of float
@@ -207,16 +207,19 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     w_qs = yank(gamma, hinf0).work  # also rejects a start that is not in contact
     for n in ladder:
         out = _pull(gamma, hinf0, rate, n, rtol, tuple(stages), t_settle, w_qs)
-        if out.status != STATUS_FAILED:
-            break
+        if out.status != STATUS_FAILED or "gap closed" not in out.message:
+            break  # a finer mesh only helps when the film closed at an under-resolved neck
     return out
 
 
 def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, w_qs) -> DynamicDetachment:
     from ..dynamics import Ramp, simulate
 
-    prev = settled_state(gamma, hinf0, float(t_settle), int(cells), float(rtol))
-    t0 = float(prev.t[-1])
+    settled = settled_state(gamma, hinf0, float(t_settle), int(cells), float(rtol))
+    # restart the clock at the start of the pull: near t = 1e3 the float spacing (1.1e-13) is
+    # above the smallest BDF steps a fast pull needs, and the run would stop as 'failed'
+    prev = dataclasses.replace(settled, t=settled.t - settled.t[-1])
+    t0 = 0.0
     ramp = Ramp(hinf0, rate, t_start=t0)
     hs, fs = [hinf0], [float(prev.force[-1])]
     status, message, h_reached = STATUS_UNCONVERGED, "criteria not met by the last stage", hinf0

@@ -7,6 +7,7 @@ results; the shaded areas are the followed paths' ``int F dH_inf``.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 import pandas as pd
@@ -202,4 +203,79 @@ def figure_13(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = 
                     loc="upper left", fontsize=7, framealpha=0.9)
     ax.add_artist(leg)
     ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
+    return fig
+
+
+# ---------------------------------------------------------------------------
+# dynamic detachment (fig:DynamicEnergy)
+# ---------------------------------------------------------------------------
+#: rates of figure 14a and of the sweep in 14b
+RATES_14A = (0.1, 1.0, 10.0, 100.0)
+RATES_14B = tuple(float(r) for r in np.geomspace(0.1, 1e3, 9))
+
+
+@lru_cache(maxsize=64)
+def _dynamic(gamma, hinf0, rate, cells):
+    """Cached :func:`elastocap.detachment.dynamic.dynamic_yank` (14a and 14b share runs)."""
+    from ..detachment.dynamic import dynamic_yank
+
+    return dynamic_yank(gamma, hinf0, rate, cells=cells)
+
+
+def figure_14a(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14A, cells=None,
+               hinf_max: float = HINF_PLOT_MAX):
+    """`fig:DynamicEnergy` a: F against H_inf for several pulling rates, with the quasi-static curve."""
+    from ..detachment import yank
+    from ..statics import branch_table
+
+    fig, ax = new_figure(size=(5.4, 3.9))
+    df = branch_table(gamma, hinf_max=hinf_max * 1.05, n=700)
+    y = yank(gamma, hinf0)
+    a, b = _followed(df, hinf0, y.path.snaps[0].hinf if y.path.snaps else None)
+    ax.plot(np.concatenate([a.hinf, b.hinf]), np.concatenate([a.force, b.force]), "k--", lw=1.4,
+            label="quasi-static (fixed $\\Gamma$)")
+    cmap = _colors(len(rates))
+    for i, rate in enumerate(rates):
+        d = _dynamic(float(gamma), float(hinf0), float(rate), cells)
+        keep = d.hinf <= hinf_max
+        lab = rf"$\dot H_\infty = {rate:g}$" + ("" if d.status == "detached" else f" ({d.status})")
+        ax.plot(d.hinf[keep], d.force[keep], color=cmap[i], lw=1.5, label=lab)
+    ax.set_xlim(hinf0 * 0.9, hinf_max)
+    ax.set_ylim(0.0, None)
+    ax.set_xlabel(r"edge height $H_\infty$")
+    ax.set_ylabel(r"adhesive force $F$")
+    ax.legend(frameon=False, fontsize=7, title=rf"$\Gamma = {gamma:g}$, $H_\infty(0) = {hinf0:g}$",
+              title_fontsize=7)
+    return fig
+
+
+def _colors(n):
+    from matplotlib import colormaps
+
+    cm = colormaps["viridis"]
+    return [cm(x) for x in np.linspace(0.0, 0.85, max(n, 1))]
+
+
+def figure_14b(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14B, cells=None):
+    """`fig:DynamicEnergy` b: work of separation against pulling rate (log axis), with the quasi-static works."""
+    from ..detachment import optimal_detachment, yank
+
+    fig, ax = new_figure(size=(5.4, 3.9))
+    ws, ok = [], []
+    for rate in rates:
+        d = _dynamic(float(gamma), float(hinf0), float(rate), cells)
+        ws.append(d.work)
+        ok.append(d.status == "detached")
+    r, w, ok = np.asarray(rates), np.asarray(ws), np.asarray(ok)
+    ax.plot(r[ok], w[ok], "x", color="tab:blue", ms=7, mew=1.6, label="dynamic yank")
+    if np.any(~ok):
+        ax.plot(r[~ok], w[~ok], "o", mfc="none", color="tab:blue", ms=6,
+                label="dynamic yank, solver stopped (work to where it stopped + tail)")
+    ax.axhline(yank(gamma, hinf0).work, color="k", ls="--", lw=1.3, label="quasi-static yank")
+    ax.axhline(optimal_detachment(gamma, hinf0).work, color="tab:red", ls="-.", lw=1.3,
+               label="optimal quasi-static (peel to contact loss)")
+    ax.set_xscale("log")
+    ax.set_xlabel(r"pulling rate $\dot H_\infty$")
+    ax.set_ylabel(r"work of separation $W_{\mathrm{adh}}$")
+    ax.legend(frameon=False, fontsize=7, loc="upper left")
     return fig
