@@ -21,13 +21,16 @@ FIGURES: dict[str, str] = {
     "6": "lab_figs:figure_6",
     "12": "detachment_figs:figure_12",
     "13": "detachment_figs:figure_13",
+    "14a": "detachment_figs:figure_14a",
+    "14b": "detachment_figs:figure_14b",
     "9a": "dynamics_figs:figure_9a",
     "9b": "dynamics_figs:figure_9b",
     "10": "dynamics_figs:figure_10",
 }
 
 #: keyword arguments a figure accepts for a quicker, coarser rendering
-QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60}, "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80}}
+QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60}, "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80},
+                                 "14a": {"rates": (1.0, 3.0), "cells": 100}, "14b": {"rates": (0.3, 1.0, 3.0), "cells": 100}}
 
 
 def make_figure(name: str, *, quick: bool = False):
