@@ -37,3 +37,43 @@ def test_figure_6_builds_two_labelled_panels():
     styles = {(round(line.get_linewidth(), 1), line.get_linestyle()) for line in ax_f.lines}
     assert {(2.6, "-"), (1.1, "-"), (1.1, "--")} <= styles
     assert len(ax_f.get_legend().get_texts()) == 3
+
+
+def test_figure_7_tension_change_ends_on_the_static_force():
+    """The run from strong adhesion loses contact in the ramp and relaxes to the static force."""
+    from elastocap.figures import make_figure
+    from elastocap.statics import equilibria
+
+    s = preset("tension-change")
+    fig = make_figure("7", quick=True)
+    (ax,) = fig.axes
+    assert "mN" in ax.get_ylabel() and "s" in ax.get_xlabel()
+    dyn = [ln for ln in ax.lines if ln.get_label().startswith("dynamics")]
+    assert len(dyn) == 1 and "failed" not in dyn[0].get_label()
+    t, f = dyn[0].get_data()
+    g_after = float(s.gamma_from_tension(7.1))
+    (after,) = [e for e in equilibria(g_after, s.hinf) if e.stable]
+    assert not after.contact
+    assert f[-1] == pytest.approx(float(s.force_to_si(after.force)) * 1e3, rel=1e-3)
+    before = max(e.force for e in equilibria(s.gamma, s.hinf) if e.stable)
+    assert f[t < 60].mean() == pytest.approx(float(s.force_to_si(before)) * 1e3, rel=0.03)
+    assert f[(t > 60) & (t < 70)].max() > f[t < 60].max()  # the dynamic overshoot in the ramp
+    assert any(p.get_label().startswith("tension ramp") for p in ax.patches)
+
+
+def test_figure_9d_short_waits_drop_long_waits_hold():
+    from elastocap.figures import make_figure
+
+    fig = make_figure("9d", quick=True)
+    ax, axf = fig.axes
+    assert ax.get_xscale() == ax.get_yscale() == "log"
+    lines = {ln.get_label(): ln for ln in ax.lines}
+    det = next(v for k, v in lines.items() if k.endswith("detaches"))
+    att = next(v for k, v in lines.items() if "stays attached" in k)
+    tw_d, th_d = det.get_data()
+    tw_a, _ = att.get_data()
+    assert len(tw_d) >= 2 and len(tw_a) >= 2
+    assert np.all(np.diff(th_d) > 0)  # a longer wait holds longer ...
+    assert max(tw_d) < min(tw_a)  # ... and from a threshold on it holds
+    texts = " ".join(t.get_text() for t in ax.texts)
+    assert "peeling" in texts and "4$ s" in texts and "10$ s" in texts

@@ -9,6 +9,8 @@ unstable).  The curves come from :meth:`elastocap.lab.PhysicalSystem.branch_tabl
 
 from __future__ import annotations
 
+import numpy as np
+
 from .style import new_figure, segments, style_for, style_legend
 
 #: the presets of fig:Experiment and the paper's colours (dark blue, blue-green, yellow)
@@ -50,4 +52,195 @@ def figure_6(gap_max: float = GAP_MAX, n: int = 500):
     ax_r.legend(handles=style_legend(ax_r), loc="upper right", frameon=False, fontsize=7)
     ax_f.set_title("(a) force, equilibrium theory", fontsize=10)
     ax_r.set_title("(b) meniscus radius", fontsize=10)
+    return fig
+
+
+# ---------------------------------------------------------------------------- figure 9d
+#: t_wait values [s] of the model's adhesion tests (fig:WaitExpt d)
+WAITS_9D = (0.1, 0.2, 0.5, 0.8, 1.0, 1.1, 1.15, 1.2, 1.5, 3.0, 10.0, 15.0, 30.0)
+#: waits [s] tried at the preset's own Gamma (the hold ends at the meniscus touchdown ~0.26 s)
+WAITS_9D_PRESET = (0.05, 0.1, 0.2, 0.4)
+#: deformability of the stiffer variant of the load test the dynamics can follow to contact
+GAMMA_9D = 150.0
+#: the paper's observations (sec:AdhesionTest): dropped at once up to 4 s, held for hours from
+#: ~10 s, overnight (> 12 h) at 15 s
+PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
+
+
+def _hold_force(system, t_end_s, cells):
+    """Force (N) against time (s) of a gap-controlled hold from the flat start."""
+    from ..dynamics import simulate
+
+    ts = system.time_scale
+    res = simulate(system.gamma, system.hinf, t_end_s / ts, mesh=cells,
+                   times=np.geomspace(1e-3, t_end_s, 120) / ts)
+    keep = res.t > 0
+    return res.t[keep] * ts, system.force_to_si(res.force[keep]), res
+
+
+def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAMMA_9D,
+              t_max: float = 3600.0, cells: int | None = None):
+    """``fig:WaitExpt`` (d) predicted: hold time against wait time for the 2.7 g load test.
+
+    (a) ``t_hold(t_wait)`` from :func:`elastocap.lab.protocol.adhesion_test` (hold the gap,
+    then force control with the load); (b) the force at the moment of lifting, against the
+    load.  At the preset's ``Gamma ~ 1650`` the gap-controlled hold ends at ~0.26 s, when
+    the meniscus height reaches zero (the sheet touches the plate at the drop's edge), so the
+    model is also run on the same sheet at ``Gamma = 150`` (tension x11), which it can follow
+    into contact.  The paper's observations are shaded; failure by peeling from one edge is
+    outside the axisymmetric model.
+    """
+    from ..lab import preset
+    from ..lab.presets import STANDARD_GRAVITY
+    from ..lab.protocol import adhesion_test
+    from ..statics import equilibria
+
+    base = preset("load-test")
+    stiff = base.with_(tension=base.tension * base.gamma / gamma)
+    load_n = 2.7e-3 * STANDARD_GRAVITY
+    kw = {} if cells is None else {"mesh": cells}
+    fig, (ax, axf) = new_figure(1, 2, size=(10.0, 4.0))
+    # paper's observations
+    for a in (ax, axf):
+        a.axvspan(1e-3, PAPER_DROP, color="#d62728", alpha=0.08, lw=0)
+        a.axvspan(PAPER_HOLD, 1e3, color="#2ca02c", alpha=0.10, lw=0)
+    y_top, y_bot = 3e5, 3e-3
+    ax.text(0.035, 1.5e4, "experiment:\nload dropped\nat once\n($t_{wait}\\leq 4$ s)", fontsize=7,
+            color="#a01010")
+    ax.text(10.5, 3.0, "experiment:\nheld for hours\n($t_{wait}\\gtrsim 10$ s)", fontsize=7,
+            color="#1a6e1a")
+    ax.plot(*PAPER_OVERNIGHT, "*", color="#1a6e1a", ms=11, label="experiment: 15 s, held overnight")
+    # model, stiff variant
+    det_w, det_h, att_w = [], [], []
+    for tw in t_waits:
+        r = adhesion_test(stiff, load_n, tw, t_max, **kw)
+        if r.outcome == "detached":
+            det_w.append(tw)
+            det_h.append(max(r.t_hold, y_bot))
+        elif r.outcome in ("attached", "held"):
+            att_w.append(tw)
+    c150 = "#1f3b73"
+    ax.plot(det_w, det_h, "o-", color=c150, ms=4,
+            label=rf"model, $\Gamma = {gamma:g}$ ($T = {stiff.tension:.3g}$ N/m): detaches")
+    ax.plot(att_w, [y_top / 2] * len(att_w), "^", color=c150, ms=6,
+            label="model: stays attached (sheet pulled into contact)")
+    # model, the preset itself
+    pw, ph, pfail = [], [], []
+    for tw in preset_waits:
+        r = adhesion_test(base, load_n, tw, t_max, **kw)
+        if r.outcome == "detached":
+            pw.append(tw)
+            ph.append(max(r.t_hold, y_bot))
+        else:
+            pfail.append(tw)
+    cp = "#e3a505"
+    ax.plot(pw, ph, "v", color=cp, ms=7, clip_on=False,
+            label=rf"model, preset $\Gamma = {base.gamma:.0f}$: drops at once ($t_{{hold}}=0$)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(3e-2, 60)
+    ax.set_ylim(y_bot, y_top)
+    ax.axhline(t_max, color="0.5", lw=0.8, ls=":")
+    ax.text(3.3e-2, t_max * 1.3, r"$t_{max}$ = 1 h", fontsize=7, color="0.4")
+    ax.set_xlabel(r"wait at fixed gap $t_{wait}$ (s)")
+    ax.set_ylabel(r"hold time $t_{hold}$ (s)")
+    ax.legend(loc="center left", fontsize=6.5, frameon=False, bbox_to_anchor=(0.0, 0.62))
+    ax.set_title(r"(a) 2.7 g at $h_\infty$ = 0.3 mm: $t_{hold}$ against $t_{wait}$", fontsize=10)
+    ax.text(0.99, 0.01, "axisymmetric model, quasi-static plate; the real sheet failed by\n"
+            "peeling from one edge, which this model cannot represent", transform=ax.transAxes,
+            ha="right", va="bottom", fontsize=6, color="0.35")
+    # (b) force at lift
+    for sysm, color, lab in ((stiff, c150, rf"$\Gamma = {gamma:g}$"),
+                             (base, cp, rf"$\Gamma = {base.gamma:.0f}$ (preset)")):
+        t, f, res = _hold_force(sysm, max(t_waits) if sysm is stiff else max(preset_waits) * 2,
+                                cells)
+        axf.plot(t, f * 1e3, color=color, lw=1.5, label=f"hold, {lab}")
+        if res.status != "completed":
+            axf.plot(t[-1], f[-1] * 1e3, "x", color=color, ms=8, mew=2,
+                     label=f"meniscus touchdown at {t[-1]:.2g} s (model stops)")
+        eqs = [e for e in equilibria(sysm.gamma, sysm.hinf) if e.stable]
+        f_eq = float(sysm.force_to_si(eqs[-1].force))
+        axf.axhline(f_eq * 1e3, color=color, ls="--", lw=1.0,
+                    label=f"static {'contact' if eqs[-1].contact else 'equilibrium'}, "
+                          f"{f_eq * 1e3:.3g} mN")
+    axf.axhline(load_n * 1e3, color="k", lw=1.2, label=f"load 2.7 g = {load_n * 1e3:.3g} mN")
+    axf.set_xscale("log")
+    axf.set_yscale("log")
+    axf.set_xlim(3e-2, 60)
+    axf.set_xlabel(r"$t_{wait}$ (s)")
+    axf.set_ylabel(r"adhesive force at lift $f$ (mN)")
+    axf.legend(loc="lower right", fontsize=6.5, frameon=False)
+    axf.set_title("(b) force when the load is lifted", fontsize=10)
+    return fig
+
+
+# ---------------------------------------------------------------------------- figure 7
+#: protocol of fig:TensionChange (seconds): hold, ramp 2.5 -> 7.1 N/m, hold
+HOLD_7, RAMP_7, FINAL_T_7 = 60.0, 10.0, 7.1
+#: residual films (relative to H_M) of the strong-adhesion start; the first is the main curve
+FILMS_7 = (1e-2, 3e-2)
+
+
+def _quasi_static_force(system, tensions):
+    """Force (N) along the equilibria as T rises: the contacting branch while it exists
+    (hysteresis), then the stable non-contacting one."""
+    from ..statics import equilibria
+
+    out, on_contact = [], True
+    for T in tensions:
+        g = float(system.gamma_from_tension(T))
+        eqs = [e for e in equilibria(g, system.hinf) if e.stable]
+        pick = [e for e in eqs if e.contact] if on_contact else []
+        if not pick:
+            on_contact = False
+            pick = [e for e in eqs if not e.contact] or eqs
+        out.append(float(system.force_to_si(pick[-1].force)) if pick else np.nan)
+    return np.array(out)
+
+
+def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static: int = 120):
+    """``fig:TensionChange``: force against time while T rises 2.5 -> 7.1 N/m in 10 s.
+
+    Preset ``tension-change`` (h_inf = 1.1 mm, V = 7.8 uL), starting from strong adhesion: the
+    contacting equilibrium with a residual film (:func:`elastocap.lab.protocol.contact_start`);
+    protocol "hold 60 s, ramp tension over 10 s, hold 60 s" run by
+    :meth:`elastocap.lab.Protocol.run`.  Dashed: static forces before and after; dotted: the
+    quasi-static path (contact branch until its fold, then the non-contacting branch).
+    """
+    from ..lab import Protocol, preset
+    from ..lab.protocol import contact_start
+
+    s = preset("tension-change")
+    steps = [f"hold for {HOLD_7:g} s", f"ramp tension to {FINAL_T_7:g} N/m over {RAMP_7:g} s",
+             f"hold for {HOLD_7:g} s"]
+    kw = {} if cells is None else {"mesh": cells}
+    fig, ax = new_figure(size=(6.0, 4.0))
+    ax.axvspan(HOLD_7, HOLD_7 + RAMP_7, color="#e3b505", alpha=0.25, lw=0,
+               label=rf"tension ramp {s.tension:g} $\to$ {FINAL_T_7:g} N/m")
+    for k, film in enumerate(films):
+        start = contact_start(s, film)
+        res = Protocol(steps, s).run(initial=start, samples=samples, **kw)
+        film_um = film * start.h_m * s.vertical_scale * 1e6
+        ax.plot(res.time_s, res.force_N * 1e3, color="#1f3b73", lw=2.0 if k == 0 else 1.0,
+                ls="-" if k == 0 else "-.",
+                label=f"dynamics, residual film {film_um:.2g} $\\mu$m"
+                      + ("" if res.status == "completed" else f" ({res.status})"))
+    t_ramp = np.linspace(0.0, RAMP_7, n_static)
+    tensions = s.tension + (FINAL_T_7 - s.tension) * t_ramp / RAMP_7
+    f_qs = _quasi_static_force(s, tensions)
+    tq = np.concatenate([[0.0], HOLD_7 + t_ramp, [2 * HOLD_7 + RAMP_7]])
+    fq = np.concatenate([[f_qs[0]], f_qs, [f_qs[-1]]])
+    ax.plot(tq, fq * 1e3, ":", color="k", lw=1.2, label="quasi-static (equilibria)")
+    for f, lab in ((f_qs[0], "before"), (f_qs[-1], "after")):
+        ax.axhline(f * 1e3, color="0.4", ls="--", lw=0.9)
+        ax.text(2 * HOLD_7 + RAMP_7, f * 1e3, f" static {lab}: {f * 1e3:.3g} mN", fontsize=7,
+                va="bottom", ha="right", color="0.3")
+    ax.set_xlim(0.0, 2 * HOLD_7 + RAMP_7)
+    ax.set_ylim(0.0, None)
+    ax.set_xlabel(r"time (s)")
+    ax.set_ylabel(r"adhesive force $f$ (mN)")
+    ax.set_title(r"tension change at $h_\infty$ = 1.1 mm, $V = 7.8\,\mu$L "
+                 rf"($\Gamma$: {s.gamma:.0f} $\to$ "
+                 rf"{float(s.gamma_from_tension(FINAL_T_7)):.0f})", fontsize=10)
+    ax.legend(loc="center right", fontsize=7, frameon=False, bbox_to_anchor=(1.0, 0.45))
     return fig

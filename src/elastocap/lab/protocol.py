@@ -662,3 +662,50 @@ def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATI
     return AdhesionTest(t_wait=wait, t_hold=t_hold, outcome=outcome, force_at_lift=f_lift,
                         load=load_n, hinf_at_lift=h_lift, hinf_end=h_end,
                         message=seg.message, result=res)
+
+
+#: default residual film under the contact disc of :func:`contact_start`, relative to H_M
+RESIDUAL_FILM = 1e-2
+
+
+@dataclass(frozen=True)
+class ContactStart:
+    """A contacting equilibrium with a residual film, usable as ``initial`` of a run.
+
+    ``profile(R) = max(H_eq(R), film * H_M)``; the run renormalises the volume to 1.
+    """
+
+    equilibrium: object
+    film: float
+
+    def profile(self, r):
+        return np.maximum(self.equilibrium.profile(r), self.film * self.equilibrium.h_m)
+
+    def __getattr__(self, name):  # r_m, h_m, gamma, hinf, force, c, stable ...
+        if name in ("r_m", "h_m", "gamma", "hinf", "force", "c", "stable", "energy"):
+            return getattr(self.equilibrium, name)
+        raise AttributeError(name)
+
+    @property
+    def contact(self) -> bool:
+        return True
+
+
+def contact_start(system: PhysicalSystem, film: float = RESIDUAL_FILM) -> ContactStart:
+    """Strong adhesion as a hold leaves it: the stable contacting equilibrium of ``system``
+    with a residual liquid film of ``film * H_M`` under the contact disc.
+
+    A real hold never drains the film completely (``F_inf - F ~ t^(-1/4)``,
+    ``eq:DimpleScaling``); starting from the exact contact state (a film of ``1e-6 H_M``)
+    the lubrication solver cannot follow a subsequent peeling, a film of a percent of the
+    meniscus height (2 um at the 0.21 mm meniscus of ``fig:TensionChange``) it can.
+    """
+    from elastocap.params import check_positive
+    from elastocap.statics import equilibria
+
+    film = check_positive("film", film)
+    eqs = [e for e in equilibria(system.gamma, system.hinf) if e.stable and e.contact]
+    if not eqs:
+        raise ValueError(f"`system` has no stable contacting equilibrium at Gamma = "
+                         f"{system.gamma:.4g}, H_inf = {system.hinf:.4g}.")
+    return ContactStart(eqs[-1], film)
