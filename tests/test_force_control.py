@@ -130,3 +130,17 @@ def test_jump_past_the_threshold_detaches_at_once(settled):
     assert res.status == "detached" and len(res.t) == 1 and res.t[0] == settled.t[-1]
     # the jump: H_inf - H_M grows by the factor L/F (eq:AdhesForce at fixed state)
     assert res.hinf[0] - res.h_m[0] == pytest.approx(20 * (1.0 - settled.h_m[-1]), rel=1e-10)
+
+
+def test_time_dependent_load_steps_up_at_its_breakpoint(settled):
+    """A Step load F -> 1.5 F: the state sits still until t_step, then detaches."""
+    from elastocap.dynamics import Step
+
+    F, t0 = settled.force[-1], settled.t[-1]
+    load = Step(F, 1.5 * F, t0 + 0.01)
+    res = simulate(1.0, None, 1.0, initial=settled, controls={"load": load}, stop_hinf=10.0)
+    assert res.status == "detached" and res.t[-1] > t0 + 0.01
+    before = res.t < t0 + 0.01
+    assert np.abs(res.hinf[before] - 1.0).max() < 1e-8
+    np.testing.assert_allclose(res.force[~before], 1.5 * F, rtol=1e-10)
+    assert res.params["control"] == "load"
