@@ -128,6 +128,23 @@ def test_peeling_to_contact_loss_beats_yanking_and_work_decreases_until_then():
     assert beyond.work == pytest.approx(ws[-1], rel=1e-9)  # no further gain once out of contact
 
 
+def test_optimum_at_contact_loss_point_elsewhere_and_near_cusp():
+    opt = optimal_detachment(1000.0, 20.0)
+    assert opt.contact_loss.kind == "fold" and opt.plateau
+    assert opt.delta_gamma == pytest.approx(1000.0 - opt.contact_loss.gamma, rel=1e-6)
+    assert 0.0 < opt.saving_vs_yank < 0.1
+    # near the cusp the upper fold is non-contacting: contact is lost continuously, and the
+    # pull stops snapping only once Gamma is below the cusp, where the plateau starts
+    from elastocap.statics.regime import cusp
+
+    near = optimal_detachment(12.0, 2.0)
+    assert near.contact_loss.kind == "onset"
+    # the snap loss vanishes smoothly at the cusp, so the edge is where it drops below 1e-10 W
+    assert 12.0 - near.delta_gamma == pytest.approx(cusp()["gamma"], abs=1e-3)
+    assert near.work == pytest.approx(-follow_path(12.0, 2.0, [hinf_to(3.0)]).u_initial, rel=1e-9)
+    assert near.path.snap_loss <= 1e-9 * near.work  # at most a vanishing snap just above the cusp
+
+
 def test_optimum_at_contact_loss_point_and_paper_saving():
     opt = optimal_detachment(G0, H0)
     dgc = G0 - opt.contact_loss.gamma

@@ -17,7 +17,11 @@ in what the snap from contact to non-contact dissipates.  That loss grows with
 until contact is lost; beyond the contact-loss point the state is already out of
 contact, the path has no further snap and ``W`` is constant (a plateau).  The
 optimum reported is the smallest minimising ``delta_gamma`` -- the contact-loss
-point, as the paper states.
+point, as the paper states (``Gamma = 100, H_inf = 5``: ``delta_gamma = 65.553``, 4.98 %
+saved; ``Gamma = 1000, H_inf = 20``: 2.88 %).  Near the cusp, where the upper fold
+is non-contacting, contact is lost continuously (kind "onset") and the plateau
+starts only where the pull no longer crosses a fold (e.g. at the cusp
+``Gamma = 7.976`` for ``Gamma_0 = 12, H_inf = 2``, 1.0 % saved).
 """
 
 from __future__ import annotations
