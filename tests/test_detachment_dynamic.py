@@ -47,3 +47,15 @@ def test_work_decreases_monotonically_towards_quasi_static_as_rate_drops():
         print(f"rate {rate:g}: W = {d.work:.6f}, gap {100 * gaps[-1]:.3f} %, H* = {d.h_star:.3f}")
     assert gaps[0] > gaps[1] > gaps[2]
     assert abs(gaps[2]) < 0.03
+
+
+def test_fast_pull_is_mesh_converged_to_H12():
+    """A fast pull (rate 100) stopped at H_inf = 12: 320 and 640 cells agree to 1e-3 (criteria untestable there)."""
+    ws = []
+    for cells in (320, 640):
+        d = dynamic_yank(G0, H0, 100.0, cells=cells, stages=(2.4,))
+        assert d.status == "unconverged" and d.h_star == pytest.approx(12.0)
+        assert math.isnan(d.force_error)
+        ws.append(d.work_dynamic)
+    assert ws[0] == pytest.approx(ws[1], rel=1e-3)
+    assert ws[0] > 2.0 * (yank(G0, H0).parts["before_snap"])  # viscous resistance: far above quasi-static
