@@ -263,14 +263,16 @@ def _integrate(disc, y0, gamma_fn, load_fn, t_end, times, *, rtol, atol, breakpo
                     or not 0.0 < y_new[n] < 2.0:
                 _count(stats, solver)
                 rejections += 1
-                stats["nrejected_positivity"] = rejections
+                stats["nrejected_positivity"] += 1
                 if rejections > MAX_REJECTIONS:
                     status = "failed"
-                    message = f"gap closed (H <= 0) near t = {t_new:.6g}; {MAX_REJECTIONS} rejections"
+                    message = (f"gap closed (H <= 0) near t = {t_new:.6g}; {MAX_REJECTIONS} "
+                               "consecutive rejected steps")
                     break
                 step0, solver = 0.25 * (t_new - t_old), None
                 continue
             stats["nsteps"] += 1
+            rejections = 0
             d = cur["disc"]
             _project_volume(solver, d)
             t_new, y_new = solver.t, solver.y
