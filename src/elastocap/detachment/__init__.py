@@ -1,9 +1,12 @@
 """Detachment: the work of separation ``eq:Wadh``, yanking versus peeling (section 'Detachment').
 
 Quasi-static paths in the (Gamma, H_inf) plane (:mod:`.quasistatic`), the
-detachment strategies of `fig:DetachPaths` (:mod:`.strategies`) and, when the
-lubrication solver is available, constant-rate dynamic yanking
-(:mod:`.dynamic`, appendix ``Ap:Dynamic Work Calc``).
+detachment strategies of `fig:DetachPaths` (:mod:`.strategies`) and constant-rate
+dynamic yanking with the lubrication solver (:mod:`.dynamic`, appendix
+``Ap:Dynamic Work Calc``; :mod:`elastocap.dynamics` is imported on first use).
+
+Work is ``Delta U`` of ``eq:QSEnergy`` in units of ``gamma cos(theta) L^2``, which do
+not depend on the tension (see :mod:`.quasistatic` for why not ``Gamma U``).
 """
 
 from .quasistatic import PathWork, Piece, Segment, Snap, follow_path, gamma_to, hinf_to, limit_energy
@@ -15,8 +18,10 @@ from .strategies import (
     peel_then_yank,
     yank,
 )
+from .dynamic import DynamicDetachment, dynamic_yank
 
 __all__ = [
     "PathWork", "Piece", "Segment", "Snap", "follow_path", "gamma_to", "hinf_to", "limit_energy",
     "Detachment", "OptimalDetachment", "contact_loss_gamma", "optimal_detachment", "peel_then_yank", "yank",
+    "DynamicDetachment", "dynamic_yank",
 ]
