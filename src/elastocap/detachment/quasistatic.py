@@ -234,10 +234,16 @@ class PathWork:
 # states
 # ---------------------------------------------------------------------------
 def _fold(gamma, kind):
-    for f in fold_points(gamma):
-        if f.kind == kind:
-            return f
-    return None
+    """The lower ("min") or upper ("max") fold at ``gamma``, or None below the cusp.
+
+    Chosen by position along the curve (ordered by ``R_M``, the lower fold comes
+    first), not by ``Fold.kind``: where the upper fold sits at the contact-onset
+    junction (e.g. ``Gamma = 17.6527...``) the statics label can come out as "min".
+    """
+    folds = fold_points(gamma)
+    if len(folds) < 2:
+        return None
+    return folds[0] if kind == "min" else folds[-1]
 
 
 def _fold_state(fold):
@@ -287,7 +293,7 @@ class _Follower:
         self.g, self.h, self.u, self.contact = g, h, u, contact
         self.vertices.append((g, h))
 
-    def snap(self, k, var, fold, new_label):
+    def snap(self, k, var, fold, kind, new_label):
         """Continuous piece to the fold, then the jump to the other stable state there."""
         before = _fold_state(fold)
         if var == "hinf":
@@ -295,7 +301,7 @@ class _Follower:
         else:
             self.piece_to(k, var, fold.gamma, self.h, before.energy, before.contact)
         after = state_on(self.g, self.h, new_label)
-        self.snaps.append(Snap(k, self.g, self.h, fold.kind, before.energy, after.energy, before.contact,
+        self.snaps.append(Snap(k, self.g, self.h, kind, before.energy, after.energy, before.contact,
                                after.contact, before.r_m, after.r_m, len(self.pieces)))
         self.label, self.u, self.contact = new_label, after.energy, after.contact
 
@@ -321,9 +327,9 @@ class _Follower:
         f_min, f_max = _fold(g, "min"), _fold(g, "max")
         if f_max is not None:
             if self.label == LARGE and up and target > f_max.hinf:
-                self.snap(k, "hinf", f_max, SMALL)
+                self.snap(k, "hinf", f_max, "max", SMALL)
             elif self.label == SMALL and not up and target < f_min.hinf:
-                self.snap(k, "hinf", f_min, LARGE)
+                self.snap(k, "hinf", f_min, "min", LARGE)
         if not up and (f_max is None or self.label == LARGE):
             flood = flooding_height(g)
             if target <= flood:
@@ -358,9 +364,9 @@ class _Follower:
                     return False
                 continue
             if kind == "max" and self.label == LARGE and after:
-                self.snap(k, "gamma", _fold(g_ev, "max"), SMALL)
+                self.snap(k, "gamma", _fold(g_ev, "max"), "max", SMALL)
             elif kind == "min" and self.label == SMALL and after:
-                self.snap(k, "gamma", _fold(g_ev, "min"), LARGE)
+                self.snap(k, "gamma", _fold(g_ev, "min"), "min", LARGE)
         eq = state_on(target, h, self.label)
         if eq is None:  # pragma: no cover - flooding is an event above
             self.flood(k, "gamma", target, h)
