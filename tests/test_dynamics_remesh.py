@@ -60,3 +60,38 @@ def test_adaptive_run_through_a_transient_neck(tmp_path):
     np.testing.assert_array_equal(back.faces, r.faces)
     rr, hh = back.profile(1)
     assert np.all(np.diff(rr) > 0) and np.all(hh > 0)
+
+
+def test_follow_mesh_keeps_a_fixed_share_of_cells_across_a_narrowing_neck():
+    """The neck-following refinement (adapt="follow") puts ~n/16 cells across the neck
+    whatever its width (X_* ~ t^-1/4 in eq:DimpleScaling); the remap stays conservative."""
+    from elastocap.dynamics.remesh import FOLLOW_FRACTION, follow_mesh, neck_half_width
+
+    def parabolic_neck(m, half):
+        # H = H_min + curvature X^2 near the neck: H < 2 H_min on |X| < half exactly
+        return 0.3 * np.minimum(1.0, (half / 0.1) ** 2 + ((m.nodes - 0.3) / 0.1) ** 2)
+
+    n = 320
+    target = FOLLOW_FRACTION * n
+    for width in (0.03, 0.01, 0.003, 0.001):
+        mesh = Mesh.graded(n)
+        for _ in range(4):  # iterate: the half-width is re-measured on the refined mesh
+            a = parabolic_neck(mesh, width)
+            new = follow_mesh(mesh, a, a_m=1.0)
+            b = remap(mesh, a, new)
+            assert np.all(b > 0)
+            assert abs((new.areas @ b) / (mesh.areas @ a) - 1) < 1e-14
+            mesh = new
+        a = parabolic_neck(mesh, width)
+        cells = np.count_nonzero(a < 2 * a.min())
+        assert 0.7 * target <= cells <= 1.5 * target, (width, cells)
+        # the interpolated half-width is the exact one to O(h^2)
+        assert abs(neck_half_width(mesh, a) / width - 1) < 0.02
+    assert follow_mesh(Mesh.graded(n), 0.2 + 0 * Mesh.graded(n).nodes, a_m=1.0) is None
+
+
+def test_adapt_argument_is_validated():
+    import pytest
+
+    with pytest.raises(ValueError, match="adapt"):
+        simulate(10.0, 2.5, 1.0, mesh=40, adapt="sometimes")

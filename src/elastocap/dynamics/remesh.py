@@ -7,6 +7,12 @@ under-resolved neck in a state and returns a new :class:`~.mesh.Mesh` (same numb
 same meniscus grading) with a Gaussian refinement centred on it; :func:`remap` transfers the
 node values by monotone (PCHIP) interpolation and rescales them so that the volume is unchanged
 to round-off; the values stay positive.
+
+:func:`follow_mesh` is the neck-*following* variant used at scheduled times by the solver
+(``adapt="follow"``, :mod:`.solver`): it re-centres a narrow Gaussian refinement on the
+current neck and sizes it from the measured neck half-width, so the neck keeps about
+:data:`FOLLOW_CELLS` cells across it however narrow it gets (``X_* ~ t^(-1/4)``), while broad
+refinements of the mesh (the default mesh's neck band) are kept as a background.
 """
 
 from __future__ import annotations
@@ -18,7 +24,8 @@ from scipy.interpolate import PchipInterpolator
 
 from .mesh import Mesh, _necks
 
-__all__ = ["neck_mesh", "remap", "NECK_CELLS", "NECK_DEPTH", "MAX_REMESHES"]
+__all__ = ["neck_mesh", "follow_mesh", "neck_half_width", "remap", "NECK_CELLS", "NECK_DEPTH",
+           "MAX_REMESHES", "FOLLOW_CELLS"]
 
 #: a neck is resolved when the region where H < 2 H_min spans at least this many cells
 NECK_CELLS = 6
@@ -32,6 +39,15 @@ NECK_SPREAD = 4.0
 MAX_NECKS = 3
 #: cap on remeshings per run
 MAX_REMESHES = 60
+#: neck-following refinement: cells wanted across the neck (the region where H < 2 H_min), as
+#: a fraction of the number of cells (a fixed fraction keeps meshes n, 2n, 4n one family)
+FOLLOW_FRACTION = 1.0 / 16.0
+#: ... but at least this many
+FOLLOW_CELLS = 8
+#: Gaussian width of the following refinement in units of the neck half-width
+FOLLOW_SPREAD = 2.0
+#: existing refinements at least this many times wider than the new one are kept as background
+FOLLOW_BACKGROUND = 4.0
 
 
 def _neck(alpha, a_m):
@@ -58,24 +74,82 @@ def neck_mesh(mesh: Mesh, alpha, a_m) -> Mesh | None:
     k, lo, hi = found
     if hi - lo + 1 >= NECK_CELLS:
         return None
+    return _refine_at(mesh, found, NECK_TARGET_CELLS, keep_broad=False)
+
+
+def neck_half_width(mesh: Mesh, alpha, found=None) -> float:
+    """Half-width in xi of the region where ``alpha < 2 alpha_min`` around the deepest minimum.
+
+    The two crossings of ``2 alpha_min`` are located by linear interpolation between nodes,
+    so the width varies continuously with the state and the mesh (unlike a cell count).
+    """
+    alpha = np.asarray(alpha, dtype=float)
+    if found is None:
+        found = _neck(alpha, np.inf)
+    k, lo, hi = found
+    x, level = mesh.nodes, 2.0 * alpha[k]
+    if lo > 0:
+        a0, a1 = alpha[lo - 1], alpha[lo]
+        left = x[lo - 1] + (a0 - level) / (a0 - a1) * (x[lo] - x[lo - 1])
+    else:
+        left = 0.0
+    if hi < mesh.n - 1:
+        a0, a1 = alpha[hi], alpha[hi + 1]
+        right = x[hi] + (level - a0) / (a1 - a0) * (x[hi + 1] - x[hi])
+    else:
+        right = 1.0
+    return max(0.5 * (right - left), 1e-7)
+
+
+def follow_mesh(mesh: Mesh, alpha, a_m, cells: int | None = None) -> Mesh | None:
+    """Mesh (same ``n``) whose refinement follows the current neck, or ``None`` if no neck.
+
+    A Gaussian of width ``FOLLOW_SPREAD`` times the neck half-width (:func:`neck_half_width`) is
+    centred on the neck node and scaled so that about ``cells`` cells (default
+    ``max(FOLLOW_CELLS, FOLLOW_FRACTION n)``) span the neck; narrower
+    refinements from earlier calls are dropped, refinements much wider than the neck
+    (``FOLLOW_BACKGROUND``) stay.  Called at fixed times, the resulting meshes of runs with
+    ``n`` and ``2 n`` cells are the same smooth family, which keeps the error a smooth function
+    of the cell size (Richardson extrapolation stays valid, :mod:`elastocap.asymptotics.compare`).
+    """
+    found = _neck(np.asarray(alpha), a_m)
+    if found is None:
+        return None
+    if cells is None:
+        cells = max(FOLLOW_CELLS, int(round(FOLLOW_FRACTION * mesh.n)))
+    return _refine_at(mesh, found, cells, keep_broad=True, alpha=alpha, spread=FOLLOW_SPREAD)
+
+
+def _refine_at(mesh, found, target_cells, *, keep_broad, alpha=None, spread=NECK_SPREAD):
+    """Mesh with a Gaussian refinement at the neck ``found`` = (k, lo, hi)."""
+    k, lo, hi = found
     x = mesh.nodes
-    # half-width: from the neck node to where H reaches 2 H_min (interpolated one cell further)
-    left = x[max(lo - 1, 0)]
-    right = x[min(hi + 1, mesh.n - 1)] if hi + 1 < mesh.n else 1.0
-    half = max(0.5 * (right - left), 1e-6)
+    if alpha is not None:
+        half = neck_half_width(mesh, alpha, found)
+    else:
+        # half-width: from the neck node to where H reaches 2 H_min (one cell further)
+        left = x[max(lo - 1, 0)]
+        right = x[min(hi + 1, mesh.n - 1)] if hi + 1 < mesh.n else 1.0
+        half = max(0.5 * (right - left), 1e-6)
     spec = dict(mesh.spec or {})
     ref, width = spec.get("refinement", 3.0), spec.get("width", 0.06)
     base = 1.0 + (ref - 1.0) * width * (1.0 - math.exp(-1.0 / width))
-    w0 = NECK_SPREAD * half
-    target = NECK_TARGET_CELLS / (2.0 * half)  # cells per unit xi wanted at the neck
+    w0 = spread * half
+    target = target_cells / (2.0 * half)  # cells per unit xi wanted at the neck
     n = mesh.n
     denom = n - target * w0 * math.sqrt(2.0 * math.pi)
     if denom <= 0:
         return None  # the neck is too narrow for this number of cells
-    others = [nk for nk in _necks(spec.get("neck"))
-              if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1):]
+    old = _necks(spec.get("neck"))
+    if keep_broad:
+        others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)
+                  or nk[1] >= FOLLOW_BACKGROUND * w0][-(MAX_NECKS - 1):]
+    else:
+        others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1):]
+    # density of the other refinements at the neck adds to what the new Gaussian must supply
+    there = sum(f * math.exp(-0.5 * ((x[k] - x0) / w) ** 2) for x0, w, f in others)
     base += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in others)
-    fac = max((target * base - n) / denom, 0.0)
+    fac = max((target * base - n * (1.0 + there)) / denom, 0.0)
     return Mesh.graded(n, refinement=ref, width=width, neck=[*others, (float(x[k]), w0, fac)])
 
 

@@ -47,7 +47,7 @@ from scipy.integrate import BDF
 from scipy.optimize import brentq
 
 from .discretization import Discretization
-from .remesh import MAX_REMESHES, neck_mesh, remap
+from .remesh import MAX_REMESHES, follow_mesh, neck_mesh, remap
 
 __all__ = ["integrate", "FIRST_STEP", "FLOOD_RADIUS", "DEFAULT_RTOL", "DEFAULT_ATOL"]
 
@@ -58,6 +58,9 @@ FLOOD_RADIUS = 1.0 - 1e-9
 #: default relative / absolute tolerances of the BDF error control
 DEFAULT_RTOL = 1e-6
 DEFAULT_ATOL = 1e-10
+#: neck-following remeshing (``adapt="follow"``): scheduled at FOLLOW_START * 10^(j / FOLLOW_PER_DECADE)
+FOLLOW_START = 10.0
+FOLLOW_PER_DECADE = 4
 #: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
 MAX_REJECTIONS = 12
 
@@ -105,8 +108,13 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
         Stop with status ``"detached"`` once ``H_inf(t)`` reaches this value.
     progress : callable(t), optional
         Called after every accepted step.
-    adapt : bool
+    adapt : bool or "follow"
         Refine the mesh at an under-resolved closing neck (:mod:`.remesh`), restarting BDF.
+        ``"follow"`` in addition re-centres and re-sizes the neck refinement
+        (:func:`.remesh.follow_mesh`) at the fixed times ``FOLLOW_START 10^(j/FOLLOW_PER_DECADE)``,
+        so the neck keeps ~``FOLLOW_CELLS`` cells across it as it narrows like ``t^(-1/4)``
+        (``eq:DimpleScaling``); the remesh times do not depend on the mesh, so runs on ``n`` and
+        ``2 n`` cells stay comparable (Richardson extrapolation).
 
     Returns
     -------
@@ -114,13 +122,20 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
         Output times, states (nt, n+1), the discretisation (mesh) of each state, status
         string, message and counters.
     """
+    if adapt not in (True, False, "follow"):
+        raise ValueError(f"`adapt` must be True, False or 'follow', got {adapt!r}.")
     n = disc.n
     rec = _Recorder()
     t0 = float(times[0])
     rec.add(t0, y0, disc)
     out_times = [float(s) for s in times[1:]]
     k_out = 0
-    seg_ends = [b for b in breakpoints if t0 < b < t_end] + [t_end]
+    follow = set()
+    if adapt == "follow" and t_end > FOLLOW_START:
+        j = np.arange(int(np.floor(FOLLOW_PER_DECADE * np.log10(t_end / FOLLOW_START))) + 1)
+        follow = {float(v) for v in FOLLOW_START * 10.0 ** (j / FOLLOW_PER_DECADE)
+                  if t0 < v < t_end}
+    seg_ends = sorted({b for b in breakpoints if t0 < b < t_end} | follow) + [t_end]
     stats = {"nfev": 0, "njev": 0, "nlu": 0, "nsteps": 0, "nrejected_positivity": 0,
              "nremesh": 0}
     cur = {"disc": disc}
@@ -142,6 +157,8 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
     for seg_end in seg_ends:
         if status != "completed":
             break
+        # restart from a tiny step: after a remap the stiff meniscus cells need ~1e-12 steps
+        # (measured: starting at 1e-6 t fails with "step size less than spacing")
         step0 = first_step
         solver = None
         while t < seg_end:
@@ -207,6 +224,15 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
                 break
         if solver is not None:
             _count(stats, solver)
+        if status == "completed" and seg_end in follow and t >= seg_end \
+                and stats["nremesh"] < MAX_REMESHES:
+            disc = cur["disc"]
+            a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), hinf_fn(t))[0][0]
+            new = follow_mesh(disc.mesh, y[:n], a_m)
+            if new is not None:
+                y = np.concatenate([remap(disc.mesh, y[:n], new, a_m), y[n:]])
+                cur["disc"] = Discretization(new)
+                stats["nremesh"] += 1
     if status in ("completed", "failed"):
         rec.add(t, y, cur["disc"])
     stats["wall_time"] = _time.perf_counter() - wall0
