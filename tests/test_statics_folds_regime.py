@@ -142,3 +142,15 @@ def test_upper_fold_crossing_the_contact_onset(gamma):
     lo, hi = (f.hinf for f in ec.fold_points(gamma))
     for hinf in np.linspace(lo, hi, 9)[1:-1]:
         assert len(ec.equilibria(gamma, hinf)) == 3 == brute_force_count(gamma, hinf, 100_001)
+
+
+def test_fold_kinds_next_to_the_contact_onset_junction():
+    """At Gamma = 17.6527... the upper fold sits ~4e-9 (in s) from the junction: H_inf values tie
+    to round-off there, so the fold kind must come from the derivative sign (found by the
+    detachment engineer)."""
+    for gamma in (17.65271104331145, 16.4, 20.0, 100.0):
+        assert [f.kind for f in ec.fold_points(gamma)] == ["min", "max"]
+    fc = ec.statics.fold_curves(1e3, 120)
+    for g, sub in fc.groupby("gamma"):
+        assert sorted(sub.fold) == ["lower", "upper"]
+        assert sub[sub.fold == "lower"].hinf.iloc[0] <= sub[sub.fold == "upper"].hinf.iloc[0]

@@ -249,15 +249,18 @@ def structure(gamma: float) -> Structure:
             unstable = not unstable
             folds.append(_make_fold(gamma, branch, lo, "min" if prev_sign < 0 else "max"))
         edges = [lo, *fps, hi]
+        sign = s_first  # sign of dH_inf/dp on the current piece; it flips at every fold
         for k in range(len(edges) - 1):
             a, b = edges[k], edges[k + 1]
             h_a = math.inf if (branch == BRANCH_NONCONTACT and a == 0.0) else hinf_at(branch, a, gamma)
             h_b = hinf_at(branch, b, gamma)
             pieces.append(Piece(branch, a, b, h_a, h_b, not unstable, hi_flood and k == len(edges) - 2))
             if k < len(edges) - 2:
-                kind = "min" if h_b < h_a else "max"
-                folds.append(_make_fold(gamma, branch, b, kind))
+                # the kind follows from the derivative's sign, not from comparing H_inf values,
+                # which can tie to round-off when a fold sits next to the contact-onset junction
+                folds.append(_make_fold(gamma, branch, b, "max" if sign > 0 else "min"))
                 unstable = not unstable
+                sign = -sign
         prev_sign = s_last if s_last != 0.0 else prev_sign
     flood = pieces[-1].h_hi
     return Structure(gamma, tuple(pieces), tuple(folds), flood)
