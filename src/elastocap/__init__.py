@@ -32,6 +32,12 @@ _LAZY = {
     # asymptotics
     "jones_wilson": "elastocap.asymptotics",
     "dimple_prediction": "elastocap.asymptotics",
+    # detachment
+    "yank": "elastocap.detachment",
+    "peel_then_yank": "elastocap.detachment",
+    "optimal_detachment": "elastocap.detachment",
+    "dynamic_yank": "elastocap.detachment",
+    "follow_path": "elastocap.detachment",
     # sweeps
     "run_sweep": "elastocap.sweep",
     "load_sweep": "elastocap.sweep",
