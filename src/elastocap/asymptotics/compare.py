@@ -1,14 +1,19 @@
 """Late-time numerics of the dimple against the asymptotic theory (issue 4, ``fig:ForceDynamics``).
 
-:func:`force_approach` runs the lubrication model (``elastocap.simulate``) from
-the flat start on two meshes that differ by a factor of two, both refined at
-the neck ``xi = C_inf/R_M^inf``, and returns ``F_inf - F(t)`` on each together
-with the Richardson extrapolation ``F_fine + (F_fine - F_coarse)/3`` (the scheme
-is second order).  This matters: at late times ``F_inf - F`` is ``~1e-5``, the
-size of the force's discretisation error on a few hundred cells (measured:
-``(F_inf - F) t^{1/4}`` at ``t = 1e7`` is 7.4e-4 on 240 cells, 1.45e-3 on 480
-and 1.69e-3 extrapolated, for ``Gamma = 10, H_inf = 2.5``; the values at 240,
-360 and 480 cells at ``t = 1e5`` fit ``v_inf - c/n^2`` to 3 digits).
+:func:`force_approach` runs the lubrication model (``elastocap.simulate``) from the flat start
+on meshes of ``n``, ``2 n`` (and optionally ``4 n``) cells whose refinement *follows the neck*
+(``adapt="follow"``, :func:`elastocap.dynamics.remesh.follow_mesh`: re-centred and re-sized at
+fixed times so the neck of width ``X_* ~ t^(-1/4)`` (``eq:DimpleScaling``) keeps ``n/16`` cells
+across it), and returns ``F_inf - F(t)`` on each with the Richardson extrapolation
+``F_fine + (F_fine - F_coarse)/3`` of the two finest (the scheme is second order).
+
+Why the extrapolation is needed (measured, Gamma = 10, H_inf = 2.5, ``benchmarks/asymptotics.py``):
+the force carries an O(h^2) discretisation error that is almost independent of t -- it comes from
+the quasi-static membrane outside the neck (cell values read as node values in the volume), not
+from the neck, which stays resolved -- of about ``9e-6 (160/n)^2``, while ``F_inf - F`` is only
+``3e-5`` at ``t = 1e7``.  Raw deficits therefore change by ~6 % from 320 to 640 cells (ratio of
+successive differences 4.0, clean second order), while the extrapolated deficit changes by
+< 1e-3 relative between the (n, 2n) and (2n, 4n) pairs.
 """
 
 from __future__ import annotations
@@ -21,11 +26,10 @@ from .dimple import DimplePrediction, dimple_prediction
 
 __all__ = ["ForceApproach", "force_approach"]
 
-#: Gaussian neck refinement of the dynamics mesh: (width in xi, relative density)
-NECK_WIDTH = 0.02
-NECK_FACTOR = 30.0
-#: default meshes (coarse, fine = 2 x coarse)
-CELLS = 240
+#: default coarsest mesh (the others have 2x, 4x as many cells)
+CELLS = 160
+#: mesh adaptation of the runs (neck-following refinement, see :mod:`elastocap.dynamics.solver`)
+ADAPT = "follow"
 #: observed order of the dynamics scheme for the force (2: Richardson factor 1/3)
 ORDER = 2
 
@@ -41,13 +45,21 @@ class ForceApproach:
     t : numpy.ndarray
         Output times (shared by both runs).
     deficit_coarse, deficit_fine, deficit : numpy.ndarray
-        ``F_inf - F(t)`` on ``cells`` and ``2 cells``, and extrapolated.
+        ``F_inf - F(t)`` on the two finest meshes, and extrapolated from them.
     h_center, h_min : numpy.ndarray
-        ``H(0, t)`` and the smallest gap on the fine mesh.
+        ``H(0, t)`` and the smallest gap on the finest mesh.
     cells : int
-        Coarse mesh size.
+        Coarsest mesh size.
     status : str
-        ``"completed"`` when both runs completed, otherwise the first bad status.
+        ``"completed"`` when all runs completed, otherwise the first bad status.
+    levels : tuple of int
+        Cells of every run (``cells * 2^j``).
+    deficits : tuple of numpy.ndarray
+        ``F_inf - F(t)`` of every run, coarsest first.
+    stats : tuple of dict
+        Solver counters of every run (``nsteps``, ``nremesh``, ``wall_time``, ...).
+    neck_cells : tuple of int
+        Cells of the final state of every run in the neck, where ``H < 2 H_min``.
     """
 
     prediction: DimplePrediction
@@ -59,6 +71,26 @@ class ForceApproach:
     h_min: np.ndarray
     cells: int
     status: str
+    levels: tuple = ()
+    deficits: tuple = ()
+    stats: tuple = ()
+    neck_cells: tuple = ()
+
+    @property
+    def extrapolated_coarse(self) -> np.ndarray | None:
+        """Richardson extrapolation from the two *coarsest* meshes (3 levels only)."""
+        if len(self.deficits) < 3:
+            return None
+        a, b = self.deficits[0], self.deficits[1]
+        return b + (b - a) / (2.0**ORDER - 1.0)
+
+    @property
+    def convergence_ratio(self) -> np.ndarray | None:
+        """``(d_2n - d_n)/(d_4n - d_2n)``: 4 for a second-order error (3 levels only)."""
+        if len(self.deficits) < 3:
+            return None
+        a, b, c = self.deficits[:3]
+        return (b - a) / (c - b)
 
     @property
     def theory(self) -> np.ndarray:
@@ -71,15 +103,9 @@ class ForceApproach:
         return self.deficit - self.theory
 
 
-def _mesh(pred, cells):
-    from ..dynamics import Mesh
-
-    return Mesh.graded(cells, neck=(pred.c / pred.r_m, NECK_WIDTH, NECK_FACTOR))
-
-
 def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int = CELLS,
-                   times=None) -> ForceApproach:
-    """Simulate the approach to a contacting equilibrium on two meshes and extrapolate.
+                   times=None, levels: int = 2) -> ForceApproach:
+    """Simulate the approach to a contacting equilibrium on ``levels`` meshes and extrapolate.
 
     Parameters
     ----------
@@ -88,41 +114,53 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
     t_end : float
         Final time (the ``t^{-1/4}`` law needs ``t >~ 1e4``).
     cells : int
-        Cells of the coarse mesh (the fine one has twice as many); cost grows
-        like ``cells^2.6`` (about 17 s and 140 s to ``t = 1e7`` for 240 and 480).
+        Cells of the coarsest mesh; the others have ``2^j cells``.  Measured wall times to
+        ``t = 1e7`` (shared 2-core machine): ~2 s, ~8 s, ~40 s for 160, 320, 640 cells.
     times : array_like, optional
         Output times; default 20 per decade from ``t = 1``.
+    levels : int
+        2 (``cells``, ``2 cells``) or 3 (also ``4 cells``, for the convergence check).
 
     Returns
     -------
     ForceApproach
     """
-    from ..dynamics import simulate
+    from ..dynamics import default_mesh, simulate
     from ..params import check_positive
 
     t_end = check_positive("t_end", t_end)
     if isinstance(cells, bool) or not isinstance(cells, (int, np.integer)) or cells < 20:
         raise ValueError(f"`cells` must be an integer >= 20, got {cells!r}.")
+    if levels not in (2, 3):
+        raise ValueError(f"`levels` must be 2 or 3, got {levels!r}.")
     pred = dimple_prediction(gamma, hinf)
     if times is None:
         times = np.geomspace(1.0, t_end, int(round(20 * np.log10(t_end))) + 1) if t_end > 1 \
             else np.array([t_end])
-    runs = [simulate(gamma, hinf, t_end, mesh=_mesh(pred, n), times=times) for n in (cells, 2 * cells)]
+    sizes = tuple(int(cells) * 2**j for j in range(levels))
+    runs = [simulate(gamma, hinf, t_end, mesh=default_mesh(gamma, hinf, n), times=times,
+                     adapt=ADAPT)
+            for n in sizes]
     status = next((r.status for r in runs if r.status != "completed"), "completed")
     m = min(len(r.t) for r in runs)
     t = np.asarray(runs[0].t)[:m]
-    d_coarse = pred.force_inf - np.asarray(runs[0].force)[:m]
-    d_fine = pred.force_inf - np.asarray(runs[1].force)[:m]
-    d_ext = d_fine + (d_fine - d_coarse) / (2.0**ORDER - 1.0)
     keep = t > 0
+    defs = tuple((pred.force_inf - np.asarray(r.force)[:m])[keep] for r in runs)
+    d_coarse, d_fine = defs[-2], defs[-1]
+    d_ext = d_fine + (d_fine - d_coarse) / (2.0**ORDER - 1.0)
     return ForceApproach(
         prediction=pred,
         t=t[keep],
-        deficit_coarse=d_coarse[keep],
-        deficit_fine=d_fine[keep],
-        deficit=d_ext[keep],
-        h_center=np.asarray(runs[1].h_center)[:m][keep],
-        h_min=np.asarray(runs[1].h_min)[:m][keep],
+        deficit_coarse=d_coarse,
+        deficit_fine=d_fine,
+        deficit=d_ext,
+        h_center=np.asarray(runs[-1].h_center)[:m][keep],
+        h_min=np.asarray(runs[-1].h_min)[:m][keep],
         cells=int(cells),
         status=status,
+        levels=sizes,
+        deficits=defs,
+        stats=tuple(dict(r.stats) for r in runs),
+        neck_cells=tuple(int(np.count_nonzero(r.alpha[-1] < 2.0 * r.alpha[-1].min()))
+                         for r in runs),
     )

@@ -46,8 +46,10 @@ FOLLOW_FRACTION = 1.0 / 16.0
 FOLLOW_CELLS = 8
 #: Gaussian width of the following refinement in units of the neck half-width
 FOLLOW_SPREAD = 2.0
-#: existing refinements at least this many times wider than the new one are kept as background
-FOLLOW_BACKGROUND = 4.0
+#: existing refinements at least this wide (in xi) are kept as background (the default mesh's
+#: neck band, which also resolves the shoulders of the neck: with it the force error stays a
+#: clean O(h^2); without it the error ratio between n and 2n cells is 3.6 instead of 4)
+FOLLOW_BACKGROUND = 0.02
 
 
 def _neck(alpha, a_m):
@@ -107,8 +109,8 @@ def follow_mesh(mesh: Mesh, alpha, a_m, cells: int | None = None) -> Mesh | None
     A Gaussian of width ``FOLLOW_SPREAD`` times the neck half-width (:func:`neck_half_width`) is
     centred on the neck node and scaled so that about ``cells`` cells (default
     ``max(FOLLOW_CELLS, FOLLOW_FRACTION n)``) span the neck; narrower
-    refinements from earlier calls are dropped, refinements much wider than the neck
-    (``FOLLOW_BACKGROUND``) stay.  Called at fixed times, the resulting meshes of runs with
+    refinements from earlier calls are dropped, broad refinements
+    (width >= ``FOLLOW_BACKGROUND``) stay.  Called at fixed times, the resulting meshes of runs with
     ``n`` and ``2 n`` cells are the same smooth family, which keeps the error a smooth function
     of the cell size (Richardson extrapolation stays valid, :mod:`elastocap.asymptotics.compare`).
     """
@@ -143,7 +145,7 @@ def _refine_at(mesh, found, target_cells, *, keep_broad, alpha=None, spread=NECK
     old = _necks(spec.get("neck"))
     if keep_broad:
         others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)
-                  or nk[1] >= FOLLOW_BACKGROUND * w0][-(MAX_NECKS - 1):]
+                  or nk[1] >= FOLLOW_BACKGROUND][-(MAX_NECKS - 1):]
     else:
         others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1):]
     # density of the other refinements at the neck adds to what the new Gaussian must supply
