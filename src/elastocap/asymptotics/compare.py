@@ -30,6 +30,12 @@ __all__ = ["ForceApproach", "force_approach"]
 CELLS = 160
 #: mesh adaptation of the runs (neck-following refinement, see :mod:`elastocap.dynamics.solver`)
 ADAPT = "follow"
+#: meniscus grading of the dimple meshes (cell density at xi = 1 relative to the centre).
+#: Ungraded, not the dynamics default 3: with a fine last cell the meniscus pressure -- and
+#: through R_M-dot the moving-frame flux of every cell -- carries round-off noise ~ h^-2 that
+#: stalls BDF's Newton iterations at late times (measured, 640 cells to t = 1e7: 24564 steps,
+#: 69 s with grading 3; 3482 steps, 7 s ungraded), while the force error grows only ~1.4x.
+MENISCUS_REFINEMENT = 1.0
 #: observed order of the dynamics scheme for the force (2: Richardson factor 1/3)
 ORDER = 2
 
@@ -125,7 +131,7 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
     -------
     ForceApproach
     """
-    from ..dynamics import default_mesh, simulate
+    from ..dynamics import NECK_REFINEMENT, NECK_WIDTH, Mesh, simulate
     from ..params import check_positive
 
     t_end = check_positive("t_end", t_end)
@@ -138,8 +144,9 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
         times = np.geomspace(1.0, t_end, int(round(20 * np.log10(t_end))) + 1) if t_end > 1 \
             else np.array([t_end])
     sizes = tuple(int(cells) * 2**j for j in range(levels))
-    runs = [simulate(gamma, hinf, t_end, mesh=default_mesh(gamma, hinf, n), times=times,
-                     adapt=ADAPT)
+    band = (pred.c / pred.r_m, NECK_WIDTH, NECK_REFINEMENT)  # the default mesh's neck band
+    runs = [simulate(gamma, hinf, t_end, times=times, adapt=ADAPT,
+                     mesh=Mesh.graded(n, refinement=MENISCUS_REFINEMENT, neck=band))
             for n in sizes]
     status = next((r.status for r in runs if r.status != "completed"), "completed")
     m = min(len(r.t) for r in runs)
