@@ -7,7 +7,11 @@ Cases: (a) Gamma = 1, H_inf = 5 to t = 100; (b) Gamma = 100, H_inf = 5 to t = 1e
 (c) Gamma = 10, H_inf = 2.5 to t = 1e6.  For each: median wall time over ``--repeat`` runs,
 steps, Jacobian evaluations, final force error against the statics package (F_inf; for the
 contacting cases this includes the physical t^(-1/4) lag of eq:algFdecay) and against a run on a
-mesh twice as fine.  Extra rows: our solver on the paper's uniform 800-cell mesh (case b, the
+mesh twice as fine.  Case (d): Gamma = 10, H_inf = 2.5 to t = 1e7 (the late dimple, issue 4):
+the default mesh with the plain adaptive refinement against the dimple mesh of
+``elastocap.asymptotics.compare`` (ungraded meniscus, neck-following ``adapt="follow"``), with
+F_inf - F(1e7) and its error against the Richardson reference of the dimple mesh on 2x, 4x cells.
+Extra rows: our solver on the paper's uniform 800-cell mesh (case b, the
 accuracy reference of the issue), and a straightforward method-of-lines version -- uniform mesh,
 ``solve_ivp(method="BDF")`` with a finite-difference Jacobian (no ``jac``) -- under a wall-time cap.
 
@@ -88,7 +92,7 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--cap", type=float, default=30.0, help="wall-time cap [s] of slow variants")
-    ap.add_argument("--cases", default="abc")
+    ap.add_argument("--cases", default="abcd")
     args = ap.parse_args(argv)
 
     head = (f"{'case':<5}{'variant':<24}{'cells':>6}{'wall [s]':>10}{'steps':>7}{'njev':>6}"
@@ -96,6 +100,9 @@ def main(argv=None):
     print(head)
     print("-" * len(head))
     for key in args.cases:
+        if key == "d":
+            dimple_rows(args.repeat)
+            continue
         g, h, t_end = CASES[key]
         f_stat = static_force(g, h)
         res, wall, _ = run_ours(g, h, t_end, args.repeat)
@@ -129,6 +136,41 @@ def main(argv=None):
               f"{nv['steps'] if nv['steps'] is not None else '':>7}"
               f"{nv['njev'] if nv['njev'] is not None else '':>6}{nv['nfev']:>8}"
               f"{nv['t']:>11.3g}{extra}")
+
+
+def dimple_rows(repeat, cells=320):
+    """Case (d): the late dimple to t = 1e7, default vs neck-following dimple mesh."""
+    from elastocap.asymptotics import compare, dimple_prediction
+    from elastocap.dynamics import NECK_REFINEMENT, NECK_WIDTH, default_mesh
+
+    g, h, t_end = 10.0, 2.5, 1e7
+    p = dimple_prediction(g, h)
+
+    def dimple_mesh(n):
+        return Mesh.graded(n, refinement=compare.MENISCUS_REFINEMENT,
+                           neck=(p.c / p.r_m, NECK_WIDTH, NECK_REFINEMENT))
+
+    def one(mesh, adapt):
+        walls = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            r = simulate(g, h, t_end, mesh=mesh, times=[t_end], adapt=adapt)
+            walls.append(time.perf_counter() - t0)
+        return r, statistics.median(walls)
+
+    r2, _ = one(dimple_mesh(2 * cells), "follow")
+    r4, _ = one(dimple_mesh(4 * cells), "follow")
+    d2, d4 = p.force_inf - r2.force[-1], p.force_inf - r4.force[-1]
+    ref = d4 + (d4 - d2) / 3.0
+    for label, mesh, adapt in [("default mesh, adaptive", default_mesh(g, h, cells), True),
+                               ("dimple mesh, follow", dimple_mesh(cells), "follow")]:
+        r, wall = one(mesh, adapt)
+        st, d = r.stats, p.force_inf - r.force[-1]
+        print(f"{'d':<5}{label:<24}{cells:>6}{wall:>10.3f}{st['nsteps']:>7}{st['njev']:>6}"
+              f"{st['nfev']:>8}{t_end:>11.3g}{r.force[-1]:>13.8f}   F_inf-F = {d:.5e}, "
+              f"rel. error {abs(d / ref - 1):.2e}, {st['nremesh']} remeshes")
+    print(f"{'':<5}reference F_inf - F(1e7) = {ref:.6e} (dimple mesh, {2 * cells} and "
+          f"{4 * cells} cells, Richardson)")
 
 
 if __name__ == "__main__":
