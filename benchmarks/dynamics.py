@@ -138,7 +138,7 @@ def main(argv=None):
               f"{nv['t']:>11.3g}{extra}")
 
 
-def dimple_rows(repeat, cells=320):
+def dimple_rows(repeat, cells=160):
     """Case (d): the late dimple to t = 1e7, default vs neck-following dimple mesh."""
     from elastocap.asymptotics import compare, dimple_prediction
     from elastocap.dynamics import NECK_REFINEMENT, NECK_WIDTH, default_mesh
