@@ -8,12 +8,13 @@ across it), and returns ``F_inf - F(t)`` on each with the Richardson extrapolati
 ``F_fine + (F_fine - F_coarse)/3`` of the two finest (the scheme is second order).
 
 Why the extrapolation is needed (measured, Gamma = 10, H_inf = 2.5, ``benchmarks/asymptotics.py``):
-the force carries an O(h^2) discretisation error that is almost independent of t -- it comes from
-the quasi-static membrane outside the neck (cell values read as node values in the volume), not
-from the neck, which stays resolved -- of about ``9e-6 (160/n)^2``, while ``F_inf - F`` is only
-``3e-5`` at ``t = 1e7``.  Raw deficits therefore change by ~6 % from 320 to 640 cells (ratio of
-successive differences 4.0, clean second order), while the extrapolated deficit changes by
-< 1e-3 relative between the (n, 2n) and (2n, 4n) pairs.
+the force carries an O(h^2) discretisation error of about ``1.2e-5 (160/n)^2`` that is almost
+independent of t (the same at t = 1e3 and 1e7, and hardly changed by refining the neck, which
+stays resolved), i.e. it belongs to the quasi-static membrane outside the neck, while
+``F_inf - F`` is only ``3.0e-5`` at ``t = 1e7``.  At t = 1e7 the raw deficit changes by 7.6 %
+(320 -> 640 cells) and 1.9 % (640 -> 1280) -- the ratio of successive differences is 4.00 --
+while the extrapolations of (160, 320) and (320, 640) differ by 2.0e-4 of the deficit, those
+of (320, 640) and (640, 1280) by 1.7e-5.  A raw change below 1e-3 would need ~10^4 cells.
 """
 
 from __future__ import annotations
@@ -121,7 +122,8 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
         Final time (the ``t^{-1/4}`` law needs ``t >~ 1e4``).
     cells : int
         Cells of the coarsest mesh; the others have ``2^j cells``.  Measured wall times to
-        ``t = 1e7`` (shared 2-core machine): ~2 s, ~8 s, ~40 s for 160, 320, 640 cells.
+        ``t = 1e7`` (shared 2-core machine): 1.6 s, 2.4 s, 7 s, 80 s for 160 .. 1280 cells
+        (beyond ~640 cells round-off in the meniscus closure stalls BDF's Newton iterations).
     times : array_like, optional
         Output times; default 20 per decade from ``t = 1``.
     levels : int
