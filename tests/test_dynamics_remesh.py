@@ -95,3 +95,27 @@ def test_adapt_argument_is_validated():
 
     with pytest.raises(ValueError, match="adapt"):
         simulate(10.0, 2.5, 1.0, mesh=40, adapt="sometimes")
+
+
+def test_follow_run_remeshes_on_schedule_conserving_volume():
+    """adapt="follow" on the dimple (Gamma = 10, H_inf = 2.5): one remesh per scheduled time
+    (FOLLOW_PER_DECADE per decade from FOLLOW_START), volume conserved to round-off through
+    every remap, H > 0, and the neck ends with its share of the cells (a fixed mesh of the same
+    size has fewer there)."""
+    from elastocap.dynamics.remesh import FOLLOW_CELLS
+    from elastocap.dynamics.solver import FOLLOW_PER_DECADE, FOLLOW_START
+
+    t_end, n = 1e4, 120
+    r = simulate(10.0, 2.5, t_end, mesh=Mesh.graded(n, refinement=1.0), adapt="follow")
+    assert r.status == "completed"
+    scheduled = int(np.floor(FOLLOW_PER_DECADE * np.log10(t_end / FOLLOW_START) + 1e-9))
+    assert r.stats["nremesh"] == scheduled  # t_end itself is not a remesh point
+    # early on the neck is wide and needs no extra cells (the mesh stays put); later it moves
+    assert 3 <= len({tuple(x) for x in r.nodes}) <= scheduled + 1
+    assert np.max(np.abs(r.volume_error)) < 1e-12 and np.min(r.alpha) > 0
+    a = r.alpha[-1]
+    cells = np.count_nonzero(a < 2 * a.min())
+    fixed = simulate(10.0, 2.5, t_end, mesh=Mesh.graded(n, refinement=1.0), adapt=False,
+                     times=[t_end])
+    b = fixed.alpha[-1]
+    assert cells >= 0.7 * FOLLOW_CELLS and cells > 2 * np.count_nonzero(b < 2 * b.min())
