@@ -29,8 +29,10 @@ DEFAULT_CELLS = 320
 MENISCUS_REFINEMENT = 3.0
 #: e-folding width (in xi) of the meniscus refinement
 MENISCUS_WIDTH = 0.06
-#: resolution of the tabulated map s(xi) used to invert it
+#: resolution of the tabulated map s(xi) used to invert it (at least _MAP_PER_CELL points per
+#: cell, so that the piecewise-linear map stays smooth on fine meshes and narrow neck refinements)
 _MAP_POINTS = 20001
+_MAP_PER_CELL = 32
 
 
 @dataclass(frozen=True, eq=False)
@@ -83,7 +85,7 @@ class Mesh:
             raise ValueError(f"`n` (number of cells) must be an integer >= 3, got {n!r}.")
         refinement = check_positive("refinement", refinement)
         width = check_positive("width", width)
-        xi = np.linspace(0.0, 1.0, _MAP_POINTS)
+        xi = np.linspace(0.0, 1.0, max(_MAP_POINTS, _MAP_PER_CELL * n + 1))
         rho = 1.0 + (refinement - 1.0) * np.exp((xi - 1.0) / width)
         for x0, w0, fac in _necks(neck):
             if not (0.0 < x0 < 1.0 and w0 > 0.0 and fac >= 0.0):

@@ -32,6 +32,14 @@ in finite time (Gamma = 1000, H_inf = 5: t* = 9.76e-4, 9.57e-4, 9.48e-4, 9.43e-4
 with P = -2/H_M, not a resolution artefact; Gamma = 200: t* ~ 0.011; Gamma = 150 survives).
 Such runs end with status "failed" ("gap closed") and keep their data.
 
+Late-time cost (the dimple of ``eq:DimpleScaling``, Gamma = 10, H_inf = 2.5 to t = 1e7): beyond
+~600 cells on the default meniscus grading the round-off of the meniscus closure (pressure of
+the last cell, ~h^-2, entering every cell through R_M-dot) keeps the Newton increments of the
+weakly coupled dimple cells above tolerance, so BDF halves its steps (640 cells: 7489 steps,
+24564 with neck following; exact full Newton on the same state converges quadratically, the
+Jacobian matches the dense one to 2e-16).  An ungraded meniscus (``Mesh.graded(refinement=1)``)
+moves the threshold to ~1000 cells (640 cells: 3482 steps, 7 s).
+
 Volume: the scheme conserves it exactly, and after every accepted step the state is rescaled
 onto ``V = 1`` to remove the round-off drift of the ill-conditioned Newton solves.
 The flat start is inconsistent with the meniscus curvature condition, so the first step is tiny
