@@ -13,8 +13,8 @@ independent of t (the same at t = 1e3 and 1e7, and hardly changed by refining th
 stays resolved), i.e. it belongs to the quasi-static membrane outside the neck, while
 ``F_inf - F`` is only ``3.0e-5`` at ``t = 1e7``.  At t = 1e7 the raw deficit changes by 7.6 %
 (320 -> 640 cells) and 1.9 % (640 -> 1280) -- the ratio of successive differences is 4.00 --
-while the extrapolations of (160, 320) and (320, 640) differ by 2.0e-4 of the deficit, those
-of (320, 640) and (640, 1280) by 1.7e-5.  A raw change below 1e-3 would need ~10^4 cells.
+while the extrapolations of (160, 320) and (320, 640) differ by 1.8e-4 of the deficit, those
+of (320, 640) and (640, 1280) by 5e-6.  A raw change below 1e-3 would need ~10^4 cells.
 """
 
 from __future__ import annotations
