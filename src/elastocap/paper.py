@@ -143,6 +143,45 @@ def _claim_time_scale():
     return f"t* = {t:.0f} s", 300 < t < 500
 
 
+def _claim_exponential_decay():
+    import numpy as np
+
+    from .dynamics import growth_rate, simulate
+    from .statics import equilibria
+
+    eq = [e for e in equilibria(10.0, 5.0) if e.stable][0]
+    sigma = growth_rate(eq)
+    # the window 6..12 e-folds: later modes have decayed, the error is still far above tolerance
+    run = simulate(10.0, 5.0, 12.0 / abs(sigma), times=np.linspace(6.0, 12.0, 9) / abs(sigma), rtol=1e-9,
+                   atol=1e-14)
+    err = np.abs(np.asarray(run.force)[1:] - eq.force)
+    rate = np.polyfit(np.asarray(run.t)[1:], np.log(err), 1)[0]
+    return f"fitted rate {rate:.6g} vs sigma {sigma:.6g}", abs(rate / sigma - 1) < 0.01
+
+
+def _claim_tension_switch():
+    from .lab.presets import PRESETS
+
+    p = PRESETS["tension-change"]
+    before = [e for e in p.system.equilibria() if e.stable]
+    after = [e for e in p.system.with_(tension=7.1).equilibria() if e.stable]
+    ok = any(e.contact for e in before) and not any(e.contact for e in after)
+    f_b = max(e.force for e in before) * 1e3
+    f_a = max(e.force for e in after) * 1e3
+    return f"contact at 2.5 N/m ({f_b:.1f} mN); none at 7.1 N/m ({f_a:.2f} mN)", ok
+
+
+def _claim_bistable_experiments():
+    from .lab.presets import PRESETS
+
+    counts = []
+    for name in ("experiment-1", "experiment-2", "experiment-3"):
+        stable = [e for e in PRESETS[name].system.equilibria() if e.stable]
+        counts.append(sum(1 for e in stable if e.contact) * 10 + sum(1 for e in stable if not e.contact))
+    ok = all(c == 11 for c in counts)
+    return "one contacting + one non-contacting stable state at h∞ = 0.75 mm in all three" if ok else str(counts), ok
+
+
 CLAIMS = [
     Claim("Γ = 100: three equilibria at H∞ = 8 (one contacting), one contacting at H∞ = 5", "3 / 1",
           _claim_three_equilibria),
@@ -154,6 +193,10 @@ CLAIMS = [
     Claim("Deformability of the three experiments", "1100, 970, 650", _claim_experiment_gammas),
     Claim("Load test: a contacting equilibrium holds 2.7 g at h∞ = 0.3 mm", "yes", _claim_load_test),
     Claim("Experimental time scale t* = 12µL⁴/(γV cos θ)", "≈ 400 s", _claim_time_scale),
+    Claim("Two stable states (bistability) for the experiments' parameters", "yes", _claim_bistable_experiments),
+    Claim("Raising the tension 2.5 → 7.1 N/m at h∞ = 1.1 mm switches contact off", "yes", _claim_tension_switch),
+    Claim("Non-contacting approach: exponential at the linear-stability rate (Γ = 10, H∞ = 5)", "slope σ",
+          _claim_exponential_decay),
     Claim("Peeling before yanking saves work of separation", "5-10 %", _claim_peel_saving),
     Claim("Dynamic yanking: work more than doubles between rate 1 and rate 100", "> 2", _claim_rate_ratio),
 ]
