@@ -15,6 +15,9 @@ stays resolved), i.e. it belongs to the quasi-static membrane outside the neck, 
 (320 -> 640 cells) and 1.9 % (640 -> 1280) -- the ratio of successive differences is 4.00 --
 while the extrapolations of (160, 320) and (320, 640) differ by 1.8e-4 of the deficit, those
 of (320, 640) and (640, 1280) by 5e-6.  A raw change below 1e-3 would need ~10^4 cells.
+Robustness at n = 160: 3 or 6 follow remeshes per decade instead of 4 move the (320, 640)
+extrapolation by < 2e-6 (relative); n/12 instead of n/16 neck cells (fewer outer cells) gives
+an error ratio of 3.85 and a 4.7e-3 change, i.e. 160 cells is the coarsest usable level.
 """
 
 from __future__ import annotations
