@@ -79,7 +79,7 @@ def _claim_middle_unstable():
 
 
 def _claim_force_gain():
-    from .statics import branch_table, rigid_force
+    from .statics import branch_table
 
     df = branch_table(1e4, hinf_max=200.0)
     gain = float((df.force * df.hinf**2 / 2.0)[df.stable].max())

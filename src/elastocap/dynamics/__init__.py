@@ -140,47 +140,13 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
         stop_hinf = check_positive("stop_hinf", stop_hinf)
     gamma_fn, hinf_fn = as_control("gamma", gamma), as_control("hinf", hinf)
 
-    t0 = 0.0
-    if isinstance(initial, str):
-        if initial != "flat":
-            raise ValueError(f"`initial` must be 'flat', an Equilibrium or a Result, got {initial!r}.")
-        msh = _mesh_from(mesh, gamma, hinf)
-        disc = Discretization(msh)
-        h0 = check_positive("hinf(0)", hinf_fn(0.0))
-        if math.pi * h0 <= 1.0:
-            raise ValueError(f"`hinf` = {h0:g} floods from the flat start: pi*H_inf must exceed 1 "
-                             "(R_M(0) = 1/sqrt(pi H_inf) < 1).")
-        y0 = disc.flat_state(h0)
-    elif isinstance(initial, Result):
-        msh = initial.mesh if mesh is None else _mesh_from(mesh)
-        if msh is not initial.mesh and not np.array_equal(msh.nodes, initial.mesh.nodes):
-            raise ValueError("`mesh` must be omitted (or equal to the Result's) when continuing a Result.")
-        disc = Discretization(msh)
-        y0 = initial.final_state()
-        t0 = float(initial.t[-1])
-    elif hasattr(initial, "profile") and hasattr(initial, "r_m"):
-        msh = _mesh_from(mesh, gamma, hinf)
-        disc = Discretization(msh)
-        floor = CONTACT_FLOOR * initial.h_m if getattr(initial, "contact", False) else 0.0
-        y0 = disc.state_from_profile(initial.r_m, initial.profile, floor=floor)
-        if not initial.contact:
-            try:
-                y0 = discrete_equilibrium(disc, initial.gamma, initial.hinf, y0)
-            except RuntimeError:
-                pass
-    else:
-        raise ValueError("`initial` must be 'flat', an Equilibrium or a Result.")
+    def flat_height():
+        return check_positive("hinf(0)", hinf_fn(0.0))
 
+    msh, y0, t0 = initial_state(initial, mesh, gamma, hinf, flat_height)
+    disc = Discretization(msh)
     t_stop = t0 + t_end
-    if times is None:
-        out = default_times(t_stop, t0)
-    else:
-        out = np.asarray(times, dtype=float).ravel()
-        if out.size == 0 or not np.all(np.isfinite(out)) or np.any(np.diff(out) <= 0) \
-                or out[0] <= t0 or out[-1] > t_stop:
-            raise ValueError(f"`times` must increase strictly within ({t0:g}, {t_stop:g}].")
-        out = np.concatenate([[t0], out] + ([[t_stop]] if out[-1] < t_stop else []))
-
+    out = output_times(times, t0, t_stop)
     ts, Y, discs, status, message, stats = integrate(
         disc, y0, gamma_fn, hinf_fn, t_stop, out, rtol=rtol, atol=atol,
         breakpoints=breakpoints_of(gamma_fn, hinf_fn), stop_hinf=stop_hinf, progress=progress,
@@ -190,19 +156,65 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
               "t_end": t_end, "t_start": t0, "rtol": rtol, "atol": atol, "cells": msh.n,
               "initial": initial if isinstance(initial, str) else type(initial).__name__,
               "first_step": FIRST_STEP, "adapt": adapt}
-    return _make_result(discs, ts, Y, gamma_fn, hinf_fn, status, message, params, stats)
+    return make_result(discs, ts, Y, gamma_fn, hinf_fn, status, message, params, stats)
 
 
-def _make_result(discs, ts, Y, gamma_fn, hinf_fn, status, message, params, stats) -> Result:
+def initial_state(initial, mesh, gamma, hinf, flat_height):
+    """``(mesh, y0, t0)`` for ``simulate``'s ``initial`` argument (shared with force control).
+
+    ``flat_height()`` returns the (validated) clamp height of the flat start; ``gamma`` and
+    ``hinf`` choose the default mesh's neck refinement (:func:`default_mesh`).
+    """
+    if isinstance(initial, str):
+        if initial != "flat":
+            raise ValueError(f"`initial` must be 'flat', an Equilibrium or a Result, got {initial!r}.")
+        h0 = flat_height()
+        if math.pi * h0 <= 1.0:
+            raise ValueError(f"`hinf` = {h0:g} floods from the flat start: pi*H_inf must exceed 1 "
+                             "(R_M(0) = 1/sqrt(pi H_inf) < 1).")
+        msh = _mesh_from(mesh, gamma, hinf)
+        return msh, Discretization(msh).flat_state(h0), 0.0
+    if isinstance(initial, Result):
+        msh = initial.mesh if mesh is None else _mesh_from(mesh)
+        if msh is not initial.mesh and not np.array_equal(msh.nodes, initial.mesh.nodes):
+            raise ValueError("`mesh` must be omitted (or equal to the Result's) when continuing a Result.")
+        return msh, initial.final_state(), float(initial.t[-1])
+    if hasattr(initial, "profile") and hasattr(initial, "r_m"):
+        msh = _mesh_from(mesh, gamma, hinf)
+        disc = Discretization(msh)
+        floor = CONTACT_FLOOR * initial.h_m if getattr(initial, "contact", False) else 0.0
+        y0 = disc.state_from_profile(initial.r_m, initial.profile, floor=floor)
+        if not initial.contact:
+            try:
+                y0 = discrete_equilibrium(disc, initial.gamma, initial.hinf, y0)
+            except RuntimeError:
+                pass
+        return msh, y0, 0.0
+    raise ValueError("`initial` must be 'flat', an Equilibrium or a Result.")
+
+
+def output_times(times, t0: float, t_stop: float) -> np.ndarray:
+    """Output times from ``t0`` to ``t_stop``: the default log-spaced ones, or validated ``times``."""
+    if times is None:
+        return default_times(t_stop, t0)
+    out = np.asarray(times, dtype=float).ravel()
+    if out.size == 0 or not np.all(np.isfinite(out)) or np.any(np.diff(out) <= 0) \
+            or out[0] <= t0 or out[-1] > t_stop:
+        raise ValueError(f"`times` must increase strictly within ({t0:g}, {t_stop:g}].")
+    return np.concatenate([[t0], out] + ([[t_stop]] if out[-1] < t_stop else []))
+
+
+def make_result(discs, ts, Y, gamma_fn, control_fn, status, message, params, stats) -> Result:
+    """A :class:`Result` from the integrator's output (any closure: gap or force control)."""
     keys = ("force", "r_m", "h_m", "h_center", "h_min")
     series = {k: np.empty(len(ts)) for k in (*keys, "volume_error", "gamma", "hinf")}
     for k, (t, y, disc) in enumerate(zip(ts, Y, discs)):
-        g, h = gamma_fn(t), hinf_fn(t)
-        d = disc.diagnostics(y, g, h)
+        g, c = gamma_fn(t), control_fn(t)
+        d = disc.diagnostics(y, g, c)
         for key in keys:
             series[key][k] = d[key]
         series["volume_error"][k] = d["volume"] - 1.0
-        series["gamma"][k], series["hinf"][k] = g, h
+        series["gamma"][k], series["hinf"][k] = g, disc.hinf_of(y, g, c)
     n = discs[-1].n
     nodes = np.array([d.mesh.nodes for d in discs])
     faces = np.array([d.mesh.faces for d in discs])

@@ -166,6 +166,17 @@ class Discretization:
         return self.rhs(Y, gamma, hinf).imag / COMPLEX_STEP
 
     # ------------------------------------------------------------ diagnostics
+    def hinf_of(self, y, gamma, hinf) -> float:
+        """Clamp height of state ``y``: under gap control it is the control itself.
+
+        (:class:`~.force_control.LoadDiscretization` computes it from the state.)
+        """
+        return float(hinf)
+
+    def rebuilt(self, mesh: Mesh) -> "Discretization":
+        """The same closure on another mesh (after a remesh)."""
+        return type(self)(mesh)
+
     def volume(self, y):
         """Drop volume ``2 pi sum(A_i alpha_i)`` (``eq:VolND``); 1 for a valid state."""
         return float(self.weights @ np.asarray(y, dtype=float))

@@ -54,7 +54,6 @@ import numpy as np
 from scipy.integrate import BDF
 from scipy.optimize import brentq
 
-from .discretization import Discretization
 from .remesh import MAX_REMESHES, follow_mesh, neck_mesh, remap
 
 __all__ = ["integrate", "FIRST_STEP", "FLOOD_RADIUS", "DEFAULT_RTOL", "DEFAULT_ATOL"]
@@ -95,25 +94,29 @@ class _Recorder:
         del self.t[keep:], self.y[keep:], self.disc[keep:]
 
 
-def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
+def integrate(disc, y0, gamma_fn, control_fn, t_end, times, *, rtol=DEFAULT_RTOL,
               atol=DEFAULT_ATOL, first_step=FIRST_STEP, breakpoints=(), stop_hinf=None,
               progress=None, adapt=True):
-    """Integrate ``dy/dt = disc.rhs(y; gamma(t), hinf(t))`` from ``times[0]`` to ``t_end``.
+    """Integrate ``dy/dt = disc.rhs(y; gamma(t), c(t))`` from ``times[0]`` to ``t_end``.
 
     Parameters
     ----------
     disc : Discretization
+        The closure: gap control (:class:`~.discretization.Discretization`, ``c = H_inf``) or
+        force control (:class:`~.force_control.LoadDiscretization`, ``c`` = the load); remeshing
+        keeps it (:meth:`~.discretization.Discretization.rebuilt`).
     y0 : ndarray
         Initial state ``(alpha_0..alpha_{n-1}, R_M)``.
-    gamma_fn, hinf_fn : callable
-        Controls as functions of ``t``.
+    gamma_fn, control_fn : callable
+        ``Gamma(t)`` and the closure's control ``c(t)``.
     t_end : float
     times : ndarray
         Increasing output times, ``times[0]`` is the start time and ``times[-1] == t_end``.
     breakpoints : sequence of float
         Times where the controls are not smooth; the integrator restarts there.
     stop_hinf : float, optional
-        Stop with status ``"detached"`` once ``H_inf(t)`` reaches this value.
+        Stop with status ``"detached"`` once the clamp height ``disc.hinf_of(y, Gamma, c)``
+        reaches this value (the crossing is located on the BDF interpolant).
     progress : callable(t), optional
         Called after every accepted step.
     adapt : bool or "follow"
@@ -154,13 +157,21 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
     # values and shrinks the step, so floating-point warnings are silenced here only
     def fun(t, y):
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return cur["disc"].rhs(y, gamma_fn(t), hinf_fn(t))
+            return cur["disc"].rhs(y, gamma_fn(t), control_fn(t))
 
     def jac(t, y):
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return cur["disc"].jacobian(y, gamma_fn(t), hinf_fn(t))
+            return cur["disc"].jacobian(y, gamma_fn(t), control_fn(t))
+
+    def hinf_at(t, y):
+        return cur["disc"].hinf_of(y, gamma_fn(t), control_fn(t))
 
     t, y = t0, np.asarray(y0, dtype=float)
+    if stop_hinf is not None and hinf_at(t, y) >= stop_hinf:
+        # e.g. a load so far above the state's force that the plate jumps past the threshold
+        status = "detached"
+        message = f"H_inf = {hinf_at(t, y):.6g} >= {stop_hinf:g} already at t = {t:.6g}"
+        seg_ends = []
     rejections = 0
     for seg_end in seg_ends:
         if status != "completed":
@@ -185,7 +196,7 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
                 status, message = "failed", f"BDF failed at t = {t_old:.6g}: {msg}"
                 break
             t_new, y_new = solver.t, solver.y
-            if np.min(y_new[:n]) <= 0.0 or not np.all(np.isfinite(y_new)):
+            if np.min(y_new[:n]) <= 0.0 or not np.all(np.isfinite(y_new)) or not 0.0 < y_new[n] < 2.0:
                 _count(stats, solver)
                 rejections += 1
                 stats["nrejected_positivity"] += 1
@@ -213,16 +224,25 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
                 rec.truncate(tf)
                 rec.add(tf, dense(tf), disc)
                 status, message = "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
-            elif stop_hinf is not None and hinf_fn(t) >= stop_hinf:
-                rec.add(t, y, disc)
-                status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {t:.6g}"
+            elif stop_hinf is not None and hinf_at(t, y) >= stop_hinf:
+                def excess(s, d=disc, dense=dense):  # on the volume-projected state, as recorded
+                    ys = np.array(dense(s))
+                    ys[:n] /= d.weights @ ys
+                    return hinf_at(s, ys) - stop_hinf
+
+                td = brentq(excess, t_old, t_new, xtol=1e-18) if excess(t_old) < 0 else t_old
+                rec.truncate(td)
+                rec.add(td, dense(td), disc)
+                status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {td:.6g}"
+            elif hinf_at(t, y) <= 0.0:
+                status, message = "failed", f"the plate reached the substrate (H_inf <= 0) at t = {t:.6g}"
             elif adapt and stats["nremesh"] < MAX_REMESHES:
-                a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), hinf_fn(t))[0][0]
+                a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), control_fn(t))[0][0]
                 new = neck_mesh(disc.mesh, y[:n], a_m)
                 if new is not None:
                     _count(stats, solver)
                     y = np.concatenate([remap(disc.mesh, y[:n], new, a_m), y[n:]])
-                    cur["disc"] = Discretization(new)
+                    cur["disc"] = disc.rebuilt(new)
                     stats["nremesh"] += 1
                     step0 = first_step  # the remapped state has a stiff layer, like the flat start
                     solver = None
@@ -235,11 +255,11 @@ def integrate(disc, y0, gamma_fn, hinf_fn, t_end, times, *, rtol=DEFAULT_RTOL,
         if status == "completed" and seg_end in follow and t >= seg_end \
                 and stats["nremesh"] < MAX_REMESHES:
             disc = cur["disc"]
-            a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), hinf_fn(t))[0][0]
+            a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), control_fn(t))[0][0]
             new = follow_mesh(disc.mesh, y[:n], a_m)
             if new is not None:
                 y = np.concatenate([remap(disc.mesh, y[:n], new, a_m), y[n:]])
-                cur["disc"] = Discretization(new)
+                cur["disc"] = disc.rebuilt(new)
                 stats["nremesh"] += 1
     if status in ("completed", "failed"):
         rec.add(t, y, cur["disc"])
