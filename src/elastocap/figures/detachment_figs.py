@@ -165,7 +165,8 @@ def figure_13(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = 
     from matplotlib.patches import Patch
 
     from ..detachment import optimal_detachment, peel_then_yank, yank
-    from ..statics import flood_curve, fold_curves, onset_curve, regime_map
+    from ..statics import regime_map
+    from .statics_figs import draw_regime_boundaries
 
     gmin, gmax, hmin, hmax = 1.0, 1e4, 0.5, HINF_MAP_MAX
     g = np.geomspace(gmin, gmax, n)
@@ -174,13 +175,7 @@ def figure_13(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = 
     code = np.where(ds.n_total.values == 0, 0.0, np.where(ds.n_contact.values > 0, 2.0, 1.0))
     fig, ax = new_figure(size=(5.6, 4.4))
     ax.contourf(g, h, code.T, levels=[-0.5, 0.5, 1.5, 2.5], colors=["0.6", "white", "#dbe8f6"])
-    fc = fold_curves(gamma_max=gmax, n=200)
-    for name, sub in fc.groupby("fold"):
-        ax.plot(sub.gamma, sub.hinf, "k-", lw=1.2, label="folds" if name == "lower" else None)
-    on = onset_curve(g)
-    ax.plot(on.gamma, on.hinf, color="tab:red", ls="--", lw=1.0, label=r"contact onset $H(0)=0$")
-    fl = flood_curve(gmin, gmax)
-    ax.plot(fl.gamma, fl.hinf, color="tab:blue", lw=1.2, label=r"flooding $R_M=1$")
+    draw_regime_boundaries(ax, gmin, gmax, n_folds=200, lw=1.2)
     y = yank(gamma, hinf0)
     p = peel_then_yank(gamma, hinf0, delta_gamma, yank_work=y.work)
     o = optimal_detachment(gamma, hinf0)

@@ -122,6 +122,19 @@ def figure_3b(gamma: float = GAMMA_3):
     return fig
 
 
+def draw_regime_boundaries(ax, gamma_min, gamma_max, *, n_folds=300, lw=1.6):
+    """The computed regime boundaries of `fig:Multiple Solns` (folds, contact onset, flooding)."""
+    from ..statics import fold_curves, flood_curve, onset_curve
+
+    fc = fold_curves(gamma_max=gamma_max, n=n_folds)
+    for name, sub in fc.groupby("fold"):
+        ax.plot(sub.gamma, sub.hinf, "k-", lw=lw, label="folds" if name == "lower" else None)
+    on = onset_curve(np.geomspace(gamma_min, gamma_max, 300))
+    ax.plot(on.gamma, on.hinf, color="tab:red", ls="--", lw=0.875 * lw, label=r"contact onset $H(0)=0$")
+    fl = flood_curve(gamma_min, gamma_max)
+    ax.plot(fl.gamma, fl.hinf, color="tab:blue", lw=lw, label=r"flooding $R_M = 1$")
+
+
 REGIONS = [  # (label, hatch, facecolor)
     ("flooded", "", "0.85"),
     ("1 NC", "///", "white"),
@@ -136,7 +149,7 @@ def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 
     """`fig:Multiple Solns`: number and type of equilibria over (Gamma, H_inf), with computed boundaries."""
     from matplotlib.patches import Patch
 
-    from ..statics import fold_curves, flood_curve, onset_curve, regime_map
+    from ..statics import regime_map
     from ..statics.regime import label
 
     g = np.geomspace(gamma_min, gamma_max, n)
@@ -154,13 +167,7 @@ def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 
         for coll in getattr(cs, "collections", [cs]):
             coll.set_edgecolor("0.45")
             coll.set_linewidth(0.0)
-    fc = fold_curves(gamma_max=gamma_max, n=300)
-    for name, sub in fc.groupby("fold"):
-        ax.plot(sub.gamma, sub.hinf, "k-", lw=1.6, label="folds" if name == "lower" else None)
-    on = onset_curve(g)
-    ax.plot(on.gamma, on.hinf, color="tab:red", ls="--", lw=1.4, label=r"contact onset $H(0)=0$")
-    fl = flood_curve(gamma_min, gamma_max)
-    ax.plot(fl.gamma, fl.hinf, color="tab:blue", lw=1.6, label=r"flooding $R_M = 1$")
+    draw_regime_boundaries(ax, gamma_min, gamma_max, n_folds=300, lw=1.6)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(gamma_min, gamma_max)
