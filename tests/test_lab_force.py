@@ -10,7 +10,7 @@ import pytest
 from elastocap.dynamics import simulate
 from elastocap.lab import Protocol, preset
 from elastocap.lab.presets import STANDARD_GRAVITY
-from elastocap.lab.protocol import adhesion_test
+from elastocap.lab.adhesion import adhesion_test
 from elastocap.statics import equilibria
 
 LOAD = 2.7e-3 * STANDARD_GRAVITY  # N

@@ -82,7 +82,7 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
               t_max: float = 3600.0, cells: int | None = None):
     """``fig:WaitExpt`` (d) predicted: hold time against wait time for the 2.7 g load test.
 
-    (a) ``t_hold(t_wait)`` from :func:`elastocap.lab.protocol.adhesion_test` (hold the gap,
+    (a) ``t_hold(t_wait)`` from :func:`elastocap.lab.adhesion.adhesion_test` (hold the gap,
     then force control with the load); (b) the force at the moment of lifting, against the
     load.  At the preset's ``Gamma ~ 1650`` the gap-controlled hold ends at ~0.26 s, when
     the meniscus height reaches zero (the sheet touches the plate at the drop's edge), so the
@@ -92,7 +92,7 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
     """
     from ..lab import preset
     from ..lab.presets import STANDARD_GRAVITY
-    from ..lab.protocol import adhesion_test
+    from ..lab.adhesion import adhesion_test
     from ..statics import equilibria
 
     base = preset("load-test")
@@ -202,13 +202,13 @@ def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_stati
     """``fig:TensionChange``: force against time while T rises 2.5 -> 7.1 N/m in 10 s.
 
     Preset ``tension-change`` (h_inf = 1.1 mm, V = 7.8 uL), starting from strong adhesion: the
-    contacting equilibrium with a residual film (:func:`elastocap.lab.protocol.contact_start`);
+    contacting equilibrium with a residual film (:func:`elastocap.lab.adhesion.contact_start`);
     protocol "hold 60 s, ramp tension over 10 s, hold 60 s" run by
     :meth:`elastocap.lab.Protocol.run`.  Dashed: static forces before and after; dotted: the
     quasi-static path (contact branch until its fold, then the non-contacting branch).
     """
     from ..lab import Protocol, preset
-    from ..lab.protocol import contact_start
+    from ..lab.adhesion import contact_start
 
     s = preset("tension-change")
     steps = [f"hold for {HOLD_7:g} s", f"ramp tension to {FINAL_T_7:g} N/m over {RAMP_7:g} s",

@@ -21,7 +21,7 @@ _LAZY = {
     "PRESETS": "presets", "Preset": "presets", "preset": "presets", "preset_names": "presets",
     "Step": "protocol", "Protocol": "protocol", "parse_step": "protocol",
     "ProtocolResult": "protocol", "CompiledProtocol": "protocol", "sharp_rise": "protocol",
-    "adhesion_test": "protocol", "AdhesionTest": "protocol", "contact_start": "protocol",
+    "adhesion_test": "adhesion", "AdhesionTest": "adhesion", "contact_start": "adhesion",
     "read_protocol": "files", "run_protocol_file": "files",
 }
 

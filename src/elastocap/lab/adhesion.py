@@ -1,0 +1,172 @@
+"""The adhesion test of ``sec:AdhesionTest`` (``fig:WaitExpt``): hold the gap, hang a load.
+
+:func:`adhesion_test` runs the two-step protocol ``["hold for t_wait", "hang a LOAD load until
+detached or t_max"]`` (gap control, then force control, :mod:`elastocap.dynamics.force_control`)
+and reports how long the load stays; :func:`contact_start` gives a contacting starting state with
+a residual liquid film, which the solver can peel (the exact contact state has H = 0).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .protocol import DEFAULT_MAX_DURATION, Protocol, ProtocolResult
+from .system import PhysicalSystem
+
+__all__ = ["AdhesionTest", "adhesion_test", "ContactStart", "contact_start", "RESIDUAL_FILM"]
+
+
+@dataclass
+class AdhesionTest:
+    """Outcome of :func:`adhesion_test` (``sec:AdhesionTest``, ``fig:WaitExpt``).
+
+    Attributes
+    ----------
+    t_wait : float
+        Seconds the gap was held before the load was lifted.
+    t_hold : float
+        Seconds from lifting the load to detachment; ``inf`` if it stayed attached until
+        ``t_max``; ``nan`` if the simulation failed before the outcome was known.
+    outcome : str
+        ``"detached"``; ``"held"`` (attached until ``t_max``); ``"attached"`` (the load
+        pulled the plate down until the sheet touched the substrate or the drop reached the
+        clamp, where the model ends: stuck, ``t_hold = inf``); ``"failed"`` (the simulation
+        stopped before the outcome was known, e.g. during the wait).  ``message`` says why.
+    force_at_lift : float
+        Adhesive force [N] at the end of the wait (to compare with the load).
+    load : float
+        The load [N].
+    hinf_at_lift, hinf_end : float
+        Dimensionless clamp height just after lifting (the plate's jump) and at the end.
+    """
+
+    t_wait: float
+    t_hold: float
+    outcome: str
+    force_at_lift: float
+    load: float
+    hinf_at_lift: float
+    hinf_end: float
+    message: str
+    result: ProtocolResult = field(repr=False)
+
+
+def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATION, *,
+                  initial="flat", detach_gap=None, **run_kwargs) -> AdhesionTest:
+    """Hold the gap for ``t_wait``, lift ``load``, return how long it stays (``fig:WaitExpt``).
+
+    The protocol ``["hold for t_wait", "hang a LOAD load until detached or t_max"]`` on
+    ``system`` (its ``gap`` is the hold gap), with the load step under force control.
+
+    Parameters
+    ----------
+    system : PhysicalSystem
+        With ``gap`` and ``viscosity`` set (e.g. ``preset("load-test")``).
+    load : quantity or float
+        Mass or force (pint quantity or string such as ``"2.7 g"``), or a force in N.
+    t_wait, t_max : quantity or float
+        Hold time (>= 0) and the longest load step (> 0), seconds if floats.
+    initial : "flat", "contact", ...
+        Starting state, as in :meth:`Protocol.run`.
+    detach_gap : quantity, optional
+        Clamp height counted as detached (default ``DETACH_ASPECT * L``).
+    """
+    from .units import to_si
+
+    if isinstance(load, (int, float)) and not isinstance(load, bool):
+        load_n = to_si("load", load, "force", positive=True)
+    else:
+        from .units import ureg
+
+        q = ureg.Quantity(load) if isinstance(load, str) else load
+        if not hasattr(q, "check") or not (q.check("[mass]") or q.check("[force]")):
+            raise ValueError(f"`load` must be a mass or a force, got {load!r}.")
+        from .presets import STANDARD_GRAVITY
+
+        load_n = float(q.to("kg").magnitude) * STANDARD_GRAVITY if q.check("[mass]") \
+            else float(q.to("N").magnitude)
+        if not (math.isfinite(load_n) and load_n > 0):
+            raise ValueError(f"`load` must be positive and finite, got {load!r}.")
+    wait = to_si("t_wait", t_wait, "time", positive=False)
+    if not (math.isfinite(wait) and wait >= 0):
+        raise ValueError(f"`t_wait` must be a finite time >= 0, got {t_wait!r}.")
+    t_max = to_si("t_max", t_max, "time", positive=True)
+    steps = ([f"hold for {wait!r} s"] if wait > 0 else []) + \
+        [f"hang a {load_n!r} N load until detached or {t_max!r} s"]
+    res = Protocol(steps, system).run(initial=initial, detach_gap=detach_gap, **run_kwargs)
+    seg = res.segments[-1] if res.segments else None
+    if seg is None or seg.params.get("control") != "load":  # the wait did not finish
+        f = float(res.force_N[-1]) if res.force.size else float("nan")
+        return AdhesionTest(wait, float("nan"), "failed", f, load_n, float("nan"), float("nan"),
+                            f"during the wait: {res.message}", res)
+    s = system
+    t_lift = float(s.time_to_si(seg.t[0]))
+    # the load step's first state is the wait's last one: its force is the force at lift
+    prev = res.segments[-2] if len(res.segments) > 1 else None
+    if prev is not None:
+        f_lift = float(s.force_to_si(prev.force[-1]))
+    else:
+        start = res.protocol._initial(initial)
+        f_lift = float(s.force_to_si(getattr(start, "force", 0.0)))
+    h_lift, h_end = float(seg.hinf[0]), float(seg.hinf[-1])
+    if seg.status == "detached":
+        outcome, t_hold = "detached", float(s.time_to_si(seg.t[-1])) - t_lift
+    elif seg.status == "completed":
+        outcome, t_hold = "held", math.inf
+    elif seg.status == "flooded" or (seg.status == "failed" and h_end < h_lift):
+        outcome, t_hold = "attached", math.inf
+    else:
+        outcome, t_hold = "failed", float("nan")
+    return AdhesionTest(t_wait=wait, t_hold=t_hold, outcome=outcome, force_at_lift=f_lift,
+                        load=load_n, hinf_at_lift=h_lift, hinf_end=h_end,
+                        message=seg.message, result=res)
+
+
+#: default residual film under the contact disc of :func:`contact_start`, relative to H_M
+RESIDUAL_FILM = 1e-2
+
+
+@dataclass(frozen=True)
+class ContactStart:
+    """A contacting equilibrium with a residual film, usable as ``initial`` of a run.
+
+    ``profile(R) = max(H_eq(R), film * H_M)``; the run renormalises the volume to 1.
+    """
+
+    equilibrium: object
+    film: float
+
+    def profile(self, r):
+        return np.maximum(self.equilibrium.profile(r), self.film * self.equilibrium.h_m)
+
+    def __getattr__(self, name):  # r_m, h_m, gamma, hinf, force, c, stable ...
+        if name in ("r_m", "h_m", "gamma", "hinf", "force", "c", "stable", "energy"):
+            return getattr(self.equilibrium, name)
+        raise AttributeError(name)
+
+    @property
+    def contact(self) -> bool:
+        return True
+
+
+def contact_start(system: PhysicalSystem, film: float = RESIDUAL_FILM) -> ContactStart:
+    """Strong adhesion as a hold leaves it: the stable contacting equilibrium of ``system``
+    with a residual liquid film of ``film * H_M`` under the contact disc.
+
+    A real hold never drains the film completely (``F_inf - F ~ t^(-1/4)``,
+    ``eq:DimpleScaling``); starting from the exact contact state (a film of ``1e-6 H_M``)
+    the lubrication solver cannot follow a subsequent peeling, a film of a percent of the
+    meniscus height (2 um at the 0.21 mm meniscus of ``fig:TensionChange``) it can.
+    """
+    from elastocap.params import check_positive
+    from elastocap.statics import equilibria
+
+    film = check_positive("film", film)
+    eqs = [e for e in equilibria(system.gamma, system.hinf) if e.stable and e.contact]
+    if not eqs:
+        raise ValueError(f"`system` has no stable contacting equilibrium at Gamma = "
+                         f"{system.gamma:.4g}, H_inf = {system.hinf:.4g}.")
+    return ContactStart(eqs[-1], film)
