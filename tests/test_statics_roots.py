@@ -29,3 +29,15 @@ def test_bad_bracket_and_nan():
         brent(lambda x: x * x + 1, -1.0, 1.0)
     with pytest.raises(ValueError):
         brent(lambda x: math.nan, -1.0, 1.0)
+
+
+def test_newton_bracketed_matches_brent_and_stays_in_the_bracket():
+    from elastocap.statics._roots import newton_bracketed
+
+    f, df = (lambda x: math.exp(x) - 1e-8), (lambda x: math.exp(x))
+    seen = []
+    root = newton_bracketed(lambda x: (seen.append(x), f(x))[1], df, -30.0, 5.0, f(-30.0), f(5.0))
+    assert root == pytest.approx(math.log(1e-8), rel=1e-14)
+    assert all(-30.0 <= x <= 5.0 for x in seen) and len(seen) < 40
+    with pytest.raises(ValueError):
+        newton_bracketed(f, df, 0.0, 1.0, f(0.0), f(1.0))

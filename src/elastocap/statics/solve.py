@@ -43,6 +43,7 @@ from scipy.optimize import minimize_scalar
 from ..params import check_positive
 from . import branches as br
 from ._roots import brent as brentq
+from ._roots import newton_bracketed
 
 #: contacting-branch end points are taken this fraction inside (s = 0 is singular)
 CONTACT_END_OFFSET = 1e-9
@@ -186,12 +187,24 @@ def _dhinf(branch, p, gamma):
 
 
 def contact_flood_parameter(gamma: float) -> float:
-    """``s = C / R_M`` at which the contacting branch reaches ``R_M = 1``."""
+    """``s = C / R_M`` at which the contacting branch reaches ``R_M = 1``.
+
+    Solves ``log(a / b^2) = log(2 pi^2 Gamma)``; the left side increases monotonically from
+    ``log 16`` at ``s = 0`` (safeguarded Newton with the exact derivative).
+    """
     target = math.log(2.0 * br.PI2 * gamma)
-    lo, hi = 0.0, 1.0 - 1e-12
-    if br.contact_log_g(hi) < target:  # pragma: no cover - gamma beyond ~1e30
+    hi = 1.0 - 1e-12
+    f_hi = br.contact_log_g(hi) - target
+    if f_hi < 0.0:  # pragma: no cover - gamma beyond ~1e30
         raise ValueError("`gamma` is too large for the contacting branch to reach R_M = 1.")
-    return brentq(lambda s: br.contact_log_g(s) - target, lo, hi, xtol=XTOL, rtol=RTOL)
+
+    def dlog_g(s):  # with da/du = log u and db/du = (1 - u + log u) / 2, u = s^2
+        u, a, b = br.contact_ab(s)
+        lu = math.log(u)
+        return 2.0 * s * (lu / a - (1.0 - u + lu) / b)
+
+    return newton_bracketed(lambda s: br.contact_log_g(s) - target, dlog_g, 0.0, hi,
+                            math.log(16.0) - target, f_hi, xtol=XTOL, rtol=RTOL)
 
 
 def _branch_intervals(gamma):
@@ -306,7 +319,8 @@ def _solve_piece(piece: Piece, gamma: float, hinf: float):
         return b
     if fa * fb > 0.0:
         return None
-    return brentq(lambda q: hinf_at(piece.branch, q, gamma) - hinf, a, b, xtol=XTOL, rtol=RTOL, fa=fa, fb=fb)
+    return newton_bracketed(lambda q: hinf_at(piece.branch, q, gamma) - hinf,
+                            lambda q: _dhinf(piece.branch, q, gamma), a, b, fa, fb, xtol=XTOL, rtol=RTOL)
 
 
 def equilibria(gamma, hinf) -> list[Equilibrium]:
