@@ -49,7 +49,10 @@ from ._roots import newton_bracketed
 CONTACT_END_OFFSET = 1e-9
 #: smallest R_M / R_end sampled on the non-contacting branch (folds lie near 0.5)
 NC_SAMPLE_MIN = 0.02
-#: Brent tolerances
+#: folds are located to this absolute tolerance in the curve parameter (R_M or s); the
+#: issue asks for 1e-10, and the fold H_inf is then exact to ~1e-24 (it is an extremum)
+FOLD_XTOL = 1e-12
+#: root tolerances
 XTOL = 1e-15
 RTOL = 4.0 * np.finfo(float).eps
 
@@ -244,7 +247,7 @@ def _fold_parameters(branch, lo, hi, gamma):
         a, b = lo + CONTACT_END_OFFSET * (hi - lo), hi - CONTACT_END_OFFSET * (hi - lo)
         d_lo, d_hi = br.contact_dhinf(a, gamma), br.contact_dhinf(b, gamma)
         brackets = [(a, b)] if d_lo * d_hi < 0.0 else []
-    out = [brentq(lambda q: _dhinf(branch, q, gamma), x0, x1, xtol=XTOL, rtol=RTOL) for x0, x1 in brackets]
+    out = [brentq(lambda q: _dhinf(branch, q, gamma), x0, x1, xtol=FOLD_XTOL, rtol=RTOL) for x0, x1 in brackets]
     return out, math.copysign(1.0, d_lo), math.copysign(1.0, d_hi)
 
 
