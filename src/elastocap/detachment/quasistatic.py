@@ -60,7 +60,7 @@ import numpy as np
 from scipy.optimize import brentq
 
 from ..params import check_positive
-from ..statics import equilibria, flooding_height, fold_points
+from ..statics import equilibria, flooding_height, fold_of
 from ..statics.regime import cusp as _cusp
 from ..statics.solve import make_equilibrium
 
@@ -233,19 +233,6 @@ class PathWork:
 # ---------------------------------------------------------------------------
 # states
 # ---------------------------------------------------------------------------
-def _fold(gamma, kind):
-    """The lower ("min") or upper ("max") fold at ``gamma``, or None below the cusp.
-
-    Chosen by position along the curve (ordered by ``R_M``, the lower fold comes
-    first), not by ``Fold.kind``: where the upper fold sits at the contact-onset
-    junction (e.g. ``Gamma = 17.6527...``) the statics label can come out as "min".
-    """
-    folds = fold_points(gamma)
-    if len(folds) < 2:
-        return None
-    return folds[0] if kind == "min" else folds[-1]
-
-
 def _fold_state(fold):
     return make_equilibrium(fold.branch, fold.parameter, fold.gamma, fold.hinf, False)
 
@@ -324,7 +311,7 @@ class _Follower:
         if target == h:
             return True
         up = target > h
-        f_min, f_max = _fold(g, "min"), _fold(g, "max")
+        f_min, f_max = fold_of(g, "min"), fold_of(g, "max")
         if f_max is not None:
             if self.label == LARGE and up and target > f_max.hinf:
                 self.snap(k, "hinf", f_max, "max", SMALL)
@@ -364,9 +351,9 @@ class _Follower:
                     return False
                 continue
             if kind == "max" and self.label == LARGE and after:
-                self.snap(k, "gamma", _fold(g_ev, "max"), "max", SMALL)
+                self.snap(k, "gamma", fold_of(g_ev, "max"), "max", SMALL)
             elif kind == "min" and self.label == SMALL and after:
-                self.snap(k, "gamma", _fold(g_ev, "min"), "min", LARGE)
+                self.snap(k, "gamma", fold_of(g_ev, "min"), "min", LARGE)
         eq = state_on(target, h, self.label)
         if eq is None:  # pragma: no cover - flooding is an event above
             self.flood(k, "gamma", target, h)
@@ -392,8 +379,8 @@ def _gamma_events(g0, g1, h, g_cusp):
     a_lo = max(lo, g_cusp * (1.0 + CUSP_OFFSET))
     if a_lo < hi:
         fgrid = np.geomspace(a_lo, hi, GAMMA_GRID)
-        curves["min"] = lambda g: _fold(g, "min").hinf - h
-        curves["max"] = lambda g: _fold(g, "max").hinf - h
+        curves["min"] = lambda g: fold_of(g, "min").hinf - h
+        curves["max"] = lambda g: fold_of(g, "max").hinf - h
     for kind, fn in curves.items():
         gg = grid if kind == "flood" else fgrid
         vals = [fn(float(x)) for x in gg]

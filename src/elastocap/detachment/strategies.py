@@ -34,7 +34,8 @@ from scipy.optimize import brentq, minimize_scalar
 
 from ..params import check_positive
 from ..statics import branches as br
-from .quasistatic import CUSP_OFFSET, PathWork, _fold, cusp, follow_path, gamma_to, hinf_to, initial_state
+from ..statics import fold_of
+from .quasistatic import CUSP_OFFSET, PathWork, cusp, follow_path, gamma_to, hinf_to, initial_state
 
 __all__ = ["Detachment", "OptimalDetachment", "ContactLoss", "yank", "peel_then_yank", "optimal_detachment",
            "contact_loss_gamma"]
@@ -205,11 +206,11 @@ def contact_loss_gamma(gamma, hinf0) -> ContactLoss:
     g_lo = cusp()["gamma"] * (1.0 + CUSP_OFFSET)
 
     def f_max(g):
-        return _fold(g, "max").hinf - hinf0
+        return fold_of(g, "max").hinf - hinf0
 
     if gamma > g_lo and f_max(g_lo) < 0.0 < f_max(gamma):
         g_f = brentq(f_max, g_lo, gamma, xtol=1e-13, rtol=1e-14)
-        fold = _fold(g_f, "max")
+        fold = fold_of(g_f, "max")
         if fold.branch == "contact":
             return ContactLoss(g_f, hinf0, "fold")
         g_lo = g_f

@@ -175,7 +175,7 @@ def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 
     ax.set_xlabel(r"deformability $\Gamma$")
     ax.set_ylabel(r"edge height $H_\infty$")
     patches = [Patch(facecolor=face, edgecolor="0.45", hatch=hatch, label=name.replace("NC", "non-contact")
-                     .replace(" C", " contact").replace("(1 contact", "(1 contact")) for name, hatch, face in REGIONS]
+                     .replace(" C", " contact")) for name, hatch, face in REGIONS]
     leg = ax.legend(handles=patches, loc="upper left", fontsize=7, title="equilibria", title_fontsize=7,
                     framealpha=0.9)
     ax.add_artist(leg)

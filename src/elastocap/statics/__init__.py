@@ -14,6 +14,7 @@ from .solve import (
     flood_reason,
     flooded,
     flooding_height,
+    fold_of,
     fold_points,
     rigid_force,
 )
@@ -27,6 +28,7 @@ __all__ = [
     "flood_reason",
     "flooded",
     "flooding_height",
+    "fold_of",
     "fold_points",
     "rigid_force",
     "branch_table",

@@ -86,21 +86,6 @@ def noncontact_dhinf(r_m, gamma):
     return dh_m - gamma * (dg * h_m - g * dh_m) / (h_m * h_m)
 
 
-def noncontact_dhinf_dgamma(r_m, gamma):
-    """Exact ``d H_inf / d Gamma`` at fixed ``R_M`` on the non-contacting branch."""
-    if isinstance(r_m, np.ndarray):
-        log, sqrt = np.log, np.sqrt
-    else:
-        log, sqrt = math.log, math.sqrt
-    r2 = r_m * r_m
-    r6 = r2 * r2 * r2
-    q = sqrt(1.0 + PI2 * gamma * r6)
-    h_m = (1.0 + q) / (2.0 * PI * r2)
-    dh_m = PI2 * r6 / (2.0 * q) / (2.0 * PI * r2)
-    g = r2 * log(r_m)
-    return dh_m - g / h_m + gamma * g * dh_m / (h_m * h_m)
-
-
 def noncontact_energy(r_m, h_m, gamma):
     """Dimensionless energy ``U`` of ``eq:QSEnergy`` on the non-contacting branch.
 

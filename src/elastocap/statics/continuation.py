@@ -31,7 +31,7 @@ from scipy.optimize import brentq
 
 from ..params import check_positive
 from . import branches as br
-from .solve import BRANCH_CONTACT, BRANCH_NONCONTACT, XTOL, RTOL, _solve_piece, make_equilibrium, structure
+from .solve import BRANCH_CONTACT, BRANCH_NONCONTACT, RTOL, XTOL, _solve_piece, fold_of, make_equilibrium, structure
 
 COLUMNS = ["branch", "contact", "stable", "fold", "gamma", "hinf", "r_m", "h_m", "c", "force", "energy",
            "h_center", "parameter"]
@@ -110,12 +110,6 @@ def branch_arrays(branch: str, params, gamma: float) -> pd.DataFrame:
         "gamma": np.full_like(q, gamma), "hinf": hinf, "r_m": r_m, "h_m": h_m, "c": c,
         "force": br.force(r_m, h_m, c), "energy": energy, "h_center": h_center, "parameter": q,
     })
-
-
-def _hinf(branch, q, gamma):
-    if branch == BRANCH_NONCONTACT:
-        return br.noncontact_state(q, gamma)[1]
-    return br.contact_state(q, gamma)[3]
 
 
 # ---------------------------------------------------------------------------
@@ -208,13 +202,13 @@ def _folds_at_hinf(hinf, gamma_min, gamma_max):
     grid = np.geomspace(lo, gamma_max, 60)
     for kind in ("min", "max"):
         def fold_h(g, kind=kind):
-            return next(f for f in structure(float(g)).folds if f.kind == kind).hinf - hinf
+            return fold_of(float(g), kind).hinf - hinf
 
         vals = [fold_h(g) for g in grid]
         for i in range(len(grid) - 1):
             if vals[i] * vals[i + 1] < 0:
                 g = brentq(fold_h, grid[i], grid[i + 1], xtol=1e-13, rtol=RTOL)
-                f = next(f for f in structure(g).folds if f.kind == kind)
+                f = fold_of(g, kind)
                 eq = make_equilibrium(f.branch, f.parameter, g, f.hinf, kind == "min")
                 out.append(eq)
     return out

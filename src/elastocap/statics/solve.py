@@ -395,6 +395,13 @@ def fold_points(gamma) -> list[Fold]:
     return list(structure(check_positive("gamma", gamma)).folds)
 
 
+def fold_of(gamma, kind: str) -> Fold | None:
+    """The lower (``kind="min"``) or upper (``"max"``) fold at ``gamma``; None below the cusp."""
+    if kind not in ("min", "max"):
+        raise ValueError(f"`kind` must be 'min' or 'max', got {kind!r}.")
+    return next((f for f in fold_points(gamma) if f.kind == kind), None)
+
+
 def rigid_force(hinf) -> float:
     """Rigid-plate adhesion force ``F = 2 / H_inf^2`` (``eq:RigidForce``)."""
     hinf = check_positive("hinf", hinf)
