@@ -1,0 +1,203 @@
+"""The contact model: a thin liquid film and solid-solid adhesion between membrane and plate.
+
+The paper's model (``eq:EqlEqn``-``eq:ContactVol``, ``eq:PDE``-``eq:BCmeniscus``) treats
+contact as sharp: the membrane lies on the plate (``H = 0``) with continuous slope at the edge
+``R = C`` of the contact disc, and nothing acts between the two solids.  Its conclusion names
+what is missing -- solid-solid adhesion and the physics of the last nanometres of gap.
+:class:`ContactModel` holds both, as one frozen, hashable object that the statics, the
+dynamics and the laboratory layer take (``film=0`` and ``adhesion=0`` is the paper exactly):
+
+``adhesion`` W
+    the work of adhesion ``w`` of the two solids across the liquid per unit area, in units of
+    ``gamma cos(theta)``: ``W = w / (gamma cos theta)``.  In the sharp statics it sets the slope
+    at which the tense membrane leaves the plate (small-slope Young-Dupre for a membrane,
+    ``T h'(c)^2 / 2 = w``, i.e. ``H'(C) = sqrt(2 Gamma W)`` in the variables of ``eq:NonDim``).
+
+``film`` eps
+    the thickness of the liquid film that the membrane keeps on the plate (surface roughness or a
+    precursor film), in units of ``V/L^2``.  In the dynamics it enters as a disjoining pressure.
+
+Disjoining pressure
+-------------------
+With a film, the normal stress balance of the membrane, ``T lap h = -p`` (``eq:Poisson``),
+gains the pressure ``pi(h)`` that the film exerts between the two surfaces:
+``T lap h = -(p + pi(h))``, so that the liquid pressure that drives the flow ``eq:Flux`` is
+``p = -T lap h - pi(h)``; in the dimensionless variables of ``eq:NonDim``
+
+    P = -(1/Gamma) lap H - Pi(H).
+
+We take the two-power form of Schwartz & Eley (J. Colloid Interface Sci. 202, 173, 1998) with
+the exponents of a 9-3 wall potential (a Lennard-Jones 12-6 interaction integrated over a
+half-space), ``x = eps / H``:
+
+    Pi(H) = (A x^9 - B x^3) / eps,        A = B + 2.
+
+Its two coefficients are fixed by two physical statements:
+
+* ``A - B = 2``: at ``H = eps`` the film pushes back with the Laplace pressure ``2/eps`` of a
+  meniscus of height ``eps``.  A meniscus can therefore pull the membrane down to ~``eps`` but
+  not below (at the meniscus ``P = -2/H_M`` and ``-2/H_M + Pi(H_M) > 0`` once ``H_M < eps``):
+  this removes the finite-time seal ``H_M -> 0`` of the sharp model.  The same bound holds in a
+  neck: the gap can close to O(eps) and no further.
+* ``min_H e(H) = -W`` for the film energy ``e(H) = int_H^inf Pi dH'``: the depth of the
+  interaction energy is the adhesion energy, the standard link between a disjoining pressure
+  and a work of adhesion.  Then ``W = (B/kappa) x0^2`` with ``kappa = 8/3`` and the minimum at
+  ``x0 = (B / A)^(1/6)``; ``W`` increases monotonically with ``B`` and ``B(0) = 0``.
+
+For ``W = 0`` it is a purely repulsive ``Pi = 2 eps^8 / H^9``; for ``W >> 1`` it tends to the
+textbook form with ``Pi(eps) = 0`` and ``e(eps) = -W``.  Why these exponents: the repulsion is
+short-ranged (``Pi / (2/eps) = (eps/H)^9``, below 1e-9 ten film thicknesses away), so runs
+whose gaps stay well above ``eps`` are unchanged to many digits; the long-ranged ``H^-3``
+attraction carries the adhesion energy; and for ``W = 0`` the film under a suction ``P_s``
+has the thickness ``(2 eps^8 / P_s)^(1/9)``, which tends to zero almost linearly in ``eps``.
+
+Link to the sharp statics: across the edge of a film region at uniform liquid pressure ``-P_s``
+a first integral of ``-(1/Gamma) H'' = P + Pi(H)`` gives ``H'^2 / (2 Gamma) = -e(H_f) - P_s
+H_f`` far from the film (thickness ``H_f``, where ``Pi(H_f) = P_s``): as ``eps -> 0`` this is
+``W``, the Young-Dupre condition of the statics.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .params import check_finite
+
+__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS"]
+
+#: exponents (n, m) of the two-power disjoining pressure (module docstring)
+FILM_EXPONENTS = (9, 3)
+_N, _M = FILM_EXPONENTS
+#: kappa of ``W = (B / kappa) x0^(m-1)`` (module docstring)
+_KAPPA = (_N - 1) * (_M - 1) / (_N - _M)
+#: A - B: the film's pressure at H = eps in units of 1/eps (module docstring)
+_CONTACT_PRESSURE = 2.0
+
+
+def _attraction(adhesion: float) -> float:
+    """``B`` such that the film energy has depth ``adhesion`` (monotone scalar root)."""
+    if adhesion == 0.0:
+        return 0.0
+
+    def depth(b):  # W(B) - adhesion, increasing in B
+        return b / _KAPPA * (b / (b + _CONTACT_PRESSURE)) ** ((_M - 1) / (_N - _M)) - adhesion
+
+    lo, hi = 0.0, max(4.0 * _KAPPA * adhesion, 1.0)
+    while depth(hi) < 0.0:
+        lo, hi = hi, 2.0 * hi
+    for _ in range(200):  # bisection to round-off: cheap, done once per model
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        lo, hi = (mid, hi) if depth(mid) < 0.0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True)
+class ContactModel:
+    """How the membrane and the plate interact near contact (module docstring).
+
+    Parameters
+    ----------
+    film : float
+        Film thickness ``eps >= 0`` in units of ``V/L^2``; 0 is the paper's sharp contact
+        (no disjoining pressure).
+    adhesion : float
+        Dimensionless work of adhesion ``W = w / (gamma cos theta) >= 0``; 0 is the paper.
+
+    Examples
+    --------
+    >>> m = ContactModel(film=1e-3)
+    >>> round(m.disjoining_pressure(1e-3), 12)   # 2/eps at H = eps
+    2000.0
+    """
+
+    film: float = 0.0
+    adhesion: float = 0.0
+
+    def __post_init__(self):
+        for name in ("film", "adhesion"):
+            value = check_finite(name, getattr(self, name))
+            if value < 0.0:
+                raise ValueError(f"`{name}` must be a finite number >= 0, got {value!r}.")
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "_b", _attraction(self.adhesion))  # not a field: eq/hash ignore it
+
+    # ------------------------------------------------------------------ coefficients
+    @property
+    def sharp(self) -> bool:
+        """True for the paper's sharp contact (no film)."""
+        return self.film == 0.0
+
+    @property
+    def attraction(self) -> float:
+        """``B`` of the module docstring (0 without adhesion)."""
+        return self._b
+
+    @property
+    def repulsion(self) -> float:
+        """``A = B + 2`` of the module docstring."""
+        return self.attraction + _CONTACT_PRESSURE
+
+    @property
+    def contact_slope_squared_over_gamma(self) -> float:
+        """``H'(C)^2 / Gamma = 2 W`` at the edge of sharp contact (Young-Dupre)."""
+        return 2.0 * self.adhesion
+
+    # ------------------------------------------------------------------ film laws
+    def disjoining_pressure(self, h):
+        """``Pi(H)`` (module docstring); zero for a sharp model.  Works on complex arrays."""
+        if self.film == 0.0:
+            return 0.0 * h
+        x = self.film / h
+        x3 = x * x * x
+        return (self.repulsion * x3 * x3 * x3 - self.attraction * x3) / self.film
+
+    def disjoining_slope(self, h):
+        """``dPi/dH``."""
+        if self.film == 0.0:
+            return 0.0 * h
+        x = self.film / h
+        x3 = x * x * x
+        return (-9.0 * self.repulsion * x3 * x3 * x3 + 3.0 * self.attraction * x3) / (self.film * h)
+
+    def film_energy(self, h):
+        """``e(H) = int_H^inf Pi dH'`` per unit area, in units of ``gamma cos theta``."""
+        if self.film == 0.0:
+            return 0.0 * h
+        x = self.film / h
+        x2 = x * x
+        return self.repulsion * x2**4 / 8.0 - self.attraction * x2 / 2.0
+
+    def film_thickness(self, suction: float) -> float:
+        """Thickness of a flat film under the liquid suction ``P_s = -P >= 0``: ``Pi(H_f) = P_s``.
+
+        ``Pi`` decreases monotonically from infinity through ``P_s`` on ``H`` below the energy
+        minimum, so the root is unique there (bisection on ``log H``).
+        """
+        suction = check_finite("suction", suction)
+        if self.film == 0.0:
+            return 0.0
+        if suction < 0.0:
+            raise ValueError(f"`suction` must be >= 0, got {suction!r}.")
+        if self.attraction == 0.0:
+            return self.film * (_CONTACT_PRESSURE / (self.film * suction)) ** (1.0 / 9.0) \
+                if suction > 0.0 else math.inf
+        lo = self.film * 1e-3
+        hi = self.film * (self.repulsion / self.attraction) ** (1.0 / 6.0)  # Pi = 0 here
+        for _ in range(200):
+            mid = math.sqrt(lo * hi)
+            if mid in (lo, hi):
+                break
+            lo, hi = (mid, hi) if self.disjoining_pressure(mid) > suction else (lo, mid)
+        return math.sqrt(lo * hi)
+
+    def __str__(self) -> str:
+        if self.sharp and self.adhesion == 0.0:
+            return "sharp contact (paper)"
+        return f"film {self.film:g}, adhesion {self.adhesion:g}"
+
+
+#: the paper's model: sharp contact, no adhesion
+SHARP = ContactModel()
