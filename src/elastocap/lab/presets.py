@@ -14,6 +14,13 @@ main experiment (V = 7.8 uL) t* = 400 s implies mu = 400 s * gamma_s V cos(theta
 test).  Catalogue values for "light" mineral oil are nearer 0.03 Pa s, which
 would give t* ~ 80 s: the 400 s of the paper is the number we honour here.
 
+Use
+---
+:func:`preset` is the way to get a preset's system: ``preset("experiment-1")`` is the
+:class:`~elastocap.lab.system.PhysicalSystem` to compute with.  :data:`PRESETS` holds the
+provenance records (:class:`Preset`: the paper's label and quoted Gamma, the experiment's
+steps) and ``PRESETS[name].system is preset(name)``; use it for those fields only.
+
 Presets
 -------
 ``experiment-1``, ``-2``, ``-3``
@@ -130,7 +137,7 @@ def _build() -> dict[str, Preset]:
     return presets
 
 
-#: name -> :class:`Preset`
+#: name -> :class:`Preset`, the provenance records; ``PRESETS[name].system is preset(name)``
 PRESETS: dict[str, Preset] = _build()
 
 
@@ -140,7 +147,17 @@ def preset_names() -> list[str]:
 
 
 def preset(name: str) -> PhysicalSystem:
-    """The :class:`PhysicalSystem` of preset ``name`` (see :data:`PRESETS`).
+    """The :class:`PhysicalSystem` of preset ``name``: the one way to get a preset's system.
+
+    ``preset(name)`` is ``PRESETS[name].system`` (the same object) with a clear error for an
+    unknown name; :data:`PRESETS` keeps the provenance (``source``, ``paper_gamma``,
+    ``protocol``, ``extras``).
+
+    Examples
+    --------
+    >>> from elastocap.lab import preset
+    >>> round(preset("experiment-1").gamma)
+    1125
 
     Raises
     ------
