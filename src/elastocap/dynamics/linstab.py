@@ -36,8 +36,20 @@ independent methods:
     parameter, the six conditions of ``eq:LinStabBCs`` and the spectral
     eigenpair as initial guess.
 
-Contacting equilibria are not handled (the contact line is a free boundary of
-its own): a ``ValueError`` is raised.
+Contacting equilibria have no growth rate, and a ``ValueError`` says so
+(:data:`CONTACT_MESSAGE`).  Linearising ``eq:PDE`` about ``Hbar = 0`` on the contact
+disc ``R < C`` gives the mobility ``Hbar^3 = 0`` there, so ``sigma f = 0``: every
+perturbation of the dry disc is neutral (``sigma = 0`` with infinite multiplicity) and
+the contact constraint ``H >= 0`` makes half of them inadmissible.  On the wet annulus
+``C < R < R_M`` the mobility vanishes like ``(R - C)^6`` at the contact line
+(``Hbar ~ (R - C)^2``), an irregular singular point, so the operator has no discrete
+spectrum and no leading eigenvalue.  Physically the approach to a contacting state is
+not exponential at all: fluid trapped under the membrane drains through a neck and the
+force approaches its limit algebraically, ``F_inf - F ~ t^(-1/4)`` (``eq:DimpleScaling``,
+:func:`elastocap.asymptotics.dimple_prediction`).  Static stability of a contacting
+state is the Maddocks criterion of the equilibrium curve, ``Equilibrium.stable``; the
+discrete Jacobian of the dynamics (:func:`elastocap.dynamics.discrete_growth_rate`) is
+likewise defined for non-contacting states only.
 """
 
 from __future__ import annotations
@@ -47,7 +59,17 @@ import math
 import numpy as np
 
 __all__ = ["growth_rate", "spectral_growth_rate", "spectral_modes", "bvp_growth_rate",
-           "meniscus_conditions"]
+           "meniscus_conditions", "CONTACT_MESSAGE"]
+
+#: why a contacting equilibrium has no growth rate, and what to use instead (module docstring)
+CONTACT_MESSAGE = (
+    "`equilibrium` is contacting: it has no exponential growth rate. The linearisation about "
+    "H = 0 on the contact disc is degenerate (zero mobility H^3, and H >= 0 is a constraint), "
+    "so there is no leading eigenvalue; the approach to a stable contacting state is algebraic, "
+    "F_inf - F ~ t^(-1/4) (elastocap.asymptotics.dimple_prediction). Its static stability is "
+    "Equilibrium.stable (Maddocks' fold criterion); growth_rate and discrete_growth_rate take "
+    "non-contacting equilibria."
+)
 
 #: Chebyshev points on [-1, 1] (odd, so that x = 0 is not a node) for method="spectral"
 N_CHEB = 41
@@ -80,10 +102,7 @@ def _base(eq):
         if not hasattr(eq, name):
             raise ValueError(f"`equilibrium` must have a `{name}` attribute (an Equilibrium).")
     if getattr(eq, "contact", False) or float(getattr(eq, "c", 0.0) or 0.0) > 0.0:
-        raise ValueError(
-            "`equilibrium` is contacting; growth_rate handles non-contacting equilibria only "
-            "(use the discrete Jacobian of the dynamics solver for contacting states)."
-        )
+        raise ValueError(CONTACT_MESSAGE)
     gamma = check_positive("equilibrium.gamma", eq.gamma)
     hinf = check_positive("equilibrium.hinf", eq.hinf)
     rbar = check_positive("equilibrium.r_m", eq.r_m)
@@ -370,7 +389,9 @@ def growth_rate(equilibrium, *, method: str = "bvp") -> float:
     Parameters
     ----------
     equilibrium : Equilibrium
-        Non-contacting equilibrium (``elastocap.statics.equilibria``).
+        Non-contacting equilibrium (``elastocap.statics.equilibria``).  A contacting one
+        raises ``ValueError`` (:data:`CONTACT_MESSAGE`: it has no growth rate; its
+        stability is ``Equilibrium.stable``, its approach ``t^(-1/4)``).
     method : {"bvp", "spectral"}
         ``"bvp"``: ``solve_bvp`` on ``eq:LinStab1``-``eq:LinStabBCs`` seeded by the
         spectral mode; ``"spectral"``: Chebyshev generalised eigenproblem.
@@ -385,8 +406,9 @@ def growth_rate(equilibrium, *, method: str = "bvp") -> float:
     Notes
     -----
     Only ``gamma, hinf, r_m, h_m`` of the equilibrium are used: the wet profile is
-    the closed form of ``eq:EqlEqn``.  About 20-50 ms per call; the two methods
-    agree to ~1e-8 over Gamma in [1e-3, 1e5], H_inf in [0.3, 300].
+    the closed form of ``eq:EqlEqn``.  Cost per call, measured by ``benchmarks/linstab.py``
+    on a shared 2-core machine: 17-60 ms with ``"bvp"``, 8-24 ms with ``"spectral"``.  The
+    two methods agree to ~1e-8 over Gamma in [1e-3, 1e5], H_inf in [0.3, 300].
     """
     if method not in METHODS:
         raise ValueError(f"`method` must be one of {', '.join(METHODS)}, got {method!r}.")
