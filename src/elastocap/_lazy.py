@@ -7,6 +7,7 @@ scipy, xarray or dask until needed).
 from __future__ import annotations
 
 import importlib
+import importlib.util
 
 
 def lazy_exports(package: str, namespace: dict, mapping: dict[str, str]):
@@ -15,6 +16,8 @@ def lazy_exports(package: str, namespace: dict, mapping: dict[str, str]):
     ``mapping`` maps a public name to the module that defines it, either
     relative to ``package`` (``"engine"``) or absolute (``"elastocap.statics"``).
     A resolved name is cached in ``namespace`` (the package's ``globals()``).
+    Submodules of ``package`` not yet imported are also resolved on attribute
+    access (``elastocap.statics.regime`` works after ``import elastocap.statics``).
     """
 
     def __getattr__(name):
@@ -24,6 +27,8 @@ def lazy_exports(package: str, namespace: dict, mapping: dict[str, str]):
             value = getattr(module, name)
             namespace[name] = value
             return value
+        if not name.startswith("_") and importlib.util.find_spec(f"{package}.{name}") is not None:
+            return importlib.import_module(f"{package}.{name}")
         raise AttributeError(f"module {package!r} has no attribute {name!r}")
 
     def __dir__():
