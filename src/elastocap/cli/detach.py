@@ -7,6 +7,10 @@ import math
 from ._common import positive_float, print_json
 
 STRATEGIES = ("yank", "peel", "optimal", "dynamic")
+#: path pieces whose varied parameter changes by less than this (relative) are not printed:
+#: e.g. the optimal peel ends a hair past the contact-loss fold (``PLATEAU_STEP``), leaving a
+#: piece of ~1e-8 relative after the snap
+PIECE_PRINT_RTOL = 1e-6
 PART_LABELS = {"before_snap": "before the snap", "lost_in_snap": "lost in the snap (not work)",
                "after_snap": "after the snap", "dynamic_to_h_star": "dynamic, H_inf0 to H*",
                "quasi_static_tail": "quasi-static, H* to inf"}
@@ -17,7 +21,7 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True,
                    help="initial clamp height H_inf (a stable contacting state)")
-    p.add_argument("--strategy", choices=STRATEGIES, default="yank", help="detachment strategy (default yank)")
+    p.add_argument("--strategy", choices=STRATEGIES, default="yank", help="detachment strategy (default: %(default)s)")
     p.add_argument("--delta-gamma", type=float, default=None,
                    help="peel: decrease of Gamma before the pull, 0 <= D < Gamma")
     p.add_argument("--rate", type=positive_float("rate"), default=None, help="dynamic: pulling rate dH_inf/dt > 0")
@@ -91,11 +95,25 @@ def run(args) -> int:
     if isinstance(path, dict) and path.get("pieces") is not None:
         print("  path (continuous pieces, then snaps):")
         print(f"    {'seg':>3} {'vary':<5} {'Gamma':>10} {'H_inf':>10} -> {'Gamma':>10} {'H_inf':>10} {'dU':>12} contact")
-        for p in path["pieces"]:
+        shown = [p for p in path["pieces"] if _span(p) > PIECE_PRINT_RTOL]
+        for p in shown:
             c = f"{'yes' if p['contact_start'] else 'no'}->{'yes' if p['contact_end'] else 'no'}"
             print(f"    {p['segment']:>3} {p['variable']:<5} {p['gamma_start']:>10.6g} {p['hinf_start']:>10.6g} -> "
                   f"{p['gamma_end']:>10.6g} {p['hinf_end']:>10.6g} {p['work']:>12.6g} {c}")
         for s in path["snaps"]:
             print(f"    snap at Gamma = {s['gamma']:.6g}, H_inf = {s['hinf']:.6g} ({s['fold']} fold): "
                   f"U {s['u_before']:.6g} -> {s['u_after']:.6g}, lost {s['loss']:.6g}")
+        hidden = len(path["pieces"]) - len(shown)
+        if hidden:
+            print(f"    ({hidden} piece{'s' if hidden > 1 else ''} shorter than {PIECE_PRINT_RTOL:g} "
+                  "relative not shown; --json lists every piece)")
     return 0
+
+
+def _span(piece) -> float:
+    """Relative change of the varied parameter along a path piece (inf for H_inf -> inf)."""
+    key = piece["variable"]
+    a, b = piece[f"{key}_start"], piece[f"{key}_end"]
+    if a == b:
+        return 0.0
+    return abs(b - a) / max(abs(a), abs(b)) if math.isfinite(b) and math.isfinite(a) else math.inf

@@ -12,7 +12,7 @@ def register(sub) -> None:
     p.add_argument("name", help="figure name: " + ", ".join(FIGURES))
     p.add_argument("-o", "--output", default=None, help="output file (.png, .pdf or .svg); default fig<NAME>.png")
     p.add_argument("--quick", action="store_true", help="coarser, faster rendering")
-    p.add_argument("--dpi", type=int, default=200, help="resolution for PNG output")
+    p.add_argument("--dpi", type=int, default=200, help="resolution for PNG output (default: %(default)s)")
     p.set_defaults(func=run)
 
 

@@ -7,8 +7,8 @@ import sys
 
 def register(sub) -> None:
     p = sub.add_parser("paper", help="regenerate every figure of the paper and an index.html")
-    p.add_argument("-o", "--output", default="paper", help="output directory (default: ./paper)")
-    p.add_argument("--quick", action="store_true", help="coarser meshes and fewer points (a few minutes)")
+    p.add_argument("-o", "--output", default="paper", help="output directory (default: %(default)s)")
+    p.add_argument("--quick", action="store_true", help="coarser meshes and fewer points")
     p.add_argument("--only", default=None, help="comma-separated subset of figure names")
     p.set_defaults(func=run)
 

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import sys
+import time
 
-from ._common import positive_float, print_json
+from ._common import CodeDefault, atomic_output, check_writable, positive_float, print_json, resolve
 
 
 def register(sub) -> None:
@@ -12,8 +13,10 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0 (pi*H_inf > 1)")
     p.add_argument("--t-end", type=positive_float("t-end"), required=True, help="final time t > 0")
-    p.add_argument("--cells", type=int, default=None, help="number of mesh cells (default 160)")
-    p.add_argument("--rtol", type=positive_float("rtol"), default=None, help="BDF relative tolerance")
+    p.add_argument("--cells", type=int, default=CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS"),
+                   help="number of mesh cells (default: %(default)s)")
+    p.add_argument("--rtol", type=positive_float("rtol"), default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
+                   help="BDF relative tolerance (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)
@@ -54,6 +57,7 @@ def summary(res) -> dict:
         "volume_error": float(abs(res.volume_error).max()),
         "cells": int(res.mesh.n),
         "wall_time": float(res.stats.get("wall_time", 0.0)),
+        "wall_time_total": float(res.stats.get("wall_time_total", 0.0)),
         "steps": int(res.stats.get("nsteps", 0)),
         "nfev": int(res.stats.get("nfev", 0)), "njev": int(res.stats.get("njev", 0)),
         "equilibrium": None,
@@ -67,33 +71,45 @@ def summary(res) -> dict:
 
 
 def run(args) -> int:
-    from ..dynamics import simulate
-
+    started = time.perf_counter()
+    if args.output:
+        check_writable(args.output)
     kwargs = {}
-    if args.cells is not None:
+    if not isinstance(args.cells, CodeDefault):
         if args.cells < 10:
             from . import UsageError
 
             raise UsageError(f"--cells must be an integer >= 10, got {args.cells}")
         kwargs["mesh"] = args.cells
-    if args.rtol is not None:
-        kwargs["rtol"] = args.rtol
+    kwargs["rtol"] = resolve(args.rtol)
+    from ..dynamics import simulate
+
     update, bar = _progress(args.t_end)
+    called = time.perf_counter()
     try:
         res = simulate(args.gamma, args.hinf, args.t_end, progress=update, **kwargs)
     finally:
         if bar is not None:
             bar.close()
+    # stats["wall_time"] is the integration loop; the whole call adds the default mesh (a
+    # statics solve) and the initial state, and a fresh process also imports the solvers
+    now = time.perf_counter()
+    res.stats.setdefault("wall_time_total", now - called)
+    command_time = now - started
     if args.output:
-        res.to_netcdf(args.output)
+        with atomic_output(args.output) as tmp:
+            res.to_netcdf(tmp)
     info = summary(res)
+    info["wall_time_command"] = command_time
     if args.json:
         print_json(info)
         return 0 if res.status != "failed" else 1
     print(f"Gamma = {info['gamma']:g}, H_inf = {info['hinf']:g}: {info['status']} ({info['message']})")
     rows = [("t", info["t_end"]), ("force F", info["force"]), ("R_M", info["r_m"]),
             ("H_M", info["h_m"]), ("H_min", info["h_min"]), ("H(0)", info["h_center"]),
-            ("|volume error|", info["volume_error"]), ("wall time [s]", info["wall_time"]),
+            ("|volume error|", info["volume_error"]), ("wall time, solver loop [s]", info["wall_time"]),
+            ("wall time, simulate call [s]", info["wall_time_total"]),
+            ("wall time, with imports [s]", info["wall_time_command"]),
             ("steps", info["steps"])]
     eq = info["equilibrium"]
     if eq is not None:
@@ -101,7 +117,7 @@ def run(args) -> int:
         rows += [(f"static F ({state})", eq["force"]), ("static R_M", eq["r_m"]),
                  ("F/F_static - 1", eq["force_rel_diff"])]
     for name, val in rows:
-        print(f"  {name:<26} {val:>14.8g}")
+        print(f"  {name:<28} {val:>14.8g}")
     if args.output:
         print(f"  written to {args.output}")
     return 0 if res.status != "failed" else 1
