@@ -17,7 +17,7 @@ import numpy as np
 
 from .mesh import Mesh
 
-__all__ = ["Result", "load", "STATUSES", "VARIABLES"]
+__all__ = ["Result", "load", "STATUSES", "VARIABLES", "COORDINATES"]
 
 #: allowed values of :attr:`Result.status`
 STATUSES = ("completed", "flooded", "detached", "failed")
@@ -36,6 +36,13 @@ VARIABLES = {
     "h": (("time", "xi"), "membrane height H at R = R_M xi", "1"),
     "nodes": (("time", "xi"), "node positions xi of the mesh of each output (adaptive)", "1"),
     "faces": (("time", "xi_face"), "cell faces in xi of the mesh of each output", "1"),
+}
+#: coordinate name -> attributes; time is in units of t* = 12 mu L^4/(gamma_s V cos theta)
+COORDINATES = {
+    "time": {"long_name": "time t (units of t* = 12 mu L^4/(gamma_s V cos theta), section 'Dynamics')",
+             "units": "1"},
+    "xi": {"long_name": "node position xi = R/R_M", "units": "1"},
+    "xi_face": {"long_name": "cell faces in xi", "units": "1"},
 }
 _SERIES = ("force", "r_m", "h_m", "h_center", "h_min", "volume_error", "gamma", "hinf")
 
@@ -57,9 +64,14 @@ class Result:
     status : str
         One of :data:`STATUSES`; ``message`` says why the run stopped.
     params, stats : dict
-        Inputs of the run; solver counters (``nfev, njev, nlu, nsteps, wall_time``).
+        Inputs of the run; solver counters (``nfev, njev, nlu, nsteps``) and timings:
+        ``stats["wall_time"]`` [s] is the integration loop only; ``stats["wall_time_total"]``
+        [s] the whole :func:`~elastocap.dynamics.simulate` call (default mesh, initial
+        state, loop, result).  The first call in a fresh process also pays for importing
+        the solvers (``benchmarks/cli.py`` measures both).
     """
 
+    from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
     t: np.ndarray
     force: np.ndarray
     r_m: np.ndarray
@@ -140,9 +152,9 @@ class Result:
                     {"long_name": VARIABLES[name][1], "units": VARIABLES[name][2]})
              for name in VARIABLES},
             coords={
-                "time": ("time", np.asarray(self.t, dtype=float), {"long_name": "time t"}),
-                "xi": ("xi", self.mesh.nodes, {"long_name": "node position xi = R/R_M"}),
-                "xi_face": ("xi_face", self.mesh.faces, {"long_name": "cell faces in xi"}),
+                "time": ("time", np.asarray(self.t, dtype=float), COORDINATES["time"]),
+                "xi": ("xi", self.mesh.nodes, COORDINATES["xi"]),
+                "xi_face": ("xi_face", self.mesh.faces, COORDINATES["xi_face"]),
             },
         )
         ds.attrs["status"] = self.status
