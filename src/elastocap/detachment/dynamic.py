@@ -88,6 +88,7 @@ class DynamicDetachment:
         The sampled pull, for plots (`fig:DynamicEnergy` a).
     """
 
+    from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
     gamma: float
     hinf0: float
     rate: float

@@ -73,6 +73,7 @@ class ContactLoss:
 class Detachment:
     """A detachment strategy and its quasi-static work of separation ``eq:Wadh``."""
 
+    from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
     strategy: str
     gamma0: float
     hinf0: float
@@ -104,6 +105,7 @@ class Detachment:
 class OptimalDetachment:
     """The optimal peel-then-yank strategy found by :func:`optimal_detachment`."""
 
+    from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
     gamma0: float
     hinf0: float
     delta_gamma: float

@@ -157,6 +157,7 @@ class PhysicalSystem:
     section 'Dynamics'.
     """
 
+    from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
     surface_tension: float
     contact_angle: float
     tension: float

@@ -88,6 +88,7 @@ class Equilibrium:
         ``R_M`` on the non-contacting branch, ``C / R_M`` on the contacting one.
     """
 
+    from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
     gamma: float
     hinf: float
     r_m: float
