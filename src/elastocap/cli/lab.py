@@ -1,10 +1,29 @@
-"""``elastocap lab``: a physical system in SI units, and ``elastocap lab run FILE.toml``."""
+"""``elastocap lab``: a physical system in SI units; ``lab run`` and ``lab examples`` for protocols."""
 
 from __future__ import annotations
 
+import re
 import sys
 
-from ._common import check_writable, print_json
+from ._common import atomic_output, check_writable, print_json
+
+RUN_EPILOG = """\
+protocol file format (TOML; quantities are strings with units):
+  [system]    preset = "NAME" and/or PhysicalSystem fields (tension = "4.9 N/m", gap = "0.62 mm", ...)
+  [protocol]  steps = ["lower 5 um every 100 s until the force rises sharply", "hold for 10 minutes", ...]
+  [run]       initial = "flat" | "contact" | "noncontact", cells, samples, detach_gap, rtol, atol
+The format and the step grammar are described in the user guide (docs/guide.md, 'Protocol files')
+and in the API reference (elastocap.lab.files, elastocap.lab.steps).  Complete examples, the
+paper's experiments, ship with the package: 'elastocap lab examples' lists them,
+'elastocap lab examples NAME' prints one, 'elastocap lab run --example NAME' runs it.
+Times are reported in seconds, the unit of the protocol (the dynamics' own unit is t*).
+Exit status: 0 the protocol ran to its end, 1 the run stopped early (partial results are
+written), 2 bad input.
+"""
+
+#: statuses of the last segment that end a protocol normally ("detached" only in an
+#: "until detached" step)
+_DONE = ("completed",)
 
 
 def register(sub) -> None:
@@ -15,12 +34,38 @@ def register(sub) -> None:
     p.add_argument("--list", action="store_true", help="list the presets and exit")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
     p.set_defaults(func=show, lab_command=None)
-    lab_sub = p.add_subparsers(dest="lab_command", metavar="run")
-    r = lab_sub.add_parser("run", help="run a TOML protocol file; results to NetCDF")
-    r.add_argument("file", help="protocol file (TOML: [system], steps = [...], [run])")
-    r.add_argument("-o", "--output", help="NetCDF output (default: FILE with suffix .nc)")
+    lab_sub = p.add_subparsers(dest="lab_command", metavar="{run,examples}")
+    import argparse
+
+    r = lab_sub.add_parser("run", help="run a TOML protocol file; results to NetCDF",
+                           description="Run a protocol file (a system and its experiment steps) "
+                                       "through the dynamics; write the record to NetCDF.",
+                           epilog=RUN_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    r.add_argument("file", nargs="?", help="protocol file (TOML: [system], [protocol] steps, [run])")
+    r.add_argument("--example", metavar="NAME", help="run a shipped example instead (see 'lab examples')")
+    r.add_argument("-o", "--output", help="NetCDF output (default: FILE with suffix .nc, or NAME.nc)")
     r.add_argument("--json", action="store_true", help="print a JSON summary")
     r.set_defaults(func=run)
+    e = lab_sub.add_parser("examples", help="list, print or copy the shipped example protocols")
+    e.add_argument("name", nargs="?", help="print this example (omit to list them)")
+    e.add_argument("-o", "--output", help="copy the example to this file instead of printing it")
+    e.set_defaults(func=examples)
+
+
+def _header(p, system, changes) -> str:
+    """First line of ``lab --preset``: the preset, and what the options changed in it."""
+    from ..lab.units import format_si
+
+    if not changes:
+        return f"preset {p.name} ({p.source}): {p.description}"
+    labels = {"gap": ("h_inf", "length", "mm"), "tension": ("T", "tension", "N/m")}
+    parts = []
+    for key in changes:
+        label, kind, unit = labels[key]
+        was = getattr(p.system, key)
+        parts.append(f"{label} = {format_si(getattr(system, key), kind, unit)} (preset: "
+                     f"{format_si(was, kind, unit) if was is not None else 'unset'})")
+    return f"preset {p.name} ({p.source}) with " + ", ".join(parts)
 
 
 def show(args) -> int:
@@ -36,22 +81,25 @@ def show(args) -> int:
                 print(f"{n:<16} {p.source:<20} {p.description}")
         return 0
     if not args.preset:
-        raise UsageError("lab: give --preset NAME (see --list) or 'lab run FILE.toml'")
+        raise UsageError("lab: give --preset NAME (see --list), 'lab run FILE.toml' or 'lab examples'")
     system = preset(args.preset)
     changes = {k: getattr(args, k) for k in ("gap", "tension") if getattr(args, k)}
     if changes:
         system = system.with_(**changes)
+    p = PRESETS[args.preset]
+    # the paper's Gamma belongs to the preset's tension (Gamma does not depend on the gap)
+    paper_gamma = p.paper_gamma if "tension" not in changes else None
     rep = system.report()
     if args.json:
         rep["preset"] = args.preset
-        rep["paper_gamma"] = PRESETS[args.preset].paper_gamma
+        rep["paper_gamma"] = paper_gamma
+        rep["changed"] = sorted(changes)
         print_json(rep)
         return 0
-    p = PRESETS[args.preset]
-    print(f"preset {p.name} ({p.source}): {p.description}")
+    print(_header(p, system, changes))
     print(system.describe())
     sm = rep["system"]
-    paper = f"   (paper: {p.paper_gamma:g})" if p.paper_gamma else ""
+    paper = f"   (paper: {paper_gamma:g})" if paper_gamma else ""
     print(f"\nGamma = {sm['gamma']:.5g}{paper}")
     if sm["hinf"] is not None:
         print(f"H_inf = {sm['hinf']:.5g}")
@@ -81,13 +129,53 @@ def show(args) -> int:
     return 0
 
 
+#: a dimensionless time in a solver message: "t = 0.25", "t_end = 1e+04" (not already "... s")
+_TIME = re.compile(r"\b(t|t_end) = ([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)(?![\d.eE+-]| s\b)")
+
+
+def message_in_seconds(message: str, time_scale: float) -> str:
+    """Rewrite the dimensionless times ``t = X`` / ``t_end = X`` of a solver message in seconds.
+
+    The dynamics report times in units of ``t*`` (section 'Dynamics'); a protocol is
+    written in seconds, so its messages are too: ``"reached t_end = 0.3276"`` with
+    ``t* = 396.9 s`` becomes ``"reached t_end = 130 s"``.
+    """
+    return _TIME.sub(lambda m: f"{m.group(1)} = {float(m.group(2)) * time_scale:.6g} s", message)
+
+
+def _completed(res) -> bool:
+    """True if the protocol ran to its end (the last step's own stop condition included)."""
+    if res.status in _DONE:
+        return True
+    if res.status == "detached" and res.step.size:
+        return res.protocol.steps[int(res.step[-1])].until == "detached"
+    return False
+
+
 def run(args) -> int:
     from pathlib import Path
 
-    from ..lab.files import run_protocol_file
+    from . import UsageError
 
+    if (args.file is None) == (args.example is None):
+        raise UsageError("lab run: give a protocol FILE or --example NAME (not both); "
+                         "'elastocap lab examples' lists the examples")
+    if args.example is not None:
+        from ..lab.examples import example_path
+
+        out = args.output or f"{args.example}.nc"
+        check_writable(out)
+        with example_path(args.example) as path:
+            return _run_file(str(path), out, args)
     out = args.output or str(Path(args.file).with_suffix(".nc"))
     check_writable(out)
+    return _run_file(args.file, out, args)
+
+
+def _run_file(path, out, args) -> int:
+    from ..lab.files import read_protocol, run_protocol_file
+
+    read_protocol(path)  # bad input is reported (exit 2) before any computation
     progress = None
     bar = None
     if sys.stderr.isatty():
@@ -96,7 +184,7 @@ def run(args) -> int:
         bar = tqdm(desc="lab run", unit=" solver steps", file=sys.stderr)
         progress = lambda t: bar.update(1)  # noqa: E731
     try:
-        res = run_protocol_file(args.file, progress=progress)
+        res = run_protocol_file(path, progress=progress)
     except NotImplementedError as exc:  # load steps need force control in the dynamics
         from . import UsageError
 
@@ -104,7 +192,11 @@ def run(args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    res.to_netcdf(out)
+    with atomic_output(out) as tmp:
+        res.to_netcdf(tmp)
+    ts = res.system.time_scale
+    message = message_in_seconds(res.message, ts)
+    done = _completed(res)
     rows = []
     for i, step in enumerate(res.protocol.steps):
         sel = res.step == i
@@ -114,10 +206,14 @@ def run(args) -> int:
                      "t_end_s": float(res.time_s[sel][-1]), "gap_mm": float(res.gap_m[sel][-1] * 1e3),
                      "force_mN": float(res.force_N[sel][-1] * 1e3),
                      "radius_mm": float(res.radius_m[sel][-1] * 1e3)})
+    t_stop = float(res.time_s[-1]) if res.t.size else 0.0
+    last = int(res.step[-1]) if res.step.size else 0
     if args.json:
-        print_json({"status": res.status, "message": res.message, "events": res.events,
+        print_json({"status": res.status, "completed": done, "message": message,
+                    "solver_message": res.message, "time_unit": "s", "time_scale_s": ts,
+                    "t_stop_s": t_stop, "stopped_in_step": last, "events": res.events,
                     "output": out, "steps": rows})
-        return 0
+        return 0 if done else 1
     head = f"{'#':>2} {'t_end [s]':>10} {'gap [mm]':>9} {'force [mN]':>11} {'r_m [mm]':>9}  step"
     print(head + "\n" + "-" * len(head))
     for r in rows:
@@ -125,5 +221,33 @@ def run(args) -> int:
               f"{r['radius_mm']:>9.4g}  {r['text']}")
     for e in res.events:
         print(e)
-    print(f"status: {res.status} ({res.message}); wrote {out}")
+    if done:
+        print(f"status: {res.status} at t = {t_stop:.6g} s ({message}); wrote {out}")
+        return 0
+    step = res.protocol.steps[last].text
+    print(f"status: {res.status} at t = {t_stop:.6g} s in step {last} ({step!r}): {message}; "
+          f"partial record written to {out}")
+    return 1
+
+
+def examples(args) -> int:
+    from ..lab.examples import example_description, example_names, example_text
+
+    if args.name is None:
+        if args.output:
+            from . import UsageError
+
+            raise UsageError("lab examples: -o/--output needs an example NAME")
+        for name in example_names():
+            print(f"{name:<16} {example_description(name)}")
+        return 0
+    text = example_text(args.name)
+    if not args.output:
+        sys.stdout.write(text)
+        return 0
+    check_writable(args.output)
+    with atomic_output(args.output) as tmp:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+    print(args.output)
     return 0

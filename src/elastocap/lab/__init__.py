@@ -7,7 +7,65 @@ translates (section 'Experiments' of the paper and ``eq:DimlessVars``):
 * :data:`PRESETS`, :func:`preset` -- the paper's experiments;
 * :class:`Protocol`, :class:`Step` -- readable experiment steps compiled to
   controls ``hinf(t), gamma(t)`` for :func:`elastocap.dynamics.simulate`;
+* :func:`read_protocol`, :func:`run_protocol_file` -- protocol files (TOML), below;
+* :func:`example_names`, :func:`example_text`, :func:`example_path` -- the example
+  protocols shipped with the package (the paper's experiments);
 * :data:`ureg` -- the package's pint unit registry.
+
+Protocol files
+--------------
+A protocol file is TOML with three tables; quantities are strings with units, parsed
+with :data:`ureg` (``"4.9 N/m"``, ``"0.62 mm"``, ``"10 minutes"``):
+
+``[system]``
+    ``preset = "NAME"`` (optional, see :func:`preset`) and any :class:`PhysicalSystem`
+    field, which overrides the preset's: ``surface_tension``, ``contact_angle``,
+    ``tension``, ``volume``, ``radius``, ``gap`` (the starting clamp height),
+    ``viscosity``, ``youngs_modulus``, ``thickness``.  Without a preset the five
+    required fields must be given.
+``[protocol]``
+    ``steps = [...]``: the experiment as sentences (:mod:`elastocap.lab.steps` grammar,
+    e.g. ``"lower 5 um every 100 s until the force rises sharply"``, ``"hold for 10
+    minutes"``, ``"retract at 5 um/s until detached"``, ``"ramp tension to 7.1 N/m over
+    10 s"``, ``"lift a 2.7 g load until detached or 1 hour"``).  ``steps`` may also be a
+    top-level key; without it the preset's own protocol is used.
+``[run]`` (optional)
+    ``initial`` (``"flat"``, ``"contact"`` or ``"noncontact"``: the stable equilibrium of
+    that kind at the starting gap), ``cells`` (mesh cells of the dynamics), ``samples``
+    (output samples per step), ``detach_gap``, ``rtol``, ``atol``.
+
+``elastocap lab run FILE.toml`` (or ``run_protocol_file``) runs it and writes the record
+(SI, times in seconds) to NetCDF; ``elastocap lab examples`` lists the shipped examples
+and ``elastocap lab run --example NAME`` runs one.  The complete example
+``experiment-1`` (the loading protocol of section 'Experiments')::
+
+    # Loading protocol of section 'Experiments' for experiment 1 of fig:Experiment (T = 4.9 N/m, V = 7.8 uL).
+    #
+    # The paper quotes Gamma = 1100 for this system.  Lower in small steps until the membrane
+    # starts to move by itself, hold about 10 minutes, retract at 5 um/s until the bridge breaks.
+    #
+    # Run it with   elastocap lab run --example experiment-1
+    # or copy it    elastocap lab examples experiment-1 -o my-protocol.toml
+
+    [system]
+    preset = "experiment-1"      # the paper's materials, tension and drop volume
+    gap = "0.62 mm"              # just above the lower fold of the bistable window (0.57 mm)
+
+    [protocol]
+    steps = [
+        # (i) lowered in steps of a few um, settling ~100 s between steps, until the force
+        #     evolves by itself (the approach to contact, fig:Experiment)
+        "lower 5 um every 100 s until the force rises sharply or 1 hour",
+        # (ii) separation kept constant for approximately 10 minutes
+        "hold for 10 minutes",
+        # (iii) retract at constant speed until the droplet bridge ruptures
+        "retract at 5 um/s until detached",
+    ]
+
+    [run]
+    initial = "noncontact"       # the stable non-contacting state at the starting gap (the bridged drop)
+    cells = 320                  # mesh cells of the dynamics
+    samples = 40                 # output samples per step
 """
 
 from __future__ import annotations
@@ -23,6 +81,7 @@ _LAZY = {
     "ProtocolResult": "protocol", "CompiledProtocol": "protocol", "sharp_rise": "protocol",
     "adhesion_test": "adhesion", "AdhesionTest": "adhesion", "contact_start": "adhesion",
     "read_protocol": "files", "run_protocol_file": "files",
+    "example_names": "examples", "example_text": "examples", "example_path": "examples",
 }
 
 __all__ = list(_LAZY)

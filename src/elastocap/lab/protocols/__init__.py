@@ -1,0 +1,1 @@
+"""Example protocol files (package data): see :mod:`elastocap.lab.examples`."""
