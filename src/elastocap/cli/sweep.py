@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 from . import UsageError
 
@@ -86,6 +87,8 @@ def run(args) -> int:
                        retry_failed=args.retry_failed, batch_size=args.batch_size,
                        progress=False if args.no_progress else None)
     d = report.to_dict()
+    if not d["n_run"] or not math.isfinite(d["rate"]):  # nothing ran (--resume on a finished store)
+        d["rate"] = None
     if args.json:
         print(json.dumps(d, indent=1))
     else:
@@ -93,7 +96,8 @@ def run(args) -> int:
                 ("workers", d["workers"]), ("points", d["n_total"]), ("run now", d["n_run"]),
                 ("failed", d["n_failed"]), ("already done", d["n_skipped"]), ("pending", d["n_pending"]),
                 ("batches", d["n_batches"]), ("elapsed [s]", f"{d['elapsed']:.3f}"),
-                ("start-up [s]", f"{d['startup']:.3f}"), ("tasks/s", f"{d['rate']:.1f}")]
+                ("start-up [s]", f"{d['startup']:.3f}"),
+                ("tasks/s", "- (nothing to run)" if d["rate"] is None else f"{d['rate']:.1f}")]
         width = max(len(k) for k, _ in rows)
         for k, v in rows:
             print(f"{k:<{width}}  {v}")

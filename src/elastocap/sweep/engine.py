@@ -275,10 +275,11 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
                 st.write_batch(bids[0] if len(bids) == 1 else _batch_id(bids), rows, bids)
                 n_run += len(rows)
                 n_failed += sum(r["status"] != "ok" for r in rows)
-                bar.update(len(rows))
+                # the counts first, then the update that redraws the bar with them
                 bar.set_postfix(done=skipped + n_run - n_failed - failed_before,
                                 failed=failed_before + n_failed, remaining=n_total - skipped - n_run,
                                 refresh=False)
+                bar.update(len(rows))
             elapsed = time.perf_counter() - t0
     finally:
         if bar is not None:
