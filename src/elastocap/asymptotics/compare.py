@@ -37,7 +37,7 @@ ADAPT = "follow"
 #: meniscus grading of the dimple meshes (cell density at xi = 1 relative to the centre).
 #: Ungraded, not the dynamics default 3: with a fine last cell the meniscus pressure -- and
 #: through R_M-dot the moving-frame flux of every cell -- carries round-off noise ~ h^-2 that
-#: stalls BDF's Newton iterations at late times (measured, 640 cells to t = 1e7: 24564 steps,
+#: stalls BDF's Newton iterations at late times (``benchmarks/asymptotics.py``, 640 cells to t = 1e7: 24564 steps,
 #: 69 s with grading 3; 3482 steps, 7 s ungraded), while the force error grows only ~1.4x.
 MENISCUS_REFINEMENT = 1.0
 #: observed order of the dynamics scheme for the force (2: Richardson factor 1/3)
@@ -124,8 +124,8 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
     t_end : float
         Final time (the ``t^{-1/4}`` law needs ``t >~ 1e4``).
     cells : int
-        Cells of the coarsest mesh; the others have ``2^j cells``.  Measured wall times to
-        ``t = 1e7`` (shared 2-core machine): 1.6 s, 2.4 s, 7 s, 80 s for 160 .. 1280 cells
+        Cells of the coarsest mesh; the others have ``2^j cells``.  Wall times to ``t = 1e7``
+        (``benchmarks/asymptotics.py``, shared 2-core machine): 1.6 s, 2.4 s, 7 s, 80 s for 160 .. 1280 cells
         (beyond ~640 cells round-off in the meniscus closure stalls BDF's Newton iterations).
     times : array_like, optional
         Output times; default 20 per decade from ``t = 1``.

@@ -76,8 +76,8 @@ def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_E
     ``cells`` and ``2 cells``, whose refinement follows the neck, Richardson-extrapolated)
     are solid; the asymptotic theory ``eq:algFdecay`` is dashed.  Inset: the error of
     the two-term expansion, ``(F_inf - F1 t^{-1/4}) - F``, against ``t^{-1/2}``,
-    with the line through the origin fitted to it.  About 5 s at the defaults
-    (``t_end = 1e7``, 160 + 320 cells).  Converged: at ``t = 1e7`` this extrapolation
+    with the line through the origin fitted to it.  Defaults: ``t_end = 1e7``, 160 + 320
+    cells (wall times of these runs: ``benchmarks/asymptotics.py``).  Converged: at ``t = 1e7`` this extrapolation
     differs from the one of 320 + 640 cells by 1.8e-4 of ``F_inf - F``
     (``benchmarks/asymptotics.py``), while the raw 320-cell deficit is still 10 % low.
     """
