@@ -1,0 +1,522 @@
+"""The equilibrium landscape tabulated for the explorer: branch curves at many deformabilities.
+
+At fixed ``Gamma`` the equilibria form one curve along which the meniscus radius ``R_M``
+increases monotonically (the non-contacting branch from a vanishing drop up to contact onset,
+then the contacting branch up to flooding ``R_M = 1``); ``H_inf`` is a function along it whose
+extrema are the saddle-node folds.  :func:`sample_row` discovers that curve from
+:func:`elastocap.statics.equilibria` alone and cuts it into **pieces** on which ``H_inf`` is
+monotone and the contact state constant: the cuts are the folds and the contact-onset junction.
+
+Discovery
+    The roots at a scan of ``H_inf`` values, sorted by ``R_M``, sample the curve.  Between two
+    neighbours the curve passes through every ``H_inf`` between theirs (continuity), so probing
+    there always adds a point in between; neighbours further apart in ``R_M`` than
+    :data:`DISCOVERY_STEP` are bisected until they are not, which also finds fold pairs hidden
+    between two scan heights (the three-solution band just above the cusp is narrow).  Each
+    extremum of ``H_inf`` along the sorted points is then refined by bisection on the existence
+    of roots between its neighbours -- the fold height to ~1e-15, the fold point as the mean of
+    the two roots that merge there (error of order the bisection width) -- and each change of
+    contact state by bisection on the state of the root between the two points.
+
+Tabulation
+    On each piece a position ``x`` in ``[0, 1]`` is defined by the clamp height alone:
+    ``log H_inf = phi_a + (phi_b - phi_a) g(x)`` with the piece's end heights ``phi_a, phi_b``
+    and a shape ``g`` that is quadratic at a fold or junction end (where ``H_inf`` is quadratic,
+    resp. ``s^2 log s``-like, in the curve parameter) and linear elsewhere, so that the curve
+    parameter is smooth in ``x``.  ``R_M, C, H_M, F`` are stored at the ``m`` Chebyshev-Lobatto
+    nodes in ``x``.  Because ``x`` is defined by ``H_inf``, the roots at a given ``H_inf`` are
+    found *without* root finding: ``x = g^-1((log H_inf - phi_a)/(phi_b - phi_a))`` on every piece
+    whose height range contains it, and the number of equilibria changes exactly at the
+    tabulated fold heights (:mod:`.lookup`).
+
+Across ``Gamma`` (:func:`build_landscape`)
+    Rows whose pieces have the same kinds in the same order (their **signature**) form a
+    segment; a lookup interpolates only within a segment.  Where the signature changes --
+    contact first exists (``Gamma = 8/pi^2``), the folds are born at the cusp, a fold crosses the
+    contact-onset junction -- the change is located by bisection in ``Gamma`` and rows are added
+    on both sides of it, clustered towards it.
+
+Nothing here assumes the paper's closed forms, so the same code tabulates the landscape for any
+contact model that :func:`~elastocap.statics.equilibria` supports (:func:`supports_adhesion`).
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Landscape", "Segment", "PieceKind", "RowCurve", "sample_row", "build_landscape",
+           "supports_adhesion", "equilibria_solver", "chebyshev_nodes", "shape", "shape_inverse",
+           "QUANTITIES", "GAMMA_RANGE", "HINF_RANGE"]
+
+#: tabulated quantities of every equilibrium, in this order (``eq:AdhesForce`` for the force)
+QUANTITIES = ("r_m", "c", "h_m", "force")
+#: the explorer's window, that of fig:Multiple Solns
+GAMMA_RANGE = (1e-2, 1e5)
+HINF_RANGE = (0.3, 300.0)
+#: no equilibrium is expected below this clamp height (the drop floods far above it)
+HINF_FLOOR = 1e-3
+#: piece end types; "top" is the cut at the largest tabulated H_inf, "flood" is R_M -> 1
+TOP, FOLD, JUNCTION, FLOOD = "top", "fold", "junction", "flood"
+#: ends at which H_inf is (at least) quadratic in the curve parameter: g(x) ~ x^2 there
+_QUADRATIC_ENDS = (FOLD, JUNCTION)
+#: clamp heights of the initial scan of one row
+SCAN_POINTS = 64
+#: neighbouring sorted roots further apart than this in R_M are bisected during discovery ...
+DISCOVERY_STEP = 0.02
+#: ... and so are those further apart than FLAT_STEP where the curve is flat (|d log H / d R_M|
+#: below FLAT_SLOPE), where a narrow three-solution band can hide (just above the cusp)
+FLAT_STEP = 0.002
+FLAT_SLOPE = 0.5
+#: bisection stops when the log H_inf bracket is this narrow (a few ulps)
+LOG_H_TOL = 1e-15
+#: at most this many discovery rounds (each halves every offending gap)
+DISCOVERY_ROUNDS = 64
+#: relative offsets probed on both sides of two roots of one height that straddle a fold
+FOLD_PROBES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12)
+#: Gamma-bisection width for a change of signature (relative)
+TRANSITION_TOL = 1e-9
+#: relative offsets of the rows added on both sides of a change of signature
+TRANSITION_ROWS = (3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6)
+
+
+# --------------------------------------------------------------------------- solver access
+def supports_adhesion(solve=None) -> bool:
+    """True if :func:`elastocap.statics.equilibria` (or ``solve``) takes an ``adhesion`` argument."""
+    if solve is None:
+        from ..statics import equilibria as solve
+    try:
+        params = inspect.signature(solve).parameters
+    except (TypeError, ValueError):
+        return False
+    return "adhesion" in params or any(p.kind is p.VAR_KEYWORD for p in params.values())
+
+
+def equilibria_solver(adhesion: float = 0.0):
+    """``solve(gamma, hinf) -> list[Equilibrium]`` for the solid-solid adhesion ``adhesion`` = W.
+
+    ``W = 0`` is the paper's model and calls :func:`~elastocap.statics.equilibria` as it is; a
+    positive ``W`` needs an ``equilibria`` that accepts ``adhesion`` (:func:`supports_adhesion`).
+    """
+    from ..statics import equilibria
+
+    adhesion = float(adhesion)
+    if not math.isfinite(adhesion) or adhesion < 0.0:
+        raise ValueError(f"`adhesion` must be a finite number >= 0, got {adhesion!r}.")
+    if adhesion == 0.0:
+        return equilibria
+    if not supports_adhesion(equilibria):
+        raise ValueError("`adhesion` > 0 needs elastocap.statics.equilibria(gamma, hinf, adhesion=W), "
+                         "which this version does not provide; use adhesion = 0.")
+
+    def solve(gamma, hinf):
+        return equilibria(gamma, hinf, adhesion=adhesion)
+
+    return solve
+
+
+# --------------------------------------------------------------------------- piece geometry
+def chebyshev_nodes(m: int) -> np.ndarray:
+    """Chebyshev-Lobatto nodes ``x_k = (1 - cos(pi k/(m-1)))/2`` on ``[0, 1]``."""
+    return 0.5 * (1.0 - np.cos(np.pi * np.arange(m) / (m - 1)))
+
+
+def shape(x, start: str, end: str):
+    """``g(x)`` on ``[0, 1]``: quadratic at a fold/junction end, linear at the others."""
+    qa, qb = start in _QUADRATIC_ENDS, end in _QUADRATIC_ENDS
+    x = np.asarray(x, dtype=float)
+    if qa and qb:
+        return 0.5 * (1.0 - np.cos(np.pi * x))
+    if qa:
+        return 1.0 - np.cos(0.5 * np.pi * x)
+    if qb:
+        return np.sin(0.5 * np.pi * x)
+    return x
+
+
+def shape_inverse(t, start: str, end: str):
+    """Inverse of :func:`shape`: the ``x`` in ``[0, 1]`` with ``g(x) = t``."""
+    qa, qb = start in _QUADRATIC_ENDS, end in _QUADRATIC_ENDS
+    t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
+    if qa and qb:
+        return np.arccos(1.0 - 2.0 * t) / np.pi
+    if qa:
+        return 2.0 * np.arccos(1.0 - t) / np.pi
+    if qb:
+        return 2.0 * np.arcsin(t) / np.pi
+    return t
+
+
+# --------------------------------------------------------------------------- one row
+@dataclass(frozen=True)
+class PieceKind:
+    """What a piece is: contact state, stability and the types of its two ends."""
+
+    contact: bool
+    stable: bool
+    start: str
+    end: str
+
+
+@dataclass(frozen=True)
+class _Point:
+    log_h: float
+    r_m: float
+    c: float
+    h_m: float
+    force: float
+    contact: bool
+    stable: bool
+
+    def values(self):
+        return (self.r_m, self.c, self.h_m, self.force)
+
+
+@dataclass
+class RowCurve:
+    """The equilibrium curve at one ``gamma``: pieces, their end heights and node values.
+
+    ``ends[j] = (log H_inf at x = 0, at x = 1)`` and ``values[j, q, k]`` is quantity
+    ``QUANTITIES[q]`` of piece ``j`` at node ``k``.
+    """
+
+    gamma: float
+    kinds: tuple[PieceKind, ...]
+    ends: np.ndarray
+    values: np.ndarray
+    calls: int = 0
+
+    @property
+    def signature(self) -> tuple[PieceKind, ...]:
+        return self.kinds
+
+
+class _Row:
+    """Root bookkeeping for one ``gamma`` (each clamp height is solved once)."""
+
+    def __init__(self, solve, gamma):
+        self.solve, self.gamma, self.cache = solve, gamma, {}
+        self.discovered: set[float] = set()  # heights probed by the scan and discovery
+
+    def roots(self, log_h: float) -> list[_Point]:
+        pts = self.cache.get(log_h)
+        if pts is None:
+            pts = [_Point(log_h, e.r_m, e.c, e.h_m, e.force, bool(e.contact), bool(e.stable))
+                   for e in self.solve(self.gamma, math.exp(log_h))]
+            self.cache[log_h] = pts
+        return pts
+
+    def between(self, log_h: float, r_lo: float, r_hi: float) -> list[_Point]:
+        return [p for p in self.roots(log_h) if r_lo < p.r_m < r_hi]
+
+    def points(self) -> list[_Point]:
+        """Roots at the discovery heights, sorted by R_M (bisection points are left out: their
+        R_M differ by round-off, which would scramble the order)."""
+        return sorted((p for h in self.discovered for p in self.cache[h]), key=lambda p: p.r_m)
+
+    def discover(self, log_h: float) -> None:
+        self.roots(log_h)
+        self.discovered.add(log_h)
+
+
+def _lowest_height(row: _Row, log_top: float) -> float:
+    """Smallest log H_inf with an equilibrium (flooding below it), by bisection."""
+    lo, hi = math.log(HINF_FLOOR), log_top
+    if row.roots(lo):
+        raise ValueError(f"equilibria exist at H_inf = {HINF_FLOOR:g} for gamma = {row.gamma:g}.")
+    if not row.roots(hi):
+        raise ValueError(f"no equilibrium at H_inf = {math.exp(hi):g} for gamma = {row.gamma:g}.")
+    while hi - lo > LOG_H_TOL * max(1.0, abs(hi)):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        lo, hi = (lo, mid) if row.roots(mid) else (mid, hi)
+    return hi
+
+
+def _discover(row: _Row, log_lo: float, log_top: float) -> None:
+    """Probe clamp heights until neighbouring roots are close in R_M (module docstring).
+
+    A pair of neighbours whose outer neighbours rise (or fall) towards both of them straddles an
+    extremum of ``H_inf``; probing between their heights would only creep towards theirs, not
+    towards the fold, so such pairs are left to :func:`_refine_fold`.
+    """
+    for lh in np.linspace(log_lo, log_top, SCAN_POINTS):
+        row.discover(float(lh))
+    probed_pairs = set()
+    for _ in range(DISCOVERY_ROUNDS):
+        pts = row.points()
+        probes = set()
+        for k in range(len(pts) - 1):
+            a, b = pts[k], pts[k + 1]
+            dr = b.r_m - a.r_m
+            if dr <= FLAT_STEP or (dr <= DISCOVERY_STEP and abs(b.log_h - a.log_h) > FLAT_SLOPE * dr):
+                continue
+            before = a.log_h - pts[k - 1].log_h if k > 0 else 0.0
+            after = pts[k + 2].log_h - b.log_h if k + 2 < len(pts) else 0.0
+            if before * after < 0.0:
+                continue  # straddles an extremum
+            if abs(a.log_h - b.log_h) > LOG_H_TOL * max(1.0, abs(a.log_h)):
+                probes.add(0.5 * (a.log_h + b.log_h))
+            elif (a.r_m, b.r_m) not in probed_pairs:  # two roots of one height: a fold between
+                probed_pairs.add((a.r_m, b.r_m))
+                for d in FOLD_PROBES:
+                    probes.update((a.log_h + d, a.log_h - d))
+        probes = {p for p in probes if p not in row.discovered and log_lo <= p <= log_top}
+        if not probes:
+            return
+        for p in probes:
+            row.discover(p)
+
+
+def _refine_fold(row: _Row, before: _Point, at: _Point, after: _Point, is_max: bool):
+    """``(fold, corner)``: the fold between ``before`` and ``after`` near the extremal point ``at``
+    (bisection), and whether it is the contact-onset corner."""
+    r_lo, r_hi = before.r_m, after.r_m
+    inside = at.log_h
+    step = max(abs(at.log_h - before.log_h), abs(at.log_h - after.log_h), 1e-12)
+    sign = 1.0 if is_max else -1.0
+    outside = inside + sign * step
+    for _ in range(80):
+        if not row.between(outside, r_lo, r_hi):
+            break
+        inside, outside = outside, outside + sign * step
+        step *= 2.0
+    else:  # pragma: no cover - the curve between two roots is bounded in H_inf
+        raise RuntimeError("fold refinement: no clamp height without roots found")
+    while abs(outside - inside) > LOG_H_TOL * max(1.0, abs(inside)):
+        mid = 0.5 * (inside + outside)
+        if mid in (inside, outside):
+            break
+        if row.between(mid, r_lo, r_hi):
+            inside = mid
+        else:
+            outside = mid
+    pair = row.between(inside, r_lo, r_hi) or [at]
+    vals = np.mean([p.values() for p in pair], axis=0)
+    if pair[0].contact != pair[-1].contact:
+        # the two roots that merge lie on either side of contact onset: the extremum is the
+        # onset point itself, where H_inf has a corner (its derivative is log-singular on the
+        # contacting side) -- a fold at C = 0
+        return _Point(inside, vals[0], 0.0, vals[2], vals[3], False, pair[0].stable), True
+    return _Point(inside, *vals, pair[0].contact, pair[0].stable), False
+
+
+def _refine_junction(row: _Row, a: _Point, b: _Point) -> _Point:
+    """The contact-onset point between ``a`` (one contact state) and ``b`` (the other)."""
+    while abs(a.log_h - b.log_h) > LOG_H_TOL * max(1.0, abs(a.log_h)):
+        mid = 0.5 * (a.log_h + b.log_h)
+        found = row.between(mid, a.r_m, b.r_m)
+        if len(found) != 1 or mid in (a.log_h, b.log_h):
+            break
+        if found[0].contact == a.contact:
+            a = found[0]
+        else:
+            b = found[0]
+    nc = a if not a.contact else b
+    return _Point(nc.log_h, nc.r_m, 0.0, nc.h_m, nc.force, False, nc.stable)
+
+
+def _extrema(pts: list[_Point]):
+    """Indices ``(i_before, i_at, i_after, is_max)`` of the local extrema of log H along ``pts``."""
+    out = []
+    n = len(pts)
+    i = 1
+    while i < n - 1:
+        d1 = pts[i].log_h - pts[i - 1].log_h
+        j = i
+        while j < n - 1 and pts[j + 1].log_h == pts[j].log_h:  # a run of equal heights
+            j += 1
+        if j >= n - 1:
+            break
+        d2 = pts[j + 1].log_h - pts[j].log_h
+        if d1 * d2 < 0.0:
+            out.append((i - 1, i, j + 1, d1 > 0.0))
+        i = j + 1
+    return out
+
+
+def sample_row(gamma: float, *, adhesion: float = 0.0, nodes: int = 24,
+               hinf_max: float = HINF_RANGE[1], solve=None) -> RowCurve:
+    """Tabulate the equilibrium curve at ``gamma`` for ``H_inf <= hinf_max`` (module docstring).
+
+    Parameters
+    ----------
+    gamma : float
+        Deformability (``eq:DimlessVars``).
+    adhesion : float
+        Solid-solid adhesion W (0: the paper's model); see :func:`equilibria_solver`.
+    nodes : int
+        Chebyshev-Lobatto nodes per piece.
+    hinf_max : float
+        Largest tabulated clamp height (the "top" end of the first piece).
+    solve : callable, optional
+        ``solve(gamma, hinf)`` returning equilibria; default :func:`equilibria_solver`.
+    """
+    if nodes < 4:
+        raise ValueError("`nodes` must be at least 4.")
+    row = _Row(solve or equilibria_solver(adhesion), float(gamma))
+    log_top = math.log(hinf_max)
+    log_lo = _lowest_height(row, log_top)
+    _discover(row, log_lo, log_top)
+    pts = row.points()
+    cuts = []  # (point, type)
+    corners = []
+    for i0, i, i1, is_max in _extrema(pts):
+        fold, corner = _refine_fold(row, pts[i0], pts[i], pts[i1], is_max)
+        cuts.append((fold, FOLD, corner))
+        corners.append(corner)
+    for a, b in zip(pts[:-1], pts[1:]):
+        if a.contact == b.contact:
+            continue
+        inside = [(p, corner) for p, _, corner in cuts if a.r_m <= p.r_m <= b.r_m]
+        if any(corner for _, corner in inside):
+            continue  # the onset point is that fold
+        if inside:  # a fold between them on one side of onset: bisect on the monotone side
+            f = inside[0][0]
+            a, b = (a, f) if f.contact == b.contact else (f, b)
+        cuts.append((_refine_junction(row, a, b), JUNCTION, False))
+    cuts.sort(key=lambda cut: cut[0].r_m)
+    first = min(row.roots(log_top), key=lambda p: p.r_m)
+    last = pts[-1]
+    ends = [(first, TOP, False), *cuts, (last, FLOOD, False)]
+    x = chebyshev_nodes(nodes)
+    kinds, end_heights, values = [], [], []
+    contact, stable = first.contact, first.stable
+    for (pa, ta, corner), (pb, tb, _) in zip(ends[:-1], ends[1:]):
+        # contact state and stability follow from the previous piece: stability changes at
+        # every fold (Maddocks, as in elastocap.statics), the contact state at onset (which may
+        # be a fold, a corner of H_inf); the first piece is the small drop's
+        if ta != TOP:
+            contact = contact != (ta == JUNCTION or corner)
+            stable = stable != (ta == FOLD)
+        g = shape(x, ta, tb)
+        vals = np.empty((len(QUANTITIES), nodes))
+        vals[:, 0], vals[:, -1] = pa.values(), pb.values()
+        for k in range(1, nodes - 1):
+            lh = pa.log_h + (pb.log_h - pa.log_h) * float(g[k])
+            found = row.between(lh, pa.r_m, pb.r_m)
+            if len(found) == 1:
+                vals[:, k] = found[0].values()
+            elif pb.r_m - pa.r_m < 1e-6:  # a piece that has (almost) vanished: straight line
+                vals[:, k] = (1 - x[k]) * np.array(pa.values()) + x[k] * np.array(pb.values())
+            else:
+                raise RuntimeError(f"gamma = {gamma:g}: {len(found)} roots on one monotone piece "
+                                   f"at H_inf = {math.exp(lh):.12g}")
+        if contact:
+            vals[1, 0] = 0.0 if ta == JUNCTION else vals[1, 0]
+        else:
+            vals[1, :] = 0.0
+        kinds.append(PieceKind(contact, stable, ta, tb))
+        end_heights.append((pa.log_h, pb.log_h))
+        values.append(vals)
+    return RowCurve(float(gamma), tuple(kinds), np.array(end_heights), np.array(values), len(row.cache))
+
+
+# --------------------------------------------------------------------------- all rows
+@dataclass
+class Segment:
+    """Consecutive rows with one signature: ``kinds``, ``log_gamma`` (rows,), ``ends`` (rows,
+    pieces, 2) and ``values`` (rows, pieces, quantities, nodes)."""
+
+    kinds: tuple[PieceKind, ...]
+    log_gamma: np.ndarray
+    ends: np.ndarray
+    values: np.ndarray
+
+
+@dataclass
+class Landscape:
+    """The tabulated equilibrium landscape for one adhesion W: segments ordered in Gamma."""
+
+    adhesion: float
+    nodes: int
+    hinf_max: float
+    segments: list[Segment]
+    calls: int = 0
+
+    @property
+    def rows(self) -> int:
+        return sum(len(s.log_gamma) for s in self.segments)
+
+    @property
+    def gamma_range(self) -> tuple[float, float]:
+        return float(np.exp(self.segments[0].log_gamma[0])), float(np.exp(self.segments[-1].log_gamma[-1]))
+
+
+def _transition(sample, row_a: RowCurve, row_b: RowCurve):
+    """Rows at both sides of the signature change between ``row_a`` and ``row_b`` (bisection)."""
+    while math.log(row_b.gamma / row_a.gamma) > TRANSITION_TOL:
+        mid = sample(math.sqrt(row_a.gamma * row_b.gamma))
+        if mid.signature == row_a.signature:
+            row_a = mid
+        elif mid.signature == row_b.signature:
+            row_b = mid
+        else:  # a third signature in between: keep the half towards row_b
+            row_a = mid
+    return row_a, row_b
+
+
+def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_decade: int = 24,
+                    nodes: int = 24, hinf_max: float = HINF_RANGE[1], progress=None) -> Landscape:
+    """Tabulate the landscape on a log-Gamma grid with exact segment breaks (module docstring).
+
+    Parameters
+    ----------
+    adhesion : float
+        Solid-solid adhesion W (:func:`equilibria_solver`).
+    gamma_range : (float, float)
+        Deformabilities covered.
+    rows_per_decade : int
+        Uniform rows per decade of Gamma (rows are added around each change of signature).
+    nodes : int
+        Chebyshev-Lobatto nodes per piece.
+    progress : callable(done, total), optional
+        Called after each grid row.
+    """
+    g_lo, g_hi = (float(g) for g in gamma_range)
+    if not (0.0 < g_lo < g_hi and math.isfinite(g_hi)):
+        raise ValueError("`gamma_range` must be two increasing positive numbers.")
+    if rows_per_decade < 2:
+        raise ValueError("`rows_per_decade` must be at least 2.")
+    solve = equilibria_solver(adhesion)
+    calls = 0
+
+    def sample(g):
+        nonlocal calls
+        r = sample_row(g, nodes=nodes, hinf_max=hinf_max, solve=solve)
+        calls += r.calls
+        return r
+
+    n = max(2, int(math.ceil(rows_per_decade * math.log10(g_hi / g_lo))) + 1)
+    grid = np.geomspace(g_lo, g_hi, n)
+    rows = []
+    for k, g in enumerate(grid):
+        rows.append(sample(float(g)))
+        if progress is not None:
+            progress(k + 1, n)
+    out: list[RowCurve] = [rows[0]]
+    for prev, cur in zip(rows[:-1], rows[1:]):
+        if cur.signature != prev.signature:
+            left, right = _transition(sample, prev, cur)
+            gt = math.sqrt(left.gamma * right.gamma)
+            extra = [sample(gt * math.exp(-d)) for d in reversed(TRANSITION_ROWS) if gt * math.exp(-d) > prev.gamma]
+            extra = [r for r in extra if r.signature == prev.signature]
+            out.extend(sorted(extra, key=lambda r: r.gamma))
+            out.append(left)
+            out.append(right)
+            more = [sample(gt * math.exp(d)) for d in TRANSITION_ROWS if gt * math.exp(d) < cur.gamma]
+            out.extend(r for r in sorted(more, key=lambda r: r.gamma) if r.signature == cur.signature)
+        out.append(cur)
+    segments = []
+    for r in out:
+        if segments and segments[-1][0].signature == r.signature:
+            segments[-1].append(r)
+        else:
+            segments.append([r])
+    segs = [Segment(rs[0].kinds, np.log([r.gamma for r in rs]), np.array([r.ends for r in rs]),
+                    np.array([r.values for r in rs])) for rs in segments]
+    return Landscape(float(adhesion), nodes, float(hinf_max), segs, calls)
