@@ -49,7 +49,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Landscape", "Segment", "PieceKind", "RowCurve", "sample_row", "build_landscape",
-           "supports_adhesion", "equilibria_solver", "chebyshev_nodes", "shape", "shape_inverse",
+           "supports_adhesion", "equilibria_solver", "chebyshev_nodes", "curve_parameter",
            "QUANTITIES", "GAMMA_RANGE", "HINF_RANGE"]
 
 #: tabulated quantities of every equilibrium, in this order (``eq:AdhesForce`` for the force)
@@ -61,8 +61,6 @@ HINF_RANGE = (0.3, 300.0)
 HINF_FLOOR = 1e-3
 #: piece end types; "top" is the cut at the largest tabulated H_inf, "flood" is R_M -> 1
 TOP, FOLD, JUNCTION, FLOOD = "top", "fold", "junction", "flood"
-#: ends at which H_inf is (at least) quadratic in the curve parameter: g(x) ~ x^2 there
-_QUADRATIC_ENDS = (FOLD, JUNCTION)
 #: clamp heights of the initial scan of one row
 SCAN_POINTS = 64
 #: neighbouring sorted roots further apart than this in R_M are bisected during discovery ...
@@ -79,6 +77,8 @@ DISCOVERY_ROUNDS = 64
 FOLD_PROBES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12)
 #: Gamma-bisection width for a change of signature (relative)
 TRANSITION_TOL = 1e-9
+#: rows within this distance in log Gamma of a segment's start locate the birth of a piece
+BIRTH_FIT_WIDTH = 0.03
 #: relative offsets of the rows added on both sides of a change of signature
 TRANSITION_ROWS = (3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6)
 
@@ -124,32 +124,6 @@ def chebyshev_nodes(m: int) -> np.ndarray:
     return 0.5 * (1.0 - np.cos(np.pi * np.arange(m) / (m - 1)))
 
 
-def shape(x, start: str, end: str):
-    """``g(x)`` on ``[0, 1]``: quadratic at a fold/junction end, linear at the others."""
-    qa, qb = start in _QUADRATIC_ENDS, end in _QUADRATIC_ENDS
-    x = np.asarray(x, dtype=float)
-    if qa and qb:
-        return 0.5 * (1.0 - np.cos(np.pi * x))
-    if qa:
-        return 1.0 - np.cos(0.5 * np.pi * x)
-    if qb:
-        return np.sin(0.5 * np.pi * x)
-    return x
-
-
-def shape_inverse(t, start: str, end: str):
-    """Inverse of :func:`shape`: the ``x`` in ``[0, 1]`` with ``g(x) = t``."""
-    qa, qb = start in _QUADRATIC_ENDS, end in _QUADRATIC_ENDS
-    t = np.clip(np.asarray(t, dtype=float), 0.0, 1.0)
-    if qa and qb:
-        return np.arccos(1.0 - 2.0 * t) / np.pi
-    if qa:
-        return 2.0 * np.arccos(1.0 - t) / np.pi
-    if qb:
-        return 2.0 * np.arcsin(t) / np.pi
-    return t
-
-
 # --------------------------------------------------------------------------- one row
 @dataclass(frozen=True)
 class PieceKind:
@@ -179,13 +153,13 @@ class _Point:
 class RowCurve:
     """The equilibrium curve at one ``gamma``: pieces, their end heights and node values.
 
-    ``ends[j] = (log H_inf at x = 0, at x = 1)`` and ``values[j, q, k]`` is quantity
-    ``QUANTITIES[q]`` of piece ``j`` at node ``k``.
+    ``heights[j, k]`` is ``log H_inf`` and ``values[j, q, k]`` quantity ``QUANTITIES[q]`` of
+    piece ``j`` at node ``k``.
     """
 
     gamma: float
     kinds: tuple[PieceKind, ...]
-    ends: np.ndarray
+    heights: np.ndarray
     values: np.ndarray
     calls: int = 0
 
@@ -384,7 +358,7 @@ def sample_row(gamma: float, *, adhesion: float = 0.0, nodes: int = 24,
     last = pts[-1]
     ends = [(first, TOP, False), *cuts, (last, FLOOD, False)]
     x = chebyshev_nodes(nodes)
-    kinds, end_heights, values = [], [], []
+    kinds, heights, values = [], [], []
     contact, stable = first.contact, first.stable
     for (pa, ta, corner), (pb, tb, _) in zip(ends[:-1], ends[1:]):
         # contact state and stability follow from the previous piece: stability changes at
@@ -393,39 +367,138 @@ def sample_row(gamma: float, *, adhesion: float = 0.0, nodes: int = 24,
         if ta != TOP:
             contact = contact != (ta == JUNCTION or corner)
             stable = stable != (ta == FOLD)
-        g = shape(x, ta, tb)
+        if contact and ta in (JUNCTION, FOLD) and (ta == JUNCTION or corner):
+            pa = _Point(pa.log_h, pa.r_m, 0.0, pa.h_m, pa.force, True, pa.stable)
+        known = [pa, *(p for p in pts if pa.r_m < p.r_m < pb.r_m), pb]
+        h = np.empty(nodes)
         vals = np.empty((len(QUANTITIES), nodes))
-        vals[:, 0], vals[:, -1] = pa.values(), pb.values()
-        for k in range(1, nodes - 1):
-            lh = pa.log_h + (pb.log_h - pa.log_h) * float(g[k])
-            found = row.between(lh, pa.r_m, pb.r_m)
-            if len(found) == 1:
-                vals[:, k] = found[0].values()
-            elif pb.r_m - pa.r_m < 1e-6:  # a piece that has (almost) vanished: straight line
+        p_a, p_b = curve_parameter(pa, contact), curve_parameter(pb, contact)
+        for k in range(nodes):
+            node = pa if k == 0 else pb if k == nodes - 1 else \
+                _node_point(row, pa, pb, contact, p_a + (p_b - p_a) * float(x[k]), known)
+            if node is None:  # a piece that has (almost) vanished: a straight line
+                h[k] = (1 - x[k]) * pa.log_h + x[k] * pb.log_h
                 vals[:, k] = (1 - x[k]) * np.array(pa.values()) + x[k] * np.array(pb.values())
             else:
-                raise RuntimeError(f"gamma = {gamma:g}: {len(found)} roots on one monotone piece "
-                                   f"at H_inf = {math.exp(lh):.12g}")
-        if contact:
-            vals[1, 0] = 0.0 if ta == JUNCTION else vals[1, 0]
-        else:
+                h[k], vals[:, k] = node.log_h, node.values()
+        if not contact:
             vals[1, :] = 0.0
         kinds.append(PieceKind(contact, stable, ta, tb))
-        end_heights.append((pa.log_h, pb.log_h))
+        heights.append(h)
         values.append(vals)
-    return RowCurve(float(gamma), tuple(kinds), np.array(end_heights), np.array(values), len(row.cache))
+    return RowCurve(float(gamma), tuple(kinds), np.array(heights), np.array(values), len(row.cache))
+
+
+def curve_parameter(point: _Point, contact: bool) -> float:
+    """The tabulation parameter of a piece: ``log R_M`` without contact, ``s + log R_M`` with
+    it (``s = C / R_M``).
+
+    Both increase along the curve and the equilibrium is smooth in them: ``H_inf`` is quadratic
+    in them at a fold; at contact onset, where ``R_M`` and ``H_inf`` move like ``s^2 log s``
+    while ``C ~ s``, the ``s`` term dominates; towards flooding, where ``R_M ~ (1 - s)^(-2/3)``
+    steepens, the ``log R_M`` term does.
+    """
+    return point.c / point.r_m + math.log(point.r_m) if contact else math.log(point.r_m)
+
+
+def _node_point(row: _Row, pa: _Point, pb: _Point, contact: bool, target: float, known) -> _Point | None:
+    """The root on the piece ``(pa, pb)`` whose curve parameter is ``target`` (Brent in log H)."""
+    from scipy.optimize import brentq
+
+    lo_r, hi_r = pa.r_m, pb.r_m
+    if hi_r - lo_r < 1e-9:
+        return None
+    pk = sorted(known, key=lambda q: curve_parameter(q, contact))
+    params = [curve_parameter(q, contact) for q in pk]
+    i = int(np.clip(np.searchsorted(params, target), 1, len(pk) - 1))
+    a, b = pk[i - 1], pk[i]
+    fixed = {a.log_h: params[i - 1] - target, b.log_h: params[i] - target}
+    found = {}
+
+    def f(lh):
+        if lh in fixed:
+            return fixed[lh]
+        roots = row.between(lh, lo_r, hi_r)
+        if len(roots) != 1:
+            raise _NoRoot
+        found[lh] = roots[0]
+        return curve_parameter(roots[0], contact) - target
+
+    if fixed[a.log_h] == 0.0:
+        return a
+    if fixed[b.log_h] == 0.0:
+        return b
+    try:
+        lh = brentq(f, a.log_h, b.log_h, xtol=1e-14, rtol=8.9e-16, maxiter=200)
+        if lh not in found:
+            f(lh)
+    except (_NoRoot, ValueError):
+        return None
+    return found.get(lh, a if lh == a.log_h else b)
+
+
+class _NoRoot(Exception):
+    """No unique root inside a piece at a probed height (round-off on a vanishing piece)."""
 
 
 # --------------------------------------------------------------------------- all rows
 @dataclass
 class Segment:
-    """Consecutive rows with one signature: ``kinds``, ``log_gamma`` (rows,), ``ends`` (rows,
-    pieces, 2) and ``values`` (rows, pieces, quantities, nodes)."""
+    """Consecutive rows with one signature: ``kinds``, ``log_gamma`` (rows,), ``heights``
+    (rows, pieces, nodes) -- ``log H_inf`` at the nodes -- and ``values`` (rows, pieces,
+    quantities, nodes).
+
+    ``log_scaled[j, q]`` says whether quantity ``q`` of piece ``j`` is interpolated in its
+    logarithm (``table``): ``R_M``, ``H_M`` and the force, which are positive and vary over
+    decades (the force ``~ 2/H_inf^2`` of a small drop); ``C`` is interpolated as it is (it
+    vanishes at onset, where its relative error is ill-conditioned whatever the scaling).
+    """
 
     kinds: tuple[PieceKind, ...]
     log_gamma: np.ndarray
-    ends: np.ndarray
+    heights: np.ndarray
     values: np.ndarray
+
+    def __post_init__(self):
+        # a piece born at the first row (the middle piece at the cusp) grows like the square
+        # root of the distance in Gamma: interpolate in that square root there (:meth:`coordinate`)
+        self.origin = self.log_gamma[0]
+        self.sqrt_start = False
+        if len(self.log_gamma) > 2:
+            r_m = self.values[:, :, QUANTITIES.index("r_m")]
+            span = np.abs(r_m[..., -1] - r_m[..., 0])  # (rows, pieces)
+            born = np.flatnonzero(span[0] < 0.1 * span[-1])
+            if born.size:
+                self.sqrt_start = True
+                self.origin = self._birth(span[:, born[0]])
+        positive = np.all(self.values > 0.0, axis=(0, 3))
+        positive[:, QUANTITIES.index("c")] = False
+        self.log_scaled = positive
+        self.table = np.where(positive[None, :, :, None],
+                              np.log(np.where(self.values > 0.0, self.values, 1.0)), self.values)
+
+    def _birth(self, span) -> float:
+        """``log Gamma`` where a piece born near the first row has zero length: ``span^2`` is
+        linear in Gamma there (square-root birth at the cusp); the discovery resolves the
+        new piece only once it is a little longer, so the first row can lie just after it."""
+        lg0 = self.log_gamma[0]
+        if span[0] < 1e-6:
+            return lg0
+        near = np.flatnonzero(self.log_gamma - lg0 <= BIRTH_FIT_WIDTH)
+        if near.size < 2:
+            return lg0
+        slope, intercept = np.polyfit(self.log_gamma[near] - lg0, span[near] ** 2, 1)
+        return lg0 - intercept / slope if slope > 0 and intercept > 0 else lg0
+
+    def coordinate(self, log_gamma):
+        """The interpolation coordinate in Gamma: ``log Gamma``, or ``sqrt(log Gamma - origin)``
+        when a piece is born at the segment's start (``sqrt_start``, ``origin`` from
+        :meth:`_birth`): the fold radii move like ``sqrt(Gamma - Gamma_cusp)`` and the tabulated
+        values are smooth in that square root (as in any smooth function of Gamma)."""
+        lg = np.asarray(log_gamma, dtype=float)
+        if not self.sqrt_start:
+            return lg
+        return np.sqrt(np.maximum(lg - self.origin, 0.0))
 
 
 @dataclass
@@ -517,6 +590,6 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
             segments[-1].append(r)
         else:
             segments.append([r])
-    segs = [Segment(rs[0].kinds, np.log([r.gamma for r in rs]), np.array([r.ends for r in rs]),
+    segs = [Segment(rs[0].kinds, np.log([r.gamma for r in rs]), np.array([r.heights for r in rs]),
                     np.array([r.values for r in rs])) for rs in segments]
     return Landscape(float(adhesion), nodes, float(hinf_max), segs, calls)
