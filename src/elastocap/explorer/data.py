@@ -1,0 +1,209 @@
+"""Everything the explorer page needs, computed once and packed as JSON.
+
+* :func:`landscape_payload` -- a :class:`~.landscape.Landscape` as JSON with its arrays as
+  little-endian float32 in base64 (``log Gamma`` stays float64: segment breaks are 1e-9 apart);
+  :func:`landscape_from_payload` decodes it again, so that Python can run the page's lookup on
+  exactly the numbers the page has.
+* :func:`regime_payload` -- the regime map (`fig:Multiple Solns`) drawn from the same tables:
+  columns cut at the piece end heights, plus the fold, onset and flooding lines.
+* :func:`preset_payload` -- the SI scales of the paper's systems (``elastocap.lab`` presets).
+* :func:`dynamic_runs` -- lubrication runs (``elastocap.simulate``) as animation frames.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+
+import numpy as np
+
+from .landscape import FLOOD, FOLD, JUNCTION, HINF_RANGE, Landscape, PieceKind, Segment
+from .lookup import regime_columns, row_at
+
+__all__ = ["landscape_payload", "landscape_from_payload", "regime_payload", "preset_payload",
+           "dynamic_runs", "encode", "decode", "DEFAULT_RUNS", "MAP_COLUMNS"]
+
+#: columns of the regime map (equally spaced in log Gamma)
+MAP_COLUMNS = 280
+#: (label, gamma, hinf at the start, clamp lowering rate or None, lowest clamp height) of the
+#: precomputed runs: the flat start of fig:DimpleFormation and a quasi-static lowering through
+#: the lower fold at Gamma = 100 (the non-contacting state jumps into contact)
+DEFAULT_RUNS = (
+    ("flat start, Γ = 100, H∞ = 5", 100.0, 5.0, None, None),
+    ("lowering the clamp, Γ = 100, H∞ = 10 → 6", 100.0, 10.0, -1e-3, 6.0),
+)
+
+
+def encode(a) -> str:
+    """Base64 of the little-endian float32 bytes of ``a`` (flattened, C order)."""
+    return base64.b64encode(np.ascontiguousarray(a, dtype="<f4").tobytes()).decode("ascii")
+
+
+def decode(text: str, shape) -> np.ndarray:
+    """Inverse of :func:`encode` (as float64)."""
+    return np.frombuffer(base64.b64decode(text), dtype="<f4").astype(float).reshape(shape)
+
+
+def landscape_payload(land: Landscape) -> dict:
+    """The landscape as a JSON-ready dict (what ``explorer.js`` reads)."""
+    segs = []
+    for s in land.segments:
+        segs.append({
+            "kinds": [{"contact": k.contact, "stable": k.stable, "start": k.start, "end": k.end} for k in s.kinds],
+            "log_gamma": [float(v) for v in s.log_gamma],
+            "sqrt_start": s.sqrt_start,
+            "origin": float(s.origin),
+            "log_scaled": s.log_scaled.astype(int).tolist(),
+            "heights": encode(s.heights),
+            "table": encode(s.table),
+        })
+    return {"adhesion": land.adhesion, "nodes": land.nodes, "hinf_max": land.hinf_max,
+            "gamma_range": list(land.gamma_range), "segments": segs}
+
+
+def landscape_from_payload(payload: dict) -> Landscape:
+    """A :class:`Landscape` holding exactly the (float32-rounded) numbers of the payload."""
+    m = payload["nodes"]
+    segs = []
+    for s in payload["segments"]:
+        kinds = tuple(PieceKind(**k) for k in s["kinds"])
+        rows, pieces = len(s["log_gamma"]), len(kinds)
+        heights = decode(s["heights"], (rows, pieces, m))
+        table = decode(s["table"], (rows, pieces, 4, m))
+        scaled = np.array(s["log_scaled"], dtype=bool)
+        values = np.where(scaled[None, :, :, None], np.exp(table), table)
+        seg = Segment(kinds, np.array(s["log_gamma"]), heights, values)
+        seg.table, seg.log_scaled = table, scaled  # exactly the page's numbers
+        seg.sqrt_start, seg.origin = bool(s["sqrt_start"]), float(s["origin"])
+        segs.append(seg)
+    return Landscape(float(payload["adhesion"]), m, float(payload["hinf_max"]), segs)
+
+
+def regime_payload(land: Landscape, hinf_range=HINF_RANGE, columns: int = MAP_COLUMNS) -> dict:
+    """Quads of constant counts and the boundary lines of the regime map, from the landscape."""
+    g_lo, g_hi = land.gamma_range
+    edges = np.geomspace(g_lo, g_hi, columns + 1)
+    centres = np.sqrt(edges[:-1] * edges[1:])
+    runs = regime_columns(land, centres, hinf_range)
+    index = {float(g): k for k, g in enumerate(centres)}
+    quads = {"left": [], "right": [], "bottom": [], "top": [], "label": []}
+    for r in runs:
+        k = index[r["gamma"]]
+        quads["left"].append(_round(edges[k]))
+        quads["right"].append(_round(edges[k + 1]))
+        quads["bottom"].append(_round(r["bottom"]))
+        quads["top"].append(_round(r["top"]))
+        quads["label"].append(regime_label(r["n_noncontact"], r["n_contact"]))
+    lines = {"fold": [], "onset": [], "flood": []}
+    for g in np.geomspace(g_lo, g_hi, 2 * columns):
+        seg, heights, _ = row_at(land, float(g))
+        for j, kind in enumerate(seg.kinds):
+            for end, h in ((kind.start, heights[j, 0]), (kind.end, heights[j, -1])):
+                name = {FOLD: "fold", JUNCTION: "onset", FLOOD: "flood"}.get(end)
+                if name:
+                    lines[name].append((float(g), float(math.exp(h)), j))
+    return {"quads": quads, "lines": _polylines(lines)}
+
+
+def _polylines(points: dict) -> dict:
+    """Points ``(gamma, hinf, piece)`` of each boundary joined into lines (NaN between pieces)."""
+    out = {}
+    for name, pts in points.items():
+        pts = sorted(set(pts), key=lambda p: (p[2] if name == "fold" else 0, p[0]))
+        xs, ys, prev = [], [], None
+        for g, h, j in pts:
+            key = j if name == "fold" else 0
+            if prev is not None and key != prev:  # a break (JSON null, NaN on the page)
+                xs.append(None)
+                ys.append(None)
+            xs.append(_round(g))
+            ys.append(_round(h))
+            prev = key
+        out[name] = {"gamma": xs, "hinf": ys}
+    return out
+
+
+def _round(v: float, digits: int = 6) -> float:
+    """``v`` to ``digits`` significant digits (the map is drawn, not read off)."""
+    return float(f"{float(v):.{digits}g}")
+
+
+def regime_label(n_noncontact: int, n_contact: int) -> str:
+    """Label of a region of the map, as in `fig:Multiple Solns` (``elastocap.statics.regime``)."""
+    from ..statics.regime import label
+
+    return label(n_noncontact, n_contact)
+
+
+def preset_payload() -> list[dict]:
+    """SI scales of the lab presets: force, radial and vertical lengths, time, and the tension
+    ``T = k / Gamma`` at fixed liquid, volume and clamp radius (``eq:DimlessVars``)."""
+    from ..lab.presets import PRESETS
+
+    out = []
+    for name, p in PRESETS.items():
+        s = p.system
+        out.append({
+            "name": name, "description": p.description, "gamma": s.gamma,
+            "hinf": s.hinf if s.gap is not None else None,
+            "force_N": s.force_scale, "radial_m": s.horizontal_scale, "vertical_m": s.vertical_scale,
+            "time_s": s.time_scale if s.viscosity is not None else None,
+            "tension_coefficient": s.tension * s.gamma,
+        })
+    return out
+
+
+def dynamic_runs(runs=DEFAULT_RUNS, *, cells: int = 100, t_end: float = 1e6, frames: int = 90,
+                 progress=None) -> list[dict]:
+    """Precomputed lubrication runs (``eq:PDE``) as animation frames.
+
+    Each run is ``elastocap.simulate`` on a coarse mesh of ``cells`` cells: from the flat start,
+    or from the stable non-contacting equilibrium at the starting clamp height with the clamp
+    lowered at a constant rate (:class:`elastocap.dynamics.Ramp`) to the lowest height and then
+    held there.  Frames are log-spaced in time; each holds the whole membrane ``H(R)`` (wetted
+    part on the run's mesh, the dry annulus from ``Result.profile``).
+    """
+    from ..dynamics import Ramp, simulate
+    from ..statics import equilibria
+
+    out = []
+    for label, gamma, hinf, rate, h_low in runs:
+        times = np.geomspace(1e-6, t_end, frames - 1)
+        if rate is None:
+            res = simulate(gamma, hinf, t_end, mesh=cells, times=times)
+            parts = [res]
+        else:
+            start = next(e for e in equilibria(gamma, hinf) if e.stable and not e.contact)
+            t_ramp = (h_low - hinf) / rate
+            ramp_times = np.linspace(t_ramp / 40, t_ramp, 40)
+            first = simulate(gamma, Ramp(hinf, rate), t_ramp, initial=start, mesh=cells, times=ramp_times)
+            parts = [first]
+            if first.success:
+                hold = np.geomspace(t_ramp * 1.01, t_ramp + t_end, frames - 40) - t_ramp
+                parts.append(simulate(gamma, h_low, t_end, initial=first, times=hold))
+        out.append(_frames(label, gamma, parts))
+        if progress is not None:
+            progress(label)
+    return out
+
+
+def _frames(label: str, gamma: float, parts) -> dict:
+    t, force, r_m, h_m, hinf, rs, hs = [], [], [], [], [], [], []
+    status, message = "completed", ""
+    for k, res in enumerate(parts):
+        for i in range(len(res.t)):
+            if k > 0 and i == 0:
+                continue  # the continued run starts where the previous one stopped
+            r, h = res.profile(i)
+            t.append(float(res.t[i]))
+            force.append(float(res.force[i]))
+            r_m.append(float(res.r_m[i]))
+            h_m.append(float(res.h_m[i]))
+            hinf.append(float(res.hinf[i]))
+            rs.append(r)
+            hs.append(h)
+        status, message = res.status, res.message
+    lengths = [len(r) for r in rs]
+    return {"label": label, "gamma": gamma, "status": status, "message": message,
+            "t": t, "force": force, "r_m": r_m, "h_m": h_m, "hinf": hinf, "lengths": lengths,
+            "r": encode(np.concatenate(rs)), "h": encode(np.concatenate(hs))}

@@ -1,0 +1,301 @@
+"""The explorer page: one self-contained HTML file (Bokeh plots, inlined JavaScript and data).
+
+Why Bokeh
+---------
+* **Offline, one file.**  ``bokeh.resources.Resources(mode="inline")`` inlines BokehJS; only the
+  core bundle is needed (no widgets, tables or MathJax: the controls are plain HTML), about
+  1.3 MB, against about 4.6 MB for plotly.js, which Plotly's ``include_plotlyjs=True`` inlines.
+* **Interaction model.**  Bokeh reports taps *and drags* anywhere on a plot in data coordinates
+  (``tap``/``pan`` UI events, on log axes too) to a ``CustomJS`` callback, and the page updates
+  plots by assigning to the ``data`` of named ``ColumnDataSource`` s; Plotly's click events fire
+  only on drawn points, so dragging a point across an empty map needs hand-written DOM code.
+* **Maintenance.**  A NumFOCUS project with regular releases since 2013, a stable ``components``
+  embedding API, and no dependencies beyond numpy, Jinja2, pillow, PyYAML, tornado and pandas
+  (already ours).
+
+Everything else is ours: the lookup (``explorer.js``, the algorithm of :mod:`.lookup`), the
+HTML panel of equilibria and the playback of the dynamic runs.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+import math
+import os
+import time
+from dataclasses import dataclass, field
+from importlib import resources as importlib_resources
+
+from .landscape import GAMMA_RANGE, HINF_RANGE, build_landscape, supports_adhesion
+
+__all__ = ["write_explorer", "explorer_html", "explorer_data", "ExplorerReport", "ADHESIONS",
+           "REGION_STYLE"]
+
+#: the solid-solid adhesion values W offered by the page (0 is the paper's model)
+ADHESIONS = (0.0, 0.01, 0.1, 1.0)
+#: label -> (fill colour, hatch) of the regions of the map (after `fig:Multiple Solns`)
+REGION_STYLE = {
+    "flooded": ("#d4d4d4", " "),
+    "1 NC": ("#e3edf8", " "),
+    "1 C": ("#f7e1dc", " "),
+    "3 NC": ("#cfe0f1", "/"),
+    "3 (1 C + 2 NC)": ("#dccfe8", "x"),
+    "3 (2 C + 1 NC)": ("#efd3e3", "+"),
+}
+#: the point shown when the page opens (three equilibria, as in fig:Bifurcation)
+INITIAL_POINT = (100.0, 8.0)
+
+
+@dataclass
+class ExplorerReport:
+    """What :func:`write_explorer` did: the file, its size and where the time went."""
+
+    path: str
+    bytes: int = 0
+    adhesions: tuple = ()
+    skipped_adhesions: tuple = ()
+    rows: int = 0
+    seconds: dict = field(default_factory=dict)
+
+
+def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_decade: int = 16,
+                  nodes: int = 24, cells: int = 100, runs=None, progress=None) -> tuple[dict, ExplorerReport]:
+    """Compute everything the page shows; returns ``(data, report)``.
+
+    Landscapes are built for ``W = 0`` and for every positive ``W`` in ``adhesions`` when
+    :func:`elastocap.statics.equilibria` supports ``adhesion`` (others are listed as skipped).
+    """
+    from . import data as payload
+
+    report = ExplorerReport("")
+    lands, regimes, done, skipped = [], [], [], []
+    t0 = time.perf_counter()
+    for w in adhesions:
+        if w != 0.0 and not supports_adhesion():
+            skipped.append(float(w))
+            continue
+        land = build_landscape(adhesion=w, gamma_range=gamma_range, rows_per_decade=rows_per_decade,
+                               nodes=nodes)
+        pl = payload.landscape_payload(land)
+        # the page and everything drawn from the tables use the float32 numbers the page has
+        land = payload.landscape_from_payload(pl)
+        reg = payload.regime_payload(land)
+        reg["quads_colored"] = _colored(reg["quads"])
+        lands.append(pl)
+        regimes.append(reg)
+        done.append(float(w))
+        report.rows += land.rows
+        if progress is not None:
+            progress(f"landscape W = {w:g}: {land.rows} rows")
+    report.seconds["landscapes"] = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    dyn = payload.dynamic_runs(cells=cells, progress=progress) if runs is None else \
+        payload.dynamic_runs(runs, cells=cells, progress=progress)
+    report.seconds["dynamics"] = time.perf_counter() - t1
+    report.adhesions, report.skipped_adhesions = tuple(done), tuple(skipped)
+    data = {"landscapes": lands, "regimes": regimes, "presets": payload.preset_payload(), "runs": dyn,
+            "hinf_range": list(HINF_RANGE), "gamma_range": [float(g) for g in gamma_range],
+            "initial": {"gamma": INITIAL_POINT[0], "hinf": INITIAL_POINT[1]},
+            "skipped_adhesions": list(skipped)}
+    return data, report
+
+
+def _colored(quads: dict) -> dict:
+    out = dict(quads)
+    out["color"] = [REGION_STYLE.get(lab, ("#ffffff", " "))[0] for lab in quads["label"]]
+    out["hatch"] = [REGION_STYLE.get(lab, ("#ffffff", " "))[1] for lab in quads["label"]]
+    return out
+
+
+def _figures():
+    """The Bokeh models of the page, every one the script touches named."""
+    from bokeh import events
+    from bokeh.models import ColumnDataSource, CustomJS, Span
+    from bokeh.plotting import figure
+
+    def src(name, **cols):
+        return ColumnDataSource({k: v for k, v in cols.items()}, name=name)
+
+    def fig(name, **kw):
+        p = figure(name=name, tools="", toolbar_location=None, sizing_mode="stretch_width", **kw)
+        p.xaxis[0].name, p.yaxis[0].name = f"{name}_x", f"{name}_y"
+        p.title.text_font_size = "11pt"
+        return p
+
+    pick = CustomJS(code="window.elastocapExplorer && window.elastocapExplorer.select(cb_obj.x, cb_obj.y);")
+    m = fig("map", x_axis_type="log", y_axis_type="log", height=430, x_range=GAMMA_RANGE, y_range=HINF_RANGE,
+            title="Equilibria over (Γ, H∞): click or drag")
+    m.quad(left="left", right="right", bottom="bottom", top="top", fill_color="color", hatch_pattern="hatch",
+           hatch_color="#8a8a8a", hatch_alpha=0.5, hatch_scale=8, line_color=None, legend_field="label",
+           source=src("map_quads", left=[], right=[], bottom=[], top=[], color=[], hatch=[], label=[]))
+    m.line("x", "y", source=src("map_fold", x=[], y=[]), color="black", line_width=1.8, legend_label="folds")
+    m.line("x", "y", source=src("map_onset", x=[], y=[]), color="#c0392b", line_dash="dashed", line_width=1.4,
+           legend_label="contact onset H(0) = 0")
+    m.line("x", "y", source=src("map_flood", x=[], y=[]), color="#1f5fa8", line_width=1.6,
+           legend_label="flooding R_M = 1")
+    m.scatter("x", "y", source=src("map_preset", x=[], y=[]), marker="diamond", size=13, fill_color="#f1c40f",
+              line_color="black")
+    m.scatter("x", "y", source=src("map_point", x=[], y=[]), marker="circle_cross", size=15, fill_alpha=0.0,
+              line_color="black", line_width=2)
+    m.legend.location = "top_left"
+    m.legend.label_text_font_size = "8pt"
+    m.legend.background_fill_alpha = 0.85
+    m.xaxis.axis_label, m.yaxis.axis_label = "deformability Γ", "clamp height H∞"
+    for ev in (events.Tap, events.PanStart, events.Pan):
+        m.js_on_event(ev, pick)
+
+    c = fig("curve", x_axis_type="log", y_axis_type="log", height=330, title="F against H∞")
+    styles = {"nc": (1.2, "solid", "stable, no contact"), "c": (3.0, "solid", "stable, contact"),
+              "nc_unstable": (1.2, "dashed", "unstable"), "c_unstable": (3.0, "dashed", "unstable, contact")}
+    for key, (width, dash, label) in styles.items():
+        c.multi_line("xs", "ys", source=src(f"curve_{key}", xs=[], ys=[]), line_width=width, line_dash=dash,
+                     color="black" if "unstable" not in key else "#555555", legend_label=label)
+    c.segment("x0", "y0", "x1", "y1", source=src("curve_jumps", x0=[], y0=[], x1=[], y1=[]), color="#8e44ad",
+              line_dash="dotted", line_width=1.6, legend_label="jump at a fold")
+    c.scatter("x", "y", source=src("curve_folds", x=[], y=[]), size=6, color="black", legend_label="fold")
+    c.scatter("x", "y", source=src("curve_flood", x=[], y=[]), size=7, marker="circle", fill_color="white",
+              line_color="black", legend_label="flooding")
+    c.add_layout(Span(name="curve_span", location=1.0, dimension="height", line_color="#999999", line_dash="dashed"))
+    c.scatter("x", "y", source=src("curve_point", x=[], y=[], color=[]), size=11, color="color", line_color="black")
+    c.legend.location = "top_right"
+    c.legend.label_text_font_size = "8pt"
+    c.legend.background_fill_alpha = 0.85
+    c.js_on_event(events.Tap, CustomJS(code="window.elastocapExplorer && window.elastocapExplorer.selectOnCurve(cb_obj.x);"))
+
+    pr = fig("profile", height=330, x_range=(-1.02, 1.02), title="Membrane H(R) and drop (shaded) of each equilibrium")
+    pr.patches("xs", "ys", source=src("profile_drop", xs=[], ys=[], color=[]), fill_color="color", fill_alpha=0.22,
+               line_color=None)
+    pr.multi_line("xs", "ys", source=src("profile_membrane", xs=[], ys=[], color=[], dash=[]), color="color",
+                  line_dash="dash", line_width=2)
+    pr.multi_line("xs", "ys", source=src("profile_disc", xs=[], ys=[], color=[]), color="color", line_width=6,
+                  line_alpha=0.8)
+    pr.add_layout(Span(location=0.0, dimension="width", line_color="#444444", line_width=2))
+
+    dp = fig("dyn_profile", height=300, x_range=(-1.02, 1.02), title="Membrane and drop during the run")
+    dp.patches("xs", "ys", source=src("dyn_drop", xs=[], ys=[]), fill_color="#5dade2", fill_alpha=0.35, line_color=None)
+    dp.line("x", "y", source=src("dyn_membrane", x=[], y=[]), color="black", line_width=2)
+    dp.add_layout(Span(location=0.0, dimension="width", line_color="#444444", line_width=2))
+
+    df = fig("dyn_force", x_axis_type="log", height=300, title="Force F(t)")
+    df.line("x", "y", source=src("dyn_force_line", x=[], y=[]), color="black", line_width=1.6)
+    df.scatter("x", "y", source=src("dyn_force_point", x=[], y=[]), size=10, color="#c0392b")
+    return {"map": m, "curve": c, "profile": pr, "dyn_profile": dp, "dyn_force": df}
+
+
+def _script() -> str:
+    return importlib_resources.files(__package__).joinpath("explorer.js").read_text(encoding="utf-8")
+
+
+def explorer_html(data: dict) -> str:
+    """The page for ``data`` (from :func:`explorer_data`): one self-contained HTML document."""
+    from bokeh.embed import components
+    from bokeh.resources import Resources
+
+    from .._version import __version__
+
+    figs = _figures()
+    script, divs = components(figs)
+    bokeh_js = Resources(mode="inline", components=["bokeh"]).render_js()
+    payload = json.dumps(data, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
+    esc = html.escape
+    w_options = "".join(f'<option value="{k}">W = {land["adhesion"]:g}</option>'
+                        for k, land in enumerate(data["landscapes"]))
+    skipped = data.get("skipped_adhesions") or []
+    w_note = (f'<span class="note">W = {", ".join(f"{w:g}" for w in skipped)}: needs '
+              "<code>equilibria(..., adhesion=W)</code>, not in this version</span>") if skipped else ""
+    u_options = '<option value="-1">dimensionless</option>' + "".join(
+        f'<option value="{k}">{esc(p["name"])} (SI)</option>' for k, p in enumerate(data["presets"]))
+    r_options = "".join(f'<option value="{k}">{esc(r["label"])}</option>' for k, r in enumerate(data["runs"]))
+    return TEMPLATE.format(
+        version=esc(__version__), bokeh_js=bokeh_js, bokeh_script=script, payload=payload, js=_script(),
+        w_options=w_options, w_note=w_note, u_options=u_options, r_options=r_options, **divs)
+
+
+def write_explorer(path: str, *, progress=None, **options) -> ExplorerReport:
+    """Compute the data, render the page and write it to ``path`` atomically.
+
+    ``options`` go to :func:`explorer_data`.  The file is written to a temporary name in the
+    same directory, flushed to disk and renamed.
+    """
+    directory = os.path.dirname(os.path.abspath(path)) or "."
+    if not os.path.isdir(directory):
+        raise ValueError(f"`path`: directory {directory!r} does not exist.")
+    t0 = time.perf_counter()
+    data, report = explorer_data(progress=progress, **options)
+    t1 = time.perf_counter()
+    text = explorer_html(data)
+    report.seconds["render"] = time.perf_counter() - t1
+    tmp = os.path.join(directory, f".{os.path.basename(path)}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    report.path = path
+    report.bytes = os.path.getsize(path)
+    report.seconds["total"] = time.perf_counter() - t0
+    return report
+
+
+TEMPLATE = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>elastocap explorer: the equilibrium landscape</title>
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<style>
+body{{font-family:system-ui,sans-serif;margin:0 auto;max-width:1280px;padding:0 14px;color:#222}}
+h1{{font-size:1.3em;margin:.6em 0 .2em}} p.lead{{margin:.2em 0 .6em;color:#444;font-size:.92em}}
+.controls{{display:flex;flex-wrap:wrap;gap:14px;align-items:center;background:#f4f6f8;padding:6px 10px;border-radius:6px;font-size:.9em}}
+.controls input{{width:6.5em}} .note{{color:#888;font-size:.85em}}
+.grid{{display:grid;grid-template-columns:minmax(0,1.15fr) minmax(0,1fr);gap:14px;margin-top:10px}}
+#equilibria{{font-size:.9em}} #equilibria table{{border-collapse:collapse;width:100%}}
+#equilibria td,#equilibria th{{border-bottom:1px solid #ddd;padding:3px 6px;text-align:right}}
+#equilibria td:nth-child(2),#equilibria th:nth-child(2){{text-align:left}}
+.swatch{{display:inline-block;width:.8em;height:.8em;margin-right:4px;border-radius:2px}}
+p.point{{font-size:1.05em;margin:.2em 0}} p.si{{margin:.2em 0;color:#555}} p.count{{margin:.3em 0 .5em;font-weight:600}}
+h2{{font-size:1.05em;margin:1em 0 .3em}} footer{{color:#888;font-size:.8em;margin:1.5em 0}}
+</style>
+{bokeh_js}
+</head><body>
+<h1>Elasto-capillary adhesion: the equilibrium landscape</h1>
+<p class="lead">A tense membrane clamped at height H∞ above a plate, pulled down by a drop (Butler, Box, Robert &amp;
+Vella 2019). Click or drag on the map: every equilibrium at that (Γ, H∞) is listed with its force, meniscus radius
+R<sub>M</sub>, contact radius C and meniscus height H<sub>M</sub>, drawn below, and marked on the force curve at that Γ
+(thick: contact, thin: no contact, dashed: unstable; dotted: the jump to the other stable state at a fold).</p>
+<form class="controls" id="point-form">
+<label>Γ <input id="gamma-input" type="text"></label>
+<label>H∞ <input id="hinf-input" type="text"></label>
+<button type="submit">go</button>
+<label>solid–solid adhesion <select id="w-select">{w_options}</select></label>{w_note}
+<label>units <select id="units-select">{u_options}</select></label>
+</form>
+<div class="grid">
+<div>{map}</div>
+<div id="equilibria"></div>
+<div>{curve}</div>
+<div>{profile}</div>
+</div>
+<h2>Dynamics (lubrication model, precomputed)</h2>
+<div class="controls">
+<label>run <select id="run-select">{r_options}</select></label>
+<button type="button" id="play">▶ play</button>
+<input type="range" id="frame" min="0" max="0" value="0" style="width:260px">
+<span id="run-status"></span>
+</div>
+<div class="grid">
+<div>{dyn_profile}</div>
+<div>{dyn_force}</div>
+</div>
+<footer>Generated by elastocap {version} (<code>elastocap explore</code>). Equilibria are read off tables of the
+branch curves computed with <code>elastocap.equilibria</code>; forces, radii and heights agree with it to 1e-3.</footer>
+<script type="application/json" id="explorer-data">{payload}</script>
+{bokeh_script}
+<script>
+{js}
+</script>
+</body></html>
+"""
