@@ -24,6 +24,7 @@ COMMANDS = [
     "sweep",
     "figure",
     "paper",
+    "explore",
 ]
 
 

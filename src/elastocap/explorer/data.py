@@ -179,7 +179,8 @@ def dynamic_runs(runs=DEFAULT_RUNS, *, cells: int = 100, t_end: float = 1e6, fra
             first = simulate(gamma, Ramp(hinf, rate), t_ramp, initial=start, mesh=cells, times=ramp_times)
             parts = [first]
             if first.success:
-                hold = np.geomspace(t_ramp * 1.01, t_ramp + t_end, frames - 40) - t_ramp
+                t0 = float(first.t[-1])  # a continued run counts time from the end of the first
+                hold = np.geomspace(t0 * 1.01, t0 + t_end, frames - 40)
                 parts.append(simulate(gamma, h_low, t_end, initial=first, times=hold))
         out.append(_frames(label, gamma, parts))
         if progress is not None:

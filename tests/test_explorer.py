@@ -1,0 +1,285 @@
+"""The explorer: tabulated landscape and lookup against equilibria(), the page, the CLI, a browser.
+
+The page fixture tabulates 5 <= Gamma <= 1200: contact onset without folds, the cusp where the
+folds are born, the fold that runs into contact onset (a corner of H_inf), the contacting fold --
+every change of structure above Gamma = 8/pi^2 -- and the paper's experiments.  The full range is
+checked by the slow test.  Lookups use the payload's float32 numbers, exactly what the page has.
+"""
+
+import inspect
+import math
+import os
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from elastocap.explorer import data as payload
+from elastocap.explorer.headless import HeadlessChromium, find_chromium
+from elastocap.explorer.landscape import build_landscape, equilibria_solver, supports_adhesion
+from elastocap.explorer.lookup import equilibria_at, profile
+from elastocap.explorer.page import explorer_data, explorer_html
+from elastocap.statics import equilibria, fold_points
+from elastocap.statics.regime import cusp
+
+GAMMAS = (5.0, 1200.0)
+#: the accuracy the page promises (relative); C is relative where C >= C_FLOOR R_M (below, C
+#: ~ sqrt(H_inf - H_onset) near contact onset and is checked absolutely against R_M)
+TOL = 1e-3
+C_FLOOR = 0.1
+C_ABS = 2e-4
+
+
+def _rounded(land):
+    return payload.landscape_from_payload(payload.landscape_payload(land))
+
+
+RUNS = (("flat start, Γ = 10, H∞ = 5", 10.0, 5.0, None, None),)
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory):
+    data, report = explorer_data(adhesions=(0.0, 0.1), gamma_range=GAMMAS, runs=RUNS, cells=40)
+    path = tmp_path_factory.mktemp("explorer") / "explorer.html"
+    path.write_text(explorer_html(data), encoding="utf-8")
+    return str(path), data, report
+
+
+@pytest.fixture(scope="module")
+def land(page):
+    return payload.landscape_from_payload(page[1]["landscapes"][0])
+
+
+def _check(land, points, solve=equilibria):
+    worst = 0.0
+    for g, h in points:
+        ref, got = solve(g, h), equilibria_at(land, g, h)
+        assert len(ref) == len(got), (g, h, ref, got)
+        for e, q in zip(ref, got):
+            assert (e.contact, e.stable) == (q["contact"], q["stable"]), (g, h)
+            for name in ("force", "r_m", "h_m"):
+                err = abs(q[name] / getattr(e, name) - 1.0)
+                assert err < TOL, (g, h, name, getattr(e, name), q[name])
+                worst = max(worst, err)
+            if e.c >= C_FLOOR * e.r_m:
+                assert abs(q["c"] / e.c - 1.0) < TOL, (g, h, e.c, q["c"])
+            else:
+                assert abs(q["c"] - e.c) < C_ABS * e.r_m, (g, h, e.c, q["c"])
+    return worst
+
+
+def _points(rng, gamma_range, n):
+    lg = rng.uniform(*np.log(gamma_range), n)
+    return list(zip(np.exp(lg), np.exp(rng.uniform(np.log(0.3), np.log(300.0), n))))
+
+
+def _near_folds(rng, gamma_range, n, eps):
+    lo = max(gamma_range[0], 8.1)
+    pts = []
+    for g in np.exp(rng.uniform(np.log(lo), np.log(gamma_range[1]), n)):
+        for f in fold_points(g):
+            pts += [(g, f.hinf * (1 + eps)), (g, f.hinf * (1 - eps))]
+    return pts
+
+
+def _in_band(rng, gamma_range, n):
+    pts = []
+    for g in np.exp(rng.uniform(np.log(max(gamma_range[0], 8.1)), np.log(gamma_range[1]), n)):
+        lo, hi = (f.hinf for f in fold_points(g))
+        pts.append((g, lo + (hi - lo) * rng.uniform(0.001, 0.999)))
+    return pts
+
+
+def test_structure_changes_are_located(land):
+    starts = [math.exp(s.log_gamma[0]) for s in land.segments[1:]]
+    assert len(land.segments) == 4  # contact onset only, folds on NC, corner, contacting fold
+    # the cusp (regime.cusp) is where the folds are born; a band narrower than the discovery
+    # resolution (FLAT_STEP) is missed, so the segment starts just above it, and its square-root
+    # origin (_birth) lands back on the cusp
+    c = cusp()["gamma"]
+    assert 0 < starts[0] / c - 1 < 1e-4
+    assert abs(math.exp(land.segments[1].origin) / c - 1) < 2e-5
+    # the upper fold reaches contact onset, then leaves it onto the contacting branch
+    assert fold_points(starts[1] * 0.999)[1].branch == "non-contact"
+    assert fold_points(starts[2] * 1.001)[1].c > 0.0
+    # fold heights are exact at the tabulated rows
+    seg = land.segments[-1]
+    g = math.exp(seg.log_gamma[3])
+    ends = seg.heights[3][:, [0, -1]]
+    for f in fold_points(g):
+        assert np.min(np.abs(np.exp(ends) / f.hinf - 1)) < 1e-6
+
+
+def test_lookup_matches_equilibria_at_random_points(land):
+    rng = np.random.default_rng(12)
+    worst = _check(land, _points(rng, GAMMAS, 400))
+    assert worst < TOL
+
+
+def test_lookup_matches_in_the_three_solution_band_and_next_to_folds(land):
+    rng = np.random.default_rng(13)
+    _check(land, _in_band(rng, GAMMAS, 150))
+    for eps in (1e-2, 1e-3, 1e-4):
+        _check(land, _near_folds(rng, GAMMAS, 60, eps))
+
+
+def test_count_changes_exactly_at_the_tabulated_fold(land):
+    g = 30.0
+    f = fold_points(g)
+    assert len(equilibria_at(land, g, f[0].hinf * (1 + 1e-6))) == 3
+    assert len(equilibria_at(land, g, f[0].hinf * (1 - 1e-6))) == 1
+    assert len(equilibria_at(land, g, f[1].hinf * (1 - 1e-6))) == 3
+    assert len(equilibria_at(land, g, f[1].hinf * (1 + 1e-6))) == 1
+    assert equilibria_at(land, g, 1.0) == []  # flooded
+
+
+def test_profile_from_the_tabulated_numbers_is_the_equilibrium_profile():
+    r = np.linspace(0.0, 1.0, 201)
+    for e in equilibria(100.0, 8.0):
+        got = profile(r, gamma=e.gamma, hinf=e.hinf, r_m=e.r_m, h_m=e.h_m, c=e.c)
+        np.testing.assert_allclose(got, e.profile(r), rtol=1e-12, atol=1e-12)
+
+
+def test_adhesion_support_is_detected_from_the_signature():
+    def plain(gamma, hinf):
+        return []
+
+    def with_adhesion(gamma, hinf, adhesion=0.0):
+        return []
+
+    assert not supports_adhesion(plain)
+    assert supports_adhesion(with_adhesion)
+    assert equilibria_solver(0.0) is equilibria
+    with pytest.raises(ValueError, match="adhesion"):
+        equilibria_solver(-1.0)
+    if not supports_adhesion():
+        with pytest.raises(ValueError, match="adhesion"):
+            equilibria_solver(0.1)
+
+
+@pytest.mark.skipif(not supports_adhesion(), reason="elastocap.statics.equilibria has no `adhesion` yet")
+def test_adhesion_landscape_matches_equilibria():
+    w = 0.1
+    land = _rounded(build_landscape(adhesion=w, gamma_range=(20.0, 200.0), rows_per_decade=16))
+    rng = np.random.default_rng(14)
+
+    def solve(g, h):
+        return equilibria(g, h, adhesion=w)
+
+    _check(land, _points(rng, (20.0, 200.0), 200), solve)
+    data, report = explorer_data(adhesions=(0.0, w), gamma_range=(20.0, 200.0), runs=())
+    assert report.adhesions == (0.0, w) and not report.skipped_adhesions
+    assert [d["adhesion"] for d in data["landscapes"]] == [0.0, w]
+
+
+@pytest.mark.slow
+def test_full_landscape_within_tolerance():
+    full = _rounded(build_landscape())
+    rng = np.random.default_rng(15)
+    _check(full, _points(rng, full.gamma_range, 3000))
+    _check(full, _in_band(rng, full.gamma_range, 600))
+    for eps in (1e-2, 1e-3, 1e-4):
+        _check(full, _near_folds(rng, full.gamma_range, 300, eps))
+
+
+# --------------------------------------------------------------------------- the page
+def test_page_is_self_contained(page):
+    path, data, report = page
+    text = open(path, encoding="utf-8").read()
+    assert not re.search(r"<script[^>]+src=|<link[^>]+href=|@import|url\(http", text)
+    assert "Bokeh" in text and "elastocapExplorer" in text
+    assert report.adhesions == ((0.0, 0.1) if supports_adhesion() else (0.0,))
+    assert len(data["runs"]) == 1 and len(data["runs"][0]["t"]) == len(data["runs"][0]["lengths"])
+
+
+def test_cli_rejects_bad_output(tmp_path):
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
+    for args, msg in ((["-o", str(tmp_path / "x.txt")], ".html"), (["-o", str(tmp_path / "no" / "x.html")], "directory"),
+                      (["--cells", "3"], "--cells")):
+        res = subprocess.run([sys.executable, "-m", "elastocap.cli", "explore", *args], capture_output=True,
+                             text=True, env=env, cwd=tmp_path, timeout=60)
+        assert res.returncode == 2
+        assert res.stderr.count("\n") == 1 and msg in res.stderr
+
+
+def test_write_explorer_signature_documents_its_options():
+    from elastocap.explorer import write_explorer
+
+    assert "path" in inspect.signature(write_explorer).parameters
+
+
+# --------------------------------------------------------------------------- in a browser
+_PIXEL = """(function (name, x, y) {
+  var m = Bokeh.documents[0].get_model_by_name(name), view = null;
+  Bokeh.index.roots.forEach(function (v) { if (v.model === m) view = v; });
+  var r = view.el.getBoundingClientRect();
+  return [r.left + view.frame.x_scale.compute(x), r.top + view.frame.y_scale.compute(y)];
+})(%r, %r, %r)"""
+_PANEL = """Array.from(document.querySelectorAll('#eq-table tr.eq')).map(function (tr) {
+  var d = {}; ['force', 'r_m', 'c', 'h_m'].forEach(function (k) {
+    d[k] = parseFloat(tr.querySelector('td.' + k).textContent); d[k + '_data'] = parseFloat(tr.dataset[k]); });
+  d.contact = tr.dataset.contact === 'true'; d.stable = tr.dataset.stable === 'true'; return d; })"""
+
+
+def _panel_matches(rows, eqs, scale=None):
+    assert len(rows) == len(eqs)
+    for row, e in zip(rows, eqs):
+        assert (row["contact"], row["stable"]) == (e.contact, e.stable)
+        for k in ("force", "r_m", "h_m", "c"):
+            ref = getattr(e, k)
+            shown = row[k] / (scale[k] if scale else 1.0)
+            if ref >= C_FLOOR * e.r_m:
+                assert abs(shown / ref - 1) < TOL, (k, shown, ref)
+                assert abs(row[k + "_data"] / ref - 1) < TOL
+            else:
+                assert abs(shown - ref) < C_ABS * e.r_m
+
+
+@pytest.mark.browser
+@pytest.mark.skipif(os.environ.get("CI") != "true" and not find_chromium(), reason="needs Debian's chromium")
+def test_page_in_headless_chromium(page):
+    path, data, _ = page
+    assert find_chromium(), "chromium is required in CI (.ci/run installs it)"
+    land = payload.landscape_from_payload(data["landscapes"][0])
+    with HeadlessChromium(width=1280, height=1500) as b:
+        b.open("file://" + path)
+        b.wait_for("document.body.getAttribute('data-explorer-ready')", timeout=60)
+        # a click on the map, inside the three-solution band
+        b.click(*b.evaluate(_PIXEL % ("map", 30.0, 4.4)))
+        b.wait_for("window.elastocapExplorer.state.gamma !== 100")
+        g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
+        assert abs(g / 30.0 - 1) < 0.02 and abs(h / 4.4 - 1) < 0.02
+        rows = b.evaluate(_PANEL)
+        assert len(rows) == 3
+        _panel_matches(rows, equilibria(g, h))
+        ref = equilibria_at(land, g, h)  # the page runs the algorithm of explorer.lookup
+        for row, q in zip(rows, ref):
+            for k in ("force", "r_m", "c", "h_m"):
+                assert abs(row[k + "_data"] - q[k]) <= 1e-9 * max(abs(q[k]), 1e-9)
+        # a drag ends where the mouse is released
+        b.drag(b.evaluate(_PIXEL % ("map", 30.0, 4.4)), b.evaluate(_PIXEL % ("map", 12.0, 10.0)))
+        g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
+        assert abs(g / 12.0 - 1) < 0.02 and abs(h / 10.0 - 1) < 0.02
+        _panel_matches(b.evaluate(_PANEL), equilibria(g, h))
+        # the dimensional view of a preset: its point, in mN and mm
+        from elastocap.lab.presets import PRESETS
+
+        names = [p["name"] for p in data["presets"]]
+        k = names.index("experiment-1")
+        b.evaluate(f"(function(s){{s.value='{k}';s.dispatchEvent(new Event('change'));}})"
+                   "(document.getElementById('units-select'))")
+        system = PRESETS["experiment-1"].system
+        g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
+        assert abs(g / system.gamma - 1) < 1e-9 and abs(h / system.hinf - 1) < 1e-9
+        si = system.equilibria()
+        rows = b.evaluate(_PANEL)
+        assert len(rows) == len(si)
+        for row, e in zip(rows, si):
+            assert abs(row["force"] / (e.force * 1e3) - 1) < TOL
+            assert abs(row["r_m"] / (e.r_m * 1e3) - 1) < TOL
+        # the animation advances
+        b.evaluate("document.getElementById('play').click()")
+        b.wait_for("elastocapExplorer.state.frame > 5", timeout=20)
+        assert b.errors == []
