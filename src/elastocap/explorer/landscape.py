@@ -19,15 +19,12 @@ Discovery
     contact state by bisection on the state of the root between the two points.
 
 Tabulation
-    On each piece a position ``x`` in ``[0, 1]`` is defined by the clamp height alone:
-    ``log H_inf = phi_a + (phi_b - phi_a) g(x)`` with the piece's end heights ``phi_a, phi_b``
-    and a shape ``g`` that is quadratic at a fold or junction end (where ``H_inf`` is quadratic,
-    resp. ``s^2 log s``-like, in the curve parameter) and linear elsewhere, so that the curve
-    parameter is smooth in ``x``.  ``R_M, C, H_M, F`` are stored at the ``m`` Chebyshev-Lobatto
-    nodes in ``x``.  Because ``x`` is defined by ``H_inf``, the roots at a given ``H_inf`` are
-    found *without* root finding: ``x = g^-1((log H_inf - phi_a)/(phi_b - phi_a))`` on every piece
-    whose height range contains it, and the number of equilibria changes exactly at the
-    tabulated fold heights (:mod:`.lookup`).
+    Each piece is sampled at ``m`` Chebyshev-Lobatto nodes, equally spaced in the curve
+    parameter :func:`curve_parameter` (``log R_M``, plus ``C/R_M`` on contact), each node an
+    equilibrium found by Brent's method in ``log H_inf``.  Stored per node: ``log H_inf`` and
+    ``R_M, C, H_M, F``.  The end nodes are the exact fold, onset and flooding points, so the
+    number of equilibria at a given ``H_inf`` is the number of pieces whose end heights bracket
+    it, and it changes exactly at the tabulated fold heights (:mod:`.lookup`).
 
 Across ``Gamma`` (:func:`build_landscape`)
     Rows whose pieces have the same kinds in the same order (their **signature**) form a
