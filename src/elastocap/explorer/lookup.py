@@ -10,11 +10,11 @@ browser test can compare the page with it.
 2. **Row at Gamma.**  Piece end heights and node values are interpolated in ``log Gamma`` by the
    4-point Lagrange polynomial on the neighbouring rows of that segment (fewer near its ends);
    rows of other segments -- another structure of the curve -- are never mixed in.
-3. **Roots.**  On each piece whose height range holds ``log H_inf`` the position is explicit,
-   ``x = g^-1((log H_inf - phi_a) / (phi_b - phi_a))`` (:func:`~.landscape.shape_inverse`), so
-   the number of equilibria changes exactly at the interpolated fold heights and no root finding
-   is needed; a point shared by two pieces (a fold or the onset point hit exactly) is reported
-   once, and the flooding end ``R_M = 1`` is not an equilibrium.
+3. **Roots.**  Every piece whose two end heights bracket ``log H_inf`` holds exactly one
+   equilibrium, so the number of equilibria changes exactly at the interpolated fold heights;
+   its position ``x`` is found by bisection on the interpolated ``log H_inf(x)``
+   (:func:`position`).  A point shared by two pieces (a fold or the onset point hit exactly)
+   is reported once, and the flooding end ``R_M = 1`` is not an equilibrium.
 4. **Values.**  ``R_M, C, H_M, F`` at ``x`` by barycentric interpolation on the piece's
    Chebyshev-Lobatto nodes.
 
