@@ -55,7 +55,7 @@ def test_yank_work_is_minus_start_energy_plus_loss(log_g, frac):
 
 def test_upper_fold_at_contact_junction_regression():
     """At Gamma = 17.65271104331145 the upper fold sits at the contact-onset junction (C ~ 2e-9) and
-    the statics labels it "min"; the follower picks folds by position and passes through it."""
+    the statics labels it "lower"; the follower picks folds by position and passes through it."""
     g = 17.65271104331145
     folds = fold_points(g)
     assert folds[-1].hinf > folds[0].hinf

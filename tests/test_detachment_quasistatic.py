@@ -26,11 +26,11 @@ def _stable(g, h, which):
 
 
 def _upper(g):
-    return next(f for f in fold_points(g) if f.kind == "max")
+    return next(f for f in fold_points(g) if f.kind == "upper")
 
 
 def _lower(g):
-    return next(f for f in fold_points(g) if f.kind == "min")
+    return next(f for f in fold_points(g) if f.kind == "lower")
 
 
 def test_yank_work_equals_quadrature_of_force():
@@ -91,7 +91,7 @@ def test_closed_loop_without_snap_costs_nothing():
 def test_hysteresis_loop_work_equals_snap_losses():
     """Up through the upper fold and back down through the lower fold: W = total dissipation > 0."""
     pw = follow_path(G0, H0, [hinf_to(9.0), hinf_to(H0)])
-    assert [s.fold for s in pw.snaps] == ["max", "min"]
+    assert [s.fold for s in pw.snaps] == ["upper", "lower"]
     assert pw.snaps[0].hinf == pytest.approx(_upper(G0).hinf, rel=1e-14)
     assert pw.snaps[1].hinf == pytest.approx(_lower(G0).hinf, rel=1e-14)
     assert pw.snaps[0].contact_before and not pw.snaps[0].contact_after
@@ -104,7 +104,7 @@ def test_raising_gamma_snaps_into_contact_at_lower_fold_curve():
     pw = follow_path(20.0, H0, [gamma_to(G0)], start="small")
     assert len(pw.snaps) == 1
     s = pw.snaps[0]
-    assert s.fold == "min" and not s.contact_before and s.contact_after
+    assert s.fold == "lower" and not s.contact_before and s.contact_after
     assert _lower(s.gamma).hinf == pytest.approx(H0, rel=1e-12)
     assert pw.pieces[-1].contact_end
 

@@ -48,13 +48,13 @@ def test_no_root_missed_inside_the_three_solution_band(lg, frac):
 def test_folds_are_exact_extrema():
     for gamma in (8.5, 10.0, 30.0, 100.0, 1e3, 1e4, 1e5):
         folds = ec.fold_points(gamma)
-        assert [f.kind for f in folds] == ["min", "max"]
+        assert [f.kind for f in folds] == ["lower", "upper"]
         for f in folds:
             d = br.noncontact_dhinf(f.parameter, gamma) if f.branch == "non-contact" else br.contact_dhinf(f.parameter, gamma)
             # |dH/dp| at the fold relative to its typical size away from it
             assert abs(d) < 1e-9 * max(1.0, f.hinf)
             # H_inf 1e-10 beyond the fold value has one equilibrium fewer than 1e-10 inside
-            sgn = -1 if f.kind == "min" else 1
+            sgn = -1 if f.kind == "lower" else 1
             n_in = len(ec.equilibria(gamma, f.hinf - sgn * 1e-9 * f.hinf))
             n_out = len(ec.equilibria(gamma, f.hinf + sgn * 1e-9 * f.hinf))
             assert n_in - n_out == 2
@@ -149,7 +149,7 @@ def test_fold_kinds_next_to_the_contact_onset_junction():
     to round-off there, so the fold kind must come from the derivative sign (found by the
     detachment engineer)."""
     for gamma in (17.65271104331145, 16.4, 20.0, 100.0):
-        assert [f.kind for f in ec.fold_points(gamma)] == ["min", "max"]
+        assert [f.kind for f in ec.fold_points(gamma)] == ["lower", "upper"]
     fc = ec.statics.fold_curves(1e3, 120)
     for g, sub in fc.groupby("gamma"):
         assert sorted(sub.fold) == ["lower", "upper"]

@@ -11,7 +11,17 @@ from __future__ import annotations
 import math
 from numbers import Real
 
-__all__ = ["check_positive", "check_finite"]
+__all__ = ["check_positive", "check_finite", "check_gamma", "check_hinf", "check_adhesion",
+           "GAMMA_MAX", "HINF_MIN", "HINF_MAX"]
+
+#: largest deformability the statics represent to full precision: the contacting branch
+#: floods at ``1 - C/R_M ~ (36 / (pi^2 Gamma))^(1/4) / 2``, which must stay well above the
+#: double-precision spacing near 1 (at 1e16 it is 2e-4; at 1e30, 1e-7 and digits are lost)
+GAMMA_MAX = 1e16
+#: clamp heights outside [HINF_MIN, HINF_MAX] are refused: the rigid force 2 / H_inf^2 and
+#: the drop area pi R_M^2 ~ 1 / H_inf would leave the normal floating-point range
+HINF_MIN = 1e-150
+HINF_MAX = 1e150
 
 
 def check_positive(name: str, value) -> float:
@@ -34,4 +44,38 @@ def check_finite(name: str, value) -> float:
     x = float(value)
     if not math.isfinite(x):
         raise ValueError(f"`{name}` must be a finite number, got {value!r}.")
+    return x
+
+
+def check_gamma(value) -> float:
+    """``check_positive`` for the deformability, and at most :data:`GAMMA_MAX`."""
+    x = check_positive("gamma", value)
+    if x > GAMMA_MAX:
+        raise ValueError(f"`gamma` must be at most {GAMMA_MAX:g} (the representable range of the statics), "
+                         f"got {value!r}.")
+    return x
+
+
+def check_hinf(value) -> float:
+    """``check_positive`` for the clamp height, and within ``[HINF_MIN, HINF_MAX]``."""
+    x = check_positive("hinf", value)
+    if not HINF_MIN <= x <= HINF_MAX:
+        raise ValueError(f"`hinf` must lie in [{HINF_MIN:g}, {HINF_MAX:g}] (the representable range of the "
+                         f"statics), got {value!r}.")
+    return x
+
+
+def check_adhesion(value) -> float:
+    """The dimensionless work of adhesion ``W >= 0`` as a float.
+
+    Accepts a number or an object with an ``adhesion`` attribute (a
+    :class:`~elastocap.contact.ContactModel`).
+    """
+    if hasattr(value, "adhesion") and not isinstance(value, Real):
+        value = value.adhesion
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise ValueError(f"`adhesion` must be a finite number >= 0 (W = w / (gamma cos theta)), got {value!r}.")
+    x = float(value)
+    if not math.isfinite(x) or x < 0.0:
+        raise ValueError(f"`adhesion` must be a finite number >= 0 (W = w / (gamma cos theta)), got {value!r}.")
     return x

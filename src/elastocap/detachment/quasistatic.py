@@ -155,7 +155,7 @@ class Snap:
     segment: int
     gamma: float
     hinf: float
-    fold: str  # "min" (lower fold) or "max" (upper fold)
+    fold: str  # "lower" or "upper" (see elastocap.statics.structure)
     u_before: float
     u_after: float
     contact_before: bool
@@ -311,12 +311,12 @@ class _Follower:
         if target == h:
             return True
         up = target > h
-        f_min, f_max = fold_of(g, "min"), fold_of(g, "max")
+        f_min, f_max = fold_of(g, "lower"), fold_of(g, "upper")
         if f_max is not None:
             if self.label == LARGE and up and target > f_max.hinf:
-                self.snap(k, "hinf", f_max, "max", SMALL)
+                self.snap(k, "hinf", f_max, "upper", SMALL)
             elif self.label == SMALL and not up and target < f_min.hinf:
-                self.snap(k, "hinf", f_min, "min", LARGE)
+                self.snap(k, "hinf", f_min, "lower", LARGE)
         if not up and (f_max is None or self.label == LARGE):
             flood = flooding_height(g)
             if target <= flood:
@@ -350,10 +350,10 @@ class _Follower:
                     self.flood(k, "gamma", g_ev, h)
                     return False
                 continue
-            if kind == "max" and self.label == LARGE and after:
-                self.snap(k, "gamma", fold_of(g_ev, "max"), "max", SMALL)
-            elif kind == "min" and self.label == SMALL and after:
-                self.snap(k, "gamma", fold_of(g_ev, "min"), "min", LARGE)
+            if kind == "upper" and self.label == LARGE and after:
+                self.snap(k, "gamma", fold_of(g_ev, "upper"), "upper", SMALL)
+            elif kind == "lower" and self.label == SMALL and after:
+                self.snap(k, "gamma", fold_of(g_ev, "lower"), "lower", LARGE)
         eq = state_on(target, h, self.label)
         if eq is None:  # pragma: no cover - flooding is an event above
             self.flood(k, "gamma", target, h)
@@ -365,7 +365,7 @@ class _Follower:
 def _gamma_events(g0, g1, h, g_cusp):
     """Ordered events along ``Gamma: g0 -> g1`` at fixed ``h``: ``(gamma, kind, losing)``.
 
-    ``kind`` is "min"/"max" (a fold curve crosses ``h``; ``losing`` is True when,
+    ``kind`` is "lower"/"upper" (a fold curve crosses ``h``; ``losing`` is True when,
     after the crossing, the state on that fold's piece no longer exists), "flood"
     (``losing``: the flooding height rises above ``h``) or "cusp" (``losing``:
     the path enters ``Gamma > cusp``).
@@ -379,8 +379,8 @@ def _gamma_events(g0, g1, h, g_cusp):
     a_lo = max(lo, g_cusp * (1.0 + CUSP_OFFSET))
     if a_lo < hi:
         fgrid = np.geomspace(a_lo, hi, GAMMA_GRID)
-        curves["min"] = lambda g: fold_of(g, "min").hinf - h
-        curves["max"] = lambda g: fold_of(g, "max").hinf - h
+        curves["lower"] = lambda g: fold_of(g, "lower").hinf - h
+        curves["upper"] = lambda g: fold_of(g, "upper").hinf - h
     for kind, fn in curves.items():
         gg = grid if kind == "flood" else fgrid
         vals = [fn(float(x)) for x in gg]
@@ -391,9 +391,9 @@ def _gamma_events(g0, g1, h, g_cusp):
             root = brentq(lambda x: fn(x), float(gg[i]), float(gg[i + 1]), xtol=GAMMA_XTOL, rtol=GAMMA_RTOL)
             # value of fold(Gamma) - h after the crossing, in the direction of travel
             v_after = vb if g1 > g0 else va
-            if kind == "max":
+            if kind == "upper":
                 losing = v_after < 0.0  # upper fold drops below h: large piece gone
-            else:  # "min" and "flood": the curve rises above h
+            else:  # "lower" and "flood": the curve rises above h
                 losing = v_after > 0.0
             events.append((root, kind, losing))
     events.sort(key=lambda e: e[0], reverse=g1 < g0)

@@ -206,11 +206,11 @@ def contact_loss_gamma(gamma, hinf0) -> ContactLoss:
     g_lo = cusp()["gamma"] * (1.0 + CUSP_OFFSET)
 
     def f_max(g):
-        return fold_of(g, "max").hinf - hinf0
+        return fold_of(g, "upper").hinf - hinf0
 
     if gamma > g_lo and f_max(g_lo) < 0.0 < f_max(gamma):
         g_f = brentq(f_max, g_lo, gamma, xtol=1e-13, rtol=1e-14)
-        fold = fold_of(g_f, "max")
+        fold = fold_of(g_f, "upper")
         if fold.branch == "contact":
             return ContactLoss(g_f, hinf0, "fold")
         g_lo = g_f

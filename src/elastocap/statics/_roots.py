@@ -101,4 +101,4 @@ def newton_bracketed(f, df, a: float, b: float, fa: float, fb: float, *, xtol: f
         if abs(x_new - x) <= tol or abs(b - a) <= tol:
             return x_new
         x = x_new
-    return x
+    raise RuntimeError(f"newton_bracketed: no convergence in {maxiter} iterations (bracket [{a!r}, {b!r}])")

@@ -2,7 +2,7 @@
 
 Both branches of the static problem ``eq:EqlEqn``-``eq:VolND`` can be written in
 closed form in one curve parameter, with the clamp height ``H_inf`` an explicit
-function of it (see ``../shared/DESIGN.md``):
+function of it:
 
 Non-contacting branch (parameter ``R_M``)
     The volume constraint ``eq:VolND`` gives ``pi R_M^2 H_M^2 - H_M - pi Gamma
@@ -22,6 +22,29 @@ Contacting branch (parameter ``s = C / R_M``, ``u = s^2``)
     ``a / b^2`` increases monotonically from 16 at ``s = 0`` (where the branch
     meets the non-contacting one at the contact-onset point) to infinity as
     ``s -> 1``, so ``R_M`` increases along the branch.
+
+Adhesive contacting branch (parameter ``s``, contact slope ``sigma``)
+    With a solid-solid work of adhesion ``W = w / (gamma cos theta)`` the membrane
+    leaves the plate at the slope ``H'(C) = sigma = sqrt(2 Gamma W)`` (small-slope
+    Young-Dupre, ``T h'(c)^2 / 2 = w``) instead of ``H'(C) = 0``.  The wet profile
+    becomes ``H = k (R^2 - C^2 + 2 C^2 log(C/R)) + sigma C log(R/C)`` with
+    ``k = Gamma / (2 H_M)``, and ``eq:ContactCondition``-``eq:ContactVol`` become
+
+        H_M   = (Gamma / (2 H_M)) R_M^2 a(u) + sigma R_M e(s),
+        H_inf = H_M - [(Gamma / H_M) R_M^2 (1 - u) + sigma C] log R_M,
+        1     = (pi Gamma / H_M) R_M^4 b(u) + pi sigma R_M^3 g(s),
+
+    with ``e = -s log s`` and ``g = -s log s - s (1 - s^2) / 2``.  The first is a
+    quadratic for ``H_M / R_M = m(s) = (sigma e + sqrt(sigma^2 e^2 + 2 Gamma a)) / 2``;
+    the volume then gives ``R_M = [pi (Gamma b / m + sigma g)]^(-1/3)``: the branch
+    stays explicit in ``s``.  For ``sigma = 0`` these are the formulas above (the
+    code keeps the sharp expressions for that case, bit for bit).  Unlike the sharp
+    branch, ``R_M(s)`` first *decreases* from the onset radius (the contact line
+    pulls the membrane down) before rising to infinity as ``s -> 1``.  The force
+    gains the contact-line term, ``F = 2 pi (R_M^2 - C^2) / H_M + 2 pi sigma C / Gamma``
+    (the plate pulls on the membrane along the contact line with ``T h'(c)`` per
+    unit length), which equals the dry-annulus form
+    ``(2 pi / Gamma) (H_M - H_inf) / log R_M``; the energy gains ``-pi W C^2``.
 
 Every function here takes plain floats (fast scalar path using :mod:`math`) or
 numpy arrays (vectorised path); no validation is done here — that happens at
@@ -84,6 +107,17 @@ def noncontact_dhinf(r_m, gamma):
     g = r2 * lr
     dg = r_m * (2.0 * lr + 1.0)
     return dh_m - gamma * (dg * h_m - g * dh_m) / (h_m * h_m)
+
+
+def noncontact_dforce(r_m, gamma):
+    """Exact ``dF / dR_M`` along the non-contacting branch (``F = 2 pi R_M^2 / H_M``)."""
+    sqrt = np.sqrt if isinstance(r_m, np.ndarray) else math.sqrt
+    r2 = r_m * r_m
+    q = sqrt(1.0 + PI2 * gamma * r2 * r2 * r2)
+    h_m = (1.0 + q) / (2.0 * PI * r2)
+    dq = 3.0 * PI2 * gamma * r2 * r2 * r_m / q
+    dh_m = dq / (2.0 * PI * r2) - (1.0 + q) / (PI * r2 * r_m)
+    return 2.0 * PI * (2.0 * r_m * h_m - r2 * dh_m) / (h_m * h_m)
 
 
 def noncontact_energy(r_m, h_m, gamma):
@@ -207,14 +241,187 @@ def contact_energy(r_m, h_m, c, gamma):
 
 
 # ---------------------------------------------------------------------------
+# adhesive contacting branch (contact slope sigma = sqrt(2 Gamma W) > 0)
+# ---------------------------------------------------------------------------
+_G_COEF = [0.0, 0.0, 1.0] + [1.0 / n for n in range(3, SERIES_TERMS)]  # g/s = eps^2 + sum eps^n/n
+_D_COEF = [0.0, 0.0] + [-1.0 / n for n in range(2, SERIES_TERMS)]  # 1 - u + log u = -sum delta^n/n
+_DG_COEF = [c * k for k, c in enumerate(_G_COEF)][1:]  # d(g/s)/d eps
+
+
+def contact_slope(gamma, adhesion):
+    """Slope ``sigma = H'(C) = sqrt(2 Gamma W)`` at which the membrane leaves the plate (Young-Dupre)."""
+    return math.sqrt(2.0 * gamma * adhesion)
+
+
+def _series(coef, x):
+    out = 0.0 * x
+    for c in reversed(coef):  # Horner
+        out = out * x + c
+    return out
+
+
+def _terms_scalar(s):
+    """s-only terms of the adhesive branch, ``(s, u, delta, a, b, e, g, da, db, de, dg)`` (scalar)."""
+    u, a, b = _ab_scalar(s)
+    delta = (1.0 - s) * (1.0 + s)
+    if s == 0.0:
+        return s, u, delta, a, b, 0.0, 0.0, 0.0, 0.0, math.inf, math.inf
+    eps = 1.0 - s
+    ls = math.log(s)
+    da = 4.0 * s * ls  # d a / ds = 2 s log u
+    de = -ls - 1.0
+    if eps < SERIES_DELTA:
+        e = -s * math.log1p(-eps)
+        g = s * _series(_G_COEF, eps)
+        db = s * _series(_D_COEF, delta)  # s (1 - u + log u)
+        dg = _series(_G_COEF, eps) - s * _series(_DG_COEF, eps)
+    else:
+        e = -s * ls
+        g = e - 0.5 * s * delta
+        db = s * (delta + 2.0 * ls)
+        dg = de - 0.5 * (1.0 - 3.0 * u)
+    return s, u, delta, a, b, e, g, da, db, de, dg
+
+
+def adhesive_terms(s):
+    """s-only terms of the adhesive branch (module docstring): ``e = -s log s``,
+    ``g = e - s (1 - s^2)/2``, the sharp ``a, b`` and the s-derivatives of all four,
+    with series near ``s = 1``.  Arrays give a tuple of arrays (computed once for a fixed grid)."""
+    if not isinstance(s, np.ndarray):
+        return _terms_scalar(s)
+    s = np.asarray(s, dtype=float)
+    u, a, b = _ab_array(s)
+    delta = (1.0 - s) * (1.0 + s)
+    eps = 1.0 - s
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ls = np.log(s)
+        e = np.where(s > 0.0, -s * ls, 0.0)
+        g = e - 0.5 * s * delta
+        da = np.where(s > 0.0, 4.0 * s * ls, 0.0)
+        de = -ls - 1.0
+        db = s * (delta + 2.0 * ls)
+        dg = de - 0.5 * (1.0 - 3.0 * u)
+    near = eps < SERIES_DELTA
+    if np.any(near):
+        en, dn, sn = eps[near], delta[near], s[near]
+        e[near] = -sn * np.log1p(-en)
+        g[near] = sn * _series(_G_COEF, en)
+        db[near] = sn * _series(_D_COEF, dn)
+        dg[near] = _series(_G_COEF, en) - sn * _series(_DG_COEF, en)
+    return s, u, delta, a, b, e, g, da, db, de, dg
+
+
+def _state_from_terms(terms, gamma, sigma):
+    sqrt, log = (np.sqrt, np.log) if isinstance(terms[0], np.ndarray) else (math.sqrt, math.log)
+    s, u, delta, a, b, e, g = terms[:7]
+    root = sqrt(sigma * sigma * e * e + 2.0 * gamma * a)
+    m = 0.5 * (sigma * e + root)
+    q = PI * (gamma * b / m + sigma * g)
+    r_m = q ** (-1.0 / 3.0)
+    h_m = r_m * m
+    dry = r_m * (gamma * delta / m + sigma * s)
+    hinf = h_m + dry * log(q) / 3.0  # log R_M = -log(q)/3
+    return r_m, h_m, s * r_m, hinf, dry, q
+
+
+def _derivatives_from_terms(terms, gamma, sigma):
+    """``(d H_inf / ds, d dry / ds, log(pi Q))`` from :func:`adhesive_terms`."""
+    sqrt, log = (np.sqrt, np.log) if isinstance(terms[0], np.ndarray) else (math.sqrt, math.log)
+    s, u, delta, a, b, e, g, da, db, de, dg = terms
+    root = sqrt(sigma * sigma * e * e + 2.0 * gamma * a)
+    m = 0.5 * (sigma * e + root)
+    dm = 0.5 * (sigma * de + (sigma * sigma * e * de + gamma * da) / root)
+    q = gamma * b / m + sigma * g
+    dq = gamma * (db * m - b * dm) / (m * m) + sigma * dg
+    log_q = log(PI * q)
+    r_m = (PI * q) ** (-1.0 / 3.0)
+    lr = -log_q / 3.0
+    dlr = -dq / (3.0 * q)
+    dh_m = r_m * (dm + m * dlr)
+    d = gamma * delta / m + sigma * s
+    dd = gamma * (-2.0 * s * m - delta * dm) / (m * m) + sigma
+    dry = r_m * d
+    ddry = r_m * (dd + d * dlr)
+    return dh_m - ddry * lr - dry * dlr, ddry, log_q
+
+
+def adhesive_volume_factor(s, gamma, sigma):
+    """``pi Q(s)`` with ``Q = Gamma b / m + sigma g``, so that ``R_M = (pi Q)^(-1/3)``.
+
+    ``R_M < 1`` (the drop inside the clamp) exactly where this exceeds 1.
+    """
+    return _state_from_terms(adhesive_terms(s), gamma, sigma)[5]
+
+
+def adhesive_contact_state(s, gamma, sigma):
+    """Return ``(r_m, h_m, c, hinf, dry)`` on the adhesive contacting branch at ``s = C/R_M``.
+
+    ``dry = R_M H'(R_M) = (Gamma / H_M)(R_M^2 - C^2) + sigma C`` is the constant of the dry
+    log profile ``H = H_inf + dry log R``; the force is ``2 pi dry / Gamma``.
+    """
+    return _state_from_terms(adhesive_terms(s), gamma, sigma)[:5]
+
+
+def adhesive_contact_dhinf(s, gamma, sigma):
+    """Exact ``d H_inf / d s`` along the adhesive contacting branch (``0 < s < 1``).
+
+    Near ``s = 0`` it behaves like ``-sigma R_on (1 + 2 log R_on) log s`` (see
+    :mod:`elastocap.statics.structure`), so it diverges logarithmically.
+    """
+    return _derivatives_from_terms(adhesive_terms(s), gamma, sigma)[0]
+
+
+def adhesive_contact_dforce(s, gamma, sigma):
+    """Exact ``dF / ds`` along the adhesive contacting branch (``F = 2 pi dry / Gamma``)."""
+    return 2.0 * PI * _derivatives_from_terms(adhesive_terms(s), gamma, sigma)[1] / gamma
+
+
+def adhesive_grid(terms, gamma, sigma):
+    """``(log(pi Q), dH_inf/ds)`` on a grid whose :func:`adhesive_terms` are precomputed."""
+    dh, _, log_q = _derivatives_from_terms(terms, gamma, sigma)
+    return log_q, dh
+
+
+def adhesive_contact_energy(r_m, h_m, c, gamma, sigma):
+    """Energy ``U`` of ``eq:QSEnergy`` plus the adhesion term ``-pi W C^2`` (``W = sigma^2 / (2 Gamma)``).
+
+    With ``H' = 2 k R + A / R`` on ``C < R < R_M`` (``k = Gamma / (2 H_M)``,
+    ``A = sigma C - 2 k C^2``) and ``H' = D / R`` in the dry annulus
+    (``D = (Gamma / H_M)(R_M^2 - C^2) + sigma C``):
+    ``U = (pi / Gamma)[k^2 (R_M^4 - C^4) + 2 k A (R_M^2 - C^2) + A^2 log(R_M / C) - D^2 log R_M]
+    - 2 pi R_M^2 - pi W C^2``.
+    """
+    if isinstance(r_m, np.ndarray):
+        log = np.log
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lrc = np.where(c > 0.0, np.log(np.where(c > 0.0, r_m / np.where(c > 0.0, c, 1.0), 1.0)), 0.0)
+    else:
+        log = math.log
+        lrc = math.log(r_m / c) if c > 0.0 else 0.0
+    k = gamma / (2.0 * h_m)
+    r2, c2 = r_m * r_m, c * c
+    w = r2 - c2
+    amp = sigma * c - 2.0 * k * c2
+    dry = gamma * w / h_m + sigma * c
+    dirichlet = k * k * (r2 * r2 - c2 * c2) + 2.0 * k * amp * w + amp * amp * lrc - dry * dry * log(r_m)
+    return PI * dirichlet / gamma - 2.0 * PI * r2 - PI * sigma * sigma * c2 / (2.0 * gamma)
+
+
+def contact_line_force(c, gamma, sigma):
+    """Force of the contact line on the plate, ``2 pi C sigma / Gamma`` (zero without adhesion)."""
+    return 2.0 * PI * c * sigma / gamma
+
+
+# ---------------------------------------------------------------------------
 # profiles and force
 # ---------------------------------------------------------------------------
-def profile(r, *, gamma, hinf, r_m, h_m, c):
+def profile(r, *, gamma, hinf, r_m, h_m, c, sigma=0.0):
     """Membrane height ``H(R)`` of an equilibrium (``c = 0`` when not in contact).
 
     Solves ``eq:EqlEqn`` piecewise: a parabola (plus the log term fixed by
-    ``H = H' = 0`` at ``R = C``) in the wet region, ``H = 0`` on the contact disc,
-    and ``H_inf + B log R`` in the dry annulus with ``B = Gamma (R_M^2 - C^2) / H_M``.
+    ``H = 0``, ``H' = sigma`` at ``R = C``) in the wet region, ``H = 0`` on the contact
+    disc, and ``H_inf + B log R`` in the dry annulus with
+    ``B = Gamma (R_M^2 - C^2) / H_M + sigma C``.
     """
     r = np.asarray(r, dtype=float)
     k = gamma / (2.0 * h_m)
@@ -222,10 +429,13 @@ def profile(r, *, gamma, hinf, r_m, h_m, c):
         if c > 0.0:
             rr = np.where(r > 0.0, r, 1.0)
             wet = k * (r * r - c * c + 2.0 * c * c * np.log(c / rr))
+            if sigma:
+                wet = wet + sigma * c * np.log(rr / c)
             wet = np.where(r <= c, 0.0, wet)
         else:
             wet = h_m - k * (r_m * r_m - r * r)
-        dry = hinf + gamma * (r_m * r_m - c * c) / h_m * np.log(np.where(r > 0.0, r, 1.0))
+        dry_b = gamma * (r_m * r_m - c * c) / h_m + (sigma * c if c > 0.0 else 0.0)
+        dry = hinf + dry_b * np.log(np.where(r > 0.0, r, 1.0))
     return np.where(r < r_m, wet, dry)
 
 

@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 from scipy.optimize import brentq
 
-from ..params import check_positive
+from ..params import check_adhesion, check_gamma, check_positive
 from . import branches as br
 from .solve import BRANCH_CONTACT, BRANCH_NONCONTACT, RTOL, XTOL, _solve_piece, fold_of, make_equilibrium, structure
 
@@ -43,7 +43,7 @@ def _row(eq, fold=False):
             "h_center": eq.h_center, "parameter": eq.branch_parameter}
 
 
-def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400) -> pd.DataFrame:
+def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400, adhesion=0.0) -> pd.DataFrame:
     """All equilibria at fixed ``gamma`` for ``H_inf <= hinf_max``, ordered along the curve.
 
     Parameters
@@ -54,15 +54,21 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400) -> pd.DataFram
         Where to start the small-drop end of the non-contacting branch.
     n : int
         Approximate number of rows (shared among the monotone pieces by length).
+    adhesion : float or ContactModel
+        Work of adhesion ``W >= 0`` (see :func:`elastocap.statics.equilibria`).
 
     Folds are rows with ``fold == True``; the curve ends just before flooding
-    (``R_M -> 1``).
+    (``R_M -> 1``).  With adhesion the curve may leave the physical region and
+    re-enter it (a contacting island, see :mod:`.structure`): each physical piece is
+    tabulated, flooded ends excluded.
     """
-    gamma = check_positive("gamma", gamma)
+    gamma = check_gamma(gamma)
     hinf_max = check_positive("hinf_max", hinf_max)
+    adhesion = check_adhesion(adhesion)
     if int(n) < 10:
         raise ValueError("`n` must be at least 10.")
-    st = structure(gamma)
+    st = structure(gamma, adhesion)
+    sigma = br.contact_slope(gamma, adhesion)
     # trim the small-drop end at hinf_max
     spans = []
     for p in st.pieces:
@@ -70,7 +76,7 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400) -> pd.DataFram
         if math.isinf(p.h_lo):
             if hinf_max <= p.h_hi:
                 continue
-            lo = _solve_piece(p, gamma, hinf_max)
+            lo = _solve_piece(p, gamma, hinf_max, sigma)
         spans.append((p, lo, hi))
     total = sum(hi - lo for _, lo, hi in spans) or 1.0
     frames = []
@@ -80,16 +86,16 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400) -> pd.DataFram
         params = lo + (hi - lo) * x
         if p.p_hi_open:
             params = params[:-1]  # R_M = 1 (flooding) is not an equilibrium
-        if k > 0:
-            params = params[1:]  # shared with the previous piece
-        df = branch_arrays(p.branch, params, gamma)
+        if k > 0 or p.p_lo_open:
+            params = params[1:]  # shared with the previous piece, or flooded
+        df = branch_arrays(p.branch, params, gamma, adhesion)
         df["stable"] = p.stable
         df["fold"] = np.isin(params, [f.parameter for f in st.folds if f.branch == p.branch])
         frames.append(df)
     return pd.concat(frames, ignore_index=True)[COLUMNS]
 
 
-def branch_arrays(branch: str, params, gamma: float) -> pd.DataFrame:
+def branch_arrays(branch: str, params, gamma: float, adhesion: float = 0.0) -> pd.DataFrame:
     """Equilibrium quantities along ``branch`` at the parameters ``params`` (vectorised).
 
     ``params`` are ``R_M`` values on the non-contacting branch and ``s = C/R_M``
@@ -101,14 +107,22 @@ def branch_arrays(branch: str, params, gamma: float) -> pd.DataFrame:
         r_m, c = q, np.zeros_like(q)
         energy = br.noncontact_energy(r_m, h_m, gamma)
         h_center = h_m - gamma * r_m * r_m / (2.0 * h_m)
-    else:
+        force = br.force(r_m, h_m, c)
+    elif adhesion == 0.0:
         r_m, h_m, c, hinf = br.contact_state(q, gamma)
         energy = br.contact_energy(r_m, h_m, c, gamma)
         h_center = np.zeros_like(q)
+        force = br.force(r_m, h_m, c)
+    else:
+        sigma = br.contact_slope(gamma, adhesion)
+        r_m, h_m, c, hinf, dry = br.adhesive_contact_state(q, gamma, sigma)
+        energy = br.adhesive_contact_energy(r_m, h_m, c, gamma, sigma)
+        h_center = np.zeros_like(q)
+        force = 2.0 * br.PI * dry / gamma
     return pd.DataFrame({
         "branch": branch, "contact": c > 0.0, "stable": True, "fold": False,
         "gamma": np.full_like(q, gamma), "hinf": hinf, "r_m": r_m, "h_m": h_m, "c": c,
-        "force": br.force(r_m, h_m, c), "energy": energy, "h_center": h_center, "parameter": q,
+        "force": force, "energy": energy, "h_center": h_center, "parameter": q,
     })
 
 
@@ -143,7 +157,10 @@ def branch_table_gamma(hinf, *, gamma_min: float = 1e-2, gamma_max: float = 1e5,
 
     Stability labels come from the fixed-``Gamma`` structure of each point (the
     stability of an equilibrium does not depend on which parameter is varied).
-    Fold rows are exact intersections with the fold curves.
+    Fold rows are exact intersections with the fold curves.  Sharp contact only
+    (``W = 0``): the explicit elimination of ``Gamma`` below needs a contact slope
+    that does not depend on ``Gamma``; with adhesion, tabulate
+    :func:`elastocap.statics.equilibria` on a ``Gamma`` grid.
     """
     hinf = check_positive("hinf", hinf)
     gamma_min = check_positive("gamma_min", gamma_min)
@@ -200,7 +217,7 @@ def _folds_at_hinf(hinf, gamma_min, gamma_max):
         return []
     out = []
     grid = np.geomspace(lo, gamma_max, 60)
-    for kind in ("min", "max"):
+    for kind in ("lower", "upper"):
         def fold_h(g, kind=kind):
             return fold_of(float(g), kind).hinf - hinf
 
@@ -209,6 +226,6 @@ def _folds_at_hinf(hinf, gamma_min, gamma_max):
             if vals[i] * vals[i + 1] < 0:
                 g = brentq(fold_h, grid[i], grid[i + 1], xtol=1e-13, rtol=RTOL)
                 f = fold_of(g, kind)
-                eq = make_equilibrium(f.branch, f.parameter, g, f.hinf, kind == "min")
+                eq = make_equilibrium(f.branch, f.parameter, g, f.hinf, kind == "lower")
                 out.append(eq)
     return out

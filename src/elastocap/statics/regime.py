@@ -2,18 +2,21 @@
 
 The region boundaries are computed as curves, not read off a grid:
 
-* the two **fold curves** (lower fold = minimum of ``H_inf`` along the
-  equilibrium curve, upper fold = maximum), each point located to machine
-  precision by :func:`elastocap.statics.fold_points`, continued in ``Gamma``
-  from the **cusp** where they are born (a double zero of ``dH_inf/dR_M``,
-  located by :func:`cusp`);
+* the **fold curves** (lower fold = local minimum of ``H_inf`` along the
+  equilibrium curve, upper fold = maximum; see :mod:`.structure`), each point
+  located to machine precision by :func:`elastocap.statics.fold_points`; without
+  adhesion they are continued in ``Gamma`` from the **cusp** where they are born (a
+  double zero of ``dH_inf/dR_M``, located by :func:`cusp`);
 * the **contact-onset curve** ``H(0) -> 0`` meets ``C -> 0``:
-  ``R_M^6 = 8 / (pi^2 Gamma)``, explicit (:func:`onset_curve`);
+  ``R_M^6 = 8 / (pi^2 Gamma)``, explicit (:func:`onset_curve`).  It does not depend
+  on the adhesion ``W`` (the non-contacting branch does not), but what happens there
+  does: with ``W > 0`` the onset is a corner fold for ``Gamma < 8 e^3 / pi^2`` (the
+  column ``kind`` says which);
 * the **flooding curve** ``R_M = 1``: on the non-contacting branch
   ``H_inf = H_M = (1 + sqrt(1 + pi^2 Gamma)) / (2 pi)`` for ``Gamma <= 8/pi^2``,
-  and on the contacting branch the explicit parametrisation
+  and on the sharp contacting branch the explicit parametrisation
   ``Gamma = a / (2 pi^2 b^2)``, ``H_inf = a / (2 pi b)`` in ``s = C / R_M``
-  (:func:`flood_curve`).
+  (:func:`flood_curve`); with adhesion, the flooding heights of the structure.
 
 :func:`regime_map` fills a grid with the counts, vectorised along each row of
 fixed ``Gamma`` using the cached piece structure (the same pieces that
@@ -27,9 +30,10 @@ import pandas as pd
 import xarray as xr
 from scipy.optimize import brentq, minimize_scalar
 
-from ..params import check_positive
+from ..params import check_adhesion, check_gamma, check_hinf, check_positive
 from . import branches as br
 from .solve import BRANCH_CONTACT, structure
+from .structure import LOWER, UPPER
 
 #: contact exists only above this deformability (onset radius = 1)
 GAMMA_CONTACT_MIN = 8.0 / br.PI2
@@ -57,47 +61,91 @@ def cusp() -> dict:
     return {"gamma": g, "hinf": br.noncontact_state(r, g)[1], "r_m": r}
 
 
-def fold_curves(gamma_max: float = 1e5, n: int = 200) -> pd.DataFrame:
-    """Lower and upper fold curves for ``cusp < Gamma <= gamma_max``.
+def fold_curves(gamma_max: float = 1e5, n: int = 200, *, adhesion=0.0, gamma_min=None) -> pd.DataFrame:
+    """Fold curves in the (Gamma, H_inf) plane, for ``gamma_min < Gamma <= gamma_max``.
 
-    Returns a DataFrame with columns ``fold`` ("lower"/"upper"), ``gamma``,
-    ``hinf``, ``r_m``, ``h_m``, ``c``, ``branch``; the cusp is the first row of
-    both curves.
+    Returns a DataFrame with columns ``fold`` ("lower"/"upper"), ``rank`` (0 for the first
+    fold of that kind along the curve at that ``Gamma``, 1 for the next...), ``gamma``,
+    ``hinf``, ``r_m``, ``h_m``, ``c``, ``branch`` and ``corner`` (the adhesive onset corner),
+    sorted by ``(fold, rank, gamma)``.  Without adhesion there is one fold of each kind and
+    the curves start together at the cusp (the first row of both; ``gamma_min`` is the cusp).
+    With adhesion the ``Gamma`` samples are geometric from ``gamma_min`` (default ``1e-2``).
     """
-    gamma_max = check_positive("gamma_max", gamma_max)
-    cp = cusp()
-    if gamma_max <= cp["gamma"]:
-        raise ValueError(f"`gamma_max` must exceed the cusp deformability {cp['gamma']:.6g}.")
-    # cluster near the cusp, where the folds move fastest
-    x = np.linspace(0.0, 1.0, n)[1:]
-    gammas = cp["gamma"] * (gamma_max / cp["gamma"]) ** (x**1.5)
-    h_c, _ = br.noncontact_state(cp["r_m"], cp["gamma"])
-    rows = [
-        {"fold": f, "gamma": cp["gamma"], "hinf": cp["hinf"], "r_m": cp["r_m"], "h_m": h_c, "c": 0.0,
-         "branch": "non-contact"}
-        for f in ("lower", "upper")
-    ]
+    gamma_max = check_gamma(gamma_max)
+    adhesion = check_adhesion(adhesion)
+    rows = []
+    if adhesion == 0.0:
+        cp = cusp()
+        if gamma_max <= cp["gamma"]:
+            raise ValueError(f"`gamma_max` must exceed the cusp deformability {cp['gamma']:.6g}.")
+        # cluster near the cusp, where the folds move fastest
+        x = np.linspace(0.0, 1.0, n)[1:]
+        gammas = cp["gamma"] * (gamma_max / cp["gamma"]) ** (x**1.5)
+        h_c, _ = br.noncontact_state(cp["r_m"], cp["gamma"])
+        rows = [{"fold": f, "rank": 0, "gamma": cp["gamma"], "hinf": cp["hinf"], "r_m": cp["r_m"], "h_m": h_c,
+                 "c": 0.0, "branch": "non-contact", "corner": False} for f in (LOWER, UPPER)]
+    else:
+        g_lo = 1e-2 if gamma_min is None else check_gamma(gamma_min)
+        if gamma_max <= g_lo:
+            raise ValueError(f"`gamma_max` must exceed `gamma_min` = {g_lo:g}.")
+        gammas = np.geomspace(g_lo, gamma_max, n)
     for g in gammas:
-        for fold in structure(float(g)).folds:
-            rows.append({"fold": "lower" if fold.kind == "min" else "upper", "gamma": fold.gamma,
-                         "hinf": fold.hinf, "r_m": fold.r_m, "h_m": fold.h_m, "c": fold.c,
-                         "branch": fold.branch})
-    return pd.DataFrame(rows).sort_values(["fold", "gamma"], kind="stable").reset_index(drop=True)
+        ranks = {LOWER: 0, UPPER: 0}
+        for fold in structure(float(g), adhesion).folds:
+            rows.append({"fold": fold.kind, "rank": ranks[fold.kind], "gamma": fold.gamma, "hinf": fold.hinf,
+                         "r_m": fold.r_m, "h_m": fold.h_m, "c": fold.c, "branch": fold.branch,
+                         "corner": fold.corner})
+            ranks[fold.kind] += 1
+    columns = ["fold", "rank", "gamma", "hinf", "r_m", "h_m", "c", "branch", "corner"]
+    return (pd.DataFrame(rows, columns=columns).sort_values(["fold", "rank", "gamma"], kind="stable")
+            .reset_index(drop=True))
 
 
-def onset_curve(gammas) -> pd.DataFrame:
-    """Contact-onset curve: ``H_inf`` at which ``H(0) = 0`` and ``C = 0`` (``R_M^6 = 8/(pi^2 Gamma)``)."""
+#: kinds of contact onset (column ``kind`` of :func:`onset_curve`)
+ONSET_CONTINUOUS, ONSET_LOWER_CORNER, ONSET_UPPER_CORNER = "continuous", "lower corner", "upper corner"
+
+
+def onset_curve(gammas, adhesion=0.0) -> pd.DataFrame:
+    """Contact-onset curve: ``H_inf`` at which ``H(0) = 0`` and ``C = 0`` (``R_M^6 = 8/(pi^2 Gamma)``).
+
+    Columns ``gamma, hinf, r_m, h_m`` (independent of ``adhesion``) and ``kind``:
+    "continuous" where contact grows from ``C = 0`` as the clamp is lowered, "lower corner"
+    where the onset is a lower fold (with ``W > 0`` and ``Gamma < 8 e^3/pi^2``: the touching
+    non-contacting state snaps to a contact of finite radius) and "upper corner" where it
+    is an upper fold (``W > 0``, the non-contacting branch arriving after its lower fold).
+    Only ``Gamma > 8/pi^2`` (onset inside the clamp) are returned.
+    """
+    adhesion = check_adhesion(adhesion)
     g = np.asarray(gammas, dtype=float)
     g = g[g > GAMMA_CONTACT_MIN]
     r = br.onset_radius(g)
     h_m, hinf = br.noncontact_state(r, g)
-    return pd.DataFrame({"gamma": g, "hinf": hinf, "r_m": r, "h_m": h_m})
+    kinds = []
+    for gi in g:
+        corner = [f for f in structure(float(gi), adhesion).folds if f.corner]
+        kinds.append(ONSET_CONTINUOUS if not corner else
+                     ONSET_LOWER_CORNER if corner[0].kind == LOWER else ONSET_UPPER_CORNER)
+    return pd.DataFrame({"gamma": g, "hinf": hinf, "r_m": r, "h_m": h_m, "kind": kinds})
 
 
-def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300) -> pd.DataFrame:
-    """Flooding curve ``R_M = 1`` in the (Gamma, H_inf) plane (explicit, see module docstring)."""
-    gamma_min = check_positive("gamma_min", gamma_min)
-    gamma_max = check_positive("gamma_max", gamma_max)
+def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300, *, adhesion=0.0) -> pd.DataFrame:
+    """Flooding curve ``R_M = 1`` in the (Gamma, H_inf) plane (explicit for ``W = 0``, see module docstring).
+
+    With adhesion: the height where the last branch floods (:func:`~elastocap.statics.flooding_height`)
+    on a geometric grid of ``n`` values of ``Gamma``; ``c`` is then ``C`` there (0 on the
+    non-contacting branch).
+    """
+    gamma_min = check_gamma(gamma_min)
+    gamma_max = check_gamma(gamma_max)
+    adhesion = check_adhesion(adhesion)
+    if adhesion > 0.0:
+        rows = []
+        for g in np.geomspace(gamma_min, gamma_max, n):
+            last = structure(float(g), adhesion).pieces[-1]
+            p = last.p_hi
+            c = 0.0 if last.branch != BRANCH_CONTACT else p  # s = C/R_M = C at R_M = 1
+            rows.append({"gamma": float(g), "hinf": last.h_hi, "c": c, "branch": last.branch})
+        return pd.DataFrame(rows)
     rows = []
     g_nc = np.geomspace(gamma_min, min(gamma_max, GAMMA_CONTACT_MIN), n // 3)
     g_nc = g_nc[g_nc <= GAMMA_CONTACT_MIN]
@@ -115,43 +163,57 @@ def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300) -
     return pd.concat(rows, ignore_index=True)
 
 
-def _row_counts(gamma: float, hinfs: np.ndarray):
+def _row_counts(gamma: float, hinfs: np.ndarray, adhesion: float = 0.0):
     """Counts of (non-contacting, contacting, stable) equilibria at each ``H_inf`` of a row."""
-    st = structure(gamma)
+    st = structure(gamma, adhesion)
     n_nc = np.zeros(hinfs.shape, dtype=np.int8)
     n_c = np.zeros(hinfs.shape, dtype=np.int8)
     n_st = np.zeros(hinfs.shape, dtype=np.int8)
-    for k, p in enumerate(st.pieces):
+    prev = None
+    for p in st.pieces:
         lo, hi = min(p.h_lo, p.h_hi), max(p.h_lo, p.h_hi)
         inside = (hinfs >= lo) & (hinfs <= hi)
-        if k > 0:  # the start of a piece is the end of the previous one: count it once
+        if prev is not None and _joined(prev, p):  # the start of a piece is the end of the previous one
             inside &= hinfs != p.h_lo
         if p.p_hi_open:
             inside &= hinfs != p.h_hi
+        if p.p_lo_open:
+            inside &= hinfs != p.h_lo
         if p.branch == BRANCH_CONTACT:
             n_c += inside
         else:
             n_nc += inside
         n_st += inside & p.stable
+        prev = p
     return n_nc, n_c, n_st
 
 
-def regime_map(gammas, hinfs) -> xr.Dataset:
+def _joined(prev, piece) -> bool:
+    """Whether ``piece`` starts where ``prev`` ends (same state), not after a flooded stretch."""
+    return not prev.p_hi_open and not piece.p_lo_open
+
+
+def regime_map(gammas, hinfs, adhesion=0.0) -> xr.Dataset:
     """Number and type of equilibria on a (Gamma, H_inf) grid (`fig:Multiple Solns`).
 
     Returns an :class:`xarray.Dataset` with variables ``n_noncontact``,
     ``n_contact``, ``n_stable`` and ``n_total`` on dims ``(gamma, hinf)``.
     Generic grid points (off the boundary curves) agree exactly with
-    ``len(equilibria(gamma, hinf))``.
+    ``len(equilibria(gamma, hinf, adhesion))``; ``adhesion`` is ``W >= 0``.
     """
     g = np.asarray(gammas, dtype=float)
     h = np.asarray(hinfs, dtype=float)
     if g.ndim != 1 or h.ndim != 1 or not (np.all(g > 0) and np.all(h > 0)):
         raise ValueError("`gammas` and `hinfs` must be 1-D sequences of positive numbers.")
+    for x in g:
+        check_gamma(float(x))
+    for x in h:
+        check_hinf(float(x))
+    adhesion = check_adhesion(adhesion)
     shape = (g.size, h.size)
     nnc, nc, nst = (np.zeros(shape, np.int8) for _ in range(3))
     for i, gi in enumerate(g):
-        nnc[i], nc[i], nst[i] = _row_counts(float(gi), h)
+        nnc[i], nc[i], nst[i] = _row_counts(float(gi), h, adhesion)
     ds = xr.Dataset(
         {
             "n_noncontact": (("gamma", "hinf"), nnc, {"long_name": "non-contacting equilibria"}),
@@ -160,15 +222,16 @@ def regime_map(gammas, hinfs) -> xr.Dataset:
         },
         coords={"gamma": ("gamma", g, {"long_name": "deformability Gamma"}),
                 "hinf": ("hinf", h, {"long_name": "clamp height H_inf"})},
-        attrs={"description": "number and type of equilibria (Butler et al. 2019, fig:Multiple Solns)"},
+        attrs={"description": "number and type of equilibria (Butler et al. 2019, fig:Multiple Solns)",
+               "adhesion": adhesion},
     )
     ds["n_total"] = ds.n_noncontact + ds.n_contact
     return ds
 
 
-def classify(gamma, hinf) -> str:
+def classify(gamma, hinf, adhesion=0.0) -> str:
     """Regime label at one point, e.g. ``"1 C"``, ``"3 (2 C + 1 NC)"``, ``"flooded"``."""
-    nnc, nc, _ = _row_counts(check_positive("gamma", gamma), np.array([check_positive("hinf", hinf)]))
+    nnc, nc, _ = _row_counts(check_gamma(gamma), np.array([check_hinf(hinf)]), check_adhesion(adhesion))
     return label(int(nnc[0]), int(nc[0]))
 
 
@@ -182,4 +245,3 @@ def label(n_noncontact: int, n_contact: int) -> str:
     if n_noncontact == 0:
         return f"{total} C"
     return f"{total} ({n_contact} C + {n_noncontact} NC)"
-
