@@ -25,16 +25,51 @@ def positive_float(name: str):
     return parse
 
 
+def nonnegative_float(name: str):
+    """argparse type: a finite float >= 0, with an error naming ``name``."""
+
+    def parse(text: str) -> float:
+        try:
+            x = float(text)
+        except ValueError:
+            x = math.nan
+        if not math.isfinite(x) or x < 0.0:
+            from . import UsageError
+
+            raise UsageError(f"--{name} must be a finite number >= 0, got {text!r}")
+        return x
+
+    parse.__name__ = name
+    return parse
+
+
+def strict_json(obj):
+    """``obj`` with numpy scalars made Python numbers and non-finite floats made ``None``.
+
+    Standard JSON has no ``NaN`` or ``Infinity``; a value that is not a finite number is
+    written as ``null`` so that every consumer can parse the output.
+    """
+    if isinstance(obj, dict):
+        return {k: strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict_json(v) for v in obj]
+    if hasattr(obj, "item") and not isinstance(obj, (str, bytes)):
+        try:
+            obj = obj.item()
+        except (TypeError, ValueError):
+            pass
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
 def print_json(obj) -> None:
-    """Write ``obj`` as JSON on stdout (numpy scalars converted)."""
+    """Write ``obj`` as strict JSON on stdout (numpy scalars converted, non-finite values as null)."""
 
     def default(o):
-        try:
-            return o.item()
-        except AttributeError:
-            raise TypeError(f"not JSON serialisable: {type(o).__name__}") from None
+        raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
-    json.dump(obj, sys.stdout, default=default)
+    json.dump(strict_json(obj), sys.stdout, default=default, allow_nan=False)
     sys.stdout.write("\n")
 
 
