@@ -23,7 +23,13 @@ _LAZY = {
     "branch_table": "elastocap.statics",
     "branch_table_gamma": "elastocap.statics",
     "fold_points": "elastocap.statics",
+    "fold_of": "elastocap.statics",
     "regime_map": "elastocap.statics",
+    "contact_onset_height": "elastocap.statics",
+    "flooding_height": "elastocap.statics",
+    "contact_loss_gamma": "elastocap.statics",
+    "adhesive_capacity": "elastocap.statics",
+    "trapped_pocket_equilibria": "elastocap.statics",
     # dynamics
     "simulate": "elastocap.dynamics",
     "Result": "elastocap.dynamics",

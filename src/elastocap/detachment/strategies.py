@@ -33,9 +33,9 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from ..params import check_positive
-from ..statics import branches as br
-from ..statics import fold_of
-from .quasistatic import CUSP_OFFSET, PathWork, cusp, follow_path, gamma_to, hinf_to, initial_state
+from ..statics.thresholds import ContactLoss
+from ..statics.thresholds import contact_loss_gamma as _statics_contact_loss
+from .quasistatic import PathWork, follow_path, gamma_to, hinf_to, initial_state
 
 __all__ = ["Detachment", "OptimalDetachment", "ContactLoss", "yank", "peel_then_yank", "optimal_detachment",
            "contact_loss_gamma"]
@@ -51,22 +51,6 @@ PLATEAU_RTOL = 1e-10
 #: the reported optimum on a plateau: this far (relative to Gamma_0) past its located left edge,
 #: so that the optimal path loses contact during the peel, not in the pull that follows
 PLATEAU_STEP = 1e-8
-
-
-@dataclass(frozen=True)
-class ContactLoss:
-    """Where contact is lost when ``Gamma`` is lowered at fixed ``H_inf``.
-
-    ``kind`` is "fold" (the contacting state ends at the upper fold and snaps off)
-    or "onset" (the contact disc shrinks continuously to ``C = 0``).
-    """
-
-    gamma: float
-    hinf: float
-    kind: str
-
-    def as_dict(self) -> dict:
-        return {"gamma": self.gamma, "hinf": self.hinf, "kind": self.kind}
 
 
 @dataclass(frozen=True)
@@ -190,34 +174,14 @@ def _check_delta(delta_gamma, gamma):
     return dg
 
 
-def _onset_hinf(g):
-    return br.noncontact_state(br.onset_radius(g), g)[1]
-
-
 def contact_loss_gamma(gamma, hinf0) -> ContactLoss:
     """Where the stable contacting state at fixed ``hinf0`` loses contact as ``Gamma`` decreases from ``gamma``.
 
-    Either the upper fold curve crosses ``hinf0`` with the fold on the
-    contacting branch (a snap; Brent's method on ``fold(Gamma).hinf - hinf0``),
-    or, where the upper fold is non-contacting, the contact-onset curve
-    ``R_M^6 = 8/(pi^2 Gamma)`` crosses it (continuous loss).
+    :func:`elastocap.statics.contact_loss_gamma` started at ``gamma``: either an upper fold
+    (kind "fold", a snap) or continuous shrinking of the contact to ``C = 0`` ("onset").
     """
     gamma, hinf0 = _check_start(gamma, hinf0)
-    g_lo = cusp()["gamma"] * (1.0 + CUSP_OFFSET)
-
-    def f_max(g):
-        return fold_of(g, "upper").hinf - hinf0
-
-    if gamma > g_lo and f_max(g_lo) < 0.0 < f_max(gamma):
-        g_f = brentq(f_max, g_lo, gamma, xtol=1e-13, rtol=1e-14)
-        fold = fold_of(g_f, "upper")
-        if fold.branch == "contact":
-            return ContactLoss(g_f, hinf0, "fold")
-        g_lo = g_f
-    else:
-        g_lo = (8.0 / br.PI2) * (1.0 + CUSP_OFFSET)
-    g_on = brentq(lambda g: _onset_hinf(g) - hinf0, g_lo, gamma, xtol=1e-13, rtol=1e-14)
-    return ContactLoss(g_on, hinf0, "onset")
+    return _statics_contact_loss(hinf0, gamma_start=gamma)
 
 
 def optimal_detachment(gamma, hinf0, *, n_scan: int = SCAN_POINTS) -> OptimalDetachment:
