@@ -14,10 +14,10 @@ from numbers import Real
 __all__ = ["check_positive", "check_finite", "check_gamma", "check_hinf", "check_adhesion",
            "GAMMA_MAX", "HINF_MIN", "HINF_MAX"]
 
-#: largest deformability the statics represent to full precision: the contacting branch
-#: floods at ``1 - C/R_M ~ (36 / (pi^2 Gamma))^(1/4) / 2``, which must stay well above the
-#: double-precision spacing near 1 (at 1e16 it is 2e-4; at 1e30, 1e-7 and digits are lost)
-GAMMA_MAX = 1e16
+#: largest deformability the statics answer to 1e-10: the sharp contacting branch is
+#: parametrised by ``s = C/R_M``, which near flooding (``1 - s ~ Gamma^(-1/4)``) resolves the
+#: clamp height only to about ``3e-15 sqrt(Gamma)`` relative (1e-10 at 1e9, 3e-7 at 1e16)
+GAMMA_MAX = 1e9
 #: clamp heights outside [HINF_MIN, HINF_MAX] are refused: the rigid force 2 / H_inf^2 and
 #: the drop area pi R_M^2 ~ 1 / H_inf would leave the normal floating-point range
 HINF_MIN = 1e-150

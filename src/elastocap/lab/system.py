@@ -10,8 +10,24 @@ problem is controlled by (``eq:DimlessVars``)
 
 :class:`PhysicalSystem` holds the SI parameters, computes these groups and
 scales, converts results both ways, and reports on the model's assumptions
-(section 'Model'): ``h_inf/L << 1``, ``gamma_s/T << 1``, ``T >> E tau (h_inf/L)^2``,
-``T >> E tau^3/L^2`` and ``T/(E tau) << 1``.
+(section 'Model'): ``h_inf/L << 1``, ``V/L^3 << 1``, ``gamma_s/T << 1``,
+``T >> E tau (h_inf/L)^2``, ``T >> E tau^3/L^2`` and ``T/(E tau) << 1``.
+
+Units of the inputs
+-------------------
+Every dimensional parameter takes a pint quantity (``Q_(7.8, "uL")``) or a string with units
+(``"7.8 uL"``).  A bare number is read in SI units (m^3, N/m, radians, ...), because the
+package's own conversions return SI floats and pass them back (``with_(tension=...)``); but
+because a bare 7.8 meant as microlitres would silently become 7.8 m^3, every bare number
+outside the plausible range of :data:`PLAUSIBLE_SI` for a bench-top capillary adhesive
+raises a :class:`UnitsWarning` that shows how to give units.  Values given with units are
+not second-guessed (the validity report still judges them).
+
+Solid-solid adhesion
+--------------------
+``adhesion_energy`` is the work of adhesion ``w`` of membrane and plate across the liquid
+[J/m^2]; the statics use ``W = w / (gamma_s cos theta)`` (:attr:`PhysicalSystem.adhesion`):
+the membrane leaves the plate at the slope ``sqrt(2 w / T)``.
 """
 
 from __future__ import annotations
@@ -23,9 +39,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .units import format_si, to_si
+from .units import Q_, format_si, is_bare_number, si_unit, to_si
 
-__all__ = ["PhysicalSystem", "Assumption", "ValidityReport", "EquilibriumSI", "ValidityWarning"]
+__all__ = ["PhysicalSystem", "Assumption", "ValidityReport", "EquilibriumSI", "ValidityWarning",
+           "UnitsWarning", "AdhesiveCapacitySI", "PLAUSIBLE_SI"]
 
 #: a ratio at or below this satisfies "<<" (one order of magnitude)
 MUCH_LESS = 0.1
@@ -43,11 +60,34 @@ _FIELDS = {  # field -> (kind, required)
     "viscosity": ("viscosity", False),
     "youngs_modulus": ("modulus", False),
     "thickness": ("length", False),
+    "adhesion_energy": ("energy_per_area", False),
 }
+
+#: plausible SI ranges of bare numbers (module docstring); outside them a UnitsWarning
+PLAUSIBLE_SI = {
+    "surface_tension": (1e-3, 1.0),  # N/m: surfactant solutions .. mercury
+    "contact_angle": (0.0, math.pi / 2),  # rad
+    "tension": (1e-4, 1e4),  # N/m
+    "volume": (1e-15, 1e-3),  # m^3: a picolitre .. a litre
+    "radius": (1e-6, 10.0),  # m
+    "gap": (1e-9, 1.0),  # m
+    "viscosity": (1e-5, 1e5),  # Pa s
+    "youngs_modulus": (1.0, 1e12),  # Pa
+    "thickness": (1e-9, 0.1),  # m
+    "adhesion_energy": (0.0, 10.0),  # J/m^2
+}
+#: a unit to suggest for each parameter in warnings
+_SUGGEST = {"surface_tension": "mN/m", "contact_angle": "deg", "tension": "N/m", "volume": "uL", "radius": "mm",
+            "gap": "mm", "viscosity": "Pa*s", "youngs_modulus": "kPa", "thickness": "um",
+            "adhesion_energy": "mJ/m^2"}
 
 
 class ValidityWarning(UserWarning):
     """An assumption of the model (section 'Model') is violated for this system."""
+
+
+class UnitsWarning(UserWarning):
+    """A bare number for a dimensional parameter is implausible when read in SI units."""
 
 
 @dataclass(frozen=True)
@@ -123,6 +163,21 @@ class EquilibriumSI:
     dimensionless: object = dataclasses.field(repr=False, compare=False)
 
 
+@dataclass(frozen=True)
+class AdhesiveCapacitySI:
+    """The largest static adhesive force of a system in SI units (:meth:`PhysicalSystem.adhesive_capacity`).
+
+    ``force`` [N], ``gap`` [m], ``attained`` (False: the flooding limit, approached but not
+    reached), ``where`` ("flood", "fold" or "interior") and ``dimensionless``.
+    """
+
+    force: float
+    gap: float
+    attained: bool
+    where: str
+    dimensionless: object = dataclasses.field(repr=False, compare=False)
+
+
 def _verdict(ratio):
     if ratio is None:
         return "unknown"
@@ -138,7 +193,8 @@ class PhysicalSystem:
     """A droplet between a tense clamped membrane and a rigid plate, in SI units.
 
     Every parameter accepts a pint quantity, a string with units (``"4.9 N/m"``)
-    or a float in SI units (radians for the angle); they are stored as SI floats.
+    or a float in SI units (radians for the angle; implausible bare numbers warn, see the
+    module docstring); they are stored as SI floats.
 
     Parameters
     ----------
@@ -150,6 +206,8 @@ class PhysicalSystem:
     gap : clamp height h_inf above the plate [m], optional
     viscosity : liquid viscosity mu [Pa s], optional (needed for ``time_scale``)
     youngs_modulus, thickness : E [Pa] and tau [m] of the sheet, optional (validity)
+    adhesion_energy : work of adhesion w of sheet and plate in the liquid [J/m^2], optional
+        (0 if not given: the paper's model)
 
     Notes
     -----
@@ -166,6 +224,7 @@ class PhysicalSystem:
     viscosity: float | None = None
     youngs_modulus: float | None = None
     thickness: float | None = None
+    adhesion_energy: float | None = None
 
     def __post_init__(self):
         for name, (kind, required) in _FIELDS.items():
@@ -174,15 +233,26 @@ class PhysicalSystem:
                 if required:
                     raise ValueError(f"`{name}` is required.")
                 continue
-            si = to_si(name, value, kind, positive=(kind != "angle"))
+            bare = is_bare_number(value)
+            si = to_si(name, value, kind, positive=kind not in ("angle", "energy_per_area"))
             if not isinstance(si, float):
                 raise ValueError(f"`{name}` must be a single value, got an array.")
+            if name == "contact_angle" and not 0.0 <= si < math.pi / 2:
+                hint = (f" (a bare number is read in radians: did you mean '{value} deg'?)"
+                        if bare else "")
+                raise ValueError(f"`contact_angle` must be in [0, 90) degrees (a wetting liquid, cos > 0), "
+                                 f"got {math.degrees(si):.4g} deg{hint}.")
+            if name == "adhesion_energy" and si < 0.0:
+                raise ValueError(f"`adhesion_energy` must be >= 0, got {value!r}.")
+            if bare:
+                lo, hi = PLAUSIBLE_SI[name]
+                if not lo <= si <= hi:
+                    warnings.warn(
+                        f"`{name}` = {value!r} has no units and is read as {si:g} {si_unit(kind)} (SI), "
+                        f"outside the plausible range [{lo:g}, {hi:g}] {si_unit(kind)} for this model; "
+                        f"give units, e.g. Q_({value!r}, {_SUGGEST[name]!r}) or '{value} {_SUGGEST[name]}'.",
+                        UnitsWarning, stacklevel=3)
             object.__setattr__(self, name, si)
-        if not 0.0 <= self.contact_angle < math.pi / 2:
-            raise ValueError(
-                f"`contact_angle` must be in [0, 90) degrees (a wetting liquid, cos > 0), "
-                f"got {math.degrees(self.contact_angle):.4g} deg."
-            )
 
     # ----------------------------------------------------------------- groups
     def with_(self, **changes) -> "PhysicalSystem":
@@ -190,7 +260,9 @@ class PhysicalSystem:
         unknown = set(changes) - set(_FIELDS)
         if unknown:
             raise ValueError(f"unknown parameter(s) {sorted(unknown)}; allowed: {', '.join(_FIELDS)}.")
-        return dataclasses.replace(self, **changes)
+        kept = {name: (None if getattr(self, name) is None else Q_(getattr(self, name), si_unit(kind)))
+                for name, (kind, _) in _FIELDS.items() if name not in changes}
+        return PhysicalSystem(**kept, **changes)
 
     @property
     def wetting_tension(self) -> float:
@@ -201,6 +273,18 @@ class PhysicalSystem:
     def gamma(self) -> float:
         """Deformability Gamma = gamma_s L^6 cos(theta) / (T V^2) (``eq:DimlessVars``)."""
         return self.gamma_from_tension(self.tension)
+
+    @property
+    def adhesion(self) -> float:
+        """Dimensionless work of adhesion ``W = w / (gamma_s cos theta)`` (0 without ``adhesion_energy``)."""
+        return 0.0 if self.adhesion_energy is None else self.adhesion_energy / self.wetting_tension
+
+    @property
+    def contact_model(self):
+        """:class:`~elastocap.contact.ContactModel` with this system's adhesion (sharp contact)."""
+        from elastocap.contact import ContactModel
+
+        return ContactModel(adhesion=self.adhesion)
 
     @property
     def hinf(self) -> float:
@@ -310,6 +394,7 @@ class PhysicalSystem:
         have_sheet = E is not None and tau is not None
         rows = [
             ("aspect_ratio", "h_inf/L << 1", None if h is None else h / L, "gap"),
+            ("drop_aspect", "V/L^3 << 1", self.volume / L**3, ""),
             ("surface_tension", "gamma_s/T << 1", self.surface_tension / T, ""),
             ("stretching", "T >> E tau (h_inf/L)^2",
              E * tau * (h / L) ** 2 / T if have_sheet and h is not None else None,
@@ -333,13 +418,13 @@ class PhysicalSystem:
         """Static equilibria at this system's tension and gap, in SI units.
 
         Uses :func:`elastocap.statics.equilibria` (``eq:RmTrans``,
-        ``eq:ContactCondition``-``eq:ContactVol``, ``eq:AdhesForce``).  Sorted by
-        meniscus radius.
+        ``eq:ContactCondition``-``eq:ContactVol``, ``eq:AdhesForce``) with this system's
+        adhesion :attr:`adhesion`.  Sorted by meniscus radius.
         """
         from elastocap.statics import equilibria
 
         return [self._to_si_eq(e.force, e.r_m, e.h_m, e.c, e.contact, e.stable, e)
-                for e in equilibria(self.gamma, self.hinf)]
+                for e in equilibria(self.gamma, self.hinf, self.adhesion)]
 
     def _to_si_eq(self, force, r_m, h_m, c, contact, stable, raw) -> EquilibriumSI:
         return EquilibriumSI(float(self.force_to_si(force)), float(self.radius_to_si(r_m)),
@@ -361,7 +446,7 @@ class PhysicalSystem:
         hmax = float(self.gap_to_hinf(gmax))
         from elastocap.statics import branch_table
 
-        df = branch_table(self.gamma, hinf_max=hmax, n=n)
+        df = branch_table(self.gamma, hinf_max=hmax, n=n, adhesion=self.adhesion)
         tab = {k: df[k].to_numpy() for k in ("hinf", "force", "r_m", "c", "h_m", "contact", "stable")}
         return pd.DataFrame({
             "gap": self.hinf_to_gap(tab["hinf"]), "force": self.force_to_si(tab["force"]),
@@ -370,12 +455,52 @@ class PhysicalSystem:
             "stable": tab["stable"].astype(bool), "hinf": tab["hinf"], "F": tab["force"],
         })
 
+    # -------------------------------------------------------------- thresholds
+    def contact_onset_gap(self) -> float | None:
+        """Gap [m] at which the non-contacting membrane touches the plate at this tension, or None.
+
+        :func:`elastocap.statics.contact_onset_height` in SI; None when the drop floods first.
+        """
+        from elastocap.statics import contact_onset_height
+
+        h = contact_onset_height(self.gamma, self.adhesion)
+        return None if h is None else float(self.hinf_to_gap(h))
+
+    def flooding_gap(self) -> float:
+        """Gap [m] at which the last branch floods at this tension (:func:`elastocap.statics.flooding_height`)."""
+        from elastocap.statics import flooding_height
+
+        return float(self.hinf_to_gap(flooding_height(self.gamma, self.adhesion)))
+
+    def contact_loss_tension(self) -> float:
+        """Tension [N/m] above which the stable contacting state at this gap is lost (peeling).
+
+        :func:`elastocap.statics.contact_loss_gamma` at this system's ``H_inf``, started from the
+        most deformable state that does not flood, converted with :meth:`tension_from_gamma`.
+        """
+        from elastocap.statics import contact_loss_gamma
+
+        return float(self.tension_from_gamma(contact_loss_gamma(self.hinf, self.adhesion).gamma))
+
+    def adhesive_capacity(self) -> "AdhesiveCapacitySI":
+        """The largest static adhesive force [N] at this tension over all gaps (stable states only).
+
+        :func:`elastocap.statics.adhesive_capacity` in SI: ``force`` [N], ``gap`` [m] where it is
+        reached, ``attained`` (False for the flooding limit, approached as the gap closes).
+        """
+        from elastocap.statics import adhesive_capacity
+
+        cap = adhesive_capacity(self.gamma, self.adhesion)
+        return AdhesiveCapacitySI(float(self.force_to_si(cap.force)), float(self.hinf_to_gap(cap.hinf)),
+                                  cap.attained, cap.where, cap)
+
     # ----------------------------------------------------------------- summary
     def summary(self) -> dict:
         """Parameters, dimensionless groups and scales as a JSON-ready dict (SI)."""
         d = {name: getattr(self, name) for name in _FIELDS}
         d["contact_angle_deg"] = math.degrees(self.contact_angle)
         d["gamma"] = self.gamma
+        d["adhesion"] = self.adhesion
         d["hinf"] = self.hinf if self.gap is not None else None
         d["scales"] = {
             "horizontal_m": self.horizontal_scale,
@@ -411,7 +536,8 @@ class PhysicalSystem:
         for label, name, kind, unit in [("h_inf", "gap", "length", "mm"),
                                         ("mu", "viscosity", "viscosity", "Pa*s"),
                                         ("E", "youngs_modulus", "modulus", "kPa"),
-                                        ("tau", "thickness", "length", "um")]:
+                                        ("tau", "thickness", "length", "um"),
+                                        ("w", "adhesion_energy", "energy_per_area", "mJ/m**2")]:
             v = getattr(self, name)
             if v is not None:
                 rows.append((label, format_si(v, kind, unit)))

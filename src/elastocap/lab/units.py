@@ -27,7 +27,7 @@ from numbers import Real
 import numpy as np
 import pint
 
-__all__ = ["ureg", "Q_", "KINDS", "to_si", "as_quantity", "si_unit", "format_si"]
+__all__ = ["ureg", "Q_", "KINDS", "to_si", "as_quantity", "si_unit", "format_si", "is_bare_number"]
 
 #: The package's unit registry (shared by every module of elastocap).
 ureg = pint.UnitRegistry()
@@ -48,6 +48,7 @@ KINDS: dict[str, tuple[str, str, str]] = {
     "speed": ("[length]/[time]", "m/s", "a speed [length/time]"),
     "tension_rate": ("[force]/[length]/[time]", "N/m/s", "a tension rate [force/length/time]"),
     "angle": ("[]", "rad", "an angle"),
+    "energy_per_area": ("[energy]/[length]**2", "J/m**2", "an energy per area [energy/length^2]"),
 }
 
 
@@ -140,6 +141,20 @@ def to_si(name: str, value, kind: str, *, positive: bool = False):
     if arr.ndim == 0:
         return float(arr)
     return arr
+
+
+def is_bare_number(value) -> bool:
+    """True for a value that carries no unit: a real number, an array of them, or a string
+    holding only a number (these are read in SI units by :func:`to_si`)."""
+    if isinstance(value, pint.Quantity) or isinstance(value, bool):
+        return False
+    if isinstance(value, str):
+        try:
+            float(value.strip())
+        except ValueError:
+            return False
+        return True
+    return isinstance(value, (Real, np.ndarray, list, tuple))
 
 
 def si_unit(kind: str) -> str:

@@ -38,7 +38,11 @@ Adhesive contacting branch (parameter ``s``, contact slope ``sigma``)
     quadratic for ``H_M / R_M = m(s) = (sigma e + sqrt(sigma^2 e^2 + 2 Gamma a)) / 2``;
     the volume then gives ``R_M = [pi (Gamma b / m + sigma g)]^(-1/3)``: the branch
     stays explicit in ``s``.  For ``sigma = 0`` these are the formulas above (the
-    code keeps the sharp expressions for that case, bit for bit).  Unlike the sharp
+    code keeps the sharp expressions for that case, bit for bit).  The adhesive
+    functions take the logit ``q = log(s / (1 - s))`` as curve parameter: ``s`` and
+    ``1 - s`` both follow from it to full relative precision, so that states with
+    ``s`` within 1e-12 of 1 (large ``Gamma`` or ``W``, near flooding, where one ulp of
+    ``s`` would move ``H_inf`` by 1e-8) are resolved.  Unlike the sharp
     branch, ``R_M(s)`` first *decreases* from the onset radius (the contact line
     pulls the membrane down) before rising to infinity as ``s -> 1``.  The force
     gains the contact-line term, ``F = 2 pi (R_M^2 - C^2) / H_M + 2 pi sigma C / Gamma``
@@ -260,55 +264,95 @@ def _series(coef, x):
     return out
 
 
-def _terms_scalar(s):
-    """s-only terms of the adhesive branch, ``(s, u, delta, a, b, e, g, da, db, de, dg)`` (scalar)."""
-    u, a, b = _ab_scalar(s)
-    delta = (1.0 - s) * (1.0 + s)
-    if s == 0.0:
-        return s, u, delta, a, b, 0.0, 0.0, 0.0, 0.0, math.inf, math.inf
-    eps = 1.0 - s
-    ls = math.log(s)
-    da = 4.0 * s * ls  # d a / ds = 2 s log u
+#: on the adhesive branch, logits at or below this are the onset point s = 0 exactly
+#: (s = 1e-300 there: no output can tell the difference)
+ADHESIVE_Q_MIN = math.log(1e-300)
+
+
+def contact_fraction(q):
+    """``s = C / R_M`` from the adhesive curve parameter ``q = log(s / (1 - s))`` (0 at ``q <= ADHESIVE_Q_MIN``)."""
+    if isinstance(q, np.ndarray):
+        return np.where(q <= ADHESIVE_Q_MIN, 0.0, 1.0 / (1.0 + np.exp(-q)))
+    if q <= ADHESIVE_Q_MIN:
+        return 0.0
+    return 1.0 / (1.0 + math.exp(-q)) if q >= 0.0 else math.exp(q) / (1.0 + math.exp(q))
+
+
+def contact_logit(s):
+    """The adhesive curve parameter ``q = log(s / (1 - s))`` of ``s = C / R_M`` (``ADHESIVE_Q_MIN`` at 0)."""
+    if isinstance(s, np.ndarray):
+        with np.errstate(divide="ignore"):
+            return np.where(s > 0.0, np.log(np.where(s > 0.0, s, 1.0)) - np.log1p(-s), ADHESIVE_Q_MIN)
+    return math.log(s) - math.log1p(-s) if s > 0.0 else ADHESIVE_Q_MIN
+
+
+def _terms_scalar(q):
+    """q-only terms ``(s, u, delta, a, b, e, g, da, db, de, dg, ds/dq)`` of the adhesive branch; the
+    derivatives ``da ... dg`` are with respect to ``s``.  ``s`` and ``1 - s`` both come from ``q``
+    to full relative precision, so nothing cancels near ``s = 0`` or ``s = 1``."""
+    if q <= ADHESIVE_Q_MIN:
+        return 0.0, 0.0, 1.0, 1.0, 0.25, 0.0, 0.0, 0.0, 0.0, math.inf, math.inf, 0.0
+    if q >= 0.0:
+        z = math.exp(-q)
+        s, eps, ls = 1.0 / (1.0 + z), z / (1.0 + z), -math.log1p(z)
+    else:
+        z = math.exp(q)
+        s, eps, ls = z / (1.0 + z), 1.0 / (1.0 + z), q - math.log1p(z)
+    u = s * s
+    delta = eps * (1.0 + s)
+    lu = 2.0 * ls
+    e = -s * ls
     de = -ls - 1.0
-    if eps < SERIES_DELTA:
-        e = -s * math.log1p(-eps)
-        g = s * _series(_G_COEF, eps)
+    if delta < SERIES_DELTA:
+        a, b = _series(_A_COEF, delta), _series(_B_COEF, delta)
         db = s * _series(_D_COEF, delta)  # s (1 - u + log u)
+    else:
+        a, b = 1.0 - u + u * lu, 0.25 * (1.0 - u * u) + 0.5 * u * lu
+        db = s * (delta + lu)
+    if eps < SERIES_DELTA:
+        g = s * _series(_G_COEF, eps)
         dg = _series(_G_COEF, eps) - s * _series(_DG_COEF, eps)
     else:
-        e = -s * ls
         g = e - 0.5 * s * delta
-        db = s * (delta + 2.0 * ls)
         dg = de - 0.5 * (1.0 - 3.0 * u)
-    return s, u, delta, a, b, e, g, da, db, de, dg
+    return s, u, delta, a, b, e, g, 2.0 * s * lu, db, de, dg, s * eps
 
 
-def adhesive_terms(s):
-    """s-only terms of the adhesive branch (module docstring): ``e = -s log s``,
-    ``g = e - s (1 - s^2)/2``, the sharp ``a, b`` and the s-derivatives of all four,
-    with series near ``s = 1``.  Arrays give a tuple of arrays (computed once for a fixed grid)."""
-    if not isinstance(s, np.ndarray):
-        return _terms_scalar(s)
-    s = np.asarray(s, dtype=float)
-    u, a, b = _ab_array(s)
-    delta = (1.0 - s) * (1.0 + s)
-    eps = 1.0 - s
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ls = np.log(s)
-        e = np.where(s > 0.0, -s * ls, 0.0)
-        g = e - 0.5 * s * delta
-        da = np.where(s > 0.0, 4.0 * s * ls, 0.0)
-        de = -ls - 1.0
-        db = s * (delta + 2.0 * ls)
-        dg = de - 0.5 * (1.0 - 3.0 * u)
+def adhesive_terms(q):
+    """The q-only terms of the adhesive branch (:func:`_terms_scalar`); arrays give a tuple of
+    arrays, computed once for a fixed grid."""
+    if not isinstance(q, np.ndarray):
+        return _terms_scalar(q)
+    q = np.asarray(q, dtype=float)
+    z = np.exp(-np.abs(q))
+    pos = q >= 0.0
+    s = np.where(pos, 1.0 / (1.0 + z), z / (1.0 + z))
+    eps = np.where(pos, z / (1.0 + z), 1.0 / (1.0 + z))
+    ls = np.where(pos, -np.log1p(z), q - np.log1p(z))
+    junction = q <= ADHESIVE_Q_MIN
+    s, ls = np.where(junction, 0.0, s), np.where(junction, 0.0, ls)
+    eps = np.where(junction, 1.0, eps)
+    u = s * s
+    delta = eps * (1.0 + s)
+    lu = 2.0 * ls
+    e = -s * ls
+    a = 1.0 - u + u * lu
+    b = 0.25 * (1.0 - u * u) + 0.5 * u * lu
+    db = s * (delta + lu)
+    g = e - 0.5 * s * delta
+    de = np.where(junction, np.inf, -ls - 1.0)
+    dg = de - 0.5 * (1.0 - 3.0 * u)
+    near = delta < SERIES_DELTA
+    if np.any(near):
+        d = delta[near]
+        a[near], b[near] = _series(_A_COEF, d), _series(_B_COEF, d)
+        db[near] = s[near] * _series(_D_COEF, d)
     near = eps < SERIES_DELTA
     if np.any(near):
-        en, dn, sn = eps[near], delta[near], s[near]
-        e[near] = -sn * np.log1p(-en)
-        g[near] = sn * _series(_G_COEF, en)
-        db[near] = sn * _series(_D_COEF, dn)
-        dg[near] = _series(_G_COEF, en) - sn * _series(_DG_COEF, en)
-    return s, u, delta, a, b, e, g, da, db, de, dg
+        en = eps[near]
+        g[near] = s[near] * _series(_G_COEF, en)
+        dg[near] = _series(_G_COEF, en) - s[near] * _series(_DG_COEF, en)
+    return s, u, delta, a, b, e, g, 2.0 * s * lu, db, de, dg, s * eps
 
 
 def _state_from_terms(terms, gamma, sigma):
@@ -327,7 +371,7 @@ def _state_from_terms(terms, gamma, sigma):
 def _derivatives_from_terms(terms, gamma, sigma):
     """``(d H_inf / ds, d dry / ds, log(pi Q))`` from :func:`adhesive_terms`."""
     sqrt, log = (np.sqrt, np.log) if isinstance(terms[0], np.ndarray) else (math.sqrt, math.log)
-    s, u, delta, a, b, e, g, da, db, de, dg = terms
+    s, u, delta, a, b, e, g, da, db, de, dg, dsdq = terms
     root = sqrt(sigma * sigma * e * e + 2.0 * gamma * a)
     m = 0.5 * (sigma * e + root)
     dm = 0.5 * (sigma * de + (sigma * sigma * e * de + gamma * da) / root)
@@ -342,38 +386,38 @@ def _derivatives_from_terms(terms, gamma, sigma):
     dd = gamma * (-2.0 * s * m - delta * dm) / (m * m) + sigma
     dry = r_m * d
     ddry = r_m * (dd + d * dlr)
-    return dh_m - ddry * lr - dry * dlr, ddry, log_q
+    return (dh_m - ddry * lr - dry * dlr) * dsdq, ddry * dsdq, log_q
 
 
-def adhesive_volume_factor(s, gamma, sigma):
-    """``pi Q(s)`` with ``Q = Gamma b / m + sigma g``, so that ``R_M = (pi Q)^(-1/3)``.
+def adhesive_volume_factor(q, gamma, sigma):
+    """``pi Q`` with ``Q = Gamma b / m + sigma g`` at the curve parameter ``q``, so that ``R_M = (pi Q)^(-1/3)``.
 
     ``R_M < 1`` (the drop inside the clamp) exactly where this exceeds 1.
     """
-    return _state_from_terms(adhesive_terms(s), gamma, sigma)[5]
+    return _state_from_terms(adhesive_terms(q), gamma, sigma)[5]
 
 
-def adhesive_contact_state(s, gamma, sigma):
-    """Return ``(r_m, h_m, c, hinf, dry)`` on the adhesive contacting branch at ``s = C/R_M``.
+def adhesive_contact_state(q, gamma, sigma):
+    """Return ``(r_m, h_m, c, hinf, dry)`` on the adhesive contacting branch at ``q = logit(C/R_M)``.
 
     ``dry = R_M H'(R_M) = (Gamma / H_M)(R_M^2 - C^2) + sigma C`` is the constant of the dry
     log profile ``H = H_inf + dry log R``; the force is ``2 pi dry / Gamma``.
     """
-    return _state_from_terms(adhesive_terms(s), gamma, sigma)[:5]
+    return _state_from_terms(adhesive_terms(q), gamma, sigma)[:5]
 
 
-def adhesive_contact_dhinf(s, gamma, sigma):
-    """Exact ``d H_inf / d s`` along the adhesive contacting branch (``0 < s < 1``).
+def adhesive_contact_dhinf(q, gamma, sigma):
+    """Exact ``d H_inf / d q`` along the adhesive contacting branch (``q = log(s/(1-s))``, ``s = C/R_M``).
 
-    Near ``s = 0`` it behaves like ``-sigma R_on (1 + 2 log R_on) log s`` (see
-    :mod:`elastocap.statics.structure`), so it diverges logarithmically.
+    ``d H_inf / ds`` behaves like ``-sigma R_on (1 + 2 log R_on) log s`` near ``s = 0`` (see
+    :mod:`elastocap.statics.structure`); ``ds/dq = s (1 - s)``.
     """
-    return _derivatives_from_terms(adhesive_terms(s), gamma, sigma)[0]
+    return _derivatives_from_terms(adhesive_terms(q), gamma, sigma)[0]
 
 
-def adhesive_contact_dforce(s, gamma, sigma):
-    """Exact ``dF / ds`` along the adhesive contacting branch (``F = 2 pi dry / Gamma``)."""
-    return 2.0 * PI * _derivatives_from_terms(adhesive_terms(s), gamma, sigma)[1] / gamma
+def adhesive_contact_dforce(q, gamma, sigma):
+    """Exact ``dF / dq`` along the adhesive contacting branch (``F = 2 pi dry / Gamma``)."""
+    return 2.0 * PI * _derivatives_from_terms(adhesive_terms(q), gamma, sigma)[1] / gamma
 
 
 def adhesive_grid(terms, gamma, sigma):

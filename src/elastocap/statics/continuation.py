@@ -32,6 +32,7 @@ from scipy.optimize import brentq
 from ..params import check_adhesion, check_gamma, check_positive
 from . import branches as br
 from .solve import BRANCH_CONTACT, BRANCH_NONCONTACT, RTOL, XTOL, _solve_piece, fold_of, make_equilibrium, structure
+from .structure import at_junction, piece_parameters
 
 COLUMNS = ["branch", "contact", "stable", "fold", "gamma", "hinf", "r_m", "h_m", "c", "force", "energy",
            "h_center", "parameter"]
@@ -78,19 +79,32 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400, adhesion=0.0) 
                 continue
             lo = _solve_piece(p, gamma, hinf_max, sigma)
         spans.append((p, lo, hi))
-    total = sum(hi - lo for _, lo, hi in spans) or 1.0
+
+    def length(p, lo, hi):  # rows are shared by parameter length (in s on the adhesive branch)
+        if adhesion and p.branch == BRANCH_CONTACT:
+            return br.contact_fraction(hi) - br.contact_fraction(lo)
+        return hi - lo
+
+    total = sum(length(*span) for span in spans) or 1.0
     frames = []
     for k, (p, lo, hi) in enumerate(spans):
-        m = max(8, int(round(n * (hi - lo) / total)))
-        x = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, m))  # cluster at folds and ends
-        params = lo + (hi - lo) * x
+        m = max(8, int(round(n * length(p, lo, hi) / total)))
+        if adhesion:
+            params = piece_parameters(p.branch, lo, hi, m, adhesion)  # cluster at folds and ends
+        else:
+            x = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, m))  # cluster at folds and ends
+            params = lo + (hi - lo) * x
         if p.p_hi_open:
             params = params[:-1]  # R_M = 1 (flooding) is not an equilibrium
         if k > 0 or p.p_lo_open:
             params = params[1:]  # shared with the previous piece, or flooded
         df = branch_arrays(p.branch, params, gamma, adhesion)
         df["stable"] = p.stable
-        df["fold"] = np.isin(params, [f.parameter for f in st.folds if f.branch == p.branch])
+        fold_params = [f.parameter for f in st.folds if f.branch == p.branch]
+        if p.branch == BRANCH_NONCONTACT and any(f.branch == BRANCH_CONTACT and at_junction(f.parameter, adhesion)
+                                                 for f in st.folds):
+            fold_params.append(br.onset_radius(gamma))  # a fold at the junction: the row is on this side
+        df["fold"] = np.isin(params, fold_params)
         frames.append(df)
     return pd.concat(frames, ignore_index=True)[COLUMNS]
 
@@ -98,8 +112,9 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400, adhesion=0.0) 
 def branch_arrays(branch: str, params, gamma: float, adhesion: float = 0.0) -> pd.DataFrame:
     """Equilibrium quantities along ``branch`` at the parameters ``params`` (vectorised).
 
-    ``params`` are ``R_M`` values on the non-contacting branch and ``s = C/R_M``
-    on the contacting branch; ``stable`` and ``fold`` are left to the caller.
+    ``params`` are curve parameters: ``R_M`` values on the non-contacting branch, ``s = C/R_M``
+    on the sharp contacting branch and its logit on the adhesive one; ``stable`` and ``fold``
+    are left to the caller.
     """
     q = np.asarray(params, dtype=float)
     if branch == BRANCH_NONCONTACT:

@@ -142,8 +142,7 @@ def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300, *
         rows = []
         for g in np.geomspace(gamma_min, gamma_max, n):
             last = structure(float(g), adhesion).pieces[-1]
-            p = last.p_hi
-            c = 0.0 if last.branch != BRANCH_CONTACT else p  # s = C/R_M = C at R_M = 1
+            c = 0.0 if last.branch != BRANCH_CONTACT else br.contact_fraction(last.p_hi)  # C = s at R_M = 1
             rows.append({"gamma": float(g), "hinf": last.h_hi, "c": c, "branch": last.branch})
         return pd.DataFrame(rows)
     rows = []

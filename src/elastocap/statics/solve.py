@@ -50,6 +50,7 @@ from .structure import (  # noqa: F401  (re-exported: the historical home of the
     UPPER,
     XTOL,
     Fold,
+    at_junction,
     Piece,
     Structure,
     contact_flood_parameter,
@@ -82,7 +83,8 @@ class Equilibrium:
     energy : float
         Dimensionless energy ``U`` of ``eq:QSEnergy``, with ``-pi W C^2`` when ``W > 0``.
     branch_parameter : float
-        ``R_M`` on the non-contacting branch, ``C / R_M`` on the contacting one.
+        The curve parameter: ``R_M`` on the non-contacting branch, ``s = C / R_M`` on the
+        sharp contacting one, ``log(s / (1 - s))`` on the adhesive contacting one (``W > 0``).
     adhesion : float
         Dimensionless work of adhesion ``W = w / (gamma cos theta)`` (0: the paper's model).
     """
@@ -243,7 +245,7 @@ def equilibria(gamma, hinf, adhesion=0.0) -> list[Equilibrium]:
         p = _solve_piece(piece, gamma, hinf, sigma)
         if p is None:
             continue
-        if piece.branch == BRANCH_CONTACT and p == 0.0 and out and not out[-1].contact:
+        if piece.branch == BRANCH_CONTACT and at_junction(p, adhesion) and out and not out[-1].contact:
             continue  # the onset point was already found on the non-contacting side
         eq = make_equilibrium(piece.branch, p, gamma, hinf, piece.stable, adhesion)
         if out and abs(eq.r_m - out[-1].r_m) <= 1e-13 * eq.r_m and eq.contact == out[-1].contact:

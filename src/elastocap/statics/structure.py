@@ -46,7 +46,7 @@ branch leaves the onset point like ``s log s`` (:func:`.branches.adhesive_contac
 (``H_M`` is unchanged at this order and ``R_M`` falls like ``-sigma R_on e / sqrt(2 Gamma)``),
 while the non-contacting branch arrives with a finite slope.  The junction is therefore a
 corner of the curve, and which kind depends only on the sign of ``1 + 2 log R_on``, i.e. on
-``Gamma`` against ``Gamma_corner = 8 e^3 / pi^2 = 16.2810...``, for every ``W > 0``:
+``Gamma`` against ``Gamma_corner = 8 e^3 / pi^2 = 16.2807...``, for every ``W > 0``:
 
 * ``Gamma < Gamma_corner``: ``H_inf`` rises on leaving the onset point, the junction is a
   **lower corner fold**: on lowering the clamp the non-contacting state touches down at
@@ -74,7 +74,8 @@ Method
 For ``W = 0`` the fold structure is known (at most two folds on the non-contacting branch,
 one on the contacting branch, found from the sign of the exact derivative at the ends and,
 just above the cusp, one bounded maximisation).  For ``W > 0`` the contacting branch is
-sampled on a fixed logit grid in ``s`` (:data:`ADHESIVE_GRID`, vectorised), every sign
+parametrised by the logit ``q = log(s / (1 - s))`` (full relative precision at both ends) and
+sampled on a fixed grid in ``q`` (:data:`ADHESIVE_GRID`, vectorised), every sign
 change of ``dH_inf/ds`` and of ``pi Q(s) - 1`` (flooding) is bracketed, and pairs of zeros
 that might hide between two samples are caught by refining every sampled local extremum
 whose parabola through the three samples comes near zero.  Brent's method then locates
@@ -112,12 +113,14 @@ GAMMA_CORNER = 8.0 * math.exp(3.0) / br.PI2
 #: where the forces of two stretches meeting at a fold are compared, as a fraction of the
 #: shorter stretch's H_inf span (:func:`_mode_change`)
 MODE_PROBE = 1e-3
-#: adhesive contacting branch: logit grid s = 1 / (1 + exp(-x)), from s = 1e-12 to 1 - 1e-9.
-#: Zeros of dH_inf/ds below s = 1e-12 are not resolved: the H_inf they would separate
-#: differ by less than ~1e-11 sigma from the onset height (H_inf - H_on ~ sigma s log s).
-ADHESIVE_GRID = 1.0 / (1.0 + np.exp(-np.linspace(math.log(1e-12), -math.log(1e-9), 121)))
-
-_GRID_TERMS = br.adhesive_terms(ADHESIVE_GRID)  # the s-only part, computed once
+#: adhesive contacting branch: grid of the curve parameter q = log(s / (1 - s)), from
+#: s = 1e-12 to 1 - s = 1e-14.  Zeros of dH_inf/ds below s = 1e-12 are not resolved: the H_inf
+#: they would separate differ by less than ~1e-11 sigma from the onset height
+#: (H_inf - H_on ~ sigma s log s).
+ADHESIVE_GRID = np.linspace(math.log(1e-12), -math.log(1e-14), 141)
+_GRID_TERMS = br.adhesive_terms(ADHESIVE_GRID)  # the q-only part, computed once
+#: the onset junction on the adhesive branch (s = 0)
+Q_JUNCTION = br.ADHESIVE_Q_MIN
 
 BRANCH_NONCONTACT = "non-contact"
 BRANCH_CONTACT = "contact"
@@ -129,7 +132,8 @@ UPPER = "upper"
 class Piece:
     """A monotone piece of the equilibrium curve at fixed ``(gamma, adhesion)``.
 
-    ``p_lo < p_hi`` are branch parameters; ``h_lo, h_hi`` are ``H_inf`` there
+    ``p_lo < p_hi`` are curve parameters (``R_M`` without contact; ``s = C/R_M`` on the sharp
+    contacting branch, its logit ``log(s / (1 - s))`` on the adhesive one); ``h_lo, h_hi`` are ``H_inf`` there
     (``h_lo = inf`` for the small-drop end).  ``stable`` follows the fold parity.
     ``p_lo_open`` / ``p_hi_open`` mark ends where ``R_M = 1`` (flooding, excluded).
     """
@@ -151,6 +155,7 @@ class Fold:
     ``kind`` is ``"lower"`` (a local minimum of ``H_inf``: lowering the clamp through it ends
     the states there) or ``"upper"`` (a maximum: raising the clamp ends them).  ``corner`` is
     True for the adhesive contact-onset corner (module docstring), where ``C = 0``.
+    ``parameter`` is the curve parameter (see :class:`Piece`).
     """
 
     gamma: float
@@ -240,14 +245,15 @@ def _golden_extremum(f, a, b, sign, iters=40):
     return (c, fc * sign) if fc < fd else (d, fd * sign)
 
 
-def sampled_zeros(f, x, v, *, rtol=RTOL):
+def sampled_zeros(f, x, v, *, xtol=XTOL, rtol=RTOL):
     """All zeros of the smooth scalar function ``f`` sampled as ``v = f(x)`` on the grid ``x``.
 
     Sign changes are bracketed; at every interior sampled local minimum of ``|f|`` the
     parabola through the three samples is checked, and if it comes within half the middle
     value of zero (or crosses it) the extremum is refined by golden section: a hidden
     pair of zeros is then bracketed on either side of it.  Zeros are located by Brent's
-    method to ``rtol`` relative.  Returns a sorted list.
+    method to ``xtol + rtol |x|`` (in the logit ``q`` an absolute ``xtol`` is a relative
+    tolerance on both ``s`` and ``1 - s``).  Returns a sorted list.
     """
     x = np.asarray(x, dtype=float)
     v = np.asarray(v, dtype=float)
@@ -276,7 +282,7 @@ def sampled_zeros(f, x, v, *, rtol=RTOL):
         if lo == hi:
             out.append(lo)
         else:
-            out.append(float(brentq(f, lo, hi, xtol=0.0, rtol=rtol)))
+            out.append(float(brentq(f, lo, hi, xtol=xtol, rtol=rtol)))
     return sorted(set(out))
 
 
@@ -383,6 +389,9 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
         return math.log(br.adhesive_volume_factor(s, gamma, sigma))
 
     lq, dh = br.adhesive_grid(_GRID_TERMS, gamma, sigma)
+    if lq[-1] >= 0.0:
+        raise ValueError(f"gamma = {gamma:g} with adhesion = {adhesion:g} is outside the representable range: "
+                         f"the contacting branch would not flood before 1 - C/R_M = 1e-14.")
     floods = sampled_zeros(log_q, grid, lq)
     c_marks = []
     c_first = nc_last
@@ -396,7 +405,7 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
         c_marks = sorted([(p, _FOLD) for p in c_folds if p < s_end] + [(p, _FLOOD) for p in floods])
     corner = c_first != nc_last
     marks = [(BRANCH_NONCONTACT, p, k) for p, k in nc_marks]
-    marks.append((BRANCH_CONTACT, 0.0, _CORNER if corner else _JOIN))
+    marks.append((BRANCH_CONTACT, Q_JUNCTION, _CORNER if corner else _JOIN))
     marks += [(BRANCH_CONTACT, p, k) for p, k in c_marks]
 
     # every stretch between two marks, physical or not (the unstable-mode count runs through all)
@@ -483,7 +492,7 @@ def _physical(branch, p, gamma, sigma, r_on):
     """True where ``R_M < 1`` (the branch parameter ``p`` is inside the clamp)."""
     if branch == BRANCH_NONCONTACT:
         return p < 1.0 and p <= r_on
-    if p == 0.0:
+    if p <= Q_JUNCTION:
         return r_on < 1.0
     return br.adhesive_volume_factor(p, gamma, sigma) > 1.0
 
@@ -500,6 +509,28 @@ def structure(gamma: float, adhesion: float = 0.0) -> Structure:
     if adhesion == 0.0:
         return _sharp_structure(gamma)
     return _adhesive_structure(gamma, adhesion)
+
+
+def at_junction(p: float, adhesion: float) -> bool:
+    """Whether the contacting-branch parameter ``p`` is the onset point ``C = 0``."""
+    return p <= Q_JUNCTION if adhesion else p == 0.0
+
+
+def piece_parameters(branch: str, lo: float, hi: float, m: int, adhesion: float) -> np.ndarray:
+    """``m`` curve parameters from ``lo`` to ``hi`` (both included, exactly), clustered at the ends.
+
+    On the adhesive contacting branch they are spaced in ``s = C/R_M`` rather than in its logit,
+    so that a piece starting at the onset (``q = -690``) is not sampled at ``s ~ 1e-300``.
+    """
+    x = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, m))
+    if branch == BRANCH_CONTACT and adhesion:
+        s_lo, s_hi = br.contact_fraction(lo), br.contact_fraction(hi)
+        out = br.contact_logit(s_lo + (s_hi - s_lo) * x)
+        out = np.clip(out, lo, hi)
+    else:
+        out = lo + (hi - lo) * x
+    out[0], out[-1] = lo, hi
+    return out
 
 
 def make_fold(gamma, adhesion, branch, p, kind, corner=False) -> Fold:

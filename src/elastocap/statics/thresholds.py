@@ -21,7 +21,7 @@ import numpy as np
 from ..params import GAMMA_MAX, check_adhesion, check_gamma, check_hinf
 from . import branches as br
 from .solve import Equilibrium, make_equilibrium
-from .structure import BRANCH_CONTACT, hinf_at, structure
+from .structure import BRANCH_CONTACT, at_junction, hinf_at, piece_parameters, structure
 
 __all__ = ["contact_onset_height", "contact_loss_gamma", "ContactLoss", "adhesive_capacity",
            "AdhesiveCapacity", "flooding_gamma"]
@@ -144,7 +144,8 @@ def contact_loss_gamma(hinf, adhesion=0.0, *, gamma_start=None) -> ContactLoss:
             hi = mid
     g_loss = math.exp(hi)
     last = structure(g_loss, adhesion).pieces[-1]
-    kind = "onset" if last.p_lo == 0.0 and not any(f.corner for f in structure(g_loss, adhesion).folds) else "fold"
+    starts_at_onset = at_junction(last.p_lo, adhesion)
+    kind = "onset" if starts_at_onset and not any(f.corner for f in structure(g_loss, adhesion).folds) else "fold"
     return ContactLoss(g_loss, hinf, kind, adhesion)
 
 
@@ -198,7 +199,7 @@ def adhesive_capacity(gamma, adhesion=0.0) -> AdhesiveCapacity:
         lo = piece.p_lo
         if math.isinf(piece.h_lo):  # small drops: F -> 0, nothing to find near R_M = 0
             lo = 0.01 * piece.p_hi
-        ps = np.linspace(lo, piece.p_hi, CAPACITY_SAMPLES)
+        ps = piece_parameters(piece.branch, lo, piece.p_hi, CAPACITY_SAMPLES, adhesion)
         fs = np.array([_state(piece.branch, float(p), gamma, adhesion).force for p in ps])
         k = int(np.argmax(fs))
         if 0 < k < len(ps) - 1:
