@@ -100,8 +100,9 @@ positive = st.floats(1e-3, 1e3, allow_nan=False, allow_infinity=False)
 @given(gs=positive, th=st.floats(0, 1.5), T=positive, V=positive, L=positive, mu=positive,
        x=st.floats(1e-3, 1e3))
 def test_round_trip_si_dimensionless_si(gs, th, T, V, L, mu, x):
-    s = PhysicalSystem(gs * 1e-3, th, T, V * 1e-9, L * 1e-3, gap=L * 1e-5, viscosity=mu)
-    rebuilt = s.with_(tension=s.tension_from_gamma(s.gamma), gap=s.hinf_to_gap(s.hinf))
+    s = PhysicalSystem(Q(gs, "mN/m"), Q(th, "rad"), Q(T, "N/m"), Q(V, "uL"), Q(L, "mm"), gap=Q(L * 1e-2, "mm"),
+                       viscosity=Q(mu, "Pa*s"))
+    rebuilt = s.with_(tension=Q(s.tension_from_gamma(s.gamma), "N/m"), gap=Q(s.hinf_to_gap(s.hinf), "m"))
     assert rebuilt.tension == pytest.approx(s.tension, rel=1e-12)
     assert rebuilt.gap == pytest.approx(s.gap, rel=1e-12)
     for to, frm in [(s.force_to_si, s.force_from_si), (s.time_to_si, s.time_from_si),

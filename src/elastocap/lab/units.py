@@ -144,16 +144,10 @@ def to_si(name: str, value, kind: str, *, positive: bool = False):
 
 
 def is_bare_number(value) -> bool:
-    """True for a value that carries no unit: a real number, an array of them, or a string
-    holding only a number (these are read in SI units by :func:`to_si`)."""
-    if isinstance(value, pint.Quantity) or isinstance(value, bool):
+    """True for a value that carries no unit, a real number or an array of them (read in SI
+    units by :func:`to_si`).  Strings are read by pint, for which ``"2"`` is dimensionless."""
+    if isinstance(value, (pint.Quantity, bool, str)):
         return False
-    if isinstance(value, str):
-        try:
-            float(value.strip())
-        except ValueError:
-            return False
-        return True
     return isinstance(value, (Real, np.ndarray, list, tuple))
 
 
