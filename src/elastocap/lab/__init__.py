@@ -17,7 +17,7 @@ from .._lazy import lazy_exports
 _LAZY = {
     "ureg": "units", "Q_": "units", "to_si": "units",
     "PhysicalSystem": "system", "ValidityReport": "system", "ValidityWarning": "system",
-    "EquilibriumSI": "system",
+    "EquilibriumSI": "system", "UnitsWarning": "system", "AdhesiveCapacitySI": "system",
     "PRESETS": "presets", "Preset": "presets", "preset": "presets", "preset_names": "presets",
     "Step": "protocol", "Protocol": "protocol", "parse_step": "protocol",
     "ProtocolResult": "protocol", "CompiledProtocol": "protocol", "sharp_rise": "protocol",
