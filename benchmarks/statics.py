@@ -1,5 +1,6 @@
-"""Statics benchmarks: medians of (1) all equilibria at one point, (2) a 200 x 200 regime map,
-(3) the fold curves over Gamma in [1, 1e4], and the naive multi-start fsolve baseline.
+"""Statics benchmarks: medians of (1) all equilibria at one point, without and with adhesion W,
+(2) a 200 x 200 regime map, (3) the fold curves over Gamma in [1, 1e4], and the naive
+multi-start fsolve baseline.
 
 Run: ``python benchmarks/statics.py``.  Targets (issue 2): <= 100 us per point for all
 equilibria; the full regime-map computation in under 5 s on 2 cores.
@@ -50,11 +51,29 @@ def main():
         for h in np.geomspace(0.5, 300, 400):
             equilibria(100.0, float(h))
 
+    def cold_adhesive(w):
+        def run():
+            structure.cache_clear()
+            for g, h in pts:
+                equilibria(float(g), float(h), w)
+        return run
+
+    def warm_adhesive(w):
+        def run():
+            for h in np.geomspace(0.5, 300, 400):
+                equilibria(100.0, float(h), w)
+        return run
+
     rows = []
     t = median_time(cold, repeats=5) / len(pts)
     rows.append(["all equilibria, one point (new Gamma each call)", f"{t * 1e6:.1f} us", "<= 100 us"])
     t = median_time(warm_row, repeats=5) / 400
     rows.append(["all equilibria, one point (same Gamma, cached)", f"{t * 1e6:.1f} us", ""])
+    for w in (0.01, 1.0):
+        t = median_time(cold_adhesive(w), repeats=5) / len(pts)
+        rows.append([f"  with adhesion W = {w:g} (new Gamma each call)", f"{t * 1e6:.1f} us", ""])
+        t = median_time(warm_adhesive(w), repeats=5) / 400
+        rows.append([f"  with adhesion W = {w:g} (same Gamma, cached)", f"{t * 1e6:.1f} us", ""])
     t = median_time(lambda: naive_point(100.0, 8.0), repeats=5)
     rows.append(["naive multi-start fsolve on eq:RmTrans", f"{t * 1e6:.0f} us", "(baseline)"])
 
