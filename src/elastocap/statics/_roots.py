@@ -67,7 +67,7 @@ def brent(f, a: float, b: float, *, xtol: float = 1e-15, rtol: float = 4 * EPS, 
 
 
 def newton_bracketed(f, df, a: float, b: float, fa: float, fb: float, *, xtol: float = 1e-15,
-                     rtol: float = 4 * EPS, maxiter: int = 60) -> float:
+                     rtol: float = 4 * EPS, maxiter: int = 100) -> float:
     """Root of a monotone ``f`` on ``[a, b]`` (``f(a)``, ``f(b)`` of opposite signs) by Newton's
     method with the exact derivative ``df``, safeguarded by bisection.
 

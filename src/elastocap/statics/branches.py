@@ -429,6 +429,12 @@ def adhesive_grid(terms, gamma, sigma):
 def adhesive_contact_energy(r_m, h_m, c, gamma, sigma):
     """Energy ``U`` of ``eq:QSEnergy`` plus the adhesion term ``-pi W C^2`` (``W = sigma^2 / (2 Gamma)``).
 
+    ``U`` is the energy in units of ``gamma cos(theta) L^2``: the membrane's
+    ``(T/2) int |grad h|^2 dA`` becomes ``(pi / Gamma) int R H'^2 dR`` and the wetting of both
+    surfaces over the disc, ``-2 gamma cos(theta) pi r_M^2``, becomes ``-2 pi R_M^2``; so the
+    adhesion of the contact disc, ``-w pi c^2``, is ``-pi W C^2`` (and ``Gamma U`` gains
+    ``-pi Gamma W C^2``).  Virtual work ``dU/dH_inf = F`` confirms the factor (tests).
+
     With ``H' = 2 k R + A / R`` on ``C < R < R_M`` (``k = Gamma / (2 H_M)``,
     ``A = sigma C - 2 k C^2``) and ``H' = D / R`` in the dry annulus
     (``D = (Gamma / H_M)(R_M^2 - C^2) + sigma C``):

@@ -122,7 +122,7 @@ def onset_curve(gammas, adhesion=0.0) -> pd.DataFrame:
     h_m, hinf = br.noncontact_state(r, g)
     kinds = []
     for gi in g:
-        corner = [f for f in structure(float(gi), adhesion).folds if f.corner]
+        corner = [f for f in structure(float(gi), adhesion).folds if f.corner] if adhesion else []
         kinds.append(ONSET_CONTINUOUS if not corner else
                      ONSET_LOWER_CORNER if corner[0].kind == LOWER else ONSET_UPPER_CORNER)
     return pd.DataFrame({"gamma": g, "hinf": hinf, "r_m": r, "h_m": h_m, "kind": kinds})
