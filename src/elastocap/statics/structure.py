@@ -27,8 +27,16 @@ Equilibria are critical points of the energy ``U`` of ``eq:QSEnergy`` (with ``-p
 when ``W > 0``) at fixed volume and clamp height, and ``dU/dH_inf = F`` along every branch
 (virtual work).  In this distinguished diagram (Maddocks 1987) the number of unstable
 modes changes by exactly one at each fold and nowhere else on a smooth stretch; the
-small-drop end is the stable near-rigid bridge.  So, counting along the curve from that
-end, the pieces are alternately stable and unstable, a flip at every fold.
+small-drop end is the stable near-rigid bridge (no unstable mode).  Which way it changes
+follows from the energy: near a fold the state of lower energy is the more stable one, and
+since ``dU/dH_inf = F`` on both branches, ``U_after - U_before = -int (F_after - F_before)
+dH_inf`` from the fold -- at an upper fold the branch of larger force is the more stable,
+at a lower fold the branch of smaller force; at a smooth fold this is the sign of ``dF/dp``
+there (:func:`_mode_change`).  Without adhesion ``dF/dp > 0`` at both folds and the count
+alternates 0, 1, 0 along the curve (stable, unstable, stable; the sharp code uses this
+parity directly).  With adhesion it need not: after an upper corner (below) it runs
+0, 1, 2, 1, 0.  A state is stable when its count is zero.  The tests check the count
+against the Morse index of an independently computed reduced energy.
 
 The contact-onset junction (sharp contact, ``W = 0``)
 ----------------------------------------------------
@@ -57,9 +65,10 @@ corner of the curve, and which kind depends only on the sign of ``1 + 2 log R_on
 * ``Gamma > Gamma_corner``: ``H_inf`` falls on leaving the onset point.  If the
   non-contacting branch arrives decreasing (no lower fold before onset) the junction is
   monotone and contact grows continuously from ``C = 0``; if it arrives increasing (after
-  its lower fold, on the unstable stretch) the junction is an **upper corner fold**, and a
-  *stable* small-contact piece follows it, so that up to five equilibria (three stable)
-  coexist, e.g. ``Gamma = 100, W = 0.01, H_inf = 8.25``.
+  its lower fold, on the unstable stretch) the junction is an **upper corner fold**: a
+  small-contact piece with *two* unstable modes follows it, then a lower fold (one mode)
+  and an upper fold, after which the large contact is stable.  Up to five equilibria
+  coexist, two of them stable, e.g. ``Gamma = 100, W = 0.01, H_inf = 8.25``.
 
 Folds at corners are reported with ``Fold.corner = True``; there ``dH_inf/dp`` changes sign
 through infinity instead of vanishing.  Further, ``R_M`` now first *decreases* along the
@@ -382,11 +391,11 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
         nc_marks = [(0.0, _START), *[(p, _FOLD) for p in nc_folds], (r_on, _JOIN)]
     else:
         nc_marks, nc_last = [(0.0, _START), (1.0, _FLOOD), (r_on, _JOIN)], -1.0
-    # ---- contacting branch: flooding crossings pi Q(s) = 1 and folds, from the logit grid
+    # ---- contacting branch: flooding crossings pi Q = 1 and folds, on the grid of q = logit(s)
     grid = ADHESIVE_GRID
 
-    def log_q(s):
-        return math.log(br.adhesive_volume_factor(s, gamma, sigma))
+    def log_q(q):
+        return math.log(br.adhesive_volume_factor(q, gamma, sigma))
 
     lq, dh = br.adhesive_grid(_GRID_TERMS, gamma, sigma)
     if lq[-1] >= 0.0:
@@ -395,14 +404,14 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
     floods = sampled_zeros(log_q, grid, lq)
     c_marks = []
     c_first = nc_last
-    if floods:  # otherwise R_M > 1 on the whole contacting branch (or pi Q never reaches 1)
-        s_end = floods[-1]
-        inside = grid < s_end
-        fgrid = np.append(grid[inside], s_end)
-        d = np.append(dh[inside], br.adhesive_contact_dhinf(s_end, gamma, sigma))
+    if floods:  # otherwise R_M > 1 on the whole contacting branch
+        q_end = floods[-1]  # beyond the last flooding crossing nothing is physical
+        inside = grid < q_end
+        fgrid = np.append(grid[inside], q_end)
+        d = np.append(dh[inside], br.adhesive_contact_dhinf(q_end, gamma, sigma))
         c_first = math.copysign(1.0, d[0])
-        c_folds = sampled_zeros(lambda s: br.adhesive_contact_dhinf(s, gamma, sigma), fgrid, d)
-        c_marks = sorted([(p, _FOLD) for p in c_folds if p < s_end] + [(p, _FLOOD) for p in floods])
+        c_folds = sampled_zeros(lambda q: br.adhesive_contact_dhinf(q, gamma, sigma), fgrid, d)
+        c_marks = sorted([(p, _FOLD) for p in c_folds if p < q_end] + [(p, _FLOOD) for p in floods])
     corner = c_first != nc_last
     marks = [(BRANCH_NONCONTACT, p, k) for p, k in nc_marks]
     marks.append((BRANCH_CONTACT, Q_JUNCTION, _CORNER if corner else _JOIN))
