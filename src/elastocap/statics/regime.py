@@ -30,7 +30,7 @@ import pandas as pd
 import xarray as xr
 from scipy.optimize import brentq, minimize_scalar
 
-from ..params import check_adhesion, check_gamma, check_hinf, check_positive
+from ..params import check_adhesion, check_gamma, check_hinf
 from . import branches as br
 from .solve import BRANCH_CONTACT, structure
 from .structure import LOWER, UPPER
