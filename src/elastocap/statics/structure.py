@@ -101,6 +101,7 @@ import numpy as np
 
 from . import branches as br
 from ._roots import brent as brentq
+from ._roots import fminbound
 
 #: contacting-branch end points are taken this fraction inside (s = 0 is singular), W = 0
 CONTACT_END_OFFSET = 1e-9
@@ -317,18 +318,15 @@ def _noncontact_folds(hi, gamma):
     one (if it is positive at the onset end) or two (if its maximum is positive while both
     ends are negative, which happens only just above the cusp).
     """
-    from scipy.optimize import minimize_scalar
-
     a = hi * NC_SAMPLE_MIN
     d_lo, d_hi = br.noncontact_dhinf(a, gamma), br.noncontact_dhinf(hi, gamma)
     brackets = []
     if d_lo < 0.0 < d_hi:
         brackets = [(a, hi)]
     elif d_lo < 0.0 and d_hi < 0.0 and gamma > CUSP_GAMMA_BELOW:
-        res = minimize_scalar(lambda r: -br.noncontact_dhinf(r, gamma), bounds=(a, hi), method="bounded",
-                              options={"xatol": 1e-14})
-        if -res.fun > 0.0:
-            brackets = [(a, float(res.x)), (float(res.x), hi)]
+        x_max, f_min = fminbound(lambda r: -br.noncontact_dhinf(r, gamma), a, hi, xatol=1e-14)
+        if -f_min > 0.0:
+            brackets = [(a, x_max), (x_max, hi)]
     out = [brentq(lambda q: br.noncontact_dhinf(q, gamma), x0, x1, xtol=FOLD_XTOL, rtol=RTOL)
            for x0, x1 in brackets]
     return out, math.copysign(1.0, d_lo), math.copysign(1.0, d_hi)
