@@ -69,8 +69,6 @@ def test_cli_simulate_reports_loop_and_total_wall_time(capsys):
     assert info["cells"] == 40
 
 
-@pytest.mark.xfail(strict=True, reason="simulate() does not yet record stats['wall_time_total'] "
-                                       "(dynamics/__init__.py: the lead's rewrite)")
 def test_simulate_records_the_whole_call():
     run = ec.simulate(1.0, 5.0, 1e-3, mesh=40)
     assert run.stats["wall_time"] <= run.stats["wall_time_total"]
@@ -93,8 +91,6 @@ def test_equilibria_command_does_not_import_tables_or_maps():
     assert not {"pandas", "xarray", "dask", "matplotlib", "elastocap.statics.regime"} & mods
 
 
-@pytest.mark.xfail(strict=True, reason="statics/solve.py imports scipy.optimize at module level "
-                                       "(minimize_scalar, used only inside _fold_parameters)")
 def test_equilibria_command_does_not_import_scipy_optimize():
     mods = _imported_after("import elastocap as ec\nec.equilibria(100.0, 8.0)")
     assert "scipy.optimize" not in mods

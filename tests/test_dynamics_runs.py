@@ -5,7 +5,7 @@ import pytest
 
 from elastocap.dynamics import (Mesh, Ramp, Result, Step, discrete_equilibrium,
                                 discrete_growth_rate, load, simulate)
-from elastocap.dynamics.discretization import Discretization
+from elastocap.dynamics.discretization import ControlValues, Discretization
 from elastocap.statics import equilibria
 
 
@@ -16,7 +16,7 @@ def run_g1():
 
 @pytest.fixture(scope="module")
 def run_contact():
-    return simulate(100.0, 5.0, 1e4)
+    return simulate(100.0, 5.0, 1e4, film=0)  # the paper's sharp model (fig:DynamicForce b)
 
 
 def test_noncontacting_run_reaches_static_equilibrium(run_g1):
@@ -40,11 +40,12 @@ def test_late_decay_rate_matches_discrete_growth_rate():
     mesh = Mesh.graded(80)
     sigma = discrete_growth_rate(eq, mesh=mesh)
     assert -2.1e4 < sigma < -1.9e4  # DESIGN.md: -20190 at Gamma = 10
-    disc = Discretization(mesh)
-    y = discrete_equilibrium(disc, g, h, disc.state_from_profile(eq.r_m, eq.profile))
-    f_inf = disc.diagnostics(y, g, h)["force"]
+    disc = Discretization(mesh, g)
+    at = ControlValues(g, h)
+    y = discrete_equilibrium(disc, at, disc.state_from_profile(eq.r_m, eq.profile, at))
+    f_inf = disc.diagnostics(y, at)["force"]
     r = simulate(g, h, 1e-3, mesh=mesh, times=np.geomspace(1e-6, 1e-3, 300), rtol=1e-10,
-                 atol=1e-14)
+                 atol=1e-14, film=0)
     dF = np.abs(r.force - f_inf) / f_inf
     ok = (dF < 1e-4) & (dF > 1e-7)
     assert ok.sum() > 5
@@ -176,13 +177,13 @@ def test_discrete_growth_rate_signs_in_the_three_solution_region():
 def test_long_contacting_run_case_c():
     """Gamma = 10, H_inf = 2.5 to t = 1e6 (benchmark case c): neck ~ t^(-1/2), volume exact."""
     eq = [e for e in equilibria(10.0, 2.5) if e.stable][0]
-    r = simulate(10.0, 2.5, 1e6)
+    r = simulate(10.0, 2.5, 1e6, film=0)
     assert r.status == "completed" and eq.contact
     assert np.max(np.abs(r.volume_error)) < 1e-10 and np.min(r.h) > 0
     late = r.t > 100
     assert np.all(np.diff(r.h_min[late]) < 0) and np.all(np.diff(r.force[late]) > 0)
     assert abs(r.force[-1] / eq.force - 1) < 1e-4
-    fine = simulate(10.0, 2.5, 1e6, mesh=r.mesh.refined(2), times=[1e6])
+    fine = simulate(10.0, 2.5, 1e6, mesh=r.mesh.refined(2), times=[1e6], film=0)
     assert abs(fine.force[-1] / r.force[-1] - 1) < 1e-5
     i, j = np.searchsorted(r.t, [1e4, 1e6])
     slope = np.log(r.h_min[j] / r.h_min[i]) / np.log(r.t[j] / r.t[i])
@@ -192,6 +193,6 @@ def test_long_contacting_run_case_c():
 def test_meniscus_touchdown_is_a_failed_status_not_an_exception():
     """Gamma = 1000, H_inf = 5: the gap closes at the meniscus at t ~ 1e-3 (see the report);
     the run must end with status 'failed', a message and its data, and no warning/exception."""
-    r = simulate(1000.0, 5.0, 1.0, mesh=120)
-    assert r.status == "failed" and "H <= 0" in r.message
+    r = simulate(1000.0, 5.0, 1.0, mesh=120, film=0)
+    assert r.status == "failed" and ("H <= 0" in r.message or "singular" in r.message)
     assert len(r.t) > 10 and np.all(np.isfinite(r.force)) and np.all(r.h > 0)

@@ -6,19 +6,20 @@ import numpy as np
 import pytest
 
 from elastocap.dynamics import Mesh, simulate
-from elastocap.dynamics.discretization import Discretization
+from elastocap.dynamics.discretization import ControlValues, Discretization
 from elastocap.dynamics.force_control import (LoadDiscretization, hinf_under_load,
                                               load_growth_rate, simulate_load)
 from elastocap.statics import equilibria
 
 
-def _wavy_state(n=40, hinf=3.0):
+def _wavy_state(n=40, hinf=3.0, gamma_ref=7.0):
     m = Mesh.graded(n)
-    g = Discretization(m)
-    y = g.flat_state(hinf)
-    y[:n] *= 1.0 + 0.1 * np.cos(3.0 * m.nodes) + 0.05 * m.nodes**2
-    y[:n] /= g.volume(y)
-    return m, y
+    g = Discretization(m, gamma_ref)
+    at = ControlValues(1.0, hinf)
+    heights = hinf * (1.0 + 0.1 * np.cos(3.0 * m.nodes) + 0.05 * m.nodes**2)
+    r_m = 0.45
+    heights /= 2 * np.pi * r_m**2 * (m.areas @ heights)
+    return m, g.project_volume(g.state(r_m, at, heights=heights), at)
 
 
 @pytest.fixture(scope="module")
@@ -30,8 +31,9 @@ def settled():
 @pytest.mark.parametrize("gamma, load", [(50.0, 0.3), (1.0, 4.0), (1000.0, 0.02)])
 def test_sparse_jacobian_equals_dense_complex_step(gamma, load):
     m, y = _wavy_state()
-    d = LoadDiscretization(m)
-    J, D = d.jacobian(y, gamma, load).toarray(), d.dense_jacobian(y, gamma, load)
+    d = LoadDiscretization(m, 7.0, href=3.0)
+    at = ControlValues(gamma, load)
+    J, D = d.jacobian(y, at).toarray(), d.dense_jacobian(y, at)
     assert np.abs(J - D).max() <= 1e-12 * np.abs(D).max()
 
 
@@ -39,14 +41,22 @@ def test_load_closure_is_gap_closure_at_the_balancing_height():
     """rhs under load L == rhs under gap control at H_inf = H_M - Gamma L log R_M/(2 pi)."""
     m, y = _wavy_state()
     gamma, load = 50.0, 0.3
-    d = LoadDiscretization(m)
-    h = d.hinf_of(y, gamma, load)
-    a, b = d.rhs(y, gamma, load), Discretization(m).rhs(y, gamma, h)
-    assert np.abs(a - b).max() <= 1e-13 * np.abs(b).max()
-    diag = d.diagnostics(y, gamma, load)
+    d = LoadDiscretization(m, 7.0, href=3.0)
+    at = ControlValues(gamma, load)
+    h = d.hinf_of(y, at)
+    # the same state in the gap closure's frame (H_ref = H_inf)
+    g = Discretization(m, 7.0)
+    at_gap = ControlValues(gamma, h)
+    yg = g.state(np.sqrt(y[-1]), at_gap, heights=d.gaps(y, at))
+    a, b = d.rhs(y, at), g.rhs(yg, at_gap)
+    assert abs(a[-1] - b[-1]) <= 1e-11 * abs(b[-1])  # same meniscus speed
+    np.testing.assert_allclose(a[:-1], b[:-1], rtol=1e-9, atol=1e-12 * np.abs(b).max())
+    diag = d.diagnostics(y, at)
     assert diag["force"] == pytest.approx(load, rel=1e-13)  # eq:AdhesForce gives back L
+    assert g.diagnostics(yg, at_gap)["force"] == pytest.approx(load, rel=1e-9)
     assert diag["hinf"] == h and h > diag["h_m"]  # log R_M < 0: plate above the meniscus
-    assert abs(d.weights @ a) <= 1e-13 * np.abs(d.weights[:-1] * a[:-1]).sum()  # conservative
+    w = d.volume_gradient(y, at)
+    assert abs(w @ a) <= 1e-13 * np.abs(w[:-1] * a[:-1]).sum()  # conservative
 
 
 def test_static_equilibrium_is_steady_under_its_own_load(settled):

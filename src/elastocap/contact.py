@@ -64,8 +64,11 @@ from dataclasses import dataclass
 
 from .params import check_finite
 
-__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS"]
+__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM"]
 
+#: film thickness used by the dynamics when none is given (``simulate(film=None)``); chosen by
+#: measurement, see :mod:`elastocap.dynamics.film_choice`
+DEFAULT_FILM = 1e-3
 #: exponents (n, m) of the two-power disjoining pressure (module docstring)
 FILM_EXPONENTS = (9, 3)
 _N, _M = FILM_EXPONENTS

@@ -6,9 +6,9 @@ restarts instead of stepping blindly over a kink or a jump.  Protocols of the pa
 pull-off ramp of ``H_inf`` (section 'Detachment', dynamic detachment at rate ``Hdot_inf``) and a
 step in the tension, i.e. in ``Gamma`` (fig. ``fig:TensionChange``).
 
-A force-controlled (hanging-load) protocol would make ``H_inf`` an unknown with the algebraic
-constraint ``F = load``; the kernel in :mod:`.discretization` takes ``hinf`` as an argument for
-exactly that reason, but no such control is implemented yet.
+The solver also needs the rate ``dH_inf/dt`` (the deflection variable of :mod:`.discretization`
+is measured from the moving clamp): :func:`rate_of` returns it, exactly for these helpers and
+constants, by a centred difference for other callables.
 """
 
 from __future__ import annotations
@@ -17,7 +17,10 @@ from dataclasses import dataclass
 
 from ..params import check_finite, check_positive
 
-__all__ = ["Ramp", "Step", "as_control", "breakpoints_of"]
+__all__ = ["Ramp", "Step", "as_control", "breakpoints_of", "rate_of"]
+
+#: relative step of the centred difference for the rate of a plain callable control
+RATE_STEP = 1e-6
 
 
 @dataclass(frozen=True)
@@ -35,6 +38,10 @@ class Ramp:
 
     def __call__(self, t):
         return self.start + self.rate * max(t - self.t_start, 0.0)
+
+    def derivative(self, t):
+        """``d value / dt`` (the right derivative at ``t_start``, where the integrator restarts)."""
+        return self.rate if t >= self.t_start else 0.0
 
     @property
     def breakpoints(self):
@@ -57,6 +64,9 @@ class Step:
     def __call__(self, t):
         return self.before if t < self.t_step else self.after
 
+    def derivative(self, t):
+        return 0.0
+
     @property
     def breakpoints(self):
         return (self.t_step,)
@@ -67,7 +77,12 @@ def as_control(name: str, value):
     if callable(value):
         return value
     x = check_positive(name, value)
-    return lambda t: x
+
+    def constant(t):
+        return x
+
+    constant.constant = True
+    return constant
 
 
 def breakpoints_of(*controls) -> list[float]:
@@ -76,3 +91,22 @@ def breakpoints_of(*controls) -> list[float]:
     for c in controls:
         out.update(float(b) for b in getattr(c, "breakpoints", ()))
     return sorted(out)
+
+
+def rate_of(control):
+    """``t -> d control / dt`` for a control made by :func:`as_control`, :class:`Ramp`, :class:`Step`.
+
+    Constants have rate 0; a callable with a ``derivative`` method gives its own; any other
+    callable is differentiated by a centred difference of relative step ``RATE_STEP`` (the
+    integrator restarts at declared breakpoints, so the control is smooth where this is used).
+    """
+    if hasattr(control, "derivative"):
+        return control.derivative
+    if getattr(control, "constant", False):
+        return lambda t: 0.0
+
+    def rate(t):
+        dt = RATE_STEP * max(abs(t), 1.0)
+        return (control(t + dt) - control(max(t - dt, 0.0))) / (t + dt - max(t - dt, 0.0))
+
+    return rate

@@ -1,223 +1,539 @@
 """Conservative finite-volume discretisation of the lubrication model (appendix ``Ap:Numerics``).
 
-In the fixed domain xi = R/R_M with the conserved variable alpha = R_M^2 H the thin-film
-equation ``eq:PDE`` reads ``d(alpha)/dt + div(Qhat) = 0`` with
+Model.  The thin-film equation ``eq:PDE`` with the pressure of the membrane's normal stress
+balance, including the disjoining pressure ``Pi(H)`` of a :class:`~elastocap.contact.ContactModel`
+(zero for the paper's sharp model),
 
-    Qhat = -(alpha^3 / R_M^6) dPhat/dxi - xi alpha Rdot_M / R_M,
-    Phat = -(1 / (Gamma R_M^4)) lap_xi alpha   (= P, the dimensionless pressure),
+    dH/dt = (1/R) d/dR (R H^3 dP/dR),      P = -(1/Gamma) lap H - Pi(H),
 
-and the meniscus moves by ``eq:BCmeniscus``, ``Rdot_M = -(alpha(1)^2 / R_M^5) dPhat/dxi(1)``.
+on the wetted disc ``0 < R < R_M(t)`` with the meniscus conditions ``eq:BCsymm``-``eq:BCmeniscus``:
+symmetry at ``R = 0``, the liquid pressure ``P = -2/H_M`` at the meniscus, the slope of the dry
+log profile ``H'(R_M) = (H_M - H_inf)/(R_M log R_M)`` and ``dR_M/dt = -H_M^2 dP/dR(R_M)``.
 
-Closure (see ``/work/shared/DESIGN.md``):
+Variables.  The domain is fixed, ``xi = R/R_M`` in [0, 1], and the unknowns are
 
-* unknowns ``y = (alpha_0, ..., alpha_{n-1}, R_M)``, cell averages on a :class:`~.mesh.Mesh`;
-* zero total flux through ``xi = 0`` and through the meniscus face ``xi = 1`` (the latter *is*
-  the kinematic condition ``eq:BCmeniscus``), so the volume ``2 pi sum(A_i alpha_i)`` (``eq:VolND``)
-  is conserved to round-off;
-* the meniscus value ``alpha_M`` comes from a ghost node mirrored about ``xi = 1``, with the
-  slope condition ``H'(R_M) = (H_M - H_inf)/(R_M log R_M)``, i.e.
-  ``alpha_xi(1) = (alpha_M - R_M^2 H_inf) / log R_M``;
-* the meniscus pressure ``P = -2/H_M`` at the boundary face gives both the curvature condition
-  and, through the one-sided pressure gradient, ``Rdot_M``.
+    d_i = (H_ref - H_i) / Gamma_ref       (cells i = 0 .. n-1),      S = R_M^2,
 
-Jacobian.  Every cell depends on ``Rdot_M`` (moving-frame flux) and ``Rdot_M`` depends on
-``alpha_{n-2}, alpha_{n-1}, R_M``: the Jacobian is a pentadiagonal block plus a dense ``R_M``
-column plus the rank-one border ``u v^T`` with ``u = dG/dRdot`` (dense) and ``v = grad Rdot``
-(three entries).  Each piece is computed *exactly* (to round-off, no truncation error) by
-complex-step forward differentiation of the same kernel: five colours for the banded part at
-frozen ``Rdot_M``, one column for ``R_M``, one for ``Rdot_M`` -- seven complex columns in a
-single vectorised kernel call.  :func:`dense_jacobian` differentiates the *whole* map column by
-column and is the independent check used by the tests.
+the *deflection* of the membrane below a reference height, scaled by a reference deformability
+(``H_ref = H_inf(t)`` under gap control, a constant under force control; ``Gamma_ref`` is the
+deformability at the start).  Carrying the deflection instead of the gap keeps every digit of
+the quantities that matter when the membrane barely deforms: the pressure ``(Gamma_ref/Gamma)
+lap_xi(d)/S`` and the force ``F = (2 pi/Gamma)(H_M - H_inf)/log R_M = -(2 pi Gamma_ref/Gamma)
+d_M / log R_M`` (``eq:AdhesForce``) are computed without the cancellation of
+``H_M - H_inf`` that loses all digits as ``Gamma -> 0`` or ``H_inf -> infinity``.  The gap
+itself, ``H_i = H_ref - Gamma_ref d_i``, stays accurate to ``1e-16 H_ref`` absolutely, which is
+ample for films down to ``1e-10 H_ref``.
+
+Scheme.  ``beta = S d`` obeys a conservation law in the moving frame,
+
+    d(beta)/dt + (1/xi) d/dxi (xi Qb) = S Hdot_ref / Gamma_ref,
+    Qb = -xi beta Rdot_M/R_M + H^3 dP/dxi / Gamma_ref,
+
+with zero flux at ``xi = 0`` and, at the meniscus face, the flux ``-R_M Rdot_M H_ref/Gamma_ref``
+that the kinematic condition ``eq:BCmeniscus`` implies (the flux of the gap variable vanishes
+there); the cell rates of ``d`` follow as ``d_i' = (beta_i' - S' d_i)/S``.  The volume
+``2 pi int R H dR = pi S (H_ref - 2 Gamma_ref sum(A_i d_i))`` (``eq:VolND``) is therefore an exact
+invariant of the semi-discrete system.  This is the scheme of the paper's gap variable
+``alpha = R_M^2 H`` (cell averages on a :class:`~.mesh.Mesh`, ghost node mirrored about ``xi = 1``
+carrying the slope condition, meniscus pressure ``-2/H_M`` at the boundary face), rewritten
+exactly in the deflection: ``alpha_i = S (H_ref - Gamma_ref d_i)`` face by face.
+
+Why ``d`` and not the conserved ``beta``: a change of ``S`` at fixed gaps changes every ``beta_i``
+by ``~H_ref/Gamma_ref`` but no ``d_i``, so with ``beta`` as unknowns every cell is strongly coupled
+to the meniscus motion and the Newton corrections of the thin neck cells (whose tolerance is set
+by their small gap) depend on a cancellation that a Jacobian from an earlier step no longer
+achieves: measured at Gamma = 100, H_inf = 5, Newton with the previous step's Jacobian failed in
+57 % of the steps.  In ``d`` the coupling is ``xi d_xi Rdot/R``, small where the gap is small.
+
+Jacobian.  Every cell depends on ``S`` and, through the moving-frame flux, on ``Sdot``, which
+depends on ``d_{n-2}, d_{n-1}, S``: the Jacobian is a pentadiagonal block, a dense ``S``
+column and the rank-one border ``u v^T`` (``u = d rhs / d Sdot``, ``v = grad Sdot``).  The pieces
+are computed exactly (to round-off) by complex-step differentiation of the kernel -- five colours
+for the band at frozen ``Sdot``, one column for ``S``, one for ``Sdot``, seven complex columns in
+one vectorised call -- and kept in this structure (:class:`BorderedJacobian`), so that the Newton
+matrix ``I - c J`` is solved by a banded LU and the Sherman-Morrison formula in O(n).
+:meth:`Discretization.dense_jacobian` differentiates the whole map column by column, the
+independent check of the tests.
 """
 
 from __future__ import annotations
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg import lapack
 
+from ..contact import SHARP, ContactModel
 from .mesh import Mesh
 
-__all__ = ["Discretization", "COMPLEX_STEP"]
+__all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP",
+           "force_from_meniscus"]
 
 #: imaginary step of the complex-step derivatives (any tiny value is exact to round-off)
 COMPLEX_STEP = 1e-30
 _NCOLOURS = 5  # band half-width 2
+_KL = _KU = 2
+
+
+class ControlValues(NamedTuple):
+    """The controls at one instant: ``Gamma(t)``, the closure's control ``c(t)`` (``H_inf`` under
+    gap control, the load ``L`` under force control) and its rate ``dc/dt``."""
+
+    gamma: float
+    control: float
+    rate: float = 0.0
 
 
 class Discretization:
-    """The semi-discrete system ``dy/dt = rhs(y; Gamma, H_inf)`` on a mesh.
+    """The semi-discrete system ``dy/dt = rhs(y; controls)`` on a mesh (module docstring).
 
     Parameters
     ----------
     mesh : Mesh
         Radial mesh on ``xi`` in [0, 1].
+    gamma_ref : float
+        ``Gamma_ref`` of the deflection variable (the deformability at the start).
+    contact : ContactModel
+        Film and adhesion (:mod:`elastocap.contact`); the default is the paper's sharp model.
     """
 
-    def __init__(self, mesh: Mesh):
+    def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, contact: ContactModel = SHARP):
         self.mesh = mesh
         self.n = mesh.n
-        self._f = mesh.faces
+        self.gamma_ref = float(gamma_ref)
+        self.contact = contact
         self._fi = mesh.faces[1:-1, None]
         self._A = mesh.areas[:, None]
         self._dx = mesh.spacing[:, None]
         self._w = mesh.face_weights[:, None]
         self._h = mesh.last_gap
-        self.weights = np.concatenate([2.0 * np.pi * mesh.areas, [0.0]])  # volume functional
+        # 1-D copies for the real right-hand side (the hot path of the integrator)
+        self._grad1 = mesh.faces[1:-1] / mesh.spacing          # f_{i+1/2} / dx
+        self._inv_a1 = 1.0 / mesh.areas
+        self._w1 = mesh.face_weights
+        self._fi1 = mesh.faces[1:-1]
+        self._flux_q = mesh.faces[1:-1] / (mesh.spacing * self.gamma_ref)
+        self._pressure_free = contact.sharp
+
+    # ------------------------------------------------------------ closure hooks
+    def reference(self, at: ControlValues):
+        """``(H_ref, dH_ref/dt)`` of the deflection variable: the clamp height under gap control."""
+        return at.control, at.rate
+
+    def meniscus_condition(self, d, R, at: ControlValues, href):
+        """``(d_M, d_xi(1))``: ghost-node meniscus value and slope of the deflection ``d``.
+
+        Gap control: ``H'(R_M) = (H_M - H_inf)/(R_M log R_M)`` reads ``d_xi(1) = d_M / log R_M``,
+        and the ghost node ``d_M = d_{n-1} + (1 - xi_{n-1}) d_xi(1)`` gives ``d_M`` in closed form.
+        Force control (:mod:`.force_control`) overrides this hook.
+        """
+        L = np.log(R)
+        d_m = L * d[-1] / (L - self._h)
+        return d_m, d_m / L
+
+    def hinf_of(self, y, at: ControlValues) -> float:
+        """Clamp height of state ``y``: under gap control it is the control itself."""
+        return float(at.control)
+
+    def rebuilt(self, mesh: Mesh) -> "Discretization":
+        """The same closure, frame and contact model on another mesh (after a remesh)."""
+        return type(self)(mesh, self.gamma_ref, self.contact)
 
     # ------------------------------------------------------------ kernel pieces
-    # arrays have shape (n, k) (cells x batch); R has shape (k,)
-    def meniscus_height(self, alpha, R, hinf):
-        """``alpha_M`` at xi = 1 from the ghost-node slope condition, and the slope alpha_xi(1)."""
-        L = np.log(R)
-        h = self._h
-        a_m = (L * alpha[-1] - h * R**2 * hinf) / (L - h)
-        slope = (a_m - R**2 * hinf) / L
-        return a_m, slope
-
-    def meniscus_condition(self, alpha, R, gamma, hinf):
-        """``(alpha_M, alpha_xi(1))`` of the meniscus closure; the gap-controlled one here.
-
-        Hook for other boundary conditions at the meniscus (force control,
-        :mod:`.force_control`, overrides it); the default ignores ``gamma``.
-        """
-        return self.meniscus_height(alpha, R, hinf)
-
-    def pressure(self, alpha, R, gamma, hinf):
-        """Cell pressures ``Phat_i`` (eq. for Phat in ``Ap:Numerics``), ``alpha_M`` and slope."""
-        a_m, slope = self.meniscus_condition(alpha, R, gamma, hinf)
-        flux = np.empty((self.n + 1,) + alpha.shape[1:], dtype=np.result_type(alpha, R))
+    # arrays have shape (n, k) (cells x batch); S and R have shape (k,)
+    def fields(self, y, at: ControlValues):
+        """Deflection, gaps, pressures and meniscus data of a (batch of) state(s)."""
+        d, S = y[: self.n], y[self.n]
+        R = np.sqrt(S)
+        href, _ = self.reference(at)
+        g = self.gamma_ref
+        H = href - g * d
+        d_m, slope = self.meniscus_condition(d, R, at, href)
+        flux = np.empty((self.n + 1,) + d.shape[1:], dtype=d.dtype)
         flux[0] = 0.0
-        flux[1:-1] = self._fi * (alpha[1:] - alpha[:-1]) / self._dx
+        flux[1:-1] = self._fi * (d[1:] - d[:-1]) / self._dx
         flux[-1] = slope  # faces[-1] == 1
         lap = (flux[1:] - flux[:-1]) / self._A
-        return -lap / (gamma * R**4), a_m, slope
+        P = (g / at.gamma) * lap / S - self.contact.disjoining_pressure(H)
+        return d, H, d_m, href - g * d_m, P, R
 
-    def meniscus_speed(self, P, a_m, R):
-        """``Rdot_M`` from ``eq:BCmeniscus`` with the meniscus pressure ``-2/H_M``."""
-        p_m = -2.0 * R**2 / a_m
-        return -(a_m**2 / R**5) * (p_m - P[-1]) / self._h
+    def meniscus_rate(self, P, h_m):
+        """``dS/dt = 2 R_M dR_M/dt`` from ``eq:BCmeniscus`` with the liquid pressure ``-2/H_M``."""
+        return -2.0 * h_m**2 * (-2.0 / h_m - P[-1]) / self._h
 
-    def cell_rates(self, alpha, R, rdot, P):
-        """``d alpha_i / dt`` from the face fluxes (zero total flux at both ends)."""
-        a_f = (1.0 - self._w) * alpha[:-1] + self._w * alpha[1:]
-        q = (-(a_f**3) / R**6 * (P[1:] - P[:-1]) / self._dx - self._fi * a_f * rdot / R)
-        flux = np.zeros((self.n + 1,) + q.shape[1:], dtype=q.dtype)
+    def cell_rates(self, d, H, S, sdot, P, at: ControlValues):
+        """``d d_i / dt`` from the face fluxes of ``beta = S d`` (module docstring)."""
+        href, hrate = self.reference(at)
+        g = self.gamma_ref
+        w = self._w
+        h_f = (1.0 - w) * H[:-1] + w * H[1:]
+        d_f = (1.0 - w) * d[:-1] + w * d[1:]
+        q = -0.5 * self._fi * d_f * sdot + h_f**3 * (P[1:] - P[:-1]) / (self._dx * g)
+        flux = np.empty((self.n + 1,) + q.shape[1:], dtype=q.dtype)
+        flux[0] = 0.0
         flux[1:-1] = self._fi * q
-        return -(flux[1:] - flux[:-1]) / self._A
+        flux[-1] = -0.5 * sdot * href / g
+        beta_rate = -(flux[1:] - flux[:-1]) / self._A + S * (hrate / g)
+        return (beta_rate - sdot * d) / S
 
     # ------------------------------------------------------------ public maps
     def split(self, y):
-        """``(alpha[:, None], R[None])`` views of a state vector (or a batch (n+1, k))."""
+        """``(d[:, None], S[None])`` views of a state vector (or a batch (n+1, k))."""
         y = np.asarray(y)
         if y.ndim == 1:
             y = y[:, None]
         return y[: self.n], y[self.n]
 
-    def rhs(self, y, gamma, hinf):
+    def _batch(self, y):
+        y = np.asarray(y)
+        return y[:, None] if y.ndim == 1 else y
+
+    def _rhs_real(self, y, at: ControlValues):
+        """:meth:`rhs` for one real state: the same arithmetic as :meth:`fields` and
+        :meth:`cell_rates` with fewer temporaries (the integrator calls it thousands of times)."""
+        n, g = self.n, self.gamma_ref
+        d, S = y[:n], y[n]
+        href, hrate = self.reference(at)
+        d_m, slope = self.meniscus_condition(d, math.sqrt(S), at, href)
+        dd = d[1:] - d[:-1]
+        grad = self._grad1 * dd
+        lap = np.empty(n)
+        lap[0] = grad[0]
+        lap[1:-1] = grad[1:] - grad[:-1]
+        lap[-1] = slope - grad[-1]
+        P = lap * self._inv_a1
+        P *= g / (at.gamma * S)
+        H = href - g * d
+        if not self._pressure_free:
+            P -= self.contact.disjoining_pressure(H)
+        h_m = href - g * d_m
+        sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P[-1]) / self._h
+        d_f = d[:-1] + self._w1 * dd
+        h_f = href - g * d_f
+        # face fluxes of beta times f_{i+1/2}: moving frame + lubrication
+        q = (self._fi1 * (-0.5 * sdot)) * (self._fi1 * d_f) + (h_f * h_f * h_f) * (P[1:] - P[:-1]) * self._flux_q
+        out = np.empty(n + 1)
+        rate = out[:n]
+        rate[0] = q[0]
+        rate[1:-1] = q[1:] - q[:-1]
+        rate[-1] = -0.5 * sdot * href / g - q[-1]
+        rate *= -self._inv_a1
+        rate += S * (hrate / g) - sdot * d
+        rate /= S
+        out[n] = sdot
+        return out
+
+    def rhs(self, y, at: ControlValues):
         """Right-hand side ``dy/dt`` of the semi-discrete system, same shape as ``y``."""
-        alpha, R = self.split(y)
-        P, a_m, _ = self.pressure(alpha, R, gamma, hinf)
-        rdot = self.meniscus_speed(P, a_m, R)
-        out = np.concatenate([self.cell_rates(alpha, R, rdot, P), rdot[None]], axis=0)
+        if np.ndim(y) == 1 and np.asarray(y).dtype == float:
+            return self._rhs_real(np.asarray(y), at)
+        Y = self._batch(y)
+        d, H, _, h_m, P, _ = self.fields(Y, at)
+        sdot = self.meniscus_rate(P, h_m)
+        out = np.concatenate([self.cell_rates(d, H, Y[self.n], sdot, P, at), sdot[None]], axis=0)
         return out[:, 0] if np.ndim(y) == 1 else out
 
-    def jacobian(self, y, gamma, hinf) -> sp.csc_matrix:
-        """Exact sparse Jacobian ``d rhs / dy``: band + R_M column + rank-one border."""
-        n, hstep = self.n, COMPLEX_STEP
+    def jacobian(self, y, at: ControlValues) -> "BorderedJacobian":
+        """Exact Jacobian ``d rhs / dy`` in its structure: band + S column + rank-one border."""
+        n, eps = self.n, COMPLEX_STEP
         y = np.asarray(y, dtype=float)
         ncol = _NCOLOURS + 2
         Y = np.repeat(y[:, None], ncol, axis=1).astype(complex)
         cols = np.arange(n)
-        Y[cols, cols % _NCOLOURS] += 1j * hstep
-        Y[n, _NCOLOURS] += 1j * hstep
-        alpha, R = Y[:n], Y[n]
-        P, a_m, _ = self.pressure(alpha, R, gamma, hinf)
-        rdot_b = self.meniscus_speed(P, a_m, R)
-        rdot0 = rdot_b[-1].real
-        rdot = np.full(ncol, rdot0, dtype=complex)
-        rdot[-1] += 1j * hstep
-        D = self.cell_rates(alpha, R, rdot, P).imag / hstep  # (n, ncol)
-        dK = rdot_b.imag / hstep
-        # banded part at frozen Rdot
-        rows, colsj, vals = [], [], []
+        Y[cols, cols % _NCOLOURS] += 1j * eps
+        Y[n, _NCOLOURS] += 1j * eps
+        d, H, _, h_m, P, _ = self.fields(Y, at)
+        sdot_b = self.meniscus_rate(P, h_m)
+        sdot = np.full(ncol, sdot_b[-1].real, dtype=complex)
+        sdot[-1] += 1j * eps
+        D = self.cell_rates(d, H, Y[n], sdot, P, at).imag / eps  # (n, ncol)
+        dK = sdot_b.imag / eps
+        band = np.zeros((2 * _KL + 1, n))  # band[2 + off, i] = dG_i / dd_{i+off}
         i = np.arange(n)
-        for off in range(-2, 3):
+        for off in range(-_KL, _KU + 1):
             j = i + off
             ok = (j >= 0) & (j < n)
-            rows.append(i[ok]); colsj.append(j[ok]); vals.append(D[i[ok], j[ok] % _NCOLOURS])
-        # dense R_M column at frozen Rdot
-        rows.append(i); colsj.append(np.full(n, n)); vals.append(D[:, _NCOLOURS])
-        # rank-one border u v^T, v = grad Rdot (alpha_{n-2}, alpha_{n-1}, R_M)
-        u = np.concatenate([D[:, -1], [1.0]])
-        vj = np.array([n - 2, n - 1, n])
-        vv = np.array([dK[(n - 2) % _NCOLOURS], dK[(n - 1) % _NCOLOURS], dK[_NCOLOURS]])
-        for jj, vval in zip(vj, vv):
-            rows.append(np.arange(n + 1)); colsj.append(np.full(n + 1, jj)); vals.append(u * vval)
-        J = sp.coo_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(colsj))),
-                          shape=(n + 1, n + 1))
-        return J.tocsc()
+            band[_KL + off, i[ok]] = D[i[ok], j[ok] % _NCOLOURS]
+        v = np.zeros(n + 1)
+        v[n - 2] = dK[(n - 2) % _NCOLOURS]
+        v[n - 1] = dK[(n - 1) % _NCOLOURS]
+        v[n] = dK[_NCOLOURS]
+        return BorderedJacobian(band, D[:, _NCOLOURS].copy(), np.concatenate([D[:, -1], [1.0]]), v)
 
-    def dense_jacobian(self, y, gamma, hinf) -> np.ndarray:
+    def border(self, y, at: ControlValues, jac: "BorderedJacobian") -> "BorderedJacobian":
+        """``jac`` with its bordered part (``S`` column, ``u``, ``v``) recomputed exactly at ``y``.
+
+        The border carries the stiff, fast-changing meniscus coupling.  It is assembled here from
+        its closed form (``u`` is the moving-frame flux per unit ``Sdot``; the ``S`` column follows
+        from ``dP/dS`` through the lubrication fluxes; ``v`` is the complex-step gradient of the
+        scalar meniscus rate on the last two cells), about a fifth of a full Jacobian, so the
+        Newton iteration can keep the banded part of an earlier step (:mod:`.bdf`).
+        """
+        n, g = self.n, self.gamma_ref
+        y = np.asarray(y, dtype=float)
+        d, S = y[:n], y[n]
+        href, hrate = self.reference(at)
+        R = math.sqrt(S)
+        rate = self._rhs_real(y, at)
+        sdot = rate[n]
+        # u = d rhs_d / d Sdot: moving-frame face terms m_j = -f_j^2 d_f / 2, m_n = -H_ref / (2 g)
+        dd = d[1:] - d[:-1]
+        d_f = d[:-1] + self._w1 * dd
+        m = -0.5 * self._fi1 * self._fi1 * d_f
+        div = np.empty(n)
+        div[0] = m[0]
+        div[1:-1] = m[1:] - m[:-1]
+        div[-1] = -0.5 * href / g - m[-1]
+        u = np.empty(n + 1)
+        u[:n] = (-div * self._inv_a1 - d) / S
+        u[n] = 1.0
+        # S column at frozen Sdot: dP/dS = -(curvature part)/S + the ghost slope's S-dependence
+        eps = COMPLEX_STEP
+        dm_c, slope_c = self.meniscus_condition(d[-2:, None] + 0j, np.array([R + 0.5j * eps / R]),
+                                                at, href)
+        dslope = slope_c.imag[0] / eps
+        grad = self._grad1 * dd
+        lap = np.empty(n)
+        lap[0] = grad[0]
+        lap[1:-1] = grad[1:] - grad[:-1]
+        lap[-1] = slope_c.real[0] - grad[-1]
+        curv = lap * self._inv_a1 * (g / (at.gamma * S))
+        dP = -curv / S
+        dP[-1] += (g / (at.gamma * S)) * dslope * self._inv_a1[-1]
+        h_f = href - g * d_f
+        q = (h_f * h_f * h_f) * (dP[1:] - dP[:-1]) * self._flux_q
+        dbeta = np.empty(n)
+        dbeta[0] = q[0]
+        dbeta[1:-1] = q[1:] - q[:-1]
+        dbeta[-1] = -q[-1]
+        col = (-dbeta * self._inv_a1 + hrate / g) / S - rate[:n] / S
+        # v = grad Sdot on (d_{n-2}, d_{n-1}, S): complex step of the meniscus rate alone
+        v = np.zeros(n + 1)
+        v[n - 2:] = self._tail_rate_gradient(d[-2], d[-1], S, at, href)
+        return BorderedJacobian(jac.band, col, u, v)
+
+    def _tail_rate_gradient(self, d2, d1, S, at, href):
+        """``dSdot/d(d_{n-2}, d_{n-1}, S)`` by complex step on the last two cells only."""
+        eps, g = COMPLEX_STEP, self.gamma_ref
+        Z = np.array([[d2, d2, d2], [d1, d1, d1]], dtype=complex)
+        Z[0, 0] += 1j * eps
+        Z[1, 1] += 1j * eps
+        Ss = np.array([S, S, S + 1j * eps])
+        R = np.sqrt(Ss)
+        d_m, slope = self.meniscus_condition(Z, R, at, href)
+        grad = self._grad1[-1] * (Z[1] - Z[0])
+        lap = (slope - grad) * self._inv_a1[-1]
+        P = (g / at.gamma) * lap / Ss - self.contact.disjoining_pressure(href - g * Z[1])
+        h_m = href - g * d_m
+        sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P) / self._h
+        return sdot.imag / eps
+
+    def dense_jacobian(self, y, at: ControlValues) -> np.ndarray:
         """Dense complex-step Jacobian of :meth:`rhs`, one column per unknown (for tests)."""
         y = np.asarray(y, dtype=float)
         m = y.size
         Y = np.repeat(y[:, None], m, axis=1).astype(complex)
         Y[np.arange(m), np.arange(m)] += 1j * COMPLEX_STEP
-        return self.rhs(Y, gamma, hinf).imag / COMPLEX_STEP
+        return self.rhs(Y, at).imag / COMPLEX_STEP
 
-    # ------------------------------------------------------------ diagnostics
-    def hinf_of(self, y, gamma, hinf) -> float:
-        """Clamp height of state ``y``: under gap control it is the control itself.
+    # ------------------------------------------------------------ states
+    def volume(self, y, at: ControlValues) -> float:
+        """Drop volume ``2 pi int_0^R_M R H dR = pi S (H_ref - 2 Gamma_ref sum A_i d_i)``."""
+        y = np.asarray(y, dtype=float)
+        href, _ = self.reference(at)
+        return float(np.pi * y[self.n] * (href - 2.0 * self.gamma_ref * (self.mesh.areas @ y[: self.n])))
 
-        (:class:`~.force_control.LoadDiscretization` computes it from the state.)
+    def volume_gradient(self, y, at: ControlValues) -> np.ndarray:
+        """Gradient of :meth:`volume` with respect to the state."""
+        y = np.asarray(y, dtype=float)
+        href, _ = self.reference(at)
+        w = -2.0 * np.pi * self.gamma_ref * y[self.n] * self.mesh.areas
+        return np.concatenate([w, [np.pi * (href - 2.0 * self.gamma_ref * (self.mesh.areas @ y[: self.n]))]])
+
+    def project_volume(self, y, at: ControlValues) -> np.ndarray:
+        """``y`` with ``S = R_M^2`` set so that the volume is exactly 1.
+
+        Changing ``S`` at fixed deflection leaves every gap and the force untouched; after a
+        BDF step the change is of the size of the local error or below (the semi-discrete system
+        conserves the volume exactly, the multistep formula only to its truncation error).
         """
-        return float(hinf)
+        y = np.array(y, dtype=float)
+        href, _ = self.reference(at)
+        mean = href - 2.0 * self.gamma_ref * (self.mesh.areas @ y[: self.n])  # 2 sum A_i H_i
+        if mean > 0.0:
+            y[self.n] = 1.0 / (np.pi * mean)
+        return y
 
-    def rebuilt(self, mesh: Mesh) -> "Discretization":
-        """The same closure on another mesh (after a remesh)."""
-        return type(self)(mesh)
+    def gaps(self, y, at: ControlValues) -> np.ndarray:
+        """Cell gaps ``H_i`` of a state."""
+        y = np.asarray(y, dtype=float)
+        href, _ = self.reference(at)
+        return href - self.gamma_ref * y[: self.n]
 
-    def volume(self, y):
-        """Drop volume ``2 pi sum(A_i alpha_i)`` (``eq:VolND``); 1 for a valid state."""
-        return float(self.weights @ np.asarray(y, dtype=float))
+    def error_magnitude(self, y, at: ControlValues) -> np.ndarray:
+        """Per-unknown magnitude that the relative tolerance applies to.
 
-    def diagnostics(self, y, gamma, hinf) -> dict:
-        """Force, meniscus data and gaps of a state (scalars)."""
-        alpha, R = self.split(np.asarray(y, dtype=float))
-        P, a_m, slope = self.pressure(alpha, R, gamma, hinf)
-        R = float(R[0]); a_m = float(a_m[0])
-        h_m = a_m / R**2
-        return {
-            "force": float(force_from_meniscus(h_m, R, gamma, hinf)),
-            "force_pressure": float(-2.0 * np.pi * R**2 * (self._A[:, 0] @ P[:, 0])),
-            "r_m": R,
-            "h_m": h_m,
-            "h_center": float(alpha[0, 0]) / R**2,
-            "h_min": float(min(alpha[:, 0].min(), a_m)) / R**2,
-            "volume": self.volume(y),
-        }
+        ``min(max_j |d_j|, H_i / Gamma_ref)``: the deflection relative to its largest value (so
+        that the force, which is the deflection at the meniscus, keeps ``rtol`` relative accuracy
+        from the first instant of the flat start, while the exponentially small tail of the
+        initial meniscus layer does not set the step) and the gap where that is smaller (a thin
+        film or neck, whose flux ~H^3 needs the gap to relative accuracy); ``S`` for the last
+        unknown.  Measured on the flat starts of Gamma = 1, 100, 1000, 1e4: against relative
+        control of every cell's deflection this halves the steps to t = 1e-2 at the same force
+        error (~1e-6 at rtol = 1e-6).
+        """
+        y = np.asarray(y, dtype=float)
+        d = y[: self.n]
+        H = self.gaps(y, at)
+        return np.concatenate([np.minimum(np.max(np.abs(d)), np.abs(H) / self.gamma_ref),
+                               [abs(y[self.n])]])
 
-    def profile(self, y):
-        """Node positions ``R = R_M xi`` and heights ``H = alpha/R_M^2`` (plus the meniscus)."""
-        alpha, R = self.split(np.asarray(y, dtype=float))
-        return self.mesh.nodes * R[0], alpha[:, 0] / R[0] ** 2
+    def state(self, r_m, at: ControlValues, *, heights=None, deflection=None, hinf=None):
+        """State with meniscus radius ``r_m`` and cell gaps ``heights`` -- or, keeping every
+        digit of a small deflection, cell deflections ``deflection = hinf - H``."""
+        href, _ = self.reference(at)
+        if deflection is not None:
+            d = (np.asarray(deflection, dtype=float) + (href - hinf)) / self.gamma_ref
+        else:
+            d = (href - np.asarray(heights, dtype=float)) / self.gamma_ref
+        return np.concatenate([d, [r_m * r_m]])
 
-    def flat_state(self, hinf):
+    def flat_state(self, at: ControlValues):
         """The flat start ``H = H_inf``, ``R_M = 1/sqrt(pi H_inf)`` (volume exactly 1)."""
-        R0 = 1.0 / np.sqrt(np.pi * hinf)
-        return np.concatenate([np.full(self.n, R0**2 * hinf), [R0]])
+        return self.project_volume(np.zeros(self.n + 1), at)
 
-    def state_from_profile(self, r_m, profile, *, floor=0.0):
+    def state_from_profile(self, r_m, profile, at: ControlValues, *, floor=0.0):
         """State whose cells hold the averages of ``profile(R)`` on ``0 < R < r_m``.
 
-        ``alpha`` is floored at ``floor * R_M^2`` (for contacting profiles) and rescaled so the
-        discrete volume is exactly 1.
+        Gaps are floored at ``floor`` (for contacting profiles) and scaled so that the discrete
+        volume is exactly 1 (a multiplicative change of the gap keeps it positive).
         """
-        alpha = r_m**2 * self.mesh.cell_average(lambda x: profile(r_m * x))
-        alpha = np.maximum(alpha, floor * r_m**2)
-        y = np.concatenate([alpha, [r_m]])
-        y[: self.n] /= self.volume(y)
-        return y
+        heights = self.mesh.cell_average(lambda x: profile(r_m * x))
+        heights = np.maximum(heights, floor)
+        heights = heights / (2.0 * np.pi * r_m**2 * (self.mesh.areas @ heights))
+        return self.project_volume(self.state(r_m, at, heights=heights), at)
+
+    # ------------------------------------------------------------ diagnostics
+    def diagnostics(self, y, at: ControlValues) -> dict:
+        """Force, meniscus data and gaps of a state (scalars)."""
+        Y = self._batch(np.asarray(y, dtype=float))
+        d, H, d_m, h_m, P, R = self.fields(Y, at)
+        r, hm = float(R[0]), float(h_m[0])
+        hinf = self.hinf_of(y, at)
+        href, _ = self.reference(at)
+        # (2 pi/Gamma)(H_M - H_inf)/log R_M with H_M - H_inf = (href - hinf) - Gamma_ref d_M
+        deflection_m = self.gamma_ref * float(d_m[0]) - (href - hinf)
+        pi_h = self.contact.disjoining_pressure(H[:, 0])
+        return {
+            "force": float(-2.0 * np.pi / at.gamma * deflection_m / np.log(r)),
+            "force_pressure": float(-2.0 * np.pi * r**2 * (self._A[:, 0] @ (P[:, 0] + pi_h))),
+            "r_m": r,
+            "h_m": hm,
+            "h_center": float(H[0, 0]),
+            "h_min": float(min(H[:, 0].min(), hm)),
+            "volume": self.volume(Y[:, 0], at),
+            "hinf": hinf,
+        }
+
+    def profile(self, y, at: ControlValues):
+        """Node positions ``R = R_M xi`` and heights ``H`` (cell values)."""
+        y = np.asarray(y, dtype=float)
+        return self.mesh.nodes * np.sqrt(y[self.n]), self.gaps(y, at)
+
+
+class BorderedJacobian:
+    """``J = [[B, g], [0, 0]] + u v^T`` for unknowns ``(d, S)`` (module docstring).
+
+    Attributes
+    ----------
+    band : ndarray, shape (5, n)
+        ``band[2 + k, i] = B[i, i + k]`` for ``k = -2 .. 2``.
+    col : ndarray, shape (n,)
+        ``g = d rhs_d / dS`` at frozen ``Sdot``.
+    u, v : ndarray, shape (n + 1,)
+        ``u = d rhs / d Sdot`` (``u[n] = 1``) and ``v = grad Sdot`` (three nonzeros).
+    """
+
+    def __init__(self, band, col, u, v):
+        self.band, self.col, self.u, self.v = band, col, u, v
+        self.n = band.shape[1]
+
+    def toarray(self) -> np.ndarray:
+        n = self.n
+        J = np.zeros((n + 1, n + 1))
+        i = np.arange(n)
+        for k in range(-_KL, _KU + 1):
+            j = i + k
+            ok = (j >= 0) & (j < n)
+            J[i[ok], j[ok]] = self.band[_KL + k, i[ok]]
+        J[:n, n] = self.col
+        return J + np.outer(self.u, self.v)
+
+    def tosparse(self) -> sp.csc_matrix:
+        return sp.csc_matrix(self.toarray())
+
+    def factor(self, c: float) -> "BorderedFactor":
+        """LU of ``I - c J`` (banded LAPACK factorisation plus Sherman-Morrison)."""
+        return BorderedFactor(self, c)
+
+
+class BandFactor:
+    """Banded LU of ``I - c B`` (LAPACK ``gbtrf``); reused while ``c`` and ``B`` are unchanged."""
+
+    def __init__(self, band, c: float):
+        n = band.shape[1]
+        self.n, self.c = n, c
+        ab = np.zeros((2 * _KL + _KU + 1, n))
+        # LAPACK band storage: A[i, j] -> ab[KL + KU + i - j, j]; B[i, i+k] = band[2+k, i]
+        for k in range(-_KL, _KU + 1):
+            lo, hi = max(0, -k), min(n, n - k)
+            ab[_KL + _KU - k, lo + k:hi + k] = -c * band[_KL + k, lo:hi]
+        ab[_KL + _KU] += 1.0
+        self.lu, self.piv, info = lapack.dgbtrf(ab, _KL, _KU, overwrite_ab=1)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"banded Newton matrix is singular (info={info})")
+
+    def solve(self, b):
+        x, info = lapack.dgbtrs(self.lu, _KL, _KU, b, self.piv)
+        if info != 0:
+            raise np.linalg.LinAlgError(f"banded solve failed (info={info})")
+        return x
+
+
+class BorderedFactor:
+    """Solver for ``(I - c J) x = r`` with ``J`` a :class:`BorderedJacobian` (O(n) per solve).
+
+    With ``M0 = [[I - c B, -c g], [0, 1]]`` (block upper triangular, banded ``I - c B``),
+    ``I - c J = M0 - c u v^T`` and ``x = M0^-1 r + c z (v . M0^-1 r) / (1 - c v . z)`` with
+    ``z = M0^-1 u`` (Sherman-Morrison).  :meth:`rebordered` keeps the banded LU and takes a new
+    border.  Raises ``numpy.linalg.LinAlgError`` if either factor is singular.
+    """
+
+    def __init__(self, jac: BorderedJacobian, c: float, band_factor: BandFactor | None = None):
+        self.n, self.c, self.v = jac.n, c, jac.v
+        self.band = BandFactor(jac.band, c) if band_factor is None else band_factor
+        self.w0 = self.band.solve(jac.col)          # (I - cB)^-1 g
+        self.z = self._m0_solve(jac.u)
+        denom = 1.0 - c * (jac.v @ self.z)
+        if not np.isfinite(denom) or denom == 0.0:
+            raise np.linalg.LinAlgError("bordered Newton matrix is singular")
+        self.denom = denom
+
+    def rebordered(self, jac: BorderedJacobian) -> "BorderedFactor":
+        """The factor of ``I - c J`` for ``jac`` with the same band (two banded solves)."""
+        return BorderedFactor(jac, self.c, self.band)
+
+    def _m0_solve(self, r):
+        x = np.empty(self.n + 1)
+        x[self.n] = r[self.n]
+        x[: self.n] = self.band.solve(r[: self.n]) + self.c * r[self.n] * self.w0
+        return x
+
+    def solve(self, r) -> np.ndarray:
+        x = self._m0_solve(r)
+        return x + (self.c * (self.v @ x) / self.denom) * self.z
 
 
 def force_from_meniscus(h_m, r_m, gamma, hinf):

@@ -1,4 +1,4 @@
-"""Force control: a hanging load instead of an imposed gap (issue 6, beyond the paper).
+"""Force control: a hanging load instead of an imposed gap (beyond the paper).
 
 Under a load ``L`` the plate is free; quasi-statically (no plate inertia) it sits where the
 adhesive force balances the load.  The force is an explicit function of the state,
@@ -10,15 +10,15 @@ since the dry membrane ``R_M < R < 1`` is the quasi-static log profile), so ``F 
 and no differential-algebraic system is needed.  Substituting (1) into the slope condition
 ``H'(R_M) = (H_M - H_inf) / (R_M log R_M)`` gives ``H'(R_M) = Gamma L / (2 pi R_M)``,
 independent of ``H_inf``: force control is just another boundary condition at the meniscus.
-In the variables of :mod:`.discretization` (``alpha = R_M^2 H``, ``xi = R / R_M``) it reads
+In the deflection variable of :mod:`.discretization` (``d = (H_ref - H)/Gamma_ref`` with a
+*fixed* reference height ``H_ref``, the clamp height at the start) it reads
 
-    alpha_xi(1) = R_M^3 H'(R_M) = Gamma L R_M^2 / (2 pi),
-    alpha_M = alpha_{n-1} + (1 - xi_{n-1}) alpha_xi(1)          (ghost node, as for the gap),
+    d_xi(1) = -R_M H'(R_M) / Gamma_ref = -Gamma L / (2 pi Gamma_ref),
+    d_M = d_{n-1} + (1 - xi_{n-1}) d_xi(1)                 (ghost node, as for the gap),
 
-so ``alpha_M`` depends on ``alpha_{n-1}`` and ``R_M`` only -- the same sparsity as under gap
-control, and the bordered complex-step Jacobian of :class:`~.discretization.Discretization`
-stays exact (the tests compare it with the dense complex-step Jacobian).  ``H_inf(t)`` is an
-output (1), recorded as the Result's ``hinf`` series; ``force`` equals the load.
+so ``d_M`` depends on ``d_{n-1}`` only -- the same sparsity as under gap control, and the
+bordered complex-step Jacobian stays exact (the tests compare it with the dense one).
+``H_inf(t)`` is an output (1), recorded as the Result's ``hinf``; ``force`` equals the load.
 
 Detachment: when the load exceeds what the state can hold, ``H_inf`` runs away; the run stops
 with status ``"detached"`` when ``H_inf`` reaches ``stop_hinf`` (located on the BDF
@@ -32,14 +32,17 @@ linearisation at a (non-contacting) static equilibrium with ``L = F_eq``.
 
 from __future__ import annotations
 
+import time as _time
+
 import numpy as np
 
+from ..contact import SHARP, ContactModel
 from ..params import check_positive
 from .controls import as_control, breakpoints_of
-from .discretization import Discretization
+from .discretization import ControlValues, Discretization
 from .mesh import Mesh
 from .result import Result
-from .solver import DEFAULT_ATOL, DEFAULT_RTOL, FIRST_STEP, integrate
+from .solver import Problem, SolverOptions, integrate
 
 __all__ = ["LoadDiscretization", "simulate_load", "load_from_controls", "load_growth_rate",
            "hinf_under_load", "DEFAULT_STOP_FACTOR"]
@@ -57,28 +60,36 @@ def hinf_under_load(h_m, r_m, gamma, load):
 class LoadDiscretization(Discretization):
     """:class:`Discretization` with the force-controlled meniscus condition.
 
-    The third argument of every map (``rhs``, ``jacobian``, ``pressure``, ``diagnostics``) is
-    the load ``L`` instead of ``H_inf``.
+    The control of every map (``ControlValues.control``) is the load ``L`` instead of
+    ``H_inf``; ``href`` is the fixed reference height of the deflection variable.
     """
 
-    def meniscus_condition(self, alpha, R, gamma, load):
-        """``alpha_xi(1) = Gamma L R_M^2 / (2 pi)`` and the ghost-node ``alpha_M`` (module doc)."""
-        slope = gamma * load * R**2 / (2.0 * np.pi)
-        return alpha[-1] + self._h * slope, slope
+    def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, contact: ContactModel = SHARP, *,
+                 href: float):
+        super().__init__(mesh, gamma_ref, contact)
+        self.href = float(href)
 
-    def hinf_of(self, y, gamma, load) -> float:
+    def reference(self, at: ControlValues):
+        return self.href, 0.0
+
+    def meniscus_condition(self, d, R, at: ControlValues, href):
+        """``d_xi(1) = -Gamma L / (2 pi Gamma_ref)`` and the ghost-node ``d_M`` (module doc)."""
+        slope = -at.gamma * at.control / (2.0 * np.pi * self.gamma_ref) + 0.0 * R
+        return d[-1] + self._h * slope, slope
+
+    def hinf_of(self, y, at: ControlValues) -> float:
         """``H_inf`` of the state ``y`` under the load (eq. (1) of the module docstring)."""
-        alpha, R = self.split(np.asarray(y, dtype=float))
-        a_m, _ = self.meniscus_condition(alpha, R, gamma, load)
-        r = float(R[0])
-        return float(hinf_under_load(float(a_m[0]) / r**2, r, gamma, load))
+        Y = np.asarray(y, dtype=float)[:, None]
+        _, _, _, h_m, _, R = self.fields(Y, at)
+        return float(hinf_under_load(float(h_m[0]), float(R[0]), at.gamma, at.control))
 
-    def diagnostics(self, y, gamma, load) -> dict:
-        """As :meth:`Discretization.diagnostics` at the balancing ``H_inf``, plus ``hinf``."""
-        hinf = self.hinf_of(y, gamma, load)
-        d = Discretization(self.mesh).diagnostics(y, gamma, hinf)  # same state, gap closure
-        d["hinf"] = hinf
+    def diagnostics(self, y, at: ControlValues) -> dict:
+        d = super().diagnostics(y, at)
+        d["force"] = float(at.control)  # F = L exactly (eq. (1))
         return d
+
+    def rebuilt(self, mesh: Mesh) -> "LoadDiscretization":
+        return type(self)(mesh, self.gamma_ref, self.contact, href=self.href)
 
 
 def load_from_controls(controls):
@@ -90,8 +101,8 @@ def load_from_controls(controls):
 
 
 def simulate_load(gamma, load, t_end, *, initial="flat", hinf=None, times=None,
-                  rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL, mesh=None,
-                  stop_hinf: float | None = None, progress=None, adapt: bool = True) -> Result:
+                  options: SolverOptions | None = None, mesh=None, stop_hinf: float | None = None,
+                  progress=None, model: ContactModel | None = None, wall0=None) -> Result:
     """Evolve the membrane under a hanging load ``L`` (force control, module docstring).
 
     Parameters
@@ -108,11 +119,14 @@ def simulate_load(gamma, load, t_end, *, initial="flat", hinf=None, times=None,
         its last state and mesh (the main use: hold the gap, then hang the load).
     hinf : float, optional
         Clamp height of the flat start, and of the default mesh's neck refinement.
-    times, rtol, atol, mesh, progress, adapt
+    times, mesh, progress
         As in :func:`elastocap.dynamics.simulate`.
+    options : SolverOptions, optional
     stop_hinf : float, optional
         Detachment threshold on ``H_inf`` (default ``DEFAULT_STOP_FACTOR`` times the balancing
         ``H_inf`` at the start).
+    model : ContactModel, optional
+        Film and adhesion (default: the sharp model).
 
     Returns
     -------
@@ -120,10 +134,12 @@ def simulate_load(gamma, load, t_end, *, initial="flat", hinf=None, times=None,
         ``hinf`` is the plate position ``H_inf(t)``, ``force`` the load; status
         ``"completed"``, ``"detached"``, ``"flooded"`` or ``"failed"`` (partial results kept).
     """
-    from . import initial_state, make_result, output_times
+    from .simulate import check_t_end, initial_state, make_result, output_times
 
-    t_end = check_positive("t_end", t_end)
-    rtol, atol = check_positive("rtol", rtol), check_positive("atol", atol)
+    wall0 = _time.perf_counter() if wall0 is None else wall0
+    t_end = check_t_end(t_end)
+    options = SolverOptions() if options is None else options
+    model = SHARP if model is None else model
     gamma_fn, load_fn = as_control("gamma", gamma), as_control("load", load)
 
     def flat_height():
@@ -131,24 +147,35 @@ def simulate_load(gamma, load, t_end, *, initial="flat", hinf=None, times=None,
             raise ValueError("`hinf` (the flat start's clamp height) is needed with initial='flat'.")
         return check_positive("hinf", hinf)
 
-    msh, y0, t0 = initial_state(initial, mesh, gamma, hinf, flat_height)
-    disc = LoadDiscretization(msh)
+    if isinstance(initial, Result):
+        href = float(initial.hinf[-1])
+    elif isinstance(initial, str):
+        href = flat_height() if initial == "flat" else 1.0
+    else:
+        href = float(getattr(initial, "hinf", 1.0))
+
+    def closure(msh, g0):
+        return LoadDiscretization(msh, g0, model, href=href)
+
+    disc, y0, t0 = initial_state(initial, mesh, gamma, hinf, closure,
+                                 lambda t: ControlValues(gamma_fn(t), load_fn(t)),
+                                 flat_height=flat_height, adhesion=model.adhesion)
+    at0 = ControlValues(gamma_fn(t0), load_fn(t0))
     if stop_hinf is None:
-        stop_hinf = DEFAULT_STOP_FACTOR * max(disc.hinf_of(y0, gamma_fn(t0), load_fn(t0)), 1.0)
+        stop_hinf = DEFAULT_STOP_FACTOR * max(disc.hinf_of(y0, at0), 1.0)
     stop_hinf = check_positive("stop_hinf", stop_hinf)
+    problem = Problem(disc, gamma_fn, load_fn, lambda t: 0.0,
+                      tuple(breakpoints_of(gamma_fn, load_fn)), stop_hinf)
     t_stop = t0 + t_end
-    out = output_times(times, t0, t_stop)
-    ts, Y, discs, status, message, stats = integrate(
-        disc, y0, gamma_fn, load_fn, t_stop, out, rtol=rtol, atol=atol,
-        breakpoints=breakpoints_of(gamma_fn, load_fn), stop_hinf=stop_hinf,
-        progress=progress, adapt=adapt)
+    traj = integrate(problem, y0, t_stop, output_times(times, t0, t_stop), options, progress)
     params = {"gamma": gamma if not callable(gamma) else repr(gamma),
               "load": load if not callable(load) else repr(load), "control": "load",
-              "hinf": "output", "t_end": t_end, "t_start": t0, "rtol": rtol, "atol": atol,
-              "cells": msh.n, "stop_hinf": stop_hinf,
+              "hinf": "output", "t_end": t_end, "t_start": t0, "rtol": options.rtol,
+              "atol": options.atol, "cells": disc.n, "stop_hinf": stop_hinf,
               "initial": initial if isinstance(initial, str) else type(initial).__name__,
-              "first_step": FIRST_STEP, "adapt": adapt}
-    return make_result(discs, ts, Y, gamma_fn, load_fn, status, message, params, stats)
+              "first_step": options.first_step, "adapt": options.adapt,
+              "film": model.film, "adhesion": model.adhesion}
+    return make_result(traj, problem, params, wall0)
 
 
 def load_growth_rate(equilibrium, n: int = 160, *, mesh=None, return_all: bool = False):
@@ -159,21 +186,7 @@ def load_growth_rate(equilibrium, n: int = 160, *, mesh=None, return_all: bool =
     removed as in :func:`elastocap.dynamics.discrete_growth_rate`.  Positive: the load drives
     the state away (towards attachment or detachment, see :func:`simulate_load`).
     """
-    from scipy.linalg import null_space
+    from .equilibrium import discrete_growth_rate
 
-    from . import discrete_equilibrium
-
-    if equilibrium.contact:
-        raise ValueError("`equilibrium` must be non-contacting (the contacting state has H = 0).")
-    msh = mesh if isinstance(mesh, Mesh) else Mesh.graded(n)
-    base = Discretization(msh)
-    y0 = base.state_from_profile(equilibrium.r_m, equilibrium.profile)
-    y = discrete_equilibrium(base, equilibrium.gamma, equilibrium.hinf, y0)
-    load = base.diagnostics(y, equilibrium.gamma, equilibrium.hinf)["force"]
-    J = LoadDiscretization(msh).jacobian(y, equilibrium.gamma, load).toarray()
-    Q = null_space((base.weights / np.linalg.norm(base.weights))[None, :])
-    lam = np.linalg.eigvals(Q.T @ J @ Q)
-    lam = lam[np.argsort(-lam.real)]
-    if return_all:
-        return lam
-    return float(lam[0].real) if abs(lam[0].imag) < 1e-12 * abs(lam[0]) else complex(lam[0])
+    return discrete_growth_rate(equilibrium, n, mesh=mesh, return_all=return_all,
+                                closure=LoadDiscretization)

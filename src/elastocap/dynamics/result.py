@@ -32,7 +32,8 @@ VARIABLES = {
     "volume_error": (("time",), "drop volume minus 1 (eq:VolND)", "1"),
     "gamma": (("time",), "deformability Gamma(t)", "1"),
     "hinf": (("time",), "clamp height H_inf(t)", "1"),
-    "alpha": (("time", "xi"), "cell values of alpha = R_M^2 H (solver state)", "1"),
+    "alpha": (("time", "xi"), "cell values of alpha = R_M^2 H (the conserved gap variable)", "1"),
+    "deflection": (("time", "xi"), "cell deflections H_inf - H, carried exactly by the solver", "1"),
     "h": (("time", "xi"), "membrane height H at R = R_M xi", "1"),
     "nodes": (("time", "xi"), "node positions xi of the mesh of each output (adaptive)", "1"),
     "faces": (("time", "xi_face"), "cell faces in xi of the mesh of each output", "1"),
@@ -89,6 +90,7 @@ class Result:
     stats: dict = field(default_factory=dict)
     nodes: np.ndarray | None = None
     faces: np.ndarray | None = None
+    deflection: np.ndarray | None = None
 
     def __post_init__(self):
         if self.status not in STATUSES:
@@ -98,6 +100,8 @@ class Result:
             self.nodes = np.broadcast_to(self.mesh.nodes, (nt, self.mesh.n)).copy()
         if self.faces is None:
             self.faces = np.broadcast_to(self.mesh.faces, (nt, self.mesh.n + 1)).copy()
+        if self.deflection is None:
+            self.deflection = self.hinf[:, None] - self.alpha / self.r_m[:, None] ** 2
 
     # ------------------------------------------------------------------ access
     @property
@@ -119,9 +123,9 @@ class Result:
         """Node radii ``R = R_M xi`` at every output time, shape (nt, n)."""
         return self.r_m[:, None] * self.nodes
 
-    def final_state(self) -> np.ndarray:
-        """Last state vector ``(alpha, R_M)`` (to continue the run)."""
-        return np.concatenate([self.alpha[-1], [self.r_m[-1]]])
+    def deflection_at(self, k: int = -1) -> np.ndarray:
+        """Cell deflections ``H_inf - H`` at output ``k`` (every digit of a small deflection)."""
+        return self.deflection[k]
 
     def profile(self, k: int = -1):
         """``(R, H)`` on the whole membrane ``0 <= R <= 1`` at output index ``k``.
@@ -179,7 +183,7 @@ class Result:
         spec = {k[5:]: _unattr(v) for k, v in ds.attrs.items() if k.startswith("mesh_")}
         mesh = Mesh(ds["xi"].values.copy(), ds["xi_face"].values.copy(), spec or None)
         kwargs = {name: ds[name].values.copy() for name in (*_SERIES, "alpha")}
-        for name in ("nodes", "faces"):
+        for name in ("nodes", "faces", "deflection"):
             if name in ds:
                 kwargs[name] = ds[name].values.copy()
         return cls(

@@ -1,288 +1,340 @@
-"""Implicit adaptive time integration of the semi-discrete lubrication model.
+"""Time integration of the semi-discrete lubrication model: stepping, events, remeshing, output.
 
-The method-of-lines system of :mod:`.discretization` is integrated with scipy's variable-order
-BDF (``scipy.integrate.BDF``, stepped by hand) using the exact sparse Jacobian (band + dense
-``R_M`` column + rank-one border; ``splu`` fill-in stays in the last rows/columns because the
-bordered unknowns come last).  Stepping by hand gives: log-spaced output through the dense
-output, restarts at the declared breakpoints of time-dependent controls, the flooding stop at
-``R_M = 1`` located by root finding on the interpolant, and a positivity guard: a step that
-makes any ``H <= 0`` is rejected and retried from the previous state with a quarter of the step.
+The method-of-lines system of :mod:`.discretization` is integrated by the variable-order BDF
+of :mod:`.bdf` with the exact structured Jacobian (band + dense ``S`` column + rank-one
+border, factorised in O(n)).  :func:`integrate` steps it by hand, which gives: output at
+requested times through the dense output; restarts at the declared breakpoints of
+time-dependent controls; events located on the interpolant (flooding, ``R_M = 1``; detachment,
+``H_inf`` reaching a threshold under force control); a positivity guard (a step that makes any
+gap ``H <= 0`` is rejected and retried from the previous state with a quarter of the step);
+and remeshing at a closing neck (:mod:`.remesh`), a restart of the integrator on the new mesh.
 
-Choice of integrator, by measurement (this 2-core machine, shared; default 320-cell mesh,
-rtol = 1e-6, exact Jacobian in every variant; ``benchmarks/dynamics.py``):
+Volume: for a fixed clamp the volume is a linear invariant of the state and is conserved by
+the BDF formulas to the round-off of the Newton solves; after every accepted step ``S = R_M^2``
+is reset so that the volume is exactly 1 (a change ~1e-16, and for a moving clamp a change
+well inside the error tolerance).
 
-==========================================  ===========  ===========
-integrator                                  case (b)     case (c)
-==========================================  ===========  ===========
-scipy BDF, stepped here, sparse ``splu``     0.50 s       0.51 s
-SUNDIALS CVODE (scikit-sundae 1.2.0, dense)  1.64 s       0.68 s
-scipy Radau (``solve_ivp``), sparse [*]      > 200 s      --
-==========================================  ===========  ===========
+The flat start is inconsistent with the meniscus curvature condition, so the first step is
+tiny (``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
 
-([*] on the earlier 240-cell mesh with x12 meniscus grading.  Case (b): Gamma = 100,
-H_inf = 5 to t = 1e4, 477 steps; (c): Gamma = 10, H_inf = 2.5 to
-t = 1e6, 570 steps).  scipy's BDF with the sparse LU is the fastest measured, needs no compiled
-dependency, and its counters (nfev, njev, nlu) are reported as-is; CVODE's sparse SuperLU_MT
-solver was not tried.  Most Jacobian evaluations come from Newton failures at the dimple neck
-(njev/steps ~ 0.8); the step count is insensitive to n once the meniscus grading is mild.
-
-Meniscus touchdown: from the flat start at large Gamma the meniscus height itself goes to zero
-in finite time (Gamma = 1000, H_inf = 5: t* = 9.76e-4, 9.57e-4, 9.48e-4, 9.43e-4 on 160, 320,
-640, 1280 cells, H_M at the stop ~ the last cell width: a converged singularity of the model
-with P = -2/H_M, not a resolution artefact; Gamma = 200: t* ~ 0.011; Gamma = 150 survives).
-Such runs end with status "failed" ("gap closed") and keep their data.
-
-Late-time cost (the dimple of ``eq:DimpleScaling``, Gamma = 10, H_inf = 2.5 to t = 1e7): beyond
-~600 cells on the default meniscus grading the round-off of the meniscus closure (pressure of
-the last cell, ~h^-2, entering every cell through R_M-dot) keeps the Newton increments of the
-weakly coupled dimple cells above tolerance, so BDF halves its steps (640 cells: 7489 steps,
-24564 with neck following; exact full Newton on the same state converges quadratically, the
-Jacobian matches the dense one to 2e-16).  An ungraded meniscus (``Mesh.graded(refinement=1)``)
-moves the threshold to ~1000 cells (640 cells: 3482 steps, 7 s).
-
-Volume: the scheme conserves it exactly, and after every accepted step the state is rescaled
-onto ``V = 1`` to remove the round-off drift of the ill-conditioned Newton solves.
-The flat start is inconsistent with the meniscus curvature condition, so the first step is tiny
-(``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
+Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`MEASURED`.
 """
 
 from __future__ import annotations
 
+import math
 import time as _time
+from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.integrate import BDF
 from scipy.optimize import brentq
 
+from .bdf import BDF
+from .discretization import ControlValues, Discretization
 from .remesh import MAX_REMESHES, follow_mesh, neck_mesh, remap
 
-__all__ = ["integrate", "FIRST_STEP", "FLOOD_RADIUS", "DEFAULT_RTOL", "DEFAULT_ATOL"]
+__all__ = ["integrate", "Problem", "SolverOptions", "Trajectory", "FIRST_STEP", "FLOOD_RADIUS",
+           "DEFAULT_RTOL", "DEFAULT_ATOL", "FOLLOW_START", "FOLLOW_PER_DECADE"]
 
 #: first trial step after a (re)start; the meniscus layer of the flat start is very stiff
 FIRST_STEP = 1e-12
 #: the drop floods the clamp when R_M reaches this radius
 FLOOD_RADIUS = 1.0 - 1e-9
-#: default relative / absolute tolerances of the BDF error control
+#: default relative tolerance of the BDF error control
 DEFAULT_RTOL = 1e-6
-DEFAULT_ATOL = 1e-10
+#: default absolute tolerance on the deflection ``H_inf - H`` in units of ``min(1, Gamma)``
+DEFAULT_ATOL = 1e-8
 #: neck-following remeshing (``adapt="follow"``): scheduled at FOLLOW_START * 10^(j / FOLLOW_PER_DECADE)
 FOLLOW_START = 10.0
 FOLLOW_PER_DECADE = 4
 #: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
 MAX_REJECTIONS = 12
+#: a run whose accepted steps stay below STALL_RATIO * t for STALL_STEPS steps in a row has met a
+#: singularity (e.g. the sharp model's meniscus seal H_M -> 0): it stops with status "failed"
+STALL_RATIO = 1e-11
+STALL_STEPS = 200
+
+MEASURED = ""
 
 
-class _Recorder:
-    """Collects states at output times and the final stop point."""
+@dataclass(frozen=True)
+class SolverOptions:
+    """Integrator settings shared by every driver (``simulate``, force control, protocols).
 
-    def __init__(self):
-        self.t, self.y, self.disc = [], [], []
+    Attributes
+    ----------
+    rtol : float
+        Relative tolerance of the local error (on the deflection, or on the gap where that is
+        smaller: :meth:`~.discretization.Discretization.error_magnitude`).
+    atol : float
+        Absolute tolerance on the deflection ``H_inf - H`` in units of ``min(1, Gamma)``, the
+        natural size of the deflection of a stiff membrane (so an absolute tolerance on the gap
+        for ``Gamma >= 1``; on ``(H_inf - H)/Gamma`` below).
+    first_step : float
+        First trial step after every (re)start.
+    adapt : bool or "follow"
+        Refine the mesh at an under-resolved closing neck (:mod:`.remesh`); ``"follow"`` also
+        re-centres the refinement on the neck at ``FOLLOW_START 10^(j/FOLLOW_PER_DECADE)``.
+    """
+
+    rtol: float = DEFAULT_RTOL
+    atol: float = DEFAULT_ATOL
+    first_step: float = FIRST_STEP
+    adapt: object = True
+
+    def __post_init__(self):
+        from ..params import check_positive
+
+        for name in ("rtol", "atol", "first_step"):
+            object.__setattr__(self, name, check_positive(name, getattr(self, name)))
+        if not 1e-13 <= self.rtol <= 0.1:
+            raise ValueError(f"`rtol` must lie in [1e-13, 0.1], got {self.rtol!r}.")
+        if self.adapt not in (True, False, "follow"):
+            raise ValueError(f"`adapt` must be True, False or 'follow', got {self.adapt!r}.")
+
+
+@dataclass
+class Problem:
+    """What to integrate: the closure (with its mesh) and the controls as functions of ``t``."""
+
+    disc: Discretization
+    gamma: object
+    control: object
+    rate: object
+    breakpoints: tuple = ()
+    stop_hinf: float | None = None
+
+    def at(self, t) -> ControlValues:
+        return ControlValues(self.gamma(t), self.control(t), self.rate(t))
+
+
+@dataclass
+class Trajectory:
+    """Output of :func:`integrate`: states at the output times, each with its discretisation."""
+
+    t: list = field(default_factory=list)
+    y: list = field(default_factory=list)
+    discs: list = field(default_factory=list)
+    status: str = "completed"
+    message: str = ""
+    stats: dict = field(default_factory=dict)
 
     def add(self, t, y, disc):
-        """Store a state; interpolated states are projected onto volume 1 like the steps."""
         if self.t and t <= self.t[-1]:
             return
-        y = np.array(y, dtype=float)
-        n = y.size - 1
-        y[:n] *= 1.0 / (disc.weights @ y)
         self.t.append(float(t))
-        self.y.append(y)
-        self.disc.append(disc)
+        self.y.append(np.array(y, dtype=float))
+        self.discs.append(disc)
 
     def truncate(self, t):
         keep = sum(1 for s in self.t if s <= t)
-        del self.t[keep:], self.y[keep:], self.disc[keep:]
+        del self.t[keep:], self.y[keep:], self.discs[keep:]
 
 
-def integrate(disc, y0, gamma_fn, control_fn, t_end, times, *, rtol=DEFAULT_RTOL,
-              atol=DEFAULT_ATOL, first_step=FIRST_STEP, breakpoints=(), stop_hinf=None,
-              progress=None, adapt=True):
-    """Integrate ``dy/dt = disc.rhs(y; gamma(t), c(t))`` from ``times[0]`` to ``t_end``.
+class _Stepper:
+    """The BDF integrator on the current mesh, rebuilt at restarts and remeshes."""
+
+    def __init__(self, problem: Problem, options: SolverOptions, stats: dict):
+        self.problem, self.options, self.stats = problem, options, stats
+        self.disc = problem.disc
+        self.bdf = None
+
+    def start(self, t, y, t_bound, first_step):
+        disc, at = self.disc, self.problem.at
+
+        def fun(s, v):
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                return disc.rhs(v, at(s))
+
+        def jac(s, v):
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                return disc.jacobian(v, at(s))
+
+        def magnitude(v):
+            return disc.error_magnitude(v, at(self.bdf.t if self.bdf else t))
+
+        def refresh(J, s, v):
+            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+                return disc.border(v, at(s), J)
+
+        atol = np.full(len(y), self.options.atol / max(1.0, disc.gamma_ref))  # on d = (H_ref-H)/G
+        atol[-1] = self.options.atol
+        self.bdf = BDF(fun, jac, t, y, t_bound, rtol=self.options.rtol, atol=atol,
+                       magnitude=magnitude, first_step=min(first_step, t_bound - t),
+                       refresh=refresh)
+
+    def stop(self):
+        if self.bdf is not None:
+            for key in ("nfev", "njev", "nlu", "nrefresh"):
+                self.stats[key] += getattr(self.bdf, key)
+            self.stats["nrejected_error"] += self.bdf.nrejected
+            self.stats["nnewton_failures"] += self.bdf.nnewton_fail
+            self.bdf = None
+
+
+def _follow_times(t0, t_end, adapt):
+    if adapt != "follow" or t_end <= FOLLOW_START:
+        return set()
+    j = np.arange(int(np.floor(FOLLOW_PER_DECADE * np.log10(t_end / FOLLOW_START))) + 1)
+    return {float(v) for v in FOLLOW_START * 10.0 ** (j / FOLLOW_PER_DECADE) if t0 < v < t_end}
+
+
+def _remeshed(disc, y, at, follow=False):
+    """``(new_disc, new_y)`` refined at a neck of state ``y``, or ``None``."""
+    H = disc.gaps(y, at)
+    d = disc.fields(np.asarray(y)[:, None], at)
+    h_m = float(d[3][0])
+    new = (follow_mesh if follow else neck_mesh)(disc.mesh, H, h_m)
+    if new is None:
+        return None
+    S = float(y[disc.n])
+    heights = remap(disc.mesh, S * H, new, S * h_m) / S
+    nd = disc.rebuilt(new)
+    return nd, nd.project_volume(nd.state(math.sqrt(S), at, heights=heights), at)
+
+
+def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions = SolverOptions(),
+              progress=None) -> Trajectory:
+    """Integrate ``problem`` from ``times[0]`` to ``t_end``, recording states at ``times``.
 
     Parameters
     ----------
-    disc : Discretization
-        The closure: gap control (:class:`~.discretization.Discretization`, ``c = H_inf``) or
-        force control (:class:`~.force_control.LoadDiscretization`, ``c`` = the load); remeshing
-        keeps it (:meth:`~.discretization.Discretization.rebuilt`).
+    problem : Problem
+        Closure, mesh and controls; remeshing keeps the closure
+        (:meth:`~.discretization.Discretization.rebuilt`).
     y0 : ndarray
-        Initial state ``(alpha_0..alpha_{n-1}, R_M)``.
-    gamma_fn, control_fn : callable
-        ``Gamma(t)`` and the closure's control ``c(t)``.
+        Initial state ``(d_0 .. d_{n-1}, S)``.
     t_end : float
     times : ndarray
         Increasing output times, ``times[0]`` is the start time and ``times[-1] == t_end``.
-    breakpoints : sequence of float
-        Times where the controls are not smooth; the integrator restarts there.
-    stop_hinf : float, optional
-        Stop with status ``"detached"`` once the clamp height ``disc.hinf_of(y, Gamma, c)``
-        reaches this value (the crossing is located on the BDF interpolant).
+    options : SolverOptions
     progress : callable(t), optional
         Called after every accepted step.
-    adapt : bool or "follow"
-        Refine the mesh at an under-resolved closing neck (:mod:`.remesh`), restarting BDF.
-        ``"follow"`` in addition re-centres and re-sizes the neck refinement
-        (:func:`.remesh.follow_mesh`) at the fixed times ``FOLLOW_START 10^(j/FOLLOW_PER_DECADE)``,
-        so the neck keeps ~``FOLLOW_CELLS`` cells across it as it narrows like ``t^(-1/4)``
-        (``eq:DimpleScaling``); the remesh times do not depend on the mesh, so runs on ``n`` and
-        ``2 n`` cells stay comparable (Richardson extrapolation).
 
     Returns
     -------
-    t, Y, discs, status, message, stats
-        Output times, states (nt, n+1), the discretisation (mesh) of each state, status
-        string, message and counters.
+    Trajectory
+        Status ``"completed"``, ``"flooded"``, ``"detached"`` or ``"failed"``, with everything
+        computed until the stop (the last state is always recorded).
     """
-    if adapt not in (True, False, "follow"):
-        raise ValueError(f"`adapt` must be True, False or 'follow', got {adapt!r}.")
-    n = disc.n
-    rec = _Recorder()
+    out = Trajectory()
     t0 = float(times[0])
-    rec.add(t0, y0, disc)
+    out.add(t0, y0, problem.disc)
     out_times = [float(s) for s in times[1:]]
     k_out = 0
-    follow = set()
-    if adapt == "follow" and t_end > FOLLOW_START:
-        j = np.arange(int(np.floor(FOLLOW_PER_DECADE * np.log10(t_end / FOLLOW_START))) + 1)
-        follow = {float(v) for v in FOLLOW_START * 10.0 ** (j / FOLLOW_PER_DECADE)
-                  if t0 < v < t_end}
-    seg_ends = sorted({b for b in breakpoints if t0 < b < t_end} | follow) + [t_end]
-    stats = {"nfev": 0, "njev": 0, "nlu": 0, "nsteps": 0, "nrejected_positivity": 0,
-             "nremesh": 0}
-    cur = {"disc": disc}
-    status, message = "completed", f"reached t_end = {t_end:g}"
+    follow = _follow_times(t0, t_end, options.adapt)
+    seg_ends = sorted({float(b) for b in problem.breakpoints if t0 < b < t_end} | follow) + [t_end]
+    stats = {"nfev": 0, "njev": 0, "nrefresh": 0, "nlu": 0, "nsteps": 0, "nrejected_error": 0,
+             "nnewton_failures": 0, "nrejected_positivity": 0, "nremesh": 0}
+    out.stats = stats
+    stepper = _Stepper(problem, options, stats)
+    at = problem.at
     wall0 = _time.perf_counter()
-
-    # trial Newton iterates may be unphysical (R_M <= 0, alpha <= 0): BDF sees the non-finite
-    # values and shrinks the step, so floating-point warnings are silenced here only
-    def fun(t, y):
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return cur["disc"].rhs(y, gamma_fn(t), control_fn(t))
-
-    def jac(t, y):
-        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            return cur["disc"].jacobian(y, gamma_fn(t), control_fn(t))
-
-    def hinf_at(t, y):
-        return cur["disc"].hinf_of(y, gamma_fn(t), control_fn(t))
-
     t, y = t0, np.asarray(y0, dtype=float)
-    if stop_hinf is not None and hinf_at(t, y) >= stop_hinf:
+
+    def finish(status, message):
+        out.status, out.message = status, message
+
+    finish("completed", f"reached t_end = {t_end:g}")
+    if problem.stop_hinf is not None and stepper.disc.hinf_of(y, at(t)) >= problem.stop_hinf:
         # e.g. a load so far above the state's force that the plate jumps past the threshold
-        status = "detached"
-        message = f"H_inf = {hinf_at(t, y):.6g} >= {stop_hinf:g} already at t = {t:.6g}"
+        finish("detached", f"H_inf = {stepper.disc.hinf_of(y, at(t)):.6g} >= {problem.stop_hinf:g} "
+                           f"already at t = {t:.6g}")
         seg_ends = []
-    rejections = 0
+    rejections = stalled = 0
     for seg_end in seg_ends:
-        if status != "completed":
+        if out.status != "completed":
             break
-        # restart from a tiny step: after a remap the stiff meniscus cells need ~1e-12 steps
-        # (measured: starting at 1e-6 t fails with "step size less than spacing")
-        step0 = first_step
-        solver = None
+        step0 = options.first_step
         while t < seg_end:
-            if solver is None:
-                solver = BDF(fun, t, y, seg_end, rtol=rtol, atol=atol, jac=jac,
-                             first_step=min(step0, seg_end - t), vectorized=False)
+            if stepper.bdf is None:
+                stepper.start(t, y, seg_end, step0)
+            bdf = stepper.bdf
             t_old, y_old = t, y
-            try:
-                msg = solver.step()
-            except (RuntimeError, ValueError, np.linalg.LinAlgError) as exc:
-                _count(stats, solver)
-                solver = None
-                status, message = "failed", f"integrator error at t = {t_old:.6g}: {exc}"
+            ok, msg = bdf.step()
+            if not ok:
+                finish("failed", f"integrator failed at t = {t_old:.6g}: {msg}")
                 break
-            if solver.status == "failed":
-                status, message = "failed", f"BDF failed at t = {t_old:.6g}: {msg}"
-                break
-            t_new, y_new = solver.t, solver.y
-            if np.min(y_new[:n]) <= 0.0 or not np.all(np.isfinite(y_new)) or not 0.0 < y_new[n] < 2.0:
-                _count(stats, solver)
+            disc = stepper.disc
+            t_new, y_new = bdf.t, bdf.y
+            H = disc.gaps(y_new, at(t_new))
+            if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < y_new[-1] < 4.0):
                 rejections += 1
                 stats["nrejected_positivity"] += 1
+                stepper.stop()
                 if rejections > MAX_REJECTIONS:
-                    status = "failed"
-                    message = (f"gap closed (H <= 0) near t = {t_new:.6g}; "
-                               f"{MAX_REJECTIONS} consecutive rejected steps")
+                    finish("failed", f"gap closed (H <= 0) near t = {t_new:.6g}; "
+                                     f"{MAX_REJECTIONS} consecutive rejected steps")
                     break
                 step0 = 0.25 * (t_new - t_old)
-                solver = None
                 continue
-            stats["nsteps"] += 1
             rejections = 0
-            disc = cur["disc"]
-            _project_volume(solver, disc)
-            t_new, y_new = solver.t, solver.y
-            dense = solver.dense_output()
+            stats["nsteps"] += 1
+            stalled = stalled + 1 if t_new - t_old < STALL_RATIO * t_new else 0
+            if stalled >= STALL_STEPS:
+                h_m = float(disc.fields(np.asarray(y_new)[:, None], at(t_new))[3][0])
+                hint = " (the sharp model's meniscus seal: give a film > 0)" if disc.contact.sharp else ""
+                finish("failed", f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
+                                 f"the solution is singular there, min H = {min(np.min(H), h_m):.3g}, "
+                                 f"H_M = {h_m:.3g}{hint}")
+                out.add(t_new, disc.project_volume(y_new, at(t_new)), disc)
+                t, y = t_new, y_new
+                break
+            bdf.replace_state(disc.project_volume(y_new, at(t_new)))
+            t_new, y_new = bdf.t, bdf.y
+            dense = bdf.dense_output()
             while k_out < len(out_times) and out_times[k_out] <= t_new:
-                rec.add(out_times[k_out], dense(out_times[k_out]), disc)
+                s = out_times[k_out]
+                out.add(s, disc.project_volume(dense(s), at(s)), disc)
                 k_out += 1
             t, y = t_new, y_new
-            if y[n] >= FLOOD_RADIUS:
-                tf = brentq(lambda s: dense(s)[n] - FLOOD_RADIUS, t_old, t_new) \
-                    if y_old[n] < FLOOD_RADIUS else t_old
-                rec.truncate(tf)
-                rec.add(tf, dense(tf), disc)
-                status, message = "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
-            elif stop_hinf is not None and hinf_at(t, y) >= stop_hinf:
-                def excess(s, d=disc, dense=dense):  # on the volume-projected state, as recorded
-                    ys = np.array(dense(s))
-                    ys[:n] /= d.weights @ ys
-                    return hinf_at(s, ys) - stop_hinf
-
-                td = brentq(excess, t_old, t_new, xtol=1e-18) if excess(t_old) < 0 else t_old
-                rec.truncate(td)
-                rec.add(td, dense(td), disc)
-                status, message = "detached", f"H_inf reached {stop_hinf:g} at t = {td:.6g}"
-            elif hinf_at(t, y) <= 0.0:
-                status, message = "failed", f"the plate reached the substrate (H_inf <= 0) at t = {t:.6g}"
-            elif adapt and stats["nremesh"] < MAX_REMESHES:
-                a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), control_fn(t))[0][0]
-                new = neck_mesh(disc.mesh, y[:n], a_m)
+            event = _event(problem, disc, dense, t_old, y_old, t, y)
+            if event is not None:
+                te, status, message = event
+                out.truncate(te)
+                out.add(te, disc.project_volume(dense(te), at(te)), disc)
+                t, y = te, out.y[-1]
+                finish(status, message)
+            elif disc.hinf_of(y, at(t)) <= 0.0:
+                finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {t:.6g}")
+            elif options.adapt and stats["nremesh"] < MAX_REMESHES:
+                new = _remeshed(disc, y, at(t))
                 if new is not None:
-                    _count(stats, solver)
-                    y = np.concatenate([remap(disc.mesh, y[:n], new, a_m), y[n:]])
-                    cur["disc"] = disc.rebuilt(new)
+                    stepper.stop()
+                    stepper.disc, y = new
                     stats["nremesh"] += 1
-                    step0 = first_step  # the remapped state has a stiff layer, like the flat start
-                    solver = None
+                    step0 = options.first_step  # the remapped state has a stiff layer
             if progress is not None:
                 progress(t)
-            if status != "completed":
+            if out.status != "completed":
                 break
-        if solver is not None:
-            _count(stats, solver)
-        if status == "completed" and seg_end in follow and t >= seg_end \
+        stepper.stop()
+        if out.status == "completed" and seg_end in follow and t >= seg_end \
                 and stats["nremesh"] < MAX_REMESHES:
-            disc = cur["disc"]
-            a_m = disc.meniscus_condition(y[:n, None], y[n:], gamma_fn(t), control_fn(t))[0][0]
-            new = follow_mesh(disc.mesh, y[:n], a_m)
+            new = _remeshed(stepper.disc, y, at(t), follow=True)
             if new is not None:
-                y = np.concatenate([remap(disc.mesh, y[:n], new, a_m), y[n:]])
-                cur["disc"] = disc.rebuilt(new)
+                stepper.disc, y = new
                 stats["nremesh"] += 1
-    if status in ("completed", "failed"):
-        rec.add(t, y, cur["disc"])
+    if out.status in ("completed", "failed"):
+        out.add(t, y, stepper.disc)
     stats["wall_time"] = _time.perf_counter() - wall0
-    return np.array(rec.t), np.array(rec.y), rec.disc, status, message, stats
+    return out
 
 
-def _project_volume(solver, disc):
-    """Rescale alpha so the volume is exactly 1 again (BDF keeps ``D[0] == y``).
-
-    The scheme conserves volume exactly, but the Newton corrections are solved with matrices of
-    condition ~1e13 (stiff meniscus cells), whose round-off drifts the volume by ~1e-12 per
-    step; this projection (a change far below the error tolerance) removes the drift.
-    """
+def _event(problem, disc, dense, t_old, y_old, t, y):
+    """``(t_event, status, message)`` if the step ``[t_old, t]`` crossed a stopping event."""
     n = disc.n
-    vol = disc.weights @ solver.y
-    if vol > 0:
-        solver.D[0][:n] *= 1.0 / vol
-        solver.y = solver.D[0].copy()
+    flood_s = FLOOD_RADIUS**2
+    if y[n] >= flood_s:
+        tf = brentq(lambda s: dense(s)[n] - flood_s, t_old, t) if y_old[n] < flood_s else t_old
+        return tf, "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
+    stop = problem.stop_hinf
+    if stop is not None:
+        def excess(s):
+            at = problem.at(s)
+            return disc.hinf_of(disc.project_volume(dense(s), at), at) - stop
 
-
-def _count(stats, solver):
-    stats["nfev"] += solver.nfev
-    stats["njev"] += solver.njev
-    stats["nlu"] += solver.nlu
-    solver.nfev = solver.njev = solver.nlu = 0
+        if excess(t) >= 0.0:
+            td = brentq(excess, t_old, t, xtol=1e-18) if excess(t_old) < 0 else t_old
+            return td, "detached", f"H_inf reached {stop:g} at t = {td:.6g}"
+    return None

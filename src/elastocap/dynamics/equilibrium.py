@@ -1,0 +1,104 @@
+"""Discrete steady states of the lubrication scheme and their linearisation (``Ap:LinStab``).
+
+:func:`discrete_equilibrium` finds the steady state of the semi-discrete system nearest a
+guess (uniform pressure ``-2/H_M`` and volume 1); :func:`discrete_growth_rate` is the leading
+eigenvalue of the exact Jacobian there, restricted to the volume-preserving subspace -- the
+discrete counterpart of the linear-stability growth rate ``sigma`` of
+:func:`elastocap.dynamics.linstab.growth_rate`, to which it converges at second order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .discretization import COMPLEX_STEP, ControlValues, Discretization
+from .mesh import DEFAULT_CELLS, Mesh
+
+__all__ = ["discrete_equilibrium", "jacobian_at", "discrete_growth_rate", "NEWTON_TOL",
+           "NEWTON_MAXITER"]
+
+#: Newton tolerance / iteration cap for the discrete equilibrium
+NEWTON_TOL = 1e-13
+NEWTON_MAXITER = 50
+
+
+def discrete_equilibrium(disc: Discretization, at: ControlValues, y0) -> np.ndarray:
+    """Discrete steady state near ``y0``: uniform pressure ``P_i = -2/H_M`` and volume 1.
+
+    Newton's method on the ``n + 1`` equations ``H_M (P_i - P_M) = 0``, ``V - 1 = 0`` with a
+    dense complex-step Jacobian (exact).  Raises ``RuntimeError`` if it does not converge.
+    """
+    n = disc.n
+    m = n + 1
+    href, _ = disc.reference(at)
+    areas = disc.mesh.areas
+
+    def res(Y):
+        _, H, _, h_m, P, _ = disc.fields(Y, at)
+        vol = np.pi * Y[n] * (href - 2.0 * disc.gamma_ref * (areas @ Y[:n]))
+        return np.concatenate([(P + 2.0 / h_m) * h_m, (vol - 1.0)[None]], axis=0)
+
+    y = np.array(y0, dtype=float)
+    for _ in range(NEWTON_MAXITER):
+        Y = np.repeat(y[:, None], m, axis=1).astype(complex)
+        Y[np.arange(m), np.arange(m)] += 1j * COMPLEX_STEP
+        R = res(Y)
+        F, J = R.real[:, 0], R.imag / COMPLEX_STEP
+        dy = np.linalg.solve(J, -F)
+        lam = 1.0
+        while not _admissible(disc, y + lam * dy, at):
+            lam *= 0.5
+            if lam < 1e-6:
+                raise RuntimeError("discrete equilibrium: Newton step leaves the admissible set")
+        y = y + lam * dy
+        if np.max(np.abs(dy) / np.maximum(np.abs(y), 1e-300)) < NEWTON_TOL or np.max(np.abs(F)) == 0:
+            return disc.project_volume(y, at)
+    raise RuntimeError("discrete equilibrium: Newton did not converge")
+
+
+def _admissible(disc, y, at):
+    return 0.0 < y[disc.n] < 1.0 and np.min(disc.gaps(y, at)) > 0.0
+
+
+def jacobian_at(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None, closure=Discretization,
+                control=None):
+    """``(J, y, disc, at)``: exact Jacobian at the discrete equilibrium nearest ``equilibrium``.
+
+    ``closure`` (gap control by default) and its ``control`` value (``H_inf``; the load for
+    force control) choose the linearisation; the steady state is the same under both.
+    """
+    if equilibrium.contact:
+        from .linstab import CONTACT_MESSAGE
+
+        raise ValueError(CONTACT_MESSAGE)
+    msh = mesh if isinstance(mesh, Mesh) else Mesh.graded(n)
+    base = Discretization(msh, gamma_ref=equilibrium.gamma)
+    at = ControlValues(equilibrium.gamma, equilibrium.hinf)
+    y0 = base.state_from_profile(equilibrium.r_m, equilibrium.profile, at)
+    y = discrete_equilibrium(base, at, y0)
+    if closure is Discretization:
+        return base.jacobian(y, at), y, base, at
+    load = base.diagnostics(y, at)["force"] if control is None else control
+    disc = closure(msh, equilibrium.gamma, href=equilibrium.hinf)
+    at_load = ControlValues(equilibrium.gamma, load)
+    return disc.jacobian(y, at_load), y, disc, at_load
+
+
+def discrete_growth_rate(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None,
+                         return_all: bool = False, closure=Discretization):
+    """Leading eigenvalue (largest real part) of the linearised discrete system at ``equilibrium``.
+
+    The zero eigenvalue of the conserved volume is removed exactly by restricting the Jacobian
+    (``w^T J = 0`` for the volume weights ``w``) to the invariant subspace ``w^T dy = 0``;
+    this includes the moving-frame coupling through ``R_M`` (``Ap:LinStab``).
+    """
+    from scipy.linalg import null_space
+
+    J, y, disc, at = jacobian_at(equilibrium, n, mesh=mesh, closure=closure)
+    w = disc.volume_gradient(y, at)  # w^T J = 0 at a steady state (d/dt V = 0 identically)
+    Q = null_space((w / np.linalg.norm(w))[None, :])
+    lam = np.linalg.eigvals(Q.T @ (J.toarray() @ Q))
+    lam = lam[np.argsort(-lam.real)]
+    if return_all:
+        return lam
+    return float(lam[0].real) if abs(lam[0].imag) < 1e-12 * abs(lam[0]) else complex(lam[0])
