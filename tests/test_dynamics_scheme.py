@@ -19,7 +19,7 @@ def random_state(disc, at, rng, dimple=False):
     shape = shape * (1 + 0.2 * rng.standard_normal(n) ** 2)
     r_m = 0.3 + 0.5 * rng.random()
     heights = shape / (2 * np.pi * r_m**2 * (disc.mesh.areas @ shape))
-    return disc.project_volume(disc.state(r_m, at, heights=heights), at)
+    return disc.state(at, heights=heights)
 
 
 def test_mesh_geometry():
@@ -66,14 +66,13 @@ def test_jacobian_matches_dense_complex_step(n, dimple, model):
         Jd = disc.dense_jacobian(y, at)
         scale = np.abs(Jd).max(axis=1, keepdims=True)  # row-wise, rows span many decades
         assert np.max(np.abs(J - Jd) / scale) < 1e-10
-        # every column of the border is really dense, and the band is pentadiagonal
-        assert np.count_nonzero(J[:, -1]) >= n
-        assert np.all(J[:-1, :-3][np.triu(np.ones((n, n - 2)), 3) > 0] == 0)
-        # the closed-form border refresh reproduces the bordered part (complex step) to round-off
+        # the border is really dense: J has no zero entry beyond the band
+        assert np.count_nonzero(J) == n * n
+        # the closed-form border refresh reproduces the rank-two border (complex step) to round-off
         jb = disc.border(y, at, jac)
-        for part in ("col", "u", "v"):
+        for part in ("U", "V"):
             a, b = getattr(jb, part), getattr(jac, part)
-            assert np.all(np.abs(a - b) <= 1e-10 * np.abs(b) + 1e-13 * np.abs(b).max()), part
+            assert np.all(np.abs(a - b) <= 1e-10 * np.abs(b) + 1e-13 * np.abs(b).max(0)), part
 
 
 @pytest.mark.parametrize("model", MODELS[:2], ids=str)
@@ -86,9 +85,9 @@ def test_bordered_solver_matches_dense_solve(model):
     jac = disc.jacobian(y, at)
     J = jac.toarray()
     for c in (1e-9, 1e-4, 1e-1, 10.0):
-        r = rng.standard_normal(61)
+        r = rng.standard_normal(60)
         x = jac.factor(c).solve(r)
-        xd = np.linalg.solve(np.eye(61) - c * J, r)
+        xd = np.linalg.solve(np.eye(60) - c * J, r)
         assert np.max(np.abs(x - xd)) < 1e-7 * np.max(np.abs(xd))
         # a new border on the same band factor
         x2 = jac.factor(c).rebordered(jac).solve(r)
@@ -105,8 +104,9 @@ def test_gap_scheme_is_the_paper_scheme_in_the_deflection():
         at = ControlValues(10.0, 4.0, 0.2)
         y = random_state(disc, at, rng, dimple=True)
         f = disc.rhs(y, at)
-        S, d = y[-1], y[:-1]
-        alpha_rate = f[-1] * 4.0 + S * 0.2 - gref * (f[-1] * d + S * f[:-1])
+        S, sdot = disc.meniscus_speed(y, at)
+        d = y
+        alpha_rate = sdot * 4.0 + S * 0.2 - gref * (sdot * d + S * f)
         # direct gap-variable scheme (flux form of Ap:Numerics)
         H = disc.gaps(y, at)
         _, _, _, h_m, P, R = disc.fields(y[:, None], at)
@@ -114,7 +114,7 @@ def test_gap_scheme_is_the_paper_scheme_in_the_deflection():
         w, fi, dx, A = mesh.face_weights, mesh.faces[1:-1], mesh.spacing, mesh.areas
         a = S * H
         a_f = (1 - w) * a[:-1] + w * a[1:]
-        rdot = f[-1] / (2 * R)
+        rdot = sdot / (2 * R)
         q = -(a_f**3) / R**6 * (P[1:] - P[:-1]) / dx - fi * a_f * rdot / R
         flux = np.concatenate([[0.0], fi * q, [0.0]])
         direct = -(flux[1:] - flux[:-1]) / A
@@ -138,25 +138,21 @@ def test_jacobian_against_central_differences():
 
 
 @pytest.mark.parametrize("model", MODELS, ids=str)
-def test_volume_conserved_by_rhs_and_jacobian(model):
+def test_meniscus_speed_is_the_rate_of_the_volume_constraint(model):
+    """R_M is eliminated by the volume; the kinematic meniscus speed (eq:BCmeniscus) that enters
+    the moving frame must equal the rate of change of S(d) that the cell rates imply: the
+    semi-discrete scheme conserves the volume exactly, for a moving clamp too."""
     rng = np.random.default_rng(1)
     disc = Discretization(Mesh.graded(60), 30.0, model)
     at = ControlValues(30.0, 5.0, 0.7)
     y = random_state(disc, at, rng, dimple=True)
     assert disc.volume(y, at) == pytest.approx(1.0, abs=1e-14)
     f = disc.rhs(y, at)
-    w = disc.volume_gradient(y, at)
-    # dV/dt = grad V . f + dV/dH_ref H_ref' = 0 for the moving clamp too
-    dvdh = np.pi * y[-1]
-    terms = np.abs(w[:-1] * f[:-1]).sum()
-    assert abs(w @ f + dvdh * 0.7) < 1e-13 * terms
-    at0 = at._replace(rate=0.0)
-    J = disc.jacobian(y, at0).toarray()
-    f0 = disc.rhs(y, at0)
-    # d/dy (grad V . f) = 0: grad V^T J = -f^T Hess V (Hess V couples only S with d)
-    hess_term = np.concatenate([-2 * np.pi * 30.0 * disc.mesh.areas * f0[-1],
-                                [-2 * np.pi * 30.0 * (disc.mesh.areas @ f0[:-1])]])
-    assert np.max(np.abs(w @ J + hess_term)) < 1e-12 * np.abs(w[:, None] * J).sum(0).max()
+    S, sdot = disc.meniscus_speed(y, at)
+    # S = 1/(pi (H_ref - 2 G sum A d)):  dS/dt = pi S^2 (2 G sum A d' - H_ref')
+    implied = np.pi * S**2 * (2 * 30.0 * (disc.mesh.areas @ f) - 0.7)
+    terms = np.pi * S**2 * 2 * 30.0 * (disc.mesh.areas @ np.abs(f))
+    assert abs(implied - sdot) <= 1e-12 * (abs(sdot) + terms)
 
 
 def test_force_identity_and_statics():

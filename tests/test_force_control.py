@@ -19,13 +19,13 @@ def _wavy_state(n=40, hinf=3.0, gamma_ref=7.0):
     heights = hinf * (1.0 + 0.1 * np.cos(3.0 * m.nodes) + 0.05 * m.nodes**2)
     r_m = 0.45
     heights /= 2 * np.pi * r_m**2 * (m.areas @ heights)
-    return m, g.project_volume(g.state(r_m, at, heights=heights), at)
+    return m, g.state(at, heights=heights)
 
 
 @pytest.fixture(scope="module")
 def settled():
     """Gap-controlled run at Gamma = 1, H_inf = 1 relaxed onto its equilibrium (rate -12.4)."""
-    return simulate(1.0, 1.0, 3.0, mesh=120)
+    return simulate(1.0, 1.0, 3.0, mesh=120, rtol=1e-8)
 
 
 @pytest.mark.parametrize("gamma, load", [(50.0, 0.3), (1.0, 4.0), (1000.0, 0.02)])
@@ -47,16 +47,18 @@ def test_load_closure_is_gap_closure_at_the_balancing_height():
     # the same state in the gap closure's frame (H_ref = H_inf)
     g = Discretization(m, 7.0)
     at_gap = ControlValues(gamma, h)
-    yg = g.state(np.sqrt(y[-1]), at_gap, heights=d.gaps(y, at))
+    yg = g.state(at_gap, heights=d.gaps(y, at))
     a, b = d.rhs(y, at), g.rhs(yg, at_gap)
-    assert abs(a[-1] - b[-1]) <= 1e-11 * abs(b[-1])  # same meniscus speed
-    np.testing.assert_allclose(a[:-1], b[:-1], rtol=1e-9, atol=1e-12 * np.abs(b).max())
+    sa, sb = d.meniscus_speed(y, at)[1], g.meniscus_speed(yg, at_gap)[1]
+    assert abs(sa - sb) <= 1e-11 * abs(sb)  # same meniscus speed
+    np.testing.assert_allclose(a, b, rtol=1e-9, atol=1e-12 * np.abs(b).max())
     diag = d.diagnostics(y, at)
     assert diag["force"] == pytest.approx(load, rel=1e-13)  # eq:AdhesForce gives back L
     assert g.diagnostics(yg, at_gap)["force"] == pytest.approx(load, rel=1e-9)
     assert diag["hinf"] == h and h > diag["h_m"]  # log R_M < 0: plate above the meniscus
-    w = d.volume_gradient(y, at)
-    assert abs(w @ a) <= 1e-13 * np.abs(w[:-1] * a[:-1]).sum()  # conservative
+    assert d.volume(y, at) == pytest.approx(1.0, abs=1e-14)
+    S = d.meniscus_area(y, at)  # conservative: dS/dt of the volume constraint = kinematic rate
+    assert np.pi * S**2 * 2 * 7.0 * (m.areas @ a) == pytest.approx(sa, rel=1e-10)
 
 
 def test_static_equilibrium_is_steady_under_its_own_load(settled):

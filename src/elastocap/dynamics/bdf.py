@@ -23,6 +23,8 @@ counters ``nfev``, ``njev``, ``nlu`` and the accepted/rejected step counts are k
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["BDF", "MAX_ORDER", "NEWTON_MAXITER"]
@@ -47,7 +49,7 @@ _ERROR_CONST = _KAPPA * _GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
 
 
 def _rms(x):
-    return float(np.sqrt(np.mean(x * x)))
+    return math.sqrt(float(x @ x) / x.size)
 
 
 def _change_matrix(order, factor):
@@ -147,12 +149,10 @@ class BDF:
         crate = 1.0
         for k in range(NEWTON_MAXITER):
             f = self._f(t_new, y)
-            if not np.all(np.isfinite(f)):
-                return False, k + 1, y, d
             dy = LU.solve(c * f - psi - d)
-            if not np.all(np.isfinite(dy)):
-                return False, k + 1, y, d
             dy_norm = _rms(dy / scale)
+            if not math.isfinite(dy_norm):  # a non-finite residual or solve
+                return False, k + 1, y, d
             if dy_norm_old is not None:
                 if dy_norm > NEWTON_DIVERGENCE * dy_norm_old:
                     return False, k + 1, y, d
@@ -252,11 +252,6 @@ class BDF:
         self.h_abs *= factor
         self.n_equal_steps, self.LU = 0, None
         return True, None
-
-    def replace_state(self, y):
-        """Overwrite the current state by ``y`` (a projection well inside the error tolerance)."""
-        self.D[0] = y
-        self.y = np.array(y, dtype=float)
 
     def dense_output(self):
         """Interpolant ``y(t)`` on the last step ``[t_old, t]`` (backward-difference polynomial)."""

@@ -12,7 +12,7 @@ log profile ``H'(R_M) = (H_M - H_inf)/(R_M log R_M)`` and ``dR_M/dt = -H_M^2 dP/
 
 Variables.  The domain is fixed, ``xi = R/R_M`` in [0, 1], and the unknowns are
 
-    d_i = (H_ref - H_i) / Gamma_ref       (cells i = 0 .. n-1),      S = R_M^2,
+    d_i = (H_ref - H_i) / Gamma_ref       (cells i = 0 .. n-1),
 
 the *deflection* of the membrane below a reference height, scaled by a reference deformability
 (``H_ref = H_inf(t)`` under gap control, a constant under force control; ``Gamma_ref`` is the
@@ -31,9 +31,20 @@ Scheme.  ``beta = S d`` obeys a conservation law in the moving frame,
 
 with zero flux at ``xi = 0`` and, at the meniscus face, the flux ``-R_M Rdot_M H_ref/Gamma_ref``
 that the kinematic condition ``eq:BCmeniscus`` implies (the flux of the gap variable vanishes
-there); the cell rates of ``d`` follow as ``d_i' = (beta_i' - S' d_i)/S``.  The volume
-``2 pi int R H dR = pi S (H_ref - 2 Gamma_ref sum(A_i d_i))`` (``eq:VolND``) is therefore an exact
-invariant of the semi-discrete system.  This is the scheme of the paper's gap variable
+there); the cell rates of ``d`` follow as ``d_i' = (beta_i' - S' d_i)/S``, ``S = R_M^2``.  The
+volume ``2 pi int R H dR = pi S (H_ref - 2 Gamma_ref sum(A_i d_i))`` (``eq:VolND``) is therefore an
+exact invariant of the semi-discrete system, and ``S`` is *not* an unknown: it is eliminated exactly
+by the volume constraint,
+
+    S(d) = 1 / (pi (H_ref - 2 Gamma_ref sum(A_i d_i))),
+
+while the kinematic condition gives the meniscus speed ``S'`` that enters the moving-frame flux
+(it equals ``dS(d)/dt`` identically).  Carrying ``S`` as an unknown beside a conserved volume leaves
+a neutral mode in the Jacobian whose computed eigenvalue is round-off of entries up to ~1e16 (at
+H_inf = 50 it came out anywhere in +-1e3): with the large steps of a settled run, ``I - c J`` then
+turns singular at random (the "Factor is exactly singular" of large H_inf) or the Newton iteration
+diverges.  Eliminating ``S`` removes the mode and makes the volume exact by construction.  This is
+the scheme of the paper's gap variable
 ``alpha = R_M^2 H`` (cell averages on a :class:`~.mesh.Mesh`, ghost node mirrored about ``xi = 1``
 carrying the slope condition, meniscus pressure ``-2/H_M`` at the boundary face), rewritten
 exactly in the deflection: ``alpha_i = S (H_ref - Gamma_ref d_i)`` face by face.
@@ -45,13 +56,14 @@ by their small gap) depend on a cancellation that a Jacobian from an earlier ste
 achieves: measured at Gamma = 100, H_inf = 5, Newton with the previous step's Jacobian failed in
 57 % of the steps.  In ``d`` the coupling is ``xi d_xi Rdot/R``, small where the gap is small.
 
-Jacobian.  Every cell depends on ``S`` and, through the moving-frame flux, on ``Sdot``, which
-depends on ``d_{n-2}, d_{n-1}, S``: the Jacobian is a pentadiagonal block, a dense ``S``
-column and the rank-one border ``u v^T`` (``u = d rhs / d Sdot``, ``v = grad Sdot``).  The pieces
-are computed exactly (to round-off) by complex-step differentiation of the kernel -- five colours
-for the band at frozen ``Sdot``, one column for ``S``, one for ``Sdot``, seven complex columns in
-one vectorised call -- and kept in this structure (:class:`BorderedJacobian`), so that the Newton
-matrix ``I - c J`` is solved by a banded LU and the Sherman-Morrison formula in O(n).
+Jacobian.  Every cell depends on ``S`` (a dense function of ``d``) and, through the moving-frame
+flux, on ``Sdot``, which depends on ``d_{n-2}, d_{n-1}, S``: the Jacobian is a pentadiagonal block
+plus a rank-two border, ``J = B + g w^T + u vt^T`` with ``g = dG/dS``, ``w = dS/dd`` (dense,
+``2 pi Gamma_ref A_j S^2``), ``u = dG/dSdot`` and ``vt = dSdot/dd + (dSdot/dS) w``.  The pieces are
+computed exactly (to round-off) by complex-step differentiation of the kernel at frozen ``S`` and
+``Sdot`` -- five colours for the band, one column for ``S``, one for ``Sdot``, seven complex columns
+in one vectorised call -- and kept in this structure (:class:`BorderedJacobian`), so that the
+Newton matrix ``I - c J`` is solved by a banded LU and the Woodbury formula in O(n).
 :meth:`Discretization.dense_jacobian` differentiates the whole map column by column, the
 independent check of the tests.
 """
@@ -143,21 +155,27 @@ class Discretization:
 
     # ------------------------------------------------------------ kernel pieces
     # arrays have shape (n, k) (cells x batch); S and R have shape (k,)
-    def fields(self, y, at: ControlValues):
-        """Deflection, gaps, pressures and meniscus data of a (batch of) state(s)."""
-        d, S = y[: self.n], y[self.n]
+    def meniscus_area(self, d, at: ControlValues):
+        """``S = R_M^2`` of deflections ``d`` from the volume constraint (module docstring)."""
+        href, _ = self.reference(at)
+        return 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self.mesh.areas @ d)))
+
+    def fields(self, d, at: ControlValues, S=None):
+        """Gaps, pressures and meniscus data of a (batch of) state(s); ``S`` frozen if given."""
+        if S is None:
+            S = self.meniscus_area(d, at)
         R = np.sqrt(S)
         href, _ = self.reference(at)
         g = self.gamma_ref
         H = href - g * d
         d_m, slope = self.meniscus_condition(d, R, at, href)
-        flux = np.empty((self.n + 1,) + d.shape[1:], dtype=d.dtype)
+        flux = np.empty((self.n + 1,) + d.shape[1:], dtype=np.result_type(d, S))
         flux[0] = 0.0
         flux[1:-1] = self._fi * (d[1:] - d[:-1]) / self._dx
         flux[-1] = slope  # faces[-1] == 1
         lap = (flux[1:] - flux[:-1]) / self._A
         P = (g / at.gamma) * lap / S - self.contact.disjoining_pressure(H)
-        return d, H, d_m, href - g * d_m, P, R
+        return S, H, d_m, href - g * d_m, P, R
 
     def meniscus_rate(self, P, h_m):
         """``dS/dt = 2 R_M dR_M/dt`` from ``eq:BCmeniscus`` with the liquid pressure ``-2/H_M``."""
@@ -179,24 +197,13 @@ class Discretization:
         return (beta_rate - sdot * d) / S
 
     # ------------------------------------------------------------ public maps
-    def split(self, y):
-        """``(d[:, None], S[None])`` views of a state vector (or a batch (n+1, k))."""
-        y = np.asarray(y)
-        if y.ndim == 1:
-            y = y[:, None]
-        return y[: self.n], y[self.n]
-
-    def _batch(self, y):
-        y = np.asarray(y)
-        return y[:, None] if y.ndim == 1 else y
-
-    def _rhs_real(self, y, at: ControlValues):
+    def _rhs_real(self, d, at: ControlValues):
         """:meth:`rhs` for one real state: the same arithmetic as :meth:`fields` and
         :meth:`cell_rates` with fewer temporaries (the integrator calls it thousands of times)."""
         n, g = self.n, self.gamma_ref
-        d, S = y[:n], y[n]
         href, hrate = self.reference(at)
-        d_m, slope = self.meniscus_condition(d, math.sqrt(S), at, href)
+        S = 1.0 / (np.pi * (href - 2.0 * g * (self.mesh.areas @ d)))
+        d_m, slope = self.meniscus_condition(d, np.sqrt(S), at, href)  # nan for a bad iterate
         dd = d[1:] - d[:-1]
         grad = self._grad1 * dd
         lap = np.empty(n)
@@ -205,80 +212,89 @@ class Discretization:
         lap[-1] = slope - grad[-1]
         P = lap * self._inv_a1
         P *= g / (at.gamma * S)
-        H = href - g * d
         if not self._pressure_free:
-            P -= self.contact.disjoining_pressure(H)
+            P -= self.contact.disjoining_pressure(href - g * d)
         h_m = href - g * d_m
         sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P[-1]) / self._h
         d_f = d[:-1] + self._w1 * dd
         h_f = href - g * d_f
         # face fluxes of beta times f_{i+1/2}: moving frame + lubrication
-        q = (self._fi1 * (-0.5 * sdot)) * (self._fi1 * d_f) + (h_f * h_f * h_f) * (P[1:] - P[:-1]) * self._flux_q
-        out = np.empty(n + 1)
-        rate = out[:n]
+        q = (self._fi1 * (-0.5 * sdot)) * (self._fi1 * d_f) \
+            + (h_f * h_f * h_f) * (P[1:] - P[:-1]) * self._flux_q
+        rate = np.empty(n)
         rate[0] = q[0]
         rate[1:-1] = q[1:] - q[:-1]
         rate[-1] = -0.5 * sdot * href / g - q[-1]
         rate *= -self._inv_a1
         rate += S * (hrate / g) - sdot * d
         rate /= S
-        out[n] = sdot
-        return out
+        return rate, S, sdot
 
     def rhs(self, y, at: ControlValues):
-        """Right-hand side ``dy/dt`` of the semi-discrete system, same shape as ``y``."""
-        if np.ndim(y) == 1 and np.asarray(y).dtype == float:
-            return self._rhs_real(np.asarray(y), at)
-        Y = self._batch(y)
-        d, H, _, h_m, P, _ = self.fields(Y, at)
+        """Right-hand side ``dd/dt`` of the semi-discrete system, same shape as ``y``."""
+        y = np.asarray(y)
+        if y.ndim == 1 and y.dtype == float:
+            return self._rhs_real(y, at)[0]
+        Y = y[:, None] if y.ndim == 1 else y
+        S, H, _, h_m, P, _ = self.fields(Y, at)
         sdot = self.meniscus_rate(P, h_m)
-        out = np.concatenate([self.cell_rates(d, H, Y[self.n], sdot, P, at), sdot[None]], axis=0)
-        return out[:, 0] if np.ndim(y) == 1 else out
+        out = self.cell_rates(Y, H, S, sdot, P, at)
+        return out[:, 0] if y.ndim == 1 else out
+
+    def meniscus_speed(self, y, at: ControlValues):
+        """``(S, dS/dt)`` of a state: the meniscus radius squared and its kinematic rate."""
+        _, S, sdot = self._rhs_real(np.asarray(y, dtype=float), at)
+        return float(S), float(sdot)
 
     def jacobian(self, y, at: ControlValues) -> "BorderedJacobian":
-        """Exact Jacobian ``d rhs / dy`` in its structure: band + S column + rank-one border."""
+        """Exact Jacobian ``d rhs / dd`` in its structure: band + rank-two border."""
         n, eps = self.n, COMPLEX_STEP
         y = np.asarray(y, dtype=float)
+        S0 = self.meniscus_area(y, at)
         ncol = _NCOLOURS + 2
         Y = np.repeat(y[:, None], ncol, axis=1).astype(complex)
         cols = np.arange(n)
         Y[cols, cols % _NCOLOURS] += 1j * eps
-        Y[n, _NCOLOURS] += 1j * eps
-        d, H, _, h_m, P, _ = self.fields(Y, at)
+        Sb = np.full(ncol, S0, dtype=complex)
+        Sb[_NCOLOURS] += 1j * eps
+        _, H, _, h_m, P, _ = self.fields(Y, at, S=Sb)
         sdot_b = self.meniscus_rate(P, h_m)
         sdot = np.full(ncol, sdot_b[-1].real, dtype=complex)
         sdot[-1] += 1j * eps
-        D = self.cell_rates(d, H, Y[n], sdot, P, at).imag / eps  # (n, ncol)
+        D = self.cell_rates(Y, H, Sb, sdot, P, at).imag / eps  # (n, ncol)
         dK = sdot_b.imag / eps
-        band = np.zeros((2 * _KL + 1, n))  # band[2 + off, i] = dG_i / dd_{i+off}
+        band = np.zeros((2 * _KL + 1, n))  # band[2 + off, i] = dG_i / dd_{i+off} at frozen S
         i = np.arange(n)
         for off in range(-_KL, _KU + 1):
             j = i + off
             ok = (j >= 0) & (j < n)
             band[_KL + off, i[ok]] = D[i[ok], j[ok] % _NCOLOURS]
-        v = np.zeros(n + 1)
-        v[n - 2] = dK[(n - 2) % _NCOLOURS]
-        v[n - 1] = dK[(n - 1) % _NCOLOURS]
-        v[n] = dK[_NCOLOURS]
-        return BorderedJacobian(band, D[:, _NCOLOURS].copy(), np.concatenate([D[:, -1], [1.0]]), v)
+        w = self._area_gradient(S0)
+        vt = dK[_NCOLOURS] * w
+        vt[n - 2] += dK[(n - 2) % _NCOLOURS]
+        vt[n - 1] += dK[(n - 1) % _NCOLOURS]
+        return BorderedJacobian(band, np.stack([D[:, _NCOLOURS], D[:, -1]], axis=1),
+                                np.stack([w, vt], axis=1))
+
+    def _area_gradient(self, S):
+        """``dS/dd_j = 2 pi Gamma_ref A_j S^2`` (from :meth:`meniscus_area`)."""
+        return (2.0 * np.pi * self.gamma_ref * S * S) * self.mesh.areas
 
     def border(self, y, at: ControlValues, jac: "BorderedJacobian") -> "BorderedJacobian":
-        """``jac`` with its bordered part (``S`` column, ``u``, ``v``) recomputed exactly at ``y``.
+        """``jac`` with its rank-two border recomputed exactly at ``y``, the band kept.
 
         The border carries the stiff, fast-changing meniscus coupling.  It is assembled here from
-        its closed form (``u`` is the moving-frame flux per unit ``Sdot``; the ``S`` column follows
-        from ``dP/dS`` through the lubrication fluxes; ``v`` is the complex-step gradient of the
+        its closed form (``u`` is the moving-frame flux per unit ``Sdot``; ``dG/dS`` follows from
+        ``dP/dS`` through the lubrication fluxes; ``dSdot`` is the complex-step gradient of the
         scalar meniscus rate on the last two cells), about a fifth of a full Jacobian, so the
         Newton iteration can keep the banded part of an earlier step (:mod:`.bdf`).
         """
         n, g = self.n, self.gamma_ref
-        y = np.asarray(y, dtype=float)
-        d, S = y[:n], y[n]
+        d = np.asarray(y, dtype=float)
         href, hrate = self.reference(at)
-        R = math.sqrt(S)
-        rate = self._rhs_real(y, at)
-        sdot = rate[n]
-        # u = d rhs_d / d Sdot: moving-frame face terms m_j = -f_j^2 d_f / 2, m_n = -H_ref / (2 g)
+        rate, S, sdot = self._rhs_real(d, at)
+        R = np.sqrt(S)
+        # u = dG / d Sdot: moving-frame face terms m_j = -f_j^2 d_f / 2, m_n = -H_ref / (2 g)
         dd = d[1:] - d[:-1]
         d_f = d[:-1] + self._w1 * dd
         m = -0.5 * self._fi1 * self._fi1 * d_f
@@ -286,13 +302,11 @@ class Discretization:
         div[0] = m[0]
         div[1:-1] = m[1:] - m[:-1]
         div[-1] = -0.5 * href / g - m[-1]
-        u = np.empty(n + 1)
-        u[:n] = (-div * self._inv_a1 - d) / S
-        u[n] = 1.0
-        # S column at frozen Sdot: dP/dS = -(curvature part)/S + the ghost slope's S-dependence
+        u = (-div * self._inv_a1 - d) / S
+        # dG/dS at frozen Sdot: dP/dS = -(curvature part)/S + the ghost slope's S-dependence
         eps = COMPLEX_STEP
-        dm_c, slope_c = self.meniscus_condition(d[-2:, None] + 0j, np.array([R + 0.5j * eps / R]),
-                                                at, href)
+        _, slope_c = self.meniscus_condition(d[-2:, None] + 0j, np.array([R + 0.5j * eps / R]),
+                                             at, href)
         dslope = slope_c.imag[0] / eps
         grad = self._grad1 * dd
         lap = np.empty(n)
@@ -308,11 +322,14 @@ class Discretization:
         dbeta[0] = q[0]
         dbeta[1:-1] = q[1:] - q[:-1]
         dbeta[-1] = -q[-1]
-        col = (-dbeta * self._inv_a1 + hrate / g) / S - rate[:n] / S
-        # v = grad Sdot on (d_{n-2}, d_{n-1}, S): complex step of the meniscus rate alone
-        v = np.zeros(n + 1)
-        v[n - 2:] = self._tail_rate_gradient(d[-2], d[-1], S, at, href)
-        return BorderedJacobian(jac.band, col, u, v)
+        col = (-dbeta * self._inv_a1 + hrate / g) / S - rate / S
+        # vt = dSdot/dd + (dSdot/dS) w: complex step of the meniscus rate on the last cells
+        dk2, dk1, dks = self._tail_rate_gradient(d[-2], d[-1], S, at, href)
+        w = self._area_gradient(S)
+        vt = dks * w
+        vt[n - 2] += dk2
+        vt[n - 1] += dk1
+        return BorderedJacobian(jac.band, np.stack([col, u], axis=1), np.stack([w, vt], axis=1))
 
     def _tail_rate_gradient(self, d2, d1, S, at, href):
         """``dSdot/d(d_{n-2}, d_{n-1}, S)`` by complex step on the last two cells only."""
@@ -340,37 +357,14 @@ class Discretization:
 
     # ------------------------------------------------------------ states
     def volume(self, y, at: ControlValues) -> float:
-        """Drop volume ``2 pi int_0^R_M R H dR = pi S (H_ref - 2 Gamma_ref sum A_i d_i)``."""
-        y = np.asarray(y, dtype=float)
-        href, _ = self.reference(at)
-        return float(np.pi * y[self.n] * (href - 2.0 * self.gamma_ref * (self.mesh.areas @ y[: self.n])))
-
-    def volume_gradient(self, y, at: ControlValues) -> np.ndarray:
-        """Gradient of :meth:`volume` with respect to the state."""
-        y = np.asarray(y, dtype=float)
-        href, _ = self.reference(at)
-        w = -2.0 * np.pi * self.gamma_ref * y[self.n] * self.mesh.areas
-        return np.concatenate([w, [np.pi * (href - 2.0 * self.gamma_ref * (self.mesh.areas @ y[: self.n]))]])
-
-    def project_volume(self, y, at: ControlValues) -> np.ndarray:
-        """``y`` with ``S = R_M^2`` set so that the volume is exactly 1.
-
-        Changing ``S`` at fixed deflection leaves every gap and the force untouched; after a
-        BDF step the change is of the size of the local error or below (the semi-discrete system
-        conserves the volume exactly, the multistep formula only to its truncation error).
-        """
-        y = np.array(y, dtype=float)
-        href, _ = self.reference(at)
-        mean = href - 2.0 * self.gamma_ref * (self.mesh.areas @ y[: self.n])  # 2 sum A_i H_i
-        if mean > 0.0:
-            y[self.n] = 1.0 / (np.pi * mean)
-        return y
+        """Drop volume ``2 pi R_M^2 sum(A_i H_i)`` of a state, from its gaps (1 to round-off)."""
+        d = np.asarray(y, dtype=float)
+        return float(2.0 * np.pi * self.meniscus_area(d, at) * (self.mesh.areas @ self.gaps(d, at)))
 
     def gaps(self, y, at: ControlValues) -> np.ndarray:
         """Cell gaps ``H_i`` of a state."""
-        y = np.asarray(y, dtype=float)
         href, _ = self.reference(at)
-        return href - self.gamma_ref * y[: self.n]
+        return href - self.gamma_ref * np.asarray(y, dtype=float)
 
     def error_magnitude(self, y, at: ControlValues) -> np.ndarray:
         """Per-unknown magnitude that the relative tolerance applies to.
@@ -379,47 +373,42 @@ class Discretization:
         that the force, which is the deflection at the meniscus, keeps ``rtol`` relative accuracy
         from the first instant of the flat start, while the exponentially small tail of the
         initial meniscus layer does not set the step) and the gap where that is smaller (a thin
-        film or neck, whose flux ~H^3 needs the gap to relative accuracy); ``S`` for the last
-        unknown.  Measured on the flat starts of Gamma = 1, 100, 1000, 1e4: against relative
-        control of every cell's deflection this halves the steps to t = 1e-2 at the same force
-        error (~1e-6 at rtol = 1e-6).
+        film or neck, whose flux ~H^3 needs the gap to relative accuracy).  Measured on the flat
+        starts of Gamma = 1, 100, 1000, 1e4: against relative control of every cell's deflection
+        this halves the steps to t = 1e-2 at the same force error (~1e-6 at rtol = 1e-6).
         """
-        y = np.asarray(y, dtype=float)
-        d = y[: self.n]
-        H = self.gaps(y, at)
-        return np.concatenate([np.minimum(np.max(np.abs(d)), np.abs(H) / self.gamma_ref),
-                               [abs(y[self.n])]])
+        d = np.asarray(y, dtype=float)
+        return np.minimum(np.max(np.abs(d)), np.abs(self.gaps(d, at)) / self.gamma_ref)
 
-    def state(self, r_m, at: ControlValues, *, heights=None, deflection=None, hinf=None):
-        """State with meniscus radius ``r_m`` and cell gaps ``heights`` -- or, keeping every
-        digit of a small deflection, cell deflections ``deflection = hinf - H``."""
+    def state(self, at: ControlValues, *, heights=None, deflection=None, hinf=None):
+        """State of cell gaps ``heights`` -- or, keeping every digit of a small deflection, of
+        cell deflections ``deflection = hinf - H``.  (``R_M`` follows from the volume.)"""
         href, _ = self.reference(at)
         if deflection is not None:
-            d = (np.asarray(deflection, dtype=float) + (href - hinf)) / self.gamma_ref
-        else:
-            d = (href - np.asarray(heights, dtype=float)) / self.gamma_ref
-        return np.concatenate([d, [r_m * r_m]])
+            return (np.asarray(deflection, dtype=float) + (href - hinf)) / self.gamma_ref
+        return (href - np.asarray(heights, dtype=float)) / self.gamma_ref
 
     def flat_state(self, at: ControlValues):
         """The flat start ``H = H_inf``, ``R_M = 1/sqrt(pi H_inf)`` (volume exactly 1)."""
-        return self.project_volume(np.zeros(self.n + 1), at)
+        return np.zeros(self.n)
 
     def state_from_profile(self, r_m, profile, at: ControlValues, *, floor=0.0):
         """State whose cells hold the averages of ``profile(R)`` on ``0 < R < r_m``.
 
         Gaps are floored at ``floor`` (for contacting profiles) and scaled so that the discrete
-        volume is exactly 1 (a multiplicative change of the gap keeps it positive).
+        volume with meniscus radius ``r_m`` is exactly 1 (a multiplicative change of the gap keeps
+        it positive).
         """
         heights = self.mesh.cell_average(lambda x: profile(r_m * x))
         heights = np.maximum(heights, floor)
         heights = heights / (2.0 * np.pi * r_m**2 * (self.mesh.areas @ heights))
-        return self.project_volume(self.state(r_m, at, heights=heights), at)
+        return self.state(at, heights=heights)
 
     # ------------------------------------------------------------ diagnostics
     def diagnostics(self, y, at: ControlValues) -> dict:
         """Force, meniscus data and gaps of a state (scalars)."""
-        Y = self._batch(np.asarray(y, dtype=float))
-        d, H, d_m, h_m, P, R = self.fields(Y, at)
+        Y = np.asarray(y, dtype=float)[:, None]
+        S, H, d_m, h_m, P, R = self.fields(Y, at)
         r, hm = float(R[0]), float(h_m[0])
         hinf = self.hinf_of(y, at)
         href, _ = self.reference(at)
@@ -439,43 +428,40 @@ class Discretization:
 
     def profile(self, y, at: ControlValues):
         """Node positions ``R = R_M xi`` and heights ``H`` (cell values)."""
-        y = np.asarray(y, dtype=float)
-        return self.mesh.nodes * np.sqrt(y[self.n]), self.gaps(y, at)
+        d = np.asarray(y, dtype=float)
+        return self.mesh.nodes * np.sqrt(self.meniscus_area(d, at)), self.gaps(d, at)
 
 
 class BorderedJacobian:
-    """``J = [[B, g], [0, 0]] + u v^T`` for unknowns ``(d, S)`` (module docstring).
+    """``J = B + U V^T``: pentadiagonal ``B`` plus a rank-two border (module docstring).
 
     Attributes
     ----------
     band : ndarray, shape (5, n)
         ``band[2 + k, i] = B[i, i + k]`` for ``k = -2 .. 2``.
-    col : ndarray, shape (n,)
-        ``g = d rhs_d / dS`` at frozen ``Sdot``.
-    u, v : ndarray, shape (n + 1,)
-        ``u = d rhs / d Sdot`` (``u[n] = 1``) and ``v = grad Sdot`` (three nonzeros).
+    U, V : ndarray, shape (n, 2)
+        ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``.
     """
 
-    def __init__(self, band, col, u, v):
-        self.band, self.col, self.u, self.v = band, col, u, v
+    def __init__(self, band, U, V):
+        self.band, self.U, self.V = band, U, V
         self.n = band.shape[1]
 
     def toarray(self) -> np.ndarray:
         n = self.n
-        J = np.zeros((n + 1, n + 1))
+        J = np.zeros((n, n))
         i = np.arange(n)
         for k in range(-_KL, _KU + 1):
             j = i + k
             ok = (j >= 0) & (j < n)
             J[i[ok], j[ok]] = self.band[_KL + k, i[ok]]
-        J[:n, n] = self.col
-        return J + np.outer(self.u, self.v)
+        return J + self.U @ self.V.T
 
     def tosparse(self) -> sp.csc_matrix:
         return sp.csc_matrix(self.toarray())
 
     def factor(self, c: float) -> "BorderedFactor":
-        """LU of ``I - c J`` (banded LAPACK factorisation plus Sherman-Morrison)."""
+        """LU of ``I - c J`` (banded LAPACK factorisation plus Woodbury)."""
         return BorderedFactor(self, c)
 
 
@@ -503,37 +489,31 @@ class BandFactor:
 
 
 class BorderedFactor:
-    """Solver for ``(I - c J) x = r`` with ``J`` a :class:`BorderedJacobian` (O(n) per solve).
+    """Solver for ``(I - c J) x = r`` with ``J = B + U V^T`` (O(n) per solve).
 
-    With ``M0 = [[I - c B, -c g], [0, 1]]`` (block upper triangular, banded ``I - c B``),
-    ``I - c J = M0 - c u v^T`` and ``x = M0^-1 r + c z (v . M0^-1 r) / (1 - c v . z)`` with
-    ``z = M0^-1 u`` (Sherman-Morrison).  :meth:`rebordered` keeps the banded LU and takes a new
-    border.  Raises ``numpy.linalg.LinAlgError`` if either factor is singular.
+    Woodbury: with ``A0 = I - c B`` (banded LU), ``Z = A0^-1 U`` and the 2x2 capacitance
+    ``C = (I - c V^T Z)^-1``, ``x = A0^-1 r + c Z C V^T A0^-1 r``.  :meth:`rebordered` keeps the
+    banded LU and takes a new border.  Raises ``numpy.linalg.LinAlgError`` if singular.
     """
 
     def __init__(self, jac: BorderedJacobian, c: float, band_factor: BandFactor | None = None):
-        self.n, self.c, self.v = jac.n, c, jac.v
+        self.c = c
         self.band = BandFactor(jac.band, c) if band_factor is None else band_factor
-        self.w0 = self.band.solve(jac.col)          # (I - cB)^-1 g
-        self.z = self._m0_solve(jac.u)
-        denom = 1.0 - c * (jac.v @ self.z)
-        if not np.isfinite(denom) or denom == 0.0:
+        self.V = jac.V
+        self.Z = self.band.solve(jac.U)
+        cap = np.eye(2) - c * (jac.V.T @ self.Z)
+        det = cap[0, 0] * cap[1, 1] - cap[0, 1] * cap[1, 0]
+        if not np.isfinite(det) or det == 0.0:
             raise np.linalg.LinAlgError("bordered Newton matrix is singular")
-        self.denom = denom
+        self.C = np.array([[cap[1, 1], -cap[0, 1]], [-cap[1, 0], cap[0, 0]]]) * (c / det)
 
     def rebordered(self, jac: BorderedJacobian) -> "BorderedFactor":
         """The factor of ``I - c J`` for ``jac`` with the same band (two banded solves)."""
         return BorderedFactor(jac, self.c, self.band)
 
-    def _m0_solve(self, r):
-        x = np.empty(self.n + 1)
-        x[self.n] = r[self.n]
-        x[: self.n] = self.band.solve(r[: self.n]) + self.c * r[self.n] * self.w0
-        return x
-
     def solve(self, r) -> np.ndarray:
-        x = self._m0_solve(r)
-        return x + (self.c * (self.v @ x) / self.denom) * self.z
+        x = self.band.solve(r)
+        return x + self.Z @ (self.C @ (self.V.T @ x))
 
 
 def force_from_meniscus(h_m, r_m, gamma, hinf):

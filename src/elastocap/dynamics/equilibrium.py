@@ -23,27 +23,23 @@ NEWTON_MAXITER = 50
 
 
 def discrete_equilibrium(disc: Discretization, at: ControlValues, y0) -> np.ndarray:
-    """Discrete steady state near ``y0``: uniform pressure ``P_i = -2/H_M`` and volume 1.
+    """Discrete steady state near ``y0``: uniform pressure ``P_i = -2/H_M`` (volume 1 is built in).
 
-    Newton's method on the ``n + 1`` equations ``H_M (P_i - P_M) = 0``, ``V - 1 = 0`` with a
-    dense complex-step Jacobian (exact).  Raises ``RuntimeError`` if it does not converge.
+    Newton's method on the ``n`` equations ``H_M (P_i + 2/H_M) = 0`` with a dense complex-step
+    Jacobian (exact).  Raises ``RuntimeError`` if it does not converge.
     """
     n = disc.n
-    m = n + 1
-    href, _ = disc.reference(at)
-    areas = disc.mesh.areas
 
     def res(Y):
-        _, H, _, h_m, P, _ = disc.fields(Y, at)
-        vol = np.pi * Y[n] * (href - 2.0 * disc.gamma_ref * (areas @ Y[:n]))
-        return np.concatenate([(P + 2.0 / h_m) * h_m, (vol - 1.0)[None]], axis=0)
+        _, _, _, h_m, P, _ = disc.fields(Y, at)
+        return (P + 2.0 / h_m) * h_m
 
     y = np.array(y0, dtype=float)
     for _ in range(NEWTON_MAXITER):
-        Y = np.repeat(y[:, None], m, axis=1).astype(complex)
-        Y[np.arange(m), np.arange(m)] += 1j * COMPLEX_STEP
+        Y = np.repeat(y[:, None], n + 1, axis=1).astype(complex)
+        Y[np.arange(n), np.arange(n)] += 1j * COMPLEX_STEP
         R = res(Y)
-        F, J = R.real[:, 0], R.imag / COMPLEX_STEP
+        F, J = R.real[:, -1], R.imag[:, :n] / COMPLEX_STEP
         dy = np.linalg.solve(J, -F)
         lam = 1.0
         while not _admissible(disc, y + lam * dy, at):
@@ -51,13 +47,13 @@ def discrete_equilibrium(disc: Discretization, at: ControlValues, y0) -> np.ndar
             if lam < 1e-6:
                 raise RuntimeError("discrete equilibrium: Newton step leaves the admissible set")
         y = y + lam * dy
-        if np.max(np.abs(dy) / np.maximum(np.abs(y), 1e-300)) < NEWTON_TOL or np.max(np.abs(F)) == 0:
-            return disc.project_volume(y, at)
+        if np.max(np.abs(dy)) <= NEWTON_TOL * np.max(np.abs(y)) or np.max(np.abs(F)) == 0:
+            return y
     raise RuntimeError("discrete equilibrium: Newton did not converge")
 
 
 def _admissible(disc, y, at):
-    return 0.0 < y[disc.n] < 1.0 and np.min(disc.gaps(y, at)) > 0.0
+    return 0.0 < disc.meniscus_area(y, at) < 1.0 and np.min(disc.gaps(y, at)) > 0.0
 
 
 def jacobian_at(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None, closure=Discretization,
@@ -88,16 +84,12 @@ def discrete_growth_rate(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None,
                          return_all: bool = False, closure=Discretization):
     """Leading eigenvalue (largest real part) of the linearised discrete system at ``equilibrium``.
 
-    The zero eigenvalue of the conserved volume is removed exactly by restricting the Jacobian
-    (``w^T J = 0`` for the volume weights ``w``) to the invariant subspace ``w^T dy = 0``;
-    this includes the moving-frame coupling through ``R_M`` (``Ap:LinStab``).
+    The state carries the volume constraint exactly (``R_M`` is eliminated by it,
+    :mod:`.discretization`), so the Jacobian has no zero eigenvalue of the conserved volume to
+    remove; the moving-frame coupling through ``R_M`` is included (``Ap:LinStab``).
     """
-    from scipy.linalg import null_space
-
     J, y, disc, at = jacobian_at(equilibrium, n, mesh=mesh, closure=closure)
-    w = disc.volume_gradient(y, at)  # w^T J = 0 at a steady state (d/dt V = 0 identically)
-    Q = null_space((w / np.linalg.norm(w))[None, :])
-    lam = np.linalg.eigvals(Q.T @ (J.toarray() @ Q))
+    lam = np.linalg.eigvals(J.toarray())
     lam = lam[np.argsort(-lam.real)]
     if return_all:
         return lam

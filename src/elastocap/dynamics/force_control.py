@@ -79,9 +79,10 @@ class LoadDiscretization(Discretization):
 
     def hinf_of(self, y, at: ControlValues) -> float:
         """``H_inf`` of the state ``y`` under the load (eq. (1) of the module docstring)."""
-        Y = np.asarray(y, dtype=float)[:, None]
-        _, _, _, h_m, _, R = self.fields(Y, at)
-        return float(hinf_under_load(float(h_m[0]), float(R[0]), at.gamma, at.control))
+        d = np.asarray(y, dtype=float)
+        R = np.sqrt(self.meniscus_area(d, at))
+        d_m, _ = self.meniscus_condition(d, R, at, self.href)
+        return float(hinf_under_load(self.href - self.gamma_ref * d_m, R, at.gamma, at.control))
 
     def diagnostics(self, y, at: ControlValues) -> dict:
         d = super().diagnostics(y, at)

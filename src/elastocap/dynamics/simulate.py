@@ -230,7 +230,7 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
                              "(R_M(0) = 1/sqrt(pi H_inf) < 1).")
         at = controls_at(0.0)
         disc = closure(_mesh_from(mesh, gamma, hinf, adhesion), at.gamma)
-        return disc, disc.flat_state(at._replace(control=_flat_control(disc, at, h0))), 0.0
+        return disc, disc.flat_state(at), 0.0
     if isinstance(initial, Result):
         msh = initial.mesh if mesh is None else _mesh_from(mesh)
         if msh is not initial.mesh and not np.array_equal(msh.nodes, initial.mesh.nodes):
@@ -238,9 +238,9 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
         t0 = float(initial.t[-1])
         at = controls_at(t0)
         disc = closure(msh, at.gamma)
-        y0 = disc.state(float(initial.r_m[-1]), at, heights=initial.h[-1],
-                        deflection=initial.deflection_at(-1), hinf=float(initial.hinf[-1]))
-        return disc, disc.project_volume(y0, at), t0
+        y0 = disc.state(at, heights=initial.h[-1], deflection=initial.deflection_at(-1),
+                        hinf=float(initial.hinf[-1]))
+        return disc, y0, t0
     if hasattr(initial, "profile") and hasattr(initial, "r_m"):
         at = controls_at(0.0)
         disc = closure(_mesh_from(mesh, gamma, hinf, adhesion), at.gamma)
@@ -255,11 +255,6 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
                 pass
         return disc, y0, 0.0
     raise ValueError("`initial` must be 'flat', an Equilibrium or a Result.")
-
-
-def _flat_control(disc, at, h0):
-    """Control value for the flat start: ``h0`` under gap control; the closure's own otherwise."""
-    return h0 if type(disc).reference is Discretization.reference else at.control
 
 
 def output_times(times, t0: float, t_stop: float) -> np.ndarray:
@@ -288,10 +283,9 @@ def make_result(traj, problem: Problem, params, wall0=None) -> Result:
             series[key][k] = d[key]
         series["volume_error"][k] = d["volume"] - 1.0
         series["gamma"][k] = at.gamma
-        S = y[disc.n]
-        alpha[k] = S * disc.gaps(y, at)
+        alpha[k] = d["r_m"] ** 2 * disc.gaps(y, at)
         href, _ = disc.reference(at)
-        deflection[k] = disc.gamma_ref * y[: disc.n] - (href - d["hinf"])
+        deflection[k] = disc.gamma_ref * y - (href - d["hinf"])
     stats = dict(traj.stats)
     if wall0 is not None:
         stats["wall_time_total"] = _time.perf_counter() - wall0

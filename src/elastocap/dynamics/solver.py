@@ -9,10 +9,8 @@ time-dependent controls; events located on the interpolant (flooding, ``R_M = 1`
 gap ``H <= 0`` is rejected and retried from the previous state with a quarter of the step);
 and remeshing at a closing neck (:mod:`.remesh`), a restart of the integrator on the new mesh.
 
-Volume: for a fixed clamp the volume is a linear invariant of the state and is conserved by
-the BDF formulas to the round-off of the Newton solves; after every accepted step ``S = R_M^2``
-is reset so that the volume is exactly 1 (a change ~1e-16, and for a moving clamp a change
-well inside the error tolerance).
+Volume: ``R_M`` is eliminated by the volume constraint (:mod:`.discretization`), so every state
+the integrator produces has volume 1 to round-off, whatever the step.
 
 The flat start is inconsistent with the meniscus curvature condition, so the first step is
 tiny (``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
@@ -22,7 +20,6 @@ Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`
 
 from __future__ import annotations
 
-import math
 import time as _time
 from dataclasses import dataclass, field
 
@@ -42,8 +39,9 @@ FIRST_STEP = 1e-12
 FLOOD_RADIUS = 1.0 - 1e-9
 #: default relative tolerance of the BDF error control
 DEFAULT_RTOL = 1e-6
-#: default absolute tolerance on the deflection ``H_inf - H`` in units of ``min(1, Gamma)``
-DEFAULT_ATOL = 1e-8
+#: default absolute tolerance on the deflection ``H_inf - H``, in units of its natural size
+#: ``min(1, Gamma / (pi H_inf^2))`` (:class:`SolverOptions`)
+DEFAULT_ATOL = 1e-7
 #: neck-following remeshing (``adapt="follow"``): scheduled at FOLLOW_START * 10^(j / FOLLOW_PER_DECADE)
 FOLLOW_START = 10.0
 FOLLOW_PER_DECADE = 4
@@ -67,9 +65,10 @@ class SolverOptions:
         Relative tolerance of the local error (on the deflection, or on the gap where that is
         smaller: :meth:`~.discretization.Discretization.error_magnitude`).
     atol : float
-        Absolute tolerance on the deflection ``H_inf - H`` in units of ``min(1, Gamma)``, the
-        natural size of the deflection of a stiff membrane (so an absolute tolerance on the gap
-        for ``Gamma >= 1``; on ``(H_inf - H)/Gamma`` below).
+        Absolute tolerance on the deflection ``H_inf - H`` in units of its natural size
+        ``min(1, Gamma / (pi H_inf^2))``: an absolute tolerance on the gap for a soft membrane,
+        and on the deflection ``~ Gamma / (pi H_inf^2)`` of a stiff one (the rigid limit, where
+        the deflection is all there is of the force's departure from ``2/H_inf^2``).
     first_step : float
         First trial step after every (re)start.
     adapt : bool or "follow"
@@ -157,8 +156,9 @@ class _Stepper:
             with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
                 return disc.border(v, at(s), J)
 
-        atol = np.full(len(y), self.options.atol / max(1.0, disc.gamma_ref))  # on d = (H_ref-H)/G
-        atol[-1] = self.options.atol
+        href, _ = disc.reference(at(t))
+        # on d = (H_ref - H)/Gamma_ref, whose natural size is min(1/Gamma_ref, 1/(pi H_ref^2))
+        atol = self.options.atol * min(1.0 / disc.gamma_ref, 1.0 / (np.pi * href * href))
         self.bdf = BDF(fun, jac, t, y, t_bound, rtol=self.options.rtol, atol=atol,
                        magnitude=magnitude, first_step=min(first_step, t_bound - t),
                        refresh=refresh)
@@ -182,15 +182,14 @@ def _follow_times(t0, t_end, adapt):
 def _remeshed(disc, y, at, follow=False):
     """``(new_disc, new_y)`` refined at a neck of state ``y``, or ``None``."""
     H = disc.gaps(y, at)
-    d = disc.fields(np.asarray(y)[:, None], at)
-    h_m = float(d[3][0])
+    S, _, _, h_m, _, _ = disc.fields(np.asarray(y)[:, None], at)
+    S, h_m = float(S[0]), float(h_m[0])
     new = (follow_mesh if follow else neck_mesh)(disc.mesh, H, h_m)
     if new is None:
         return None
-    S = float(y[disc.n])
-    heights = remap(disc.mesh, S * H, new, S * h_m) / S
+    heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
-    return nd, nd.project_volume(nd.state(math.sqrt(S), at, heights=heights), at)
+    return nd, nd.state(at, heights=heights)
 
 
 def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions = SolverOptions(),
@@ -203,7 +202,7 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
         Closure, mesh and controls; remeshing keeps the closure
         (:meth:`~.discretization.Discretization.rebuilt`).
     y0 : ndarray
-        Initial state ``(d_0 .. d_{n-1}, S)``.
+        Initial state ``(d_0 .. d_{n-1})`` (:mod:`.discretization`).
     t_end : float
     times : ndarray
         Increasing output times, ``times[0]`` is the start time and ``times[-1] == t_end``.
@@ -258,7 +257,8 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
             disc = stepper.disc
             t_new, y_new = bdf.t, bdf.y
             H = disc.gaps(y_new, at(t_new))
-            if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < y_new[-1] < 4.0):
+            s_new = disc.meniscus_area(y_new, at(t_new))
+            if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < s_new < 4.0):
                 rejections += 1
                 stats["nrejected_positivity"] += 1
                 stepper.stop()
@@ -277,22 +277,20 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
                 finish("failed", f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
                                  f"the solution is singular there, min H = {min(np.min(H), h_m):.3g}, "
                                  f"H_M = {h_m:.3g}{hint}")
-                out.add(t_new, disc.project_volume(y_new, at(t_new)), disc)
+                out.add(t_new, y_new, disc)
                 t, y = t_new, y_new
                 break
-            bdf.replace_state(disc.project_volume(y_new, at(t_new)))
-            t_new, y_new = bdf.t, bdf.y
             dense = bdf.dense_output()
             while k_out < len(out_times) and out_times[k_out] <= t_new:
                 s = out_times[k_out]
-                out.add(s, disc.project_volume(dense(s), at(s)), disc)
+                out.add(s, dense(s), disc)
                 k_out += 1
             t, y = t_new, y_new
             event = _event(problem, disc, dense, t_old, y_old, t, y)
             if event is not None:
                 te, status, message = event
                 out.truncate(te)
-                out.add(te, disc.project_volume(dense(te), at(te)), disc)
+                out.add(te, dense(te), disc)
                 t, y = te, out.y[-1]
                 finish(status, message)
             elif disc.hinf_of(y, at(t)) <= 0.0:
@@ -323,16 +321,20 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
 
 def _event(problem, disc, dense, t_old, y_old, t, y):
     """``(t_event, status, message)`` if the step ``[t_old, t]`` crossed a stopping event."""
-    n = disc.n
     flood_s = FLOOD_RADIUS**2
-    if y[n] >= flood_s:
-        tf = brentq(lambda s: dense(s)[n] - flood_s, t_old, t) if y_old[n] < flood_s else t_old
+
+    def area(s, v):
+        return disc.meniscus_area(v, problem.at(s))
+
+    if area(t, y) >= flood_s:
+        tf = brentq(lambda s: area(s, dense(s)) - flood_s, t_old, t) \
+            if area(t_old, y_old) < flood_s else t_old
         return tf, "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
     stop = problem.stop_hinf
     if stop is not None:
         def excess(s):
             at = problem.at(s)
-            return disc.hinf_of(disc.project_volume(dense(s), at), at) - stop
+            return disc.hinf_of(dense(s), at) - stop
 
         if excess(t) >= 0.0:
             td = brentq(excess, t_old, t, xtol=1e-18) if excess(t_old) < 0 else t_old
