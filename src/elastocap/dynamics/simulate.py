@@ -34,8 +34,9 @@ NECK_WIDTH = 0.03
 NECK_REFINEMENT = 15.0
 #: cell-average floor (relative to the meniscus height) for contacting initial profiles
 CONTACT_FLOOR = 1e-6
-#: longest run: beyond ~1e15 the step sizes near t lose the digits of the smallest stiff scales
-MAX_TIME = 1e15
+#: longest run: steps grow geometrically, so a settled run reaches 1e100 in ~500 steps (measured);
+#: beyond ~1e250 the Newton matrix I - c J overflows
+MAX_TIME = 1e100
 
 
 def default_times(t_end: float, t0: float = 0.0) -> np.ndarray:
@@ -43,7 +44,7 @@ def default_times(t_end: float, t0: float = 0.0) -> np.ndarray:
     lo = max(FIRST_OUTPUT, t0 + FIRST_OUTPUT) if t0 == 0 else t0
     if t_end <= lo * 1.0001:
         return np.array([t0, t_end])
-    k = max(2, int(math.ceil(OUTPUTS_PER_DECADE * math.log10(t_end / lo))) + 1)
+    k = max(2, int(math.ceil(OUTPUTS_PER_DECADE * (math.log10(t_end) - math.log10(lo)))) + 1)
     ts = np.geomspace(lo, t_end, k)
     ts = ts[ts > t0]
     ts[-1] = t_end

@@ -252,7 +252,8 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
             t_old, y_old = t, y
             ok, msg = bdf.step()
             if not ok:
-                finish("failed", f"integrator failed at t = {t_old:.6g}: {msg}")
+                finish("failed", f"integrator failed at t = {t_old:.6g}: {msg}"
+                                 f"{_gap_report(stepper.disc, y_old, at(t_old))}")
                 break
             disc = stepper.disc
             t_new, y_new = bdf.t, bdf.y
@@ -272,11 +273,8 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
             stats["nsteps"] += 1
             stalled = stalled + 1 if t_new - t_old < STALL_RATIO * t_new else 0
             if stalled >= STALL_STEPS:
-                h_m = float(disc.fields(np.asarray(y_new)[:, None], at(t_new))[3][0])
-                hint = " (the sharp model's meniscus seal: give a film > 0)" if disc.contact.sharp else ""
                 finish("failed", f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
-                                 f"the solution is singular there, min H = {min(np.min(H), h_m):.3g}, "
-                                 f"H_M = {h_m:.3g}{hint}")
+                                 f"the solution is singular there{_gap_report(disc, y_new, at(t_new))}")
                 out.add(t_new, y_new, disc)
                 t, y = t_new, y_new
                 break
@@ -317,6 +315,22 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
         out.add(t, y, stepper.disc)
     stats["wall_time"] = _time.perf_counter() - wall0
     return out
+
+
+def _gap_report(disc, y, at):
+    """``"; min H = .., H_M = .."`` with a hint when the sharp model's gap is closing."""
+    try:
+        y = np.asarray(y, dtype=float)
+        h_m = float(disc.fields(y[:, None], at)[3][0])
+        h_min = min(float(np.min(disc.gaps(y, at))), h_m)
+    except (ValueError, FloatingPointError):
+        return ""
+    href, _ = disc.reference(at)
+    hint = ""
+    if disc.contact.sharp and h_min < 1e-3 * href:
+        hint = (" (the sharp model's gap closes without bound -- at the meniscus seal, or in the "
+                "dimple neck at late times; a film > 0 regularises it)")
+    return f"; min H = {h_min:.3g}, H_M = {h_m:.3g}{hint}"
 
 
 def _event(problem, disc, dense, t_old, y_old, t, y):

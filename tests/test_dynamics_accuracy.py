@@ -1,0 +1,52 @@
+"""Accuracy of the dynamic force at the edges of parameter space (no wrong number with 'completed').
+
+The force is computed from the deflection (``dynamics.discretization``), so it keeps its digits
+where ``H_M - H_inf`` cancels: a barely deformed membrane (Gamma -> 0) or a wide gap (H_inf large).
+References: the statics (``elastocap.equilibria``), the rigid limit ``2/H_inf^2`` and a
+tolerance-converged run.
+"""
+
+import numpy as np
+import pytest
+
+import elastocap as ec
+from elastocap.dynamics.simulate import MAX_TIME
+
+
+@pytest.mark.parametrize("gamma, hinf", [(1e-8, 5.0), (1e-6, 5.0), (1.0, 50.0), (1.0, 200.0),
+                                         (1.0, 1e4), (1e-8, 1e6), (1.0, 1e6), (1e3, 1e3)])
+def test_settled_force_equals_the_statics_to_1e9(gamma, hinf):
+    r = ec.simulate(gamma, hinf, 1e4, film=0)
+    eq = [e for e in ec.equilibria(gamma, hinf) if e.stable][-1]
+    assert r.status == "completed"
+    assert abs(r.force[-1] / eq.force - 1) < 1e-9
+    # rigid limit: deformation only adds adhesion, by O(Gamma / H_inf^2) (eq:RigidForce)
+    rigid = 2.0 / hinf**2
+    assert np.all(r.force[1:] > 0) and r.force[-1] / rigid - 1 > -1e-9
+    assert abs(r.force[-1] / rigid - 1) < 10 * gamma / hinf**2 + 1e-9
+
+
+def test_default_tolerance_resolves_the_early_transient_to_1e4():
+    """Every output t >= 1e-6 of a default run within 1e-4 of the tolerance-converged run."""
+    times = np.geomspace(1e-6, 1e-2, 13)
+    ref = ec.simulate(1.0, 5.0, 1e-2, times=times, rtol=1e-10, film=0)
+    run = ec.simulate(1.0, 5.0, 1e-2, times=times, film=0)
+    err = np.abs(run.force[1:] / ref.force[1:] - 1)
+    assert err.max() < 1e-4, err
+    # and the mesh: the same on twice the cells, against its own reference (mesh-converged to 1e-4)
+    fine = ec.simulate(1.0, 5.0, 1e-2, times=times, mesh=640, rtol=1e-10, film=0)
+    assert np.abs(fine.force[1:] / ref.force[1:] - 1).max() < 1e-4
+
+
+def test_huge_t_end_completes_on_a_settled_run_and_the_limit_is_named():
+    r = ec.simulate(1.0, 5.0, 1e30)
+    assert r.status == "completed" and r.t[-1] == 1e30
+    assert r.force[-1] == pytest.approx(ec.equilibria(1.0, 5.0)[0].force, rel=1e-4)  # mesh error
+    with pytest.raises(ValueError, match="t_end"):
+        ec.simulate(1.0, 5.0, 10 * MAX_TIME)
+
+
+def test_sharp_model_singularity_is_a_failed_status_naming_the_gap():
+    r = ec.simulate(1000.0, 5.0, 1.0, mesh=120, film=0)
+    assert r.status == "failed" and "min H" in r.message and "film" in r.message
+    assert len(r.t) > 10 and np.all(np.isfinite(r.force)) and np.all(r.h > 0)
