@@ -110,6 +110,7 @@ class BDF:
         self.D = D
         self.order = 1
         self.n_equal_steps = 0
+        self.growth_cap = MAX_FACTOR
         self.J = self._jac(self.t, self.y)
         self.current_jac = True
         self.LU = None
@@ -178,6 +179,7 @@ class BDF:
             h_abs, self.n_equal_steps, self.LU = min_step, 0, None
         order = self.order
         LU = self.LU
+        newton_failed = False
         while True:
             if h_abs < min_step:
                 return False, f"step size {h_abs:.3g} below the spacing of floating-point numbers at t = {t:.6g}"
@@ -216,6 +218,7 @@ class BDF:
                     LU = None
             if not converged:
                 self.nnewton_fail += 1
+                newton_failed = True
                 _change_D(D, order, 0.5)
                 h_abs *= 0.5
                 self.n_equal_steps, LU = 0, None
@@ -240,6 +243,10 @@ class BDF:
         D[order + 1] = d
         for i in reversed(range(order + 1)):
             D[i] += D[i + 1]
+        if newton_failed:
+            # CVODE's rule: no growth right after a convergence failure (the failed step size is
+            # where Newton stopped converging; growing again at once fails again)
+            self.growth_cap = 1.0
         if self.n_equal_steps < order + 1:
             return True, None
         error_m = _rms(_ERROR_CONST[order - 1] * D[order] / scale) if order > 1 else np.inf
@@ -247,7 +254,8 @@ class BDF:
         with np.errstate(divide="ignore"):
             factors = np.array([error_m, error_norm, error_p]) ** (-1.0 / np.arange(order, order + 3))
         self.order = order + int(np.argmax(factors)) - 1
-        factor = min(MAX_FACTOR, safety * float(np.max(factors)))
+        factor = min(self.growth_cap, safety * float(np.max(factors)))
+        self.growth_cap = MAX_FACTOR
         _change_D(D, self.order, factor)
         self.h_abs *= factor
         self.n_equal_steps, self.LU = 0, None

@@ -121,6 +121,7 @@ class Discretization:
         self._dx = mesh.spacing[:, None]
         self._w = mesh.face_weights[:, None]
         self._h = mesh.last_gap
+        self._areas = mesh.areas
         # 1-D copies for the real right-hand side (the hot path of the integrator)
         self._grad1 = mesh.faces[1:-1] / mesh.spacing          # f_{i+1/2} / dx
         self._inv_a1 = 1.0 / mesh.areas
@@ -158,7 +159,7 @@ class Discretization:
     def meniscus_area(self, d, at: ControlValues):
         """``S = R_M^2`` of deflections ``d`` from the volume constraint (module docstring)."""
         href, _ = self.reference(at)
-        return 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self.mesh.areas @ d)))
+        return 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self._areas @ d)))
 
     def fields(self, d, at: ControlValues, S=None):
         """Gaps, pressures and meniscus data of a (batch of) state(s); ``S`` frozen if given."""
@@ -202,7 +203,7 @@ class Discretization:
         :meth:`cell_rates` with fewer temporaries (the integrator calls it thousands of times)."""
         n, g = self.n, self.gamma_ref
         href, hrate = self.reference(at)
-        S = 1.0 / (np.pi * (href - 2.0 * g * (self.mesh.areas @ d)))
+        S = 1.0 / (np.pi * (href - 2.0 * g * (self._areas @ d)))
         d_m, slope = self.meniscus_condition(d, np.sqrt(S), at, href)  # nan for a bad iterate
         dd = d[1:] - d[:-1]
         grad = self._grad1 * dd
@@ -241,6 +242,13 @@ class Discretization:
         out = self.cell_rates(Y, H, S, sdot, P, at)
         return out[:, 0] if y.ndim == 1 else out
 
+    def meniscus_height(self, y, at: ControlValues) -> float:
+        """``H_M`` of a state (the ghost-node value of the closure)."""
+        d = np.asarray(y, dtype=float)
+        href, _ = self.reference(at)
+        d_m, _ = self.meniscus_condition(d, np.sqrt(self.meniscus_area(d, at)), at, href)
+        return float(href - self.gamma_ref * d_m)
+
     def meniscus_speed(self, y, at: ControlValues):
         """``(S, dS/dt)`` of a state: the meniscus radius squared and its kinematic rate."""
         _, S, sdot = self._rhs_real(np.asarray(y, dtype=float), at)
@@ -278,7 +286,7 @@ class Discretization:
 
     def _area_gradient(self, S):
         """``dS/dd_j = 2 pi Gamma_ref A_j S^2`` (from :meth:`meniscus_area`)."""
-        return (2.0 * np.pi * self.gamma_ref * S * S) * self.mesh.areas
+        return (2.0 * np.pi * self.gamma_ref * S * S) * self._areas
 
     def border(self, y, at: ControlValues, jac: "BorderedJacobian") -> "BorderedJacobian":
         """``jac`` with its rank-two border recomputed exactly at ``y``, the band kept.
@@ -329,7 +337,9 @@ class Discretization:
         vt = dks * w
         vt[n - 2] += dk2
         vt[n - 1] += dk1
-        return BorderedJacobian(jac.band, np.stack([col, u], axis=1), np.stack([w, vt], axis=1))
+        U, V = np.empty((n, 2)), np.empty((n, 2))
+        U[:, 0], U[:, 1], V[:, 0], V[:, 1] = col, u, w, vt
+        return BorderedJacobian(jac.band, U, V)
 
     def _tail_rate_gradient(self, d2, d1, S, at, href):
         """``dSdot/d(d_{n-2}, d_{n-1}, S)`` by complex step on the last two cells only."""
@@ -359,7 +369,7 @@ class Discretization:
     def volume(self, y, at: ControlValues) -> float:
         """Drop volume ``2 pi R_M^2 sum(A_i H_i)`` of a state, from its gaps (1 to round-off)."""
         d = np.asarray(y, dtype=float)
-        return float(2.0 * np.pi * self.meniscus_area(d, at) * (self.mesh.areas @ self.gaps(d, at)))
+        return float(2.0 * np.pi * self.meniscus_area(d, at) * (self._areas @ self.gaps(d, at)))
 
     def gaps(self, y, at: ControlValues) -> np.ndarray:
         """Cell gaps ``H_i`` of a state."""

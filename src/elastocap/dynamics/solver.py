@@ -182,11 +182,11 @@ def _follow_times(t0, t_end, adapt):
 def _remeshed(disc, y, at, follow=False):
     """``(new_disc, new_y)`` refined at a neck of state ``y``, or ``None``."""
     H = disc.gaps(y, at)
-    S, _, _, h_m, _, _ = disc.fields(np.asarray(y)[:, None], at)
-    S, h_m = float(S[0]), float(h_m[0])
+    h_m = disc.meniscus_height(y, at)
     new = (follow_mesh if follow else neck_mesh)(disc.mesh, H, h_m)
     if new is None:
         return None
+    S = float(disc.meniscus_area(y, at))
     heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
     return nd, nd.state(at, heights=heights)
@@ -321,7 +321,7 @@ def _gap_report(disc, y, at):
     """``"; min H = .., H_M = .."`` with a hint when the sharp model's gap is closing."""
     try:
         y = np.asarray(y, dtype=float)
-        h_m = float(disc.fields(y[:, None], at)[3][0])
+        h_m = disc.meniscus_height(y, at)
         h_min = min(float(np.min(disc.gaps(y, at))), h_m)
     except (ValueError, FloatingPointError):
         return ""
