@@ -191,3 +191,18 @@ def test_force_keeps_its_digits_for_a_barely_deformed_membrane(gamma, hinf):
     # the deformable correction F/F_rigid - 1 = O(Gamma / H_inf^k) is itself resolved to O(h^2)
     assert abs(f / eq.force - 1) < 1e-10 + 1e-3 * abs(eq.force / rigid - 1)
     assert f / rigid - 1 > -1e-14  # deformability only adds adhesion (fig:EqlForce)
+
+
+@pytest.mark.parametrize("model", MODELS, ids=str)
+def test_compiled_kernels_reproduce_the_numpy_scheme(model):
+    """The integrator's compiled right-hand side and border (dynamics.kernels) against the
+    vectorised numpy reference (Discretization.fields / cell_rates), both closures."""
+    from elastocap.dynamics.force_control import LoadDiscretization
+
+    rng = np.random.default_rng(5)
+    mesh = Mesh.graded(50, neck=(0.6, 0.05, 4.0))
+    for disc, at in [(Discretization(mesh, 40.0, model), ControlValues(50.0, 4.0, 0.3)),
+                     (LoadDiscretization(mesh, 40.0, model, href=4.0), ControlValues(50.0, 0.2))]:
+        y = random_state(disc, at, rng, dimple=True)
+        fast, ref = disc.rhs(y, at), disc.rhs(y[:, None].astype(complex), at)[:, 0].real
+        np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=1e-13 * np.abs(ref).max())

@@ -75,9 +75,10 @@ from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg import lapack
 
 from ..contact import SHARP, ContactModel
+from .kernels import (band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel,
+                      jacobian_columns)
 from .mesh import Mesh
 
 __all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP",
@@ -129,21 +130,24 @@ class Discretization:
         self._fi1 = mesh.faces[1:-1]
         self._flux_q = mesh.faces[1:-1] / (mesh.spacing * self.gamma_ref)
         self._pressure_free = contact.sharp
+        # disjoining pressure coefficients for the compiled kernels: Pi = x^3 (A/eps x^6 - B/eps)
+        self._film = (contact.film, getattr(contact, "_a_eps", 0.0), getattr(contact, "_b_eps", 0.0))
 
     # ------------------------------------------------------------ closure hooks
     def reference(self, at: ControlValues):
         """``(H_ref, dH_ref/dt)`` of the deflection variable: the clamp height under gap control."""
         return at.control, at.rate
 
-    def meniscus_condition(self, d, R, at: ControlValues, href):
-        """``(d_M, d_xi(1))``: ghost-node meniscus value and slope of the deflection ``d``.
+    def meniscus_condition(self, d_last, R, at: ControlValues, href):
+        """``(d_M, d_xi(1))`` from the last cell's deflection ``d_last`` and ``R = R_M``: the
+        ghost-node meniscus value and slope of the deflection (scalars or arrays, real or complex).
 
         Gap control: ``H'(R_M) = (H_M - H_inf)/(R_M log R_M)`` reads ``d_xi(1) = d_M / log R_M``,
         and the ghost node ``d_M = d_{n-1} + (1 - xi_{n-1}) d_xi(1)`` gives ``d_M`` in closed form.
         Force control (:mod:`.force_control`) overrides this hook.
         """
         L = np.log(R)
-        d_m = L * d[-1] / (L - self._h)
+        d_m = L * d_last / (L - self._h)
         return d_m, d_m / L
 
     def hinf_of(self, y, at: ControlValues) -> float:
@@ -169,7 +173,7 @@ class Discretization:
         href, _ = self.reference(at)
         g = self.gamma_ref
         H = href - g * d
-        d_m, slope = self.meniscus_condition(d, R, at, href)
+        d_m, slope = self.meniscus_condition(d[-1], R, at, href)
         flux = np.empty((self.n + 1,) + d.shape[1:], dtype=np.result_type(d, S))
         flux[0] = 0.0
         flux[1:-1] = self._fi * (d[1:] - d[:-1]) / self._dx
@@ -198,37 +202,20 @@ class Discretization:
         return (beta_rate - sdot * d) / S
 
     # ------------------------------------------------------------ public maps
+    def _kernel_args(self, at, href, hrate):
+        film, a_eps, b_eps = self._film
+        return (href, hrate, self.gamma_ref, at.gamma, self._grad1, self._inv_a1, self._w1,
+                self._fi1, self._flux_q, self._h, a_eps, b_eps, film)
+
     def _rhs_real(self, d, at: ControlValues):
-        """:meth:`rhs` for one real state: the same arithmetic as :meth:`fields` and
-        :meth:`cell_rates` with fewer temporaries (the integrator calls it thousands of times)."""
-        n, g = self.n, self.gamma_ref
+        """``(rates, S, Sdot)`` of one real state by the compiled kernel (:mod:`.kernels`); the
+        arithmetic of :meth:`fields` and :meth:`cell_rates`."""
         href, hrate = self.reference(at)
-        S = 1.0 / (np.pi * (href - 2.0 * g * (self._areas @ d)))
-        d_m, slope = self.meniscus_condition(d, np.sqrt(S), at, href)  # nan for a bad iterate
-        dd = d[1:] - d[:-1]
-        grad = self._grad1 * dd
-        lap = np.empty(n)
-        lap[0] = grad[0]
-        lap[1:-1] = grad[1:] - grad[:-1]
-        lap[-1] = slope - grad[-1]
-        P = lap * self._inv_a1
-        P *= g / (at.gamma * S)
-        if not self._pressure_free:
-            P -= self.contact.disjoining_pressure(href - g * d)
-        h_m = href - g * d_m
-        sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P[-1]) / self._h
-        d_f = d[:-1] + self._w1 * dd
-        h_f = href - g * d_f
-        # face fluxes of beta times f_{i+1/2}: moving frame + lubrication
-        q = (self._fi1 * (-0.5 * sdot)) * (self._fi1 * d_f) \
-            + (h_f * h_f * h_f) * (P[1:] - P[:-1]) * self._flux_q
-        rate = np.empty(n)
-        rate[0] = q[0]
-        rate[1:-1] = q[1:] - q[:-1]
-        rate[-1] = -0.5 * sdot * href / g - q[-1]
-        rate *= -self._inv_a1
-        rate += S * (hrate / g) - sdot * d
-        rate /= S
+        S = 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self._areas @ d)))
+        d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)  # nan for a bad iterate
+        rate = np.empty(self.n)
+        sdot = cell_rates_kernel(d, S, float(d_m), float(slope), np.nan,
+                                 *self._kernel_args(at, href, hrate), rate)
         return rate, S, sdot
 
     def rhs(self, y, at: ControlValues):
@@ -246,7 +233,7 @@ class Discretization:
         """``H_M`` of a state (the ghost-node value of the closure)."""
         d = np.asarray(y, dtype=float)
         href, _ = self.reference(at)
-        d_m, _ = self.meniscus_condition(d, np.sqrt(self.meniscus_area(d, at)), at, href)
+        d_m, _ = self.meniscus_condition(d[-1], np.sqrt(self.meniscus_area(d, at)), at, href)
         return float(href - self.gamma_ref * d_m)
 
     def meniscus_speed(self, y, at: ControlValues):
@@ -255,34 +242,35 @@ class Discretization:
         return float(S), float(sdot)
 
     def jacobian(self, y, at: ControlValues) -> "BorderedJacobian":
-        """Exact Jacobian ``d rhs / dd`` in its structure: band + rank-two border."""
+        """Exact Jacobian ``d rhs / dd`` in its structure: band + rank-two border.
+
+        Seven complex-step columns at frozen ``S`` and ``Sdot`` (:func:`.kernels.jacobian_columns`):
+        five colours for the band, the ``S`` column, the ``Sdot`` column.
+        """
         n, eps = self.n, COMPLEX_STEP
         y = np.asarray(y, dtype=float)
+        href, hrate = self.reference(at)
         S0 = self.meniscus_area(y, at)
         ncol = _NCOLOURS + 2
-        Y = np.repeat(y[:, None], ncol, axis=1).astype(complex)
-        cols = np.arange(n)
-        Y[cols, cols % _NCOLOURS] += 1j * eps
+        last = np.full(ncol, y[-1], dtype=complex)
+        last[(n - 1) % _NCOLOURS] += 1j * eps
         Sb = np.full(ncol, S0, dtype=complex)
         Sb[_NCOLOURS] += 1j * eps
-        _, H, _, h_m, P, _ = self.fields(Y, at, S=Sb)
-        sdot_b = self.meniscus_rate(P, h_m)
-        sdot = np.full(ncol, sdot_b[-1].real, dtype=complex)
-        sdot[-1] += 1j * eps
-        D = self.cell_rates(Y, H, Sb, sdot, P, at).imag / eps  # (n, ncol)
-        dK = sdot_b.imag / eps
-        band = np.zeros((2 * _KL + 1, n))  # band[2 + off, i] = dG_i / dd_{i+off} at frozen S
-        i = np.arange(n)
-        for off in range(-_KL, _KU + 1):
-            j = i + off
-            ok = (j >= 0) & (j < n)
-            band[_KL + off, i[ok]] = D[i[ok], j[ok] % _NCOLOURS]
+        d_m, slope = self.meniscus_condition(last, np.sqrt(Sb), at, href)
+        args = self._kernel_args(at, href, hrate)
+        _, _, sdot0 = self._rhs_real(y, at)
+        band = np.empty((2 * _KL + 1, n))
+        D = np.empty((n, ncol))
+        dK = np.empty(ncol)
+        jacobian_columns(y, S0, np.asarray(d_m, dtype=complex), np.asarray(slope, dtype=complex) + 0j,
+                         sdot0, eps, _NCOLOURS, *args, band, D, dK)
         w = self._area_gradient(S0)
         vt = dK[_NCOLOURS] * w
         vt[n - 2] += dK[(n - 2) % _NCOLOURS]
         vt[n - 1] += dK[(n - 1) % _NCOLOURS]
-        return BorderedJacobian(band, np.stack([D[:, _NCOLOURS], D[:, -1]], axis=1),
-                                np.stack([w, vt], axis=1))
+        U, V = np.empty((n, 2)), np.empty((n, 2))
+        U[:, 0], U[:, 1], V[:, 0], V[:, 1] = D[:, _NCOLOURS], D[:, -1], w, vt
+        return BorderedJacobian(band, U, V)
 
     def _area_gradient(self, S):
         """``dS/dd_j = 2 pi Gamma_ref A_j S^2`` (from :meth:`meniscus_area`)."""
@@ -291,71 +279,45 @@ class Discretization:
     def border(self, y, at: ControlValues, jac: "BorderedJacobian") -> "BorderedJacobian":
         """``jac`` with its rank-two border recomputed exactly at ``y``, the band kept.
 
-        The border carries the stiff, fast-changing meniscus coupling.  It is assembled here from
-        its closed form (``u`` is the moving-frame flux per unit ``Sdot``; ``dG/dS`` follows from
-        ``dP/dS`` through the lubrication fluxes; ``dSdot`` is the complex-step gradient of the
-        scalar meniscus rate on the last two cells), about a fifth of a full Jacobian, so the
-        Newton iteration can keep the banded part of an earlier step (:mod:`.bdf`).
+        The border carries the stiff, fast-changing meniscus coupling.  It is assembled from its
+        closed form (:func:`.kernels.border_kernel`; ``dSdot`` is the complex-step gradient of the
+        scalar meniscus rate on the last two cells), at the cost of a few right-hand sides, so
+        the Newton iteration can keep the banded part of an earlier step (:mod:`.bdf`).
         """
-        n, g = self.n, self.gamma_ref
+        n, eps = self.n, COMPLEX_STEP
         d = np.asarray(y, dtype=float)
         href, hrate = self.reference(at)
         rate, S, sdot = self._rhs_real(d, at)
         R = np.sqrt(S)
-        # u = dG / d Sdot: moving-frame face terms m_j = -f_j^2 d_f / 2, m_n = -H_ref / (2 g)
-        dd = d[1:] - d[:-1]
-        d_f = d[:-1] + self._w1 * dd
-        m = -0.5 * self._fi1 * self._fi1 * d_f
-        div = np.empty(n)
-        div[0] = m[0]
-        div[1:-1] = m[1:] - m[:-1]
-        div[-1] = -0.5 * href / g - m[-1]
-        u = (-div * self._inv_a1 - d) / S
-        # dG/dS at frozen Sdot: dP/dS = -(curvature part)/S + the ghost slope's S-dependence
-        eps = COMPLEX_STEP
-        _, slope_c = self.meniscus_condition(d[-2:, None] + 0j, np.array([R + 0.5j * eps / R]),
-                                             at, href)
-        dslope = slope_c.imag[0] / eps
-        grad = self._grad1 * dd
-        lap = np.empty(n)
-        lap[0] = grad[0]
-        lap[1:-1] = grad[1:] - grad[:-1]
-        lap[-1] = slope_c.real[0] - grad[-1]
-        curv = lap * self._inv_a1 * (g / (at.gamma * S))
-        dP = -curv / S
-        dP[-1] += (g / (at.gamma * S)) * dslope * self._inv_a1[-1]
-        h_f = href - g * d_f
-        q = (h_f * h_f * h_f) * (dP[1:] - dP[:-1]) * self._flux_q
-        dbeta = np.empty(n)
-        dbeta[0] = q[0]
-        dbeta[1:-1] = q[1:] - q[:-1]
-        dbeta[-1] = -q[-1]
-        col = (-dbeta * self._inv_a1 + hrate / g) / S - rate / S
-        # vt = dSdot/dd + (dSdot/dS) w: complex step of the meniscus rate on the last cells
-        dk2, dk1, dks = self._tail_rate_gradient(d[-2], d[-1], S, at, href)
-        w = self._area_gradient(S)
-        vt = dks * w
-        vt[n - 2] += dk2
-        vt[n - 1] += dk1
+        _, slope_c = self.meniscus_condition(complex(d[-1]), complex(R, 0.5 * eps / R), at, href)
         U, V = np.empty((n, 2)), np.empty((n, 2))
-        U[:, 0], U[:, 1], V[:, 0], V[:, 1] = col, u, w, vt
+        border_kernel(d, S, rate, slope_c.real, slope_c.imag / eps, href,
+                      hrate, self.gamma_ref, at.gamma, self._grad1, self._inv_a1, self._w1,
+                      self._fi1, self._flux_q, U[:, 0], U[:, 1])
+        dk2, dk1, dks = self._tail_rate_gradient(d[-2], d[-1], S, at, href)
+        V[:, 0] = self._area_gradient(S)
+        V[:, 1] = dks * V[:, 0]
+        V[n - 2, 1] += dk2
+        V[n - 1, 1] += dk1
         return BorderedJacobian(jac.band, U, V)
 
     def _tail_rate_gradient(self, d2, d1, S, at, href):
-        """``dSdot/d(d_{n-2}, d_{n-1}, S)`` by complex step on the last two cells only."""
+        """``dSdot/d(d_{n-2}, d_{n-1}, S)`` by complex step on the last two cells (scalars)."""
         eps, g = COMPLEX_STEP, self.gamma_ref
-        Z = np.array([[d2, d2, d2], [d1, d1, d1]], dtype=complex)
-        Z[0, 0] += 1j * eps
-        Z[1, 1] += 1j * eps
-        Ss = np.array([S, S, S + 1j * eps])
-        R = np.sqrt(Ss)
-        d_m, slope = self.meniscus_condition(Z, R, at, href)
-        grad = self._grad1[-1] * (Z[1] - Z[0])
-        lap = (slope - grad) * self._inv_a1[-1]
-        P = (g / at.gamma) * lap / Ss - self.contact.disjoining_pressure(href - g * Z[1])
-        h_m = href - g * d_m
-        sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P) / self._h
-        return sdot.imag / eps
+        grad, inv_a, h = self._grad1[-1], self._inv_a1[-1], self._h
+        film = self.contact
+
+        def rate(a, b, s):
+            d_m, slope = self.meniscus_condition(b, s**0.5, at, href)
+            p = (g / at.gamma) * (slope - grad * (b - a)) * inv_a / s
+            if not film.sharp:
+                p = p - film.disjoining_pressure(href - g * b)
+            h_m = href - g * d_m
+            return -2.0 * h_m * h_m * (-2.0 / h_m - p) / h
+
+        step = 1j * eps
+        return (rate(d2 + step, d1, S).imag / eps, rate(d2, d1 + step, S).imag / eps,
+                rate(d2, d1, S + step).imag / eps)
 
     def dense_jacobian(self, y, at: ControlValues) -> np.ndarray:
         """Dense complex-step Jacobian of :meth:`rhs`, one column per unknown (for tests)."""
@@ -476,25 +438,22 @@ class BorderedJacobian:
 
 
 class BandFactor:
-    """Banded LU of ``I - c B`` (LAPACK ``gbtrf``); reused while ``c`` and ``B`` are unchanged."""
+    """Banded LU of ``I - c B`` with partial pivoting (:func:`.kernels.band_lu`, LAPACK's
+    ``dgbtf2`` compiled: the LAPACK wrappers cost more in call overhead than the work at a few
+    hundred cells); reused while ``c`` and ``B`` are unchanged."""
 
     def __init__(self, band, c: float):
         n = band.shape[1]
         self.n, self.c = n, c
-        ab = np.zeros((2 * _KL + _KU + 1, n))
-        # LAPACK band storage: A[i, j] -> ab[KL + KU + i - j, j]; B[i, i+k] = band[2+k, i]
-        for k in range(-_KL, _KU + 1):
-            lo, hi = max(0, -k), min(n, n - k)
-            ab[_KL + _KU - k, lo + k:hi + k] = -c * band[_KL + k, lo:hi]
-        ab[_KL + _KU] += 1.0
-        self.lu, self.piv, info = lapack.dgbtrf(ab, _KL, _KU, overwrite_ab=1)
-        if info != 0:
-            raise np.linalg.LinAlgError(f"banded Newton matrix is singular (info={info})")
+        ab = np.empty((2 * _KL + _KU + 1, n))
+        self.piv = np.empty(n, dtype=np.int64)
+        if not band_matrix(band, c, _KL, _KU, ab) or band_lu(ab, _KL, _KU, self.piv) != 0:
+            raise np.linalg.LinAlgError("banded Newton matrix is singular")
+        self.lu = ab
 
     def solve(self, b):
-        x, info = lapack.dgbtrs(self.lu, _KL, _KU, b, self.piv)
-        if info != 0:
-            raise np.linalg.LinAlgError(f"banded solve failed (info={info})")
+        x = np.array(b, dtype=float)  # a contiguous copy, solved in place
+        band_solve(self.lu, _KL, _KU, self.piv, x)
         return x
 
 

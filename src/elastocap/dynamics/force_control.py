@@ -72,16 +72,16 @@ class LoadDiscretization(Discretization):
     def reference(self, at: ControlValues):
         return self.href, 0.0
 
-    def meniscus_condition(self, d, R, at: ControlValues, href):
+    def meniscus_condition(self, d_last, R, at: ControlValues, href):
         """``d_xi(1) = -Gamma L / (2 pi Gamma_ref)`` and the ghost-node ``d_M`` (module doc)."""
         slope = -at.gamma * at.control / (2.0 * np.pi * self.gamma_ref) + 0.0 * R
-        return d[-1] + self._h * slope, slope
+        return d_last + self._h * slope, slope
 
     def hinf_of(self, y, at: ControlValues) -> float:
         """``H_inf`` of the state ``y`` under the load (eq. (1) of the module docstring)."""
         d = np.asarray(y, dtype=float)
         R = np.sqrt(self.meniscus_area(d, at))
-        d_m, _ = self.meniscus_condition(d, R, at, self.href)
+        d_m, _ = self.meniscus_condition(d[-1], R, at, self.href)
         return float(hinf_under_load(self.href - self.gamma_ref * d_m, R, at.gamma, at.control))
 
     def diagnostics(self, y, at: ControlValues) -> dict:

@@ -104,7 +104,13 @@ class Problem:
     stop_hinf: float | None = None
 
     def at(self, t) -> ControlValues:
-        return ControlValues(self.gamma(t), self.control(t), self.rate(t))
+        """The controls at ``t`` (the last value is kept: Newton asks for one ``t`` many times)."""
+        cached = self.__dict__.get("_last")
+        if cached is not None and cached[0] == t:
+            return cached[1]
+        value = ControlValues(self.gamma(t), self.control(t), self.rate(t))
+        self.__dict__["_last"] = (t, value)
+        return value
 
 
 @dataclass
