@@ -21,7 +21,7 @@ from numba import njit
 __all__ = ["cell_rates_kernel", "border_kernel"]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def cell_rates_kernel(d, S, d_m, slope, sdot_given, href, hrate, g, gamma, grad, inv_a, w, fi,
                       flux_q, last_gap, a_eps, b_eps, film, out):
     """Rates ``d d_i / dt`` into ``out`` and the meniscus rate ``dS/dt`` (returned).
@@ -61,7 +61,7 @@ def cell_rates_kernel(d, S, d_m, slope, sdot_given, href, hrate, g, gamma, grad,
     return sdot
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def border_kernel(d, S, rate, slope, dslope, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q,
                   col, u):
     """The border columns at frozen ``Sdot``: ``u = dG/dSdot`` and ``col = dG/dS``.
@@ -97,7 +97,7 @@ def border_kernel(d, S, rate, slope, dslope, href, hrate, g, gamma, grad, inv_a,
     col[n - 1] = (prevq * inv_a[n - 1] + hrate / g) / S - rate[n - 1] / S
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_lu(ab, kl, ku, piv):
     """LU factorisation with partial pivoting of a band matrix in LAPACK storage, in place.
 
@@ -140,7 +140,7 @@ def band_lu(ab, kl, ku, piv):
     return info
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_solve(ab, kl, ku, piv, b):
     """Solve ``A x = b`` in place (``b`` of shape (n,) or (n, m)) with :func:`band_lu`'s factors
     (LAPACK's ``dgbtrs`` without transposition)."""
@@ -168,7 +168,7 @@ def band_solve(ab, kl, ku, piv, b):
             bb[i, k] = s / ab[kv, i]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def jacobian_columns(y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a,
                      w, fi, flux_q, last_gap, a_eps, b_eps, film, band, D, dK):
     """Complex-step columns of the Jacobian at frozen ``S`` and ``Sdot`` (``ncolours`` colours of
@@ -202,7 +202,7 @@ def jacobian_columns(y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, ga
             band[half + o, i] = D[i, j % ncolours] if 0 <= j < n else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def band_matrix(band, c, kl, ku, ab):
     """``ab`` (LAPACK band storage, fill-in rows zeroed) of ``I - c B`` for ``band[kl + k, i] =
     B[i, i + k]``; returns False if an entry is not finite."""
