@@ -116,7 +116,7 @@ def _claim_load_test():
     p = PRESETS["load-test"]
     eqs = [e for e in p.system.equilibria() if e.contact and e.stable]
     cap = max((e.force for e in eqs), default=0.0)
-    need = 2.7e-3 * 9.81
+    need = p.load_force  # the 2.7 g load times the package's one STANDARD_GRAVITY
     return f"contacting capacity {cap * 1e3:.1f} mN vs load {need * 1e3:.1f} mN", cap > need
 
 
@@ -224,11 +224,20 @@ class Report:
 
     @property
     def failed(self) -> list:
+        """Names of the figures that were not produced."""
         return [f.name for f in self.figures if f.error]
+
+    @property
+    def complete(self) -> bool:
+        """Every figure was produced and every claim computed and reproduced."""
+        return not self.failed and all(not c.error and c.ok for c in self.claims)
 
 
 def reproduce(outdir: str, *, quick: bool = False, figures=None, progress: bool = False) -> Report:
     """Regenerate the paper's figures and claims into ``outdir`` (created if needed).
+
+    Every file is written atomically (:mod:`elastocap.safe_write`); ``outdir`` is checked
+    before anything is computed (``ValueError`` if it is a file or cannot be created).
 
     Parameters
     ----------
@@ -242,13 +251,15 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress: bool 
         Show a progress bar on stderr.
     """
     from .figures import FIGURES, save_figure
+    from .safe_write import check_output_dir, write_text
 
-    os.makedirs(outdir, exist_ok=True)
     wanted = [f for f in PAPER_FIGURES if figures is None or f[0] in figures]
     if figures is not None:
         unknown = sorted(set(figures) - {f[0] for f in PAPER_FIGURES})
         if unknown:
             raise ValueError(f"`figures`: unknown names {unknown}; allowed: {[f[0] for f in PAPER_FIGURES]}.")
+    check_output_dir(outdir, what="`outdir`")
+    os.makedirs(outdir, exist_ok=True)
     report = Report(outdir)
     bar = None
     if progress:
@@ -287,8 +298,7 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress: bool 
             bar.update(1)
     if bar is not None:
         bar.close()
-    with open(report.index, "w", encoding="utf-8") as fh:
-        fh.write(render_html(report, quick=quick))
+    write_text(report.index, render_html(report, quick=quick))
     return report
 
 

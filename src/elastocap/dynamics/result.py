@@ -158,8 +158,16 @@ class Result:
         return ds
 
     def to_netcdf(self, path) -> None:
-        """Write :meth:`to_dataset` to a NetCDF file."""
-        self.to_dataset().to_netcdf(path)
+        """Write :meth:`to_dataset` to a NetCDF file, atomically.
+
+        The file is written under a temporary name in the same directory, fsynced and renamed
+        (:func:`elastocap.safe_write.atomic_path`): ``path`` never holds a partial file.
+        """
+        from ..safe_write import atomic_path
+
+        ds = self.to_dataset()
+        with atomic_path(path) as tmp:
+            ds.to_netcdf(tmp)
 
     @classmethod
     def from_dataset(cls, ds) -> "Result":

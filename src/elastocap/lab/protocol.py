@@ -359,8 +359,13 @@ class ProtocolResult:
         return ds
 
     def to_netcdf(self, path) -> None:
-        """Write :meth:`to_dataset` to a NetCDF file."""
-        self.to_dataset().to_netcdf(path)
+        """Write :meth:`to_dataset` to a NetCDF file, atomically (temporary file, fsync, rename;
+        :func:`elastocap.safe_write.atomic_path`)."""
+        from elastocap.safe_write import atomic_path
+
+        ds = self.to_dataset()
+        with atomic_path(path) as tmp:
+            ds.to_netcdf(tmp)
 
     def to_dataframe(self):
         """The time series of :meth:`to_dataset` as a :class:`pandas.DataFrame` (SI columns)."""

@@ -1,0 +1,159 @@
+"""Output files that are either complete or absent: up-front path checks and atomic writes.
+
+Every file elastocap writes -- NetCDF results (:meth:`elastocap.dynamics.Result.to_netcdf`,
+:meth:`elastocap.lab.ProtocolResult.to_netcdf`), figures, the pages of
+:func:`elastocap.paper.reproduce` and the files of a sweep store -- goes through
+:func:`atomic_path`: the data are written to a temporary file *in the same directory*, flushed
+to disk (``fsync``), renamed onto the final name (``os.replace``, atomic on POSIX) and the
+directory entry is flushed too.  A process killed at any moment therefore leaves at the final
+name either what was there before or the complete new file, never a half-written one; at most a
+hidden temporary ``.NAME.<random>.tmp`` remains next to it.
+
+:func:`check_output_file` and :func:`check_output_dir` answer, *before* any computation, whether
+a file or directory can be created at a path (missing directory, a directory where a file is
+wanted, no permission, a file system such as ``/proc`` that accepts no new files), with a
+one-line :class:`OutputPathError` (a ``ValueError``) that names the path and the reason.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import secrets
+from pathlib import Path
+
+__all__ = ["OutputPathError", "check_output_file", "check_output_dir", "atomic_path",
+           "write_bytes", "write_text", "fsync_dir", "TEMP_SUFFIX"]
+
+#: suffix of the temporary files (hidden, next to the final name) that :func:`atomic_path` uses
+TEMP_SUFFIX = ".tmp"
+
+
+class OutputPathError(ValueError):
+    """An output path that cannot be written (bad input: the message names path and reason)."""
+
+
+def _reason(exc: OSError) -> str:
+    return exc.strerror or type(exc).__name__
+
+
+def _probe_directory(directory: Path, what: str, path) -> None:
+    """Create and remove a file in ``directory``: the only reliable test that writing works."""
+    probe = directory / f".elastocap-probe-{secrets.token_hex(6)}{TEMP_SUFFIX}"
+    try:
+        fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    except OSError as exc:
+        raise OutputPathError(f"{what} {str(path)!r}: cannot create files in directory "
+                              f"{str(directory)!r} ({_reason(exc)}).") from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(probe)
+
+
+def check_output_file(path, *, what: str = "output") -> Path:
+    """Check that a file can be written at ``path``; return it as a :class:`~pathlib.Path`.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to be written (it may exist: it will be replaced atomically).
+    what : str
+        How the path is named in the message (an option such as ``"-o/--output"``).
+
+    Raises
+    ------
+    OutputPathError
+        Empty path, a directory at ``path``, a parent that does not exist or is not a
+        directory, a read-only existing file, or a directory that accepts no new files.
+    """
+    if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
+        raise OutputPathError(f"{what} must be a file name, got {path!r}.")
+    p = Path(path)
+    if p.is_dir():
+        raise OutputPathError(f"{what} {str(path)!r} is a directory; give a file name.")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.exists():
+        raise OutputPathError(f"{what} {str(path)!r}: directory {str(parent)!r} does not exist.")
+    if not parent.is_dir():
+        raise OutputPathError(f"{what} {str(path)!r}: {str(parent)!r} is not a directory.")
+    if p.exists() and not os.access(p, os.W_OK):
+        raise OutputPathError(f"{what} {str(path)!r} exists and is read-only.")
+    _probe_directory(parent, what, path)
+    return p
+
+
+def check_output_dir(path, *, what: str = "output directory") -> Path:
+    """Check that ``path`` is, or can be created as, a directory that accepts new files.
+
+    Nothing is created.  Raises :class:`OutputPathError` (see :func:`check_output_file`).
+    """
+    if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
+        raise OutputPathError(f"{what} must be a directory name, got {path!r}.")
+    p = Path(path)
+    if p.exists():
+        if not p.is_dir():
+            raise OutputPathError(f"{what} {str(path)!r} exists and is not a directory.")
+        _probe_directory(p, what, path)
+        return p
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise OutputPathError(f"{what} {str(path)!r}: directory {str(parent)!r} does not exist.")
+    _probe_directory(parent, what, path)
+    return p
+
+
+def fsync_dir(path) -> None:
+    """Flush a directory entry (after a rename in it) to disk."""
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _temp_name(final: Path) -> Path:
+    return final.with_name(f".{final.name}.{os.getpid()}-{secrets.token_hex(4)}{TEMP_SUFFIX}")
+
+
+@contextlib.contextmanager
+def atomic_path(path):
+    """Context manager yielding a temporary path to write instead of ``path``.
+
+    On a normal exit the temporary file is fsynced and renamed onto ``path`` (and the directory
+    fsynced); if the block raises, the temporary file is removed and ``path`` is untouched.
+    The temporary file is created empty (mode from the umask) before the block runs, so a
+    writer may open it for writing or replace it.
+
+    Examples
+    --------
+    >>> with atomic_path("run.nc") as tmp:           # doctest: +SKIP
+    ...     dataset.to_netcdf(tmp)
+    """
+    final = Path(path)
+    tmp = _temp_name(final)
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    os.close(fd)
+    try:
+        yield tmp
+        fd = os.open(tmp, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+        os.replace(tmp, final)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    fsync_dir(final.parent if str(final.parent) else ".")
+
+
+def write_bytes(path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_path`)."""
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        fh.write(data)
+
+
+def write_text(path, text: str, encoding: str = "utf-8") -> None:
+    """Write ``text`` to ``path`` atomically (see :func:`atomic_path`)."""
+    write_bytes(path, text.encode(encoding))
