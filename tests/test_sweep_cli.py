@@ -21,8 +21,10 @@ def test_cli_run_json_and_resume(tmp_path, capsys):
     np.testing.assert_array_equal(ds.y.values, [1, 10])
     assert ds.attrs["n_ok"] == 6 and json.loads(ds.attrs["fixed"]) == {"sleep": 0}
     rc = main(["sweep", "--resume", "-o", store, "--workers", "1"])
-    table = capsys.readouterr().out
-    assert rc == 0 and "already done  8" in table and "run now       0" in table
+    table = dict(line.rsplit(None, 1) for line in capsys.readouterr().out.splitlines())
+    # nothing to run, but the store still holds the 2 failed points: the status says so
+    assert table["already done"] == "8" and table["run now"] == "0" and table["failed"] == "0"
+    assert table["failed in store"] == "2" and rc == 1
 
 
 @pytest.mark.parametrize("argv, match", [

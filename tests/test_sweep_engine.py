@@ -165,7 +165,10 @@ def test_unreachable_scheduler_is_a_value_error(tmp_path, monkeypatch):
     monkeypatch.setattr(engine, "SCHEDULER_TIMEOUT", 1)
     with pytest.raises(ValueError, match="not reachable"):
         run_sweep("selftest", grid=GRID, store=tmp_path / "s", scheduler="tcp://127.0.0.1:9")
-    assert load_sweep(tmp_path / "s").attrs["n_pending"] == 21  # the store is there, resumable
+    # the sweep never started: nothing is left behind that would block the corrected command
+    assert not (tmp_path / "s").exists()
+    report = run_sweep("selftest", grid=GRID, store=tmp_path / "s", workers=1)
+    assert report.n_run == 21 and report.n_failed == report.n_failed_total == 6
 
 
 def test_register_task_one_liner(tmp_path, cluster):

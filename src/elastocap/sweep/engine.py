@@ -11,11 +11,17 @@ as ``scheduler="tcp://HOST:PORT"``; only the client differs.
 
 A point whose function raises is recorded with status ``"failed"`` and the
 error text; the other points of its batch and the sweep go on.  A batch lost
-as a whole (a worker died, say) records all its points as failed.
+as a whole (a worker died, say) records all its points as failed.  These errors
+live in the store: dask's own log lines about them are silenced.
+
+A new store is created only once the sweep can start (the task is known, the
+store path can be created, the cluster is up), so that a sweep that fails to
+start leaves nothing behind that would block the corrected command.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import logging
 import os
@@ -26,8 +32,8 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from .spec import SweepSpec
-from .store import SweepStore
-from .tasks import get_task, resolve
+from .store import SPEC_FILE, SweepStore
+from .tasks import TASKS, get_task, resolve
 
 __all__ = ["run_sweep", "SweepReport", "run_batch"]
 
@@ -37,8 +43,11 @@ SCHEDULER_SCHEMES = ("tcp://", "tls://", "ucx://", "inproc://")
 SCHEDULER_TIMEOUT = 10
 #: longest error text kept per point (the traceback's last lines)
 MAX_ERROR_CHARS = 2000
-#: dask log level while a local cluster runs (its INFO lines would drown the progress bar)
-CLUSTER_LOG_LEVEL = logging.ERROR
+#: dask log level while a sweep runs: failed points and lost batches are recorded in the
+#: store, dask's tracebacks about them would only repeat them on stderr
+CLUSTER_LOG_LEVEL = logging.CRITICAL
+#: most local worker processes a sweep may start (a guard against typos such as --workers 10000)
+MAX_LOCAL_WORKERS = 256
 #: scheduler settings of the local cluster: no tasks queued on a busy worker, so that a
 #: worker that dies (segfault, out of memory) takes only its running batch with it
 LOCAL_SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
@@ -50,8 +59,12 @@ class SweepReport:
 
     ``n_run`` points were computed in this call (``n_failed`` of them raised),
     ``n_skipped`` were already in the store, ``n_pending`` remain (non-zero
-    only after an interruption).  ``rate`` is ``n_run / elapsed`` in tasks/s,
-    ``elapsed`` excludes cluster start-up (``startup``).
+    only after an interruption).  ``n_failed_total`` counts every point the
+    store now records as failed, including failures kept from earlier runs;
+    ``n_damaged`` points were found in damaged shards and recomputed (``damage``
+    says where).  ``rate`` is ``n_run / elapsed`` in tasks/s (0 if nothing ran),
+    ``elapsed`` excludes cluster start-up (``startup``).  :attr:`complete` is
+    True when every point of the sweep is recorded ok.
     """
 
     store: str
@@ -67,9 +80,19 @@ class SweepReport:
     elapsed: float
     startup: float
     rate: float
+    n_failed_total: int = 0
+    n_damaged: int = 0
+    damage: tuple = ()
+
+    @property
+    def complete(self) -> bool:
+        """Every point of the sweep is recorded with status ok."""
+        return self.n_failed_total == 0 and self.n_pending == 0
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        d = asdict(self)
+        d["damage"] = list(self.damage)
+        return d
 
 
 def _error_text(exc: BaseException) -> str:
@@ -117,6 +140,18 @@ def _check_scheduler(scheduler) -> str:
     return scheduler
 
 
+def _check_target(function: str, local: bool) -> None:
+    """Fail before anything starts if the task cannot be found.
+
+    Registered names are checked by :func:`get_task`; a ``"module:function"`` is
+    imported here when the workers are local (they share this environment), not
+    for a remote cluster whose workers may have modules the driver lacks.
+    """
+    task = get_task(function)
+    if local and function not in TASKS and isinstance(task.target, str):
+        resolve(task.target)
+
+
 def _progress_bar(total: int, initial: int, enabled):
     if enabled is None:
         enabled = sys.stderr.isatty()
@@ -124,6 +159,54 @@ def _progress_bar(total: int, initial: int, enabled):
 
     return tqdm(total=total, initial=initial, disable=not enabled, file=sys.stderr,
                 unit="task", desc="sweep")
+
+
+@contextlib.contextmanager
+def _quiet_dask():
+    """Silence the driver's dask loggers (the scheduler of a local cluster runs here)."""
+    logger = logging.getLogger("distributed")
+    level = logger.level
+    logger.setLevel(CLUSTER_LOG_LEVEL)
+    try:
+        yield
+    finally:
+        logger.setLevel(level)
+
+
+@dataclass
+class _Connection:
+    client: object
+    workers: int
+    startup: float
+
+
+@contextlib.contextmanager
+def _connect(workers, scheduler):
+    """A dask client: a new local cluster, or the running scheduler at ``scheduler``."""
+    from dask.distributed import Client, LocalCluster
+
+    t0 = time.perf_counter()
+    cluster = None
+    with _quiet_dask():
+        try:
+            if scheduler is None:
+                import dask
+
+                with dask.config.set(LOCAL_SCHEDULER_CONFIG):
+                    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, processes=True,
+                                           threads_per_worker=1, dashboard_address=":0",
+                                           silence_logs=CLUSTER_LOG_LEVEL)
+                client = Client(cluster, set_as_default=False)
+            else:
+                try:
+                    client = Client(scheduler, set_as_default=False, timeout=SCHEDULER_TIMEOUT)
+                except (OSError, TimeoutError) as exc:
+                    raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
+            with client:
+                yield _Connection(client, len(client.nthreads()), time.perf_counter() - t0)
+        finally:
+            if cluster is not None:
+                cluster.close()
 
 
 def run_sweep(function: str | None = None, *, grid: dict | None = None, points: list | None = None,
@@ -148,12 +231,14 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
     fixed : dict, optional
         Extra keyword arguments for every call (e.g. ``{"t_end": 1e3}``).
     workers : int, optional
-        Local worker processes (default: the number of CPUs).  Not allowed with ``scheduler``.
+        Local worker processes, 1 to ``MAX_LOCAL_WORKERS`` (default: the number
+        of CPUs).  Not allowed with ``scheduler``.
     scheduler : str, optional
         Address of a running dask scheduler, ``"tcp://HOST:PORT"``; workers need
         elastocap installed, but no access to ``store``.
     resume : bool
-        Continue the sweep already in ``store``; nothing that finished is recomputed.
+        Continue the sweep already in ``store``; nothing that finished is recomputed
+        (points of damaged shards are, see :mod:`elastocap.sweep.store`).
     retry_failed : bool
         With ``resume``, also rerun the points recorded as failed.
     batch_size : int, optional
@@ -164,6 +249,12 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
     Returns
     -------
     SweepReport
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, an unknown task, a store path that cannot be created, an
+        unreachable scheduler -- all before a new store is created.
 
     Notes
     -----
@@ -183,8 +274,9 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
         spec = SweepSpec(function, axes=grid, points=points, fixed=fixed or {})
     elif grid is not None or points is not None:
         raise ValueError("`grid`/`points` need a `function`.")
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"`workers` must be a positive integer, got {workers!r}.")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 1 <= workers <= MAX_LOCAL_WORKERS):
+        raise ValueError(f"`workers` must be an integer from 1 to {MAX_LOCAL_WORKERS}, got {workers!r}.")
     if scheduler is not None:
         _check_scheduler(scheduler)
         if workers is not None:
@@ -194,20 +286,28 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
         raise ValueError(f"`batch_size` must be a positive integer, got {batch_size!r}.")
 
     path = Path(store)
-    if resume and (path / "sweep.json").exists():
-        st = SweepStore.open(path, spec)
-    elif resume and spec is None:
+    if resume and (path / SPEC_FILE).exists():
+        with SweepStore.open(path, spec) as st:
+            plan = _plan(st, retry_failed, batch_size)
+            if not plan["batches"]:  # nothing left to do: no cluster needed
+                return _report(st, plan, scheduler, n_run=0, n_failed=0, n_batches=0, workers=0,
+                               elapsed=0.0, startup=0.0)
+            _check_target(st.spec.function, scheduler is None)
+            with _connect(workers, scheduler) as conn:
+                return _execute(st, plan, conn, scheduler, retry_failed, progress)
+    if resume and spec is None:
         raise ValueError(f"`store` {str(path)!r} holds no sweep to resume.")
-    else:
-        st = SweepStore.create(path, spec)
-    with st:
-        return _execute(st, workers, scheduler, retry_failed, batch_size, progress)
+    # a new sweep: everything that can fail to start is checked before the store exists
+    SweepStore.check_new(path)
+    _check_target(spec.function, scheduler is None)
+    with _connect(workers, scheduler) as conn, SweepStore.create(path, spec) as st:
+        return _execute(st, _plan(st, retry_failed, batch_size), conn, scheduler, retry_failed, progress)
 
 
-def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progress) -> SweepReport:
+def _plan(st: SweepStore, retry_failed: bool, batch_size) -> dict:
+    """Points still to run (as batches) and the count of those kept from the store."""
     spec = st.spec
     task = get_task(spec.function)
-    target = task.target
     finished = st.finished()
     pending, skipped = [], 0
     for pid, params in zip(spec.ids(), spec.iter_points()):
@@ -216,44 +316,42 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
             skipped += 1
         else:
             pending.append((pid, params))
-    batches = _batches(pending, batch_size or task.batch_size)
-    n_total = skipped + len(pending)
+    damaged = {p for d in st.damage for p in d.points} - set(finished)
+    return {"batches": _batches(pending, batch_size or task.batch_size), "pending": pending, "skipped": skipped,
+            "n_total": skipped + len(pending), "target": task.target,
+            "n_damaged": len(damaged & set(spec.ids()))}
 
-    if not batches:  # nothing left to do: no cluster needed
-        return SweepReport(store=str(st.path), function=spec.function, n_total=n_total, n_run=0, n_failed=0,
-                           n_skipped=skipped, n_pending=0, n_batches=0, workers=0,
-                           scheduler=scheduler or "local", elapsed=0.0, startup=0.0, rate=float("nan"))
 
-    from dask.distributed import Client, LocalCluster, as_completed
+def _report(st: SweepStore, plan: dict, scheduler, *, n_run, n_failed, n_batches, workers, elapsed,
+            startup) -> SweepReport:
+    ids = set(st.spec.ids())
+    finished = st.finished()
+    n_failed_total = sum(1 for pid, s in finished.items() if s != "ok" and pid in ids)
+    n_total, skipped = plan["n_total"], plan["skipped"]
+    return SweepReport(store=str(st.path), function=st.spec.function, n_total=n_total, n_run=n_run,
+                       n_failed=n_failed, n_skipped=skipped, n_pending=n_total - skipped - n_run,
+                       n_batches=n_batches, workers=workers, scheduler=scheduler or "local",
+                       elapsed=elapsed, startup=startup, rate=n_run / elapsed if elapsed > 0 else 0.0,
+                       n_failed_total=n_failed_total, n_damaged=plan["n_damaged"],
+                       damage=tuple(str(d) for d in st.damage))
 
-    t_start = time.perf_counter()
-    cluster = None
+
+def _execute(st: SweepStore, plan: dict, conn: _Connection, scheduler, retry_failed, progress) -> SweepReport:
+    from dask.distributed import as_completed
+
+    spec, client = st.spec, conn.client
+    batches, pending, skipped, n_total = plan["batches"], plan["pending"], plan["skipped"], plan["n_total"]
     n_run = n_failed = 0
     bar = None
+    t0 = time.perf_counter()
     try:
-        if scheduler is None:
-            n_workers = workers or os.cpu_count() or 1
-            import dask
-
-            with dask.config.set(LOCAL_SCHEDULER_CONFIG):
-                cluster = LocalCluster(n_workers=n_workers, processes=True, threads_per_worker=1,
-                                       dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
-            client = Client(cluster, set_as_default=False)
-        else:
-            try:
-                client = Client(scheduler, set_as_default=False, timeout=SCHEDULER_TIMEOUT)
-            except (OSError, TimeoutError) as exc:
-                raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
-        with client:
-            n_workers_seen = len(client.nthreads())
-            startup = time.perf_counter() - t_start
-            t0 = time.perf_counter()
+        with _quiet_dask():
             bar = _progress_bar(n_total, skipped, progress)
             failed_before = sum(1 for s in st.finished().values() if s != "ok") if not retry_failed else 0
             bar.set_postfix(done=skipped - failed_before, failed=failed_before, remaining=len(pending))
             futures, batch_of = [], {}
             for bid, chunk in batches:
-                fut = client.submit(run_batch, target, chunk, spec.fixed, key=f"elastocap-sweep-{bid}",
+                fut = client.submit(run_batch, plan["target"], chunk, spec.fixed, key=f"elastocap-sweep-{bid}",
                                     pure=False)
                 futures.append(fut)
                 batch_of[fut.key] = (bid, chunk)
@@ -283,11 +381,5 @@ def _execute(st: SweepStore, workers, scheduler, retry_failed, batch_size, progr
     finally:
         if bar is not None:
             bar.close()
-        if cluster is not None:
-            cluster.close()
-    return SweepReport(store=str(st.path), function=spec.function, n_total=n_total, n_run=n_run,
-                       n_failed=n_failed, n_skipped=skipped, n_pending=n_total - skipped - n_run,
-                       n_batches=len(batches), workers=n_workers_seen,
-                       scheduler=scheduler or "local", elapsed=elapsed, startup=startup,
-                       rate=n_run / elapsed if elapsed > 0 else float("nan"))
-
+    return _report(st, plan, scheduler, n_run=n_run, n_failed=n_failed, n_batches=len(batches),
+                   workers=conn.workers, elapsed=elapsed, startup=conn.startup)

@@ -72,18 +72,34 @@ def parse_param(text: str) -> tuple[str, list]:
             nums = [float(a) for a in args]
         except ValueError:
             nums = None
+        if nums is not None and not all(math.isfinite(x) for x in nums):
+            raise ValueError(f"`--param {name}`: {head} needs finite numbers, got {spec!r}.")
         if head == "arange":
-            if nums is None or len(nums) not in (2, 3):
-                raise ValueError(f"`--param {name}`: arange needs START:STOP[:STEP], got {spec!r}.")
-            values = np.arange(*nums).tolist()
+            if nums is None or len(nums) not in (2, 3) or (len(nums) == 3 and nums[2] == 0):
+                raise ValueError(f"`--param {name}`: arange needs START:STOP[:STEP] with STEP != 0, got {spec!r}.")
+            start, stop, step = (*nums, 1.0) if len(nums) == 2 else nums
+            count = max(0, math.ceil((stop - start) / step))
         else:
             if nums is None or len(nums) != 3 or not float(nums[2]).is_integer() or nums[2] < 1:
                 raise ValueError(
                     f"`--param {name}`: {head} needs START:STOP:NUM with integer NUM >= 1, got {spec!r}."
                 )
-            values = getattr(np, head)(nums[0], nums[1], int(nums[2])).tolist()
+            if head == "geomspace" and nums[0] * nums[1] <= 0:
+                raise ValueError(f"`--param {name}`: geomspace needs START and STOP of the same sign, "
+                                 f"not zero, got {spec!r}.")
+            count = int(nums[2])
+        if count > MAX_POINTS:  # refused before numpy allocates it
+            raise ValueError(f"`--param {name}`: {spec!r} has {count:.4g} values; a sweep may hold at most "
+                             f"{MAX_POINTS} points.")
+        if head == "arange":
+            values = np.arange(start, stop, step).tolist()
+        else:
+            with np.errstate(over="ignore"):
+                values = getattr(np, head)(nums[0], nums[1], count).tolist()
         if not values:
             raise ValueError(f"`--param {name}`: {spec!r} gives no values.")
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"`--param {name}`: {spec!r} gives values that overflow to infinity.")
         return name, values
     return name, [parse_value(v) for v in spec.split(",") if v.strip()]
 

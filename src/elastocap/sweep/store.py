@@ -10,11 +10,20 @@ Layout of a store directory::
     .lock             held (flock) by the process running the sweep
 
 Crash safety: a shard is written to a temporary name, fsync'ed and renamed into
-place; only then is its manifest line appended, flushed and fsync'ed.  A process
-killed at any moment therefore leaves either a complete manifest line naming a
-complete shard, or a shard that no line names (ignored, and removed on resume),
-or a torn last line (ignored, and truncated on resume).  Only the driver process
-writes; workers never touch the store, so a remote cluster needs no shared disk.
+place (:func:`elastocap.safe_write.atomic_path`, which every file of the store goes
+through); only then is its manifest line, which records the shard's size, appended,
+flushed and fsync'ed.  A process killed at any moment therefore leaves either a
+complete manifest line naming a complete shard, or a shard that no line names
+(ignored, and removed on resume), or a torn last line (ignored, and truncated on
+resume).  Only the driver process writes; workers never touch the store, so a
+remote cluster needs no shared disk.
+
+Damage that no kill can cause -- a shard truncated or missing, a manifest line in
+the middle that is not a record, a ``sweep.json`` that is not JSON or has no
+``spec`` -- is detected, never taken for finished work: :func:`scan_store` lists
+it, :func:`~elastocap.sweep.load.load_sweep` marks the affected points
+``"damaged"`` and resuming recomputes them (the damaged shards are moved to
+``damaged/``, the manifest is rewritten without the damaged lines).
 """
 
 from __future__ import annotations
@@ -23,19 +32,25 @@ import fcntl
 import json
 import math
 import os
+import shutil
 import time
+import warnings
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from ..safe_write import atomic_path, check_output_dir, write_bytes
 from .spec import SweepSpec
 
-__all__ = ["SweepStore", "STORE_FORMAT"]
+__all__ = ["SweepStore", "STORE_FORMAT", "DamagedStoreError", "Damage", "scan_store", "scan_manifest", "read_manifest",
+           "load_meta", "load_spec"]
 
 STORE_FORMAT = "elastocap-sweep/1"
 SPEC_FILE = "sweep.json"
 MANIFEST_FILE = "manifest.jsonl"
 SHARD_DIR = "shards"
+DAMAGED_DIR = "damaged"
 LOCK_FILE = ".lock"
 
 
@@ -50,56 +65,123 @@ def _netcdf_engine() -> str:
 NETCDF_ENGINE = _netcdf_engine()
 
 
-def _fsync_dir(path: Path) -> None:
-    fd = os.open(path, os.O_RDONLY)
-    try:
-        os.fsync(fd)
-    finally:
-        os.close(fd)
+class DamagedStoreError(ValueError):
+    """A sweep store whose ``sweep.json`` is missing its sweep or cannot be read."""
 
 
-def _write_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(f".tmp-{path.name}-{os.getpid()}")
-    with open(tmp, "wb") as fh:
-        fh.write(data)
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)
-    _fsync_dir(path.parent)
+@dataclass(frozen=True)
+class Damage:
+    """One damaged part of a store: ``where`` (a shard or a manifest line), ``reason`` and the
+    task ids of the points it held (empty for a manifest line that names no points)."""
+
+    where: str
+    reason: str
+    points: tuple = ()
+
+    def __str__(self) -> str:
+        held = f", {len(self.points)} point(s)" if self.points else ""
+        return f"{self.where}: {self.reason}{held}"
+
+
+def _record_problem(rec) -> str | None:
+    """Why a parsed manifest line is not a batch record, or None if it is one."""
+    if not isinstance(rec, dict):
+        return "not a JSON object"
+    shard, points, status = rec.get("shard"), rec.get("points"), rec.get("status")
+    if not isinstance(shard, str) or not shard.startswith(f"{SHARD_DIR}/") or "/" in shard[len(SHARD_DIR) + 1:]:
+        return "no valid `shard`"
+    if not isinstance(points, list) or not all(isinstance(p, str) for p in points):
+        return "no valid `points`"
+    if not isinstance(status, list) or len(status) != len(points) or not all(isinstance(x, str) for x in status):
+        return "no valid `status`"
+    return None
+
+
+def scan_manifest(path) -> tuple[list[tuple[dict, bytes]], int, list[Damage]]:
+    """(record, raw line) pairs, byte length up to the last complete line, damaged lines."""
+    file = Path(path) / MANIFEST_FILE
+    if not file.exists():
+        return [], 0, []
+    raw = file.read_bytes()
+    records, good, damage = [], 0, []
+    for number, line in enumerate(raw.splitlines(keepends=True), 1):
+        if not line.endswith(b"\n"):  # torn by a kill: only ever the last line
+            break
+        good += len(line)
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            problem = "not valid JSON"
+        else:
+            problem = _record_problem(rec)
+        if problem is None:
+            records.append((rec, line))
+        else:
+            damage.append(Damage(f"{MANIFEST_FILE} line {number}", problem))
+    return records, good, damage
 
 
 def read_manifest(path) -> tuple[list[dict], int]:
-    """Complete manifest records and the byte length of the valid prefix.
+    """Complete manifest records and the byte length up to the last complete line.
 
-    A torn last line (no newline, or not valid JSON) is left out.
+    A torn last line (no newline) is left out, and so are complete lines that are
+    not batch records (damage, listed by :func:`scan_store`).
     """
-    file = Path(path) / MANIFEST_FILE
-    if not file.exists():
-        return [], 0
-    raw = file.read_bytes()
-    records, good = [], 0
-    for line in raw.splitlines(keepends=True):
-        if not line.endswith(b"\n"):
-            break
-        try:
-            records.append(json.loads(line))
-        except ValueError:
-            break
-        good += len(line)
-    return records, good
+    records, good, _ = scan_manifest(path)
+    return [rec for rec, _ in records], good
+
+
+def shard_problem(path, rec: dict) -> str | None:
+    """Why the shard of manifest record ``rec`` cannot be trusted, or None.
+
+    The size recorded in the manifest is compared with the file's (stores written
+    before sizes were recorded have their shard opened instead).
+    """
+    file = Path(path) / rec["shard"]
+    if not file.is_file():
+        return "shard file missing"
+    size = file.stat().st_size
+    if "bytes" in rec:
+        return None if size == rec["bytes"] else f"shard has {size} bytes, the manifest recorded {rec['bytes']}"
+    import xarray as xr
+
+    try:
+        with xr.open_dataset(file, engine=NETCDF_ENGINE) as ds:
+            ids = [str(p) for p in ds["point"].values]
+    except Exception as exc:  # noqa: BLE001 - any failure to read is damage
+        return f"shard unreadable ({type(exc).__name__})"
+    return None if ids == rec["points"] else "shard holds other points than its manifest line"
+
+
+def scan_store(path) -> tuple[list[dict], list[Damage]]:
+    """The trustworthy batch records of the store at ``path`` and the damage found.
+
+    A record whose shard is missing or has the wrong size is damage (with the
+    points it held); so is a complete manifest line that is not a record.
+    """
+    pairs, _, damage = scan_manifest(path)
+    records = []
+    for rec, _ in pairs:
+        problem = shard_problem(path, rec)
+        if problem is None:
+            records.append(rec)
+        else:
+            damage.append(Damage(rec["shard"], problem, tuple(rec["points"])))
+    return records, damage
 
 
 class SweepStore:
     """A sweep directory opened for writing by one process (see module docstring).
 
     Use :meth:`create` or :meth:`open`; close with :meth:`close` (or ``with``).
+    ``damage`` lists what :meth:`open` found damaged (and set aside for recomputation).
     """
 
     def __init__(self, path, spec: SweepSpec, lock_fd: int):
         self.path = Path(path)
         self.spec = spec
         self._lock_fd = lock_fd
-        self.records, _ = read_manifest(self.path)
+        self.records, self.damage = scan_store(self.path)
 
     # ------------------------------------------------------------ opening
     @staticmethod
@@ -112,57 +194,98 @@ class SweepStore:
             raise ValueError(f"sweep store {str(path)!r} is in use by another running sweep.") from None
         return fd
 
-    @classmethod
-    def create(cls, path, spec: SweepSpec) -> SweepStore:
-        """Create a new store at ``path`` (which must not hold a sweep yet)."""
+    @staticmethod
+    def check_new(path) -> Path:
+        """Check, creating nothing, that a new store can be made at ``path``.
+
+        Raises ``ValueError`` if ``path`` holds a sweep already, is not a directory
+        or cannot be created (:func:`elastocap.safe_write.check_output_dir`).
+        """
         path = Path(path)
         if (path / SPEC_FILE).exists():
             raise ValueError(f"`store` {str(path)!r} already holds a sweep; pass resume=True (--resume) "
                              "to continue it or choose a new path.")
-        if path.exists() and not path.is_dir():
-            raise ValueError(f"`store` {str(path)!r} exists and is not a directory.")
+        return check_output_dir(path, what="`store`")
+
+    @classmethod
+    def create(cls, path, spec: SweepSpec) -> SweepStore:
+        """Create a new store at ``path`` (which must not hold a sweep yet)."""
+        path = cls.check_new(path)
         (path / SHARD_DIR).mkdir(parents=True, exist_ok=True)
         fd = cls._lock(path)
-        from .._version import __version__
-
-        meta = {"format": STORE_FORMAT, "elastocap_version": __version__,
-                "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "spec": spec.to_json()}
-        _write_atomic(path / SPEC_FILE, json.dumps(meta, indent=1).encode())
+        try:
+            _write_spec(path, spec)
+        except BaseException:
+            os.close(fd)
+            raise
         return cls(path, spec, fd)
 
     @classmethod
     def open(cls, path, spec: SweepSpec | None = None) -> SweepStore:
         """Open an existing store to resume it, repairing what a kill left behind.
 
-        If ``spec`` is given it must equal the stored one.
+        If ``spec`` is given it must equal the stored one; a damaged ``sweep.json``
+        is rebuilt from it (with a warning).  Damaged shards and manifest lines
+        are set aside so that their points run again (``damage``, with a warning).
         """
         path = Path(path)
-        stored = load_spec(path)
-        if spec is not None and spec.to_json() != stored.to_json():
+        try:
+            stored = load_spec(path)
+        except DamagedStoreError as exc:
+            if spec is None:
+                raise DamagedStoreError(f"{exc} Resume with the sweep's function and parameters (as when it "
+                                        "was started) to rebuild it.") from None
+            stored = None
+            reason = str(exc)
+        if stored is not None and spec is not None and spec.to_json() != stored.to_json():
             raise ValueError(f"the sweep asked for differs from the one stored in {str(path)!r} "
                              f"(stored: function {stored.function!r}, {stored.kind} of shape {stored.shape}); "
                              "resume without function/parameters or use a new store.")
         fd = cls._lock(path)
-        store = cls(path, stored, fd)
-        store._repair()
+        try:
+            if stored is None:
+                _write_spec(path, spec)
+                warnings.warn(f"{reason} Rebuilt it from the sweep given; finished points with the same "
+                              "parameters are kept.", stacklevel=2)
+                stored = spec
+            store = cls(path, stored, fd)
+            store._repair()
+        except BaseException:
+            os.close(fd)
+            raise
+        if store.damage:
+            n = len({p for d in store.damage for p in d.points})
+            warnings.warn(f"sweep store {str(path)!r} was damaged ({'; '.join(map(str, store.damage))}); "
+                          f"{n} point(s) held there will be recomputed.", stacklevel=2)
         return store
 
     def _repair(self) -> None:
-        """Truncate a torn manifest line; delete unlisted shards and temporary files."""
+        """Drop a torn manifest line and damaged lines or shards; delete unlisted shards and temporaries."""
         file = self.path / MANIFEST_FILE
         if file.exists():
-            _, good = read_manifest(self.path)
-            if good != file.stat().st_size:
+            pairs, good, bad_lines = scan_manifest(self.path)
+            bad_shards = {d.where for d in self.damage if d.points}
+            if bad_lines or bad_shards:  # rewrite with the trustworthy lines only (atomically)
+                write_bytes(file, b"".join(line for rec, line in pairs if rec["shard"] not in bad_shards))
+            elif good != file.stat().st_size:  # only a torn last line: cut it off
                 with open(file, "r+b") as fh:
                     fh.truncate(good)
                     fh.flush()
                     os.fsync(fh.fileno())
+            if bad_shards:
+                (self.path / DAMAGED_DIR).mkdir(exist_ok=True)
+                for rel in bad_shards:
+                    if (self.path / rel).exists():
+                        shutil.move(self.path / rel, self.path / DAMAGED_DIR / Path(rel).name)
         listed = {r["shard"] for r in self.records}
         shard_dir = self.path / SHARD_DIR
         shard_dir.mkdir(exist_ok=True)
         for f in shard_dir.iterdir():
             if f"{SHARD_DIR}/{f.name}" not in listed:
-                f.unlink()
+                if f.is_dir():
+                    shutil.rmtree(f)
+                else:
+                    f.unlink()
 
     def close(self) -> None:
         """Release the lock."""
@@ -192,7 +315,7 @@ class SweepStore:
         ``rows`` are dicts with keys ``id, status, error, elapsed, outputs``.
         ``batch_id`` names the shard; when several dask tasks finished together
         (a group commit, one shard and one fsync'ed line for all), ``batches``
-        lists their ids.  Returns the manifest record.
+        lists their ids.  Returns the manifest record (with the shard's size in ``bytes``).
         """
         import xarray as xr
 
@@ -228,14 +351,10 @@ class SweepStore:
         ds.attrs["batch"] = batch_id
         rel = f"{SHARD_DIR}/{batch_id}.nc"
         final = self.path / rel
-        tmp = final.with_name(f".tmp-{batch_id}-{os.getpid()}.nc")
-        ds.to_netcdf(tmp, engine=NETCDF_ENGINE)
-        with open(tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(tmp, final)
-        _fsync_dir(final.parent)
+        with atomic_path(final) as tmp:
+            ds.to_netcdf(tmp, engine=NETCDF_ENGINE)
         rec = {"batch": batch_id, "batches": batches or [batch_id], "shard": rel, "points": [r["id"] for r in rows],
-               "status": [r["status"] for r in rows],
+               "status": [r["status"] for r in rows], "bytes": final.stat().st_size,
                "n_failed": sum(r["status"] != "ok" for r in rows), "n": n,
                "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
         line = (json.dumps(rec, separators=(",", ":")) + "\n").encode()
@@ -247,17 +366,49 @@ class SweepStore:
         return rec
 
 
-def load_spec(path) -> SweepSpec:
-    """The :class:`SweepSpec` stored at ``path``."""
-    return SweepSpec.from_json(load_meta(path)["spec"])
+def _write_spec(path: Path, spec: SweepSpec) -> None:
+    from .._version import __version__
+
+    meta = {"format": STORE_FORMAT, "elastocap_version": __version__,
+            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "spec": spec.to_json()}
+    write_bytes(path / SPEC_FILE, json.dumps(meta, indent=1).encode())
+
+
+def load_spec(path, meta: dict | None = None) -> SweepSpec:
+    """The :class:`SweepSpec` stored at ``path`` (:class:`DamagedStoreError` if it cannot be read).
+
+    ``meta`` is the already parsed ``sweep.json`` (:func:`load_meta`), if at hand.
+    """
+    meta = load_meta(path) if meta is None else meta
+    try:
+        return SweepSpec.from_json(meta["spec"])
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise DamagedStoreError(f"sweep store {str(path)!r} is damaged: {SPEC_FILE} holds no valid `spec` "
+                                f"({type(exc).__name__}: {exc}).") from None
 
 
 def load_meta(path) -> dict:
-    """The parsed ``sweep.json`` of the store at ``path``."""
+    """The parsed ``sweep.json`` of the store at ``path``.
+
+    Raises ``ValueError`` if ``path`` is not a store, :class:`DamagedStoreError`
+    if its ``sweep.json`` is unreadable, not JSON or has no ``spec``.
+    """
     file = Path(path) / SPEC_FILE
     if not file.exists():
         raise ValueError(f"{str(path)!r} is not a sweep store (no {SPEC_FILE}).")
-    meta = json.loads(file.read_text())
+    damaged = f"sweep store {str(path)!r} is damaged: {SPEC_FILE}"
+    try:
+        meta = json.loads(file.read_bytes())
+    except OSError as exc:
+        raise DamagedStoreError(f"{damaged} cannot be read ({exc.strerror or exc}).") from None
+    except ValueError as exc:
+        raise DamagedStoreError(f"{damaged} is not valid JSON ({exc}).") from None
+    if not isinstance(meta, dict):
+        raise DamagedStoreError(f"{damaged} is not a JSON object.")
+    if "format" not in meta:
+        raise DamagedStoreError(f"{damaged} has no `format`.")
     if meta.get("format") != STORE_FORMAT:
         raise ValueError(f"{str(path)!r} has store format {meta.get('format')!r}, expected {STORE_FORMAT!r}.")
+    if not isinstance(meta.get("spec"), dict):
+        raise DamagedStoreError(f"{damaged} has no `spec`.")
     return meta
