@@ -11,16 +11,23 @@ Format (quantities are strings with units, parsed with the package registry)::
 
     [run]                          # optional
     initial = "flat"               # or "contact", "noncontact"
-    cells = 240                    # mesh cells for the dynamics
-    samples = 40                   # output samples per step
+    cells = 240                    # mesh cells for the dynamics (an integer, 10 to 20000)
+    samples = 40                   # output samples per step (an integer, 1 to 10000)
     detach_gap = "2.25 mm"
+    rtol = 1e-6                    # integrator tolerances (numbers > 0)
+    atol = 1e-10
 
 ``steps`` may also be given inside a ``[protocol]`` table.  With no ``steps``
-the preset's own protocol is used.
+the preset's own protocol is used.  The file is UTF-8 text (as TOML requires).
+
+Every mistake is a ``ValueError`` whose one-line message starts with the file
+name and names the table, key or step and what is allowed, e.g.
+``protocol file 'p.toml': [run] samples must be an integer from 1 to 10000, got 2.7.``
 """
 
 from __future__ import annotations
 
+import math
 import tomllib
 from pathlib import Path
 
@@ -28,69 +35,159 @@ from .presets import PRESETS, preset
 from .protocol import Protocol
 from .system import _FIELDS, PhysicalSystem
 
-__all__ = ["read_protocol", "run_protocol_file"]
+__all__ = ["read_protocol", "run_protocol", "run_protocol_file", "RUN_KEYS"]
 
 RUN_KEYS = ("initial", "cells", "samples", "detach_gap", "rtol", "atol")
+#: allowed values of ``[run] initial``
+INITIAL_STATES = ("flat", "contact", "noncontact")
+#: ranges of the integer options of ``[run]``
+INTEGER_RANGES = {"cells": (10, 20_000), "samples": (1, 10_000)}
+TOP_LEVEL_KEYS = ("system", "steps", "protocol", "run")
+
+
+class _FileError(ValueError):
+    pass
+
+
+def _read_toml(path: Path, fail) -> dict:
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        raise fail("does not exist") from None
+    except IsADirectoryError:
+        raise fail("is a directory, not a TOML file") from None
+    except OSError as exc:
+        raise fail(f"cannot be read ({exc.strerror or exc})") from None
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise fail("is UTF-16 text; TOML files must be UTF-8 (save it as UTF-8)")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise fail(f"is not UTF-8 text (byte {exc.start}); TOML files must be UTF-8") from None
+    try:
+        return tomllib.loads(text.removeprefix("\ufeff"))
+    except tomllib.TOMLDecodeError as exc:
+        raise fail(f"is not valid TOML: {exc}") from None
+
+
+def _table(doc: dict, key: str, fail) -> dict:
+    value = doc.get(key, {})
+    if not isinstance(value, dict):
+        raise fail(f"`{key}` must be a table ([{key}] with key = value lines), got {value!r}")
+    return dict(value)
+
+
+def _run_options(run: dict, fail) -> dict:
+    """Validated ``[run]`` options (types checked, nothing truncated or coerced)."""
+    bad = set(run) - set(RUN_KEYS)
+    if bad:
+        raise fail(f"[run]: unknown key(s) {sorted(bad)}; allowed: {', '.join(RUN_KEYS)}")
+    out = {}
+    for key, value in run.items():
+        if key == "initial":
+            if value not in INITIAL_STATES:
+                raise fail(f"[run] initial must be one of {', '.join(map(repr, INITIAL_STATES))}, got {value!r}")
+        elif key in INTEGER_RANGES:
+            lo, hi = INTEGER_RANGES[key]
+            if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+                raise fail(f"[run] {key} must be an integer from {lo} to {hi}, got {value!r}")
+        elif key in ("rtol", "atol"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                    or not 0 < value < 1:
+                raise fail(f"[run] {key} must be a number between 0 and 1 (e.g. 1e-6), got {value!r}")
+            value = float(value)
+        elif key == "detach_gap":
+            from .units import to_si
+
+            try:
+                to_si("detach_gap", value, "length", positive=True)
+            except ValueError as exc:
+                raise fail(f"[run] {exc}") from None
+        out[key] = value
+    return out
 
 
 def read_protocol(path) -> tuple[Protocol, dict]:
-    """Read a TOML protocol file; return the :class:`Protocol` and the run options.
+    """Read a TOML protocol file; return the :class:`Protocol` and the validated run options.
 
     Raises
     ------
     ValueError
-        Unreadable TOML, unknown keys or bad quantities (naming the key).
+        A missing, unreadable or non-UTF-8 file, invalid TOML, unknown keys, values of the
+        wrong type or range, bad quantities or steps: one line naming the file and the key
+        or step.
     """
     path = Path(path)
-    try:
-        with path.open("rb") as fh:
-            doc = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ValueError(f"protocol file {str(path)!r} does not exist.") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"protocol file {str(path)!r} is not valid TOML: {exc}.") from None
-    unknown = set(doc) - {"system", "steps", "protocol", "run"}
+
+    def fail(why):
+        return _FileError(f"protocol file {str(path)!r}: {why}.")
+
+    doc = _read_toml(path, fail)
+    unknown = set(doc) - set(TOP_LEVEL_KEYS)
     if unknown:
-        raise ValueError(f"protocol file: unknown top-level key(s) {sorted(unknown)}; allowed: "
-                         "system, steps, protocol, run.")
-    sysdoc = dict(doc.get("system", {}))
+        raise fail(f"unknown top-level key(s) {sorted(unknown)}; allowed: {', '.join(TOP_LEVEL_KEYS)}")
+    sysdoc = _table(doc, "system", fail)
     base = sysdoc.pop("preset", None)
     bad = set(sysdoc) - set(_FIELDS)
     if bad:
-        raise ValueError(f"[system]: unknown key(s) {sorted(bad)}; allowed: preset, "
-                         f"{', '.join(_FIELDS)}.")
-    if base is not None:
-        system = preset(base).with_(**sysdoc)
-    else:
-        try:
-            system = PhysicalSystem(**sysdoc)
-        except TypeError as exc:
-            raise ValueError(f"[system]: {exc} (give a preset or all required quantities).") \
-                from None
-    steps = doc.get("steps", doc.get("protocol", {}).get("steps"))
+        raise fail(f"[system]: unknown key(s) {sorted(bad)}; allowed: preset, {', '.join(_FIELDS)}")
+    try:
+        if base is not None:
+            if not isinstance(base, str) or base not in PRESETS:
+                raise ValueError(f"preset must be one of {', '.join(PRESETS)}, got {base!r}")
+            system = preset(base).with_(**sysdoc)
+        else:
+            try:
+                system = PhysicalSystem(**sysdoc)
+            except TypeError as exc:
+                raise ValueError(f"{exc} (give a preset or all required quantities)") from None
+    except ValueError as exc:
+        raise fail(f"[system] {str(exc).rstrip('.')}") from None
+
+    protocol_table = _table(doc, "protocol", fail)
+    bad = set(protocol_table) - {"steps"}
+    if bad:
+        raise fail(f"[protocol]: unknown key(s) {sorted(bad)}; allowed: steps")
+    if "steps" in doc and "steps" in protocol_table:
+        raise fail("give `steps` either at the top level or in [protocol], not both")
+    steps = doc.get("steps", protocol_table.get("steps"))
     if steps is None:
         if base is None or not PRESETS[base].protocol:
-            raise ValueError("protocol file: give `steps = [...]` (or a preset with a protocol).")
-        steps = PRESETS[base].protocol
-    if not isinstance(steps, (list, tuple)) or not all(isinstance(s, str) for s in steps):
-        raise ValueError("`steps` must be a list of strings.")
-    run = dict(doc.get("run", {}))
-    bad = set(run) - set(RUN_KEYS)
-    if bad:
-        raise ValueError(f"[run]: unknown key(s) {sorted(bad)}; allowed: {', '.join(RUN_KEYS)}.")
-    return Protocol(steps, system), run
+            raise fail("give `steps = [...]` (or a preset with a protocol)")
+        steps = list(PRESETS[base].protocol)
+    if not isinstance(steps, list) or not steps or not all(isinstance(s, str) for s in steps):
+        raise fail(f"`steps` must be a non-empty list of strings such as \"hold for 60 s\", got {steps!r}")
+    from .steps import parse_step
+
+    parsed = []
+    for i, text in enumerate(steps):
+        try:
+            parsed.append(parse_step(text))
+        except ValueError as exc:
+            raise fail(f"steps[{i}]: {str(exc).rstrip('.')}") from None
+    options = _run_options(_table(doc, "run", fail), fail)
+    try:
+        protocol = Protocol(parsed, system)
+    except ValueError as exc:
+        raise fail(str(exc).rstrip(".")) from None
+    return protocol, options
+
+
+def run_protocol(protocol: Protocol, options: dict, *, progress=None):
+    """Run ``protocol`` with the ``[run]`` options of :func:`read_protocol`; the ProtocolResult."""
+    kwargs = {}
+    if "cells" in options:
+        kwargs["mesh"] = options["cells"]
+    for key in ("rtol", "atol"):
+        if key in options:
+            kwargs[key] = options[key]
+    if progress is not None:
+        kwargs["progress"] = progress
+    return protocol.run(initial=options.get("initial", "flat"), detach_gap=options.get("detach_gap"),
+                        samples=options.get("samples", 40), **kwargs)
 
 
 def run_protocol_file(path, *, progress=None):
     """Read ``path`` (see the module docstring) and run it; return the ProtocolResult."""
-    protocol, opts = read_protocol(path)
-    kwargs = {}
-    if "cells" in opts:
-        kwargs["mesh"] = int(opts["cells"])
-    for key in ("rtol", "atol"):
-        if key in opts:
-            kwargs[key] = float(opts[key])
-    if progress is not None:
-        kwargs["progress"] = progress
-    return protocol.run(initial=opts.get("initial", "flat"), detach_gap=opts.get("detach_gap"),
-                        samples=int(opts.get("samples", 40)), **kwargs)
+    protocol, options = read_protocol(path)
+    return run_protocol(protocol, options, progress=progress)

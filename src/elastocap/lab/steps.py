@@ -27,6 +27,7 @@ with COND one of ``detached``, ``the force rises sharply`` (see
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -169,6 +170,8 @@ def _quantity(text, field, raw):
             raise _error(text, f"the load {raw!r} must be a mass or a force")
     elif not q.check(KINDS[kind][0]):
         raise _error(text, f"{raw!r} must be {KINDS[kind][2]} (for '{field}')")
+    if not math.isfinite(q.magnitude):
+        raise _error(text, f"{raw!r} is not a finite number")
     if q.magnitude < 0 or (q.magnitude == 0 and field not in ("gap",)):
         raise _error(text, f"{raw!r} must be positive")
     return q
