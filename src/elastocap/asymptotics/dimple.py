@@ -187,15 +187,19 @@ class DimplePrediction:
 
 
 def _contacting_equilibrium(gamma, hinf):
-    from ..statics import equilibria
+    from ..statics import equilibria, flood_reason
 
-    eqs = [e for e in equilibria(gamma, hinf) if e.contact and e.stable]
-    if not eqs:
-        raise ValueError(
-            f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g}; "
-            "the dimple law needs a contacting state (increase gamma or decrease hinf)."
-        )
-    return eqs[-1]
+    eqs = equilibria(gamma, hinf)
+    contacting = [e for e in eqs if e.contact and e.stable]
+    if contacting:
+        return contacting[-1]
+    if not eqs:  # the drop floods the clamp: contact needs a larger clamp height
+        raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g}: "
+                         f"{flood_reason(gamma, hinf)}; the dimple law needs a contacting state "
+                         "(increase hinf).")
+    raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g} (the membrane "
+                     "does not touch the plate); the dimple law needs a contacting state "
+                     "(decrease hinf or increase gamma).")
 
 
 def dimple_prediction(gamma: float, hinf: float) -> DimplePrediction:

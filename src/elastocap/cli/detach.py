@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import math
+from ._common import finite_float, positive_float, print_json
 
-from ._common import positive_float, print_json
-
+EXIT_1 = "the membrane did not detach (the path ended attached or flooded; the dynamic pull failed or did not converge)"
 STRATEGIES = ("yank", "peel", "optimal", "dynamic")
 PART_LABELS = {"before_snap": "before the snap", "lost_in_snap": "lost in the snap (not work)",
                "after_snap": "after the snap", "dynamic_to_h_star": "dynamic, H_inf0 to H*",
@@ -18,22 +17,11 @@ def register(sub) -> None:
     p.add_argument("--hinf", type=positive_float("hinf"), required=True,
                    help="initial clamp height H_inf (a stable contacting state)")
     p.add_argument("--strategy", choices=STRATEGIES, default="yank", help="detachment strategy (default yank)")
-    p.add_argument("--delta-gamma", type=float, default=None,
+    p.add_argument("--delta-gamma", type=finite_float("delta-gamma"), default=None,
                    help="peel: decrease of Gamma before the pull, 0 <= D < Gamma")
     p.add_argument("--rate", type=positive_float("rate"), default=None, help="dynamic: pulling rate dH_inf/dt > 0")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
-
-
-def _clean(obj):
-    """JSON-safe copy: non-finite floats become the strings 'inf', '-inf', 'nan'."""
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
-    return obj
 
 
 def _compute(args):
@@ -69,9 +57,10 @@ def _compute(args):
 def run(args) -> int:
     res = _compute(args)
     d = res.as_dict()
+    rc = 0 if d.get("status") == "detached" else 1
     if args.json:
-        print_json(_clean(d))
-        return 0
+        print_json(d)
+        return rc
     print(f"strategy {d['strategy']}: Gamma = {args.gamma:g}, H_inf = {args.hinf:g}")
     print(f"  work of separation W        {d['work']:.8g}   (units of gamma cos(theta) L^2)")
     for key, value in d.get("parts", {}).items():
@@ -98,4 +87,4 @@ def run(args) -> int:
         for s in path["snaps"]:
             print(f"    snap at Gamma = {s['gamma']:.6g}, H_inf = {s['hinf']:.6g} ({s['fold']} fold): "
                   f"U {s['u_before']:.6g} -> {s['u_after']:.6g}, lost {s['loss']:.6g}")
-    return 0
+    return rc

@@ -4,29 +4,32 @@ from __future__ import annotations
 
 import os
 
+from ._common import bounded_int
+
 
 def register(sub) -> None:
-    from ..figures import FIGURES
+    from ..figures import FIGURES, MAX_DPI, MIN_DPI
 
     p = sub.add_parser("figure", help="draw one of the paper's figures (NAME: see 'elastocap figure --help')")
     p.add_argument("name", help="figure name: " + ", ".join(FIGURES))
     p.add_argument("-o", "--output", default=None, help="output file (.png, .pdf or .svg); default fig<NAME>.png")
     p.add_argument("--quick", action="store_true", help="coarser, faster rendering")
-    p.add_argument("--dpi", type=int, default=200, help="resolution for PNG output")
+    p.add_argument("--dpi", type=bounded_int("dpi", MIN_DPI, MAX_DPI), default=200,
+                   help=f"resolution for PNG output, {MIN_DPI}..{MAX_DPI} (default 200)")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from . import UsageError
     from ._common import check_writable
-    from ..figures import FIGURES, save_figure
+    from ..figures import FIGURES, FORMATS, save_figure
 
     if args.name not in FIGURES:
         raise UsageError(f"unknown figure {args.name!r}; allowed: {', '.join(FIGURES)}")
     out = args.output or f"fig{args.name}.png"
     ext = os.path.splitext(out)[1].lower()
-    if ext not in (".png", ".pdf", ".svg"):
-        raise UsageError(f"-o/--output must end in .png, .pdf or .svg, got {out!r}")
+    if ext[1:] not in FORMATS:
+        raise UsageError(f"-o/--output must end in {', '.join('.' + f for f in FORMATS)}, got {out!r}")
     check_writable(out)
     save_figure(args.name, out, quick=args.quick, dpi=args.dpi)
     print(out)

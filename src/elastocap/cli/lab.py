@@ -6,6 +6,8 @@ import sys
 
 from ._common import check_writable, print_json
 
+EXIT_1 = "`lab run`: the run ended with status failed (its partial record is still written)"
+
 
 def register(sub) -> None:
     p = sub.add_parser("lab", help="physical systems in SI units: presets, validity, protocols")
@@ -84,10 +86,11 @@ def show(args) -> int:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..lab.files import run_protocol_file
+    from ..lab.files import read_protocol, run_protocol
 
+    protocol, options = read_protocol(args.file)  # bad input is refused before anything runs
     out = args.output or str(Path(args.file).with_suffix(".nc"))
-    check_writable(out)
+    check_writable(out, "-o/--output" if args.output else "the output (FILE with suffix .nc; give -o)")
     progress = None
     bar = None
     if sys.stderr.isatty():
@@ -96,7 +99,7 @@ def run(args) -> int:
         bar = tqdm(desc="lab run", unit=" solver steps", file=sys.stderr)
         progress = lambda t: bar.update(1)  # noqa: E731
     try:
-        res = run_protocol_file(args.file, progress=progress)
+        res = run_protocol(protocol, options, progress=progress)
     except NotImplementedError as exc:  # load steps need force control in the dynamics
         from . import UsageError
 
@@ -114,10 +117,11 @@ def run(args) -> int:
                      "t_end_s": float(res.time_s[sel][-1]), "gap_mm": float(res.gap_m[sel][-1] * 1e3),
                      "force_mN": float(res.force_N[sel][-1] * 1e3),
                      "radius_mm": float(res.radius_m[sel][-1] * 1e3)})
+    rc = 1 if res.status == "failed" else 0
     if args.json:
         print_json({"status": res.status, "message": res.message, "events": res.events,
                     "output": out, "steps": rows})
-        return 0
+        return rc
     head = f"{'#':>2} {'t_end [s]':>10} {'gap [mm]':>9} {'force [mN]':>11} {'r_m [mm]':>9}  step"
     print(head + "\n" + "-" * len(head))
     for r in rows:
@@ -126,4 +130,4 @@ def run(args) -> int:
     for e in res.events:
         print(e)
     print(f"status: {res.status} ({res.message}); wrote {out}")
-    return 0
+    return rc

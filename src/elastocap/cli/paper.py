@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import sys
 
+EXIT_1 = "a figure was not produced or a claim not reproduced (listed on stderr and in index.html)"
+
 
 def register(sub) -> None:
     p = sub.add_parser("paper", help="regenerate every figure of the paper and an index.html")
@@ -14,20 +16,18 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    import os
-
-    from . import UsageError
     from ..paper import reproduce
+    from ..safe_write import check_output_dir
 
-    parent = os.path.dirname(os.path.abspath(args.output)) or "."
-    if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
-        raise UsageError(f"-o/--output: cannot create {args.output!r}")
+    check_output_dir(args.output, what="-o/--output")
     only = [s.strip() for s in args.only.split(",")] if args.only else None
     report = reproduce(args.output, quick=args.quick, figures=only, progress=sys.stderr.isatty())
     print(report.index)
     for name in report.failed:
         print(f"figure {name}: not produced (see index.html)", file=sys.stderr)
-    bad = [c.text for c in report.claims if c.error or c.ok is False]
-    for text in bad:
-        print(f"claim not reproduced: {text}", file=sys.stderr)
-    return 0
+    for c in report.claims:
+        if c.error:
+            print(f"claim not computed: {c.text}", file=sys.stderr)
+        elif c.ok is False:
+            print(f"claim not reproduced: {c.text}", file=sys.stderr)
+    return 0 if report.complete else 1

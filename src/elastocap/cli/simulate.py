@@ -4,7 +4,11 @@ from __future__ import annotations
 
 import sys
 
-from ._common import positive_float, print_json
+from ._common import bounded_int, check_writable, positive_float, print_json
+
+EXIT_1 = "the run ended with status failed (partial results are still written with -o)"
+#: mesh cells the command line accepts (the default is 160)
+MIN_CELLS, MAX_CELLS = 10, 20_000
 
 
 def register(sub) -> None:
@@ -12,7 +16,8 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0 (pi*H_inf > 1)")
     p.add_argument("--t-end", type=positive_float("t-end"), required=True, help="final time t > 0")
-    p.add_argument("--cells", type=int, default=None, help="number of mesh cells (default 160)")
+    p.add_argument("--cells", type=bounded_int("cells", MIN_CELLS, MAX_CELLS), default=None,
+                   help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS} (default 160)")
     p.add_argument("--rtol", type=positive_float("rtol"), default=None, help="BDF relative tolerance")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
@@ -69,12 +74,10 @@ def summary(res) -> dict:
 def run(args) -> int:
     from ..dynamics import simulate
 
+    if args.output:
+        check_writable(args.output)  # before the computation, not after it
     kwargs = {}
     if args.cells is not None:
-        if args.cells < 10:
-            from . import UsageError
-
-            raise UsageError(f"--cells must be an integer >= 10, got {args.cells}")
         kwargs["mesh"] = args.cells
     if args.rtol is not None:
         kwargs["rtol"] = args.rtol
@@ -87,9 +90,10 @@ def run(args) -> int:
     if args.output:
         res.to_netcdf(args.output)
     info = summary(res)
+    rc = 0 if res.status != "failed" else 1
     if args.json:
         print_json(info)
-        return 0 if res.status != "failed" else 1
+        return rc
     print(f"Gamma = {info['gamma']:g}, H_inf = {info['hinf']:g}: {info['status']} ({info['message']})")
     rows = [("t", info["t_end"]), ("force F", info["force"]), ("R_M", info["r_m"]),
             ("H_M", info["h_m"]), ("H_min", info["h_min"]), ("H(0)", info["h_center"]),
@@ -104,4 +108,4 @@ def run(args) -> int:
         print(f"  {name:<26} {val:>14.8g}")
     if args.output:
         print(f"  written to {args.output}")
-    return 0 if res.status != "failed" else 1
+    return rc

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 from . import UsageError
+from ._common import bounded_int, print_json
 
 HELP = "run a function over a parameter grid (local processes or a Dask cluster)"
 
@@ -21,13 +22,16 @@ examples:
   elastocap sweep simulate --param gamma=1,10 --param hinf=5 --set t_end=100 -o dyn.sweep \\
       --scheduler tcp://10.0.0.1:8786                       # on a running dask cluster
 Load the result with elastocap.sweep.load_sweep(STORE) (an xarray.Dataset).
-Exit status: 0 all points ok, 1 some points failed (see the status and error variables), 2 bad usage.
 """
+
+EXIT_1 = "the store holds failed or pending points (also those kept from earlier runs)"
 
 
 def register(subparsers) -> None:
     import argparse
 
+    from ..sweep.engine import MAX_LOCAL_WORKERS
+    from ..sweep.spec import MAX_POINTS
     from ..sweep.tasks import TASKS
 
     names = ", ".join(f"{k} ({v.doc})" if v.doc else k for k, v in TASKS.items())
@@ -39,9 +43,11 @@ def register(subparsers) -> None:
                    help="fixed argument for every call")
     p.add_argument("--points", metavar="FILE", help="JSON file with a list of parameter dicts")
     p.add_argument("-o", "--output", required=True, metavar="STORE", help="store directory")
-    p.add_argument("--workers", type=int, help="local worker processes (default: CPU count)")
+    p.add_argument("--workers", type=bounded_int("workers", 1, MAX_LOCAL_WORKERS),
+                   help="local worker processes (default: CPU count)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="address of a running dask scheduler")
-    p.add_argument("--batch-size", type=int, help="points per dask task (default: the task's)")
+    p.add_argument("--batch-size", type=bounded_int("batch-size", 1, MAX_POINTS),
+                   help="points per dask task (default: the task's)")
     p.add_argument("--resume", action="store_true", help="continue the sweep in STORE; finished points are kept")
     p.add_argument("--retry-failed", action="store_true", help="with --resume, rerun failed points")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -62,10 +68,12 @@ def _parse(args):
     points = None
     if args.points:
         try:
-            with open(args.points) as fh:
-                points = json.load(fh)
-        except (OSError, ValueError) as exc:
-            raise UsageError(f"`--points` {args.points!r}: {exc}") from exc
+            with open(args.points, encoding="utf-8") as fh:
+                points = json.load(fh, parse_constant=_no_constant)
+        except OSError as exc:
+            raise UsageError(f"`--points` {args.points!r}: {exc.strerror or exc}") from None
+        except ValueError as exc:
+            raise UsageError(f"`--points` {args.points!r} is not a JSON list of parameter dicts: {exc}") from None
     if grid is not None and points is not None:
         raise UsageError("give either --param axes or --points, not both.")
     if args.function and grid is None and points is None:
@@ -75,6 +83,10 @@ def _parse(args):
     if args.retry_failed and not args.resume:
         raise UsageError("--retry-failed needs --resume.")
     return grid, points, fixed
+
+
+def _no_constant(name):
+    raise ValueError(f"{name} is not a JSON number")
 
 
 def run(args) -> int:
@@ -87,14 +99,15 @@ def run(args) -> int:
                        progress=False if args.no_progress else None)
     d = report.to_dict()
     if args.json:
-        print(json.dumps(d, indent=1))
+        print_json(d, indent=1)
     else:
         rows = [("store", d["store"]), ("function", d["function"]), ("scheduler", d["scheduler"]),
                 ("workers", d["workers"]), ("points", d["n_total"]), ("run now", d["n_run"]),
-                ("failed", d["n_failed"]), ("already done", d["n_skipped"]), ("pending", d["n_pending"]),
-                ("batches", d["n_batches"]), ("elapsed [s]", f"{d['elapsed']:.3f}"),
+                ("failed", d["n_failed"]), ("already done", d["n_skipped"]),
+                ("failed in store", d["n_failed_total"]), ("damaged", d["n_damaged"]),
+                ("pending", d["n_pending"]), ("batches", d["n_batches"]), ("elapsed [s]", f"{d['elapsed']:.3f}"),
                 ("start-up [s]", f"{d['startup']:.3f}"), ("tasks/s", f"{d['rate']:.1f}")]
         width = max(len(k) for k, _ in rows)
         for k, v in rows:
             print(f"{k:<{width}}  {v}")
-    return 1 if d["n_failed"] else 0
+    return 0 if report.complete else 1
