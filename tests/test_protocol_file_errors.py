@@ -1,0 +1,64 @@
+"""Every mistake in a protocol file is one line naming the file, the key or step, and what is allowed."""
+
+import pytest
+
+from elastocap.cli import main
+from elastocap.lab.files import read_protocol
+
+BASE = '[system]\npreset = "experiment-2"\n'
+
+
+@pytest.mark.parametrize("text, names", [
+    ('protocol = "hold for 1 s"\n' + BASE, ["`protocol` must be a table"]),
+    ('run = [1, 2]\nsteps = ["hold for 1 s"]\n' + BASE, ["`run` must be a table"]),
+    ('system = "tension-change"\nsteps = ["hold for 1 s"]\n', ["`system` must be a table"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\ncells = "abc"\n', ["[run] cells", "integer from 10 to 20000"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nrtol = "abc"\n', ["[run] rtol", "between 0 and 1"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nsamples = 2.7\n', ["[run] samples", "integer", "2.7"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nsamples = true\n', ["[run] samples"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\ninitial = "sideways"\n', ["[run] initial", "'flat'"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\ndetach_gap = "3 s"\n', ["[run]", "detach_gap"]),
+    ('steps = ["hold for 1 s", "hold for 1e400 s"]\n' + BASE, ["steps[1]", "1e400", "finite"]),
+    ('steps = ["hold for 1 s", "jump"]\n' + BASE, ["steps[1]", "'jump'", "Valid examples"]),
+    ("steps = []\n" + BASE, ["`steps` must be a non-empty list"]),
+    ('steps = ["hold for 1 s"]\n[system]\npreset = "nope"\n', ["[system] preset", "experiment-1"]),
+    ('steps = ["hold for 1 s"]\n[system]\npreset = 3\n', ["[system] preset"]),
+    ('steps = ["hold for 1 s"]\n[protocol]\nsteps = ["hold for 2 s"]\n' + BASE, ["not both"]),
+    ('steps = ["hold for 1 s"]\n[protocol]\nstep = ["hold for 2 s"]\n' + BASE, ["[protocol]", "step"]),
+])
+def test_bad_protocol_files_get_one_line_naming_file_and_key(tmp_path, capsys, text, names):
+    path = tmp_path / "p.toml"
+    path.write_text(text, encoding="utf-8")
+    with pytest.raises(ValueError) as err:
+        read_protocol(path)
+    message = str(err.value)
+    assert message.startswith(f"protocol file {str(path)!r}: ") and "\n" not in message
+    for name in names:
+        assert name in message, message
+    assert main(["lab", "run", str(path)]) == 2
+    cli = capsys.readouterr().err
+    assert cli == f"elastocap: error: {message}\n" and not (tmp_path / "p.nc").exists()
+
+
+@pytest.mark.parametrize("make, why", [
+    (lambda p: p.mkdir(), "is a directory"),
+    (lambda p: p.write_text('steps = ["hold for 1 s"]\n' + BASE, encoding="utf-16"), "UTF-16"),
+    (lambda p: p.write_bytes(b'steps = ["hold \xe9"]\n'), "not UTF-8"),
+    (lambda p: None, "does not exist"),
+])
+def test_unreadable_protocol_files(tmp_path, capsys, make, why):
+    path = tmp_path / "p.toml"
+    make(path)
+    assert main(["lab", "run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert why in err and str(path) in err and len(err.splitlines()) == 1
+
+
+def test_valid_run_options_keep_their_types(tmp_path):
+    path = tmp_path / "p.toml"
+    path.write_text('steps = ["hold for 1 s"]\n' + BASE + '[run]\ncells = 40\nsamples = 3\nrtol = 1e-7\n'
+                    'initial = "noncontact"\ndetach_gap = "2 mm"\n', encoding="utf-8")
+    _, options = read_protocol(path)
+    assert options == {"cells": 40, "samples": 3, "rtol": 1e-7, "initial": "noncontact", "detach_gap": "2 mm"}
+    path.write_text('\ufeffsteps = ["hold for 1 s"]\n' + BASE, encoding="utf-8")  # a BOM is tolerated
+    assert read_protocol(path)[1] == {}
