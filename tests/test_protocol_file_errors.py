@@ -13,7 +13,7 @@ BASE = '[system]\npreset = "experiment-2"\n'
     ('run = [1, 2]\nsteps = ["hold for 1 s"]\n' + BASE, ["`run` must be a table"]),
     ('system = "tension-change"\nsteps = ["hold for 1 s"]\n', ["`system` must be a table"]),
     ('steps = ["hold for 1 s"]\n' + BASE + '[run]\ncells = "abc"\n', ["[run] cells", "integer from 10 to 20000"]),
-    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nrtol = "abc"\n', ["[run] rtol", "between 0 and 1"]),
+    ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nrtol = "abc"\n', ["[run] rtol", "from 1e-13 to 0.1"]),
     ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nsamples = 2.7\n', ["[run] samples", "integer", "2.7"]),
     ('steps = ["hold for 1 s"]\n' + BASE + '[run]\nsamples = true\n', ["[run] samples"]),
     ('steps = ["hold for 1 s"]\n' + BASE + '[run]\ninitial = "sideways"\n', ["[run] initial", "'flat'"]),

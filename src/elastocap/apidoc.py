@@ -19,6 +19,7 @@ MODULES = [
     "elastocap.lab",
     "elastocap.sweep",
     "elastocap.paper",
+    "elastocap.safe_write",
 ]
 
 
@@ -63,8 +64,9 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     text = render()
     if argv:
-        with open(argv[0], "w", encoding="utf-8") as fh:
-            fh.write(text)
+        from .safe_write import write_text
+
+        write_text(argv[0], text)
     else:
         sys.stdout.write(text)
     return 0

@@ -11,7 +11,13 @@ from __future__ import annotations
 import math
 from numbers import Real
 
-__all__ = ["check_positive", "check_finite"]
+__all__ = ["check_positive", "check_finite", "RTOL_RANGE", "ATOL_RANGE"]
+
+#: relative integrator tolerances that make sense: scipy's BDF raises anything below 100 machine
+#: epsilons to that value (with a warning), and above 0.1 no digit of the result is controlled
+RTOL_RANGE = (1e-13, 0.1)
+#: absolute integrator tolerances (on alpha = R_M^2 H, of order H_inf) that make sense
+ATOL_RANGE = (1e-300, 0.1)
 
 
 def check_positive(name: str, value) -> float:

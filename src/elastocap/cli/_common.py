@@ -43,6 +43,24 @@ def finite_float(name: str):
     return parse
 
 
+def bounded_float(name: str, lo: float, hi: float):
+    """argparse type: a float ``lo <= x <= hi``, with an error naming ``name`` and the range."""
+
+    def parse(text: str) -> float:
+        try:
+            x = float(text)
+        except ValueError:
+            x = math.nan
+        if not lo <= x <= hi:  # NaN fails too
+            from . import UsageError
+
+            raise UsageError(f"--{name} must be a number from {lo:g} to {hi:g}, got {text!r}")
+        return x
+
+    parse.__name__ = name
+    return parse
+
+
 def bounded_int(name: str, lo: int, hi: int):
     """argparse type: an integer ``lo <= n <= hi`` written as an integer (``2.7`` is refused)."""
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import sys
 
-from ._common import bounded_int, check_writable, positive_float, print_json
+from ..params import RTOL_RANGE
+from ._common import bounded_float, bounded_int, check_writable, positive_float, print_json
 
 EXIT_1 = "the run ended with status failed (partial results are still written with -o)"
 #: mesh cells the command line accepts (the default is 160)
@@ -18,7 +19,8 @@ def register(sub) -> None:
     p.add_argument("--t-end", type=positive_float("t-end"), required=True, help="final time t > 0")
     p.add_argument("--cells", type=bounded_int("cells", MIN_CELLS, MAX_CELLS), default=None,
                    help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS} (default 160)")
-    p.add_argument("--rtol", type=positive_float("rtol"), default=None, help="BDF relative tolerance")
+    p.add_argument("--rtol", type=bounded_float("rtol", *RTOL_RANGE), default=None,
+                   help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g}")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)

@@ -14,7 +14,7 @@ Format (quantities are strings with units, parsed with the package registry)::
     cells = 240                    # mesh cells for the dynamics (an integer, 10 to 20000)
     samples = 40                   # output samples per step (an integer, 1 to 10000)
     detach_gap = "2.25 mm"
-    rtol = 1e-6                    # integrator tolerances (numbers > 0)
+    rtol = 1e-6                    # integrator tolerances (1e-13 to 0.1; atol up to 0.1)
     atol = 1e-10
 
 ``steps`` may also be given inside a ``[protocol]`` table.  With no ``steps``
@@ -31,6 +31,7 @@ import math
 import tomllib
 from pathlib import Path
 
+from ..params import ATOL_RANGE, RTOL_RANGE
 from .presets import PRESETS, preset
 from .protocol import Protocol
 from .system import _FIELDS, PhysicalSystem
@@ -92,9 +93,10 @@ def _run_options(run: dict, fail) -> dict:
             if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
                 raise fail(f"[run] {key} must be an integer from {lo} to {hi}, got {value!r}")
         elif key in ("rtol", "atol"):
+            lo, hi = RTOL_RANGE if key == "rtol" else ATOL_RANGE
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                    or not 0 < value < 1:
-                raise fail(f"[run] {key} must be a number between 0 and 1 (e.g. 1e-6), got {value!r}")
+                    or not lo <= value <= hi:
+                raise fail(f"[run] {key} must be a number from {lo:g} to {hi:g} (e.g. 1e-6), got {value!r}")
             value = float(value)
         elif key == "detach_gap":
             from .units import to_si

@@ -285,6 +285,8 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
                                    or batch_size < 1):
         raise ValueError(f"`batch_size` must be a positive integer, got {batch_size!r}.")
 
+    if not isinstance(store, (str, os.PathLike)) or not str(store).strip():
+        raise ValueError(f"`store` must be a directory name, got {store!r}.")
     path = Path(store)
     if resume and (path / SPEC_FILE).exists():
         with SweepStore.open(path, spec) as st:
