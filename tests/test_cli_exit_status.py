@@ -163,3 +163,21 @@ def test_readme_shows_the_generated_exit_status_table():
 @pytest.mark.parametrize("argv", [["--version"], ["--help"]])
 def test_version_and_help_exit_0(argv, capsys):
     assert main(argv) == 0 and capsys.readouterr().out
+
+
+def test_a_value_error_from_numerics_is_not_bad_input(monkeypatch, capsys):
+    """The package's own ValueErrors are bad input (2); one escaping from scipy is a failure (1)."""
+    import scipy.linalg
+
+    from elastocap.cli import equilibria
+
+    def numerics_fail(args):
+        scipy.linalg.solve([[1.0, 0.0], [0.0, float("nan")]], [1.0, 1.0])  # ValueError inside scipy
+
+    monkeypatch.setattr(equilibria, "run", numerics_fail)
+    assert main(["equilibria", "--gamma", "1", "--hinf", "5"]) == 1
+    assert "internal error: ValueError: array must not contain infs or NaNs" in capsys.readouterr().err
+    monkeypatch.undo()
+    # the package's own refusal deep inside a run: pi*H_inf < 1 floods from the flat start
+    assert main(["simulate", "--gamma", "1", "--hinf", "0.2", "--t-end", "1"]) == 2
+    assert capsys.readouterr().err.startswith("elastocap: error: `hinf` = 0.2 floods")

@@ -70,12 +70,13 @@ def positive(lo, hi):
 
 def path_token(*exts):
     """Output paths: mostly fine (some unicode), else in a missing directory, a directory, under a
-    file, in /proc, empty."""
+    file, in /proc, a named pipe (never a real device: a writer that renamed onto /dev/null would
+    replace the machine's /dev/null -- fuzzing found exactly that), empty."""
     ext = st.sampled_from(exts)
     good = st.one_of(ext.map(lambda e: f"out{e}"), ext.map(lambda e: f"ünï cödé{e}"))
     bad = st.one_of(ext.map(lambda e: f"no/such/dir/x{e}"), ext.map(lambda e: f"file/x{e}"),
                     ext.map(lambda e: f"/proc/x{e}"), ext.map(lambda e: f"dir{e}"),
-                    st.sampled_from(["dir", "file", "", ".", "/", "/dev/null"]))
+                    st.sampled_from(["dir", "file", "", ".", "/", "fifo"]))
     return mostly(good, bad, 60)
 
 
@@ -312,6 +313,7 @@ def check_command(argv, scheduler: str):
         (root / "dir.png").mkdir()
         (root / "dir.nc").mkdir()
         (root / "file").write_text("not a directory")
+        os.mkfifo(root / "fifo")
         (root / "points.json").write_text('[{"x": 1.0}, {"x": -1.0}]')
         (root / "bad.json").write_text('[{"x": NaN}]')
         if "file_bytes" in extra:

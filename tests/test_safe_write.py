@@ -60,6 +60,24 @@ def test_check_output_file_names_path_and_reason(tmp_path, make, path, reason):
     assert _leftovers(tmp_path) == []  # the probe file is gone
 
 
+def test_devices_and_pipes_are_refused_and_links_written_through(tmp_path):
+    """Renaming onto /dev/null as root would replace the device with a file: never do that."""
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    with pytest.raises(OutputPathError, match="not a regular file"):
+        check_output_file(fifo)
+    with pytest.raises(OutputPathError, match="not a regular file"):
+        with atomic_path(fifo):
+            pass
+    assert stat.S_ISFIFO(fifo.stat().st_mode) and _leftovers(tmp_path) == []
+    target, link = tmp_path / "target.txt", tmp_path / "link.txt"
+    target.write_text("old")
+    link.symlink_to(target)
+    assert check_output_file(link) == target
+    write_text(link, "new")
+    assert link.is_symlink() and target.read_text() == "new"
+
+
 def test_check_output_dir(tmp_path):
     (tmp_path / "file").write_text("")
     assert check_output_dir(tmp_path / "new") == tmp_path / "new" and not (tmp_path / "new").exists()

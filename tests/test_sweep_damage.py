@@ -140,3 +140,91 @@ def test_recorded_failures_do_not_print_dask_tracebacks(tmp_path, capfd):
     assert rep.n_failed == 2 and rep.n_failed_total == 2 and not rep.complete
     err = capfd.readouterr().err
     assert "Traceback" not in err and "Compute Failed" not in err and "marked as failed" not in err, err
+
+
+# ----------------------------------------------------------------------------- damage of any kind
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def pristine(tmp_path_factory):
+    path = tmp_path_factory.mktemp("pristine") / "s"
+    _store(path)
+    return path
+
+
+@pytest.fixture(scope="module")
+def scheduler():
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, processes=False, threads_per_worker=1, dashboard_address=":0",
+                      silence_logs=50) as cluster:
+        yield cluster.scheduler_address
+
+
+damage = st.tuples(
+    st.sampled_from(["sweep.json", MANIFEST_FILE, "shard 0", "shard 1", "shard 2"]),
+    st.sampled_from(["truncate", "flip", "delete", "append", "replace", "insert"]),
+    st.integers(0, 10**6), st.integers(1, 255), st.binary(min_size=1, max_size=40))
+
+
+def _damage(path, target, op, at, xor, junk):
+    if target.startswith("shard"):
+        file = path / read_manifest(path)[0][int(target[-1])]["shard"]
+    else:
+        file = path / target
+    data = file.read_bytes()
+    k = at % max(len(data), 1)
+    if op == "delete":
+        file.unlink()
+        return
+    new = {"truncate": data[:k], "flip": data[:k] + bytes([data[k] ^ xor]) + data[k + 1:] if data else junk,
+           "append": data + junk, "replace": junk, "insert": data[:k] + junk + data[k:]}[op]
+    file.write_bytes(new)
+
+
+def _truth_holds(ds):
+    """Every point the store calls ok carries exactly the values its parameters give."""
+    x, y = np.meshgrid(ds.x.values, ds.y.values, indexing="ij")
+    ok = ds.status.values == "ok"
+    assert (x[ok] >= 0).all() and set(np.unique(ds.status.values)) <= {"ok", "failed", "pending", "damaged"}
+    if not ok.any():  # nothing loaded, maybe not even an output variable
+        return
+    np.testing.assert_array_equal(ds["sum"].values[ok], (x + y)[ok])
+    np.testing.assert_array_equal(ds["product"].values[ok], (x * y)[ok])
+    assert (ds.status.values[x < 0] != "ok").all()
+
+
+@settings(max_examples=15, deadline=None, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(damage)
+def test_any_damage_is_reported_never_taken_for_results(pristine, scheduler, tmp_path_factory, change):
+    import shutil
+
+    path = tmp_path_factory.mktemp("damaged") / "s"
+    shutil.copytree(pristine, path)
+    _damage(path, *change)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        try:
+            ds = load_sweep(path)
+        except ValueError as exc:  # a damaged or foreign sweep.json: named, one line
+            assert "sweep.json" in str(exc) and "\n" not in str(exc)
+        else:
+            _truth_holds(ds)
+    import contextlib
+    import io
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        rc = main(["sweep", "--resume", "-o", str(path), "--scheduler", scheduler, "--json"])
+    assert rc in (1, 2) and "Traceback" not in err.getvalue(), err.getvalue()  # x < 0 always fails
+    if rc == 1:  # resumed: every point recomputed or kept, and all true
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # nothing damaged is left
+            ds = load_sweep(path)
+        assert ds.attrs["n_pending"] == 0 and ds.attrs["n_damaged"] == 0 and ds.attrs["n_failed"] == 2
+        _truth_holds(ds)
+    else:
+        assert "sweep.json" in err.getvalue() and len(err.getvalue().splitlines()) == 1

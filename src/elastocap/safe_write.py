@@ -60,18 +60,28 @@ def check_output_file(path, *, what: str = "output") -> Path:
     what : str
         How the path is named in the message (an option such as ``"-o/--output"``).
 
+    Returns
+    -------
+    pathlib.Path
+        The path with symbolic links resolved (where the file will really be written).
+
     Raises
     ------
     OutputPathError
-        Empty path, a directory at ``path``, a parent that does not exist or is not a
-        directory, a read-only existing file, or a directory that accepts no new files.
+        Empty path, a directory or anything but a regular file at ``path`` (a device such
+        as ``/dev/null``, a pipe), a parent that does not exist or is not a directory, a
+        read-only existing file, or a directory that accepts no new files.
     """
     if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
         raise OutputPathError(f"{what} must be a file name, got {path!r}.")
     p = Path(path)
     if p.is_dir():
         raise OutputPathError(f"{what} {str(path)!r} is a directory; give a file name.")
-    parent = p.parent if str(p.parent) else Path(".")
+    if p.exists() and not p.is_file():
+        raise OutputPathError(f"{what} {str(path)!r} is not a regular file (a device, pipe or socket); "
+                              "give a file name.")
+    p = _real(p)
+    parent = p.parent
     if not parent.exists():
         raise OutputPathError(f"{what} {str(path)!r}: directory {str(parent)!r} does not exist.")
     if not parent.is_dir():
@@ -102,6 +112,11 @@ def check_output_dir(path, *, what: str = "output directory") -> Path:
     return p
 
 
+def _real(path: Path) -> Path:
+    """``path`` with symbolic links resolved: a link is written through, not replaced."""
+    return Path(os.path.realpath(path))
+
+
 def fsync_dir(path) -> None:
     """Flush a directory entry (after a rename in it) to disk."""
     fd = os.open(path, os.O_RDONLY)
@@ -121,6 +136,8 @@ def atomic_path(path):
 
     On a normal exit the temporary file is fsynced and renamed onto ``path`` (and the directory
     fsynced); if the block raises, the temporary file is removed and ``path`` is untouched.
+    A symbolic link at ``path`` is written through (its target is replaced, the link stays);
+    anything but a regular file there (a device, a pipe) raises :class:`OutputPathError`.
     The temporary file is created empty (mode from the umask) before the block runs, so a
     writer may open it for writing or replace it.
 
@@ -129,7 +146,9 @@ def atomic_path(path):
     >>> with atomic_path("run.nc") as tmp:           # doctest: +SKIP
     ...     dataset.to_netcdf(tmp)
     """
-    final = Path(path)
+    final = _real(Path(path))
+    if final.exists() and not final.is_file():  # renaming onto /dev/null would replace the device
+        raise OutputPathError(f"{str(path)!r} is not a regular file (a device, pipe or socket).")
     tmp = _temp_name(final)
     fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
     os.close(fd)
@@ -145,7 +164,7 @@ def atomic_path(path):
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
-    fsync_dir(final.parent if str(final.parent) else ".")
+    fsync_dir(final.parent)
 
 
 def write_bytes(path, data: bytes) -> None:

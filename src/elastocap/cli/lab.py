@@ -90,6 +90,10 @@ def run(args) -> int:
 
     protocol, options = read_protocol(args.file)  # bad input is refused before anything runs
     out = args.output or str(Path(args.file).with_suffix(".nc"))
+    if Path(out).resolve() == Path(args.file).resolve():
+        from . import UsageError
+
+        raise UsageError(f"the output {out!r} would overwrite the protocol file; give -o OUTPUT.nc")
     check_writable(out, "-o/--output" if args.output else "the output (FILE with suffix .nc; give -o)")
     progress = None
     bar = None

@@ -32,7 +32,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from .spec import SweepSpec
-from .store import SPEC_FILE, SweepStore
+from .store import SweepStore, holds_sweep
 from .tasks import TASKS, get_task, resolve
 
 __all__ = ["run_sweep", "SweepReport", "run_batch"]
@@ -288,7 +288,7 @@ def run_sweep(function: str | None = None, *, grid: dict | None = None, points: 
     if not isinstance(store, (str, os.PathLike)) or not str(store).strip():
         raise ValueError(f"`store` must be a directory name, got {store!r}.")
     path = Path(store)
-    if resume and (path / SPEC_FILE).exists():
+    if resume and holds_sweep(path):
         with SweepStore.open(path, spec) as st:
             plan = _plan(st, retry_failed, batch_size)
             if not plan["batches"]:  # nothing left to do: no cluster needed

@@ -11,16 +11,16 @@ Layout of a store directory::
 
 Crash safety: a shard is written to a temporary name, fsync'ed and renamed into
 place (:func:`elastocap.safe_write.atomic_path`, which every file of the store goes
-through); only then is its manifest line, which records the shard's size, appended,
+through); only then is its manifest line, which records the shard's size and SHA-256, appended,
 flushed and fsync'ed.  A process killed at any moment therefore leaves either a
 complete manifest line naming a complete shard, or a shard that no line names
 (ignored, and removed on resume), or a torn last line (ignored, and truncated on
 resume).  Only the driver process writes; workers never touch the store, so a
 remote cluster needs no shared disk.
 
-Damage that no kill can cause -- a shard truncated or missing, a manifest line in
-the middle that is not a record, a ``sweep.json`` that is not JSON or has no
-``spec`` -- is detected, never taken for finished work: :func:`scan_store` lists
+Damage that no kill can cause -- a shard truncated, altered or missing, a manifest
+line in the middle that is not a record, a ``sweep.json`` that is not JSON, has no
+``spec`` or a ``spec`` that does not match its recorded SHA-256 -- is detected, never taken for finished work: :func:`scan_store` lists
 it, :func:`~elastocap.sweep.load.load_sweep` marks the affected points
 ``"damaged"`` and resuming recomputes them (the damaged shards are moved to
 ``damaged/``, the manifest is rewritten without the damaged lines).
@@ -44,7 +44,7 @@ from ..safe_write import atomic_path, check_output_dir, write_bytes
 from .spec import SweepSpec
 
 __all__ = ["SweepStore", "STORE_FORMAT", "DamagedStoreError", "Damage", "scan_store", "scan_manifest", "read_manifest",
-           "load_meta", "load_spec"]
+           "holds_sweep", "load_meta", "load_spec"]
 
 STORE_FORMAT = "elastocap-sweep/1"
 SPEC_FILE = "sweep.json"
@@ -83,6 +83,10 @@ class Damage:
         return f"{self.where}: {self.reason}{held}"
 
 
+#: statuses a batch record may give its points
+POINT_STATUSES = ("ok", "failed")
+
+
 def _record_problem(rec) -> str | None:
     """Why a parsed manifest line is not a batch record, or None if it is one."""
     if not isinstance(rec, dict):
@@ -92,9 +96,25 @@ def _record_problem(rec) -> str | None:
         return "no valid `shard`"
     if not isinstance(points, list) or not all(isinstance(p, str) for p in points):
         return "no valid `points`"
-    if not isinstance(status, list) or len(status) != len(points) or not all(isinstance(x, str) for x in status):
+    if not isinstance(status, list) or len(status) != len(points) or not all(x in POINT_STATUSES for x in status):
         return "no valid `status`"
+    if "n" in rec and rec["n"] != len(points) or "n_failed" in rec and rec["n_failed"] != status.count("failed"):
+        return "counts do not match its points"
+    if "bytes" in rec and (isinstance(rec["bytes"], bool) or not isinstance(rec["bytes"], int)):
+        return "no valid `bytes`"
+    if "sha256" in rec and not isinstance(rec["sha256"], str):
+        return "no valid `sha256`"
     return None
+
+
+def _sha256(file: Path) -> str:
+    import hashlib
+
+    h = hashlib.sha256()
+    with open(file, "rb") as fh:
+        for chunk in iter(lambda: fh.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
 
 
 def scan_manifest(path) -> tuple[list[tuple[dict, bytes]], int, list[Damage]]:
@@ -134,15 +154,19 @@ def read_manifest(path) -> tuple[list[dict], int]:
 def shard_problem(path, rec: dict) -> str | None:
     """Why the shard of manifest record ``rec`` cannot be trusted, or None.
 
-    The size recorded in the manifest is compared with the file's (stores written
-    before sizes were recorded have their shard opened instead).
+    The size and SHA-256 recorded in the manifest are compared with the file's
+    (stores written before they were recorded have their shard opened instead).
     """
     file = Path(path) / rec["shard"]
     if not file.is_file():
         return "shard file missing"
     size = file.stat().st_size
     if "bytes" in rec:
-        return None if size == rec["bytes"] else f"shard has {size} bytes, the manifest recorded {rec['bytes']}"
+        if size != rec["bytes"]:
+            return f"shard has {size} bytes, the manifest recorded {rec['bytes']}"
+        if "sha256" in rec and _sha256(file) != rec["sha256"]:
+            return "shard content differs from its SHA-256 in the manifest"
+        return None
     import xarray as xr
 
     try:
@@ -202,7 +226,7 @@ class SweepStore:
         or cannot be created (:func:`elastocap.safe_write.check_output_dir`).
         """
         path = Path(path)
-        if (path / SPEC_FILE).exists():
+        if holds_sweep(path):
             raise ValueError(f"`store` {str(path)!r} already holds a sweep; pass resume=True (--resume) "
                              "to continue it or choose a new path.")
         return check_output_dir(path, what="`store`")
@@ -354,7 +378,7 @@ class SweepStore:
         with atomic_path(final) as tmp:
             ds.to_netcdf(tmp, engine=NETCDF_ENGINE)
         rec = {"batch": batch_id, "batches": batches or [batch_id], "shard": rel, "points": [r["id"] for r in rows],
-               "status": [r["status"] for r in rows], "bytes": final.stat().st_size,
+               "status": [r["status"] for r in rows], "bytes": final.stat().st_size, "sha256": _sha256(final),
                "n_failed": sum(r["status"] != "ok" for r in rows), "n": n,
                "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
         line = (json.dumps(rec, separators=(",", ":")) + "\n").encode()
@@ -370,8 +394,21 @@ def _write_spec(path: Path, spec: SweepSpec) -> None:
     from .._version import __version__
 
     meta = {"format": STORE_FORMAT, "elastocap_version": __version__,
-            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "spec": spec.to_json()}
+            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "spec": spec.to_json(),
+            "spec_sha256": _spec_digest(spec.to_json())}
     write_bytes(path / SPEC_FILE, json.dumps(meta, indent=1).encode())
+
+
+def _spec_digest(spec_json: dict) -> str:
+    import hashlib
+
+    return hashlib.sha256(json.dumps(spec_json, sort_keys=True, separators=(",", ":")).encode()).hexdigest()
+
+
+def holds_sweep(path) -> bool:
+    """True if ``path`` holds a sweep store, complete or damaged (a spec or a manifest)."""
+    path = Path(path)
+    return (path / SPEC_FILE).exists() or (path / MANIFEST_FILE).exists()
 
 
 def load_spec(path, meta: dict | None = None) -> SweepSpec:
@@ -394,9 +431,11 @@ def load_meta(path) -> dict:
     if its ``sweep.json`` is unreadable, not JSON or has no ``spec``.
     """
     file = Path(path) / SPEC_FILE
-    if not file.exists():
-        raise ValueError(f"{str(path)!r} is not a sweep store (no {SPEC_FILE}).")
     damaged = f"sweep store {str(path)!r} is damaged: {SPEC_FILE}"
+    if not file.exists():
+        if (Path(path) / MANIFEST_FILE).exists():
+            raise DamagedStoreError(f"{damaged} is missing (its manifest is there).")
+        raise ValueError(f"{str(path)!r} is not a sweep store (no {SPEC_FILE}).")
     try:
         meta = json.loads(file.read_bytes())
     except OSError as exc:
@@ -411,4 +450,6 @@ def load_meta(path) -> dict:
         raise ValueError(f"{str(path)!r} has store format {meta.get('format')!r}, expected {STORE_FORMAT!r}.")
     if not isinstance(meta.get("spec"), dict):
         raise DamagedStoreError(f"{damaged} has no `spec`.")
+    if "spec_sha256" in meta and meta["spec_sha256"] != _spec_digest(meta["spec"]):
+        raise DamagedStoreError(f"{damaged} holds a `spec` that differs from its recorded SHA-256.")
     return meta
