@@ -181,3 +181,15 @@ def test_a_value_error_from_numerics_is_not_bad_input(monkeypatch, capsys):
     # the package's own refusal deep inside a run: pi*H_inf < 1 floods from the flat start
     assert main(["simulate", "--gamma", "1", "--hinf", "0.2", "--t-end", "1"]) == 2
     assert capsys.readouterr().err.startswith("elastocap: error: `hinf` = 0.2 floods")
+
+
+def test_a_file_name_the_terminal_cannot_print_does_not_fail_a_finished_run(tmp_path):
+    """A non-UTF-8 file name on a strict UTF-8 stdout: the file is written, the name escaped, exit 0."""
+    env = dict(os.environ, PYTHONPATH=str(Path(cli.__file__).resolve().parents[2]),
+               PYTHONIOENCODING="utf-8:strict")
+    name = os.fsdecode(b"a\xff.nc")
+    proc = subprocess.run([sys.executable, "-m", "elastocap", "simulate", "--gamma", "1", "--hinf", "5",
+                           "--t-end", "1e-4", "--cells", "20", "-o", name], cwd=tmp_path, env=env,
+                          capture_output=True, timeout=60)
+    assert proc.returncode == 0 and proc.stderr == b"", proc.stderr
+    assert b"written to a\\udcff.nc" in proc.stdout and (tmp_path / name).stat().st_size > 0

@@ -73,8 +73,10 @@ def path_token(*exts):
     file, in /proc, a named pipe (never a real device: a writer that renamed onto /dev/null would
     replace the machine's /dev/null -- fuzzing found exactly that), empty."""
     ext = st.sampled_from(exts)
-    good = st.one_of(ext.map(lambda e: f"out{e}"), ext.map(lambda e: f"ünï cödé{e}"))
+    good = st.one_of(ext.map(lambda e: f"out{e}"), ext.map(lambda e: f"ünï cödé{e}"),
+                     ext.map(lambda e: os.fsdecode(b"not utf-8 \xff") + e), ext.map(lambda e: "x" * 240 + e))
     bad = st.one_of(ext.map(lambda e: f"no/such/dir/x{e}"), ext.map(lambda e: f"file/x{e}"),
+                    ext.map(lambda e: "x" * 300 + e), ext.map(lambda e: "x/" * 2100 + e),
                     ext.map(lambda e: f"/proc/x{e}"), ext.map(lambda e: f"dir{e}"),
                     st.sampled_from(["dir", "file", "", ".", "/", "fifo"]))
     return mostly(good, bad, 60)

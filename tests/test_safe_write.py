@@ -35,6 +35,13 @@ def test_atomic_path_renames_when_complete_and_keeps_the_old_file_on_error(tmp_p
     assert final.read_text() == "new" and _leftovers(tmp_path) == []
 
 
+def test_the_longest_allowed_name_can_be_written(tmp_path):
+    final = tmp_path / ("x" * 252 + ".nc")  # 255 bytes: its temporary name must fit as well
+    check_output_file(final)
+    write_text(final, "data")
+    assert final.read_text() == "data" and _leftovers(tmp_path) == []
+
+
 def test_atomic_files_get_the_umask_mode_not_the_private_temp_mode(tmp_path):
     old = os.umask(0o022)
     try:
@@ -50,6 +57,7 @@ def test_atomic_files_get_the_umask_mode_not_the_private_temp_mode(tmp_path):
     (lambda d: (d / "file").write_text(""), "file/x.nc", "is not a directory"),
     (lambda d: None, "/proc/x.nc", "cannot create files"),
     (lambda d: None, "", "must be a file name"),
+    (lambda d: None, "x" * 300 + ".nc", "longer than the 255 bytes"),
 ])
 def test_check_output_file_names_path_and_reason(tmp_path, make, path, reason):
     make(tmp_path)

@@ -23,7 +23,7 @@ import secrets
 from pathlib import Path
 
 __all__ = ["OutputPathError", "check_output_file", "check_output_dir", "atomic_path",
-           "write_bytes", "write_text", "fsync_dir", "TEMP_SUFFIX"]
+           "write_bytes", "write_text", "fsync_dir", "TEMP_SUFFIX", "TEMP_STEM_CHARS"]
 
 #: suffix of the temporary files (hidden, next to the final name) that :func:`atomic_path` uses
 TEMP_SUFFIX = ".tmp"
@@ -35,6 +35,20 @@ class OutputPathError(ValueError):
 
 def _reason(exc: OSError) -> str:
     return exc.strerror or type(exc).__name__
+
+
+#: longest part of the final name kept in a temporary name (which must fit the file system's limit)
+TEMP_STEM_CHARS = 80
+
+
+def _check_name_length(p: Path, what: str, path) -> None:
+    try:
+        limit = os.pathconf(p.parent, "PC_NAME_MAX")
+    except (OSError, ValueError):
+        return
+    if len(os.fsencode(p.name)) > limit:
+        raise OutputPathError(f"{what} {str(path)!r}: the file name is longer than the {limit} bytes "
+                              "this file system allows.")
 
 
 def _probe_directory(directory: Path, what: str, path) -> None:
@@ -70,11 +84,20 @@ def check_output_file(path, *, what: str = "output") -> Path:
     OutputPathError
         Empty path, a directory or anything but a regular file at ``path`` (a device such
         as ``/dev/null``, a pipe), a parent that does not exist or is not a directory, a
-        read-only existing file, or a directory that accepts no new files.
+        read-only existing file, a name too long for the file system, or a directory that
+        accepts no new files.
     """
     if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
         raise OutputPathError(f"{what} must be a file name, got {path!r}.")
     p = Path(path)
+    _check_name_length(p, what, path)
+    try:
+        return _check_file(p, what, path)
+    except OSError as exc:  # a path the system cannot even look at
+        raise OutputPathError(f"{what} {str(path)!r}: {_reason(exc)}.") from None
+
+
+def _check_file(p: Path, what: str, path) -> Path:
     if p.is_dir():
         raise OutputPathError(f"{what} {str(path)!r} is a directory; give a file name.")
     if p.exists() and not p.is_file():
@@ -100,6 +123,14 @@ def check_output_dir(path, *, what: str = "output directory") -> Path:
     if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
         raise OutputPathError(f"{what} must be a directory name, got {path!r}.")
     p = Path(path)
+    _check_name_length(p, what, path)
+    try:
+        return _check_dir(p, what, path)
+    except OSError as exc:
+        raise OutputPathError(f"{what} {str(path)!r}: {_reason(exc)}.") from None
+
+
+def _check_dir(p: Path, what: str, path) -> Path:
     if p.exists():
         if not p.is_dir():
             raise OutputPathError(f"{what} {str(path)!r} exists and is not a directory.")
@@ -127,7 +158,8 @@ def fsync_dir(path) -> None:
 
 
 def _temp_name(final: Path) -> Path:
-    return final.with_name(f".{final.name}.{os.getpid()}-{secrets.token_hex(4)}{TEMP_SUFFIX}")
+    """A hidden name next to ``final`` that starts like it and fits any file-name limit."""
+    return final.with_name(f".{final.name[:TEMP_STEM_CHARS]}.{os.getpid()}-{secrets.token_hex(4)}{TEMP_SUFFIX}")
 
 
 @contextlib.contextmanager

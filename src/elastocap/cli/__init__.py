@@ -16,7 +16,8 @@ Every outcome reaches the user through :func:`main`, in one place:
   ``elastocap: internal error: ...`` with exit status 1, and the traceback is
   printed only when the environment variable ``ELASTOCAP_DEBUG`` is set;
 * warnings are one line each (``elastocap: warning: ...``);
-* a closed stdout (``elastocap ... | head``) ends the command quietly.
+* a closed stdout (``elastocap ... | head``) ends the command quietly, and characters the
+  terminal cannot show are printed escaped rather than failing a finished run.
 """
 
 from __future__ import annotations
@@ -189,9 +190,20 @@ def _run(argv) -> int:
     return EXIT_OK if rc is None else int(rc)
 
 
+def _unbreakable_output() -> None:
+    """Characters the terminal's encoding lacks (a file name that is not UTF-8, Γ on an ASCII
+    terminal) are printed escaped instead of failing a finished run."""
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.reconfigure(errors="backslashreplace")
+        except (AttributeError, ValueError, OSError):  # not a text file (captured in tests)
+            pass
+
+
 def main(argv=None) -> int:
     """Run ``elastocap`` with ``argv`` (default ``sys.argv[1:]``) and return the exit status."""
     debug = bool(os.environ.get(DEBUG_ENV))
+    _unbreakable_output()
     with warnings.catch_warnings():
         if not debug:
             warnings.showwarning = _show_warning
