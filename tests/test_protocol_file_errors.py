@@ -20,6 +20,8 @@ BASE = '[system]\npreset = "experiment-2"\n'
     ('steps = ["hold for 1 s"]\n' + BASE + '[run]\ndetach_gap = "3 s"\n', ["[run]", "detach_gap"]),
     ('steps = ["hold for 1 s", "hold for 1e400 s"]\n' + BASE, ["steps[1]", "1e400", "finite"]),
     ('steps = ["hold for 1 s", "jump"]\n' + BASE, ["steps[1]", "'jump'", "Valid examples"]),
+    ('steps = ["lower 1 nm every 1 ms for 1 hour"]\n' + BASE, ["3.6e+06 stairs", "at most 10000"]),
+    ('steps = ["lower 1 um every 1 s 20000 times"]\n' + BASE, ["2e+04 stairs"]),
     ("steps = []\n" + BASE, ["`steps` must be a non-empty list"]),
     ('steps = ["hold for 1 s"]\n[system]\npreset = "nope"\n', ["[system] preset", "experiment-1"]),
     ('steps = ["hold for 1 s"]\n[system]\npreset = 3\n', ["[system] preset"]),
@@ -62,3 +64,12 @@ def test_valid_run_options_keep_their_types(tmp_path):
     assert options == {"cells": 40, "samples": 3, "rtol": 1e-7, "initial": "noncontact", "detach_gap": "2 mm"}
     path.write_text('\ufeffsteps = ["hold for 1 s"]\n' + BASE, encoding="utf-8")  # a BOM is tolerated
     assert read_protocol(path)[1] == {}
+
+
+def test_protocol_run_refuses_absurd_sample_counts():
+    from elastocap.lab import Protocol, preset
+
+    proto = Protocol(["hold for 1 s"], preset("experiment-2"))
+    for samples in (0, 2.7, 10**6, True):
+        with pytest.raises(ValueError, match="`samples` must be an integer from 1 to 100000"):
+            proto.run(samples=samples)

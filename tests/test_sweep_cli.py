@@ -37,6 +37,9 @@ def test_cli_run_json_and_resume(tmp_path, capsys):
     (["sweep", "selftest", "--param", "x=1", "--points", "pts.json", "-o", "X"], "not both"),
     (["sweep", "selftest", "--points", "missing.json", "-o", "X"], "missing.json"),
     (["sweep", "selftest", "--points", "bad.json", "-o", "X"], "list of parameter dicts"),
+    (["sweep", "selftest", "--param", "x=1,2", "--param", "x=3", "-o", "X"], "`--param x` is given twice"),
+    (["sweep", "selftest", "--param", "x=1", "--set", "y=1", "--set", "y=2", "-o", "X"], "given twice"),
+    (["sweep", "selftest", "--param", "x=1", "-o", ""], "`store` must be a directory name"),
 ])
 def test_cli_usage_errors(tmp_path, monkeypatch, capsys, argv, match):
     monkeypatch.chdir(tmp_path)

@@ -58,12 +58,21 @@ def register(subparsers) -> None:
 def _parse(args):
     from ..sweep.spec import parse_param, parse_value
 
-    grid = dict(parse_param(t) for t in args.param) if args.param else None
+    grid = None
+    if args.param:
+        grid = {}
+        for text in args.param:
+            name, values = parse_param(text)
+            if name in grid:
+                raise UsageError(f"`--param {name}` is given twice; give each grid axis once.")
+            grid[name] = values
     fixed = {}
     for text in args.fixed:
         name, sep, value = text.partition("=")
         if not sep or not name.strip().isidentifier():
             raise UsageError(f"`--set` must look like NAME=VALUE, got {text!r}.")
+        if name.strip() in fixed:
+            raise UsageError(f"`--set {name.strip()}` is given twice; give each fixed argument once.")
         fixed[name.strip()] = parse_value(value)
     points = None
     if args.points:

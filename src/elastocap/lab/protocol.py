@@ -58,7 +58,7 @@ from .steps import Step, parse_step
 from .system import PhysicalSystem
 
 __all__ = ["Protocol", "CompiledProtocol", "PiecewiseLinear", "ProtocolResult", "sharp_rise",
-           "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION"]
+           "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION", "MAX_STAIRS", "MAX_SAMPLES"]
 
 #: clamp height / clamp radius at which "until detached" stops (see module docstring)
 DETACH_ASPECT = 0.15
@@ -71,6 +71,11 @@ DEFAULT_MAX_DURATION = 3600.0
 STAGE_SPEED = 5e-6
 #: seconds over which "set tension to ..." changes the tension (not instantaneous, as above)
 SET_TIME = 0.1
+#: most stairs one stepwise step may take (each is a run of its own; a guard against typos
+#: such as "lower 1 nm every 1 ms", which would mean millions)
+MAX_STAIRS = 10_000
+#: most output samples per step :meth:`Protocol.run` accepts
+MAX_SAMPLES = 100_000
 #: output samples per step (per stair for stepwise moves), linearly spaced
 SAMPLES_PER_STEP = 40
 SAMPLES_PER_STAIR = 10
@@ -149,6 +154,7 @@ def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
             if stairs == 0:
                 raise ValueError(f"step {step.text!r}: cannot lower {dz:g} m from a gap of "
                                  f"{gap0:g} m.")
+
         tm = min(dz / STAGE_SPEED, 0.5 * period)
         pieces = []
         for k in range(stairs):
@@ -180,6 +186,16 @@ def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
         d = limit if limit is not None else DEFAULT_MAX_DURATION
         return _Program(((0.0, d, gap0, gap0, t0, t0),), d, gap0, t0, load=_load_newtons(step))
     raise ValueError(f"step {step.text!r}: unknown step kind {step.kind!r}.")
+
+
+def _most_stairs(step: Step) -> float:
+    """Upper bound of the stairs of a stepwise step, whatever the gap (0 for other steps)."""
+    if step.kind != "stairs":
+        return 0
+    if step.count is not None:
+        return step.count
+    limit = step.si("duration")
+    return math.floor((limit if limit is not None else DEFAULT_MAX_DURATION) / step.si("period") + 1e-9)
 
 
 def _load_newtons(step: Step) -> float:
@@ -398,6 +414,11 @@ class Protocol:
         self.steps = tuple(parse_step(s) for s in steps)
         if not self.steps:
             raise ValueError("`steps` must contain at least one step.")
+        for step in self.steps:  # refused before anything runs (each stair is a run of its own)
+            n = _most_stairs(step)
+            if n > MAX_STAIRS:
+                raise ValueError(f"step {step.text!r}: up to {n:.4g} stairs, at most {MAX_STAIRS} are allowed "
+                                 "(use a longer period, a larger step or fewer times).")
         if not isinstance(system, PhysicalSystem):
             raise ValueError(f"`system` must be a PhysicalSystem, got {type(system).__name__}.")
         if system.gap is None:
@@ -453,8 +474,8 @@ class Protocol:
         **simulate_kwargs
             Passed on (``mesh``, ``rtol``, ``atol``, ``progress``).
         """
-        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-            raise ValueError(f"`samples` must be a positive integer, got {samples!r}.")
+        if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not 1 <= samples <= MAX_SAMPLES:
+            raise ValueError(f"`samples` must be an integer from 1 to {MAX_SAMPLES}, got {samples!r}.")
         from elastocap.dynamics import simulate
 
         s = self.system
