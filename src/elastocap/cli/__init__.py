@@ -46,6 +46,8 @@ COMMANDS = [
 
 #: exit statuses of every subcommand
 EXIT_OK, EXIT_INCOMPLETE, EXIT_USAGE = 0, 1, 2
+#: exit status after Ctrl-C (128 + SIGINT, the shell's convention)
+EXIT_INTERRUPTED = 130
 #: what each status means (status 1 is refined by a command's ``EXIT_1``)
 EXIT_STATUS = {
     EXIT_OK: "done",
@@ -112,7 +114,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="elastocap",
         description="Elasto-capillary adhesion of a tense clamped membrane (Butler et al. 2019).",
         epilog=exit_status_help("a run that did not complete (see COMMAND --help)")
-        + f" Set {DEBUG_ENV}=1 to see the traceback of an internal error.",
+        + f" Ctrl-C ends a command with status 130 (a sweep keeps what finished). Set {DEBUG_ENV}=1 to see"
+        " the traceback of an internal error.",
         formatter_class=_one_line_help,
     )
     parser.add_argument("--version", action="version", version=f"elastocap {__version__}")
@@ -216,7 +219,7 @@ def main(argv=None) -> int:
             return EXIT_INCOMPLETE
         except KeyboardInterrupt:
             print("elastocap: interrupted", file=sys.stderr)
-            return 130
+            return EXIT_INTERRUPTED
         except Exception as exc:  # noqa: BLE001 - the one place every error becomes one line
             if debug:
                 import traceback
