@@ -245,7 +245,7 @@ def figure_argv():
     name = mostly(st.sampled_from(list(FIGURES)), st.sampled_from(["99", "", "2A", "../2a"]))
     return st.tuples(name, options({"-o": mostly(path_token(".png", ".svg", ".pdf"), path_token(".gif", "")),
                                     "--dpi": mostly(st.integers(10, 120).map(str), st.sampled_from(
-                                        ["100000", "0", "-1", "9", "72.5", "abc", "2001"])),
+                                        ["100000", "0", "-1", "9", "72.5", "abc", "1201"])),
                                     "--quick": None})).map(lambda t: ["figure", t[0], *t[1]])
 
 

@@ -33,7 +33,7 @@ def test_the_same_figure_gives_the_same_bytes(tmp_path, monkeypatch, ext):
 
 
 @pytest.mark.parametrize("kwargs, why", [
-    (dict(dpi=100000), "`dpi` must be an integer from 10 to 2000"),
+    (dict(dpi=100000), "`dpi` must be an integer from 10 to 1200"),
     (dict(dpi=0), "`dpi`"),
     (dict(dpi=72.5), "`dpi`"),
     (dict(path="x.gif"), "must end in .png, .pdf, .svg"),
@@ -54,7 +54,7 @@ def test_figure_dpi_is_refused_on_the_command_line(capsys):
     from elastocap.cli import main
 
     assert main(["figure", "2a", "-o", "x.png", "--dpi", "100000"]) == 2
-    assert "--dpi must be an integer from 10 to 2000" in capsys.readouterr().err
+    assert "--dpi must be an integer from 10 to 1200" in capsys.readouterr().err
 
 
 def test_one_gravity_constant(monkeypatch):

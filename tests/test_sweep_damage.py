@@ -129,6 +129,11 @@ def test_grid_axes_are_sized_before_numpy_allocates_them(text, why):
         parse_param(text)
 
 
+def test_a_point_parameter_that_is_also_fixed_is_refused_not_failed_at_every_point():
+    with pytest.raises(ValueError, match="`sleep` is both a parameter of a point and a fixed argument"):
+        SweepSpec("selftest", points=[{"x": 1.0, "sleep": 0.0}], fixed={"sleep": 0.0})
+
+
 def test_recorded_failures_do_not_print_dask_tracebacks(tmp_path, capfd):
     """A failing point and a lost batch are in the store; stderr (workers included) stays clean."""
     import dask

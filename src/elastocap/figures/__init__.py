@@ -50,8 +50,9 @@ def make_figure(name: str, *, quick: bool = False):
 
 #: file formats :func:`save_figure` writes (from the extension)
 FORMATS = ("png", "pdf", "svg")
-#: resolutions :func:`save_figure` accepts (at 2000 dpi a 5 x 4 inch PNG is already 80 Mpixel)
-MIN_DPI, MAX_DPI = 10, 2000
+#: resolutions :func:`save_figure` accepts (1200 dpi, line-art print quality, makes the widest
+#: figure, 10 x 4 inches, a 58-Mpixel PNG of about 230 MB in memory)
+MIN_DPI, MAX_DPI = 10, 1200
 #: metadata that would make two renderings of the same figure differ (dates)
 NO_DATES = {"svg": {"Date": None}, "pdf": {"CreationDate": None, "ModDate": None}, "png": {}}
 

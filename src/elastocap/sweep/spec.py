@@ -182,6 +182,9 @@ class SweepSpec:
             for p in self.points:
                 if not isinstance(p, dict):
                     raise ValueError(f"each entry of `points` must be a dict, got {p!r}.")
+                both = sorted(set(map(str, p)) & set(fixed))
+                if both:
+                    raise ValueError(f"`{both[0]}` is both a parameter of a point and a fixed argument.")
                 pts.append({str(k): _canonical(k, v) for k, v in p.items()})
             object.__setattr__(self, "points", pts)
             size = len(pts)
