@@ -10,9 +10,9 @@ working directory a fresh temporary directory) and must
   files ever, and every new file readable (NetCDF opens, images end properly, JSON parses);
 * not fail with an internal error, apart from the defects of :data:`KNOWN_DEFECTS`.
 
-The expensive parts are bounded: dynamic runs get tiny ``--t-end``, figures are replaced by a
-cheap stand-in (their arguments are what is fuzzed here), the paper's claims by two cheap ones,
-and sweeps run on an in-process dask cluster given with ``--scheduler``.
+The expensive parts are bounded: dynamic runs get tiny ``--t-end``, figures and the explorer's
+data are replaced by cheap stand-ins (their arguments are what is fuzzed here), the paper's
+claims by two cheap ones, and sweeps run on an in-process dask cluster given with ``--scheduler``.
 """
 
 from __future__ import annotations
@@ -256,10 +256,19 @@ def paper_argv():
                     "--only": only, "--quick": None}, required=("--only",)).map(lambda a: ["paper", *a])
 
 
+def explore_argv():
+    return options({"-o": mostly(path_token(".html", ".htm"), path_token(".txt", "")),
+                    "--rows-per-decade": mostly(st.integers(2, 40).map(str),
+                                                st.sampled_from(["1", "0", "-3", "1e9", "abc", "2.5", "201"])),
+                    "--cells": mostly(st.integers(20, 200).map(str),
+                                      st.sampled_from(["19", "0", "abc", "1e12", "2001"]))}).map(
+        lambda a: ["explore", *a])
+
+
 STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
               "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20),
               "lab run": (lab_run_argv, 30), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
-              "paper": (paper_argv, 20)}
+              "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
 
 
 def test_every_subcommand_is_fuzzed():
@@ -294,6 +303,8 @@ def _complete(path: Path) -> bool:
         return data.rstrip().endswith(b"</svg>")
     if path.suffix == ".pdf":
         return data.rstrip().endswith(b"%%EOF")
+    if path.suffix in (".html", ".htm"):
+        return data.rstrip().endswith(b"</html>")
     if path.suffix in (".json", ".jsonl"):
         for line in ([data] if path.suffix == ".json" else data.splitlines()):
             json.loads(line)
@@ -381,8 +392,12 @@ def cheap_figures_and_claims():
         ax.legend()
         return fig
 
+    import elastocap.explorer.page as explorer_page
+
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(figs, "make_figure", tiny)
+        mp.setattr(explorer_page, "explorer_data", lambda **kw: ({}, explorer_page.ExplorerReport("")))
+        mp.setattr(explorer_page, "explorer_html", lambda data: "<!DOCTYPE html><html></html>\n")
         mp.setattr(paper, "CLAIMS", [paper.Claim("cheap", "1", lambda: ("1", True)),
                                      paper.Claim("wrong", "1", lambda: ("2", False))])
         mp.setattr(engine, "SCHEDULER_TIMEOUT", 0.2)

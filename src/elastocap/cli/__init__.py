@@ -42,6 +42,7 @@ COMMANDS = [
     "sweep",
     "figure",
     "paper",
+    "explore",
 ]
 
 #: exit statuses of every subcommand

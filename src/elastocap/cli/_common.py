@@ -1,4 +1,4 @@
-"""Helpers shared by the subcommands: argument types, strict JSON output, output paths."""
+"""Helpers shared by the subcommands: argument types, strict JSON output, output paths, defaults."""
 
 from __future__ import annotations
 
@@ -7,18 +7,39 @@ import math
 import sys
 
 
+def _usage(message: str):
+    from . import UsageError
+
+    return UsageError(message)
+
+
+def _float(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
 def positive_float(name: str):
     """argparse type: a finite positive float, with an error naming ``name``."""
 
     def parse(text: str) -> float:
-        try:
-            x = float(text)
-        except ValueError:
-            x = math.nan
+        x = _float(text)
         if not math.isfinite(x) or x <= 0.0:
-            from . import UsageError
+            raise _usage(f"--{name} must be a finite positive number, got {text!r}")
+        return x
 
-            raise UsageError(f"--{name} must be a finite positive number, got {text!r}")
+    parse.__name__ = name
+    return parse
+
+
+def nonnegative_float(name: str):
+    """argparse type: a finite float >= 0, with an error naming ``name``."""
+
+    def parse(text: str) -> float:
+        x = _float(text)
+        if not math.isfinite(x) or x < 0.0:
+            raise _usage(f"--{name} must be a finite number >= 0, got {text!r}")
         return x
 
     parse.__name__ = name
@@ -26,17 +47,12 @@ def positive_float(name: str):
 
 
 def finite_float(name: str):
-    """argparse type: a finite float (sign checked by the library), with an error naming ``name``."""
+    """argparse type: a finite float (its sign is checked by the library), with an error naming ``name``."""
 
     def parse(text: str) -> float:
-        try:
-            x = float(text)
-        except ValueError:
-            x = math.nan
+        x = _float(text)
         if not math.isfinite(x):
-            from . import UsageError
-
-            raise UsageError(f"--{name} must be a finite number, got {text!r}")
+            raise _usage(f"--{name} must be a finite number, got {text!r}")
         return x
 
     parse.__name__ = name
@@ -47,14 +63,9 @@ def bounded_float(name: str, lo: float, hi: float):
     """argparse type: a float ``lo <= x <= hi``, with an error naming ``name`` and the range."""
 
     def parse(text: str) -> float:
-        try:
-            x = float(text)
-        except ValueError:
-            x = math.nan
+        x = _float(text)
         if not lo <= x <= hi:  # NaN fails too
-            from . import UsageError
-
-            raise UsageError(f"--{name} must be a number from {lo:g} to {hi:g}, got {text!r}")
+            raise _usage(f"--{name} must be a number from {lo:g} to {hi:g}, got {text!r}")
         return x
 
     parse.__name__ = name
@@ -70,35 +81,35 @@ def bounded_int(name: str, lo: int, hi: int):
         except ValueError:
             n = None
         if n is None or not lo <= n <= hi:
-            from . import UsageError
-
-            raise UsageError(f"--{name} must be an integer from {lo} to {hi}, got {text!r}")
+            raise _usage(f"--{name} must be an integer from {lo} to {hi}, got {text!r}")
         return n
 
     parse.__name__ = name
     return parse
 
 
-def json_safe(obj):
-    """A copy of ``obj`` that strict JSON can hold.
+def strict_json(obj):
+    """A copy of ``obj`` that standard JSON can hold, for every ``--json`` output.
 
-    numpy scalars and arrays become Python numbers and lists; non-finite floats become the
-    strings ``"inf"``, ``"-inf"`` and ``"nan"`` (JSON has no such numbers).
+    numpy scalars and arrays become Python numbers and lists.  Standard JSON has no
+    ``NaN`` or ``Infinity``: NaN (a value that is undefined or absent) becomes ``null``,
+    and an infinity -- which does carry meaning, e.g. a path that ends at H_inf = inf --
+    becomes the string ``"inf"`` or ``"-inf"``, so that every consumer can parse the output.
     """
     if isinstance(obj, dict):
-        return {str(k): json_safe(v) for k, v in obj.items()}
+        return {str(k): strict_json(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [json_safe(v) for v in obj]
-    if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy arrays and scalars
-        return json_safe(obj.tolist())
+        return [strict_json(v) for v in obj]
+    if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy scalars and arrays
+        return strict_json(obj.tolist())
     if isinstance(obj, float) and not math.isfinite(obj):
-        return "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
     return obj
 
 
 def print_json(obj, *, indent=None) -> None:
-    """Write ``obj`` on stdout as strict JSON (see :func:`json_safe`)."""
-    json.dump(json_safe(obj), sys.stdout, allow_nan=False, indent=indent, default=_not_serialisable)
+    """Write ``obj`` on stdout as strict JSON (see :func:`strict_json`)."""
+    json.dump(strict_json(obj), sys.stdout, allow_nan=False, indent=indent, default=_not_serialisable)
     sys.stdout.write("\n")
 
 
@@ -109,8 +120,40 @@ def _not_serialisable(o):
 def check_writable(path: str, what: str = "-o/--output") -> None:
     """Fail with a one-line message (exit 2) if a file cannot be written at ``path``.
 
-    Called before any computation (:func:`elastocap.safe_write.check_output_file`).
+    Called before any computation (:func:`elastocap.safe_write.check_output_file`); the
+    file itself is then written with :func:`elastocap.safe_write.atomic_path`.
     """
     from ..safe_write import check_output_file
 
     check_output_file(path, what=what)
+
+
+class CodeDefault:
+    """An option default that is a constant of a library module, imported only when needed.
+
+    ``CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS")`` as an argparse ``default``
+    shows the library's value in ``--help`` through ``%(default)s`` (so the help cannot
+    drift from the code) without importing the solvers when the parser is built.
+    :func:`resolve` turns it into the value.
+    """
+
+    def __init__(self, target: str):
+        self.target = target
+
+    @property
+    def value(self):
+        import importlib
+
+        module, name = self.target.split(":")
+        return getattr(importlib.import_module(module), name)
+
+    def __str__(self) -> str:
+        return str(self.value)
+
+    def __repr__(self) -> str:
+        return f"CodeDefault({self.target!r})"
+
+
+def resolve(value):
+    """The value of an option: a :class:`CodeDefault` resolved, anything else unchanged."""
+    return value.value if isinstance(value, CodeDefault) else value

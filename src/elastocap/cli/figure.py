@@ -15,7 +15,7 @@ def register(sub) -> None:
     p.add_argument("-o", "--output", default=None, help="output file (.png, .pdf or .svg); default fig<NAME>.png")
     p.add_argument("--quick", action="store_true", help="coarser, faster rendering")
     p.add_argument("--dpi", type=bounded_int("dpi", MIN_DPI, MAX_DPI), default=200,
-                   help=f"resolution for PNG output, {MIN_DPI}..{MAX_DPI} (default 200)")
+                   help=f"resolution for PNG output, {MIN_DPI}..{MAX_DPI} (default: %(default)s)")
     p.set_defaults(func=run)
 
 

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import sys
+import time
 
 from ..params import RTOL_RANGE
-from ._common import bounded_float, bounded_int, check_writable, positive_float, print_json
+from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, positive_float, print_json,
+                      resolve)
 
 EXIT_1 = "the run ended with status failed (partial results are still written with -o)"
-#: mesh cells the command line accepts (the default is 160)
+#: mesh cells the command line accepts
 MIN_CELLS, MAX_CELLS = 10, 20_000
 
 
@@ -17,10 +19,12 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0 (pi*H_inf > 1)")
     p.add_argument("--t-end", type=positive_float("t-end"), required=True, help="final time t > 0")
-    p.add_argument("--cells", type=bounded_int("cells", MIN_CELLS, MAX_CELLS), default=None,
-                   help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS} (default 160)")
-    p.add_argument("--rtol", type=bounded_float("rtol", *RTOL_RANGE), default=None,
-                   help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g}")
+    p.add_argument("--cells", type=bounded_int("cells", MIN_CELLS, MAX_CELLS),
+                   default=CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS"),
+                   help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS} (default: %(default)s)")
+    p.add_argument("--rtol", type=bounded_float("rtol", *RTOL_RANGE),
+                   default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
+                   help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g} (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)
@@ -61,6 +65,7 @@ def summary(res) -> dict:
         "volume_error": float(abs(res.volume_error).max()),
         "cells": int(res.mesh.n),
         "wall_time": float(res.stats.get("wall_time", 0.0)),
+        "wall_time_total": float(res.stats.get("wall_time_total", 0.0)),
         "steps": int(res.stats.get("nsteps", 0)),
         "nfev": int(res.stats.get("nfev", 0)), "njev": int(res.stats.get("njev", 0)),
         "equilibrium": None,
@@ -74,24 +79,36 @@ def summary(res) -> dict:
 
 
 def run(args) -> int:
-    from ..dynamics import simulate
+    started = time.perf_counter()
+    from ..params import check_gamma, check_hinf
 
+    # the run is compared with the statics: inputs they cannot represent are refused up front
+    check_gamma(args.gamma)
+    check_hinf(args.hinf)
     if args.output:
         check_writable(args.output)  # before the computation, not after it
     kwargs = {}
-    if args.cells is not None:
+    if not isinstance(args.cells, CodeDefault):
         kwargs["mesh"] = args.cells
-    if args.rtol is not None:
-        kwargs["rtol"] = args.rtol
+    kwargs["rtol"] = resolve(args.rtol)
+    from ..dynamics import simulate
+
     update, bar = _progress(args.t_end)
+    called = time.perf_counter()
     try:
         res = simulate(args.gamma, args.hinf, args.t_end, progress=update, **kwargs)
     finally:
         if bar is not None:
             bar.close()
+    # stats["wall_time"] is the integration loop; the whole call adds the default mesh (a
+    # statics solve) and the initial state, and a fresh process also imports the solvers
+    now = time.perf_counter()
+    res.stats.setdefault("wall_time_total", now - called)
+    command_time = now - started
     if args.output:
-        res.to_netcdf(args.output)
+        res.to_netcdf(args.output)  # atomic: a kill leaves no partial file at the final name
     info = summary(res)
+    info["wall_time_command"] = command_time
     rc = 0 if res.status != "failed" else 1
     if args.json:
         print_json(info)
@@ -99,7 +116,9 @@ def run(args) -> int:
     print(f"Gamma = {info['gamma']:g}, H_inf = {info['hinf']:g}: {info['status']} ({info['message']})")
     rows = [("t", info["t_end"]), ("force F", info["force"]), ("R_M", info["r_m"]),
             ("H_M", info["h_m"]), ("H_min", info["h_min"]), ("H(0)", info["h_center"]),
-            ("|volume error|", info["volume_error"]), ("wall time [s]", info["wall_time"]),
+            ("|volume error|", info["volume_error"]), ("wall time, solver loop [s]", info["wall_time"]),
+            ("wall time, simulate call [s]", info["wall_time_total"]),
+            ("wall time, with imports [s]", info["wall_time_command"]),
             ("steps", info["steps"])]
     eq = info["equilibrium"]
     if eq is not None:
@@ -107,7 +126,7 @@ def run(args) -> int:
         rows += [(f"static F ({state})", eq["force"]), ("static R_M", eq["r_m"]),
                  ("F/F_static - 1", eq["force_rel_diff"])]
     for name, val in rows:
-        print(f"  {name:<26} {val:>14.8g}")
+        print(f"  {name:<28} {val:>14.8g}")
     if args.output:
         print(f"  written to {args.output}")
     return rc

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 from . import UsageError
 from ._common import bounded_int, print_json
@@ -30,8 +31,7 @@ EXIT_1 = "the store holds failed or pending points (also those kept from earlier
 def register(subparsers) -> None:
     import argparse
 
-    from ..sweep.engine import MAX_LOCAL_WORKERS
-    from ..sweep.spec import MAX_POINTS
+    from ..sweep.limits import MAX_LOCAL_WORKERS, MAX_POINTS
     from ..sweep.tasks import TASKS
 
     names = ", ".join(f"{k} ({v.doc})" if v.doc else k for k, v in TASKS.items())
@@ -107,6 +107,8 @@ def run(args) -> int:
                        retry_failed=args.retry_failed, batch_size=args.batch_size,
                        progress=False if args.no_progress else None)
     d = report.to_dict()
+    if not d["n_run"] or not math.isfinite(d["rate"]):  # nothing ran (--resume on a finished store)
+        d["rate"] = None
     if args.json:
         print_json(d, indent=1)
     else:
@@ -115,7 +117,8 @@ def run(args) -> int:
                 ("failed", d["n_failed"]), ("already done", d["n_skipped"]),
                 ("failed in store", d["n_failed_total"]), ("damaged", d["n_damaged"]),
                 ("pending", d["n_pending"]), ("batches", d["n_batches"]), ("elapsed [s]", f"{d['elapsed']:.3f}"),
-                ("start-up [s]", f"{d['startup']:.3f}"), ("tasks/s", f"{d['rate']:.1f}")]
+                ("start-up [s]", f"{d['startup']:.3f}"),
+                ("tasks/s", "- (nothing to run)" if d["rate"] is None else f"{d['rate']:.1f}")]
         width = max(len(k) for k, _ in rows)
         for k, v in rows:
             print(f"{k:<{width}}  {v}")

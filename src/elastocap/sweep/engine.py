@@ -31,6 +31,7 @@ import traceback
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from .limits import MAX_LOCAL_WORKERS
 from .spec import SweepSpec
 from .store import SweepStore, holds_sweep
 from .tasks import TASKS, get_task, resolve
@@ -46,8 +47,7 @@ MAX_ERROR_CHARS = 2000
 #: dask log level while a sweep runs: failed points and lost batches are recorded in the
 #: store, dask's tracebacks about them would only repeat them on stderr
 CLUSTER_LOG_LEVEL = logging.CRITICAL
-#: most local worker processes a sweep may start (a guard against typos such as --workers 10000)
-MAX_LOCAL_WORKERS = 256
+
 #: scheduler settings of the local cluster: no tasks queued on a busy worker, so that a
 #: worker that dies (segfault, out of memory) takes only its running batch with it
 LOCAL_SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
@@ -375,10 +375,11 @@ def _execute(st: SweepStore, plan: dict, conn: _Connection, scheduler, retry_fai
                 st.write_batch(bids[0] if len(bids) == 1 else _batch_id(bids), rows, bids)
                 n_run += len(rows)
                 n_failed += sum(r["status"] != "ok" for r in rows)
-                bar.update(len(rows))
+                # the counts first, then the update that redraws the bar with them
                 bar.set_postfix(done=skipped + n_run - n_failed - failed_before,
                                 failed=failed_before + n_failed, remaining=n_total - skipped - n_run,
                                 refresh=False)
+                bar.update(len(rows))
             elapsed = time.perf_counter() - t0
     finally:
         if bar is not None:

@@ -29,12 +29,12 @@ from numbers import Real
 
 import numpy as np
 
+from .limits import MAX_POINTS
+
 __all__ = ["SweepSpec", "parse_param", "parse_value", "point_id"]
 
 #: hex digits of the SHA-1 used as task id (64 bits: no collisions in practice)
 ID_LENGTH = 16
-#: largest number of points one sweep may hold (a guard against typos such as 1e6 x 1e6)
-MAX_POINTS = 10_000_000
 
 _GENERATORS = ("linspace", "logspace", "geomspace", "arange")
 _PARAM_EXAMPLES = "gamma=logspace:0:4:50, hinf=linspace:1:20:40, gamma=1,10,100"
