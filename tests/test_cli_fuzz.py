@@ -36,13 +36,9 @@ from elastocap.cli import COMMANDS, main
 #: seconds one call may take before the example counts as hanging
 CALL_LIMIT = 60
 #: internal errors that are known defects of code this test does not own (exit 1, one line):
-#: (command, regular expression on the message); see the notes next to each entry
-KNOWN_DEFECTS: tuple = tuple(
-    # statics at extreme inputs (H_inf beyond ~1e154 or below ~1e-154, Gamma near the float limits):
-    # ZeroDivisionError in statics/branches.py and statics/solve.py, e.g.
-    # `elastocap equilibria --gamma 1 --hinf 5e-324`, `elastocap simulate --gamma 1.5 --hinf 1e308 ...`
-    (command, r"internal error: ZeroDivisionError: float division by zero")
-    for command in ("equilibria", "simulate", "asymptotics", "detach", "lab"))
+#: (command, regular expression on the message).  Empty: the statics' ZeroDivisionError at
+#: extreme H_inf that fuzzing found is fixed (inputs outside [HINF_MIN, HINF_MAX] are refused).
+KNOWN_DEFECTS: tuple = ()
 
 FUZZ = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
                 database=None)

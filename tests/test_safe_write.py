@@ -213,6 +213,8 @@ def test_cli_output_paths_are_checked_before_computing(tmp_path, monkeypatch, ca
                  ["lab", "run", str(tmp_path / "p.toml"), "-o", "/proc/x.nc"],
                  ["figure", "2a", "-o", str(tmp_path / "dir.png")],
                  ["paper", "-o", str(tmp_path / "file"), "--only", "2a"],
+                 ["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", ""],  # not "no -o"
+                 ["lab", "run", str(tmp_path / "p.toml"), "-o", ""],
                  ["sweep", "selftest", "--param", "x=1,2", "-o", "/proc/x"],
                  ["sweep", "selftest", "--param", "x=1,2", "-o", str(tmp_path / "file")]):
         assert main(argv) == 2, argv

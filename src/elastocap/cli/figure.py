@@ -26,7 +26,7 @@ def run(args) -> int:
 
     if args.name not in FIGURES:
         raise UsageError(f"unknown figure {args.name!r}; allowed: {', '.join(FIGURES)}")
-    out = args.output or f"fig{args.name}.png"
+    out = args.output if args.output is not None else f"fig{args.name}.png"
     ext = os.path.splitext(out)[1].lower()
     if ext[1:] not in FORMATS:
         raise UsageError(f"-o/--output must end in {', '.join('.' + f for f in FORMATS)}, got {out!r}")

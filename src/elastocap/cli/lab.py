@@ -164,10 +164,10 @@ def run(args) -> int:
     if args.example is not None:
         from ..lab.examples import example_path
 
-        out = args.output or f"{args.example}.nc"
+        out = args.output if args.output is not None else f"{args.example}.nc"
         with example_path(args.example) as path:
             return _run_file(str(path), out, args)
-    out = args.output or str(Path(args.file).with_suffix(".nc"))
+    out = args.output if args.output is not None else str(Path(args.file).with_suffix(".nc"))
     if Path(out).resolve() == Path(args.file).resolve():
         raise UsageError(f"the output {out!r} would overwrite the protocol file; give -o OUTPUT.nc")
     return _run_file(args.file, out, args)
@@ -177,7 +177,7 @@ def _run_file(path, out, args) -> int:
     from ..lab.files import read_protocol, run_protocol
 
     protocol, options = read_protocol(path)  # bad input is reported (exit 2) before any computation
-    check_writable(out, "-o/--output" if args.output else "the output (FILE with suffix .nc; give -o)")
+    check_writable(out, "-o/--output" if args.output is not None else "the output (FILE with suffix .nc; give -o)")
     progress = None
     bar = None
     if sys.stderr.isatty():
@@ -235,7 +235,7 @@ def examples(args) -> int:
     from ..lab.examples import example_description, example_names, example_text
 
     if args.name is None:
-        if args.output:
+        if args.output is not None:
             from . import UsageError
 
             raise UsageError("lab examples: -o/--output needs an example NAME")
@@ -243,7 +243,7 @@ def examples(args) -> int:
             print(f"{name:<16} {example_description(name)}")
         return 0
     text = example_text(args.name)
-    if not args.output:
+    if args.output is None:
         sys.stdout.write(text)
         return 0
     check_writable(args.output)

@@ -85,7 +85,7 @@ def run(args) -> int:
     # the run is compared with the statics: inputs they cannot represent are refused up front
     check_gamma(args.gamma)
     check_hinf(args.hinf)
-    if args.output:
+    if args.output is not None:
         check_writable(args.output)  # before the computation, not after it
     kwargs = {}
     if not isinstance(args.cells, CodeDefault):
@@ -105,7 +105,7 @@ def run(args) -> int:
     now = time.perf_counter()
     res.stats.setdefault("wall_time_total", now - called)
     command_time = now - started
-    if args.output:
+    if args.output is not None:
         res.to_netcdf(args.output)  # atomic: a kill leaves no partial file at the final name
     info = summary(res)
     info["wall_time_command"] = command_time
@@ -127,6 +127,6 @@ def run(args) -> int:
                  ("F/F_static - 1", eq["force_rel_diff"])]
     for name, val in rows:
         print(f"  {name:<28} {val:>14.8g}")
-    if args.output:
+    if args.output is not None:
         print(f"  written to {args.output}")
     return rc
