@@ -252,6 +252,22 @@ def paper_argv():
                     "--only": only, "--quick": None}, required=("--only",)).map(lambda a: ["paper", *a])
 
 
+EXAMPLES = ["adhesion-test", "experiment-1", "experiment-2", "experiment-3", "tension-change"]
+
+
+def lab_examples_argv():
+    """``lab examples [NAME [-o FILE]]`` and ``lab run --example`` (never a valid example run:
+    those are the paper's whole experiments, minutes each)."""
+    examples = options({"-o": mostly(path_token(".toml"), st.sampled_from(["dir", "file", ""]))}).flatmap(
+        lambda opts: mostly(st.sampled_from(EXAMPLES), st.sampled_from(["nope", "", "../x"])).map(
+            lambda name: ["lab", "examples", name, *opts]))
+    listing = st.just(["lab", "examples"])
+    run_bad = st.sampled_from([["lab", "run", "--example", "nope"], ["lab", "run", "p.toml", "--example", "experiment-1"],
+                               ["lab", "run"], ["lab", "run", "--example", "experiment-1", "-o", "dir"],
+                               ["lab", "run", "--example", "experiment-1", "-o", "/proc/x.nc"]])
+    return st.one_of(examples, listing, run_bad)
+
+
 def explore_argv():
     return options({"-o": mostly(path_token(".html", ".htm"), path_token(".txt", "")),
                     "--rows-per-decade": mostly(st.integers(2, 40).map(str),
@@ -263,7 +279,7 @@ def explore_argv():
 
 STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
               "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20),
-              "lab run": (lab_run_argv, 30), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
+              "lab run": (lab_run_argv, 30), "lab examples": (lab_examples_argv, 20), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
               "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
 
 

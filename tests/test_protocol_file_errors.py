@@ -56,6 +56,13 @@ def test_unreadable_protocol_files(tmp_path, capsys, make, why):
     assert why in err and str(path) in err and len(err.splitlines()) == 1
 
 
+def test_an_empty_file_name_is_refused(capsys):
+    assert main(["lab", "run", ""]) == 2
+    assert capsys.readouterr().err == "elastocap: error: lab run: FILE must be the name of a protocol file, got ''\n"
+    with pytest.raises(ValueError, match="give the name of a TOML file"):
+        read_protocol("")
+
+
 def test_valid_run_options_keep_their_types(tmp_path):
     path = tmp_path / "p.toml"
     path.write_text('steps = ["hold for 1 s"]\n' + BASE + '[run]\ncells = 40\nsamples = 3\nrtol = 1e-7\n'

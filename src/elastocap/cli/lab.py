@@ -167,6 +167,8 @@ def run(args) -> int:
         out = args.output if args.output is not None else f"{args.example}.nc"
         with example_path(args.example) as path:
             return _run_file(str(path), out, args)
+    if not args.file.strip():
+        raise UsageError("lab run: FILE must be the name of a protocol file, got ''")
     out = args.output if args.output is not None else str(Path(args.file).with_suffix(".nc"))
     if Path(out).resolve() == Path(args.file).resolve():
         raise UsageError(f"the output {out!r} would overwrite the protocol file; give -o OUTPUT.nc")

@@ -28,6 +28,7 @@ name and names the table, key or step and what is allowed, e.g.
 from __future__ import annotations
 
 import math
+import os
 import tomllib
 from pathlib import Path
 
@@ -119,6 +120,8 @@ def read_protocol(path) -> tuple[Protocol, dict]:
         wrong type or range, bad quantities or steps: one line naming the file and the key
         or step.
     """
+    if not isinstance(path, (str, os.PathLike)) or not str(path).strip():
+        raise _FileError(f"protocol file: give the name of a TOML file, got {path!r}.")
     path = Path(path)
 
     def fail(why):

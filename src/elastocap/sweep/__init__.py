@@ -1,4 +1,4 @@
-"""Parameter sweeps on local worker processes or a Dask cluster (issue 7).
+"""Parameter sweeps on local worker processes or a Dask cluster.
 
 >>> from elastocap.sweep import run_sweep, load_sweep          # doctest: +SKIP
 >>> run_sweep("equilibria", grid={"gamma": [1, 10, 100], "hinf": [2, 5, 8]},
@@ -7,7 +7,7 @@
 
 * :mod:`~elastocap.sweep.spec` -- grid / list of points, task ids, ``--param`` syntax;
 * :mod:`~elastocap.sweep.tasks` -- the task registry (``equilibria``, ``simulate``, ...);
-* :mod:`~elastocap.sweep.store` -- crash-safe NetCDF shards plus a JSONL manifest;
+* :mod:`~elastocap.sweep.store` -- crash-safe NetCDF shards plus a JSONL manifest, damage detected;
 * :mod:`~elastocap.sweep.engine` -- execution with dask.distributed (``as_completed``);
 * :mod:`~elastocap.sweep.load` -- the store as one :class:`xarray.Dataset`.
 """
