@@ -177,6 +177,15 @@ def test_a_value_error_from_numerics_is_not_bad_input(monkeypatch, capsys):
     monkeypatch.setattr(equilibria, "run", numerics_fail)
     assert main(["equilibria", "--gamma", "1", "--hinf", "5"]) == 1
     assert "internal error: ValueError: array must not contain infs or NaNs" in capsys.readouterr().err
+
+    def domain_error(args):  # a builtin's ValueError inside the package is numerical too
+        import math
+
+        return math.sqrt(-1.0)
+
+    monkeypatch.setattr(equilibria, "run", domain_error)
+    assert main(["equilibria", "--gamma", "1", "--hinf", "5"]) == 1
+    assert "internal error: ValueError: math domain error" in capsys.readouterr().err
     monkeypatch.undo()
     # the package's own refusal deep inside a run: pi*H_inf < 1 floods from the flat start
     assert main(["simulate", "--gamma", "1", "--hinf", "0.2", "--t-end", "1"]) == 2
