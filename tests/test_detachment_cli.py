@@ -16,7 +16,7 @@ def test_detach_json_keys_and_values(capsys):
     assert out["strategy"] == "peel"
     assert out["work"] == pytest.approx(ref.work, rel=1e-12)
     assert set(out["parts"]) == {"before_snap", "lost_in_snap", "after_snap"}
-    assert out["path"]["pieces"][-1]["hinf_end"] == "inf"  # strict JSON: no Infinity literal
+    assert out["path"]["pieces"][-1]["hinf_end"] is None  # strict JSON: no Infinity literal (null)
 
 
 def test_detach_yank_table(capsys):

@@ -92,9 +92,10 @@ def strict_json(obj):
     """A copy of ``obj`` that standard JSON can hold, for every ``--json`` output.
 
     numpy scalars and arrays become Python numbers and lists.  Standard JSON has no
-    ``NaN`` or ``Infinity``: NaN (a value that is undefined or absent) becomes ``null``,
-    and an infinity -- which does carry meaning, e.g. a path that ends at H_inf = inf --
-    becomes the string ``"inf"`` or ``"-inf"``, so that every consumer can parse the output.
+    ``NaN`` or ``Infinity``: a value that is not a finite number is written as ``null``
+    (where an infinity is meant, e.g. a detachment path that ends at H_inf = inf, the
+    table output and the field's documentation say so), so that every consumer can parse
+    the output.
     """
     if isinstance(obj, dict):
         return {str(k): strict_json(v) for k, v in obj.items()}
@@ -103,7 +104,7 @@ def strict_json(obj):
     if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy scalars and arrays
         return strict_json(obj.tolist())
     if isinstance(obj, float) and not math.isfinite(obj):
-        return None if math.isnan(obj) else ("inf" if obj > 0 else "-inf")
+        return None
     return obj
 
 
