@@ -58,6 +58,20 @@ def test_resume_recomputes_the_points_of_a_damaged_shard(tmp_path, capsys):
     assert ds.attrs["n_ok"] == 4 and ds.attrs["n_failed"] == 2 and ds.attrs["n_damaged"] == 0
 
 
+def test_a_rerun_batch_does_not_overwrite_the_shard_of_its_first_run(tmp_path):
+    """retry_failed reruns a batch with the same id: its first shard stays as recorded."""
+    path = tmp_path / "s"
+    pts = _store(path, batches=((0, 2),))  # x = -1: both points failed
+    rows = run_batch("elastocap.sweep.tasks:selftest_task", pts[0:2], {"sleep": 0.001})  # other bytes
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with SweepStore.open(path, SPEC) as st:
+            st.write_batch("b0", rows)
+        records, damage = scan_store(path)
+        assert damage == [] and len({r["shard"] for r in records}) == 2
+        assert load_sweep(path).attrs["n_damaged"] == 0
+
+
 def test_garbled_manifest_line_in_the_middle_keeps_the_later_records(tmp_path):
     path = tmp_path / "s"
     _store(path)

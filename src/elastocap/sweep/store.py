@@ -374,6 +374,9 @@ class SweepStore:
         ds = xr.Dataset(data, coords=coords)
         ds.attrs["batch"] = batch_id
         rel = f"{SHARD_DIR}/{batch_id}.nc"
+        k = len(self.records)
+        while (self.path / rel).exists():  # a rerun batch (retry_failed) never overwrites a listed shard
+            rel, k = f"{SHARD_DIR}/{batch_id}-{k}.nc", k + 1
         final = self.path / rel
         with atomic_path(final) as tmp:
             ds.to_netcdf(tmp, engine=NETCDF_ENGINE)
