@@ -23,6 +23,8 @@ counters ``nfev``, ``njev``, ``nlu`` and the accepted/rejected step counts are k
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 __all__ = ["BDF", "MAX_ORDER", "NEWTON_MAXITER"]
@@ -47,7 +49,7 @@ _ERROR_CONST = _KAPPA * _GAMMA + 1.0 / np.arange(1, MAX_ORDER + 2)
 
 
 def _rms(x):
-    return float(np.sqrt(np.mean(x * x)))
+    return math.sqrt(float(x @ x) / x.size)
 
 
 def _change_matrix(order, factor):
@@ -108,6 +110,7 @@ class BDF:
         self.D = D
         self.order = 1
         self.n_equal_steps = 0
+        self.growth_cap = MAX_FACTOR
         self.J = self._jac(self.t, self.y)
         self.current_jac = True
         self.LU = None
@@ -147,12 +150,10 @@ class BDF:
         crate = 1.0
         for k in range(NEWTON_MAXITER):
             f = self._f(t_new, y)
-            if not np.all(np.isfinite(f)):
-                return False, k + 1, y, d
             dy = LU.solve(c * f - psi - d)
-            if not np.all(np.isfinite(dy)):
-                return False, k + 1, y, d
             dy_norm = _rms(dy / scale)
+            if not math.isfinite(dy_norm):  # a non-finite residual or solve
+                return False, k + 1, y, d
             if dy_norm_old is not None:
                 if dy_norm > NEWTON_DIVERGENCE * dy_norm_old:
                     return False, k + 1, y, d
@@ -178,6 +179,7 @@ class BDF:
             h_abs, self.n_equal_steps, self.LU = min_step, 0, None
         order = self.order
         LU = self.LU
+        newton_failed = False
         while True:
             if h_abs < min_step:
                 return False, f"step size {h_abs:.3g} below the spacing of floating-point numbers at t = {t:.6g}"
@@ -216,6 +218,7 @@ class BDF:
                     LU = None
             if not converged:
                 self.nnewton_fail += 1
+                newton_failed = True
                 _change_D(D, order, 0.5)
                 h_abs *= 0.5
                 self.n_equal_steps, LU = 0, None
@@ -240,6 +243,10 @@ class BDF:
         D[order + 1] = d
         for i in reversed(range(order + 1)):
             D[i] += D[i + 1]
+        if newton_failed:
+            # CVODE's rule: no growth right after a convergence failure (the failed step size is
+            # where Newton stopped converging; growing again at once fails again)
+            self.growth_cap = 1.0
         if self.n_equal_steps < order + 1:
             return True, None
         error_m = _rms(_ERROR_CONST[order - 1] * D[order] / scale) if order > 1 else np.inf
@@ -247,16 +254,12 @@ class BDF:
         with np.errstate(divide="ignore"):
             factors = np.array([error_m, error_norm, error_p]) ** (-1.0 / np.arange(order, order + 3))
         self.order = order + int(np.argmax(factors)) - 1
-        factor = min(MAX_FACTOR, safety * float(np.max(factors)))
+        factor = min(self.growth_cap, safety * float(np.max(factors)))
+        self.growth_cap = MAX_FACTOR
         _change_D(D, self.order, factor)
         self.h_abs *= factor
         self.n_equal_steps, self.LU = 0, None
         return True, None
-
-    def replace_state(self, y):
-        """Overwrite the current state by ``y`` (a projection well inside the error tolerance)."""
-        self.D[0] = y
-        self.y = np.array(y, dtype=float)
 
     def dense_output(self):
         """Interpolant ``y(t)`` on the last step ``[t_old, t]`` (backward-difference polynomial)."""

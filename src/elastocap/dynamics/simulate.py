@@ -34,8 +34,9 @@ NECK_WIDTH = 0.03
 NECK_REFINEMENT = 15.0
 #: cell-average floor (relative to the meniscus height) for contacting initial profiles
 CONTACT_FLOOR = 1e-6
-#: longest run: beyond ~1e15 the step sizes near t lose the digits of the smallest stiff scales
-MAX_TIME = 1e15
+#: longest run: steps grow geometrically, so a settled run reaches 1e100 in ~500 steps (measured);
+#: beyond ~1e250 the Newton matrix I - c J overflows
+MAX_TIME = 1e100
 
 
 def default_times(t_end: float, t0: float = 0.0) -> np.ndarray:
@@ -43,7 +44,7 @@ def default_times(t_end: float, t0: float = 0.0) -> np.ndarray:
     lo = max(FIRST_OUTPUT, t0 + FIRST_OUTPUT) if t0 == 0 else t0
     if t_end <= lo * 1.0001:
         return np.array([t0, t_end])
-    k = max(2, int(math.ceil(OUTPUTS_PER_DECADE * math.log10(t_end / lo))) + 1)
+    k = max(2, int(math.ceil(OUTPUTS_PER_DECADE * (math.log10(t_end) - math.log10(lo)))) + 1)
     ts = np.geomspace(lo, t_end, k)
     ts = ts[ts > t0]
     ts[-1] = t_end
@@ -230,7 +231,7 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
                              "(R_M(0) = 1/sqrt(pi H_inf) < 1).")
         at = controls_at(0.0)
         disc = closure(_mesh_from(mesh, gamma, hinf, adhesion), at.gamma)
-        return disc, disc.flat_state(at._replace(control=_flat_control(disc, at, h0))), 0.0
+        return disc, disc.flat_state(at), 0.0
     if isinstance(initial, Result):
         msh = initial.mesh if mesh is None else _mesh_from(mesh)
         if msh is not initial.mesh and not np.array_equal(msh.nodes, initial.mesh.nodes):
@@ -238,9 +239,9 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
         t0 = float(initial.t[-1])
         at = controls_at(t0)
         disc = closure(msh, at.gamma)
-        y0 = disc.state(float(initial.r_m[-1]), at, heights=initial.h[-1],
-                        deflection=initial.deflection_at(-1), hinf=float(initial.hinf[-1]))
-        return disc, disc.project_volume(y0, at), t0
+        y0 = disc.state(at, heights=initial.h[-1], deflection=initial.deflection_at(-1),
+                        hinf=float(initial.hinf[-1]))
+        return disc, y0, t0
     if hasattr(initial, "profile") and hasattr(initial, "r_m"):
         at = controls_at(0.0)
         disc = closure(_mesh_from(mesh, gamma, hinf, adhesion), at.gamma)
@@ -255,11 +256,6 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
                 pass
         return disc, y0, 0.0
     raise ValueError("`initial` must be 'flat', an Equilibrium or a Result.")
-
-
-def _flat_control(disc, at, h0):
-    """Control value for the flat start: ``h0`` under gap control; the closure's own otherwise."""
-    return h0 if type(disc).reference is Discretization.reference else at.control
 
 
 def output_times(times, t0: float, t_stop: float) -> np.ndarray:
@@ -288,10 +284,9 @@ def make_result(traj, problem: Problem, params, wall0=None) -> Result:
             series[key][k] = d[key]
         series["volume_error"][k] = d["volume"] - 1.0
         series["gamma"][k] = at.gamma
-        S = y[disc.n]
-        alpha[k] = S * disc.gaps(y, at)
+        alpha[k] = d["r_m"] ** 2 * disc.gaps(y, at)
         href, _ = disc.reference(at)
-        deflection[k] = disc.gamma_ref * y[: disc.n] - (href - d["hinf"])
+        deflection[k] = disc.gamma_ref * y - (href - d["hinf"])
     stats = dict(traj.stats)
     if wall0 is not None:
         stats["wall_time_total"] = _time.perf_counter() - wall0
