@@ -36,14 +36,10 @@ from elastocap.cli import COMMANDS, main
 #: seconds one call may take before the example counts as hanging
 CALL_LIMIT = 60
 #: internal errors that are known defects of code this test does not own (exit 1, one line):
-#: (command, regular expression on the message).  The statics' ZeroDivisionError at extreme
-#: H_inf that fuzzing found first is fixed (inputs outside [HINF_MIN, HINF_MAX] are refused).
-KNOWN_DEFECTS: tuple = (
-    # dynamics core: `elastocap simulate --gamma 1 --hinf 50 --t-end 1e-3` (and Gamma <= 1e-8 at
-    # H_inf = 5) raises "math domain error" in Discretization.meniscus_condition (sqrt of S < 0)
-    ("simulate", r"internal error: ValueError: math domain error"),
-    ("lab", r"internal error: ValueError: math domain error"),
-)
+#: (command, regular expression on the message).  Empty: what fuzzing found there so far is
+#: fixed (the statics' ZeroDivisionError at extreme H_inf, the dynamics' "math domain error"
+#: at H_inf = 50 or Gamma = 1e-8).
+KNOWN_DEFECTS: tuple = ()
 
 FUZZ = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
                 database=None)
