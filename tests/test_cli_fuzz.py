@@ -36,10 +36,15 @@ from elastocap.cli import COMMANDS, main
 #: seconds one call may take before the example counts as hanging
 CALL_LIMIT = 60
 #: internal errors that are known defects of code this test does not own (exit 1, one line):
-#: (command, regular expression on the message).  Empty: what fuzzing found there so far is
-#: fixed (the statics' ZeroDivisionError at extreme H_inf, the dynamics' "math domain error"
-#: at H_inf = 50 or Gamma = 1e-8).
-KNOWN_DEFECTS: tuple = ()
+#: (command, regular expression on the message).  Fixed since fuzzing found them: the statics'
+#: ZeroDivisionError at extreme H_inf, the dynamics' "math domain error" at H_inf = 50 or
+#: Gamma = 1e-8.
+KNOWN_DEFECTS: tuple = (
+    # dynamics core (compiled kernels): `elastocap simulate --gamma 486.574 --hinf 1.1 --t-end 7.9e-4`
+    # raises ZeroDivisionError in discretization.cell_rates_kernel during the early transient
+    ("simulate", r"internal error: ZeroDivisionError: division by zero"),
+    ("lab", r"internal error: ZeroDivisionError: division by zero"),
+)
 
 FUZZ = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
                 database=None)

@@ -154,7 +154,6 @@ def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
             if stairs == 0:
                 raise ValueError(f"step {step.text!r}: cannot lower {dz:g} m from a gap of "
                                  f"{gap0:g} m.")
-
         tm = min(dz / STAGE_SPEED, 0.5 * period)
         pieces = []
         for k in range(stairs):
