@@ -66,8 +66,7 @@ def test_library_defaults_reach_the_help(key, capsys):
     command, option = key
     action = next(a for p, _, a, _ in OPTIONS if p == (command,) and option in a.option_strings)
     assert _common.resolve(action.default) == value
-    with pytest.raises(SystemExit):
-        main([command, "--help"])
+    assert main([command, "--help"]) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert re.search(rf"{re.escape(option)} \S+ .*?\(default: {re.escape(str(value))}\)", out)
 

@@ -29,11 +29,11 @@ def test_sweep_bar_counts_match_its_position_and_resume_has_no_nan_rate(tmp_path
     for n, total, done, failed, remaining in frames:
         assert done + failed == n and remaining == total - n, (n, done, failed, remaining)
 
-    assert main(["sweep", "--resume", "-o", str(store)]) == 0  # nothing failed in this call
+    assert main(["sweep", "--resume", "-o", str(store)]) == 1  # nothing ran, but x = -1 is still failed
     out = capsys.readouterr().out
     assert "nan" not in out.lower()
     assert re.search(r"^tasks/s\s+- \(nothing to run\)$", out, flags=re.M)
-    assert main(["sweep", "--resume", "-o", str(store), "--json"]) == 0
+    assert main(["sweep", "--resume", "-o", str(store), "--json"]) == 1
 
     def no_constants(name):
         raise AssertionError(f"invalid JSON constant {name}")

@@ -95,8 +95,7 @@ def test_examples_list_print_and_copy(tmp_path, capsys):
 
 
 def test_lab_run_help_points_to_the_format(capsys):
-    with pytest.raises(SystemExit):
-        main(["lab", "run", "--help"])
+    assert main(["lab", "run", "--help"]) == 0
     out = capsys.readouterr().out
     for text in ("[system]", "[protocol]", "[run]", "docs/guide.md", "lab examples", "--example", "seconds"):
         assert text in out

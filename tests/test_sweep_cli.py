@@ -21,8 +21,10 @@ def test_cli_run_json_and_resume(tmp_path, capsys):
     np.testing.assert_array_equal(ds.y.values, [1, 10])
     assert ds.attrs["n_ok"] == 6 and json.loads(ds.attrs["fixed"]) == {"sleep": 0}
     rc = main(["sweep", "--resume", "-o", store, "--workers", "1"])
-    table = capsys.readouterr().out
-    assert rc == 0 and "already done  8" in table and "run now       0" in table
+    table = dict(line.rsplit(None, 1) for line in capsys.readouterr().out.splitlines())
+    # nothing to run, but the store still holds the 2 failed points: the status says so
+    assert table["already done"] == "8" and table["run now"] == "0" and table["failed"] == "0"
+    assert table["failed in store"] == "2" and rc == 1
 
 
 @pytest.mark.parametrize("argv, match", [
@@ -35,6 +37,9 @@ def test_cli_run_json_and_resume(tmp_path, capsys):
     (["sweep", "selftest", "--param", "x=1", "--points", "pts.json", "-o", "X"], "not both"),
     (["sweep", "selftest", "--points", "missing.json", "-o", "X"], "missing.json"),
     (["sweep", "selftest", "--points", "bad.json", "-o", "X"], "list of parameter dicts"),
+    (["sweep", "selftest", "--param", "x=1,2", "--param", "x=3", "-o", "X"], "`--param x` is given twice"),
+    (["sweep", "selftest", "--param", "x=1", "--set", "y=1", "--set", "y=2", "-o", "X"], "given twice"),
+    (["sweep", "selftest", "--param", "x=1", "-o", ""], "`store` must be a directory name"),
 ])
 def test_cli_usage_errors(tmp_path, monkeypatch, capsys, argv, match):
     monkeypatch.chdir(tmp_path)

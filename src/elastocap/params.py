@@ -12,7 +12,7 @@ import math
 from numbers import Real
 
 __all__ = ["check_positive", "check_finite", "check_gamma", "check_hinf", "check_adhesion",
-           "GAMMA_MAX", "HINF_MIN", "HINF_MAX"]
+           "GAMMA_MAX", "HINF_MIN", "HINF_MAX", "RTOL_RANGE", "ATOL_RANGE"]
 
 #: largest deformability the statics answer to 1e-10: the sharp contacting branch is
 #: parametrised by ``s = C/R_M``, which near flooding (``1 - s ~ Gamma^(-1/4)``) resolves the
@@ -22,6 +22,11 @@ GAMMA_MAX = 1e9
 #: the drop area pi R_M^2 ~ 1 / H_inf would leave the normal floating-point range
 HINF_MIN = 1e-150
 HINF_MAX = 1e150
+#: relative integrator tolerances that make sense: scipy's BDF raises anything below 100 machine
+#: epsilons to that value (with a warning), and above 0.1 no digit of the result is controlled
+RTOL_RANGE = (1e-13, 0.1)
+#: absolute integrator tolerances (on alpha = R_M^2 H, of order H_inf) that make sense
+ATOL_RANGE = (1e-300, 0.1)
 
 
 def check_positive(name: str, value) -> float:

@@ -1,4 +1,4 @@
-"""Helpers shared by the subcommands: argument types and output."""
+"""Helpers shared by the subcommands: argument types, strict JSON output, output paths, defaults."""
 
 from __future__ import annotations
 
@@ -7,18 +7,26 @@ import math
 import sys
 
 
+def _usage(message: str):
+    from . import UsageError
+
+    return UsageError(message)
+
+
+def _float(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        return math.nan
+
+
 def positive_float(name: str):
     """argparse type: a finite positive float, with an error naming ``name``."""
 
     def parse(text: str) -> float:
-        try:
-            x = float(text)
-        except ValueError:
-            x = math.nan
+        x = _float(text)
         if not math.isfinite(x) or x <= 0.0:
-            from . import UsageError
-
-            raise UsageError(f"--{name} must be a finite positive number, got {text!r}")
+            raise _usage(f"--{name} must be a finite positive number, got {text!r}")
         return x
 
     parse.__name__ = name
@@ -29,98 +37,96 @@ def nonnegative_float(name: str):
     """argparse type: a finite float >= 0, with an error naming ``name``."""
 
     def parse(text: str) -> float:
-        try:
-            x = float(text)
-        except ValueError:
-            x = math.nan
+        x = _float(text)
         if not math.isfinite(x) or x < 0.0:
-            from . import UsageError
-
-            raise UsageError(f"--{name} must be a finite number >= 0, got {text!r}")
+            raise _usage(f"--{name} must be a finite number >= 0, got {text!r}")
         return x
 
     parse.__name__ = name
     return parse
 
 
-def strict_json(obj):
-    """``obj`` with numpy scalars made Python numbers and non-finite floats made ``None``.
+def finite_float(name: str):
+    """argparse type: a finite float (its sign is checked by the library), with an error naming ``name``."""
 
-    Standard JSON has no ``NaN`` or ``Infinity``; a value that is not a finite number is
-    written as ``null`` so that every consumer can parse the output.
+    def parse(text: str) -> float:
+        x = _float(text)
+        if not math.isfinite(x):
+            raise _usage(f"--{name} must be a finite number, got {text!r}")
+        return x
+
+    parse.__name__ = name
+    return parse
+
+
+def bounded_float(name: str, lo: float, hi: float):
+    """argparse type: a float ``lo <= x <= hi``, with an error naming ``name`` and the range."""
+
+    def parse(text: str) -> float:
+        x = _float(text)
+        if not lo <= x <= hi:  # NaN fails too
+            raise _usage(f"--{name} must be a number from {lo:g} to {hi:g}, got {text!r}")
+        return x
+
+    parse.__name__ = name
+    return parse
+
+
+def bounded_int(name: str, lo: int, hi: int):
+    """argparse type: an integer ``lo <= n <= hi`` written as an integer (``2.7`` is refused)."""
+
+    def parse(text: str) -> int:
+        try:
+            n = int(text.strip())
+        except ValueError:
+            n = None
+        if n is None or not lo <= n <= hi:
+            raise _usage(f"--{name} must be an integer from {lo} to {hi}, got {text!r}")
+        return n
+
+    parse.__name__ = name
+    return parse
+
+
+def strict_json(obj):
+    """A copy of ``obj`` that standard JSON can hold, for every ``--json`` output.
+
+    numpy scalars and arrays become Python numbers and lists.  Standard JSON has no
+    ``NaN`` or ``Infinity``: a value that is not a finite number is written as ``null``
+    (where an infinity is meant, e.g. a detachment path that ends at H_inf = inf, the
+    table output and the field's documentation say so), so that every consumer can parse
+    the output.
     """
     if isinstance(obj, dict):
-        return {k: strict_json(v) for k, v in obj.items()}
+        return {str(k): strict_json(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [strict_json(v) for v in obj]
-    if hasattr(obj, "item") and not isinstance(obj, (str, bytes)):
-        try:
-            obj = obj.item()
-        except (TypeError, ValueError):
-            pass
+    if hasattr(obj, "tolist") and not isinstance(obj, (str, bytes)):  # numpy scalars and arrays
+        return strict_json(obj.tolist())
     if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
 
 
-def print_json(obj) -> None:
-    """Write ``obj`` as strict JSON on stdout (numpy scalars converted, non-finite values as null)."""
-
-    def default(o):
-        raise TypeError(f"not JSON serialisable: {type(o).__name__}")
-
-    json.dump(strict_json(obj), sys.stdout, default=default, allow_nan=False)
+def print_json(obj, *, indent=None) -> None:
+    """Write ``obj`` on stdout as strict JSON (see :func:`strict_json`)."""
+    json.dump(strict_json(obj), sys.stdout, allow_nan=False, indent=indent, default=_not_serialisable)
     sys.stdout.write("\n")
 
 
-def check_writable(path: str) -> None:
-    """Raise a usage error if ``path`` cannot be created."""
-    import os
-
-    from . import UsageError
-
-    directory = os.path.dirname(os.path.abspath(path)) or "."
-    if not os.path.isdir(directory):
-        raise UsageError(f"-o/--output: directory {directory!r} does not exist")
-    if not os.access(directory, os.W_OK) or (os.path.exists(path) and not os.access(path, os.W_OK)):
-        raise UsageError(f"-o/--output: cannot write {path!r}")
+def _not_serialisable(o):
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")
 
 
-class atomic_output:
-    """Context manager: write to a temporary name beside ``path``, fsync and rename on success.
+def check_writable(path: str, what: str = "-o/--output") -> None:
+    """Fail with a one-line message (exit 2) if a file cannot be written at ``path``.
 
-    ``with atomic_output("run.nc") as tmp: write(tmp)`` leaves either the complete new file
-    at ``path`` or (on any error) the previous file untouched and no temporary behind.
-    The temporary keeps the extension of ``path`` (writers that pick a format from it work).
+    Called before any computation (:func:`elastocap.safe_write.check_output_file`); the
+    file itself is then written with :func:`elastocap.safe_write.atomic_path`.
     """
+    from ..safe_write import check_output_file
 
-    def __init__(self, path: str):
-        import os
-
-        self.path = os.path.abspath(path)
-        head, tail = os.path.split(self.path)
-        stem, ext = os.path.splitext(tail)
-        self.tmp = os.path.join(head, f".{stem}.{os.getpid()}.tmp{ext}")
-
-    def __enter__(self) -> str:
-        return self.tmp
-
-    def __exit__(self, exc_type, exc, tb):
-        import os
-
-        if exc_type is not None:
-            if os.path.exists(self.tmp):
-                os.unlink(self.tmp)
-            return False
-        with open(self.tmp, "rb+") as fh:
-            os.fsync(fh.fileno())
-        os.replace(self.tmp, self.path)
-        fd = os.open(os.path.dirname(self.path), os.O_RDONLY)
-        try:
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        return False
+    check_output_file(path, what=what)
 
 
 class CodeDefault:

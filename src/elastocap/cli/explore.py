@@ -5,12 +5,19 @@ from __future__ import annotations
 import sys
 
 
+#: accepted --rows-per-decade and --cells (the page's cost grows with both)
+ROWS_RANGE, CELLS_RANGE = (2, 200), (20, 2000)
+
+
 def register(sub) -> None:
+    from ._common import bounded_int
+
     p = sub.add_parser("explore", help="write the interactive explorer (one offline HTML file)")
-    p.add_argument("-o", "--output", default="explorer.html", help="output file (default: explorer.html)")
-    p.add_argument("--rows-per-decade", type=int, default=16,
-                   help="tabulated deformabilities per decade of Gamma (default: 16)")
-    p.add_argument("--cells", type=int, default=100, help="mesh cells of the precomputed dynamic runs (default: 100)")
+    p.add_argument("-o", "--output", default="explorer.html", help="output file (default: %(default)s)")
+    p.add_argument("--rows-per-decade", type=bounded_int("rows-per-decade", *ROWS_RANGE), default=16,
+                   help="tabulated deformabilities per decade of Gamma, %d..%d (default: %%(default)s)" % ROWS_RANGE)
+    p.add_argument("--cells", type=bounded_int("cells", *CELLS_RANGE), default=100,
+                   help="mesh cells of the precomputed dynamic runs, %d..%d (default: %%(default)s)" % CELLS_RANGE)
     p.set_defaults(func=run)
 
 
@@ -23,10 +30,6 @@ def run(args) -> int:
 
     if not args.output.lower().endswith((".html", ".htm")):
         raise UsageError(f"-o/--output must end in .html, got {args.output!r}")
-    if args.rows_per_decade < 2:
-        raise UsageError("--rows-per-decade must be at least 2")
-    if args.cells < 20:
-        raise UsageError("--cells must be at least 20")
     check_writable(args.output)
     t0 = time.perf_counter()
 

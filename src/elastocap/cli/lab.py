@@ -5,7 +5,10 @@ from __future__ import annotations
 import re
 import sys
 
-from ._common import atomic_output, check_writable, print_json
+from ._common import check_writable, print_json
+
+EXIT_1 = ("`lab run`: the protocol stopped before its end (failed, flooded, or detached outside an "
+          "'until detached' step); its partial record is still written")
 
 RUN_EPILOG = """\
 protocol file format (TOML; quantities are strings with units):
@@ -17,8 +20,6 @@ and in the API reference (elastocap.lab.files, elastocap.lab.steps).  Complete e
 paper's experiments, ship with the package: 'elastocap lab examples' lists them,
 'elastocap lab examples NAME' prints one, 'elastocap lab run --example NAME' runs it.
 Times are reported in seconds, the unit of the protocol (the dynamics' own unit is t*).
-Exit status: 0 the protocol ran to its end, 1 the run stopped early (partial results are
-written), 2 bad input.
 """
 
 #: statuses of the last segment that end a protocol normally ("detached" only in an
@@ -163,19 +164,22 @@ def run(args) -> int:
     if args.example is not None:
         from ..lab.examples import example_path
 
-        out = args.output or f"{args.example}.nc"
-        check_writable(out)
+        out = args.output if args.output is not None else f"{args.example}.nc"
         with example_path(args.example) as path:
             return _run_file(str(path), out, args)
-    out = args.output or str(Path(args.file).with_suffix(".nc"))
-    check_writable(out)
+    if not args.file.strip():
+        raise UsageError("lab run: FILE must be the name of a protocol file, got ''")
+    out = args.output if args.output is not None else str(Path(args.file).with_suffix(".nc"))
+    if Path(out).resolve() == Path(args.file).resolve():
+        raise UsageError(f"the output {out!r} would overwrite the protocol file; give -o OUTPUT.nc")
     return _run_file(args.file, out, args)
 
 
 def _run_file(path, out, args) -> int:
-    from ..lab.files import read_protocol, run_protocol_file
+    from ..lab.files import read_protocol, run_protocol
 
-    read_protocol(path)  # bad input is reported (exit 2) before any computation
+    protocol, options = read_protocol(path)  # bad input is reported (exit 2) before any computation
+    check_writable(out, "-o/--output" if args.output is not None else "the output (FILE with suffix .nc; give -o)")
     progress = None
     bar = None
     if sys.stderr.isatty():
@@ -184,7 +188,7 @@ def _run_file(path, out, args) -> int:
         bar = tqdm(desc="lab run", unit=" solver steps", file=sys.stderr)
         progress = lambda t: bar.update(1)  # noqa: E731
     try:
-        res = run_protocol_file(path, progress=progress)
+        res = run_protocol(protocol, options, progress=progress)
     except NotImplementedError as exc:  # load steps need force control in the dynamics
         from . import UsageError
 
@@ -192,8 +196,7 @@ def _run_file(path, out, args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    with atomic_output(out) as tmp:
-        res.to_netcdf(tmp)
+    res.to_netcdf(out)  # atomic: a kill leaves no partial file at ``out``
     ts = res.system.time_scale
     message = message_in_seconds(res.message, ts)
     done = _completed(res)
@@ -234,7 +237,7 @@ def examples(args) -> int:
     from ..lab.examples import example_description, example_names, example_text
 
     if args.name is None:
-        if args.output:
+        if args.output is not None:
             from . import UsageError
 
             raise UsageError("lab examples: -o/--output needs an example NAME")
@@ -242,12 +245,12 @@ def examples(args) -> int:
             print(f"{name:<16} {example_description(name)}")
         return 0
     text = example_text(args.name)
-    if not args.output:
+    if args.output is None:
         sys.stdout.write(text)
         return 0
     check_writable(args.output)
-    with atomic_output(args.output) as tmp:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
+    from ..safe_write import write_text
+
+    write_text(args.output, text)
     print(args.output)
     return 0

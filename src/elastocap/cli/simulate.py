@@ -5,7 +5,13 @@ from __future__ import annotations
 import sys
 import time
 
-from ._common import CodeDefault, atomic_output, check_writable, positive_float, print_json, resolve
+from ..params import RTOL_RANGE
+from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, positive_float, print_json,
+                      resolve)
+
+EXIT_1 = "the run ended with status failed (partial results are still written with -o)"
+#: mesh cells the command line accepts
+MIN_CELLS, MAX_CELLS = 10, 20_000
 
 
 def register(sub) -> None:
@@ -13,10 +19,12 @@ def register(sub) -> None:
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0 (pi*H_inf > 1)")
     p.add_argument("--t-end", type=positive_float("t-end"), required=True, help="final time t > 0")
-    p.add_argument("--cells", type=int, default=CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS"),
-                   help="number of mesh cells (default: %(default)s)")
-    p.add_argument("--rtol", type=positive_float("rtol"), default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
-                   help="BDF relative tolerance (default: %(default)s)")
+    p.add_argument("--cells", type=bounded_int("cells", MIN_CELLS, MAX_CELLS),
+                   default=CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS"),
+                   help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS} (default: %(default)s)")
+    p.add_argument("--rtol", type=bounded_float("rtol", *RTOL_RANGE),
+                   default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
+                   help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g} (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)
@@ -72,14 +80,15 @@ def summary(res) -> dict:
 
 def run(args) -> int:
     started = time.perf_counter()
-    if args.output:
-        check_writable(args.output)
+    from ..params import check_gamma, check_hinf
+
+    # the run is compared with the statics: inputs they cannot represent are refused up front
+    check_gamma(args.gamma)
+    check_hinf(args.hinf)
+    if args.output is not None:
+        check_writable(args.output)  # before the computation, not after it
     kwargs = {}
     if not isinstance(args.cells, CodeDefault):
-        if args.cells < 10:
-            from . import UsageError
-
-            raise UsageError(f"--cells must be an integer >= 10, got {args.cells}")
         kwargs["mesh"] = args.cells
     kwargs["rtol"] = resolve(args.rtol)
     from ..dynamics import simulate
@@ -96,14 +105,14 @@ def run(args) -> int:
     now = time.perf_counter()
     res.stats.setdefault("wall_time_total", now - called)
     command_time = now - started
-    if args.output:
-        with atomic_output(args.output) as tmp:
-            res.to_netcdf(tmp)
+    if args.output is not None:
+        res.to_netcdf(args.output)  # atomic: a kill leaves no partial file at the final name
     info = summary(res)
     info["wall_time_command"] = command_time
+    rc = 0 if res.status != "failed" else 1
     if args.json:
         print_json(info)
-        return 0 if res.status != "failed" else 1
+        return rc
     print(f"Gamma = {info['gamma']:g}, H_inf = {info['hinf']:g}: {info['status']} ({info['message']})")
     rows = [("t", info["t_end"]), ("force F", info["force"]), ("R_M", info["r_m"]),
             ("H_M", info["h_m"]), ("H_min", info["h_min"]), ("H(0)", info["h_center"]),
@@ -118,6 +127,6 @@ def run(args) -> int:
                  ("F/F_static - 1", eq["force_rel_diff"])]
     for name, val in rows:
         print(f"  {name:<28} {val:>14.8g}")
-    if args.output:
+    if args.output is not None:
         print(f"  written to {args.output}")
-    return 0 if res.status != "failed" else 1
+    return rc

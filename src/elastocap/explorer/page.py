@@ -218,24 +218,15 @@ def write_explorer(path: str, *, progress=None, **options) -> ExplorerReport:
     ``options`` go to :func:`explorer_data`.  The file is written to a temporary name in the
     same directory, flushed to disk and renamed.
     """
-    directory = os.path.dirname(os.path.abspath(path)) or "."
-    if not os.path.isdir(directory):
-        raise ValueError(f"`path`: directory {directory!r} does not exist.")
+    from ..safe_write import check_output_file, write_text
+
+    check_output_file(path, what="`path`")  # before the minute of computation
     t0 = time.perf_counter()
     data, report = explorer_data(progress=progress, **options)
     t1 = time.perf_counter()
     text = explorer_html(data)
     report.seconds["render"] = time.perf_counter() - t1
-    tmp = os.path.join(directory, f".{os.path.basename(path)}.{os.getpid()}.tmp")
-    try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    write_text(path, text)  # temporary file in the same directory, fsync, rename
     report.path = path
     report.bytes = os.path.getsize(path)
     report.seconds["total"] = time.perf_counter() - t0
