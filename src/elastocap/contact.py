@@ -125,7 +125,12 @@ class ContactModel:
             if value < 0.0:
                 raise ValueError(f"`{name}` must be a finite number >= 0, got {value!r}.")
             object.__setattr__(self, name, value)
-        object.__setattr__(self, "_b", _attraction(self.adhesion))  # not a field: eq/hash ignore it
+        b = _attraction(self.adhesion)
+        # not fields (eq and hash ignore them): B, and the coefficients A/eps, B/eps of the kernels
+        object.__setattr__(self, "_b", b)
+        if self.film > 0.0:
+            object.__setattr__(self, "_a_eps", (b + _CONTACT_PRESSURE) / self.film)
+            object.__setattr__(self, "_b_eps", b / self.film)
 
     # ------------------------------------------------------------------ coefficients
     @property
@@ -144,6 +149,13 @@ class ContactModel:
         return self.attraction + _CONTACT_PRESSURE
 
     @property
+    def kernel_coefficients(self) -> tuple[float, float]:
+        """``(A/eps, B/eps)``: ``Pi = x^3 (A/eps x^6 - B/eps)``, ``x = eps/H`` (zeros if sharp)."""
+        if self.film == 0.0:
+            return 0.0, 0.0
+        return self._a_eps, self._b_eps
+
+    @property
     def contact_slope_squared_over_gamma(self) -> float:
         """``H'(C)^2 / Gamma = 2 W`` at the edge of sharp contact (Young-Dupre)."""
         return 2.0 * self.adhesion
@@ -155,7 +167,9 @@ class ContactModel:
             return 0.0 * h
         x = self.film / h
         x3 = x * x * x
-        return (self.repulsion * x3 * x3 * x3 - self.attraction * x3) / self.film
+        if self._b == 0.0:
+            return self._a_eps * (x3 * x3 * x3)
+        return x3 * (self._a_eps * (x3 * x3) - self._b_eps)
 
     def disjoining_slope(self, h):
         """``dPi/dH``."""

@@ -131,7 +131,7 @@ class Discretization:
         self._flux_q = mesh.faces[1:-1] / (mesh.spacing * self.gamma_ref)
         self._pressure_free = contact.sharp
         # disjoining pressure coefficients for the compiled kernels: Pi = x^3 (A/eps x^6 - B/eps)
-        self._film = (contact.film, getattr(contact, "_a_eps", 0.0), getattr(contact, "_b_eps", 0.0))
+        self._film = (contact.film, *contact.kernel_coefficients)
 
     # ------------------------------------------------------------ closure hooks
     def reference(self, at: ControlValues):
