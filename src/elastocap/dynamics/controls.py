@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..params import check_finite, check_positive
+from ..params import check_finite, check_gamma, check_hinf, check_positive
 
 __all__ = ["Ramp", "Step", "as_control", "breakpoints_of", "rate_of"]
 
@@ -76,7 +76,12 @@ def as_control(name: str, value):
     """A callable of ``t`` for a number or callable control; numbers are validated."""
     if callable(value):
         return value
-    x = check_positive(name, value)
+    if name == "gamma":
+        x = check_gamma(value)
+    elif name == "hinf":
+        x = check_hinf(value)
+    else:
+        x = check_positive(name, value)
 
     def constant(t):
         return x
