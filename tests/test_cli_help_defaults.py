@@ -11,6 +11,10 @@ from elastocap.cli import _common, build_parser
 LIBRARY_DEFAULTS = {
     ("simulate", "--cells"): ("elastocap.dynamics.mesh", "DEFAULT_CELLS"),
     ("simulate", "--rtol"): ("elastocap.dynamics.solver", "DEFAULT_RTOL"),
+    ("equilibria", "--adhesion"): ("elastocap.params", "PAPER_ADHESION"),
+    ("explore", "--output"): ("elastocap.explorer.page", "DEFAULT_OUTPUT"),
+    ("explore", "--rows-per-decade"): ("elastocap.explorer.page", "DEFAULT_ROWS_PER_DECADE"),
+    ("explore", "--cells"): ("elastocap.explorer.page", "DEFAULT_CELLS"),
 }
 
 
@@ -77,3 +81,16 @@ def test_simulate_uses_the_cells_it_advertises():
 
     action = next(a for p, _, a, _ in OPTIONS if p == ("simulate",) and "--cells" in a.option_strings)
     assert default_mesh(1.0, 5.0).n == _common.resolve(action.default)
+
+
+def test_library_defaults_are_those_of_the_functions_the_commands_call():
+    import inspect
+
+    from elastocap import params
+    from elastocap.explorer import page
+    from elastocap.statics import equilibria
+
+    assert inspect.signature(equilibria).parameters["adhesion"].default == params.PAPER_ADHESION
+    options = inspect.signature(page.explorer_data).parameters
+    assert options["rows_per_decade"].default == page.DEFAULT_ROWS_PER_DECADE
+    assert options["cells"].default == page.DEFAULT_CELLS

@@ -295,10 +295,11 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress: bool 
         bar.close()
     if explorer if explorer is not None else figures is None:
         from .explorer import write_explorer
+        from .explorer.page import DEFAULT_CELLS, DEFAULT_OUTPUT
 
         try:
-            write_explorer(os.path.join(outdir, "explorer.html"), cells=60 if quick else 100)
-            report.explorer = "explorer.html"
+            write_explorer(os.path.join(outdir, DEFAULT_OUTPUT), cells=60 if quick else DEFAULT_CELLS)
+            report.explorer = DEFAULT_OUTPUT
         except Exception as exc:  # the page still lists figures and claims
             report.explorer_error = f"{type(exc).__name__}: {exc}"
     with open(report.index, "w", encoding="utf-8") as fh:

@@ -12,7 +12,7 @@ import math
 from numbers import Real
 
 __all__ = ["check_positive", "check_finite", "check_gamma", "check_hinf", "check_adhesion",
-           "GAMMA_MAX", "HINF_MIN", "HINF_MAX"]
+           "GAMMA_MAX", "HINF_MIN", "HINF_MAX", "PAPER_ADHESION"]
 
 #: largest deformability the statics answer to 1e-10: the sharp contacting branch is
 #: parametrised by ``s = C/R_M``, which near flooding (``1 - s ~ Gamma^(-1/4)``) resolves the
@@ -22,6 +22,9 @@ GAMMA_MAX = 1e9
 #: the drop area pi R_M^2 ~ 1 / H_inf would leave the normal floating-point range
 HINF_MIN = 1e-150
 HINF_MAX = 1e150
+#: the solid-solid work of adhesion W of the paper's model (none); the default of every
+#: ``adhesion`` argument of the statics and of ``elastocap equilibria --adhesion``
+PAPER_ADHESION = 0.0
 
 
 def check_positive(name: str, value) -> float:

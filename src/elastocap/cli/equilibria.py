@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
-from ._common import nonnegative_float, positive_float, print_json
+from ._common import CodeDefault, nonnegative_float, positive_float, print_json, resolve
 
 
 def register(sub) -> None:
     p = sub.add_parser("equilibria", help="all static equilibria at (Gamma, H_inf)")
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0")
-    p.add_argument("--adhesion", type=nonnegative_float("adhesion"), default=0.0,
-                   help="solid-solid work of adhesion W = w/(gamma cos theta) >= 0 (default 0: the paper)")
+    p.add_argument("--adhesion", type=nonnegative_float("adhesion"), default=CodeDefault("elastocap.params:PAPER_ADHESION"),
+                   help="solid-solid work of adhesion W = w/(gamma cos theta) >= 0; 0 is the paper's model "
+                        "(default: %(default)s)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
 
@@ -18,6 +19,7 @@ def register(sub) -> None:
 def run(args) -> int:
     from ..statics import equilibria, flood_reason, rigid_force
 
+    args.adhesion = resolve(args.adhesion)
     eqs = equilibria(args.gamma, args.hinf, args.adhesion)
     if args.json:
         print_json({

@@ -4,13 +4,17 @@ from __future__ import annotations
 
 import sys
 
+from ._common import CodeDefault, resolve
+
 
 def register(sub) -> None:
     p = sub.add_parser("explore", help="write the interactive explorer (one offline HTML file)")
-    p.add_argument("-o", "--output", default="explorer.html", help="output file (default: explorer.html)")
-    p.add_argument("--rows-per-decade", type=int, default=16,
-                   help="tabulated deformabilities per decade of Gamma (default: 16)")
-    p.add_argument("--cells", type=int, default=100, help="mesh cells of the precomputed dynamic runs (default: 100)")
+    p.add_argument("-o", "--output", default=CodeDefault("elastocap.explorer.page:DEFAULT_OUTPUT"),
+                   help="output file (default: %(default)s)")
+    p.add_argument("--rows-per-decade", type=int, default=CodeDefault("elastocap.explorer.page:DEFAULT_ROWS_PER_DECADE"),
+                   help="tabulated deformabilities per decade of Gamma (default: %(default)s)")
+    p.add_argument("--cells", type=int, default=CodeDefault("elastocap.explorer.page:DEFAULT_CELLS"),
+                   help="mesh cells of the precomputed dynamic runs (default: %(default)s)")
     p.set_defaults(func=run)
 
 
@@ -21,6 +25,8 @@ def run(args) -> int:
     from ._common import check_writable
     from ..explorer import write_explorer
 
+    args.output, args.rows_per_decade, args.cells = (resolve(v) for v in (args.output, args.rows_per_decade,
+                                                                          args.cells))
     if not args.output.lower().endswith((".html", ".htm")):
         raise UsageError(f"-o/--output must end in .html, got {args.output!r}")
     if args.rows_per_decade < 2:

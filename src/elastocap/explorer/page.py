@@ -30,10 +30,16 @@ from importlib import resources as importlib_resources
 from .landscape import GAMMA_RANGE, HINF_RANGE, build_landscape, supports_adhesion
 
 __all__ = ["write_explorer", "explorer_html", "explorer_data", "ExplorerReport", "ADHESIONS",
-           "REGION_STYLE"]
+           "REGION_STYLE", "DEFAULT_ROWS_PER_DECADE", "DEFAULT_CELLS", "DEFAULT_OUTPUT"]
 
 #: the solid-solid adhesion values W offered by the page (0 is the paper's model)
 ADHESIONS = (0.0, 0.01, 0.1, 1.0)
+#: tabulated deformabilities per decade of Gamma (rows are added around each change of structure)
+DEFAULT_ROWS_PER_DECADE = 16
+#: mesh cells of the precomputed dynamic runs
+DEFAULT_CELLS = 100
+#: file written by ``elastocap explore`` unless told otherwise
+DEFAULT_OUTPUT = "explorer.html"
 #: label -> (fill colour, hatch) of the regions of the map (after `fig:Multiple Solns`)
 REGION_STYLE = {
     "flooded": ("#d4d4d4", " "),
@@ -59,8 +65,9 @@ class ExplorerReport:
     seconds: dict = field(default_factory=dict)
 
 
-def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_decade: int = 16,
-                  nodes: int = 24, cells: int = 100, runs=None, progress=None) -> tuple[dict, ExplorerReport]:
+def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
+                  rows_per_decade: int = DEFAULT_ROWS_PER_DECADE, nodes: int = 24, cells: int = DEFAULT_CELLS,
+                  runs=None, progress=None) -> tuple[dict, ExplorerReport]:
     """Compute everything the page shows; returns ``(data, report)``.
 
     Landscapes are built for ``W = 0`` and for every positive ``W`` in ``adhesions`` when

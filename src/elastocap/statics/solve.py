@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..params import check_adhesion, check_gamma, check_hinf
+from ..params import PAPER_ADHESION, check_adhesion, check_gamma, check_hinf
 from . import branches as br
 from ._roots import newton_bracketed
 from .structure import (  # noqa: F401  (re-exported: the historical home of these names)
@@ -207,7 +207,7 @@ def _solve_piece(piece: Piece, gamma: float, hinf: float, sigma: float = 0.0):
                             lambda q: dhinf_at(piece.branch, q, gamma, sigma), a, b, fa, fb, xtol=xtol, rtol=RTOL)
 
 
-def equilibria(gamma, hinf, adhesion=0.0) -> list[Equilibrium]:
+def equilibria(gamma, hinf, adhesion=PAPER_ADHESION) -> list[Equilibrium]:
     """All equilibria with ``R_M < 1`` at ``(gamma, hinf)``, sorted by ``R_M``.
 
     Parameters
