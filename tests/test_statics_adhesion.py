@@ -198,6 +198,28 @@ def test_onset_corner_is_a_cusp_of_the_force_curve():
         assert nc == pytest.approx(slope, rel=1e-9)
 
 
+def test_folds_closer_than_round_off_keep_the_stability_of_their_neighbours():
+    """Just below Gamma_corner the upper non-contacting fold nears the lower corner, just above it
+    a lower fold at s ~ 1e-11 follows the upper corner: the stretch between the two folds is too
+    flat in H_inf to compare forces on.  The labels of every piece are those the resolved
+    neighbours continue (the pair cancels), equilibria never fails there, and the states of a
+    point in the band pass the Morse-index check."""
+    below = [(False, True), (False, False), (False, True), (True, False), (True, True)]
+    above = [(False, True), (False, False), (True, False), (True, False), (True, True)]
+    allowed = (below, below[:2] + below[3:], above[:3] + above[4:], above)
+    offsets = np.geomspace(1e-9, 1e-3, 13)
+    gammas = np.concatenate([GAMMA_CORNER * (1 - offsets), GAMMA_CORNER * (1 + offsets),
+                             np.linspace(17.2, 17.7, 41)])
+    for w in (0.01, 1.0):
+        for g in gammas:
+            labels = [(p.branch == "contact", p.stable) for p in structure(float(g), w).pieces]
+            assert labels in allowed, (g, w, labels)
+            assert ec.equilibria(float(g), 3.5, adhesion=w)
+    for e in ec.equilibria(17.4, 3.58, adhesion=0.01):  # a lower fold at s = 2.6e-11 after the corner
+        grad, eig, _ = gradient_and_hessian(e)
+        assert (int(np.sum(eig < 0.0)) == 0) == e.stable
+
+
 def test_adhesion_makes_contact_possible_below_8_over_pi2():
     """Gamma = 0.5 < 8/pi^2: no contact without adhesion; with W = 1 an island of contacting states,
     flooded at both ends, with a stable and an unstable part."""

@@ -88,7 +88,9 @@ sampled on a fixed grid in ``q`` (:data:`ADHESIVE_GRID`, vectorised), every sign
 change of ``dH_inf/ds`` and of ``pi Q(s) - 1`` (flooding) is bracketed, and pairs of zeros
 that might hide between two samples are caught by refining every sampled local extremum
 whose parabola through the three samples comes near zero.  Brent's method then locates
-each zero to round-off.  The piece structure depends on ``(Gamma, W)`` only and is cached.
+each zero to round-off.  Two folds closer in ``H_inf`` than forces can be compared at (a pair
+just after its birth, next to ``Gamma_corner``) change the mode count by opposite amounts
+(:func:`_mode_changes`).  The piece structure depends on ``(Gamma, W)`` only and is cached.
 """
 
 from __future__ import annotations
@@ -123,6 +125,9 @@ GAMMA_CORNER = 8.0 * math.exp(3.0) / br.PI2
 #: where the forces of two stretches meeting at a fold are compared, as a fraction of the
 #: shorter stretch's H_inf span (:func:`_mode_change`)
 MODE_PROBE = 1e-3
+#: stretches shorter in H_inf than this (relative) are too short for that comparison: the forces
+#: at the probe height differ by round-off (:func:`_mode_changes`)
+RESOLVED_SPAN = 1e-9
 #: adhesive contacting branch: grid of the curve parameter q = log(s / (1 - s)), from
 #: s = 1e-12 to 1 - s = 1e-14.  Zeros of dH_inf/ds below s = 1e-12 are not resolved: the H_inf
 #: they would separate differ by less than ~1e-11 sigma from the onset height
@@ -424,14 +429,14 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
         h1 = hinf_at(b1, p1, gamma, sigma)
         stretches.append((Piece(b0, p0, p1, h0, h1, True, k1 == _FLOOD, k0 == _FLOOD), k0,
                           _physical(b0, 0.5 * (p0 + p1), gamma, sigma, r_on)))
+    changes = _mode_changes(stretches, gamma, sigma)
     pieces: list[Piece] = []
     folds: list[Fold] = []
     modes = 0  # unstable modes: none at the small-drop end
     for i, (piece, k0, physical) in enumerate(stretches):
         if k0 in (_FOLD, _CORNER):
-            before = stretches[i - 1][0]
-            upper = _is_upper(before, piece)
-            modes += _mode_change(before, piece, upper, k0 == _CORNER, gamma, sigma)
+            upper = _is_upper(stretches[i - 1][0], piece)
+            modes += changes[i]
             if _physical(piece.branch, piece.p_lo, gamma, sigma, r_on):
                 folds.append(make_fold(gamma, adhesion, piece.branch, piece.p_lo, UPPER if upper else LOWER,
                                        corner=(k0 == _CORNER)))
@@ -443,11 +448,57 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
 
 
 def _is_upper(before: Piece, after: Piece) -> bool:
-    """Whether the fold joining two consecutive stretches is a maximum of ``H_inf``."""
-    return before.h_hi > before.h_lo  # H_inf was rising towards the fold
+    """Whether the fold joining two consecutive stretches is a maximum of ``H_inf``.
+
+    ``H_inf`` rises towards a maximum and falls after it; the longer of the two stretches says
+    which (a stretch between two close folds can be flat to round-off)."""
+    if abs(before.h_hi - before.h_lo) >= abs(after.h_hi - after.h_lo):
+        return before.h_hi > before.h_lo
+    return after.h_hi < after.h_lo
 
 
-def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, sigma) -> int:
+def _span_resolved(piece: Piece) -> bool:
+    """Whether a stretch is long enough in ``H_inf`` to compare forces on it (:data:`RESOLVED_SPAN`)."""
+    return abs(piece.h_hi - piece.h_lo) > RESOLVED_SPAN * min(abs(piece.h_lo), abs(piece.h_hi))
+
+
+def _mode_changes(stretches, gamma, sigma) -> dict:
+    """Change of the unstable-mode count at every fold, by stretch index (:func:`_mode_change`).
+
+    Two folds separated by a stretch too short in ``H_inf`` to compare forces on
+    (:func:`_span_resolved`) are a saddle-node pair just after its birth: the states before the
+    first and after the second continue each other through the birth, so the two changes
+    cancel.  The change of the fold whose own comparison is resolved (a smooth fold, by the sign
+    of ``dF/dp``) fixes the other -- the upper corner followed by a lower fold at ``s ~ 1e-11``
+    just above ``Gamma_corner``, the upper non-contacting fold just before a lower corner just
+    below it.
+    """
+    folds = [i for i, (_, k0, _) in enumerate(stretches) if k0 in (_FOLD, _CORNER)]
+    changes = {}
+    for i in folds:
+        before, after = stretches[i - 1][0], stretches[i][0]
+        changes[i] = _mode_change(before, after, _is_upper(before, after), stretches[i][1] == _CORNER,
+                                  gamma, sigma)
+    for _ in range(len(folds)):
+        for i in folds:
+            if changes[i] is not None:
+                continue
+            partners = []
+            if not _span_resolved(stretches[i][0]) and i + 1 in changes:
+                partners.append(i + 1)
+            if not _span_resolved(stretches[i - 1][0]) and i - 1 in changes:
+                partners.append(i - 1)
+            known = [changes[j] for j in partners if changes[j] is not None]
+            if known:
+                changes[i] = -known[0]
+    missing = [i for i in folds if changes[i] is None]
+    if missing:  # pragma: no cover - three folds within RESOLVED_SPAN of each other
+        raise ValueError(f"gamma = {gamma:g}: the stability at {len(missing)} fold(s) is not resolved "
+                         "(folds closer in H_inf than floating point can compare).")
+    return changes
+
+
+def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, sigma) -> int | None:
     """Change of the number of unstable modes across the fold from ``before`` to ``after``.
 
     Both stretches exist on the same side of the fold height; near a saddle-node the state
@@ -458,7 +509,9 @@ def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, 
     there (Maddocks' rule).  At the adhesive corner both branches have the same slope
     ``dF/dH_inf = -4 pi / (Gamma (1 + 2 log R_on))`` (a cusp of the force-height curve, not
     a vertical tangent), so the forces are compared at a common ``H_inf`` next to the fold.
-    Verified against the Morse index of the reduced energy in the tests.
+    Verified against the Morse index of the reduced energy in the tests.  Returns None when a
+    force comparison is needed but one of the stretches is too short in ``H_inf`` for it
+    (:func:`_mode_changes` then infers the change from the neighbouring fold).
     """
     sign = 1.0 if upper else -1.0  # +1 mode when F_after < F_before (upper), > (lower)
     if not corner:
@@ -467,6 +520,8 @@ def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, 
             br.adhesive_contact_dforce(p, gamma, sigma)
         if df != 0.0:
             return 1 if sign * df < 0.0 else -1
+    if not (_span_resolved(before) and _span_resolved(after)):
+        return None
     h_f = before.h_hi
     span = min(abs(before.h_hi - before.h_lo), abs(after.h_hi - after.h_lo))
     h_test = h_f - sign * MODE_PROBE * span
