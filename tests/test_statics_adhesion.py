@@ -220,6 +220,23 @@ def test_folds_closer_than_round_off_keep_the_stability_of_their_neighbours():
         assert (int(np.sum(eig < 0.0)) == 0) == e.stable
 
 
+def test_island_just_below_8_over_pi2_starts_at_its_flooding_crossing():
+    """Just below Gamma = 8/pi^2 the contacting branch leaves the onset point at R_on > 1 and
+    crosses R_M = 1 at s < 1e-12, before the first sample of the branch: the island's unstable
+    piece still starts there (flooded), and its states are found."""
+    for w in (0.01, 1.0):
+        for d in (1e-12, 1e-10, 1e-8, 1e-6):
+            g = 8 / math.pi**2 * (1 - d)
+            pieces = structure(g, w).pieces
+            assert [(p.branch, p.stable, p.p_lo_open, p.p_hi_open) for p in pieces] == [
+                ("non-contact", True, False, True), ("contact", False, True, False), ("contact", True, False, True)]
+            unstable = pieces[1]
+            h = 0.5 * (unstable.h_lo + unstable.h_hi)
+            eqs = ec.equilibria(g, h, adhesion=w)
+            assert [(e.contact, e.stable) for e in eqs if e.contact] == [(True, False), (True, True)]
+            assert all(e.r_m < 1.0 for e in eqs)
+
+
 def test_adhesion_makes_contact_possible_below_8_over_pi2():
     """Gamma = 0.5 < 8/pi^2: no contact without adhesion; with W = 1 an island of contacting states,
     flooded at both ends, with a stable and an unstable part."""

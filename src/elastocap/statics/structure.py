@@ -405,6 +405,10 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
         raise ValueError(f"gamma = {gamma:g} with adhesion = {adhesion:g} is outside the representable range: "
                          f"the contacting branch would not flood before 1 - C/R_M = 1e-14.")
     floods = sampled_zeros(log_q, grid, lq)
+    if r_on > 1.0 and lq[0] > 0.0:
+        # just below Gamma = 8/pi^2 the branch leaves the onset point outside the clamp and
+        # crosses R_M = 1 before the first sample (s = 1e-12): that crossing starts the island
+        floods.insert(0, float(brentq(log_q, Q_JUNCTION, float(grid[0]), xtol=XTOL, rtol=RTOL)))
     c_marks = []
     c_first = nc_last
     if floods:  # otherwise R_M > 1 on the whole contacting branch
@@ -465,29 +469,42 @@ def _span_resolved(piece: Piece) -> bool:
 def _mode_changes(stretches, gamma, sigma) -> dict:
     """Change of the unstable-mode count at every fold, by stretch index (:func:`_mode_change`).
 
-    Two folds separated by a stretch too short in ``H_inf`` to compare forces on
-    (:func:`_span_resolved`) are a saddle-node pair just after its birth: the states before the
-    first and after the second continue each other through the birth, so the two changes
-    cancel.  The change of the fold whose own comparison is resolved (a smooth fold, by the sign
-    of ``dF/dp``) fixes the other -- the upper corner followed by a lower fold at ``s ~ 1e-11``
-    just above ``Gamma_corner``, the upper non-contacting fold just before a lower corner just
-    below it.
+    Forces are compared on the monotone *runs* on either side of a fold: the stretches of one
+    branch between two folds, joined across flooding crossings (which cut the curve into
+    physical and unphysical stretches but are no extrema of ``H_inf``).  Two folds separated by
+    a run too short in ``H_inf`` to compare forces on (:func:`_span_resolved`) are a
+    saddle-node pair just after its birth: the states before the first and after the second
+    continue each other through the birth, so the two changes cancel, and the change of the
+    fold whose own comparison is resolved (a smooth fold, by the sign of ``dF/dp``) fixes the
+    other -- the upper corner followed by a lower fold at ``s ~ 1e-11`` just above
+    ``Gamma_corner``, the upper non-contacting fold just before a lower corner just below it.
     """
     folds = [i for i, (_, k0, _) in enumerate(stretches) if k0 in (_FOLD, _CORNER)]
+    runs = {}
+    for i in folds:
+        lo = i - 1
+        while lo > 0 and stretches[lo][1] == _FLOOD and stretches[lo - 1][0].branch == stretches[lo][0].branch:
+            lo -= 1
+        hi = i
+        while (hi + 1 < len(stretches) and stretches[hi + 1][1] == _FLOOD
+               and stretches[hi + 1][0].branch == stretches[hi][0].branch):
+            hi += 1
+        runs[i] = (_joined(stretches[lo:i]), _joined(stretches[i:hi + 1]), lo, hi)
     changes = {}
     for i in folds:
-        before, after = stretches[i - 1][0], stretches[i][0]
+        before, after, _, _ = runs[i]
         changes[i] = _mode_change(before, after, _is_upper(before, after), stretches[i][1] == _CORNER,
                                   gamma, sigma)
     for _ in range(len(folds)):
         for i in folds:
             if changes[i] is not None:
                 continue
+            before, after, lo, hi = runs[i]
             partners = []
-            if not _span_resolved(stretches[i][0]) and i + 1 in changes:
-                partners.append(i + 1)
-            if not _span_resolved(stretches[i - 1][0]) and i - 1 in changes:
-                partners.append(i - 1)
+            if not _span_resolved(after) and hi + 1 in changes:
+                partners.append(hi + 1)
+            if not _span_resolved(before) and lo in changes:
+                partners.append(lo)
             known = [changes[j] for j in partners if changes[j] is not None]
             if known:
                 changes[i] = -known[0]
@@ -496,6 +513,13 @@ def _mode_changes(stretches, gamma, sigma) -> dict:
         raise ValueError(f"gamma = {gamma:g}: the stability at {len(missing)} fold(s) is not resolved "
                          "(folds closer in H_inf than floating point can compare).")
     return changes
+
+
+def _joined(run) -> Piece:
+    """Consecutive stretches of one branch (``(piece, mark, physical)``) as one monotone stretch."""
+    first, last = run[0][0], run[-1][0]
+    return Piece(first.branch, first.p_lo, last.p_hi, first.h_lo, last.h_hi, True, last.p_hi_open,
+                 first.p_lo_open)
 
 
 def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, sigma) -> int | None:
