@@ -559,8 +559,10 @@ def _solve_unbounded(piece: Piece, gamma, hinf, sigma):
     from ._roots import newton_bracketed
 
     a, b = piece.p_lo, piece.p_hi
-    if math.isinf(piece.h_lo):
-        a = min(0.5 / math.sqrt(math.pi * hinf), 0.5 * b)
+    if math.isinf(piece.h_lo):  # from the small-drop end, where H_inf ~ 1 / (pi R_M^2) -> infinity
+        a = min(0.5 / math.sqrt(math.pi * hinf), 0.5 * b) if hinf > 0.0 else 0.5 * b
+        while hinf_at(piece.branch, a, gamma, sigma) < hinf:
+            a *= 0.5
     fa = hinf_at(piece.branch, a, gamma, sigma) - hinf
     fb = hinf_at(piece.branch, b, gamma, sigma) - hinf
     return newton_bracketed(lambda q: hinf_at(piece.branch, q, gamma, sigma) - hinf,
