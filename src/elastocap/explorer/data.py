@@ -49,7 +49,8 @@ def landscape_payload(land: Landscape) -> dict:
     segs = []
     for s in land.segments:
         segs.append({
-            "kinds": [{"contact": k.contact, "stable": k.stable, "start": k.start, "end": k.end} for k in s.kinds],
+            "kinds": [{"contact": k.contact, "stable": k.stable, "start": k.start, "end": k.end,
+                       "linear_height": k.linear_height} for k in s.kinds],
             "log_gamma": [float(v) for v in s.log_gamma],
             "sqrt_start": s.sqrt_start,
             "origin": float(s.origin),

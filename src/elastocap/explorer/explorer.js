@@ -89,15 +89,29 @@
     });
     return {seg: seg, heights: heights, table: table};
   }
-  function position(land, heights, off, lh) {
-    var m = land.m, lo = 0.0, hi = 1.0, fLo = heights[off] - lh;
-    if (fLo === 0.0) return 0.0;
+  // linear: the piece's H_inf is interpolated as it is, not in its logarithm (kind.linear_height)
+  function position(land, heights, off, lh, linear) {
+    var m = land.m, lo = 0.0, hi = 1.0;
+    if (heights[off] - lh === 0.0) return 0.0;
     if (heights[off + m - 1] - lh === 0.0) return 1.0;
+    var values = heights, target = lh;
+    if (linear) {
+      values = new Float64Array(m); target = Math.exp(lh);
+      for (var i = 0; i < m; i++) values[i] = Math.exp(heights[off + i]);
+      off = 0;
+    }
+    var fLo = values[off] - target;
     for (var k = 0; k < BISECTIONS; k++) {
-      var mid = 0.5 * (lo + hi), f = bary(land.nodes, land.weights, heights, off, mid) - lh;
+      var mid = 0.5 * (lo + hi), f = bary(land.nodes, land.weights, values, off, mid) - target;
       if ((f > 0.0) === (fLo > 0.0)) { lo = mid; fLo = f; } else { hi = mid; }
     }
     return 0.5 * (lo + hi);
+  }
+  function heightAt(land, heights, off, x, linear) {  // H_inf at x on a piece
+    if (!linear) return Math.exp(bary(land.nodes, land.weights, heights, off, x));
+    var m = land.m, values = new Float64Array(m);
+    for (var i = 0; i < m; i++) values[i] = Math.exp(heights[off + i]);
+    return bary(land.nodes, land.weights, values, 0, x);
   }
   function valuesAt(land, row, j, x) {
     var m = land.m, out = {};
@@ -112,8 +126,8 @@
     row.seg.kinds.forEach(function (kind, j) {
       var a = row.heights[j * m], b = row.heights[j * m + m - 1];
       if (!(Math.min(a, b) <= lh && lh <= Math.max(a, b))) return;
-      if (kind.end === "flood" && lh === b) return;
-      var x = position(land, row.heights, j * m, lh);
+      if ((kind.end === "flood" && lh === b) || (kind.start === "flood" && lh === a)) return;
+      var x = position(land, row.heights, j * m, lh, kind.linear_height);
       if (x === 0.0 && prevEnd !== null && prevEnd[0] === j - 1 && prevEnd[1]) return;
       var eq = valuesAt(land, row, j, x);
       if (!kind.contact) eq.c = 0.0;
@@ -129,7 +143,7 @@
     row.seg.kinds.forEach(function (kind, j) {
       var piece = {kind: kind, hinf: [], r_m: [], c: [], h_m: [], force: []};
       for (var k = 0; k < points; k++) {
-        piece.hinf.push(Math.exp(bary(land.nodes, land.weights, row.heights, j * m, xs[k])));
+        piece.hinf.push(heightAt(land, row.heights, j * m, xs[k], kind.linear_height));
         var v = valuesAt(land, row, j, xs[k]);
         Q.forEach(function (q) { piece[q].push(v[q]); });
       }

@@ -1,11 +1,15 @@
 """The equilibrium landscape tabulated for the explorer: branch curves at many deformabilities.
 
-At fixed ``Gamma`` the equilibria form one curve along which the meniscus radius ``R_M``
-increases monotonically (the non-contacting branch from a vanishing drop up to contact onset,
-then the contacting branch up to flooding ``R_M = 1``); ``H_inf`` is a function along it whose
-extrema are the saddle-node folds.  :func:`sample_row` discovers that curve from
-:func:`elastocap.statics.equilibria` alone and cuts it into **pieces** on which ``H_inf`` is
-monotone and the contact state constant: the cuts are the folds and the contact-onset junction.
+Without solid-solid adhesion (``W = 0``, the paper's model) the equilibria at fixed ``Gamma``
+form one curve along which the meniscus radius ``R_M`` increases monotonically (the
+non-contacting branch from a vanishing drop up to contact onset, then the contacting branch up
+to flooding ``R_M = 1``); ``H_inf`` is a function along it whose extrema are the saddle-node
+folds.  :func:`sample_row` discovers that curve from :func:`elastocap.statics.equilibria` alone
+and cuts it into **pieces** on which ``H_inf`` is monotone and the contact state constant: the
+cuts are the folds and the contact-onset junction.  With adhesion (``W > 0``) the curve has
+corners, non-monotone ``R_M``, up to five pieces over one clamp height and islands of contact;
+its rows come from the statics' own piece structure instead (:mod:`.adhesive`), and are
+explicit and cheap enough for the rows in ``Gamma`` to be placed adaptively (:func:`_refine`).
 
 Discovery
     The roots at a scan of ``H_inf`` values, sorted by ``R_M``, sample the curve.  Between two
@@ -30,11 +34,14 @@ Across ``Gamma`` (:func:`build_landscape`)
     Rows whose pieces have the same kinds in the same order (their **signature**) form a
     segment; a lookup interpolates only within a segment.  Where the signature changes --
     contact first exists (``Gamma = 8/pi^2``), the folds are born at the cusp, a fold crosses the
-    contact-onset junction -- the change is located by bisection in ``Gamma`` and rows are added
-    on both sides of it, clustered towards it.
+    contact-onset junction -- the change is located by bisection in ``Gamma`` (each of several
+    changes between two grid rows in turn) and rows are added on both sides of it, clustered
+    towards it.  With adhesion, rows are then added between neighbours wherever the
+    interpolant misses a row sampled in between (:func:`_refine`).
 
-Nothing here assumes the paper's closed forms, so the same code tabulates the landscape for any
-contact model that :func:`~elastocap.statics.equilibria` supports (:func:`supports_adhesion`).
+The discovery of :func:`sample_row` assumes none of the paper's closed forms (it checks the
+statics' structure code independently at ``W = 0``); :func:`build_landscape` takes ``W > 0``
+when :func:`~elastocap.statics.equilibria` supports it (:func:`supports_adhesion`).
 """
 
 from __future__ import annotations
@@ -76,6 +83,15 @@ FOLD_PROBES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-12)
 TRANSITION_TOL = 1e-9
 #: rows within this distance in log Gamma of a segment's start locate the birth of a piece
 BIRTH_FIT_WIDTH = 0.03
+#: adaptive rows (W > 0, :func:`_refine`): a row is added where the interpolant misses a sampled
+#: row's quantities by more than this (in their logarithms; C relative to R_M), over at most
+#: REFINE_ROUNDS halvings of a row interval, down to REFINE_MIN_STEP in log Gamma
+REFINE_TOL = 1e-5
+#: ... and the heights (log H_inf) by more than this: next to a fold the states move like the
+#: square root of the distance to the fold height, which must be as exact as its float32 copy
+REFINE_HEIGHT_TOL = 3e-7
+REFINE_ROUNDS = 12
+REFINE_MIN_STEP = 1e-7
 #: relative offsets of the rows added on both sides of a change of signature
 TRANSITION_ROWS = (3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6)
 
@@ -124,12 +140,18 @@ def chebyshev_nodes(m: int) -> np.ndarray:
 # --------------------------------------------------------------------------- one row
 @dataclass(frozen=True)
 class PieceKind:
-    """What a piece is: contact state, stability and the types of its two ends."""
+    """What a piece is: contact state, stability and the types of its two ends.
+
+    ``linear_height``: along the piece ``H_inf`` is interpolated as it is rather than in its
+    logarithm (the heights are stored as ``log H_inf`` either way) -- for pieces that end at
+    flooding with adhesion, where ``H_inf`` falls steeply towards a zero just beyond the end.
+    """
 
     contact: bool
     stable: bool
     start: str
     end: str
+    linear_height: bool = False
 
 
 @dataclass(frozen=True)
@@ -518,20 +540,20 @@ class Landscape:
 
 
 def _transition(sample, row_a: RowCurve, row_b: RowCurve):
-    """Rows at both sides of the signature change between ``row_a`` and ``row_b`` (bisection)."""
+    """Rows at both sides of the first signature change after ``row_a`` towards ``row_b``
+    (bisection; ``row_b`` may have a signature of its own beyond a second change)."""
     while math.log(row_b.gamma / row_a.gamma) > TRANSITION_TOL:
         mid = sample(math.sqrt(row_a.gamma * row_b.gamma))
         if mid.signature == row_a.signature:
             row_a = mid
-        elif mid.signature == row_b.signature:
+        else:
             row_b = mid
-        else:  # a third signature in between: keep the half towards row_b
-            row_a = mid
     return row_a, row_b
 
 
 def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_decade: int = 24,
-                    nodes: int = 24, hinf_max: float = HINF_RANGE[1], progress=None) -> Landscape:
+                    nodes: int = 24, hinf_max: float = HINF_RANGE[1], refine: bool | None = None,
+                    progress=None) -> Landscape:
     """Tabulate the landscape on a log-Gamma grid with exact segment breaks (module docstring).
 
     Parameters
@@ -544,6 +566,11 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         Uniform rows per decade of Gamma (rows are added around each change of signature).
     nodes : int
         Chebyshev-Lobatto nodes per piece.
+    refine : bool, optional
+        Add rows where the interpolation in Gamma misses a row sampled between two neighbours
+        (:func:`_refine`); default: with adhesion, whose rows are explicit and cheap (the lower
+        contacting fold runs out of ``s ~ 1e-12`` like ``exp(-c / (Gamma - Gamma_corner))``,
+        faster than any fixed grid follows).
     progress : callable(done, total), optional
         Called after each grid row.
     """
@@ -557,7 +584,12 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
 
     def sample(g):
         nonlocal calls
-        r = sample_row(g, nodes=nodes, hinf_max=hinf_max, solve=solve)
+        if adhesion > 0.0:
+            from .adhesive import sample_structured_row
+
+            r = sample_structured_row(g, adhesion, nodes=nodes, hinf_max=hinf_max)
+        else:
+            r = sample_row(g, nodes=nodes, hinf_max=hinf_max, solve=solve)
         calls += r.calls
         return r
 
@@ -570,16 +602,21 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
             progress(k + 1, n)
     out: list[RowCurve] = [rows[0]]
     for prev, cur in zip(rows[:-1], rows[1:]):
-        if cur.signature != prev.signature:
-            left, right = _transition(sample, prev, cur)
+        row = prev
+        while cur.signature != row.signature:  # one or more changes between two grid rows
+            left, right = _transition(sample, row, cur)
             gt = math.sqrt(left.gamma * right.gamma)
-            extra = [sample(gt * math.exp(-d)) for d in reversed(TRANSITION_ROWS) if gt * math.exp(-d) > prev.gamma]
-            extra = [r for r in extra if r.signature == prev.signature]
-            out.extend(sorted(extra, key=lambda r: r.gamma))
+            extra = [sample(gt * math.exp(-d)) for d in reversed(TRANSITION_ROWS) if gt * math.exp(-d) > row.gamma]
+            out.extend(sorted((r for r in extra if r.signature == row.signature), key=lambda r: r.gamma))
             out.append(left)
             out.append(right)
+            row = right
             more = [sample(gt * math.exp(d)) for d in TRANSITION_ROWS if gt * math.exp(d) < cur.gamma]
-            out.extend(r for r in sorted(more, key=lambda r: r.gamma) if r.signature == cur.signature)
+            for r in sorted(more, key=lambda r: r.gamma):  # up to the next change, if any
+                if r.signature != right.signature:
+                    break
+                out.append(r)
+                row = r
         out.append(cur)
     segments = []
     for r in out:
@@ -587,6 +624,55 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
             segments[-1].append(r)
         else:
             segments.append([r])
-    segs = [Segment(rs[0].kinds, np.log([r.gamma for r in rs]), np.array([r.heights for r in rs]),
-                    np.array([r.values for r in rs])) for rs in segments]
+    if refine is None:
+        refine = adhesion > 0.0
+    if refine:
+        segments = [_refine(sample, rs) for rs in segments]
+    segs = [_segment_of(rs) for rs in segments]
     return Landscape(float(adhesion), nodes, float(hinf_max), segs, calls)
+
+
+def _segment_of(rows: list[RowCurve]) -> Segment:
+    return Segment(rows[0].kinds, np.log([r.gamma for r in rows]), np.array([r.heights for r in rows]),
+                   np.array([r.values for r in rows]))
+
+
+def _refine(sample, rows: list[RowCurve]) -> list[RowCurve]:
+    """Rows of one segment, with a row added between two neighbours wherever the interpolant of the
+    others misses the row sampled there by more than :data:`REFINE_TOL` (:func:`_misses`), until
+    none does (at most :data:`REFINE_ROUNDS` halvings)."""
+    passed = set()
+    for _ in range(REFINE_ROUNDS):
+        seg = _segment_of(rows)
+        added = []
+        for a, b in zip(rows[:-1], rows[1:]):
+            if (a.gamma, b.gamma) in passed or math.log(b.gamma / a.gamma) < REFINE_MIN_STEP:
+                continue
+            mid = sample(math.sqrt(a.gamma * b.gamma))
+            if mid.signature == a.signature and _misses(seg, mid):
+                added.append(mid)
+            else:
+                passed.add((a.gamma, b.gamma))
+        if not added:
+            break
+        rows = sorted(rows + added, key=lambda r: r.gamma)
+    return rows
+
+
+def _misses(seg: Segment, row: RowCurve) -> bool:
+    """Whether the segment's interpolant at the Gamma of ``row`` (the lookup's 4-point Lagrange
+    rule) misses it: by more than :data:`REFINE_HEIGHT_TOL` in ``log H_inf``, or more than
+    :data:`REFINE_TOL` in the logarithms of the log-scaled quantities or in ``C / R_M``."""
+    from .lookup import lagrange_stencil
+
+    lg = math.log(row.gamma)
+    idx, w = lagrange_stencil(seg.coordinate(seg.log_gamma), float(seg.coordinate(lg)))
+    heights = np.tensordot(w, seg.heights[idx], axes=1)
+    table = np.tensordot(w, seg.table[idx], axes=1)
+    positive = row.values > 0.0
+    exact = np.where(seg.log_scaled[:, :, None] & positive, np.log(np.where(positive, row.values, 1.0)),
+                     row.values)
+    diff = np.abs(table - exact)
+    c = QUANTITIES.index("c")
+    diff[:, c, :] /= row.values[:, QUANTITIES.index("r_m"), :]
+    return bool(np.max(np.abs(heights - row.heights)) > REFINE_HEIGHT_TOL or np.max(diff) > REFINE_TOL)

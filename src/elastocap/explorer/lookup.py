@@ -12,9 +12,11 @@ browser test can compare the page with it.
    rows of other segments -- another structure of the curve -- are never mixed in.
 3. **Roots.**  Every piece whose two end heights bracket ``log H_inf`` holds exactly one
    equilibrium, so the number of equilibria changes exactly at the interpolated fold heights;
-   its position ``x`` is found by bisection on the interpolated ``log H_inf(x)``
-   (:func:`position`).  A point shared by two pieces (a fold or the onset point hit exactly)
-   is reported once, and the flooding end ``R_M = 1`` is not an equilibrium.
+   its position ``x`` is found by bisection on the interpolated ``log H_inf(x)`` (or ``H_inf(x)``
+   for a piece flagged ``linear_height``; :func:`position`).  A point shared by two pieces (a
+   fold or the onset point hit exactly) is reported once, and a flooding end ``R_M = 1`` (the
+   end of the curve, or either end of a piece of an island of contacting states) is not an
+   equilibrium.
 4. **Values.**  ``R_M, C, H_M, F`` at ``x`` by barycentric interpolation on the piece's
    Chebyshev-Lobatto nodes.
 
@@ -99,18 +101,22 @@ def row_at(land: Landscape, gamma: float):
     return seg, heights, table
 
 
-def position(nodes, weights, heights, log_h: float) -> float:
+def position(nodes, weights, heights, log_h: float, linear: bool = False) -> float:
     """The ``x`` in ``[0, 1]`` where the interpolated ``log H_inf`` of a piece equals ``log_h``
-    (bisection on the sign change between the piece's ends, which must bracket it)."""
+    (bisection on the sign change between the piece's ends, which must bracket it).
+
+    ``linear``: the piece's ``H_inf`` is interpolated as it is, not in its logarithm
+    (:attr:`~.landscape.PieceKind.linear_height`)."""
     lo, hi = 0.0, 1.0
-    f_lo = heights[0] - log_h
-    if f_lo == 0.0:
+    if heights[0] - log_h == 0.0:
         return 0.0
     if heights[-1] - log_h == 0.0:
         return 1.0
+    values, target = (np.exp(heights), math.exp(log_h)) if linear else (heights, log_h)
+    f_lo = values[0] - target
     for _ in range(BISECTIONS):
         mid = 0.5 * (lo + hi)
-        f = float(barycentric(nodes, weights, heights, mid)) - log_h
+        f = float(barycentric(nodes, weights, values, mid)) - target
         if (f > 0.0) == (f_lo > 0.0):
             lo, f_lo = mid, f
         else:
@@ -136,9 +142,9 @@ def equilibria_at(land: Landscape, gamma: float, hinf: float) -> list[dict]:
         a, b = heights[j, 0], heights[j, -1]
         if not (min(a, b) <= lh <= max(a, b)):
             continue
-        if kind.end == FLOOD and lh == b:
+        if (kind.end == FLOOD and lh == b) or (kind.start == FLOOD and lh == a):
             continue  # R_M = 1: flooded, not an equilibrium
-        x = position(nodes, weights, heights[j], lh)
+        x = position(nodes, weights, heights[j], lh, kind.linear_height)
         if x == 0.0 and prev_end == (j - 1, True):
             continue  # the point shared with the previous piece, already reported
         q = barycentric(nodes, weights, table[j], x)
@@ -163,8 +169,11 @@ def curve_at(land: Landscape, gamma: float, points: int = 48) -> list[dict]:
     for j, kind in enumerate(seg.kinds):
         q = np.array([barycentric(nodes, weights, table[j], float(x)) for x in xs]).T
         q = np.where(seg.log_scaled[j][:, None], np.exp(q), q)
-        h = np.array([barycentric(nodes, weights, heights[j], float(x)) for x in xs])
-        piece = {"kind": kind, "hinf": np.exp(h)}
+        if kind.linear_height:
+            hinf = np.array([barycentric(nodes, weights, np.exp(heights[j]), float(x)) for x in xs])
+        else:
+            hinf = np.exp([barycentric(nodes, weights, heights[j], float(x)) for x in xs])
+        piece = {"kind": kind, "hinf": hinf}
         piece.update(zip(QUANTITIES, q))
         out.append(piece)
     return out
