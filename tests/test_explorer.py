@@ -159,19 +159,108 @@ def test_adhesion_support_is_detected_from_the_signature():
             equilibria_solver(0.1)
 
 
-@pytest.mark.skipif(not supports_adhesion(), reason="elastocap.statics.equilibria has no `adhesion` yet")
-def test_adhesion_landscape_matches_equilibria():
-    w = 0.1
-    land = _rounded(build_landscape(adhesion=w, gamma_range=(20.0, 200.0), rows_per_decade=16))
-    rng = np.random.default_rng(14)
+# --------------------------------------------------------------------------- with adhesion
+#: W > 0: a range with every structure (the island below 8/pi^2, the cusp, both corner kinds,
+#: the lower fold leaving s ~ 1e-12 above 17.26) and the fixed point of five equilibria
+W_TEST = 0.1
+W_GAMMAS = (0.3, 1e3)
+needs_adhesion = pytest.mark.skipif(not supports_adhesion(), reason="equilibria has no `adhesion` here")
 
+
+@pytest.fixture(scope="module")
+def adhesive_land():
+    return _rounded(build_landscape(adhesion=W_TEST, gamma_range=W_GAMMAS, rows_per_decade=16))
+
+
+def _solver(w):
     def solve(g, h):
         return equilibria(g, h, adhesion=w)
 
-    _check(land, _points(rng, (20.0, 200.0), 200), solve)
-    data, report = explorer_data(adhesions=(0.0, w), gamma_range=(20.0, 200.0), runs=())
-    assert report.adhesions == (0.0, w) and not report.skipped_adhesions
-    assert [d["adhesion"] for d in data["landscapes"]] == [0.0, w]
+    return solve
+
+
+def _near_every_fold(rng, gamma_range, n, eps, w):
+    """Points just above and below every fold -- corner folds at contact onset included."""
+    pts = []
+    for g in np.exp(rng.uniform(*np.log(gamma_range), n)):
+        for f in fold_points(g, adhesion=w):
+            pts += [(g, f.hinf * (1 + eps)), (g, f.hinf * (1 - eps))]
+    return pts
+
+
+@needs_adhesion
+def test_adhesive_segments_follow_the_statics_structure(adhesive_land):
+    from elastocap.statics.structure import GAMMA_CORNER, structure
+
+    starts = [math.exp(s.log_gamma[0]) for s in adhesive_land.segments]
+    for gt in (8 / math.pi**2, cusp()["gamma"], GAMMA_CORNER):
+        assert min(abs(s / gt - 1) for s in starts) < 1e-8, gt
+    for seg in adhesive_land.segments:
+        g = math.exp(0.5 * (seg.log_gamma[0] + seg.log_gamma[-1]))
+        pieces = structure(g, W_TEST).pieces
+        assert [(k.contact, k.stable) for k in seg.kinds] == [(p.branch == "contact", p.stable) for p in pieces]
+    kinds = {tuple((k.contact, k.stable, k.start, k.end) for k in s.kinds) for s in adhesive_land.segments}
+    # the island (flooded at both ends) and the five pieces after an upper corner fold
+    assert ((False, True, "top", "flood"), (True, False, "flood", "fold"), (True, True, "fold", "flood")) in kinds
+    assert ((False, True, "top", "fold"), (False, False, "fold", "fold"), (True, False, "fold", "fold"),
+            (True, False, "fold", "fold"), (True, True, "fold", "flood")) in kinds
+
+
+@needs_adhesion
+def test_adhesive_lookup_matches_equilibria_at_random_points(adhesive_land):
+    rng = np.random.default_rng(14)
+    assert _check(adhesive_land, _points(rng, W_GAMMAS, 300), _solver(W_TEST)) < TOL
+    # across the island: states from flooding to flooding, none at the flooding heights themselves
+    g = 0.75
+    _check(adhesive_land, [(g, h) for h in np.linspace(0.61, 0.66, 60)], _solver(W_TEST))
+
+
+@needs_adhesion
+def test_adhesive_lookup_matches_next_to_folds_and_corners(adhesive_land):
+    rng = np.random.default_rng(15)
+    for eps in (1e-2, 1e-3, 1e-4):
+        _check(adhesive_land, _near_every_fold(rng, W_GAMMAS, 30, eps, W_TEST), _solver(W_TEST))
+
+
+@needs_adhesion
+def test_five_equilibria_and_the_count_at_an_upper_corner(adhesive_land):
+    g = 100.0
+    corner, lower, upper = fold_points(g, adhesion=W_TEST)[1:]
+    assert corner.corner and corner.kind == "upper" and lower.kind == "lower" and upper.kind == "upper"
+    inside = 0.5 * (lower.hinf + corner.hinf)
+    got = equilibria_at(adhesive_land, g, inside)
+    assert [(q["contact"], q["stable"]) for q in got] == [(e.contact, e.stable) for e in
+                                                         equilibria(g, inside, adhesion=W_TEST)]
+    assert sorted((q["contact"], q["stable"]) for q in got) == [(False, False), (False, True), (True, False),
+                                                                (True, False), (True, True)]
+    assert len(equilibria_at(adhesive_land, g, corner.hinf * (1 - 1e-6))) == 5
+    assert len(equilibria_at(adhesive_land, g, corner.hinf * (1 + 1e-6))) == 3
+    assert len(equilibria_at(adhesive_land, g, lower.hinf * (1 - 1e-6))) == 3
+
+
+@needs_adhesion
+def test_explorer_data_builds_every_adhesion():
+    data, report = explorer_data(adhesions=(0.01, 1.0), gamma_range=(20.0, 40.0), rows_per_decade=4, runs=())
+    assert report.adhesions == (0.01, 1.0) and not report.skipped_adhesions
+    assert [d["adhesion"] for d in data["landscapes"]] == [0.01, 1.0]
+    from elastocap.explorer.page import REGION_STYLE
+
+    for reg in data["regimes"]:
+        assert set(reg["quads"]["label"]) <= set(REGION_STYLE)  # every region drawn in a colour
+    assert "5 (3 C + 2 NC)" in data["regimes"][0]["quads"]["label"]
+
+
+@pytest.mark.slow
+@needs_adhesion
+def test_every_adhesive_landscape_of_the_page_within_tolerance():
+    from elastocap.explorer.page import ADHESIONS
+
+    for w in (w for w in ADHESIONS if w > 0):
+        land = _rounded(build_landscape(adhesion=w, rows_per_decade=16))
+        rng = np.random.default_rng(16)
+        _check(land, _points(rng, land.gamma_range, 2000), _solver(w))
+        for eps in (1e-2, 1e-3, 1e-4):
+            _check(land, _near_every_fold(rng, land.gamma_range, 200, eps, w), _solver(w))
 
 
 @pytest.mark.slow
@@ -263,6 +352,27 @@ def test_page_in_headless_chromium(page):
         g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
         assert abs(g / 12.0 - 1) < 0.02 and abs(h / 10.0 - 1) < 0.02
         _panel_matches(b.evaluate(_PANEL), equilibria(g, h))
+        if len(data["landscapes"]) > 1:  # with adhesion W = 0.1: a click, then five equilibria typed in
+            w = data["landscapes"][1]["adhesion"]
+            land_w = payload.landscape_from_payload(data["landscapes"][1])
+            b.evaluate("(function(s){s.value='1';s.dispatchEvent(new Event('change'));})"
+                       "(document.getElementById('w-select'))")
+            b.click(*b.evaluate(_PIXEL % ("map", 100.0, 7.5)))
+            b.wait_for("Math.abs(window.elastocapExplorer.state.hinf / 7.5 - 1) < 0.02")
+            g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
+            rows = b.evaluate(_PANEL)
+            assert len(rows) == 3  # stable and unstable without contact, the large contact
+            _panel_matches(rows, equilibria(g, h, adhesion=w))
+            for row, q in zip(rows, equilibria_at(land_w, g, h)):
+                for k in ("force", "r_m", "c", "h_m"):
+                    assert abs(row[k + "_data"] - q[k]) <= 1e-9 * max(abs(q[k]), 1e-9)
+            b.evaluate("(function(){document.getElementById('gamma-input').value='100';"
+                       "document.getElementById('hinf-input').value='8.22';"
+                       "document.getElementById('point-form').requestSubmit();})()")
+            b.wait_for("document.querySelectorAll('#eq-table tr.eq').length === 5")
+            _panel_matches(b.evaluate(_PANEL), equilibria(100.0, 8.22, adhesion=w))
+            b.evaluate("(function(s){s.value='0';s.dispatchEvent(new Event('change'));})"
+                       "(document.getElementById('w-select'))")
         # the dimensional view of a preset: its point, in mN and mm
         from elastocap.lab.presets import PRESETS
 

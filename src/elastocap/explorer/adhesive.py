@@ -19,16 +19,25 @@ explicit point of a branch (:mod:`elastocap.statics.branches`), so no root is so
 top end of the small-drop piece, and the end nodes are the structure's exact folds, corners and
 flooding points.
 
-Node placement (``m`` Chebyshev-Lobatto nodes ``x_k`` per piece)
+Node placement (``m`` Chebyshev-Lobatto nodes ``x_k`` in ``[0, 1]`` per piece)
     * non-contacting piece: equally spaced in ``log R_M`` (as at ``W = 0``);
-    * contacting piece from ``s_a`` to ``s_b``: ``s = s_a + (s_b - s_a) x^3``
-      (:data:`CONTACT_GRADING`).  At the onset (``s_a = 0``) this is the parameter ``s^(1/3)``,
-      in which ``-s log s`` becomes ``-3 x^3 log x``, smooth enough for polynomial interpolation
-      to converge like ``m^-7``; the grading is a fixed polynomial map of ``x``, so a node's
-      ``s`` stays smooth in ``Gamma`` also where ``s_a`` tends to zero (an island joining the
-      onset point at ``Gamma = 8 / pi^2``, the lower fold at ``s ~ 1e-11`` just above
-      ``Gamma_corner``).  ``1 - s`` is carried separately, so that the logit the branch
-      functions take is exact at both ends.
+    * contacting piece: in ``p = -log(1 - s)`` (``~ s`` at small contact, stretching the approach
+      to ``s = 1`` where ``R_M`` grows like a power of ``1 - s``), from ``p_a`` to ``p_b``:
+
+      - from the onset point (``p_a = 0``): ``p = p_b x^3`` (:data:`CONTACT_GRADING`), in which
+        the ``-s log s`` of ``H_inf`` becomes ``~ -3 x^3 log x``, smooth enough for polynomial
+        interpolation to converge like ``m^-7``;
+      - from a flooding crossing (an island): ``p = p_a + (p_b - p_a) x^3``, the same grading
+        as a fixed polynomial map, so that the nodes stay smooth in ``Gamma`` where ``p_a`` runs
+        to zero (the island joins the onset point at ``Gamma = 8 / pi^2``);
+      - from a smooth fold: ``p = p_a (p_b / p_a)^x``, geometric, non-degenerate at the fold and
+        resolving ``s log s`` when the fold sits at small ``s`` (the lower fold after an upper
+        corner starts at ``s ~ 1e-12`` just above ``Gamma = 17.26``).
+
+    ``s = -expm1(-p)`` and ``1 - s = exp(-p)`` are both exact, and so is the logit the branch
+    functions take.  On a piece that floods (``R_M = 1`` at an end) ``H_inf`` falls steeply
+    towards a zero just beyond that end: its ``log`` is nearly singular there but ``H_inf`` itself
+    is smooth, so such pieces are flagged ``linear_height`` and interpolated in ``H_inf``.
 
 The end types are those of :class:`.landscape.PieceKind`: ``top`` (the small-drop piece cut at
 ``hinf_max``), ``fold`` (smooth or corner fold), ``junction`` (the onset point when it is no

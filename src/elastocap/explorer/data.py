@@ -5,7 +5,8 @@
   :func:`landscape_from_payload` decodes it again, so that Python can run the page's lookup on
   exactly the numbers the page has.
 * :func:`regime_payload` -- the regime map (`fig:Multiple Solns`) drawn from the same tables:
-  columns cut at the piece end heights, plus the fold, onset and flooding lines.
+  columns cut at the piece end heights, plus the fold, onset and flooding lines (a corner fold,
+  with adhesion, is on both the fold and the onset line).
 * :func:`preset_payload` -- the SI scales of the paper's systems (``elastocap.lab`` presets).
 * :func:`dynamic_runs` -- lubrication runs (``elastocap.simulate``) as animation frames.
 """
@@ -99,10 +100,12 @@ def regime_payload(land: Landscape, hinf_range=HINF_RANGE, columns: int = MAP_CO
     for g in np.geomspace(g_lo, g_hi, 2 * columns):
         seg, heights, _ = row_at(land, float(g))
         for j, kind in enumerate(seg.kinds):
-            for end, h in ((kind.start, heights[j, 0]), (kind.end, heights[j, -1])):
+            for end, h, other in ((kind.start, heights[j, 0], j - 1), (kind.end, heights[j, -1], j + 1)):
                 name = {FOLD: "fold", JUNCTION: "onset", FLOOD: "flood"}.get(end)
                 if name:
                     lines[name].append((float(g), float(math.exp(h)), j))
+                if end == FOLD and 0 <= other < len(seg.kinds) and seg.kinds[other].contact != kind.contact:
+                    lines["onset"].append((float(g), float(math.exp(h)), j))  # a corner fold at onset
     return {"quads": quads, "lines": _polylines(lines)}
 
 

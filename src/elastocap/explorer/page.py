@@ -48,7 +48,15 @@ REGION_STYLE = {
     "3 NC": ("#cfe0f1", "/"),
     "3 (1 C + 2 NC)": ("#dccfe8", "x"),
     "3 (2 C + 1 NC)": ("#efd3e3", "+"),
+    # with adhesion: an island of contact beside the flooding small drop, and five equilibria
+    # after an upper corner fold (or with both non-contacting folds before a lower one)
+    "2 (1 C + 1 NC)": ("#f3e6c8", "."),
+    "2 C": ("#f0d2b4", "."),
+    "5 (3 C + 2 NC)": ("#c9b3dc", "*"),
+    "5 (2 C + 3 NC)": ("#b9c9e6", "*"),
 }
+#: colour of a region whose label has no style above
+OTHER_REGION = ("#ffffff", " ")
 #: the point shown when the page opens (three equilibria, as in fig:Bifurcation)
 INITIAL_POINT = (100.0, 8.0)
 
@@ -110,8 +118,8 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
 
 def _colored(quads: dict) -> dict:
     out = dict(quads)
-    out["color"] = [REGION_STYLE.get(lab, ("#ffffff", " "))[0] for lab in quads["label"]]
-    out["hatch"] = [REGION_STYLE.get(lab, ("#ffffff", " "))[1] for lab in quads["label"]]
+    out["color"] = [REGION_STYLE.get(lab, OTHER_REGION)[0] for lab in quads["label"]]
+    out["hatch"] = [REGION_STYLE.get(lab, OTHER_REGION)[1] for lab in quads["label"]]
     return out
 
 
@@ -272,7 +280,9 @@ h2{{font-size:1.05em;margin:1em 0 .3em}} footer{{color:#888;font-size:.8em;margi
 <p class="lead">A tense membrane clamped at height H∞ above a plate, pulled down by a drop (Butler, Box, Robert &amp;
 Vella 2019). Click or drag on the map: every equilibrium at that (Γ, H∞) is listed with its force, meniscus radius
 R<sub>M</sub>, contact radius C and meniscus height H<sub>M</sub>, drawn below, and marked on the force curve at that Γ
-(thick: contact, thin: no contact, dashed: unstable; dotted: the jump to the other stable state at a fold).</p>
+(thick: contact, thin: no contact, dashed: unstable; dotted: the jump to the other stable state at a fold).
+With solid–solid adhesion W &gt; 0 the contact onset is a corner of the curve (a fold where H∞ turns back there),
+up to five equilibria coexist, and below Γ = 8/π² contact exists as an island flooded at both ends.</p>
 <form class="controls" id="point-form">
 <label>Γ <input id="gamma-input" type="text"></label>
 <label>H∞ <input id="hinf-input" type="text"></label>
