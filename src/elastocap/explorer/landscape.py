@@ -94,6 +94,8 @@ REFINE_ROUNDS = 12
 REFINE_MIN_STEP = 1e-7
 #: relative offsets of the rows added on both sides of a change of signature
 TRANSITION_ROWS = (3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6)
+#: ... when rows are placed adaptively (:func:`_refine` adds what the interpolation needs)
+REFINED_TRANSITION_ROWS = (1e-2, 1e-4, 1e-6)
 
 
 # --------------------------------------------------------------------------- solver access
@@ -593,6 +595,9 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         calls += r.calls
         return r
 
+    if refine is None:
+        refine = adhesion > 0.0
+    offsets = REFINED_TRANSITION_ROWS if refine else TRANSITION_ROWS
     n = max(2, int(math.ceil(rows_per_decade * math.log10(g_hi / g_lo))) + 1)
     grid = np.geomspace(g_lo, g_hi, n)
     rows = []
@@ -606,12 +611,12 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         while cur.signature != row.signature:  # one or more changes between two grid rows
             left, right = _transition(sample, row, cur)
             gt = math.sqrt(left.gamma * right.gamma)
-            extra = [sample(gt * math.exp(-d)) for d in reversed(TRANSITION_ROWS) if gt * math.exp(-d) > row.gamma]
+            extra = [sample(gt * math.exp(-d)) for d in reversed(offsets) if gt * math.exp(-d) > row.gamma]
             out.extend(sorted((r for r in extra if r.signature == row.signature), key=lambda r: r.gamma))
             out.append(left)
             out.append(right)
             row = right
-            more = [sample(gt * math.exp(d)) for d in TRANSITION_ROWS if gt * math.exp(d) < cur.gamma]
+            more = [sample(gt * math.exp(d)) for d in offsets if gt * math.exp(d) < cur.gamma]
             for r in sorted(more, key=lambda r: r.gamma):  # up to the next change, if any
                 if r.signature != right.signature:
                     break
@@ -624,8 +629,6 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
             segments[-1].append(r)
         else:
             segments.append([r])
-    if refine is None:
-        refine = adhesion > 0.0
     if refine:
         segments = [_refine(sample, rs) for rs in segments]
     segs = [_segment_of(rs) for rs in segments]

@@ -1,0 +1,103 @@
+"""Explorer benchmarks: the tables of each solid-solid adhesion W, their accuracy, and the page.
+
+1. For every W the page offers (``elastocap.explorer.page.ADHESIONS``): the median time to build
+   its landscape over the page's Gamma window (``build_landscape``, statics caches cleared), its
+   rows and the size of its JSON payload.
+2. The accuracy of the page's lookup (its float32 tables) against ``elastocap.equilibria``: the
+   largest relative error of F, R_M and H_M, and of C (relative where C >= R_M / 10, else in units
+   of R_M), on random points of the window and at 1e-2, 1e-3 and 1e-4 relative distance in H_inf
+   from every fold (corner folds at contact onset included).
+3. ``elastocap explore`` as a user runs it (``write_explorer`` with its defaults): seconds by stage
+   and the size of the file.
+
+Run: ``python benchmarks/explorer.py [--repeat 3] [--points 400]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(__file__))
+from _timing import print_table  # noqa: E402
+
+from elastocap.explorer import data as payload  # noqa: E402
+from elastocap.explorer.landscape import build_landscape  # noqa: E402
+from elastocap.explorer.lookup import equilibria_at  # noqa: E402
+from elastocap.explorer.page import ADHESIONS, DEFAULT_ROWS_PER_DECADE, write_explorer  # noqa: E402
+from elastocap.statics import equilibria, fold_points  # noqa: E402
+from elastocap.statics.structure import structure  # noqa: E402
+
+
+def build(w, repeat):
+    times, land = [], None
+    for _ in range(repeat):
+        structure.cache_clear()
+        t0 = time.perf_counter()
+        land = build_landscape(adhesion=w, rows_per_decade=DEFAULT_ROWS_PER_DECADE)
+        times.append(time.perf_counter() - t0)
+    return land, float(np.median(times))
+
+
+def errors(land, points, w):
+    """Largest errors of the lookup at ``points`` (None: a count or a label differs)."""
+    worst = dict.fromkeys(("force", "r_m", "h_m", "c"), 0.0)
+    for g, h in points:
+        ref, got = equilibria(g, h, adhesion=w), equilibria_at(land, g, h)
+        if len(ref) != len(got) or any((e.contact, e.stable) != (q["contact"], q["stable"]) for e, q in zip(ref, got)):
+            return None
+        for e, q in zip(ref, got):
+            for k in ("force", "r_m", "h_m"):
+                worst[k] = max(worst[k], abs(q[k] / getattr(e, k) - 1.0))
+            worst["c"] = max(worst["c"], abs(q["c"] - e.c) / (e.c if e.c >= 0.1 * e.r_m else e.r_m))
+    return worst
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=3, help="builds per W > 0 (W = 0 is built once)")
+    ap.add_argument("--points", type=int, default=400, help="random points per W")
+    args = ap.parse_args()
+    builds, accuracy = [], []
+    for w in ADHESIONS:
+        land, seconds = build(w, 1 if w == 0.0 else args.repeat)
+        pl = payload.landscape_payload(land)
+        size = len(json.dumps(pl, separators=(",", ":")))
+        builds.append([f"{w:g}", f"{seconds:.2f} s", land.rows, len(land.segments), f"{size / 1e6:.2f} MB"])
+        land = payload.landscape_from_payload(pl)  # the page's float32 numbers
+        rng = np.random.default_rng(1)
+        g_lo, g_hi = land.gamma_range
+        lg = rng.uniform(math.log(g_lo), math.log(g_hi), args.points)
+        lh = rng.uniform(math.log(0.3), math.log(300.0), args.points)
+        sets = {"random": list(zip(np.exp(lg), np.exp(lh)))}
+        for eps in (1e-2, 1e-3, 1e-4):
+            pts = []
+            for g in np.exp(rng.uniform(math.log(g_lo), math.log(g_hi), args.points // 4)):
+                for f in fold_points(g, adhesion=w):
+                    pts += [(g, f.hinf * (1 + eps)), (g, f.hinf * (1 - eps))]
+            sets[f"folds ±{eps:g}"] = pts
+        for name, pts in sets.items():
+            worst = errors(land, pts, w)
+            cells = ["count differs"] * 4 if worst is None else [f"{worst[k]:.1e}" for k in ("force", "r_m", "h_m", "c")]
+            accuracy.append([f"{w:g}", name, len(pts), *cells])
+    print_table(builds, ["W", "build (median)", "rows", "segments", "payload"])
+    print()
+    print_table(accuracy, ["W", "points", "n", "F", "R_M", "H_M", "C"])
+    print()
+    with tempfile.TemporaryDirectory() as tmp:
+        structure.cache_clear()
+        report = write_explorer(os.path.join(tmp, "explorer.html"))
+    rows = [[stage, f"{sec:.1f} s"] for stage, sec in report.seconds.items()]
+    rows.append(["file size", f"{report.bytes / 1e6:.2f} MB"])
+    print_table(rows, ["elastocap explore (defaults)", "value"])
+
+
+if __name__ == "__main__":
+    main()
