@@ -51,7 +51,8 @@ def errors(land, points, w):
     worst = dict.fromkeys(("force", "r_m", "h_m", "c"), 0.0)
     for g, h in points:
         ref, got = equilibria(g, h, adhesion=w), equilibria_at(land, g, h)
-        if len(ref) != len(got) or any((e.contact, e.stable) != (q["contact"], q["stable"]) for e, q in zip(ref, got)):
+        if len(ref) != len(got) or any((e.contact, e.stable) != (q["contact"], q["stable"])
+                                       for e, q in zip(ref, got)):
             return None
         for e, q in zip(ref, got):
             for k in ("force", "r_m", "h_m"):
@@ -85,7 +86,8 @@ def main():
             sets[f"folds ±{eps:g}"] = pts
         for name, pts in sets.items():
             worst = errors(land, pts, w)
-            cells = ["count differs"] * 4 if worst is None else [f"{worst[k]:.1e}" for k in ("force", "r_m", "h_m", "c")]
+            keys = ("force", "r_m", "h_m", "c")
+            cells = ["count differs"] * 4 if worst is None else [f"{worst[k]:.1e}" for k in keys]
             accuracy.append([f"{w:g}", name, len(pts), *cells])
     print_table(builds, ["W", "build (median)", "rows", "segments", "payload"])
     print()

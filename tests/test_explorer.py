@@ -4,6 +4,9 @@ The page fixture tabulates 5 <= Gamma <= 1200: contact onset without folds, the 
 folds are born, the fold that runs into contact onset (a corner of H_inf), the contacting fold --
 every change of structure above Gamma = 8/pi^2 -- and the paper's experiments.  The full range is
 checked by the slow test.  Lookups use the payload's float32 numbers, exactly what the page has.
+With adhesion (W = 0.1) the tables of 0.3 <= Gamma <= 1000 hold every structure of the adhesive
+curve (the island, the cusp, both corner kinds, five equilibria); every W of the page over the
+full range is checked by the slow test.
 """
 
 import inspect

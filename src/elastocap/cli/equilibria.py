@@ -9,7 +9,8 @@ def register(sub) -> None:
     p = sub.add_parser("equilibria", help="all static equilibria at (Gamma, H_inf)")
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
     p.add_argument("--hinf", type=positive_float("hinf"), required=True, help="clamp height H_inf > 0")
-    p.add_argument("--adhesion", type=nonnegative_float("adhesion"), default=CodeDefault("elastocap.params:PAPER_ADHESION"),
+    p.add_argument("--adhesion", type=nonnegative_float("adhesion"),
+                   default=CodeDefault("elastocap.params:PAPER_ADHESION"),
                    help="solid-solid work of adhesion W = w/(gamma cos theta) >= 0; 0 is the paper's model "
                         "(default: %(default)s)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")

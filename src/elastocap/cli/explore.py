@@ -11,7 +11,8 @@ def register(sub) -> None:
     p = sub.add_parser("explore", help="write the interactive explorer (one offline HTML file)")
     p.add_argument("-o", "--output", default=CodeDefault("elastocap.explorer.page:DEFAULT_OUTPUT"),
                    help="output file (default: %(default)s)")
-    p.add_argument("--rows-per-decade", type=int, default=CodeDefault("elastocap.explorer.page:DEFAULT_ROWS_PER_DECADE"),
+    p.add_argument("--rows-per-decade", type=int,
+                   default=CodeDefault("elastocap.explorer.page:DEFAULT_ROWS_PER_DECADE"),
                    help="tabulated deformabilities per decade of Gamma (default: %(default)s)")
     p.add_argument("--cells", type=int, default=CodeDefault("elastocap.explorer.page:DEFAULT_CELLS"),
                    help="mesh cells of the precomputed dynamic runs (default: %(default)s)")
