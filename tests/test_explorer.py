@@ -249,8 +249,10 @@ def test_explorer_data_builds_every_adhesion():
     from elastocap.explorer.page import REGION_STYLE
 
     for reg in data["regimes"]:
-        assert set(reg["quads"]["label"]) <= set(REGION_STYLE)  # every region drawn in a colour
-    assert "5 (3 C + 2 NC)" in data["regimes"][0]["quads"]["label"]
+        assert not reg["regions"][-1]["left"]  # every region has a colour of its own
+        assert sum(len(r["left"]) for r in reg["regions"]) > 100
+    five = list(REGION_STYLE).index("5 (3 C + 2 NC)")
+    assert data["regimes"][0]["regions"][five]["left"]
 
 
 @pytest.mark.slow
@@ -355,27 +357,6 @@ def test_page_in_headless_chromium(page):
         g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
         assert abs(g / 12.0 - 1) < 0.02 and abs(h / 10.0 - 1) < 0.02
         _panel_matches(b.evaluate(_PANEL), equilibria(g, h))
-        if len(data["landscapes"]) > 1:  # with adhesion W = 0.1: a click, then five equilibria typed in
-            w = data["landscapes"][1]["adhesion"]
-            land_w = payload.landscape_from_payload(data["landscapes"][1])
-            b.evaluate("(function(s){s.value='1';s.dispatchEvent(new Event('change'));})"
-                       "(document.getElementById('w-select'))")
-            b.click(*b.evaluate(_PIXEL % ("map", 100.0, 7.5)))
-            b.wait_for("Math.abs(window.elastocapExplorer.state.hinf / 7.5 - 1) < 0.02")
-            g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
-            rows = b.evaluate(_PANEL)
-            assert len(rows) == 3  # stable and unstable without contact, the large contact
-            _panel_matches(rows, equilibria(g, h, adhesion=w))
-            for row, q in zip(rows, equilibria_at(land_w, g, h)):
-                for k in ("force", "r_m", "c", "h_m"):
-                    assert abs(row[k + "_data"] - q[k]) <= 1e-9 * max(abs(q[k]), 1e-9)
-            b.evaluate("(function(){document.getElementById('gamma-input').value='100';"
-                       "document.getElementById('hinf-input').value='8.22';"
-                       "document.getElementById('point-form').requestSubmit();})()")
-            b.wait_for("document.querySelectorAll('#eq-table tr.eq').length === 5")
-            _panel_matches(b.evaluate(_PANEL), equilibria(100.0, 8.22, adhesion=w))
-            b.evaluate("(function(s){s.value='0';s.dispatchEvent(new Event('change'));})"
-                       "(document.getElementById('w-select'))")
         # the dimensional view of a preset: its point, in mN and mm
         from elastocap.lab.presets import PRESETS
 
@@ -395,4 +376,25 @@ def test_page_in_headless_chromium(page):
         # the animation advances
         b.evaluate("document.getElementById('play').click()")
         b.wait_for("elastocapExplorer.state.frame > 5", timeout=20)
+        if len(data["landscapes"]) > 1:  # with adhesion W = 0.1: a click, then five equilibria typed in
+            w = data["landscapes"][1]["adhesion"]
+            land_w = payload.landscape_from_payload(data["landscapes"][1])
+            b.evaluate("document.getElementById('play').click()")  # pause
+            b.evaluate("(function(u, s){u.value='-1';u.dispatchEvent(new Event('change'));"
+                       "s.value='1';s.dispatchEvent(new Event('change'));})"
+                       "(document.getElementById('units-select'), document.getElementById('w-select'))")
+            b.click(*b.evaluate(_PIXEL % ("map", 100.0, 7.5)))
+            b.wait_for("Math.abs(window.elastocapExplorer.state.hinf / 7.5 - 1) < 0.02")
+            g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
+            rows = b.evaluate(_PANEL)
+            assert len(rows) == 3  # stable and unstable without contact, the large contact
+            _panel_matches(rows, equilibria(g, h, adhesion=w))
+            for row, q in zip(rows, equilibria_at(land_w, g, h)):
+                for k in ("force", "r_m", "c", "h_m"):
+                    assert abs(row[k + "_data"] - q[k]) <= 1e-9 * max(abs(q[k]), 1e-9)
+            b.evaluate("(function(){document.getElementById('gamma-input').value='100';"
+                       "document.getElementById('hinf-input').value='8.22';"
+                       "document.getElementById('point-form').requestSubmit();})()")
+            b.wait_for("document.querySelectorAll('#eq-table tr.eq').length === 5")
+            _panel_matches(b.evaluate(_PANEL), equilibria(100.0, 8.22, adhesion=w))
         assert b.errors == []

@@ -298,8 +298,11 @@
     Object.keys(labels).forEach(function (k) { var a = model(k); if (a) a.axis_label = labels[k]; });
   }
   function renderMap() {
-    var r = DATA.regimes[state.w];
-    setData("map_quads", r.quads_colored);
+    var r = DATA.regimes[state.w], legend = model("map_legend");
+    r.regions.forEach(function (quads, k) {
+      setData("map_region_" + k, quads);
+      if (legend && k < r.regions.length - 1) legend.items[k].visible = quads.left.length > 0;
+    });
     function gaps(a) { return a.map(function (v) { return v === null ? NaN : v; }); }
     ["fold", "onset", "flood"].forEach(function (k) { setData("map_" + k, {x: gaps(r.lines[k].gamma), y: gaps(r.lines[k].hinf)}); });
     var p = preset();
