@@ -21,7 +21,7 @@ import pytest
 
 from elastocap.explorer import data as payload
 from elastocap.explorer.headless import HeadlessChromium, find_chromium
-from elastocap.explorer.landscape import build_landscape, equilibria_solver, supports_adhesion
+from elastocap.explorer.landscape import build_landscape, equilibria_solver, sample_row, supports_adhesion
 from elastocap.explorer.lookup import equilibria_at, profile
 from elastocap.explorer.page import explorer_data, explorer_html
 from elastocap.statics import equilibria, fold_points
@@ -160,6 +160,8 @@ def test_adhesion_support_is_detected_from_the_signature():
     if not supports_adhesion():
         with pytest.raises(ValueError, match="adhesion"):
             equilibria_solver(0.1)
+    with pytest.raises(ValueError, match="adhesion"):  # the discovery assumes the W = 0 curve
+        sample_row(100.0, adhesion=0.1)
 
 
 # --------------------------------------------------------------------------- with adhesion

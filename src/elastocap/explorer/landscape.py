@@ -343,16 +343,22 @@ def sample_row(gamma: float, *, adhesion: float = 0.0, nodes: int = 24,
     gamma : float
         Deformability (``eq:DimlessVars``).
     adhesion : float
-        Solid-solid adhesion W (0: the paper's model); see :func:`equilibria_solver`.
+        Solid-solid adhesion W: only 0, the paper's model, whose curve this discovery assumes
+        (``R_M`` increasing along it); ``W > 0`` is tabulated by
+        :func:`.adhesive.sample_structured_row`, which :func:`build_landscape` picks.
     nodes : int
         Chebyshev-Lobatto nodes per piece.
     hinf_max : float
         Largest tabulated clamp height (the "top" end of the first piece).
     solve : callable, optional
-        ``solve(gamma, hinf)`` returning equilibria; default :func:`equilibria_solver`.
+        ``solve(gamma, hinf)`` returning equilibria of a curve of that kind; default
+        :func:`equilibria_solver`.
     """
     if nodes < 4:
         raise ValueError("`nodes` must be at least 4.")
+    if adhesion != 0.0:
+        raise ValueError("`adhesion` must be 0 here: with W > 0 use adhesive.sample_structured_row "
+                         "(build_landscape picks it).")
     row = _Row(solve or equilibria_solver(adhesion), float(gamma))
     log_top = math.log(hinf_max)
     log_lo = _lowest_height(row, log_top)
