@@ -12,7 +12,7 @@ import math
 from numbers import Real
 
 __all__ = ["check_positive", "check_finite", "check_gamma", "check_hinf", "check_adhesion",
-           "GAMMA_MAX", "HINF_MIN", "HINF_MAX", "RTOL_RANGE", "ATOL_RANGE"]
+           "GAMMA_MAX", "HINF_MIN", "HINF_MAX", "RTOL_RANGE", "ATOL_RANGE", "PAPER_ADHESION"]
 
 #: largest deformability the statics answer to 1e-10: the sharp contacting branch is
 #: parametrised by ``s = C/R_M``, which near flooding (``1 - s ~ Gamma^(-1/4)``) resolves the
@@ -27,6 +27,9 @@ HINF_MAX = 1e150
 RTOL_RANGE = (1e-13, 0.1)
 #: absolute integrator tolerances (on alpha = R_M^2 H, of order H_inf) that make sense
 ATOL_RANGE = (1e-300, 0.1)
+#: the solid-solid work of adhesion W of the paper's model (none); the default of every
+#: ``adhesion`` argument of the statics and of ``elastocap equilibria --adhesion``
+PAPER_ADHESION = 0.0
 
 
 def check_positive(name: str, value) -> float:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import sys
 
+from ._common import CodeDefault, resolve
+
 
 #: accepted --rows-per-decade and --cells (the page's cost grows with both)
 ROWS_RANGE, CELLS_RANGE = (2, 200), (20, 2000)
@@ -13,10 +15,13 @@ def register(sub) -> None:
     from ._common import bounded_int
 
     p = sub.add_parser("explore", help="write the interactive explorer (one offline HTML file)")
-    p.add_argument("-o", "--output", default="explorer.html", help="output file (default: %(default)s)")
-    p.add_argument("--rows-per-decade", type=bounded_int("rows-per-decade", *ROWS_RANGE), default=16,
+    p.add_argument("-o", "--output", default=CodeDefault("elastocap.explorer.page:DEFAULT_OUTPUT"),
+                   help="output file (default: %(default)s)")
+    p.add_argument("--rows-per-decade", type=bounded_int("rows-per-decade", *ROWS_RANGE),
+                   default=CodeDefault("elastocap.explorer.page:DEFAULT_ROWS_PER_DECADE"),
                    help="tabulated deformabilities per decade of Gamma, %d..%d (default: %%(default)s)" % ROWS_RANGE)
-    p.add_argument("--cells", type=bounded_int("cells", *CELLS_RANGE), default=100,
+    p.add_argument("--cells", type=bounded_int("cells", *CELLS_RANGE),
+                   default=CodeDefault("elastocap.explorer.page:DEFAULT_CELLS"),
                    help="mesh cells of the precomputed dynamic runs, %d..%d (default: %%(default)s)" % CELLS_RANGE)
     p.set_defaults(func=run)
 
@@ -28,6 +33,8 @@ def run(args) -> int:
     from ._common import check_writable
     from ..explorer import write_explorer
 
+    args.output, args.rows_per_decade, args.cells = (resolve(v) for v in (args.output, args.rows_per_decade,
+                                                                          args.cells))
     if not args.output.lower().endswith((".html", ".htm")):
         raise UsageError(f"-o/--output must end in .html, got {args.output!r}")
     check_writable(args.output)

@@ -30,10 +30,16 @@ from importlib import resources as importlib_resources
 from .landscape import GAMMA_RANGE, HINF_RANGE, build_landscape, supports_adhesion
 
 __all__ = ["write_explorer", "explorer_html", "explorer_data", "ExplorerReport", "ADHESIONS",
-           "REGION_STYLE"]
+           "REGION_STYLE", "DEFAULT_ROWS_PER_DECADE", "DEFAULT_CELLS", "DEFAULT_OUTPUT"]
 
 #: the solid-solid adhesion values W offered by the page (0 is the paper's model)
 ADHESIONS = (0.0, 0.01, 0.1, 1.0)
+#: tabulated deformabilities per decade of Gamma (rows are added around each change of structure)
+DEFAULT_ROWS_PER_DECADE = 16
+#: mesh cells of the precomputed dynamic runs
+DEFAULT_CELLS = 100
+#: file written by ``elastocap explore`` unless told otherwise
+DEFAULT_OUTPUT = "explorer.html"
 #: label -> (fill colour, hatch) of the regions of the map (after `fig:Multiple Solns`)
 REGION_STYLE = {
     "flooded": ("#d4d4d4", " "),
@@ -42,7 +48,15 @@ REGION_STYLE = {
     "3 NC": ("#cfe0f1", "/"),
     "3 (1 C + 2 NC)": ("#dccfe8", "x"),
     "3 (2 C + 1 NC)": ("#efd3e3", "+"),
+    # with adhesion: an island of contact beside the flooding small drop, and five equilibria
+    # after an upper corner fold (or with both non-contacting folds before a lower one)
+    "2 (1 C + 1 NC)": ("#f3e6c8", "."),
+    "2 C": ("#f0d2b4", "."),
+    "5 (3 C + 2 NC)": ("#c9b3dc", "*"),
+    "5 (2 C + 3 NC)": ("#b9c9e6", "*"),
 }
+#: colour of a region whose label has no style above
+OTHER_REGION = ("#ffffff", " ")
 #: the point shown when the page opens (three equilibria, as in fig:Bifurcation)
 INITIAL_POINT = (100.0, 8.0)
 
@@ -59,8 +73,9 @@ class ExplorerReport:
     seconds: dict = field(default_factory=dict)
 
 
-def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_decade: int = 16,
-                  nodes: int = 24, cells: int = 100, runs=None, progress=None) -> tuple[dict, ExplorerReport]:
+def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
+                  rows_per_decade: int = DEFAULT_ROWS_PER_DECADE, nodes: int = 24, cells: int = DEFAULT_CELLS,
+                  runs=None, progress=None) -> tuple[dict, ExplorerReport]:
     """Compute everything the page shows; returns ``(data, report)``.
 
     Landscapes are built for ``W = 0`` and for every positive ``W`` in ``adhesions`` when
@@ -81,7 +96,7 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_deca
         # the page and everything drawn from the tables use the float32 numbers the page has
         land = payload.landscape_from_payload(pl)
         reg = payload.regime_payload(land)
-        reg["quads_colored"] = _colored(reg["quads"])
+        reg = {"regions": _regions(reg.pop("quads")), **reg}
         lands.append(pl)
         regimes.append(reg)
         done.append(float(w))
@@ -101,10 +116,18 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_deca
     return data, report
 
 
-def _colored(quads: dict) -> dict:
-    out = dict(quads)
-    out["color"] = [REGION_STYLE.get(lab, ("#ffffff", " "))[0] for lab in quads["label"]]
-    out["hatch"] = [REGION_STYLE.get(lab, ("#ffffff", " "))[1] for lab in quads["label"]]
+def _regions(quads: dict) -> list[dict]:
+    """The quads of the map grouped by region: one ``{left, right, bottom, top}`` per label of
+    :data:`REGION_STYLE`, in its order, and a last one for any other label (drawn in
+    :data:`OTHER_REGION`).  Each group is one Bokeh renderer with one fill and one hatch: a
+    hatch given per quad makes BokehJS build a pattern canvas for every quad at every repaint
+    (seconds for the ~1500 quads of a map)."""
+    index = {label: k for k, label in enumerate(REGION_STYLE)}
+    out = [{"left": [], "right": [], "bottom": [], "top": []} for _ in range(len(REGION_STYLE) + 1)]
+    for i, label in enumerate(quads["label"]):
+        group = out[index.get(label, len(REGION_STYLE))]
+        for key in group:
+            group[key].append(quads[key][i])
     return out
 
 
@@ -126,9 +149,11 @@ def _figures():
     pick = CustomJS(code="window.elastocapExplorer && window.elastocapExplorer.select(cb_obj.x, cb_obj.y);")
     m = fig("map", x_axis_type="log", y_axis_type="log", height=430, x_range=GAMMA_RANGE, y_range=HINF_RANGE,
             title="Equilibria over (Γ, H∞): click or drag")
-    m.quad(left="left", right="right", bottom="bottom", top="top", fill_color="color", hatch_pattern="hatch",
-           hatch_color="#8a8a8a", hatch_alpha=0.5, hatch_scale=8, line_color=None, legend_field="label",
-           source=src("map_quads", left=[], right=[], bottom=[], top=[], color=[], hatch=[], label=[]))
+    for k, (label, (color, hatch)) in enumerate([*REGION_STYLE.items(), (None, OTHER_REGION)]):
+        extra = {"legend_label": label} if label else {}
+        m.quad(left="left", right="right", bottom="bottom", top="top", fill_color=color, hatch_pattern=hatch,
+               hatch_color="#8a8a8a", hatch_alpha=0.5, hatch_scale=8, line_color=None,
+               source=src(f"map_region_{k}", left=[], right=[], bottom=[], top=[]), **extra)
     m.line("x", "y", source=src("map_fold", x=[], y=[]), color="black", line_width=1.8, legend_label="folds")
     m.line("x", "y", source=src("map_onset", x=[], y=[]), color="#c0392b", line_dash="dashed", line_width=1.4,
            legend_label="contact onset H(0) = 0")
@@ -139,6 +164,7 @@ def _figures():
     m.scatter("x", "y", source=src("map_point", x=[], y=[]), marker="circle_cross", size=15, fill_alpha=0.0,
               line_color="black", line_width=2)
     m.legend.location = "top_left"
+    m.legend[0].name = "map_legend"  # its first items are the regions, shown where they occur
     m.legend.label_text_font_size = "8pt"
     m.legend.background_fill_alpha = 0.85
     m.xaxis.axis_label, m.yaxis.axis_label = "deformability Γ", "clamp height H∞"
@@ -256,7 +282,9 @@ h2{{font-size:1.05em;margin:1em 0 .3em}} footer{{color:#888;font-size:.8em;margi
 <p class="lead">A tense membrane clamped at height H∞ above a plate, pulled down by a drop (Butler, Box, Robert &amp;
 Vella 2019). Click or drag on the map: every equilibrium at that (Γ, H∞) is listed with its force, meniscus radius
 R<sub>M</sub>, contact radius C and meniscus height H<sub>M</sub>, drawn below, and marked on the force curve at that Γ
-(thick: contact, thin: no contact, dashed: unstable; dotted: the jump to the other stable state at a fold).</p>
+(thick: contact, thin: no contact, dashed: unstable; dotted: the jump to the other stable state at a fold).
+With solid–solid adhesion W &gt; 0 the contact onset is a corner of the curve (a fold where H∞ turns back there),
+up to five equilibria coexist, and below Γ = 8/π² contact exists as an island flooded at both ends.</p>
 <form class="controls" id="point-form">
 <label>Γ <input id="gamma-input" type="text"></label>
 <label>H∞ <input id="hinf-input" type="text"></label>
@@ -282,7 +310,8 @@ R<sub>M</sub>, contact radius C and meniscus height H<sub>M</sub>, drawn below, 
 <div>{dyn_force}</div>
 </div>
 <footer>Generated by elastocap {version} (<code>elastocap explore</code>). Equilibria are read off tables of the
-branch curves computed with <code>elastocap.equilibria</code>; forces, radii and heights agree with it to 1e-3.</footer>
+branch curves computed with <code>elastocap.equilibria</code>; forces, radii and heights agree with it to 1e-3 (at W = 0,
+closer than 1e-4 to a fold just above the cusp or where a fold meets contact onset, to 5e-3).</footer>
 <script type="application/json" id="explorer-data">{payload}</script>
 {bokeh_script}
 <script>
