@@ -6,8 +6,8 @@ import sys
 import time
 
 from ..params import RTOL_RANGE
-from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, positive_float, print_json,
-                      resolve)
+from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, nonnegative_float,
+                      positive_float, print_json, resolve)
 
 EXIT_1 = "the run ended with status failed (partial results are still written with -o)"
 #: mesh cells the command line accepts
@@ -25,6 +25,14 @@ def register(sub) -> None:
     p.add_argument("--rtol", type=bounded_float("rtol", *RTOL_RANGE),
                    default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
                    help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g} (default: %(default)s)")
+    p.add_argument("--film", type=nonnegative_float("film"),
+                   default=CodeDefault("elastocap.contact:DEFAULT_FILM"),
+                   help="film thickness eps of the disjoining pressure in units of V/L^2; "
+                        "0 is the paper's sharp contact (default: %(default)s)")
+    p.add_argument("--adhesion", type=nonnegative_float("adhesion"),
+                   default=CodeDefault("elastocap.params:PAPER_ADHESION"),
+                   help="solid-solid adhesion W = w/(gamma cos theta) carried by the film, needs "
+                        "--film > 0 (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)
@@ -55,10 +63,12 @@ def summary(res) -> dict:
     from ..statics import equilibria
 
     g, h = res.gamma[-1], res.hinf[-1]
-    eqs = [e for e in equilibria(float(g), float(h)) if e.stable]
+    eqs = [e for e in equilibria(float(g), float(h), adhesion=float(res.params.get("adhesion", 0.0)))
+           if e.stable]
     target = min(eqs, key=lambda e: abs(e.r_m - res.r_m[-1])) if eqs else None
     out = {
         "gamma": float(g), "hinf": float(h), "t_end": float(res.t[-1]),
+        "film": float(res.params.get("film", 0.0)), "adhesion": float(res.params.get("adhesion", 0.0)),
         "status": res.status, "message": res.message,
         "force": float(res.force[-1]), "r_m": float(res.r_m[-1]), "h_m": float(res.h_m[-1]),
         "h_min": float(res.h_min[-1]), "h_center": float(res.h_center[-1]),
@@ -91,7 +101,12 @@ def run(args) -> int:
     if not isinstance(args.cells, CodeDefault):
         kwargs["mesh"] = args.cells
     kwargs["rtol"] = resolve(args.rtol)
+    kwargs["film"] = resolve(args.film)
+    kwargs["adhesion"] = args.adhesion = resolve(args.adhesion)
     from ..dynamics import simulate
+    from ..dynamics.simulate import contact_model
+
+    contact_model(kwargs["film"], args.adhesion)  # bad combinations refused before running
 
     update, bar = _progress(args.t_end)
     called = time.perf_counter()
