@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from elastocap.detachment import yank
+from elastocap.detachment import dynamic as dynamic_module
 from elastocap.detachment.dynamic import FORCE_RTOL, WINDOW_RATIO, WORK_RTOL, dynamic_yank
 from elastocap.statics import equilibria
 
@@ -13,7 +14,9 @@ G0, H0 = 100.0, 5.0
 
 
 @pytest.mark.parametrize("args, name", [((G0, H0, -1.0), "rate"), ((G0, H0, 0.0), "rate"),
-                                        ((G0, 10.0, 1.0), "hinf"), ((G0, H0, 1.0, {"cells": 3}), "cells")])
+                                        ((G0, 10.0, 1.0), "hinf"), ((G0, H0, 1.0, {"cells": 3}), "cells"),
+                                        ((G0, H0, 1.0, {"lifted_cells": 5}), "lifted_cells"),
+                                        ((G0, H0, 1.0, {"lifted_cells": 40.5}), "lifted_cells")])
 def test_bad_input(args, name):
     kw = args[3] if len(args) > 3 else {}
     with pytest.raises(ValueError, match=f"`{name}`"):
@@ -59,3 +62,49 @@ def test_fast_pull_is_mesh_converged_to_H12():
         ws.append(d.work_dynamic)
     assert ws[0] == pytest.approx(ws[1], rel=1e-3)
     assert ws[0] > 2.0 * (yank(G0, H0).parts["before_snap"])  # viscous resistance: far above quasi-static
+
+
+def test_coarse_mesh_after_lift_off_keeps_the_work(monkeypatch):
+    """Moving to the coarse mesh once the membrane has left the plate changes int F dH by < 1e-6.
+
+    Same output grid in both runs (no snap refinement), pull to H_inf = 12 on 100 cells.
+    """
+    monkeypatch.setattr(dynamic_module, "SNAP_REFINE", 1)
+    kw = {"cells": 100, "stages": (2.4,)}
+    lifted = dynamic_yank(G0, H0, 1.0, **kw)
+    fine = dynamic_yank(G0, H0, 1.0, lifted_cells=None, **kw)
+    snap = yank(G0, H0).path.snaps[0].hinf
+    assert snap <= lifted.stats["lifted_at"] < 12.0 and "lifted_at" not in fine.stats
+    assert lifted.h_star == fine.h_star == pytest.approx(12.0)
+    assert lifted.work_dynamic == pytest.approx(fine.work_dynamic, rel=1e-6)
+    np.testing.assert_allclose(np.interp(fine.hinf, lifted.hinf, lifted.force), fine.force, rtol=1e-4)
+
+
+@pytest.mark.slow
+def test_snap_quadrature_converges_with_the_output_refinement(monkeypatch):
+    """The snap falls between two samples: refining the output there converges int F dH."""
+    works = {}
+    for refine in (1, 10, 100):
+        monkeypatch.setattr(dynamic_module, "SNAP_REFINE", refine)
+        works[refine] = dynamic_yank(G0, H0, 1.0, cells=100, stages=(2.4,)).work_dynamic
+    err_10 = abs(works[10] - works[100])
+    err_1 = abs(works[1] - works[100])
+    print(works)
+    assert err_10 < 1e-5 * works[100]
+    assert err_1 > 10 * err_10  # the unrefined grid's error is the snap's Delta F dH / 2
+
+
+def test_yank_path_matches_the_path_follower():
+    """The height-by-height quasi-static yank gives follow_path's states and works (across the snap)."""
+    from elastocap.detachment.quasistatic import follow_path, hinf_to
+
+    qs = yank(G0, H0)
+    path = dynamic_module._YankPath(G0, qs)
+    h_snap = qs.path.snaps[0].hinf
+    for a, b in ((5.5, 7.0), (6.0, h_snap), (7.0, 12.0), (h_snap * 1.001, 30.0), (9.0, 45.0)):
+        pw = follow_path(G0, H0, [hinf_to(a), hinf_to(b)])
+        work = sum(p.work for p in pw.pieces if p.segment == 1)
+        assert path.work(a, b) == pytest.approx(work, rel=1e-13, abs=1e-15)
+        followed = follow_path(G0, H0, [hinf_to(b)])
+        eq = [e for e in equilibria(G0, b) if e.stable][0 if followed.snaps else -1]
+        assert path.state(b).force == eq.force

@@ -22,6 +22,24 @@ failed solver stage (status "failed", or an exception from the linear algebra)
 ends the run with status "failed"; the work up to the last height reached plus
 the quasi-static tail from there is still reported, with the criteria marked
 unmet.
+
+Cost.  Between the quasi-static snap height and the first stage the run also pauses
+every :data:`LIFT_WATCH_RATIO` in ``H_inf``; at the first pause where the membrane has
+left the plate (smallest gap above :data:`LIFT_GAP` ``H_inf``) the state is remapped
+conservatively onto a coarse mesh of :data:`LIFTED_CELLS` cells and the pull goes on
+there.  The fine meniscus and neck cells that the contacting phase needs make the
+lifted membrane extremely stiff (fastest rate ~ ``H^3 / (Gamma (R_M dxi)^4)``: -1.5e17 at
+``Gamma = 100``, ``H_inf = 12`` on the 320-cell start mesh), and there the BDF Newton
+iterations stall: ~300 steps per unit ``H_inf`` at rate 1, against ~10 on 40 cells,
+whose discrete equilibrium force is within 2.5e-6 of the exact one from ``H_inf = 10`` up.
+The snap itself falls between two samples of the uniform grid, so the trapezoid
+across it could be off by up to ``Delta F dH / 2``; between the lift-watch pauses the
+output grid is :data:`SNAP_REFINE` times finer.  Measured at ``Gamma = 100``,
+``H_inf^0 = 5`` (``benchmarks/paper.py``): W moves by at most 2e-4 relative against
+the single 320-cell run with the coarse grid (whose snap quadrature was off by up to
+5e-4 absolute: 2.834577 against the converged 2.834034 at rate 0.1), H* is unchanged
+at every one of the nine rates of `fig:DynamicEnergy` b, and the nine rates cost
+~12 times fewer solver steps.
 """
 
 from __future__ import annotations
@@ -57,6 +75,17 @@ CHECKS_PER_STAGE = 200
 CELL_LADDER = (320, 640, 1280)
 #: BDF relative tolerance of the runs
 RTOL = 1e-6
+#: cells of the coarse mesh the pull continues on once the membrane has left the plate
+LIFTED_CELLS = 40
+#: the membrane counts as lifted when its smallest gap exceeds this fraction of H_inf
+LIFT_GAP = 0.5
+#: ratio of successive lift-watch pauses from the quasi-static snap height
+LIFT_WATCH_RATIO = 1.08
+#: output refinement (relative to DH_REL) between the lift-watch pauses, where the snap falls
+SNAP_REFINE = 10
+
+#: solver counters summed over the stages of a pull
+COUNTERS = ("nsteps", "nfev", "njev", "nlu", "wall_time")
 
 STATUS_DETACHED = "detached"
 STATUS_UNCONVERGED = "unconverged"
@@ -146,10 +175,34 @@ def settled_state(gamma: float, hinf0: float, t_settle: float = T_SETTLE, cells:
     return res
 
 
-def _qs_state(gamma, hinf0, h):
-    """The quasi-static state followed from the contacting start at ``(gamma, hinf0)`` to ``h``."""
-    pw = follow_path(gamma, hinf0, [hinf_to(h)])
-    return state_on(gamma, h, SMALL if pw.snaps else LARGE)
+class _YankPath:
+    """The quasi-static yank from the contacting start at ``(gamma, hinf0)``, height by height.
+
+    Pulling up, the followed state stays on the large-``R_M`` stable piece up to the upper
+    fold and is on the small one beyond it (``snap``, the yank's only snap, if any), so the
+    state at ``h`` and the work between two heights need one equilibrium each -- the same
+    numbers as :func:`.quasistatic.follow_path` to ``h`` (which also solves the start and
+    the folds again on every call; tested against it).
+    """
+
+    def __init__(self, gamma, qs):
+        self.gamma = gamma
+        self.snap = qs.path.snaps[0] if qs.path.snaps else None
+
+    def label(self, h):
+        return SMALL if self.snap is not None and h > self.snap.hinf else LARGE
+
+    def state(self, h):
+        """The followed equilibrium at clamp height ``h``."""
+        return state_on(self.gamma, h, self.label(h))
+
+    def work(self, a, b, state_b=None):
+        """``int_a^b F dH_inf`` on the followed state (``hinf0 <= a < b < inf``), snap loss excluded."""
+        u_b = (state_b or self.state(b)).energy
+        u_a = self.state(a).energy
+        if self.label(a) == self.label(b):
+            return u_b - u_a
+        return (self.snap.u_before - u_a) + (u_b - self.snap.u_after)
 
 
 def _qs_work(gamma, hinf0, a, b):
@@ -158,14 +211,14 @@ def _qs_work(gamma, hinf0, a, b):
     return float(sum(p.work for p in pw.pieces if p.segment == 1))
 
 
-def _criteria(gamma, hinf0, h, f, cum, k):
+def _criteria(path, h, f, cum, k):
     """Relative errors of criteria (i) and (ii) at sample ``k`` (``h[k]`` is the candidate H*)."""
     hs = float(h[k])
-    f_eq = _qs_state(gamma, hinf0, hs).force
+    eq = path.state(hs)
     a = hs / WINDOW_RATIO
     w_dyn = float(cum[k] - np.interp(a, h, cum))
-    w_qs = _qs_work(gamma, hinf0, a, hs)
-    return abs(f[k] - f_eq) / f_eq, abs(w_dyn - w_qs) / abs(w_qs)
+    w_qs = path.work(a, hs, eq)
+    return abs(f[k] - eq.force) / eq.force, abs(w_dyn - w_qs) / abs(w_qs)
 
 
 def _cumulative(hs, fs):
@@ -174,7 +227,7 @@ def _cumulative(hs, fs):
 
 
 def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, rtol: float = RTOL,
-                 stages=STAGES) -> DynamicDetachment:
+                 stages=STAGES, lifted_cells=LIFTED_CELLS) -> DynamicDetachment:
     """Constant-rate pull-off from the settled contacting start (``Ap:Dynamic Work Calc``).
 
     Parameters
@@ -192,6 +245,9 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
         BDF tolerance.
     stages : sequence of float
         Pause heights (multiples of ``hinf0``) at which the H* criteria are tested.
+    lifted_cells : int or None
+        Cells of the mesh the pull continues on once the membrane has left the plate;
+        None keeps the start mesh throughout.
 
     Returns
     -------
@@ -205,15 +261,56 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     ladder = CELL_LADDER if cells is None else (int(cells),)
     if any(c < 10 for c in ladder):
         raise ValueError("`cells` must be at least 10.")
-    w_qs = yank(gamma, hinf0).work  # also rejects a start that is not in contact
+    if lifted_cells is not None and (isinstance(lifted_cells, bool) or int(lifted_cells) != lifted_cells
+                                     or lifted_cells < 10):
+        raise ValueError(f"`lifted_cells` must be None or an integer >= 10, got {lifted_cells!r}.")
+    qs = yank(gamma, hinf0)  # also rejects a start that is not in contact
     for n in ladder:
-        out = _pull(gamma, hinf0, rate, n, rtol, tuple(stages), t_settle, w_qs)
+        out = _pull(gamma, hinf0, rate, n, rtol, tuple(stages), t_settle, qs, lifted_cells)
         if out.status != STATUS_FAILED or "gap closed" not in out.message:
             break  # a finer mesh only helps when the film closed at an under-resolved neck
     return out
 
 
-def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, w_qs) -> DynamicDetachment:
+def _lifted_start(res, cells):
+    """``res`` continued on a coarse :meth:`Mesh.graded` mesh of ``cells`` cells (a one-row Result).
+
+    Once the membrane has left the plate the gap is ``O(H_inf)`` everywhere and the profile is
+    smooth, so the fine meniscus and neck cells of the contacting phase only add stiffness
+    (the thin-film operator's fastest rate grows like ``H^3 / (Gamma (R_M dxi)^4)``).  The
+    state is transferred by the conservative remap of the adaptive solver.
+    """
+    from ..dynamics import Mesh
+    from ..dynamics.remesh import remap
+
+    coarse = Mesh.graded(int(cells))
+    r_m = float(res.r_m[-1])
+    alpha = remap(res.mesh, res.alpha[-1], coarse, float(res.h_m[-1]) * r_m**2)
+    one = {k: np.asarray(getattr(res, k))[-1:] for k in
+           ("t", "force", "r_m", "h_m", "h_center", "h_min", "volume_error", "gamma", "hinf")}
+    return dataclasses.replace(res, alpha=alpha[None, :], mesh=coarse, nodes=None, faces=None, **one)
+
+
+def _pause_heights(hinf0, h_snap, stages):
+    """Clamp heights at which the pull pauses, on the output grid of spacing ``DH_REL hinf0``.
+
+    The stages of the H* test, and before them the lift watch: from the quasi-static snap
+    height geometrically (ratio :data:`LIFT_WATCH_RATIO`) to the first stage, so the run can
+    move to the coarse mesh soon after the membrane has left the plate.
+    """
+    dh = DH_REL * hinf0
+    stage_h = sorted(float(m) * hinf0 for m in stages)
+    watch = []
+    if h_snap is not None and stage_h:
+        h = h_snap
+        while h < stage_h[0]:
+            watch.append(h)
+            h *= LIFT_WATCH_RATIO
+    grid = sorted({hinf0 + round((h - hinf0) / dh) * dh for h in watch if h > hinf0 + dh})
+    return [(h, False) for h in grid if h < stage_h[0] - 0.5 * dh] + [(h, True) for h in stage_h]
+
+
+def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, qs, lifted_cells) -> DynamicDetachment:
     from ..dynamics import Ramp, simulate
 
     settled = settled_state(gamma, hinf0, float(t_settle), int(cells), float(rtol))
@@ -224,22 +321,29 @@ def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, w_qs) -> DynamicDet
     ramp = Ramp(hinf0, rate, t_start=t0)
     hs, fs = [hinf0], [float(prev.force[-1])]
     status, message, h_reached = STATUS_UNCONVERGED, "criteria not met by the last stage", hinf0
-    stats = {"nsteps": 0, "nfev": 0, "wall_time": 0.0}
+    stats = dict.fromkeys(COUNTERS, 0)
     k_star = None
     h_checked = hinf0
-    for mult in sorted(float(m) for m in stages):
-        h_end = mult * hinf0
-        if h_end <= h_reached:
+    path = _YankPath(gamma, qs)
+    lifted = lifted_cells is None
+    for h_end, is_stage in _pause_heights(hinf0, path.snap.hinf if path.snap else None, stages):
+        if h_end <= h_reached + 0.5 * DH_REL * hinf0:
             continue
-        grid = np.linspace(h_reached, h_end, max(2, int(math.ceil((h_end - h_reached) / (DH_REL * hinf0)))) + 1)[1:]
+        if not is_stage and lifted:
+            continue
+        refine = 1 if is_stage else SNAP_REFINE  # the snap falls in a lift-watch stage
+        n_out = max(2, int(math.ceil((h_end - h_reached) / (DH_REL * hinf0)))) * refine
+        grid = np.linspace(h_reached, h_end, n_out + 1)[1:]
         times = t0 + (grid - hinf0) / rate
+        span = float(times[-1] - prev.t[-1])
+        times[-1] = float(prev.t[-1]) + span  # simulate stops at t_start + span: the same float
         try:
-            res = simulate(gamma, ramp, float(times[-1] - prev.t[-1]), initial=prev, times=times,
+            res = simulate(gamma, ramp, span, initial=prev, times=times,
                            stop_hinf=h_end, rtol=rtol)
         except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
             status, message = STATUS_FAILED, f"solver raised {type(exc).__name__}: {exc}"
             break
-        for key in stats:
+        for key in COUNTERS:
             stats[key] += res.stats.get(key, 0)
         keep = res.hinf > h_reached
         hs.extend(res.hinf[keep].tolist())
@@ -248,10 +352,16 @@ def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, w_qs) -> DynamicDet
         if res.status not in ("detached", "completed"):
             status, message = STATUS_FAILED, f"stage to H_inf = {h_end:g}: {res.status}: {res.message}"
             break
+        prev = res
+        if not lifted and res.h_min[-1] >= LIFT_GAP * h_reached:
+            prev, lifted = _lifted_start(res, lifted_cells), True
+            stats["lifted_at"] = h_reached
+        if not is_stage:
+            continue
         h, f, cum = _cumulative(hs, fs)
         cand = np.nonzero((h >= WINDOW_RATIO * hinf0) & (h > h_checked))[0]
         for k in cand[:: max(1, len(cand) // CHECKS_PER_STAGE)]:
-            e_f, e_w = _criteria(gamma, hinf0, h, f, cum, int(k))
+            e_f, e_w = _criteria(path, h, f, cum, int(k))
             if e_f <= FORCE_RTOL and e_w <= WORK_RTOL:
                 k_star = int(k)
                 break
@@ -259,16 +369,15 @@ def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, w_qs) -> DynamicDet
         if k_star is not None:
             status, message = STATUS_DETACHED, "both 1 % criteria met"
             break
-        prev = res
     stats["cells"] = int(cells)
     h, f, cum = _cumulative(hs, fs)
     k = k_star if k_star is not None else len(h) - 1
     if h[k] >= WINDOW_RATIO * hinf0:
-        e_f, e_w = _criteria(gamma, hinf0, h, f, cum, k)
+        e_f, e_w = _criteria(path, h, f, cum, k)
     else:
         e_f = e_w = math.nan
     tail = _qs_work(gamma, hinf0, float(h[k]), math.inf)
     i_peak = int(np.argmax(f[: k + 1]))
     return DynamicDetachment(gamma, hinf0, rate, float(cum[k]), tail, float(h[k]), float(e_f), float(e_w),
-                             float(f[i_peak]), float(h[i_peak]), w_qs, status, message, h[: k + 1], f[: k + 1],
+                             float(f[i_peak]), float(h[i_peak]), qs.work, status, message, h[: k + 1], f[: k + 1],
                              stats)
