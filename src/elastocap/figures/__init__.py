@@ -2,8 +2,10 @@
 
 ``FIGURES`` maps the command-line name (``elastocap figure NAME``) to
 ``"module:function"`` inside this package; modules are imported on demand so
-that asking for one figure does not import every solver.  Figures never solve
-equations themselves: they call the library.
+that asking for one figure does not import every solver.  Figures only plot: their
+data come from :mod:`elastocap.paperdata`, whose expensive runs go through the memo of
+:mod:`elastocap._cache` (shared between figures, computed in parallel by
+``elastocap paper``).
 """
 
 from __future__ import annotations
@@ -49,7 +51,23 @@ def make_figure(name: str, *, quick: bool = False):
 
 
 def save_figure(name: str, path: str, *, quick: bool = False, dpi: int = 200) -> str:
-    """Build figure ``name`` and write it to ``path`` (format from the extension)."""
+    """Build figure ``name`` and write it to ``path`` (format from the extension).
+
+    The file is written to ``path + ".part"``, fsynced and renamed, so ``path`` is either
+    the complete figure or absent.
+    """
+    import os
+
     fig = make_figure(name, quick=quick)
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
+    fmt = os.path.splitext(path)[1].lstrip(".").lower() or "png"
+    tmp = path + ".part"
+    try:
+        with open(tmp, "wb") as fh:
+            fig.savefig(fh, format=fmt, dpi=dpi, bbox_inches="tight")
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
     return path

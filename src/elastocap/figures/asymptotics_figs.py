@@ -1,14 +1,15 @@
-"""Figure of the Jones-Wilson neck similarity solution (appendix ``Ap:SimSoln``)."""
+"""Figures of the asymptotics: the Jones-Wilson neck solution (``Ap:SimSoln``) and `fig:ForceDynamics` (11).
+
+The data come from :mod:`elastocap.paperdata.asymptotics`; these functions only plot.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..paperdata import asymptotics as data
+from ..paperdata.asymptotics import CELLS_11, GAMMA_11, HINF_11, T_END_11, T_INSET, Z_DERIV, Z_PROFILE  # noqa: F401
 from .style import new_figure
-
-#: plotted range of z in panel (a) and (b)
-Z_PROFILE = 8.0
-Z_DERIV = 60.0
 
 
 def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, n: int = 600):
@@ -20,12 +21,11 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     log-log axes, against the leading far-field corrections ``1/(2|z|)`` and
     ``8/(5 k^3 z^5)``.
     """
-    from ..asymptotics import jones_wilson
-
-    jw = jones_wilson()
+    d = data.data_jones_wilson(z_profile, z_deriv, n)
+    jw = d.solution
     fig, (ax, bx) = new_figure(1, 2, size=(8.6, 3.6))
-    z = np.linspace(-z_profile, z_profile, n)
-    ax.plot(z, jw(z), color="k", lw=2.0, label=r"$g(z)$")
+    z = d.z
+    ax.plot(z, d.g, color="k", lw=2.0, label=r"$g(z)$")
     zl = z[z < -0.5]
     ax.plot(z[z < 2], -z[z < 2] + jw.c_left, color="tab:blue", ls="--", lw=1.1,
             label=rf"$-z + c$, $c = {jw.c_left:.4f}$")
@@ -44,9 +44,7 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     ax.legend(loc="upper center", frameon=False, fontsize=7)
     ax.set_title(r"(a) $g^3 g''' = 1$: profile and asymptotes", fontsize=10)
 
-    u = np.geomspace(1.0, z_deriv, n)
-    left = 1.0 + jw(-u, 1)
-    right = jw.k - jw(u, 2)
+    u, left, right = d.u, d.left, d.right
     bx.loglog(u, left, color="tab:blue", lw=1.8, label=r"$1 + g'(-|z|)$")
     bx.loglog(u, 0.5 / u, color="tab:blue", ls="--", lw=1.0, label=r"$1/(2|z|)$")
     bx.loglog(u, right, color="tab:red", lw=1.8, label=r"$k - g''(|z|)$")
@@ -59,13 +57,6 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     bx.set_title(rf"(b) $g' \to -1$, $g'' \to k$ ($A = (2^9 k)^{{-1/4}} = {jw.A:.5f}$)", fontsize=10)
     return fig
 
-
-#: figure 11 defaults: the paper's inset case, and a horizon that shows the t^-1/4 law
-GAMMA_11, HINF_11 = 10.0, 2.5
-T_END_11 = 1e7
-CELLS_11 = 160
-#: earliest time used in the inset (late-time regime)
-T_INSET = 1e4
 
 
 def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11,
@@ -81,9 +72,8 @@ def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_E
     differs from the one of 320 + 640 cells by 1.8e-4 of ``F_inf - F``
     (``benchmarks/asymptotics.py``), while the raw 320-cell deficit is still 10 % low.
     """
-    from ..asymptotics.compare import force_approach
-
-    fa = force_approach(gamma, hinf, t_end, cells=cells)
+    d = data.data_11(gamma, hinf, t_end, cells)
+    fa = d.approach
     p = fa.prediction
     fig, ax = new_figure(size=(5.4, 4.0))
     t = fa.t
@@ -99,12 +89,9 @@ def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_E
     ax.legend(loc="lower left", frameon=False, fontsize=7)
     ax.set_title(rf"$\Gamma = {gamma:g}$, $H_\infty = {hinf:g}$, $F_\infty = {p.force_inf:.5g}$",
                  fontsize=10)
-    late = t >= min(T_INSET, t[-1] / 10.0)
-    x = t[late] ** -0.5
-    err = fa.error[late]
+    x, err, slope = d.inset_x, d.inset_err, d.inset_slope
     ins = ax.inset_axes([0.58, 0.58, 0.38, 0.36])
     ins.plot(x, err, color="k", lw=1.5)
-    slope = float(x @ err / (x @ x))
     xs = np.array([0.0, x.max()])
     ins.plot(xs, slope * xs, color="k", lw=0.7, ls="-", alpha=0.6)
     ins.set_xlim(0.0, x.max() * 1.05)

@@ -5,30 +5,25 @@ paper's three experiments (presets ``experiment-1..3``): adhesion force (mN)
 and meniscus radius (mm) against the clamp height h_inf (mm), styled as
 ``fig:EqlForce`` (thick solid: contact, thin solid: no contact, dashed:
 unstable).  The curves come from :meth:`elastocap.lab.PhysicalSystem.branch_table`.
+
+The data (tables, protocol runs, adhesion tests) come from :mod:`elastocap.paperdata.lab`;
+these functions only plot.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
+from ..paperdata import lab as data
+from ..paperdata.lab import (EXPERIMENTS, FILMS_7, FINAL_T_7, GAMMA_9D, GAP_MAX, HOLD_7, RAMP_7,  # noqa: F401
+                             WAITS_9D, WAITS_9D_PRESET)
 from .style import new_figure, segments, style_for, style_legend
-
-#: the presets of fig:Experiment and the paper's colours (dark blue, blue-green, yellow)
-EXPERIMENTS = (("experiment-1", "#1f3b73"), ("experiment-2", "#1b9e8f"), ("experiment-3", "#e3b505"))
-#: largest clamp height plotted [m] (the measurements spanned 0.4-2 mm)
-GAP_MAX = 2.0e-3
 
 
 def figure_6(gap_max: float = GAP_MAX, n: int = 500):
     """Force and meniscus radius against h_inf for the three experiments of `fig:Experiment`."""
-    from ..lab import PRESETS
-
+    tables = data.data_6(gap_max, n)
     fig, (ax_f, ax_r) = new_figure(1, 2, size=(9.0, 3.8))
     for name, color in EXPERIMENTS:
-        p = PRESETS[name]
-        s = p.system
-        df = s.branch_table(gap_max=gap_max, n=n)
-        df = df.assign(gap_mm=df.gap * 1e3, force_mN=df.force * 1e3, r_mm=df.r_m * 1e3)
+        s, df = tables[name]
         label = (rf"$T = {s.tension:g}$ N/m, $V = {s.volume * 1e9:.2g}\,\mu$L "
                  rf"($\Gamma = {s.gamma:.0f}$)")
         first = True
@@ -56,26 +51,9 @@ def figure_6(gap_max: float = GAP_MAX, n: int = 500):
 
 
 # ---------------------------------------------------------------------------- figure 9d
-#: t_wait values [s] of the model's adhesion tests (fig:WaitExpt d)
-WAITS_9D = (0.1, 0.2, 0.5, 0.8, 1.0, 1.1, 1.15, 1.2, 1.5, 3.0, 10.0, 15.0, 30.0)
-#: waits [s] tried at the preset's own Gamma (the hold ends at the meniscus touchdown ~0.26 s)
-WAITS_9D_PRESET = (0.05, 0.1, 0.2, 0.4)
-#: deformability of the stiffer variant of the load test the dynamics can follow to contact
-GAMMA_9D = 150.0
 #: the paper's observations (sec:AdhesionTest): dropped at once up to 4 s, held for hours from
 #: ~10 s, overnight (> 12 h) at 15 s
 PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
-
-
-def _hold_force(system, t_end_s, cells):
-    """Force (N) against time (s) of a gap-controlled hold from the flat start."""
-    from ..dynamics import simulate
-
-    ts = system.time_scale
-    res = simulate(system.gamma, system.hinf, t_end_s / ts, mesh=cells,
-                   times=np.geomspace(1e-3, t_end_s, 120) / ts)
-    keep = res.t > 0
-    return res.t[keep] * ts, system.force_to_si(res.force[keep]), res
 
 
 def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAMMA_9D,
@@ -90,15 +68,8 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
     into contact.  The paper's observations are shaded; failure by peeling from one edge is
     outside the axisymmetric model.
     """
-    from ..lab import preset
-    from ..lab.presets import STANDARD_GRAVITY
-    from ..lab.adhesion import adhesion_test
-    from ..statics import equilibria
-
-    base = preset("load-test")
-    stiff = base.with_(tension=base.tension * base.gamma / gamma)
-    load_n = 2.7e-3 * STANDARD_GRAVITY
-    kw = {} if cells is None else {"mesh": cells}
+    d = data.data_9d(t_waits, preset_waits, gamma, t_max, cells)
+    base, stiff, load_n = d.base, d.stiff, d.load
     fig, (ax, axf) = new_figure(1, 2, size=(10.0, 4.0))
     # paper's observations
     for a in (ax, axf):
@@ -112,8 +83,7 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
     ax.plot(*PAPER_OVERNIGHT, "*", color="#1a6e1a", ms=11, label="experiment: 15 s, held overnight")
     # model, stiff variant
     det_w, det_h, att_w = [], [], []
-    for tw in t_waits:
-        r = adhesion_test(stiff, load_n, tw, t_max, **kw)
+    for tw, r in zip(t_waits, d.tests_stiff):
         if r.outcome == "detached":
             det_w.append(tw)
             det_h.append(max(r.t_hold, y_bot))
@@ -126,8 +96,7 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
             label="model: stays attached (sheet pulled into contact)")
     # model, the preset itself
     pw, ph, pfail = [], [], []
-    for tw in preset_waits:
-        r = adhesion_test(base, load_n, tw, t_max, **kw)
+    for tw, r in zip(preset_waits, d.tests_preset):
         if r.outcome == "detached":
             pw.append(tw)
             ph.append(max(r.t_hold, y_bot))
@@ -150,18 +119,16 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
             "peeling from one edge, which this model cannot represent", transform=ax.transAxes,
             ha="right", va="bottom", fontsize=6, color="0.35")
     # (b) force at lift
-    for sysm, color, lab in ((stiff, c150, rf"$\Gamma = {gamma:g}$"),
-                             (base, cp, rf"$\Gamma = {base.gamma:.0f}$ (preset)")):
-        t, f, res = _hold_force(sysm, max(t_waits) if sysm is stiff else max(preset_waits) * 2,
-                                cells)
+    for hold, color, lab in ((d.hold_stiff, c150, rf"$\Gamma = {gamma:g}$"),
+                             (d.hold_preset, cp, rf"$\Gamma = {base.gamma:.0f}$ (preset)")):
+        t, f = hold.t, hold.force
         axf.plot(t, f * 1e3, color=color, lw=1.5, label=f"hold, {lab}")
-        if res.status != "completed":
+        if hold.status != "completed":
             axf.plot(t[-1], f[-1] * 1e3, "x", color=color, ms=8, mew=2,
                      label=f"meniscus touchdown at {t[-1]:.2g} s (model stops)")
-        eqs = [e for e in equilibria(sysm.gamma, sysm.hinf) if e.stable]
-        f_eq = float(sysm.force_to_si(eqs[-1].force))
+        f_eq = hold.static_force
         axf.axhline(f_eq * 1e3, color=color, ls="--", lw=1.0,
-                    label=f"static {'contact' if eqs[-1].contact else 'equilibrium'}, "
+                    label=f"static {'contact' if hold.static_contact else 'equilibrium'}, "
                           f"{f_eq * 1e3:.3g} mN")
     axf.axhline(load_n * 1e3, color="k", lw=1.2, label=f"load 2.7 g = {load_n * 1e3:.3g} mN")
     axf.set_xscale("log")
@@ -175,29 +142,6 @@ def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAM
 
 
 # ---------------------------------------------------------------------------- figure 7
-#: protocol of fig:TensionChange (seconds): hold, ramp 2.5 -> 7.1 N/m, hold
-HOLD_7, RAMP_7, FINAL_T_7 = 60.0, 10.0, 7.1
-#: residual films (relative to H_M) of the strong-adhesion start; the first is the main curve
-FILMS_7 = (1e-2, 3e-2)
-
-
-def _quasi_static_force(system, tensions):
-    """Force (N) along the equilibria as T rises: the contacting branch while it exists
-    (hysteresis), then the stable non-contacting one."""
-    from ..statics import equilibria
-
-    out, on_contact = [], True
-    for T in tensions:
-        g = float(system.gamma_from_tension(T))
-        eqs = [e for e in equilibria(g, system.hinf) if e.stable]
-        pick = [e for e in eqs if e.contact] if on_contact else []
-        if not pick:
-            on_contact = False
-            pick = [e for e in eqs if not e.contact] or eqs
-        out.append(float(system.force_to_si(pick[-1].force)) if pick else np.nan)
-    return np.array(out)
-
-
 def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static: int = 120):
     """``fig:TensionChange``: force against time while T rises 2.5 -> 7.1 N/m in 10 s.
 
@@ -207,29 +151,19 @@ def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_stati
     :meth:`elastocap.lab.Protocol.run`.  Dashed: static forces before and after; dotted: the
     quasi-static path (contact branch until its fold, then the non-contacting branch).
     """
-    from ..lab import Protocol, preset
-    from ..lab.adhesion import contact_start
-
-    s = preset("tension-change")
-    steps = [f"hold for {HOLD_7:g} s", f"ramp tension to {FINAL_T_7:g} N/m over {RAMP_7:g} s",
-             f"hold for {HOLD_7:g} s"]
-    kw = {} if cells is None else {"mesh": cells}
+    d = data.data_7(films, cells, samples, n_static)
+    s = d.system
     fig, ax = new_figure(size=(6.0, 4.0))
     ax.axvspan(HOLD_7, HOLD_7 + RAMP_7, color="#e3b505", alpha=0.25, lw=0,
                label=rf"tension ramp {s.tension:g} $\to$ {FINAL_T_7:g} N/m")
-    for k, film in enumerate(films):
-        start = contact_start(s, film)
-        res = Protocol(steps, s).run(initial=start, samples=samples, **kw)
-        film_um = film * start.h_m * s.vertical_scale * 1e6
+    for k, res in enumerate(d.runs):
+        film_um = res.film_um
         ax.plot(res.time_s, res.force_N * 1e3, color="#1f3b73", lw=2.0 if k == 0 else 1.0,
                 ls="-" if k == 0 else "-.",
                 label=f"dynamics, residual film {film_um:.2g} $\\mu$m"
                       + ("" if res.status == "completed" else f" ({res.status})"))
-    t_ramp = np.linspace(0.0, RAMP_7, n_static)
-    tensions = s.tension + (FINAL_T_7 - s.tension) * t_ramp / RAMP_7
-    f_qs = _quasi_static_force(s, tensions)
-    tq = np.concatenate([[0.0], HOLD_7 + t_ramp, [2 * HOLD_7 + RAMP_7]])
-    fq = np.concatenate([[f_qs[0]], f_qs, [f_qs[-1]]])
+    tq, fq = d.static_t, d.static_force
+    f_qs = fq[1:-1]
     ax.plot(tq, fq * 1e3, ":", color="k", lw=1.2, label="quasi-static (equilibria)")
     for f, lab in ((f_qs[0], "before"), (f_qs[-1], "after")):
         ax.axhline(f * 1e3, color="0.4", ls="--", lw=0.9)

@@ -1,15 +1,16 @@
-"""Figures 2-4 of the paper: `fig:EqlForce` (a, b), `fig:Bifurcation` (a, b), `fig:Multiple Solns`."""
+"""Figures 2-4 of the paper: `fig:EqlForce` (a, b), `fig:Bifurcation` (a, b), `fig:Multiple Solns`.
+
+The data come from :mod:`elastocap.paperdata.statics`; these functions only plot.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from ..paperdata import statics as data
+from ..paperdata.statics import GAMMA_3, GAMMAS_2A, HINF_INSET, HINFS_2B  # noqa: F401 (figure defaults)
 from .style import RIGID, new_figure, segments, style_for, style_legend
 
-GAMMAS_2A = (1.0, 10.0, 1e2, 1e3, 1e4)
-HINFS_2B = (2.0, 5.0, 10.0, 20.0)
-GAMMA_3 = 100.0
-HINF_INSET = 8.0
 COLORS = ("tab:blue", "tab:orange", "tab:green", "tab:red", "tab:purple")
 
 
@@ -22,15 +23,12 @@ def _plot_branches(ax, df, x, y, color, label=None):
 
 def figure_2a(hinf_max: float = 300.0, n: int = 600):
     """`fig:EqlForce` (a): F against H_inf at fixed Gamma, with the rigid result 2/H_inf^2."""
-    from ..statics import branch_table
-
+    d = data.data_2a(hinf_max, n)
     fig, ax = new_figure(size=(5.0, 3.8))
-    for g, color in zip(GAMMAS_2A, COLORS):
-        df = branch_table(g, hinf_max=hinf_max, n=n)
+    for (g, df), color in zip(d.tables.items(), COLORS):
         _plot_branches(ax, df, "hinf", "force", color, label=rf"$\Gamma = 10^{{{int(np.log10(g))}}}$")
         ax.plot(df.hinf.iloc[-1], df.force.iloc[-1], "o", color=color, ms=5)  # flooding, R_M -> 1
-    h = np.geomspace(0.3, hinf_max, 200)
-    ax.plot(h, 2.0 / h**2, label=r"rigid, $\Gamma = 0$", **RIGID)
+    ax.plot(*d.rigid, label=r"rigid, $\Gamma = 0$", **RIGID)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(0.3, hinf_max)
@@ -45,12 +43,9 @@ def figure_2a(hinf_max: float = 300.0, n: int = 600):
 
 def figure_2b(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 500):
     """`fig:EqlForce` (b): F against Gamma at fixed H_inf."""
-    from ..statics import branch_table_gamma
-
+    d = data.data_2b(gamma_min, gamma_max, n)
     fig, ax = new_figure(size=(5.0, 3.8))
-    for hinf, color in zip(HINFS_2B, COLORS):
-        df = branch_table_gamma(hinf, gamma_min=gamma_min, gamma_max=gamma_max, n=n)
-        df = df[~df.fold].reset_index(drop=True)
+    for (hinf, df), color in zip(d.tables.items(), COLORS):
         _plot_branches(ax, df, "gamma", "force", color, label=rf"$H_\infty = {hinf:g}$")
         last = df.iloc[-1]
         if last.r_m > 0.99:
@@ -69,14 +64,12 @@ def figure_2b(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 500):
 
 def figure_3a(gamma: float = GAMMA_3, hinf_inset: float = HINF_INSET):
     """`fig:Bifurcation` (a): R_M (blue) and C (red) against H_inf at Gamma = 100, inset profiles."""
-    from ..statics import branch_table, equilibria
-
-    df = branch_table(gamma, hinf_max=20.0, n=600)
+    d = data.data_3a(gamma, hinf_inset)
+    df = d.table
     fig, ax = new_figure(size=(5.0, 3.8))
     _plot_branches(ax, df, "hinf", "r_m", "tab:blue", label=r"$R_M$")
     _plot_branches(ax, df[df.contact], "hinf", "c", "tab:red", label=r"$C$")
-    stable = [e for e in equilibria(gamma, hinf_inset) if e.stable]
-    for e in stable:
+    for e in d.inset_states:
         ax.plot(hinf_inset, e.r_m, "o", mfc="none", mec="tab:blue", ms=7)
     ax.set_xlabel(r"edge height $H_\infty$")
     ax.set_ylabel(r"$R_M$, $C$")
@@ -86,12 +79,12 @@ def figure_3a(gamma: float = GAMMA_3, hinf_inset: float = HINF_INSET):
               frameon=False, fontsize=7)
     ax.set_title(rf"(a) $\Gamma = {gamma:g}$", fontsize=10)
     ins = ax.inset_axes([0.55, 0.52, 0.42, 0.36])
-    r = np.linspace(0.0, 1.0, 400)
-    for e in stable:
+    r = d.inset_r
+    for e, h in zip(d.inset_states, d.inset_profiles):
         lab = "contact" if e.contact else "no contact"
-        ins.plot(r, e.profile(r), color="tab:red", **style_for(e.contact, True), label=lab)
+        ins.plot(r, h, color="tab:red", **style_for(e.contact, True), label=lab)
         wet = r <= e.r_m
-        ins.fill_between(r[wet], 0.0, e.profile(r[wet]), color="tab:blue", alpha=0.25, lw=0)
+        ins.fill_between(r[wet], 0.0, h[wet], color="tab:blue", alpha=0.25, lw=0)
     ins.axhline(0.0, color="0.3", lw=2.0)
     ins.set_xlim(0, 1)
     ins.set_ylim(-0.3, hinf_inset * 1.05)
@@ -104,9 +97,7 @@ def figure_3a(gamma: float = GAMMA_3, hinf_inset: float = HINF_INSET):
 
 def figure_3b(gamma: float = GAMMA_3):
     """`fig:Bifurcation` (b): meniscus height H_M against H_inf at Gamma = 100; dotted H_M = H_inf."""
-    from ..statics import branch_table
-
-    df = branch_table(gamma, hinf_max=20.0, n=600)
+    df = data.data_3b(gamma).table
     fig, ax = new_figure(size=(5.0, 3.8))
     _plot_branches(ax, df, "hinf", "h_m", "tab:blue", label=r"$H_M$")
     h = np.linspace(0.0, 20.0, 10)
@@ -122,16 +113,13 @@ def figure_3b(gamma: float = GAMMA_3):
     return fig
 
 
-def draw_regime_boundaries(ax, gamma_min, gamma_max, *, n_folds=300, lw=1.6):
-    """The computed regime boundaries of `fig:Multiple Solns` (folds, contact onset, flooding)."""
-    from ..statics import fold_curves, flood_curve, onset_curve
-
-    fc = fold_curves(gamma_max=gamma_max, n=n_folds)
-    for name, sub in fc.groupby("fold"):
+def draw_regime_boundaries(ax, boundaries, *, lw=1.6):
+    """The regime boundaries of `fig:Multiple Solns` (:class:`~elastocap.paperdata.statics.RegimeBoundaries`)."""
+    for name, sub in boundaries.folds.groupby("fold"):
         ax.plot(sub.gamma, sub.hinf, "k-", lw=lw, label="folds" if name == "lower" else None)
-    on = onset_curve(np.geomspace(gamma_min, gamma_max, 300))
+    on = boundaries.onset
     ax.plot(on.gamma, on.hinf, color="tab:red", ls="--", lw=0.875 * lw, label=r"contact onset $H(0)=0$")
-    fl = flood_curve(gamma_min, gamma_max)
+    fl = boundaries.flood
     ax.plot(fl.gamma, fl.hinf, color="tab:blue", lw=lw, label=r"flooding $R_M = 1$")
 
 
@@ -149,15 +137,8 @@ def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 
     """`fig:Multiple Solns`: number and type of equilibria over (Gamma, H_inf), with computed boundaries."""
     from matplotlib.patches import Patch
 
-    from ..statics import regime_map
-    from ..statics.regime import label
-
-    g = np.geomspace(gamma_min, gamma_max, n)
-    h = np.geomspace(hinf_min, hinf_max, n)
-    ds = regime_map(g, h)
-    codes = {lab: i for i, (lab, _, _) in enumerate(REGIONS)}
-    lab = np.vectorize(label)(ds.n_noncontact.values, ds.n_contact.values)
-    code = np.vectorize(lambda s: codes.get(s, -1))(lab).astype(float)
+    d = data.data_4(gamma_min, gamma_max, hinf_min, hinf_max, n)
+    g, h, code = d.gamma, d.hinf, d.code
     fig, ax = new_figure(size=(5.4, 4.2))
     for i, (name, hatch, face) in enumerate(REGIONS):
         mask = np.where(code == i, 1.0, np.nan)
@@ -167,7 +148,7 @@ def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 
         for coll in getattr(cs, "collections", [cs]):
             coll.set_edgecolor("0.45")
             coll.set_linewidth(0.0)
-    draw_regime_boundaries(ax, gamma_min, gamma_max, n_folds=300, lw=1.6)
+    draw_regime_boundaries(ax, d.boundaries, lw=1.6)
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(gamma_min, gamma_max)
