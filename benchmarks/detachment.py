@@ -36,8 +36,10 @@ import time
 
 import numpy as np
 
+from elastocap._cache import active
 from elastocap.detachment import optimal_detachment, yank
 from elastocap.figures import detachment_figs
+from elastocap.paperdata.detachment import dynamic_spec
 
 GAMMA, HINF0 = 100.0, 5.0
 RATES = np.geomspace(0.1, 1e3, 9)
@@ -54,7 +56,7 @@ def main() -> int:
     print("-" * len(head))
     for rate in RATES:
         t0 = time.perf_counter()
-        d = detachment_figs._dynamic(GAMMA, HINF0, float(rate), None)  # cached: figures 14 reuse it
+        d = active().get(dynamic_spec(GAMMA, HINF0, float(rate)))  # in the memo: figures 14 reuse it
         wall = time.perf_counter() - t0
         print(f"{rate:>9.4g} {d.work:>10.6f} {100 * d.gap_vs_quasi_static:>8.3f}% {d.h_star:>8.3f} "
               f"{d.peak_force:>9.5f} {d.peak_hinf:>8.4f} {d.force_error:>9.2e} {d.work_error:>9.2e} "

@@ -13,7 +13,7 @@ from elastocap.paper import CLAIMS, PAPER_FIGURES, reproduce
 @pytest.fixture(scope="module")
 def small_report(tmp_path_factory):
     out = tmp_path_factory.mktemp("paper")
-    return reproduce(str(out), quick=True, figures=["2a", "3a", "jones-wilson"])
+    return reproduce(str(out), quick=True, figures=["2a", "3a", "jones-wilson"], progress=False)
 
 
 def test_index_lists_figures_with_captions_and_claims(small_report):
@@ -22,7 +22,10 @@ def test_index_lists_figures_with_captions_and_claims(small_report):
     for rec in small_report.figures:
         assert rec.file and os.path.getsize(os.path.join(small_report.outdir, rec.file)) > 5000
         assert rec.caption[:30] in text.replace("&amp;", "&")
-    assert len(small_report.claims) == len(CLAIMS)
+    # exactly the claims tied to the three figures, in the order of CLAIMS
+    tied = [c.text for c in CLAIMS if set(c.figures) & {"2a", "3a", "jones-wilson"}]
+    assert [c.text for c in small_report.claims] == tied and len(tied) == 5
+    assert not [f for f in os.listdir(small_report.outdir) if f.endswith(".part")]  # no temporaries left
     # the statics claims are computed and agree with the paper
     by_text = {c.text: c for c in small_report.claims}
     assert by_text[CLAIMS[0].text].ok is True
@@ -60,3 +63,97 @@ def test_index_renders_in_headless_chromium(small_report):
     m = re.search(r'data-images-loaded="(\d+)/(\d+)"', dom)
     assert m, dom[:500]
     assert m.group(1) == m.group(2) == "3"
+
+
+def test_every_claim_belongs_to_a_paper_figure():
+    names = {f[0] for f in PAPER_FIGURES}
+    for claim in CLAIMS:
+        assert claim.figures and set(claim.figures) <= names, claim.text
+
+
+def test_runs_shared_between_figures_and_claims_are_planned_once():
+    """14a's rates are among 14b's, and the rate claim asks for two of the same runs."""
+    from elastocap.paper import plan
+
+    units, claims = plan(["14a", "14b"])
+    assert len(units["14a"]) == 4 and len(units["14b"]) == 9
+    assert set(units["14a"]) <= set(units["14b"])
+    rate_claim = [c for c in claims if "14b" in c.figures]
+    assert len(rate_claim) == 1 and set(rate_claim[0].specs()) <= set(units["14b"])
+    assert all(s.name == "dynamic_yank" for s in units["14b"])
+
+
+def test_only_3b_computes_what_3b_needs_and_its_claims(tmp_path, monkeypatch):
+    """A spy on the dynamic yank (never called) and the list of runs: --only 3b does no dynamics."""
+    import elastocap.detachment.dynamic as dynamic
+
+    calls = []
+    real = dynamic.dynamic_yank
+    monkeypatch.setattr(dynamic, "dynamic_yank", lambda *a, **k: calls.append(a) or real(*a, **k))
+    report = reproduce(str(tmp_path), figures=["3b"], jobs=1, progress=False)
+    assert calls == []
+    assert [label for label, _, _ in report.runs] == ["branch_table(100, hinf_max=20, n=600)"]
+    assert {c.text for c in report.claims} == {c.text for c in CLAIMS if "3b" in c.figures}
+    assert all(c.ok for c in report.claims)
+    assert [f.name for f in report.figures] == ["3b"] and report.figures[0].file == "fig3b.png"
+
+
+def test_a_run_shared_by_two_figures_is_computed_once(tmp_path):
+    report = reproduce(str(tmp_path), figures=["3a", "3b"], jobs=1, progress=False)
+    labels = [label for label, _, _ in report.runs]
+    assert labels.count("branch_table(100, hinf_max=20, n=600)") == 1
+    assert not report.failed
+
+
+def test_parallel_and_serial_runs_give_the_same_files(tmp_path):
+    names = ["3a", "3b", "jones-wilson"]
+    serial = reproduce(str(tmp_path / "one"), figures=names, quick=True, jobs=1, progress=False)
+    parallel = reproduce(str(tmp_path / "two"), figures=names, quick=True, jobs=2, progress=False)
+    assert not serial.failed and not parallel.failed and parallel.jobs == 2
+    for a, b in zip(serial.figures, parallel.figures):
+        with open(os.path.join(serial.outdir, a.file), "rb") as fa, open(os.path.join(parallel.outdir, b.file), "rb") as fb:
+            assert fa.read() == fb.read(), a.name
+    assert [(c.value, c.ok) for c in serial.claims] == [(c.value, c.ok) for c in parallel.claims]
+
+
+def test_a_failed_figure_is_reported_and_the_others_go_on(tmp_path, monkeypatch):
+    import elastocap.figures.statics_figs as statics_figs
+
+    def broken(**kwargs):
+        raise ArithmeticError("deliberately broken for the test")
+
+    monkeypatch.setattr(statics_figs, "figure_3b", broken)
+    report = reproduce(str(tmp_path), figures=["3a", "3b"], jobs=1, progress=False)
+    assert report.failed == ["3b"]
+    rec = {f.name: f for f in report.figures}
+    assert rec["3a"].file and not rec["3b"].file
+    text = open(report.index, encoding="utf-8").read()
+    assert "ArithmeticError: deliberately broken for the test" in text
+    assert all(c.ok for c in report.claims)  # the claims of 3a/3b do not depend on drawing 3b
+
+
+def test_progress_is_a_line_per_stage_when_stderr_is_not_a_terminal(tmp_path, capsys):
+    reproduce(str(tmp_path), figures=["3b"], jobs=1)  # default: detect the terminal
+    err = capsys.readouterr().err.splitlines()
+    stages = [line for line in err if re.match(r"^\[\s*\d+\.\d s\] .* (done|FAILED) \(\d+\.\d s\)$", line)]
+    assert len(stages) == 1 + 1 + 2  # one run, one figure, two claims
+    assert any(re.search(r"\] figure 3b done \(", line) for line in stages)
+
+
+def test_paper_cli_checks_its_options_before_computing(tmp_path, capsys):
+    from elastocap.cli import main
+
+    out = tmp_path / "p"
+    assert main(["paper", "-o", str(out), "--only", "3b,99"]) == 2
+    assert "--only" in capsys.readouterr().err and not out.exists()
+    assert main(["paper", "-o", str(out), "--jobs", "0"]) == 2
+    assert "--jobs" in capsys.readouterr().err and not out.exists()
+
+
+def test_paper_cli_only_3b(tmp_path, capsys):
+    from elastocap.cli import main
+
+    assert main(["paper", "-o", str(tmp_path / "p"), "--only", "3b", "--jobs", "1"]) == 0
+    cap = capsys.readouterr()
+    assert cap.out.strip().endswith("index.html")
+    assert "figure 3b done" in cap.err

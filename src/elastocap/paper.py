@@ -1,10 +1,16 @@
 """Reproduce the paper: every theoretical figure plus a table of its quantitative claims.
 
 :func:`reproduce` writes each figure of :data:`PAPER_FIGURES` as a PNG into an
-output directory, evaluates every claim of :data:`CLAIMS` with the library, and
+output directory, evaluates the claims of :data:`CLAIMS` tied to those figures, and
 writes ``index.html`` showing each figure next to the paper's caption and the
 claims table (paper's number against the number just computed).  A figure or
 claim that fails is reported on the page with its error; the others go on.
+
+How the work is done: :func:`plan` lists the expensive runs each figure needs
+(:mod:`elastocap.paperdata`); each distinct run is computed once on local worker
+processes, longest first (:mod:`elastocap._parallel`), into one memo
+(:mod:`elastocap._cache`); the figures are then drawn from it in the workers and the
+claims evaluated from it here.  Measured times: ``benchmarks/paper.py``.
 """
 
 from __future__ import annotations
@@ -12,8 +18,9 @@ from __future__ import annotations
 import html
 import os
 import time
-import traceback
 from dataclasses import dataclass, field
+
+from .paperdata.claims import CLAIMS, Claim  # noqa: F401 (re-exported)
 
 #: (figure name, LaTeX label in the paper, caption quoted or condensed from the paper)
 PAPER_FIGURES = [
@@ -51,155 +58,36 @@ PAPER_FIGURES = [
 ]
 
 
+#: estimated seconds of each kind of run (full accuracy, this package's 2-core benchmark machine,
+#: ``benchmarks/paper.py``); only the order in which runs start depends on them
+RUN_COSTS = {
+    "dynamic_yank": 4.0, "contact_approach": 5.0, "force_approach": 5.0, "load_test": 1.0, "hold_force": 0.5,
+    "tension_change_run": 2.5, "noncontact_approach": 0.4, "dimple_snapshots": 1.0, "regime_map": 1.0,
+    "branch_table": 0.3, "branch_table_gamma": 0.3, "PhysicalSystem.branch_table": 0.1,
+}
+#: the same in quick mode (coarser meshes; the claims' dynamic yanks stay at full accuracy)
+QUICK_RUN_COSTS = {**{k: 0.3 * v for k, v in RUN_COSTS.items()}, "dynamic_yank": 3.0}
+#: estimate for a run not listed, and for evaluating one claim once its runs are done
+DEFAULT_RUN_COST = 0.3
+CLAIM_COST = 0.2
+#: estimated seconds of the explorer page (its landscapes and dynamic runs are one task)
+EXPLORER_COST = 25.0
+#: estimated seconds to draw a figure once its runs are done
+DRAW_COST = 0.5
+#: figures whose own drawing includes cheaper library calls (quasi-static detachment paths)
+DRAW_COSTS = {"12": 1.0, "13": 1.5, "14a": 0.8, "2a": 0.8}
+
+
 @dataclass
-class Claim:
-    """One quantitative statement of the paper and how to compute it."""
+class ClaimResult:
+    """A claim of :data:`CLAIMS` as evaluated: ``value`` text and agreement ``ok``, or ``error``."""
 
     text: str
     paper: str
-    compute: object  # callable() -> (value_text, ok: bool)
+    figures: tuple
     value: str = ""
     ok: bool | None = None
     error: str = ""
-
-
-def _claim_three_equilibria():
-    from .statics import equilibria
-
-    e8, e5 = equilibria(100, 8), equilibria(100, 5)
-    ok = len(e8) == 3 and sum(e.contact for e in e8) == 1 and len(e5) == 1 and e5[0].contact
-    return f"{len(e8)} at H∞=8 ({sum(e.contact for e in e8)} contacting); {len(e5)} at H∞=5", ok
-
-
-def _claim_middle_unstable():
-    from .statics import equilibria
-
-    s = [e.stable for e in equilibria(100, 8)]
-    return f"stability {s}", s == [True, False, True]
-
-
-def _claim_force_gain():
-    from .statics import branch_table
-
-    df = branch_table(1e4, hinf_max=200.0)
-    gain = float((df.force * df.hinf**2 / 2.0)[df.stable].max())
-    return f"max F/F_rigid = {gain:.0f} (Γ = 10⁴)", gain >= 100.0
-
-
-def _claim_k():
-    from .asymptotics import jones_wilson
-
-    jw = jones_wilson()
-    return f"k = {jw.k:.6f}", abs(jw.k - 1.21) < 0.005
-
-
-def _claim_a():
-    from .asymptotics import jones_wilson
-
-    jw = jones_wilson()
-    return f"A = {jw.A:.5f}", abs(jw.A - 0.20) < 0.005
-
-
-def _claim_experiment_gammas():
-    from .lab.presets import PRESETS
-
-    names = [n for n in PRESETS if n.startswith("experiment")]
-    vals = [PRESETS[n].system.gamma for n in names]
-    targets = [1100, 970, 650]
-    ok = len(vals) == 3 and all(abs(v / t - 1) < 0.03 for v, t in zip(vals, targets))
-    return ", ".join(f"{v:.0f}" for v in vals), ok
-
-
-def _claim_load_test():
-    from .lab.presets import PRESETS
-
-    p = PRESETS["load-test"]
-    eqs = [e for e in p.system.equilibria() if e.contact and e.stable]
-    cap = max((e.force for e in eqs), default=0.0)
-    need = 2.7e-3 * 9.81
-    return f"contacting capacity {cap * 1e3:.1f} mN vs load {need * 1e3:.1f} mN", cap > need
-
-
-def _claim_peel_saving():
-    from .detachment import optimal_detachment
-
-    opt = optimal_detachment(100.0, 5.0)
-    pct = 100.0 * opt.saving_vs_yank
-    return f"{pct:.1f} %", 3.0 <= pct <= 12.0
-
-
-def _claim_rate_ratio():
-    from .detachment import dynamic_yank
-
-    w1 = dynamic_yank(100.0, 5.0, 1.0).work
-    w100 = dynamic_yank(100.0, 5.0, 100.0).work
-    return f"W(100)/W(1) = {w100 / w1:.2f}", w100 / w1 > 2.0
-
-
-def _claim_time_scale():
-    from .lab.presets import PRESETS
-
-    t = PRESETS["experiment-1"].system.time_scale
-    return f"t* = {t:.0f} s", 300 < t < 500
-
-
-def _claim_exponential_decay():
-    import numpy as np
-
-    from .dynamics import growth_rate, simulate
-    from .statics import equilibria
-
-    eq = [e for e in equilibria(10.0, 5.0) if e.stable][0]
-    sigma = growth_rate(eq)
-    # the window 6..12 e-folds: later modes have decayed, the error is still far above tolerance
-    run = simulate(10.0, 5.0, 12.0 / abs(sigma), times=np.linspace(6.0, 12.0, 9) / abs(sigma), rtol=1e-9,
-                   atol=1e-14)
-    err = np.abs(np.asarray(run.force)[1:] - eq.force)
-    rate = np.polyfit(np.asarray(run.t)[1:], np.log(err), 1)[0]
-    return f"fitted rate {rate:.6g} vs sigma {sigma:.6g}", abs(rate / sigma - 1) < 0.01
-
-
-def _claim_tension_switch():
-    from .lab.presets import PRESETS
-
-    p = PRESETS["tension-change"]
-    before = [e for e in p.system.equilibria() if e.stable]
-    after = [e for e in p.system.with_(tension=7.1).equilibria() if e.stable]
-    ok = any(e.contact for e in before) and not any(e.contact for e in after)
-    f_b = max(e.force for e in before) * 1e3
-    f_a = max(e.force for e in after) * 1e3
-    return f"contact at 2.5 N/m ({f_b:.1f} mN); none at 7.1 N/m ({f_a:.2f} mN)", ok
-
-
-def _claim_bistable_experiments():
-    from .lab.presets import PRESETS
-
-    counts = []
-    for name in ("experiment-1", "experiment-2", "experiment-3"):
-        stable = [e for e in PRESETS[name].system.equilibria() if e.stable]
-        counts.append(sum(1 for e in stable if e.contact) * 10 + sum(1 for e in stable if not e.contact))
-    ok = all(c == 11 for c in counts)
-    return "one contacting + one non-contacting stable state at h∞ = 0.75 mm in all three" if ok else str(counts), ok
-
-
-CLAIMS = [
-    Claim("Γ = 100: three equilibria at H∞ = 8 (one contacting), one contacting at H∞ = 5", "3 / 1",
-          _claim_three_equilibria),
-    Claim("With three equilibria the middle one is unstable (Maddocks)", "stable, unstable, stable",
-          _claim_middle_unstable),
-    Claim("Soft adhesion can be two orders of magnitude above the rigid force", "~100×", _claim_force_gain),
-    Claim("Jones-Wilson constant k", "1.21", _claim_k),
-    Claim("Similarity constant A = (2⁹k)^(−1/4)", "0.20", _claim_a),
-    Claim("Deformability of the three experiments", "1100, 970, 650", _claim_experiment_gammas),
-    Claim("Load test: a contacting equilibrium holds 2.7 g at h∞ = 0.3 mm", "yes", _claim_load_test),
-    Claim("Experimental time scale t* = 12µL⁴/(γV cos θ)", "≈ 400 s", _claim_time_scale),
-    Claim("Two stable states (bistability) for the experiments' parameters", "yes", _claim_bistable_experiments),
-    Claim("Raising the tension 2.5 → 7.1 N/m at h∞ = 1.1 mm switches contact off", "yes", _claim_tension_switch),
-    Claim("Non-contacting approach: exponential at the linear-stability rate (Γ = 10, H∞ = 5)", "slope σ",
-          _claim_exponential_decay),
-    Claim("Peeling before yanking saves work of separation", "5-10 %", _claim_peel_saving),
-    Claim("Dynamic yanking: work more than doubles between rate 1 and rate 100", "> 2", _claim_rate_ratio),
-]
 
 
 @dataclass
@@ -214,9 +102,14 @@ class FigureRecord:
 
 @dataclass
 class Report:
+    """What :func:`reproduce` did: figures, claims, every run (``runs``: label, seconds, error)."""
+
     outdir: str
     figures: list = field(default_factory=list)
     claims: list = field(default_factory=list)
+    runs: list = field(default_factory=list)
+    jobs: int = 1
+    elapsed: float = 0.0
     explorer: str = ""  # file name of the interactive explorer, when written
     explorer_error: str = ""
 
@@ -229,9 +122,76 @@ class Report:
         return [f.name for f in self.figures if f.error]
 
 
-def reproduce(outdir: str, *, quick: bool = False, figures=None, progress: bool = False,
+def figure_parameters(name: str, quick: bool) -> dict:
+    """Keyword arguments of figure ``name`` in this mode (``elastocap.figures.QUICK_OPTIONS``)."""
+    from .figures import QUICK_OPTIONS
+
+    return dict(QUICK_OPTIONS.get(name, {})) if quick else {}
+
+
+def claims_for(figures) -> list:
+    """The claims tied to any of ``figures`` (all claims when ``figures`` is None)."""
+    return [c for c in CLAIMS if figures is None or set(c.figures) & set(figures)]
+
+
+def plan(figures=None, *, quick: bool = False) -> tuple[dict, list]:
+    """``({figure: [specs of its runs]}, claims)`` of a reproduction of ``figures``.
+
+    Runs shared between figures (and with the claims) appear under each figure that needs
+    them; :func:`reproduce` computes each distinct spec once.
+    """
+    from .paperdata import FIGURE_DATA, figure_units
+
+    names = [f[0] for f in PAPER_FIGURES if figures is None or f[0] in figures]
+    units = {n: figure_units(n, **figure_parameters(n, quick)) if n in FIGURE_DATA else [] for n in names}
+    return units, claims_for(None if figures is None else names)
+
+
+def draw_figure(name: str, quick: bool, outdir: str, dpi: int) -> str:
+    """Task: draw figure ``name`` to ``outdir/fig<name>.png`` (written atomically)."""
+    from .figures import save_figure
+
+    return os.path.basename(save_figure(name, os.path.join(outdir, f"fig{name}.png"), quick=quick, dpi=dpi))
+
+
+def _write_atomic(path: str, text: str) -> None:
+    tmp = path + ".part"
+    with open(tmp, "w", encoding="utf-8") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def write_explorer_page(outdir: str, quick: bool) -> str:
+    """Task: the interactive explorer ``outdir/explorer.html`` (:mod:`elastocap.explorer`)."""
+    from .explorer import write_explorer
+
+    write_explorer(os.path.join(outdir, "explorer.html"), cells=60 if quick else 100)
+    return "explorer.html"
+
+
+def evaluate_claim(index: int) -> ClaimResult:
+    """Task: evaluate ``CLAIMS[index]`` (its runs are in the memo)."""
+    claim = CLAIMS[index]
+    c = ClaimResult(claim.text, claim.paper, tuple(claim.figures))
+    try:
+        c.value, c.ok = claim.compute()
+        c.ok = bool(c.ok)
+    except Exception as exc:  # noqa: BLE001 - reported in the table, the others go on
+        c.error = f"{type(exc).__name__}: {exc}"
+    return c
+
+
+def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, jobs: int | None = None,
               explorer: bool | None = None) -> Report:
     """Regenerate the paper's figures and claims into ``outdir`` (created if needed).
+
+    Every expensive run (a :class:`~elastocap._cache.Spec` from :mod:`elastocap.paperdata`)
+    is computed once, even when several figures and claims use it, on ``jobs`` local
+    processes (longest runs first); then each figure is drawn from the stored runs, and
+    the claims tied to the drawn figures are evaluated.  A run or figure that fails is
+    reported on the page with its error; the others go on.
 
     Parameters
     ----------
@@ -240,73 +200,100 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress: bool 
     quick : bool
         Coarser meshes and fewer points (see ``elastocap.figures.QUICK_OPTIONS``).
     figures : list of str, optional
-        Subset of figure names (default: all of :data:`PAPER_FIGURES`).
-    progress : bool
-        Show a progress bar on stderr.
+        Subset of figure names (default: all of :data:`PAPER_FIGURES`); only the runs these
+        figures need are computed and only the claims tied to them evaluated.
+    progress : bool or str, optional
+        ``None`` (default): a bar if stderr is a terminal, else a line per finished stage
+        with the elapsed time; ``True``/``False``: that, or nothing; or a
+        :class:`~elastocap._progress.StageProgress` mode ("bar", "lines", "off").
+    jobs : int, optional
+        Worker processes (default ``os.cpu_count()``); 1 computes everything in this process.
     explorer : bool, optional
-        Also write the interactive explorer ``explorer.html`` (:mod:`elastocap.explorer`) and
-        link it from the page; default: when all figures are reproduced.
+        Also write the interactive explorer ``explorer.html`` (:mod:`elastocap.explorer`, one
+        task beside the runs) and link it from the page; default: when all figures are reproduced.
     """
-    from .figures import FIGURES, save_figure
+    from ._cache import Memo
+    from ._parallel import Task, compute_spec, run_tasks
+    from ._progress import StageProgress
+    from .figures import FIGURES
 
-    os.makedirs(outdir, exist_ok=True)
-    wanted = [f for f in PAPER_FIGURES if figures is None or f[0] in figures]
     if figures is not None:
         unknown = sorted(set(figures) - {f[0] for f in PAPER_FIGURES})
         if unknown:
             raise ValueError(f"`figures`: unknown names {unknown}; allowed: {[f[0] for f in PAPER_FIGURES]}.")
-    report = Report(outdir)
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(wanted) + len(CLAIMS), unit="item", leave=True)
+    jobs = (os.cpu_count() or 1) if jobs is None else int(jobs)
+    if jobs < 1:
+        raise ValueError(f"`jobs` must be at least 1, got {jobs}.")
+    os.makedirs(outdir, exist_ok=True)
+    t_start = time.perf_counter()
+    units, claims = plan(figures, quick=quick)
+    wanted = [f for f in PAPER_FIGURES if f[0] in units]
+    specs = list(dict.fromkeys(s for n in units for s in units[n]))
+    for claim in claims:
+        specs.extend(s for s in claim.specs() if s not in specs)
+    costs = QUICK_RUN_COSTS if quick else RUN_COSTS
+    tasks = [Task(s, compute_spec, (s,), costs.get(s.name, DEFAULT_RUN_COST), label=f"run {s.label}")
+             for s in specs]
+    for claim in claims:
+        i = CLAIMS.index(claim)
+        tasks.append(Task(("claim", i), evaluate_claim, (i,), CLAIM_COST, tuple(claim.specs()),
+                          label=f"claim {i + 1}"))
+    dpi = 110 if quick else 160
+    records = {}
     for name, label, caption in wanted:
-        rec = FigureRecord(name, label, caption)
-        if bar is not None:
-            bar.set_description(f"figure {name}")
-        t0 = time.perf_counter()
-        if name not in FIGURES:
-            rec.error = "not implemented yet in this version of elastocap"
+        records[name] = FigureRecord(name, label, caption)
+        if name in FIGURES:
+            tasks.append(Task(("figure", name), draw_figure, (name, quick, outdir, dpi),
+                              DRAW_COSTS.get(name, DRAW_COST), tuple(units[name]), label=f"figure {name}"))
         else:
-            path = os.path.join(outdir, f"fig{name}.png")
-            try:
-                save_figure(name, path, quick=quick, dpi=110 if quick else 160)
-                rec.file = os.path.basename(path)
-            except Exception as exc:  # report and go on: one broken figure must not hide the rest
-                rec.error = f"{type(exc).__name__}: {exc}"
-                rec.error += "\n" + traceback.format_exc(limit=3)
-        rec.seconds = time.perf_counter() - t0
-        report.figures.append(rec)
-        if bar is not None:
-            bar.update(1)
-    for claim in CLAIMS:
-        c = Claim(claim.text, claim.paper, claim.compute)
-        if bar is not None:
-            bar.set_description("claims")
-        try:
-            c.value, c.ok = claim.compute()
-        except Exception as exc:
-            c.error = f"{type(exc).__name__}: {exc}"
-        report.claims.append(c)
-        if bar is not None:
-            bar.update(1)
-    if bar is not None:
-        bar.close()
+            records[name].error = "not implemented yet in this version of elastocap"
     if explorer if explorer is not None else figures is None:
-        from .explorer import write_explorer
+        tasks.append(Task(("explorer",), write_explorer_page, (outdir, quick), EXPLORER_COST,
+                          label="explorer page"))
+    if progress is None or progress is True:
+        mode = "auto"
+    elif progress is False:
+        mode = "off"
+    else:
+        mode = progress
+    memo = Memo()
+    report = Report(outdir, jobs=jobs)
+    bar = StageProgress(len(tasks), mode=mode)
+    bar.note(f"{len(specs)} runs, {len(records)} figures, {len(claims)} claims on {jobs} process"
+             f"{'es' if jobs > 1 else ''}")
 
-        try:
-            write_explorer(os.path.join(outdir, "explorer.html"), cells=60 if quick else 100)
-            report.explorer = "explorer.html"
-        except Exception as exc:  # the page still lists figures and claims
-            report.explorer_error = f"{type(exc).__name__}: {exc}"
-    with open(report.index, "w", encoding="utf-8") as fh:
-        fh.write(render_html(report, quick=quick))
+    def done(task, outcome):
+        bar.stage(task.label, outcome.seconds, failed=outcome.error is not None)
+        if isinstance(task.key, tuple) and task.key[0] == "claim":
+            claim_results[task.key[1]] = outcome.value if outcome.error is None else ClaimResult(
+                CLAIMS[task.key[1]].text, CLAIMS[task.key[1]].paper, CLAIMS[task.key[1]].figures,
+                error=outcome.error.splitlines()[0])
+        elif task.key == ("explorer",):
+            report.explorer = outcome.value or ""
+            report.explorer_error = (outcome.error or "").splitlines()[0] if outcome.error else ""
+        elif isinstance(task.key, tuple) and task.key[0] == "figure":
+            rec = records[task.key[1]]
+            rec.seconds = outcome.seconds + sum(memo.seconds.get(s, 0.0) for s in units[rec.name])
+            if outcome.error is None:
+                rec.file = outcome.value
+            else:
+                rec.error = outcome.error
+        else:
+            report.runs.append((task.key.label, outcome.seconds, outcome.error or ""))
+
+    claim_results = {}
+    try:
+        run_tasks(tasks, jobs=jobs, on_done=done, memo=memo)
+    finally:
+        bar.close()
+    report.claims = [claim_results[CLAIMS.index(c)] for c in claims]
+    report.figures = [records[f[0]] for f in wanted]
+    report.elapsed = time.perf_counter() - t_start
+    _write_atomic(report.index, render_html(report, quick=quick, subset=figures is not None))
     return report
 
 
-def render_html(report: Report, *, quick: bool = False) -> str:
+def render_html(report: Report, *, quick: bool = False, subset: bool = False) -> str:
     """The index page: figures beside captions, then the claims table."""
     from ._version import __version__
 
@@ -323,10 +310,11 @@ def render_html(report: Report, *, quick: bool = False) -> str:
         "<h1>Elasto-capillary adhesion: reproduction</h1>",
         f"<p>Butler, Box, Robert &amp; Vella, <i>Phys. Rev. Fluids</i> 4, 033601 (2019), regenerated by "
         f"elastocap {esc(__version__)}{' (quick mode)' if quick else ''}.</p>",
-        (f'<p><a href="{esc(report.explorer)}">Interactive explorer</a>: the regime map, every equilibrium '
-         "at a clicked point, the force curve and dynamic runs (one offline page).</p>" if report.explorer else
-         f'<p class="err">explorer not written: {esc(report.explorer_error)}</p>' if report.explorer_error else ""),
-        "<h2>Quantitative claims</h2><table><tr><th>claim</th><th>paper</th><th>computed</th><th>agrees</th></tr>",
+        f"<p><small>{len(report.runs)} runs on {report.jobs} process{'es' if report.jobs > 1 else ''}, "
+        f"{report.elapsed:.0f} s in all.</small></p>",
+        "<h2>Quantitative claims</h2>",
+        "<p>The claims tied to the figures on this page.</p>" if subset else "",
+        "<table><tr><th>claim</th><th>paper</th><th>computed</th><th>agrees</th></tr>",
     ]
     for c in report.claims:
         if c.error:
@@ -344,7 +332,7 @@ def render_html(report: Report, *, quick: bool = False) -> str:
         if f.error:
             parts.append(f'<p class="err">{esc(f.error)}</p>')
         else:
-            parts.append(f"<p><small>computed in {f.seconds:.1f} s</small></p>")
+            parts.append(f"<p><small>computed in {f.seconds:.1f} s (its runs and drawing)</small></p>")
         parts.append("</div></div>")
     # lets a headless browser report how many images actually decoded (tests/test_paper.py)
     parts.append("<script>window.addEventListener('load',function(){var im=document.images,n=0;"

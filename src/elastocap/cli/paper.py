@@ -1,4 +1,4 @@
-"""``elastocap paper -o OUTDIR [--quick]``: every theoretical figure and claim of the paper."""
+"""``elastocap paper -o OUTDIR [--quick] [--only NAMES] [--jobs N]``: every theoretical figure and claim."""
 
 from __future__ import annotations
 
@@ -9,7 +9,10 @@ def register(sub) -> None:
     p = sub.add_parser("paper", help="regenerate every figure of the paper and an index.html")
     p.add_argument("-o", "--output", default="paper", help="output directory (default: %(default)s)")
     p.add_argument("--quick", action="store_true", help="coarser meshes and fewer points")
-    p.add_argument("--only", default=None, help="comma-separated subset of figure names")
+    p.add_argument("--only", default=None,
+                   help="comma-separated subset of figure names: only their runs and claims are computed")
+    p.add_argument("--jobs", type=int, default=None, metavar="N",
+                   help="worker processes; with one, everything runs in this process (default: CPU count)")
     p.set_defaults(func=run)
 
 
@@ -17,17 +20,28 @@ def run(args) -> int:
     import os
 
     from . import UsageError
-    from ..paper import reproduce
+    from ..paper import PAPER_FIGURES, reproduce
 
     parent = os.path.dirname(os.path.abspath(args.output)) or "."
     if not os.path.isdir(parent) or not os.access(parent, os.W_OK):
         raise UsageError(f"-o/--output: cannot create {args.output!r}")
-    only = [s.strip() for s in args.only.split(",")] if args.only else None
-    report = reproduce(args.output, quick=args.quick, figures=only, progress=sys.stderr.isatty())
+    if os.path.exists(args.output) and not (os.path.isdir(args.output) and os.access(args.output, os.W_OK)):
+        raise UsageError(f"-o/--output: {args.output!r} is not a writable directory")
+    only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
+    names = [f[0] for f in PAPER_FIGURES]
+    if args.only is not None and not only:
+        raise UsageError("--only: give at least one figure name")
+    unknown = [n for n in only or () if n not in names]
+    if unknown:
+        raise UsageError(f"--only: unknown figure {unknown[0]!r}; allowed: {', '.join(names)}")
+    if args.jobs is not None and args.jobs < 1:
+        raise UsageError(f"--jobs: must be at least 1, got {args.jobs}")
+    report = reproduce(args.output, quick=args.quick, figures=only, jobs=args.jobs)
     print(report.index)
     for name in report.failed:
         print(f"figure {name}: not produced (see index.html)", file=sys.stderr)
-    bad = [c.text for c in report.claims if c.error or c.ok is False]
-    for text in bad:
-        print(f"claim not reproduced: {text}", file=sys.stderr)
-    return 0
+    for c in report.claims:
+        if c.error or c.ok is False:
+            print(f"claim not reproduced: {c.text}", file=sys.stderr)
+    incomplete = report.failed or any(c.error for c in report.claims)
+    return 1 if incomplete else 0
