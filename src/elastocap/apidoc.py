@@ -19,6 +19,7 @@ MODULES = [
     "elastocap.lab",
     "elastocap.sweep",
     "elastocap.paper",
+    "elastocap.paperdata",
 ]
 
 

@@ -29,17 +29,21 @@ left the plate (smallest gap above :data:`LIFT_GAP` ``H_inf``) the state is rema
 conservatively onto a coarse mesh of :data:`LIFTED_CELLS` cells and the pull goes on
 there.  The fine meniscus and neck cells that the contacting phase needs make the
 lifted membrane extremely stiff (fastest rate ~ ``H^3 / (Gamma (R_M dxi)^4)``: -1.5e17 at
-``Gamma = 100``, ``H_inf = 12`` on the 320-cell start mesh), and there the BDF Newton
-iterations stall: ~300 steps per unit ``H_inf`` at rate 1, against ~10 on 40 cells,
-whose discrete equilibrium force is within 2.5e-6 of the exact one from ``H_inf = 10`` up.
+``Gamma = 100``, ``H_inf = 12`` on the 320-cell start mesh), and under the rising clamp the
+BDF Newton iterations stall there (two solves in three fail, the largest increment always
+in ``R_M``): 1217 steps per unit ``H_inf`` at rate 1 from the equilibrium at ``H_inf = 12``,
+against 30 on 40 cells and 25 at fixed ``H_inf``.  The discrete equilibrium force on 40
+cells is within 2.5e-6 of the exact one from ``H_inf = 10`` up.
 The snap itself falls between two samples of the uniform grid, so the trapezoid
-across it could be off by up to ``Delta F dH / 2``; between the lift-watch pauses the
-output grid is :data:`SNAP_REFINE` times finer.  Measured at ``Gamma = 100``,
-``H_inf^0 = 5`` (``benchmarks/paper.py``): W moves by at most 2e-4 relative against
-the single 320-cell run with the coarse grid (whose snap quadrature was off by up to
-5e-4 absolute: 2.834577 against the converged 2.834034 at rate 0.1), H* is unchanged
-at every one of the nine rates of `fig:DynamicEnergy` b, and the nine rates cost
-~12 times fewer solver steps.
+across it is off by up to ``Delta F dH / 2``; between the lift-watch pauses the output
+grid is :data:`SNAP_REFINE` times finer.  Measured at ``Gamma = 100``, ``H_inf^0 = 5``
+(lifted on 40 cells): W with the grid refined 1, 10 and 100 times is 2.834577, 2.834058,
+2.834034 at rate 0.1; 3.585130, 3.584853, 3.584853 at rate 10; 15.569767, 15.569610,
+15.569611 at rate 1000 -- the refinement removes an error of up to 2e-4 relative that the
+single fine-mesh run with the uniform grid had (its W: 2.834577, 3.584632, 15.570147).  At
+the nine rates of `fig:DynamicEnergy` b, W moves by at most 2.3e-4 relative and H* by at
+most 0.05 against that run; rate 1 takes 949 solver steps instead of 15651
+(``benchmarks/paper.py``).
 """
 
 from __future__ import annotations

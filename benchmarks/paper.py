@@ -1,0 +1,150 @@
+"""The main job and its parts: ``elastocap paper`` full, ``--quick``, ``--only NAME``, the dynamic yank.
+
+Each paper case runs ``python -m elastocap paper`` in a fresh interpreter (as a user meets it,
+default ``--jobs`` = CPU count) into a temporary directory, and the table prints the median
+wall time over ``--repeat`` runs with the accuracy beside it: how many claims agree with the
+paper and how many figures were drawn.  The dynamic yank (Gamma = 100, H_inf^0 = 5, the nine
+rates of `fig:DynamicEnergy` b) runs in one process (serial) and on ``--jobs`` processes; its
+second table lists W for each rate beside the value before the coarse-mesh lift-off
+(``elastocap.detachment.dynamic``), the gap to the quasi-static yank, H* and the solver steps.
+
+Run: ``python benchmarks/paper.py [--repeat 3] [--cases full,quick,only,yank] [--jobs N]``.
+
+Measured on the shared 2-core machine (medians of 3 unless noted; "before" is the code
+before the memo, the process pool and the lift-off -- commit c87cd25 -- measured once on the
+same machine, quiet)::
+
+    case                       before     now    accuracy
+    -------------------------------------------------------------------------------
+    paper (full)               357 s      TBD    13/13 claims agree, 17/17 figures
+    paper --quick               85 s      TBD    13/13 claims agree, 17/17 figures
+    dynamic yank, 9 rates      227 s      TBD    W per rate: second table
+
+Remaining budget (where the full job spends its CPU time now; the lever that matters for
+each): TBD.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+from _timing import print_table  # noqa: E402
+
+GAMMA, HINF0 = 100.0, 5.0
+#: W of the nine rates before the lift-off (c87cd25: one 320-cell run per rate, uniform output grid)
+W_BEFORE = {0.1: 2.834577, 0.31623: 2.858142, 1.0: 2.940228, 3.1623: 3.138506, 10.0: 3.584632,
+            31.623: 4.520653, 100.0: 6.318217, 316.23: 9.611367, 1000.0: 15.570147}
+
+YANKS = r"""
+import json, sys, time
+from elastocap._cache import Memo
+from elastocap._parallel import Task, compute_spec, run_tasks
+from elastocap.paperdata.detachment import RATES_14B, dynamic_spec
+jobs = int(sys.argv[1])
+specs = [dynamic_spec(100.0, 5.0, r) for r in RATES_14B]
+memo = Memo()
+t0 = time.perf_counter()
+out = run_tasks([Task(s, compute_spec, (s,), 1.0) for s in specs], jobs=jobs, memo=memo)
+wall = time.perf_counter() - t0
+rows = []
+for r, s in zip(RATES_14B, specs):
+    d = memo.get(s)
+    rows.append({"rate": r, "work": d.work, "gap": d.gap_vs_quasi_static, "h_star": d.h_star,
+                 "status": d.status, "steps": d.stats["nsteps"], "seconds": out[s].seconds})
+print(json.dumps({"wall": wall, "rows": rows}))
+"""
+
+
+def _paper(args, jobs):
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "elastocap", "paper", "-o", os.path.join(tmp, "p"), *args]
+        if jobs is not None:
+            cmd += ["--jobs", str(jobs)]
+        t0 = time.perf_counter()
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        wall = time.perf_counter() - t0
+        index = os.path.join(tmp, "p", "index.html")
+        page = open(index, encoding="utf-8").read() if os.path.exists(index) else ""
+    agree = page.count('<span class="ok">yes</span>')
+    claims = len(re.findall(r"<tr><td>", page))
+    drawn = page.count("<img ")
+    figures = page.count('<div class="fig">')
+    return wall, f"{agree}/{claims} claims agree, {drawn}/{figures} figures", proc.returncode
+
+
+def _median(samples):
+    return statistics.median(samples)
+
+
+def bench_paper(cases, repeat, jobs):
+    from elastocap.paper import PAPER_FIGURES
+
+    runs = []
+    if "full" in cases:
+        runs.append(("paper (full)", []))
+    if "quick" in cases:
+        runs.append(("paper --quick", ["--quick"]))
+    if "only" in cases:
+        runs += [(f"paper --only {f[0]}", ["--only", f[0]]) for f in PAPER_FIGURES]
+    rows = []
+    for label, args in runs:
+        walls, acc, rc = [], "", 0
+        for _ in range(repeat if label in ("paper (full)", "paper --quick") else 1):
+            wall, acc, rc = _paper(args, jobs)
+            walls.append(wall)
+        rows.append((label, f"{_median(walls):.1f} s", acc + ("" if rc == 0 else f" (exit {rc})")))
+        print(f"  {label}: {_median(walls):.1f} s", file=sys.stderr, flush=True)
+    return rows
+
+
+def bench_yanks(repeat, jobs):
+    results = {}
+    for j in (1, jobs):
+        walls = []
+        for _ in range(repeat):
+            proc = subprocess.run([sys.executable, "-c", YANKS, str(j)], capture_output=True, text=True, check=True)
+            data = json.loads(proc.stdout.strip().splitlines()[-1])
+            walls.append(data["wall"])
+        results[j] = (_median(walls), data["rows"])
+        print(f"  dynamic yank, 9 rates, {j} process(es): {_median(walls):.1f} s", file=sys.stderr, flush=True)
+    return results
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--cases", default="full,quick,only,yank")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a = ap.parse_args(argv)
+    cases = set(a.cases.split(","))
+    rows = bench_paper(cases, a.repeat, a.jobs)
+    if "yank" in cases:
+        yanks = bench_yanks(a.repeat, a.jobs)
+        rows.append(("dynamic yank, 9 rates, 1 process", f"{yanks[1][0]:.1f} s", "W per rate below"))
+        if a.jobs != 1:
+            rows.append((f"dynamic yank, 9 rates, {a.jobs} processes", f"{yanks[a.jobs][0]:.1f} s", "same W"))
+    print(f"median wall times over {a.repeat} runs (--only: 1 run each), --jobs {a.jobs}")
+    print_table(rows, ["case", "time", "accuracy"])
+    if "yank" in cases:
+        print()
+        table = []
+        for row in yanks[1][1]:
+            before = next((w for r, w in W_BEFORE.items() if abs(r / row["rate"] - 1) < 1e-3), float("nan"))
+            table.append((f"{row['rate']:.4g}", f"{row['work']:.6f}", f"{before:.6f}",
+                          f"{(row['work'] - before) / before:+.1e}", f"{100 * row['gap']:.3f} %",
+                          f"{row['h_star']:.2f}", row["steps"], f"{row['seconds']:.1f}", row["status"]))
+        print_table(table, ["rate", "W", "W before", "change", "gap to yank", "H*", "steps", "s", "status"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
