@@ -157,3 +157,19 @@ def test_paper_cli_only_3b(tmp_path, capsys):
     cap = capsys.readouterr()
     assert cap.out.strip().endswith("index.html")
     assert "figure 3b done" in cap.err
+
+
+@pytest.mark.parametrize("quick", [False, True])
+def test_every_planned_run_survives_the_trip_to_a_worker(quick):
+    """Runs go to worker processes by pickling: each spec comes back equal (same memo key)."""
+    import pickle
+
+    from elastocap.paper import plan
+
+    units, claims = plan(quick=quick)
+    specs = {s for ss in units.values() for s in ss} | {s for c in claims for s in c.specs()}
+    assert len(specs) > 40
+    for s in specs:
+        back = pickle.loads(pickle.dumps(s))
+        assert back == s and hash(back) == hash(s)
+        assert len(s.label) < 120, s.label
