@@ -173,3 +173,27 @@ def test_every_planned_run_survives_the_trip_to_a_worker(quick):
         back = pickle.loads(pickle.dumps(s))
         assert back == s and hash(back) == hash(s)
         assert len(s.label) < 120, s.label
+
+
+def test_explorer_page_is_a_task_linked_from_the_index_and_its_failure_reported(tmp_path, monkeypatch, capsys):
+    import elastocap.paper as paper
+    from elastocap.cli import main
+
+    def fake_explorer(outdir, quick):
+        with open(os.path.join(outdir, "explorer.html"), "w") as fh:
+            fh.write("<html></html>")
+        return "explorer.html"
+
+    monkeypatch.setattr(paper, "write_explorer_page", fake_explorer)
+    assert main(["paper", "-o", str(tmp_path / "a"), "--only", "3b", "--jobs", "1", "--explorer"]) == 0
+    assert 'href="explorer.html"' in (tmp_path / "a" / "index.html").read_text(encoding="utf-8")
+    assert "explorer page done" in capsys.readouterr().err
+
+    def broken(outdir, quick):
+        raise OverflowError("deliberately broken for the test")
+
+    monkeypatch.setattr(paper, "write_explorer_page", broken)
+    assert main(["paper", "-o", str(tmp_path / "b"), "--only", "3b", "--jobs", "1", "--explorer"]) == 1
+    assert "explorer not written: OverflowError" in (tmp_path / "b" / "index.html").read_text(encoding="utf-8")
+    assert main(["paper", "-o", str(tmp_path / "c"), "--only", "3b", "--jobs", "1"]) == 0  # --only: no explorer
+    assert not (tmp_path / "c" / "explorer.html").exists()

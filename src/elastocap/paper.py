@@ -322,6 +322,9 @@ def render_html(report: Report, *, quick: bool = False, subset: bool = False) ->
         f"elastocap {esc(__version__)}{' (quick mode)' if quick else ''}.</p>",
         f"<p><small>{_count(len(report.runs), 'run')} on {_count(report.jobs, 'process')}, "
         f"{report.elapsed:.0f} s in all.</small></p>",
+        (f'<p><a href="{esc(report.explorer)}">Interactive explorer</a>: the regime map, every equilibrium '
+         "at a clicked point, the force curve and dynamic runs (one offline page).</p>" if report.explorer else
+         f'<p class="err">explorer not written: {esc(report.explorer_error)}</p>' if report.explorer_error else ""),
         "<h2>Quantitative claims</h2>",
         "<p>The claims tied to the figures on this page.</p>" if subset else "",
         "<table><tr><th>claim</th><th>paper</th><th>computed</th><th>agrees</th></tr>",

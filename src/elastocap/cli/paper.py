@@ -1,7 +1,8 @@
-"""``elastocap paper -o OUTDIR [--quick] [--only NAMES] [--jobs N]``: every theoretical figure and claim."""
+"""``elastocap paper -o OUTDIR [--quick] [--only NAMES] [--jobs N] [--no-explorer]``: every figure and claim."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 
 
@@ -13,6 +14,8 @@ def register(sub) -> None:
                    help="comma-separated subset of figure names: only their runs and claims are computed")
     p.add_argument("--jobs", type=int, default=None, metavar="N",
                    help="worker processes; with one, everything runs in this process (default: CPU count)")
+    p.add_argument("--explorer", action=argparse.BooleanOptionalAction, default=None,
+                   help="also write the interactive explorer.html (default: when every figure is drawn)")
     p.set_defaults(func=run)
 
 
@@ -36,12 +39,14 @@ def run(args) -> int:
         raise UsageError(f"--only: unknown figure {unknown[0]!r}; allowed: {', '.join(names)}")
     if args.jobs is not None and args.jobs < 1:
         raise UsageError(f"--jobs: must be at least 1, got {args.jobs}")
-    report = reproduce(args.output, quick=args.quick, figures=only, jobs=args.jobs)
+    report = reproduce(args.output, quick=args.quick, figures=only, jobs=args.jobs, explorer=args.explorer)
     print(report.index)
     for name in report.failed:
         print(f"figure {name}: not produced (see index.html)", file=sys.stderr)
     for c in report.claims:
         if c.error or c.ok is False:
             print(f"claim not reproduced: {c.text}", file=sys.stderr)
-    incomplete = report.failed or any(c.error for c in report.claims)
+    if report.explorer_error:
+        print(f"explorer not written: {report.explorer_error}", file=sys.stderr)
+    incomplete = report.failed or any(c.error for c in report.claims) or report.explorer_error
     return 1 if incomplete else 0
