@@ -8,7 +8,9 @@ rates of `fig:DynamicEnergy` b) runs in one process (serial) and on ``--jobs`` p
 second table lists W for each rate beside the value before the coarse-mesh lift-off
 (``elastocap.detachment.dynamic``), the gap to the quasi-static yank, H* and the solver steps.
 
-Run: ``python benchmarks/paper.py [--repeat 3] [--cases full,quick,only,yank] [--jobs N]``.
+Run: ``python benchmarks/paper.py [--repeat 3] [--cases full,quick,only,yank,explorer] [--jobs N]``
+("full" and "quick" are the figures and claims, ``--no-explorer``; "explorer" the whole default
+jobs with ``explorer.html``, one run each).
 
 Measured on the shared 2-core machine (medians of 3 unless noted; "before" is the code
 before the memo, the process pool and the lift-off -- commit c87cd25 -- measured once on the
@@ -30,6 +32,7 @@ import argparse
 import json
 import os
 import re
+import resource
 import statistics
 import subprocess
 import sys
@@ -69,20 +72,31 @@ def _paper(args, jobs):
         cmd = [sys.executable, "-m", "elastocap", "paper", "-o", os.path.join(tmp, "p"), *args]
         if jobs is not None:
             cmd += ["--jobs", str(jobs)]
-        t0 = time.perf_counter()
+        t0, cpu0 = time.perf_counter(), _children_cpu()
         proc = subprocess.run(cmd, capture_output=True, text=True)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
         index = os.path.join(tmp, "p", "index.html")
         page = open(index, encoding="utf-8").read() if os.path.exists(index) else ""
     agree = page.count('<span class="ok">yes</span>')
     claims = len(re.findall(r"<tr><td>", page))
     drawn = page.count("<img ")
     figures = page.count('<div class="fig">')
-    return wall, f"{agree}/{claims} claims agree, {drawn}/{figures} figures", proc.returncode
+    return wall, cpu, f"{agree}/{claims} claims agree, {drawn}/{figures} figures", proc.returncode
+
+
+def _children_cpu() -> float:
+    """User + system seconds of finished child processes (their worker processes included)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def _median(samples):
     return statistics.median(samples)
+
+
+def _load() -> str:
+    """The 1-minute load average after a case (other work on the shared machine)."""
+    return f"{os.getloadavg()[0]:.1f}"
 
 
 def bench_paper(cases, repeat, jobs):
@@ -90,18 +104,23 @@ def bench_paper(cases, repeat, jobs):
 
     runs = []
     if "full" in cases:
-        runs.append(("paper (full)", []))
+        runs.append(("paper (full)", ["--no-explorer"]))
+    if "explorer" in cases:
+        runs.append(("paper --quick + explorer.html", ["--quick"]))
+        runs.append(("paper (full) + explorer.html", []))
     if "quick" in cases:
-        runs.append(("paper --quick", ["--quick"]))
+        runs.append(("paper --quick", ["--quick", "--no-explorer"]))
     if "only" in cases:
         runs += [(f"paper --only {f[0]}", ["--only", f[0]]) for f in PAPER_FIGURES]
     rows = []
     for label, args in runs:
-        walls, acc, rc = [], "", 0
-        for _ in range(repeat if label in ("paper (full)", "paper --quick") else 1):
-            wall, acc, rc = _paper(args, jobs)
+        walls, cpus, acc, rc = [], [], "", 0
+        for _ in range(repeat if label in ("paper (full)", "paper --quick") else 1):  # the others: 1 run
+            wall, cpu, acc, rc = _paper(args, jobs)
             walls.append(wall)
-        rows.append((label, f"{_median(walls):.1f} s", acc + ("" if rc == 0 else f" (exit {rc})")))
+            cpus.append(cpu)
+        rows.append((label, f"{_median(walls):.1f} s", f"{_median(cpus):.1f} s", _load(),
+                     acc + ("" if rc == 0 else f" (exit {rc})")))
         print(f"  {label}: {_median(walls):.1f} s", file=sys.stderr, flush=True)
     return rows
 
@@ -109,12 +128,14 @@ def bench_paper(cases, repeat, jobs):
 def bench_yanks(repeat, jobs):
     results = {}
     for j in (1, jobs):
-        walls = []
+        walls, cpus = [], []
         for _ in range(repeat):
+            cpu0 = _children_cpu()
             proc = subprocess.run([sys.executable, "-c", YANKS, str(j)], capture_output=True, text=True, check=True)
+            cpus.append(_children_cpu() - cpu0)
             data = json.loads(proc.stdout.strip().splitlines()[-1])
             walls.append(data["wall"])
-        results[j] = (_median(walls), data["rows"])
+        results[j] = (_median(walls), data["rows"], _median(cpus), _load())
         print(f"  dynamic yank, 9 rates, {j} process(es): {_median(walls):.1f} s", file=sys.stderr, flush=True)
     return results
 
@@ -129,11 +150,14 @@ def main(argv=None) -> int:
     rows = bench_paper(cases, a.repeat, a.jobs)
     if "yank" in cases:
         yanks = bench_yanks(a.repeat, a.jobs)
-        rows.append(("dynamic yank, 9 rates, 1 process", f"{yanks[1][0]:.1f} s", "W per rate below"))
+        rows.append(("dynamic yank, 9 rates, 1 process", f"{yanks[1][0]:.1f} s", f"{yanks[1][2]:.1f} s",
+                     yanks[1][3], "W per rate below"))
         if a.jobs != 1:
-            rows.append((f"dynamic yank, 9 rates, {a.jobs} processes", f"{yanks[a.jobs][0]:.1f} s", "same W"))
-    print(f"median wall times over {a.repeat} runs (--only: 1 run each), --jobs {a.jobs}")
-    print_table(rows, ["case", "time", "accuracy"])
+            rows.append((f"dynamic yank, 9 rates, {a.jobs} processes", f"{yanks[a.jobs][0]:.1f} s",
+                         f"{yanks[a.jobs][2]:.1f} s", yanks[a.jobs][3], "same W"))
+    print(f"medians over {a.repeat} runs (--only: 1 run each), --jobs {a.jobs}; CPU: user + system of all "
+          "processes (with imports); load: 1-minute load average after the case")
+    print_table(rows, ["case", "wall", "CPU", "load", "accuracy"])
     if "yank" in cases:
         print()
         table = []

@@ -173,11 +173,16 @@ def _write_atomic(path: str, text: str) -> None:
     os.replace(tmp, path)
 
 
+#: explorer options in quick mode: coarse dynamic runs and the landscape without solid-solid
+#: adhesion only (each landscape with W > 0 costs minutes, measured 243 s for W = 0.01)
+QUICK_EXPLORER = {"cells": 60, "adhesions": (0.0,)}
+
+
 def write_explorer_page(outdir: str, quick: bool) -> str:
     """Task: the interactive explorer ``outdir/explorer.html`` (:mod:`elastocap.explorer`)."""
     from .explorer import write_explorer
 
-    write_explorer(os.path.join(outdir, "explorer.html"), cells=60 if quick else 100)
+    write_explorer(os.path.join(outdir, "explorer.html"), **(QUICK_EXPLORER if quick else {"cells": 100}))
     return "explorer.html"
 
 
