@@ -6,27 +6,28 @@ peak force and where it occurs, the status, the mesh used and the wall time.  Al
 quasi-static yank and optimal works.  Run: ``python benchmarks/detachment.py [FIGDIR]``
 (target: < 5 min; with FIGDIR, figures 14a and 14b are drawn from the same runs).
 
-Measured 2026-12-13 on the shared 2-core machine (320 cells, rtol 1e-6; ``gap`` is
-``(W - W_yank) / W_yank``; err(i), err(ii) are the two 1 % criteria at H*)::
+Measured 2026-12-15 on the shared 2-core machine (load ~3.5; one process; 320 cells and
+rtol 1e-6 until the membrane has lifted, then 40 cells; ``gap`` is ``(W - W_yank) / W_yank``;
+err(i), err(ii) are the two 1 % criteria at H*)::
 
     Gamma = 100, H_inf0 = 5: quasi-static yank W = 2.843530, optimal W = 2.701970
          rate          W       gap       H*    F_peak   H_peak    err(i)   err(ii) cells  wall s  status
     ----------------------------------------------------------------------------------------------------
-          0.1   2.834577   -0.315%   25.000   0.94757   5.0000  1.98e-07  3.24e-03   320    22.0  detached
-       0.3162   2.858142    0.514%   25.000   0.94778   5.0100  4.64e-07  5.29e-03   320    15.9  detached
-            1   2.940228    3.401%   42.850   0.94835   5.0200  1.86e-04  5.72e-03   320    22.8  detached
-        3.162   3.138506   10.374%   44.150   0.95003   5.0600  4.69e-06  6.61e-03   320    28.3  detached
-           10   3.584632   26.063%   46.690   0.95536   5.1900  3.14e-05  8.91e-03   320    36.4  detached
-        31.62   4.520653   58.980%   51.510   0.97230   5.6700  1.61e-05  2.21e-03   320    15.2  detached
-          100   6.318217  122.196%   59.610   1.03545   7.7100  4.09e-04  8.53e-03   320    15.9  detached
-        316.2   9.611367  238.008%   72.320   1.17237   9.3900  1.86e-05  8.66e-04   320    36.3  detached
-         1000  15.570147  447.564%   90.820   1.39683  11.7500  1.43e-03  5.18e-03   320    33.6  detached
-    total wall time 227.4 s (target < 300 s)
+          0.1   2.834058   -0.333%   25.000   0.94765   5.0020  2.51e-07  3.43e-03   320     5.3  detached
+       0.3162   2.857480    0.491%   25.000   0.94781   5.0060  5.36e-07  5.05e-03   320     2.3  detached
+            1   2.939618    3.379%   42.830   0.94835   5.0190  5.65e-04  7.11e-03   320     2.6  detached
+        3.162   3.139107   10.395%   44.150   0.95003   5.0600  6.36e-04  9.54e-03   320     2.1  detached
+           10   3.584853   26.070%   46.690   0.95536   5.1940  9.51e-04  9.67e-03   320     2.3  detached
+        31.62   4.520675   58.981%   51.460   0.97230   5.6700  7.21e-05  9.14e-03   320     3.4  detached
+          100   6.318439  122.204%   59.610   1.03545   7.7090  2.34e-04  8.29e-03   320     2.6  detached
+        316.2   9.611469  238.012%   72.320   1.17237   9.3947  7.36e-04  9.38e-04   320     5.8  detached
+         1000  15.569610  447.545%   90.820   1.39677  11.7530  1.65e-03  1.67e-03   320     4.8  detached
+    total wall time 32.0 s (the first rate includes the settling run; 227 s before the lift-off)
 
 The paper: W rises markedly for rates >~ 10 and more than doubles between rates 1 and 100
 (here x2.15).  At rate 0.1 the dynamic W is 0.3 % *below* the quasi-static yank because the
 settled start (t = 1e3) still holds a draining dimple: its force 0.9476 is below the
-equilibrium 0.9517.
+equilibrium 0.9517 (and still rises a little, to 0.94765, as the pull begins).
 """
 
 from __future__ import annotations

@@ -111,8 +111,9 @@ def test_parallel_and_serial_runs_give_the_same_files(tmp_path):
     parallel = reproduce(str(tmp_path / "two"), figures=names, quick=True, jobs=2, progress=False)
     assert not serial.failed and not parallel.failed and parallel.jobs == 2
     for a, b in zip(serial.figures, parallel.figures):
-        with open(os.path.join(serial.outdir, a.file), "rb") as fa, open(os.path.join(parallel.outdir, b.file), "rb") as fb:
-            assert fa.read() == fb.read(), a.name
+        with open(os.path.join(serial.outdir, a.file), "rb") as fa:
+            with open(os.path.join(parallel.outdir, b.file), "rb") as fb:
+                assert fa.read() == fb.read(), a.name
     assert [(c.value, c.ok) for c in serial.claims] == [(c.value, c.ok) for c in parallel.claims]
 
 

@@ -34,16 +34,16 @@ BDF Newton iterations stall there (two solves in three fail, the largest increme
 in ``R_M``): 1217 steps per unit ``H_inf`` at rate 1 from the equilibrium at ``H_inf = 12``,
 against 30 on 40 cells and 25 at fixed ``H_inf``.  The discrete equilibrium force on 40
 cells is within 2.5e-6 of the exact one from ``H_inf = 10`` up.
-The snap itself falls between two samples of the uniform grid, so the trapezoid
-across it is off by up to ``Delta F dH / 2``; between the lift-watch pauses the output
-grid is :data:`SNAP_REFINE` times finer.  Measured at ``Gamma = 100``, ``H_inf^0 = 5``
-(lifted on 40 cells): W with the grid refined 1, 10 and 100 times is 2.834577, 2.834058,
-2.834034 at rate 0.1; 3.585130, 3.584853, 3.584853 at rate 10; 15.569767, 15.569610,
-15.569611 at rate 1000 -- the refinement removes an error of up to 2e-4 relative that the
-single fine-mesh run with the uniform grid had (its W: 2.834577, 3.584632, 15.570147).  At
-the nine rates of `fig:DynamicEnergy` b, W moves by at most 2.3e-4 relative and H* by at
-most 0.05 against that run; rate 1 takes 949 solver steps instead of 15651
-(``benchmarks/paper.py``).
+The snap itself falls between two samples of the uniform grid, so the trapezoid across it is
+off by up to ``Delta F dH / 2``; from the quasi-static snap height until the membrane has
+lifted the output grid is :data:`SNAP_REFINE` times finer. Measured at ``Gamma = 100``,
+``H_inf^0 = 5`` (lifted on 40 cells): W with the grid refined 1, 10 and 100 times is
+2.834577, 2.834051, 2.834027 at rate 0.1; 3.585130, 3.584849, 3.584849 at rate 10;
+15.569767, 15.569608, 15.569608 at rate 1000 -- the refinement removes an error of up to
+2e-4 relative that the single fine-mesh run with the uniform grid had (its W: 2.834577,
+3.584632, 15.570147). At the nine rates of `fig:DynamicEnergy` b, W moves by at most 2.3e-4
+relative and H* by at most 0.05 against that run; rate 1 takes 949 solver steps instead of
+15651 (``benchmarks/paper.py``).
 """
 
 from __future__ import annotations
@@ -85,7 +85,8 @@ LIFTED_CELLS = 40
 LIFT_GAP = 0.5
 #: ratio of successive lift-watch pauses from the quasi-static snap height
 LIFT_WATCH_RATIO = 1.08
-#: output refinement (relative to DH_REL) between the lift-watch pauses, where the snap falls
+#: output refinement (relative to DH_REL) from the quasi-static snap height until the membrane
+#: has lifted (up to the first stage at most): the dynamic snap falls there
 SNAP_REFINE = 10
 
 #: solver counters summed over the stages of a pull
@@ -335,7 +336,8 @@ def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, qs, lifted_cells) -
             continue
         if not is_stage and lifted:
             continue
-        refine = 1 if is_stage else SNAP_REFINE  # the snap falls in a lift-watch stage
+        # the snap falls between the quasi-static snap height and the lift-off
+        refine = SNAP_REFINE if not is_stage and path.snap is not None and h_end > path.snap.hinf else 1
         n_out = max(2, int(math.ceil((h_end - h_reached) / (DH_REL * hinf0)))) * refine
         grid = np.linspace(h_reached, h_end, n_out + 1)[1:]
         times = t0 + (grid - hinf0) / rate

@@ -34,10 +34,13 @@ FIGURES: dict[str, str] = {
 
 #: keyword arguments a figure accepts for a quicker, coarser rendering (14a/14b on 100 cells: measured
 #: cheaper than sharing the claim's full-mesh rate 1, 5.8 s against 8.6 s for the quick job's yanks)
-QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60}, "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80},
-                                 "14a": {"rates": (1.0, 3.0), "cells": 100}, "14b": {"rates": (0.3, 1.0, 3.0), "cells": 100},
-                                 "7": {"films": (1e-2,), "cells": 120, "samples": 20, "n_static": 40},
-                                 "9d": {"t_waits": (0.2, 0.8, 3.0, 15.0), "preset_waits": (0.1,), "cells": 80}}
+QUICK_OPTIONS: dict[str, dict] = {
+    "6": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60},
+    "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80},
+    "14a": {"rates": (1.0, 3.0), "cells": 100}, "14b": {"rates": (0.3, 1.0, 3.0), "cells": 100},
+    "7": {"films": (1e-2,), "cells": 120, "samples": 20, "n_static": 40},
+    "9d": {"t_waits": (0.2, 0.8, 3.0, 15.0), "preset_waits": (0.1,), "cells": 80},
+}
 
 
 def make_figure(name: str, *, quick: bool = False):
