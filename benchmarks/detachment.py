@@ -6,28 +6,28 @@ peak force and where it occurs, the status, the mesh used and the wall time.  Al
 quasi-static yank and optimal works.  Run: ``python benchmarks/detachment.py [FIGDIR]``
 (target: < 5 min; with FIGDIR, figures 14a and 14b are drawn from the same runs).
 
-Measured 2026-12-15 on the shared 2-core machine (load ~3.5; one process; 320 cells and
+Measured 2026-12-15 on the shared 2-core machine (load ~2.8; one process; 320 cells and
 rtol 1e-6 until the membrane has lifted, then 40 cells; ``gap`` is ``(W - W_yank) / W_yank``;
 err(i), err(ii) are the two 1 % criteria at H*)::
 
     Gamma = 100, H_inf0 = 5: quasi-static yank W = 2.843530, optimal W = 2.701970
          rate          W       gap       H*    F_peak   H_peak    err(i)   err(ii) cells  wall s  status
     ----------------------------------------------------------------------------------------------------
-          0.1   2.834058   -0.333%   25.000   0.94765   5.0020  2.51e-07  3.43e-03   320     5.3  detached
-       0.3162   2.857480    0.491%   25.000   0.94781   5.0060  5.36e-07  5.05e-03   320     2.3  detached
-            1   2.939618    3.379%   42.830   0.94835   5.0190  5.65e-04  7.11e-03   320     2.6  detached
-        3.162   3.139107   10.395%   44.150   0.95003   5.0600  6.36e-04  9.54e-03   320     2.1  detached
-           10   3.584853   26.070%   46.690   0.95536   5.1940  9.51e-04  9.67e-03   320     2.3  detached
-        31.62   4.520675   58.981%   51.460   0.97230   5.6700  7.21e-05  9.14e-03   320     3.4  detached
-          100   6.318439  122.204%   59.610   1.03545   7.7090  2.34e-04  8.29e-03   320     2.6  detached
-        316.2   9.611469  238.012%   72.320   1.17237   9.3947  7.36e-04  9.38e-04   320     5.8  detached
-         1000  15.569610  447.545%   90.820   1.39677  11.7530  1.65e-03  1.67e-03   320     4.8  detached
-    total wall time 32.0 s (the first rate includes the settling run; 227 s before the lift-off)
+          0.1   2.834051   -0.333%   25.000   0.94757   5.0000  2.51e-07  3.43e-03   320     2.1  detached
+       0.3162   2.857475    0.490%   25.000   0.94778   5.0100  5.36e-07  5.05e-03   320     1.0  detached
+            1   2.939614    3.379%   42.830   0.94835   5.0200  5.65e-04  7.11e-03   320     1.1  detached
+        3.162   3.139103   10.395%   44.150   0.95003   5.0600  6.36e-04  9.54e-03   320     0.9  detached
+           10   3.584849   26.070%   46.690   0.95536   5.1900  9.51e-04  9.67e-03   320     1.0  detached
+        31.62   4.520671   58.981%   51.460   0.97230   5.6700  7.21e-05  9.14e-03   320     1.2  detached
+          100   6.318437  122.204%   59.610   1.03545   7.7100  2.34e-04  8.29e-03   320     1.2  detached
+        316.2   9.611467  238.012%   72.320   1.17237   9.3947  7.36e-04  9.38e-04   320     2.2  detached
+         1000  15.569608  447.545%   90.820   1.39677  11.7530  1.65e-03  1.67e-03   320     2.6  detached
+    total wall time 13.7 s (the first rate includes the settling run; 227 s before the lift-off)
 
 The paper: W rises markedly for rates >~ 10 and more than doubles between rates 1 and 100
 (here x2.15).  At rate 0.1 the dynamic W is 0.3 % *below* the quasi-static yank because the
 settled start (t = 1e3) still holds a draining dimple: its force 0.9476 is below the
-equilibrium 0.9517 (and still rises a little, to 0.94765, as the pull begins).
+equilibrium 0.9517.
 """
 
 from __future__ import annotations
