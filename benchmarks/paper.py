@@ -20,12 +20,12 @@ at load ~4::
 
     case                         before: wall   CPU     now: wall   CPU     load  accuracy
     ------------------------------------------------------------------------------------------------
-    paper (full, no explorer)          357 s   343 s        154 s   60.5 s   6.8   13/13 claims, 17/17 figures
-                                                             56 s    --     ~3.4  (an hour earlier, same code)
-    paper --quick (no explorer)         85 s    82 s         58 s   27.2 s   7.8   13/13 claims, 17/17 figures
+    paper (full, no explorer)          357 s   343 s         28 s   50.1 s   3.3   13/13 claims, 17/17 figures
+                                                            154 s   60.5 s   6.8   (same, heavier load)
+    paper --quick (no explorer)         85 s    82 s         36 s   23.4 s   3.9   13/13 claims, 17/17 figures
     paper --only 3b                    109 s    48 s        3.2 s    1.5 s   7.7   2/2 claims, 1/1 figure
-    dynamic yank, 9 rates (serial)     227 s     --          26 s   17.6 s   4.7   W: second table
-                                     (130817 steps)    (11233 steps)
+    dynamic yank, 9 rates (serial)     227 s     --          19 s   14.8 s   4.1   W: second table
+                                     (130817 steps)    (11233 steps; 13.7 s in benchmarks/detachment.py at load 2.8)
 
     --only NAME now (wall / CPU s, load 6-8): 2a 4.9/2.2, 2b 7.2/2.6, 3a 3.6/1.8, 3b 3.2/1.5,
     4 5.4/2.3, 6 5.9/2.6, 7 10.8/5.7, 9a 4.3/2.7, 9b 25.9/15.1, 9d 30.9/12.9, 10 3.1/2.0,
@@ -34,15 +34,15 @@ at load ~4::
     claims, ~45 s of CPU).
 
     rate    W now      W before   change    gap to yank  H*     steps (before)
-    0.1     2.834058   2.834577   -1.8e-04  -0.333 %     25.00   1256 (12510)
-    0.3162  2.857480   2.858142   -2.3e-04   0.491 %     25.00    928 (10562)
-    1       2.939618   2.940228   -2.1e-04   3.379 %     42.83    949 (15651)
-    3.162   3.139107   3.138506   +1.9e-04  10.395 %     44.15    864 (13860)
-    10      3.584853   3.584632   +6.2e-05  26.070 %     46.69    887 (15547)
-    31.62   4.520675   4.520653   +4.8e-06  58.981 %     51.46   1109 (8620)
-    100     6.318439   6.318217   +3.5e-05  122.204 %    59.61   1180 (9471)
-    316.2   9.611469   9.611367   +1.1e-05  238.012 %    72.32   1920 (22906)
-    1000    15.569610  15.570147  -3.4e-05  447.545 %    90.82   2140 (21690)
+    0.1     2.834051   2.834577   -1.9e-04  -0.333 %     25.00   1256 (12510)
+    0.3162  2.857475   2.858142   -2.3e-04   0.490 %     25.00    928 (10562)
+    1       2.939614   2.940228   -2.1e-04   3.379 %     42.83    949 (15651)
+    3.162   3.139103   3.138506   +1.9e-04  10.395 %     44.15    864 (13860)
+    10      3.584849   3.584632   +6.1e-05  26.070 %     46.69    887 (15547)
+    31.62   4.520671   4.520653   +4.1e-06  58.981 %     51.46   1109 (8620)
+    100     6.318437   6.318217   +3.5e-05  122.204 %    59.61   1180 (9471)
+    316.2   9.611467   9.611367   +1.0e-05  238.012 %    72.32   1920 (22906)
+    1000    15.569608  15.570147  -3.5e-05  447.545 %    90.82   2140 (21690)
 
 W changes by at most 2.3e-4: the trapezoid across the snap, now on a 10x finer output grid
 (converged: 10x and 100x agree to 1e-5 relative, see ``elastocap.detachment.dynamic``); the
@@ -53,7 +53,7 @@ beside the runs; its landscapes with solid-solid adhesion W > 0 cost minutes eac
 its W = 0 landscape.
 
 Where the full job's CPU goes now (the remaining budget, for solver work): the 9 dynamic
-yanks 17.6 s (contact phase and snap on 320 cells, 860-2140 BDF steps per rate); 9b 14 s,
+yanks 15-18 s (contact phase and snap on 320 cells, 860-2140 BDF steps per rate); 9b 14 s,
 nearly all one run (Gamma = 150 to t = 1e5, the dimple Newton stall); 9d 12 s (17
 force-controlled adhesion tests); 11 and 7 ~4.5 s each (dimple to 1e7 on 160 + 320 cells;
 two tension-change protocols); drawing the 17 PNGs ~10 s in quick mode (matplotlib savefig,
