@@ -6,22 +6,23 @@ peak force and where it occurs, the status, the mesh used and the wall time.  Al
 quasi-static yank and optimal works.  Run: ``python benchmarks/detachment.py [FIGDIR]``
 (target: < 5 min; with FIGDIR, figures 14a and 14b are drawn from the same runs).
 
-Measured 2026-12-13 on the shared 2-core machine (320 cells, rtol 1e-6; ``gap`` is
-``(W - W_yank) / W_yank``; err(i), err(ii) are the two 1 % criteria at H*)::
+Measured 2026-12-15 on the shared 2-core machine (load ~2.8; one process; 320 cells and
+rtol 1e-6 until the membrane has lifted, then 40 cells; ``gap`` is ``(W - W_yank) / W_yank``;
+err(i), err(ii) are the two 1 % criteria at H*)::
 
     Gamma = 100, H_inf0 = 5: quasi-static yank W = 2.843530, optimal W = 2.701970
          rate          W       gap       H*    F_peak   H_peak    err(i)   err(ii) cells  wall s  status
     ----------------------------------------------------------------------------------------------------
-          0.1   2.834577   -0.315%   25.000   0.94757   5.0000  1.98e-07  3.24e-03   320    22.0  detached
-       0.3162   2.858142    0.514%   25.000   0.94778   5.0100  4.64e-07  5.29e-03   320    15.9  detached
-            1   2.940228    3.401%   42.850   0.94835   5.0200  1.86e-04  5.72e-03   320    22.8  detached
-        3.162   3.138506   10.374%   44.150   0.95003   5.0600  4.69e-06  6.61e-03   320    28.3  detached
-           10   3.584632   26.063%   46.690   0.95536   5.1900  3.14e-05  8.91e-03   320    36.4  detached
-        31.62   4.520653   58.980%   51.510   0.97230   5.6700  1.61e-05  2.21e-03   320    15.2  detached
-          100   6.318217  122.196%   59.610   1.03545   7.7100  4.09e-04  8.53e-03   320    15.9  detached
-        316.2   9.611367  238.008%   72.320   1.17237   9.3900  1.86e-05  8.66e-04   320    36.3  detached
-         1000  15.570147  447.564%   90.820   1.39683  11.7500  1.43e-03  5.18e-03   320    33.6  detached
-    total wall time 227.4 s (target < 300 s)
+          0.1   2.834051   -0.333%   25.000   0.94757   5.0000  2.51e-07  3.43e-03   320     2.1  detached
+       0.3162   2.857475    0.490%   25.000   0.94778   5.0100  5.36e-07  5.05e-03   320     1.0  detached
+            1   2.939614    3.379%   42.830   0.94835   5.0200  5.65e-04  7.11e-03   320     1.1  detached
+        3.162   3.139103   10.395%   44.150   0.95003   5.0600  6.36e-04  9.54e-03   320     0.9  detached
+           10   3.584849   26.070%   46.690   0.95536   5.1900  9.51e-04  9.67e-03   320     1.0  detached
+        31.62   4.520671   58.981%   51.460   0.97230   5.6700  7.21e-05  9.14e-03   320     1.2  detached
+          100   6.318437  122.204%   59.610   1.03545   7.7100  2.34e-04  8.29e-03   320     1.2  detached
+        316.2   9.611467  238.012%   72.320   1.17237   9.3947  7.36e-04  9.38e-04   320     2.2  detached
+         1000  15.569608  447.545%   90.820   1.39677  11.7530  1.65e-03  1.67e-03   320     2.6  detached
+    total wall time 13.7 s (the first rate includes the settling run; 227 s before the lift-off)
 
 The paper: W rises markedly for rates >~ 10 and more than doubles between rates 1 and 100
 (here x2.15).  At rate 0.1 the dynamic W is 0.3 % *below* the quasi-static yank because the
@@ -36,8 +37,10 @@ import time
 
 import numpy as np
 
+from elastocap._cache import active
 from elastocap.detachment import optimal_detachment, yank
 from elastocap.figures import detachment_figs
+from elastocap.paperdata.detachment import dynamic_spec
 
 GAMMA, HINF0 = 100.0, 5.0
 RATES = np.geomspace(0.1, 1e3, 9)
@@ -54,7 +57,7 @@ def main() -> int:
     print("-" * len(head))
     for rate in RATES:
         t0 = time.perf_counter()
-        d = detachment_figs._dynamic(GAMMA, HINF0, float(rate), None)  # cached: figures 14 reuse it
+        d = active().get(dynamic_spec(GAMMA, HINF0, float(rate)))  # in the memo: figures 14 reuse it
         wall = time.perf_counter() - t0
         print(f"{rate:>9.4g} {d.work:>10.6f} {100 * d.gap_vs_quasi_static:>8.3f}% {d.h_star:>8.3f} "
               f"{d.peak_force:>9.5f} {d.peak_hinf:>8.4f} {d.force_error:>9.2e} {d.work_error:>9.2e} "

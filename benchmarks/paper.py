@@ -1,0 +1,208 @@
+"""The main job and its parts: ``elastocap paper`` full, ``--quick``, ``--only NAME``, the dynamic yank.
+
+Each paper case runs ``python -m elastocap paper`` in a fresh interpreter (as a user meets it,
+default ``--jobs`` = CPU count) into a temporary directory, and the table prints the median
+wall time over ``--repeat`` runs with the accuracy beside it: how many claims agree with the
+paper and how many figures were drawn.  The dynamic yank (Gamma = 100, H_inf^0 = 5, the nine
+rates of `fig:DynamicEnergy` b) runs in one process (serial) and on ``--jobs`` processes; its
+second table lists W for each rate beside the value before the coarse-mesh lift-off
+(``elastocap.detachment.dynamic``), the gap to the quasi-static yank, H* and the solver steps.
+
+Run: ``python benchmarks/paper.py [--repeat 3] [--cases full,quick,only,yank,explorer] [--jobs N]``
+("full" and "quick" are the figures and claims, ``--no-explorer``; "explorer" the whole default
+jobs with ``explorer.html``, one run each).
+
+Measured on the shared 2-core machine, 2026-12-15, with other engineers' jobs running (the
+load column: 1-minute load average after the case; CPU is what the job itself used, all
+processes, and does not depend on the load).  "before" is commit c87cd25 (one process, no
+memo, one 320-cell run per yank rate), measured once: the full job at load 0.3, the others
+at load ~4::
+
+    case                         before: wall   CPU     now: wall   CPU     load  accuracy
+    ------------------------------------------------------------------------------------------------
+    paper (full, no explorer)          357 s   343 s         28 s   50.1 s   3.3   13/13 claims, 17/17 figures
+                                                            154 s   60.5 s   6.8   (same, heavier load)
+    paper --quick (no explorer)         85 s    82 s         36 s   23.4 s   3.9   13/13 claims, 17/17 figures
+    paper --only 3b                    109 s    48 s        3.2 s    1.5 s   7.7   2/2 claims, 1/1 figure
+    dynamic yank, 9 rates (serial)     227 s     --          19 s   14.8 s   4.1   W: second table
+                                     (130817 steps)    (11233 steps; 13.7 s in benchmarks/detachment.py at load 2.8)
+
+    --only NAME now (wall / CPU s, load 6-8): 2a 4.9/2.2, 2b 7.2/2.6, 3a 3.6/1.8, 3b 3.2/1.5,
+    4 5.4/2.3, 6 5.9/2.6, 7 10.8/5.7, 9a 4.3/2.7, 9b 25.9/15.1, 9d 30.9/12.9, 10 3.1/2.0,
+    11 10.1/5.4, 12 8.0/2.7, 13 8.3/3.3, 14a 26.6/9.6, 14b 50.5/21.4, jones-wilson 3.5/2.0
+    (each includes ~1.3 s of start-up and imports; before, every --only also computed all
+    claims, ~45 s of CPU).
+
+    rate    W now      W before   change    gap to yank  H*     steps (before)
+    0.1     2.834051   2.834577   -1.9e-04  -0.333 %     25.00   1256 (12510)
+    0.3162  2.857475   2.858142   -2.3e-04   0.490 %     25.00    928 (10562)
+    1       2.939614   2.940228   -2.1e-04   3.379 %     42.83    949 (15651)
+    3.162   3.139103   3.138506   +1.9e-04  10.395 %     44.15    864 (13860)
+    10      3.584849   3.584632   +6.1e-05  26.070 %     46.69    887 (15547)
+    31.62   4.520671   4.520653   +4.1e-06  58.981 %     51.46   1109 (8620)
+    100     6.318437   6.318217   +3.5e-05  122.204 %    59.61   1180 (9471)
+    316.2   9.611467   9.611367   +1.0e-05  238.012 %    72.32   1920 (22906)
+    1000    15.569608  15.570147  -3.5e-05  447.545 %    90.82   2140 (21690)
+
+W changes by at most 2.3e-4: the trapezoid across the snap, now on a 10x finer output grid
+(converged: 10x and 100x agree to 1e-5 relative, see ``elastocap.detachment.dynamic``); the
+lift-off onto 40 cells itself changes int F dH by < 1e-6.  The explorer page
+(``explorer.html``, written by the default full job since the explorer merge) is one task
+beside the runs; its landscapes with solid-solid adhesion W > 0 cost minutes each (W = 0:
+20 s, W = 0.01: 243 s), so the default full job is dominated by it; ``--quick`` draws only
+its W = 0 landscape.
+
+Where the full job's CPU goes now (the remaining budget, for solver work): the 9 dynamic
+yanks 15-18 s (contact phase and snap on 320 cells, 860-2140 BDF steps per rate); 9b 14 s,
+nearly all one run (Gamma = 150 to t = 1e5, the dimple Newton stall); 9d 12 s (17
+force-controlled adhesion tests); 11 and 7 ~4.5 s each (dimple to 1e7 on 160 + 320 cells;
+two tension-change protocols); drawing the 17 PNGs ~10 s in quick mode (matplotlib savefig,
+dpi 110; more at the full job's dpi 160); statics, claims and imports the rest.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import re
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.dirname(__file__))
+from _timing import print_table  # noqa: E402
+
+GAMMA, HINF0 = 100.0, 5.0
+#: W of the nine rates before the lift-off (c87cd25: one 320-cell run per rate, uniform output grid)
+W_BEFORE = {0.1: 2.834577, 0.31623: 2.858142, 1.0: 2.940228, 3.1623: 3.138506, 10.0: 3.584632,
+            31.623: 4.520653, 100.0: 6.318217, 316.23: 9.611367, 1000.0: 15.570147}
+
+YANKS = r"""
+import json, sys, time
+from elastocap._cache import Memo
+from elastocap._parallel import Task, compute_spec, run_tasks
+from elastocap.paperdata.detachment import RATES_14B, dynamic_spec
+jobs = int(sys.argv[1])
+specs = [dynamic_spec(100.0, 5.0, r) for r in RATES_14B]
+memo = Memo()
+t0 = time.perf_counter()
+out = run_tasks([Task(s, compute_spec, (s,), 1.0) for s in specs], jobs=jobs, memo=memo)
+wall = time.perf_counter() - t0
+rows = []
+for r, s in zip(RATES_14B, specs):
+    d = memo.get(s)
+    rows.append({"rate": r, "work": d.work, "gap": d.gap_vs_quasi_static, "h_star": d.h_star,
+                 "status": d.status, "steps": d.stats["nsteps"], "seconds": out[s].seconds})
+print(json.dumps({"wall": wall, "rows": rows}))
+"""
+
+
+def _paper(args, jobs):
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "elastocap", "paper", "-o", os.path.join(tmp, "p"), *args]
+        if jobs is not None:
+            cmd += ["--jobs", str(jobs)]
+        t0, cpu0 = time.perf_counter(), _children_cpu()
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
+        index = os.path.join(tmp, "p", "index.html")
+        page = open(index, encoding="utf-8").read() if os.path.exists(index) else ""
+    agree = page.count('<span class="ok">yes</span>')
+    claims = len(re.findall(r"<tr><td>", page))
+    drawn = page.count("<img ")
+    figures = page.count('<div class="fig">')
+    return wall, cpu, f"{agree}/{claims} claims agree, {drawn}/{figures} figures", proc.returncode
+
+
+def _children_cpu() -> float:
+    """User + system seconds of finished child processes (their worker processes included)."""
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _median(samples):
+    return statistics.median(samples)
+
+
+def _load() -> str:
+    """The 1-minute load average after a case (other work on the shared machine)."""
+    return f"{os.getloadavg()[0]:.1f}"
+
+
+def bench_paper(cases, repeat, jobs):
+    from elastocap.paper import PAPER_FIGURES
+
+    runs = []
+    if "full" in cases:
+        runs.append(("paper (full)", ["--no-explorer"]))
+    if "explorer" in cases:
+        runs.append(("paper --quick + explorer.html", ["--quick"]))
+        runs.append(("paper (full) + explorer.html", []))
+    if "quick" in cases:
+        runs.append(("paper --quick", ["--quick", "--no-explorer"]))
+    if "only" in cases:
+        runs += [(f"paper --only {f[0]}", ["--only", f[0]]) for f in PAPER_FIGURES]
+    rows = []
+    for label, args in runs:
+        walls, cpus, acc, rc = [], [], "", 0
+        for _ in range(repeat if label in ("paper (full)", "paper --quick") else 1):  # the others: 1 run
+            wall, cpu, acc, rc = _paper(args, jobs)
+            walls.append(wall)
+            cpus.append(cpu)
+        rows.append((label, f"{_median(walls):.1f} s", f"{_median(cpus):.1f} s", _load(),
+                     acc + ("" if rc == 0 else f" (exit {rc})")))
+        print(f"  {label}: {_median(walls):.1f} s", file=sys.stderr, flush=True)
+    return rows
+
+
+def bench_yanks(repeat, jobs):
+    results = {}
+    for j in (1, jobs):
+        walls, cpus = [], []
+        for _ in range(repeat):
+            cpu0 = _children_cpu()
+            proc = subprocess.run([sys.executable, "-c", YANKS, str(j)], capture_output=True, text=True, check=True)
+            cpus.append(_children_cpu() - cpu0)
+            data = json.loads(proc.stdout.strip().splitlines()[-1])
+            walls.append(data["wall"])
+        results[j] = (_median(walls), data["rows"], _median(cpus), _load())
+        print(f"  dynamic yank, 9 rates, {j} process(es): {_median(walls):.1f} s", file=sys.stderr, flush=True)
+    return results
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--cases", default="full,quick,only,yank")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    a = ap.parse_args(argv)
+    cases = set(a.cases.split(","))
+    rows = bench_paper(cases, a.repeat, a.jobs)
+    if "yank" in cases:
+        yanks = bench_yanks(a.repeat, a.jobs)
+        rows.append(("dynamic yank, 9 rates, 1 process", f"{yanks[1][0]:.1f} s", f"{yanks[1][2]:.1f} s",
+                     yanks[1][3], "W per rate below"))
+        if a.jobs != 1:
+            rows.append((f"dynamic yank, 9 rates, {a.jobs} processes", f"{yanks[a.jobs][0]:.1f} s",
+                         f"{yanks[a.jobs][2]:.1f} s", yanks[a.jobs][3], "same W"))
+    print(f"medians over {a.repeat} runs (--only: 1 run each), --jobs {a.jobs}; CPU: user + system of all "
+          "processes (with imports); load: 1-minute load average after the case")
+    print_table(rows, ["case", "wall", "CPU", "load", "accuracy"])
+    if "yank" in cases:
+        print()
+        table = []
+        for row in yanks[1][1]:
+            before = next((w for r, w in W_BEFORE.items() if abs(r / row["rate"] - 1) < 1e-3), float("nan"))
+            table.append((f"{row['rate']:.4g}", f"{row['work']:.6f}", f"{before:.6f}",
+                          f"{(row['work'] - before) / before:+.1e}", f"{100 * row['gap']:.3f} %",
+                          f"{row['h_star']:.2f}", row["steps"], f"{row['seconds']:.1f}", row["status"]))
+        print_table(table, ["rate", "W", "W before", "change", "gap to yank", "H*", "steps", "s", "status"])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
