@@ -79,11 +79,11 @@ def test_paper_with_a_claim_not_reproduced_exits_1(tmp_path, monkeypatch, capsys
         return fig
 
     monkeypatch.setattr(figs, "make_figure", tiny)
-    monkeypatch.setattr(paper, "CLAIMS", [paper.Claim("always right", "1", lambda: ("1", True))])
-    assert main(["paper", "-o", str(tmp_path / "ok"), "--only", "2a"]) == 0
-    monkeypatch.setattr(paper, "CLAIMS", [paper.Claim("never right", "1", lambda: ("2", False)),
-                                          paper.Claim("breaks", "1", lambda: 1 / 0)])
-    assert main(["paper", "-o", str(tmp_path / "bad"), "--only", "2a"]) == 1
+    monkeypatch.setattr(paper, "CLAIMS", [paper.Claim("always right", "1", lambda: ("1", True), ("2a",))])
+    assert main(["paper", "-o", str(tmp_path / "ok"), "--only", "2a", "--jobs", "1"]) == 0
+    monkeypatch.setattr(paper, "CLAIMS", [paper.Claim("never right", "1", lambda: ("2", False), ("2a",)),
+                                          paper.Claim("breaks", "1", lambda: 1 / 0, ("2a",))])
+    assert main(["paper", "-o", str(tmp_path / "bad"), "--only", "2a", "--jobs", "1"]) == 1
     err = capsys.readouterr().err
     assert "claim not reproduced: never right" in err and "claim not computed: breaks" in err
 

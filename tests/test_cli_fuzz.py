@@ -367,7 +367,8 @@ def check_command(argv, scheduler: str):
         assert rc in (0, 1, 2), context
         assert "Traceback" not in err and "  File " not in err, context
         for line in err.splitlines():
-            assert line.startswith(("elastocap: ", "figure ", "claim not ")), context
+            # the one-line answer, the paper's reports, or a progress line "[  12.3 s] stage done"
+            assert line.startswith(("elastocap: ", "figure ", "claim not ", "explorer not ", "[")), context
         internal = [ln for ln in err.splitlines() if ln.startswith("elastocap: internal error:")]
         for line in internal:
             command = argv[0] if argv else ""
@@ -416,8 +417,9 @@ def cheap_figures_and_claims():
         mp.setattr(figs, "make_figure", tiny)
         mp.setattr(explorer_page, "explorer_data", lambda **kw: ({}, explorer_page.ExplorerReport("")))
         mp.setattr(explorer_page, "explorer_html", lambda data: "<!DOCTYPE html><html></html>\n")
-        mp.setattr(paper, "CLAIMS", [paper.Claim("cheap", "1", lambda: ("1", True)),
-                                     paper.Claim("wrong", "1", lambda: ("2", False))])
+        every = tuple(f[0] for f in paper.PAPER_FIGURES)
+        mp.setattr(paper, "CLAIMS", [paper.Claim("cheap", "1", lambda: ("1", True), every),
+                                     paper.Claim("wrong", "1", lambda: ("2", False), every)])
         mp.setattr(engine, "SCHEDULER_TIMEOUT", 0.2)
         yield
 

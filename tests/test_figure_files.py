@@ -59,13 +59,13 @@ def test_figure_dpi_is_refused_on_the_command_line(capsys):
 
 def test_one_gravity_constant(monkeypatch):
     """The paper's load-test claim weighs the load with the package's STANDARD_GRAVITY."""
-    from elastocap import paper
     from elastocap.lab import presets
+    from elastocap.paperdata import claims
 
-    text, ok = paper._claim_load_test()
+    text, ok = claims._claim_load_test()
     assert ok and f"load {2.7e-3 * presets.STANDARD_GRAVITY * 1e3:.1f} mN" in text
     monkeypatch.setattr(presets, "STANDARD_GRAVITY", 1000.0)  # a heavier planet: the claim follows
-    text, ok = paper._claim_load_test()
+    text, ok = claims._claim_load_test()
     assert "load 2700.0 mN" in text and not ok
     literals = [(p.name, m.group()) for p in SRC.rglob("*.py")
                 for m in re.finditer(r"(?<![\d.])9\.8\d*", p.read_text(encoding="utf-8"))]

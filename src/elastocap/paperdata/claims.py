@@ -83,9 +83,10 @@ def _claim_experiment_gammas():
 
 
 def _claim_load_test():
-    from ..lab import preset
+    from ..lab.presets import PRESETS
 
-    eqs = [e for e in preset("load-test").equilibria() if e.contact and e.stable]
+    p = PRESETS["load-test"]
+    eqs = [e for e in p.system.equilibria() if e.contact and e.stable]
     cap = max((e.force for e in eqs), default=0.0)
     need = p.load_force  # the 2.7 g load times the package's one STANDARD_GRAVITY
     return f"contacting capacity {cap * 1e3:.1f} mN vs load {need * 1e3:.1f} mN", cap > need
