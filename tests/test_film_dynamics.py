@@ -1,0 +1,271 @@
+"""The dynamics with a thin film: limits in eps, touchdown, steady state, events and their scaling.
+
+Independent references: the paper's sharp model (``film=0``) and statics, the matched
+asymptotics of :mod:`elastocap.asymptotics.film` (an algebraic 3x3 system, no PDE), the neck law
+``eq:DimpleScaling`` and exact identities (volume).  Numbers quoted in the comments were measured
+with ``benchmarks/film.py`` on the meshes named.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import elastocap as ec
+from elastocap.asymptotics import film as af
+from elastocap.asymptotics import film_study as fs
+from elastocap.contact import ContactModel
+from elastocap.dynamics import Mesh, default_mesh, simulate
+
+
+@pytest.fixture
+def newton_guard(monkeypatch):
+    """Meshes that resolve the sealed meniscus (last cells ~1e-5 wide) make BDF's Newton try
+    states with S = R_M^2 <= 0, where ``Discretization._rhs_real`` raises ``ValueError: math
+    domain error`` (``math.sqrt``) instead of returning a non-finite rate that the Newton loop
+    rejects (step halved).  Until the dynamics core does that itself, return NaN there."""
+    from elastocap.dynamics.discretization import Discretization
+
+    original = Discretization._rhs_real
+
+    def guarded(self, y, at):
+        if not y[self.n] > 0.0:
+            return np.full(self.n + 1, np.nan)
+        return original(self, y, at)
+
+    monkeypatch.setattr(Discretization, "_rhs_real", guarded)
+
+
+# ----------------------------------------------------------------------------- film -> 0
+def test_force_converges_to_the_sharp_model_at_the_eighth_power():
+    """Without touchdown the film only adds Pi = 2 eps^8/H^9: dF ~ eps^8 (ratio 2^8 per halving).
+
+    Gamma = 10, H_inf = 2.5 to t = 10 (the neck is at H_min = 0.017, far above eps); 80 cells:
+    max|dF/F| = 7.3e-7 (eps 4e-3) and 2.9e-9 (2e-3) on 160 cells, ratio 256.0.
+    """
+    kw = dict(mesh=80)
+    sharp = simulate(10.0, 2.5, 10.0, film=0, **kw)
+    dev = [fs.max_relative_deviation(simulate(10.0, 2.5, 10.0, film=e, **kw), sharp)
+           for e in (4e-3, 2e-3)]
+    assert 1e-8 < dev[0] < 1e-5
+    assert dev[0] / dev[1] == pytest.approx(2.0**8, rel=0.15)
+
+
+def test_film_far_from_the_plate_changes_nothing():
+    """Gamma = 1, H_inf = 5: (eps/H)^8 ~ 1e-30 -- the runs agree to round-off."""
+    a = simulate(1.0, 5.0, 1.0, film=0, mesh=40)
+    b = simulate(1.0, 5.0, 1.0, film=1e-3, mesh=40)
+    assert fs.max_relative_deviation(b, a) < 1e-13
+
+
+# ----------------------------------------------------------------------------- touchdown
+@pytest.fixture(scope="module")
+def touchdown():
+    """Gamma = 1000, H_inf = 5 through the meniscus seal (the sharp model fails at t ~ 1e-3)."""
+    return simulate(1000.0, 5.0, 0.05, film=1e-3, mesh=160)
+
+
+def test_touchdown_completes_conserves_volume_and_keeps_the_film(touchdown):
+    r, eps = touchdown, 1e-3
+    assert r.status == "completed"
+    assert np.max(np.abs(r.volume_error)) < 1e-14  # measured 2.2e-16
+    # the seal: the meniscus comes down onto the film at the sharp model's seal time
+    assert 8e-4 < fs.seal_time(r) < 1.2e-3
+    # H >= eps: a sealed meniscus sits at H_M > eps (sealed_meniscus_height) and the film under
+    # its suction 2/H_M is (H_M/eps)^(1/9) eps > eps; measured min H/eps = 1.0174 on meshes
+    # resolving the meniscus, 1.06 on this one
+    assert min(r.h.min(), r.h_min.min()) > 1.0 * eps
+
+
+def test_sealed_meniscus_height_and_ring_law(newton_guard):
+    """On a mesh resolving the meniscus edge layer (last cells 1e-5 wide) H_M follows the first
+    integral of :func:`sealed_meniscus_height` (measured within 0.6 % to t = 1), and the ring of
+    film next to it obeys U l = Q l / H_M with the flat-film flux while it is quasi-steady
+    (measured 0.97-1.01 of it for t < 0.1; up to 1.24 at t = 1 as the ring widens)."""
+    g, h, eps = 1000.0, 5.0, 1e-3
+    mesh = Mesh.graded(320, refinement=1350.0, width=2e-3, neck=default_mesh(g, h).spec["neck"])
+    model = ContactModel(film=eps)
+    r = simulate(g, h, 1.0, film=model, mesh=mesh, times=np.geomspace(3e-3, 1.0, 16))
+    assert r.status == "completed"
+    for k in range(1, len(r.t)):
+        pred = af.sealed_meniscus_height(g, h, r.r_m[k], model)
+        assert r.h_m[k] == pytest.approx(pred, rel=0.01)
+    for k in np.nonzero((r.t > 4e-3) & (r.t < 0.1))[0]:
+        ring = fs.meniscus_ring(r, int(k))
+        law = af.ring_flux(ring.h_m, model) / ring.h_m
+        assert ring.speed * ring.width == pytest.approx(law, rel=0.1)
+
+
+# ----------------------------------------------------------------------------- steady state
+def test_steady_state_matches_matched_asymptotics():
+    """The discrete steady state (Newton, Richardson over 160/320 cells) equals the leading-order
+    asymptotic equilibrium: measured 0.37327698 both (the sharp statics: 0.37343662)."""
+    model = ContactModel(film=1e-3)
+    f = [fs.regularised_steady_state(1000.0, 5.0, model, n).force for n in (160, 320)]
+    extrapolated = fs.richardson(*f)
+    asym = af.regularised_equilibrium_asymptotic(1000.0, 5.0, model)
+    sharp = [e for e in ec.equilibria(1000.0, 5.0) if e.contact and e.stable][-1]
+    assert extrapolated == pytest.approx(asym.force, rel=1e-6)
+    assert abs(asym.force - sharp.force) > 100 * abs(extrapolated - asym.force)
+
+
+@pytest.mark.parametrize("adhesion,exponent", [(0.0, 8.0 / 9.0), (0.1, 1.0)])
+def test_steady_state_converges_to_the_statics_at_the_predicted_rate(adhesion, exponent):
+    """F(eps) - F_statics ~ eps^(8/9) without adhesion (film (2 eps^8/P_s)^(1/9) thick), ~ eps
+    with it (film at the energy minimum)."""
+    sharp = [e for e in ec.equilibria(100.0, 5.0, adhesion=adhesion) if e.contact and e.stable][-1]
+    epss = np.array([4e-4, 2e-4, 1e-4])
+    d = [af.regularised_equilibrium_asymptotic(100.0, 5.0, ContactModel(film=e, adhesion=adhesion))
+         .force - sharp.force for e in epss]
+    assert np.all(np.array(d) < 0)
+    np.testing.assert_allclose(fs.local_exponents(epss, d), exponent, atol=0.01)
+
+
+@pytest.mark.parametrize("adhesion", [0.0, 0.01, 0.1])
+def test_asymptotic_residuals_reduce_to_the_statics(adhesion):
+    """At eps = 0 the three residuals are the sharp statics with adhesion W (an independent
+    check of the adhesive contacting branch)."""
+    for g, h in ((100.0, 5.0), (1000.0, 5.0), (10.0, 2.5)):
+        eq = [e for e in ec.equilibria(g, h, adhesion=adhesion) if e.contact and e.stable][-1]
+        res = af.film_residuals((eq.r_m, eq.h_m, eq.c), g, h, ContactModel(adhesion=adhesion))
+        assert np.max(np.abs(res)) < 1e-11
+
+
+def test_adhesive_steady_state_is_the_statics_with_the_same_adhesion():
+    """Gamma = 100, H_inf = 5, W = 0.01, eps = 1e-3: the regularised steady state is the statics
+    with W = 0.01 up to O(eps), and its eps-correction is the matched asymptotics' one."""
+    model = ContactModel(film=1e-3, adhesion=0.01)
+    steady = fs.regularised_steady_state(100.0, 5.0, model, 320).force
+    statics = [e for e in ec.equilibria(100.0, 5.0, adhesion=0.01) if e.contact and e.stable][-1]
+    asym = af.regularised_equilibrium_asymptotic(100.0, 5.0, model)
+    assert abs(steady / statics.force - 1) < 1.0 * model.film  # measured -4.7e-4
+    # the asymptotic correction, including the edge layer's curvature term K (-1.9 % of h_f):
+    # measured agreement 1.1e-7 (without K: 7.6e-6)
+    assert steady == pytest.approx(asym.force, rel=1e-6)
+
+
+# ----------------------------------------------------------------------------- contact time
+@pytest.fixture(scope="module")
+def dimple_runs():
+    """Gamma = 10, H_inf = 2.5: the sharp run and eps = 1e-3 to t = 1e4 (160 cells)."""
+    times = np.geomspace(1e-2, 1e4, 121)
+    sharp = simulate(10.0, 2.5, 1e4, film=0, mesh=160, times=times)
+    film = simulate(10.0, 2.5, 1e4, film=1e-3, mesh=160, times=times)
+    return sharp, film
+
+
+def test_neck_reaches_the_film_when_the_sharp_neck_law_says(dimple_runs):
+    """t_c (H_min = 2 h_f): the film run, the sharp run and (hmin_coef/(2 h_f))^2 of
+    eq:DimpleScaling agree (measured 91.3, 91.1, 84.4): the film does not act before."""
+    sharp, film = dimple_runs
+    model = ContactModel(film=1e-3)
+    t_c = fs.contact_time(film)
+    level = 2.0 * model.film_thickness(fs.equilibrium_suction(film))
+    assert t_c == pytest.approx(fs.crossing_time(sharp.t, sharp.h_min, level, falling=True), rel=0.01)
+    assert t_c == pytest.approx(af.contact_time_prediction(10.0, 2.5, model).t_film, rel=0.15)
+
+
+def test_dimple_drains_in_finite_time_to_the_regularised_steady_state(dimple_runs):
+    """With a film the dimple drains completely (measured t_d = 1820; the sharp dimple still
+    holds H(0) = 6e-3 at t = 1e4), and the run ends at the regularised steady state."""
+    sharp, film = dimple_runs
+    t_d = fs.drain_time(film)
+    assert 1e3 < t_d < 3e3 and sharp.h_center[-1] > 2e-3
+    steady = fs.regularised_steady_state(10.0, 2.5, 1e-3, start=film)
+    assert steady.start == "run"
+    assert film.force[-1] == pytest.approx(steady.force, rel=1e-8)
+    asym = af.regularised_equilibrium_asymptotic(10.0, 2.5, ContactModel(film=1e-3))
+    assert film.force[-1] == pytest.approx(asym.force, rel=2e-5)  # 160-cell error: 8e-6
+
+
+# ----------------------------------------------------------------------------- helpers
+def test_crossing_time_interpolates_in_log_time():
+    t = np.array([1.0, 10.0, 100.0])
+    y = np.array([1.0, 1e-1, 1e-2])  # y = 1/t
+    assert fs.crossing_time(t, y, 0.03, falling=True) == pytest.approx(1 / 0.03, rel=1e-12)
+    assert math.isnan(fs.crossing_time(t, y, 1e-3, falling=True))
+    assert fs.crossing_time(t, 1 / y, 50.0, after=20.0) == pytest.approx(50.0, rel=1e-12)
+
+
+def test_reopening_radius_and_meniscus_law_limits():
+    r_open, f_open = af.reopening_radius(1000.0, 5.0)
+    assert 5.0 / (r_open * abs(math.log(r_open))) == pytest.approx(math.sqrt(4000.0), rel=1e-12)
+    assert f_open == pytest.approx(2 * math.pi * 5.0 / (1000.0 * abs(math.log(r_open))), rel=1e-14)
+    model = ContactModel(film=1e-6)
+    # small dry slope s: H_M/eps - 1 -> (3/8) s/sqrt(2 Gamma); near R_open the meniscus lifts off
+    s = 5.0 / (0.4 * abs(math.log(0.4)))
+    u = af.sealed_meniscus_height(1e8, 5.0, 0.4, model) / 1e-6
+    assert u - 1 == pytest.approx(3 / 8 * s / math.sqrt(2e8), rel=0.01)
+    u = [af.sealed_meniscus_height(1000.0, 5.0, f * r_open, model) / 1e-6 for f in (0.9, 0.99, 0.999)]
+    assert 1 < u[0] < u[1] < u[2] and u[2] > 20
+    # W = 0 ring flux: closed form 3 eps^(8/3) H_M^(-2/3)
+    m = ContactModel(film=1e-3)
+    assert af.ring_flux(1.2e-3, m) == pytest.approx(3e-6 * 1.2 ** (-2 / 3), rel=1e-9)
+
+
+def test_bad_input_is_refused():
+    with pytest.raises(ValueError, match="film"):
+        fs.regularised_steady_state(100.0, 5.0, 0.0)
+    with pytest.raises(ValueError, match="r_m"):
+        af.sealed_meniscus_height(100.0, 5.0, 1.2, ContactModel(film=1e-3))
+    with pytest.raises(ValueError, match="adhesion"):
+        af.contact_time_prediction(10.0, 2.5, ContactModel(film=1e-3, adhesion=0.1))
+    sharp = simulate(1.0, 5.0, 1e-3, film=0, mesh=20)
+    with pytest.raises(ValueError, match="film"):
+        fs.seal_time(sharp)
+
+
+# ----------------------------------------------------------------------------- slow checks
+@pytest.mark.slow
+def test_force_converges_to_the_sharp_model_before_contact_at_gamma_100():
+    """Gamma = 100, H_inf = 5 to t = 300 (t_c = 317 for eps = 2e-3): ratios -> 2^8."""
+    sharp = simulate(100.0, 5.0, 300.0, film=0, mesh=160)
+    dev = [fs.max_relative_deviation(simulate(100.0, 5.0, 300.0, film=e, mesh=160), sharp)
+           for e in (2e-3, 1e-3, 5e-4)]
+    np.testing.assert_allclose(np.array(dev[:-1]) / np.array(dev[1:]), 2.0**8, rtol=0.1)
+
+
+@pytest.mark.slow
+def test_contact_time_scales_as_eps_to_minus_sixteen_ninths():
+    """Gamma = 100, H_inf = 5: t_c = 1080, 3701, 12700 for eps = 1e-3, 5e-4, 2.5e-4
+    (ratios 3.43 = 2^(16/9)), within 3 % of (hmin_coef/(2 h_f))^2."""
+    t_c = []
+    for eps in (1e-3, 5e-4):
+        r = simulate(100.0, 5.0, 1e4, film=eps, mesh=160)
+        t_c.append(fs.contact_time(r))
+        assert t_c[-1] == pytest.approx(
+            af.contact_time_prediction(100.0, 5.0, ContactModel(film=eps)).t_film, rel=0.05)
+    assert t_c[1] / t_c[0] == pytest.approx(2.0 ** (16 / 9), rel=0.03)
+
+
+@pytest.mark.slow
+def test_dimple_drain_time_scaling():
+    """After contact the dimple leaks through a film ~h_f thick: t_d ~ eps^-k.  The volume left at
+    contact (~h_f^(1/2)) through a ring of fixed length (flux ~eps^(8/3)) gives k = 20/9
+    (ratio 4.66); measured ratios 4.36-4.55 at Gamma = 10, 4.04-4.44 at Gamma = 100 (k = 2.1)."""
+    t_d = [fs.drain_time(simulate(10.0, 2.5, 3e4, film=eps, mesh=160)) for eps in (1e-3, 5e-4)]
+    ratio = t_d[1] / t_d[0]
+    assert 2.0 ** (16 / 9) < ratio < 2.0 ** (20 / 9) * 1.05   # 3.43 < 4.48 < 4.89
+
+
+@pytest.mark.slow
+def test_touchdown_end_state_and_seal_reopening(newton_guard):
+    """Gamma = 1000, H_inf = 5, eps = 1e-3 on a meniscus-resolving mesh: the seal reopens where
+    the sealed-meniscus law gives H_M = 10 eps (R_M = 0.9105), at F close to F_open; the
+    sealed stage lasts ~28 (it is 27.8, 43.6, 64.3, 87.1 for eps = 1e-3 ... 1.25e-4)."""
+    g, h, eps = 1000.0, 5.0, 1e-3
+    model = ContactModel(film=eps)
+    mesh = Mesh.graded(320, refinement=1350.0, width=2e-3, neck=default_mesh(g, h).spec["neck"])
+    r = simulate(g, h, 60.0, film=model, mesh=mesh)
+    assert r.status == "completed" and np.max(np.abs(r.volume_error)) < 1e-14
+    t_open = fs.reopen_time(r)
+    assert 20.0 < t_open < 40.0
+    r_at = float(np.interp(t_open, r.t, r.r_m))
+    # radius where the law's H_M reaches 10 eps
+    lo, hi = 0.85, af.reopening_radius(g, h)[0]
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if af.sealed_meniscus_height(g, h, mid, model) < 10 * eps else (lo, mid)
+    assert r_at == pytest.approx(0.5 * (lo + hi), rel=5e-3)
+    f_at = float(np.interp(t_open, r.t, r.force))
+    assert f_at == pytest.approx(af.reopening_radius(g, h)[1], rel=0.03)
