@@ -251,12 +251,14 @@ def test_dimple_drain_time_scaling():
 @pytest.mark.slow
 def test_touchdown_end_state_and_seal_reopening(newton_guard):
     """Gamma = 1000, H_inf = 5, eps = 1e-3 on a meniscus-resolving mesh: the seal reopens where
-    the sealed-meniscus law gives H_M = 10 eps (R_M = 0.9105), at F close to F_open; the
-    sealed stage lasts ~28 (it is 27.8, 43.6, 64.3, 87.1 for eps = 1e-3 ... 1.25e-4)."""
+    the sealed-meniscus law gives H_M = 10 eps (R_M = 0.9105), and the force then levels off at
+    F_open = 0.3646 (measured 0.3610 at t = 100; the statics' 0.3734 is reached only as the
+    dimple drains).  The sealed stage lasts ~28 (27.8, 43.6, 64.3, 87.1 for eps = 1e-3 ...
+    1.25e-4)."""
     g, h, eps = 1000.0, 5.0, 1e-3
     model = ContactModel(film=eps)
     mesh = Mesh.graded(320, refinement=1350.0, width=2e-3, neck=default_mesh(g, h).spec["neck"])
-    r = simulate(g, h, 60.0, film=model, mesh=mesh)
+    r = simulate(g, h, 100.0, film=model, mesh=mesh)
     assert r.status == "completed" and np.max(np.abs(r.volume_error)) < 1e-14
     t_open = fs.reopen_time(r)
     assert 20.0 < t_open < 40.0
@@ -267,5 +269,38 @@ def test_touchdown_end_state_and_seal_reopening(newton_guard):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if af.sealed_meniscus_height(g, h, mid, model) < 10 * eps else (lo, mid)
     assert r_at == pytest.approx(0.5 * (lo + hi), rel=5e-3)
-    f_at = float(np.interp(t_open, r.t, r.force))
-    assert f_at == pytest.approx(af.reopening_radius(g, h)[1], rel=0.03)
+    assert r.force[-1] == pytest.approx(af.reopening_radius(g, h)[1], rel=0.015)
+
+
+def test_film_page_examples_run(capsys):
+    """Every ```python block of docs/film.md runs and prints what its comments say."""
+    import os
+    import re
+
+    page = os.path.join(os.path.dirname(__file__), os.pardir, "docs", "film.md")
+    blocks = re.findall(r"```python\n(.*?)```", open(page, encoding="utf-8").read(), flags=re.S)
+    assert blocks
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"docs/film.md[block {i}]", "exec"), {"__name__": "__film__"})
+    out = capsys.readouterr().out.split("\n")
+    assert float(out[0]) == pytest.approx(0.373277, abs=1e-6)
+    assert "0.9174" in out[1] and "0.3645" in out[1]
+    assert float(out[2]) == pytest.approx(1100, rel=0.01)
+
+
+@pytest.mark.slow
+def test_adhesive_run_ends_at_the_statics_with_the_same_adhesion():
+    """Gamma = 100, H_inf = 5, W = 0.01, eps = 2e-3: the neck reaches the film sooner than
+    without adhesion (measured t_c = 130 against 317), the trapped pocket drains (t_d = 3.1e5)
+    and the run ends at the statics with W = 0.01 up to O(eps) (measured -9.4e-4), i.e. at the
+    regularised steady state of the asymptotics (measured within 1e-6)."""
+    model = ContactModel(film=2e-3, adhesion=0.01)
+    r = simulate(100.0, 5.0, 1e6, film=model, mesh=160)
+    assert r.status == "completed" and np.max(np.abs(r.volume_error)) < 1e-14
+    assert fs.contact_time(r) < 0.6 * af.contact_time_prediction(100.0, 5.0, ContactModel(film=2e-3)).t_film
+    assert fs.drain_time(r) < 1e6
+    statics = [e for e in ec.equilibria(100.0, 5.0, adhesion=0.01) if e.contact and e.stable][-1]
+    assert abs(r.force[-1] / statics.force - 1) < 1.0 * model.film
+    asym = af.regularised_equilibrium_asymptotic(100.0, 5.0, model)
+    assert r.force[-1] == pytest.approx(asym.force, rel=1e-5)
+    assert fs.regularised_steady_state(100.0, 5.0, model, start=r).start == "run"

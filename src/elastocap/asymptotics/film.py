@@ -68,8 +68,8 @@ from the film (``H = h_f``, slope 0) to the meniscus (``H = H_M``, the dry slope
 ``s^2/(2 Gamma) = 2 - (9/4) u^(-8/9) + u^(-8)/4``, whose right side vanishes with its slope at
 ``u = 1``: ``H_M -> eps`` as the dry slope goes to zero (``u - 1 ~ (3/8) s/sqrt(2 Gamma)``), and
 ``H_M = 1.15 eps`` at Gamma = 1000, H_inf = 5 just after the seal (``s^2/(2 Gamma) = 0.09``).
-So ``H_M > eps`` and the film under it, ``u^(1/9) eps``, is thicker than ``eps``.  The meniscus suction can hold a dry
-slope up to ``s^2/(2 Gamma) = 2 + W`` (the meniscus acts as an adhesive line of energy
+So ``H_M > eps`` and the film under it, ``u^(1/9) eps``, is thicker than ``eps``.  The meniscus
+suction can hold a dry slope up to ``s^2/(2 Gamma) = 2 + W`` (the meniscus acts as an adhesive line of energy
 ``2 gamma cos(theta)``, plus the solids' ``w``), so the seal reopens when the spreading drop
 reaches the radius ``R_open`` at which ``H_inf/(R_open |log R_open|) = sqrt(2 Gamma (2 + W))``
 (:func:`reopening_radius`); the force is then ``F_open = (2 pi/Gamma) H_inf/|log R_open|``.
@@ -82,6 +82,12 @@ next to it; there the film is flat, ``P = -Pi(H)``, so the flux
     U l = 3 eps (eps/H_M)^(5/3)   (W = 0; about 2.4 eps)
 
 (:func:`ring_flux`): a ring of film ``l ~ eps/U`` wide, thinner as ``eps -> 0``.
+
+Both laws hold on meshes that resolve the meniscus edge layer, ``~H_M/s`` wide (0.05-0.09 eps
+in R at Gamma = 1000): measured within 0.4 % (``H_M``) and 2-4 % (ring law, t < 0.1) at
+eps = 1e-3 with last cells eps/90 wide.  The default 320-cell mesh puts its last node 6e-4 from
+the meniscus; its ghost-node ``H_M`` is then 7-55 eps instead of 1.15 eps, and the sealed stage
+runs 2-3x too slowly.
 """
 
 from __future__ import annotations
@@ -95,9 +101,9 @@ from ..contact import ContactModel
 from ..params import check_positive
 
 __all__ = ["RegularisedEquilibrium", "film_residuals", "regularised_equilibrium_asymptotic",
-           "edge_offset", "edge_curvature_integral", "ContactTimePrediction", "contact_time_prediction",
-           "sealed_meniscus_height", "reopening_radius", "ring_flux", "STEADY_STATE_EXPONENT",
-           "CONTACT_TIME_EXPONENT"]
+           "edge_offset", "edge_curvature_integral", "ContactTimePrediction",
+           "contact_time_prediction", "sealed_meniscus_height", "reopening_radius", "ring_flux",
+           "STEADY_STATE_EXPONENT", "CONTACT_TIME_EXPONENT"]
 
 #: leading power of eps in the steady-state correction: eps^(8/9) without adhesion (the film
 #: under a suction P_s is (2 eps^8/P_s)^(1/9) thick), eps with adhesion (film at the energy minimum)
@@ -106,7 +112,7 @@ STEADY_STATE_EXPONENT = {False: 8.0 / 9.0, True: 1.0}
 #: t_c ~ h_f^-2 ~ eps^(-16/9) for a threshold proportional to the film thickness (W = 0)
 CONTACT_TIME_EXPONENT = -16.0 / 9.0
 
-_NEWTON_TOL = 1e-14
+_NEWTON_TOL = 1e-11  # relative step; the quadrature of K leaves residuals ~1e-13
 _NEWTON_MAXITER = 60
 
 
@@ -159,7 +165,8 @@ def edge_curvature_integral(contact: ContactModel, suction: float, gamma: float)
         h = h_f * math.exp(s)
         edge = suction * (h - h_f) + float(contact.film_energy(h)) - e_f
         outer = suction * (h - h_f) - e_f
-        return (math.sqrt(2.0 * gamma * max(edge, 0.0)) - math.sqrt(2.0 * gamma * max(outer, 0.0))) * h
+        return (math.sqrt(2.0 * gamma * max(edge, 0.0))
+                - math.sqrt(2.0 * gamma * max(outer, 0.0))) * h
 
     # without adhesion H'_outer vanishes below h_f + e(h_f)/P_s: a kink, integrated piecewise
     kink = math.log1p(e_f / (suction * h_f)) if e_f > 0.0 else 0.0
@@ -265,7 +272,8 @@ def regularised_equilibrium_asymptotic(gamma: float, hinf: float, contact: Conta
                          - film_residuals(x - dx, gamma, hinf, contact)) / (2.0 * dx[j])
         dx = np.linalg.solve(jac, -f)
         lam = 1.0
-        while not (0.0 < x[2] + lam * dx[2] < x[0] + lam * dx[0] < 1.0 and x[1] + lam * dx[1] > 0.0):
+        while not (0.0 < x[2] + lam * dx[2] < x[0] + lam * dx[0] < 1.0
+                   and x[1] + lam * dx[1] > 0.0):
             lam *= 0.5
             if lam < 1e-8:
                 raise RuntimeError("regularised equilibrium: Newton step leaves 0 < C < R_M < 1")
@@ -328,7 +336,7 @@ def contact_time_prediction(gamma: float, hinf: float, contact: ContactModel,
 
 
 def _dry_slope(hinf, r_m, h_m):
-    """Slope magnitude ``(H_inf - H_M)/(R_M |log R_M|)`` of the dry log profile (``eq:BCmeniscus``)."""
+    """Slope ``(H_inf - H_M)/(R_M |log R_M|)`` of the dry log profile (``eq:BCmeniscus``)."""
     return (hinf - h_m) / (r_m * abs(math.log(r_m)))
 
 

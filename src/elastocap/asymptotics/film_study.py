@@ -11,8 +11,8 @@ comparisons with the asymptotics of :mod:`.film` (``benchmarks/film.py`` prints 
   profile floored at the film thickness, or from the last state of a run;
 * event times, each the first crossing of a level by an output series, interpolated in
   ``log t``: :func:`seal_time` (the meniscus comes down onto the film: the gap at the meniscus
-  ``<= 3 eps``), :func:`reopen_time` (it lifts off again, ``>= 10 eps``), :func:`contact_time` (the dimple
-  neck reaches the film, ``H_min <= 2 h_f``) and :func:`drain_time` (the dimple has drained,
+  ``<= 3 eps``), :func:`reopen_time` (it lifts off again, ``>= 10 eps``), :func:`contact_time`
+  (the dimple neck reaches the film, ``H_min <= 2 h_f``) and :func:`drain_time` (the dimple has drained,
   ``H(0) <= 1.5 h_f``), with ``h_f`` the flat film under the equilibrium meniscus suction
   ``2/H_M^inf`` of the statics;
 * :func:`meniscus_ring` -- the ring of film next to a sealed meniscus (width, meniscus speed), for
@@ -30,7 +30,8 @@ import numpy as np
 from ..contact import ContactModel
 
 __all__ = ["SteadyState", "regularised_steady_state", "richardson", "crossing_time",
-           "equilibrium_suction", "meniscus_gap", "seal_time", "reopen_time", "contact_time", "drain_time",
+           "equilibrium_suction", "meniscus_gap", "seal_time", "reopen_time", "contact_time",
+           "drain_time",
            "MeniscusRing", "meniscus_ring", "max_relative_deviation", "local_exponents",
            "SEAL_FACTOR", "REOPEN_FACTOR", "CONTACT_THETA", "DRAIN_FACTOR"]
 
@@ -147,7 +148,8 @@ def regularised_steady_state(gamma: float, hinf: float, contact, mesh=None, *,
         try:
             return _steady(disc, at, disc.project_volume(y0, at), model, "run")
         except RuntimeError:
-            return regularised_steady_state(gamma, hinf, model, msh)._replace_start("statics after run")
+            steady = regularised_steady_state(gamma, hinf, model, msh)
+            return steady._replace_start("statics after run")
     if isinstance(mesh, Mesh):
         msh = mesh
     elif mesh is None or (isinstance(mesh, (int, np.integer)) and not isinstance(mesh, bool)):
@@ -159,7 +161,8 @@ def regularised_steady_state(gamma: float, hinf: float, contact, mesh=None, *,
     if eq is None:
         from ..statics import equilibria
 
-        eqs = [e for e in equilibria(gamma, hinf, adhesion=model.adhesion) if e.contact and e.stable]
+        eqs = [e for e in equilibria(gamma, hinf, adhesion=model.adhesion)
+               if e.contact and e.stable]
         if not eqs:
             raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, "
                              f"hinf={hinf:g}, adhesion={model.adhesion:g} to start from.")
@@ -274,7 +277,7 @@ def contact_time(result, theta: float = CONTACT_THETA, suction: float | None = N
 
 
 def drain_time(result, factor: float = DRAIN_FACTOR, suction: float | None = None) -> float:
-    """First time at which the centre is on the film, ``H(0) <= factor h_f`` (the dimple is gone)."""
+    """First time at which the centre is on the film, ``H(0) <= factor h_f`` (dimple gone)."""
     model = _film_of(result)
     ps = equilibrium_suction(result) if suction is None else suction
     return crossing_time(result.t, result.h_center, factor * model.film_thickness(ps), falling=True)
@@ -330,7 +333,7 @@ def meniscus_ring(result, k: int = -1, factor: float = SEAL_FACTOR) -> MeniscusR
 
 # --------------------------------------------------------------------------- convergence
 def max_relative_deviation(result, reference, quantity: str = "force", t_min: float = 0.0) -> float:
-    """``max |q/q_ref - 1|`` over the common output times ``t > t_min`` (the runs must share them)."""
+    """``max |q/q_ref - 1|`` over the output times ``t > t_min`` (the runs must share them)."""
     t, t_ref = np.asarray(result.t), np.asarray(reference.t)
     if t.shape != t_ref.shape or not np.allclose(t, t_ref, rtol=1e-12, atol=0.0):
         raise ValueError("`result` and `reference` must have the same output times.")
