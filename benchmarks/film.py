@@ -162,7 +162,8 @@ def section_touchdown():
                                g(min(r.h.min(), r.h_min.min()) / eps, 4), g(float(np.max(np.abs(r.volume_error))), 2),
                                r.stats["nsteps"], f"{wall:.1f}"])
         table(["cells", "eps", "status"] + [f"F(t={t:g})" for t in REPORT_TIMES]
-              + ["steady F", "t_seal", "t_reopen", "min H/eps", "max|dV|", "steps", "wall s"], rows)
+              + ["steady F (run's mesh)", "t_seal", "t_reopen", "min H/eps", "max abs(dV)", "steps",
+                 "wall s"], rows)
 
 
 def section_seal():
@@ -190,7 +191,7 @@ def section_seal():
         ratios = [b / a for a, b in zip(reopen, reopen[1:])]
         print(f"Gamma = {gamma:g}, H_inf = {hinf:g}: R_open = {af.reopening_radius(gamma, hinf)[0]:.4f}; "
               f"reopening-time ratios per halving of eps: {', '.join(f'{x:.3f}' for x in ratios)}\n")
-        table(["eps", "status", "t_seal", "max|H_M/law - 1| (t<0.1)", "U l / ring law (t<0.1)",
+        table(["eps", "status", "t_seal", "max abs(H_M/law - 1), t<0.1", "U l / ring law, t<0.1",
                "t_reopen", "R_M at reopen", "t(R_M=0.9)", "F(1)", "F(10)", "F(100)", "steps", "wall s"], rows)
     print("Resolution of the sealed stage, eps = 1e-3 (meniscus grading: density ratio, width):\n")
     rows = []

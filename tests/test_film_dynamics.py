@@ -304,3 +304,17 @@ def test_adhesive_run_ends_at_the_statics_with_the_same_adhesion():
     asym = af.regularised_equilibrium_asymptotic(100.0, 5.0, model)
     assert r.force[-1] == pytest.approx(asym.force, rel=1e-5)
     assert fs.regularised_steady_state(100.0, 5.0, model, start=r).start == "run"
+
+
+@pytest.mark.slow
+def test_sealed_stage_lasts_longer_for_thinner_films_but_not_like_a_film_flux(newton_guard):
+    """The seal's duration does not converge as eps -> 0, nor does it scale like a flux through
+    the film (eps^-2 or eps^-(8/3): ratios 4, 6.35): measured 27.8 and 43.6 (ratio 1.57) for
+    eps = 1e-3 and 5e-4 on meshes whose last cells are eps/90 wide."""
+    t_open = []
+    for eps in (1e-3, 5e-4):
+        mesh = Mesh.graded(320, refinement=1350.0 * 1e-3 / eps, width=2 * eps,
+                           neck=default_mesh(1000.0, 5.0).spec["neck"])
+        t_open.append(fs.reopen_time(simulate(1000.0, 5.0, 60.0, film=eps, mesh=mesh)))
+    assert 20.0 < t_open[0] < 40.0
+    assert 1.2 < t_open[1] / t_open[0] < 2.0
