@@ -293,7 +293,9 @@ def _lifted_start(res, cells):
     alpha = remap(res.mesh, res.alpha[-1], coarse, float(res.h_m[-1]) * r_m**2)
     one = {k: np.asarray(getattr(res, k))[-1:] for k in
            ("t", "force", "r_m", "h_m", "h_center", "h_min", "volume_error", "gamma", "hinf")}
-    return dataclasses.replace(res, alpha=alpha[None, :], mesh=coarse, nodes=None, faces=None, **one)
+    # deflection=None: recomputed from the remapped alpha (the fine mesh's cells do not apply)
+    return dataclasses.replace(res, alpha=alpha[None, :], mesh=coarse, nodes=None, faces=None, deflection=None,
+                               **one)
 
 
 def _pause_heights(hinf0, h_snap, stages):
