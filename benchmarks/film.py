@@ -29,7 +29,6 @@ import argparse
 import math
 import statistics
 import time
-from contextlib import contextmanager
 
 import numpy as np
 
@@ -57,27 +56,6 @@ def g(x, digits=4):
 
 def statics(gamma, hinf, adhesion=0.0):
     return [e for e in equilibria(gamma, hinf, adhesion=adhesion) if e.contact and e.stable][-1]
-
-
-@contextmanager
-def newton_guard():
-    """Work around a defect of the dynamics core: on meshes that resolve the sealed meniscus BDF's
-    Newton tries S = R_M^2 <= 0, where ``Discretization._rhs_real`` raises ``ValueError: math
-    domain error`` instead of returning a non-finite rate (which the Newton loop rejects)."""
-    from elastocap.dynamics.discretization import Discretization
-
-    original = Discretization._rhs_real
-
-    def guarded(self, y, at):
-        if not y[self.n] > 0.0:
-            return np.full(self.n + 1, np.nan)
-        return original(self, y, at)
-
-    Discretization._rhs_real = guarded
-    try:
-        yield
-    finally:
-        Discretization._rhs_real = original
 
 
 def meniscus_mesh(gamma, hinf, eps, n=320, refinement=None, width=None):
@@ -173,9 +151,8 @@ def section_seal():
         rows, reopen = [], []
         for eps in epss:
             model = ContactModel(film=eps)
-            with newton_guard():
-                r, wall = timed(lambda: simulate(gamma, hinf, t_end, film=model,
-                                                 mesh=meniscus_mesh(gamma, hinf, eps)))
+            r, wall = timed(lambda: simulate(gamma, hinf, t_end, film=model,
+                                             mesh=meniscus_mesh(gamma, hinf, eps)))
             ks = [k for k in range(2, len(r.t) - 1) if 4e-3 < r.t[k] < 0.1]
             hm = [r.h_m[k] / af.sealed_meniscus_height(gamma, hinf, r.r_m[k], model) - 1 for k in ks]
             ring = [fs.meniscus_ring(r, k) for k in ks]
@@ -203,8 +180,7 @@ def section_seal():
         for n, ref, wid in meshes:
             mesh = (default_mesh(gamma, hinf, n) if ref is None
                     else meniscus_mesh(gamma, hinf, 1e-3, n, ref, wid))
-            with newton_guard():
-                r, wall = timed(lambda: simulate(gamma, hinf, t_end, film=1e-3, mesh=mesh))
+            r, wall = timed(lambda: simulate(gamma, hinf, t_end, film=1e-3, mesh=mesh))
             rows.append([f"{gamma:g}", n, "default" if ref is None else f"{ref:g}, {wid:g}",
                          g(float(np.diff(mesh.faces).min()), 2), r.status,
                          g(float(np.interp(1.0, r.t, r.h_m)) / 1e-3, 4),

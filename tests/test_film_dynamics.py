@@ -18,24 +18,6 @@ from elastocap.contact import ContactModel
 from elastocap.dynamics import Mesh, default_mesh, simulate
 
 
-@pytest.fixture
-def newton_guard(monkeypatch):
-    """Meshes that resolve the sealed meniscus (last cells ~1e-5 wide) make BDF's Newton try
-    states with S = R_M^2 <= 0, where ``Discretization._rhs_real`` raises ``ValueError: math
-    domain error`` (``math.sqrt``) instead of returning a non-finite rate that the Newton loop
-    rejects (step halved).  Until the dynamics core does that itself, return NaN there."""
-    from elastocap.dynamics.discretization import Discretization
-
-    original = Discretization._rhs_real
-
-    def guarded(self, y, at):
-        if not y[self.n] > 0.0:
-            return np.full(self.n + 1, np.nan)
-        return original(self, y, at)
-
-    monkeypatch.setattr(Discretization, "_rhs_real", guarded)
-
-
 # ----------------------------------------------------------------------------- film -> 0
 def test_force_converges_to_the_sharp_model_at_the_eighth_power():
     """Without touchdown the film only adds Pi = 2 eps^8/H^9: dF ~ eps^8 (ratio 2^8 per halving).
@@ -43,7 +25,7 @@ def test_force_converges_to_the_sharp_model_at_the_eighth_power():
     Gamma = 10, H_inf = 2.5 to t = 10 (the neck is at H_min = 0.017, far above eps); 80 cells:
     max|dF/F| = 7.3e-7 (eps 4e-3) and 2.9e-9 (2e-3) on 160 cells, ratio 256.0.
     """
-    kw = dict(mesh=80)
+    kw = dict(mesh=80, rtol=1e-9)  # at the default rtol the integrator's own 1e-8 hides dev(2e-3)
     sharp = simulate(10.0, 2.5, 10.0, film=0, **kw)
     dev = [fs.max_relative_deviation(simulate(10.0, 2.5, 10.0, film=e, **kw), sharp)
            for e in (4e-3, 2e-3)]
@@ -55,7 +37,7 @@ def test_film_far_from_the_plate_changes_nothing():
     """Gamma = 1, H_inf = 5: (eps/H)^8 ~ 1e-30 -- the runs agree to round-off."""
     a = simulate(1.0, 5.0, 1.0, film=0, mesh=40)
     b = simulate(1.0, 5.0, 1.0, film=1e-3, mesh=40)
-    assert fs.max_relative_deviation(b, a) < 1e-13
+    assert fs.max_relative_deviation(b, a) < 1e-11  # two step sequences: round-off, measured 4.4e-13
 
 
 # ----------------------------------------------------------------------------- touchdown
@@ -77,7 +59,7 @@ def test_touchdown_completes_conserves_volume_and_keeps_the_film(touchdown):
     assert min(r.h.min(), r.h_min.min()) > 1.0 * eps
 
 
-def test_sealed_meniscus_height_and_ring_law(newton_guard):
+def test_sealed_meniscus_height_and_ring_law():
     """On a mesh resolving the meniscus edge layer (last cells 1e-5 wide) H_M follows the first
     integral of :func:`sealed_meniscus_height` (measured within 0.6 % to t = 1), and the ring of
     film next to it obeys U l = Q l / H_M with the flat-film flux while it is quasi-steady
@@ -249,7 +231,7 @@ def test_dimple_drain_time_scaling():
 
 
 @pytest.mark.slow
-def test_touchdown_end_state_and_seal_reopening(newton_guard):
+def test_touchdown_end_state_and_seal_reopening():
     """Gamma = 1000, H_inf = 5, eps = 1e-3 on a meniscus-resolving mesh: the seal reopens where
     the sealed-meniscus law gives H_M = 10 eps (R_M = 0.9105), and the force then levels off at
     F_open = 0.3646 (measured 0.3610 at t = 100; the statics' 0.3734 is reached only as the
@@ -307,7 +289,7 @@ def test_adhesive_run_ends_at_the_statics_with_the_same_adhesion():
 
 
 @pytest.mark.slow
-def test_sealed_stage_lasts_longer_for_thinner_films_but_not_like_a_film_flux(newton_guard):
+def test_sealed_stage_lasts_longer_for_thinner_films_but_not_like_a_film_flux():
     """The seal's duration does not converge as eps -> 0, nor does it scale like a flux through
     the film (eps^-2 or eps^-(8/3): ratios 4, 6.35): measured 27.8 and 43.6 (ratio 1.57) for
     eps = 1e-3 and 5e-4 on meshes whose last cells are eps/90 wide."""

@@ -143,10 +143,9 @@ def regularised_steady_state(gamma: float, hinf: float, contact, mesh=None, *,
             raise ValueError("`mesh` must be omitted when starting from a Result (its last mesh).")
         msh = Mesh(start.nodes[-1], start.faces[-1])
         disc = Discretization(msh, gamma_ref=gamma, contact=model)
-        y0 = disc.state(float(start.r_m[-1]), at, deflection=start.deflection_at(-1),
-                        hinf=float(start.hinf[-1]))
+        y0 = disc.state(at, deflection=start.deflection_at(-1), hinf=float(start.hinf[-1]))
         try:
-            return _steady(disc, at, disc.project_volume(y0, at), model, "run")
+            return _steady(disc, at, y0, model, "run")  # R_M follows from the volume: exactly 1
         except RuntimeError:
             steady = regularised_steady_state(gamma, hinf, model, msh)
             return steady._replace_start("statics after run")
