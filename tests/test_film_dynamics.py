@@ -254,6 +254,28 @@ def test_touchdown_end_state_and_seal_reopening():
     assert r.force[-1] == pytest.approx(af.reopening_radius(g, h)[1], rel=0.015)
 
 
+def test_default_mesh_resolves_the_sealed_stage():
+    """The solver regrades the meniscus once it seals (``remesh.seal_mesh``) and back once it
+    reopens: on the default meshes the sealed stage then lasts as long as on a mesh graded for
+    it from the start (27.8 at Gamma = 1000, H_inf = 5, eps = 1e-3; measured 27.1 and 27.8 on
+    160 and 320 cells, against 38 and 96 with the default grading kept throughout)."""
+    from elastocap.dynamics.remesh import SEAL_REFINEMENT
+
+    g, h = 1000.0, 5.0
+    coarse = simulate(g, h, 1e4, film=1e-3, mesh=160)
+    fine = simulate(g, h, 100.0, film=1e-3, mesh=320)
+    for r in (coarse, fine):
+        assert r.status == "completed" and np.max(np.abs(r.volume_error)) < 1e-14
+        assert fs.reopen_time(r) == pytest.approx(27.8, rel=0.05)
+    # the force while sealed is the same on both meshes (without the regrading: 0.119 vs 0.089)
+    f10 = [float(np.interp(10.0, r.t, r.force)) for r in (coarse, fine)]
+    assert f10[0] == pytest.approx(f10[1], rel=0.04)
+    # once reopened the default grading is back (its cells serve the neck), and the end state is
+    # that of the 320- and 640-cell runs (0.369853, 0.369883; statics 0.373437)
+    assert coarse.stats["nremesh"] >= 2 and coarse.mesh.spec["refinement"] < SEAL_REFINEMENT
+    assert coarse.force[-1] == pytest.approx(0.36985, rel=1e-3)
+
+
 def test_film_page_examples_run(capsys):
     """Every ```python block of docs/film.md runs and prints what its comments say."""
     import os

@@ -66,8 +66,10 @@ from .params import check_finite
 
 __all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM"]
 
-#: film thickness used by the dynamics when none is given (``simulate(film=None)``); chosen by
-#: measurement, see :mod:`elastocap.dynamics.film_choice`
+#: film thickness used by the dynamics when none is given (``simulate(film=None)``): the
+#: thickest film that changes runs without touchdown by about 1e-4 in F(t) (Gamma = 100,
+#: H_inf = 5 to t = 1e4: 8.7e-5; thinner films cost 2-4 times more), 35 nm in the paper's main
+#: experiment; measured by ``benchmarks/film.py`` (docs/film.md)
 DEFAULT_FILM = 1e-3
 #: exponents (n, m) of the two-power disjoining pressure (module docstring)
 FILM_EXPONENTS = (9, 3)

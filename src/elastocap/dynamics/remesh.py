@@ -13,6 +13,16 @@ to round-off; the values stay positive.
 current neck and sizes it from the measured neck half-width, so the neck keeps about
 :data:`FOLLOW_CELLS` cells across it however narrow it gets (``X_* ~ t^(-1/4)``), while broad
 refinements of the mesh (the default mesh's neck band) are kept as a background.
+
+:func:`seal_mesh` handles the other thin region of a run with a film
+(:class:`~elastocap.contact.ContactModel`): when the meniscus comes down onto the film at large
+Gamma (the seal, ``docs/film.md``), the membrane bends from the film to the dry slope in an edge
+layer ``~H_M/|H'|``, a few hundredths of the film thickness wide in ``xi``.  On the default
+meniscus grading the last cell is far wider, the ghost-node meniscus height comes out 7-55 times
+too large, the meniscus suction too weak and the sealed stage several times too long
+(reopening at t = 96 instead of 28 at Gamma = 1000, H_inf = 5, eps = 1e-3).  Once a gap next
+to the meniscus reaches the film, the meniscus grading is replaced by one whose last cells are
+about ``eps/90`` wide (:data:`SEAL_REFINEMENT`, :data:`SEAL_WIDTH`); the neck refinements stay.
 """
 
 from __future__ import annotations
@@ -24,8 +34,8 @@ from scipy.interpolate import PchipInterpolator
 
 from .mesh import Mesh, _necks
 
-__all__ = ["neck_mesh", "follow_mesh", "neck_half_width", "remap", "NECK_CELLS", "NECK_DEPTH",
-           "MAX_REMESHES", "FOLLOW_CELLS"]
+__all__ = ["neck_mesh", "follow_mesh", "seal_mesh", "neck_half_width", "remap", "NECK_CELLS", "NECK_DEPTH",
+           "MAX_REMESHES", "FOLLOW_CELLS", "SEAL_LEVEL", "SEAL_REFINEMENT", "SEAL_WIDTH"]
 
 #: a neck is resolved when the region where H < 2 H_min spans at least this many cells
 NECK_CELLS = 6
@@ -50,6 +60,46 @@ FOLLOW_SPREAD = 2.0
 #: neck band, which also resolves the shoulders of the neck: with it the force error stays a
 #: clean O(h^2); without it the error ratio between n and 2n cells is 3.6 instead of 4)
 FOLLOW_BACKGROUND = 0.02
+
+
+#: the meniscus has sealed when a gap within the meniscus layer is below this many film thicknesses
+SEAL_LEVEL = 3.0
+#: meniscus grading of a sealed run: cell density at ``xi = 1`` relative to the centre, times
+#: ``1e-3 / eps`` (last cells ~eps/90 wide), over a layer ``SEAL_WIDTH eps`` wide in ``xi``;
+#: with it the reopening time at Gamma = 1000, H_inf = 5 is 27.8, 28.0, 28.4 on three such
+#: meshes (``benchmarks/film.py``, section seal)
+SEAL_REFINEMENT = 1350.0
+SEAL_WIDTH = 2.0
+#: ... and has reopened when the meniscus height and every gap in that layer exceed this many
+#: film thicknesses: the grading goes back to the default (its cells serve the dimple neck)
+UNSEAL_LEVEL = 30.0
+
+
+def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
+    """Mesh (same ``n``, same neck refinements) for a meniscus that has sealed or reopened.
+
+    ``heights`` are the cell gaps and ``h_m`` the meniscus height of the current state,
+    ``film`` the film thickness ``eps`` (0: the sharp model, never).  A mesh with the default
+    meniscus grading gets the sealed grading once ``h_m`` or a gap within ``SEAL_WIDTH eps`` of
+    ``xi = 1`` is below ``SEAL_LEVEL eps``; a mesh with the sealed grading gets the default
+    grading back once all of them exceed ``UNSEAL_LEVEL eps``.  ``None``: keep the mesh.
+    """
+    from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH
+
+    if not film > 0.0:
+        return None
+    spec = dict(mesh.spec or {})
+    refinement = SEAL_REFINEMENT * 1e-3 / film
+    sealed = spec.get("refinement", 0.0) >= refinement
+    width = SEAL_WIDTH * film
+    heights = np.asarray(heights, dtype=float)
+    near = heights[mesh.nodes >= 1.0 - max(width, 1.0 - mesh.nodes[-1])]
+    lowest = min(float(h_m), float(near.min()) if near.size else np.inf)
+    if not sealed and lowest < SEAL_LEVEL * film:
+        return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"))
+    if sealed and lowest > UNSEAL_LEVEL * film:
+        return Mesh.graded(mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH, neck=spec.get("neck"))
+    return None
 
 
 def _neck(alpha, a_m):

@@ -28,7 +28,7 @@ from scipy.optimize import brentq
 
 from .bdf import BDF
 from .discretization import ControlValues, Discretization
-from .remesh import MAX_REMESHES, follow_mesh, neck_mesh, remap
+from .remesh import MAX_REMESHES, follow_mesh, neck_mesh, remap, seal_mesh
 
 __all__ = ["integrate", "Problem", "SolverOptions", "Trajectory", "FIRST_STEP", "FLOOD_RADIUS",
            "DEFAULT_RTOL", "DEFAULT_ATOL", "FOLLOW_START", "FOLLOW_PER_DECADE"]
@@ -186,10 +186,12 @@ def _follow_times(t0, t_end, adapt):
 
 
 def _remeshed(disc, y, at, follow=False):
-    """``(new_disc, new_y)`` refined at a neck of state ``y``, or ``None``."""
+    """``(new_disc, new_y)`` refined at a sealed meniscus or at a neck of state ``y``, or ``None``."""
     H = disc.gaps(y, at)
     h_m = disc.meniscus_height(y, at)
-    new = (follow_mesh if follow else neck_mesh)(disc.mesh, H, h_m)
+    new = seal_mesh(disc.mesh, H, h_m, disc.contact.film)
+    if new is None:
+        new = (follow_mesh if follow else neck_mesh)(disc.mesh, H, h_m)
     if new is None:
         return None
     S = float(disc.meniscus_area(y, at))
