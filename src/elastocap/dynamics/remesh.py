@@ -80,9 +80,12 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
 
     ``heights`` are the cell gaps and ``h_m`` the meniscus height of the current state,
     ``film`` the film thickness ``eps`` (0: the sharp model, never).  A mesh with the default
-    meniscus grading gets the sealed grading once ``h_m`` or a gap within ``SEAL_WIDTH eps`` of
-    ``xi = 1`` is below ``SEAL_LEVEL eps``; a mesh with the sealed grading gets the default
-    grading back once all of them exceed ``UNSEAL_LEVEL eps``.  ``None``: keep the mesh.
+    meniscus grading gets the sealed grading once ``h_m`` is below ``UNSEAL_LEVEL eps`` and
+    ``h_m`` or a gap within ``SEAL_WIDTH eps`` of ``xi = 1`` (at least the last cell) is below
+    ``SEAL_LEVEL eps``; a mesh with the sealed grading gets the default grading back once ``h_m``
+    and every gap within ``SEAL_WIDTH eps`` of ``xi = 1`` exceed ``UNSEAL_LEVEL eps``.  The
+    hysteresis in ``h_m`` keeps the film ring that the reopened meniscus leaves behind (next to
+    the meniscus, slowly moving inward) from sealing the run again.  ``None``: keep the mesh.
     """
     from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH
 
@@ -95,7 +98,7 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     heights = np.asarray(heights, dtype=float)
     near = heights[mesh.nodes >= 1.0 - max(width, 1.0 - mesh.nodes[-1])]
     lowest = min(float(h_m), float(near.min()) if near.size else np.inf)
-    if not sealed and lowest < SEAL_LEVEL * film:
+    if not sealed and lowest < SEAL_LEVEL * film and h_m < UNSEAL_LEVEL * film:
         return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"))
     if sealed and lowest > UNSEAL_LEVEL * film:
         return Mesh.graded(mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH, neck=spec.get("neck"))
