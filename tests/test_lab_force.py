@@ -52,14 +52,21 @@ def test_protocol_equals_plain_hold_then_load(stiff):
 
 
 def test_short_wait_drops_long_wait_holds(stiff):
-    """The model's fig:WaitExpt: a 0.5 s wait drops the load, a 2 s wait keeps it (stuck)."""
+    """The model's fig:WaitExpt: a 0.5 s wait drops the load, a 2 s wait keeps it for the whole
+    hour: the load pulls the plate down until the sheet lies on the thin film (the sharp model,
+    film=0, stops there with a singular step: outcome "attached")."""
     short = adhesion_test(stiff, "2.7 g", 0.5, mesh=120)
     long = adhesion_test(stiff, "2.7 g", "2 s", mesh=120)
     assert short.outcome == "detached" and 0 < short.t_hold < 10
     assert short.force_at_lift < LOAD and short.hinf_at_lift > stiff.hinf  # the plate jumps up
-    assert long.outcome == "attached" and math.isinf(long.t_hold)
+    assert long.outcome == "held" and math.isinf(long.t_hold)
     assert long.force_at_lift > short.force_at_lift
-    assert long.hinf_end < long.hinf_at_lift  # pulled down into contact
+    assert long.hinf_end < 0.2 * long.hinf_at_lift  # pulled down into contact
+    seg = long.result.segments[-1]
+    np.testing.assert_allclose(seg.force, float(stiff.force_from_si(LOAD)), rtol=1e-9)
+    assert seg.h_min.min() > 0.9 * stiff.film  # the sheet rests on the film, never below it
+    sharp = adhesion_test(stiff, "2.7 g", "2 s", mesh=120, film=0.0)
+    assert sharp.outcome == "attached" and sharp.hinf_end < sharp.hinf_at_lift
 
 
 def test_static_contact_holds_the_paper_load():

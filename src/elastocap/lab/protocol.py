@@ -22,12 +22,18 @@ Stop conditions
     shows as its status ``"detached"``.  ``run(detach_gap=...)`` overrides it.
 ``until the force rises sharply``
     (stepwise lowering, section 'Experiments', 'Loading protocol': lower "until
-    the force began to evolve dynamically").  After each stair the gap is fixed
-    for one period; away from a fold the membrane relaxes in a time much
-    shorter than a period, so the force is flat over the second half of the
-    period.  The rise is "sharp" when the force at the end of a period exceeds
-    the force at its midpoint by more than ``SHARP_RISE`` (10 %): the approach to
-    contact (``fig:Experiment``) has begun.  Lowering stops after that stair.
+    the force began to evolve dynamically (when an inflection point was seen in the
+    real-time measured force as a function of time)").  After each stair the gap is
+    fixed for the rest of the period; away from a fold the membrane relaxes to the new
+    equilibrium in a time much shorter than a period (about a second in the paper's
+    experiments), with a force that rises ever more slowly.  Past the lower fold of the
+    equilibrium curve the non-contacting state is gone and the drop snaps towards contact:
+    at fixed gap the force first accelerates, then levels off -- the inflection point the
+    experimenters saw.  :func:`sharp_rise` tests exactly that: after the gap stopped, the
+    force rises by more than ``SHARP_RISE`` (10 %) and its rate of rise increases at some
+    time (a relaxation only slows down).  Each stair is sampled at the moment the gap stops
+    and log-spaced after it (``SAMPLES_PER_STAIR``), so that a snap of a few seconds is
+    seen.  Lowering stops after that stair.
 Open-ended steps without ``or TIME`` are capped at ``DEFAULT_MAX_DURATION``;
 lowering also stops before the gap would reach zero.
 
@@ -36,6 +42,13 @@ Gap changes are never jumps: a stair ("lower 5 um every 100 s") and the move of
 speed of the paper's linear stage) and "set tension to T" takes ``SET_TIME``.
 A jump would be inconsistent with the meniscus condition (like the flat start,
 it creates an arbitrarily stiff layer at the meniscus).
+
+Thin film and adhesion
+    The runs carry the system's thin film :attr:`~elastocap.lab.PhysicalSystem.film`
+    (``film_thickness`` in units of ``V/L^2``, by default :data:`elastocap.contact.DEFAULT_FILM`)
+    and its adhesion ``W`` (``adhesion_energy``), passed to ``simulate(film=..., adhesion=...)``:
+    with them the meniscus seal and the touchdown of the sheet at the paper's deformabilities
+    (Gamma ~ 650-1650) are events of the run, not failures (``docs/film.md``).
 
 Load steps ("lift a 2.7 g load until detached or 1 hour") run under force
 control (``simulate(controls={"load": L})``, :mod:`elastocap.dynamics.force_control`):
@@ -282,20 +295,38 @@ class CompiledProtocol:
 
 
 def sharp_rise(t, force, t_start: float, t_end: float, tol: float = SHARP_RISE) -> bool:
-    """True if the force rises "sharply" during the period ``[t_start, t_end]``.
+    """True if the force "begins to evolve dynamically" between ``t_start`` and ``t_end``.
 
-    The force at the last sample of the period is compared with the force at
-    the sample nearest the period's midpoint: a rise by more than ``tol``
-    (relative) means the membrane is still moving long after the gap stopped
-    changing, i.e. the approach to contact has begun (module docstring).
+    ``t_start`` is the moment the gap stopped changing.  The force must rise by more than
+    ``tol`` (relative) from the first sample at or after ``t_start`` to the last one before
+    ``t_end``, and its rate of rise must increase at some time (an inflection point in
+    ``F(t)``, the experimenters' criterion, section 'Experiments'): a relaxation towards a
+    nearby equilibrium only slows down, the snap towards contact first speeds up (module
+    docstring).  Fewer than three samples in the period: False.
     """
     t, force = np.asarray(t, float), np.asarray(force, float)
     inside = (t >= t_start) & (t <= t_end)
-    if inside.sum() < 2:
+    if inside.sum() < 3:
         return False
     ti, fi = t[inside], force[inside]
-    f_mid = fi[np.argmin(np.abs(ti - 0.5 * (t_start + t_end)))]
-    return bool(fi[-1] > (1.0 + tol) * f_mid)
+    if not fi[-1] > (1.0 + tol) * fi[0]:
+        return False
+    rate = np.diff(fi) / np.diff(ti)
+    return bool(np.any(rate[1:] > rate[0]) and rate.max() > 0.0)
+
+
+#: first sample of a stair after the gap stopped, as a fraction of the rest of the period
+STAIR_FIRST_SAMPLE = 1e-3
+
+
+def _stair_times(duration: float, stop: float, n: int) -> np.ndarray:
+    """Local output times of one stair: the moment ``stop`` the gap stops, then log-spaced
+    to ``duration`` (``n`` in all)."""
+    if n < 3 or not 0.0 < stop < duration:
+        return duration * np.linspace(0.0, 1.0, n + 1)[1:]
+    rest = stop + (duration - stop) * np.geomspace(STAIR_FIRST_SAMPLE, 1.0, n - 1)
+    rest[-1] = duration
+    return np.concatenate([[stop], rest])
 
 
 @dataclass
@@ -424,6 +455,9 @@ class Protocol:
             raise ValueError("`system.gap` (the starting clamp height) must be set for a protocol.")
         if system.viscosity is None:
             raise ValueError("`system.viscosity` must be set: it fixes the time scale t*.")
+        if system.film == 0.0 and system.adhesion > 0.0:
+            raise ValueError("`system.film_thickness` = 0 (the sharp model) cannot carry "
+                             "`adhesion_energy` > 0 in the dynamics: give a film thickness > 0.")
         self.system = system
 
     def __repr__(self) -> str:
@@ -471,7 +505,9 @@ class Protocol:
         samples : int
             Output samples per step (``SAMPLES_PER_STAIR`` per stair).
         **simulate_kwargs
-            Passed on (``mesh``, ``rtol``, ``atol``, ``progress``).
+            Passed on (``mesh``, ``rtol``, ``atol``, ``progress``); ``film`` and ``adhesion``
+            default to the system's :attr:`~PhysicalSystem.film` (``film_thickness`` in units of
+            ``V/L^2``) and :attr:`~PhysicalSystem.adhesion`.
         """
         if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or not 1 <= samples <= MAX_SAMPLES:
             raise ValueError(f"`samples` must be an integer from 1 to {MAX_SAMPLES}, got {samples!r}.")
@@ -485,18 +521,23 @@ class Protocol:
         segments, steps_of, events = [], [], []
         status, message = "completed", ""
 
-        def advance(prog, idx, n):
+        def advance(prog, idx, n, stair=False):
             nonlocal state, start
             # continue from the previous run's last time exactly (simulate counts from it)
             t0 = float(state.t[-1]) if hasattr(state, "t") else 0.0
             start = t0 * s.time_scale
             hinf, gamma = _simplify(*_controls([prog], [start], s, f"[{idx}]"), s)
             dur = prog.duration / s.time_scale
-            times = t0 + dur * np.linspace(0.0, 1.0, n + 1)[1:]
+            if stair:  # sampled where the gap stops and log-spaced after (sharp_rise)
+                times = t0 + _stair_times(prog.duration, prog.pieces[0][1], n) / s.time_scale
+            else:
+                times = t0 + dur * np.linspace(0.0, 1.0, n + 1)[1:]
             times[-1] = t0 + dur
             kwargs = dict(simulate_kwargs)
             if hasattr(state, "t"):  # a continued Result keeps its own mesh
                 kwargs.pop("mesh", None)
+            kwargs.setdefault("film", s.film)  # the system's thin film and adhesion (module docstring)
+            kwargs.setdefault("adhesion", s.adhesion)
             if prog.load is not None:  # force control: the gap is an output
                 times = t0 + dur * np.geomspace(LOAD_FIRST_SAMPLE, 1.0, n)
                 times[-1] = t0 + dur
@@ -517,7 +558,7 @@ class Protocol:
                 one = _program(step, gap, tension, s, detach_gap=dg, stairs=1)
                 rose = False
                 for k in range(cap.stairs):
-                    res = advance(one, i, SAMPLES_PER_STAIR)
+                    res = advance(one, i, SAMPLES_PER_STAIR, stair=True)
                     gap = one.gap_end
                     if res.status != "completed":
                         f0, f1 = s.force_to_si(res.force[0]), s.force_to_si(res.force[-1])
@@ -527,7 +568,8 @@ class Protocol:
                                           f"{gap * 1e3:.6g} mm) before the run stopped "
                                           f"({res.status})")
                         break
-                    if sharp_rise(res.t, res.force, res.t[0], res.t[-1]):
+                    stopped = res.t[0] + one.pieces[0][1] / s.time_scale  # the gap stops here
+                    if sharp_rise(res.t, res.force, stopped * (1 - 1e-12), res.t[-1]):
                         rose = True
                         events.append(f"step {i}: force rose sharply after stair {k + 1} "
                                       f"at t = {s.time_to_si(res.t[-1]):.6g} s, "
@@ -556,7 +598,7 @@ class Protocol:
             from elastocap.statics import equilibria
 
             want = initial == "contact"
-            eqs = [e for e in equilibria(self.system.gamma, self.system.hinf)
+            eqs = [e for e in equilibria(self.system.gamma, self.system.hinf, self.system.adhesion)
                    if e.stable and bool(e.contact) == want]
             if not eqs:
                 raise ValueError(f"`initial`: no stable {initial} equilibrium at the starting "

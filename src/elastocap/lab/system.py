@@ -28,6 +28,17 @@ Solid-solid adhesion
 ``adhesion_energy`` is the work of adhesion ``w`` of membrane and plate across the liquid
 [J/m^2]; the statics use ``W = w / (gamma_s cos theta)`` (:attr:`PhysicalSystem.adhesion`):
 the membrane leaves the plate at the slope ``sqrt(2 w / T)``.
+
+Thin film
+---------
+``film_thickness`` is the thickness ``h_f`` of the liquid film that the sheet keeps on the plate
+in the dynamics (surface roughness or a precursor film, :mod:`elastocap.contact`); the dynamics use
+``eps = h_f L^2 / V`` (:attr:`PhysicalSystem.film`, heights in units of the vertical scale ``V/L^2``).
+Not given, it is the default film :data:`elastocap.contact.DEFAULT_FILM` (``eps = 1e-3``) in SI:
+34.7 nm for ``experiment-1`` (V = 7.8 uL, L = 15 mm), 36.4 nm for ``experiment-2``, 44.0 nm for
+``experiment-3``, 34.7 nm for ``tension-change`` and 44.4 nm for ``load-test``
+(:attr:`PhysicalSystem.film_thickness_used`).  ``film_thickness = 0`` is the paper's sharp model,
+which seals the meniscus and stops at touchdown for Gamma >~ 200.  The statics do not depend on it.
 """
 
 from __future__ import annotations
@@ -61,6 +72,7 @@ _FIELDS = {  # field -> (kind, required)
     "youngs_modulus": ("modulus", False),
     "thickness": ("length", False),
     "adhesion_energy": ("energy_per_area", False),
+    "film_thickness": ("length", False),
 }
 
 #: plausible SI ranges of bare numbers (module docstring); outside them a UnitsWarning
@@ -75,11 +87,12 @@ PLAUSIBLE_SI = {
     "youngs_modulus": (1.0, 1e12),  # Pa
     "thickness": (1e-9, 0.1),  # m
     "adhesion_energy": (0.0, 10.0),  # J/m^2
+    "film_thickness": (0.0, 1e-5),  # m: none (the sharp model) .. 10 um
 }
 #: a unit to suggest for each parameter in warnings
 _SUGGEST = {"surface_tension": "mN/m", "contact_angle": "deg", "tension": "N/m", "volume": "uL", "radius": "mm",
             "gap": "mm", "viscosity": "Pa*s", "youngs_modulus": "kPa", "thickness": "um",
-            "adhesion_energy": "mJ/m^2"}
+            "adhesion_energy": "mJ/m^2", "film_thickness": "nm"}
 
 
 class ValidityWarning(UserWarning):
@@ -208,6 +221,9 @@ class PhysicalSystem:
     youngs_modulus, thickness : E [Pa] and tau [m] of the sheet, optional (validity)
     adhesion_energy : work of adhesion w of sheet and plate in the liquid [J/m^2], optional
         (0 if not given: the paper's model)
+    film_thickness : thickness h_f of the liquid film the sheet keeps on the plate in the
+        dynamics [m], optional (default: :data:`elastocap.contact.DEFAULT_FILM` in units of
+        ``V/L^2``; 0 is the paper's sharp model); see :attr:`film`
 
     Notes
     -----
@@ -226,6 +242,7 @@ class PhysicalSystem:
     youngs_modulus: float | None = None
     thickness: float | None = None
     adhesion_energy: float | None = None
+    film_thickness: float | None = None
 
     def __post_init__(self):
         for name, (kind, required) in _FIELDS.items():
@@ -235,7 +252,8 @@ class PhysicalSystem:
                     raise ValueError(f"`{name}` is required.")
                 continue
             bare = is_bare_number(value)
-            si = to_si(name, value, kind, positive=kind not in ("angle", "energy_per_area"))
+            si = to_si(name, value, kind,
+                       positive=kind not in ("angle", "energy_per_area") and name != "film_thickness")
             if not isinstance(si, float):
                 raise ValueError(f"`{name}` must be a single value, got an array.")
             if name == "contact_angle" and not 0.0 <= si < math.pi / 2:
@@ -243,8 +261,8 @@ class PhysicalSystem:
                         if bare else "")
                 raise ValueError(f"`contact_angle` must be in [0, 90) degrees (a wetting liquid, cos > 0), "
                                  f"got {math.degrees(si):.4g} deg{hint}.")
-            if name == "adhesion_energy" and si < 0.0:
-                raise ValueError(f"`adhesion_energy` must be >= 0, got {value!r}.")
+            if name in ("adhesion_energy", "film_thickness") and not (math.isfinite(si) and si >= 0.0):
+                raise ValueError(f"`{name}` must be finite and >= 0, got {value!r}.")
             if bare:
                 lo, hi = PLAUSIBLE_SI[name]
                 if not lo <= si <= hi:
@@ -286,6 +304,32 @@ class PhysicalSystem:
         from elastocap.contact import ContactModel
 
         return ContactModel(adhesion=self.adhesion)
+
+    @property
+    def film(self) -> float:
+        """Dimensionless film thickness ``eps = h_f L^2 / V`` of the dynamics (module docstring).
+
+        :data:`elastocap.contact.DEFAULT_FILM` when ``film_thickness`` is not given; 0 is the
+        paper's sharp model.
+        """
+        if self.film_thickness is None:
+            from elastocap.contact import DEFAULT_FILM
+
+            return float(DEFAULT_FILM)
+        return self.film_thickness / self.vertical_scale
+
+    @property
+    def film_thickness_used(self) -> float:
+        """The film thickness [m] the dynamics use: ``film_thickness``, or the default film in SI."""
+        return self.film * self.vertical_scale
+
+    @property
+    def dynamics_contact_model(self):
+        """:class:`~elastocap.contact.ContactModel` of the dynamics: film :attr:`film`, adhesion
+        :attr:`adhesion` (what :meth:`elastocap.lab.Protocol.run` passes to ``simulate``)."""
+        from elastocap.contact import ContactModel
+
+        return ContactModel(film=self.film, adhesion=self.adhesion)
 
     @property
     def hinf(self) -> float:
@@ -502,6 +546,8 @@ class PhysicalSystem:
         d["contact_angle_deg"] = math.degrees(self.contact_angle)
         d["gamma"] = self.gamma
         d["adhesion"] = self.adhesion
+        d["film"] = self.film
+        d["film_thickness_used_m"] = self.film_thickness_used
         d["hinf"] = self.hinf if self.gap is not None else None
         d["scales"] = {
             "horizontal_m": self.horizontal_scale,
@@ -538,7 +584,8 @@ class PhysicalSystem:
                                         ("mu", "viscosity", "viscosity", "Pa*s"),
                                         ("E", "youngs_modulus", "modulus", "kPa"),
                                         ("tau", "thickness", "length", "um"),
-                                        ("w", "adhesion_energy", "energy_per_area", "mJ/m**2")]:
+                                        ("w", "adhesion_energy", "energy_per_area", "mJ/m**2"),
+                                        ("h_film", "film_thickness", "length", "nm")]:
             v = getattr(self, name)
             if v is not None:
                 rows.append((label, format_si(v, kind, unit)))
