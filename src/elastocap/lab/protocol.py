@@ -50,6 +50,17 @@ Thin film and adhesion
     with them the meniscus seal and the touchdown of the sheet at the paper's deformabilities
     (Gamma ~ 650-1650) are events of the run, not failures (``docs/film.md``).
 
+Fresh meshes after contact
+    A run keeps its mesh when it is continued, and the dynamics refine it where the membrane
+    touches the film (cells of ~6e-5 in ``R/R_M`` at the sealed meniscus).  When the bridge
+    later comes off contact (the retraction of the loading protocol), the non-contacting drop
+    on that mesh costs the integrator a hundred times more steps, most of them Newton failures
+    (measured: 5962 steps for 20 s of a 5 um/s retraction against 47 on the default mesh, with
+    or without the film).  Moves at constant speed therefore run in ``MOVE_CHUNKS`` pieces, and
+    before each piece a non-contacting state (``H_min > NONCONTACT_RATIO * H_M``) on a mesh much
+    finer than the default one (:data:`REFINED_MESH`) is carried over to the default mesh of
+    its cell count (:func:`fresh_mesh_start`: cell averages of its profile, volume 1).
+
 Load steps ("lift a 2.7 g load until detached or 1 hour") run under force
 control (``simulate(controls={"load": L})``, :mod:`elastocap.dynamics.force_control`):
 the load (a mass times ``STANDARD_GRAVITY``, or a force) is made dimensionless with
@@ -70,7 +81,7 @@ import numpy as np
 from .steps import Step, parse_step
 from .system import PhysicalSystem
 
-__all__ = ["Protocol", "CompiledProtocol", "PiecewiseLinear", "ProtocolResult", "sharp_rise",
+__all__ = ["Protocol", "CompiledProtocol", "PiecewiseLinear", "ProtocolResult", "sharp_rise", "fresh_mesh_start",
            "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION", "MAX_STAIRS", "MAX_SAMPLES"]
 
 #: clamp height / clamp radius at which "until detached" stops (see module docstring)
@@ -138,6 +149,18 @@ class _Program:
     tension_end: float
     stairs: int = 0
     load: float | None = None  # N, for force-controlled (load) steps
+    chunked: bool = False  # a piece of a move (may start on a fresh mesh)
+
+
+def _pieces(prog: _Program, k: int) -> list:
+    """A one-piece move split into ``k`` consecutive moves of equal duration."""
+    (a, b, ga, gb, ta, tb), = prog.pieces
+    out = []
+    for j in range(k):
+        g0, g1 = ga + (gb - ga) * j / k, ga + (gb - ga) * (j + 1) / k
+        d = (b - a) / k
+        out.append(_Program(((0.0, d, g0, g1, ta, tb),), d, g1, tb, chunked=True))
+    return out
 
 
 def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
@@ -313,6 +336,48 @@ def sharp_rise(t, force, t_start: float, t_end: float, tol: float = SHARP_RISE) 
         return False
     rate = np.diff(fi) / np.diff(ti)
     return bool(np.any(rate[1:] > rate[0]) and rate.max() > 0.0)
+
+
+#: moves at constant speed run in this many pieces (module docstring, 'Fresh meshes')
+MOVE_CHUNKS = 32
+#: a state with H_min above this fraction of H_M has no contact and no dimple
+NONCONTACT_RATIO = 0.5
+#: a mesh whose smallest cell is below this fraction of the default mesh's is "refined"
+REFINED_MESH = 0.25
+
+
+class _RemappedStart:
+    """The last state of a Result as a profile, to restart on another mesh (contact=True keeps
+    ``simulate`` from re-equilibrating it)."""
+
+    contact = True
+
+    def __init__(self, result):
+        r, h = result.profile(-1)
+        self._r, self._h = np.asarray(r, float), np.asarray(h, float)
+        self.r_m, self.h_m = float(result.r_m[-1]), float(result.h_m[-1])
+
+    def profile(self, r):
+        return np.interp(r, self._r, self._h)
+
+
+def fresh_mesh_start(result):
+    """A starting state for ``simulate`` equal to ``result``'s last one, to run on a fresh mesh,
+    or None if ``result`` is in contact or already on a mesh no finer than the default one.
+
+    (Module docstring, 'Fresh meshes': the cell averages of the last profile on the default
+    graded mesh of the same number of cells, scaled to volume 1.)
+    """
+    from elastocap.dynamics.mesh import Mesh
+
+    if not hasattr(result, "mesh") or not len(result.t):
+        return None
+    if not result.h_min[-1] > NONCONTACT_RATIO * result.h_m[-1]:
+        return None
+    n = len(result.mesh.nodes)
+    if np.diff(result.mesh.nodes).min() >= REFINED_MESH * np.diff(Mesh.graded(n).nodes).min():
+        return None
+    return _RemappedStart(result)
 
 
 #: first sample of a stair after the gap stopped, as a fraction of the rest of the period
@@ -526,7 +591,8 @@ class Protocol:
             # continue from the previous run's last time exactly (simulate counts from it)
             t0 = float(state.t[-1]) if hasattr(state, "t") else 0.0
             start = t0 * s.time_scale
-            hinf, gamma = _simplify(*_controls([prog], [start], s, f"[{idx}]"), s)
+            remapped = fresh_mesh_start(state) if prog.chunked else None
+            hinf, gamma = _simplify(*_controls([prog], [0.0 if remapped else start], s, f"[{idx}]"), s)
             dur = prog.duration / s.time_scale
             if stair:  # sampled where the gap stops and log-spaced after (sharp_rise)
                 times = t0 + _stair_times(prog.duration, prog.pieces[0][1], n) / s.time_scale
@@ -544,6 +610,16 @@ class Protocol:
                 res = simulate(gamma, None if hasattr(state, "t") else hinf, dur, initial=state,
                                times=times, controls={"load": float(s.force_from_si(prog.load))},
                                stop_hinf=stop_hinf, **kwargs)
+            elif remapped is not None:  # a fresh mesh, local time from 0 (module docstring)
+                kwargs["mesh"] = len(state.mesh.nodes)
+                local = np.minimum(times - t0, dur)
+                local[-1] = dur
+                res = simulate(gamma, hinf, dur, initial=remapped, times=local,
+                               stop_hinf=stop_hinf, **kwargs)
+                res.t = res.t + t0
+                res.params["t_start"] = t0
+                events.append(f"step {idx}: carried over to a fresh {kwargs['mesh']}-cell mesh at "
+                              f"t = {t0 * s.time_scale:.6g} s (no contact)")
             else:
                 res = simulate(gamma, hinf, dur, initial=state, times=times, stop_hinf=stop_hinf,
                                **kwargs)
@@ -583,7 +659,13 @@ class Protocol:
                 gap, tension = prog.gap_end, prog.tension_end
                 if prog.duration <= 0:
                     continue
-                res = advance(prog, i, samples)
+                if step.kind == "move":  # in pieces, each may start on a fresh mesh
+                    for piece in _pieces(prog, MOVE_CHUNKS):
+                        res = advance(piece, i, max(1, -(-samples // MOVE_CHUNKS)))
+                        if res.status != "completed":
+                            break
+                else:
+                    res = advance(prog, i, samples)
                 if prog.load is not None:
                     gap = float(s.hinf_to_gap(res.hinf[-1]))
             status, message = res.status, res.message
