@@ -208,3 +208,48 @@ def test_docstring_examples_run():
     for mod in (elastocap.lab.units, elastocap.lab.protocol):
         result = doctest.testmod(mod)
         assert result.attempted > 0 and result.failed == 0, mod.__name__
+
+
+# ----------------------------------------------------------------- thin film of the dynamics
+def test_film_thickness_is_eps_in_units_of_the_vertical_scale():
+    from elastocap.contact import DEFAULT_FILM
+    from elastocap.lab import preset
+
+    s = preset("experiment-1")
+    assert s.film == DEFAULT_FILM  # not given: the default film
+    assert s.film_thickness_used == pytest.approx(DEFAULT_FILM * 7.8e-9 / 0.015**2, rel=1e-12)
+    t = s.with_(film_thickness="35 nm")
+    assert t.film == pytest.approx(35e-9 * 0.015**2 / 7.8e-9, rel=1e-12)  # eps = h_f L^2 / V
+    assert t.dynamics_contact_model.film == t.film
+    assert t.with_(film_thickness=0).film == 0.0  # the paper's sharp model
+    assert t.gamma == s.gamma and t.hinf == s.hinf  # the statics do not see the film
+
+
+def test_film_thickness_bad_values():
+    import warnings
+
+    from elastocap.lab import preset
+    from elastocap.lab.system import UnitsWarning
+
+    s = preset("experiment-1")
+    with pytest.raises(ValueError, match="`film_thickness` must be finite and >= 0"):
+        s.with_(film_thickness="-3 nm")
+    with pytest.raises(ValueError, match="`film_thickness` must be a length"):
+        s.with_(film_thickness="3 s")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(UnitsWarning, match="'35 nm'"):
+            s.with_(film_thickness=35)  # 35 m, surely meant as nm
+
+
+def test_protocol_runs_carry_the_system_film_and_adhesion():
+    from elastocap.lab import Protocol, preset
+
+    s = preset("experiment-1").with_(film_thickness="20 nm", adhesion_energy="0.3 mJ/m^2")
+    res = Protocol(["hold for 1 s", "retract at 5 um/s for 2 s"], s).run(initial="noncontact", mesh=60)
+    assert res.status == "completed"
+    for seg in res.segments:
+        assert seg.params["film"] == pytest.approx(s.film, rel=1e-12)
+        assert seg.params["adhesion"] == pytest.approx(s.adhesion, rel=1e-12)
+    with pytest.raises(ValueError, match="film_thickness"):
+        Protocol(["hold for 1 s"], s.with_(film_thickness=0))

@@ -80,3 +80,17 @@ def test_protocol_run_refuses_absurd_sample_counts():
     for samples in (0, 2.7, 10**6, True):
         with pytest.raises(ValueError, match="`samples` must be an integer from 1 to 100000"):
             proto.run(samples=samples)
+
+
+def test_film_thickness_key_reaches_the_system(tmp_path, capsys):
+    path = tmp_path / "p.toml"
+    path.write_text('steps = ["hold for 1 s"]\n[system]\npreset = "experiment-1"\nfilm_thickness = "20 nm"\n',
+                    encoding="utf-8")
+    protocol, _ = read_protocol(path)
+    assert protocol.system.film_thickness == pytest.approx(20e-9)
+    assert protocol.system.film == pytest.approx(20e-9 / protocol.system.vertical_scale)
+    path.write_text('steps = ["hold for 1 s"]\n[system]\npreset = "experiment-1"\nfilm_thickness = "-1 nm"\n',
+                    encoding="utf-8")
+    assert main(["lab", "run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "film_thickness" in err and len(err.strip().splitlines()) == 1

@@ -50,6 +50,7 @@ and ``elastocap lab run --example NAME`` runs one.  The complete example
     [system]
     preset = "experiment-1"      # the paper's materials, tension and drop volume
     gap = "0.62 mm"              # just above the lower fold of the bistable window (0.57 mm)
+    film_thickness = "35 nm"     # liquid film the sheet keeps on the plate (dynamics; default 1e-3 V/L^2 = 34.7 nm)
 
     [protocol]
     steps = [
