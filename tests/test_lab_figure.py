@@ -61,19 +61,23 @@ def test_figure_7_tension_change_ends_on_the_static_force():
     assert any(p.get_label().startswith("tension ramp") for p in ax.patches)
 
 
-def test_figure_9d_short_waits_drop_long_waits_hold():
+def test_figure_9d_at_the_tests_own_gamma():
+    """fig:WaitExpt at Gamma = 1652 with the film: every wait up to 100 s drops the load, a longer
+    wait holds it longer, and the force at lift stays below the load (the sealed drop)."""
     from elastocap.figures import make_figure
+    from elastocap.paperdata.lab import data_9d, load_of_test
 
     fig = make_figure("9d", quick=True)
     ax, axf = fig.axes
     assert ax.get_xscale() == ax.get_yscale() == "log"
     lines = {ln.get_label(): ln for ln in ax.lines}
-    det = next(v for k, v in lines.items() if k.endswith("detaches"))
-    att = next(v for k, v in lines.items() if "stays attached" in k)
-    tw_d, th_d = det.get_data()
-    tw_a, _ = att.get_data()
-    assert len(tw_d) >= 2 and len(tw_a) >= 2
-    assert np.all(np.diff(th_d) > 0)  # a longer wait holds longer ...
-    assert max(tw_d) < min(tw_a)  # ... and from a threshold on it holds
+    flat = next(v for k, v in lines.items() if "flat start" in k and k.endswith("detaches"))
+    tw, th = flat.get_data()
+    assert len(tw) == 3 and np.all(np.diff(th) > 0)  # a longer wait holds longer
+    d = data_9d(t_waits=(1.0, 15.0, 100.0), approach_waits=(15.0,), cells=80)
+    assert d.system.gamma == pytest.approx(1651.64, rel=1e-4)
+    for r in (*d.tests_flat, *d.tests_approach):
+        assert r.outcome == "detached" and r.force_at_lift < load_of_test()
+    assert d.hold_flat.force.max() < load_of_test() < d.hold_flat.static_force  # statics would hold it
     texts = " ".join(t.get_text() for t in ax.texts)
-    assert "peeling" in texts and "4$ s" in texts and "10$ s" in texts
+    assert "peeling" in texts and "4$ s" in texts and "10$ s" in texts and "nm film" in texts

@@ -64,7 +64,7 @@ PAPER_FIGURES = [
 #: estimated seconds of each kind of run (full accuracy, this package's 2-core benchmark machine,
 #: ``benchmarks/paper.py``); only the order in which runs start depends on them
 RUN_COSTS = {
-    "dynamic_yank": 4.0, "contact_approach": 5.0, "force_approach": 5.0, "load_test": 1.0, "hold_force": 0.5,
+    "dynamic_yank": 4.0, "contact_approach": 5.0, "force_approach": 5.0, "load_test": 1.5, "hold_force": 2.0,
     "tension_change_run": 2.5, "noncontact_approach": 0.4, "dimple_snapshots": 1.0, "regime_map": 1.0,
     "branch_table": 0.3, "branch_table_gamma": 0.3, "PhysicalSystem.branch_table": 0.1,
 }

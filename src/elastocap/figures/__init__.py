@@ -34,7 +34,7 @@ FIGURES: dict[str, str] = {
 QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60}, "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80},
                                  "14a": {"rates": (1.0, 3.0), "cells": 100}, "14b": {"rates": (0.3, 1.0, 3.0), "cells": 100},
                                  "7": {"films": (1e-2,), "cells": 120, "samples": 20, "n_static": 40},
-                                 "9d": {"t_waits": (0.2, 0.8, 3.0, 15.0), "preset_waits": (0.1,), "cells": 80}}
+                                 "9d": {"t_waits": (1.0, 15.0, 100.0), "approach_waits": (15.0,), "cells": 80}}
 
 
 def make_figure(name: str, *, quick: bool = False):

@@ -13,8 +13,8 @@ these functions only plot.
 from __future__ import annotations
 
 from ..paperdata import lab as data
-from ..paperdata.lab import (EXPERIMENTS, FILMS_7, FINAL_T_7, GAMMA_9D, GAP_MAX, HOLD_7, RAMP_7,  # noqa: F401
-                             WAITS_9D, WAITS_9D_PRESET)
+from ..paperdata.lab import (APPROACH_GAP_9D, APPROACH_WAITS_9D, EXPERIMENTS, FILMS_7, FINAL_T_7,  # noqa: F401
+                             GAP_MAX, HOLD_7, RAMP_7, T_MAX_9D, WAITS_9D)
 from .style import new_figure, segments, style_for, style_legend
 
 
@@ -56,88 +56,68 @@ def figure_6(gap_max: float = GAP_MAX, n: int = 500):
 PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
 
 
-def figure_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAMMA_9D,
-              t_max: float = 3600.0, cells: int | None = None):
-    """``fig:WaitExpt`` (d) predicted: hold time against wait time for the 2.7 g load test.
+def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
+              cells: int | None = None):
+    """``fig:WaitExpt`` (d) at the test's own parameters: hold time against wait time, 2.7 g.
 
-    (a) ``t_hold(t_wait)`` from :func:`elastocap.lab.adhesion.adhesion_test` (hold the gap,
-    then force control with the load); (b) the force at the moment of lifting, against the
-    load.  At the preset's ``Gamma ~ 1650`` the gap-controlled hold ends at ~0.26 s, when
-    the meniscus height reaches zero (the sheet touches the plate at the drop's edge), so the
-    model is also run on the same sheet at ``Gamma = 150`` (tension x11), which it can follow
-    into contact.  The paper's observations are shaded; failure by peeling from one edge is
-    outside the axisymmetric model.
+    The load-test preset (Gamma = 1652, h_inf = 0.3 mm) with the dynamics' default thin film
+    (eps = 1e-3, 44 nm): (a) ``t_hold(t_wait)`` from :func:`elastocap.lab.adhesion.adhesion_test`
+    (hold the gap, then force control with the load) from the flat start at 0.3 mm and after
+    lowering the clamp from 0.9 mm at 5 um/s; (b) the force during the wait against the load
+    and the static contacting force.  The paper's observations are shaded.  In the model the
+    meniscus seals on the film within a second and the sealed drop keeps the force near that of
+    a dry membrane (4-7 mN) for far longer than the waits of the experiment.
     """
-    d = data.data_9d(t_waits, preset_waits, gamma, t_max, cells)
-    base, stiff, load_n = d.base, d.stiff, d.load
+    d = data.data_9d(t_waits, approach_waits, t_max, cells)
+    base, load_n = d.system, d.load
     fig, (ax, axf) = new_figure(1, 2, size=(10.0, 4.0))
-    # paper's observations
     for a in (ax, axf):
         a.axvspan(1e-3, PAPER_DROP, color="#d62728", alpha=0.08, lw=0)
-        a.axvspan(PAPER_HOLD, 1e3, color="#2ca02c", alpha=0.10, lw=0)
-    y_top, y_bot = 3e5, 3e-3
-    ax.text(0.035, 1.5e4, "experiment:\nload dropped\nat once\n($t_{wait}\\leq 4$ s)", fontsize=7,
-            color="#a01010")
-    ax.text(10.5, 3.0, "experiment:\nheld for hours\n($t_{wait}\\gtrsim 10$ s)", fontsize=7,
-            color="#1a6e1a")
+        a.axvspan(PAPER_HOLD, 1e5, color="#2ca02c", alpha=0.10, lw=0)
+    y_top, y_bot = 3e5, 1e-3
+    ax.text(0.6, 1.5e4, "experiment:\nload dropped\nat once\n($t_{wait}\\leq 4$ s)", fontsize=7, color="#a01010")
+    ax.text(11.0, 1.5e2, "experiment:\nheld for hours\n($t_{wait}\\gtrsim 10$ s)", fontsize=7, color="#1a6e1a")
     ax.plot(*PAPER_OVERNIGHT, "*", color="#1a6e1a", ms=11, label="experiment: 15 s, held overnight")
-    # model, stiff variant
-    det_w, det_h, att_w = [], [], []
-    for tw, r in zip(t_waits, d.tests_stiff):
-        if r.outcome == "detached":
-            det_w.append(tw)
-            det_h.append(max(r.t_hold, y_bot))
-        elif r.outcome in ("attached", "held"):
-            att_w.append(tw)
-    c150 = "#1f3b73"
-    ax.plot(det_w, det_h, "o-", color=c150, ms=4,
-            label=rf"model, $\Gamma = {gamma:g}$ ($T = {stiff.tension:.3g}$ N/m): detaches")
-    ax.plot(att_w, [y_top / 2] * len(att_w), "^", color=c150, ms=6,
-            label="model: stays attached (sheet pulled into contact)")
-    # model, the preset itself
-    pw, ph, pfail = [], [], []
-    for tw, r in zip(preset_waits, d.tests_preset):
-        if r.outcome == "detached":
-            pw.append(tw)
-            ph.append(max(r.t_hold, y_bot))
-        else:
-            pfail.append(tw)
-    cp = "#e3a505"
-    ax.plot(pw, ph, "v", color=cp, ms=7, clip_on=False,
-            label=rf"model, preset $\Gamma = {base.gamma:.0f}$: drops at once ($t_{{hold}}=0$)")
+    eps_nm = base.film_thickness_used * 1e9
+    for tests, color, marker, lab in ((d.tests_flat, "#1f3b73", "o", "flat start at 0.3 mm"),
+                                      (d.tests_approach, "#e3a505", "s",
+                                       f"lowered from {APPROACH_GAP_9D * 1e3:g} mm at 5 $\\mu$m/s")):
+        det = [(r.t_wait, max(r.t_hold, y_bot)) for r in tests if r.outcome == "detached"]
+        held = [r.t_wait for r in tests if r.outcome in ("attached", "held")]
+        if det:
+            ax.plot(*zip(*det), marker + "-", color=color, ms=4, label=f"model, {lab}: detaches")
+        if held:
+            ax.plot(held, [t_max] * len(held), "^", color=color, ms=7,
+                    label=f"model, {lab}: held for $t_{{max}}$")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlim(3e-2, 60)
+    ax.set_xlim(0.5, 2e3)
     ax.set_ylim(y_bot, y_top)
     ax.axhline(t_max, color="0.5", lw=0.8, ls=":")
-    ax.text(3.3e-2, t_max * 1.3, r"$t_{max}$ = 1 h", fontsize=7, color="0.4")
+    ax.text(0.55, t_max * 1.3, r"$t_{max}$ = 1 h", fontsize=7, color="0.4")
     ax.set_xlabel(r"wait at fixed gap $t_{wait}$ (s)")
     ax.set_ylabel(r"hold time $t_{hold}$ (s)")
-    ax.legend(loc="center left", fontsize=6.5, frameon=False, bbox_to_anchor=(0.0, 0.62))
-    ax.set_title(r"(a) 2.7 g at $h_\infty$ = 0.3 mm: $t_{hold}$ against $t_{wait}$", fontsize=10)
-    ax.text(0.99, 0.01, "axisymmetric model, quasi-static plate; the real sheet failed by\n"
-            "peeling from one edge, which this model cannot represent", transform=ax.transAxes,
-            ha="right", va="bottom", fontsize=6, color="0.35")
-    # (b) force at lift
-    for hold, color, lab in ((d.hold_stiff, c150, rf"$\Gamma = {gamma:g}$"),
-                             (d.hold_preset, cp, rf"$\Gamma = {base.gamma:.0f}$ (preset)")):
-        t, f = hold.t, hold.force
-        axf.plot(t, f * 1e3, color=color, lw=1.5, label=f"hold, {lab}")
-        if hold.status != "completed":
-            axf.plot(t[-1], f[-1] * 1e3, "x", color=color, ms=8, mew=2,
-                     label=f"meniscus touchdown at {t[-1]:.2g} s (model stops)")
-        f_eq = hold.static_force
-        axf.axhline(f_eq * 1e3, color=color, ls="--", lw=1.0,
-                    label=f"static {'contact' if hold.static_contact else 'equilibrium'}, "
-                          f"{f_eq * 1e3:.3g} mN")
+    ax.legend(loc="center right", fontsize=6.5, frameon=False)
+    ax.set_title(rf"(a) 2.7 g at $h_\infty$ = 0.3 mm, $\Gamma = {base.gamma:.0f}$: $t_{{hold}}$ against $t_{{wait}}$",
+                 fontsize=10)
+    ax.text(0.99, 0.01, f"axisymmetric model with a {eps_nm:.0f} nm film ($\\epsilon$ = {base.film:.0e}), "
+            "quasi-static plate;\nthe real sheet failed by peeling from one edge, which this model cannot represent",
+            transform=ax.transAxes, ha="right", va="bottom", fontsize=6, color="0.35")
+    for hold, color, lab in ((d.hold_flat, "#1f3b73", "flat start"), (d.hold_approach, "#e3a505", "after the approach")):
+        axf.plot(hold.t, hold.force * 1e3, color=color, lw=1.5,
+                 label=f"wait, {lab}" + ("" if hold.status == "completed" else f" ({hold.status})"))
+    f_eq = d.hold_flat.static_force
+    axf.axhline(f_eq * 1e3, color="0.3", ls="--", lw=1.0,
+                label=f"static {'contact' if d.hold_flat.static_contact else 'equilibrium'}, {f_eq * 1e3:.3g} mN")
     axf.axhline(load_n * 1e3, color="k", lw=1.2, label=f"load 2.7 g = {load_n * 1e3:.3g} mN")
     axf.set_xscale("log")
     axf.set_yscale("log")
-    axf.set_xlim(3e-2, 60)
-    axf.set_xlabel(r"$t_{wait}$ (s)")
-    axf.set_ylabel(r"adhesive force at lift $f$ (mN)")
+    axf.set_xlim(1e-2, 2e3)
+    axf.set_ylim(1.0, 100.0)
+    axf.set_xlabel(r"time since the clamp reached 0.3 mm (s)")
+    axf.set_ylabel(r"adhesive force $f$ (mN)")
     axf.legend(loc="lower right", fontsize=6.5, frameon=False)
-    axf.set_title("(b) force when the load is lifted", fontsize=10)
+    axf.set_title("(b) force during the wait (the force at lift)", fontsize=10)
     return fig
 
 

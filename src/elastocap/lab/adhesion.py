@@ -55,11 +55,14 @@ class AdhesionTest:
 
 
 def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATION, *,
-                  initial="flat", detach_gap=None, **run_kwargs) -> AdhesionTest:
+                  initial="flat", approach_from=None, detach_gap=None, **run_kwargs) -> AdhesionTest:
     """Hold the gap for ``t_wait``, lift ``load``, return how long it stays (``fig:WaitExpt``).
 
     The protocol ``["hold for t_wait", "hang a LOAD load until detached or t_max"]`` on
-    ``system`` (its ``gap`` is the hold gap), with the load step under force control.
+    ``system`` (its ``gap`` is the hold gap), with the load step under force control; with
+    ``approach_from`` it starts at that gap and first lowers the clamp to the hold gap at the
+    stage speed (``"lower to GAP at 5 um/s"``, fig:WaitExpt a), and ``t_wait`` counts from the
+    arrival.  The runs carry the system's thin film and adhesion (:meth:`Protocol.run`).
 
     Parameters
     ----------
@@ -70,7 +73,10 @@ def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATI
     t_wait, t_max : quantity or float
         Hold time (>= 0) and the longest load step (> 0), seconds if floats.
     initial : "flat", "contact", ...
-        Starting state, as in :meth:`Protocol.run`.
+        Starting state, as in :meth:`Protocol.run` (at ``approach_from`` if given, where
+        ``"noncontact"`` is the bridged drop before the approach).
+    approach_from : quantity or float, optional
+        Starting clamp height [m] of the approach (above the hold gap).
     detach_gap : quantity, optional
         Clamp height counted as detached (default ``DETACH_ASPECT * L``).
     """
@@ -96,7 +102,16 @@ def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATI
     t_max = to_si("t_max", t_max, "time", positive=True)
     steps = ([f"hold for {wait!r} s"] if wait > 0 else []) + \
         [f"hang a {load_n!r} N load until detached or {t_max!r} s"]
-    res = Protocol(steps, system).run(initial=initial, detach_gap=detach_gap, **run_kwargs)
+    start = system
+    if approach_from is not None:
+        from .protocol import STAGE_SPEED
+
+        g0 = to_si("approach_from", approach_from, "length", positive=True)
+        if not g0 > system.gap:
+            raise ValueError(f"`approach_from` must be above the hold gap {system.gap:g} m, got {approach_from!r}.")
+        start = system.with_(gap=g0)
+        steps = [f"lower to {system.gap!r} m at {STAGE_SPEED!r} m/s"] + steps
+    res = Protocol(steps, start).run(initial=initial, detach_gap=detach_gap, **run_kwargs)
     seg = res.segments[-1] if res.segments else None
     if seg is None or seg.params.get("control") != "load":  # the wait did not finish
         f = float(res.force_N[-1]) if res.force.size else float("nan")

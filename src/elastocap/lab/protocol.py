@@ -57,7 +57,8 @@ Fresh meshes after contact
     on that mesh costs the integrator a hundred times more steps, most of them Newton failures
     (measured: 5962 steps for 20 s of a 5 um/s retraction against 47 on the default mesh, with
     or without the film).  Moves at constant speed therefore run in ``MOVE_CHUNKS`` pieces, and
-    before each piece a non-contacting state (``H_min > NONCONTACT_RATIO * H_M``) on a mesh much
+    before each piece a non-contacting state (``H_min`` above ``NONCONTACT_RATIO * H_M`` and
+    ``NONCONTACT_FILMS`` film thicknesses) on a mesh much
     finer than the default one (:data:`REFINED_MESH`) is carried over to the default mesh of
     its cell count (:func:`fresh_mesh_start`: cell averages of its profile, volume 1).
 
@@ -342,6 +343,8 @@ def sharp_rise(t, force, t_start: float, t_end: float, tol: float = SHARP_RISE) 
 MOVE_CHUNKS = 32
 #: a state with H_min above this fraction of H_M has no contact and no dimple
 NONCONTACT_RATIO = 0.5
+#: ... and above this many film thicknesses (a sealed meniscus rests on the film)
+NONCONTACT_FILMS = 100.0
 #: a mesh whose smallest cell is below this fraction of the default mesh's is "refined"
 REFINED_MESH = 0.25
 
@@ -372,8 +375,9 @@ def fresh_mesh_start(result):
 
     if not hasattr(result, "mesh") or not len(result.t):
         return None
-    if not result.h_min[-1] > NONCONTACT_RATIO * result.h_m[-1]:
-        return None
+    eps = float(result.params.get("film", 0.0) or 0.0)
+    if not result.h_min[-1] > max(NONCONTACT_RATIO * result.h_m[-1], NONCONTACT_FILMS * eps):
+        return None  # in contact, sealed on the film, or dimpled
     n = len(result.mesh.nodes)
     if np.diff(result.mesh.nodes).min() >= REFINED_MESH * np.diff(Mesh.graded(n).nodes).min():
         return None

@@ -92,6 +92,29 @@ def _claim_load_test():
     return f"contacting capacity {cap * 1e3:.1f} mN vs load {need * 1e3:.1f} mN", cap > need
 
 
+def _wait_units():
+    from .lab import units_9d
+
+    return list(units_9d().values())
+
+
+def _claim_wait_test():
+    """The adhesion test at its own Gamma (fig:WaitExpt): the model's t_hold(t_wait) from the 9d runs."""
+    from .lab import APPROACH_WAITS_9D, WAITS_9D, data_9d
+
+    d = data_9d()
+    tests = [("flat", r) for r in d.tests_flat] + [("approach", r) for r in d.tests_approach]
+    short_drop = all(r.outcome == "detached" for _, r in tests if r.t_wait <= 4.0)
+    held = sorted(r.t_wait for _, r in tests if r.outcome in ("held", "attached"))
+    f15 = {k: r.force_at_lift for k, r in tests if r.t_wait == 15.0}
+    first = f"first held: t_wait = {held[0]:g} s" if held else \
+        f"none held up to t_wait = {max(WAITS_9D + APPROACH_WAITS_9D):g} s"
+    text = (f"drops for t_wait ≤ 4 s: {'yes' if short_drop else 'no'}; {first} (experiment: ~10 s); "
+            f"force at lift after 15 s {f15.get('flat', float('nan')) * 1e3:.1f} (flat start), "
+            f"{f15.get('approach', float('nan')) * 1e3:.1f} (approach) mN < load {d.load * 1e3:.1f} mN")
+    return text, short_drop
+
+
 def _claim_peel_saving():
     from .._cache import compute
     from ..detachment import optimal_detachment
@@ -167,6 +190,8 @@ CLAIMS = [
     Claim("Similarity constant A = (2⁹k)^(−1/4)", "0.20", _claim_a, ("jones-wilson", "11")),
     Claim("Deformability of the three experiments", "1100, 970, 650", _claim_experiment_gammas, ("6",)),
     Claim("Load test: a contacting equilibrium holds 2.7 g at h∞ = 0.3 mm", "yes", _claim_load_test, ("9d",)),
+    Claim("Adhesion test at its own Γ ≈ 1652 (film 44 nm): no wait ≤ 4 s holds 2.7 g", "drops for t_wait ≤ 4 s",
+          _claim_wait_test, ("9d",), _wait_units),
     Claim("Experimental time scale t* = 12µL⁴/(γV cos θ)", "≈ 400 s", _claim_time_scale, ("6", "7", "9d")),
     Claim("Two stable states (bistability) for the experiments' parameters", "yes", _claim_bistable_experiments,
           ("6",)),

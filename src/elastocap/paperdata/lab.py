@@ -18,17 +18,19 @@ EXPERIMENTS = (("experiment-1", "#1f3b73"), ("experiment-2", "#1b9e8f"), ("exper
 #: largest clamp height plotted [m] (the measurements spanned 0.4-2 mm)
 GAP_MAX = 2.0e-3
 
-#: t_wait values [s] of the model's adhesion tests (fig:WaitExpt d)
-WAITS_9D = (0.1, 0.2, 0.5, 0.8, 1.0, 1.1, 1.15, 1.2, 1.5, 3.0, 10.0, 15.0, 30.0)
-#: waits [s] tried at the preset's own Gamma (the hold ends at the meniscus touchdown ~0.26 s)
-WAITS_9D_PRESET = (0.05, 0.1, 0.2, 0.4)
-#: deformability of the stiffer variant of the load test the dynamics can follow to contact
-GAMMA_9D = 150.0
+#: t_wait values [s] of the model's adhesion tests (fig:WaitExpt d), from the flat start at 0.3 mm
+WAITS_9D = (1.0, 4.0, 10.0, 15.0, 100.0, 1000.0)
+#: t_wait values [s] after the approach (the clamp lowered from APPROACH_GAP_9D at 5 um/s)
+APPROACH_WAITS_9D = (1.0, 4.0, 15.0, 100.0, 1000.0)
+#: starting gap [m] of the approach: on the non-contacting branch, just above its lower fold
+#: (0.845 mm at the load test's Gamma = 1652)
+APPROACH_GAP_9D = 0.9e-3
 #: the load of the paper's adhesion test [kg]
 LOAD_MASS_9D = 2.7e-3
 #: output samples of the gap-controlled holds of 9d (b)
 HOLD_SAMPLES = 120
-
+#: the longest load step [s] of the tests (longer counts as held)
+T_MAX_9D = 3600.0
 #: protocol of fig:TensionChange (seconds): hold, ramp 2.5 -> 7.1 N/m, hold
 HOLD_7, RAMP_7, FINAL_T_7 = 60.0, 10.0, 7.1
 #: residual films (relative to H_M) of the strong-adhesion start; the first is the main curve
@@ -54,12 +56,11 @@ def data_6(gap_max: float = GAP_MAX, n: int = 500) -> dict:
 
 
 # --------------------------------------------------------------------- fig:WaitExpt (d)
-def load_test_system(gamma=None):
-    """The load-test preset, or the same sheet at deformability ``gamma`` (tension scaled)."""
+def load_test_system():
+    """The load-test preset (Gamma = 1652, film eps = 1e-3 = 44 nm by default)."""
     from ..lab import preset
 
-    base = preset("load-test")
-    return base if gamma is None else base.with_(tension=base.tension * base.gamma / gamma)
+    return preset("load-test")
 
 
 def load_of_test() -> float:
@@ -68,81 +69,107 @@ def load_of_test() -> float:
     return LOAD_MASS_9D * STANDARD_GRAVITY
 
 
+def _start_kwargs(start: str) -> dict:
+    if start == "flat":
+        return {"initial": "flat"}
+    if start == "approach":
+        return {"initial": "noncontact", "approach_from": APPROACH_GAP_9D}
+    raise ValueError(f"`start` must be 'flat' or 'approach', got {start!r}.")
+
+
 @dataclass(frozen=True)
 class TestOutcome:
-    """``outcome`` and ``t_hold`` [s] of one :func:`elastocap.lab.adhesion.adhesion_test`."""
+    """``outcome``, ``t_hold`` [s] and the force at lift [N] of one
+    :func:`elastocap.lab.adhesion.adhesion_test`."""
 
     t_wait: float
     outcome: str
     t_hold: float
+    force_at_lift: float = float("nan")
 
 
-def load_test(gamma, t_wait, t_max, cells=None) -> TestOutcome:
-    """The 2.7 g adhesion test after a wait of ``t_wait`` seconds (:func:`load_test_system` ``gamma``)."""
+def load_test(start, t_wait, t_max, cells=None) -> TestOutcome:
+    """The 2.7 g adhesion test at the preset's own Gamma after a wait of ``t_wait`` seconds,
+    from the flat start at 0.3 mm (``start="flat"``) or after lowering the clamp from
+    :data:`APPROACH_GAP_9D` at 5 um/s (``"approach"``); the dynamics carry the default film."""
     from ..lab.adhesion import adhesion_test
 
     kw = {} if cells is None else {"mesh": cells}
-    r = adhesion_test(load_test_system(gamma), load_of_test(), t_wait, t_max, **kw)
-    return TestOutcome(float(t_wait), r.outcome, float(r.t_hold))
+    r = adhesion_test(load_test_system(), load_of_test(), t_wait, t_max, **_start_kwargs(start), **kw)
+    return TestOutcome(float(t_wait), r.outcome, float(r.t_hold), float(r.force_at_lift))
 
 
 @dataclass(frozen=True)
 class Hold:
-    """Force [N] against time [s] of a gap-controlled hold from the flat start, and its end."""
+    """Force [N] against the time since the clamp reached 0.3 mm [s], and the static force."""
 
     t: np.ndarray
     force: np.ndarray
     status: str
     static_force: float
     static_contact: bool
+    r_m: np.ndarray = None
 
 
-def hold_force(gamma, t_end_s, cells=None) -> Hold:
-    """Hold of :func:`load_test_system` ``gamma`` for ``t_end_s`` s, with its static (largest stable) force."""
+def hold_force(start, t_end_s, cells=None) -> Hold:
+    """The wait of the load test (no load) for ``t_end_s`` s after ``start`` (see :func:`load_test`),
+    sampled log-spaced from 1 ms after the arrival, with the largest stable static force at 0.3 mm."""
     from ..dynamics import simulate
+    from ..lab import Protocol
+    from ..lab.protocol import STAGE_SPEED
     from ..statics import equilibria
 
-    system = load_test_system(gamma)
+    system = load_test_system()
     ts = system.time_scale
-    res = simulate(system.gamma, system.hinf, t_end_s / ts, mesh=cells,
-                   times=np.geomspace(1e-3, t_end_s, HOLD_SAMPLES) / ts)
-    keep = res.t > 0
+    start_kw = _start_kwargs(start)
+    kw = {"film": system.film, "adhesion": system.adhesion}
+    if "approach_from" in start_kw:
+        begin = system.with_(gap=start_kw["approach_from"])
+        run = Protocol([f"lower to {system.gap!r} m at {STAGE_SPEED!r} m/s"], begin).run(
+            initial=start_kw["initial"], **({} if cells is None else {"mesh": cells}))
+        initial, t0, hinf = run.segments[-1], float(run.segments[-1].t[-1]), None
+    else:
+        initial, t0, hinf = "flat", 0.0, system.hinf
+        if cells is not None:
+            kw["mesh"] = cells
+    res = simulate(system.gamma, system.hinf if hinf is None else hinf, t_end_s / ts, initial=initial,
+                   times=t0 + np.geomspace(1e-3, t_end_s, HOLD_SAMPLES) / ts, **kw)
+    keep = res.t > t0
     eqs = [e for e in equilibria(system.gamma, system.hinf) if e.stable]
-    return Hold(res.t[keep] * ts, system.force_to_si(res.force[keep]), res.status,
-                float(system.force_to_si(eqs[-1].force)), bool(eqs[-1].contact))
+    return Hold((res.t[keep] - t0) * ts, system.force_to_si(res.force[keep]), res.status,
+                float(system.force_to_si(eqs[-1].force)), bool(eqs[-1].contact), res.r_m[keep])
 
 
-def units_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAMMA_9D, t_max: float = 3600.0,
+def units_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
              cells: int | None = None) -> dict:
-    units = {("stiff", tw): spec(load_test, float(gamma), float(tw), float(t_max), cells) for tw in t_waits}
-    units.update({("preset", tw): spec(load_test, None, float(tw), float(t_max), cells) for tw in preset_waits})
-    units["hold stiff"] = spec(hold_force, float(gamma), float(max(t_waits)), cells)
-    units["hold preset"] = spec(hold_force, None, float(max(preset_waits) * 2), cells)
+    units = {("flat", tw): spec(load_test, "flat", float(tw), float(t_max), cells) for tw in t_waits}
+    units.update({("approach", tw): spec(load_test, "approach", float(tw), float(t_max), cells)
+                  for tw in approach_waits})
+    units["hold flat"] = spec(hold_force, "flat", float(max(t_waits)), cells)
+    units["hold approach"] = spec(hold_force, "approach", float(max(approach_waits)), cells)
     return units
 
 
 @dataclass(frozen=True)
 class WaitTests:
-    """Adhesion tests of `fig:WaitExpt` (d) at ``gamma`` (stiff) and at the preset's own Gamma."""
+    """Adhesion tests of `fig:WaitExpt` (d) at the preset's own Gamma, from both starts."""
 
-    gamma: float
-    stiff: object
-    base: object
+    system: object
     load: float
     t_max: float
-    tests_stiff: tuple
-    tests_preset: tuple
-    hold_stiff: Hold
-    hold_preset: Hold
+    tests_flat: tuple
+    tests_approach: tuple
+    hold_flat: Hold
+    hold_approach: Hold
 
 
-def data_9d(t_waits=WAITS_9D, preset_waits=WAITS_9D_PRESET, gamma: float = GAMMA_9D, t_max: float = 3600.0,
+def data_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
             cells: int | None = None) -> WaitTests:
-    """Hold time against wait for the 2.7 g load test, and the force at lift."""
-    r = resolve(units_9d(t_waits, preset_waits, gamma, t_max, cells))
-    return WaitTests(gamma, load_test_system(gamma), load_test_system(None), load_of_test(), t_max,
-                     tuple(r[("stiff", tw)] for tw in t_waits), tuple(r[("preset", tw)] for tw in preset_waits),
-                     r["hold stiff"], r["hold preset"])
+    """Hold time against wait for the 2.7 g load test, and the force during the wait."""
+    r = resolve(units_9d(t_waits, approach_waits, t_max, cells))
+    return WaitTests(load_test_system(), load_of_test(), t_max,
+                     tuple(r[("flat", tw)] for tw in t_waits),
+                     tuple(r[("approach", tw)] for tw in approach_waits), r["hold flat"], r["hold approach"])
 
 
 # --------------------------------------------------------------------- fig:TensionChange
