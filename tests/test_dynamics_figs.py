@@ -16,6 +16,10 @@ def test_figure_9b_only_contacting_curves():
     labels = [l.get_label() for l in fig.axes[0].get_lines()]
     assert not any("= 20$" in s for s in labels)  # Gamma = 20 is non-contacting at H_inf = 5
     assert any("= 100$" in s for s in labels)
+    film = [s for s in labels if "1000" in s]
+    assert film and "thin film" in film[0] and "(" not in film[0]  # the film run completes
+    texts = " ".join(t.get_text() for t in fig.axes[0].texts)
+    assert "floods" in texts and "sharp model" in texts
     for line in fig.axes[0].get_lines():
         y = line.get_ydata()
         assert np.all(np.isfinite(y)) and np.all(y > 0)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..paperdata import dynamics as data
-from ..paperdata.dynamics import FLOOR_9A, GAMMAS_9A, GAMMAS_9B, HINF, T_END_9B, T_MIN_9B, TIMES_10
+from ..paperdata.dynamics import FLOODS_9B, FLOOR_9A, GAMMAS_9A, GAMMAS_9B, HINF, T_END_9B, T_MIN_9B, TIMES_10
 from .style import new_figure
 
 __all__ = ["figure_9a", "figure_9b", "figure_10"]
@@ -53,15 +53,25 @@ def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cel
         a = runs[g]
         dF = a.deficit
         keep = (a.t > T_MIN_9B) & (dF > 0)
-        ax.loglog(a.t[keep], dF[keep], color=f"C{k}", lw=1.4,
-                  label=rf"$\Gamma = {g:g}$" + ("" if a.status == "completed"
-                                                 else f" ({a.status} at t = {a.t_stop:.2g})"))
+        film = getattr(a, "film", 0.0)
+        ax.loglog(a.t[keep], dF[keep], color=f"C{k}", lw=1.4, ls="-" if film == 0 else "--",
+                  label=rf"$\Gamma = {g:g}$" + ("" if film == 0 else rf", thin film $\epsilon = {film:g}$")
+                  + ("" if a.status == "completed" else f" ({a.status} at t = {a.t_stop:.2g})"))
     tt = np.array([1e2, t_end])
     ax.loglog(tt, 0.3 * (tt / tt[0]) ** -0.25 * 1e-1, "k:", lw=1.0, label=r"$\propto t^{-1/4}$")
     ax.set_xlabel(r"time $t$")
     ax.set_ylabel(r"$(F_\infty - F) / F_\infty$")
     ax.set_title(rf"(b) contacting, $H_\infty = {hinf:g}$", fontsize=10)
-    ax.legend(frameon=False)
+    ax.legend(frameon=False, fontsize=7)
+    from ..statics import flooding_height
+
+    if flooding_height(FLOODS_9B) > hinf:  # no equilibrium below the flooding height
+        ax.text(0.98, 0.02, rf"$\Gamma = 10^{{{np.log10(FLOODS_9B):.0f}}}$ floods at $H_\infty = {hinf:g}$ "
+                rf"(flooding below $H_\infty$ = {flooding_height(FLOODS_9B):.3g})",
+                transform=ax.transAxes, fontsize=7, color="0.3", ha="right")
+    ax.text(0.98, 0.07, "solid: the paper's sharp model; dashed: with a thin film",
+            transform=ax.transAxes, fontsize=7, color="0.3", ha="right")
+    ax.set_ylim(1e-5, 2.0)
     return fig
 
 

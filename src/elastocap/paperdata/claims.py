@@ -150,7 +150,7 @@ def _claim_exponential_decay():
     sigma = growth_rate(eq)
     # the window 6..12 e-folds: later modes have decayed, the error is still far above tolerance
     run = simulate(10.0, 5.0, 12.0 / abs(sigma), times=np.linspace(6.0, 12.0, 9) / abs(sigma), rtol=1e-9,
-                   atol=1e-14)
+                   atol=1e-14, film=0.0)  # the paper's sharp model
     err = np.abs(np.asarray(run.force)[1:] - eq.force)
     rate = np.polyfit(np.asarray(run.t)[1:], np.log(err), 1)[0]
     return f"fitted rate {rate:.6g} vs sigma {sigma:.6g}", bool(abs(rate / sigma - 1) < 0.01)
