@@ -232,7 +232,7 @@ def test_film_thickness_bad_values():
     from elastocap.lab.system import UnitsWarning
 
     s = preset("experiment-1")
-    with pytest.raises(ValueError, match="`film_thickness` must be finite and >= 0"):
+    with pytest.raises(ValueError, match="`film_thickness` must be >= 0"):
         s.with_(film_thickness="-3 nm")
     with pytest.raises(ValueError, match="`film_thickness` must be a length"):
         s.with_(film_thickness="3 s")

@@ -262,7 +262,7 @@ class PhysicalSystem:
                 raise ValueError(f"`contact_angle` must be in [0, 90) degrees (a wetting liquid, cos > 0), "
                                  f"got {math.degrees(si):.4g} deg{hint}.")
             if name in ("adhesion_energy", "film_thickness") and not (math.isfinite(si) and si >= 0.0):
-                raise ValueError(f"`{name}` must be finite and >= 0, got {value!r}.")
+                raise ValueError(f"`{name}` must be >= 0 (and finite), got {value!r}.")
             if bare:
                 lo, hi = PLAUSIBLE_SI[name]
                 if not lo <= si <= hi:
