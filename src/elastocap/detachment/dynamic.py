@@ -169,11 +169,12 @@ class DynamicDetachment:
 
 @lru_cache(maxsize=8)
 def settled_state(gamma: float, hinf0: float, t_settle: float = T_SETTLE, cells: int = CELL_LADDER[0],
-                  rtol: float = RTOL):
-    """The flat start evolved for ``t_settle`` at fixed ``(gamma, hinf0)`` (cached ``Result``)."""
+                  rtol: float = RTOL, film=None):
+    """The flat start evolved for ``t_settle`` at fixed ``(gamma, hinf0)`` (cached ``Result``);
+    ``film`` as in :func:`elastocap.simulate` (the pull continues with the same film)."""
     from ..dynamics import simulate
 
-    res = simulate(gamma, hinf0, t_settle, initial="flat", mesh=cells, rtol=rtol)
+    res = simulate(gamma, hinf0, t_settle, initial="flat", mesh=cells, rtol=rtol, film=film)
     if res.status != "completed":
         raise ValueError(f"`hinf` = {hinf0:g}: the settling run at gamma = {gamma:g} ended with status "
                          f"{res.status!r} ({res.message}).")
@@ -232,7 +233,7 @@ def _cumulative(hs, fs):
 
 
 def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, rtol: float = RTOL,
-                 stages=STAGES, lifted_cells=LIFTED_CELLS) -> DynamicDetachment:
+                 stages=STAGES, lifted_cells=LIFTED_CELLS, film=None) -> DynamicDetachment:
     """Constant-rate pull-off from the settled contacting start (``Ap:Dynamic Work Calc``).
 
     Parameters
@@ -253,6 +254,10 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     lifted_cells : int or None
         Cells of the mesh the pull continues on once the membrane has left the plate;
         None keeps the start mesh throughout.
+    film : float, optional
+        Film thickness of the contact model (:func:`elastocap.simulate`): default
+        :data:`~elastocap.contact.DEFAULT_FILM`; ``0`` is the paper's sharp model
+        (``Ap:Dynamic Work Calc``, figure 14).
 
     Returns
     -------
@@ -269,9 +274,12 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     if lifted_cells is not None and (isinstance(lifted_cells, bool) or int(lifted_cells) != lifted_cells
                                      or lifted_cells < 10):
         raise ValueError(f"`lifted_cells` must be None or an integer >= 10, got {lifted_cells!r}.")
+    from ..dynamics.simulate import contact_model
+
+    film = contact_model(film).film  # a bad film is refused before the runs
     qs = yank(gamma, hinf0)  # also rejects a start that is not in contact
     for n in ladder:
-        out = _pull(gamma, hinf0, rate, n, rtol, tuple(stages), t_settle, qs, lifted_cells)
+        out = _pull(gamma, hinf0, rate, n, rtol, tuple(stages), t_settle, qs, lifted_cells, film)
         if out.status != STATUS_FAILED or "gap closed" not in out.message:
             break  # a finer mesh only helps when the film closed at an under-resolved neck
     return out
@@ -317,10 +325,10 @@ def _pause_heights(hinf0, h_snap, stages):
     return [(h, False) for h in grid if h < stage_h[0] - 0.5 * dh] + [(h, True) for h in stage_h]
 
 
-def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, qs, lifted_cells) -> DynamicDetachment:
+def _pull(gamma, hinf0, rate, cells, rtol, stages, t_settle, qs, lifted_cells, film) -> DynamicDetachment:
     from ..dynamics import Ramp, simulate
 
-    settled = settled_state(gamma, hinf0, float(t_settle), int(cells), float(rtol))
+    settled = settled_state(gamma, hinf0, float(t_settle), int(cells), float(rtol), float(film))
     # restart the clock at the start of the pull: near t = 1e3 the float spacing (1.1e-13) is
     # above the smallest BDF steps a fast pull needs, and the run would stop as 'failed'
     prev = dataclasses.replace(settled, t=settled.t - settled.t[-1])

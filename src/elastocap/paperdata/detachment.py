@@ -32,10 +32,11 @@ RATES_14B = tuple(float(r) for r in np.geomspace(0.1, 1e3, 9))
 
 
 def dynamic_spec(gamma, hinf0, rate, cells=None):
-    """The cached run of ``dynamic_yank(gamma, hinf0, rate, cells=cells)``."""
+    """The cached run of ``dynamic_yank(gamma, hinf0, rate, cells=cells, film=0)``: the paper's
+    sharp model (``Ap:Dynamic Work Calc``)."""
     from ..detachment.dynamic import dynamic_yank
 
-    return spec(dynamic_yank, float(gamma), float(hinf0), float(rate), cells=cells)
+    return spec(dynamic_yank, float(gamma), float(hinf0), float(rate), cells=cells, film=0.0)
 
 
 def _yank(gamma, hinf0):
