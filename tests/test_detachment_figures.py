@@ -54,7 +54,8 @@ def test_figures_14a_14b_from_dynamic_runs():
         optimal_detachment(100.0, 5.0).work)
     xs = lines["dynamic yank"]
     assert list(xs.get_xdata()) == [0.5, 1.0]
-    assert xs.get_ydata()[1] == pytest.approx(dynamic_yank(100.0, 5.0, 1.0, cells=100).work, rel=1e-12)
+    # the figure is the paper's sharp model: the same number as the library call with film=0
+    assert xs.get_ydata()[1] == pytest.approx(dynamic_yank(100.0, 5.0, 1.0, cells=100, film=0).work, rel=1e-12)
     assert xs.get_ydata()[1] > xs.get_ydata()[0] > 0
     fig_a = figure_14a(rates=(1.0,), cells=100)  # reuses the cached run
     labels = [line.get_label() for line in fig_a.axes[0].get_lines()]
