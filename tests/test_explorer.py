@@ -270,6 +270,17 @@ def test_every_adhesive_landscape_of_the_page_within_tolerance():
             _check(land, _near_every_fold(rng, land.gamma_range, 200, eps, w), _solver(w))
 
 
+def test_lookup_matches_next_to_folds_where_they_meet_the_cusp_and_contact_onset():
+    """Just above the cusp (Gamma ~ 8.2-8.5) and where the upper fold meets contact onset
+    (Gamma ~ 16.5-17) the W = 0 tables were 5e-3 off within 1e-4 of a fold before rows were
+    added adaptively at W = 0 too; measured 6.1e-4 there with them (benchmarks/explorer.py)."""
+    rng = np.random.default_rng(7)
+    for window in ((8.15, 8.6), (16.3, 17.2)):
+        land = _rounded(build_landscape(gamma_range=window))
+        for eps in (1e-3, 1e-4):
+            _check(land, _near_folds(rng, window, 40, eps))
+
+
 @pytest.mark.slow
 def test_full_landscape_within_tolerance():
     full = _rounded(build_landscape())

@@ -73,8 +73,12 @@ QUICK_RUN_COSTS = {**{k: 0.3 * v for k, v in RUN_COSTS.items()}, "dynamic_yank":
 #: estimate for a run not listed, and for evaluating one claim once its runs are done
 DEFAULT_RUN_COST = 0.3
 CLAIM_COST = 0.2
-#: estimated seconds of the explorer page (its landscapes and dynamic runs are one task)
-EXPLORER_COST = 25.0
+#: estimated seconds of the explorer's landscapes by adhesion W (measured, full accuracy)
+LANDSCAPE_COSTS = {0.0: 37.0, 0.01: 1.1, 0.1: 0.8, 1.0: 1.2}
+#: ... of one of its animated dynamic runs
+EXPLORER_RUN_COST = 8.0
+#: estimated seconds of the explorer page once its landscapes are built (dynamic runs, render)
+EXPLORER_COST = 2.0
 #: estimated seconds to draw a figure once its runs are done
 DRAW_COST = 0.5
 #: figures whose own drawing includes cheaper library calls (quasi-static detachment paths)
@@ -188,7 +192,10 @@ def write_explorer_page(outdir: str, quick: bool) -> str:
     from .explorer import write_explorer
     from .explorer.page import DEFAULT_CELLS, DEFAULT_OUTPUT
 
-    write_explorer(os.path.join(outdir, DEFAULT_OUTPUT), **(QUICK_EXPLORER if quick else {"cells": DEFAULT_CELLS}))
+    from .explorer.page import ADHESIONS
+
+    options = QUICK_EXPLORER if quick else {"cells": DEFAULT_CELLS, "adhesions": ADHESIONS}
+    write_explorer(os.path.join(outdir, DEFAULT_OUTPUT), **options)
     return DEFAULT_OUTPUT
 
 
@@ -275,8 +282,20 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
         else:
             records[name].error = "not implemented yet in this version of elastocap"
     if explorer if explorer is not None else figures is None:
+        from .explorer.data import DEFAULT_RUNS, run_spec
+        from .explorer.page import ADHESIONS, DEFAULT_CELLS, landscape_spec
+
+        # each landscape and each animated run is its own task (they balance over the workers);
+        # the page reads them from the memo
+        options = QUICK_EXPLORER if quick else {"cells": DEFAULT_CELLS, "adhesions": ADHESIONS}
+        lands = [landscape_spec(w) for w in options["adhesions"]]
+        runs = [run_spec(r, cells=options["cells"]) for r in DEFAULT_RUNS]
+        tasks.extend(Task(s, compute_spec, (s,), LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
+                          label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}") for s in lands)
+        tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}")
+                     for s in runs)
         tasks.append(Task(("explorer",), write_explorer_page, (outdir, quick), EXPLORER_COST,
-                          label="explorer page"))
+                          tuple(lands + runs), label="explorer page"))
     if progress is None or progress is True:
         mode = "auto"
     elif progress is False:

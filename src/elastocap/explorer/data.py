@@ -22,7 +22,7 @@ from .landscape import FLOOD, FOLD, JUNCTION, HINF_RANGE, Landscape, PieceKind, 
 from .lookup import regime_columns, row_at
 
 __all__ = ["landscape_payload", "landscape_from_payload", "regime_payload", "preset_payload",
-           "dynamic_runs", "encode", "decode", "DEFAULT_RUNS", "MAP_COLUMNS"]
+           "dynamic_runs", "dynamic_run", "run_spec", "encode", "decode", "DEFAULT_RUNS", "MAP_COLUMNS"]
 
 #: columns of the regime map (equally spaced in log Gamma)
 MAP_COLUMNS = 280
@@ -165,31 +165,49 @@ def dynamic_runs(runs=DEFAULT_RUNS, *, cells: int = 100, t_end: float = 1e6, fra
     or from the stable non-contacting equilibrium at the starting clamp height with the clamp
     lowered at a constant rate (:class:`elastocap.dynamics.Ramp`) to the lowest height and then
     held there.  Frames are log-spaced in time; each holds the whole membrane ``H(R)`` (wetted
-    part on the run's mesh, the dry annulus from ``Result.profile``).
+    part on the run's mesh, the dry annulus from ``Result.profile``).  Each run is read through
+    the active memo (:func:`run_spec`), so ``elastocap paper`` can compute them as separate tasks.
     """
+    from .._cache import active
+
+    out = []
+    for run in runs:
+        out.append(active().get(run_spec(run, cells=cells, t_end=t_end, frames=frames)))
+        if progress is not None:
+            progress(run[0])
+    return out
+
+
+def run_spec(run, *, cells: int = 100, t_end: float = 1e6, frames: int = 90):
+    """The :class:`~elastocap._cache.Spec` of one run ``(label, gamma, hinf, rate, h_low)`` of
+    :func:`dynamic_runs`."""
+    from .._cache import spec
+
+    label, gamma, hinf, rate, h_low = run
+    return spec(dynamic_run, str(label), float(gamma), float(hinf), None if rate is None else float(rate),
+                None if h_low is None else float(h_low), cells=int(cells), t_end=float(t_end), frames=int(frames))
+
+
+def dynamic_run(label, gamma, hinf, rate, h_low, *, cells: int = 100, t_end: float = 1e6,
+                frames: int = 90) -> dict:
+    """One run of :func:`dynamic_runs` as its animation frames."""
     from ..dynamics import Ramp, simulate
     from ..statics import equilibria
 
-    out = []
-    for label, gamma, hinf, rate, h_low in runs:
-        times = np.geomspace(1e-6, t_end, frames - 1)
-        if rate is None:
-            res = simulate(gamma, hinf, t_end, mesh=cells, times=times)
-            parts = [res]
-        else:
-            start = next(e for e in equilibria(gamma, hinf) if e.stable and not e.contact)
-            t_ramp = (h_low - hinf) / rate
-            ramp_times = np.linspace(t_ramp / 40, t_ramp, 40)
-            first = simulate(gamma, Ramp(hinf, rate), t_ramp, initial=start, mesh=cells, times=ramp_times)
-            parts = [first]
-            if first.success:
-                t0 = float(first.t[-1])  # a continued run counts time from the end of the first
-                hold = np.geomspace(t0 * 1.01, t0 + t_end, frames - 40)
-                parts.append(simulate(gamma, h_low, t_end, initial=first, times=hold))
-        out.append(_frames(label, gamma, parts))
-        if progress is not None:
-            progress(label)
-    return out
+    times = np.geomspace(1e-6, t_end, frames - 1)
+    if rate is None:
+        parts = [simulate(gamma, hinf, t_end, mesh=cells, times=times)]
+    else:
+        start = next(e for e in equilibria(gamma, hinf) if e.stable and not e.contact)
+        t_ramp = (h_low - hinf) / rate
+        ramp_times = np.linspace(t_ramp / 40, t_ramp, 40)
+        first = simulate(gamma, Ramp(hinf, rate), t_ramp, initial=start, mesh=cells, times=ramp_times)
+        parts = [first]
+        if first.success:
+            t0 = float(first.t[-1])  # a continued run counts time from the end of the first
+            hold = np.geomspace(t0 * 1.01, t0 + t_end, frames - 40)
+            parts.append(simulate(gamma, h_low, t_end, initial=first, times=hold))
+    return _frames(label, gamma, parts)
 
 
 def _frames(label: str, gamma: float, parts) -> dict:

@@ -576,9 +576,11 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         Chebyshev-Lobatto nodes per piece.
     refine : bool, optional
         Add rows where the interpolation in Gamma misses a row sampled between two neighbours
-        (:func:`_refine`); default: with adhesion, whose rows are explicit and cheap (the lower
-        contacting fold runs out of ``s ~ 1e-12`` like ``exp(-c / (Gamma - Gamma_corner))``,
-        faster than any fixed grid follows).
+        (:func:`_refine`); default True: with adhesion the lower contacting fold runs out of
+        ``s ~ 1e-12`` like ``exp(-c / (Gamma - Gamma_corner))``, faster than any fixed grid
+        follows, and at W = 0 the folds just above the cusp and where the upper fold meets
+        contact onset were off by up to 5e-3 without it (7e-4 with it, ``benchmarks/explorer.py``;
+        the W = 0 tables took 37.5 s instead of 15.6 s, measured side by side on a loaded machine).
     progress : callable(done, total), optional
         Called after each grid row.
     """
@@ -602,7 +604,7 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         return r
 
     if refine is None:
-        refine = adhesion > 0.0
+        refine = True
     offsets = REFINED_TRANSITION_ROWS if refine else TRANSITION_ROWS
     n = max(2, int(math.ceil(rows_per_decade * math.log10(g_hi / g_lo))) + 1)
     grid = np.geomspace(g_lo, g_hi, n)
