@@ -39,6 +39,11 @@ PAPER_FIGURES = [
     ("4", "fig:Multiple Solns", "The number and type of equilibria over (Γ, H∞)."),
     ("6", "fig:Experiment", "Theory for the three experiments in dimensional form: force and meniscus radius "
      "against the gap h∞ (T = 4.9, 5.1, 5.2 N/m; V = 7.8, 8.2, 9.9 µL; Γ = 1100, 970, 650)."),
+    ("6d", "fig:Experiment", "Beyond the paper: the loading protocol of the experiments (lower 5 µm every 100 s "
+     "until the force rises sharply, hold 10 min, retract at 5 µm/s until the bridge ruptures) run at the "
+     "three experiments' own parameters with the default 35 nm film, over the static curves of figure 6: "
+     "force and meniscus radius against the gap (the snap to contact, the hold below the static force and "
+     "the hysteretic retraction), and force against time."),
     ("7", "fig:TensionChange", "Increasing the tension from 2.5 to 7.1 N/m at h∞ = 1.1 mm (V = 7.8 µL) "
      "switches strong adhesion off."),
     ("9a", "fig:DynamicForce", "Approach of F(t) to F∞ without contact: exponential, with the linear-stability "
@@ -65,7 +70,7 @@ PAPER_FIGURES = [
 #: ``benchmarks/paper.py``); only the order in which runs start depends on them
 RUN_COSTS = {
     "dynamic_yank": 4.0, "contact_approach": 5.0, "force_approach": 5.0, "load_test": 1.5, "hold_force": 2.0,
-    "tension_change_run": 2.5, "noncontact_approach": 0.4, "dimple_snapshots": 1.0, "regime_map": 1.0,
+    "tension_change_run": 2.5, "experiment_protocol_run": 2.0, "noncontact_approach": 0.4, "dimple_snapshots": 1.0, "regime_map": 1.0,
     "branch_table": 0.3, "branch_table_gamma": 0.3, "PhysicalSystem.branch_table": 0.1,
 }
 #: the same in quick mode (coarser meshes; the claims' dynamic yanks stay at full accuracy)

@@ -12,6 +12,8 @@ these functions only plot.
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..paperdata import lab as data
 from ..paperdata.lab import (APPROACH_GAP_9D, APPROACH_WAITS_9D, EXPERIMENTS, FILMS_7, FINAL_T_7,  # noqa: F401
                              GAP_MAX, HOLD_7, RAMP_7, T_MAX_9D, WAITS_9D)
@@ -157,4 +159,106 @@ def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_stati
                  rf"($\Gamma$: {s.gamma:.0f} $\to$ "
                  rf"{float(s.gamma_from_tension(FINAL_T_7)):.0f})", fontsize=10)
     ax.legend(loc="center right", fontsize=7, frameon=False, bbox_to_anchor=(1.0, 0.45))
+    return fig
+
+
+# ---------------------------------------------------------------------------- figure 6d
+#: opacity of the static curves under the dynamic paths of figure 6d
+STATIC_ALPHA = 0.4
+#: phases of the protocol as labelled on 6d (c)
+PHASE_NAMES = ("lowering", "hold", "retraction")
+
+
+def _arrow(ax, x, y, i, color):
+    """A small arrowhead from sample ``i`` to ``i + 1`` of the path (direction of travel)."""
+    if 0 <= i < len(x) - 1:
+        ax.annotate("", xy=(x[i + 1], y[i + 1]), xytext=(x[i], y[i]),
+                    arrowprops=dict(arrowstyle="-|>", color=color, lw=0, mutation_scale=11))
+
+
+def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX, n: int = 500):
+    """The loading protocol of `sec:expts` at the parameters of the three experiments of `fig:Experiment`.
+
+    Beyond the paper: each shipped protocol ``experiment-N`` (lower 5 um every 100 s until the
+    force rises sharply, hold 10 minutes, retract at 5 um/s until the bridge ruptures), run with
+    the dynamics' default thin film, drawn over the static curves of figure 6 (faint; thick:
+    contact, thin: no contact, dashed: unstable): (a) force and (b) meniscus radius against the
+    gap, (c) force against time.  Circles: ends of the stairs; star: the snap to contact; square:
+    rupture; dotted horizontal lines in (c): the static contacting force at the hold gap.
+    """
+    from matplotlib.lines import Line2D
+
+    d = data.data_6d(cells, samples, gap_max, n)
+    fig, (ax_f, ax_r, ax_t) = new_figure(1, 3, size=(13.5, 4.2))
+    ax_z = ax_f.inset_axes([0.5, 0.4, 0.47, 0.42])  # zoom on the approach (a few stairs)
+    gap_hi, zoom = 0.0, [np.inf, -np.inf]
+    for name, color in EXPERIMENTS:
+        s, df = d.tables[name]
+        run = d.runs[name]
+        for contact, stable, seg in segments(df):
+            kw = style_for(contact, stable)
+            ax_f.plot(seg.gap_mm, seg.force_mN, color=color, alpha=STATIC_ALPHA, **kw)
+            ax_r.plot(seg.gap_mm, seg.r_mm, color=color, alpha=STATIC_ALPHA, **kw)
+        g, f, r, t = run.gap_m * 1e3, run.force_N * 1e3, run.radius_m * 1e3, run.time_s
+        gap_hi = max(gap_hi, float(g.max()))
+        label = (rf"$\Gamma = {s.gamma:.0f}$ ($T = {s.tension:g}$ N/m, $V = {s.volume * 1e9:.2g}\,\mu$L)"
+                 + ("" if run.status in ("completed", "detached") else f" ({run.status})"))
+        lower = run.step == data.LOWER
+        stair_ends = np.flatnonzero(lower[:-1] & (np.diff(g) != 0.0))
+        zoom = [min(zoom[0], float(g[lower].min(initial=np.inf))), max(zoom[1], float(g[lower].max(initial=-np.inf)))]
+        for contact, stable, seg in segments(df):
+            ax_z.plot(seg.gap_mm, seg.force_mN, color=color, alpha=STATIC_ALPHA, **style_for(contact, stable))
+        ax_z.plot(g, f, color=color, lw=1.3)
+        ax_z.plot(g[stair_ends], f[stair_ends], "o", color=color, ms=2.5)
+        for ax, y in ((ax_f, f), (ax_r, r)):
+            ax.plot(g, y, color=color, lw=1.3, label=label if ax is ax_f else None)
+            ax.plot(g[stair_ends], y[stair_ends], "o", color=color, ms=2.5)
+            if lower.any():
+                k = np.flatnonzero(lower)[-1]
+                ax.plot(g[k], y[k], "*", color=color, ms=9, mec="k", mew=0.5)
+            ax.plot(g[-1], y[-1], "s", color=color, ms=5, mec="k", mew=0.5)
+            retract = np.flatnonzero(run.step == data.RETRACT)
+            for frac in (0.15, 0.5):
+                if retract.size > 2:
+                    _arrow(ax, g, y, retract[int(frac * (retract.size - 1))], color)
+        ax_t.plot(t, f, color=color, lw=1.3)
+        ax_t.axhline(d.hold_static_force[name] * 1e3, color=color, ls=":", lw=1.0)
+        for phase in range(3):
+            m = np.flatnonzero(run.step == phase)
+            if m.size and name == EXPERIMENTS[0][0]:
+                ax_t.text(t[m].mean(), 0.12 if phase else 0.12, PHASE_NAMES[phase], ha="center", fontsize=7,
+                          transform=ax_t.get_xaxis_transform(), color="0.3")
+        ax_t.plot(t[-1], f[-1], "s", color=color, ms=5, mec="k", mew=0.5)
+    for ax in (ax_f, ax_r):
+        ax.set_xlabel(r"clamp height $h_\infty$ (mm)")
+        ax.set_xlim(0.4, max(gap_max * 1e3, gap_hi) + 0.05)
+    if np.isfinite(zoom[0]):
+        pad = 0.2 * (zoom[1] - zoom[0]) + 1e-3
+        ax_z.set_xlim(zoom[0] - pad, zoom[1] + pad)
+    ax_z.set_yscale("log")
+    ax_z.set_ylim(1.0, 100.0)
+    ax_z.tick_params(labelsize=6)
+    ax_z.set_title("approach in 5 $\\mu$m stairs (mm, mN)", fontsize=7)
+    for ax in (ax_f, ax_t):
+        ax.set_yscale("log")
+        ax.set_ylabel(r"adhesive force $f$ (mN)")
+    ax_r.set_ylabel(r"meniscus radius $r_M$ (mm)")
+    ax_r.set_ylim(0.0, None)
+    ax_t.set_xlabel(r"time $t$ (s)")
+    ax_t.set_xlim(0.0, None)
+    leg = ax_f.legend(loc="lower left", frameon=False, fontsize=7)
+    ax_f.add_artist(leg)
+    path = [Line2D([], [], color="0.2", lw=1.3, label="dynamic protocol"),
+            Line2D([], [], color="0.2", marker="o", ls="", ms=2.5, label="end of a 5 $\\mu$m stair"),
+            Line2D([], [], color="0.2", marker="*", ls="", ms=9, mec="k", mew=0.5, label="snap to contact"),
+            Line2D([], [], color="0.2", marker="s", ls="", ms=5, mec="k", mew=0.5, label="rupture")]
+    static = [Line2D(h.get_xdata(), h.get_ydata(), color=h.get_color(), lw=h.get_linewidth(), ls=h.get_linestyle(),
+                     alpha=STATIC_ALPHA, label="static: " + h.get_label()) for h in style_legend(ax_r)]
+    ax_r.legend(handles=path + static, loc="upper right", frameon=False, fontsize=7)
+    ax_t.legend(handles=[Line2D([], [], color="0.2", ls=":", lw=1.0, label="static contact force at the hold gap")],
+                loc="lower left", frameon=False, fontsize=7)
+    film_nm = d.tables[EXPERIMENTS[0][0]][0].film_thickness_used * 1e9
+    ax_f.set_title("(a) force against the gap", fontsize=10)
+    ax_r.set_title("(b) meniscus radius against the gap", fontsize=10)
+    ax_t.set_title(f"(c) force against time (film {film_nm:.0f} nm)", fontsize=10)
     return fig

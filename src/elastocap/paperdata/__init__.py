@@ -19,7 +19,7 @@ __all__ = ["FIGURE_DATA", "figure_data", "figure_units"]
 FIGURE_DATA: dict[str, tuple[str, str]] = {
     "2a": ("statics", "2a"), "2b": ("statics", "2b"), "3a": ("statics", "3a"), "3b": ("statics", "3b"),
     "4": ("statics", "4"),
-    "6": ("lab", "6"), "7": ("lab", "7"), "9d": ("lab", "9d"),
+    "6": ("lab", "6"), "6d": ("lab", "6d"), "7": ("lab", "7"), "9d": ("lab", "9d"),
     "9a": ("dynamics", "9a"), "9b": ("dynamics", "9b"), "10": ("dynamics", "10"),
     "11": ("asymptotics", "11"), "jones-wilson": ("asymptotics", "jones_wilson"),
     "12": ("detachment", "12"), "13": ("detachment", "13"), "14a": ("detachment", "14a"),

@@ -1,5 +1,6 @@
 """Data of the dimensional figures of the virtual laboratory: `fig:Experiment` (6),
-`fig:TensionChange` (7) and the predicted `fig:WaitExpt` (9d).
+`fig:TensionChange` (7), the predicted `fig:WaitExpt` (9d), and the loading protocol of
+`sec:expts` run at the parameters of `fig:Experiment` (6d, beyond the paper).
 
 The expensive runs (each protocol run, each adhesion test, each hold) are separate
 cacheable computations (:mod:`elastocap._cache`) returning plain SI arrays.
@@ -252,3 +253,101 @@ def data_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static:
     tq = np.concatenate([[0.0], HOLD_7 + t_ramp, [2 * HOLD_7 + RAMP_7]])
     fq = np.concatenate([[f_qs[0]], f_qs, [f_qs[-1]]])
     return TensionChange(preset("tension-change"), tuple(r[f] for f in films), tq, fq)
+
+
+# ----------------------------------------------------------- fig:Experiment, dynamic (6d)
+@dataclass(frozen=True)
+class ExperimentRun:
+    """One loading protocol of `sec:expts` (the shipped example ``experiment-N``), in SI units.
+
+    ``step`` is the protocol step of each sample (0: lowering in stairs, 1: hold, 2: retraction);
+    ``snap_gap`` [m] is the gap of the stair after which the force rose sharply (NaN if it did not).
+    """
+
+    name: str
+    time_s: np.ndarray
+    gap_m: np.ndarray
+    force_N: np.ndarray
+    radius_m: np.ndarray
+    step: np.ndarray
+    status: str
+    events: tuple
+    snap_gap: float
+    stair_m: float
+
+
+#: protocol steps of an experiment run (indices of :attr:`ExperimentRun.step`)
+LOWER, HOLD, RETRACT = 0, 1, 2
+
+
+def experiment_protocol_run(name: str, cells: int | None = None, samples: int | None = None) -> ExperimentRun:
+    """Run the shipped loading protocol ``name`` (``experiment-1..3``: lower 5 um every 100 s until
+    the force rises sharply, hold 10 min, retract at 5 um/s until detached) with the system's default
+    film; ``cells`` / ``samples`` override the file's ``[run]`` options."""
+    from ..lab.examples import example_path
+    from ..lab.files import read_protocol, run_protocol
+
+    with example_path(name) as path:
+        protocol, options = read_protocol(path)
+    if cells is not None:
+        options["cells"] = int(cells)
+    if samples is not None:
+        options["samples"] = int(samples)
+    r = run_protocol(protocol, options)
+    lowered = r.gap_m[r.step == LOWER]
+    rose = any("force rose" in e for e in r.events)
+    stair = float(protocol.steps[LOWER].distance.to("m").magnitude)
+    return ExperimentRun(name, r.time_s, r.gap_m, r.force_N, r.radius_m, r.step, r.status, tuple(r.events),
+                         float(lowered[-1]) if rose and lowered.size else float("nan"), stair)
+
+
+def static_fold_gap(table) -> float:
+    """The lower fold [m] of the stable non-contacting branch of an SI branch table (the smallest
+    gap with a stable non-contacting equilibrium, where the drop must snap to contact)."""
+    free = table[table.stable.astype(bool) & ~table.contact.astype(bool)]
+    if free.empty:
+        raise ValueError("`table` has no stable non-contacting equilibria, so no fold to snap from.")
+    return float(free.gap.min())
+
+
+#: the shipped protocol files drawn in 6d (one per experiment of fig:Experiment)
+PROTOCOLS_6D = tuple(name for name, _ in EXPERIMENTS)
+
+
+def units_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX,
+             n: int = 500) -> dict:
+    units = {("run", name): spec(experiment_protocol_run, name, cells, samples) for name in PROTOCOLS_6D}
+    units.update({("static", name): s for name, s in units_6(gap_max, n).items()})
+    return units
+
+
+@dataclass(frozen=True)
+class ExperimentDynamics:
+    """The protocol run, the static branch table (as :func:`data_6`), the static fold gap [m] and
+    the stable contacting static force [N] at the hold gap of each experiment of `fig:Experiment`,
+    keyed by preset name."""
+
+    runs: dict
+    tables: dict
+    fold_gaps: dict
+    hold_static_force: dict
+
+
+def hold_static_force(system, run: ExperimentRun) -> float:
+    """The largest stable contacting static force [N] (:meth:`PhysicalSystem.equilibria`) at the gap
+    the protocol held, NaN if there is none there."""
+    held = run.gap_m[run.step == HOLD]
+    if not held.size:
+        return float("nan")
+    eqs = [e for e in system.with_(gap=float(held[-1])).equilibria() if e.stable and e.contact]
+    return max((float(e.force) for e in eqs), default=float("nan"))
+
+
+def data_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX,
+            n: int = 500) -> ExperimentDynamics:
+    """The loading protocol of `sec:expts` at each experiment's own parameters, with its static curve."""
+    r = resolve(units_6d(cells, samples, gap_max, n))
+    tables = data_6(gap_max, n)
+    runs = {name: r[("run", name)] for name in PROTOCOLS_6D}
+    return ExperimentDynamics(runs, tables, {name: static_fold_gap(tables[name][1]) for name in PROTOCOLS_6D},
+                              {name: hold_static_force(tables[name][0], runs[name]) for name in PROTOCOLS_6D})
