@@ -74,7 +74,8 @@ RUN_COSTS = {
     "branch_table": 0.3, "branch_table_gamma": 0.3, "PhysicalSystem.branch_table": 0.1,
 }
 #: the same in quick mode (coarser meshes; the claims' dynamic yanks stay at full accuracy)
-QUICK_RUN_COSTS = {**{k: 0.3 * v for k, v in RUN_COSTS.items()}, "dynamic_yank": 3.0}
+QUICK_RUN_COSTS = {**{k: 0.3 * v for k, v in RUN_COSTS.items()}, "dynamic_yank": 3.0,
+                   "experiment_protocol_run": 2.0}
 #: estimate for a run not listed, and for evaluating one claim once its runs are done
 DEFAULT_RUN_COST = 0.3
 CLAIM_COST = 0.2

@@ -32,7 +32,7 @@ FIGURES: dict[str, str] = {
 }
 
 #: keyword arguments a figure accepts for a quicker, coarser rendering
-QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "6d": {"cells": 160, "samples": 20, "n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60}, "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80},
+QUICK_OPTIONS: dict[str, dict] = {"6": {"n": 150}, "6d": {"n": 150}, "13": {"n": 80}, "11": {"t_end": 1e4, "cells": 120}, "9a": {"cells": 60}, "9b": {"t_end": 1e3, "cells": 80}, "10": {"cells": 80},
                                  "14a": {"rates": (1.0, 3.0), "cells": 100}, "14b": {"rates": (0.3, 1.0, 3.0), "cells": 100},
                                  "7": {"films": (1e-2,), "cells": 120, "samples": 20, "n_static": 40},
                                  "9d": {"t_waits": (1.0, 15.0, 100.0), "approach_waits": (15.0,), "cells": 80}}
