@@ -69,7 +69,9 @@ def test_retraction_is_hysteretic(dynamics):
     far above the snap gap."""
     for name, run in dynamics.runs.items():
         down = (run.step == LOWER) & (run.gap_m > run.snap_gap)
-        up = run.step == RETRACT
+        up = np.flatnonzero(run.step == RETRACT)
+        up = np.concatenate([[up[0] - 1], up])  # the retraction starts from the end of the hold
+        assert run.step[up[0]] == HOLD
         g_up, f_up = run.gap_m[up], run.force_N[up]
         assert np.all(np.diff(g_up) > 0)
         shared = [(g, f) for g, f in zip(run.gap_m[down], run.force_N[down]) if g >= g_up[0]]
