@@ -416,6 +416,7 @@ def cheap_figures_and_claims():
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(figs, "make_figure", tiny)
         mp.setattr(explorer_page, "explorer_data", lambda **kw: ({}, explorer_page.ExplorerReport("")))
+        mp.setattr(explorer_page, "explorer_specs", lambda **kw: ([], []))
         mp.setattr(explorer_page, "explorer_html", lambda data: "<!DOCTYPE html><html></html>\n")
         every = tuple(f[0] for f in paper.PAPER_FIGURES)
         mp.setattr(paper, "CLAIMS", [paper.Claim("cheap", "1", lambda: ("1", True), every),

@@ -67,7 +67,9 @@ def test_static_equilibrium_is_steady_under_its_own_load(settled):
     assert F == pytest.approx(equilibria(1.0, 1.0)[0].force, rel=1e-4)
     res = simulate(1.0, None, 0.05, initial=settled, controls={"load": F})
     assert res.status == "completed"
-    assert np.abs(res.hinf - 1.0).max() < 1e-8
+    # H_inf stays to within the simplified Newton's tolerance (a fraction of rtol = 1e-6;
+    # measured 2.4e-8 with 14 Newton iterations allowed per step, below 1e-8 with 4)
+    assert np.abs(res.hinf - 1.0).max() < 1e-7
     assert np.abs(res.force - F).max() < 1e-12 * F
     assert np.abs(res.volume_error).max() < 1e-10
     assert res.t[0] == settled.t[-1] and res.t[-1] == pytest.approx(settled.t[-1] + 0.05)

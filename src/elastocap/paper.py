@@ -288,14 +288,13 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
         else:
             records[name].error = "not implemented yet in this version of elastocap"
     if explorer if explorer is not None else figures is None:
-        from .explorer.data import DEFAULT_RUNS, run_spec
-        from .explorer.page import ADHESIONS, DEFAULT_CELLS, landscape_spec
+        from .explorer import page as explorer_page
 
         # each landscape and each animated run is its own task (they balance over the workers);
         # the page reads them from the memo
-        options = QUICK_EXPLORER if quick else {"cells": DEFAULT_CELLS, "adhesions": ADHESIONS}
-        lands = [landscape_spec(w) for w in options["adhesions"]]
-        runs = [run_spec(r, cells=options["cells"]) for r in DEFAULT_RUNS]
+        options = QUICK_EXPLORER if quick else {"cells": explorer_page.DEFAULT_CELLS,
+                                                "adhesions": explorer_page.ADHESIONS}
+        lands, runs = explorer_page.explorer_specs(**options)
         tasks.extend(Task(s, compute_spec, (s,), LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
                           label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}") for s in lands)
         tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}")

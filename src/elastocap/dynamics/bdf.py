@@ -31,8 +31,14 @@ __all__ = ["BDF", "MAX_ORDER", "NEWTON_MAXITER"]
 
 #: highest order of the formulas
 MAX_ORDER = 5
-#: simplified-Newton iterations per attempt
-NEWTON_MAXITER = 4
+#: simplified-Newton iterations per attempt.  scipy and CVODE stop at 3-4 and then refresh the
+#: Jacobian and cut the step; here an iteration is one compiled residual and one banded solve,
+#: far cheaper than that, and with the film's disjoining pressure (~H^-9) the iteration on a
+#: neck lying on the film contracts slowly but surely.  Measured (benchmarks/dynamics.py
+#: cases, 320 cells): Gamma = 1000, H_inf = 5 to 1e4 with eps = 1e-3 took 5003 steps, 1496
+#: Newton failures, 4.2 s at 4 iterations; 2993 steps, 27 failures, 1.7 s at 14; Gamma = 100,
+#: H_inf = 5 (sharp) 638 steps / 209 Jacobians at 4, 593 / 137 at 14; forces equal to 3e-6.
+NEWTON_MAXITER = 14
 #: bounds of the step-size change factor
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0

@@ -52,18 +52,18 @@ MAX_REJECTIONS = 12
 STALL_RATIO = 1e-11
 STALL_STEPS = 200
 
-#: ``benchmarks/dynamics.py`` on the project's 2-core machine (lightly shared; wall and CPU
+#: ``benchmarks/dynamics.py`` on the project's 2-core machine (quiet; wall and CPU
 #: seconds, median of 3; njev: full Jacobians; the accuracy column as the benchmark prints it).
 #: Before the deflection unknowns, the volume elimination of R_M, the compiled kernels and the
 #: own BDF: row b took 0.57-0.9 s (477 steps, 372 Jacobians), row d640 7-9 s, row d1280 78 s.
 MEASURED = """
-case                                 cells  wall [s]  cpu [s]  steps  njev  accuracy
-b  dimple Gamma=100, H=5, 1e4        320    0.453     0.277    638    209   |dF/F| vs Richardson: 9.8e-07
-a  Gamma=1, H=5, t<=1e-2             320    0.119     0.070    297    2     max |dF/F|, t>=1e-6: 5.7e-07
-d  late dimple to 1e7, 640 cells     640    1.252     0.629    1437   93    F_inf-F vs Richardson: 2.5e-02
-d  late dimple to 1e7, 1280 cells    1280   2.998     1.459    1846   214   F_inf-F vs Richardson: 6.2e-03
-t  touchdown Gamma=1000, H=5, 1e4    320    4.188     2.517    5003   1431  F/F_stat-1 = -9.60e-03; 9.2x row b
-t  touchdown Gamma=10000, H=10, 1e4  320    4.148     2.674    5714   1605  F/F_stat-1 = -1.12e-02; 9.2x row b
+case                                 cells  wall [s]  cpu [s]  steps  njev  newton fail  accuracy
+b  dimple Gamma=100, H=5, 1e4        320    0.208     0.205    593    137   0            |dF/F| vs Richardson: 0.96e-06
+a  Gamma=1, H=5, t<=1e-2             320    0.059     0.059    286    1     0            max |dF/F|, t>=1e-6: 1.1e-06
+d  late dimple to 1e7, 640 cells     640    0.448     0.447    1402   62    28           F_inf-F vs Richardson: 2.5e-02
+d  late dimple to 1e7, 1280 cells    1280   0.760     0.758    1563   104   216          F_inf-F vs Richardson: 6.2e-03
+t  touchdown Gamma=1000, H=5, 1e4    320    1.109     1.107    2993   760   27           F/F_stat-1 = -9.59e-03; 5.3x row b
+t  touchdown Gamma=10000, H=10, 1e4  320    1.577     1.569    4300   654   304          F/F_stat-1 = -1.12e-02; 7.6x row b
 """
 
 

@@ -29,7 +29,7 @@ from importlib import resources as importlib_resources
 
 from .landscape import GAMMA_RANGE, HINF_RANGE, build_landscape, supports_adhesion
 
-__all__ = ["write_explorer", "explorer_html", "explorer_data", "ExplorerReport", "ADHESIONS",
+__all__ = ["write_explorer", "explorer_html", "explorer_data", "explorer_specs", "ExplorerReport", "ADHESIONS",
            "REGION_STYLE", "DEFAULT_ROWS_PER_DECADE", "DEFAULT_CELLS", "DEFAULT_OUTPUT"]
 
 #: the solid-solid adhesion values W offered by the page (0 is the paper's model)
@@ -82,6 +82,14 @@ def landscape_spec(adhesion: float, gamma_range=GAMMA_RANGE, rows_per_decade: in
 
     return spec(build_landscape, adhesion=float(adhesion), gamma_range=tuple(float(g) for g in gamma_range),
                 rows_per_decade=int(rows_per_decade), nodes=int(nodes))
+
+
+def explorer_specs(*, adhesions=ADHESIONS, cells: int = DEFAULT_CELLS) -> tuple[list, list]:
+    """``(landscapes, runs)``: the specs of the expensive parts of the page that
+    :func:`explorer_data` with these options reads through the active memo."""
+    from .data import DEFAULT_RUNS, run_spec
+
+    return [landscape_spec(w) for w in adhesions], [run_spec(r, cells=cells) for r in DEFAULT_RUNS]
 
 
 def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
