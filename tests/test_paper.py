@@ -83,6 +83,21 @@ def test_runs_shared_between_figures_and_claims_are_planned_once():
     assert all(s.name == "dynamic_yank" for s in units["14b"])
 
 
+def test_quick_claims_read_the_quick_runs_of_their_figures():
+    """In --quick the adhesion-test claim reads exactly the quick 9d runs (no full-mesh runs of
+    its own), and the rate claim the quick 14b run at rate 1 (rate 100 needs the full mesh: on
+    100 cells the sharp model's neck closes in the fast pull); in full mode both read the full runs."""
+    from elastocap.paper import plan
+
+    for quick in (False, True):
+        units, claims = plan(["9d", "14b"], quick=quick)
+        wait = next(c for c in claims if "9d" in c.figures and c.follows_quick)
+        assert set(wait.specs(quick)) == set(units["9d"])
+        rate = next(c for c in claims if "14b" in c.figures)
+        cells = {dict(s.kwargs).get("cells") for s in rate.specs(quick)}
+        assert cells == ({100, None} if quick else {None})
+
+
 def test_only_3b_computes_what_3b_needs_and_its_claims(tmp_path, monkeypatch):
     """A spy on the dynamic yank (never called) and the list of runs: --only 3b does no dynamics."""
     import elastocap.detachment.dynamic as dynamic
@@ -168,7 +183,7 @@ def test_every_planned_run_survives_the_trip_to_a_worker(quick):
     from elastocap.paper import plan
 
     units, claims = plan(quick=quick)
-    specs = {s for ss in units.values() for s in ss} | {s for c in claims for s in c.specs()}
+    specs = {s for ss in units.values() for s in ss} | {s for c in claims for s in c.specs(quick)}
     assert len(specs) > 40
     for s in specs:
         back = pickle.loads(pickle.dumps(s))

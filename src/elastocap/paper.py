@@ -205,12 +205,12 @@ def write_explorer_page(outdir: str, quick: bool) -> str:
     return DEFAULT_OUTPUT
 
 
-def evaluate_claim(index: int) -> ClaimResult:
-    """Task: evaluate ``CLAIMS[index]`` (its runs are in the memo)."""
+def evaluate_claim(index: int, quick: bool = False) -> ClaimResult:
+    """Task: evaluate ``CLAIMS[index]`` (its runs are in the memo) in this mode."""
     claim = CLAIMS[index]
     c = ClaimResult(claim.text, claim.paper, tuple(claim.figures))
     try:
-        c.value, c.ok = claim.compute()
+        c.value, c.ok = claim.evaluate(quick)
         c.ok = bool(c.ok)
     except Exception as exc:  # noqa: BLE001 - reported in the table, the others go on
         c.error = f"{type(exc).__name__}: {exc}"
@@ -270,13 +270,13 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
     wanted = [f for f in PAPER_FIGURES if f[0] in units]
     specs = list(dict.fromkeys(s for n in units for s in units[n]))
     for claim in claims:
-        specs.extend(s for s in claim.specs() if s not in specs)
+        specs.extend(s for s in claim.specs(quick) if s not in specs)
     costs = QUICK_RUN_COSTS if quick else RUN_COSTS
     tasks = [Task(s, compute_spec, (s,), costs.get(s.name, DEFAULT_RUN_COST), label=f"run {s.label}")
              for s in specs]
     for claim in claims:
         i = CLAIMS.index(claim)
-        tasks.append(Task(("claim", i), evaluate_claim, (i,), CLAIM_COST, tuple(claim.specs()),
+        tasks.append(Task(("claim", i), evaluate_claim, (i, quick), CLAIM_COST, tuple(claim.specs(quick)),
                           label=f"claim {i + 1} ({claim.text[:40]}...)"))
     dpi = 110 if quick else 160
     records = {}

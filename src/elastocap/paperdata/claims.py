@@ -21,7 +21,9 @@ class Claim:
     """One quantitative statement of the paper and how to compute it.
 
     ``compute() -> (value_text, ok)``; ``figures``: names of the figures it belongs to;
-    ``units() -> list of Spec``: the costly computations it needs (default none).
+    ``units() -> list of Spec``: the costly computations it needs (default none).  A claim with
+    ``follows_quick`` takes ``quick=`` in both and, in ``elastocap paper --quick``, reads the
+    quick runs of its figure (coarser meshes, fewer points) instead of the full ones.
     """
 
     text: str
@@ -29,9 +31,16 @@ class Claim:
     compute: object
     figures: tuple
     units: object = None
+    follows_quick: bool = False
 
-    def specs(self) -> list:
-        return [] if self.units is None else list(self.units())
+    def specs(self, quick: bool = False) -> list:
+        if self.units is None:
+            return []
+        return list(self.units(quick=quick) if self.follows_quick else self.units())
+
+    def evaluate(self, quick: bool = False):
+        """``(value_text, ok)`` in this mode."""
+        return self.compute(quick=quick) if self.follows_quick else self.compute()
 
 
 def _claim_three_equilibria():
@@ -92,17 +101,23 @@ def _claim_load_test():
     return f"contacting capacity {cap * 1e3:.1f} mN vs load {need * 1e3:.1f} mN", cap > need
 
 
-def _wait_units():
+def _quick_9d(quick: bool) -> dict:
+    from ..figures import QUICK_OPTIONS
+
+    return dict(QUICK_OPTIONS["9d"]) if quick else {}
+
+
+def _wait_units(quick: bool = False):
     from .lab import units_9d
 
-    return list(units_9d().values())
+    return list(units_9d(**_quick_9d(quick)).values())
 
 
-def _claim_wait_test():
+def _claim_wait_test(quick: bool = False):
     """The adhesion test at its own Gamma (fig:WaitExpt): the model's t_hold(t_wait) from the 9d runs."""
     from .lab import APPROACH_WAITS_9D, WAITS_9D, data_9d
 
-    d = data_9d()
+    d = data_9d(**_quick_9d(quick))
     tests = [("flat", r) for r in d.tests_flat] + [("approach", r) for r in d.tests_approach]
     short_drop = all(r.outcome == "detached" for _, r in tests if r.t_wait <= 4.0)
     held = sorted(r.t_wait for _, r in tests if r.outcome in ("held", "attached"))
@@ -124,12 +139,17 @@ def _claim_peel_saving():
     return f"{pct:.1f} %", 3.0 <= pct <= 12.0
 
 
-def _rate_ratio_units():
-    return [dynamic_spec(100.0, 5.0, 1.0), dynamic_spec(100.0, 5.0, 100.0)]
+def _rate_ratio_units(quick: bool = False):
+    from ..figures import QUICK_OPTIONS
+
+    # rate 1 from the quick 14b runs; rate 100 stays on the full mesh in both modes (on the
+    # quick 100-cell mesh the sharp model's neck closes during the fast pull)
+    cells = QUICK_OPTIONS["14b"]["cells"] if quick else None
+    return [dynamic_spec(100.0, 5.0, 1.0, cells), dynamic_spec(100.0, 5.0, 100.0)]
 
 
-def _claim_rate_ratio():
-    w1, w100 = (d.work for d in resolve(_rate_ratio_units()))
+def _claim_rate_ratio(quick: bool = False):
+    w1, w100 = (d.work for d in resolve(_rate_ratio_units(quick)))
     return f"W(100)/W(1) = {w100 / w1:.2f}", w100 / w1 > 2.0
 
 
@@ -191,7 +211,7 @@ CLAIMS = [
     Claim("Deformability of the three experiments", "1100, 970, 650", _claim_experiment_gammas, ("6",)),
     Claim("Load test: a contacting equilibrium holds 2.7 g at h∞ = 0.3 mm", "yes", _claim_load_test, ("9d",)),
     Claim("Adhesion test at its own Γ ≈ 1652 (film 44 nm): no wait ≤ 4 s holds 2.7 g", "drops for t_wait ≤ 4 s",
-          _claim_wait_test, ("9d",), _wait_units),
+          _claim_wait_test, ("9d",), _wait_units, follows_quick=True),
     Claim("Experimental time scale t* = 12µL⁴/(γV cos θ)", "≈ 400 s", _claim_time_scale, ("6", "7", "9d")),
     Claim("Two stable states (bistability) for the experiments' parameters", "yes", _claim_bistable_experiments,
           ("6",)),
@@ -201,5 +221,5 @@ CLAIMS = [
           _claim_exponential_decay, ("9a",)),
     Claim("Peeling before yanking saves work of separation", "5-10 %", _claim_peel_saving, ("12", "13")),
     Claim("Dynamic yanking: work more than doubles between rate 1 and rate 100", "> 2", _claim_rate_ratio,
-          ("14b",), _rate_ratio_units),
+          ("14b",), _rate_ratio_units, follows_quick=True),
 ]
