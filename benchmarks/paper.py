@@ -12,52 +12,51 @@ Run: ``python benchmarks/paper.py [--repeat 3] [--cases full,quick,only,yank,exp
 ("full" and "quick" are the figures and claims, ``--no-explorer``; "explorer" the whole default
 jobs with ``explorer.html``, one run each).
 
-Measured on the shared 2-core machine, 2026-12-15, with other engineers' jobs running (the
+Measured on the shared 2-core machine, 2026-12-15 (later the same day, after the film physics,
+figure 6d, the adhesion test at its own Gamma and the explorer's adaptive W = 0 rows were
+added: 18 figures and 14 claims instead of 17 and 13), with other engineers' jobs running (the
 load column: 1-minute load average after the case; CPU is what the job itself used, all
 processes, and does not depend on the load).  "before" is commit c87cd25 (one process, no
 memo, one 320-cell run per yank rate), measured once: the full job at load 0.3, the others
 at load ~4::
 
-    case                         before: wall   CPU     now: wall   CPU     load  accuracy
-    ------------------------------------------------------------------------------------------------
-    paper (full, no explorer)          357 s   343 s         28 s   50.1 s   3.3   13/13 claims, 17/17 figures
-                                                            154 s   60.5 s   6.8   (same, heavier load)
-    paper --quick (no explorer)         85 s    82 s         36 s   23.4 s   3.9   13/13 claims, 17/17 figures
-    paper --only 3b                    109 s    48 s        3.2 s    1.5 s   7.7   2/2 claims, 1/1 figure
-    dynamic yank, 9 rates (serial)     227 s     --          19 s   14.8 s   4.1   W: second table
-                                     (130817 steps)    (11233 steps; 13.7 s in benchmarks/detachment.py at load 2.8)
+    case                            before: wall   CPU     now: wall   CPU     load  accuracy
+    ---------------------------------------------------------------------------------------------------
+    paper (full, no explorer)             357 s   343 s       43.6 s   48.6 s   2.7   14/14 claims, 18/18 figures
+    paper (full) + explorer.html           --      --         80.7 s   87.6 s   3.5   14/14 claims, 18/18 figures
+    paper --quick (no explorer)            85 s    82 s       27.4 s   30.6 s   3.2   14/14 claims, 18/18 figures
+    paper --quick + explorer.html          --      --         92.9 s   69.7 s   3.7   14/14 claims, 18/18 figures
+    dynamic yank, 9 rates (serial)        227 s     --         7.5 s    8.6 s   3.2   W: second table
 
-    --only NAME now (wall / CPU s, load 6-8): 2a 4.9/2.2, 2b 7.2/2.6, 3a 3.6/1.8, 3b 3.2/1.5,
+    (the quick job with the explorer waits for the W = 0 landscape, one 37 s task, under load;
+    the first measurements of this file, before those additions: full 28 s wall / 50 s CPU,
+    quick 23 s CPU; per figure, --only NAME: 2a 4.9/2.2, 2b 7.2/2.6, 3a 3.6/1.8, 3b 3.2/1.5,
     4 5.4/2.3, 6 5.9/2.6, 7 10.8/5.7, 9a 4.3/2.7, 9b 25.9/15.1, 9d 30.9/12.9, 10 3.1/2.0,
     11 10.1/5.4, 12 8.0/2.7, 13 8.3/3.3, 14a 26.6/9.6, 14b 50.5/21.4, jones-wilson 3.5/2.0
-    (each includes ~1.3 s of start-up and imports; before, every --only also computed all
-    claims, ~45 s of CPU).
+    wall/CPU s at load 6-8, each with ~1.3 s of start-up and imports.)
 
     rate    W now      W before   change    gap to yank  H*     steps (before)
-    0.1     2.834051   2.834577   -1.9e-04  -0.333 %     25.00   1256 (12510)
-    0.3162  2.857475   2.858142   -2.3e-04   0.490 %     25.00    928 (10562)
-    1       2.939614   2.940228   -2.1e-04   3.379 %     42.83    949 (15651)
-    3.162   3.139103   3.138506   +1.9e-04  10.395 %     44.15    864 (13860)
-    10      3.584849   3.584632   +6.1e-05  26.070 %     46.69    887 (15547)
-    31.62   4.520671   4.520653   +4.1e-06  58.981 %     51.46   1109 (8620)
-    100     6.318437   6.318217   +3.5e-05  122.204 %    59.61   1180 (9471)
-    316.2   9.611467   9.611367   +1.0e-05  238.012 %    72.32   1920 (22906)
-    1000    15.569608  15.570147  -3.5e-05  447.545 %    90.82   2140 (21690)
+    0.1     2.834049   2.834577   -1.9e-04  -0.333 %     25.00    620 (12510)
+    0.3162  2.857473   2.858142   -2.3e-04   0.490 %     25.00    618 (10562)
+    1       2.939605   2.940228   -2.1e-04   3.379 %     42.83    733 (15651)
+    3.162   3.139092   3.138506   +1.9e-04  10.394 %     44.15    704 (13860)
+    10      3.584837   3.584632   +5.7e-05  26.070 %     46.69    751 (15547)
+    31.62   4.520726   4.520653   +1.6e-05  58.983 %     51.46    961 (8620)
+    100     6.318660   6.318217   +7.0e-05  122.212 %    59.61   1114 (9471)
+    316.2   9.611352   9.611367   -1.6e-06  238.008 %    72.32   1438 (22906)
+    1000    15.569571  15.570147  -3.7e-05  447.544 %    90.82   1714 (21690)
 
 W changes by at most 2.3e-4: the trapezoid across the snap, now on a 10x finer output grid
 (converged: 10x and 100x agree to 1e-5 relative, see ``elastocap.detachment.dynamic``); the
-lift-off onto 40 cells itself changes int F dH by < 1e-6.  The explorer page
-(``explorer.html``, written by the default full job since the explorer merge) is one task
-beside the runs; its landscapes with solid-solid adhesion W > 0 cost minutes each (W = 0:
-20 s, W = 0.01: 243 s), so the default full job is dominated by it; ``--quick`` draws only
-its W = 0 landscape.
+lift-off onto 40 cells itself changes int F dH by < 1e-6 (the W column is the sharp model,
+film = 0, since figure 14 uses it; the nine rates now take 620-1714 steps).  The explorer page
+(``explorer.html``) is planned as one task per landscape and per animated run beside the other
+runs; its W = 0 landscape (37 s under load with the adaptive rows) is the longest single task
+of the job, each W > 0 landscape about 1 s (``benchmarks/explorer.py``).
 
-Where the full job's CPU goes now (the remaining budget, for solver work): the 9 dynamic
-yanks 15-18 s (contact phase and snap on 320 cells, 860-2140 BDF steps per rate); 9b 14 s,
-nearly all one run (Gamma = 150 to t = 1e5, the dimple Newton stall); 9d 12 s (17
-force-controlled adhesion tests); 11 and 7 ~4.5 s each (dimple to 1e7 on 160 + 320 cells;
-two tension-change protocols); drawing the 17 PNGs ~10 s in quick mode (matplotlib savefig,
-dpi 110; more at the full job's dpi 160); statics, claims and imports the rest.
+Where the CPU goes: ``elastocap paper`` prints a line per finished run with its seconds (stderr);
+in the quick job the three experiment protocols of figure 6d (4-7 s each), the dynamic yanks
+(3-4 s) and the adhesion tests of figure 9d (2-4 s) were the longest.
 """
 
 from __future__ import annotations
