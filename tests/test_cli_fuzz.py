@@ -101,7 +101,9 @@ def options(draw, spec: dict, required=(), always=()):
 
 # ----------------------------------------------------------------------------- per command
 def equilibria_argv():
-    return options({"--gamma": positive(1e-4, 1e5), "--hinf": positive(0.05, 1e3), "--json": None},
+    return options({"--gamma": positive(1e-4, 1e5), "--hinf": positive(0.05, 1e3), "--json": None,
+                    "--adhesion": mostly(st.sampled_from(["0", "-0.0", "0.5", "1e-300"]), st.sampled_from(
+                        ["1e300", "1e301", "nan", "inf", "-1", "abc", *BAD_NUMBERS]), 60)},
                    required=("--gamma", "--hinf")).map(lambda a: ["equilibria", *a])
 
 
@@ -110,7 +112,11 @@ def simulate_argv():
                     "--t-end": numbers(st.floats(1e-7, 1e-3)).filter(_tiny_or_invalid),
                     "--cells": mostly(st.integers(10, 40).map(str), st.sampled_from(
                         ["2.7", "9", "-5", "1e9", "100000", "abc", "", "20.0"])),
-                    "--rtol": positive(1e-8, 1e-3), "-o": path_token(".nc"), "--json": None},
+                    "--rtol": positive(1e-8, 1e-3), "-o": path_token(".nc"), "--json": None,
+                    "--film": mostly(st.sampled_from(["0", "1e-3", "1e-12", "0.1", "-0.0"]), st.sampled_from(
+                        ["10", "1e300", "1e-300", "1e-320", "0.2", *BAD_NUMBERS]), 60),
+                    "--adhesion": mostly(st.sampled_from(["0", "1", "1e3"]), st.sampled_from(
+                        ["1e6", "1e300", "-0.0", *BAD_NUMBERS]), 60)},
                    required=("--gamma", "--hinf", "--t-end")).map(lambda a: ["simulate", *a])
 
 
@@ -184,8 +190,12 @@ def protocol_file(draw):
     preset = draw(mostly(st.sampled_from(["experiment-2", "load-test"]), st.just("nope"), 90))
     lines += ["[system]", f'preset = "{preset}"']
     if draw(st.integers(0, 3)) == 3:
-        key = draw(st.sampled_from(["gap", "tension", "volume", "viscosity", "colour"]))
-        lines.append(f"{key} = " + draw(mostly(st.sampled_from(['"0.74 mm"', '"5 N/m"']), st.sampled_from(TOML_VALUES))))
+        key = draw(st.sampled_from(["gap", "tension", "volume", "viscosity", "colour", "film_thickness",
+                                    "adhesion_energy"]))
+        lines.append(f"{key} = " + draw(mostly(st.sampled_from(['"0.74 mm"', '"5 N/m"', '"35 nm"', '"0 nm"',
+                                                                 '"5 mJ/m^2"']),
+                                               st.sampled_from([*TOML_VALUES, '"1 km"', "5.0", "1e-300",
+                                                                '"5 s"', '"1e4 J/m^2"']))))
     lines += ["[run]", "cells = 20", "samples = 2"]
     if draw(st.integers(0, 4)) == 4:
         key = draw(st.sampled_from(["cells", "samples", "rtol", "atol", "initial", "detach_gap", "colour"]))

@@ -78,6 +78,8 @@ _N, _M = FILM_EXPONENTS
 _KAPPA = (_N - 1) * (_M - 1) / (_N - _M)
 #: A - B: the film's pressure at H = eps in units of 1/eps (module docstring)
 _CONTACT_PRESSURE = 2.0
+#: largest adhesion W: B ~ (8/3) W and its bisection stay finite (1e300 statics refuse anyway)
+_MAX_ADHESION = 1e300
 
 
 def _attraction(adhesion: float) -> float:
@@ -109,7 +111,8 @@ class ContactModel:
         Film thickness ``eps >= 0`` in units of ``V/L^2``; 0 is the paper's sharp contact
         (no disjoining pressure).
     adhesion : float
-        Dimensionless work of adhesion ``W = w / (gamma cos theta) >= 0``; 0 is the paper.
+        Dimensionless work of adhesion ``W = w / (gamma cos theta) >= 0`` (at most 1e300);
+        0 is the paper.  A film and adhesion whose coefficient ``A/eps`` overflows are refused.
 
     Examples
     --------
@@ -123,15 +126,22 @@ class ContactModel:
 
     def __post_init__(self):
         for name in ("film", "adhesion"):
-            value = check_finite(name, getattr(self, name))
+            value = check_finite(name, getattr(self, name)) + 0.0  # -0.0 is 0
             if value < 0.0:
                 raise ValueError(f"`{name}` must be a finite number >= 0, got {value!r}.")
             object.__setattr__(self, name, value)
+        if self.adhesion > _MAX_ADHESION:
+            raise ValueError(f"`adhesion` must be at most {_MAX_ADHESION:g}, got {self.adhesion!r}.")
         b = _attraction(self.adhesion)
         # not fields (eq and hash ignore them): B, and the coefficients A/eps, B/eps of the kernels
         object.__setattr__(self, "_b", b)
         if self.film > 0.0:
-            object.__setattr__(self, "_a_eps", (b + _CONTACT_PRESSURE) / self.film)
+            a_eps = (b + _CONTACT_PRESSURE) / self.film
+            if not math.isfinite(a_eps):  # Pi would be inf * 0 = NaN far from the plate
+                raise ValueError(f"`film` = {self.film!r} with `adhesion` = {self.adhesion!r}: the "
+                                 f"film's pressure scale A/eps = {a_eps} overflows (give a thicker film "
+                                 "or a smaller adhesion).")
+            object.__setattr__(self, "_a_eps", a_eps)
             object.__setattr__(self, "_b_eps", b / self.film)
 
     # ------------------------------------------------------------------ coefficients

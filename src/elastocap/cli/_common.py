@@ -40,7 +40,7 @@ def nonnegative_float(name: str):
         x = _float(text)
         if not math.isfinite(x) or x < 0.0:
             raise _usage(f"--{name} must be a finite number >= 0, got {text!r}")
-        return x
+        return x + 0.0  # -0.0 is 0 (else JSON echoes "-0.0")
 
     parse.__name__ = name
     return parse

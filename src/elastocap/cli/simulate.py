@@ -5,6 +5,7 @@ from __future__ import annotations
 import sys
 import time
 
+from ..dynamics.simulate import ATTRACTION_MAX, FILM_RANGE
 from ..params import RTOL_RANGE
 from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, nonnegative_float,
                       positive_float, print_json, resolve)
@@ -27,12 +28,12 @@ def register(sub) -> None:
                    help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g} (default: %(default)s)")
     p.add_argument("--film", type=nonnegative_float("film"),
                    default=CodeDefault("elastocap.contact:DEFAULT_FILM"),
-                   help="film thickness eps of the disjoining pressure in units of V/L^2; "
-                        "0 is the paper's sharp contact (default: %(default)s)")
+                   help=f"film thickness eps of the disjoining pressure in units of V/L^2: 0 (the "
+                        f"paper's sharp contact) or {FILM_RANGE[0]:g}..{FILM_RANGE[1]:g} (default: %(default)s)")
     p.add_argument("--adhesion", type=nonnegative_float("adhesion"),
                    default=CodeDefault("elastocap.params:PAPER_ADHESION"),
                    help="solid-solid adhesion W = w/(gamma cos theta) carried by the film, needs "
-                        "--film > 0 (default: %(default)s)")
+                        f"--film > 0 and W*eps^2 <= {ATTRACTION_MAX:g} (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)

@@ -22,7 +22,8 @@ from .solver import Problem, SolverOptions, integrate
 
 __all__ = ["simulate", "default_times", "default_mesh", "contact_model", "initial_state",
            "output_times", "make_result", "OUTPUTS_PER_DECADE", "FIRST_OUTPUT",
-           "NECK_WIDTH", "NECK_REFINEMENT", "CONTACT_FLOOR", "MAX_TIME"]
+           "NECK_WIDTH", "NECK_REFINEMENT", "CONTACT_FLOOR", "MAX_TIME", "FILM_RANGE",
+           "ATTRACTION_MAX"]
 
 #: output times per decade of the default log-spaced output
 OUTPUTS_PER_DECADE = 20
@@ -37,6 +38,18 @@ CONTACT_FLOOR = 1e-6
 #: longest run: steps grow geometrically, so a settled run reaches 1e100 in ~500 steps (measured);
 #: beyond ~1e250 the Newton matrix I - c J overflows
 MAX_TIME = 1e100
+#: film thicknesses ``eps`` (units of V/L^2) the dynamics accept, besides 0 (the sharp model).
+#: Below 1e-12 the film's stiffness 2/eps**2 leaves the range the integrator was measured on
+#: (a touchdown at Gamma = 100, H_inf = 5 runs at 1e-12) and near 1e-308 its coefficients
+#: overflow; above 0.1 the "film" is no longer thin against the gaps of the model (H_inf > 1/pi):
+#: at eps = 10, H_inf = 5 the disjoining pressure lifts the flat membrane (F = -0.7 "completed").
+FILM_RANGE = (1e-12, 0.1)
+#: largest ``W eps^2`` the dynamics accept.  The film's attraction is long-ranged,
+#: ``Pi ~ -(8/3) W eps^2 / H^3`` far from the plate, i.e. (4/3) W eps^2 / H^2 of the meniscus
+#: suction 2/H at a gap H; above 1e-3 it acts across the whole gap (W = 1e6, eps = 1e-3 at
+#: Gamma = 10, H_inf = 5 moves F by 6.5 % without any contact) and the film no longer stands
+#: for the sharp adhesion of the statics.
+ATTRACTION_MAX = 1e-3
 
 
 def default_times(t_end: float, t0: float = 0.0) -> np.ndarray:
@@ -86,17 +99,31 @@ def contact_model(film=None, adhesion=0.0) -> ContactModel:
     """The :class:`~elastocap.contact.ContactModel` of ``simulate``'s ``film``/``adhesion``.
 
     ``film=None`` is the default film :data:`~elastocap.contact.DEFAULT_FILM`; ``film=0`` is the
-    paper's sharp model (which cannot carry an adhesion energy in the dynamics).
+    paper's sharp model (which cannot carry an adhesion energy in the dynamics).  Otherwise the
+    film must lie in :data:`FILM_RANGE` (1e-12 to 0.1) and the adhesion satisfy
+    ``W eps^2 <= ATTRACTION_MAX`` (1e-3); other values raise ``ValueError``.
     """
     if isinstance(film, ContactModel):
-        if adhesion:
+        if adhesion is not None and adhesion != 0.0:
             raise ValueError("give `adhesion` inside the ContactModel passed as `film`, not both.")
         model = film
     else:
-        model = ContactModel(film=DEFAULT_FILM if film is None else film, adhesion=adhesion)
-    if model.sharp and model.adhesion > 0.0:
-        raise ValueError("`adhesion` > 0 needs a film (`film` > 0) in the dynamics: the sharp "
-                         "model has no interaction between membrane and plate to carry it.")
+        model = ContactModel(film=DEFAULT_FILM if film is None else film,
+                             adhesion=0.0 if adhesion is None else adhesion)
+    if model.sharp:
+        if model.adhesion > 0.0:
+            raise ValueError("`adhesion` > 0 needs a film (`film` > 0) in the dynamics: the sharp "
+                             "model has no interaction between membrane and plate to carry it.")
+        return model
+    lo, hi = FILM_RANGE
+    if not lo <= model.film <= hi:
+        raise ValueError(f"`film` must be 0 (sharp contact) or from {lo:g} to {hi:g} (units of V/L^2) "
+                         f"in the dynamics, got {model.film!r}.")
+    w_max = ATTRACTION_MAX / model.film**2
+    if model.adhesion > w_max:
+        raise ValueError(f"`adhesion` must be at most {w_max:.4g} with `film` = {model.film:g} in the "
+                         f"dynamics (W eps^2 <= {ATTRACTION_MAX:g}: a stronger film attraction acts "
+                         f"across the whole gap), got {model.adhesion!r}.")
     return model
 
 
@@ -104,10 +131,14 @@ def _inherited(initial, film, adhesion):
     """``(film, adhesion)``: a continued Result keeps its contact model unless told otherwise
     (a Result of version 0.1, which has no ``film`` parameter, ran the sharp model)."""
     if isinstance(initial, Result):
+        given = film
         if film is None:
             film = initial.params.get("film", 0.0)
         if adhesion is None and not isinstance(film, ContactModel):
             adhesion = initial.params.get("adhesion", 0.0)
+            if given is not None and given == 0.0 and adhesion:
+                raise ValueError(f"`film` = 0 (sharp contact) cannot continue a Result with adhesion "
+                                 f"{adhesion:g}: give `adhesion=0` too, or a film > 0.")
     return film, 0.0 if adhesion is None else adhesion
 
 
@@ -156,9 +187,10 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
     film : float or ContactModel, optional
         Film thickness ``eps`` of the disjoining pressure (:mod:`elastocap.contact`); default
         :data:`~elastocap.contact.DEFAULT_FILM` (or, when continuing a Result, its film);
-        ``0`` is the paper's sharp model.
+        ``0`` is the paper's sharp model; otherwise within :data:`FILM_RANGE` (1e-12 to 0.1).
     adhesion : float, optional
-        Dimensionless adhesion energy ``W`` carried by the film's attraction (needs a film);
+        Dimensionless adhesion energy ``W`` carried by the film's attraction (needs a film,
+        ``W eps^2 <=`` :data:`ATTRACTION_MAX`, i.e. W <= 1000 at the default film);
         default 0 (or, when continuing a Result, its adhesion).
 
     Returns

@@ -487,6 +487,27 @@ class ProtocolResult:
         return self.to_dataset().to_dataframe()
 
 
+def _check_dynamics_contact(system: PhysicalSystem) -> None:
+    """Refuse a film or adhesion the dynamics cannot run (:func:`~elastocap.dynamics.simulate.
+    contact_model`), in the system's units, before anything runs."""
+    from ..dynamics.simulate import ATTRACTION_MAX, FILM_RANGE, contact_model
+
+    try:
+        contact_model(system.film, system.adhesion)
+    except ValueError:
+        lo, hi = (system.vertical_scale * x for x in FILM_RANGE)
+        eps = system.film
+        if eps != 0.0 and not FILM_RANGE[0] <= eps <= FILM_RANGE[1]:
+            raise ValueError(f"`system.film_thickness` = {system.film_thickness_used:.4g} m is eps = {eps:.4g} "
+                             f"in units of V/L^2; the dynamics take 0 (sharp contact) or eps from "
+                             f"{FILM_RANGE[0]:g} to {FILM_RANGE[1]:g}, i.e. {lo:.3g} m to {hi:.3g} m "
+                             "for this system.") from None
+        w_max = ATTRACTION_MAX / eps**2 * system.wetting_tension
+        raise ValueError(f"`system.adhesion_energy` = {system.adhesion_energy:.4g} J/m^2 is too strong for "
+                         f"the film eps = {eps:.4g}: the dynamics take W eps^2 <= {ATTRACTION_MAX:g}, "
+                         f"i.e. adhesion_energy <= {w_max:.3g} J/m^2 with this film.") from None
+
+
 class Protocol:
     """A list of experiment steps applied to a :class:`PhysicalSystem`.
 
@@ -527,6 +548,7 @@ class Protocol:
         if system.film == 0.0 and system.adhesion > 0.0:
             raise ValueError("`system.film_thickness` = 0 (the sharp model) cannot carry "
                              "`adhesion_energy` > 0 in the dynamics: give a film thickness > 0.")
+        _check_dynamics_contact(system)
         self.system = system
 
     def __repr__(self) -> str:

@@ -1,0 +1,111 @@
+"""Hostile film / adhesion inputs: refused up front with the allowed range, never NaN or a
+"completed" run with a film that is not thin."""
+
+import json
+import math
+
+import pytest
+
+from elastocap import simulate
+from elastocap.cli import main
+from elastocap.contact import ContactModel
+from elastocap.dynamics.simulate import ATTRACTION_MAX, FILM_RANGE, contact_model
+
+
+@pytest.mark.parametrize("film", [1e-320, 5e-324])
+def test_contact_model_refuses_films_whose_coefficients_overflow(film):
+    with pytest.raises(ValueError, match="`film`"):
+        ContactModel(film=film)
+
+
+def test_contact_model_refuses_adhesion_that_overflows():
+    with pytest.raises(ValueError, match="`adhesion`"):
+        ContactModel(film=1e-3, adhesion=1e308)
+    with pytest.raises(ValueError, match="`adhesion`"):
+        ContactModel(film=0.1, adhesion=1e301)
+
+
+def test_contact_model_pressure_is_finite_at_the_smallest_accepted_films():
+    m = ContactModel(film=1e-300)
+    assert m.disjoining_pressure(5.0) == 0.0 and math.isfinite(m.disjoining_pressure(1e-300))
+
+
+def test_negative_zero_is_zero():
+    m = ContactModel(film=1e-3, adhesion=-0.0)
+    assert math.copysign(1.0, m.adhesion) == 1.0 and str(m) == "film 0.001, adhesion 0"
+
+
+@pytest.mark.parametrize("film", [10.0, 0.2, 1e300, 1e-13, 1e-300])
+def test_dynamics_refuse_films_outside_the_range(film):
+    with pytest.raises(ValueError, match=r"`film` must be 0 .* from 1e-12 to 0.1"):
+        contact_model(film, 0.0)
+    with pytest.raises(ValueError, match="`film`"):
+        simulate(10, 5, 1.0, film=film)  # refused before anything runs
+
+
+@pytest.mark.parametrize("film", [0.0, FILM_RANGE[0], 1e-3, FILM_RANGE[1]])
+def test_dynamics_accept_the_range_ends(film):
+    assert contact_model(film, 0.0).film == film
+
+
+def test_adhesion_bound_scales_with_the_film():
+    assert contact_model(1e-3, 0.999 * ATTRACTION_MAX / 1e-6).adhesion > 0
+    with pytest.raises(ValueError, match=r"`adhesion` must be at most 1000 with `film` = 0.001"):
+        contact_model(1e-3, 1e6)
+    with pytest.raises(ValueError, match="`adhesion`"):
+        contact_model(ContactModel(film=1e-2, adhesion=100.0))
+
+
+def test_contact_model_object_with_nan_adhesion_names_both():
+    with pytest.raises(ValueError, match="not both"):
+        contact_model(ContactModel(film=1e-3), float("nan"))
+    assert contact_model(ContactModel(film=1e-3, adhesion=1.0), None).adhesion == 1.0
+
+
+def test_continuing_with_sharp_film_names_the_inherited_adhesion():
+    res = simulate(10, 5, 1e-6, film=1e-3, adhesion=2.0)
+    with pytest.raises(ValueError, match="cannot continue a Result with adhesion 2"):
+        simulate(10, 5, 1e-6, initial=res, film=0)
+    cont = simulate(10, 5, 1e-6, initial=res, film=0, adhesion=0)
+    assert cont.params["film"] == 0.0 and cont.params["adhesion"] == 0.0
+
+
+@pytest.mark.parametrize("argv, key", [(["--film", "10"], "`film`"), (["--film", "1e-320"], "`film`"),
+                                       (["--film", "1e-3", "--adhesion", "1e6"], "`adhesion`"),
+                                       (["--film", "0", "--adhesion", "1"], "`adhesion`")])
+def test_cli_simulate_refuses_bad_films_with_one_line(argv, key, capsys):
+    assert main(["simulate", "--gamma", "10", "--hinf", "5", "--t-end", "1", *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and key in err and "Traceback" not in err
+
+
+def test_cli_simulate_help_states_the_ranges(capsys):
+    assert main(["simulate", "--help"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "1e-12..0.1" in out and f"W*eps^2 <= {ATTRACTION_MAX:g}" in out
+
+
+def test_cli_negative_zero_adhesion_prints_zero(capsys):
+    assert main(["equilibria", "--gamma", "10", "--hinf", "5", "--adhesion", "-0.0", "--json"]) == 0
+    out = capsys.readouterr().out
+    assert json.loads(out)["adhesion"] == 0.0 and "-0.0" not in out
+
+
+@pytest.mark.parametrize("value", ['"1 km"', "5.0", "1e-300", '"1e-30 m"'])
+def test_protocol_film_outside_the_dynamics_range_is_one_line_exit_2(tmp_path, value, capsys):
+    p = tmp_path / "p.toml"
+    p.write_text(f'steps = ["hold for 1 s"]\n[system]\npreset = "load-test"\nfilm_thickness = {value}\n'
+                 '[run]\nsamples = 2\ncells = 20\n')
+    rc = main(["lab", "run", str(p)])  # a bare 5.0 also warns: read as 5 m
+    err = [ln for ln in capsys.readouterr().err.splitlines() if "warning:" not in ln]
+    assert rc == 2 and len(err) == 1 and "film_thickness" in err[0] and str(p) in err[0]
+    assert "from 1e-12 to 0.1" in err[0] and not (tmp_path / "p.nc").exists()
+
+
+def test_protocol_adhesion_too_strong_for_the_film(tmp_path, capsys):
+    p = tmp_path / "p.toml"
+    p.write_text('steps = ["hold for 1 s"]\n[system]\npreset = "load-test"\nfilm_thickness = "1 um"\n'
+                 'adhesion_energy = "5 J/m^2"\n[run]\nsamples = 2\ncells = 20\n')
+    assert main(["lab", "run", str(p)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "adhesion_energy" in err[0] and "J/m^2" in err[0]
