@@ -109,3 +109,29 @@ def test_protocol_adhesion_too_strong_for_the_film(tmp_path, capsys):
     assert main(["lab", "run", str(p)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "adhesion_energy" in err[0] and "J/m^2" in err[0]
+
+
+@pytest.mark.parametrize("rate", ["1e-300", "5e-324"])
+def test_dynamic_pull_too_slow_for_max_time_names_the_rate(rate, capsys):
+    # used to fail deep inside with "`t_end` must be at most 1e+100" (or an overflow to inf)
+    assert main(["detach", "--gamma", "100", "--hinf", "5", "--strategy", "dynamic", "--rate", rate]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "`rate` must be at least" in err[0] and "t_end" not in err[0]
+
+
+def test_detach_help_quotes_the_slowest_rate_of_the_code(capsys):
+    from elastocap.detachment.dynamic import STAGES
+    from elastocap.dynamics.simulate import MAX_TIME
+
+    assert main(["detach", "--help"]) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert f"at least {max(STAGES) - 1:g} H_inf / {MAX_TIME:g}" in out
+
+
+def test_cli_import_stays_light():
+    import subprocess
+    import sys
+
+    code = "import sys, elastocap.cli as c; c.build_parser(); print('elastocap.dynamics.solver' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "False"

@@ -64,13 +64,25 @@ from dataclasses import dataclass
 
 from .params import check_finite
 
-__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM"]
+__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANGE", "ATTRACTION_MAX"]
 
 #: film thickness used by the dynamics when none is given (``simulate(film=None)``): the
 #: thickest film that changes runs without touchdown by about 1e-4 in F(t) (Gamma = 100,
 #: H_inf = 5 to t = 1e4: 8.7e-5; thinner films cost 2-4 times more), 35 nm in the paper's main
 #: experiment; measured by ``benchmarks/film.py`` (docs/film.md)
 DEFAULT_FILM = 1e-3
+#: film thicknesses ``eps`` (units of V/L^2) the dynamics accept, besides 0 (the sharp model).
+#: Below 1e-12 the film's stiffness dPi/dH ~ 18/eps^2 leaves the range the integrator was measured on
+#: (a touchdown at Gamma = 100, H_inf = 5 runs at 1e-12) and near 1e-308 its coefficients
+#: overflow; above 0.1 the "film" is no longer thin against the gaps of the model (H_inf > 1/pi):
+#: at eps = 10, H_inf = 5 the disjoining pressure lifts the flat membrane (F = -0.7 "completed").
+FILM_RANGE = (1e-12, 0.1)
+#: largest ``W eps^2`` the dynamics accept.  The film's attraction is long-ranged,
+#: ``Pi ~ -(8/3) W eps^2 / H^3`` far from the plate, i.e. (4/3) W eps^2 / H^2 of the meniscus
+#: suction 2/H at a gap H; above 1e-3 it acts across the whole gap (W = 1e6, eps = 1e-3 at
+#: Gamma = 10, H_inf = 5 moves F by 6.5 % without any contact) and the film no longer stands
+#: for the sharp adhesion of the statics.
+ATTRACTION_MAX = 1e-3
 #: exponents (n, m) of the two-power disjoining pressure (module docstring)
 FILM_EXPONENTS = (9, 3)
 _N, _M = FILM_EXPONENTS

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 import time
 
-from ..dynamics.simulate import ATTRACTION_MAX, FILM_RANGE
+from ..contact import ATTRACTION_MAX, FILM_RANGE
 from ..params import RTOL_RANGE
 from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, nonnegative_float,
                       positive_float, print_json, resolve)

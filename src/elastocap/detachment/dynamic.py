@@ -241,7 +241,8 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     gamma, hinf0 : float
         Deformability and initial clamp height; the quasi-static state there must be in contact.
     rate : float
-        Pulling rate ``dH_inf/dt > 0``.
+        Pulling rate ``dH_inf/dt > 0``, at least ``(max(stages) - 1) hinf0 / MAX_TIME`` (the
+        pull must fit in :data:`~elastocap.dynamics.simulate.MAX_TIME`; 3.9e-99 at ``hinf0 = 10``).
     t_settle : float
         Settling time of the flat start.
     cells : int, optional
@@ -266,6 +267,12 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
     gamma = check_positive("gamma", gamma)
     hinf0 = check_positive("hinf", hinf0)
     rate = check_positive("rate", rate)
+    from ..dynamics.simulate import MAX_TIME
+
+    slowest = (max(stages, default=1.0) - 1.0) * hinf0 / MAX_TIME  # the pull must fit in MAX_TIME
+    if rate < slowest:
+        raise ValueError(f"`rate` must be at least {slowest:.3g} at H_inf = {hinf0:g} (the pull to "
+                         f"{max(stages):g} H_inf must last at most {MAX_TIME:g}), got {rate!r}.")
     rtol = check_positive("rtol", rtol)
     t_settle = check_positive("t_settle", t_settle)
     ladder = CELL_LADDER if cells is None else (int(cells),)

@@ -12,7 +12,7 @@ import time as _time
 
 import numpy as np
 
-from ..contact import DEFAULT_FILM, ContactModel
+from ..contact import ATTRACTION_MAX, DEFAULT_FILM, FILM_RANGE, ContactModel
 from ..params import check_positive
 from .controls import as_control, breakpoints_of, rate_of
 from .discretization import ControlValues, Discretization
@@ -38,18 +38,6 @@ CONTACT_FLOOR = 1e-6
 #: longest run: steps grow geometrically, so a settled run reaches 1e100 in ~500 steps (measured);
 #: beyond ~1e250 the Newton matrix I - c J overflows
 MAX_TIME = 1e100
-#: film thicknesses ``eps`` (units of V/L^2) the dynamics accept, besides 0 (the sharp model).
-#: Below 1e-12 the film's stiffness 2/eps**2 leaves the range the integrator was measured on
-#: (a touchdown at Gamma = 100, H_inf = 5 runs at 1e-12) and near 1e-308 its coefficients
-#: overflow; above 0.1 the "film" is no longer thin against the gaps of the model (H_inf > 1/pi):
-#: at eps = 10, H_inf = 5 the disjoining pressure lifts the flat membrane (F = -0.7 "completed").
-FILM_RANGE = (1e-12, 0.1)
-#: largest ``W eps^2`` the dynamics accept.  The film's attraction is long-ranged,
-#: ``Pi ~ -(8/3) W eps^2 / H^3`` far from the plate, i.e. (4/3) W eps^2 / H^2 of the meniscus
-#: suction 2/H at a gap H; above 1e-3 it acts across the whole gap (W = 1e6, eps = 1e-3 at
-#: Gamma = 10, H_inf = 5 moves F by 6.5 % without any contact) and the film no longer stands
-#: for the sharp adhesion of the statics.
-ATTRACTION_MAX = 1e-3
 
 
 def default_times(t_end: float, t0: float = 0.0) -> np.ndarray:
