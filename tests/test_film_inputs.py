@@ -135,3 +135,13 @@ def test_cli_import_stays_light():
     code = "import sys, elastocap.cli as c; c.build_parser(); print('elastocap.dynamics.solver' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"
+
+
+@pytest.mark.parametrize("film", [0.1, 0.03, 1e-3, 1e-12, 0.07])
+def test_adhesion_bound_itself_is_accepted(film):
+    # at eps = 0.1 the bound 1e-3/eps^2 rounds to 0.09999999999999999: W = 0.1 was refused
+    # with "must be at most 0.1 ..., got 0.1"
+    w = float(f"{ATTRACTION_MAX / film**2:.15g}")
+    assert contact_model(film, w).adhesion == w
+    with pytest.raises(ValueError, match="`adhesion`"):
+        contact_model(film, w * (1 + 1e-9))

@@ -108,7 +108,7 @@ def contact_model(film=None, adhesion=0.0) -> ContactModel:
         raise ValueError(f"`film` must be 0 (sharp contact) or from {lo:g} to {hi:g} (units of V/L^2) "
                          f"in the dynamics, got {model.film!r}.")
     w_max = ATTRACTION_MAX / model.film**2
-    if model.adhesion > w_max:
+    if model.adhesion * model.film**2 > ATTRACTION_MAX * (1.0 + 1e-12):  # W = w_max itself is allowed
         raise ValueError(f"`adhesion` must be at most {w_max:.4g} with `film` = {model.film:g} in the "
                          f"dynamics (W eps^2 <= {ATTRACTION_MAX:g}: a stronger film attraction acts "
                          f"across the whole gap), got {model.adhesion!r}.")
