@@ -145,3 +145,18 @@ def test_adhesion_bound_itself_is_accepted(film):
     assert contact_model(film, w).adhesion == w
     with pytest.raises(ValueError, match="`adhesion`"):
         contact_model(film, w * (1 + 1e-9))
+
+
+def test_protocol_record_keeps_the_film_the_runs_used(tmp_path):
+    import xarray as xr
+
+    from elastocap.lab import Protocol, preset
+
+    p = Protocol(["hold for 1 ms"], preset("experiment-2").with_(film_thickness="20 nm"))
+    rec = p.run(samples=2, mesh=20, film=2e-3, adhesion=0.5)  # overrides the system's film
+    rec.to_netcdf(tmp_path / "r.nc")
+    with xr.open_dataset(tmp_path / "r.nc") as ds:
+        assert (ds.attrs["dynamics_film"], ds.attrs["dynamics_adhesion"]) == (2e-3, 0.5)
+        assert ds.attrs["system_film"] != 2e-3  # the system's own film is kept as well
+    plain = p.run(samples=2, mesh=20)
+    assert plain.contact_used == (p.system.film, 0.0) and plain.to_dataset().attrs["dynamics_film"] == p.system.film

@@ -471,7 +471,20 @@ class ProtocolResult:
         for k, v in s.summary().items():
             if not isinstance(v, dict):
                 ds.attrs[f"system_{k}"] = "None" if v is None else v
+        # the contact model the runs used (``Protocol.run(film=..., adhesion=...)`` may override
+        # the system's): eps in units of V/L^2 and W
+        film, adhesion = self.contact_used
+        ds.attrs.update({"dynamics_film": film, "dynamics_adhesion": adhesion})
         return ds
+
+    @property
+    def contact_used(self) -> tuple[float, float]:
+        """``(eps, W)`` of the runs (their ``film``/``adhesion``; the system's if none ran)."""
+        for seg in self.segments:
+            params = getattr(seg, "params", {})
+            if "film" in params:
+                return float(params["film"]), float(params.get("adhesion", 0.0))
+        return float(self.system.film), float(self.system.adhesion)
 
     def to_netcdf(self, path) -> None:
         """Write :meth:`to_dataset` to a NetCDF file, atomically (temporary file, fsync, rename;
