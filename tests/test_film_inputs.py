@@ -160,3 +160,11 @@ def test_protocol_record_keeps_the_film_the_runs_used(tmp_path):
         assert ds.attrs["system_film"] != 2e-3  # the system's own film is kept as well
     plain = p.run(samples=2, mesh=20)
     assert plain.contact_used == (p.system.film, 0.0) and plain.to_dataset().attrs["dynamics_film"] == p.system.film
+
+
+def test_statics_echo_negative_zero_adhesion_as_zero():
+    from elastocap.statics import adhesive_capacity, contact_loss_gamma, equilibria
+
+    for echoed in (adhesive_capacity(100.0, -0.0).adhesion, contact_loss_gamma(5.0, -0.0).adhesion,
+                   equilibria(100.0, 5.0, adhesion=-0.0)[0].adhesion):
+        assert math.copysign(1.0, echoed) == 1.0

@@ -86,4 +86,4 @@ def check_adhesion(value) -> float:
     x = float(value)
     if not math.isfinite(x) or x < 0.0:
         raise ValueError(f"`adhesion` must be a finite number >= 0 (W = w / (gamma cos theta)), got {value!r}.")
-    return x
+    return x + 0.0  # -0.0 is 0 (results echo their adhesion)
