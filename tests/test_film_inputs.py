@@ -168,3 +168,17 @@ def test_statics_echo_negative_zero_adhesion_as_zero():
     for echoed in (adhesive_capacity(100.0, -0.0).adhesion, contact_loss_gamma(5.0, -0.0).adhesion,
                    equilibria(100.0, 5.0, adhesion=-0.0)[0].adhesion):
         assert math.copysign(1.0, echoed) == 1.0
+
+
+def test_lab_run_json_names_the_contact_model(tmp_path, capsys):
+    p = tmp_path / "p.toml"
+    p.write_text('steps = ["hold for 1 ms"]\n[system]\npreset = "experiment-2"\nfilm_thickness = "20 nm"\n'
+                 'adhesion_energy = "0.3 mJ/m^2"\n[run]\nsamples = 2\ncells = 20\n')
+    assert main(["lab", "run", str(p), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["film_thickness_m"] == pytest.approx(2e-8, rel=1e-12)
+    from elastocap.lab import preset
+
+    system = preset("experiment-2").with_(film_thickness="20 nm", adhesion_energy="0.3 mJ/m^2")
+    assert out["film"] == pytest.approx(system.film, rel=1e-12) and system.film > 0
+    assert out["adhesion"] == pytest.approx(system.adhesion, rel=1e-12) and system.adhesion > 0

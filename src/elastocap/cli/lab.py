@@ -215,6 +215,8 @@ def _run_file(path, out, args) -> int:
         print_json({"status": res.status, "completed": done, "message": message,
                     "solver_message": res.message, "time_unit": "s", "time_scale_s": ts,
                     "t_stop_s": t_stop, "stopped_in_step": last, "events": res.events,
+                    "film": res.contact_used[0], "adhesion": res.contact_used[1],
+                    "film_thickness_m": res.contact_used[0] * res.system.vertical_scale,
                     "output": out, "steps": rows})
         return 0 if done else 1
     head = f"{'#':>2} {'t_end [s]':>10} {'gap [mm]':>9} {'force [mN]':>11} {'r_m [mm]':>9}  step"
