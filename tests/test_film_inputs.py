@@ -8,7 +8,7 @@ import pytest
 
 from elastocap import simulate
 from elastocap.cli import main
-from elastocap.contact import ContactModel
+from elastocap.contact import ADHESION_MAX, ContactModel
 from elastocap.dynamics.simulate import ATTRACTION_MAX, FILM_RANGE, contact_model
 
 
@@ -54,6 +54,8 @@ def test_adhesion_bound_scales_with_the_film():
         contact_model(1e-3, 1e6)
     with pytest.raises(ValueError, match="`adhesion`"):
         contact_model(ContactModel(film=1e-2, adhesion=100.0))
+    with pytest.raises(ValueError, match=r"at most 1000 with `film` = 1e-12"):
+        contact_model(1e-12, 1e21)  # inside W eps^2 <= 1e-3, but ran to a failed step at t = 0.09
 
 
 def test_contact_model_object_with_nan_adhesion_names_both():
@@ -82,7 +84,7 @@ def test_cli_simulate_refuses_bad_films_with_one_line(argv, key, capsys):
 def test_cli_simulate_help_states_the_ranges(capsys):
     assert main(["simulate", "--help"]) == 0
     out = " ".join(capsys.readouterr().out.split())
-    assert "1e-12..0.1" in out and f"W*eps^2 <= {ATTRACTION_MAX:g}" in out
+    assert "1e-12..0.1" in out and f"W*eps^2 <= {ATTRACTION_MAX:g}" in out and "W <= 1000" in out
 
 
 def test_cli_negative_zero_adhesion_prints_zero(capsys):
@@ -141,7 +143,7 @@ def test_cli_import_stays_light():
 def test_adhesion_bound_itself_is_accepted(film):
     # at eps = 0.1 the bound 1e-3/eps^2 rounds to 0.09999999999999999: W = 0.1 was refused
     # with "must be at most 0.1 ..., got 0.1"
-    w = float(f"{ATTRACTION_MAX / film**2:.15g}")
+    w = float(f"{min(ADHESION_MAX, ATTRACTION_MAX / film**2):.15g}")
     assert contact_model(film, w).adhesion == w
     with pytest.raises(ValueError, match="`adhesion`"):
         contact_model(film, w * (1 + 1e-9))

@@ -64,7 +64,8 @@ from dataclasses import dataclass
 
 from .params import check_finite
 
-__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANGE", "ATTRACTION_MAX"]
+__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANGE", "ATTRACTION_MAX",
+           "ADHESION_MAX"]
 
 #: film thickness used by the dynamics when none is given (``simulate(film=None)``): the
 #: thickest film that changes runs without touchdown by about 1e-4 in F(t) (Gamma = 100,
@@ -83,6 +84,11 @@ FILM_RANGE = (1e-12, 0.1)
 #: Gamma = 10, H_inf = 5 moves F by 6.5 % without any contact) and the film no longer stands
 #: for the sharp adhesion of the statics.
 ATTRACTION_MAX = 1e-3
+#: largest adhesion W the dynamics accept whatever the film: W = 1e3 at eps = 1e-3 runs through
+#: touchdown (Gamma = 100, H_inf = 5 to t = 100, 16236 steps); W = 1e21 at eps = 1e-12 (inside
+#: ATTRACTION_MAX) fails at t = 0.09 with the neck at 5e-4, where the attraction B eps^2 / H^3
+#: is 2e7, and W = 1e6 at eps = 1e-3 fails at t = 4e-3
+ADHESION_MAX = 1e3
 #: exponents (n, m) of the two-power disjoining pressure (module docstring)
 FILM_EXPONENTS = (9, 3)
 _N, _M = FILM_EXPONENTS

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 import time
 
-from ..contact import ATTRACTION_MAX, FILM_RANGE
+from ..contact import ADHESION_MAX, ATTRACTION_MAX, FILM_RANGE
 from ..params import RTOL_RANGE
 from ._common import (CodeDefault, bounded_float, bounded_int, check_writable, nonnegative_float,
                       positive_float, print_json, resolve)
@@ -33,7 +33,7 @@ def register(sub) -> None:
     p.add_argument("--adhesion", type=nonnegative_float("adhesion"),
                    default=CodeDefault("elastocap.params:PAPER_ADHESION"),
                    help="solid-solid adhesion W = w/(gamma cos theta) carried by the film, needs "
-                        f"--film > 0 and W*eps^2 <= {ATTRACTION_MAX:g} (default: %(default)s)")
+                        f"--film > 0, W <= {ADHESION_MAX:g} and W*eps^2 <= {ATTRACTION_MAX:g} (default: %(default)s)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)

@@ -12,7 +12,7 @@ import time as _time
 
 import numpy as np
 
-from ..contact import ATTRACTION_MAX, DEFAULT_FILM, FILM_RANGE, ContactModel
+from ..contact import ADHESION_MAX, ATTRACTION_MAX, DEFAULT_FILM, FILM_RANGE, ContactModel
 from ..params import check_positive
 from .controls import as_control, breakpoints_of, rate_of
 from .discretization import ControlValues, Discretization
@@ -89,7 +89,8 @@ def contact_model(film=None, adhesion=0.0) -> ContactModel:
     ``film=None`` is the default film :data:`~elastocap.contact.DEFAULT_FILM`; ``film=0`` is the
     paper's sharp model (which cannot carry an adhesion energy in the dynamics).  Otherwise the
     film must lie in :data:`FILM_RANGE` (1e-12 to 0.1) and the adhesion satisfy
-    ``W eps^2 <= ATTRACTION_MAX`` (1e-3); other values raise ``ValueError``.
+    ``W <= ADHESION_MAX`` (1e3) and ``W eps^2 <= ATTRACTION_MAX`` (1e-3); other values raise
+    ``ValueError``.
     """
     if isinstance(film, ContactModel):
         if adhesion is not None and adhesion != 0.0:
@@ -107,11 +108,12 @@ def contact_model(film=None, adhesion=0.0) -> ContactModel:
     if not lo <= model.film <= hi:
         raise ValueError(f"`film` must be 0 (sharp contact) or from {lo:g} to {hi:g} (units of V/L^2) "
                          f"in the dynamics, got {model.film!r}.")
-    w_max = ATTRACTION_MAX / model.film**2
-    if model.adhesion * model.film**2 > ATTRACTION_MAX * (1.0 + 1e-12):  # W = w_max itself is allowed
+    w_max = min(ADHESION_MAX, ATTRACTION_MAX / model.film**2)
+    if model.adhesion > ADHESION_MAX or \
+            model.adhesion * model.film**2 > ATTRACTION_MAX * (1.0 + 1e-12):  # W = w_max is allowed
         raise ValueError(f"`adhesion` must be at most {w_max:.4g} with `film` = {model.film:g} in the "
-                         f"dynamics (W eps^2 <= {ATTRACTION_MAX:g}: a stronger film attraction acts "
-                         f"across the whole gap), got {model.adhesion!r}.")
+                         f"dynamics (W <= {ADHESION_MAX:g} and W eps^2 <= {ATTRACTION_MAX:g}: a stronger "
+                         f"film attraction acts across the gap), got {model.adhesion!r}.")
     return model
 
 
@@ -178,7 +180,8 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
         ``0`` is the paper's sharp model; otherwise within :data:`FILM_RANGE` (1e-12 to 0.1).
     adhesion : float, optional
         Dimensionless adhesion energy ``W`` carried by the film's attraction (needs a film,
-        ``W eps^2 <=`` :data:`ATTRACTION_MAX`, i.e. W <= 1000 at the default film);
+        ``W <=`` :data:`~elastocap.contact.ADHESION_MAX` = 1e3 and ``W eps^2 <=``
+        :data:`~elastocap.contact.ATTRACTION_MAX` = 1e-3);
         default 0 (or, when continuing a Result, its adhesion).
 
     Returns

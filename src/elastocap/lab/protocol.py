@@ -503,7 +503,8 @@ class ProtocolResult:
 def _check_dynamics_contact(system: PhysicalSystem) -> None:
     """Refuse a film or adhesion the dynamics cannot run (:func:`~elastocap.dynamics.simulate.
     contact_model`), in the system's units, before anything runs."""
-    from ..dynamics.simulate import ATTRACTION_MAX, FILM_RANGE, contact_model
+    from ..contact import ADHESION_MAX, ATTRACTION_MAX, FILM_RANGE
+    from ..dynamics.simulate import contact_model
 
     try:
         contact_model(system.film, system.adhesion)
@@ -515,10 +516,10 @@ def _check_dynamics_contact(system: PhysicalSystem) -> None:
                              f"in units of V/L^2; the dynamics take 0 (sharp contact) or eps from "
                              f"{FILM_RANGE[0]:g} to {FILM_RANGE[1]:g}, i.e. {lo:.3g} m to {hi:.3g} m "
                              "for this system.") from None
-        w_max = ATTRACTION_MAX / eps**2 * system.wetting_tension
+        w_max = min(ADHESION_MAX, ATTRACTION_MAX / eps**2) * system.wetting_tension
         raise ValueError(f"`system.adhesion_energy` = {system.adhesion_energy:.4g} J/m^2 is too strong for "
-                         f"the film eps = {eps:.4g}: the dynamics take W eps^2 <= {ATTRACTION_MAX:g}, "
-                         f"i.e. adhesion_energy <= {w_max:.3g} J/m^2 with this film.") from None
+                         f"the film eps = {eps:.4g}: the dynamics take W <= {ADHESION_MAX:g} and W eps^2 <= "
+                         f"{ATTRACTION_MAX:g}, i.e. adhesion_energy <= {w_max:.3g} J/m^2 with this film.") from None
 
 
 class Protocol:
