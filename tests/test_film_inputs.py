@@ -184,3 +184,18 @@ def test_lab_run_json_names_the_contact_model(tmp_path, capsys):
     system = preset("experiment-2").with_(film_thickness="20 nm", adhesion_energy="0.3 mJ/m^2")
     assert out["film"] == pytest.approx(system.film, rel=1e-12) and system.film > 0
     assert out["adhesion"] == pytest.approx(system.adhesion, rel=1e-12) and system.adhesion > 0
+
+
+@pytest.mark.parametrize("value", ["[1, 2]", '["1 mm", "2 mm"]'])
+def test_protocol_detach_gap_array_is_bad_input(tmp_path, value, capsys):
+    # found by the fuzz test: an internal error (TypeError in float()) with exit 1
+    p = tmp_path / "p.toml"
+    p.write_text(f'steps = ["hold for 0.01 s"]\n[system]\npreset = "experiment-2"\n[run]\ncells = 20\n'
+                 f'samples = 2\ndetach_gap = {value}\n')
+    assert main(["lab", "run", str(p)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "detach_gap" in err[0] and "internal error" not in err[0]
+    from elastocap.lab import Protocol, preset
+
+    with pytest.raises(ValueError, match="`detach_gap` must be a single length"):
+        Protocol(["hold for 1 ms"], preset("experiment-2")).run(detach_gap=[1e-3, 2e-3])

@@ -103,7 +103,8 @@ def _run_options(run: dict, fail) -> dict:
             from .units import to_si
 
             try:
-                to_si("detach_gap", value, "length", positive=True)
+                if not isinstance(to_si("detach_gap", value, "length", positive=True), float):
+                    raise ValueError(f"`detach_gap` must be a single length such as \"5 mm\", got {value!r}.")
             except ValueError as exc:
                 raise fail(f"[run] {exc}") from None
         out[key] = value

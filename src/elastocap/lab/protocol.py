@@ -573,7 +573,10 @@ class Protocol:
             return DETACH_ASPECT * self.system.radius
         from .units import to_si
 
-        return to_si("detach_gap", detach_gap, "length", positive=True)
+        gap = to_si("detach_gap", detach_gap, "length", positive=True)
+        if not isinstance(gap, float):  # an array reached float() in run() as a TypeError
+            raise ValueError(f"`detach_gap` must be a single length, got {detach_gap!r}.")
+        return gap
 
     def compile(self, *, stairs: dict | None = None, detach_gap=None) -> CompiledProtocol:
         """Piecewise controls of the whole protocol with nominal step lengths.
