@@ -177,7 +177,7 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
     film : float or ContactModel, optional
         Film thickness ``eps`` of the disjoining pressure (:mod:`elastocap.contact`); default
         :data:`~elastocap.contact.DEFAULT_FILM` (or, when continuing a Result, its film);
-        ``0`` is the paper's sharp model; otherwise within :data:`FILM_RANGE` (1e-12 to 0.1).
+        ``0`` is the paper's sharp model; otherwise within :data:`~elastocap.contact.FILM_RANGE` (1e-12 to 0.1).
     adhesion : float, optional
         Dimensionless adhesion energy ``W`` carried by the film's attraction (needs a film,
         ``W <=`` :data:`~elastocap.contact.ADHESION_MAX` = 1e3 and ``W eps^2 <=``
