@@ -199,3 +199,21 @@ def test_protocol_detach_gap_array_is_bad_input(tmp_path, value, capsys):
 
     with pytest.raises(ValueError, match="`detach_gap` must be a single length"):
         Protocol(["hold for 1 ms"], preset("experiment-2")).run(detach_gap=[1e-3, 2e-3])
+
+
+def test_netcdf_keeps_the_contact_model_and_a_continuation_may_change_the_film(tmp_path):
+    import xarray as xr
+
+    from elastocap.dynamics.result import load
+
+    res = simulate(10, 5, 1e-6, film=2e-3, adhesion=0.5)
+    res.to_netcdf(tmp_path / "run.nc")
+    with xr.open_dataset(tmp_path / "run.nc") as ds:
+        assert (ds.attrs["param_film"], ds.attrs["param_adhesion"]) == (2e-3, 0.5)
+    back = load(tmp_path / "run.nc")
+    same = simulate(10, 5, 1e-6, initial=back)  # inherits film and adhesion
+    assert (same.params["film"], same.params["adhesion"]) == (2e-3, 0.5)
+    other = simulate(10, 5, 1e-6, initial=back, film=1e-2)  # keeps the adhesion, new film
+    assert (other.params["film"], other.params["adhesion"]) == (1e-2, 0.5)
+    with pytest.raises(ValueError, match="`film`"):
+        simulate(10, 5, 1e-6, initial=back, film=10.0)
