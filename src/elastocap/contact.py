@@ -74,7 +74,9 @@ __all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANG
 DEFAULT_FILM = 1e-3
 #: film thicknesses ``eps`` (units of V/L^2) the dynamics accept, besides 0 (the sharp model).
 #: Below 1e-12 the film's stiffness dPi/dH ~ 18/eps^2 leaves the range the integrator was measured on
-#: (a touchdown at Gamma = 100, H_inf = 5 runs at 1e-12) and near 1e-308 its coefficients
+#: (Gamma = 100, H_inf = 5 to t = 100 completes at 1e-12 with the dimple neck at 0.016, F equal to
+#: the eps = 1e-3 run to 1e-9; a run with the neck on so thin a film was not measured) and near
+#: 1e-308 its coefficients
 #: overflow; above 0.1 the "film" is no longer thin against the gaps of the model (H_inf > 1/pi):
 #: at eps = 10, H_inf = 5 the disjoining pressure lifts the flat membrane (F = -0.7 "completed").
 FILM_RANGE = (1e-12, 0.1)
