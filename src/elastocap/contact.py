@@ -64,13 +64,33 @@ from dataclasses import dataclass
 
 from .params import check_finite
 
-__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM"]
+__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANGE", "ATTRACTION_MAX",
+           "ADHESION_MAX"]
 
 #: film thickness used by the dynamics when none is given (``simulate(film=None)``): the
 #: thickest film that changes runs without touchdown by about 1e-4 in F(t) (Gamma = 100,
 #: H_inf = 5 to t = 1e4: 8.7e-5; thinner films cost 2-4 times more), 35 nm in the paper's main
 #: experiment; measured by ``benchmarks/film.py`` (docs/film.md)
 DEFAULT_FILM = 1e-3
+#: film thicknesses ``eps`` (units of V/L^2) the dynamics accept, besides 0 (the sharp model).
+#: Below 1e-12 the film's stiffness dPi/dH ~ 18/eps^2 leaves the range the integrator was measured on
+#: (Gamma = 100, H_inf = 5 to t = 100 completes at 1e-12 with the dimple neck at 0.016, F equal to
+#: the eps = 1e-3 run to 1e-9; a run with the neck on so thin a film was not measured) and near
+#: 1e-308 its coefficients
+#: overflow; above 0.1 the "film" is no longer thin against the gaps of the model (H_inf > 1/pi):
+#: at eps = 10, H_inf = 5 the disjoining pressure lifts the flat membrane (F = -0.7 "completed").
+FILM_RANGE = (1e-12, 0.1)
+#: largest ``W eps^2`` the dynamics accept.  The film's attraction is long-ranged,
+#: ``Pi ~ -(8/3) W eps^2 / H^3`` far from the plate, i.e. (4/3) W eps^2 / H^2 of the meniscus
+#: suction 2/H at a gap H; above 1e-3 it acts across the whole gap (W = 1e6, eps = 1e-3 at
+#: Gamma = 10, H_inf = 5 moves F by 6.5 % without any contact) and the film no longer stands
+#: for the sharp adhesion of the statics.
+ATTRACTION_MAX = 1e-3
+#: largest adhesion W the dynamics accept whatever the film: W = 1e3 at eps = 1e-3 runs through
+#: touchdown (Gamma = 100, H_inf = 5 to t = 100, 16236 steps); W = 1e21 at eps = 1e-12 (inside
+#: ATTRACTION_MAX) fails at t = 0.09 with the neck at 5e-4, where the attraction B eps^2 / H^3
+#: is 2e7, and W = 1e6 at eps = 1e-3 fails at t = 4e-3
+ADHESION_MAX = 1e3
 #: exponents (n, m) of the two-power disjoining pressure (module docstring)
 FILM_EXPONENTS = (9, 3)
 _N, _M = FILM_EXPONENTS
@@ -78,6 +98,8 @@ _N, _M = FILM_EXPONENTS
 _KAPPA = (_N - 1) * (_M - 1) / (_N - _M)
 #: A - B: the film's pressure at H = eps in units of 1/eps (module docstring)
 _CONTACT_PRESSURE = 2.0
+#: largest adhesion W: B ~ (8/3) W and its bisection stay finite (1e300 statics refuse anyway)
+_MAX_ADHESION = 1e300
 
 
 def _attraction(adhesion: float) -> float:
@@ -109,7 +131,8 @@ class ContactModel:
         Film thickness ``eps >= 0`` in units of ``V/L^2``; 0 is the paper's sharp contact
         (no disjoining pressure).
     adhesion : float
-        Dimensionless work of adhesion ``W = w / (gamma cos theta) >= 0``; 0 is the paper.
+        Dimensionless work of adhesion ``W = w / (gamma cos theta) >= 0`` (at most 1e300);
+        0 is the paper.  A film and adhesion whose coefficient ``A/eps`` overflows are refused.
 
     Examples
     --------
@@ -123,15 +146,22 @@ class ContactModel:
 
     def __post_init__(self):
         for name in ("film", "adhesion"):
-            value = check_finite(name, getattr(self, name))
+            value = check_finite(name, getattr(self, name)) + 0.0  # -0.0 is 0
             if value < 0.0:
                 raise ValueError(f"`{name}` must be a finite number >= 0, got {value!r}.")
             object.__setattr__(self, name, value)
+        if self.adhesion > _MAX_ADHESION:
+            raise ValueError(f"`adhesion` must be at most {_MAX_ADHESION:g}, got {self.adhesion!r}.")
         b = _attraction(self.adhesion)
         # not fields (eq and hash ignore them): B, and the coefficients A/eps, B/eps of the kernels
         object.__setattr__(self, "_b", b)
         if self.film > 0.0:
-            object.__setattr__(self, "_a_eps", (b + _CONTACT_PRESSURE) / self.film)
+            a_eps = (b + _CONTACT_PRESSURE) / self.film
+            if not math.isfinite(a_eps):  # Pi would be inf * 0 = NaN far from the plate
+                raise ValueError(f"`film` = {self.film!r} with `adhesion` = {self.adhesion!r}: the "
+                                 f"film's pressure scale A/eps = {a_eps} overflows (give a thicker film "
+                                 "or a smaller adhesion).")
+            object.__setattr__(self, "_a_eps", a_eps)
             object.__setattr__(self, "_b_eps", b / self.film)
 
     # ------------------------------------------------------------------ coefficients

@@ -471,7 +471,20 @@ class ProtocolResult:
         for k, v in s.summary().items():
             if not isinstance(v, dict):
                 ds.attrs[f"system_{k}"] = "None" if v is None else v
+        # the contact model the runs used (``Protocol.run(film=..., adhesion=...)`` may override
+        # the system's): eps in units of V/L^2 and W
+        film, adhesion = self.contact_used
+        ds.attrs.update({"dynamics_film": film, "dynamics_adhesion": adhesion})
         return ds
+
+    @property
+    def contact_used(self) -> tuple[float, float]:
+        """``(eps, W)`` of the runs (their ``film``/``adhesion``; the system's if none ran)."""
+        for seg in self.segments:
+            params = getattr(seg, "params", {})
+            if "film" in params:
+                return float(params["film"]), float(params.get("adhesion", 0.0))
+        return float(self.system.film), float(self.system.adhesion)
 
     def to_netcdf(self, path) -> None:
         """Write :meth:`to_dataset` to a NetCDF file, atomically (temporary file, fsync, rename;
@@ -485,6 +498,28 @@ class ProtocolResult:
     def to_dataframe(self):
         """The time series of :meth:`to_dataset` as a :class:`pandas.DataFrame` (SI columns)."""
         return self.to_dataset().to_dataframe()
+
+
+def _check_dynamics_contact(system: PhysicalSystem) -> None:
+    """Refuse a film or adhesion the dynamics cannot run (:func:`~elastocap.dynamics.simulate.
+    contact_model`), in the system's units, before anything runs."""
+    from ..contact import ADHESION_MAX, ATTRACTION_MAX, FILM_RANGE
+    from ..dynamics.simulate import contact_model
+
+    try:
+        contact_model(system.film, system.adhesion)
+    except ValueError:
+        lo, hi = (system.vertical_scale * x for x in FILM_RANGE)
+        eps = system.film
+        if eps != 0.0 and not FILM_RANGE[0] <= eps <= FILM_RANGE[1]:
+            raise ValueError(f"`system.film_thickness` = {system.film_thickness_used:.4g} m is eps = {eps:.4g} "
+                             f"in units of V/L^2; the dynamics take 0 (sharp contact) or eps from "
+                             f"{FILM_RANGE[0]:g} to {FILM_RANGE[1]:g}, i.e. {lo:.3g} m to {hi:.3g} m "
+                             "for this system.") from None
+        w_max = min(ADHESION_MAX, ATTRACTION_MAX / eps**2) * system.wetting_tension
+        raise ValueError(f"`system.adhesion_energy` = {system.adhesion_energy:.4g} J/m^2 is too strong for "
+                         f"the film eps = {eps:.4g}: the dynamics take W <= {ADHESION_MAX:g} and W eps^2 <= "
+                         f"{ATTRACTION_MAX:g}, i.e. adhesion_energy <= {w_max:.3g} J/m^2 with this film.") from None
 
 
 class Protocol:
@@ -527,6 +562,7 @@ class Protocol:
         if system.film == 0.0 and system.adhesion > 0.0:
             raise ValueError("`system.film_thickness` = 0 (the sharp model) cannot carry "
                              "`adhesion_energy` > 0 in the dynamics: give a film thickness > 0.")
+        _check_dynamics_contact(system)
         self.system = system
 
     def __repr__(self) -> str:
@@ -537,7 +573,10 @@ class Protocol:
             return DETACH_ASPECT * self.system.radius
         from .units import to_si
 
-        return to_si("detach_gap", detach_gap, "length", positive=True)
+        gap = to_si("detach_gap", detach_gap, "length", positive=True)
+        if not isinstance(gap, float):  # an array reached float() in run() as a TypeError
+            raise ValueError(f"`detach_gap` must be a single length, got {detach_gap!r}.")
+        return gap
 
     def compile(self, *, stairs: dict | None = None, detach_gap=None) -> CompiledProtocol:
         """Piecewise controls of the whole protocol with nominal step lengths.
