@@ -276,6 +276,20 @@ def test_default_mesh_resolves_the_sealed_stage():
     assert coarse.force[-1] == pytest.approx(0.36985, rel=1e-3)
 
 
+def test_default_run_completes_at_the_largest_deformability():
+    """Gamma = 1e5 from the flat start with no option given (H_inf = 30 has one stable
+    contacting equilibrium): the sharp model seals there; with the default film the run
+    completes, keeps the gap above the film (measured min H = 1.016 eps) and the volume."""
+    from elastocap.contact import DEFAULT_FILM
+
+    r = simulate(1e5, 30.0, 10.0)
+    assert [e.contact for e in ec.equilibria(1e5, 30.0) if e.stable] == [True]
+    assert r.status == "completed" and np.max(np.abs(r.volume_error)) < 1e-13
+    assert 0.9 * DEFAULT_FILM < r.h_min.min() < 3.0 * DEFAULT_FILM  # it touched down, on the film
+    sharp = simulate(1e5, 30.0, 10.0, film=0)
+    assert sharp.status == "failed"
+
+
 def test_film_page_examples_run(capsys):
     """Every ```python block of docs/film.md runs and prints what its comments say."""
     import os
