@@ -115,7 +115,7 @@ def _wait_units(quick: bool = False):
 
 def _claim_wait_test(quick: bool = False):
     """The adhesion test at its own Gamma (fig:WaitExpt): the model's t_hold(t_wait) from the 9d runs."""
-    from .lab import APPROACH_WAITS_9D, WAITS_9D, data_9d
+    from .lab import data_9d
 
     d = data_9d(**_quick_9d(quick))
     tests = [("flat", r) for r in d.tests_flat] + [("approach", r) for r in d.tests_approach]
@@ -123,7 +123,7 @@ def _claim_wait_test(quick: bool = False):
     held = sorted(r.t_wait for _, r in tests if r.outcome in ("held", "attached"))
     f15 = {k: r.force_at_lift for k, r in tests if r.t_wait == 15.0}
     first = f"first held: t_wait = {held[0]:g} s" if held else \
-        f"none held up to t_wait = {max(WAITS_9D + APPROACH_WAITS_9D):g} s"
+        f"none held up to t_wait = {max(r.t_wait for _, r in tests):g} s"  # the waits that ran
     text = (f"drops for t_wait ≤ 4 s: {'yes' if short_drop else 'no'}; {first} (experiment: ~10 s); "
             f"force at lift after 15 s {f15.get('flat', float('nan')) * 1e3:.1f} (flat start), "
             f"{f15.get('approach', float('nan')) * 1e3:.1f} (approach) mN < load {d.load * 1e3:.1f} mN")
