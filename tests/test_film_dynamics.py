@@ -201,8 +201,9 @@ def test_bad_input_is_refused():
 @pytest.mark.slow
 def test_force_converges_to_the_sharp_model_before_contact_at_gamma_100():
     """Gamma = 100, H_inf = 5 to t = 300 (t_c = 317 for eps = 2e-3): ratios -> 2^8."""
-    sharp = simulate(100.0, 5.0, 300.0, film=0, mesh=160)
-    dev = [fs.max_relative_deviation(simulate(100.0, 5.0, 300.0, film=e, mesh=160), sharp)
+    kw = dict(mesh=160, rtol=1e-9)  # at the default rtol the integrator's own ~1e-8 hides dev(5e-4)
+    sharp = simulate(100.0, 5.0, 300.0, film=0, **kw)
+    dev = [fs.max_relative_deviation(simulate(100.0, 5.0, 300.0, film=e, **kw), sharp)
            for e in (2e-3, 1e-3, 5e-4)]
     np.testing.assert_allclose(np.array(dev[:-1]) / np.array(dev[1:]), 2.0**8, rtol=0.1)
 
