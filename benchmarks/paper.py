@@ -28,6 +28,12 @@ at load ~4::
     paper --quick + explorer.html          --      --         92.9 s   69.7 s   3.7   14/14 claims, 18/18 figures
     dynamic yank, 9 rates (serial)        227 s     --         7.5 s    8.6 s   3.2   W: second table
 
+    the same with nothing else running (load: the job's own two workers):
+    paper (full, no explorer)                                 35.2 s   45.1 s   2.4   14/14 claims, 18/18 figures
+    paper (full) + explorer.html                              52.1 s   66.8 s   2.9   14/14 claims, 18/18 figures
+    paper --quick (no explorer)                               21.7 s   27.5 s   2.9   14/14 claims, 18/18 figures
+    paper --quick + explorer.html                             37.2 s   47.6 s   2.7   14/14 claims, 18/18 figures
+
     (the quick job with the explorer waits for the W = 0 landscape, one 37 s task, under load;
     the first measurements of this file, before those additions: full 28 s wall / 50 s CPU,
     quick 23 s CPU; per figure, --only NAME: 2a 4.9/2.2, 2b 7.2/2.6, 3a 3.6/1.8, 3b 3.2/1.5,
