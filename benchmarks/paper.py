@@ -32,6 +32,7 @@ at load ~4::
     paper (full, no explorer)                                 35.2 s   45.1 s   2.4   14/14 claims, 18/18 figures
     paper (full) + explorer.html                              52.1 s   66.8 s   2.9   14/14 claims, 18/18 figures
     paper --quick (no explorer)                               21.7 s   27.5 s   2.9   14/14 claims, 18/18 figures
+      after the quick cost estimates were measured (median of 3): 20.5 s   26.2 s   2.6
     paper --quick + explorer.html                             37.2 s   47.6 s   2.7   14/14 claims, 18/18 figures
 
     (the quick job with the explorer waits for the W = 0 landscape, one 37 s task, under load;

@@ -73,22 +73,25 @@ RUN_COSTS = {
     "tension_change_run": 2.5, "experiment_protocol_run": 2.0, "noncontact_approach": 0.4, "dimple_snapshots": 1.0, "regime_map": 1.0,
     "branch_table": 0.3, "branch_table_gamma": 0.3, "PhysicalSystem.branch_table": 0.1,
 }
-#: the same in quick mode (coarser meshes; the claims' dynamic yanks stay at full accuracy)
+#: the same in quick mode (coarser meshes where they help; measured in a quick job, seconds per
+#: run: the protocols of 6d and the adhesion tests of 9d are not coarsened and come first)
 QUICK_RUN_COSTS = {**{k: 0.3 * v for k, v in RUN_COSTS.items()}, "dynamic_yank": 3.0,
-                   "experiment_protocol_run": 2.0}
+                   "experiment_protocol_run": 4.5, "load_test": 2.5, "hold_force": 2.0,
+                   "force_approach": 2.0, "contact_approach": 1.5}
 #: estimate for a run not listed, and for evaluating one claim once its runs are done
 DEFAULT_RUN_COST = 0.3
 CLAIM_COST = 0.2
 #: estimated seconds of the explorer's landscapes by adhesion W (measured, full accuracy)
 LANDSCAPE_COSTS = {0.0: 37.0, 0.01: 1.1, 0.1: 0.8, 1.0: 1.2}
-#: ... of one of its animated dynamic runs
-EXPLORER_RUN_COST = 8.0
-#: estimated seconds of the explorer page once its landscapes are built (dynamic runs, render)
+#: ... of one of its animated dynamic runs (0.3-0.9 s measured)
+EXPLORER_RUN_COST = 1.0
+#: estimated seconds of the explorer page once its landscapes and runs are built (the render)
 EXPLORER_COST = 2.0
 #: estimated seconds to draw a figure once its runs are done
 DRAW_COST = 0.5
-#: figures whose own drawing includes cheaper library calls (quasi-static detachment paths)
-DRAW_COSTS = {"12": 1.0, "13": 1.5, "14a": 0.8, "2a": 0.8}
+#: figures whose own drawing includes library calls (quasi-static detachment paths; 12 and 13
+#: measured 3.8 and 4.1 s in a quick job under load)
+DRAW_COSTS = {"12": 3.0, "13": 3.5, "14a": 0.8, "2a": 0.8}
 
 
 @dataclass
