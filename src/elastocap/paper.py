@@ -185,26 +185,24 @@ def _count(n: int, word: str) -> str:
     return f"{n} {word}" if n == 1 else f"{n} {word}{'es' if word.endswith('s') else 's'}"
 
 
-def _write_atomic(path: str, text: str) -> None:
-    from .safe_write import write_text
-
-    write_text(path, text)
-
-
 #: explorer options in quick mode: coarse dynamic runs and the landscape without solid-solid
-#: adhesion only (each landscape with W > 0 costs minutes, measured 243 s for W = 0.01)
+#: adhesion only (a smaller page; each W > 0 landscape costs about 1 s, ``benchmarks/explorer.py``)
 QUICK_EXPLORER = {"cells": 60, "adhesions": (0.0,)}
+
+
+def explorer_options(quick: bool) -> dict:
+    """``explorer_data`` options of the page in this mode (:data:`QUICK_EXPLORER` or the defaults)."""
+    from .explorer.page import ADHESIONS, DEFAULT_CELLS
+
+    return dict(QUICK_EXPLORER) if quick else {"cells": DEFAULT_CELLS, "adhesions": ADHESIONS}
 
 
 def write_explorer_page(outdir: str, quick: bool) -> str:
     """Task: the interactive explorer ``outdir/explorer.html`` (:mod:`elastocap.explorer`)."""
     from .explorer import write_explorer
-    from .explorer.page import DEFAULT_CELLS, DEFAULT_OUTPUT
+    from .explorer.page import DEFAULT_OUTPUT
 
-    from .explorer.page import ADHESIONS
-
-    options = QUICK_EXPLORER if quick else {"cells": DEFAULT_CELLS, "adhesions": ADHESIONS}
-    write_explorer(os.path.join(outdir, DEFAULT_OUTPUT), **options)
+    write_explorer(os.path.join(outdir, DEFAULT_OUTPUT), **explorer_options(quick))
     return DEFAULT_OUTPUT
 
 
@@ -295,9 +293,7 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
 
         # each landscape and each animated run is its own task (they balance over the workers);
         # the page reads them from the memo
-        options = QUICK_EXPLORER if quick else {"cells": explorer_page.DEFAULT_CELLS,
-                                                "adhesions": explorer_page.ADHESIONS}
-        lands, runs = explorer_page.explorer_specs(**options)
+        lands, runs = explorer_page.explorer_specs(**explorer_options(quick))
         tasks.extend(Task(s, compute_spec, (s,), LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
                           label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}") for s in lands)
         tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}")
@@ -343,7 +339,9 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
     report.claims = [claim_results[CLAIMS.index(c)] for c in claims]
     report.figures = [records[f[0]] for f in wanted]
     report.elapsed = time.perf_counter() - t_start
-    _write_atomic(report.index, render_html(report, quick=quick, subset=figures is not None))
+    from .safe_write import write_text
+
+    write_text(report.index, render_html(report, quick=quick, subset=figures is not None))
     return report
 
 

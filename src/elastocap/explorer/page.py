@@ -100,6 +100,7 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
     Landscapes are built for ``W = 0`` and for every positive ``W`` in ``adhesions`` when
     :func:`elastocap.statics.equilibria` supports ``adhesion`` (others are listed as skipped).
     """
+    from .._cache import active
     from . import data as payload
 
     report = ExplorerReport("")
@@ -109,8 +110,6 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
         if w != 0.0 and not supports_adhesion():
             skipped.append(float(w))
             continue
-        from .._cache import active
-
         land = active().get(landscape_spec(w, gamma_range, rows_per_decade, nodes))
         pl = payload.landscape_payload(land)
         # the page and everything drawn from the tables use the float32 numbers the page has
