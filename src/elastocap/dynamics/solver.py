@@ -197,9 +197,10 @@ def _follow_times(t0, t_end, adapt):
     return {float(v) for v in FOLLOW_START * 10.0 ** (j / FOLLOW_PER_DECADE) if t0 < v < t_end}
 
 
-def _remeshed(disc, y, at, follow=False):
-    """``(new_disc, new_y)`` refined at a sealed meniscus or at a neck of state ``y``, or ``None``."""
-    H = disc.gaps(y, at)
+def _remeshed(disc, y, at, follow=False, H=None):
+    """``(new_disc, new_y)`` refined at a sealed meniscus or at a neck of state ``y``, or ``None``;
+    ``H``: the cell gaps of ``y`` when the caller has them."""
+    H = disc.gaps(y, at) if H is None else H
     h_m = disc.meniscus_height(y, at)
     new = seal_mesh(disc.mesh, H, h_m, disc.contact.film)
     if new is None:
@@ -314,7 +315,7 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
             elif disc.hinf_of(y, at(t)) <= 0.0:
                 finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {t:.6g}")
             elif options.adapt and stats["nremesh"] < MAX_REMESHES:
-                new = _remeshed(disc, y, at(t))
+                new = _remeshed(disc, y, at(t), H=H)  # no event: y is the accepted step's y_new
                 if new is not None:
                     stepper.stop()
                     stepper.disc, y = new
