@@ -137,3 +137,16 @@ def test_print_json_maps_non_finite_values_to_null(capsys):
 
     print_json({"a": math.inf, "b": [np.float64(math.nan), 1.5], "c": np.int64(3)})
     assert _strict_loads(capsys.readouterr().out) == {"a": None, "b": [None, 1.5], "c": 3}
+
+
+def test_huge_adhesion_is_refused_without_floating_point_warnings():
+    """W = 1e308 overflows the adhesive grid: a clear refusal, and no numpy warning on the way
+    (found by the CLI fuzz test: 'invalid value encountered in divide' leaked first)."""
+    import warnings
+
+    from elastocap import equilibria
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        with pytest.raises(ValueError, match="representable range"):
+            equilibria(1.0, 1.0, adhesion=1e308)

@@ -400,8 +400,10 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
     def log_q(q):
         return math.log(br.adhesive_volume_factor(q, gamma, sigma))
 
-    lq, dh = br.adhesive_grid(_GRID_TERMS, gamma, sigma)
-    if lq[-1] >= 0.0:
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        # beyond the representable range the grid overflows (inf/nan): refused just below
+        lq, dh = br.adhesive_grid(_GRID_TERMS, gamma, sigma)
+    if not lq[-1] < 0.0:
         raise ValueError(f"gamma = {gamma:g} with adhesion = {adhesion:g} is outside the representable range: "
                          f"the contacting branch would not flood before 1 - C/R_M = 1e-14.")
     floods = sampled_zeros(log_q, grid, lq)
