@@ -13,7 +13,7 @@ ROOT = os.path.join(os.path.dirname(__file__), os.pardir)
 
 def _frames(err):
     """(n, total, done, failed, remaining) of every tqdm frame drawn with the counts."""
-    pat = re.compile(r"\| (\d+)/(\d+) \[.*?done=(\d+), failed=(\d+), remaining=(\d+)\]")
+    pat = re.compile(r"\| (\d+)/(\d+) \[[^\r\n]*?done=(\d+), failed=(\d+), remaining=(\d+)\]")
     return [tuple(map(int, m.groups())) for m in pat.finditer(err)]
 
 

@@ -201,13 +201,14 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
         with the elapsed time; ``True``/``False``: that, or nothing; or a
         :class:`~elastocap._progress.StageProgress` mode ("bar", "lines", "off").
     jobs : int, optional
-        Worker processes (default ``os.cpu_count()``); 1 computes everything in this process.
+        Worker processes, 1 to ``MAX_JOBS`` (256; default ``os.cpu_count()``), never more than
+        there are tasks; 1 computes everything in this process.
     explorer : bool, optional
         Also write the interactive explorer ``explorer.html`` (:mod:`elastocap.explorer`, one
         task beside the runs) and link it from the page; default: when all figures are reproduced.
     """
     from ._cache import Memo
-    from ._parallel import run_tasks
+    from ._parallel import MAX_JOBS, check_jobs, run_tasks
     from ._progress import StageProgress
     from .safe_write import check_output_dir, write_text
 
@@ -215,9 +216,7 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
         unknown = sorted(set(figures) - set(FIGURES))
         if unknown:
             raise ValueError(f"`figures`: unknown names {unknown}; allowed: {list(FIGURES)}.")
-    jobs = (os.cpu_count() or 1) if jobs is None else int(jobs)
-    if jobs < 1:
-        raise ValueError(f"`jobs` must be at least 1, got {jobs}.")
+    jobs = check_jobs(min(os.cpu_count() or 1, MAX_JOBS) if jobs is None else jobs)
     check_output_dir(outdir, what="`outdir`")
     os.makedirs(outdir, exist_ok=True)
     t_start = time.perf_counter()
@@ -225,6 +224,7 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
     with_explorer = explorer if explorer is not None else figures is None
     tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer)
     memo = Memo()
+    jobs = max(1, min(jobs, len(tasks)))  # never more worker processes than tasks (run_tasks starts no more)
     report = Report(outdir, jobs=jobs)
     collect = _Collector(report, memo, units)
     bar = StageProgress(len(tasks), mode=_progress_mode(progress))

@@ -8,10 +8,16 @@ Every dataset carries
   or not run yet -- the ``status`` variable tells which);
 * ``status`` (``"ok"``, ``"failed"``, ``"pending"`` or ``"damaged"``), ``error``
   (the error text of failed points, where the damage is for damaged ones, else
-  ``""``), ``elapsed`` (seconds per point) and ``task_id``;
+  ``""``), ``elapsed`` (seconds per point), ``task_id`` and ``elastocap_version`` (the
+  version that computed the point: points are never relabelled when a resume runs under
+  another version);
 * attrs: ``function``, ``kind``, the axes/points and fixed arguments (JSON),
   counts ``n_ok / n_failed / n_pending / n_damaged``, ``damage`` (what was found
-  damaged, see :mod:`elastocap.sweep.store`), store format and versions.
+  damaged, see :mod:`elastocap.sweep.store`), the store format, ``elastocap_version``
+  (the version that created the store) and ``point_versions`` (those that computed its points).
+
+Loading only reads: it never imports or runs anything the store names, and refuses a store
+holding a link (:mod:`elastocap.sweep.fs`).
 
 A damaged shard or manifest line never makes points look finished: their points
 are ``"damaged"`` (NaN outputs), a warning names the damage, and resuming the
@@ -26,54 +32,114 @@ from pathlib import Path
 
 import numpy as np
 
-from .store import NETCDF_ENGINE, Damage, scan_manifest, load_meta, load_spec, shard_problem
-from .tasks import ABSENT_NOTE, get_task
+from .records import Damage, load_meta, open_dir, read_shard, scan_manifest, spec_of, unpack_shard
+from .spec import id_integers
+from .tasks import ABSENT_NOTE, TASKS
 
 __all__ = ["load_sweep"]
 
-_BOOKKEEPING = ("status", "error", "elapsed")
+_BOOKKEEPING = ("status", "error", "elapsed", "elastocap_version")
 
 
-def _read_shards(path: Path, records: list[dict]) -> tuple[dict[str, dict], list[str], list[str], list[Damage]]:
-    """Row per task id (the last record of an id wins), numeric and string output names, damage.
+class _Points:
+    """Per-point arrays of a store being loaded, filled shard by shard (a later record of a point wins).
 
-    A record whose shard is missing, has the wrong size or cannot be read gives its
-    points ``status = "damaged"`` rows.
+    Shards are placed with array operations (task ids sorted once, looked up by binary search),
+    so loading holds arrays of the sweep's size, not a Python object per point.
     """
-    import xarray as xr
 
-    rows: dict[str, dict] = {}
-    numeric: list[str] = []
-    strings: list[str] = []
+    def __init__(self, ids: np.ndarray):
+        self.n = n = len(ids)
+        self._order = np.argsort(ids, kind="stable")
+        self._sorted = ids[self._order]
+        self.status = np.full(n, "pending", dtype=object)
+        self.error = np.full(n, "", dtype=object)
+        self.elapsed = np.full(n, np.nan)
+        self.version = np.full(n, "", dtype=object)
+        self.outs: dict[str, np.ndarray] = {}
+
+    def index(self, ids) -> tuple[np.ndarray, np.ndarray]:
+        """Flat indices of the ids (uint64, or hex strings) that belong to the sweep, and which of ``ids`` they are."""
+        u = ids if isinstance(ids, np.ndarray) and ids.dtype == np.uint64 else id_integers(list(ids))
+        if not self.n or not len(u):
+            return np.empty(0, dtype=np.int64), np.zeros(len(u), dtype=bool)
+        pos = np.minimum(np.searchsorted(self._sorted, u), self.n - 1)
+        valid = self._sorted[pos] == u
+        return self._order[pos[valid]], valid
+
+    def _column(self, name: str, strings: bool) -> np.ndarray:
+        col = self.outs.get(name)
+        if col is None:
+            col = np.full(self.n, "", dtype=object) if strings else np.full(self.n, np.nan)
+        elif strings and col.dtype != object:  # an output numeric in one shard, a string in another
+            nan = np.isnan(col)
+            col = col.astype(object)
+            col[nan] = ""
+        self.outs[name] = col
+        return col
+
+    def put(self, shard: dict) -> None:
+        idx, valid = self.index(shard["point"])
+        self.status[idx] = shard["status"][valid]
+        self.error[idx] = shard["error"][valid]
+        self.elapsed[idx] = shard["elapsed"][valid]
+        self.version[idx] = shard["version"][valid]
+        for j, name in enumerate(shard["names"]):
+            self._column(name, False)[idx] = shard["values"][valid, j]
+        for name, col in shard["strings"].items():
+            self._column(name, True)[idx] = np.asarray(col, dtype=object)[valid]
+
+    def damaged(self, rec: dict, d: Damage) -> None:
+        idx, _ = self.index(rec["points"])
+        self.status[idx] = "damaged"
+        self.error[idx] = f"damaged: {d.where}: {d.reason}; resume the sweep to recompute"
+        self.elapsed[idx] = np.nan
+        self.version[idx] = ""
+        for col in self.outs.values():
+            col[idx] = "" if col.dtype == object else np.nan
+
+
+def _read_shards(fs, records: list[dict], points: _Points) -> list[Damage]:
+    """Place every record's shard in ``points``; the damage found.
+
+    A record whose shard is missing, has the wrong size or content or cannot be read gives its
+    points ``status = "damaged"``.
+    """
     damage: list[Damage] = []
     for rec in records:
-        problem = shard_problem(path, rec)
+        data, problem = read_shard(fs, rec)
         if problem is None:
             try:
-                with xr.open_dataset(path / rec["shard"], engine=NETCDF_ENGINE) as ds:
-                    ds = ds.load()
-                ids = [str(p) for p in ds["point"].values]
-                names = [str(o) for o in ds["output"].values] if "output" in ds.coords else []
-                status, error, elapsed = ds["status"].values, ds["error"].values, ds["elapsed"].values
-                values = ds["values"].values if "values" in ds else np.empty((len(ids), 0))
-                str_cols = {name[4:]: ds[name].values for name in ds.data_vars if name.startswith("str_")}
+                shard = unpack_shard(data)
             except Exception as exc:  # noqa: BLE001 - an unreadable shard is damage, not a crash
                 problem = f"shard unreadable ({type(exc).__name__})"
+            else:
+                if not np.array_equal(shard["point"], id_integers(rec["points"])):
+                    problem = "shard holds other points than its manifest line"
         if problem is not None:
             d = Damage(rec["shard"], problem, tuple(rec["points"]))
             damage.append(d)
-            for pid in rec["points"]:
-                rows[pid] = {"status": "damaged", "error": f"damaged: {d.where}: {d.reason}; resume the sweep "
-                             "to recompute", "elapsed": float("nan"), "outputs": {}}
+            points.damaged(rec, d)
             continue
-        numeric += [k for k in names if k not in numeric]
-        strings += [k for k in str_cols if k not in strings]
-        for i, pid in enumerate(ids):
-            out = dict(zip(names, values[i]))
-            out |= {k: str(col[i]) for k, col in str_cols.items()}
-            rows[pid] = {"status": str(status[i]), "error": str(error[i]), "elapsed": float(elapsed[i]),
-                         "outputs": out}
-    return rows, numeric, strings, damage
+        points.put(shard)
+    return damage
+
+
+def _coords(spec) -> tuple[tuple, dict]:
+    """Dimensions and coordinates: the grid's axes, or a ``task`` index with the points' parameters."""
+    if spec.kind == "grid":
+        return tuple(spec.axes), {name: np.asarray(vals) for name, vals in spec.axes.items()}
+    coords = {"task": np.arange(len(spec.points))}
+    names = []
+    for p in spec.points:
+        names += [k for k in p if k not in names]
+    for name in names:  # a parameter missing from a point is NaN (numbers) or "" (strings)
+        vals = [p.get(name) for p in spec.points]
+        if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in vals):
+            coords[name] = ("task", np.asarray([np.nan if v is None else v for v in vals], dtype=float))
+        else:
+            coords[name] = ("task", np.asarray(["" if v is None else str(v) for v in vals], dtype=object))
+    return ("task",), coords
 
 
 def load_sweep(path):
@@ -92,51 +158,23 @@ def load_sweep(path):
     import xarray as xr
 
     path = Path(path)
-    meta = load_meta(path)
-    spec = load_spec(path, meta)
-    pairs, _, damage = scan_manifest(path)
-    rows, numeric, strings, shard_damage = _read_shards(path, [rec for rec, _ in pairs])
-    damage += shard_damage
-    ids = spec.ids()
-    n = len(ids)
-    out_names = numeric + [k for k in strings if k not in numeric]
-
-    status = np.full(n, "pending", dtype=object)
-    error = np.full(n, "", dtype=object)
-    elapsed = np.full(n, np.nan)
-    outs = {k: (np.full(n, "", dtype=object) if k in strings else np.full(n, np.nan)) for k in out_names}
-    for i, pid in enumerate(ids):
-        row = rows.get(pid)
-        if row is None:
-            continue
-        status[i], error[i], elapsed[i] = row["status"], row["error"], row["elapsed"]
-        for k, v in row["outputs"].items():
-            outs[k][i] = v
+    with open_dir(path) as fs:
+        meta = load_meta(fs)
+        spec = spec_of(fs, meta)
+        pairs, _, damage = scan_manifest(fs)
+        points = _Points(spec.id_array())
+        damage += _read_shards(fs, [rec for rec, _ in pairs], points)
+    status, error, elapsed, version, outs = points.status, points.error, points.elapsed, points.version, points.outs
+    out_names = [k for k, v in outs.items() if v.dtype != object] + [k for k, v in outs.items() if v.dtype == object]
 
     shape = spec.shape
-    if spec.kind == "grid":
-        dims = tuple(spec.axes)
-        coords = {name: np.asarray(vals) for name, vals in spec.axes.items()}
-    else:
-        dims = ("task",)
-        coords = {"task": np.arange(n)}
-        names = []
-        for p in spec.points:
-            names += [k for k in p if k not in names]
-        for name in names:  # a parameter missing from a point is NaN (numbers) or "" (strings)
-            vals = [p.get(name) for p in spec.points]
-            if all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool)) for v in vals):
-                coords[name] = ("task", np.asarray([np.nan if v is None else v for v in vals], dtype=float))
-            else:
-                coords[name] = ("task", np.asarray(["" if v is None else str(v) for v in vals], dtype=object))
+    dims, coords = _coords(spec)
 
     def var(arr, attrs=None):
         return (dims, arr.reshape(shape), attrs or {})
 
-    try:
-        described = get_task(spec.function).outputs
-    except ValueError:  # a task registered at run time in another process
-        described = {}
+    task = TASKS.get(spec.function)  # looked up only: loading never imports what a store names
+    described = task.outputs if task is not None else {}
     data = {}
     for k in out_names:
         name = k if k not in coords and k not in _BOOKKEEPING and k != "task_id" else f"out_{k}"
@@ -145,7 +183,9 @@ def load_sweep(path):
                                             "damaged (its record is damaged; resume to recompute)"})
     data["error"] = var(error, {"description": "error text of a failed point"})
     data["elapsed"] = var(elapsed, {"description": "wall time of the point on its worker", "units": "s"})
-    data["task_id"] = var(np.asarray(ids, dtype=object), {"description": "deterministic id of the point"})
+    data["task_id"] = var(np.asarray(spec.ids(), dtype=object), {"description": "deterministic id of the point"})
+    data["elastocap_version"] = var(version, {"description": "elastocap version that computed the point "
+                                              "('' if pending, damaged or not recorded)"})
 
     counts = {s: int(np.sum(status == s)) for s in ("ok", "failed", "pending", "damaged")}
     if damage:
@@ -160,6 +200,7 @@ def load_sweep(path):
         "n_ok": counts["ok"], "n_failed": counts["failed"], "n_pending": counts["pending"],
         "n_damaged": counts["damaged"], "damage": "; ".join(map(str, damage)),
         "store_format": meta["format"], "elastocap_version": meta.get("elastocap_version", ""),
+        "point_versions": ", ".join(sorted({v for v in version if v})),
         "created": meta.get("created", ""),
         "nan_means": "absent (e.g. fewer equilibria than the branch index), failed or pending; "
                      f"see status. {ABSENT_NOTE}",
