@@ -15,6 +15,12 @@ Rows (``--cases``, all by default):
         time is also given as a multiple of row ``b`` measured in the same run.
 ``a``   Gamma = 1, H_inf = 5 to t = 1e-2, default settings: the early transient, with the largest
         error of F(t >= 1e-6) against a run at rtol = 1e-10.
+``tb1000``
+        the touchdown of row ``t1000`` for a sheet with bending, beta = 1e-4 (default film): the
+        time also as a multiple of ``t1000`` measured in the same run (target <= 3x), the force
+        error against the same run on twice the cells.
+``bb``  the dimple of row ``b`` for a sheet with bending, beta = 1e-4 (sharp model), with the
+        error against the Richardson extrapolation of the same run on 2x and 4x the cells.
 ``naive``
         (not in the default set) a straightforward method-of-lines version -- uniform 200-cell
         mesh, ``scipy.integrate.solve_ivp(method="BDF")`` with a finite-difference Jacobian -- on
@@ -53,7 +59,9 @@ from elastocap.dynamics import Mesh, SolverOptions, simulate
 from elastocap.statics import equilibria
 
 NAIVE_CELLS = 200
-DEFAULT_CASES = ("a", "b", "d640", "d1280", "t1000", "t1e4")
+DEFAULT_CASES = ("a", "b", "d640", "d1280", "t1000", "t1e4", "tb1000", "bb")
+#: bending stiffness of the bending rows
+BENDING = 1e-4
 
 
 def timed(repeat, fn):
@@ -126,6 +134,29 @@ def case_t(repeat, g, h, b_times):
                f"F/F_stat-1 = {res.force[-1] / f_stat - 1:+.2e}; {ratio}")
 
 
+def case_tb(repeat, b_times):
+    """Row ``tb1000``: the touchdown of ``t1000`` with bending; accuracy against 2x the cells."""
+    res, wall, cpu = timed(repeat, lambda: simulate(1000.0, 5.0, 1e4, times=[1e4], bending=BENDING))
+    fine = simulate(1000.0, 5.0, 1e4, times=[1e4], bending=BENDING, mesh=2 * res.mesh.n).force[-1]
+    ratio = f"; {wall / b_times[0]:.1f}x row b" if b_times else ""
+    return row(f"tb touchdown Gamma=1000, H=5, beta={BENDING:g}", res, wall, cpu,
+               f"|dF/F| vs 2x cells: {abs(res.force[-1] / fine - 1):.1e}{ratio}")
+
+
+def case_bb(repeat, b_times):
+    """Row ``bb``: the dimple of ``b`` with bending (sharp model); accuracy against Richardson."""
+    def run(mesh=None):
+        return simulate(100.0, 5.0, 1e4, times=[1e4], film=0, bending=BENDING, mesh=mesh)
+
+    res, wall, cpu = timed(repeat, run)
+    f2 = run(res.mesh.refined(2)).force[-1]
+    f4 = run(res.mesh.refined(4)).force[-1]
+    ref = f4 + (f4 - f2) / 3.0
+    ratio = f"; {wall / b_times[0]:.1f}x row b" if b_times else ""
+    return row(f"bb dimple Gamma=100, H=5, beta={BENDING:g}", res, wall, cpu,
+               f"|dF/F| vs Richardson: {abs(res.force[-1] / ref - 1):.1e}{ratio}")
+
+
 def case_naive(cap):
     """Uniform mesh, scipy BDF with its own finite-difference Jacobian, wall-time cap (row b)."""
     from scipy.integrate import solve_ivp
@@ -169,6 +200,10 @@ def run_case(key, repeat, b_times=None):
         return case_t(repeat, 1000.0, 5.0, b_times), None
     if key == "t1e4":
         return case_t(repeat, 1e4, 10.0, b_times), None
+    if key == "tb1000":
+        return case_tb(repeat, b_times), None
+    if key == "bb":
+        return case_bb(repeat, b_times), None
     raise ValueError(f"unknown case {key!r}")
 
 

@@ -7,6 +7,7 @@ import time
 
 from ..contact import ADHESION_MAX, ATTRACTION_MAX, FILM_RANGE
 from ..params import RTOL_RANGE
+from ..physics import BENDING_RANGE
 from ._common import (CodeDefault, _usage, bounded_float, bounded_int, check_writable,
                       nonnegative_float, positive_float, print_json, resolve)
 
@@ -44,6 +45,10 @@ def register(sub) -> None:
                    help="solid-solid adhesion W = w/(gamma cos theta) carried by the film, needs "
                         f"--film > 0, W <= {ADHESION_MAX:g} and W*eps^2 <= {ATTRACTION_MAX:g}; --continue "
                         "keeps the run's own (default: %(default)s)")
+    p.add_argument("--bending", type=nonnegative_float("bending"), default=None,
+                   help=f"bending stiffness beta = B/(T L^2) of the sheet: 0 (the paper's membrane) "
+                        f"or {BENDING_RANGE[0]:g}..{BENDING_RANGE[1]:g}; --continue keeps the run's own "
+                        "(default: the membrane)")
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)
@@ -75,11 +80,14 @@ def summary(res) -> dict:
 
     g, h = res.gamma[-1], res.hinf[-1]
     physics = res.physics
-    eqs = [e for e in equilibria(float(g), float(h), physics=physics) if e.stable]
+    try:
+        eqs = [e for e in equilibria(float(g), float(h), physics=physics) if e.stable]
+    except ValueError:  # physics the statics do not (yet) solve, e.g. a sheet with bending
+        eqs = []
     target = min(eqs, key=lambda e: abs(e.r_m - res.r_m[-1])) if eqs else None
     out = {
         "gamma": float(g), "hinf": float(h), "t_end": float(res.t[-1]),
-        "film": physics.film, "adhesion": physics.adhesion,
+        "film": physics.film, "adhesion": physics.adhesion, "bending": physics.bending,
         "status": res.status, "message": res.message,
         "force": float(res.force[-1]), "r_m": float(res.r_m[-1]), "h_m": float(res.h_m[-1]),
         "h_min": float(res.h_min[-1]), "h_center": float(res.h_center[-1]),
@@ -117,6 +125,7 @@ def _inputs(args):
         # the contact model is the run's own unless given (simulate inherits it)
         kwargs["film"] = None if isinstance(args.film, CodeDefault) else args.film
         kwargs["adhesion"] = None if isinstance(args.adhesion, CodeDefault) else args.adhesion
+        kwargs["bending"] = args.bending
         gamma = float(initial.gamma[-1]) if args.gamma is None else args.gamma
         hinf = float(initial.hinf[-1]) if args.hinf is None else args.hinf
     else:
@@ -128,6 +137,7 @@ def _inputs(args):
             kwargs["mesh"] = args.cells
         kwargs["film"] = resolve(args.film)
         kwargs["adhesion"] = resolve(args.adhesion)
+        kwargs["bending"] = args.bending
     # the run is compared with the statics: inputs they cannot represent are refused up front
     check_gamma(gamma)
     check_hinf(hinf)
@@ -136,7 +146,7 @@ def _inputs(args):
     check_dynamics_controls(gamma, hinf)
     # bad combinations refused before running (a continued run's own physics by simulate)
     run_physics(initial if not isinstance(initial, str) else None, film=kwargs["film"],
-                adhesion=kwargs["adhesion"])
+                adhesion=kwargs["adhesion"], bending=kwargs["bending"])
     return gamma, hinf, initial, kwargs
 
 

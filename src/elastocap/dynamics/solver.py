@@ -29,8 +29,7 @@ from scipy.optimize import brentq
 
 from .bdf import BDF
 from .discretization import ControlValues, Discretization
-from .linsolve import structured_factor
-from .remesh import MAX_REMESHES, follow_mesh, neck_mesh, remap, seal_mesh
+from .remesh import MAX_REMESHES, remap
 
 __all__ = ["integrate", "Problem", "SolverOptions", "Trajectory", "FIRST_STEP", "FLOOD_RADIUS",
            "DEFAULT_RTOL", "DEFAULT_ATOL", "FOLLOW_START", "FOLLOW_PER_DECADE"]
@@ -220,7 +219,7 @@ class _Stepper:
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             self.bdf = BDF(fun, jac, t, y, t_bound, rtol=self.options.rtol, atol=atol,
                            magnitude=magnitude, first_step=min(first_step, t_bound - t),
-                           refresh=refresh if REFRESH_BORDER else None, factor=structured_factor)
+                           refresh=refresh if REFRESH_BORDER else None, factor=disc.newton_factor)
 
     def stop(self):
         if self.bdf is not None:
@@ -243,15 +242,13 @@ def _remeshed(disc, y, at, follow=False, H=None):
     ``H``: the cell gaps of ``y`` when the caller has them."""
     H = disc.gaps(y, at) if H is None else H
     h_m = disc.meniscus_height(y, at)
-    new = seal_mesh(disc.mesh, H, h_m, disc.physics.film)
-    if new is None:
-        new = (follow_mesh if follow else neck_mesh)(disc.mesh, H, h_m)
+    new = disc.adapted_mesh(y, at, H, h_m, follow)  # the closure's remeshing rules (.remesh)
     if new is None:
         return None
     S = float(disc.meniscus_area(y, at))
     heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
-    return nd, nd.state(at, heights=heights)
+    return nd, nd.transferred_state(at, heights)  # the closure's state of the remapped gaps
 
 
 def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions = SolverOptions(),
