@@ -216,10 +216,9 @@ def _bending(g: np.ndarray, h: np.ndarray, shape, physics: Physics, fill: float,
     kernels = bc._kernels()
     order = np.argsort(gidx, kind="stable")
     bounds = np.searchsorted(gidx[order], np.arange(gammas.size + 1))
-    for j, (pieces, node_p, node_h, node_w, _, info) in enumerate(curves):
+    for j, (pieces, node_p, node_h, node_w, _, info, ctx) in enumerate(curves):
         points = order[bounds[j]:bounds[j + 1]]
-        if kernels.solve_points(points, hflat, float(gammas[j]), beta, adhesion, edge == "pinned", nu, pieces,
-                                int(info[3]), node_p, node_h, node_w, ONSET_TIE,
+        if kernels.solve_points(points, hflat, ctx, pieces, int(info[3]), node_p, node_h, node_w, ONSET_TIE,
                                 *(out[k] for k in FLOAT_FIELDS), out["stable"], out["contact"], out["n_total"],
                                 out["n_contact"], out["n_stable"]):
             return _pointwise(g, h, shape, physics, fill, width)

@@ -227,8 +227,8 @@ def statics_physics(physics=None, *, adhesion=None, bending=None, edge=None, poi
 
     ``physics`` is a :class:`~elastocap.physics.Physics`; the keywords are its plain-number
     shorthands (``None``: not given).  The film does not enter the statics.  The common calls
-    (nothing given, a float ``adhesion``, a membrane's ``physics``) take a short path to the
-    same object.
+    (nothing given, a float ``adhesion``, a ``physics`` alone) take a short path to the same
+    object.
     """
     if bending is None and edge is None and poisson_ratio is None:
         if physics is None:
@@ -236,7 +236,7 @@ def statics_physics(physics=None, *, adhesion=None, bending=None, edge=None, poi
                 return PAPER
             if type(adhesion) is float:
                 return _adhesive_statics(adhesion)
-        elif type(physics) is Physics and adhesion is None and physics.bending == 0.0:
+        elif type(physics) is Physics and adhesion is None:
             return physics.statics
     return physics_from(physics, adhesion=adhesion, bending=bending, edge=edge,
                         poisson_ratio=poisson_ratio).statics
@@ -267,13 +267,22 @@ def _equilibrium_of_row(row, gamma: float, hinf: float, physics: Physics) -> Equ
     return Equilibrium(gamma, hinf, r_m, h_m, c, contact != 0.0, force, stable != 0.0, energy, p, physics)
 
 
+def _sheet_equilibria():
+    """:func:`.bending.solve.find_bending_equilibria` (imported at its first use)."""
+    global _SHEET
+    if _SHEET is None:
+        from .bending.solve import find_bending_equilibria as _SHEET
+    return _SHEET
+
+
+_SHEET = None
+
+
 def find_equilibria(gamma: float, hinf: float, physics: Physics = PAPER) -> list[Equilibrium]:
     """:func:`equilibria` for validated floats and a :class:`Physics` (no checks: the package's
     own callers, on hot paths)."""
-    if not physics.membrane:
-        from .bending.solve import find_bending_equilibria
-
-        return find_bending_equilibria(gamma, hinf, physics)
+    if physics.bending != 0.0:
+        return _sheet_equilibria()(gamma, hinf, physics)
     adhesion = physics.adhesion
     sigma = br.contact_slope(gamma, adhesion)
     if compiled_active():

@@ -25,9 +25,14 @@ ARRAYS_MAX = 1024
 
 
 def _kernels():
-    from . import kernels
+    """:mod:`.kernels` (numba: imported at the first use of the compiled path)."""
+    global _KERNELS
+    if _KERNELS is None:
+        from . import kernels as _KERNELS
+    return _KERNELS
 
-    return kernels
+
+_KERNELS = None
 
 
 @lru_cache(maxsize=64)
@@ -70,7 +75,7 @@ def structure_object(gamma: float, beta: float, adhesion: float, edge: str, nu: 
     arrays = structure_arrays(gamma, beta, adhesion, edge, nu)
     if arrays is None:
         return None
-    table, node_p, node_h, node_w, fold_table, info = arrays
+    table, node_p, node_h, node_w, fold_table, info, _ = arrays
     r_on, h_on, flood, n_pieces, _, n_folds, _ = info.tolist()
     pieces = []
     for row in table[:int(n_pieces)].tolist():
@@ -90,26 +95,31 @@ def structure_object(gamma: float, beta: float, adhesion: float, edge: str, nu: 
 def point(gamma: float, hinf: float, physics):
     """The equilibria of :func:`.solve.find_bending_equilibria` at ``(gamma, hinf)``, or None when
     a kernel reports a step where the Python path raises."""
-    from .solve import ONSET_TIE, BendingEquilibrium, _sheet_physics
-
     beta, adhesion, edge, nu = physics.bending, physics.adhesion, physics.edge, physics.poisson_ratio
     arrays = structure_arrays(gamma, beta, adhesion, edge, nu)
     if arrays is None:
         return None
-    table, node_p, node_h, node_w, _, info = arrays
-    rows, status = _kernels().solve_point(hinf, gamma, beta, adhesion, edge == so.PINNED, nu, table, int(info[3]),
-                                          node_p, node_h, node_w, ONSET_TIE)
+    table, node_p, node_h, node_w, _, info, ctx = arrays
+    kernels, (onset_tie, make, sheet_physics) = _kernels(), _solve_names()
+    rows, status = kernels.solve_point(hinf, ctx, table, int(info[3]), node_p, node_h, node_w, onset_tie)
     if status:
         return None
-    sheet = _sheet_physics(adhesion, beta, edge, nu)
+    sheet = sheet_physics(adhesion, beta, edge, nu)
     out = []
     for branch, p, h, r_m, h_m, c, force, modes, energy, q, a, b, cc, dd, lx, line, _ in rows.tolist():
         m = int(modes)
         if branch == 0.0:
-            out.append(BendingEquilibrium(gamma, h, r_m, h_m, c, False, force, m == 0, energy, p, sheet, pressure=q,
-                                          coefficients=(a, b, cc, dd), unstable_modes=m))
+            out.append(make(gamma, h, r_m, h_m, c, False, force, m == 0, energy, p, sheet, pressure=q,
+                            coefficients=(a, b, cc, dd), unstable_modes=m))
         else:
-            out.append(BendingEquilibrium(gamma, h, r_m, h_m, c, True, force, m == 0, energy, p, sheet,
-                                          log_contact_ratio=lx, pressure=q, coefficients=(a, b, cc, dd),
-                                          contact_line_force=line, unstable_modes=m))
+            out.append(make(gamma, h, r_m, h_m, c, True, force, m == 0, energy, p, sheet, log_contact_ratio=lx,
+                            pressure=q, coefficients=(a, b, cc, dd), contact_line_force=line, unstable_modes=m))
     return out
+
+
+@lru_cache(maxsize=1)
+def _solve_names():
+    """``(ONSET_TIE, BendingEquilibrium, _sheet_physics)`` of :mod:`.solve` (which imports this module)."""
+    from .solve import ONSET_TIE, BendingEquilibrium, _sheet_physics
+
+    return ONSET_TIE, BendingEquilibrium, _sheet_physics

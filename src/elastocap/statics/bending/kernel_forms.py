@@ -279,8 +279,13 @@ def flood_residual(theta, ctx):
 @_jit
 def contact_state(theta, width, ctx):
     """:func:`.branches.contact_state`: ``(r_m, h_m, c, hinf, q, (A, B, c, d))``."""
+    return contact_state_k(theta, contact_constants(log_xc(theta), ctx), width, ctx)
+
+
+@_jit
+def contact_state_k(theta, k, width, ctx):
+    """:func:`contact_state` with the :func:`contact_constants` ``k`` of ``theta`` (the same numbers)."""
     kappa = ctx[KAPPA]
-    k = contact_constants(log_xc(theta), ctx)
     _, q, terms = residual_at(k, width, ctx)
     hm_q, hm_k, h1_q, h1_k, coef_q, coef_k = terms[0], terms[1], terms[4], terms[5], terms[6], terms[7]
     c = contact_radius(theta, ctx[ELL])
@@ -442,11 +447,17 @@ def _bracket_from_guess(k, guess, w_min, w_max, ctx):
 def contact_width(theta, ctx):
     """:func:`.branches.contact_width` from the guess in ``ctx`` (NaN: none): ``(w, ok)``, ``w``
     NaN where the drop floods (None in Python); the guess becomes ``w`` when one is found."""
+    k = contact_constants(log_xc(theta), ctx)
+    return contact_width_k(theta, k, ctx)
+
+
+@_jit
+def contact_width_k(theta, k, ctx):
+    """:func:`contact_width` with the :func:`contact_constants` ``k`` of ``theta``."""
     ell = ctx[ELL]
     w_min, w_max = width_bounds(theta, ell)
     if w_max <= w_min:
         return math.nan, True
-    k = contact_constants(log_xc(theta), ctx)
     guess = ctx[LAST]
     found = False
     lo = hi = f_lo = f_hi = 0.0
@@ -470,14 +481,20 @@ def contact_width(theta, ctx):
 @_jit
 def hinf_width(theta, ctx):
     """:meth:`.structure.Model.hinf_width` on the contacting branch: ``(H_inf, w)`` (NaN, NaN where
-    it floods or the solve failed, which sets ``ctx[FAIL]``)."""
-    w, ok = contact_width(theta, ctx)
+    it floods or the solve failed, which sets ``ctx[FAIL]``).  The contact radius's terms are
+    computed once for the width solve and the state (they are the same numbers)."""
+    ell = ctx[ELL]
+    w_min, w_max = width_bounds(theta, ell)
+    if w_max <= w_min:
+        return math.nan, math.nan
+    k = contact_constants(log_xc(theta), ctx)
+    w, ok = contact_width_k(theta, k, ctx)
     if not ok:
         ctx[FAIL] = 1.0
         return math.nan, math.nan
     if w != w:
         return math.nan, math.nan
-    return contact_state(theta, w, ctx)[3], w
+    return contact_state_k(theta, k, w, ctx)[3], w
 
 
 @_jit

@@ -383,7 +383,8 @@ def assemble_run(branch, ps, hs, ws, open_lo, open_hi, store, counts, ctx, param
 # --------------------------------------------------------------------------- the curve
 @njit(cache=True, error_model="numpy")
 def structure_arrays(gamma, beta, adhesion, pinned, nu, nc_fractions, grid, params):
-    """:func:`.structure.structure`: ``(pieces, node_p, node_h, node_w, folds, info)`` (module docstring)."""
+    """:func:`.structure.structure`: ``(pieces, node_p, node_h, node_w, folds, info, ctx)`` (module
+    docstring; ``ctx`` the curve's numbers for :func:`solve_point`)."""
     ctx = kf.context(gamma, beta, adhesion, pinned, nu)
     r_on = onset_radius(ctx)
     has_onset = r_on == r_on
@@ -441,7 +442,7 @@ def structure_arrays(gamma, beta, adhesion, pinned, nu, nc_fractions, grid, para
     last = counts[0] - 1
     flood = pieces[last, 4] if pieces[last, 7] != 0.0 else math.nan
     info = np.array([r_on, h_on, flood, counts[0], counts[1], counts[2], ctx[kf.FAIL]])
-    return store[0], store[1], store[2], store[3], store[4], info
+    return store[0], store[1], store[2], store[3], store[4], info, ctx
 
 
 # --------------------------------------------------------------------------- one point
@@ -490,22 +491,31 @@ def _solve(hinf, ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie, out):
     return n
 
 
+@_jit
+def _fresh(curve_ctx):
+    """A copy of a curve's ``ctx`` without a width guess or a failure: every width solve of a
+    point is seeded from the structure, so nothing carries over from an earlier call."""
+    ctx = curve_ctx.copy()
+    ctx[kf.LAST], ctx[kf.FAIL] = math.nan, 0.0
+    return ctx
+
+
 @njit(cache=True, error_model="numpy")
-def solve_point(hinf, gamma, beta, adhesion, pinned, nu, pieces, n_pieces, node_p, node_h, node_w, onset_tie):
+def solve_point(hinf, curve_ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie):
     """:func:`.solve.find_bending_equilibria` on the arrays of :func:`structure_arrays`:
     ``(rows, status)``, rows of :data:`ROW` sorted by ``R_M``."""
-    ctx = kf.context(gamma, beta, adhesion, pinned, nu)
+    ctx = _fresh(curve_ctx)
     out = np.empty((max(n_pieces, 1), 17))
     n = _solve(hinf, ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie, out)
     return out[:n], int(ctx[kf.FAIL])
 
 
 @njit(cache=True, error_model="numpy")
-def solve_points(points, hinf, gamma, beta, adhesion, pinned, nu, pieces, n_pieces, node_p, node_h, node_w,
-                 onset_tie, r_m, h_m, c, force, energy, stable, contact, n_total, n_contact, n_stable):
+def solve_points(points, hinf, curve_ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie,
+                 r_m, h_m, c, force, energy, stable, contact, n_total, n_contact, n_stable):
     """:func:`solve_point` at each ``hinf[i]``, ``i`` in ``points`` (one curve), into the grid's
     outputs (:func:`elastocap.statics.grid.solve`): the status (1 if any point failed)."""
-    ctx = kf.context(gamma, beta, adhesion, pinned, nu)
+    ctx = _fresh(curve_ctx)
     out = np.empty((max(n_pieces, 1), 17))
     for i in points:
         n = _solve(hinf[i], ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie, out)
