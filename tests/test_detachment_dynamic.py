@@ -32,11 +32,11 @@ def test_slow_pull_meets_criteria_and_adds_exact_tail():
     assert d.work_tail == pytest.approx(-u_star, rel=1e-12)  # quasi-static H* -> inf: U(inf) = 0
     assert d.work == pytest.approx(d.work_dynamic + d.work_tail, rel=1e-14)
     # independent: trapezoid of the returned samples
-    assert d.work_dynamic == pytest.approx(np.trapezoid(d.force, d.hinf), rel=1e-12)
+    assert d.work_dynamic == pytest.approx(np.trapezoid(d.pull_force, d.pull_hinf), rel=1e-12)
     w_qs = yank(G0, H0).work
     assert 0.0 < (d.work - w_qs) / w_qs < 0.1  # viscous resistance adds work; rate 1 is still gentle
     assert d.peak_hinf < 8.3427  # the peak precedes the quasi-static snap at a slow pull
-    assert math.isfinite(d.peak_force) and d.peak_force >= d.force[0]
+    assert math.isfinite(d.peak_force) and d.peak_force >= d.pull_force[0]
 
 
 @pytest.mark.slow
@@ -77,7 +77,7 @@ def test_coarse_mesh_after_lift_off_keeps_the_work(monkeypatch):
     assert snap <= lifted.stats["lifted_at"] < 12.0 and "lifted_at" not in fine.stats
     assert lifted.h_star == fine.h_star == pytest.approx(12.0)
     assert lifted.work_dynamic == pytest.approx(fine.work_dynamic, rel=1e-6)
-    np.testing.assert_allclose(np.interp(fine.hinf, lifted.hinf, lifted.force), fine.force, rtol=1e-4)
+    np.testing.assert_allclose(np.interp(fine.pull_hinf, lifted.pull_hinf, lifted.pull_force), fine.pull_force, rtol=1e-4)
 
 
 @pytest.mark.slow
@@ -108,3 +108,16 @@ def test_yank_path_matches_the_path_follower():
         followed = follow_path(G0, H0, [hinf_to(b)])
         eq = [e for e in equilibria(G0, b) if e.stable][0 if followed.snaps else -1]
         assert path.state(b).force == eq.force
+
+
+def test_deprecated_pull_names_warn_and_alias():
+    """``hinf``/``force`` of a DynamicDetachment were the sampled pull: kept as warning aliases."""
+    from elastocap.detachment.dynamic import DynamicDetachment
+
+    d = DynamicDetachment(100.0, 5.0, 1.0, 1.0, 0.5, 6.0, 0.0, 0.0, 0.3, 5.5, 1.4, "detached", "",
+                          np.array([5.0, 6.0]), np.array([0.3, 0.1]))
+    with pytest.warns(DeprecationWarning, match="pull_hinf"):
+        assert d.hinf is d.pull_hinf
+    with pytest.warns(DeprecationWarning, match="pull_force"):
+        assert d.force is d.pull_force
+    assert d.as_dict()["hinf"] == 5.0  # the start height, as before

@@ -361,7 +361,7 @@ def test_dynamic_yank_with_adhesion_compares_with_the_adhesive_yank():
     assert d.force_error <= 0.01 and d.work_error <= 0.01
     small = _stable(G0, d.h_star, ph)[0]  # past the snap the followed state is the small drop
     assert d.work_tail == pytest.approx(-small.energy, rel=1e-12)
-    assert d.work_dynamic == pytest.approx(np.trapezoid(d.force, d.hinf), rel=1e-12)
+    assert d.work_dynamic == pytest.approx(np.trapezoid(d.pull_force, d.pull_hinf), rel=1e-12)
     assert d.stats["lifted_at"] > qs.path.snaps[0].hinf  # lift-off after the quasi-static snap
     assert 0.0 < d.gap_vs_quasi_static < 0.1  # viscous resistance adds work (1.8 % measured)
     assert d.as_dict()["physics"]["adhesion"] == 0.01

@@ -276,8 +276,8 @@ def _detachment(d) -> str:
                      for s in path["snaps"]]
             parts.append(table(snaps, header=("Gamma", "H_inf", "fold", "U before", "U after", "lost"),
                                caption="snaps"))
-    if getattr(d, "hinf", None) is not None and getattr(d, "force", None) is not None:
-        parts.append(svg_plot([{"x": list(d.hinf), "y": list(d.force), "color": MEMBRANE}],
+    if getattr(d, "pull_hinf", None) is not None and getattr(d, "pull_force", None) is not None:
+        parts.append(svg_plot([{"x": list(d.pull_hinf), "y": list(d.pull_force), "color": MEMBRANE}],
                               xlabel="H_inf", ylabel="F", alt="force during the pull"))
     return _side_by_side(*parts)
 

@@ -57,6 +57,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -127,8 +128,10 @@ class DynamicDetachment:
     status : str
         "detached" (criteria met), "unconverged" (last stage reached without
         meeting them) or "failed" (solver failure; partial results).
-    hinf, force : ndarray
-        The sampled pull, for plots (`fig:DynamicEnergy` a).
+    pull_hinf, pull_force : ndarray
+        The sampled pull, ``F`` against ``H_inf`` from ``hinf0`` to ``h_star``, for plots
+        (`fig:DynamicEnergy` a).  (``hinf`` and ``force`` are deprecated names of these arrays:
+        ``hinf`` read as the start height, which is ``hinf0``.)
     physics : Physics
         The physics of the runs (film and adhesion).
     """
@@ -147,8 +150,8 @@ class DynamicDetachment:
     quasi_static_work: float
     status: str
     message: str = ""
-    hinf: np.ndarray = field(default=None, repr=False, compare=False)
-    force: np.ndarray = field(default=None, repr=False, compare=False)
+    pull_hinf: np.ndarray = field(default=None, repr=False, compare=False)
+    pull_force: np.ndarray = field(default=None, repr=False, compare=False)
     stats: dict = field(default_factory=dict, repr=False, compare=False)
     physics: Physics = field(default_factory=Physics, compare=False)
 
@@ -157,6 +160,19 @@ class DynamicDetachment:
     @property
     def work(self) -> float:
         return self.work_dynamic + self.work_tail
+
+    @property
+    def hinf(self) -> np.ndarray:
+        """Deprecated name of :attr:`pull_hinf` (the start height is :attr:`hinf0`)."""
+        warnings.warn("DynamicDetachment.hinf is deprecated: use pull_hinf (the start height is hinf0)",
+                      DeprecationWarning, stacklevel=2)
+        return self.pull_hinf
+
+    @property
+    def force(self) -> np.ndarray:
+        """Deprecated name of :attr:`pull_force`."""
+        warnings.warn("DynamicDetachment.force is deprecated: use pull_force", DeprecationWarning, stacklevel=2)
+        return self.pull_force
 
     @property
     def parts(self) -> dict:

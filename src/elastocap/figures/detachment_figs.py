@@ -147,9 +147,9 @@ def figure_14a(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14A, cel
     ax.plot(*d.quasi_static_path, "k--", lw=1.4, label="quasi-static (fixed $\\Gamma$)")
     cmap = _colors(len(d.rates))
     for i, (rate, run) in enumerate(zip(d.rates, d.runs)):
-        keep = run.hinf <= hinf_max
+        keep = run.pull_hinf <= hinf_max
         lab = rf"$\dot H_\infty = {rate:g}$" + ("" if run.status == "detached" else f" ({run.status})")
-        ax.plot(run.hinf[keep], run.force[keep], color=cmap[i], lw=1.5, label=lab)
+        ax.plot(run.pull_hinf[keep], run.pull_force[keep], color=cmap[i], lw=1.5, label=lab)
     ax.set_xlim(hinf0 * 0.9, hinf_max)
     ax.set_ylim(0.0, None)
     ax.set_xlabel(r"edge height $H_\infty$")
