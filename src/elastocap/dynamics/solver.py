@@ -275,106 +275,132 @@ def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions 
         Status ``"completed"``, ``"flooded"``, ``"detached"`` or ``"failed"``, with everything
         computed until the stop (the last state is always recorded).
     """
-    out = Trajectory()
-    t0 = float(times[0])
-    out.add(t0, y0, problem.disc)
-    out_times = [float(s) for s in times[1:]]
-    k_out = 0
-    follow = _follow_times(t0, t_end, options.adapt)
-    seg_ends = sorted({float(b) for b in problem.breakpoints if t0 < b < t_end} | follow) + [t_end]
-    stats = {"nfev": 0, "nniter": 0, "njev": 0, "nrefresh": 0, "nlu": 0, "nsteps": 0, "nrejected_error": 0,
-             "nnewton_failures": 0, "nrejected_positivity": 0, "nremesh": 0}
-    out.stats = stats
-    stepper = _Stepper(problem, options, stats)
-    at = problem.at
+    run = _Integration(problem, y0, t_end, times, options, progress)
+    follow = _follow_times(run.t, t_end, options.adapt)
+    seg_ends = sorted({float(b) for b in problem.breakpoints if run.t < b < t_end} | follow) + [t_end]
     wall0 = _time.perf_counter()
-    t, y = t0, np.asarray(y0, dtype=float)
-
-    def finish(status, message):
-        out.status, out.message = status, message
-
-    finish("completed", f"reached t_end = {t_end:g}")
-    if problem.stop_hinf is not None and stepper.disc.hinf_of(y, at(t)) >= problem.stop_hinf:
-        # e.g. a load so far above the state's force that the plate jumps past the threshold
-        finish("detached", f"H_inf = {stepper.disc.hinf_of(y, at(t)):.6g} >= {problem.stop_hinf:g} "
-                           f"already at t = {t:.6g}")
-        seg_ends = []
-    rejections = stalled = 0
+    if problem.stop_hinf is not None:
+        hinf = run.stepper.disc.hinf_of(run.y, problem.at(run.t))
+        if hinf >= problem.stop_hinf:
+            # e.g. a load so far above the state's force that the plate jumps past the threshold
+            run.finish("detached", f"H_inf = {hinf:.6g} >= {problem.stop_hinf:g} already at t = {run.t:.6g}")
     for seg_end in seg_ends:
-        if out.status != "completed":
+        if not run.running:
             break
-        step0 = options.first_step
-        while t < seg_end:
-            if stepper.bdf is None:
-                stepper.start(t, y, seg_end, step0)
-            bdf = stepper.bdf
-            t_old, y_old = t, y
-            with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-                ok, msg = bdf.step()
-            if not ok:
-                finish("failed", f"integrator failed at t = {t_old:.6g}: {msg}"
-                                 f"{_gap_report(stepper.disc, y_old, at(t_old))}")
-                break
-            disc = stepper.disc
-            t_new, y_new = bdf.t, bdf.y
-            H = disc.gaps(y_new, at(t_new))
-            s_new = disc.meniscus_area(y_new, at(t_new))
-            if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < s_new < 4.0):
-                rejections += 1
-                stats["nrejected_positivity"] += 1
-                stepper.stop()
-                if rejections > MAX_REJECTIONS:
-                    finish("failed", f"gap closed (H <= 0) near t = {t_new:.6g}; "
-                                     f"{MAX_REJECTIONS} consecutive rejected steps")
-                    break
-                step0 = 0.25 * (t_new - t_old)
-                continue
-            rejections = 0
-            stats["nsteps"] += 1
-            stalled = stalled + 1 if t_new - t_old < STALL_RATIO * t_new else 0
-            if stalled >= STALL_STEPS:
-                finish("failed", f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
-                                 f"the solution is singular there{_gap_report(disc, y_new, at(t_new))}")
-                out.add(t_new, y_new, disc)
-                t, y = t_new, y_new
-                break
-            dense = _LazyDense(bdf)
-            while k_out < len(out_times) and out_times[k_out] <= t_new:
-                s = out_times[k_out]
-                out.add(s, dense(s), disc)
-                k_out += 1
-            t, y = t_new, y_new
-            event = _event(problem, disc, dense, t_old, y_old, t, y)
-            if event is not None:
-                te, status, message = event
-                out.truncate(te)
-                out.add(te, dense(te), disc)
-                t, y = te, out.y[-1]
-                finish(status, message)
-            elif disc.hinf_of(y, at(t)) <= 0.0:
-                finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {t:.6g}")
-            elif options.adapt and stats["nremesh"] < MAX_REMESHES:
-                new = _remeshed(disc, y, at(t), H=H)  # no event: y is the accepted step's y_new
-                if new is not None:
-                    stepper.stop()
-                    stepper.disc, y = new
-                    stats["nremesh"] += 1
-                    step0 = options.first_step  # the remapped state has a stiff layer
-            if progress is not None:
-                progress(t)
-            if out.status != "completed":
-                break
-        stepper.stop()
-        if out.status == "completed" and seg_end in follow and t >= seg_end \
-                and stats["nremesh"] < MAX_REMESHES:
-            new = _remeshed(stepper.disc, y, at(t), follow=True)
-            if new is not None:
-                stepper.disc, y = new
-                stats["nremesh"] += 1
+        run.segment(seg_end, seg_end in follow)
+    out = run.out
     if out.status in ("completed", "failed"):
-        out.add(t, y, stepper.disc)
-    stats["wall_time"] = _time.perf_counter() - wall0
+        out.add(run.t, run.y, run.stepper.disc)
+    out.stats["wall_time"] = _time.perf_counter() - wall0
     return out
+
+
+class _Integration:
+    """One :func:`integrate` call: the trajectory so far, the stepper, the current state ``(t, y)``
+    and the counters of consecutive rejected and stalled steps."""
+
+    def __init__(self, problem: Problem, y0, t_end: float, times, options: SolverOptions, progress):
+        self.problem, self.options, self.progress, self.at = problem, options, progress, problem.at
+        self.t, self.y = float(times[0]), np.asarray(y0, dtype=float)
+        self.out = Trajectory()
+        self.out.add(self.t, y0, problem.disc)
+        self.out_times, self.k_out = [float(s) for s in times[1:]], 0
+        self.stats = {"nfev": 0, "nniter": 0, "njev": 0, "nrefresh": 0, "nlu": 0, "nsteps": 0,
+                      "nrejected_error": 0, "nnewton_failures": 0, "nrejected_positivity": 0, "nremesh": 0}
+        self.out.stats = self.stats
+        self.stepper = _Stepper(problem, options, self.stats)
+        self.rejections = self.stalled = 0
+        self.step0 = options.first_step
+        self.finish("completed", f"reached t_end = {t_end:g}")
+
+    @property
+    def running(self) -> bool:
+        return self.out.status == "completed"
+
+    def finish(self, status: str, message: str) -> None:
+        self.out.status, self.out.message = status, message
+
+    def segment(self, seg_end: float, follow: bool) -> None:
+        """Step to ``seg_end`` (a breakpoint of the controls, a scheduled remesh or ``t_end``)."""
+        self.step0 = self.options.first_step
+        while self.t < seg_end and self.running:
+            self.step(seg_end)
+        self.stepper.stop()
+        if follow and self.running and self.t >= seg_end and self.stats["nremesh"] < MAX_REMESHES:
+            new = _remeshed(self.stepper.disc, self.y, self.at(self.t), follow=True)
+            if new is not None:
+                self.stepper.disc, self.y = new
+                self.stats["nremesh"] += 1
+
+    def step(self, seg_end: float) -> None:
+        """One attempted step: rejected (non-positive gap, lost meniscus), failed, or accepted."""
+        stepper, at = self.stepper, self.at
+        if stepper.bdf is None:
+            stepper.start(self.t, self.y, seg_end, self.step0)
+        bdf = stepper.bdf
+        t_old, y_old = self.t, self.y
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            ok, msg = bdf.step()
+        if not ok:
+            self.finish("failed", f"integrator failed at t = {t_old:.6g}: {msg}"
+                                  f"{_gap_report(stepper.disc, y_old, at(t_old))}")
+            return
+        disc = stepper.disc
+        t_new, y_new = bdf.t, bdf.y
+        H = disc.gaps(y_new, at(t_new))
+        s_new = disc.meniscus_area(y_new, at(t_new))
+        if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < s_new < 4.0):
+            self.reject(t_old, t_new)
+            return
+        self.rejections = 0
+        self.stats["nsteps"] += 1
+        self.stalled = self.stalled + 1 if t_new - t_old < STALL_RATIO * t_new else 0
+        if self.stalled >= STALL_STEPS:
+            self.finish("failed", f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
+                                  f"the solution is singular there{_gap_report(disc, y_new, at(t_new))}")
+            self.out.add(t_new, y_new, disc)
+            self.t, self.y = t_new, y_new
+            return
+        self.accept(disc, bdf, t_old, y_old, H)
+        if self.progress is not None:
+            self.progress(self.t)
+
+    def reject(self, t_old: float, t_new: float) -> None:
+        """A step whose state is not admissible: retried from ``t_old`` with a quarter of the step."""
+        self.rejections += 1
+        self.stats["nrejected_positivity"] += 1
+        self.stepper.stop()
+        if self.rejections > MAX_REJECTIONS:
+            self.finish("failed", f"gap closed (H <= 0) near t = {t_new:.6g}; "
+                                  f"{MAX_REJECTIONS} consecutive rejected steps")
+        self.step0 = 0.25 * (t_new - t_old)
+
+    def accept(self, disc, bdf, t_old: float, y_old, H) -> None:
+        """Record the outputs inside the step, then look for an event, the substrate, a remesh."""
+        at, out = self.at, self.out
+        t_new, y_new = bdf.t, bdf.y
+        dense = _LazyDense(bdf)
+        while self.k_out < len(self.out_times) and self.out_times[self.k_out] <= t_new:
+            s = self.out_times[self.k_out]
+            out.add(s, dense(s), disc)
+            self.k_out += 1
+        self.t, self.y = t_new, y_new
+        event = _event(self.problem, disc, dense, t_old, y_old, t_new, y_new)
+        if event is not None:
+            te, status, message = event
+            out.truncate(te)
+            out.add(te, dense(te), disc)
+            self.t, self.y = te, out.y[-1]
+            self.finish(status, message)
+        elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
+            self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
+        elif self.options.adapt and self.stats["nremesh"] < MAX_REMESHES:
+            new = _remeshed(disc, self.y, at(self.t), H=H)  # no event: y is the accepted step's y_new
+            if new is not None:
+                self.stepper.stop()
+                self.stepper.disc, self.y = new
+                self.stats["nremesh"] += 1
+                self.step0 = self.options.first_step  # the remapped state has a stiff layer
 
 
 class _LazyDense:
