@@ -72,7 +72,8 @@ def register(sub) -> None:
     p.add_argument("--no-dynamics", action="store_true", help="skip the dynamics run (the approach times)")
     p.add_argument("--no-detach", action="store_true", help="skip the detachment strategies")
     p.add_argument("--t-end", type=_time_type, metavar="TIME",
-                   help="length of the dynamics run, e.g. 1h (default: ten thousand times t*, the time scale)")
+                   help="length of the dynamics run, a time with its unit: s, min or h "
+                        "(default: ten thousand times t*, the time scale)")
     p.add_argument("--cells", type=bounded_int("cells", 10, 20_000), help="mesh cells of the dynamics run "
                                                                            "(default: the dynamics' default mesh)")
     p.add_argument("--list", action="store_true", help="list the presets and exit")
