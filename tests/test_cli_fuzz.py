@@ -211,6 +211,39 @@ def lab_run_argv():
         lambda t: ["lab", "run", t[2], *t[1], {"file_bytes": t[0]}])
 
 
+FIT_PROTOCOL = b"""[system]
+preset = "experiment-1"
+gap = "0.7 mm"
+viscosity = "500 Pa*s"
+[protocol]
+steps = ["hold for 4 s"]
+[run]
+initial = "flat"
+cells = 20
+"""
+RECORDS = [b"time [s], gap [mm], force [mN]\n0, 0.7, 0\n2, 0.7, 0.25\n4, 0.7, 0.42\n",
+           b"time [s], gap [mm], force [mN], sigma [mN]\n0, 0.7, 0, 0.01\n2, 0.7, 0.25, 0.01\n4, 0.7, 0.42, 0.01\n",
+           b"time [s], gap [mm]\n0, 0.7\n1, 0.7\n2, 0.7\n", b"time [s], gap [mm], force [kg]\n0, 0.7, 0\n1, 0.7, 0\n2, 0.7, 0\n",
+           b"time [s], gap [mm], force [mN]\n0, 0.7, nan\n1, 0.7, 0\n2, 0.7, 0\n", b"time, gap, force\n0, 1, 2\n",
+           b"time [s], gap [mm], force [mN]\n0, 0.7, 0\n9, 0.7, 0\n99, 0.7, 0\n", b"\xff\xfe", b"",
+           b"time [s], gap [mm], force [10**3 mN]\n0, 0.7, 0\n1, 0.7, 0\n2, 0.7, 0\n"]
+
+
+def fit_argv():
+    """``fit DATA --protocol P --fit ...`` on a cheap protocol (a 4 s hold on 20 cells)."""
+    fields = mostly(st.sampled_from(["tension", "viscosity", "tension,viscosity", "tension=5N/m",
+                                     "surface_tension,contact_angle"]),
+                    st.sampled_from(["", "nope", "tension,tension", "tension=5 mm", "gap=-1mm", ",", "tension="]))
+    opts = options({"--max-evaluations": mostly(st.integers(1, 2).map(str), st.sampled_from(["0", "-1", "abc", "2.5"])),
+                    "--cells": mostly(st.sampled_from(["20"]), st.sampled_from(["9", "abc", "1e9"])),
+                    "-o": mostly(st.sampled_from(["rep", "dir"]), st.sampled_from(["file", "/proc/x", "", "no/such/r"])),
+                    "--json": None}, always=("--max-evaluations",))
+    return st.tuples(mostly(st.sampled_from(RECORDS[:2]), st.sampled_from(RECORDS)), fields, opts,
+                     mostly(st.just("p.toml"), st.sampled_from(["missing.toml", "dir", "file"]), 90)).map(
+        lambda t: ["fit", "d.csv", "--protocol", t[3], "--fit", t[1], *t[2],
+                   {"file_bytes": FIT_PROTOCOL, "data_bytes": t[0]}])
+
+
 PARAMS = ["x=1,2", "x=linspace:0:1:3", "x=-1,1", "y=1,2", "x", "=1", "x=", "x=linspace:0:1:1e12",
           "x=arange:0:1:0", "x=nan", "x=inf,1", "1x=2", "x=logspace:0:400:3", "x=1,1", "gamma=1,10",
           "hinf=2,5", "x=arange:0:3"]
@@ -295,7 +328,7 @@ def explore_argv():
 
 
 STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
-              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20),
+              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15),
               "lab run": (lab_run_argv, 30), "lab examples": (lab_examples_argv, 20), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
               "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
 
@@ -360,6 +393,8 @@ def check_command(argv, scheduler: str):
         (root / "bad.json").write_text('[{"x": NaN}]')
         if "file_bytes" in extra:
             (root / "p.toml").write_bytes(extra["file_bytes"])
+        if "data_bytes" in extra:
+            (root / "d.csv").write_bytes(extra["data_bytes"])
         before = _snapshot(root)
         out, err = io.StringIO(), io.StringIO()
         os.chdir(root)

@@ -40,6 +40,7 @@ COMMANDS = [
     "asymptotics",
     "detach",
     "lab",
+    "fit",
     "sweep",
     "figure",
     "paper",

@@ -10,6 +10,8 @@ translates (section 'Experiments' of the paper and ``eq:DimlessVars``):
 * :func:`read_protocol`, :func:`run_protocol_file` -- protocol files (TOML), below;
 * :func:`example_names`, :func:`example_text`, :func:`example_path` -- the example
   protocols shipped with the package (the paper's experiments);
+* :func:`fit`, :func:`read_record` -- fields of a system estimated from a measured force record
+  (:mod:`elastocap.lab.fitting`, records in :mod:`elastocap.lab.records`);
 * :data:`ureg` -- the package's pint unit registry.
 
 Protocol files
@@ -85,6 +87,8 @@ _LAZY = {
     "adhesion_test": "adhesion", "AdhesionTest": "adhesion", "contact_start": "adhesion",
     "read_protocol": "files", "run_protocol_file": "files",
     "example_names": "examples", "example_text": "examples", "example_path": "examples",
+    "fit": "fitting", "FitResult": "fitting", "synthetic_record": "fitting",
+    "ForceRecord": "records", "read_record": "records", "write_record": "records",
 }
 
 __all__ = list(_LAZY)

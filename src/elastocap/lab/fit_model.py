@@ -1,6 +1,6 @@
 """The forward model of a fit: parameters in scaled coordinates -> the force at the record's times.
 
-:func:`elastocap.lab.fit.fit` varies some fields of a :class:`~elastocap.lab.PhysicalSystem`
+:func:`elastocap.lab.fit` varies some fields of a :class:`~elastocap.lab.PhysicalSystem`
 and compares the force of a protocol run (:meth:`elastocap.lab.Protocol.run`, the dynamics of
 ``eq:PDE``-``eq:BCmeniscus`` with the film and adhesion of the system) with a measured record.
 

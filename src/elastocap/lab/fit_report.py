@@ -1,4 +1,4 @@
-"""The report of a fit (:class:`elastocap.lab.fit.FitResult`): a table, a JSON dict, figures, files.
+"""The report of a fit (:class:`elastocap.lab.FitResult`): a table, a JSON dict, figures, files.
 
 :func:`text` is what ``elastocap fit`` prints, :func:`as_dict` its ``--json`` (SI units, keys
 named with their unit), :func:`figure_fit` the data with the fitted model and the residuals,
@@ -131,11 +131,11 @@ def figure_fit(res):
     ax.legend(loc="best")
     ax = axes[1]
     ax.axhline(0.0, color="k", lw=0.8)
-    ax.fill_between(rec.time, -2e3 * res.noise, 2e3 * res.noise, color="C0", alpha=0.15, label="2 x noise")
+    ax.fill_between(rec.time, -2e3 * res.noise, 2e3 * res.noise, color="C0", alpha=0.15, label="+- 2 x noise")
     ax.plot(rec.time, res.residual * 1e3, ".", ms=3, color="C0", label="measured - model")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("residual [mN]")
-    ax.legend(loc="best")
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=2, frameon=False)
     if moving:
         ax = axes[2]
         ax.plot(rec.gap * 1e3, rec.force * 1e3, ".", ms=3, color="0.45", label="measured")

@@ -12,7 +12,7 @@ uncertainty of each force.  The file is UTF-8 text::
 
 * the header names every column as ``NAME [UNIT]``; the names are ``time``, ``gap``, ``force``
   (all three required) and ``sigma`` (optional: the standard uncertainty of the force, which
-  makes the fit's weights and standard errors absolute, see :func:`elastocap.lab.fit.fit`);
+  makes the fit's weights and standard errors absolute, see :func:`elastocap.lab.fit`);
 * units are read by :func:`elastocap.lab.units.parse_unit` (names, prefixes, powers: the
   package's strict grammar, never evaluated) and must be a time, a length, a force and a force;
 * every value is a finite decimal number (``1.5``, ``-2e-3``; no ``nan``, ``inf``, ``1_0`` or

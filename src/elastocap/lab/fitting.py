@@ -311,10 +311,12 @@ def _load_inputs(record, protocol, options):
         record = read_record(record)
     if isinstance(protocol, Protocol):
         options = dict(options or {})
+        source = "the protocol"
     else:
+        source = f"protocol file {str(protocol)!r}"
         protocol, file_options = read_protocol(protocol)
         options = {**file_options, **(options or {})}
-    return record, protocol, options
+    return record, protocol, options, source
 
 
 def fit(record, protocol, parameters, *, start=None, options=None, cells=None, jobs: int = 1,
@@ -363,7 +365,7 @@ def fit(record, protocol, parameters, *, start=None, options=None, cells=None, j
         fields, a record longer than the protocol, a protocol that does not run at the start.
     """
     t_cpu = time.process_time()
-    record, protocol, options = _load_inputs(record, protocol, options)
+    record, protocol, options, source = _load_inputs(record, protocol, options)
     _check_int("max_evaluations", max_evaluations, 1, 100_000)
     _check_int("jobs", jobs, 1, 256)
     _check_int("mcmc", mcmc, 0, 1_000_000)
@@ -376,7 +378,7 @@ def fit(record, protocol, parameters, *, start=None, options=None, cells=None, j
     params = parse_parameters(parameters, protocol.system, start)
     length = protocol.compile(detach_gap=options.get("detach_gap")).t_end * protocol.system.time_scale
     if record.time[-1] > length * (1 + 1e-9):
-        raise ValueError(f"{record.source}: the record lasts {record.time[-1]:.6g} s, longer than the protocol "
+        raise ValueError(f"{record.source}: the record lasts {record.time[-1]:.6g} s, longer than {source} "
                          f"({length:.6g} s with its open-ended steps at their limits).")
     model = ForwardModel.build(protocol, params, record, options)
     scale = record.sigma if record.sigma is not None else np.full(len(record), np.abs(record.force).max() or 1.0)
@@ -384,7 +386,7 @@ def fit(record, protocol, parameters, *, start=None, options=None, cells=None, j
     z0 = np.zeros(len(params))
     first = obj.predict_many([z0])[0]
     if isinstance(first, str):
-        raise ValueError(f"the protocol does not run at the starting values: {first}.")
+        raise ValueError(f"{source} does not run at the starting values: {first}.")
     obj.penalty = FAILURE_PENALTY * max(1.0, float(np.sqrt(np.mean(obj.residual_of(first) ** 2))))
     return _solve(obj, params, z0, max_evaluations, t_cpu, check=check, mcmc=mcmc, walkers=walkers, seed=seed)
 
@@ -527,7 +529,7 @@ def synthetic_record(protocol, times, *, noise: float = 0.0, sigma: bool = False
     from .fit_model import FitParameter
 
     record_stub = ForceRecord(np.asarray(times, float), np.ones(len(times)), np.zeros(len(times)), source=source)
-    _, protocol, options = _load_inputs(record_stub, protocol, options)
+    _, protocol, options, where = _load_inputs(record_stub, protocol, options)
     if cells is not None:
         options["cells"] = cells
     options.setdefault("cells", FIT_CELLS)
@@ -537,7 +539,7 @@ def synthetic_record(protocol, times, *, noise: float = 0.0, sigma: bool = False
     try:
         pred = model.predict(np.zeros(1))
     except ModelFailure as exc:
-        raise ValueError(f"the protocol does not run: {exc}.") from None
+        raise ValueError(f"{where} does not run: {exc}.") from None
     rng = np.random.default_rng(seed)
     force = pred.force + noise * rng.standard_normal(pred.force.size)
     return ForceRecord(record_stub.time, pred.gap, force, np.full(force.size, noise) if sigma and noise > 0 else None,
