@@ -152,7 +152,7 @@ def test_worker_crash_loses_only_its_batch(tmp_path):
     # the crashing task is retried on a fresh worker `allowed-failures` times, then given up;
     # the local cluster queues no task behind a running one, so no other batch is lost with it
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
-        rep = run_sweep("selftest", points=pts, store=tmp_path / "s", workers=2)
+        rep = run_sweep("selftest", points=pts, store=tmp_path / "s", workers=2, batch_size=1)
     ds = load_sweep(tmp_path / "s")
     assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "failed", "ok", "ok"]
     assert ds.error.values[1].startswith("batch lost:")

@@ -31,7 +31,7 @@ import warnings
 
 from .._version import __version__
 from .outcome import (DEBUG_ENV, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, UsageError,
-                      exit_status_help, is_bad_input, one_line)
+                      caused_by_interrupt, exit_status_help, is_bad_input, one_line)
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS = [
@@ -175,6 +175,9 @@ def main(argv=None) -> int:
                 import traceback
 
                 traceback.print_exc()
+            if caused_by_interrupt(exc):  # Ctrl-C inside an import or __set_name__ arrives wrapped
+                print("elastocap: interrupted", file=sys.stderr)
+                return EXIT_INTERRUPTED
             if is_bad_input(exc):
                 print(f"elastocap: error: {one_line(exc)}", file=sys.stderr)
                 return EXIT_USAGE

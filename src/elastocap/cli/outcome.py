@@ -74,3 +74,14 @@ def is_bad_input(exc: BaseException) -> bool:
     if not filename.startswith(_PACKAGE_DIR + os.sep):
         return False
     return linecache.getline(filename, tb.tb_lineno).lstrip().startswith("raise")
+
+
+def caused_by_interrupt(exc: BaseException) -> bool:
+    """True if a ``KeyboardInterrupt`` is among the causes or contexts of ``exc``."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt):
+            return True
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return False

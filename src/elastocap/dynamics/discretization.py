@@ -79,6 +79,7 @@ import scipy.sparse as sp
 from ..physics import PAPER, Physics
 from .kernels import (band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel,
                       jacobian_columns)
+from .linsolve import structured_factor
 from .mesh import Mesh
 
 __all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP",
@@ -113,7 +114,20 @@ class Discretization:
         paper's model.  ``contact`` is its film law (:class:`~elastocap.contact.ContactModel`).
     """
 
+    #: True for closures that carry the sheet's bending term (:mod:`.bending`); this one is the
+    #: membrane's and refuses a physics with ``bending > 0`` rather than ignore it
+    supports_bending = False
+
+    @staticmethod
+    def newton_factor(jac, c: float):
+        """The factor of ``I - c J`` the integrator uses (:func:`.linsolve.structured_factor`:
+        compiled banded LU plus Woodbury on the border)."""
+        return structured_factor(jac, c)
+
     def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = PAPER):
+        if not physics.membrane and not self.supports_bending:
+            raise ValueError("`physics.bending` > 0 needs the bending closure "
+                             "(elastocap.dynamics.bending.BendingDiscretization).")
         self.mesh = mesh
         self.n = mesh.n
         self.gamma_ref = float(gamma_ref)
@@ -159,6 +173,18 @@ class Discretization:
     def rebuilt(self, mesh: Mesh) -> "Discretization":
         """The same closure, frame and physics on another mesh (after a remesh)."""
         return type(self)(mesh, self.gamma_ref, self.physics)
+
+    def adapted_mesh(self, y, at: ControlValues, heights, h_m, follow=False) -> Mesh | None:
+        """The mesh the solver remeshes state ``y`` onto, or ``None`` to keep the current one:
+        the sealed meniscus grading (:func:`.remesh.seal_mesh`), else a refined closing neck
+        (:func:`.remesh.neck_mesh`, or :func:`.remesh.follow_mesh` at the scheduled times).
+        ``heights`` and ``h_m`` are the state's cell gaps and meniscus height."""
+        from .remesh import follow_mesh, neck_mesh, seal_mesh
+
+        new = seal_mesh(self.mesh, heights, h_m, self.physics.film)
+        if new is None:
+            new = (follow_mesh if follow else neck_mesh)(self.mesh, heights, h_m)
+        return new
 
     # ------------------------------------------------------------ kernel pieces
     # arrays have shape (n, k) (cells x batch); S and R have shape (k,)
@@ -362,6 +388,11 @@ class Discretization:
             return (np.asarray(deflection, dtype=float) + (href - hinf)) / self.gamma_ref
         return (href - np.asarray(heights, dtype=float)) / self.gamma_ref
 
+    def transferred_state(self, at: ControlValues, heights) -> np.ndarray:
+        """The state the solver restarts from after remapping cell gaps ``heights`` onto this
+        closure's mesh (:mod:`.remesh`): for the membrane, the state of those gaps."""
+        return self.state(at, heights=heights)
+
     def flat_state(self, at: ControlValues):
         """The flat start ``H = H_inf``, ``R_M = 1/sqrt(pi H_inf)`` (volume exactly 1)."""
         return np.zeros(self.n)
@@ -407,12 +438,13 @@ class Discretization:
 
 
 class BorderedJacobian:
-    """``J = B + U V^T``: pentadiagonal ``B`` plus a rank-two border (module docstring).
+    """``J = B + U V^T``: banded ``B`` plus a rank-two border (module docstring).
 
     Attributes
     ----------
-    band : ndarray, shape (5, n)
-        ``band[2 + k, i] = B[i, i + k]`` for ``k = -2 .. 2``.
+    band : ndarray, shape (2 m + 1, n)
+        ``band[m + k, i] = B[i, i + k]`` for ``k = -m .. m``; the half-width ``m`` is 2 for the
+        membrane (pentadiagonal), 3 for the bending sheet (:mod:`.bending`).
     U, V : ndarray, shape (n, 2)
         ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``.
     """
@@ -423,12 +455,13 @@ class BorderedJacobian:
 
     def toarray(self) -> np.ndarray:
         n = self.n
+        half = self.band.shape[0] // 2
         J = np.zeros((n, n))
         i = np.arange(n)
-        for k in range(-_KL, _KU + 1):
+        for k in range(-half, half + 1):
             j = i + k
             ok = (j >= 0) & (j < n)
-            J[i[ok], j[ok]] = self.band[_KL + k, i[ok]]
+            J[i[ok], j[ok]] = self.band[half + k, i[ok]]
         return J + self.U @ self.V.T
 
     def tosparse(self) -> sp.csc_matrix:
@@ -447,15 +480,16 @@ class BandFactor:
     def __init__(self, band, c: float):
         n = band.shape[1]
         self.n, self.c = n, c
-        ab = np.empty((2 * _KL + _KU + 1, n))
+        self.kl = self.ku = kl = ku = band.shape[0] // 2  # 2: the membrane's _KL = _KU
+        ab = np.empty((2 * kl + ku + 1, n))
         self.piv = np.empty(n, dtype=np.int64)
-        if not band_matrix(band, c, _KL, _KU, ab) or band_lu(ab, _KL, _KU, self.piv) != 0:
+        if not band_matrix(band, c, kl, ku, ab) or band_lu(ab, kl, ku, self.piv) != 0:
             raise np.linalg.LinAlgError("banded Newton matrix is singular")
         self.lu = ab
 
     def solve(self, b):
         x = np.array(b, dtype=float)  # a contiguous copy, solved in place
-        band_solve(self.lu, _KL, _KU, self.piv, x)
+        band_solve(self.lu, self.kl, self.ku, self.piv, x)
         return x
 
 

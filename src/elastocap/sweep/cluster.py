@@ -1,0 +1,271 @@
+"""The dask client of a sweep: a local cluster started here, or a running scheduler, and Ctrl-C.
+
+The terminal's Ctrl-C reaches the whole process group, local dask workers included; workers
+then died with ``KeyboardInterrupt`` tracebacks from the middle of their imports (34-67
+lines).  So while a local cluster lives, the processes multiprocessing spawns (dask's workers,
+and its resource tracker) start with SIGINT *ignored*, set in the child between fork and exec
+(:func:`_spawn_ignoring_sigint`): an ignored disposition survives the exec, where a blocked
+signal mask does not (the spawn launcher resets it), and this process itself never stops
+listening.  Only this process acts on Ctrl-C, also while the cluster starts (it starts in a
+helper thread; this thread waits in steps of :data:`POLL` seconds): it abandons the cluster at
+once -- its worker processes killed, dask's exit-time clean-up of it disabled, dask's logging
+kept silent -- and lets the ``KeyboardInterrupt`` go on (the command line prints one line and
+exits with 130).  Worker processes also end by themselves when this process dies (dask's
+parent-alive pipe).  The workers are started as dask starts them otherwise (``spawn``: a fresh
+interpreter with the current environment).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import signal
+import threading
+import time
+from dataclasses import dataclass
+
+__all__ = ["connect", "Connection", "SCHEDULER_TIMEOUT", "CLUSTER_LOG_LEVEL", "LOCAL_SCHEDULER_CONFIG"]
+
+#: seconds to wait for a connection to a ``scheduler`` address
+SCHEDULER_TIMEOUT = 10
+#: dask log level while a sweep runs: failed points and lost batches are recorded in the
+#: store, dask's tracebacks about them would only repeat them on stderr
+CLUSTER_LOG_LEVEL = logging.CRITICAL
+#: scheduler settings of the local cluster: no tasks queued on a busy worker, so that a
+#: worker that dies (segfault, out of memory) takes only its running batch with it
+LOCAL_SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
+#: seconds between checks for Ctrl-C while the cluster starts
+POLL = 0.05
+
+
+@dataclass
+class Connection:
+    """A connected dask ``client`` with ``workers`` workers, ``startup`` seconds to connect."""
+
+    client: object
+    workers: int
+    startup: float
+
+
+@contextlib.contextmanager
+def quiet_dask():
+    """Silence the driver's dask loggers (the scheduler of a local cluster runs here)."""
+    logger = logging.getLogger("distributed")
+    level = logger.level
+    logger.setLevel(CLUSTER_LOG_LEVEL)
+    try:
+        yield
+    except KeyboardInterrupt:  # an abandoned cluster may still log as it falls apart: stay quiet
+        level = CLUSTER_LOG_LEVEL
+        raise
+    finally:
+        logger.setLevel(level)
+
+
+# ----------------------------------------------------------------------------- workers ignore Ctrl-C
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+#: Popen objects of the spawned processes, kept so that they are never collected (multiprocessing
+#: waits for these processes itself; a collected Popen would reap them behind its back)
+_SPAWNED: list = []
+_SPAWN_LOCK = threading.Lock()
+_spawn_users = 0
+_spawn_original = None
+
+
+#: how multiprocessing's spawn command starts (``python -c PROG --multiprocessing-fork``)
+_SPAWN_PROG = "from multiprocessing.spawn import spawn_main; spawn_main("
+
+
+def _quiet_if_orphaned(prog: str) -> str:
+    """``prog`` (a worker's bootstrap) ending silently if it fails once its parent is gone.
+
+    A worker spawned just before an interrupted driver exits cannot read its start-up data any
+    more (its semaphores are gone) and would print that traceback; with its parent alive it
+    fails as before.
+    """
+    return (f"import os\ntry:\n    {prog}\nexcept SystemExit:\n    raise\nexcept BaseException:\n"
+            f"    if os.getppid() != {os.getpid()}:\n        os._exit(1)\n    raise\n")
+
+
+def _spawn_ignoring_sigint(path, args, passfds) -> int:
+    """``multiprocessing.util.spawnv_passfds``, but the child ignores SIGINT from before its exec.
+
+    A spawned worker also stays quiet if it fails to start because its parent died
+    (:func:`_quiet_if_orphaned`); the resource tracker spawned this way is told not to warn about
+    the semaphores of an abandoned cluster (it still removes them).
+    """
+    import subprocess
+
+    args = list(args)
+    if len(args) >= 2 and args[-2].startswith(_SPAWN_PROG):
+        args[-2] = _quiet_if_orphaned(args[-2])
+    if "resource_tracker" in args[-1]:
+        args.insert(1, "-Wignore::UserWarning:multiprocessing.resource_tracker")
+    proc = subprocess.Popen(args, executable=path, pass_fds=tuple(sorted(map(int, passfds))), close_fds=True,
+                            preexec_fn=_ignore_sigint)
+    _SPAWNED.append(proc)  # never polled either: that would reap the process too
+    return proc.pid
+
+
+@contextlib.contextmanager
+def _workers_ignore_sigint():
+    """While this lasts, multiprocessing spawns its processes with SIGINT ignored (POSIX only).
+
+    After a Ctrl-C the launcher stays in place for the rest of the process: the threads of an
+    abandoned cluster may still start a worker, which then starts the quiet way too.
+    """
+    global _spawn_users, _spawn_original
+    from multiprocessing import util
+
+    if os.name != "posix":
+        yield
+        return
+    with _SPAWN_LOCK:
+        if _spawn_users == 0:
+            _spawn_original, util.spawnv_passfds = util.spawnv_passfds, _spawn_ignoring_sigint
+        _spawn_users += 1
+    interrupted = False
+    try:
+        yield
+    except KeyboardInterrupt:
+        interrupted = True
+        raise
+    finally:
+        if not interrupted:
+            with _SPAWN_LOCK:
+                _spawn_users -= 1
+                if _spawn_users == 0:
+                    util.spawnv_passfds = _spawn_original
+
+
+def _children() -> set[int]:
+    import psutil
+
+    with contextlib.suppress(psutil.Error):
+        return {p.pid for p in psutil.Process().children(recursive=True)}
+    return set()
+
+
+class _Local:
+    """A LocalCluster started in a helper thread, abandoned at once on Ctrl-C.
+
+    Everything slow -- importing dask, starting the cluster, the caller's ``meanwhile`` --
+    runs in helper threads, so that a Ctrl-C finds this thread in its wait loop, never in the
+    middle of an import (where Python may turn it into another error or swallow it).
+    """
+
+    def __init__(self, workers: int):
+        self.workers = workers
+        self.cluster = self.client = None
+        self.errors: list[BaseException] = []
+        self.abandoned = False
+        self._instances, self._before = None, set()
+        self._children = _children()
+
+    def _start(self) -> None:
+        try:
+            import dask
+            from dask.distributed import Client, LocalCluster
+            from distributed.deploy.spec import SpecCluster
+
+            self._instances = SpecCluster._instances
+            self._before = set(map(id, self._instances))
+            with dask.config.set(LOCAL_SCHEDULER_CONFIG):
+                self.cluster = LocalCluster(n_workers=self.workers, processes=True, threads_per_worker=1,
+                                            dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
+            if self.abandoned:  # Ctrl-C came while it started: it is not to be used, nor closed at exit
+                self.abandon()
+                return
+            self.client = Client(self.cluster, set_as_default=False)
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the calling thread
+            self.errors.append(exc)
+
+    def _run(self, func) -> None:
+        try:
+            func()
+        except BaseException as exc:  # noqa: BLE001 - re-raised in the calling thread
+            self.errors.append(exc)
+
+    def start(self, meanwhile=None):
+        threads = [threading.Thread(target=self._start, name="elastocap-sweep-cluster", daemon=True)]
+        if meanwhile is not None:
+            threads.append(threading.Thread(target=self._run, args=(meanwhile,), name="elastocap-sweep-prepare",
+                                            daemon=True))
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            while thread.is_alive():  # Ctrl-C is seen here, within POLL seconds
+                thread.join(POLL)
+        if self.errors:
+            raise self.errors[0]
+        return self.client
+
+    def abandon(self) -> None:
+        """Kill the cluster's worker processes now; dask's exit-time close skips it."""
+        import psutil
+
+        self.abandoned = True
+        for inst in list(self._instances or ()):
+            if id(inst) not in self._before:
+                inst.shutdown_on_close = False
+                for nanny in list(getattr(inst, "workers", {}).values()):
+                    with contextlib.suppress(Exception):
+                        nanny.close_gracefully()  # a nanny so marked does not restart its killed worker
+        for pid in _children() - self._children:
+            with contextlib.suppress(psutil.Error):
+                proc = psutil.Process(pid)
+                if "spawn_main" in " ".join(proc.cmdline()):
+                    proc.kill()  # a worker (the resource tracker cleans up after them and exits itself)
+
+    def close(self) -> None:
+        with contextlib.suppress(Exception):
+            if self.client is not None:
+                self.client.close()
+        with contextlib.suppress(Exception):
+            if self.cluster is not None:
+                self.cluster.close()
+
+
+@contextlib.contextmanager
+def connect(workers, scheduler, meanwhile=None):
+    """A dask client: a new local cluster of ``workers`` processes, or the scheduler at ``scheduler``.
+
+    ``meanwhile()`` runs in this thread while a local cluster starts (before connecting to a
+    scheduler): work that need not wait for the workers.
+    """
+    t0 = time.perf_counter()
+    with quiet_dask():
+        if scheduler is None:
+            import psutil  # noqa: F401 - imported here, not while Ctrl-C may come (see _Local)
+
+            with _workers_ignore_sigint():
+                local = _Local(workers or os.cpu_count() or 1)
+                try:
+                    client = local.start(meanwhile)
+                    yield Connection(client, len(client.nthreads()), time.perf_counter() - t0)
+                except KeyboardInterrupt:
+                    local.abandon()
+                    raise
+                except BaseException:
+                    local.close()
+                    raise
+                else:
+                    local.close()
+            return
+        from dask.distributed import Client
+
+        if meanwhile is not None:
+            meanwhile()
+        try:
+            client = Client(scheduler, set_as_default=False, timeout=SCHEDULER_TIMEOUT)
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
+        try:
+            yield Connection(client, len(client.nthreads()), time.perf_counter() - t0)
+        finally:
+            with contextlib.suppress(Exception):
+                client.close(timeout=2)
