@@ -45,6 +45,8 @@ MIN_SAMPLES = 40
 MAX_SAMPLES_PER_STEP = 4000
 #: output samples per record sample within a step (linear interpolation between them)
 SAMPLES_PER_RECORD_SAMPLE = 4
+#: the contact angle's bounds stay this far [rad] from 0 and from 90 degrees (FitParameter.bounds)
+ANGLE_MARGIN = 1e-6
 #: errors of a run that make an evaluation fail rather than the fit
 _RUN_ERRORS = (ValueError, ArithmeticError, FloatingPointError, np.linalg.LinAlgError)
 
@@ -86,9 +88,15 @@ class FitParameter:
         return math.sin(v) * math.cos(v) if self.angle else v
 
     def bounds(self) -> tuple[float, float]:
-        """Bounds of ``z``: the field's accepted range (:data:`ACCEPTED_SI`), else 1e-6..1e6 times the start."""
+        """Bounds of ``z``: the field's accepted range (:data:`ACCEPTED_SI`), else 1e-6..1e6 times the start.
+
+        The contact angle's are finite too, from 1e-6 rad to 1e-6 rad below 90 degrees (``tan``
+        of ``ANGLE_MARGIN`` and of its complement), so that an interval or a walker that reaches a
+        bound maps back to an angle.
+        """
         if self.angle:
-            return -np.inf, np.inf
+            t0 = math.tan(self.start)
+            return math.log(math.tan(ANGLE_MARGIN) / t0), math.log(math.tan(math.pi / 2 - ANGLE_MARGIN) / t0)
         lo, hi = ACCEPTED_SI.get(self.name, (0.0, math.inf))[:2]
         lo = max(lo, self.start * 1e-6)
         hi = min(hi, self.start * 1e6)

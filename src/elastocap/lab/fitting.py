@@ -13,10 +13,12 @@ minimised over the scaled parameters ``z`` (logarithms, :mod:`.fit_model`) by
 :func:`scipy.optimize.least_squares` (trust-region reflective, bounds from the accepted ranges).
 
 * **Jacobian**: forward differences of the forward model with the step :data:`DIFF_STEP` in
-  ``z`` (a relative change of 0.1 %).  A run's force changes by 1e-11 to 1e-7 of its peak when
-  a parameter changes by 1e-6 relative, the integrator's tolerance ``rtol = 1e-6`` at work
-  (``benchmarks/fit.py`` measures it); with that noise ``eps`` a forward difference is in error by
-  about ``h/2 |F''| + eps/h``: with ``h = 1e-3`` at most ~1e-4 of the derivative.  The columns
+  ``z`` (a relative change of 0.1 %).  The integrator (``rtol = 1e-6``) makes the force noisy at
+  some level ``eps``; a forward difference is in error by about ``h/2 |F''| + eps/h``.
+  ``benchmarks/fit.py noise`` measures the change of the force against the step: on the tests'
+  retraction protocol it stays proportional to the step from 1e-6 to 1e-3 (0.31 of the peak
+  force per unit relative change of tension or viscosity, to 3 digits), so ``eps`` lies below
+  ~1e-9 of the peak and the step 1e-3 is far above it.  The columns
   are runs of their own, evaluated on ``jobs`` processes (:mod:`elastocap._parallel`).  At the
   optimum the Jacobian is computed again by central differences (error ``h^2``), which the
   covariance uses; ``checks["jacobian"]`` is the largest relative difference between the two.
