@@ -143,3 +143,18 @@ def test_posterior_of_a_linear_model_matches_the_closed_form(sigma_given):
     assert z.mean() == pytest.approx(z_hat, abs=0.1 * sd)
     assert z.std() == pytest.approx(sd, rel=0.12)
     assert 0.2 < post.acceptance < 0.9
+
+
+def test_wetting_tension_pair_is_flagged_with_finite_intervals(files, capsys):
+    """The model sees surface tension and contact angle only through gamma cos(theta) (eq:DimlessVars):
+    the Jacobian's two columns are parallel, the pair is flagged, and the intervals reach the bounds
+    (found by the fuzz test: an angle's infinite interval once overflowed)."""
+    argv = ["fit", "d.csv", "--protocol", "p.toml", "--fit", "surface_tension,contact_angle",
+            "--max-evaluations", "1", "--json"]
+    assert main(argv) == 1  # not converged at one evaluation, but a complete report
+    out = json.loads(capsys.readouterr().out)
+    assert abs(out["correlation"][0][1]) > 0.999
+    assert any("not separately identifiable" in f for f in out["flags"])
+    lo, hi = out["fields"]["contact_angle"]["interval_95"]
+    assert 0.0 < lo < hi < math.pi / 2
+    assert out["fields"]["surface_tension"]["identifiable"] is False
