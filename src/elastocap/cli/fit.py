@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from ._common import bounded_int, print_json
+from ._common import CodeDefault, bounded_int, print_json, resolve
 
 EXIT_1 = ("the fit did not converge (the optimiser reached --max-evaluations); the partial report is still "
           "printed and written with -o")
@@ -36,15 +36,17 @@ def register(sub) -> None:
     p.add_argument("--fit", required=True, dest="fields", metavar="NAME[=START],...",
                    help="fields to fit, e.g. adhesion_energy,film_thickness or tension=5N/m")
     p.add_argument("--cells", type=bounded_int("cells", 10, 20_000),
-                   help="mesh cells of the forward model (default: the protocol's [run] cells, else 80)")
-    p.add_argument("--max-evaluations", type=bounded_int("max-evaluations", 1, 100_000), default=60,
+                   help="mesh cells of the forward model (default: the protocol's [run] cells, else "
+                        "elastocap.lab.fitting.FIT_CELLS)")
+    p.add_argument("--max-evaluations", type=bounded_int("max-evaluations", 1, 100_000),
+                   default=CodeDefault("elastocap.lab.fitting:MAX_EVALUATIONS"),
                    help="limit of the optimiser's evaluations, Jacobian runs not counted (default %(default)s)")
     p.add_argument("--jobs", type=bounded_int("jobs", 1, 256), default=1,
                    help="processes for the Jacobian's runs and the MCMC (default %(default)s)")
     p.add_argument("--mcmc", type=bounded_int("mcmc", 1, 1_000_000), metavar="N",
                    help="also sample the posterior: N steps of each walker (emcee)")
     p.add_argument("--walkers", type=bounded_int("walkers", 2, 10_000),
-                   help="MCMC walkers (an even number, default max(8, 4 per field))")
+                   help="MCMC walkers, an even number (default: four per fitted field, at least eight)")
     p.add_argument("--seed", type=bounded_int("seed", 0, 2**32 - 1), help="seed of the MCMC")
     p.add_argument("-o", "--output", metavar="DIR", help="write the report files into this directory")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -97,7 +99,7 @@ def run(args) -> int:
         except ImportError:
             raise UsageError("--mcmc needs emcee: pip install 'elastocap[fit]'") from None
     res = fit(args.data, args.protocol, names, start=starts, cells=args.cells, jobs=args.jobs,
-              max_evaluations=args.max_evaluations, mcmc=args.mcmc or 0, walkers=args.walkers, seed=args.seed)
+              max_evaluations=resolve(args.max_evaluations), mcmc=args.mcmc or 0, walkers=args.walkers, seed=args.seed)
     written = []
     if args.output is not None:
         from ..lab.fit_report import write_report

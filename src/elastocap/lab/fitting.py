@@ -350,7 +350,7 @@ def fit(record, protocol, parameters, *, start=None, options=None, cells=None, j
     mcmc : int
         Steps of each walker of an MCMC posterior (0: none; needs ``emcee``).
     walkers, seed
-        Walkers of the MCMC (default: the most of 16 and four per parameter) and its seed.
+        Walkers of the MCMC (default: four per fitted field, at least eight) and its seed.
     check : bool
         Run the resolution check at the estimate (module docstring).
 
