@@ -76,6 +76,7 @@ KINDS: dict[str, tuple[str, str, str]] = {
     "tension_rate": ("[force]/[length]/[time]", "N/m/s", "a tension rate [force/length/time]"),
     "angle": ("[]", "rad", "an angle"),
     "energy_per_area": ("[energy]/[length]**2", "J/m**2", "an energy per area [energy/length^2]"),
+    "energy": ("[energy]", "J", "an energy (a work)"),
 }
 
 
@@ -105,7 +106,7 @@ class _UnitSyntax(ValueError):
 EXAMPLE_OF = {"length": "0.62 mm", "volume": "7.8 uL", "tension": "4.9 N/m", "surface_tension": "32.1 mN/m",
               "force": "26 mN", "mass": "2.7 g", "pressure": "100 Pa", "modulus": "200 kPa",
               "viscosity": "0.15 Pa*s", "time": "10 minutes", "speed": "5 um/s", "tension_rate": "0.5 N/m/s",
-              "angle": "23.5 deg", "energy_per_area": "0.3 mJ/m^2"}
+              "angle": "23.5 deg", "energy_per_area": "0.3 mJ/m^2", "energy": "30 uJ"}
 
 
 def _bad(name: str, text: str, why: str, kind: str | None = None) -> ValueError:
