@@ -40,6 +40,7 @@ COMMANDS = [
     "asymptotics",
     "detach",
     "lab",
+    "design",
     "sweep",
     "figure",
     "paper",

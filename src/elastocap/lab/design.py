@@ -124,7 +124,7 @@ class Setting:
 
     def options(self) -> str:
         """The ``elastocap lab`` options of this setting."""
-        return f"--volume {self.volume * 1e9:.6g}uL --tension {self.tension:.6g}N/m --gap {self.gap * 1e3:.6g}mm"
+        return f"--volume {self.volume * 1e9:.10g}uL --tension {self.tension:.10g}N/m --gap {self.gap * 1e3:.10g}mm"
 
     def as_dict(self) -> dict:
         return dict(self.__dict__, fails=list(self.fails))
