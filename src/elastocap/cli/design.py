@@ -83,7 +83,7 @@ def _inputs(args) -> dict:
             raise ValueError(f"`margin` must be a number >= 1, got {args.margin!r}.") from None
     except ValueError as exc:
         raise _option_error(str(exc)) from None
-    out["fields"] = system_changes(args)
+    out["fields"] = {k: v for k, v in system_changes(args).items() if k not in ("volume", "tension", "gap")}
     return out
 
 

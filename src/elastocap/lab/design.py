@@ -72,17 +72,15 @@ def parse_range(name: str, value) -> tuple[float, float]:
     ValueError
         Naming ``name``: not a quantity of its kind, not positive, or ``lo > hi``.
     """
-    from .units import to_si
+    from .units import is_bare_number, to_si
 
     kind = KINDS[name]
     if isinstance(value, str) and ".." in value:
         lo_text, hi_text = (p.strip() for p in value.split("..", 1))
         hi = to_si(name, hi_text, kind, positive=True)
-        try:
-            lo = to_si(name, lo_text, kind, positive=True)
-        except ValueError:
-            unit = hi_text.lstrip("0123456789.eE+- ")
-            lo = to_si(name, f"{lo_text} {unit}", kind, positive=True)
+        if is_bare_number(lo_text) and not is_bare_number(hi_text):  # "0.1..2mm": the upper end's unit
+            lo_text = f"{lo_text} {hi_text.lstrip('0123456789.eE+- ')}"
+        lo = to_si(name, lo_text, kind, positive=True)
     elif isinstance(value, (tuple, list)) and len(value) == 2:
         lo, hi = (to_si(name, v, kind, positive=True) for v in value)
     else:
@@ -192,7 +190,7 @@ class Design:
         """The ``elastocap lab`` options that rerun ``setting``'s dynamics exactly (module docstring)."""
         s = self.recommended if setting is None else setting
         cells = f" --cells {self.cells}" if self.cells else ""
-        return f"{s.options()} --load {self.load * 1e3:.6g}mN --t-end {self.max_wait:.6g}s{cells}"
+        return f"{s.options()} --load {self.load * 1e3:.10g}mN --t-end {self.max_wait:.10g}s{cells}"
 
 
 def _at(base, volume, tension, gap):
