@@ -147,4 +147,4 @@ def test_the_cli_prints_the_table_the_recommendation_and_writes_the_figure(tmp_p
     assert "status: feasible" in out and "confirm: elastocap lab " in out and f"wrote {fig}" in out
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rows = [line for line in out.splitlines() if line.startswith(" * ")]
-    assert rows and all(float(r.split()[2]) == pytest.approx(20.0) for r in rows)  # the fixed volume
+    assert rows and all(float(r.split()[1]) == pytest.approx(20.0) for r in rows)  # the fixed volume
