@@ -78,6 +78,8 @@ def register(sub) -> None:
     p.add_argument("--list", action="store_true", help="list the presets and exit")
     p.add_argument("--materials", action="store_true", help="list the named liquids and sheets with their sources")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    p.add_argument("--uncertainty-figure", metavar="FIG",
+                   help="write figure 6 of this system with the bands of its uncertainties (.png/.pdf/.svg)")
     p.set_defaults(func=show, lab_command=None)
     lab_sub = p.add_subparsers(dest="lab_command", metavar="{run,examples}")
 
@@ -192,6 +194,8 @@ def show(args) -> int:
                            "--radius 10mm ...; see --help), 'lab run FILE.toml' or 'lab examples'")
     if args.preset is not None and args.preset not in PRESETS:
         raise _usage_error(f"lab: unknown preset {args.preset!r}; allowed: {', '.join(PRESETS)}")
+    if args.uncertainty_figure is not None:
+        check_writable(args.uncertainty_figure, "--uncertainty-figure")
     system = build_from_args(args, what="lab")
     try:
         system.model_gamma()
@@ -209,6 +213,10 @@ def show(args) -> int:
     # the paper's Gamma belongs to the preset's tension and materials (Gamma does not depend on the gap)
     same_gamma = base is not None and math.isclose(system.gamma, base.system.gamma, rel_tol=1e-12)
     paper_gamma = base.paper_gamma if same_gamma else None
+    if args.uncertainty_figure is not None:
+        from ..lab.uncertainty import save_uncertainty_figure
+
+        save_uncertainty_figure(system, args.uncertainty_figure)
     if args.json:
         rep = system.report()
         rep.update({"preset": args.preset, "liquid": args.liquid, "sheet": args.sheet,

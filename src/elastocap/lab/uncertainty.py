@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 __all__ = ["Propagation", "linearised", "sampled", "system_outputs", "propagate", "branch_bands", "STEP",
+           "uncertainty_figure", "save_uncertainty_figure",
            "OUTPUT_UNITS"]
 
 #: central-difference step in units of each input's sigma (module docstring)
@@ -183,3 +184,73 @@ def branch_bands(system, gap_max=None, n: int = 200):
     sf = np.array([prop.sigmas[("f", k)] for k in range(len(inner))] + [np.nan])
     sr = np.array([prop.sigmas[("r", k)] for k in range(len(inner))] + [np.nan])
     return df.assign(sigma_force=sf, sigma_r_m=sr)
+
+
+# --------------------------------------------------------------------- figure 6 with bands
+def uncertainty_figure(system, gap_max=None, n: int = 150):
+    """Figure 6 (`fig:Experiment`) of one system with its uncertainty bands.
+
+    Force [mN] and meniscus radius [mm] against the gap [mm] along the equilibrium curve at the
+    system's tension (:func:`branch_bands`), styled as `fig:EqlForce` (thick: contact, thin: no
+    contact, dashed: unstable), each stable branch shaded over ``+- 1`` linearised standard
+    deviation (none next to the folds, where a branch does not exist within the uncertainty), and
+    the relative uncertainties of the stable states' force and meniscus radius; the system's gap,
+    if set, as a vertical line.
+    """
+    from matplotlib.lines import Line2D
+
+    from elastocap.figures.style import new_figure, segments, style_for, style_legend
+
+    df = branch_bands(system, gap_max, n=n)
+    df = df.assign(gap_mm=df.gap * 1e3, force_mN=df.force * 1e3, r_mm=df.r_m * 1e3,
+                   sf_mN=df.sigma_force * 1e3, sr_mm=df.sigma_r_m * 1e3)
+    fig, (ax_f, ax_r, ax_u) = new_figure(1, 3, size=(13.0, 3.8))
+    for contact, stable, seg in segments(df):
+        kw = style_for(contact, stable)
+        for ax, y, s in ((ax_f, seg.force_mN, seg.sf_mN), (ax_r, seg.r_mm, seg.sr_mm)):
+            ax.plot(seg.gap_mm, y, color="C0", **kw)
+            if stable:
+                ax.fill_between(seg.gap_mm, y - s, y + s, color="C0", alpha=0.3, lw=0)
+        if stable:
+            ax_u.plot(seg.gap_mm, 100.0 * seg.sf_mN / seg.force_mN, color="C0", **kw)
+            ax_u.plot(seg.gap_mm, 100.0 * seg.sr_mm / seg.r_mm, color="C1", **kw)
+    units = {"angle": "deg", "length": "mm", "volume": "uL", "tension": "mN/m", "surface_tension": "mN/m"}
+    from .parameters import FIELDS
+    from .units import Q_, si_unit
+
+    sig = ", ".join(f"{name.replace('_', ' ')} +- "
+                    f"{Q_(v, si_unit(FIELDS[name][0])).to(units.get(FIELDS[name][0], si_unit(FIELDS[name][0]))):.3g~P}"
+                    for name, v in system.sigmas.items())
+    for ax in (ax_f, ax_r, ax_u):
+        ax.set_xlabel(r"clamp height $h_\infty$ (mm)")
+        if system.gap is not None:
+            ax.axvline(system.gap * 1e3, color="0.5", lw=0.8, ls=":")
+    ax_f.set_yscale("log")
+    ax_f.set_ylabel(r"adhesive force $f$ (mN)")
+    ax_r.set_ylabel(r"meniscus radius $r_M$ (mm)")
+    ax_u.set_ylabel(r"relative standard uncertainty (%)")
+    ax_u.set_ylim(0.0, 25.0)  # the linearisation diverges at the folds (module docstring)
+    ax_u.legend(handles=[Line2D([], [], color="C0", label="force"), Line2D([], [], color="C1", label="meniscus radius")],
+                loc="upper left", frameon=False, fontsize=7)
+    ax_r.legend(handles=style_legend(ax_r), loc="upper right", frameon=False, fontsize=7)
+    ax_f.set_title(rf"(a) force, $\pm 1\sigma$ band (T = {system.tension:.3g} N/m, V = {system.volume * 1e9:.3g} $\mu$L)",
+                   fontsize=9)
+    ax_r.set_title(r"(b) meniscus radius, $\pm 1\sigma$ band", fontsize=9)
+    ax_u.set_title("(c) stable states; " + (sig or "no uncertainties"), fontsize=8)
+    return fig
+
+
+def save_uncertainty_figure(system, path, *, gap_max=None, n: int = 150, dpi: int = 160) -> str:
+    """Write :func:`uncertainty_figure` to ``path`` (.png, .pdf, .svg) under a temporary name,
+    renamed when complete (:func:`elastocap.safe_write.atomic_path`)."""
+    import os
+
+    from elastocap.safe_write import atomic_path
+
+    fmt = os.path.splitext(str(path))[1].lower().lstrip(".")
+    if fmt not in ("png", "pdf", "svg"):
+        raise ValueError(f"`path` must end in .png, .pdf or .svg, got {str(path)!r}.")
+    fig = uncertainty_figure(system, gap_max, n)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, format=fmt, dpi=dpi, bbox_inches="tight")
+    return str(path)
