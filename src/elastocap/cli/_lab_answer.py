@@ -101,6 +101,8 @@ def _approach(answer) -> None:
         parts = [f"{int(round(100 * f))} % at " + (f"{t:.4g} s" if t is not None else "- (not within the run)")
                  for f, t in a.times.items()]
         print(f"  the force reaches {a.target_force * 1e3:.4g} mN ({a.target_state}): " + "; ".join(parts))
+        if any(t is None for t in a.times.values()):
+            print(f"  (at the end of the run, {a.t_end:.4g} s, the force is {a.final_force * 1e3:.4g} mN)")
     if answer.load is not None:
         t = a.load_time
         print(f"  the load of {answer.load * 1e3:.4g} mN is reached " +
