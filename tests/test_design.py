@@ -1,4 +1,4 @@
-"""Design for a load (elastocap.lab.design, `elastocap design`): the paper's load test, confirmed by the lab.
+"""Design for a load (elastocap.lab.designer, `elastocap design`): the paper's load test, confirmed by the lab.
 
 The done-when of the design: a request for the paper's load test (2.7 g = 26.5 mN, the load-test
 preset's oil and PVS sheet) returns settings that `elastocap lab` then confirms by running them.
@@ -14,7 +14,7 @@ import pytest
 
 from elastocap.cli import main
 from elastocap.lab import preset
-from elastocap.lab.design import DEFAULT_MARGIN, design, parse_range
+from elastocap.lab.designer import DEFAULT_MARGIN, design, parse_range
 
 LOAD = "2.7 g"
 #: a coarse scan and few, coarse dynamics runs: the default suite stays fast

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from ._common import bounded_int, check_writable, print_json
 
+EXIT_1 = "only an internal error: an infeasible request is a complete answer (status infeasible, exit status 0)"
+
 EPILOG = """\
 The system: the paper's load test (--preset load-test: the light mineral oil, the PVS sheet, L = 15 mm)
 unless a preset, materials (--liquid, --sheet) or fields (--radius, --surface-tension, ...) are given.
@@ -19,7 +21,7 @@ trade-off the dynamics from the flat start give the wait until the force reaches
 every examined setting; '*' marks the Pareto set (force, wait, release work) of the feasible ones,
 and the recommended setting is the Pareto one with the least release work, with the 'elastocap lab'
 command that confirms it.  An infeasible request is a complete answer (exit status 0): it names the
-constraint that binds and the best value reached.  The method: the docstring of elastocap.lab.design
+constraint that binds and the best value reached.  The method: the docstring of elastocap.lab.designer
 and the guide chapter docs/design.md.
 """
 
@@ -65,7 +67,7 @@ def _option_error(message: str):
 def _inputs(args) -> dict:
     """Every option read and checked before any computation (UsageError naming the option)."""
     from ..lab.adhesion import _load_newtons
-    from ..lab.design import parse_range
+    from ..lab.designer import parse_range
     from ..lab.units import to_si
     from ._system_options import system_changes
 
@@ -102,7 +104,7 @@ def _base(args, fields):
 
 
 def run(args) -> int:
-    from ..lab.design import design
+    from ..lab.designer import design
 
     inputs = _inputs(args)
     if args.output is not None:

@@ -10,6 +10,8 @@ translates (section 'Experiments' of the paper and ``eq:DimlessVars``):
 * :func:`read_protocol`, :func:`run_protocol_file` -- protocol files (TOML), below;
 * :func:`example_names`, :func:`example_text`, :func:`example_path` -- the example
   protocols shipped with the package (the paper's experiments);
+* :func:`design`, :class:`Design` -- the volume, tension and gap that hold a load within a wait
+  (:mod:`elastocap.lab.designer`);
 * :data:`ureg` -- the package's pint unit registry.
 
 Protocol files
@@ -85,6 +87,7 @@ _LAZY = {
     "adhesion_test": "adhesion", "AdhesionTest": "adhesion", "contact_start": "adhesion",
     "read_protocol": "files", "run_protocol_file": "files",
     "example_names": "examples", "example_text": "examples", "example_path": "examples",
+    "design": "designer", "Design": "designer",
 }
 
 __all__ = list(_LAZY)

@@ -1,4 +1,4 @@
-"""The figure of a design (:func:`elastocap.lab.design.design`): the capacity scan and the trade-off.
+"""The figure of a design (:func:`elastocap.lab.designer.design`): the capacity scan and the trade-off.
 
 (a) The static force of the weakest stable state of every scanned setting against the gap, the
 settings that hold the load with the margin in colour (by drop volume), the load and the margin
@@ -16,7 +16,7 @@ __all__ = ["design_figure", "save_design_figure"]
 
 
 def design_figure(answer):
-    """The :class:`matplotlib.figure.Figure` of ``answer`` (a :class:`~elastocap.lab.design.Design`)."""
+    """The :class:`matplotlib.figure.Figure` of ``answer`` (a :class:`~elastocap.lab.designer.Design`)."""
     from elastocap.figures.style import new_figure
 
     fig, (ax, bx) = new_figure(1, 2, size=(10.0, 4.0))
