@@ -148,3 +148,12 @@ def test_the_cli_prints_the_table_the_recommendation_and_writes_the_figure(tmp_p
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rows = [line for line in out.splitlines() if line.startswith(" * ")]
     assert rows and all(float(r.split()[1]) == pytest.approx(20.0) for r in rows)  # the fixed volume
+
+
+def test_a_setting_that_violates_the_model_says_so():
+    """T/(E tau) = 30 N/m / (200 kPa x 100 um) = 1.5: the Hookean assumption is violated (reported)."""
+    d = design(LOAD, max_wait="30 s", base=preset("load-test"), volume="20uL", tension="30N/m", gap="0.3mm",
+               candidates=1, cells=120)
+    (s,) = d.settings
+    assert any("T/(E tau) << 1 is violated" in w for w in s.warnings)
+    assert "T/(E tau)" in d.table().warnings[0]

@@ -139,13 +139,14 @@ def _print(answer, figure) -> None:
           f"{len(answer.settings)} examined by the dynamics (flat start, run for {answer.max_wait:.4g} s) and the "
           "detachment")
     head = (f"   {'V [uL]':>7} {'T [N/m]':>8} {'h [mm]':>7} {'force [mN]':>10} {'x load':>6} {'state':<11} "
-            f"{'wait [s]':>9} {'release [J]':>11}  fails")
+            f"{'wait [s]':>9} {'release [J]':>11}  fails, warnings")
     print("\n" + head + "\n   " + "-" * (len(head) - 3))
     for s in sorted(answer.settings, key=lambda s: (not s.pareto, not s.feasible, s.release_work or 0.0)):
         wait = f"{s.wait:.4g}" if s.wait is not None else f">{answer.max_wait:.4g}"
         work = f"{s.release_work:.4g}" if s.release_work is not None else "-"
         print(f" {'*' if s.pareto else ' '} {s.volume * 1e9:>7.4g} {s.tension:>8.4g} {s.gap * 1e3:>7.4g} "
-              f"{s.force * 1e3:>10.4g} {s.margin:>6.3g} {s.state:<11} {wait:>9} {work:>11}  {', '.join(s.fails)}")
+              f"{s.force * 1e3:>10.4g} {s.margin:>6.3g} {s.state:<11} {wait:>9} {work:>11}  "
+              + ", ".join((*s.fails, *(["validity warning"] if s.warnings else []))))
     print(f"\nstatus: {answer.status}")
     if answer.recommended is None:
         print(f"binding constraint: {answer.binding}")
@@ -154,6 +155,8 @@ def _print(answer, figure) -> None:
         print(f"recommended (the Pareto setting with the least release work, {s.release_strategy} strategy): "
               f"V = {s.volume * 1e9:.4g} uL, T = {s.tension:.4g} N/m, h_inf = {s.gap * 1e3:.4g} mm: "
               f"{s.force * 1e3:.4g} mN static, the load held after {s.wait:.4g} s, released with {s.release_work:.4g} J")
+        for w in s.warnings:
+            print(f"warning (recommended setting): {w}")
         print(f"confirm: elastocap lab {_base_options(answer)}{answer.lab_command()}")
     if figure:
         print(f"wrote {figure}")

@@ -100,7 +100,8 @@ class Setting:
     of the weakest stable state (``state`` "contact" or "non-contact"; step 1); ``wait`` [s] (None: the
     load not reached within ``max_wait``), ``dynamics_status`` and ``dynamics_note`` of the run;
     ``release_work`` [J] and ``release_strategy``; ``feasible`` and ``pareto``; ``fails``: the
-    constraints it misses.
+    constraints it misses; ``warnings``: the model assumptions the setting violates
+    (:meth:`~elastocap.lab.PhysicalSystem.validity`; reported, not a constraint).
     """
 
     volume: float
@@ -119,13 +120,14 @@ class Setting:
     feasible: bool = False
     pareto: bool = False
     fails: tuple = ()
+    warnings: tuple = ()
 
     def options(self) -> str:
         """The ``elastocap lab`` options of this setting."""
         return f"--volume {self.volume * 1e9:.10g}uL --tension {self.tension:.10g}N/m --gap {self.gap * 1e3:.10g}mm"
 
     def as_dict(self) -> dict:
-        return dict(self.__dict__, fails=list(self.fails))
+        return dict(self.__dict__, fails=list(self.fails), warnings=list(self.warnings))
 
 
 @dataclass(frozen=True)
@@ -173,7 +175,7 @@ class Design:
                  "Gamma": s.gamma, "H_inf": s.hinf, "force_mN": s.force * 1e3, "force_over_load": s.margin,
                  "state": s.state, "wait_s": s.wait, "release_work_J": s.release_work,
                  "strategy": s.release_strategy, "feasible": s.feasible, "pareto": s.pareto,
-                 "fails": ", ".join(s.fails)} for s in self.settings]
+                 "fails": ", ".join(s.fails), "warnings": "; ".join(s.warnings)} for s in self.settings]
         return pd.DataFrame(rows)
 
     def as_dict(self) -> dict:
@@ -290,7 +292,8 @@ def _evaluate(base, scan: dict, i: int, load: float, margin: float, max_wait: fl
                    float(scan["gamma"][i]), float(scan["hinf"][i]), float(scan["force"][i]),
                    "contact" if scan["contact"][i] else "non-contact", float(scan["force"][i] / load),
                    run.load_time, run.status or "not run", note, release,
-                   "" if row is None else row["strategy"], not fails, False, tuple(fails))
+                   "" if row is None else row["strategy"], not fails, False, tuple(fails),
+                   tuple(system.validity(warn=False).violations()))
 
 
 def _binding(settings: list, held: int, best_static: float, load: float, margin: float, max_wait: float,
