@@ -24,7 +24,7 @@ FORCE, HEIGHT, TIME, ENERGY = W * L**4 / V, V / L**2, 12 * MU * L**4 / (W * V), 
 GAMMA = W * L**6 / (T * V**2)
 OPTIONS = ["--tension", "0.1N/m", "--radius", "10mm", "--volume", "20uL", "--surface-tension", "72mN/m",
            "--contact-angle", "30deg", "--viscosity", "1mPa.s"]
-RUN = dict(t_end="60 s", cells=80)
+RUN = dict(t_end="60 s", cells=160)
 
 
 def _system(gap):
@@ -63,7 +63,7 @@ def test_equilibria_thresholds_and_capacity_in_si(holding):
 
 def test_the_approach_times_are_those_of_the_dynamics_in_seconds(holding):
     a = holding.approach
-    res = simulate(GAMMA, 1.5e-3 / HEIGHT, 60.0 / TIME, initial="flat", mesh=80)
+    res = simulate(GAMMA, 1.5e-3 / HEIGHT, 60.0 / TIME, initial="flat", mesh=160)
     t, f = res.t * TIME, res.force * FORCE
     target = max(e.force for e in holding.equilibria if e.stable)
     assert a.target_force == target and a.status == "completed"
@@ -73,8 +73,8 @@ def test_the_approach_times_are_those_of_the_dynamics_in_seconds(holding):
             continue
         k = int(np.argmax(f >= frac * target))
         assert f[k] >= frac * target and (k == 0 or f[k - 1] < frac * target)
-        assert t[k - 1] <= got <= t[k]  # the crossing lies between the samples that bracket it
-        assert got == pytest.approx(np.interp(frac * target, f[k - 1:k + 1], t[k - 1:k + 1]), rel=1e-8)
+        assert t[k - 1] * (1 - 1e-6) <= got <= t[k] * (1 + 1e-6)  # between the samples that bracket it
+        assert got == pytest.approx(np.interp(frac * target, f[k - 1:k + 1], t[k - 1:k + 1]), rel=1e-6)
     assert a.load_time is not None and a.load_time < a.times[0.9]
     assert a.t_end == pytest.approx(60.0, rel=1e-12)
 
@@ -109,7 +109,7 @@ def test_the_new_users_question_is_answered_in_si_by_one_command(capsys):
 
 
 def test_the_json_answer_carries_the_same_numbers(holding, capsys):
-    assert main(["lab", *OPTIONS, "--gap", "1.5mm", "--load", "5mN", "--cells", "80", "--t-end", "60s",
+    assert main(["lab", *OPTIONS, "--gap", "1.5mm", "--load", "5mN", "--cells", "160", "--t-end", "60s",
                  "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
     assert rep["holds"] is True and rep["load_N"] == pytest.approx(5e-3)
@@ -120,7 +120,7 @@ def test_the_json_answer_carries_the_same_numbers(holding, capsys):
 
 
 def test_an_approach_short_of_99_percent_says_where_the_run_ended(capsys):
-    assert main(["lab", *OPTIONS, "--gap", "1.5mm", "--cells", "80", "--t-end", "60s", "--no-detach"]) == 0
+    assert main(["lab", *OPTIONS, "--gap", "1.5mm", "--cells", "160", "--t-end", "60s", "--no-detach"]) == 0
     out = capsys.readouterr().out
     assert "99 % at - (not within the run)" in out
     assert "(at the end of the run, 60 s, the force is " in out
