@@ -157,3 +157,20 @@ def test_a_setting_that_violates_the_model_says_so():
     (s,) = d.settings
     assert any("T/(E tau) << 1 is violated" in w for w in s.warnings)
     assert "T/(E tau)" in d.table().warnings[0]
+
+
+@pytest.mark.parametrize("command", [["design", "--load", "26.5mN", "--max-wait", "30s", "-o"],
+                                     ["lab", "--preset", "experiment-1", "--no-dynamics", "--uncertainty-figure"]])
+def test_a_figure_path_is_checked_before_computing(command, tmp_path, capsys):
+    assert main([*command, str(tmp_path / "fig.txt")]) == 2
+    assert ".png, .pdf or .svg" in capsys.readouterr().err
+    assert not (tmp_path / "fig.txt").exists()
+
+
+def test_the_json_of_a_feasible_design(capsys):
+    assert main(["design", "--load", "2.7g", "--max-wait", "30s", "--volume", "20uL", "--tension", "10N/m",
+                 "--gap", "0.5..0.6mm", "--candidates", "1", "--cells", "120", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "feasible" and out["recommended"]["pareto"] is True
+    assert out["lab_command"].startswith("--volume 20uL --tension 10N/m --gap ")
+    assert out["held_with_margin"] <= out["scanned"] == 40

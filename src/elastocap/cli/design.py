@@ -54,6 +54,17 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _check_figure_path(path: str, option: str) -> None:
+    """A figure path with a known format that can be written, before any computation (exit 2)."""
+    import os
+
+    from . import UsageError
+
+    if os.path.splitext(path)[1].lower() not in (".png", ".pdf", ".svg"):
+        raise UsageError(f"{option} must end in .png, .pdf or .svg, got {path!r}")
+    check_writable(path, option)
+
+
 def _option_error(message: str):
     from . import UsageError
     from ._system_options import in_option_names
@@ -108,7 +119,7 @@ def run(args) -> int:
 
     inputs = _inputs(args)
     if args.output is not None:
-        check_writable(args.output)
+        _check_figure_path(args.output, "-o/--output")
     base = _base(args, inputs.pop("fields"))
     try:
         answer = design(inputs.pop("load"), base=base, candidates=args.candidates, cells=args.cells, **inputs)

@@ -196,7 +196,9 @@ def show(args) -> int:
     if args.preset is not None and args.preset not in PRESETS:
         raise _usage_error(f"lab: unknown preset {args.preset!r}; allowed: {', '.join(PRESETS)}")
     if args.uncertainty_figure is not None:
-        check_writable(args.uncertainty_figure, "--uncertainty-figure")
+        from .design import _check_figure_path
+
+        _check_figure_path(args.uncertainty_figure, "--uncertainty-figure")
     system = build_from_args(args, what="lab")
     try:
         system.model_gamma()
