@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from ._common import bounded_int, check_writable, print_json
 
-EXIT_1 = "only an internal error: an infeasible request is a complete answer (status infeasible, exit status 0)"
 
 EPILOG = """\
 The system: the paper's load test (--preset load-test: the light mineral oil, the PVS sheet, L = 15 mm)
