@@ -41,6 +41,7 @@ COMMANDS = [
     "detach",
     "lab",
     "fit",
+    "design",
     "sweep",
     "figure",
     "paper",

@@ -12,6 +12,8 @@ translates (section 'Experiments' of the paper and ``eq:DimlessVars``):
   protocols shipped with the package (the paper's experiments);
 * :func:`fit`, :func:`read_record` -- fields of a system estimated from a measured force record
   (:mod:`elastocap.lab.fitting`, records in :mod:`elastocap.lab.records`);
+* :func:`design`, :class:`Design` -- the volume, tension and gap that hold a load within a wait
+  (:mod:`elastocap.lab.designer`);
 * :data:`ureg` -- the package's pint unit registry.
 
 Protocol files
@@ -89,6 +91,7 @@ _LAZY = {
     "example_names": "examples", "example_text": "examples", "example_path": "examples",
     "fit": "fitting", "FitResult": "fitting", "synthetic_record": "fitting",
     "ForceRecord": "records", "read_record": "records", "write_record": "records",
+    "design": "designer", "Design": "designer",
 }
 
 __all__ = list(_LAZY)
