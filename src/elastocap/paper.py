@@ -56,7 +56,9 @@ EXPLORER_COST = 2.0
 
 @dataclass
 class ClaimResult:
-    """A claim of :data:`CLAIMS` as evaluated: ``value`` text and agreement ``ok``, or ``error``."""
+    """A claim of :data:`CLAIMS` as evaluated: ``value`` text and agreement ``ok``, or ``error``;
+    ``finding``: a comparison with the experiments (:attr:`Claim.finding`), whose disagreement is
+    reported but does not make the reproduction incomplete."""
 
     text: str
     paper: str
@@ -64,6 +66,7 @@ class ClaimResult:
     value: str = ""
     ok: bool | None = None
     error: str = ""
+    finding: bool = False
 
 
 @dataclass
@@ -103,9 +106,9 @@ class Report:
 
     @property
     def complete(self) -> bool:
-        """Every figure was produced, every claim computed and reproduced, and the explorer
-        written when it was asked for."""
-        return (not self.failed and all(not c.error and c.ok for c in self.claims)
+        """Every figure was produced, every claim computed and reproduced (a finding, a comparison
+        with the experiments, only computed), and the explorer written when it was asked for."""
+        return (not self.failed and all(not c.error and (c.ok or c.finding) for c in self.claims)
                 and not self.explorer_error)
 
 
@@ -165,7 +168,7 @@ def write_explorer_page(outdir: str, quick: bool) -> str:
 def evaluate_claim(index: int, quick: bool = False) -> ClaimResult:
     """Task: evaluate ``CLAIMS[index]`` (its runs are in the memo) in this mode."""
     claim = CLAIMS[index]
-    c = ClaimResult(claim.text, claim.paper, tuple(claim.figures))
+    c = ClaimResult(claim.text, claim.paper, tuple(claim.figures), finding=claim.finding)
     try:
         c.value, c.ok = claim.evaluate(claim_parameters(claim, quick))
     except Exception as exc:  # noqa: BLE001 - reported in the table, the others go on
@@ -304,7 +307,7 @@ class _Collector:
         if isinstance(key, tuple) and key[0] == "claim":
             claim = CLAIMS[key[1]]
             self.claims[key[1]] = outcome.value if error is None else ClaimResult(
-                claim.text, claim.paper, claim.figures, error=first_line)
+                claim.text, claim.paper, claim.figures, error=first_line, finding=claim.finding)
         elif key == ("explorer",):
             self.report.explorer = outcome.value or ""
             self.report.explorer_error = first_line
@@ -350,6 +353,9 @@ def render_html(report: Report, *, quick: bool = False, subset: bool = False) ->
             verdict, value = '<span class="bad">error</span>', f'<span class="err">{esc(c.error)}</span>'
         else:
             verdict = '<span class="ok">yes</span>' if c.ok else '<span class="bad">no</span>'
+            if c.finding:  # a comparison with the experiments: a finding either way
+                verdict = ('<span class="ok">agreement</span>' if c.ok else
+                           '<span class="bad">DISAGREEMENT</span>') + "<br><small>(experiment; a finding)</small>"
             value = esc(c.value)
         parts.append(f"<tr><td>{esc(c.text)}</td><td>{esc(c.paper)}</td><td>{value}</td><td>{verdict}</td></tr>")
     parts.append("</table><h2>Figures</h2>")

@@ -46,6 +46,8 @@ def run(args) -> int:
     for c in report.claims:
         if c.error:
             print(f"claim not computed: {c.text}", file=sys.stderr)
+        elif c.ok is False and c.finding:
+            print(f"finding, disagreement with the experiment (not an exit status): {c.text}", file=sys.stderr)
         elif c.ok is False:
             print(f"claim not reproduced: {c.text}", file=sys.stderr)
     if report.explorer_error:

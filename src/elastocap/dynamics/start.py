@@ -150,7 +150,7 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
     (their rate is not needed for a state); ``flat_height()`` returns the validated clamp height of
     the flat start.  ``gamma`` and ``hinf`` (floats when constant) choose the default mesh's neck
     refinement.  A :class:`Result` is continued on its own mesh, or transferred to ``mesh``
-    (:func:`transfer`).
+    (:func:`transfer`, then the closure's ``transferred_state``, as after a remesh).
     """
     g, h = _constant(gamma), _constant(hinf)
     if isinstance(initial, str):
@@ -172,8 +172,8 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
                             hinf=float(initial.hinf[-1]))
             return disc, y0, t0
         new = mesh_from(mesh, float(initial.gamma[-1]), float(initial.hinf[-1]), physics)
-        disc = closure(new, at.gamma)
-        return disc, disc.state(at, heights=transfer(initial, new)), t0
+        disc = closure(new, at.gamma)  # the closure's restart state (a sheet's relaxes its transient)
+        return disc, disc.transferred_state(at, transfer(initial, new)), t0
     if hasattr(initial, "profile") and hasattr(initial, "r_m"):
         at = controls_at(0.0)
         disc = closure(mesh_from(mesh, g, h, physics), at.gamma)

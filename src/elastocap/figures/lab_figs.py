@@ -59,20 +59,23 @@ PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
 
 
 def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-              cells: int | None = None):
+              cells: int | None = None, **map_grid):
     """``fig:WaitExpt`` (d) at the test's own parameters: hold time against wait time, 2.7 g.
 
     The load-test preset (Gamma = 1652, h_inf = 0.3 mm) with the dynamics' default thin film
     (eps = 1e-3, 44 nm): (a) ``t_hold(t_wait)`` from :func:`elastocap.lab.adhesion.adhesion_test`
-    (hold the gap, then force control with the load) from the flat start at 0.3 mm and after
-    lowering the clamp from 0.9 mm at 5 um/s; (b) the force during the wait against the load
-    and the static contacting force.  The paper's observations are shaded.  In the model the
-    meniscus seals on the film within a second and the sealed drop keeps the force near that of
-    a dry membrane (4-7 mN) for far longer than the waits of the experiment.
+    (hold the gap, then force control with the load) for the membrane from the flat start at
+    0.3 mm and after lowering the clamp from 0.9 mm at 5 um/s, and for the sheet with its own
+    bending stiffness (beta = 4.9e-5) from the flat start; (b) the force during the wait against
+    the load and the static contacting force; (c) the map of :mod:`elastocap.paperdata.adhesion_map`
+    (``map_grid``): the force at lift over the load against the film, per adhesion W and viscosity,
+    after the longest wait (filled: the load held).  The paper's observations are shaded.  In the
+    model the meniscus seals on the film within a second and the sealed drop keeps the force near
+    that of a dry membrane (4-7 mN) for far longer than the waits of the experiment.
     """
-    d = data.data_9d(t_waits, approach_waits, t_max, cells)
+    d = data.data_9d(t_waits, approach_waits, t_max, cells, **map_grid)
     base, load_n = d.system, d.load
-    fig, (ax, axf) = new_figure(1, 2, size=(10.0, 4.0))
+    fig, (ax, axf, axm) = new_figure(1, 3, size=(15.0, 4.0))
     for a in (ax, axf):
         a.axvspan(1e-3, PAPER_DROP, color="#d62728", alpha=0.08, lw=0)
         a.axvspan(PAPER_HOLD, 1e5, color="#2ca02c", alpha=0.10, lw=0)
@@ -83,7 +86,8 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     eps_nm = base.film_thickness_used * 1e9
     for tests, color, marker, lab in ((d.tests_flat, "#1f3b73", "o", "flat start at 0.3 mm"),
                                       (d.tests_approach, "#e3a505", "s",
-                                       f"lowered from {APPROACH_GAP_9D * 1e3:g} mm at 5 $\\mu$m/s")):
+                                       f"lowered from {APPROACH_GAP_9D * 1e3:g} mm at 5 $\\mu$m/s"),
+                                      (d.tests_sheet, "#8c2d9c", "D", f"sheet $\\beta$ = {d.sheet.bending:.1e}, flat start")):
         det = [(r.t_wait, max(r.t_hold, y_bot)) for r in tests if r.outcome == "detached"]
         held = [r.t_wait for r in tests if r.outcome in ("attached", "held")]
         if det:
@@ -103,9 +107,11 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     ax.set_title(rf"(a) 2.7 g at $h_\infty$ = 0.3 mm, $\Gamma = {base.gamma:.0f}$: $t_{{hold}}$ against $t_{{wait}}$",
                  fontsize=10)
     ax.text(0.99, 0.01, f"axisymmetric model with a {eps_nm:.0f} nm film ($\\epsilon$ = {base.film:.0e}), "
-            "quasi-static plate;\nthe real sheet failed by peeling from one edge, which this model cannot represent",
+            "quasi-static plate;\npaper, sec:concl: in practice the adhesion fails by peeling from one edge,\n"
+            "which this model cannot represent",
             transform=ax.transAxes, ha="right", va="bottom", fontsize=6, color="0.35")
-    for hold, color, lab in ((d.hold_flat, "#1f3b73", "flat start"), (d.hold_approach, "#e3a505", "after the approach")):
+    for hold, color, lab in ((d.hold_flat, "#1f3b73", "flat start"), (d.hold_approach, "#e3a505", "after the approach"),
+                             (d.hold_sheet, "#8c2d9c", "sheet, flat start")):
         axf.plot(hold.t, hold.force * 1e3, color=color, lw=1.5,
                  label=f"wait, {lab}" + ("" if hold.status == "completed" else f" ({hold.status})"))
     f_eq = d.hold_flat.static_force
@@ -120,7 +126,45 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     axf.set_ylabel(r"adhesive force $f$ (mN)")
     axf.legend(loc="lower right", fontsize=6.5, frameon=False)
     axf.set_title("(b) force during the wait (the force at lift)", fontsize=10)
+    _map_panel(axm, d)
     return fig
+
+
+#: line styles of the map's viscosities (panel c of 9d)
+MAP_STYLES = ("-", "--", ":", "-.")
+
+
+def _map_panel(ax, d) -> None:
+    """Panel (c) of 9d: the map's force at lift over the load after its longest wait, against the
+    film, one line per (W, viscosity); filled markers: the load held."""
+    m = d.map
+    wait = max(m.waits)
+    adhesions = sorted({k[0] for k in m.points})
+    viscosities = sorted({k[3] for k in m.points})
+    colors = ("#1f3b73", "#1b9e8f", "#e3b505", "#d62728", "#8c2d9c")
+    for i, w in enumerate(adhesions):
+        for j, mu in enumerate(viscosities):
+            pts = sorted((k[1], p) for k, p in m.points.items() if k[0] == w and k[3] == mu and k[2] == wait)
+            if not pts:
+                continue
+            films = [f for f, _ in pts]
+            ratio = [p["force_at_lift"] / p["load"] for _, p in pts]
+            c = colors[i % len(colors)]
+            ax.plot(films, ratio, MAP_STYLES[j % len(MAP_STYLES)], color=c, lw=1.0,
+                    label=rf"$W$ = {w:g}, $\mu$ = {mu:g} Pa s")
+            for f, (_, p) in zip(films, pts):
+                ax.plot(f, p["force_at_lift"] / p["load"], "o", color=c, ms=4,
+                        mfc=c if p["held"] == 1.0 else "white")
+    ax.axhline(1.0, color="k", lw=1.2)
+    ax.text(0.02, 1.02, "load 2.7 g", fontsize=7, transform=ax.get_yaxis_transform())
+    ax.set_xscale("log")
+    ax.set_ylim(0.0, 1.2)
+    ax.set_xlabel("film thickness (nm)")
+    ax.set_ylabel("force at lift / load")
+    n_repro = len(m.reproducing)
+    ax.set_title(f"(c) map at the sheet's $\\beta$, $t_{{wait}}$ = {wait:g} s: "
+                 f"{n_repro} of {len(m.regions)} regions show the experiment", fontsize=9)
+    ax.legend(loc="center right", fontsize=6, frameon=False)
 
 
 # ---------------------------------------------------------------------------- figure 7
@@ -130,8 +174,9 @@ def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_stati
     Preset ``tension-change`` (h_inf = 1.1 mm, V = 7.8 uL), starting from strong adhesion: the
     contacting equilibrium with a residual film (:func:`elastocap.lab.adhesion.contact_start`);
     protocol "hold 60 s, ramp tension over 10 s, hold 60 s" run by
-    :meth:`elastocap.lab.Protocol.run`.  Dashed: static forces before and after; dotted: the
-    quasi-static path (contact branch until its fold, then the non-contacting branch).
+    :meth:`elastocap.lab.Protocol.run`, for the membrane and (purple) for the sheet with its own
+    bending stiffness.  Dashed: static forces before and after; dotted: the quasi-static path of the
+    membrane (contact branch until its fold, then the non-contacting branch).
     """
     d = data.data_7(films, cells, samples, n_static)
     s = d.system
@@ -144,6 +189,11 @@ def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_stati
                 ls="-" if k == 0 else "-.",
                 label=f"dynamics, residual film {film_um:.2g} $\\mu$m"
                       + ("" if res.status == "completed" else f" ({res.status})"))
+    if d.run_sheet is not None:
+        rs = d.run_sheet
+        ax.plot(rs.time_s, rs.force_N * 1e3, color="#8c2d9c", lw=1.2, ls="--",
+                label=f"sheet $\\beta$ = {d.sheet.bending:.1e}, residual film {rs.film_um:.2g} $\\mu$m"
+                      + ("" if rs.status == "completed" else f" ({rs.status})"))
     tq, fq = d.static_t, d.static_force
     f_qs = fq[1:-1]
     ax.plot(tq, fq * 1e3, ":", color="k", lw=1.2, label="quasi-static (equilibria)")
@@ -176,7 +226,8 @@ def _arrow(ax, x, y, i, color):
                     arrowprops=dict(arrowstyle="-|>", color=color, lw=0, mutation_scale=11))
 
 
-def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX, n: int = 500):
+def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX, n: int = 500,
+              sheet_runs=data.PROTOCOLS_6D):
     """The loading protocol of `sec:expts` at the parameters of the three experiments of `fig:Experiment`.
 
     Beyond the paper: each shipped protocol ``experiment-N`` (lower 5 um every 100 s until the
@@ -184,9 +235,11 @@ def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: flo
     the dynamics' default thin film, drawn over the static curves of figure 6 (faint; thick:
     contact, thin: no contact, dashed: unstable): (a) force and (b) meniscus radius against the
     gap, (c) force against time.  Circles: ends of the stairs; star: the snap to contact; square:
-    rupture; dotted horizontal lines in (c): the static contacting force at the hold gap.
+    rupture; dotted horizontal lines in (c): the static contacting force at the hold gap.  Dashed:
+    the same protocol for the sheet with its own bending stiffness (``sheet_runs``; the static
+    curves are the membrane's).
     """
-    d = data.data_6d(cells, samples, gap_max, n)
+    d = data.data_6d(cells, samples, gap_max, n, sheet_runs)
     fig, (ax_f, ax_r, ax_t) = new_figure(1, 3, size=(13.5, 4.2))
     ax_z = ax_f.inset_axes([0.5, 0.4, 0.47, 0.42])  # zoom on the approach (a few stairs)
     gap_hi, zoom = 0.0, [np.inf, -np.inf]
@@ -227,6 +280,14 @@ def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: flo
                 ax_t.text(t[m].mean(), 0.12 if phase else 0.12, PHASE_NAMES[phase], ha="center", fontsize=7,
                           transform=ax_t.get_xaxis_transform(), color="0.3")
         ax_t.plot(t[-1], f[-1], "s", color=color, ms=5, mec="k", mew=0.5)
+        sheet = (d.runs_sheet or {}).get(name)
+        if sheet is not None:
+            for ax, x, y in ((ax_f, sheet.gap_m * 1e3, sheet.force_N * 1e3), (ax_r, sheet.gap_m * 1e3,
+                                                                             sheet.radius_m * 1e3),
+                             (ax_t, sheet.time_s, sheet.force_N * 1e3)):
+                ax.plot(x, y, color=color, lw=1.0, ls="--")
+                ax.plot(x[-1], y[-1], "s", color=color, ms=4, mfc="white", mec="k", mew=0.5)
+            gap_hi = max(gap_hi, float(sheet.gap_m.max()) * 1e3)
     _finish_6d(d, (ax_f, ax_r, ax_t, ax_z), gap_max, gap_hi, zoom)
     return fig
 
@@ -259,6 +320,8 @@ def _finish_6d(d, axes, gap_max: float, gap_hi: float, zoom) -> None:
             Line2D([], [], color="0.2", marker="o", ls="", ms=2.5, label="end of a 5 $\\mu$m stair"),
             Line2D([], [], color="0.2", marker="*", ls="", ms=9, mec="k", mew=0.5, label="snap to contact"),
             Line2D([], [], color="0.2", marker="s", ls="", ms=5, mec="k", mew=0.5, label="rupture")]
+    if d.runs_sheet:
+        path.append(Line2D([], [], color="0.2", lw=1.0, ls="--", label="sheet with its bending stiffness"))
     static = [Line2D(h.get_xdata(), h.get_ydata(), color=h.get_color(), lw=h.get_linewidth(), ls=h.get_linestyle(),
                      alpha=STATIC_ALPHA, label="static: " + h.get_label()) for h in style_legend(ax_r)]
     ax_r.legend(handles=path + static, loc="upper right", frameon=False, fontsize=7)

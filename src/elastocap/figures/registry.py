@@ -105,11 +105,13 @@ _ENTRIES = (
         "sharply, hold 10 min, retract at 5 µm/s until the bridge ruptures) run at the three experiments' own "
         "parameters with the default 35 nm film, over the static curves of figure 6: force and meniscus radius "
         "against the gap (the snap to contact, the hold below the static force and the hysteretic retraction), "
-        "and force against time.",
-        "lab:6d", "lab_figs:figure_6d", {"n": 150}, draw_cost=1.2),
+        "and force against time; dashed, the same protocol for the PVS sheet with its own bending stiffness "
+        "(β = 2.0e-5 in experiment 1; quick mode: experiment 1 only).",
+        "lab:6d", "lab_figs:figure_6d", {"n": 150, "sheet_runs": ("experiment-1",)}, draw_cost=1.2),
     FigureEntry(
         "7", "fig:TensionChange",
-        "Increasing the tension from 2.5 to 7.1 N/m at h∞ = 1.1 mm (V = 7.8 µL) switches strong adhesion off.",
+        "Increasing the tension from 2.5 to 7.1 N/m at h∞ = 1.1 mm (V = 7.8 µL) switches strong adhesion off: the "
+        "membrane and (dashed) the PVS sheet with its own bending stiffness.",
         "lab:7", "lab_figs:figure_7", {"films": (1e-2,), "cells": 120, "samples": 20, "n_static": 40}),
     FigureEntry(
         "9a", "fig:DynamicForce",
@@ -119,9 +121,14 @@ _ENTRIES = (
         "9b", "fig:DynamicForce", "Approach of F(t) to F∞ in contact: a power law (H∞ = 5).",
         "dynamics:9b", "dynamics_figs:figure_9b", {"t_end": 1e3, "cells": 80}),
     FigureEntry(
-        "9d", "fig:WaitExpt", "Predicted hold time t_hold against waiting time t_wait for the 2.7 g load test.",
+        "9d", "fig:WaitExpt",
+        "Predicted hold time t_hold against waiting time t_wait for the 2.7 g load test, for the paper's membrane "
+        "and for the PVS sheet with its own bending stiffness (β = 4.9e-5), the force during the wait, and the map "
+        "of the test over solid-solid adhesion W, film thickness and viscosity at the sheet's β.",
         "lab:9d", "lab_figs:figure_9d",
-        {"t_waits": (1.0, 15.0, 100.0), "approach_waits": (15.0,), "cells": 80}, draw_cost=0.8),
+        {"t_waits": (1.0, 15.0, 100.0), "approach_waits": (15.0,), "cells": 80,
+         "map_adhesions": (0.0, 2.0), "map_films": (5.0, 200.0), "map_waits": (4.0, 10.0),
+         "map_viscosities": (0.03, 0.15), "map_cells": 80}, draw_cost=1.0),
     FigureEntry(
         "10", "fig:DimpleFormation",
         "Snapshots of the membrane and drop during the approach to contact (Γ = 100, H∞ = 5): fluid trapped in a "

@@ -10,6 +10,13 @@ before each piece a non-contacting state (``H_min`` above ``NONCONTACT_RATIO * H
 ``NONCONTACT_FILMS`` film thicknesses) on a mesh much finer than the default one
 (:data:`REFINED_MESH`) is carried over to the default mesh of its cell count
 (:func:`fresh_mesh_start`: cell averages of its profile, volume 1).
+
+A sheet with bending stiffness (``physics.bending > 0``) is carried over differently: its
+fourth-order pressure needs the smooth mesh (``Mesh.graded(smooth=True)``) and data without the
+kinks of a piecewise-linear profile, so its Result is continued onto the default bending mesh of
+its cell count by the dynamics' own conservative transfer (:func:`elastocap.dynamics.start.transfer`,
+volume and ``R_M`` unchanged, the stiff transient relaxed by the bending closure's
+``transferred_state``), keeping its time.
 """
 
 from __future__ import annotations
@@ -50,17 +57,27 @@ def fresh_mesh_start(result):
     (Module docstring: the cell averages of the last profile on the default
     graded mesh of the same number of cells, scaled to volume 1.)
     """
-    from elastocap.dynamics.mesh import Mesh
-
     if not hasattr(result, "mesh") or not len(result.t):
         return None
     eps = float(result.params.get("film", 0.0) or 0.0)
     if not result.h_min[-1] > max(NONCONTACT_RATIO * result.h_m[-1], NONCONTACT_FILMS * eps):
         return None  # in contact, sealed on the film, or dimpled
     n = len(result.mesh.nodes)
-    if np.diff(result.mesh.nodes).min() >= REFINED_MESH * np.diff(Mesh.graded(n).nodes).min():
+    if np.diff(result.mesh.nodes).min() >= REFINED_MESH * np.diff(_default_mesh_of(result, n).nodes).min():
         return None
     return _RemappedStart(result)
+
+
+def _bending(result) -> bool:
+    """True if ``result`` is a run of a sheet with bending stiffness."""
+    return float(result.params.get("bending", 0.0) or 0.0) > 0.0
+
+
+def _default_mesh_of(result, n: int):
+    """The default mesh of ``n`` cells of ``result``'s physics (smooth for a bending sheet)."""
+    from elastocap.dynamics.mesh import Mesh
+
+    return Mesh.graded(n, smooth=_bending(result))
 
 
 
@@ -108,6 +125,11 @@ def next_segment(state, controls_from, duration: float, times, *, fresh: bool, s
         hinf, gamma = controls_from(t0)
         return simulate(gamma, hinf, duration, initial=state, times=times, stop_hinf=stop_hinf,
                         **kwargs), None
+    if _bending(state):  # the sheet: the conservative transfer of the Result (module docstring)
+        hinf, gamma = controls_from(t0)
+        kwargs["mesh"] = _default_mesh_of(state, len(state.mesh.nodes))
+        res = simulate(gamma, hinf, duration, initial=state, times=times, stop_hinf=stop_hinf, **kwargs)
+        return res, f"carried over to a fresh {len(state.mesh.nodes)}-cell mesh"
     # a fresh mesh, local time from 0 (module docstring)
     hinf, gamma = controls_from(0.0)
     kwargs["mesh"] = len(state.mesh.nodes)

@@ -21,8 +21,10 @@ Thin film, adhesion and sheet
     The runs carry the system's :attr:`~elastocap.lab.PhysicalSystem.physics`, passed to
     ``simulate(physics=...)``: its thin film (``film_thickness`` in units of ``V/L^2``, by default
     :data:`elastocap.contact.DEFAULT_FILM`), its adhesion ``W`` (``adhesion_energy``) and, with
-    ``sheet_model="bending"``, the sheet's bending stiffness (refused up front while the dynamics of
-    a bending sheet are not available).  With the film the meniscus seal and the touchdown of the
+    ``sheet_model="bending"``, the sheet's bending stiffness ``beta = B/(T L^2)`` (the sixth-order
+    dynamics of :mod:`elastocap.dynamics.bending`; the paper's PVS sheet has ``beta ~ 5e-5``, and the
+    hand-off between steps carries a bending Result over by the dynamics' conservative transfer,
+    :mod:`elastocap.lab.handoff`).  With the film the meniscus seal and the touchdown of the
     sheet at the paper's deformabilities (Gamma ~ 650-1650) are events of the run, not failures
     (``docs/film.md``).
 
@@ -87,8 +89,9 @@ def _check_dynamics_contact(system: PhysicalSystem) -> None:
 
 
 def dynamics_refusal(physics, what: str) -> None:
-    """Raise ``ValueError`` starting with ``what`` if the dynamics refuse ``physics`` (a bending sheet
-    while its dynamics are not available: :func:`elastocap.dynamics.simulate.run_physics` says so)."""
+    """Raise ``ValueError`` starting with ``what`` if the dynamics refuse ``physics``'s sheet
+    (:func:`elastocap.dynamics.simulate.run_physics` says why; a bending sheet within
+    :data:`elastocap.physics.BENDING_RANGE` runs)."""
     if physics.membrane:
         return
     from ..dynamics.simulate import run_physics

@@ -52,8 +52,8 @@ The sheet
     ``"bending"`` (the sheet's own ``beta``; it needs ``youngs_modulus`` and ``thickness``).
     ``edge`` is the support at the clamp, ``"clamped"`` (default) or ``"pinned"``.  The paper's
     PVS sheet (E = 200 kPa, tau = 100 um) at T = 2 N/m has B = 2.2e-8 N m, beta = 4.9e-5 and a
-    bending length sqrt(B/T) = 0.105 mm = 0.007 L.  The dynamics of a bending sheet are refused
-    by :func:`elastocap.dynamics.simulate` until they are available (the run's message says so).
+    bending length sqrt(B/T) = 0.105 mm = 0.007 L.  Statics, dynamics and the protocols of
+    :mod:`elastocap.lab.protocol` all take the sheet through :attr:`physics`.
 """
 
 from __future__ import annotations

@@ -11,6 +11,11 @@ in the mode being reproduced: its numbers and units take the figure's keyword ar
 ``elastocap paper --quick`` it reads the quick runs (coarser meshes, fewer points) instead of
 the full ones.  ``elastocap paper --only NAME`` evaluates only the claims tied to the selected
 figures.
+
+A claim about the paper's *experiments* (``finding=True``) compares the model with a measurement:
+its verdict is a finding, agreement or DISAGREEMENT, reported in the table but never the exit
+status of ``elastocap paper`` (the claim is stated as the paper states it, never narrowed to what
+the model reproduces).
 """
 
 from __future__ import annotations
@@ -44,6 +49,7 @@ class Claim:
     agrees: object
     units: object = None
     follows: str | None = None
+    finding: bool = False
 
     def specs(self, params: dict | None = None) -> list:
         """The specs of the runs it reads with the keyword arguments ``params``."""
@@ -111,18 +117,49 @@ def load_capacity() -> dict:
 
 
 def wait_test(**params_9d) -> dict:
-    """The adhesion tests of `fig:WaitExpt` (d) at their own Gamma: which waits drop the load, the
-    first wait that held, the force at lift after 15 s from both starts and the load [N]."""
+    """The adhesion tests of `fig:WaitExpt` (d) at their own Gamma, membrane (flat start and
+    approach) and the sheet with its own beta (flat start): per model whether it shows the
+    experiment (every wait <= 4 s drops the load, every wait >= 10 s holds it), the first wait that
+    held, the force at lift and hold time after 15 s, and the load [N]."""
+    from ..lab.adhesion_map import reproduces
     from .lab import data_9d
 
     d = data_9d(**params_9d)
-    tests = [("flat", r) for r in d.tests_flat] + [("approach", r) for r in d.tests_approach]
-    held = sorted(r.t_wait for _, r in tests if r.outcome in ("held", "attached"))
-    f15 = {k: r.force_at_lift for k, r in tests if r.t_wait == 15.0}
-    return {"short_drop": all(r.outcome == "detached" for _, r in tests if r.t_wait <= 4.0),
-            "first_held": held[0] if held else None, "longest_wait": max(r.t_wait for _, r in tests),
-            "f15_flat": f15.get("flat", float("nan")), "f15_approach": f15.get("approach", float("nan")),
-            "load": d.load}
+    models = {"flat": d.tests_flat, "approach": d.tests_approach, "sheet": d.tests_sheet}
+    out = {"load": d.load, "beta": d.sheet.bending, "longest_wait": max(r.t_wait for r in d.tests_flat)}
+    for key, tests in models.items():
+        held = [1.0 if r.outcome in ("held", "attached") else 0.0 if r.outcome == "detached" else float("nan")
+                for r in tests]
+        first = sorted(r.t_wait for r, h in zip(tests, held) if h == 1.0)
+        r15 = next((r for r in tests if r.t_wait == 15.0), None)
+        out[f"{key}_shows"] = reproduces([r.t_wait for r in tests], held) is True
+        out[f"{key}_first_held"] = first[0] if first else None
+        out[f"{key}_f15"] = r15.force_at_lift if r15 else float("nan")
+        out[f"{key}_hold15"] = r15.t_hold if r15 else float("nan")
+    return out
+
+
+def wait_map(**params_9d) -> dict:
+    """The map of `fig:WaitExpt` over W, film and viscosity at the sheet's beta
+    (:mod:`elastocap.paperdata.adhesion_map`): its axes, the regions that show the experiment, the
+    outcomes, the force at lift and hold time ranges, and the sizes of the missing effects at the
+    seal of the sheet's 15 s test (:func:`~elastocap.paperdata.adhesion_map.seal_estimates`)."""
+    from .adhesion_map import seal_estimates
+    from .lab import data_9d
+
+    d = data_9d(**params_9d)
+    m = d.map
+    keys = sorted(m.points)
+    axes = [sorted({k[i] for k in keys}) for i in range(4)]
+    r15 = next((r for r in d.tests_sheet if r.t_wait == 15.0), d.tests_sheet[-1])
+    forces, holds = m.values("force_at_lift"), m.values("t_hold")
+    return {"adhesions": axes[0], "films": axes[1], "waits": axes[2], "viscosities": axes[3], "n": len(keys),
+            "n_regions": len(m.regions), "reproducing": m.reproducing, "undecided": m.undecided,
+            "outcomes": m.outcomes(), "f_min": min(forces, default=float("nan")),
+            "f_max": max(forces, default=float("nan")), "hold_max": max(holds, default=float("nan")),
+            "load": d.load, "beta": d.sheet.bending, "film_nm": d.sheet.film_thickness_used * 1e9,
+            "h_m": r15.h_m_at_lift, "r_m": r15.r_m_at_lift, "seal_wait": r15.t_wait,
+            **seal_estimates(d.sheet, r15.h_m_at_lift, r15.r_m_at_lift)}
 
 
 def wait_units(**params_9d) -> list:
@@ -223,11 +260,45 @@ def _gammas_agree(n: dict) -> bool:
 
 
 def _wait_text(n: dict) -> str:
-    first = f"first held: t_wait = {n['first_held']:g} s" if n["first_held"] is not None else \
-        f"none held up to t_wait = {n['longest_wait']:g} s"  # the waits that ran
-    return (f"drops for t_wait ≤ 4 s: {'yes' if n['short_drop'] else 'no'}; {first} (experiment: ~10 s); "
-            f"force at lift after 15 s {n['f15_flat'] * 1e3:.1f} (flat start), "
-            f"{n['f15_approach'] * 1e3:.1f} (approach) mN < load {n['load'] * 1e3:.1f} mN")
+    names = {"flat": "membrane, flat start", "approach": "membrane, approach", "sheet": f"sheet β = {n['beta']:.2g}"}
+    parts = []
+    for key, name in names.items():
+        first = n[f"{key}_first_held"]
+        held = f"first held at t_wait = {first:g} s" if first is not None else \
+            f"none held up to t_wait = {n['longest_wait']:g} s"
+        parts.append(f"{name}: {held}, after 15 s force at lift {n[f'{key}_f15'] * 1e3:.2f} mN, "
+                     f"dropped in {n[f'{key}_hold15']:.3g} s")
+    verdict = "agreement" if _wait_agrees(n) else "DISAGREEMENT: no model holds 2.7 g after the waits that held it"
+    return f"{verdict}; " + "; ".join(parts) + f" (load {n['load'] * 1e3:.1f} mN)"
+
+
+def _wait_agrees(n: dict) -> bool:
+    return any(n[f"{key}_shows"] for key in ("flat", "approach", "sheet"))
+
+
+def _axis(values, unit="") -> str:
+    return "{" + ", ".join(f"{v:g}" for v in values) + "}" + unit
+
+
+def _map_text(n: dict) -> str:
+    grid = (f"W ∈ {_axis(n['adhesions'])} × film {_axis(n['films'], ' nm')} × μ {_axis(n['viscosities'], ' Pa s')}"
+            f" × t_wait {_axis(n['waits'], ' s')} at the sheet's β = {n['beta']:.2g} ({n['n']} tests)")
+    outcomes = ", ".join(f"{v} {k}" for k, v in sorted(n["outcomes"].items()))
+    if n["reproducing"]:
+        found = "agreement in " + "; ".join(f"W = {w:g}, film {f:g} nm, μ = {m:g} Pa s" for w, f, m in n["reproducing"])
+    else:
+        found = (f"DISAGREEMENT: no region of {grid} reproduces it ({outcomes}; force at lift "
+                 f"{n['f_min'] * 1e3:.2f}-{n['f_max'] * 1e3:.2f} mN < load {n['load'] * 1e3:.1f} mN, longest hold "
+                 f"{n['hold_max']:.3g} s)")
+    lacks = (f"The model lacks, sized at the seal of the sheet's {n['seal_wait']:g} s test (h_M = {n['h_m'] * 1e6:.1f} µm, "
+             f"r_M = {n['r_m'] * 1e3:.2f} mm): the compliance of the ~100 µm PVS coating of the plate under the meniscus "
+             f"suction 2γcosθ/h_M = {n['suction'] / 1e3:.2f} kPa, ~pτ_c/G = {n['coating_deflection'] * 1e6:.1f} µm "
+             f"(G = E/3, E = 200 kPa), {n['coating_over_film']:.0f}× the {n['film_nm']:.0f} nm film; and "
+             f"non-axisymmetric peeling of the sealed state, whose perimeter holds "
+             f"{n['perimeter_bending_lengths']:.0f} bending lengths (√(B/T) = {n['bending_length'] * 1e3:.3f} mm; "
+             "sec:concl: in practice the adhesion fails by peeling from one edge)")
+    undecided = f"; {len(n['undecided'])} regions undecided (a run failed)" if n["undecided"] else ""
+    return f"{found}{undecided}. {lacks}"
 
 
 def _bistable_text(n: dict) -> str:
@@ -252,8 +323,13 @@ CLAIMS = [
     Claim("Load test: a contacting equilibrium holds 2.7 g at h∞ = 0.3 mm", "yes", load_capacity, ("9d",),
           lambda n: f"contacting capacity {n['capacity'] * 1e3:.1f} mN vs load {n['load'] * 1e3:.1f} mN",
           lambda n: n["capacity"] > n["load"]),
-    Claim("Adhesion test at its own Γ ≈ 1652 (film 44 nm): no wait ≤ 4 s holds 2.7 g", "drops for t_wait ≤ 4 s",
-          wait_test, ("9d",), _wait_text, lambda n: n["short_drop"], wait_units, follows="9d"),
+    Claim("Adhesion test at its own Γ ≈ 1652 (film 44 nm), membrane and the sheet's own β: 2.7 g dropped for "
+          "t_wait ≤ 4 s, held for t_wait ≳ 10 s", "dropped for t_wait ≤ 4 s, held for t_wait ≳ 10 s (overnight at 15 s)",
+          wait_test, ("9d",), _wait_text, _wait_agrees, wait_units, follows="9d", finding=True),
+    Claim("Adhesion test mapped over solid-solid adhesion W, film thickness and viscosity at the sheet's β: "
+          "which region drops 2.7 g for t_wait ≤ 4 s and holds it for t_wait ≳ 10 s?",
+          "dropped for t_wait ≤ 4 s, held for t_wait ≳ 10 s", wait_map, ("9d",), _map_text,
+          lambda n: bool(n["reproducing"]), wait_units, follows="9d", finding=True),
     Claim("Experimental time scale t* = 12µL⁴/(γV cos θ)", "≈ 400 s", time_scale, ("6", "7", "9d"),
           "t* = {t_star:.0f} s", lambda n: 300 < n["t_star"] < 500),
     Claim("Two stable states (bistability) for the experiments' parameters", "yes", bistable_experiments, ("6",),

@@ -4,6 +4,14 @@
 
 The expensive runs (each protocol run, each adhesion test, each hold) are separate
 cacheable computations (:mod:`elastocap._cache`) returning plain SI arrays.
+
+The experiment figures (6d, 7, 9d) carry two models of the PVS sheet side by side: the paper's
+membrane (``sheet_model="membrane"``, beta = 0, the runs the paper's theory describes) and the
+sheet with its own bending stiffness (``sheet_model="bending"``: E = 200 kPa, tau = 100 um,
+nu = 0.5 give beta = B/(T L^2) = 4.9e-5 in the load test, 2.0e-5 in experiment 1), a field of
+the system (:attr:`elastocap.lab.PhysicalSystem.sheet_model`) passed to these functions as
+``sheet_model``.  A membrane run's spec does not name the model, so it is the one the figures
+drew before the sheet was added.
 """
 
 from __future__ import annotations
@@ -36,6 +44,16 @@ T_MAX_9D = 3600.0
 HOLD_7, RAMP_7, FINAL_T_7 = 60.0, 10.0, 7.1
 #: residual films (relative to H_M) of the strong-adhesion start; the first is the main curve
 FILMS_7 = (1e-2, 3e-2)
+#: the sheet models of the experiment figures (module docstring)
+SHEET_MODELS = ("membrane", "bending")
+
+
+def _model_kwargs(sheet_model: str) -> dict:
+    """The keyword naming ``sheet_model`` in a run's spec: none for the membrane (module docstring)."""
+    from ..lab.parameters import check_option
+
+    model = check_option("sheet_model", sheet_model)
+    return {} if model == "membrane" else {"sheet_model": model}
 
 
 # ------------------------------------------------------------------------ fig:Experiment
@@ -57,11 +75,12 @@ def data_6(gap_max: float = GAP_MAX, n: int = 500) -> dict:
 
 
 # --------------------------------------------------------------------- fig:WaitExpt (d)
-def load_test_system():
-    """The load-test preset (Gamma = 1652, film eps = 1e-3 = 44 nm by default)."""
+def load_test_system(sheet_model: str = "membrane"):
+    """The load-test preset (Gamma = 1652, film eps = 1e-3 = 44 nm by default) with ``sheet_model``."""
     from ..lab import preset
 
-    return preset("load-test")
+    base = preset("load-test")
+    return base if sheet_model == base.sheet_model else base.with_(sheet_model=sheet_model)
 
 
 def load_of_test() -> float:
@@ -87,17 +106,23 @@ class TestOutcome:
     outcome: str
     t_hold: float
     force_at_lift: float = float("nan")
+    h_m_at_lift: float = float("nan")
+    r_m_at_lift: float = float("nan")
 
 
-def load_test(start, t_wait, t_max, cells=None) -> TestOutcome:
+def load_test(start, t_wait, t_max, cells=None, sheet_model: str = "membrane") -> TestOutcome:
     """The 2.7 g adhesion test at the preset's own Gamma after a wait of ``t_wait`` seconds,
     from the flat start at 0.3 mm (``start="flat"``) or after lowering the clamp from
-    :data:`APPROACH_GAP_9D` at 5 um/s (``"approach"``); the dynamics carry the default film."""
+    :data:`APPROACH_GAP_9D` at 5 um/s (``"approach"``); the dynamics carry the default film and
+    the sheet of ``sheet_model`` (module docstring)."""
     from ..lab.adhesion import adhesion_test
+    from ..lab.adhesion_map import lift_meniscus
 
     kw = {} if cells is None else {"mesh": cells}
-    r = adhesion_test(load_test_system(), load_of_test(), t_wait, t_max, **_start_kwargs(start), **kw)
-    return TestOutcome(float(t_wait), r.outcome, float(r.t_hold), float(r.force_at_lift))
+    r = adhesion_test(load_test_system(sheet_model), load_of_test(), t_wait, t_max, **_start_kwargs(start), **kw)
+    h_m, r_m = lift_meniscus(r)
+    return TestOutcome(float(t_wait), r.outcome, float(r.t_hold), float(r.force_at_lift), h_m, r_m)
+
 
 
 @dataclass(frozen=True)
@@ -112,18 +137,19 @@ class Hold:
     r_m: np.ndarray = None
 
 
-def hold_force(start, t_end_s, cells=None) -> Hold:
+def hold_force(start, t_end_s, cells=None, sheet_model: str = "membrane") -> Hold:
     """The wait of the load test (no load) for ``t_end_s`` s after ``start`` (see :func:`load_test`),
-    sampled log-spaced from 1 ms after the arrival, with the largest stable static force at 0.3 mm."""
+    sampled log-spaced from 1 ms after the arrival, with the largest stable static force at 0.3 mm
+    (of the same sheet model)."""
     from ..dynamics import simulate
     from ..lab import Protocol
     from ..lab.protocol import STAGE_SPEED
     from ..statics import equilibria
 
-    system = load_test_system()
+    system = load_test_system(sheet_model)
     ts = system.time_scale
     start_kw = _start_kwargs(start)
-    kw = {"film": system.film, "adhesion": system.adhesion}
+    kw = {"physics": system.physics}
     if "approach_from" in start_kw:
         begin = system.with_(gap=start_kw["approach_from"])
         run = Protocol([f"lower to {system.gap!r} m at {STAGE_SPEED!r} m/s"], begin).run(
@@ -136,18 +162,26 @@ def hold_force(start, t_end_s, cells=None) -> Hold:
     res = simulate(system.gamma, system.hinf if hinf is None else hinf, t_end_s / ts, initial=initial,
                    times=t0 + np.geomspace(1e-3, t_end_s, HOLD_SAMPLES) / ts, **kw)
     keep = res.t > t0
-    eqs = [e for e in equilibria(system.gamma, system.hinf) if e.stable]
+    eqs = [e for e in equilibria(system.gamma, system.hinf, physics=system.physics.statics) if e.stable]
     return Hold((res.t[keep] - t0) * ts, system.force_to_si(res.force[keep]), res.status,
                 float(system.force_to_si(eqs[-1].force)), bool(eqs[-1].contact), res.r_m[keep])
 
 
 def units_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-             cells: int | None = None) -> dict:
+             cells: int | None = None, **map_grid) -> dict:
+    """The runs of 9d: the membrane's tests from both starts and its holds, the sheet's tests from the
+    flat start and its hold, and the adhesion-test map (``map_grid``, :mod:`.adhesion_map`)."""
+    from .adhesion_map import units_map
+
     units = {("flat", tw): spec(load_test, "flat", float(tw), float(t_max), cells) for tw in t_waits}
     units.update({("approach", tw): spec(load_test, "approach", float(tw), float(t_max), cells)
                   for tw in approach_waits})
     units["hold flat"] = spec(hold_force, "flat", float(max(t_waits)), cells)
     units["hold approach"] = spec(hold_force, "approach", float(max(approach_waits)), cells)
+    sheet = _model_kwargs("bending")
+    units.update({("sheet", tw): spec(load_test, "flat", float(tw), float(t_max), cells, **sheet) for tw in t_waits})
+    units["hold sheet"] = spec(hold_force, "flat", float(max(t_waits)), cells, **sheet)
+    units.update({("map", key): s for key, s in units_map(**map_grid).items()})
     return units
 
 
@@ -162,15 +196,25 @@ class WaitTests:
     tests_approach: tuple
     hold_flat: Hold
     hold_approach: Hold
+    tests_sheet: tuple = ()
+    hold_sheet: Hold | None = None
+    sheet: object = None
+    map: object = None
 
 
 def data_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-            cells: int | None = None) -> WaitTests:
-    """Hold time against wait for the 2.7 g load test, and the force during the wait."""
-    r = resolve(units_9d(t_waits, approach_waits, t_max, cells))
+            cells: int | None = None, **map_grid) -> WaitTests:
+    """Hold time against wait for the 2.7 g load test (membrane from both starts, the sheet with its
+    own beta from the flat start), the force during the wait, and the map (:mod:`.adhesion_map`)."""
+    from .adhesion_map import AdhesionMap
+
+    r = resolve(units_9d(t_waits, approach_waits, t_max, cells, **map_grid))
+    points = {k[1]: v for k, v in r.items() if isinstance(k, tuple) and k[0] == "map"}
     return WaitTests(load_test_system(), load_of_test(), t_max,
                      tuple(r[("flat", tw)] for tw in t_waits),
-                     tuple(r[("approach", tw)] for tw in approach_waits), r["hold flat"], r["hold approach"])
+                     tuple(r[("approach", tw)] for tw in approach_waits), r["hold flat"], r["hold approach"],
+                     tuple(r[("sheet", tw)] for tw in t_waits), r["hold sheet"], load_test_system("bending"),
+                     AdhesionMap.from_points(points, **map_grid))
 
 
 # --------------------------------------------------------------------- fig:TensionChange
@@ -185,12 +229,14 @@ class ProtocolRun:
     status: str
 
 
-def tension_change_run(film, cells=None, samples=60) -> ProtocolRun:
-    """`fig:TensionChange`: hold 60 s, ramp the tension 2.5 -> 7.1 N/m over 10 s, hold 60 s."""
+def tension_change_run(film, cells=None, samples=60, sheet_model: str = "membrane") -> ProtocolRun:
+    """`fig:TensionChange`: hold 60 s, ramp the tension 2.5 -> 7.1 N/m over 10 s, hold 60 s, from the
+    strong adhesion of ``sheet_model`` (its contacting equilibrium with a residual ``film``)."""
     from ..lab import Protocol, preset
     from ..lab.adhesion import contact_start
 
     s = preset("tension-change")
+    s = s if sheet_model == s.sheet_model else s.with_(sheet_model=sheet_model)
     steps = [f"hold for {HOLD_7:g} s", f"ramp tension to {FINAL_T_7:g} N/m over {RAMP_7:g} s",
              f"hold for {HOLD_7:g} s"]
     kw = {} if cells is None else {"mesh": cells}
@@ -228,7 +274,9 @@ def _ramp_tensions(n_static):
 
 
 def units_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static: int = 120) -> dict:
+    """The membrane's runs (one per film), the sheet's run from the first film, the quasi-static path."""
     units = {film: spec(tension_change_run, float(film), cells, int(samples)) for film in films}
+    units["sheet"] = spec(tension_change_run, float(films[0]), cells, int(samples), **_model_kwargs("bending"))
     units["static"] = spec(quasi_static_tension_force, _ramp_tensions(n_static)[1])
     return units
 
@@ -242,6 +290,8 @@ class TensionChange:
     static_t: np.ndarray
     static_force: np.ndarray
     final_gamma: float = float("nan")
+    run_sheet: ProtocolRun | None = None
+    sheet: object = None
 
 
 def data_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static: int = 120) -> TensionChange:
@@ -254,7 +304,8 @@ def data_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static:
     tq = np.concatenate([[0.0], HOLD_7 + t_ramp, [2 * HOLD_7 + RAMP_7]])
     fq = np.concatenate([[f_qs[0]], f_qs, [f_qs[-1]]])
     system = preset("tension-change")
-    return TensionChange(system, tuple(r[f] for f in films), tq, fq, float(system.gamma_from_tension(FINAL_T_7)))
+    return TensionChange(system, tuple(r[f] for f in films), tq, fq, float(system.gamma_from_tension(FINAL_T_7)),
+                         r["sheet"], system.with_(sheet_model="bending"))
 
 
 # ----------------------------------------------------------- fig:Experiment, dynamic (6d)
@@ -282,15 +333,19 @@ class ExperimentRun:
 LOWER, HOLD, RETRACT = 0, 1, 2
 
 
-def experiment_protocol_run(name: str, cells: int | None = None, samples: int | None = None) -> ExperimentRun:
+def experiment_protocol_run(name: str, cells: int | None = None, samples: int | None = None,
+                            sheet_model: str = "membrane") -> ExperimentRun:
     """Run the shipped loading protocol ``name`` (``experiment-1..3``: lower 5 um every 100 s until
     the force rises sharply, hold 10 min, retract at 5 um/s until detached) with the system's default
-    film; ``cells`` / ``samples`` override the file's ``[run]`` options."""
+    film and the sheet of ``sheet_model``; ``cells`` / ``samples`` override the file's ``[run]`` options."""
+    from ..lab import Protocol
     from ..lab.examples import example_path
     from ..lab.files import read_protocol, run_protocol
 
     with example_path(name) as path:
         protocol, options = read_protocol(path)
+    if sheet_model != protocol.system.sheet_model:
+        protocol = Protocol(protocol.steps, protocol.system.with_(sheet_model=sheet_model))
     if cells is not None:
         options["cells"] = int(cells)
     if samples is not None:
@@ -317,8 +372,11 @@ PROTOCOLS_6D = tuple(name for name, _ in EXPERIMENTS)
 
 
 def units_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX,
-             n: int = 500) -> dict:
+             n: int = 500, sheet_runs=PROTOCOLS_6D) -> dict:
+    """The membrane's protocol runs, the sheet's runs of ``sheet_runs`` and the static tables."""
     units = {("run", name): spec(experiment_protocol_run, name, cells, samples) for name in PROTOCOLS_6D}
+    units.update({("sheet", name): spec(experiment_protocol_run, name, cells, samples, **_model_kwargs("bending"))
+                  for name in sheet_runs})
     units.update({("static", name): s for name, s in units_6(gap_max, n).items()})
     return units
 
@@ -333,6 +391,7 @@ class ExperimentDynamics:
     tables: dict
     fold_gaps: dict
     hold_static_force: dict
+    runs_sheet: dict = None
 
 
 def hold_static_force(system, run: ExperimentRun) -> float:
@@ -346,10 +405,12 @@ def hold_static_force(system, run: ExperimentRun) -> float:
 
 
 def data_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX,
-            n: int = 500) -> ExperimentDynamics:
-    """The loading protocol of `sec:expts` at each experiment's own parameters, with its static curve."""
-    r = resolve(units_6d(cells, samples, gap_max, n))
+            n: int = 500, sheet_runs=PROTOCOLS_6D) -> ExperimentDynamics:
+    """The loading protocol of `sec:expts` at each experiment's own parameters, with its static curve
+    (the membrane's), for the membrane and, for ``sheet_runs``, the sheet with its own beta."""
+    r = resolve(units_6d(cells, samples, gap_max, n, sheet_runs))
     tables = data_6(gap_max, n)
     runs = {name: r[("run", name)] for name in PROTOCOLS_6D}
     return ExperimentDynamics(runs, tables, {name: static_fold_gap(tables[name][1]) for name in PROTOCOLS_6D},
-                              {name: hold_static_force(tables[name][0], runs[name]) for name in PROTOCOLS_6D})
+                              {name: hold_static_force(tables[name][0], runs[name]) for name in PROTOCOLS_6D},
+                              {name: r[("sheet", name)] for name in sheet_runs})

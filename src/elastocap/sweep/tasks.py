@@ -21,6 +21,10 @@ Built-in tasks
 ``detachment``
     The optimal quasi-static detachment (``eq:Wadh``) from a contacting
     state, :func:`elastocap.detachment.optimal_detachment`.
+``adhesion_map``
+    One adhesion test of ``sec:AdhesionTest`` (hold the load-test gap ``t_wait`` s, lift 2.7 g) at a
+    solid-solid adhesion ``W``, a film thickness [nm] and a viscosity [Pa s], with the sheet's own
+    bending stiffness by default, :func:`elastocap.lab.adhesion_map.adhesion_map_point`.
 ``selftest``
     Cheap arithmetic that can sleep, fail on purpose and log its calls;
     used to check a cluster set-up and by the test-suite.
@@ -104,6 +108,12 @@ def _branch_outputs():
     return out
 
 
+def _map_outputs():
+    from elastocap.lab.adhesion_map import MAP_OUTPUTS  # numbers only: no solver imported
+
+    return dict(MAP_OUTPUTS)
+
+
 TASKS: dict[str, TaskSpec] = {
     "equilibria": TaskSpec("elastocap.sweep.tasks:equilibria_task", batch_size=200,
                            outputs=_branch_outputs(),
@@ -134,6 +144,9 @@ TASKS: dict[str, TaskSpec] = {
                                     "path_status": "status of the optimal quasi-static path"},
                            doc="optimal quasi-static detachment from a contacting state (gamma, hinf)",
                            wraps="elastocap.detachment:optimal_detachment", consumes=("gamma", "hinf0")),
+    "adhesion_map": TaskSpec("elastocap.lab.adhesion_map:adhesion_map_point", batch_size=1,
+                             outputs=_map_outputs(),
+                             doc="one adhesion test of sec:AdhesionTest (adhesion, film_nm, t_wait, viscosity)"),
     "selftest": TaskSpec("elastocap.sweep.tasks:selftest_task", batch_size=1,
                          outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
                          doc="cheap arithmetic for checking a cluster (fails for x < 0)"),
