@@ -14,7 +14,7 @@ from elastocap.paperdata.lab import HOLD, LOWER, PROTOCOLS_6D, RETRACT, data_6d
 
 @pytest.fixture(scope="module")
 def dynamics():
-    return data_6d()
+    return data_6d(sheet_runs=())  # the membrane's runs (the sheet's: tests/test_lab_sheet.py)
 
 
 def test_every_protocol_run_lowers_holds_and_ruptures(dynamics):
@@ -110,5 +110,6 @@ def test_paper_registers_6d_with_its_runs():
     units, _ = plan(["6d"])
     specs = [s for ss in units.values() for s in ss] if isinstance(units, dict) else list(units)
     runs = [s for s in specs if s.name == "experiment_protocol_run"]
-    assert len(runs) == len(set(runs)) == 3
+    assert len(runs) == len(set(runs)) == 6  # the membrane's and the sheet's
+    assert sum(dict(s.kwargs).get("sheet_model") == "bending" for s in runs) == 3
     assert "experiment_protocol_run" in RUN_COSTS

@@ -67,17 +67,21 @@ def test_figure_9d_at_the_tests_own_gamma():
     from elastocap.figures import make_figure
     from elastocap.paperdata.lab import data_9d, load_of_test
 
+    from elastocap.figures import FIGURES
+
     fig = make_figure("9d", quick=True)
-    ax, axf = fig.axes
+    ax, axf, axm = fig.axes
     assert ax.get_xscale() == ax.get_yscale() == "log"
     lines = {ln.get_label(): ln for ln in ax.lines}
     flat = next(v for k, v in lines.items() if "flat start" in k and k.endswith("detaches"))
     tw, th = flat.get_data()
     assert len(tw) == 3 and np.all(np.diff(th) > 0)  # a longer wait holds longer
-    d = data_9d(t_waits=(1.0, 15.0, 100.0), approach_waits=(15.0,), cells=80)
+    d = data_9d(**FIGURES["9d"].parameters(quick=True))
     assert d.system.gamma == pytest.approx(1651.64, rel=1e-4)
-    for r in (*d.tests_flat, *d.tests_approach):
+    for r in (*d.tests_flat, *d.tests_approach, *d.tests_sheet):
         assert r.outcome == "detached" and r.force_at_lift < load_of_test()
     assert d.hold_flat.force.max() < load_of_test() < d.hold_flat.static_force  # statics would hold it
     texts = " ".join(t.get_text() for t in ax.texts)
     assert "peeling" in texts and "4$ s" in texts and "10$ s" in texts and "nm film" in texts
+    assert "sec:concl" in texts  # where the paper says it
+    assert any("sheet" in k for k in lines) and "regions show the experiment" in axm.get_title()

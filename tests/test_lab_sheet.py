@@ -130,10 +130,13 @@ def test_seal_estimates_by_hand():
     from elastocap.paperdata.adhesion_map import seal_estimates
 
     s = preset("load-test").with_(sheet_model="bending")
-    est = seal_estimates(s, 5e-6, 5e-3)
-    p = 2 * 0.029 / 5e-6  # gamma_s cos(theta) = 29 mN/m exactly in the preset
-    assert est["suction"] == pytest.approx(p, rel=1e-9)
-    assert est["coating_deflection"] == pytest.approx(p * 100e-6 / (200e3 / 3), rel=1e-9)
+    est = seal_estimates(s, 5e-8, 5e-3)
+    p = 2 * 0.029 / 5e-8  # gamma_s cos(theta) = 29 mN/m exactly in the preset
+    assert est["suction"] == pytest.approx(p, rel=1e-9) and est["suction_over_modulus"] == pytest.approx(p / 200e3)
+    h = 5e-8 / (10e-9 / 0.015**2)  # H_M in units of V/L^2
+    width = (s.bending * h * h / (2 * s.gamma)) ** 0.25 * 0.015
+    assert est["seal_width"] == pytest.approx(width, rel=1e-9)
+    assert est["coating_deflection"] == pytest.approx(p * width / (200e3 / 0.75), rel=1e-9)
     assert est["coating_over_film"] == pytest.approx(est["coating_deflection"] / s.film_thickness_used)
     assert est["perimeter_bending_lengths"] == pytest.approx(2 * math.pi * 5e-3 / s.bending_length)
 
@@ -142,8 +145,9 @@ def _map_numbers(reproducing):
     return {"adhesions": [0.0, 2.0], "films": [5.0, 200.0], "waits": [4.0, 10.0], "viscosities": [0.03, 0.15],
             "n": 16, "n_regions": 8, "reproducing": reproducing, "undecided": [], "outcomes": {"detached": 16},
             "f_min": 3.6e-3, "f_max": 4.1e-3, "hold_max": 1.7, "load": 0.0265, "beta": 4.9e-5, "film_nm": 44.0,
-            "h_m": 5e-6, "r_m": 5e-3, "seal_wait": 15.0, "suction": 1.16e4, "coating_deflection": 1.7e-5,
-            "coating_over_film": 400.0, "perimeter_bending_lengths": 300.0, "bending_length": 1.05e-4}
+            "h_m": 5e-8, "r_m": 5e-3, "seal_wait": 15.0, "suction": 1.16e6, "suction_over_modulus": 5.8,
+            "seal_width": 5.6e-6, "coating_deflection": 2.4e-5, "coating_over_film": 550.0,
+            "perimeter_bending_lengths": 300.0, "bending_length": 1.05e-4}
 
 
 def test_the_map_claim_says_disagreement_unless_a_region_reproduces():
@@ -167,3 +171,24 @@ def test_a_finding_does_not_decide_the_exit_status():
     assert report.complete
     report.claims.append(ClaimResult("another statics claim", "2", ("2a",), "3", False))
     assert not report.complete
+
+
+def test_the_sheets_loading_protocol_holds_below_its_own_static_contact_force():
+    """Figure 6d's sheet run of experiment 1 (beta = 2.0e-5, 320 cells): it lowers, snaps on the
+    membrane's stair (0.570 mm, below both folds), holds and ruptures; at the end of the hold its
+    force is below the stable contacting force of the bending statics at the hold gap.  Measured:
+    47.92 mN against 52.64 mN (91.0 %), where the membrane reaches 41.85 of 52.98 mN (79.0 %): the
+    sheet's dimple drains faster."""
+    from elastocap.paperdata.lab import HOLD, LOWER, RETRACT, data_6d
+
+    d = data_6d(sheet_runs=("experiment-1",))
+    sheet, membrane = d.runs_sheet["experiment-1"], d.runs["experiment-1"]
+    assert sheet.status == "detached" and {LOWER, HOLD, RETRACT} <= set(np.unique(sheet.step))
+    assert sheet.snap_gap == pytest.approx(membrane.snap_gap, abs=1e-9)
+    system = d.tables["experiment-1"][0].with_(sheet_model="bending")
+    gap = float(sheet.gap_m[sheet.step == HOLD][-1])
+    static = max(e.force for e in system.with_(gap=gap).equilibria() if e.stable and e.contact)
+    f_hold = float(sheet.force_N[sheet.step == HOLD][-1])
+    assert 0.85 * static < f_hold < static
+    f_membrane = float(membrane.force_N[membrane.step == HOLD][-1])
+    assert f_hold / static > f_membrane / d.hold_static_force["experiment-1"] + 0.05

@@ -128,7 +128,7 @@ _ENTRIES = (
         "lab:9d", "lab_figs:figure_9d",
         {"t_waits": (1.0, 15.0, 100.0), "approach_waits": (15.0,), "cells": 80,
          "map_adhesions": (0.0, 2.0), "map_films": (5.0, 200.0), "map_waits": (4.0, 10.0),
-         "map_viscosities": (0.03, 0.15), "map_cells": 80}, draw_cost=1.0),
+         "map_viscosities": (0.03,)}, draw_cost=1.0),
     FigureEntry(
         "10", "fig:DimpleFormation",
         "Snapshots of the membrane and drop during the approach to contact (Γ = 100, H∞ = 5): fluid trapped in a "

@@ -10,7 +10,9 @@ here its points are runs of the paper's memo (:mod:`elastocap._cache`).
 
 :func:`seal_estimates` sizes the two effects the axisymmetric model on a rigid plate lacks, at the
 seal of the sheet's test after the longest wait: the compliance of the ~100 um PVS coating of the
-plate (section 'Experiments', 'Set-up') under the meniscus suction, against the film, and the room
+plate (section 'Experiments', 'Set-up') under the meniscus suction, against the film (at a seal the
+meniscus height is of the order of the film, and the suction, ~1 MPa, exceeds the coating's modulus),
+and the room
 for non-axisymmetric (azimuthal) peeling of the sealed meniscus, whose perimeter holds hundreds of
 bending lengths (the paper's conclusion, ``sec:concl``: "in practice, the adhesion fails via peeling
 from one edge").
@@ -103,18 +105,28 @@ def seal_estimates(system, h_m: float, r_m: float) -> dict:
     """The sizes of the two missing effects at a sealed meniscus of height ``h_m`` and radius ``r_m``
     [m] of ``system`` (module docstring).
 
-    Returns ``suction`` (``p = 2 gamma_s cos(theta) / h_M`` [Pa], ``eq:RmTrans``'s meniscus
-    pressure), ``coating_deflection`` (``p tau_c / G`` with ``G = E/3``: an incompressible coating of
-    thickness ``tau_c`` bonded to glass, loaded by a pressure that changes over a length ~ ``tau_c``,
-    as at the meniscus's edge; a pressure spread over ``l >> tau_c`` gives ``(tau_c/l)^2`` of it)
-    [m], its ratio to the film ``coating_over_film``, and ``perimeter_bending_lengths``
-    (``2 pi r_M / sqrt(B/T)``: how many bending lengths the sealed meniscus's perimeter holds, the
-    room for azimuthal modes of its peeling).
+    Returns
+
+    * ``suction``: the meniscus pressure ``p = 2 gamma_s cos(theta) / h_M`` [Pa] (section 'Model');
+      at a seal ``h_M`` is of the order of the film, and ``p`` is compared with the coating's
+      modulus in ``suction_over_modulus``;
+    * ``seal_width``: the width ``l = (beta H_M^2 / (2 Gamma))^(1/4) L`` [m] of the sheet's seal
+      layer (:func:`elastocap.dynamics.bending_remesh.seal_layer` at this ``H_M``), over which the
+      suction acts;
+    * ``coating_deflection``: ``p l / E*`` [m] (``E* = E / (1 - nu^2)``, nu = 0.5), the order of the
+      deflection of an elastic coating much thicker than ``l`` under a strip of suction ``p`` and
+      width ``l`` (linear elasticity; with ``p > E`` only an order of magnitude), and its ratio to
+      the film, ``coating_over_film``;
+    * ``perimeter_bending_lengths``: ``2 pi r_M / sqrt(B/T)``, how many bending lengths the sealed
+      meniscus's perimeter holds: the room for azimuthal modes of its peeling; ``bending_length``.
     """
     suction = 2.0 * system.wetting_tension / h_m
-    deflection = suction * COATING_THICKNESS / (COATING_MODULUS / 3.0)
+    H_m = h_m / system.vertical_scale
+    width = (system.bending * H_m**2 / (2.0 * system.gamma)) ** 0.25 * system.radius if system.bending else math.nan
+    e_star = COATING_MODULUS / (1.0 - 0.5**2)
+    deflection = suction * width / e_star
     lb = system.bending_length
-    return {"suction": suction, "coating_deflection": deflection,
-            "coating_over_film": deflection / system.film_thickness_used,
+    return {"suction": suction, "suction_over_modulus": suction / COATING_MODULUS, "seal_width": width,
+            "coating_deflection": deflection, "coating_over_film": deflection / system.film_thickness_used,
             "perimeter_bending_lengths": 2.0 * math.pi * r_m / lb if lb else math.nan,
             "bending_length": lb if lb else math.nan}

@@ -290,13 +290,14 @@ def _map_text(n: dict) -> str:
         found = (f"DISAGREEMENT: no region of {grid} reproduces it ({outcomes}; force at lift "
                  f"{n['f_min'] * 1e3:.2f}-{n['f_max'] * 1e3:.2f} mN < load {n['load'] * 1e3:.1f} mN, longest hold "
                  f"{n['hold_max']:.3g} s)")
-    lacks = (f"The model lacks, sized at the seal of the sheet's {n['seal_wait']:g} s test (h_M = {n['h_m'] * 1e6:.1f} µm, "
-             f"r_M = {n['r_m'] * 1e3:.2f} mm): the compliance of the ~100 µm PVS coating of the plate under the meniscus "
-             f"suction 2γcosθ/h_M = {n['suction'] / 1e3:.2f} kPa, ~pτ_c/G = {n['coating_deflection'] * 1e6:.1f} µm "
-             f"(G = E/3, E = 200 kPa), {n['coating_over_film']:.0f}× the {n['film_nm']:.0f} nm film; and "
-             f"non-axisymmetric peeling of the sealed state, whose perimeter holds "
-             f"{n['perimeter_bending_lengths']:.0f} bending lengths (√(B/T) = {n['bending_length'] * 1e3:.3f} mm; "
-             "sec:concl: in practice the adhesion fails by peeling from one edge)")
+    lacks = (f"The model lacks, sized at the seal of the sheet's {n['seal_wait']:g} s test (h_M = {n['h_m'] * 1e9:.0f} nm, "
+             f"r_M = {n['r_m'] * 1e3:.2f} mm): (1) the compliance of the ~100 µm PVS coating of the plate under the "
+             f"meniscus suction 2γcosθ/h_M = {n['suction'] / 1e6:.2g} MPa ({n['suction_over_modulus']:.1f} E) acting "
+             f"across the seal layer l = {n['seal_width'] * 1e6:.1f} µm: ~p l/E* = {n['coating_deflection'] * 1e6:.0f} µm, "
+             f"{n['coating_over_film']:.0f}× the {n['film_nm']:.0f} nm film (linear estimate); (2) non-axisymmetric "
+             f"peeling of the sealed state, whose perimeter holds {n['perimeter_bending_lengths']:.0f} bending lengths "
+             f"(√(B/T) = {n['bending_length'] * 1e3:.3f} mm; sec:concl: in practice the adhesion fails by peeling "
+             "from one edge), not sized by this model")
     undecided = f"; {len(n['undecided'])} regions undecided (a run failed)" if n["undecided"] else ""
     return f"{found}{undecided}. {lacks}"
 
