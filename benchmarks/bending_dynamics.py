@@ -1,4 +1,4 @@
-"""Measurements of the bending dynamics (``docs/bending-dynamics.md`` quotes these tables).
+"""Measurements of the bending dynamics (``docs/bending.md`` quotes these tables).
 
 Sections (``python benchmarks/bending_dynamics.py [order limit seal peeling]``, all by default):
 

@@ -219,13 +219,15 @@ def test_stiff_sheet_tends_to_the_rigid_plate():
 
 
 def test_docs_code_blocks_run():
-    """Every ```python block of docs/bending-dynamics.md runs (each in a fresh namespace)."""
+    """Every ```python block of docs/bending.md that runs the dynamics (a simulation or a protocol)
+    runs (each in a fresh namespace; the statics blocks: tests/test_statics_bending_limits.py)."""
     import os
     import re
 
-    path = os.path.join(os.path.dirname(__file__), os.pardir, "docs", "bending-dynamics.md")
+    path = os.path.join(os.path.dirname(__file__), os.pardir, "docs", "bending.md")
     with open(path, encoding="utf-8") as fh:
-        blocks = re.findall(r"```python\n(.*?)```", fh.read(), flags=re.S)
-    assert blocks
+        blocks = [b for b in re.findall(r"```python\n(.*?)```", fh.read(), flags=re.S)
+                  if "simulate(" in b or "Protocol(" in b]
+    assert len(blocks) == 2
     for code in blocks:
-        exec(compile(code, "docs/bending-dynamics.md", "exec"), {"__name__": "__doc__"})
+        exec(compile(code, "docs/bending.md", "exec"), {"__name__": "__doc__"})

@@ -192,3 +192,23 @@ def test_the_sheets_loading_protocol_holds_below_its_own_static_contact_force():
     assert 0.85 * static < f_hold < static
     f_membrane = float(membrane.force_N[membrane.step == HOLD][-1])
     assert f_hold / static > f_membrane / d.hold_static_force["experiment-1"] + 0.05
+
+
+@pytest.mark.slow
+def test_the_map_runs_as_a_sweep_and_matches_the_direct_call(tmp_path):
+    """(22 s: a worker process and its compilation.)  Two points of the map through ``run_sweep``
+    on one local worker: the store holds what
+    :func:`adhesion_map_point` returns called directly (the outcome a string, the numbers equal)."""
+    from elastocap.sweep import load_sweep, run_sweep
+
+    rep = run_sweep("adhesion_map", grid={"adhesion": [0.0], "film_nm": [44.0], "t_wait": [1.0, 4.0],
+                                          "viscosity": [0.15]},
+                    fixed={"cells": 60}, store=tmp_path / "map", workers=1, progress=False)
+    assert rep.n_run == 2 and rep.n_failed == 0
+    ds = load_sweep(tmp_path / "map")
+    for tw in (1.0, 4.0):
+        row = ds.sel(adhesion=0.0, film_nm=44.0, t_wait=tw, viscosity=0.15)
+        direct = adhesion_map_point(0.0, 44.0, tw, 0.15, cells=60)
+        assert str(row.outcome.values) == direct["outcome"] == "detached"
+        for key in ("force_at_lift", "t_hold", "beta", "eps", "h_m_at_lift"):
+            assert float(row[key]) == pytest.approx(direct[key], rel=1e-9), key

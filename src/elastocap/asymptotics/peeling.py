@@ -35,7 +35,7 @@ one-dimensional and steady in the front's frame, ``H^3 P_x = -U (H - h_f)`` (no 
   sealed stage.
 
 :func:`peeling_front` measures the front of a run's state (position, film, curvature, slope)
-for the comparison (``benchmarks/bending_dynamics.py``, ``docs/bending-dynamics.md``).
+for the comparison (``benchmarks/bending_dynamics.py``, ``docs/bending.md``).
 """
 
 from __future__ import annotations
