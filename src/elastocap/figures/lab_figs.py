@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..paperdata import lab as data
+from ..paperdata.adhesion_map import MAP_ADHESIONS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
 from ..paperdata.lab import (APPROACH_GAP_9D, APPROACH_WAITS_9D, EXPERIMENTS, FILMS_7, FINAL_T_7,  # noqa: F401
                              GAP_MAX, HOLD_7, RAMP_7, T_MAX_9D, WAITS_9D)
 from .style import new_figure, segments, style_for, style_legend
@@ -59,7 +60,8 @@ PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
 
 
 def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-              cells: int | None = None, **map_grid):
+              cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
+              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None):
     """``fig:WaitExpt`` (d) at the test's own parameters: hold time against wait time, 2.7 g.
 
     The load-test preset (Gamma = 1652, h_inf = 0.3 mm) with the dynamics' default thin film
@@ -68,12 +70,13 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     0.3 mm and after lowering the clamp from 0.9 mm at 5 um/s, and for the sheet with its own
     bending stiffness (beta = 4.9e-5) from the flat start; (b) the force during the wait against
     the load and the static contacting force; (c) the map of :mod:`elastocap.paperdata.adhesion_map`
-    (``map_grid``): the force at lift over the load against the film, per adhesion W and viscosity,
+    (the ``map_*`` axes): the force at lift over the load against the film, per adhesion W and viscosity,
     after the longest wait (filled: the load held).  The paper's observations are shaded.  In the
     model the meniscus seals on the film within a second and the sealed drop keeps the force near
     that of a dry membrane (4-7 mN) for far longer than the waits of the experiment.
     """
-    d = data.data_9d(t_waits, approach_waits, t_max, cells, **map_grid)
+    d = data.data_9d(t_waits, approach_waits, t_max, cells, map_adhesions, map_films, map_waits, map_viscosities,
+                     map_cells)
     base, load_n = d.system, d.load
     fig, (ax, axf, axm) = new_figure(1, 3, size=(15.0, 4.0))
     for a in (ax, axf):

@@ -66,7 +66,7 @@ class AdhesionMap:
     regions: dict = field(default_factory=dict)
 
     @classmethod
-    def from_points(cls, points: dict, map_waits=MAP_WAITS, **_axes) -> "AdhesionMap":
+    def from_points(cls, points: dict, map_waits=MAP_WAITS) -> "AdhesionMap":
         """Group ``points`` by region (W, film, viscosity) and judge each row of waits."""
         from ..lab.adhesion_map import reproduces
 

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._cache import resolve, spec
+from .adhesion_map import MAP_ADHESIONS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
 
 #: the presets of fig:Experiment and the paper's colours (dark blue, blue-green, yellow)
 EXPERIMENTS = (("experiment-1", "#1f3b73"), ("experiment-2", "#1b9e8f"), ("experiment-3", "#e3b505"))
@@ -168,11 +169,14 @@ def hold_force(start, t_end_s, cells=None, sheet_model: str = "membrane") -> Hol
 
 
 def units_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-             cells: int | None = None, **map_grid) -> dict:
+             cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
+             map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None) -> dict:
     """The runs of 9d: the membrane's tests from both starts and its holds, the sheet's tests from the
-    flat start and its hold, and the adhesion-test map (``map_grid``, :mod:`.adhesion_map`)."""
+    flat start and its hold, and the adhesion-test map (the ``map_*`` axes, :mod:`.adhesion_map`)."""
     from .adhesion_map import units_map
 
+    map_grid = dict(map_adhesions=map_adhesions, map_films=map_films, map_waits=map_waits,
+                    map_viscosities=map_viscosities, map_cells=map_cells)
     units = {("flat", tw): spec(load_test, "flat", float(tw), float(t_max), cells) for tw in t_waits}
     units.update({("approach", tw): spec(load_test, "approach", float(tw), float(t_max), cells)
                   for tw in approach_waits})
@@ -203,18 +207,20 @@ class WaitTests:
 
 
 def data_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-            cells: int | None = None, **map_grid) -> WaitTests:
+            cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
+            map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None) -> WaitTests:
     """Hold time against wait for the 2.7 g load test (membrane from both starts, the sheet with its
     own beta from the flat start), the force during the wait, and the map (:mod:`.adhesion_map`)."""
     from .adhesion_map import AdhesionMap
 
-    r = resolve(units_9d(t_waits, approach_waits, t_max, cells, **map_grid))
+    r = resolve(units_9d(t_waits, approach_waits, t_max, cells, map_adhesions, map_films, map_waits,
+                         map_viscosities, map_cells))
     points = {k[1]: v for k, v in r.items() if isinstance(k, tuple) and k[0] == "map"}
     return WaitTests(load_test_system(), load_of_test(), t_max,
                      tuple(r[("flat", tw)] for tw in t_waits),
                      tuple(r[("approach", tw)] for tw in approach_waits), r["hold flat"], r["hold approach"],
                      tuple(r[("sheet", tw)] for tw in t_waits), r["hold sheet"], load_test_system("bending"),
-                     AdhesionMap.from_points(points, **map_grid))
+                     AdhesionMap.from_points(points, map_waits))
 
 
 # --------------------------------------------------------------------- fig:TensionChange
