@@ -15,7 +15,9 @@ Built-in tasks
 --------------
 ``equilibria``
     All static equilibria at ``(gamma, hinf)`` (``eq:RmTrans``, ``eq:AdhesForce``,
-    ``eq:QSEnergy``) via :func:`elastocap.statics.equilibria`.
+    ``eq:QSEnergy``), a whole batch at once on the compiled grid statics
+    (:func:`equilibria_batched_task`, :func:`elastocap.statics.equilibria_batch`: the numbers of
+    :func:`elastocap.statics.equilibria`).  :func:`equilibria_task` is its point-by-point twin.
 ``simulate``
     A summary of one dynamic run, :func:`elastocap.dynamics.simulate`.
 ``detachment``
@@ -38,8 +40,10 @@ import os
 import time
 from dataclasses import dataclass, field
 
+from ..params import GAMMA_MAX, HINF_MAX, HINF_MIN
+
 __all__ = ["TaskSpec", "TASKS", "register_task", "get_task", "resolve", "check_trusted", "task_parameters",
-           "check_arguments", "equilibria_task",
+           "check_arguments", "equilibria_task", "equilibria_batched_task",
            "simulate_task", "detachment_task", "selftest_task", "selftest_batched_task", "MAX_BRANCHES",
            "ABSENT_NOTE"]
 
@@ -49,6 +53,10 @@ MAX_BRANCHES = 3
 ABSENT_NOTE = "NaN = absent: fewer equilibria exist at this point than this branch index"
 #: environment variable naming the file ``selftest`` appends one line per call to
 SELFTEST_LOG_ENV = "ELASTOCAP_SELFTEST_LOG"
+#: points per dask task of the ``equilibria`` sweep (``benchmarks/sweep_equilibria.py``): large enough
+#: that the per-task cost (~10 ms: scheduling, the shard columns) is small against the ~1 us a point
+#: of arithmetic, small enough that two workers share a 1e4-point sweep
+EQUILIBRIA_BATCH = 5000
 
 
 @dataclass(frozen=True)
@@ -105,11 +113,9 @@ def _branch_outputs():
 
 
 TASKS: dict[str, TaskSpec] = {
-    "equilibria": TaskSpec("elastocap.sweep.tasks:equilibria_task", batch_size=200,
-                           outputs=_branch_outputs(),
-                           doc="all static equilibria at (gamma, hinf)",
-                           wraps="elastocap.statics:equilibria", consumes=("gamma", "hinf"),
-                           exclude=("physics",)),
+    "equilibria": TaskSpec("elastocap.sweep.tasks:equilibria_batched_task", batch_size=EQUILIBRIA_BATCH,
+                           outputs=_branch_outputs(), batched=True,
+                           doc="all static equilibria at (gamma, hinf), whole batches on the grid statics"),
     "simulate": TaskSpec("elastocap.sweep.tasks:simulate_task", batch_size=1,
                          outputs={"force": "final adhesion force F (eq:AdhesForce)",
                                   "r_m": "final meniscus radius R_M", "h_m": "final meniscus height H_M",
@@ -278,6 +284,131 @@ def equilibria_task(gamma, hinf, **kwargs) -> dict:
         out[f"contact_{k}"] = float(bool(e.contact)) if e else nan
         out[f"energy_{k}"] = float(e.energy) if e else nan
     return out
+
+
+#: the physics a point of the ``equilibria`` sweep may set (fields of :class:`elastocap.physics.Physics`)
+EQUILIBRIA_PHYSICS = ("adhesion", "bending", "edge", "poisson_ratio")
+
+
+def equilibria_batched_task(gamma, hinf, adhesion=None, bending=None, edge=None, poisson_ratio=None) -> dict:
+    """:func:`equilibria_task` for a whole batch: arrays in (one entry per point), arrays out.
+
+    Parameters
+    ----------
+    gamma, hinf : array_like
+        The points' ``(Gamma, H_inf)`` (``eq:DimlessVars``).
+    adhesion, bending, edge, poisson_ratio : optional
+        The plain-number (and, for ``edge``, string) fields of :class:`elastocap.physics.Physics`,
+        each a scalar for the whole batch or an array with one entry per point; None: the default.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The columns of :func:`equilibria_task` (NaN = absent) and ``error``: ``""``, or why the
+        point failed -- an input outside its range (the message of
+        :func:`elastocap.statics.equilibria`), or more than :data:`MAX_BRANCHES` equilibria.
+
+    Notes
+    -----
+    The points of each distinct physics go through :func:`elastocap.statics.equilibria_batch`
+    (compiled; per point the arithmetic of :func:`elastocap.statics.equilibria`), ~1 us a point
+    on a grid.  Inputs are checked per point, so that a bad point fails alone.
+    """
+    import numpy as np
+
+    g, g_err = _checked_points("gamma", gamma)
+    n = g.size
+    h, h_err = _checked_points("hinf", hinf, n)
+    error = np.where(g_err != "", g_err, h_err).astype(object)
+    out = {"n_equilibria": np.full(n, math.nan), "flooded": np.full(n, math.nan)}
+    for k in range(MAX_BRANCHES):
+        for key in ("r_m", "h_m", "c", "force", "stable", "contact", "energy"):
+            out[f"{key}_{k}"] = np.full(n, math.nan)
+    given = {name: value for name, value in zip(EQUILIBRIA_PHYSICS, (adhesion, bending, edge, poisson_ratio))
+             if value is not None}
+    for shorthands, idx in _physics_groups(given, n):
+        _equilibria_group(g, h, shorthands, idx[error[idx] == ""], out, error)
+    out["error"] = error
+    return out
+
+
+def _checked_points(name: str, values, n: int | None = None):
+    """``(floats, errors)``: ``values`` as a float array of ``n`` points, and per point ``""`` or the
+    error :func:`elastocap.statics.equilibria` raises for it (checked per element only if needed)."""
+    import numpy as np
+
+    from elastocap.params import check_gamma, check_hinf
+
+    check = {"gamma": check_gamma, "hinf": check_hinf}[name]
+    arr = np.atleast_1d(np.asarray(values))
+    if n is not None:
+        arr = np.broadcast_to(arr, (n,))
+    if arr.dtype.kind in "iuf":
+        floats = arr.astype(float)
+        lo, hi = (0.0, GAMMA_MAX) if name == "gamma" else (HINF_MIN, HINF_MAX)
+        with np.errstate(invalid="ignore"):
+            bad = ~(np.isfinite(floats) & (floats > 0.0) & (floats >= lo) & (floats <= hi))
+    else:
+        floats, bad = np.zeros(arr.shape), np.ones(arr.shape, dtype=bool)
+    errors = np.full(arr.shape, "", dtype=object)
+    for i in np.flatnonzero(bad):
+        try:
+            floats[i] = check(arr[i].item() if isinstance(arr[i], np.generic) else arr[i])
+        except (ValueError, TypeError) as exc:
+            floats[i], errors[i] = 1.0, f"{type(exc).__name__}: {exc}"
+    return floats, errors
+
+
+def _physics_groups(given: dict, n: int):
+    """Yield ``(shorthands, indices)``: the points of each distinct combination of physics values."""
+    import numpy as np
+
+    per_point = {k: np.asarray(v) for k, v in given.items() if np.ndim(v) > 0}
+    fixed = {k: v for k, v in given.items() if k not in per_point}
+    if not per_point:
+        yield fixed, np.arange(n)
+        return
+    code = np.zeros(n, dtype=np.int64)
+    for k, v in per_point.items():
+        v = np.broadcast_to(v, (n,))
+        if v.dtype == object:  # tell 0.1 from "0.1": keys with the type
+            v = np.array([f"{type(x).__name__}:{x!r}" for x in v])
+        values, inverse = np.unique(v, return_inverse=True)
+        code = code * len(values) + inverse.ravel()
+    _, first, inverse = np.unique(code, return_index=True, return_inverse=True)
+    for j, i in enumerate(first):
+        point = {k: np.broadcast_to(v, (n,))[i] for k, v in per_point.items()}
+        yield fixed | {k: v.item() if isinstance(v, np.generic) else v for k, v in point.items()}, \
+            np.flatnonzero(inverse.ravel() == j)
+
+
+def _equilibria_group(g, h, shorthands: dict, idx, out: dict, error) -> None:
+    """Fill ``out`` at the points ``idx`` that share the physics ``shorthands`` (or their ``error``)."""
+    import numpy as np
+
+    from elastocap.statics.grid import equilibria_batch
+    from elastocap.statics.solve import statics_physics
+
+    if not idx.size:
+        return
+    try:
+        physics = statics_physics(**shorthands)
+    except (ValueError, TypeError) as exc:
+        error[idx] = f"{type(exc).__name__}: {exc}"
+        return
+    res = equilibria_batch(g[idx], h[idx], physics=physics)
+    count = res["n_equilibria"].astype(int)
+    for i in np.flatnonzero(count > MAX_BRANCHES):
+        error[idx[i]] = (f"RuntimeError: {count[i]} equilibria at gamma={g[idx[i]]!r}, hinf={h[idx[i]]!r}; "
+                         f"at most {MAX_BRANCHES} expected")
+    out["n_equilibria"][idx] = count
+    out["flooded"][idx] = res["flooded"]
+    for k in range(MAX_BRANCHES):
+        absent = ~res[f"present_{k}"]
+        for key in ("r_m", "h_m", "c", "force", "stable", "contact", "energy"):
+            column = res[f"{key}_{k}"].astype(float)
+            column[absent] = math.nan
+            out[f"{key}_{k}"][idx] = column
 
 
 #: time series of :class:`elastocap.dynamics.Result` summarised by their last value
