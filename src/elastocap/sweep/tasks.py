@@ -257,8 +257,9 @@ def _accepted(func, kwargs: dict) -> dict:
 def equilibria_task(gamma, hinf, **kwargs) -> dict:
     """All equilibria at ``(gamma, hinf)`` as a flat dict, padded with NaN ('absent').
 
-    ``kwargs`` (e.g. ``adhesion``) go to :func:`elastocap.statics.equilibria`, and those
-    it shares with :func:`elastocap.statics.flooded` to that too.
+    ``kwargs`` (e.g. ``adhesion``, ``bending``) go to :func:`elastocap.statics.equilibria`;
+    ``flooded`` is 1 where it finds no equilibrium (:func:`elastocap.statics.flooded` of the same
+    physics).  The ``equilibria`` sweep runs :func:`equilibria_batched_task`, its batched twin.
 
     Keys are ``n_equilibria``, ``flooded`` and, for ``k < MAX_BRANCHES`` in
     order of increasing R_M, ``r_m_k, h_m_k, c_k, force_k, stable_k, contact_k, energy_k``
@@ -271,8 +272,7 @@ def equilibria_task(gamma, hinf, **kwargs) -> dict:
     eqs = statics.equilibria(gamma, hinf, **kwargs)
     if len(eqs) > MAX_BRANCHES:
         raise RuntimeError(f"{len(eqs)} equilibria at gamma={gamma}, hinf={hinf}; at most {MAX_BRANCHES} expected")
-    flooded = statics.flooded(gamma, hinf, **_accepted(statics.flooded, kwargs))
-    out = {"n_equilibria": len(eqs), "flooded": float(bool(flooded))}
+    out = {"n_equilibria": len(eqs), "flooded": float(not eqs)}  # statics.flooded, of the full physics
     nan = math.nan
     for k in range(MAX_BRANCHES):
         e = eqs[k] if k < len(eqs) else None
@@ -399,7 +399,8 @@ def _equilibria_group(g, h, shorthands: dict, idx, out: dict, error) -> None:
     res = equilibria_batch(g[idx], h[idx], physics=physics)
     count = res["n_equilibria"].astype(int)
     for i in np.flatnonzero(count > MAX_BRANCHES):
-        error[idx[i]] = (f"RuntimeError: {count[i]} equilibria at gamma={g[idx[i]]!r}, hinf={h[idx[i]]!r}; "
+        gamma, hinf = float(g[idx[i]]), float(h[idx[i]])
+        error[idx[i]] = (f"RuntimeError: {count[i]} equilibria at gamma={gamma!r}, hinf={hinf!r}; "
                          f"at most {MAX_BRANCHES} expected")
     out["n_equilibria"][idx] = count
     out["flooded"][idx] = res["flooded"]
