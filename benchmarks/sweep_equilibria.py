@@ -1,0 +1,129 @@
+"""``sweep equilibria`` over 1e4, 1e5 and 1e6 points on a local cluster of 2 workers.
+
+Case (fixed): ``run_sweep("equilibria", grid=...)`` over ``Gamma = logspace(-2, 5, m)`` x
+``H_inf = geomspace(0.3, 300, m)`` (``m`` = 100, 316, 1000), ``workers=2`` (a
+:class:`~dask.distributed.LocalCluster` started by the sweep), the task's default batch
+(:data:`elastocap.sweep.tasks.EQUILIBRIA_BATCH` points per dask task, vectorised on the compiled grid
+statics); and, as the "before", the point-by-point task
+(:func:`elastocap.sweep.tasks.equilibria_task`, 200 points per dask task, what ``equilibria``
+ran until v0.3) at 1e4 points.
+
+Printed, medians over ``--repeats``: the sweep's wall time (``SweepReport.elapsed``: planning,
+the workers, the shards and the manifest, cluster start-up excluded), the start-up, and CPU
+seconds of the driver (this process: planning, writing the store, dask's scheduler) and of the
+worker processes (``RUSAGE_CHILDREN``, reaped when the cluster closes; start-up included).  The
+machine is shared: the CPU times are the comparable numbers, the wall times depend on the load
+(printed).  Accuracy beside the time: at ``--check`` points drawn from the store, the number of
+points whose count of equilibria differs from :func:`elastocap.statics.equilibria`'s and the
+largest relative difference of ``R_M``, force and energy.
+
+Run: ``python benchmarks/sweep_equilibria.py [--repeats 3] [--sizes 1e4 1e5 1e6] [--check 300]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import resource
+import shutil
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPEATS, CHECK = 3, 300
+SIZES = (1e4, 1e5, 1e6)
+BEFORE_SIZE = 1e4
+POINTWISE = "equilibria_pointwise"
+
+
+def grid_of(n: float) -> dict:
+    m = int(round(math.sqrt(n)))
+    return {"gamma": np.logspace(-2, 5, m).tolist(), "hinf": np.geomspace(0.3, 300, m).tolist()}
+
+
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def _once(function: str, grid: dict, store: Path, batch_size) -> dict:
+    from elastocap.sweep import run_sweep
+
+    c0, w0 = time.process_time(), _children_cpu()
+    rep = run_sweep(function, grid=grid, store=store, workers=2, batch_size=batch_size, progress=False)
+    return {"elapsed": rep.elapsed, "startup": rep.startup, "driver_cpu": time.process_time() - c0,
+            "worker_cpu": _children_cpu() - w0, "failed": rep.n_failed, "n": rep.n_run, "batches": rep.n_batches}
+
+
+def accuracy(store: Path, n_check: int, seed: int = 0) -> dict:
+    """Disagreements with :func:`elastocap.statics.equilibria` at ``n_check`` points of the store."""
+    from elastocap import statics
+    from elastocap.sweep import load_sweep
+    from elastocap.sweep.tasks import MAX_BRANCHES
+
+    ds = load_sweep(store)
+    rng = np.random.default_rng(seed)
+    gi = rng.integers(0, ds.sizes["gamma"], n_check)
+    hi = rng.integers(0, ds.sizes["hinf"], n_check)
+    count_diff, rel = 0, 0.0
+    for i, j in zip(gi, hi):
+        p = ds.isel(gamma=int(i), hinf=int(j))
+        eqs = statics.equilibria(float(p.gamma), float(p.hinf))
+        if len(eqs) != int(p.n_equilibria):
+            count_diff += 1
+            continue
+        for k, e in enumerate(eqs[:MAX_BRANCHES]):
+            for key in ("r_m", "force", "energy"):
+                got, want = float(p[f"{key}_{k}"]), getattr(e, key)
+                rel = max(rel, abs(got - want) / max(abs(want), 1e-300))
+    return {"count_diff": count_diff, "rel": rel}
+
+
+def _row(label: str, n: int, batch, runs: list, acc: dict) -> list:
+    med = {k: statistics.median(r[k] for r in runs) for k in ("elapsed", "startup", "driver_cpu", "worker_cpu")}
+    cpu = med["driver_cpu"] + med["worker_cpu"]
+    return [label, f"{n:.0e}" if n >= 1e4 else n, batch, f"{med['elapsed']:.2f}", f"{med['startup']:.1f}",
+            f"{med['driver_cpu']:.2f}", f"{med['worker_cpu']:.2f}", f"{cpu / n * 1e6:.1f}",
+            max(r["failed"] for r in runs), f"{acc['count_diff']}/{acc['n']}", f"{acc['rel']:.1e}"]
+
+
+def main(argv=None) -> int:
+    from _timing import print_table
+
+    from elastocap.sweep.tasks import EQUILIBRIA_BATCH, register_task
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=REPEATS)
+    ap.add_argument("--sizes", type=float, nargs="+", default=list(SIZES))
+    ap.add_argument("--check", type=int, default=CHECK)
+    ap.add_argument("--no-before", action="store_true", help="skip the point-by-point task")
+    args = ap.parse_args(argv)
+    register_task(POINTWISE, "elastocap.sweep.tasks:equilibria_task", batch_size=200)
+    cases = [] if args.no_before else [("point by point (before)", POINTWISE, BEFORE_SIZE, 200)]
+    cases += [("batched, compiled", "equilibria", n, EQUILIBRIA_BATCH) for n in args.sizes]
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="elastocap-bench-") as tmp:
+        for label, function, n, batch in cases:
+            grid = grid_of(n)
+            runs = []
+            for i in range(args.repeats):
+                store = Path(tmp) / f"{function}-{n:g}-{i}"
+                runs.append(_once(function, grid, store, batch))
+                if i < args.repeats - 1:
+                    shutil.rmtree(store)
+            acc = accuracy(store, args.check) | {"n": args.check}
+            shutil.rmtree(store)
+            rows.append(_row(label, runs[0]["n"], batch, runs, acc))
+    print(f"sweep equilibria on 2 local workers, median of {args.repeats} (load average at the end: "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
+    print_table(rows, ["task", "points", "batch", "wall [s]", "start-up [s]", "CPU driver [s]", "CPU workers [s]",
+                       "CPU us/point", "failed", "count differs", "max rel. diff"])
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
