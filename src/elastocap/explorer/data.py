@@ -110,20 +110,50 @@ def regime_payload(land: Landscape, hinf_range=HINF_RANGE, columns: int = MAP_CO
     return {"quads": quads, "lines": _polylines(lines)}
 
 
+#: largest jump of ln H_inf between neighbouring columns that still continues a boundary line
+#: (the folds move like the square root of the distance to a cusp: a few per cent per column)
+LINK_LOG_HINF = 0.35
+
+
 def _polylines(points: dict) -> dict:
-    """Points ``(gamma, hinf, piece)`` of each boundary joined into lines (NaN between pieces)."""
+    """Points ``(gamma, hinf, piece)`` of each boundary joined into lines (NaN between lines).
+
+    A boundary may cross a column of the map at several heights (the two folds, two onset
+    points), and one fold is the end of a piece and the start of the next.  So each line is
+    followed from column to column: a point continues the line whose last point, in the column
+    before, is nearest in ``ln H_inf`` (each line and point used once, within
+    :data:`LINK_LOG_HINF`); any other point starts a line.  (Joining the points of a piece in
+    order of ``Gamma`` instead drew a vertical stroke per column between the two folds of a piece
+    bounded by folds at both ends: a solid black band at W > 0.)
+    """
     out = {}
     for name, pts in points.items():
-        pts = sorted(set(pts), key=lambda p: (p[2] if name == "fold" else 0, p[0]))
-        xs, ys, prev = [], [], None
-        for g, h, j in pts:
-            key = j if name == "fold" else 0
-            if prev is not None and key != prev:  # a break (JSON null, NaN on the page)
+        columns: dict = {}
+        for g, h, _ in pts:
+            columns.setdefault(_round(g), set()).add(_round(h))
+        lines: list[list] = []
+        open_lines: list[int] = []
+        for g in sorted(columns):
+            heights = sorted(columns[g])
+            pairs = sorted((abs(math.log(h / lines[k][-1][1])), k, h) for k in open_lines for h in heights)
+            continued, used = [], set()
+            for dist, k, h in pairs:
+                if dist <= LINK_LOG_HINF and k not in continued and h not in used:
+                    lines[k].append((g, h))
+                    continued.append(k)
+                    used.add(h)
+            for h in heights:
+                if h not in used:
+                    lines.append([(g, h)])
+                    continued.append(len(lines) - 1)
+            open_lines = continued
+        xs, ys = [], []
+        for line in lines:
+            if xs:  # a break (JSON null, NaN on the page)
                 xs.append(None)
                 ys.append(None)
-            xs.append(_round(g))
-            ys.append(_round(h))
-            prev = key
+            xs += [g for g, _ in line]
+            ys += [h for _, h in line]
         out[name] = {"gamma": xs, "hinf": ys}
     return out
 

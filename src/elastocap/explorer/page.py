@@ -190,10 +190,11 @@ def _figures():
               line_color="black")
     m.scatter("x", "y", source=src("map_point", x=[], y=[]), marker="circle_cross", size=15, fill_alpha=0.0,
               line_color="black", line_width=2)
-    m.legend.location = "top_left"
     m.legend[0].name = "map_legend"  # its first items are the regions, shown where they occur
+    m.add_layout(m.legend[0], "right")  # beside the data, never over a region (the corner it covered)
+    m.legend.location = "top_left"
     m.legend.label_text_font_size = "8pt"
-    m.legend.background_fill_alpha = 0.85
+    m.legend.spacing, m.legend.padding = 0, 4
     m.xaxis.axis_label, m.yaxis.axis_label = "deformability Γ", "clamp height H∞"
     for ev in (events.Tap, events.PanStart, events.Pan):
         m.js_on_event(ev, pick)
