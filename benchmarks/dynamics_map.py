@@ -8,13 +8,22 @@ the cached compiled kernels, included), the median and total CPU time per run (s
 workers), the statuses, and the range of the final force.  Target: 100 runs in at most 60 s
 on 2 workers.
 
-Run: ``python benchmarks/dynamics_map.py [--w 0:1:10] [--eps 5e-4:2e-3:10] [--workers 2]``.
+``--sweep``: the same map as ``elastocap sweep simulate`` does it -- ``run_sweep("simulate",
+grid={"adhesion": W, "film": eps}, fixed={"gamma": 1000, "hinf": 5, "t_end": 1e4}, workers=2)``
+on a local dask cluster, one run per task, into a store -- printing the sweep's wall time
+(cluster start-up apart), the CPU seconds of the driver and of the workers (``RUSAGE_CHILDREN``),
+the runs' own time (``wall_time`` of each point, summed) and the same statuses and forces.
+(The sweep task samples the default output times, the pool case only ``t_end``.)
+
+Run: ``python benchmarks/dynamics_map.py [--w 0:1:10] [--eps 5e-4:2e-3:10] [--workers 2] [--sweep]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import collections
+import resource
+import tempfile
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor
@@ -46,12 +55,42 @@ def one_run(point):
     return w, eps, r.status, float(r.force[-1]), r.stats["nsteps"], time.process_time() - c0
 
 
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def sweep_map(ws, epss, workers: int) -> None:
+    """The map through ``run_sweep("simulate", ...)`` on a local dask cluster (``--sweep``)."""
+    from elastocap.sweep import load_sweep, run_sweep
+
+    grid = {"adhesion": [float(w) for w in ws], "film": [float(e) for e in epss]}
+    with tempfile.TemporaryDirectory(prefix="elastocap-bench-") as tmp:
+        t0, c0, k0 = time.perf_counter(), time.process_time(), _children_cpu()
+        rep = run_sweep("simulate", grid=grid, fixed={"gamma": GAMMA, "hinf": HINF, "t_end": T_END},
+                        store=f"{tmp}/s", workers=workers, batch_size=1, progress=False)
+        total, driver, worker = time.perf_counter() - t0, time.process_time() - c0, _children_cpu() - k0
+        ds = load_sweep(f"{tmp}/s")
+        statuses = collections.Counter(str(s) for s in np.ravel(ds.run_status.values))
+        runs = np.ravel(ds.wall_time.values)
+        forces = np.ravel(ds.force.values)
+    print(f"{rep.n_run} touchdown runs (Gamma={GAMMA:g}, H_inf={HINF:g}, t_end={T_END:g}) as `sweep simulate` "
+          f"on {rep.workers} local dask workers: wall {rep.elapsed:.1f} s (+ start-up {rep.startup:.1f} s; "
+          f"{total:.1f} s in all); CPU driver {driver:.1f} s, workers {worker:.1f} s; run time per run median "
+          f"{np.nanmedian(runs):.2f} s, sum {np.nansum(runs):.1f} s; failed {rep.n_failed}; statuses "
+          f"{dict(statuses)}; final force {np.nanmin(forces):.4g} .. {np.nanmax(forces):.4g}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--w", default="0:1:10", help="adhesion grid lo:hi:n (linear)")
     ap.add_argument("--eps", default="5e-4:2e-3:10", help="film grid lo:hi:n (logarithmic)")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--sweep", action="store_true", help="run the map as `sweep simulate` on a local dask cluster")
     args = ap.parse_args(argv)
+    if args.sweep:
+        sweep_map(_grid(args.w, False), _grid(args.eps, True), args.workers)
+        return
     points = [(float(w), float(e)) for w in _grid(args.w, False) for e in _grid(args.eps, True)]
     w0 = time.perf_counter()
     with ProcessPoolExecutor(args.workers) as pool:

@@ -122,3 +122,14 @@ def test_a_sweep_with_adhesion_as_an_axis_and_the_edge_as_a_string(tmp_path):
                         assert math.isnan(float(p[key]))
                     else:
                         assert float(p[key]) == pytest.approx(want, rel=REL, abs=1e-300), key
+
+
+def test_id_text_is_the_joined_id_strings():
+    """The manifest's and the batch names' text of task ids, written without a string per id."""
+    from elastocap.sweep.spec import id_strings, id_text
+
+    ids = np.array([0, 1, 2**64 - 1, 0x0123456789ABCDEF], dtype=np.uint64)
+    hexes = id_strings(ids)
+    assert id_text(ids) == ",".join(hexes)
+    assert id_text(ids, quote='"') == ",".join(f'"{h}"' for h in hexes)
+    assert id_text(ids, sep="") == "".join(hexes) and id_text(ids[:0]) == ""

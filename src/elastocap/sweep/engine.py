@@ -43,7 +43,7 @@ import numpy as np
 from .cluster import SCHEDULER_TIMEOUT, connect, quiet_dask  # noqa: F401 - SCHEDULER_TIMEOUT re-exported
 from .limits import MAX_LOCAL_WORKERS
 from .records import columns_of_rows, concat_columns, pack_shard, status_codes
-from .spec import SweepSpec, id_integers, id_strings
+from .spec import SweepSpec, id_integers, id_strings, id_text
 from .store import STATUS_CODES, SweepStore, holds_sweep
 from .tasks import TASKS, check_arguments, check_trusted, get_task, task_parameters
 from .worker import MAX_ERROR_CHARS, error_text, run_batch, run_chunk, worker_version  # noqa: F401 - re-exported
@@ -360,9 +360,9 @@ class _Plan:
     def _batch(self, idx: np.ndarray, ids: np.ndarray):
         """``(batch_id, batch)``: the batch as :func:`~elastocap.sweep.worker.run_chunk` takes it."""
         self.n_batches += 1
+        if self.task.batched:  # no id strings: the name is the SHA-1 of the same text
+            return hashlib.sha1(id_text(ids).encode()).hexdigest()[:16], (ids, self.spec.columns_at(idx))
         hexes = id_strings(ids)
-        if self.task.batched:
-            return _batch_id(hexes), (ids, self.spec.columns_at(idx))
         return _batch_id(hexes), list(zip(hexes, self.spec.points_at(idx)))
 
     def peek(self):

@@ -256,8 +256,12 @@ def pack_shard(batch_id: str, cols: dict) -> bytes:
     if len(failed):
         data["failed_point"] = ("failed", failed.astype(np.int64))
         data["error"] = ("failed", np.asarray(cols["error"], dtype=object)[failed].astype(str).astype(object))
-    versions, version_index = np.unique(np.asarray(cols["version"], dtype=str), return_inverse=True)
-    versions = versions.tolist()
+    version = np.asarray(cols["version"], dtype=object)
+    if n and (version == version[0]).all():  # the usual case, without sorting a string per point
+        versions, version_index = [str(version[0])], None
+    else:
+        versions, version_index = np.unique(version.astype(str), return_inverse=True)
+        versions = versions.tolist()
     if len(versions) > 1:
         data["version"] = ("point", version_index.astype(np.uint8))
     for k in strings:

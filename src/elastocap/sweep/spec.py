@@ -32,7 +32,7 @@ import numpy as np
 
 from .limits import MAX_POINTS
 
-__all__ = ["SweepSpec", "parse_param", "parse_value", "point_id", "id_strings", "id_integers"]
+__all__ = ["SweepSpec", "parse_param", "parse_value", "point_id", "id_strings", "id_integers", "id_text"]
 
 #: hex digits of the SHA-1 used as task id (64 bits: no collisions in practice)
 ID_LENGTH = 16
@@ -176,6 +176,21 @@ def id_strings(ids) -> list[str]:
     """Task ids as the hex strings :func:`point_id` gives, from :meth:`SweepSpec.id_array` integers."""
     text = np.asarray(ids, dtype=np.uint64).astype(">u8").tobytes().hex()
     return [text[i:i + ID_LENGTH] for i in range(0, len(text), ID_LENGTH)]
+
+
+def id_text(ids, sep: str = ",", quote: str = "") -> str:
+    """``sep.join(quote + h + quote for h in id_strings(ids))`` without a Python string per id
+    (a million ids in ~20 ms, not ~0.5 s: the manifest line and the batch names of large sweeps)."""
+    ids = np.asarray(ids, dtype=np.uint64)
+    hexes = np.frombuffer(ids.astype(">u8").tobytes().hex().encode("ascii"), dtype=np.uint8)
+    q, s = (np.frombuffer(x.encode("ascii"), dtype=np.uint8) for x in (quote, sep))
+    rows = np.empty((len(ids), 2 * len(q) + ID_LENGTH + len(s)), dtype=np.uint8)
+    rows[:, :len(q)] = q
+    rows[:, len(q):len(q) + ID_LENGTH] = hexes.reshape(-1, ID_LENGTH)
+    rows[:, len(q) + ID_LENGTH:2 * len(q) + ID_LENGTH] = q
+    rows[:, 2 * len(q) + ID_LENGTH:] = s
+    data = rows.tobytes()
+    return data[:max(0, len(data) - len(s))].decode("ascii")
 
 
 def id_integers(ids) -> np.ndarray:

@@ -49,7 +49,7 @@ from .records import (DAMAGED_DIR, LEGACY_FORMAT, LOCK_FILE, MANIFEST_FILE, NETC
                       SHARD_DIR, SPEC_FILE, STORE_FORMAT, Damage, DamagedStoreError, columns_of_rows, load_meta,
                       meta_of, open_dir, pack_shard, read_shard, scan_manifest as _scan_manifest, spec_of,
                       status_codes)
-from .spec import SweepSpec, id_integers, id_strings
+from .spec import SweepSpec, id_integers, id_text
 
 __all__ = ["SweepStore", "STORE_FORMAT", "LEGACY_FORMAT", "DamagedStoreError", "Damage", "scan_store",
            "scan_manifest", "read_manifest", "holds_sweep", "load_meta", "load_spec", "shard_problem",
@@ -174,9 +174,9 @@ class SweepStore:
             self._remember(rec)
             self._trusted_lines.append(line)
 
-    def _remember(self, rec: dict, ids: np.ndarray | None = None) -> None:
+    def _remember(self, rec: dict, ids: np.ndarray | None = None, codes: np.ndarray | None = None) -> None:
         self._ids.append(id_integers(rec["points"]) if ids is None else np.asarray(ids, dtype=np.uint64))
-        self._status.append(status_codes(rec["status"]))
+        self._status.append(status_codes(rec["status"]) if codes is None else codes)
         self.versions.update(rec.get("versions") or [""])
         self.records.append({k: v for k, v in rec.items() if k not in ("points", "status")})
 
@@ -323,7 +323,8 @@ class SweepStore:
         ``cols`` holds ``id`` (uint64), ``status, error, elapsed, version`` per point and ``outputs``
         (name -> array); see :func:`~elastocap.sweep.records.columns_of_rows`.  ``batch_id``
         names the shard (a plain name, :data:`~elastocap.sweep.fs.SHARD_NAME`); ``batches``
-        lists the dask tasks committed together.  Returns the manifest record.
+        lists the dask tasks committed together.  Returns the manifest record, less its per-point
+        lists (``points``, ``status``).
         """
         import hashlib
 
@@ -335,14 +336,17 @@ class SweepStore:
             name, k = f"{batch_id}-{k}.nc", k + 1
         self.fs.write_atomic(name, data, SHARD_DIR, replace=False)
         versions = sorted(set(np.asarray(cols["version"], dtype=object).tolist()))
-        failed = int(status_codes(cols["status"]).sum())
+        codes = status_codes(cols["status"])
         rec = {"batch": batch_id, "batches": batches or [batch_id], "shard": f"{SHARD_DIR}/{name}",
-               "points": id_strings(cols["id"]), "status": np.asarray(cols["status"], dtype=object).tolist(),
-               "bytes": len(data), "sha256": hashlib.sha256(data).hexdigest(), "n_failed": failed,
+               "bytes": len(data), "sha256": hashlib.sha256(data).hexdigest(), "n_failed": int(codes.sum()),
                "n": len(cols["id"]), "spec_sha256": self.spec.digest(), "versions": versions,
                "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
-        self.fs.append(MANIFEST_FILE, (json.dumps(rec, separators=(",", ":")) + "\n").encode())
-        self._remember(rec, cols["id"])
+        # the per-point lists as text, written without a Python string per point (large sweeps)
+        quoted = np.asarray([json.dumps(x) for x in POINT_STATUSES], dtype=object)
+        lists = (f',"points":[{id_text(cols["id"], quote=chr(34))}],'
+                 f'"status":[{",".join(quoted[codes].tolist())}]}}')
+        self.fs.append(MANIFEST_FILE, (json.dumps(rec, separators=(",", ":"))[:-1] + lists + "\n").encode())
+        self._remember(rec, cols["id"], codes)
         return rec
 
 
