@@ -167,6 +167,22 @@ def lab_argv():
         lambda a: ["lab", *a])
 
 
+
+def design_argv():
+    """Mostly bad inputs (a valid design runs the dynamics of its candidates: a few seconds)."""
+    load = mostly(st.sampled_from(["26.5mN", "2.7g"]), st.sampled_from(["", "abc", "-1 mN", "1e400 N", "5 mm",
+                                                                        "nan mN", "0 g"]), 40)
+    wait = mostly(st.sampled_from(["30s", "1 min"]), st.sampled_from(["", "-1 s", "5 mm", "0 s", "inf s"]), 60)
+    volume = mostly(st.sampled_from(["1uL..20uL", "10uL"]), st.sampled_from(["20uL..1uL", "abc..1uL", "1uL..", "..",
+                                                                             "1 mm..2 mm"]), 60)
+    gap = mostly(st.sampled_from(["0.1..2mm", "0.5mm"]), st.sampled_from(["2mm..0.1mm", "0 mm", "-1mm..1mm"]), 60)
+    return options({"--load": load, "--max-wait": wait, "--volume": volume, "--gap": gap,
+                    "--preset": mostly(st.just("load-test"), st.sampled_from(["nope", ""])),
+                    "--candidates": mostly(st.just("1"), st.sampled_from(["0", "-1", "2.5", "x"]), 90),
+                    "--cells": mostly(st.just("20"), st.sampled_from(["5", "x", "1e9"]), 90), "--json": None},
+                   required=("--load", "--max-wait"), always=("--candidates", "--cells")).map(
+        lambda a: ["design", *a])
+
 STEPS = ["hold for 0.01 s", "hold for 0.02 s", "set tension to 5 N/m", "hold at 0.74 mm for 0.01 s",
          "hold for 1e400 s", "hold for -1 s", "hold for nan s", "jump", "", "hold for 1 parsec",
          "lower 5 um every 0.01 s 1 times", "ramp tension to 7 N/m over 0.01 s", "lower to 0 mm at 1 um/s"]
@@ -329,6 +345,7 @@ def explore_argv():
 
 STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
               "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15),
+              "design": (design_argv, 10),
               "lab run": (lab_run_argv, 30), "lab examples": (lab_examples_argv, 20), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
               "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
 

@@ -93,7 +93,7 @@ def test_adhesion_energy_enters_as_w_over_gamma_cos_theta():
     s = _system(adhesion_energy=Q_(29.0, "mJ/m^2"))
     assert s.adhesion == pytest.approx(29e-3 / (32.1e-3 * math.cos(math.radians(23.5))), rel=1e-12)
     assert s.with_(adhesion_energy="0 mJ/m^2").adhesion == 0.0 == _system().adhesion
-    assert s.contact_model.adhesion == s.adhesion
+    assert s.physics.adhesion == s.adhesion
     dim = ec.equilibria(s.gamma, s.hinf, adhesion=s.adhesion)
     si = s.equilibria()
     assert [e.force for e in si] == [s.force_to_si(e.force) for e in dim]
