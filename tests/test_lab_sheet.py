@@ -212,3 +212,13 @@ def test_the_map_runs_as_a_sweep_and_matches_the_direct_call(tmp_path):
         assert str(row.outcome.values) == direct["outcome"] == "detached"
         for key in ("force_at_lift", "t_hold", "beta", "eps", "h_m_at_lift"):
             assert float(row[key]) == pytest.approx(direct[key], rel=1e-9), key
+
+
+def test_the_table_shows_a_finding_as_agreement_or_disagreement():
+    from elastocap.paper import ClaimResult, Report, render_html
+
+    report = Report(outdir=".")
+    report.claims = [ClaimResult("an experiment", "held", ("9d",), "dropped", False, finding=True),
+                     ClaimResult("another", "held", ("9d",), "held", True, finding=True)]
+    page = render_html(report)
+    assert "DISAGREEMENT" in page and "agreement</span>" in page and page.count("(experiment; a finding)") == 2
