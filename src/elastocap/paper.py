@@ -30,15 +30,17 @@ __all__ = ["reproduce", "plan", "claims_for", "claim_parameters", "render_html",
 #: estimated seconds of each kind of run: the longest run of that kind, CPU seconds measured one
 #: after another in one process on the shared 2-core machine (``benchmarks/paper.py --cases costs``);
 #: the longest start first, and only the order in which runs start depends on these numbers
-RUN_COSTS = {
-    "adhesion_map_point": 23.5, "experiment_protocol_run": 13.7, "contact_approach": 2.8, "load_test": 2.5, "dynamic_yank": 2.4,
+RUN_COSTS = {  # adhesion_map_point: the longest test of the map's sweep on 2 workers (docs/bending.md)
+    "adhesion_map_point": 23.5, "experiment_protocol_run": 13.7, "contact_approach": 2.8, "load_test": 2.5,
+    "dynamic_yank": 2.4,
     "hold_force": 2.3, "tension_change_run": 1.6, "force_approach": 1.4, "noncontact_approach": 0.7,
     "optimal_detachment": 0.55, "decay_fit": 0.5, "dimple_snapshots": 0.3, "branch_table_gamma": 0.3,
     "regime_map": 0.2, "fold_curves": 0.06, "branch_table": 0.01, "PhysicalSystem.branch_table": 0.01,
 }
 #: the same in quick mode (coarser meshes where they help; the protocols of 6d are not coarsened)
 QUICK_RUN_COSTS = {
-    **RUN_COSTS, "adhesion_map_point": 3.0, "experiment_protocol_run": 8.9, "load_test": 1.7, "dynamic_yank": 1.5, "hold_force": 1.5,
+    **RUN_COSTS, "adhesion_map_point": 3.0, "experiment_protocol_run": 8.9, "load_test": 1.7, "dynamic_yank": 1.5,
+    "hold_force": 1.5,
     "contact_approach": 1.2, "tension_change_run": 0.9, "force_approach": 0.9, "noncontact_approach": 0.5,
     "dimple_snapshots": 0.2, "branch_table_gamma": 0.2, "regime_map": 0.05,
 }

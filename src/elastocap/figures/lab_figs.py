@@ -90,7 +90,8 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     for tests, color, marker, lab in ((d.tests_flat, "#1f3b73", "o", "flat start at 0.3 mm"),
                                       (d.tests_approach, "#e3a505", "s",
                                        f"lowered from {APPROACH_GAP_9D * 1e3:g} mm at 5 $\\mu$m/s"),
-                                      (d.tests_sheet, "#8c2d9c", "D", f"sheet $\\beta$ = {d.sheet.bending:.1e}, flat start")):
+                                      (d.tests_sheet, "#8c2d9c", "D",
+                                       f"sheet $\\beta$ = {d.sheet.bending:.1e}, flat start")):
         det = [(r.t_wait, max(r.t_hold, y_bot)) for r in tests if r.outcome == "detached"]
         held = [r.t_wait for r in tests if r.outcome in ("attached", "held")]
         if det:

@@ -285,15 +285,18 @@ def _map_text(n: dict) -> str:
             f" × t_wait {_axis(n['waits'], ' s')} at the sheet's β = {n['beta']:.2g} ({n['n']} tests)")
     outcomes = ", ".join(f"{v} {k}" for k, v in sorted(n["outcomes"].items()))
     if n["reproducing"]:
-        found = "agreement in " + "; ".join(f"W = {w:g}, film {f:g} nm, μ = {m:g} Pa s" for w, f, m in n["reproducing"])
+        found = "agreement in " + "; ".join(f"W = {w:g}, film {f:g} nm, μ = {m:g} Pa s"
+                                            for w, f, m in n["reproducing"])
     else:
         found = (f"DISAGREEMENT: no region of {grid} reproduces it ({outcomes}; force at lift "
                  f"{n['f_min'] * 1e3:.2f}-{n['f_max'] * 1e3:.2f} mN < load {n['load'] * 1e3:.1f} mN, longest hold "
                  f"{n['hold_max']:.3g} s)")
-    lacks = (f"The model lacks, sized at the seal of the sheet's {n['seal_wait']:g} s test (h_M = {n['h_m'] * 1e9:.0f} nm, "
+    lacks = (f"The model lacks, sized at the seal of the sheet's {n['seal_wait']:g} s test "
+             f"(h_M = {n['h_m'] * 1e9:.0f} nm, "
              f"r_M = {n['r_m'] * 1e3:.2f} mm): (1) the compliance of the ~100 µm PVS coating of the plate under the "
              f"meniscus suction 2γcosθ/h_M = {n['suction'] / 1e6:.2g} MPa ({n['suction_over_modulus']:.1f} E) acting "
-             f"across the seal layer l = {n['seal_width'] * 1e6:.1f} µm: ~p l/E* = {n['coating_deflection'] * 1e6:.0f} µm, "
+             f"across the seal layer l = {n['seal_width'] * 1e6:.1f} µm: "
+             f"~p l/E* = {n['coating_deflection'] * 1e6:.0f} µm, "
              f"{n['coating_over_film']:.0f}× the {n['film_nm']:.0f} nm film (linear estimate); (2) non-axisymmetric "
              f"peeling of the sealed state, whose perimeter holds {n['perimeter_bending_lengths']:.0f} bending lengths "
              f"(√(B/T) = {n['bending_length'] * 1e3:.3f} mm; sec:concl: in practice the adhesion fails by peeling "
@@ -325,7 +328,8 @@ CLAIMS = [
           lambda n: f"contacting capacity {n['capacity'] * 1e3:.1f} mN vs load {n['load'] * 1e3:.1f} mN",
           lambda n: n["capacity"] > n["load"]),
     Claim("Adhesion test at its own Γ ≈ 1652 (film 44 nm), membrane and the sheet's own β: 2.7 g dropped for "
-          "t_wait ≤ 4 s, held for t_wait ≳ 10 s", "dropped for t_wait ≤ 4 s, held for t_wait ≳ 10 s (overnight at 15 s)",
+          "t_wait ≤ 4 s, held for t_wait ≳ 10 s",
+          "dropped for t_wait ≤ 4 s, held for t_wait ≳ 10 s (overnight at 15 s)",
           wait_test, ("9d",), _wait_text, _wait_agrees, wait_units, follows="9d", finding=True),
     Claim("Adhesion test mapped over solid-solid adhesion W, film thickness and viscosity at the sheet's β: "
           "which region drops 2.7 g for t_wait ≤ 4 s and holds it for t_wait ≳ 10 s?",
