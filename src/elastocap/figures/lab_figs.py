@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..paperdata import lab as data
-from ..paperdata.adhesion_map import MAP_ADHESIONS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
+from ..paperdata.adhesion_map import MAP_ADHESIONS, MAP_CELLS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
 from ..paperdata.lab import (APPROACH_GAP_9D, APPROACH_WAITS_9D, EXPERIMENTS, FILMS_7, FINAL_T_7,  # noqa: F401
                              GAP_MAX, HOLD_7, RAMP_7, T_MAX_9D, WAITS_9D)
 from .style import new_figure, segments, style_for, style_legend
@@ -61,7 +61,7 @@ PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
 
 def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
               cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None):
+              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS):
     """``fig:WaitExpt`` (d) at the test's own parameters: hold time against wait time, 2.7 g.
 
     The load-test preset (Gamma = 1652, h_inf = 0.3 mm) with the dynamics' default thin film

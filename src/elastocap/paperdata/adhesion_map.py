@@ -25,14 +25,26 @@ from dataclasses import dataclass, field
 
 from .._cache import spec
 
-__all__ = ["MAP_ADHESIONS", "MAP_FILMS_NM", "MAP_WAITS", "MAP_VISCOSITIES", "units_map", "AdhesionMap",
+__all__ = ["MAP_ADHESIONS", "MAP_FILMS_NM", "MAP_WAITS", "MAP_VISCOSITIES", "MAP_CELLS", "FULL_MAP_ADHESIONS",
+           "FULL_MAP_FILMS_NM", "FULL_MAP_WAITS", "FULL_MAP_VISCOSITIES", "units_map", "AdhesionMap",
            "seal_estimates", "COATING_THICKNESS", "COATING_MODULUS"]
 
-#: the map's axes (full mode): W, film [nm], t_wait [s] (the paper's), viscosity [Pa s] (both ends)
+#: the axes of the map that ``elastocap paper`` runs: W, film [nm], t_wait [s] (one wait on each side
+#: of the experiment's threshold), viscosity [Pa s] (the catalogue's 0.03, the end that drains
+#: fastest and so favours holding), on :data:`MAP_CELLS` cells: 12 tests, ~20 s of CPU.
 MAP_ADHESIONS = (0.0, 1.0, 2.0)
-MAP_FILMS_NM = (5.0, 20.0, 44.0, 200.0)
-MAP_WAITS = (1.0, 4.0, 10.0, 15.0)
-MAP_VISCOSITIES = (0.03, 0.15)
+MAP_FILMS_NM = (5.0, 200.0)
+MAP_WAITS = (4.0, 15.0)
+MAP_VISCOSITIES = (0.03,)
+#: cells of the paper's map runs: the force at lift moves by 0.2-6 % from the default mesh (measured),
+#: against a load 5-7 times the force at lift, so no outcome changes
+MAP_CELLS = 80
+#: the axes of the issue's full map, run as a sweep (``elastocap sweep adhesion_map``, docs/bending.md:
+#: 96 tests on the default mesh, all detached, 317 s on two local workers)
+FULL_MAP_ADHESIONS = (0.0, 1.0, 2.0)
+FULL_MAP_FILMS_NM = (5.0, 20.0, 44.0, 200.0)
+FULL_MAP_WAITS = (1.0, 4.0, 10.0, 15.0)
+FULL_MAP_VISCOSITIES = (0.03, 0.15)
 #: the PVS coating of the plate: thickness [m] (section 'Experiments', "~100 um") and, taken to be the
 #: sheet's PVS, Young's modulus [Pa]; incompressible (shear modulus E/3)
 COATING_THICKNESS = 100e-6
@@ -45,7 +57,7 @@ def _grid(map_adhesions, map_films, map_waits, map_viscosities):
 
 
 def units_map(map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None, map_t_max: float | None = None) -> dict:
+              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS, map_t_max: float | None = None) -> dict:
     """``{(W, film_nm, t_wait, viscosity): Spec}`` of the map's tests (module docstring)."""
     from ..lab.adhesion_map import adhesion_map_point
 

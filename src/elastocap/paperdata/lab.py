@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._cache import resolve, spec
-from .adhesion_map import MAP_ADHESIONS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
+from .adhesion_map import MAP_ADHESIONS, MAP_CELLS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
 
 #: the presets of fig:Experiment and the paper's colours (dark blue, blue-green, yellow)
 EXPERIMENTS = (("experiment-1", "#1f3b73"), ("experiment-2", "#1b9e8f"), ("experiment-3", "#e3b505"))
@@ -170,7 +170,7 @@ def hold_force(start, t_end_s, cells=None, sheet_model: str = "membrane") -> Hol
 
 def units_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
              cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-             map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None) -> dict:
+             map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS) -> dict:
     """The runs of 9d: the membrane's tests from both starts and its holds, the sheet's tests from the
     flat start and its hold, and the adhesion-test map (the ``map_*`` axes, :mod:`.adhesion_map`)."""
     from .adhesion_map import units_map
@@ -208,7 +208,7 @@ class WaitTests:
 
 def data_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
             cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-            map_viscosities=MAP_VISCOSITIES, map_cells: int | None = None) -> WaitTests:
+            map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS) -> WaitTests:
     """Hold time against wait for the 2.7 g load test (membrane from both starts, the sheet with its
     own beta from the flat start), the force during the wait, and the map (:mod:`.adhesion_map`)."""
     from .adhesion_map import AdhesionMap
