@@ -244,6 +244,23 @@ def fit_argv():
                    {"file_bytes": FIT_PROTOCOL, "data_bytes": t[0]}])
 
 
+def design_argv():
+    """``design`` on a cheap request: one volume and tension, a short gap range, one candidate on 40 cells."""
+    opts = options({
+        "--load": mostly(st.sampled_from(["2.7g", "26.5mN", "2N"]), st.sampled_from(["0 N", "abc", "-1 g", "1e400 mN", "5 mm"])),
+        "--max-wait": mostly(st.sampled_from(["30s", "0.05s"]), st.sampled_from(["0 s", "abc", "30 mN", "nan s", ""])),
+        "--volume": mostly(st.sampled_from(["20uL"]), st.sampled_from(["20uL..1uL", "abc", "-1uL", "1..", "..", "20 N/m"])),
+        "--tension": mostly(st.sampled_from(["10N/m"]), st.sampled_from(["0.5..", "0", "1e400 N/m", "5 mm", "nan N/m"])),
+        "--gap": mostly(st.sampled_from(["0.3..0.6mm", "0.5mm"]), st.sampled_from(["2..0.1mm", "0 mm", "abc", "1e30 mm"])),
+        "--max-release-work": mostly(st.sampled_from(["20uJ", "1 nJ"]), st.sampled_from(["-1 J", "abc", "3 mm"])),
+        "--margin": mostly(st.sampled_from(["1.25", "2"]), st.sampled_from(["0.5", "nan", "inf", "abc"])),
+        "--candidates": st.just("1"), "--cells": st.just("40"),
+        "-o": mostly(st.sampled_from(["d.png"]), st.sampled_from(["dir.png", "file", "/proc/x.png", "x.txt"])),
+        "--json": None}, required=("--load", "--max-wait", "--volume", "--tension", "--gap"),
+        always=("--candidates", "--cells"))
+    return opts.map(lambda a: ["design", *a])
+
+
 PARAMS = ["x=1,2", "x=linspace:0:1:3", "x=-1,1", "y=1,2", "x", "=1", "x=", "x=linspace:0:1:1e12",
           "x=arange:0:1:0", "x=nan", "x=inf,1", "1x=2", "x=logspace:0:400:3", "x=1,1", "gamma=1,10",
           "hinf=2,5", "x=arange:0:3"]
@@ -328,7 +345,7 @@ def explore_argv():
 
 
 STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
-              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15),
+              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15), "design": (design_argv, 15),
               "lab run": (lab_run_argv, 30), "lab examples": (lab_examples_argv, 20), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
               "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
 
