@@ -174,3 +174,10 @@ def test_the_json_of_a_feasible_design(capsys):
     assert out["status"] == "feasible" and out["recommended"]["pareto"] is True
     assert out["lab_command"].startswith("--volume 20uL --tension 10N/m --gap ")
     assert out["held_with_margin"] <= out["scanned"] == 40
+
+
+def test_settings_that_hold_but_cannot_start_flat_bind_the_wait():
+    from elastocap.lab.designer import _binding
+
+    text = _binding([], 3, 0.05, 0.0265, 1.25, 30.0, None)
+    assert text.startswith("max_wait:") and "pi H_inf <= 1" in text

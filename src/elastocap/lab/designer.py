@@ -302,6 +302,9 @@ def _binding(settings: list, held: int, best_static: float, load: float, margin:
     if not held:
         return (f"load: no setting holds {margin:g} x {load * 1e3:.4g} mN; the strongest static force of the "
                 f"scan is {best_static * 1e3:.4g} mN (a lower load, a smaller margin or wider ranges)")
+    if not settings:
+        return ("max_wait: every setting that holds has a flat start that floods the clamp (pi H_inf <= 1), "
+                "so the dynamics cannot start there (larger gaps or smaller volumes)")
     waits = [s.wait for s in settings if s.wait is not None]
     if not any("max_wait" not in s.fails for s in settings):
         best = f"the shortest wait found is {min(waits):.4g} s" if waits else \
