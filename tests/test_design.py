@@ -181,3 +181,21 @@ def test_settings_that_hold_but_cannot_start_flat_bind_the_wait():
 
     text = _binding([], 3, 0.05, 0.0265, 1.25, 30.0, None)
     assert text.startswith("max_wait:") and "pi H_inf <= 1" in text
+
+
+@pytest.mark.slow
+def test_a_bending_sheet_design_is_confirmed_by_the_lab():
+    """sheet_model='bending': the scan runs per tension (beta = B/(T L^2)), the dynamics and the
+    detachment with the sheet's beta; the lab's answer at the recommended setting agrees."""
+    from elastocap.lab.assessment import assess
+
+    base = preset("load-test").with_(sheet_model="bending")
+    d = design(LOAD, max_wait="30 s", base=base, volume="20uL", tension="5..10N/m", gap="0.3..0.6mm",
+               points={"tension": 2, "gap": 6}, candidates=2, cells=120)
+    assert d.status == "feasible"
+    rec = d.recommended
+    check = assess(d.system(), load=LOAD, t_end="30 s", cells=120)
+    assert d.system().physics.bending > 0 and check.holds
+    assert check.approach.load_time == pytest.approx(rec.wait, rel=1e-9)
+    work = {r["strategy"]: r["work_J"] for r in check.detachment["strategies"]}
+    assert work[rec.release_strategy] == pytest.approx(rec.release_work, rel=1e-9)
