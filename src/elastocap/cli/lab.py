@@ -53,7 +53,8 @@ load, with --load); the gaps of flooding, contact onset and the folds; the stati
 the force needs to reach 50/90/99 % of its static value, from a dynamics run from the flat start at
 the gap; the quasi-static work of separation of each detachment strategy in J; every violated model
 assumption as a warning (stderr).  With uncertainties ('32.1 +- 0.2 mN/m') the forces and gaps carry
-their propagated standard deviations.
+their propagated standard deviations (linearised), and --uncertainty-figure FIG draws figure 6 of the
+system with their bands.  For the settings that hold a given load within a wait, see 'elastocap design'.
 """
 
 
