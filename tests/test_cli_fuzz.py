@@ -168,21 +168,6 @@ def lab_argv():
 
 
 
-def design_argv():
-    """Mostly bad inputs (a valid design runs the dynamics of its candidates: a few seconds)."""
-    load = mostly(st.sampled_from(["26.5mN", "2.7g"]), st.sampled_from(["", "abc", "-1 mN", "1e400 N", "5 mm",
-                                                                        "nan mN", "0 g"]), 40)
-    wait = mostly(st.sampled_from(["30s", "1 min"]), st.sampled_from(["", "-1 s", "5 mm", "0 s", "inf s"]), 60)
-    volume = mostly(st.sampled_from(["1uL..20uL", "10uL"]), st.sampled_from(["20uL..1uL", "abc..1uL", "1uL..", "..",
-                                                                             "1 mm..2 mm"]), 60)
-    gap = mostly(st.sampled_from(["0.1..2mm", "0.5mm"]), st.sampled_from(["2mm..0.1mm", "0 mm", "-1mm..1mm"]), 60)
-    return options({"--load": load, "--max-wait": wait, "--volume": volume, "--gap": gap,
-                    "--preset": mostly(st.just("load-test"), st.sampled_from(["nope", ""])),
-                    "--candidates": mostly(st.just("1"), st.sampled_from(["0", "-1", "2.5", "x"]), 90),
-                    "--cells": mostly(st.just("20"), st.sampled_from(["5", "x", "1e9"]), 90), "--json": None},
-                   required=("--load", "--max-wait"), always=("--candidates", "--cells")).map(
-        lambda a: ["design", *a])
-
 STEPS = ["hold for 0.01 s", "hold for 0.02 s", "set tension to 5 N/m", "hold at 0.74 mm for 0.01 s",
          "hold for 1e400 s", "hold for -1 s", "hold for nan s", "jump", "", "hold for 1 parsec",
          "lower 5 um every 0.01 s 1 times", "ramp tension to 7 N/m over 0.01 s", "lower to 0 mm at 1 um/s"]
@@ -258,6 +243,23 @@ def fit_argv():
                      mostly(st.just("p.toml"), st.sampled_from(["missing.toml", "dir", "file"]), 90)).map(
         lambda t: ["fit", "d.csv", "--protocol", t[3], "--fit", t[1], *t[2],
                    {"file_bytes": FIT_PROTOCOL, "data_bytes": t[0]}])
+
+
+def design_argv():
+    """``design`` on a cheap request: one volume and tension, a short gap range, one candidate on 40 cells."""
+    opts = options({
+        "--load": mostly(st.sampled_from(["2.7g", "26.5mN", "2N"]), st.sampled_from(["0 N", "abc", "-1 g", "1e400 mN", "5 mm"])),
+        "--max-wait": mostly(st.sampled_from(["30s", "0.05s"]), st.sampled_from(["0 s", "abc", "30 mN", "nan s", ""])),
+        "--volume": mostly(st.sampled_from(["20uL"]), st.sampled_from(["20uL..1uL", "abc", "-1uL", "1..", "..", "20 N/m"])),
+        "--tension": mostly(st.sampled_from(["10N/m"]), st.sampled_from(["0.5..", "0", "1e400 N/m", "5 mm", "nan N/m"])),
+        "--gap": mostly(st.sampled_from(["0.3..0.6mm", "0.5mm"]), st.sampled_from(["2..0.1mm", "0 mm", "abc", "1e30 mm"])),
+        "--max-release-work": mostly(st.sampled_from(["20uJ", "1 nJ"]), st.sampled_from(["-1 J", "abc", "3 mm"])),
+        "--margin": mostly(st.sampled_from(["1.25", "2"]), st.sampled_from(["0.5", "nan", "inf", "abc"])),
+        "--candidates": st.just("1"), "--cells": st.just("40"),
+        "-o": mostly(st.sampled_from(["d.png"]), st.sampled_from(["dir.png", "file", "/proc/x.png", "x.txt"])),
+        "--json": None}, required=("--load", "--max-wait", "--volume", "--tension", "--gap"),
+        always=("--candidates", "--cells"))
+    return opts.map(lambda a: ["design", *a])
 
 
 PARAMS = ["x=1,2", "x=linspace:0:1:3", "x=-1,1", "y=1,2", "x", "=1", "x=", "x=linspace:0:1:1e12",
@@ -344,8 +346,7 @@ def explore_argv():
 
 
 STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
-              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15),
-              "design": (design_argv, 10),
+              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15), "design": (design_argv, 15),
               "lab run": (lab_run_argv, 30), "lab examples": (lab_examples_argv, 20), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
               "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
 
