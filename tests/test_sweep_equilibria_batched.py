@@ -133,3 +133,24 @@ def test_id_text_is_the_joined_id_strings():
     assert id_text(ids) == ",".join(hexes)
     assert id_text(ids, quote='"') == ",".join(f'"{h}"' for h in hexes)
     assert id_text(ids, sep="") == "".join(hexes) and id_text(ids[:0]) == ""
+
+
+def test_a_list_whose_points_give_different_parameters_runs_batched(tmp_path):
+    """A point of a list that does not give ``adhesion`` gets the task's default (the membrane
+    without adhesion), as it did point by point; selftest_batched's ``y`` its default 0."""
+    from elastocap.sweep.spec import SweepSpec
+    from elastocap.sweep.tasks import task_defaults
+
+    spec = SweepSpec("selftest_batched", points=[{"x": 1.0, "y": 2.0}, {"x": 3.0}])
+    cols = spec.columns_at([0, 1], task_defaults(TASKS["selftest_batched"]))
+    assert cols["y"].tolist() == [2.0, 0.0]
+    with pytest.raises(ValueError, match="`y` is missing"):
+        spec.columns_at([0, 1])
+    pts = [{"gamma": 100.0, "hinf": 8.0}, {"gamma": 100.0, "hinf": 8.0, "adhesion": 0.1}, {"gamma": 10.0, "hinf": 5.0}]
+    run_sweep("equilibria", points=pts, store=tmp_path / "s", workers=1, progress=False)
+    ds = load_sweep(tmp_path / "s")
+    assert list(ds.status.values) == ["ok"] * 3
+    for i, p in enumerate(pts):
+        for key, want in equilibria_task(**p).items():
+            got = float(ds[key].values[i])
+            assert (math.isnan(got) and math.isnan(want)) or got == pytest.approx(want, rel=REL), (i, key)

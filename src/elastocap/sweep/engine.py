@@ -45,7 +45,7 @@ from .limits import MAX_LOCAL_WORKERS
 from .records import columns_of_rows, concat_columns, pack_shard, status_codes
 from .spec import SweepSpec, id_integers, id_strings, id_text
 from .store import STATUS_CODES, SweepStore, holds_sweep
-from .tasks import TASKS, check_arguments, check_trusted, get_task, task_parameters
+from .tasks import TASKS, check_arguments, check_trusted, get_task, task_defaults, task_parameters
 from .worker import MAX_ERROR_CHARS, error_text, run_batch, run_chunk, worker_version  # noqa: F401 - re-exported
 
 __all__ = ["run_sweep", "SweepReport", "run_batch", "run_chunk"]
@@ -137,7 +137,7 @@ def _check_task(spec: SweepSpec, local: bool) -> None:
         return
     check_arguments(spec.function, spec.parameter_names(), task)
     if spec.points is not None and task.batched:
-        spec.columns_at(range(len(spec.points)))  # the same parameters at every point
+        spec.columns_at(range(len(spec.points)), task_defaults(task))  # each parameter at every point
     if spec.points is not None:
         required, _ = task_parameters(task)
         for p in spec.points:
@@ -319,6 +319,10 @@ class _Plan:
     def __init__(self, st: SweepStore, retry_failed: bool, batch_size):
         self.spec, self.retry = st.spec, retry_failed
         self.task = get_task(self.spec.function)
+        try:  # a list's point lacking a parameter of a batched task gets its default
+            self.defaults = task_defaults(self.task) if self.task.batched else None
+        except ValueError:  # the target is importable on the workers only: every point gives them all
+            self.defaults = None
         self.size = batch_size or self.task.batch_size
         self.done_ids, self.done_status = st.finished_arrays()
         damaged = sorted({p for d in st.damage for p in d.points})
@@ -361,7 +365,7 @@ class _Plan:
         """``(batch_id, batch)``: the batch as :func:`~elastocap.sweep.worker.run_chunk` takes it."""
         self.n_batches += 1
         if self.task.batched:  # no id strings: the name is the SHA-1 of the same text
-            return hashlib.sha1(id_text(ids).encode()).hexdigest()[:16], (ids, self.spec.columns_at(idx))
+            return hashlib.sha1(id_text(ids).encode()).hexdigest()[:16], (ids, self.spec.columns_at(idx, self.defaults))
         hexes = id_strings(ids)
         return _batch_id(hexes), list(zip(hexes, self.spec.points_at(idx)))
 

@@ -352,19 +352,23 @@ class SweepSpec:
         if rows:
             yield start, np.concatenate(rows)
 
-    def columns_at(self, indices) -> dict:
+    def columns_at(self, indices, defaults: dict | None = None) -> dict:
         """Each parameter as an array over the points at flat ``indices`` (for batched tasks).
 
-        Numbers give int or float arrays, anything else an object array of the values.
-        ``ValueError`` for a list whose points do not all have the same parameters.
+        Numbers give int or float arrays, anything else an object array of the values.  A point
+        of a list that lacks a parameter another point gives takes its value from ``defaults``
+        (the task's defaults: what a point-by-point call would use); ``ValueError`` if
+        ``defaults`` has none for it.
         """
         indices = np.asarray(indices, dtype=np.int64)
         if self.axes is None:
             pts = [self.points[i] for i in indices.tolist()]
-            names = list(pts[0]) if pts else []
-            if any(set(p) != set(names) for p in pts):
-                raise ValueError("a batched task needs the same parameters at every point of the list")
-            return {k: _array([p[k] for p in pts]) for k in names}
+            names = list(dict.fromkeys(k for p in pts for k in p))
+            lacking = [k for k in names if any(k not in p for p in pts) and k not in (defaults or {})]
+            if lacking:
+                raise ValueError(f"a batched task needs the same parameters at every point of the list "
+                                 f"(`{lacking[0]}` is missing at some point and has no default)")
+            return {k: _array([p.get(k, (defaults or {}).get(k)) for p in pts]) for k in names}
         subs = np.unravel_index(indices, self.shape)
         return {name: _array(self.axes[name])[sub] for name, sub in zip(self.axes, subs)}
 

@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 from ..params import GAMMA_MAX, HINF_MAX, HINF_MIN
 
 __all__ = ["TaskSpec", "TASKS", "register_task", "get_task", "resolve", "check_trusted", "task_parameters",
-           "check_arguments", "equilibria_task", "equilibria_batched_task",
+           "check_arguments", "task_defaults", "equilibria_task", "equilibria_batched_task",
            "simulate_task", "detachment_task", "selftest_task", "selftest_batched_task", "MAX_BRANCHES",
            "ABSENT_NOTE"]
 
@@ -226,6 +226,13 @@ def task_parameters(task: TaskSpec) -> tuple[list[str], list[str] | None]:
         optional += [p.name for p in inspect.signature(resolve(task.wraps)).parameters.values()
                      if p.kind in _NAMED_KINDS and p.name not in skip]
     return required, optional
+
+
+def task_defaults(task: TaskSpec) -> dict:
+    """The default value of each optional parameter of ``task``'s target (for batched tasks:
+    what a point of a list that does not give the parameter gets)."""
+    return {p.name: p.default for p in inspect.signature(resolve(task.target)).parameters.values()
+            if p.kind in _NAMED_KINDS and p.default is not inspect.Parameter.empty}
 
 
 def check_arguments(function: str, names, task: TaskSpec | None = None) -> None:
