@@ -40,6 +40,8 @@ COMMANDS = [
     "asymptotics",
     "detach",
     "lab",
+    "fit",
+    "design",
     "sweep",
     "figure",
     "paper",

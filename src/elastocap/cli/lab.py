@@ -72,12 +72,15 @@ def register(sub) -> None:
     p.add_argument("--no-dynamics", action="store_true", help="skip the dynamics run (the approach times)")
     p.add_argument("--no-detach", action="store_true", help="skip the detachment strategies")
     p.add_argument("--t-end", type=_time_type, metavar="TIME",
-                   help="length of the dynamics run, e.g. 1h (default: ten thousand times t*, the time scale)")
+                   help="length of the dynamics run, a time with its unit: s, min or h "
+                        "(default: ten thousand times t*, the time scale)")
     p.add_argument("--cells", type=bounded_int("cells", 10, 20_000), help="mesh cells of the dynamics run "
                                                                            "(default: the dynamics' default mesh)")
     p.add_argument("--list", action="store_true", help="list the presets and exit")
     p.add_argument("--materials", action="store_true", help="list the named liquids and sheets with their sources")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    p.add_argument("--uncertainty-figure", metavar="FIG",
+                   help="write figure 6 of this system with the bands of its uncertainties (.png/.pdf/.svg)")
     p.set_defaults(func=show, lab_command=None)
     lab_sub = p.add_subparsers(dest="lab_command", metavar="{run,examples}")
 
@@ -192,6 +195,10 @@ def show(args) -> int:
                            "--radius 10mm ...; see --help), 'lab run FILE.toml' or 'lab examples'")
     if args.preset is not None and args.preset not in PRESETS:
         raise _usage_error(f"lab: unknown preset {args.preset!r}; allowed: {', '.join(PRESETS)}")
+    if args.uncertainty_figure is not None:
+        from .design import _check_figure_path
+
+        _check_figure_path(args.uncertainty_figure, "--uncertainty-figure")
     system = build_from_args(args, what="lab")
     try:
         system.model_gamma()
@@ -209,6 +216,10 @@ def show(args) -> int:
     # the paper's Gamma belongs to the preset's tension and materials (Gamma does not depend on the gap)
     same_gamma = base is not None and math.isclose(system.gamma, base.system.gamma, rel_tol=1e-12)
     paper_gamma = base.paper_gamma if same_gamma else None
+    if args.uncertainty_figure is not None:
+        from ..lab.uncertainty import save_uncertainty_figure
+
+        save_uncertainty_figure(system, args.uncertainty_figure)
     if args.json:
         rep = system.report()
         rep.update({"preset": args.preset, "liquid": args.liquid, "sheet": args.sheet,
