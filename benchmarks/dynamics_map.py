@@ -15,6 +15,12 @@ on a local dask cluster, one run per task, into a store -- printing the sweep's 
 the runs' own time (``wall_time`` of each point, summed) and the same statuses and forces.
 (The sweep task samples the default output times, the pool case only ``t_end``.)
 
+Measured 2026-12-18, ``--sweep`` (the default 10 x 10 map: W = 0..1, eps = 5e-4..2e-3), on the
+shared 2-core machine at load 6-8: 100 runs, all completed, final force 0.370-0.899; wall
+839 s (+ 5.3 s start-up); CPU of the workers 643 s (6.4 s a run, start-up included), of the
+driver 36 s (dask's scheduler over the 14 minutes).  The target (100 runs in <= 60 s) is not met:
+the runs' CPU alone is 643 s, >= 320 s of wall on two free cores.
+
 Run: ``python benchmarks/dynamics_map.py [--w 0:1:10] [--eps 5e-4:2e-3:10] [--workers 2] [--sweep]``.
 """
 

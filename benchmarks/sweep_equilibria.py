@@ -17,7 +17,23 @@ machine is shared: the CPU times are the comparable numbers, the wall times depe
 points whose count of equilibria differs from :func:`elastocap.statics.equilibria`'s and the
 largest relative difference of ``R_M``, force and energy.
 
-Run: ``python benchmarks/sweep_equilibria.py [--repeats 3] [--sizes 1e4 1e5 1e6] [--check 300]``.
+Measured 2026-12-18 on the shared 2-core machine under load from other engineers' jobs (1-minute
+load 8-9: the wall times are 2-3 times what the CPU allows, compare the CPU), median of 3::
+
+    task                     points  batch  wall [s]  start-up [s]  CPU driver [s]  CPU workers [s]  CPU us/point
+    point by point (before)  1e+04   200    7.63      5.7           1.57            4.02             559.5
+    batched, compiled        1e+04   20000  3.94      2.9           0.54            2.45             298.7
+    batched, compiled        1e+05   20000  7.68      4.3           1.02            4.87             58.9
+    batched, compiled        1e+06   20000  24.10     3.9           4.60            8.26             12.9
+
+Accuracy: 0 of 300 sampled points with another count of equilibria, largest relative difference
+of R_M, force and energy 0 (the grid statics repeats the single point's arithmetic).  The
+workers' CPU includes their start-up (~2.3 s each: dask, numpy, numba and the kernels); at 1e4
+points that is all of it (one batch: one worker).  At 1e6 the 12.9 CPU-s would be ~6.5 s on two
+free cores; on this loaded machine the target (<= 10 s) was not reached in wall time.  With
+5000 points per task the 1e6 sweep took 17-18 CPU-s.
+
+Run: ``python benchmarks/sweep_equilibria.py [--repeats 3] [--sizes 1e4 1e5 1e6] [--check 300] [--batch N ...]``.
 """
 
 from __future__ import annotations
@@ -101,10 +117,12 @@ def main(argv=None) -> int:
     ap.add_argument("--sizes", type=float, nargs="+", default=list(SIZES))
     ap.add_argument("--check", type=int, default=CHECK)
     ap.add_argument("--no-before", action="store_true", help="skip the point-by-point task")
+    ap.add_argument("--batch", type=int, nargs="+", default=None,
+                    help="points per dask task of the batched rows (default: the task's)")
     args = ap.parse_args(argv)
     register_task(POINTWISE, "elastocap.sweep.tasks:equilibria_task", batch_size=200)
     cases = [] if args.no_before else [("point by point (before)", POINTWISE, BEFORE_SIZE, 200)]
-    cases += [("batched, compiled", "equilibria", n, EQUILIBRIA_BATCH) for n in args.sizes]
+    cases += [("batched, compiled", "equilibria", n, b) for n in args.sizes for b in (args.batch or [EQUILIBRIA_BATCH])]
     rows = []
     with tempfile.TemporaryDirectory(prefix="elastocap-bench-") as tmp:
         for label, function, n, batch in cases:

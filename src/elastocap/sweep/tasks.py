@@ -57,10 +57,11 @@ MAX_BRANCHES = 3
 ABSENT_NOTE = "NaN = absent: fewer equilibria exist at this point than this branch index"
 #: environment variable naming the file ``selftest`` appends one line per call to
 SELFTEST_LOG_ENV = "ELASTOCAP_SELFTEST_LOG"
-#: points per dask task of the ``equilibria`` sweep (``benchmarks/sweep_equilibria.py``): large enough
-#: that the per-task cost (~10 ms: scheduling, the shard columns) is small against the ~1 us a point
-#: of arithmetic, small enough that two workers share a 1e4-point sweep
-EQUILIBRIA_BATCH = 5000
+#: points per dask task of the ``equilibria`` sweep: each task costs the driver and the workers a
+#: fixed ~10 ms (scheduling, the result's columns) beside ~1.5 us a point of arithmetic; a 1e6-point
+#: sweep on 2 workers took 14.2 CPU-s with 20000 against 17-18 CPU-s with 5000
+#: (``benchmarks/sweep_equilibria.py --batch``; a sweep of fewer points starts fewer workers)
+EQUILIBRIA_BATCH = 20000
 
 
 @dataclass(frozen=True)
