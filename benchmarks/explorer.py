@@ -34,6 +34,15 @@ version 0.2 (main, e93d4a3: the W = 0 tables rediscovered from ``equilibria``, n
     regime maps 0.95 s (since moved into the landscape tasks), Bokeh import 0.67 s, render 0.85 s:
     8.8 s.  With the default jobs the tables and runs (5.5 s of CPU) run on the worker processes and
     the rest (presets, Bokeh, render: 2.2 s) in the main process.
+
+Measured again 2026-12-18 at load 4.4-4.8 after the regime map's boundary lines were followed
+column to column and its legend moved beside the data (wall times under that load are not
+meaningful; the CPU is), one run each: ``elastocap explore`` 8.5 s CPU (--jobs 1; 15.8 s wall),
+9.2 s CPU with the default jobs (15.2 s wall).  ``write_explorer`` by stage (CPU, one process):
+imports 0.16 s, landscapes W = 0 / 0.01 / 0.1 / 1 (tables, payload, regime map) 1.32 / 1.07 /
+1.59 / 1.13 s, the two dynamic runs 1.20 s, SI presets 0.62 s, Bokeh import 0.68 s, render
+1.18 s, write 0.02 s: 8.99 s; the page is 4.49 MB.  The target of ``elastocap explore`` (<= 8 s)
+is about the CPU it needs now, so it holds in wall time only on free cores.
 """
 
 from __future__ import annotations
