@@ -41,8 +41,9 @@ meaningful; the CPU is), one run each: ``elastocap explore`` 8.5 s CPU (--jobs 1
 9.2 s CPU with the default jobs (15.2 s wall).  ``write_explorer`` by stage (CPU, one process):
 imports 0.16 s, landscapes W = 0 / 0.01 / 0.1 / 1 (tables, payload, regime map) 1.32 / 1.07 /
 1.59 / 1.13 s, the two dynamic runs 1.20 s, SI presets 0.62 s, Bokeh import 0.68 s, render
-1.18 s, write 0.02 s: 8.99 s; the page is 4.49 MB.  The target of ``elastocap explore`` (<= 8 s)
-is about the CPU it needs now, so it holds in wall time only on free cores.
+1.18 s, write 0.02 s: 8.99 s; the page is 4.49 MB.  Against the target of ``elastocap explore``
+(<= 8 s wall): it needs 8.5-9.2 s of CPU, of which the landscapes and runs (~6.3 s) can run on
+the two job processes; whether it holds on free cores was not measured here.
 """
 
 from __future__ import annotations
