@@ -32,6 +32,16 @@ warm, the two versions run alternately, two runs each (mean)::
       of which the W = 0 landscape, one task       246-287 s             3.3-3.4 s
     main process before the first task (imports and plan)                7.2 s (load 13)
 
+Measured again 2026-12-18 (``--cases stages``, one run, load 3.6, after the sheet's adhesion-test
+map joined the job): the whole default job ``elastocap paper -o DIR`` with ``explorer.html`` took
+313.9 s wall and 271.9 s CPU (all processes), 13/15 claims agree, 18/18 figures, exit 0.  Task
+seconds by stage (wall in the workers, so loaded by the other engineers' jobs; the per-stage CPU
+is not recorded by the job's log): the adhesion-test map 450.0 s (73 %), the experiment
+protocols 41.2 s, the load tests 35.3 s, figures 35.2 s, dynamic yanks 29.4 s, contacting
+approaches 5.7 s, the explorer's landscapes 5.4 s and page 3.8 s (its runs 0.7 s), the rest
+below 3 s each; the main process before the first task 3.0 s.  The job's CPU is now set by the
+adhesion-test map, far from the target (<= 35 s).
+
 CPU of the runs alone, one process after another (``--cases costs``, full job): 58 s, of which the
 adhesion tests of 9d 16.4 s, the dynamic yanks 11.4 s, the protocols of 6d 8.5 s, the contacting
 approaches 5.1 s; the explorer's four landscapes 2.6 s and its two runs 1.0 s.  The W = 0
