@@ -47,7 +47,7 @@ from dataclasses import dataclass, field
 from ..params import GAMMA_MAX, HINF_MAX, HINF_MIN
 
 __all__ = ["TaskSpec", "TASKS", "register_task", "get_task", "resolve", "check_trusted", "task_parameters",
-           "check_arguments", "equilibria_task", "equilibria_batched_task",
+           "check_arguments", "task_defaults", "equilibria_task", "equilibria_batched_task",
            "simulate_task", "detachment_task", "selftest_task", "selftest_batched_task", "MAX_BRANCHES",
            "ABSENT_NOTE"]
 
@@ -57,10 +57,11 @@ MAX_BRANCHES = 3
 ABSENT_NOTE = "NaN = absent: fewer equilibria exist at this point than this branch index"
 #: environment variable naming the file ``selftest`` appends one line per call to
 SELFTEST_LOG_ENV = "ELASTOCAP_SELFTEST_LOG"
-#: points per dask task of the ``equilibria`` sweep (``benchmarks/sweep_equilibria.py``): large enough
-#: that the per-task cost (~10 ms: scheduling, the shard columns) is small against the ~1 us a point
-#: of arithmetic, small enough that two workers share a 1e4-point sweep
-EQUILIBRIA_BATCH = 5000
+#: points per dask task of the ``equilibria`` sweep: each task costs the driver and the workers a
+#: fixed ~10 ms (scheduling, the result's columns) beside ~1.5 us a point of arithmetic; a 1e6-point
+#: sweep on 2 workers took 14.2 CPU-s with 20000 against 17-18 CPU-s with 5000
+#: (``benchmarks/sweep_equilibria.py --batch``; a sweep of fewer points starts fewer workers)
+EQUILIBRIA_BATCH = 20000
 
 
 @dataclass(frozen=True)
@@ -239,6 +240,13 @@ def task_parameters(task: TaskSpec) -> tuple[list[str], list[str] | None]:
         optional += [p.name for p in inspect.signature(resolve(task.wraps)).parameters.values()
                      if p.kind in _NAMED_KINDS and p.name not in skip]
     return required, optional
+
+
+def task_defaults(task: TaskSpec) -> dict:
+    """The default value of each optional parameter of ``task``'s target (for batched tasks:
+    what a point of a list that does not give the parameter gets)."""
+    return {p.name: p.default for p in inspect.signature(resolve(task.target)).parameters.values()
+            if p.kind in _NAMED_KINDS and p.default is not inspect.Parameter.empty}
 
 
 def check_arguments(function: str, names, task: TaskSpec | None = None) -> None:
