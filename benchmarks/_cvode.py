@@ -77,9 +77,17 @@ def run_cvode(rtol, atol):
         jv[:] = work
 
     scale = atol * min(1.0 / 100.0, 1.0 / (np.pi * 25.0))  # as SolverOptions.atol
-    solver = CVODE(rhs, rtol=rtol, atol=scale, linsolver="gmres", krylov_dim=5,
-                   precond=CVODEPrecond(psetup, psolve), jactimes=CVODEJacTimes(None, jtimes),
-                   first_step=1e-12, max_num_steps=100000)
+    solver = CVODE(
+        rhs,
+        rtol=rtol,
+        atol=scale,
+        linsolver="gmres",
+        krylov_dim=5,
+        precond=CVODEPrecond(psetup, psolve),
+        jactimes=CVODEJacTimes(None, jtimes),
+        first_step=1e-12,
+        max_num_steps=100000,
+    )
     sol = solver.solve(np.array([0.0, 1e4]), disc.flat_state(at))
     force = disc.diagnostics(sol.y[-1], at)["force"] if sol.success else float("nan")
     return force, len(sol.t) - 1, sol.nfev, state["njev"], sol.message
@@ -109,13 +117,31 @@ def cvode_table(repeat):
     run_cvode(1e-6, 1e-7)  # compile and import outside the timings
     res, wall, cpu = timed(lambda: simulate(100.0, 5.0, 1e4, times=[1e4], film=0))
     st = res.stats
-    rows.append(("own BDF, rtol 1e-6, atol 1e-7", f"{wall:.3f}", f"{cpu:.3f}", st["nsteps"],
-                 st["nfev"], st["njev"], res.status, f"{abs(res.force[-1] / ref - 1):.1e}"))
+    rows.append(
+        (
+            "own BDF, rtol 1e-6, atol 1e-7",
+            f"{wall:.3f}",
+            f"{cpu:.3f}",
+            st["nsteps"],
+            st["nfev"],
+            st["njev"],
+            res.status,
+            f"{abs(res.force[-1] / ref - 1):.1e}",
+        )
+    )
     for rtol, atol in TOLERANCES:
         (force, steps, nfev, njev, msg), wall, cpu = timed(lambda: run_cvode(rtol, atol))
-        rows.append((f"CVODE gmres+structured precond, rtol {rtol:g}, atol {atol:g}",
-                     f"{wall:.3f}", f"{cpu:.3f}", steps, nfev, njev, msg[:24],
-                     f"{abs(force / ref - 1):.1e}"))
+        rows.append(
+            (
+                f"CVODE gmres+structured precond, rtol {rtol:g}, atol {atol:g}",
+                f"{wall:.3f}",
+                f"{cpu:.3f}",
+                steps,
+                nfev,
+                njev,
+                msg[:24],
+                f"{abs(force / ref - 1):.1e}",
+            )
+        )
     print("row b: own BDF and SUNDIALS CVODE on the same residual and Newton-matrix solver")
-    print_table(rows, ["integrator", "wall [s]", "cpu [s]", "steps", "nfev", "njev", "status",
-                       "|dF/F| vs rtol=1e-10"])
+    print_table(rows, ["integrator", "wall [s]", "cpu [s]", "steps", "nfev", "njev", "status", "|dF/F| vs rtol=1e-10"])

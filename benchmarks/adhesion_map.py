@@ -16,9 +16,13 @@ from _timing import median_time, print_table
 from elastocap.lab.adhesion_map import adhesion_map_point
 
 #: (W, film_nm, t_wait, viscosity, sheet_model) of the timed points
-CASES = ((0.0, 44.0, 15.0, 0.15, "membrane"), (0.0, 44.0, 15.0, 0.15, "bending"),
-         (0.0, 5.0, 4.0, 0.03, "bending"), (2.0, 5.0, 10.0, 0.03, "bending"),
-         (2.0, 200.0, 10.0, 0.15, "bending"))
+CASES = (
+    (0.0, 44.0, 15.0, 0.15, "membrane"),
+    (0.0, 44.0, 15.0, 0.15, "bending"),
+    (0.0, 5.0, 4.0, 0.03, "bending"),
+    (2.0, 5.0, 10.0, 0.03, "bending"),
+    (2.0, 200.0, 10.0, 0.15, "bending"),
+)
 
 
 def main(argv=None) -> None:
@@ -34,10 +38,35 @@ def main(argv=None) -> None:
             t = median_time(lambda: adhesion_map_point(w, film, wait, mu, model, cells=cells), args.repeats)
             out[cells]["median"] = t
         f, f80 = out[None]["force_at_lift"], out[80]["force_at_lift"]
-        rows.append((model, f"{w:g}", f"{film:g}", f"{wait:g}", f"{mu:g}", f"{out[None]['median']:.2f}",
-                     f"{out[80]['median']:.2f}", out[None]["outcome"], f"{f * 1e3:.3f}", f"{abs(f80 / f - 1):.1e}"))
-    print_table(rows, ("model", "W", "film nm", "t_wait s", "mu Pa s", "default mesh s", "80 cells s", "outcome",
-                       "F at lift mN", "|dF/F| 80 cells"))
+        rows.append(
+            (
+                model,
+                f"{w:g}",
+                f"{film:g}",
+                f"{wait:g}",
+                f"{mu:g}",
+                f"{out[None]['median']:.2f}",
+                f"{out[80]['median']:.2f}",
+                out[None]["outcome"],
+                f"{f * 1e3:.3f}",
+                f"{abs(f80 / f - 1):.1e}",
+            )
+        )
+    print_table(
+        rows,
+        (
+            "model",
+            "W",
+            "film nm",
+            "t_wait s",
+            "mu Pa s",
+            "default mesh s",
+            "80 cells s",
+            "outcome",
+            "F at lift mN",
+            "|dF/F| 80 cells",
+        ),
+    )
 
 
 if __name__ == "__main__":

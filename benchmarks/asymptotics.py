@@ -22,10 +22,9 @@ import statistics
 import time
 
 import numpy as np
-
 from _timing import print_table
-from elastocap.asymptotics import dimple_prediction, fit_power_law
-from elastocap.asymptotics import compare
+
+from elastocap.asymptotics import compare, dimple_prediction, fit_power_law
 from elastocap.dynamics import NECK_REFINEMENT, NECK_WIDTH, Mesh, SolverOptions, default_mesh, simulate
 
 GAMMA, HINF, T_END = 10.0, 2.5, 1e7
@@ -36,8 +35,7 @@ def make_mesh(kind, n):
     if kind == "default":
         return default_mesh(GAMMA, HINF, n)
     p = dimple_prediction(GAMMA, HINF)
-    return Mesh.graded(n, refinement=compare.MENISCUS_REFINEMENT,
-                       neck=(p.c / p.r_m, NECK_WIDTH, NECK_REFINEMENT))
+    return Mesh.graded(n, refinement=compare.MENISCUS_REFINEMENT, neck=(p.c / p.r_m, NECK_WIDTH, NECK_REFINEMENT))
 
 
 def run(n, adapt, repeat, kind="dimple"):
@@ -45,8 +43,7 @@ def run(n, adapt, repeat, kind="dimple"):
     walls = []
     for _ in range(repeat):
         t0 = time.perf_counter()
-        res = simulate(GAMMA, HINF, T_END, mesh=make_mesh(kind, n), times=times,
-                       options=SolverOptions(adapt=adapt))
+        res = simulate(GAMMA, HINF, T_END, mesh=make_mesh(kind, n), times=times, options=SolverOptions(adapt=adapt))
         walls.append(time.perf_counter() - t0)
     return res, statistics.median(walls)
 
@@ -72,16 +69,42 @@ def main(argv=None):
         e0 = fit_power_law(t, res.h_center, (1e5, 1e7))
         e1 = fit_power_law(t, res.h_min, (1e5, 1e7))
         finals.append(deficit[idx[-1]])
-        rows.append([n, res.status, f"{wall:.1f}", res.stats["nsteps"], res.stats["nremesh"],
-                     *(f"{deficit[k]:.5e}" for k in idx), f"{res.h_min[-1]:.4e}",
-                     f"{res.h_center[-1]:.5e}", int(np.count_nonzero(a < 2 * a.min())),
-                     f"{e0.exponent:.4f}", f"{e1.exponent:.4f}"])
-    print(f"Gamma = {GAMMA:g}, H_inf = {HINF:g}, adapt = {args.adapt}, mesh = {args.mesh}, "
-          f"repeat = {args.repeat}"
-          f" (F_inf = {p.force_inf:.10g}, F1 t^-1/4 at 1e7 = {p.f1 * T_END**-0.25:.4e})")
-    print_table(rows, ["cells", "status", "wall s", "steps", "remesh",
-                       *(f"dF@{s:.0e}" for s in REPORT_TIMES), "H_min@1e7", "H(0)@1e7",
-                       "neck cells", "p[H(0)]", "p[H_min]"])
+        rows.append(
+            [
+                n,
+                res.status,
+                f"{wall:.1f}",
+                res.stats["nsteps"],
+                res.stats["nremesh"],
+                *(f"{deficit[k]:.5e}" for k in idx),
+                f"{res.h_min[-1]:.4e}",
+                f"{res.h_center[-1]:.5e}",
+                int(np.count_nonzero(a < 2 * a.min())),
+                f"{e0.exponent:.4f}",
+                f"{e1.exponent:.4f}",
+            ]
+        )
+    print(
+        f"Gamma = {GAMMA:g}, H_inf = {HINF:g}, adapt = {args.adapt}, mesh = {args.mesh}, "
+        f"repeat = {args.repeat}"
+        f" (F_inf = {p.force_inf:.10g}, F1 t^-1/4 at 1e7 = {p.f1 * T_END**-0.25:.4e})"
+    )
+    print_table(
+        rows,
+        [
+            "cells",
+            "status",
+            "wall s",
+            "steps",
+            "remesh",
+            *(f"dF@{s:.0e}" for s in REPORT_TIMES),
+            "H_min@1e7",
+            "H(0)@1e7",
+            "neck cells",
+            "p[H(0)]",
+            "p[H_min]",
+        ],
+    )
     if len(finals) >= 2:
         print()
         conv = []
@@ -89,14 +112,23 @@ def main(argv=None):
             diff = finals[j] - finals[j - 1]
             ext = finals[j] + diff / 3.0
             ratio = (finals[j - 1] - finals[j - 2]) / diff if j >= 2 else float("nan")
-            conv.append([f"{args.cells * 2**(j - 1)}->{args.cells * 2**j}", f"{diff:.4e}",
-                         f"{abs(diff) / finals[j]:.3e}", f"{ratio:.3f}", f"{ext:.6e}"])
+            conv.append(
+                [
+                    f"{args.cells * 2 ** (j - 1)}->{args.cells * 2**j}",
+                    f"{diff:.4e}",
+                    f"{abs(diff) / finals[j]:.3e}",
+                    f"{ratio:.3f}",
+                    f"{ext:.6e}",
+                ]
+            )
         print_table(conv, ["refinement", "change of dF@1e7", "relative", "ratio", "Richardson"])
         if len(finals) >= 3:
             e_a = finals[1] + (finals[1] - finals[0]) / 3.0
             e_b = finals[2] + (finals[2] - finals[1]) / 3.0
-            print(f"\nextrapolated dF@1e7: (n,2n) {e_a:.6e}, (2n,4n) {e_b:.6e}, "
-                  f"relative change {abs(e_b - e_a) / e_b:.2e}")
+            print(
+                f"\nextrapolated dF@1e7: (n,2n) {e_a:.6e}, (2n,4n) {e_b:.6e}, "
+                f"relative change {abs(e_b - e_a) / e_b:.2e}"
+            )
 
 
 if __name__ == "__main__":

@@ -21,8 +21,12 @@ import sys
 import numpy as np
 
 from elastocap.asymptotics import film_study as fs
-from elastocap.asymptotics.peeling import (bending_peeling_speed, bending_tip_constant, peeling_front,
-                                           pulling_peeling_speed)
+from elastocap.asymptotics.peeling import (
+    bending_peeling_speed,
+    bending_tip_constant,
+    peeling_front,
+    pulling_peeling_speed,
+)
 from elastocap.dynamics import Mesh, simulate
 from elastocap.physics import Physics
 
@@ -38,13 +42,15 @@ def section_order():
     for g, h, beta in ((100.0, 5.0, 1e-4), (10.0, 5.0, 1e-3)):
         F = []
         for n in (40, 80, 160, 320):
-            r = simulate(g, h, 1e-2, bending=beta, film=0, mesh=Mesh.graded(n, smooth=True), times=times,
-                         rtol=1e-9, atol=1e-13)
+            r = simulate(
+                g, h, 1e-2, bending=beta, film=0, mesh=Mesh.graded(n, smooth=True), times=times, rtol=1e-9, atol=1e-13
+            )
             F.append(r.force[1:])
             print(f"Gamma={g:g} H_inf={h:g} beta={beta:g} n={n}: " + " ".join(f"{f:.8f}" for f in F[-1]))
         d = np.abs(np.diff(np.array(F), axis=0))
-        print("  orders (40/80/160, 80/160/320) at t = 1e-4, 1e-3, 1e-2:",
-              np.round(np.log2(d[:-1] / d[1:]), 3).tolist())
+        print(
+            "  orders (40/80/160, 80/160/320) at t = 1e-4, 1e-3, 1e-2:", np.round(np.log2(d[:-1] / d[1:]), 3).tolist()
+        )
 
 
 def section_limit():
@@ -54,8 +60,9 @@ def section_limit():
     f0 = simulate(100.0, 5.0, 1e-2, mesh=Mesh.graded(320), **kw).force[1:]
     dev = []
     for beta in (1e-4, 1e-5, 1e-6, 1e-7):
-        dev.append(simulate(100.0, 5.0, 1e-2, bending=beta, mesh=Mesh.graded(320, smooth=True), **kw).force[1:]
-                   / f0 - 1)
+        dev.append(
+            simulate(100.0, 5.0, 1e-2, bending=beta, mesh=Mesh.graded(320, smooth=True), **kw).force[1:] / f0 - 1
+        )
         print(f"beta={beta:g}: " + " ".join(f"{v:.2e}" for v in dev[-1]))
     dev = np.array(dev)
     for a, b in zip((1e-4, 1e-5, 1e-6), (1e-5, 1e-6, 1e-7)):
@@ -72,8 +79,10 @@ def seal_run(beta, eps, n=320):
 
 def section_seal(runs):
     print("## seal: Gamma = 1000, H_inf = 5 (membrane t_reopen from docs/film.md)")
-    print("| beta | eps | cells | t_seal | t_reopen | ratio | R_M at reopen | F(1) | F(10) | min H/eps "
-          "| steps | membrane t_reopen |")
+    print(
+        "| beta | eps | cells | t_seal | t_reopen | ratio | R_M at reopen | F(1) | F(10) | min H/eps "
+        "| steps | membrane t_reopen |"
+    )
     print("(ratio: t_reopen against eps twice as thick on the same mesh)")
     prev = {}
     for (beta, eps, n), r in runs.items():
@@ -81,14 +90,18 @@ def section_seal(runs):
         k = min(int(np.searchsorted(r.t, t_open)), len(r.t) - 1)
         ratio = f"{t_open / prev[beta, n, 2 * eps]:.3f}" if (beta, n, 2 * eps) in prev else ""
         prev[beta, n, eps] = t_open
-        print(f"| {beta:g} | {eps:g} | {n} | {fs.seal_time(r):.4g} | {t_open:.4g} | {ratio} | {r.r_m[k]:.4f} "
-              f"| {np.interp(1.0, r.t, r.force):.5f} | {np.interp(10.0, r.t, r.force):.5f} "
-              f"| {min(r.h.min(), r.h_min.min()) / eps:.3f} | {r.stats['nsteps']} | {MEMBRANE_REOPEN[eps]} |")
+        print(
+            f"| {beta:g} | {eps:g} | {n} | {fs.seal_time(r):.4g} | {t_open:.4g} | {ratio} | {r.r_m[k]:.4f} "
+            f"| {np.interp(1.0, r.t, r.force):.5f} | {np.interp(10.0, r.t, r.force):.5f} "
+            f"| {min(r.h.min(), r.h_min.min()) / eps:.3f} | {r.stats['nsteps']} | {MEMBRANE_REOPEN[eps]} |"
+        )
 
 
 def section_peeling(runs):
-    print(f"## peeling: U against the laws (K = {bending_tip_constant():.5f}); quartiles over the "
-          "sealed stage (t from 1 to the reopening)")
+    print(
+        f"## peeling: U against the laws (K = {bending_tip_constant():.5f}); quartiles over the "
+        "sealed stage (t from 1 to the reopening)"
+    )
     print("| beta | eps | outputs | U/U_bend (kappa) | U/U_pull (theta) | theta/(sqrt(beta) kappa) | l_p/sqrt(beta) |")
     for (beta, eps, n), r in runs.items():
         if n != 320:
@@ -100,8 +113,9 @@ def section_peeling(runs):
         t = np.array([t for t, _ in fronts])
         rf = np.array([p.radius for _, p in fronts])
         speed = np.gradient(rf, t)
-        bend = np.array([u / bending_peeling_speed(beta, 1000.0, p.film, p.curvature)
-                         for u, (_, p) in zip(speed, fronts)])
+        bend = np.array(
+            [u / bending_peeling_speed(beta, 1000.0, p.film, p.curvature) for u, (_, p) in zip(speed, fronts)]
+        )
         pull = np.array([u / pulling_peeling_speed(beta, 1000.0, p.film, p.slope) for u, (_, p) in zip(speed, fronts)])
         geo = np.array([p.slope / (np.sqrt(beta) * p.curvature) for _, p in fronts])
         tip = np.array([p.tip / np.sqrt(beta) for _, p in fronts])

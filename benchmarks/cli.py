@@ -71,8 +71,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=7)
     args = ap.parse_args()
-    rows = [["python -c pass (interpreter alone)",
-             f"{statistics.median(_wall([sys.executable, '-c', 'pass']) for _ in range(args.repeat)):.3f} s"]]
+    rows = [
+        [
+            "python -c pass (interpreter alone)",
+            f"{statistics.median(_wall([sys.executable, '-c', 'pass']) for _ in range(args.repeat)):.3f} s",
+        ]
+    ]
     for cmd in COMMANDS:
         t = statistics.median(_wall([sys.executable, "-m", "elastocap", *cmd]) for _ in range(args.repeat))
         rows.append(["elastocap " + " ".join(cmd), f"{t:.3f} s"])

@@ -51,17 +51,22 @@ def main() -> int:
     w_y = yank(GAMMA, HINF0).work
     w_o = optimal_detachment(GAMMA, HINF0).work
     print(f"Gamma = {GAMMA:g}, H_inf0 = {HINF0:g}: quasi-static yank W = {w_y:.6f}, optimal W = {w_o:.6f}")
-    head = (f"{'rate':>9} {'W':>10} {'gap':>9} {'H*':>8} {'F_peak':>9} {'H_peak':>8} {'err(i)':>9} "
-            f"{'err(ii)':>9} {'cells':>5} {'wall s':>7}  status")
+    head = (
+        f"{'rate':>9} {'W':>10} {'gap':>9} {'H*':>8} {'F_peak':>9} {'H_peak':>8} {'err(i)':>9} "
+        f"{'err(ii)':>9} {'cells':>5} {'wall s':>7}  status"
+    )
     print(head)
     print("-" * len(head))
     for rate in RATES:
         t0 = time.perf_counter()
         d = active().get(dynamic_spec(GAMMA, HINF0, float(rate)))  # in the memo: figures 14 reuse it
         wall = time.perf_counter() - t0
-        print(f"{rate:>9.4g} {d.work:>10.6f} {100 * d.gap_vs_quasi_static:>8.3f}% {d.h_star:>8.3f} "
-              f"{d.peak_force:>9.5f} {d.peak_hinf:>8.4f} {d.force_error:>9.2e} {d.work_error:>9.2e} "
-              f"{d.stats.get('cells', 0):>5d} {wall:>7.1f}  {d.status}", flush=True)
+        print(
+            f"{rate:>9.4g} {d.work:>10.6f} {100 * d.gap_vs_quasi_static:>8.3f}% {d.h_star:>8.3f} "
+            f"{d.peak_force:>9.5f} {d.peak_hinf:>8.4f} {d.force_error:>9.2e} {d.work_error:>9.2e} "
+            f"{d.stats.get('cells', 0):>5d} {wall:>7.1f}  {d.status}",
+            flush=True,
+        )
         if d.status == "failed":
             print(f"{'':>9} ({d.message})", flush=True)
     total = time.perf_counter() - t_all

@@ -77,13 +77,36 @@ def timed(repeat, fn):
 def row(name, res, wall, cpu, accuracy):
     st = res.stats
     per_step = f"{st['nniter'] / st['nsteps']:.2f}" if "nniter" in st and st["nsteps"] else ""
-    return (name, res.mesh.n, f"{wall:.3f}", f"{cpu:.3f}", st["nsteps"], st["nfev"], per_step,
-            st["njev"], st.get("nrefresh", ""), st.get("nnewton_failures", ""), res.status,
-            accuracy)
+    return (
+        name,
+        res.mesh.n,
+        f"{wall:.3f}",
+        f"{cpu:.3f}",
+        st["nsteps"],
+        st["nfev"],
+        per_step,
+        st["njev"],
+        st.get("nrefresh", ""),
+        st.get("nnewton_failures", ""),
+        res.status,
+        accuracy,
+    )
 
 
-HEADERS = ["case", "cells", "wall [s]", "cpu [s]", "steps", "nfev", "newton/step", "njev",
-           "nrefresh", "newton fail", "status", "accuracy"]
+HEADERS = [
+    "case",
+    "cells",
+    "wall [s]",
+    "cpu [s]",
+    "steps",
+    "nfev",
+    "newton/step",
+    "njev",
+    "nrefresh",
+    "newton fail",
+    "status",
+    "accuracy",
+]
 
 
 def case_a(repeat):
@@ -100,8 +123,7 @@ def case_b(repeat):
     f4 = simulate(100.0, 5.0, 1e4, times=[1e4], mesh=res.mesh.refined(4), film=0).force[-1]
     ref = f4 + (f4 - f2) / 3.0
     err = abs(res.force[-1] / ref - 1)
-    return row("b  dimple Gamma=100, H=5, 1e4", res, wall, cpu,
-               f"|dF/F| vs Richardson: {err:.1e}"), (wall, cpu)
+    return row("b  dimple Gamma=100, H=5, 1e4", res, wall, cpu, f"|dF/F| vs Richardson: {err:.1e}"), (wall, cpu)
 
 
 def case_d(repeat, n):
@@ -112,8 +134,7 @@ def case_d(repeat, n):
     p = dimple_prediction(g, h)
 
     def mesh(m):
-        return Mesh.graded(m, refinement=compare.MENISCUS_REFINEMENT,
-                           neck=(p.c / p.r_m, NECK_WIDTH, NECK_REFINEMENT))
+        return Mesh.graded(m, refinement=compare.MENISCUS_REFINEMENT, neck=(p.c / p.r_m, NECK_WIDTH, NECK_REFINEMENT))
 
     def run(m):
         return simulate(g, h, t_end, mesh=mesh(m), times=[t_end], options=SolverOptions(adapt="follow"), film=0)
@@ -122,16 +143,20 @@ def case_d(repeat, n):
     d1, d2 = p.force_inf - run(640).force[-1], p.force_inf - run(1280).force[-1]
     ref = d2 + (d2 - d1) / 3.0
     err = abs((p.force_inf - res.force[-1]) / ref - 1)
-    return row(f"d  late dimple to 1e7, {n} cells", res, wall, cpu,
-               f"F_inf-F vs Richardson: {err:.1e}")
+    return row(f"d  late dimple to 1e7, {n} cells", res, wall, cpu, f"F_inf-F vs Richardson: {err:.1e}")
 
 
 def case_t(repeat, g, h, b_times):
     res, wall, cpu = timed(repeat, lambda: simulate(g, h, 1e4, times=[1e4]))
     f_stat = [e.force for e in equilibria(g, h) if e.stable][-1]
     ratio = f"{wall / b_times[0]:.1f}x (cpu {cpu / b_times[1]:.1f}x) row b" if b_times else ""
-    return row(f"t  touchdown Gamma={g:g}, H={h:g}, 1e4", res, wall, cpu,
-               f"F/F_stat-1 = {res.force[-1] / f_stat - 1:+.2e}; {ratio}")
+    return row(
+        f"t  touchdown Gamma={g:g}, H={h:g}, 1e4",
+        res,
+        wall,
+        cpu,
+        f"F/F_stat-1 = {res.force[-1] / f_stat - 1:+.2e}; {ratio}",
+    )
 
 
 def case_tb(repeat, b_times):
@@ -139,12 +164,18 @@ def case_tb(repeat, b_times):
     res, wall, cpu = timed(repeat, lambda: simulate(1000.0, 5.0, 1e4, times=[1e4], bending=BENDING))
     fine = simulate(1000.0, 5.0, 1e4, times=[1e4], bending=BENDING, mesh=2 * res.mesh.n).force[-1]
     ratio = f"; {wall / b_times[0]:.1f}x row b" if b_times else ""
-    return row(f"tb touchdown Gamma=1000, H=5, beta={BENDING:g}", res, wall, cpu,
-               f"|dF/F| vs 2x cells: {abs(res.force[-1] / fine - 1):.1e}{ratio}")
+    return row(
+        f"tb touchdown Gamma=1000, H=5, beta={BENDING:g}",
+        res,
+        wall,
+        cpu,
+        f"|dF/F| vs 2x cells: {abs(res.force[-1] / fine - 1):.1e}{ratio}",
+    )
 
 
 def case_bb(repeat, b_times):
     """Row ``bb``: the dimple of ``b`` with bending (sharp model); accuracy against Richardson."""
+
     def run(mesh=None):
         return simulate(100.0, 5.0, 1e4, times=[1e4], film=0, bending=BENDING, mesh=mesh)
 
@@ -153,8 +184,13 @@ def case_bb(repeat, b_times):
     f4 = run(res.mesh.refined(4)).force[-1]
     ref = f4 + (f4 - f2) / 3.0
     ratio = f"; {wall / b_times[0]:.1f}x row b" if b_times else ""
-    return row(f"bb dimple Gamma=100, H=5, beta={BENDING:g}", res, wall, cpu,
-               f"|dF/F| vs Richardson: {abs(res.force[-1] / ref - 1):.1e}{ratio}")
+    return row(
+        f"bb dimple Gamma=100, H=5, beta={BENDING:g}",
+        res,
+        wall,
+        cpu,
+        f"|dF/F| vs Richardson: {abs(res.force[-1] / ref - 1):.1e}{ratio}",
+    )
 
 
 def case_naive(cap):
@@ -179,13 +215,16 @@ def case_naive(cap):
         return disc.rhs(y, at)
 
     try:
-        sol = solve_ivp(fun, (0.0, 1e4), disc.flat_state(at), method="BDF", rtol=1e-6,
-                        first_step=1e-12)
-        return (f"naive: solve_ivp BDF, FD Jacobian, {NAIVE_CELLS} uniform cells: "
-                f"{time.perf_counter() - t0:.1f} s, {len(sol.t) - 1} steps, {state['nfev']} rhs")
+        sol = solve_ivp(fun, (0.0, 1e4), disc.flat_state(at), method="BDF", rtol=1e-6, first_step=1e-12)
+        return (
+            f"naive: solve_ivp BDF, FD Jacobian, {NAIVE_CELLS} uniform cells: "
+            f"{time.perf_counter() - t0:.1f} s, {len(sol.t) - 1} steps, {state['nfev']} rhs"
+        )
     except Cap:
-        return (f"naive: solve_ivp BDF, FD Jacobian, {NAIVE_CELLS} uniform cells: capped at "
-                f"{cap:g} s, reached t = {state['t']:.3g} after {state['nfev']} rhs evaluations")
+        return (
+            f"naive: solve_ivp BDF, FD Jacobian, {NAIVE_CELLS} uniform cells: capped at "
+            f"{cap:g} s, reached t = {state['t']:.3g} after {state['nfev']} rhs evaluations"
+        )
 
 
 def run_case(key, repeat, b_times=None):
@@ -210,10 +249,19 @@ def run_case(key, repeat, b_times=None):
 def base_row(base, key, repeat, b_times):
     """``run_case`` with the code of the checkout ``base`` (its ``src`` first on the path)."""
     env = dict(os.environ, PYTHONPATH=os.path.join(os.path.abspath(base), "src"))
-    cmd = [sys.executable, os.path.abspath(__file__), "--one", key, "--repeat", str(repeat),
-           "--b-times", json.dumps(b_times)]
-    out = subprocess.run(cmd, env=env, cwd=os.path.dirname(os.path.abspath(__file__)),
-                         capture_output=True, text=True, check=True).stdout
+    cmd = [
+        sys.executable,
+        os.path.abspath(__file__),
+        "--one",
+        key,
+        "--repeat",
+        str(repeat),
+        "--b-times",
+        json.dumps(b_times),
+    ]
+    out = subprocess.run(
+        cmd, env=env, cwd=os.path.dirname(os.path.abspath(__file__)), capture_output=True, text=True, check=True
+    ).stdout
     got = json.loads(out.strip().splitlines()[-1])
     return tuple(got["row"]), got["b_times"]
 

@@ -29,8 +29,8 @@ from __future__ import annotations
 import argparse
 import collections
 import resource
-import tempfile
 import statistics
+import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 
@@ -73,18 +73,27 @@ def sweep_map(ws, epss, workers: int) -> None:
     grid = {"adhesion": [float(w) for w in ws], "film": [float(e) for e in epss]}
     with tempfile.TemporaryDirectory(prefix="elastocap-bench-") as tmp:
         t0, c0, k0 = time.perf_counter(), time.process_time(), _children_cpu()
-        rep = run_sweep("simulate", grid=grid, fixed={"gamma": GAMMA, "hinf": HINF, "t_end": T_END},
-                        store=f"{tmp}/s", workers=workers, batch_size=1, progress=False)
+        rep = run_sweep(
+            "simulate",
+            grid=grid,
+            fixed={"gamma": GAMMA, "hinf": HINF, "t_end": T_END},
+            store=f"{tmp}/s",
+            workers=workers,
+            batch_size=1,
+            progress=False,
+        )
         total, driver, worker = time.perf_counter() - t0, time.process_time() - c0, _children_cpu() - k0
         ds = load_sweep(f"{tmp}/s")
         statuses = collections.Counter(str(s) for s in np.ravel(ds.run_status.values))
         runs = np.ravel(ds.wall_time.values)
         forces = np.ravel(ds.force.values)
-    print(f"{rep.n_run} touchdown runs (Gamma={GAMMA:g}, H_inf={HINF:g}, t_end={T_END:g}) as `sweep simulate` "
-          f"on {rep.workers} local dask workers: wall {rep.elapsed:.1f} s (+ start-up {rep.startup:.1f} s; "
-          f"{total:.1f} s in all); CPU driver {driver:.1f} s, workers {worker:.1f} s; run time per run median "
-          f"{np.nanmedian(runs):.2f} s, sum {np.nansum(runs):.1f} s; failed {rep.n_failed}; statuses "
-          f"{dict(statuses)}; final force {np.nanmin(forces):.4g} .. {np.nanmax(forces):.4g}")
+    print(
+        f"{rep.n_run} touchdown runs (Gamma={GAMMA:g}, H_inf={HINF:g}, t_end={T_END:g}) as `sweep simulate` "
+        f"on {rep.workers} local dask workers: wall {rep.elapsed:.1f} s (+ start-up {rep.startup:.1f} s; "
+        f"{total:.1f} s in all); CPU driver {driver:.1f} s, workers {worker:.1f} s; run time per run median "
+        f"{np.nanmedian(runs):.2f} s, sum {np.nansum(runs):.1f} s; failed {rep.n_failed}; statuses "
+        f"{dict(statuses)}; final force {np.nanmin(forces):.4g} .. {np.nanmax(forces):.4g}"
+    )
 
 
 def main(argv=None):
@@ -109,11 +118,13 @@ def main(argv=None):
     cpus = [r[5] for r in results]
     statuses = collections.Counter(r[2] for r in results)
     forces = np.array([r[3] for r in results])
-    print(f"{len(points)} touchdown runs (Gamma={GAMMA:g}, H_inf={HINF:g}, t_end={T_END:g}) on "
-          f"{args.workers} workers: wall {wall:.1f} s (runs {wall_runs:.1f} s after warm-up); "
-          f"cpu per run median {statistics.median(cpus):.2f} s, total {sum(cpus):.1f} s; "
-          f"steps per run median {statistics.median(r[4] for r in results):.0f}; "
-          f"statuses {dict(statuses)}; final force {np.nanmin(forces):.4g} .. {np.nanmax(forces):.4g}")
+    print(
+        f"{len(points)} touchdown runs (Gamma={GAMMA:g}, H_inf={HINF:g}, t_end={T_END:g}) on "
+        f"{args.workers} workers: wall {wall:.1f} s (runs {wall_runs:.1f} s after warm-up); "
+        f"cpu per run median {statistics.median(cpus):.2f} s, total {sum(cpus):.1f} s; "
+        f"steps per run median {statistics.median(r[4] for r in results):.0f}; "
+        f"statuses {dict(statuses)}; final force {np.nanmin(forces):.4g} .. {np.nanmax(forces):.4g}"
+    )
 
 
 if __name__ == "__main__":

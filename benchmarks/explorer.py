@@ -87,8 +87,7 @@ def errors(land, points, w):
     worst = dict.fromkeys(("force", "r_m", "h_m", "c"), 0.0)
     for g, h in points:
         ref, got = equilibria(g, h, adhesion=w), equilibria_at(land, g, h)
-        if len(ref) != len(got) or any((e.contact, e.stable) != (q["contact"], q["stable"])
-                                       for e, q in zip(ref, got)):
+        if len(ref) != len(got) or any((e.contact, e.stable) != (q["contact"], q["stable"]) for e, q in zip(ref, got)):
             return None
         for e, q in zip(ref, got):
             for k in ("force", "r_m", "h_m"):
@@ -147,12 +146,21 @@ def explore_runs(repeat):
         for _ in range(repeat):
             with tempfile.TemporaryDirectory() as tmp:
                 t0, c0 = time.perf_counter(), _children_cpu()
-                subprocess.run([sys.executable, "-m", "elastocap", "explore", "-o", os.path.join(tmp, "e.html"),
-                                *extra], check=True, capture_output=True)
+                subprocess.run(
+                    [sys.executable, "-m", "elastocap", "explore", "-o", os.path.join(tmp, "e.html"), *extra],
+                    check=True,
+                    capture_output=True,
+                )
                 walls.append(time.perf_counter() - t0)
                 cpus.append(_children_cpu() - c0)
-        rows.append([label, f"{statistics.median(walls):.1f} s", f"{statistics.median(cpus):.1f} s",
-                     f"{os.getloadavg()[0]:.1f}"])
+        rows.append(
+            [
+                label,
+                f"{statistics.median(walls):.1f} s",
+                f"{statistics.median(cpus):.1f} s",
+                f"{os.getloadavg()[0]:.1f}",
+            ]
+        )
     return rows
 
 
@@ -183,8 +191,11 @@ print(json.dumps(out))
 
 def explore_stages():
     """CPU seconds of each stage of ``write_explorer`` in one fresh process (statics caches empty)."""
-    out = json.loads(subprocess.run([sys.executable, "-c", STAGES], check=True, capture_output=True,
-                                    text=True).stdout.strip().splitlines()[-1])
+    out = json.loads(
+        subprocess.run([sys.executable, "-c", STAGES], check=True, capture_output=True, text=True)
+        .stdout.strip()
+        .splitlines()[-1]
+    )
     size = out.pop("file size")
     rows = [[k, f"{v:.2f} s"] for k, v in out.items()]
     rows.append(["total", f"{sum(out.values()):.2f} s"])

@@ -28,13 +28,20 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from fit_cases import (RETRACT, RETRACT_NOISE, RETRACT_START, RETRACT_TIMES, RETRACT_TRUTH,  # noqa: E402
-                       SHORT_HOLD, SHORT_HOLD_TIMES, protocol_file)
+from _timing import print_table  # noqa: E402
+from fit_cases import (  # noqa: E402
+    RETRACT,
+    RETRACT_NOISE,
+    RETRACT_START,
+    RETRACT_TIMES,
+    RETRACT_TRUTH,
+    SHORT_HOLD,
+    SHORT_HOLD_TIMES,
+    protocol_file,
+)
 
 from elastocap.lab import fit, read_protocol, synthetic_record  # noqa: E402
 from elastocap.lab.protocol import Protocol  # noqa: E402
-
-from _timing import print_table  # noqa: E402
 
 
 def _force(path, times, **changes):
@@ -73,8 +80,10 @@ def timing(directory: Path, repeats: int) -> None:
         ("one run, short hold (20 cells)", lambda: _force(hold, SHORT_HOLD_TIMES)),
         ("one run, retraction (20 cells)", lambda: _force(retract, RETRACT_TIMES)),
         ("fit tension, short hold", lambda: fit(rec_hold, hold, "tension", start={"tension": "6 N/m"})),
-        ("fit tension+viscosity, retraction",
-         lambda: fit(rec_retract, retract, list(RETRACT_TRUTH), start=RETRACT_START)),
+        (
+            "fit tension+viscosity, retraction",
+            lambda: fit(rec_retract, retract, list(RETRACT_TRUTH), start=RETRACT_START),
+        ),
     ]
     rows = []
     for label, fn in cases:

@@ -27,9 +27,15 @@ def main():
             sig = {m: growth_rate(e, method=m) for m in ("bvp", "spectral")}
             times = {m: median_time(lambda m=m: growth_rate(e, method=m), repeats=5) for m in sig}
             diff = abs(sig["bvp"] - sig["spectral"]) / max(abs(sig["bvp"]), 1e-300)
-            rows.append([f"Gamma={g:g}, H_inf={h:g}, {'stable' if e.stable else 'unstable'}",
-                         f"{sig['bvp']:.6g}", f"{times['bvp'] * 1e3:.1f} ms",
-                         f"{times['spectral'] * 1e3:.1f} ms", f"{diff:.1e}"])
+            rows.append(
+                [
+                    f"Gamma={g:g}, H_inf={h:g}, {'stable' if e.stable else 'unstable'}",
+                    f"{sig['bvp']:.6g}",
+                    f"{times['bvp'] * 1e3:.1f} ms",
+                    f"{times['spectral'] * 1e3:.1f} ms",
+                    f"{diff:.1e}",
+                ]
+            )
     print_table(rows, ["equilibrium", "sigma", "bvp / call", "spectral / call", "rel. diff"])
 
 

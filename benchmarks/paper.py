@@ -122,8 +122,17 @@ from _timing import print_table  # noqa: E402
 
 GAMMA, HINF0 = 100.0, 5.0
 #: W of the nine rates before the lift-off (c87cd25: one 320-cell run per rate, uniform output grid)
-W_BEFORE = {0.1: 2.834577, 0.31623: 2.858142, 1.0: 2.940228, 3.1623: 3.138506, 10.0: 3.584632,
-            31.623: 4.520653, 100.0: 6.318217, 316.23: 9.611367, 1000.0: 15.570147}
+W_BEFORE = {
+    0.1: 2.834577,
+    0.31623: 2.858142,
+    1.0: 2.940228,
+    3.1623: 3.138506,
+    10.0: 3.584632,
+    31.623: 4.520653,
+    100.0: 6.318217,
+    316.23: 9.611367,
+    1000.0: 15.570147,
+}
 
 YANKS = r"""
 import json, sys, time
@@ -197,8 +206,7 @@ def bench_stages(jobs):
     """The full job once, its task seconds by stage, and the start-up of its main process (the
     imports and the plan before the first task starts), measured apart in a fresh interpreter."""
     wall, cpu, acc, rc, err = _paper([], jobs, keep_stderr=True)
-    start = float(subprocess.run([sys.executable, "-c", START], capture_output=True, text=True,
-                                 check=True).stdout)
+    start = float(subprocess.run([sys.executable, "-c", START], capture_output=True, text=True, check=True).stdout)
     by_stage = sorted(stages(err).items(), key=lambda kv: -kv[1])
     total = sum(v for _, v in by_stage)
     rows = [(name, f"{sec:.1f} s", f"{100 * sec / total:.0f} %") for name, sec in by_stage]
@@ -228,8 +236,15 @@ def bench_cold(repeat, jobs):
             print(f"  fresh copy: cold {cold[-1][0]:.1f} s, warm {warm[-1][0]:.1f} s", file=sys.stderr, flush=True)
     rows = []
     for label, runs in (("paper -o DIR, fresh copy (cold: numba compiles)", cold), ("the same again (warm)", warm)):
-        rows.append((label, f"{_median([r[0] for r in runs]):.1f} s", f"{_median([r[1] for r in runs]):.1f} s",
-                     _load(), runs[-1][2] + ("" if runs[-1][3] == 0 else f" (exit {runs[-1][3]})")))
+        rows.append(
+            (
+                label,
+                f"{_median([r[0] for r in runs]):.1f} s",
+                f"{_median([r[1] for r in runs]):.1f} s",
+                _load(),
+                runs[-1][2] + ("" if runs[-1][3] == 0 else f" (exit {runs[-1][3]})"),
+            )
+        )
     return rows
 
 
@@ -257,8 +272,11 @@ print(json.dumps(out))
 def bench_costs():
     """CPU seconds of every run of the full and the quick job, one process, serial (the numbers
     behind ``RUN_COSTS`` and ``QUICK_RUN_COSTS`` of :mod:`elastocap.paper`): by kind of run."""
-    rows = json.loads(subprocess.run([sys.executable, "-c", COSTS], capture_output=True, text=True,
-                                     check=True).stdout.strip().splitlines()[-1])
+    rows = json.loads(
+        subprocess.run([sys.executable, "-c", COSTS], capture_output=True, text=True, check=True)
+        .stdout.strip()
+        .splitlines()[-1]
+    )
     table = []
     for quick in (False, True):
         kinds = {}
@@ -266,8 +284,16 @@ def bench_costs():
             if r["quick"] == quick:
                 kinds.setdefault(r["name"], []).append(r["cpu"])
         for name, cpus in sorted(kinds.items(), key=lambda kv: -sum(kv[1])):
-            table.append(("quick" if quick else "full", name, len(cpus), f"{_median(cpus):.2f}", f"{max(cpus):.2f}",
-                          f"{sum(cpus):.1f}"))
+            table.append(
+                (
+                    "quick" if quick else "full",
+                    name,
+                    len(cpus),
+                    f"{_median(cpus):.2f}",
+                    f"{max(cpus):.2f}",
+                    f"{sum(cpus):.1f}",
+                )
+            )
     return table
 
 
@@ -306,8 +332,15 @@ def bench_paper(cases, repeat, jobs):
             wall, cpu, acc, rc = _paper(args, jobs)
             walls.append(wall)
             cpus.append(cpu)
-        rows.append((label, f"{_median(walls):.1f} s", f"{_median(cpus):.1f} s", _load(),
-                     acc + ("" if rc == 0 else f" (exit {rc})")))
+        rows.append(
+            (
+                label,
+                f"{_median(walls):.1f} s",
+                f"{_median(cpus):.1f} s",
+                _load(),
+                acc + ("" if rc == 0 else f" (exit {rc})"),
+            )
+        )
         print(f"  {label}: {_median(walls):.1f} s", file=sys.stderr, flush=True)
     return rows
 
@@ -330,24 +363,43 @@ def bench_yanks(repeat, jobs):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=3)
-    ap.add_argument("--cases", default="full,quick,only,yank",
-                    help="comma-separated: full, quick, only, yank, explorer, cold, stages, costs")
+    ap.add_argument(
+        "--cases",
+        default="full,quick,only,yank",
+        help="comma-separated: full, quick, only, yank, explorer, cold, stages, costs",
+    )
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
     a = ap.parse_args(argv)
     cases = set(a.cases.split(","))
     rows = bench_paper(cases, a.repeat, a.jobs)
     if "yank" in cases:
         yanks = bench_yanks(a.repeat, a.jobs)
-        rows.append(("dynamic yank, 9 rates, 1 process", f"{yanks[1][0]:.1f} s", f"{yanks[1][2]:.1f} s",
-                     yanks[1][3], "W per rate below"))
+        rows.append(
+            (
+                "dynamic yank, 9 rates, 1 process",
+                f"{yanks[1][0]:.1f} s",
+                f"{yanks[1][2]:.1f} s",
+                yanks[1][3],
+                "W per rate below",
+            )
+        )
         if a.jobs != 1:
-            rows.append((f"dynamic yank, 9 rates, {a.jobs} processes", f"{yanks[a.jobs][0]:.1f} s",
-                         f"{yanks[a.jobs][2]:.1f} s", yanks[a.jobs][3], "same W"))
+            rows.append(
+                (
+                    f"dynamic yank, 9 rates, {a.jobs} processes",
+                    f"{yanks[a.jobs][0]:.1f} s",
+                    f"{yanks[a.jobs][2]:.1f} s",
+                    yanks[a.jobs][3],
+                    "same W",
+                )
+            )
     if "cold" in cases:
         rows += bench_cold(a.repeat, a.jobs)
     if rows:
-        print(f"medians over {a.repeat} runs (--only: 1 run each), --jobs {a.jobs}; CPU: user + system of all "
-              "processes (with imports); load: 1-minute load average after the case")
+        print(
+            f"medians over {a.repeat} runs (--only: 1 run each), --jobs {a.jobs}; CPU: user + system of all "
+            "processes (with imports); load: 1-minute load average after the case"
+        )
         print_table(rows, ["case", "wall", "CPU", "load", "accuracy"])
     if "stages" in cases:
         table, acc, rc = bench_stages(a.jobs)
@@ -363,9 +415,19 @@ def main(argv=None) -> int:
         table = []
         for row in yanks[1][1]:
             before = next((w for r, w in W_BEFORE.items() if abs(r / row["rate"] - 1) < 1e-3), float("nan"))
-            table.append((f"{row['rate']:.4g}", f"{row['work']:.6f}", f"{before:.6f}",
-                          f"{(row['work'] - before) / before:+.1e}", f"{100 * row['gap']:.3f} %",
-                          f"{row['h_star']:.2f}", row["steps"], f"{row['seconds']:.1f}", row["status"]))
+            table.append(
+                (
+                    f"{row['rate']:.4g}",
+                    f"{row['work']:.6f}",
+                    f"{before:.6f}",
+                    f"{(row['work'] - before) / before:+.1e}",
+                    f"{100 * row['gap']:.3f} %",
+                    f"{row['h_star']:.2f}",
+                    row["steps"],
+                    f"{row['seconds']:.1f}",
+                    row["status"],
+                )
+            )
         print_table(table, ["rate", "W", "W before", "change", "gap to yank", "H*", "steps", "s", "status"])
     return 0
 

@@ -85,8 +85,13 @@ def point_results() -> dict:
         previous = compiled.set_mode(path) if compiled else None
         for w in (0.0, 0.01, 1.0):
             clear_caches()
-            out[f"{w!r}{path}"] = [[[e.r_m, e.h_m, e.c, e.force, e.energy, e.stable, e.branch_parameter] for e in
-                                    (equilibria(g, h, w) if w else equilibria(g, h))] for g, h in lab_points()]
+            out[f"{w!r}{path}"] = [
+                [
+                    [e.r_m, e.h_m, e.c, e.force, e.energy, e.stable, e.branch_parameter]
+                    for e in (equilibria(g, h, w) if w else equilibria(g, h))
+                ]
+                for g, h in lab_points()
+            ]
         if compiled:
             compiled.set_mode(previous)
     return out
@@ -104,6 +109,7 @@ def point_rows(repeats=5) -> list:
     for path, suffix in (("compiled", ""), ("python", ", Python path")) if compiled else (("", ""),):
         previous = compiled.set_mode(path) if compiled else None
         for w in (0.0, 0.01, 1.0):
+
             def cold():
                 clear_caches()
                 for g, h in pts:
@@ -121,8 +127,13 @@ def point_rows(repeats=5) -> list:
     g, h = np.geomspace(1e-2, 1e5, 300), np.geomspace(0.3, 300.0, 300)
     for w in (0.0, 0.1):
         wall, cpu, _ = timed(lambda w=w: (clear_caches(), regime_map(g, h, w)), repeats)
-        rows.append([f"regime_map 300 x 300, W = {w:g} (cold), per point", wall / g.size / h.size * 1e6,
-                     cpu / g.size / h.size * 1e6])
+        rows.append(
+            [
+                f"regime_map 300 x 300, W = {w:g} (cold), per point",
+                wall / g.size / h.size * 1e6,
+                cpu / g.size / h.size * 1e6,
+            ]
+        )
     return rows
 
 
@@ -165,8 +176,11 @@ def grid_accuracy(ds_rows, gammas, hinfs, adhesion, n=1500, seed=0):
 
 def batch_rows(out):
     def row(i):
-        return [{k: out[f"{k}_{j}"][i] for k in ("r_m", "force", "energy", "stable")}
-                for j in range(int(out["n_equilibria"][i]))]
+        return [
+            {k: out[f"{k}_{j}"][i] for k in ("r_m", "force", "energy", "stable")}
+            for j in range(int(out["n_equilibria"][i]))
+        ]
+
     return row
 
 
@@ -210,6 +224,7 @@ def numpy_grid(gam, hin):
 
             def fdf(x, g=g, h=h):
                 return br.contact_state(x, g)[3] - h, br.contact_dhinf(x, g)
+
         with np.errstate(divide="ignore", invalid="ignore"):  # the slope at s = 1e-300 is not used
             fa, _ = fdf(a)
             fb, _ = fdf(b)
@@ -260,8 +275,13 @@ def fresh_process(adhesions, cache_dir=None):
     env = dict(os.environ)
     if cache_dir:
         env["NUMBA_CACHE_DIR"] = cache_dir
-    out = subprocess.run([sys.executable, "-c", FRESH.replace("ADHESIONS", repr(adhesions))], env=env,
-                         check=True, capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-c", FRESH.replace("ADHESIONS", repr(adhesions))],
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -276,8 +296,13 @@ def fmt_s(x):
 def before_run(src, quick):
     """The point-by-point rows and results of the elastocap in ``src`` (a subprocess)."""
     env = {**os.environ, "PYTHONPATH": os.path.abspath(src)}
-    res = subprocess.run([sys.executable, __file__, "--points-json"] + (["--quick"] if quick else []),
-                         env=env, check=True, capture_output=True, text=True)
+    res = subprocess.run(
+        [sys.executable, __file__, "--points-json"] + (["--quick"] if quick else []),
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     res = json.loads(res.stdout.strip().splitlines()[-1])
     print(f"before: elastocap from {res['path']}")
     now = json.loads(json.dumps(point_results()))
@@ -287,8 +312,9 @@ def before_run(src, quick):
     for key, value in now.items():
         w = key.removesuffix("python").removesuffix("compiled")
         base = old.get(w) or old.get(key)
-        same[key] = base is not None and [[row[:6] for row in pt] for pt in value] == \
-            [[row[:6] for row in pt] for pt in base]
+        same[key] = base is not None and [[row[:6] for row in pt] for pt in value] == [
+            [row[:6] for row in pt] for pt in base
+        ]
     return {r[0]: r for r in res["rows"]}, same
 
 
@@ -307,8 +333,14 @@ def point_table(args, repeats):
     before, same = {}, {}
     if befores:
         same = befores[0][1]
-        before = {name: [name, statistics.median(b[0][name][1] for b in befores),
-                         statistics.median(b[0][name][2] for b in befores)] for name in befores[0][0]}
+        before = {
+            name: [
+                name,
+                statistics.median(b[0][name][1] for b in befores),
+                statistics.median(b[0][name][2] for b in befores),
+            ]
+            for name in befores[0][0]
+        }
     own = point_results()  # the two paths of this version against each other
     rows = []
     for name, wall, cpu in after:
@@ -321,27 +353,57 @@ def point_table(args, repeats):
             notes.append("= Python path, bit for bit" if twin else "DIFFERS from the Python path")
             if same:
                 notes.append("= before" if same[f"{float(w)!r}{path}"] else "DIFFERS from before")
-        rows.append([name, fmt_us(b[1]) if b else "", fmt_us(b[2]) if b else "", fmt_us(wall), fmt_us(cpu),
-                     "; ".join(notes), "<= 20 us" if "W = 0 (new" in name and path == "compiled" else ""])
+        rows.append(
+            [
+                name,
+                fmt_us(b[1]) if b else "",
+                fmt_us(b[2]) if b else "",
+                fmt_us(wall),
+                fmt_us(cpu),
+                "; ".join(notes),
+                "<= 20 us" if "W = 0 (new" in name and path == "compiled" else "",
+            ]
+        )
     pts = lab_points()
     gs_, hs_ = np.array([p[0] for p in pts]), np.array([p[1] for p in pts])
     for w in (0.0, 0.1):
+
         def one_by_one(w=w):
             clear_caches()
             for g, h in zip(gs_, hs_):
                 equilibria_batch(g, h, adhesion=w)
 
         wall, cpu, _ = timed(one_by_one, repeats)
-        rows.append([f"equilibria_batch, one point per call, W = {w:g}, new Gamma", "", "", fmt_us(wall / 400 * 1e6),
-                     fmt_us(cpu / 400 * 1e6), "= equilibria", ""])
+        rows.append(
+            [
+                f"equilibria_batch, one point per call, W = {w:g}, new Gamma",
+                "",
+                "",
+                fmt_us(wall / 400 * 1e6),
+                fmt_us(cpu / 400 * 1e6),
+                "= equilibria",
+                "",
+            ]
+        )
     wall, cpu, _ = timed(lambda: naive_point(100.0, 8.0), repeats)
-    rows.append(["naive multi-start fsolve on eq:RmTrans (misses the contact branch)", "", "",
-                 fmt_us(wall * 1e6), fmt_us(cpu * 1e6), "baseline", ""])
+    rows.append(
+        [
+            "naive multi-start fsolve on eq:RmTrans (misses the contact branch)",
+            "",
+            "",
+            fmt_us(wall * 1e6),
+            fmt_us(cpu * 1e6),
+            "baseline",
+            "",
+        ]
+    )
     print()
     print_table(rows, ["point by point", "before wall", "before CPU", "wall", "CPU", "accuracy", "target"])
     print()
-    print_table(policy_rows(args.before), ["fresh process (policy of elastocap.statics.compiled)", "before CPU",
-                                           "CPU", "numba imported", "note"])
+    print_table(
+        policy_rows(args.before),
+        ["fresh process (policy of elastocap.statics.compiled)", "before CPU", "CPU", "numba imported", "note"],
+    )
 
 
 POLICY = r"""
@@ -385,8 +447,15 @@ def policy_rows(before_src):
             return statistics.median(r["calls"] for r in rs)
 
         note = f"python {med(runs['python']):.3f} s, compiled {med(runs['compiled']):.3f} s"
-        rows.append([f"{n} new Gamma, W = 0 (calls, imports apart)", fmt_s(med(old)) if old else "",
-                     fmt_s(med(runs["auto"])), str(runs["auto"][0]["numba"]), note])
+        rows.append(
+            [
+                f"{n} new Gamma, W = 0 (calls, imports apart)",
+                fmt_s(med(old)) if old else "",
+                fmt_s(med(runs["auto"])),
+                str(runs["auto"][0]["numba"]),
+                note,
+            ]
+        )
     return rows
 
 
@@ -398,20 +467,34 @@ def grid_table(args, repeats):
     g, h = np.geomspace(1e-2, 1e5, n), np.geomspace(0.3, 300.0, n)
     rows = []
     for w in (0.0, 0.1):
-        wall, cpu, ds = timed(lambda w=w: (clear_caches(), equilibria_grid(g[:, None], h, adhesion=w))[1],
-                              repeats)
+        wall, cpu, ds = timed(lambda w=w: (clear_caches(), equilibria_grid(g[:, None], h, adhesion=w))[1], repeats)
         gg, hh = np.meshgrid(g, h, indexing="ij")
         worst, wrong, k = grid_accuracy(grid_rows(ds), gg.ravel(), hh.ravel(), w)
-        rows.append([f"equilibria_grid {n} x {n}, W = {w:g} (cold structures)", fmt_s(wall), fmt_s(cpu),
-                     f"max rel {worst:.1e}, {wrong}/{k} points differ", "<= 2 s"])
+        rows.append(
+            [
+                f"equilibria_grid {n} x {n}, W = {w:g} (cold structures)",
+                fmt_s(wall),
+                fmt_s(cpu),
+                f"max rel {worst:.1e}, {wrong}/{k} points differ",
+                "<= 2 s",
+            ]
+        )
     rng = np.random.default_rng(4)
     bg, bh = 10 ** rng.uniform(-2, 5, m), 10 ** rng.uniform(-0.5, 2.5, m)
     for w, size, reps, note in ((0.0, m, 3, "sweep <= 10 s"), (0.1, m // 100, 1, "(Python structure per Gamma)")):
-        wall, cpu, out = timed(lambda w=w, size=size: (clear_caches(),
-                                                       equilibria_batch(bg[:size], bh[:size], adhesion=w))[1], reps)
+        wall, cpu, out = timed(
+            lambda w=w, size=size: (clear_caches(), equilibria_batch(bg[:size], bh[:size], adhesion=w))[1], reps
+        )
         worst, wrong, k = grid_accuracy(batch_rows(out), bg[:size], bh[:size], w, n=1500 if w == 0 else 300)
-        rows.append([f"equilibria_batch, {size:.0e} random points (all Gamma distinct), W = {w:g}", fmt_s(wall),
-                     fmt_s(cpu), f"max rel {worst:.1e}, {wrong}/{k} points differ", note])
+        rows.append(
+            [
+                f"equilibria_batch, {size:.0e} random points (all Gamma distinct), W = {w:g}",
+                fmt_s(wall),
+                fmt_s(cpu),
+                f"max rel {worst:.1e}, {wrong}/{k} points differ",
+                note,
+            ]
+        )
     rows += regime_rows(g, h, repeats) + kernel_rows(g, h, n, repeats) + fresh_rows()
     print()
     print_table(rows, ["grids", "wall", "CPU", "accuracy (against equilibria)", "target"])
@@ -429,11 +512,20 @@ def regime_rows(g, h, repeats):
 
     wall_b, cpu_b, old = timed(old_map, repeats)
     wall, cpu, new = timed(lambda: (structure.cache_clear(), regime_map(gr, hr))[1], repeats)
-    rows = [["regime map 300 x 300, counts: before (piece ranges per row)", fmt_s(wall_b), fmt_s(cpu_b), "reference", ""],
-            ["regime map 300 x 300, counts: after (equilibria_grid)", fmt_s(wall), fmt_s(cpu),
-             f"{int(np.sum(old != new.n_total.values))} cells differ from before", ""]]
+    rows = [
+        ["regime map 300 x 300, counts: before (piece ranges per row)", fmt_s(wall_b), fmt_s(cpu_b), "reference", ""],
+        [
+            "regime map 300 x 300, counts: after (equilibria_grid)",
+            fmt_s(wall),
+            fmt_s(cpu),
+            f"{int(np.sum(old != new.n_total.values))} cells differ from before",
+            "",
+        ],
+    ]
     wall, cpu, _ = timed(lambda: (structure.cache_clear(), regime_map(g[::5], h[::5]), fold_curves(1e5, 200)), 3)
-    rows.append([f"regime map {g[::5].size} x {h[::5].size} + fold curves (cold)", fmt_s(wall), fmt_s(cpu), "", "< 5 s"])
+    rows.append(
+        [f"regime map {g[::5].size} x {h[::5].size} + fold curves (cold)", fmt_s(wall), fmt_s(cpu), "", "< 5 s"]
+    )
     wall, cpu, _ = timed(lambda: (structure.cache_clear(), fold_curves(1e4, 200)), 3)
     rows.append(["fold curves, 200 Gamma in [cusp, 1e4]", fmt_s(wall), fmt_s(cpu), "folds exact (tests)", ""])
     return rows
@@ -448,21 +540,41 @@ def kernel_rows(g, h, n, repeats):
     wall_n, cpu_n, (cnt, rm) = timed(lambda: numpy_grid(gq, hq), 3)
     ref = np.sort(ds.r_m.values.reshape(-1, ds.sizes["branch"]), axis=1)
     same = cnt == ds.n_total.values.ravel()
-    rel = np.nanmax(np.abs(rm[same, :ds.sizes["branch"]] - ref[same]) / ref[same])
-    return [[f"kernel choice, {gq.size} x {hq.size}, W = 0: numba (used)", fmt_s(wall_k), fmt_s(cpu_k), "= equilibria", ""],
-            [f"kernel choice, {gq.size} x {hq.size}, W = 0: numpy vectorised Newton", fmt_s(wall_n), fmt_s(cpu_n),
-             f"R_M max rel {rel:.1e}, {int((~same).sum())} counts differ", ""]]
+    rel = np.nanmax(np.abs(rm[same, : ds.sizes["branch"]] - ref[same]) / ref[same])
+    return [
+        [f"kernel choice, {gq.size} x {hq.size}, W = 0: numba (used)", fmt_s(wall_k), fmt_s(cpu_k), "= equilibria", ""],
+        [
+            f"kernel choice, {gq.size} x {hq.size}, W = 0: numpy vectorised Newton",
+            fmt_s(wall_n),
+            fmt_s(cpu_n),
+            f"R_M max rel {rel:.1e}, {int((~same).sum())} counts differ",
+            "",
+        ],
+    ]
 
 
 def fresh_rows():
     cached = [fresh_process((0.0,)) for _ in range(3)]
-    rows = [["first equilibria_grid call in a fresh process (imports, cached kernels)",
-             fmt_s(statistics.median(c["wall"] for c in cached)), fmt_s(statistics.median(c["cpu"] for c in cached)),
-             "", ""]]
+    rows = [
+        [
+            "first equilibria_grid call in a fresh process (imports, cached kernels)",
+            fmt_s(statistics.median(c["wall"] for c in cached)),
+            fmt_s(statistics.median(c["cpu"] for c in cached)),
+            "",
+            "",
+        ]
+    ]
     with tempfile.TemporaryDirectory() as tmp:
         cold = fresh_process((0.0, 0.1), cache_dir=tmp)
-    rows.append(["first calls W = 0 and W > 0, kernels compiled from scratch (once per install)", fmt_s(cold["wall"]),
-                 fmt_s(cold["cpu"]), "", ""])
+    rows.append(
+        [
+            "first calls W = 0 and W > 0, kernels compiled from scratch (once per install)",
+            fmt_s(cold["wall"]),
+            fmt_s(cold["cpu"]),
+            "",
+            "",
+        ]
+    )
     return rows
 
 
@@ -478,6 +590,7 @@ def bending_rows(pts, membrane_cold, membrane_warm):
 
     rows = []
     for w in (0.0, 0.01):
+
         def cold(w=w):
             bending_structure.cache_clear()
             model_of.cache_clear()
@@ -489,20 +602,36 @@ def bending_rows(pts, membrane_cold, membrane_warm):
                 bending_equilibria(100.0, float(h), bending=1e-4, adhesion=w)
 
         t = median_time(cold, repeats=3) / len(pts)
-        rows.append([f"bending beta = 1e-4, W = {w:g}, one point (new Gamma each call)", f"{t * 1e6:.0f} us",
-                     f"<= 2x membrane ({2 * membrane_cold * 1e6:.0f} us): {t / membrane_cold:.0f}x"])
+        rows.append(
+            [
+                f"bending beta = 1e-4, W = {w:g}, one point (new Gamma each call)",
+                f"{t * 1e6:.0f} us",
+                f"<= 2x membrane ({2 * membrane_cold * 1e6:.0f} us): {t / membrane_cold:.0f}x",
+            ]
+        )
         t = median_time(warm, repeats=3) / 100
-        rows.append([f"bending beta = 1e-4, W = {w:g}, one point (same Gamma, cached)", f"{t * 1e6:.0f} us",
-                     f"<= 2x membrane ({2 * membrane_warm * 1e6:.0f} us): {t / membrane_warm:.0f}x"])
+        rows.append(
+            [
+                f"bending beta = 1e-4, W = {w:g}, one point (same Gamma, cached)",
+                f"{t * 1e6:.0f} us",
+                f"<= 2x membrane ({2 * membrane_warm * 1e6:.0f} us): {t / membrane_warm:.0f}x",
+            ]
+        )
     worst = 0.0
     for g, h, b, w in ((100.0, 7.0, 1e-4, 0.0), (1000.0, 20.0, 1e-3, 0.1), (10.0, 2.0, 1e-2, 0.5)):
         for e in bending_equilibria(g, h, bending=b, adhesion=w):
-            r = solve_bending_bvp(g, h, b, r_m=e.r_m * (1 + 1e-3), q=e.pressure * (1 + 1e-3),
-                                  c=(e.c * (1 - 1e-3) if e.contact else None), adhesion=w)
+            r = solve_bending_bvp(
+                g,
+                h,
+                b,
+                r_m=e.r_m * (1 + 1e-3),
+                q=e.pressure * (1 + 1e-3),
+                c=(e.c * (1 - 1e-3) if e.contact else None),
+                adhesion=w,
+            )
             worst = max(worst, abs(r["r_m"] / e.r_m - 1), abs(r["h_m"] / e.h_m - 1), abs(r["force"] / e.force - 1))
     rows.append(["  accuracy: max relative deviation from solve_bvp (8 equilibria)", f"{worst:.1e}", "<= 1e-7"])
     return rows
-
 
 
 def bending_table():
@@ -521,8 +650,10 @@ def bending_table():
 
     t_cold = median_time(cold, repeats=5) / len(pts)
     t_warm = median_time(warm_row, repeats=5) / 100
-    rows = [["membrane, one point (new Gamma each call)", f"{t_cold * 1e6:.0f} us", ""],
-            ["membrane, one point (same Gamma, cached)", f"{t_warm * 1e6:.0f} us", ""]]
+    rows = [
+        ["membrane, one point (new Gamma each call)", f"{t_cold * 1e6:.0f} us", ""],
+        ["membrane, one point (same Gamma, cached)", f"{t_warm * 1e6:.0f} us", ""],
+    ]
     print_table(rows + bending_rows(pts, t_cold, t_warm), ["case", "median", "target"])
 
 
@@ -539,13 +670,18 @@ def main():
         return
     repeats = 3 if args.quick else 5
     if args.points_json:
-        print(json.dumps({"path": os.path.dirname(elastocap.__file__), "rows": point_rows(repeats),
-                          "results": point_results()}))
+        print(
+            json.dumps(
+                {"path": os.path.dirname(elastocap.__file__), "rows": point_rows(repeats), "results": point_results()}
+            )
+        )
         return
     from elastocap.statics import equilibria_grid
 
-    print(f"elastocap {elastocap.__version__} from {os.path.dirname(elastocap.__file__)}; "
-          f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(
+        f"elastocap {elastocap.__version__} from {os.path.dirname(elastocap.__file__)}; "
+        f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores"
+    )
     equilibria_grid([1.0, 100.0], [2.0, 8.0])  # load the compiled kernels
     equilibria_grid([1.0, 100.0], [2.0, 8.0], adhesion=0.1)
     point_table(args, repeats)

@@ -52,8 +52,9 @@ def _time_case(address, tmp: Path, function, grid, fixed, batch, repeats):
     times, failed = [], 0
     for i in range(repeats):
         store = tmp / f"{function}-{i}"
-        rep = run_sweep(function, grid=grid, fixed=fixed, store=store, scheduler=address,
-                        batch_size=batch, progress=False)
+        rep = run_sweep(
+            function, grid=grid, fixed=fixed, store=store, scheduler=address, batch_size=batch, progress=False
+        )
         times.append(rep.elapsed)
         failed = max(failed, rep.n_failed)
         shutil.rmtree(store)
@@ -78,16 +79,25 @@ def main(argv=None) -> int:
         tmp = Path(tmpdir)
         for nw in args.workers:
             t0 = time.perf_counter()
-            with LocalCluster(n_workers=nw, processes=True, threads_per_worker=1, dashboard_address=":0",
-                              silence_logs=50) as cluster:
+            with LocalCluster(
+                n_workers=nw, processes=True, threads_per_worker=1, dashboard_address=":0", silence_logs=50
+            ) as cluster:
                 startup[nw] = time.perf_counter() - t0
                 for function, grid, fixed, _ in cases:  # warm-up: import the solvers on every worker
                     warm = {k: list(v[:1]) for k, v in grid.items()} | {"hinf": [3.0, 4.0]}
-                    run_sweep(function, grid=warm, fixed=fixed, store=tmp / f"warm-{function}-{nw}",
-                              scheduler=cluster.scheduler_address, batch_size=1, progress=False)
+                    run_sweep(
+                        function,
+                        grid=warm,
+                        fixed=fixed,
+                        store=tmp / f"warm-{function}-{nw}",
+                        scheduler=cluster.scheduler_address,
+                        batch_size=1,
+                        progress=False,
+                    )
                 for function, grid, fixed, batch in cases:
-                    results[function, nw] = _time_case(cluster.scheduler_address, tmp, function, grid,
-                                                       fixed, batch, args.repeats)
+                    results[function, nw] = _time_case(
+                        cluster.scheduler_address, tmp, function, grid, fixed, batch, args.repeats
+                    )
 
     print(f"\nsweep throughput, median of {args.repeats} (cluster start-up excluded)")
     print(f"{'case':<11} {'points':>7} {'workers':>7} {'time [s]':>9} {'tasks/s':>9} {'efficiency':>10} {'failed':>6}")
@@ -96,8 +106,9 @@ def main(argv=None) -> int:
         for nw in args.workers:
             r = results[function, nw]
             eff = r["rate"] / (nw / args.workers[0] * base["rate"])
-            print(f"{function:<11} {r['n']:>7} {nw:>7} {r['time']:>9.2f} {r['rate']:>9.1f} {eff:>10.2f} "
-                  f"{r['failed']:>6}")
+            print(
+                f"{function:<11} {r['n']:>7} {nw:>7} {r['time']:>9.2f} {r['rate']:>9.1f} {eff:>10.2f} {r['failed']:>6}"
+            )
     print("cluster start-up [s]: " + ", ".join(f"{nw} worker(s) {t:.2f}" for nw, t in startup.items()))
     return 0
 

@@ -71,8 +71,15 @@ def _once(function: str, grid: dict, store: Path, batch_size) -> dict:
 
     c0, w0 = time.process_time(), _children_cpu()
     rep = run_sweep(function, grid=grid, store=store, workers=2, batch_size=batch_size, progress=False)
-    return {"elapsed": rep.elapsed, "startup": rep.startup, "driver_cpu": time.process_time() - c0,
-            "worker_cpu": _children_cpu() - w0, "failed": rep.n_failed, "n": rep.n_run, "batches": rep.n_batches}
+    return {
+        "elapsed": rep.elapsed,
+        "startup": rep.startup,
+        "driver_cpu": time.process_time() - c0,
+        "worker_cpu": _children_cpu() - w0,
+        "failed": rep.n_failed,
+        "n": rep.n_run,
+        "batches": rep.n_batches,
+    }
 
 
 def accuracy(store: Path, n_check: int, seed: int = 0) -> dict:
@@ -102,9 +109,19 @@ def accuracy(store: Path, n_check: int, seed: int = 0) -> dict:
 def _row(label: str, n: int, batch, runs: list, acc: dict) -> list:
     med = {k: statistics.median(r[k] for r in runs) for k in ("elapsed", "startup", "driver_cpu", "worker_cpu")}
     cpu = med["driver_cpu"] + med["worker_cpu"]
-    return [label, f"{n:.0e}" if n >= 1e4 else n, batch, f"{med['elapsed']:.2f}", f"{med['startup']:.1f}",
-            f"{med['driver_cpu']:.2f}", f"{med['worker_cpu']:.2f}", f"{cpu / n * 1e6:.1f}",
-            max(r["failed"] for r in runs), f"{acc['count_diff']}/{acc['n']}", f"{acc['rel']:.1e}"]
+    return [
+        label,
+        f"{n:.0e}" if n >= 1e4 else n,
+        batch,
+        f"{med['elapsed']:.2f}",
+        f"{med['startup']:.1f}",
+        f"{med['driver_cpu']:.2f}",
+        f"{med['worker_cpu']:.2f}",
+        f"{cpu / n * 1e6:.1f}",
+        max(r["failed"] for r in runs),
+        f"{acc['count_diff']}/{acc['n']}",
+        f"{acc['rel']:.1e}",
+    ]
 
 
 def main(argv=None) -> int:
@@ -117,8 +134,13 @@ def main(argv=None) -> int:
     ap.add_argument("--sizes", type=float, nargs="+", default=list(SIZES))
     ap.add_argument("--check", type=int, default=CHECK)
     ap.add_argument("--no-before", action="store_true", help="skip the point-by-point task")
-    ap.add_argument("--batch", type=int, nargs="+", default=None,
-                    help="points per dask task of the batched rows (default: the task's)")
+    ap.add_argument(
+        "--batch",
+        type=int,
+        nargs="+",
+        default=None,
+        help="points per dask task of the batched rows (default: the task's)",
+    )
     args = ap.parse_args(argv)
     register_task(POINTWISE, "elastocap.sweep.tasks:equilibria_task", batch_size=200)
     cases = [] if args.no_before else [("point by point (before)", POINTWISE, BEFORE_SIZE, 200)]
@@ -136,10 +158,26 @@ def main(argv=None) -> int:
             acc = accuracy(store, args.check) | {"n": args.check}
             shutil.rmtree(store)
             rows.append(_row(label, runs[0]["n"], batch, runs, acc))
-    print(f"sweep equilibria on 2 local workers, median of {args.repeats} (load average at the end: "
-          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)")
-    print_table(rows, ["task", "points", "batch", "wall [s]", "start-up [s]", "CPU driver [s]", "CPU workers [s]",
-                       "CPU us/point", "failed", "count differs", "max rel. diff"])
+    print(
+        f"sweep equilibria on 2 local workers, median of {args.repeats} (load average at the end: "
+        f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores)"
+    )
+    print_table(
+        rows,
+        [
+            "task",
+            "points",
+            "batch",
+            "wall [s]",
+            "start-up [s]",
+            "CPU driver [s]",
+            "CPU workers [s]",
+            "CPU us/point",
+            "failed",
+            "count differs",
+            "max rel. diff",
+        ],
+    )
     return 0
 
 

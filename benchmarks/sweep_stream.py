@@ -31,8 +31,19 @@ GRID = ["--param", "x=linspace:0:1:1000", "--param", "y=linspace:0:1:1000"]
 def _once(store: Path, run_for: float, workers: int) -> dict:
     import psutil
 
-    cmd = [sys.executable, "-m", "elastocap", "sweep", "selftest", *GRID, "-o", str(store),
-           "--workers", str(workers), "--no-progress"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "elastocap",
+        "sweep",
+        "selftest",
+        *GRID,
+        "-o",
+        str(store),
+        "--workers",
+        str(workers),
+        "--no-progress",
+    ]
     t0 = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
     driver, first, peak = psutil.Process(proc.pid), None, 0
@@ -45,15 +56,22 @@ def _once(store: Path, run_for: float, workers: int) -> dict:
         if first is None and manifest.exists() and manifest.stat().st_size:
             first = time.monotonic() - t0
         time.sleep(0.05)
-    saved = sum(len(json.loads(line)["points"]) for line in manifest.read_text().splitlines()) \
-        if manifest.exists() else 0
+    saved = (
+        sum(len(json.loads(line)["points"]) for line in manifest.read_text().splitlines()) if manifest.exists() else 0
+    )
     t1 = time.monotonic()
     os.killpg(proc.pid, signal.SIGINT)
     proc.wait(timeout=120)
     exit_s = time.monotonic() - t1
     err = proc.stderr.read().decode()
-    return {"first": first if first is not None else float("nan"), "rss_mb": peak / 1e6, "saved": saved,
-            "exit_s": exit_s, "stderr_lines": len(err.splitlines()), "rc": proc.returncode}
+    return {
+        "first": first if first is not None else float("nan"),
+        "rss_mb": peak / 1e6,
+        "saved": saved,
+        "exit_s": exit_s,
+        "stderr_lines": len(err.splitlines()),
+        "rc": proc.returncode,
+    }
 
 
 def _hash_rate() -> float:
@@ -78,12 +96,18 @@ def main(argv=None) -> int:
             rows.append(_once(store, args.run, args.workers))
             shutil.rmtree(store, ignore_errors=True)
     med = {k: statistics.median(r[k] for r in rows) for k in ("first", "rss_mb", "saved", "exit_s", "stderr_lines")}
-    print(f"1e6-point selftest sweep, {args.workers} workers, Ctrl-C after {args.run:g} s "
-          f"(median of {args.repeats}; exit statuses {sorted({r['rc'] for r in rows})})")
-    print(f"{'first point saved [s]':>24} {'driver peak RSS [MB]':>21} {'points saved':>13} "
-          f"{'Ctrl-C to exit [s]':>19} {'stderr lines':>13}")
-    print(f"{med['first']:24.2f} {med['rss_mb']:21.0f} {med['saved']:13.0f} {med['exit_s']:19.2f} "
-          f"{med['stderr_lines']:13.0f}")
+    print(
+        f"1e6-point selftest sweep, {args.workers} workers, Ctrl-C after {args.run:g} s "
+        f"(median of {args.repeats}; exit statuses {sorted({r['rc'] for r in rows})})"
+    )
+    print(
+        f"{'first point saved [s]':>24} {'driver peak RSS [MB]':>21} {'points saved':>13} "
+        f"{'Ctrl-C to exit [s]':>19} {'stderr lines':>13}"
+    )
+    print(
+        f"{med['first']:24.2f} {med['rss_mb']:21.0f} {med['saved']:13.0f} {med['exit_s']:19.2f} "
+        f"{med['stderr_lines']:13.0f}"
+    )
     print(f"task ids: {statistics.median(_hash_rate() for _ in range(3)):.2f} us per grid point (one core)")
     return 0
 

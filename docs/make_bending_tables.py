@@ -10,10 +10,21 @@ import math
 
 import numpy as np
 
-from elastocap.statics import equilibria, fold_points
-from elastocap.statics.bending import (bending_adhesive_capacity, bending_equilibria, bending_fold_points,
-                                       bending_regime_counts, bending_structure)
-from elastocap.statics import adhesive_capacity, contact_onset_height, flooding_height, regime_map
+from elastocap.statics import (
+    adhesive_capacity,
+    contact_onset_height,
+    equilibria,
+    flooding_height,
+    fold_points,
+    regime_map,
+)
+from elastocap.statics.bending import (
+    bending_adhesive_capacity,
+    bending_equilibria,
+    bending_fold_points,
+    bending_regime_counts,
+    bending_structure,
+)
 
 BETAS = (1e-6, 1e-4, 1e-3, 1e-2, 1e-1)
 
@@ -31,14 +42,18 @@ def convergence():
 
 
 def folds_and_thresholds(gamma):
-    print(f"| beta (Gamma = {gamma:g}) | lower fold H_inf | upper fold H_inf (corner?) | onset H_inf | flooding H_inf |"
-          " capacity F (at H_inf) |")
+    print(
+        f"| beta (Gamma = {gamma:g}) | lower fold H_inf | upper fold H_inf (corner?) | onset H_inf | flooding H_inf |"
+        " capacity F (at H_inf) |"
+    )
     print("|---|---|---|---|---|---|")
     lower = [f for f in fold_points(gamma) if f.kind == "lower"]
     upper = [f for f in fold_points(gamma) if f.kind == "upper"]
     cap = adhesive_capacity(gamma)
-    print(f"| 0 (membrane) | {lower[0].hinf:.5f} | {upper[-1].hinf:.5f} | {contact_onset_height(gamma):.5f} | "
-          f"{flooding_height(gamma):.5f} | {cap.force:.5f} ({cap.hinf:.4f}) |")
+    print(
+        f"| 0 (membrane) | {lower[0].hinf:.5f} | {upper[-1].hinf:.5f} | {contact_onset_height(gamma):.5f} | "
+        f"{flooding_height(gamma):.5f} | {cap.force:.5f} ({cap.hinf:.4f}) |"
+    )
     for b in BETAS:
         folds = bending_fold_points(gamma, bending=b)
         lo = [f for f in folds if f.kind == "lower"]

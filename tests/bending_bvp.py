@@ -63,7 +63,7 @@ def _wet_radius(t, r_m, c, log_map=True):
 
 
 def _bc(ya, yb, p, gamma, hinf, beta, kappa, contact, edge, nu):
-    r_m, q = p[0], p[1]
+    q = p[1]
     res = []
     if contact:
         res += [ya[0], ya[1], ya[2] - kappa]
@@ -98,8 +98,9 @@ def _guess(t, r_m, q, c, hinf, contact_profile=True, log_map=True):
     return y
 
 
-def solve_bending_bvp(gamma, hinf, beta, *, r_m, q, c=None, adhesion=0.0, edge="clamped", nu=0.5,
-                      tol=1e-7, nodes=300, max_nodes=30000):
+def solve_bending_bvp(
+    gamma, hinf, beta, *, r_m, q, c=None, adhesion=0.0, edge="clamped", nu=0.5, tol=1e-7, nodes=300, max_nodes=30000
+):
     """Solve the static problem near the guessed ``(r_m, q, c)`` (``c=None``: not in contact).
 
     Returns a dict ``r_m, q, h_m, c, force, volume, sol, status`` (``sol`` is the solve_bvp
@@ -118,16 +119,27 @@ def solve_bending_bvp(gamma, hinf, beta, *, r_m, q, c=None, adhesion=0.0, edge="
     attempts = [(False, False)]
     if contact:  # a disc far below the bending length needs the log map (its layer is logarithmic)
         tiny = c < 1e-3 * math.sqrt(beta)
-        attempts = [(True, True), (False, True), (False, False), (True, False)] if tiny else \
-            [(False, False), (True, False), (True, True), (False, True)]
+        attempts = (
+            [(True, True), (False, True), (False, False), (True, False)]
+            if tiny
+            else [(False, False), (True, False), (True, True), (False, True)]
+        )
     for contact_profile, log_map in attempts:
         t = 0.5 - 0.5 * np.cos(np.pi * np.linspace(0.0, 1.0, nodes))
         y0 = _guess(t, r_m, q, c or 0.0, hinf, contact_profile, log_map)
         try:  # an attempt that diverges may overflow on its way: it is discarded by its status
             with np.errstate(all="ignore"):
-                sol = solve_bvp(lambda tt, y, p: _rhs(tt, y, p, beta, contact, log_map),
-                                lambda ya, yb, p: _bc(ya, yb, p, gamma, hinf, beta, kappa, contact, edge, nu),
-                                t, y0, p=np.array(p0), S=S, tol=tol, max_nodes=max_nodes, bc_tol=1e-10)
+                sol = solve_bvp(
+                    lambda tt, y, p: _rhs(tt, y, p, beta, contact, log_map),
+                    lambda ya, yb, p: _bc(ya, yb, p, gamma, hinf, beta, kappa, contact, edge, nu),
+                    t,
+                    y0,
+                    p=np.array(p0),
+                    S=S,
+                    tol=tol,
+                    max_nodes=max_nodes,
+                    bc_tol=1e-10,
+                )
         except (ValueError, OverflowError, FloatingPointError, np.linalg.LinAlgError):
             continue
         if sol.status == 0:
@@ -135,6 +147,14 @@ def solve_bending_bvp(gamma, hinf, beta, *, r_m, q, c=None, adhesion=0.0, edge="
     yb = sol.y[:, -1]
     pr = sol.p
     force = 2.0 * math.pi / gamma * (yb[6] - beta * yb[8])
-    return {"r_m": float(pr[0]), "q": float(pr[1]), "h_m": float(2.0 * gamma / pr[1]),
-            "c": float(math.exp(pr[2])) if contact else 0.0, "force": float(force), "volume": float(yb[4]),
-            "sol": sol, "status": int(sol.status), "message": sol.message}
+    return {
+        "r_m": float(pr[0]),
+        "q": float(pr[1]),
+        "h_m": float(2.0 * gamma / pr[1]),
+        "c": float(math.exp(pr[2])) if contact else 0.0,
+        "force": float(force),
+        "volume": float(yb[4]),
+        "sol": sol,
+        "status": int(sol.status),
+        "message": sol.message,
+    }

@@ -38,8 +38,15 @@ def _basis(r, ell, lo, order):
     if order == 1:
         return np.array([0.0, 1.0 / r, iv(1, x) / (ell * s0), -kv(1, x) / (ell * s1), r / 2.0])
     if order == 2:
-        return np.array([0.0, -1.0 / r**2, (iv(0, x) - iv(1, x) / x) / (ell**2 * s0),
-                         (kv(0, x) + kv(1, x) / x) / (ell**2 * s1), 0.5])
+        return np.array(
+            [
+                0.0,
+                -1.0 / r**2,
+                (iv(0, x) - iv(1, x) / x) / (ell**2 * s0),
+                (kv(0, x) + kv(1, x) / x) / (ell**2 * s1),
+                0.5,
+            ]
+        )
     d3i = (iv(1, x) - iv(0, x) / x + 2.0 * iv(1, x) / x**2) / ell**3
     d3k = -(kv(1, x) + kv(0, x) / x + 2.0 * kv(1, x) / x**2) / ell**3
     return np.array([0.0, 2.0 / r**3, d3i / s0, d3k / s1, 0.0])
@@ -74,8 +81,13 @@ def minimiser(r_m, c, gamma, hinf, beta, edge="clamped", nu=0.5):
     rhs.append(0.0)
     vol = np.zeros(9)
     for j in range(5):
-        vol[j] = 2.0 * PI * quad(lambda r: r * _basis(r, ell, lo, 0)[j], max(lo, 1e-300), r_m,
-                                 epsabs=1e-14, epsrel=1e-13, limit=200)[0]
+        vol[j] = (
+            2.0
+            * PI
+            * quad(lambda r: r * _basis(r, ell, lo, 0)[j], max(lo, 1e-300), r_m, epsabs=1e-14, epsrel=1e-13, limit=200)[
+                0
+            ]
+        )
     rows.append(vol)
     rhs.append(1.0)
     if contact:
@@ -161,7 +173,9 @@ def morse_index(eq, step=1e-4):
         hc = step * eq.c
 
         def g_r(r, c):
-            return (reduced_energy(r + hr, c, g, h, b, w, edge, nu) - reduced_energy(r - hr, c, g, h, b, w, edge, nu)) / (2 * hr)
+            return (
+                reduced_energy(r + hr, c, g, h, b, w, edge, nu) - reduced_energy(r - hr, c, g, h, b, w, edge, nu)
+            ) / (2 * hr)
 
         def g_c(r, c):
             return energy_slope_in_c(r, c, g, h, b, w, edge, nu)
@@ -174,11 +188,14 @@ def morse_index(eq, step=1e-4):
         eig = np.linalg.eigvalsh(np.array([[h_rr, h_cr], [h_cr, h_cc]]))
         return int(np.sum(eig < 0.0)), eig, grad
     if eq.contact:
+
         def f(r):
             return reduced_energy(r, admissible_contact(r, eq.c, g, h, b, edge, nu), g, h, b, 0.0, edge, nu)
     else:
+
         def f(r):
             return reduced_energy(r, None, g, h, b, w, edge, nu)
+
     r0 = eq.r_m
     grad = np.array([(f(r0 + hr) - f(r0 - hr)) / (2 * hr)])
     eig = np.array([(f(r0 + 2 * hr) - 2 * f(r0) + f(r0 - 2 * hr)) / (4 * hr * hr)])

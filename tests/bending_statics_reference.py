@@ -85,8 +85,17 @@ def _system(gamma, beta, hinf, edge, nu, contact, kappa_c):
         c = p[2] if contact else 0.0
         wl, dl = r_m - c, 1.0 - r_m
         edge_res = yb[6] if edge == "clamped" else yb[7] + (nu - 1.0) * yb[6] / dl
-        res = [yb[0] - ya[5], yb[1] / wl - ya[6] / dl, yb[2] - ya[7], yb[3] / wl - ya[8] / dl,
-               yb[5] - hinf, edge_res, yb[0] - h_m, 2.0 * math.pi * yb[4] - 1.0, ya[4]]
+        res = [
+            yb[0] - ya[5],
+            yb[1] / wl - ya[6] / dl,
+            yb[2] - ya[7],
+            yb[3] / wl - ya[8] / dl,
+            yb[5] - hinf,
+            edge_res,
+            yb[0] - h_m,
+            2.0 * math.pi * yb[4] - 1.0,
+            ya[4],
+        ]
         if contact:
             # H(C) = 0, H'(C) = 0, H''(C+) = kappa_c (with H' = 0, lap H = H'')
             res += [ya[0], ya[1], ya[2] - kappa_c]
@@ -97,8 +106,19 @@ def _system(gamma, beta, hinf, edge, nu, contact, kappa_c):
     return fun, bc
 
 
-def static_sheet(gamma, hinf, bending, *, guess=None, edge="clamped", poisson_ratio=0.5,
-                 adhesion=0.0, contact=None, tol=1e-10, nodes=400) -> StaticSheet:
+def static_sheet(
+    gamma,
+    hinf,
+    bending,
+    *,
+    guess=None,
+    edge="clamped",
+    poisson_ratio=0.5,
+    adhesion=0.0,
+    contact=None,
+    tol=1e-10,
+    nodes=400,
+) -> StaticSheet:
     """The equilibrium nearest ``guess`` (an equilibrium with ``r_m, h_m, c, contact, profile``;
     default: the stable membrane equilibrium of the statics, the last one)."""
     if guess is None:
@@ -116,8 +136,9 @@ def static_sheet(gamma, hinf, bending, *, guess=None, edge="clamped", poisson_ra
     y[1] = np.gradient(hw, s)
     y[6] = np.gradient(hd, s)
     y[2] = 2.0 * gamma / h_m
-    y[4] = np.concatenate([[0.0], np.cumsum(0.5 * np.diff(s) * ((r_m - c0) * (rw * hw)[1:]
-                                                                  + (r_m - c0) * (rw * hw)[:-1]))])
+    y[4] = np.concatenate(
+        [[0.0], np.cumsum(0.5 * np.diff(s) * ((r_m - c0) * (rw * hw)[1:] + (r_m - c0) * (rw * hw)[:-1]))]
+    )
     kappa_c = math.sqrt(2.0 * gamma * adhesion / bending)
     fun, bc = _system(gamma, bending, hinf, edge, poisson_ratio, contact, kappa_c)
     p0 = [r_m, h_m] + ([c0] if contact else [])
@@ -133,5 +154,6 @@ def static_sheet(gamma, hinf, bending, *, guess=None, edge="clamped", poisson_ra
     yb = sol.sol(1.0)
     dl = 1.0 - r_m
     force = 2.0 * math.pi / gamma * (yb[6] / dl - bending * yb[8] / dl)
-    return StaticSheet(gamma, hinf, bending, float(r_m), float(h_m), float(c), float(force), sol,
-                       edge, poisson_ratio, adhesion)
+    return StaticSheet(
+        gamma, hinf, bending, float(r_m), float(h_m), float(c), float(force), sol, edge, poisson_ratio, adhesion
+    )

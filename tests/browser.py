@@ -42,8 +42,10 @@ def _playwright_installed() -> bool:
 def needs_browser(test):
     """Mark ``test`` as a browser test: skipped without Chromium or Playwright, except in CI
     (``CI=true``), where a missing browser is a failure (``.ci/run`` installs both)."""
-    skip = pytest.mark.skipif(os.environ.get("CI") != "true" and not (find_chromium() and _playwright_installed()),
-                              reason="needs Debian's chromium and playwright (pip install -e '.[test]')")
+    skip = pytest.mark.skipif(
+        os.environ.get("CI") != "true" and not (find_chromium() and _playwright_installed()),
+        reason="needs Debian's chromium and playwright (pip install -e '.[test]')",
+    )
     return pytest.mark.browser(skip(test))
 
 

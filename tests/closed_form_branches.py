@@ -62,16 +62,15 @@ def branch_curve(gamma: float, n: int = N_POINTS) -> dict[str, np.ndarray]:
     parts = [(rm1, hm1, c1, h1, f1, np.zeros(n, bool))]
     if rm_touch < 1.0:
         # flooding: R_M(s) = 1 (R_M increases monotonically with s)
-        s_flood = brentq(lambda s: _contact(gamma, np.array(s))[0] - 1.0, S_MIN, 1.0 - 1e-12,
-                         xtol=1e-15)
-        s = np.concatenate([np.geomspace(S_MIN, 1e-2 * s_flood, n // 4, endpoint=False),
-                            np.linspace(1e-2 * s_flood, s_flood, n)])
+        s_flood = brentq(lambda s: _contact(gamma, np.array(s))[0] - 1.0, S_MIN, 1.0 - 1e-12, xtol=1e-15)
+        s = np.concatenate(
+            [np.geomspace(S_MIN, 1e-2 * s_flood, n // 4, endpoint=False), np.linspace(1e-2 * s_flood, s_flood, n)]
+        )
         rm2, h2, hm2, c2, f2 = _contact(gamma, s)
         parts.append((rm2, hm2, c2, h2, f2, np.ones(s.size, bool)))
     rm, hm, c, hinf, force, contact = (np.concatenate(x) for x in zip(*parts))
     dh = np.gradient(hinf)
-    return {"r_m": rm, "h_m": hm, "c": c, "hinf": hinf, "force": force,
-            "contact": contact, "stable": dh < 0}
+    return {"r_m": rm, "h_m": hm, "c": c, "hinf": hinf, "force": force, "contact": contact, "stable": dh < 0}
 
 
 def equilibria_closed_form(gamma: float, hinf: float) -> list[dict]:
@@ -84,8 +83,7 @@ def equilibria_closed_form(gamma: float, hinf: float) -> list[dict]:
     out = []
     for i in idx:
         w = g[i] / (g[i] - g[i + 1])
-        rec = {k: float((1 - w) * tab[k][i] + w * tab[k][i + 1])
-               for k in ("r_m", "h_m", "c", "force")}
+        rec = {k: float((1 - w) * tab[k][i] + w * tab[k][i + 1]) for k in ("r_m", "h_m", "c", "force")}
         rec["contact"] = bool(tab["contact"][i] and tab["contact"][i + 1])
         rec["stable"] = bool(tab["stable"][i] if w < 0.5 else tab["stable"][i + 1])
         out.append(rec)

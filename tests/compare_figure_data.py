@@ -95,8 +95,12 @@ def compute(src: str, names, quick: bool, jobs: int) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "data.pkl")
         env = {**os.environ, "PYTHONPATH": src}
-        subprocess.run([sys.executable, "-c", COMPUTE, json.dumps(list(names)), "1" if quick else "0", str(jobs), out],
-                       check=True, env=env, cwd=tmp)
+        subprocess.run(
+            [sys.executable, "-c", COMPUTE, json.dumps(list(names)), "1" if quick else "0", str(jobs), out],
+            check=True,
+            env=env,
+            cwd=tmp,
+        )
         with open(out, "rb") as fh:
             return pickle.load(fh)
 
@@ -137,7 +141,7 @@ def main(argv=None) -> int:
     for name in names:
         a, b = old.get(name, {}), new.get(name, {})
         before, after = MOVED.get(name, ("", ""))
-        mapped = {after + p[len(before):] if p.startswith(before) else p: v for p, v in a.items()}
+        mapped = {after + p[len(before) :] if p.startswith(before) else p: v for p, v in a.items()}
         common = sorted(p for p in set(mapped) & set(b) if not any(v in p for v in VOLATILE))
         worst = max((relative_difference(mapped[p], b[p]) for p in common), default=0.0)
         only_old, only_new = sorted(set(mapped) - set(b)), sorted(set(b) - set(mapped))

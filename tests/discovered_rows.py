@@ -40,8 +40,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from elastocap.explorer.rows import FLOOD, FOLD, HINF_RANGE, JUNCTION, QUANTITIES, TOP, PieceKind, RowCurve, \
-    chebyshev_nodes
+from elastocap.explorer.rows import (
+    FLOOD,
+    FOLD,
+    HINF_RANGE,
+    JUNCTION,
+    QUANTITIES,
+    TOP,
+    PieceKind,
+    RowCurve,
+    chebyshev_nodes,
+)
 from elastocap.statics import equilibria
 
 __all__ = ["discover_row", "curve_parameter"]
@@ -88,8 +97,10 @@ class _Row:
     def roots(self, log_h: float) -> list[_Point]:
         pts = self.cache.get(log_h)
         if pts is None:
-            pts = [_Point(log_h, e.r_m, e.c, e.h_m, e.force, bool(e.contact), bool(e.stable))
-                   for e in self.solve(self.gamma, math.exp(log_h))]
+            pts = [
+                _Point(log_h, e.r_m, e.c, e.h_m, e.force, bool(e.contact), bool(e.stable))
+                for e in self.solve(self.gamma, math.exp(log_h))
+            ]
             self.cache[log_h] = pts
         return pts
 
@@ -283,8 +294,13 @@ def discover_row(gamma: float, *, nodes: int = 24, hinf_max: float = HINF_RANGE[
         vals = np.empty((len(QUANTITIES), nodes))
         p_a, p_b = curve_parameter(pa, contact), curve_parameter(pb, contact)
         for k in range(nodes):
-            node = pa if k == 0 else pb if k == nodes - 1 else \
-                _node_point(row, pa, pb, contact, p_a + (p_b - p_a) * float(x[k]), known)
+            node = (
+                pa
+                if k == 0
+                else pb
+                if k == nodes - 1
+                else _node_point(row, pa, pb, contact, p_a + (p_b - p_a) * float(x[k]), known)
+            )
             if node is None:  # a piece that has (almost) vanished: a straight line
                 h[k] = (1 - x[k]) * pa.log_h + x[k] * pb.log_h
                 vals[:, k] = (1 - x[k]) * np.array(pa.values()) + x[k] * np.array(pb.values())
@@ -348,5 +364,3 @@ def _node_point(row: _Row, pa: _Point, pb: _Point, contact: bool, target: float,
 
 class _NoRoot(Exception):
     """No unique root inside a piece at a probed height (round-off on a vanishing piece)."""
-
-

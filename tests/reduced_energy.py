@@ -43,7 +43,9 @@ def energy_contact(r_m, c, gamma, hinf, adhesion):
 
 def energy_noncontact(r_m, gamma, hinf):
     """Reduced energy without contact (``H = H_0 + k R^2`` inside) and the centre height ``H_0``."""
-    a = np.array([[1.0, r_m * r_m, -math.log(r_m)], [0.0, 2.0 * r_m, -1.0 / r_m], [PI * r_m * r_m, 0.5 * PI * r_m**4, 0.0]])
+    a = np.array(
+        [[1.0, r_m * r_m, -math.log(r_m)], [0.0, 2.0 * r_m, -1.0 / r_m], [PI * r_m * r_m, 0.5 * PI * r_m**4, 0.0]]
+    )
     h0, k, d = np.linalg.solve(a, [hinf, 0.0, 1.0])
     return PI / gamma * (k * k * r_m**4 - d * d * math.log(r_m)) - 2.0 * PI * r_m * r_m, h0
 
@@ -65,6 +67,7 @@ def gradient_and_hessian(eq, step=1e-4):
 
         def f(x):
             return energy_noncontact(x[0], g, h)[0]
+
     n = len(x0)
     hs = step * x0
     grad = np.zeros(n)

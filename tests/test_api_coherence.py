@@ -75,18 +75,23 @@ def test_simulate_records_the_whole_call():
 
 
 def _imported_after(code):
-    out = subprocess.run([sys.executable, "-c", code + "\nimport sys, json\n"
-                          "print(json.dumps(sorted(m for m in sys.modules)))"],
-                         capture_output=True, text=True, check=True,
-                         env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    out = subprocess.run(
+        [sys.executable, "-c", code + "\nimport sys, json\nprint(json.dumps(sorted(m for m in sys.modules)))"],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)},
+    )
     return set(json.loads(out.stdout.strip().splitlines()[-1]))
 
 
 def test_equilibria_command_does_not_import_tables_or_maps():
-    mods = _imported_after("from elastocap.cli import main\n"
-                           "import contextlib, io\n"
-                           "with contextlib.redirect_stdout(io.StringIO()):\n"
-                           "    main(['equilibria', '--gamma', '100', '--hinf', '8', '--json'])")
+    mods = _imported_after(
+        "from elastocap.cli import main\n"
+        "import contextlib, io\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    main(['equilibria', '--gamma', '100', '--hinf', '8', '--json'])"
+    )
     assert "elastocap.statics.solve" in mods
     assert not {"pandas", "xarray", "dask", "matplotlib", "elastocap.statics.regime"} & mods
 
@@ -107,7 +112,7 @@ def test_lazy_statics_keeps_submodules_reachable():
     assert callable(st.regime.cusp) and callable(st.branch_table)
     assert sorted(st.__all__) == sorted(dir(st))
     with pytest.raises(AttributeError):
-        st.no_such_name
+        _ = st.no_such_name
 
 
 # ------------------------------------------------------------------ Jupyter

@@ -29,9 +29,7 @@ def _paper_contact_equations(x, gamma, hinf, v):
 
 
 def _resolve(gamma, hinf, v, x0):
-    sol, info, ier, msg = fsolve(
-        _paper_contact_equations, x0, args=(gamma, hinf, v), xtol=1e-15, full_output=True
-    )
+    sol, info, ier, msg = fsolve(_paper_contact_equations, x0, args=(gamma, hinf, v), xtol=1e-15, full_output=True)
     # ier == 3: "no further improvement" at xtol ~ machine precision is fine if converged
     assert ier in (1, 3), msg
     assert np.max(np.abs(_paper_contact_equations(sol, gamma, hinf, v))) < 1e-13

@@ -22,11 +22,13 @@ def _k_by_collocation(u0=1.0e5, z_right=60.0, tol=1e-10):
     int g^-3 for g ~ k z^2/2.
     """
     ya = left_asymptote(u0, order=1)
-    z = np.concatenate([
-        -np.geomspace(u0, 10.0, 300, endpoint=False),
-        np.linspace(-10.0, 10.0, 200, endpoint=False),
-        np.geomspace(10.0, z_right, 100),
-    ])
+    z = np.concatenate(
+        [
+            -np.geomspace(u0, 10.0, 300, endpoint=False),
+            np.linspace(-10.0, 10.0, 200, endpoint=False),
+            np.geomspace(10.0, z_right, 100),
+        ]
+    )
     guess = np.vstack([np.abs(z) + 1.0, np.tanh(z), 0.5 / (1 + z**2) + 0.6 * (1 + np.tanh(z))])
 
     def fun(x, y):

@@ -20,8 +20,7 @@ GAMMA, HINF = 10.0, 2.5
 
 def _neck_cells_ok(fa):
     """The neck (H < 2 H_min) kept its share of the cells on every mesh to the end."""
-    return all(c >= 0.6 * max(FOLLOW_CELLS, FOLLOW_FRACTION * n)
-               for c, n in zip(fa.neck_cells, fa.levels))
+    return all(c >= 0.6 * max(FOLLOW_CELLS, FOLLOW_FRACTION * n) for c, n in zip(fa.neck_cells, fa.levels))
 
 
 @pytest.fixture(scope="module")

@@ -153,8 +153,6 @@ def test_workers_exit_within_seconds_of_their_parents_death(tmp_path, sig, how):
     import sys
     import time
 
-    import psutil
-
     proc = subprocess.Popen([sys.executable, "-c", _ORPHANS, str(tmp_path), how])
     try:
         deadline = time.monotonic() + 60

@@ -81,8 +81,14 @@ def test_paper_with_a_claim_not_reproduced_exits_1(tmp_path, monkeypatch, capsys
     monkeypatch.setattr(figs, "make_figure", tiny)
     monkeypatch.setattr(paper, "CLAIMS", [paper.Claim("always right", "1", dict, ("2a",), "1", lambda n: True)])
     assert main(["paper", "-o", str(tmp_path / "ok"), "--only", "2a", "--jobs", "1"]) == 0
-    monkeypatch.setattr(paper, "CLAIMS", [paper.Claim("never right", "1", dict, ("2a",), "2", lambda n: False),
-                                          paper.Claim("breaks", "1", lambda: 1 / 0, ("2a",), "", bool)])
+    monkeypatch.setattr(
+        paper,
+        "CLAIMS",
+        [
+            paper.Claim("never right", "1", dict, ("2a",), "2", lambda n: False),
+            paper.Claim("breaks", "1", lambda: 1 / 0, ("2a",), "", bool),
+        ],
+    )
     assert main(["paper", "-o", str(tmp_path / "bad"), "--only", "2a", "--jobs", "1"]) == 1
     err = capsys.readouterr().err
     assert "claim not reproduced: never right" in err and "claim not computed: breaks" in err
@@ -101,8 +107,10 @@ def test_unexpected_errors_are_one_line_exit_1_with_traceback_on_request(monkeyp
     monkeypatch.delenv(cli.DEBUG_ENV, raising=False)
     assert main(argv) == 1
     err = capsys.readouterr().err
-    assert err == ("elastocap: internal error: RuntimeError: Factor is exactly singular "
-                   f"(set {cli.DEBUG_ENV}=1 for the traceback)\n")
+    assert err == (
+        "elastocap: internal error: RuntimeError: Factor is exactly singular "
+        f"(set {cli.DEBUG_ENV}=1 for the traceback)\n"
+    )
     monkeypatch.setenv(cli.DEBUG_ENV, "1")
     assert main(argv) == 1
     err = capsys.readouterr().err
@@ -122,7 +130,7 @@ def test_warnings_are_one_line(monkeypatch, capsys):
     from elastocap.cli import equilibria
 
     def warn(args):
-        warnings.warn("drop wider than\nthe clamp", UserWarning)
+        warnings.warn("drop wider than\nthe clamp", UserWarning, stacklevel=2)
         return 0
 
     monkeypatch.setattr(equilibria, "run", warn)
@@ -133,8 +141,21 @@ def test_warnings_are_one_line(monkeypatch, capsys):
 def test_closed_stdout_ends_quietly(tmp_path):
     """``elastocap simulate ... --json | head -c 10``: no BrokenPipeError traceback."""
     env = dict(os.environ, PYTHONPATH=str(Path(cli.__file__).resolve().parents[2]))
-    cmd = [sys.executable, "-m", "elastocap", "simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-4",
-           "--cells", "20", "--json"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "elastocap",
+        "simulate",
+        "--gamma",
+        "1",
+        "--hinf",
+        "5",
+        "--t-end",
+        "1e-4",
+        "--cells",
+        "20",
+        "--json",
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     proc.stdout.close()  # the reader is gone before anything is written: every write hits EPIPE
     err = proc.stderr.read().decode()
@@ -194,11 +215,29 @@ def test_a_value_error_from_numerics_is_not_bad_input(monkeypatch, capsys):
 
 def test_a_file_name_the_terminal_cannot_print_does_not_fail_a_finished_run(tmp_path):
     """A non-UTF-8 file name on a strict UTF-8 stdout: the file is written, the name escaped, exit 0."""
-    env = dict(os.environ, PYTHONPATH=str(Path(cli.__file__).resolve().parents[2]),
-               PYTHONIOENCODING="utf-8:strict")
+    env = dict(os.environ, PYTHONPATH=str(Path(cli.__file__).resolve().parents[2]), PYTHONIOENCODING="utf-8:strict")
     name = os.fsdecode(b"a\xff.nc")
-    proc = subprocess.run([sys.executable, "-m", "elastocap", "simulate", "--gamma", "1", "--hinf", "5",
-                           "--t-end", "1e-4", "--cells", "20", "-o", name], cwd=tmp_path, env=env,
-                          capture_output=True, timeout=60)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "elastocap",
+            "simulate",
+            "--gamma",
+            "1",
+            "--hinf",
+            "5",
+            "--t-end",
+            "1e-4",
+            "--cells",
+            "20",
+            "-o",
+            name,
+        ],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        timeout=60,
+    )
     assert proc.returncode == 0 and proc.stderr == b"", proc.stderr
     assert b"written to a\\udcff.nc" in proc.stdout and (tmp_path / name).stat().st_size > 0

@@ -40,12 +40,12 @@ OPTIONS = list(_options())
 
 def test_every_subcommand_is_walked():
     progs = {" ".join(p) for p, *_ in OPTIONS}
-    assert {"equilibria", "simulate", "detach", "lab", "lab run", "lab examples", "sweep", "figure",
-            "paper"} <= progs
+    assert {"equilibria", "simulate", "detach", "lab", "lab run", "lab examples", "sweep", "figure", "paper"} <= progs
 
 
-@pytest.mark.parametrize("prog, parser, action, text", OPTIONS,
-                         ids=[f"{' '.join(p)} {a.dest}" for p, _, a, _ in OPTIONS])
+@pytest.mark.parametrize(
+    "prog, parser, action, text", OPTIONS, ids=[f"{' '.join(p)} {a.dest}" for p, _, a, _ in OPTIONS]
+)
 def test_stated_default_is_the_code_default(prog, parser, action, text):
     default = action.default
     has_default = default not in (None, False, [], argparse.SUPPRESS)
@@ -87,9 +87,8 @@ def test_library_defaults_are_those_of_the_functions_the_commands_call():
 
     from elastocap import params
     from elastocap.explorer import page
-    from elastocap.statics import equilibria
-
     from elastocap.physics import Physics
+    from elastocap.statics import equilibria
 
     # `adhesion=None` means "not given": the physics' own default, the paper's W = 0
     assert inspect.signature(equilibria).parameters["adhesion"].default is None

@@ -4,8 +4,6 @@ import json
 import os
 import re
 
-import pytest
-
 from elastocap.cli import main
 
 ROOT = os.path.join(os.path.dirname(__file__), os.pardir)
@@ -58,8 +56,7 @@ def test_simulate_netcdf_has_units_on_every_variable_and_coordinate(tmp_path, ca
     import xarray as xr
 
     path = tmp_path / "run.nc"
-    assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--cells", "40",
-                 "-o", str(path)]) == 0
+    assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--cells", "40", "-o", str(path)]) == 0
     capsys.readouterr()
     assert sorted(os.listdir(tmp_path)) == ["run.nc"]  # written atomically, no temporary left
     with xr.open_dataset(path, decode_times=False) as ds:

@@ -10,8 +10,25 @@ from elastocap.cli import main
 
 
 def test_bending_options_give_the_sheets_equilibria(capsys):
-    assert main(["equilibria", "--gamma", "100", "--hinf", "8.233", "--adhesion", "0.05", "--bending", "1e-3",
-                 "--edge", "pinned", "--json"]) == 0
+    assert (
+        main(
+            [
+                "equilibria",
+                "--gamma",
+                "100",
+                "--hinf",
+                "8.233",
+                "--adhesion",
+                "0.05",
+                "--bending",
+                "1e-3",
+                "--edge",
+                "pinned",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     ref = ec.equilibria(100.0, 8.233, physics=ec.Physics(adhesion=0.05, bending=1e-3, edge="pinned"))
     assert (out["bending"], out["edge"]) == (1e-3, "pinned") and len(out["equilibria"]) == len(ref) == 5
@@ -25,10 +42,17 @@ def test_membrane_is_the_default_and_bending_zero_is_the_membrane(capsys):
     assert [e["r_m"] for e in out["equilibria"]] == [e.r_m for e in ec.equilibria(100.0, 8.0)]
 
 
-@pytest.mark.parametrize("argv, option", [(["--bending", "1e5"], "--bending"), (["--bending", "-1e-3"], "--bending"),
-                                          (["--bending", "nan"], "--bending"), (["--bending", "1e-12"], "--bending"),
-                                          (["--poisson-ratio", "0.7"], "--poisson-ratio"),
-                                          (["--edge", "glued"], "--edge")])
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["--bending", "1e5"], "--bending"),
+        (["--bending", "-1e-3"], "--bending"),
+        (["--bending", "nan"], "--bending"),
+        (["--bending", "1e-12"], "--bending"),
+        (["--poisson-ratio", "0.7"], "--poisson-ratio"),
+        (["--edge", "glued"], "--edge"),
+    ],
+)
 def test_bad_sheet_options_are_one_line_and_exit_2(argv, option, capsys):
     assert main(["equilibria", "--gamma", "100", "--hinf", "8", *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()

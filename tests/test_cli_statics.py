@@ -44,16 +44,19 @@ def test_equilibria_table_and_flooded(capsys):
     assert out["flooded"] is True and out["equilibria"] == []
 
 
-@pytest.mark.parametrize("args,word", [
-    (["equilibria", "--gamma", "-1", "--hinf", "8"], "--gamma"),
-    (["equilibria", "--gamma", "nan", "--hinf", "8"], "--gamma"),
-    (["equilibria", "--gamma", "1", "--hinf", "inf"], "--hinf"),
-    (["equilibria", "--gamma", "abc", "--hinf", "0"], "--gamma"),
-    (["figure", "99"], "unknown figure"),
-    (["figure", "2a", "-o", "/nonexistent/dir/x.png"], "output"),
-    (["figure", "2a", "-o", "x.jpg"], "output"),
-    (["nosuchcommand"], "invalid choice"),
-])
+@pytest.mark.parametrize(
+    "args,word",
+    [
+        (["equilibria", "--gamma", "-1", "--hinf", "8"], "--gamma"),
+        (["equilibria", "--gamma", "nan", "--hinf", "8"], "--gamma"),
+        (["equilibria", "--gamma", "1", "--hinf", "inf"], "--hinf"),
+        (["equilibria", "--gamma", "abc", "--hinf", "0"], "--gamma"),
+        (["figure", "99"], "unknown figure"),
+        (["figure", "2a", "-o", "/nonexistent/dir/x.png"], "output"),
+        (["figure", "2a", "-o", "x.jpg"], "output"),
+        (["nosuchcommand"], "invalid choice"),
+    ],
+)
 def test_usage_errors_one_line_exit_2(args, word):
     r = run(*args)
     assert r.returncode == 2

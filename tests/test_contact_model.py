@@ -13,8 +13,12 @@ from elastocap.contact import SHARP, ContactModel
 @pytest.mark.parametrize("w", [0.0, 1e-3, 0.1, 1.0, 10.0, 300.0])
 def test_energy_depth_is_the_adhesion_energy(w):
     m = ContactModel(film=1e-3, adhesion=w)
-    res = minimize_scalar(lambda lh: m.film_energy(math.exp(lh)), bounds=(math.log(1e-4), math.log(1e-1)),
-                          method="bounded", options={"xatol": 1e-12})
+    res = minimize_scalar(
+        lambda lh: m.film_energy(math.exp(lh)),
+        bounds=(math.log(1e-4), math.log(1e-1)),
+        method="bounded",
+        options={"xatol": 1e-12},
+    )
     h0 = math.exp(res.x)
     depth = quad(m.disjoining_pressure, h0, np.inf, epsabs=0, epsrel=1e-12)[0]
     if w == 0.0:

@@ -113,15 +113,18 @@ def test_ranges_parse_with_units_and_fixed_values():
         parse_range("gap", "1..2 N/m")
 
 
-@pytest.mark.parametrize("argv, option", [
-    (["--load", "heavy"], "--load"),
-    (["--max-wait", "30 mN"], "--max-wait"),
-    (["--volume", "20uL..1uL"], "--volume"),
-    (["--gap", "0.1..2N"], "--gap"),
-    (["--margin", "0.5"], "--margin"),
-    (["--max-release-work", "3 mm"], "--max-release-work"),
-    (["--radius", "-3mm"], "--radius"),
-])
+@pytest.mark.parametrize(
+    "argv, option",
+    [
+        (["--load", "heavy"], "--load"),
+        (["--max-wait", "30 mN"], "--max-wait"),
+        (["--volume", "20uL..1uL"], "--volume"),
+        (["--gap", "0.1..2N"], "--gap"),
+        (["--margin", "0.5"], "--margin"),
+        (["--max-release-work", "3 mm"], "--max-release-work"),
+        (["--radius", "-3mm"], "--radius"),
+    ],
+)
 def test_bad_input_is_exit_2_naming_the_option(argv, option, capsys):
     base = {"--load": "26.5mN", "--max-wait": "30s"}
     args = dict(base)
@@ -133,16 +136,55 @@ def test_bad_input_is_exit_2_naming_the_option(argv, option, capsys):
 
 
 def test_an_infeasible_request_is_a_complete_answer_exit_0(capsys):
-    assert main(["design", "--load", "2N", "--max-wait", "30s", "--volume", "1uL..20uL", "--gap", "0.1..2mm",
-                 "--tension", "0.5..10N/m", "--json"]) == 0
+    assert (
+        main(
+            [
+                "design",
+                "--load",
+                "2N",
+                "--max-wait",
+                "30s",
+                "--volume",
+                "1uL..20uL",
+                "--gap",
+                "0.1..2mm",
+                "--tension",
+                "0.5..10N/m",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "infeasible" and out["binding"].startswith("load:") and out["recommended"] is None
 
 
 def test_the_cli_prints_the_table_the_recommendation_and_writes_the_figure(tmp_path, capsys):
     fig = tmp_path / "design.png"
-    assert main(["design", "--load", "2.7g", "--max-wait", "30s", "--volume", "20uL", "--tension", "10N/m",
-                 "--gap", "0.3..0.6mm", "--candidates", "2", "--cells", "120", "-o", str(fig)]) == 0
+    assert (
+        main(
+            [
+                "design",
+                "--load",
+                "2.7g",
+                "--max-wait",
+                "30s",
+                "--volume",
+                "20uL",
+                "--tension",
+                "10N/m",
+                "--gap",
+                "0.3..0.6mm",
+                "--candidates",
+                "2",
+                "--cells",
+                "120",
+                "-o",
+                str(fig),
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "status: feasible" in out and "confirm: elastocap lab " in out and f"wrote {fig}" in out
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -152,15 +194,28 @@ def test_the_cli_prints_the_table_the_recommendation_and_writes_the_figure(tmp_p
 
 def test_a_setting_that_violates_the_model_says_so():
     """T/(E tau) = 30 N/m / (200 kPa x 100 um) = 1.5: the Hookean assumption is violated (reported)."""
-    d = design(LOAD, max_wait="30 s", base=preset("load-test"), volume="20uL", tension="30N/m", gap="0.3mm",
-               candidates=1, cells=120)
+    d = design(
+        LOAD,
+        max_wait="30 s",
+        base=preset("load-test"),
+        volume="20uL",
+        tension="30N/m",
+        gap="0.3mm",
+        candidates=1,
+        cells=120,
+    )
     (s,) = d.settings
     assert any("T/(E tau) << 1 is violated" in w for w in s.warnings)
     assert "T/(E tau)" in d.table().warnings[0]
 
 
-@pytest.mark.parametrize("command", [["design", "--load", "26.5mN", "--max-wait", "30s", "-o"],
-                                     ["lab", "--preset", "experiment-1", "--no-dynamics", "--uncertainty-figure"]])
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["design", "--load", "26.5mN", "--max-wait", "30s", "-o"],
+        ["lab", "--preset", "experiment-1", "--no-dynamics", "--uncertainty-figure"],
+    ],
+)
 def test_a_figure_path_is_checked_before_computing(command, tmp_path, capsys):
     assert main([*command, str(tmp_path / "fig.txt")]) == 2
     assert ".png, .pdf or .svg" in capsys.readouterr().err
@@ -168,8 +223,29 @@ def test_a_figure_path_is_checked_before_computing(command, tmp_path, capsys):
 
 
 def test_the_json_of_a_feasible_design(capsys):
-    assert main(["design", "--load", "2.7g", "--max-wait", "30s", "--volume", "20uL", "--tension", "10N/m",
-                 "--gap", "0.5..0.6mm", "--candidates", "1", "--cells", "120", "--json"]) == 0
+    assert (
+        main(
+            [
+                "design",
+                "--load",
+                "2.7g",
+                "--max-wait",
+                "30s",
+                "--volume",
+                "20uL",
+                "--tension",
+                "10N/m",
+                "--gap",
+                "0.5..0.6mm",
+                "--candidates",
+                "1",
+                "--cells",
+                "120",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "feasible" and out["recommended"]["pareto"] is True
     assert out["lab_command"].startswith("--volume 20uL --tension 10N/m --gap ")
@@ -190,8 +266,17 @@ def test_a_bending_sheet_design_is_confirmed_by_the_lab():
     from elastocap.lab.assessment import assess
 
     base = preset("load-test").with_(sheet_model="bending")
-    d = design(LOAD, max_wait="30 s", base=base, volume="20uL", tension="5..10N/m", gap="0.3..0.6mm",
-               points={"tension": 2, "gap": 6}, candidates=2, cells=120)
+    d = design(
+        LOAD,
+        max_wait="30 s",
+        base=base,
+        volume="20uL",
+        tension="5..10N/m",
+        gap="0.3..0.6mm",
+        points={"tension": 2, "gap": 6},
+        candidates=2,
+        cells=120,
+    )
     assert d.status == "feasible"
     rec = d.recommended
     check = assess(d.system(), load=LOAD, t_end="30 s", cells=120)

@@ -26,13 +26,16 @@ def test_detach_yank_table(capsys):
     assert f"{yank(100, 5).work:.8g}" in text
 
 
-@pytest.mark.parametrize("argv, needle", [
-    (["--strategy", "peel"], "--delta-gamma"),
-    (["--strategy", "peel", "--delta-gamma", "100"], "delta_gamma"),
-    (["--strategy", "dynamic"], "--rate"),
-    (["--strategy", "yank", "--rate", "1"], "--rate"),
-    (["--strategy", "dynamic", "--rate", "-1"], "--rate must be a finite positive"),
-])
+@pytest.mark.parametrize(
+    "argv, needle",
+    [
+        (["--strategy", "peel"], "--delta-gamma"),
+        (["--strategy", "peel", "--delta-gamma", "100"], "delta_gamma"),
+        (["--strategy", "dynamic"], "--rate"),
+        (["--strategy", "yank", "--rate", "1"], "--rate"),
+        (["--strategy", "dynamic", "--rate", "-1"], "--rate must be a finite positive"),
+    ],
+)
 def test_detach_usage_errors(capsys, argv, needle):
     assert main(["detach", "--gamma", "100", "--hinf", "5", *argv]) == 2
     assert needle in capsys.readouterr().err

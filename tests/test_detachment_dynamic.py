@@ -5,18 +5,25 @@ import math
 import numpy as np
 import pytest
 
-from elastocap.detachment import yank
 from elastocap.detachment import dynamic as dynamic_module
+from elastocap.detachment import yank
 from elastocap.detachment.dynamic import FORCE_RTOL, WINDOW_RATIO, WORK_RTOL, dynamic_yank
 from elastocap.statics import equilibria
 
 G0, H0 = 100.0, 5.0
 
 
-@pytest.mark.parametrize("args, name", [((G0, H0, -1.0), "rate"), ((G0, H0, 0.0), "rate"),
-                                        ((G0, 10.0, 1.0), "hinf"), ((G0, H0, 1.0, {"cells": 3}), "cells"),
-                                        ((G0, H0, 1.0, {"lifted_cells": 5}), "lifted_cells"),
-                                        ((G0, H0, 1.0, {"lifted_cells": 40.5}), "lifted_cells")])
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        ((G0, H0, -1.0), "rate"),
+        ((G0, H0, 0.0), "rate"),
+        ((G0, 10.0, 1.0), "hinf"),
+        ((G0, H0, 1.0, {"cells": 3}), "cells"),
+        ((G0, H0, 1.0, {"lifted_cells": 5}), "lifted_cells"),
+        ((G0, H0, 1.0, {"lifted_cells": 40.5}), "lifted_cells"),
+    ],
+)
 def test_bad_input(args, name):
     kw = args[3] if len(args) > 3 else {}
     with pytest.raises(ValueError, match=f"`{name}`"):
@@ -77,7 +84,9 @@ def test_coarse_mesh_after_lift_off_keeps_the_work(monkeypatch):
     assert snap <= lifted.stats["lifted_at"] < 12.0 and "lifted_at" not in fine.stats
     assert lifted.h_star == fine.h_star == pytest.approx(12.0)
     assert lifted.work_dynamic == pytest.approx(fine.work_dynamic, rel=1e-6)
-    np.testing.assert_allclose(np.interp(fine.pull_hinf, lifted.pull_hinf, lifted.pull_force), fine.pull_force, rtol=1e-4)
+    np.testing.assert_allclose(
+        np.interp(fine.pull_hinf, lifted.pull_hinf, lifted.pull_force), fine.pull_force, rtol=1e-4
+    )
 
 
 @pytest.mark.slow
@@ -114,8 +123,23 @@ def test_deprecated_pull_names_warn_and_alias():
     """``hinf``/``force`` of a DynamicDetachment were the sampled pull: kept as warning aliases."""
     from elastocap.detachment.dynamic import DynamicDetachment
 
-    d = DynamicDetachment(100.0, 5.0, 1.0, 1.0, 0.5, 6.0, 0.0, 0.0, 0.3, 5.5, 1.4, "detached", "",
-                          np.array([5.0, 6.0]), np.array([0.3, 0.1]))
+    d = DynamicDetachment(
+        100.0,
+        5.0,
+        1.0,
+        1.0,
+        0.5,
+        6.0,
+        0.0,
+        0.0,
+        0.3,
+        5.5,
+        1.4,
+        "detached",
+        "",
+        np.array([5.0, 6.0]),
+        np.array([0.3, 0.1]),
+    )
     with pytest.warns(DeprecationWarning, match="pull_hinf"):
         assert d.hinf is d.pull_hinf
     with pytest.warns(DeprecationWarning, match="pull_force"):

@@ -51,7 +51,8 @@ def test_figures_14a_14b_from_dynamic_runs():
     lines = {line.get_label(): line for line in ax.get_lines()}
     assert lines["quasi-static yank"].get_ydata()[0] == pytest.approx(yank(100.0, 5.0).work)
     assert lines["optimal quasi-static (peel to contact loss)"].get_ydata()[0] == pytest.approx(
-        optimal_detachment(100.0, 5.0).work)
+        optimal_detachment(100.0, 5.0).work
+    )
     xs = lines["dynamic yank"]
     assert list(xs.get_xdata()) == [0.5, 1.0]
     # the figure is the paper's sharp model: the same number as the library call with film=0

@@ -28,8 +28,11 @@ from elastocap.statics import equilibria
 
 G0, H0 = 100.0, 5.0
 ADHESIVE = (Physics(film=0.0, adhesion=0.01), Physics(film=0.0, adhesion=0.1))
-SHEETS = (Physics(film=0.0, bending=1e-4), Physics(film=0.0, bending=1e-3),
-          Physics(film=0.0, bending=1e-3, adhesion=0.01, edge="pinned", poisson_ratio=0.3))
+SHEETS = (
+    Physics(film=0.0, bending=1e-4),
+    Physics(film=0.0, bending=1e-3),
+    Physics(film=0.0, bending=1e-3, adhesion=0.01, edge="pinned", poisson_ratio=0.3),
+)
 ALL = ADHESIVE + SHEETS
 IDS = ["W=0.01", "W=0.1", "beta=1e-4", "beta=1e-3", "beta=1e-3,W=0.01,pinned"]
 GL_NODES, GL_WEIGHTS = np.polynomial.legendre.leggauss(64)
@@ -58,7 +61,8 @@ def test_paper_membrane_reproduces_version_0_2():
     (delta_gamma to 1e-9: Brent's tolerance on the plateau edge is 1e-10 Gamma)."""
     y = yank(G0, H0)
     assert [y.work, *y.parts.values()] == pytest.approx(
-        [2.843530235785809, 2.5883530922503053, 0.35761860258326883, 0.2551771435355037], rel=1e-11)
+        [2.843530235785809, 2.5883530922503053, 0.35761860258326883, 0.2551771435355037], rel=1e-11
+    )
     o = optimal_detachment(G0, H0)
     assert o.work == pytest.approx(2.701969623989725, rel=1e-11)
     assert o.saving_vs_yank == pytest.approx(0.04978340304405587, rel=1e-9)
@@ -66,15 +70,19 @@ def test_paper_membrane_reproduces_version_0_2():
     assert o.contact_loss.gamma == pytest.approx(34.44699132470688, rel=1e-12)
     p = peel_then_yank(G0, H0, 30)
     assert [p.work, *p.parts.values()] == pytest.approx(
-        [2.8005852220358394, 2.4950975145726426, 0.31467358883329943, 0.30548770746319676], rel=1e-11)
+        [2.8005852220358394, 2.4950975145726426, 0.31467358883329943, 0.30548770746319676], rel=1e-11
+    )
     up = follow_path(20.0, H0, [gamma_to(G0)], start="small")
     assert up.work == pytest.approx(-1.6913072667884232, rel=1e-11)
     assert up.snaps[0].gamma == pytest.approx(46.47768083964214, rel=1e-11)
     down = follow_path(G0, H0, [gamma_to(20.0)])
     assert down.work == pytest.approx(2.282445434509606, rel=1e-11)
     assert down.snaps[0].gamma == pytest.approx(34.44699132470516, rel=1e-11)
-    reg = follow_path(39.34519788741004, 3.2852657267584453,
-                      [gamma_to(11.465250471337855), hinf_to(3.7970554309420432), gamma_to(39.34519788741004)])
+    reg = follow_path(
+        39.34519788741004,
+        3.2852657267584453,
+        [gamma_to(11.465250471337855), hinf_to(3.7970554309420432), gamma_to(39.34519788741004)],
+    )
     assert reg.work == pytest.approx(0.9795094094665133, rel=1e-11)
     assert [s.gamma for s in reg.snaps] == pytest.approx([14.664497828050816, 23.047764763964107], rel=1e-11)
     # the default, the paper's physics and the zero shorthands are one call
@@ -83,9 +91,11 @@ def test_paper_membrane_reproduces_version_0_2():
 
 
 # --------------------------------------------------------------------------- bookkeeping and snaps
-LOOPS = ([gamma_to(60.0), hinf_to(9.0), gamma_to(G0), hinf_to(H0)],
-         [hinf_to(9.0), hinf_to(H0)],
-         [gamma_to(30.0), hinf_to(3.0), gamma_to(G0), hinf_to(H0)])
+LOOPS = (
+    [gamma_to(60.0), hinf_to(9.0), gamma_to(G0), hinf_to(H0)],
+    [hinf_to(9.0), hinf_to(H0)],
+    [gamma_to(30.0), hinf_to(3.0), gamma_to(G0), hinf_to(H0)],
+)
 
 
 @pytest.mark.parametrize("physics", ALL, ids=IDS)
@@ -203,8 +213,7 @@ def test_energy_of_small_drops_tends_to_zero(physics):
 def _dirichlet(eq):
     """int_0^1 R H'^2 dR by quadrature of the analytic slope."""
     pts = [p for p in (eq.c, eq.r_m) if 0.0 < p < 1.0]
-    val, _ = quad(lambda r: r * float(eq.slope(r)) ** 2, 0.0, 1.0, points=pts, epsabs=0.0, epsrel=1e-12,
-                  limit=200)
+    val, _ = quad(lambda r: r * float(eq.slope(r)) ** 2, 0.0, 1.0, points=pts, epsabs=0.0, epsrel=1e-12, limit=200)
     return val
 
 
@@ -282,8 +291,10 @@ def _check_optimum(physics):
     beyond = follow_path(G0, H0, [gamma_to(0.9 * loss.gamma), hinf_to(math.inf)], physics=physics)
     assert opt.work == pytest.approx(beyond.work, rel=1e-9)  # the plateau
     assert opt.as_dict()["physics"] == physics.statics.as_dict()
-    print(f"{physics}: W_yank = {opt.yank_work:.6f}, W_opt = {opt.work:.6f}, "
-          f"saving {100 * opt.saving_vs_yank:.3f} %, contact lost at Gamma = {loss.gamma:.6f}")
+    print(
+        f"{physics}: W_yank = {opt.yank_work:.6f}, W_opt = {opt.work:.6f}, "
+        f"saving {100 * opt.saving_vs_yank:.3f} %, contact lost at Gamma = {loss.gamma:.6f}"
+    )
     return opt
 
 
@@ -294,8 +305,9 @@ def test_optimal_detachment_with_adhesion(physics):
     assert opt.yank_work > yank(G0, H0).work  # adhesion costs work
 
 
-@pytest.mark.parametrize("physics", [SHEETS[1], pytest.param(SHEETS[0], marks=pytest.mark.slow)],
-                         ids=["beta=1e-3", "beta=1e-4"])
+@pytest.mark.parametrize(
+    "physics", [SHEETS[1], pytest.param(SHEETS[0], marks=pytest.mark.slow)], ids=["beta=1e-3", "beta=1e-4"]
+)
 def test_optimal_detachment_with_bending(physics):
     opt = _check_optimum(physics)
     assert 0.04 < opt.saving_vs_yank < 0.055  # 4.56 % (beta = 1e-3), 4.85 % (beta = 1e-4)
@@ -310,13 +322,16 @@ def test_shorthands_and_physics_are_the_same_call():
     assert d["physics"]["bending"] == 1e-3 and d["path"]["physics"]["bending"] == 1e-3
 
 
-@pytest.mark.parametrize("call, name", [
-    (lambda: yank(G0, H0, adhesion=-1.0), "adhesion"),
-    (lambda: yank(G0, H0, bending=1e-12), "bending"),
-    (lambda: yank(G0, H0, physics="sheet"), "physics"),
-    (lambda: optimal_detachment(G0, H0, bending=float("nan")), "bending"),
-    (lambda: follow_path(G0, 12.0, [hinf_to(20.0)], adhesion=0.01), "hinf"),  # not in contact
-])
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda: yank(G0, H0, adhesion=-1.0), "adhesion"),
+        (lambda: yank(G0, H0, bending=1e-12), "bending"),
+        (lambda: yank(G0, H0, physics="sheet"), "physics"),
+        (lambda: optimal_detachment(G0, H0, bending=float("nan")), "bending"),
+        (lambda: follow_path(G0, 12.0, [hinf_to(20.0)], adhesion=0.01), "hinf"),  # not in contact
+    ],
+)
 def test_bad_physics_names_the_parameter(call, name):
     with pytest.raises(ValueError, match=f"`{name}`"):
         call()
@@ -334,8 +349,10 @@ def test_cli_detach_with_adhesion_and_bending(capsys):
     assert "bending 0.001" in text and f"{yank(G0, H0, bending=1e-3).work:.8g}" in text
     assert main(["detach", "--gamma", "100", "--hinf", "5", "--bending", "-1"]) == 2
     assert "--bending" in capsys.readouterr().err
-    assert main(["detach", "--gamma", "100", "--hinf", "5", "--bending", "1e-3", "--strategy", "dynamic",
-                 "--rate", "1"]) == 2
+    assert (
+        main(["detach", "--gamma", "100", "--hinf", "5", "--bending", "1e-3", "--strategy", "dynamic", "--rate", "1"])
+        == 2
+    )
     assert "`bending`" in capsys.readouterr().err
 
 
@@ -393,14 +410,23 @@ def _random_loops(physics, n, seed):
         lo, hi = sorted((last.h_lo, last.h_hi))
         h0 = float(lo + rng.uniform(0.15, 0.85) * ((3.0 * lo if math.isinf(hi) else hi) - lo))
         g1, h1 = g0 * float(10.0 ** rng.uniform(-0.8, 0.5)), h0 * float(rng.uniform(0.5, 3.0))
-        out.append((g0, h0, follow_path(g0, h0, [gamma_to(g1), hinf_to(h1), gamma_to(g0), hinf_to(h0)],
-                                        physics=physics, start="large")))
+        out.append(
+            (
+                g0,
+                h0,
+                follow_path(
+                    g0, h0, [gamma_to(g1), hinf_to(h1), gamma_to(g0), hinf_to(h0)], physics=physics, start="large"
+                ),
+            )
+        )
     return out
 
 
-@pytest.mark.parametrize("physics", [ADHESIVE[1], Physics(film=0.0, adhesion=1.0),
-                                     pytest.param(SHEETS[2], marks=pytest.mark.slow)],
-                         ids=["W=0.1", "W=1", "beta=1e-3,W=0.01,pinned"])
+@pytest.mark.parametrize(
+    "physics",
+    [ADHESIVE[1], Physics(film=0.0, adhesion=1.0), pytest.param(SHEETS[2], marks=pytest.mark.slow)],
+    ids=["W=0.1", "W=1", "beta=1e-3,W=0.01,pinned"],
+)
 def test_random_loops_dissipate_what_their_snaps_lose(physics):
     """Seeded loops: every snap loses energy, the books balance, a loop ends on a stable state of its start."""
     loops = _random_loops(physics, 20 if physics.membrane else 12, seed=17)

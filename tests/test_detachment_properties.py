@@ -3,7 +3,8 @@
 import math
 
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from elastocap.detachment import follow_path, gamma_to, hinf_to
 from elastocap.statics import equilibria, flooding_height, fold_points
@@ -59,7 +60,10 @@ def test_upper_fold_at_contact_junction_regression():
     g = 17.65271104331145
     folds = fold_points(g)
     assert folds[-1].hinf > folds[0].hinf
-    pw = follow_path(39.34519788741004, 3.2852657267584453,
-                     [gamma_to(11.465250471337855), hinf_to(3.7970554309420432), gamma_to(39.34519788741004)])
+    pw = follow_path(
+        39.34519788741004,
+        3.2852657267584453,
+        [gamma_to(11.465250471337855), hinf_to(3.7970554309420432), gamma_to(39.34519788741004)],
+    )
     assert pw.status == "attached"
     assert all(s.loss > 0 for s in pw.snaps)

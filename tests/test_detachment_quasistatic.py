@@ -7,15 +7,15 @@ import pytest
 from scipy.integrate import quad
 
 from elastocap.detachment import (
-    peel_contact_loss,
     follow_path,
     gamma_to,
     hinf_to,
     optimal_detachment,
+    peel_contact_loss,
     peel_then_yank,
     yank,
 )
-from elastocap.statics import equilibria, fold_points, flooding_height
+from elastocap.statics import equilibria, flooding_height, fold_points
 
 G0, H0 = 100.0, 5.0
 

@@ -30,8 +30,7 @@ def test_guide_examples_that_start_worker_processes_run_as_scripts(tmp_path):
     for i, code in enumerate(sweeps):
         script = tmp_path / f"guide_block_{i}.py"
         script.write_text(code, encoding="utf-8")
-        out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300,
-                             cwd=tmp_path)
+        out = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
         assert out.returncode == 0, out.stderr[-2000:]
         assert out.stdout.strip(), "the example prints what a reader compares"
 
@@ -41,15 +40,18 @@ def test_numbers_in_the_lab_prose_are_the_ones_the_examples_check(number):
     """Section 9 quotes numbers of runs; each is asserted by a guide example (run by test_docs)
     or by tests/test_lab_statuses.py, which check them against the code."""
     text = _guide()
-    section = text[text.index("## 9. Protocol files"):text.index("## 10. ")]
+    section = text[text.index("## 9. Protocol files") : text.index("## 10. ")]
     prose = re.sub(r"```.*?```", "", section, flags=re.S)
     assert number in prose
     checked = "\n".join(re.findall(r"```python\n(.*?)```", section, flags=re.S))
     checked += open(os.path.join(ROOT, "tests", "test_lab_statuses.py"), encoding="utf-8").read()
     checked += open(os.path.join(ROOT, "src", "elastocap", "lab", "statuses.py"), encoding="utf-8").read()
     plain = number.replace(" %", "")
-    assert re.search(rf"(assert|==|approx\().*{re.escape(plain)}|{re.escape(plain)}.*(assert|==)|"
-                     rf"DETACHED_FRACTION = 0\.003", checked), number
+    assert re.search(
+        rf"(assert|==|approx\().*{re.escape(plain)}|{re.escape(plain)}.*(assert|==)|"
+        rf"DETACHED_FRACTION = 0\.003",
+        checked,
+    ), number
 
 
 def test_the_paper_log_and_index_count_the_same_runs(tmp_path, capsys, monkeypatch):

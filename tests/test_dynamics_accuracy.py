@@ -12,7 +12,6 @@ import pytest
 import elastocap as ec
 from elastocap.dynamics.simulate import MAX_TIME
 
-
 #: the settled force's error bound in units of the Newton stopping tolerance times rtol
 NEWTON_BOUND = 3.0
 #: error floor of the comparison itself: mesh error of the discrete equilibrium on the default
@@ -28,13 +27,15 @@ def newton_tolerance(rtol: float) -> float:
 
     fraction = getattr(bdf, "NEWTON_TOL_FRACTION", None)
     if fraction is not None:
-        return fraction / float(np.min(bdf._ERROR_CONST[1:bdf.MAX_ORDER + 1]))
+        return fraction / float(np.min(bdf._ERROR_CONST[1 : bdf.MAX_ORDER + 1]))
     return min(0.03, rtol**0.5)
 
 
 @pytest.mark.parametrize("rtol", [None, 1e-7])
-@pytest.mark.parametrize("gamma, hinf", [(1e-8, 5.0), (1e-6, 5.0), (1.0, 50.0), (1.0, 200.0),
-                                         (1.0, 1e4), (1e-8, 1e6), (1.0, 1e6), (1e3, 1e3)])
+@pytest.mark.parametrize(
+    "gamma, hinf",
+    [(1e-8, 5.0), (1e-6, 5.0), (1.0, 50.0), (1.0, 200.0), (1.0, 1e4), (1e-8, 1e6), (1.0, 1e6), (1e3, 1e3)],
+)
 def test_settled_force_equals_the_statics_to_the_newton_tolerance(gamma, hinf, rtol):
     """The settled force is the static one to ``3 newton_tol rtol`` (3e-9 at the default rtol).
 
@@ -95,8 +96,12 @@ def test_the_dynamics_refuse_controls_they_cannot_represent():
     Jacobian's entries grow like H_inf^5/Gamma); Gamma = 5e-324 raised ZeroDivisionError."""
     from elastocap.dynamics.simulate import DYNAMICS_GAMMA_MIN, DYNAMICS_HINF_MAX
 
-    for g, h, name in ((5e-324, 1.0, "gamma"), (1e-101, 1.0, "gamma"), (1.0, 1e11, "hinf"),
-                       (lambda t: 1e-200, 1.0, "gamma")):
+    for g, h, name in (
+        (5e-324, 1.0, "gamma"),
+        (1e-101, 1.0, "gamma"),
+        (1.0, 1e11, "hinf"),
+        (lambda t: 1e-200, 1.0, "gamma"),
+    ):
         with pytest.raises(ValueError, match=name):
             ec.simulate(g, h, 1e-7)
     low = ec.simulate(DYNAMICS_GAMMA_MIN, 1.0, 1e-7, mesh=20)

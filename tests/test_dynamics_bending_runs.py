@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from test_dynamics_bending_scheme import STATICS
 
 from elastocap.dynamics import Mesh, Ramp, discrete_equilibrium, discrete_growth_rate, simulate
 from elastocap.dynamics.bending import BendingDiscretization
@@ -20,8 +21,6 @@ from elastocap.dynamics.equilibrium import sheet_physics
 from elastocap.dynamics.force_control import LoadDiscretization, load_growth_rate
 from elastocap.physics import Physics
 from elastocap.statics import equilibria
-
-from test_dynamics_bending_scheme import STATICS
 
 
 class SheetGuess:
@@ -59,8 +58,22 @@ def test_force_converges_at_second_order_in_the_mesh():
     """F(t) on 40, 80, 160 cells (Gamma = 100, H_inf = 5, beta = 1e-4, t <= 1e-3): measured
     orders 2.02 and 2.01 (also on 80/160/320, and at Gamma = 10, beta = 1e-3)."""
     times = [1e-4, 1e-3]
-    F = np.array([simulate(100.0, 5.0, 1e-3, bending=1e-4, film=0, mesh=Mesh.graded(n, smooth=True),
-                           times=times, rtol=1e-8, atol=1e-12).force[1:] for n in (40, 80, 160)])
+    F = np.array(
+        [
+            simulate(
+                100.0,
+                5.0,
+                1e-3,
+                bending=1e-4,
+                film=0,
+                mesh=Mesh.graded(n, smooth=True),
+                times=times,
+                rtol=1e-8,
+                atol=1e-12,
+            ).force[1:]
+            for n in (40, 80, 160)
+        ]
+    )
     order = np.log2(np.abs(F[0] - F[1]) / np.abs(F[1] - F[2]))
     assert np.all((order > 1.9) & (order < 2.2)), (F, order)
 
@@ -73,8 +86,10 @@ def test_force_converges_to_the_membrane_like_sqrt_beta():
     times = np.geomspace(1e-4, 1e-3, 4)
     kw = dict(film=0, times=times, rtol=1e-8, atol=1e-12)
     f0 = simulate(100.0, 5.0, 1e-3, mesh=Mesh.graded(160), **kw).force[1:]
-    dev = [simulate(100.0, 5.0, 1e-3, bending=b, mesh=Mesh.graded(160, smooth=True), **kw).force[1:] / f0 - 1
-           for b in (1e-5, 1e-6)]
+    dev = [
+        simulate(100.0, 5.0, 1e-3, bending=b, mesh=Mesh.graded(160, smooth=True), **kw).force[1:] / f0 - 1
+        for b in (1e-5, 1e-6)
+    ]
     assert np.all(dev[0] > 0) and np.all(dev[1] > 0)  # the sheet's extra stiffness here raises F
     ratio = dev[0] / dev[1]
     assert np.all(np.abs(ratio / math.sqrt(10.0) - 1) < 0.1), ratio
@@ -127,8 +142,7 @@ def test_late_decay_matches_the_discrete_growth_rate():
     at = ControlValues(g, h)
     y = discrete_equilibrium(disc, at, disc.state_from_profile(guess.r_m, guess.profile, at))
     f_inf = disc.diagnostics(y, at)["force"]
-    r = simulate(g, h, 1e-3, bending=beta, film=0, mesh=mesh, times=np.linspace(2e-4, 1e-3, 60),
-                 rtol=1e-10, atol=1e-14)
+    r = simulate(g, h, 1e-3, bending=beta, film=0, mesh=mesh, times=np.linspace(2e-4, 1e-3, 60), rtol=1e-10, atol=1e-14)
     dF = np.abs(r.force - f_inf) / f_inf
     ok = (dF < 1e-4) & (dF > 1e-7)
     assert ok.sum() > 5
@@ -147,8 +161,9 @@ def test_force_control_holds_the_equilibrium_and_reports_its_clamp():
     assert held.status == "completed" and np.all(held.force == load)
     assert np.max(np.abs(held.hinf / 5.0 - 1)) < 1e-6
     assert held.physics.bending == 1e-3
-    pulled = simulate(1.0, 5.0, 10.0, initial=run, stop_hinf=6.0,
-                      controls={"load": Ramp(load, 100.0 * load, float(run.t[-1]))})
+    pulled = simulate(
+        1.0, 5.0, 10.0, initial=run, stop_hinf=6.0, controls={"load": Ramp(load, 100.0 * load, float(run.t[-1]))}
+    )
     assert pulled.status == "detached" and pulled.hinf[-1] == pytest.approx(6.0, abs=1e-9)
 
 
@@ -171,8 +186,25 @@ def test_profile_includes_the_dry_bending_sheet():
 def test_cli_simulate_with_bending(capsys):
     from elastocap.cli import main
 
-    assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--cells", "40",
-                 "--bending", "1e-3", "--json"]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--gamma",
+                "1",
+                "--hinf",
+                "5",
+                "--t-end",
+                "1e-3",
+                "--cells",
+                "40",
+                "--bending",
+                "1e-3",
+                "--json",
+            ]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert out["status"] == "completed" and out["bending"] == 1e-3
     assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--bending", "1e-11"]) == 2
@@ -198,8 +230,12 @@ def test_force_converges_to_the_membrane_like_sqrt_beta_to_1e7():
     times = np.geomspace(1e-5, 1e-2, 13)
     kw = dict(film=0, times=times, rtol=1e-9, atol=1e-13)
     f0 = simulate(100.0, 5.0, 1e-2, mesh=Mesh.graded(320), **kw).force[1:]
-    dev = np.array([simulate(100.0, 5.0, 1e-2, bending=b, mesh=Mesh.graded(320, smooth=True), **kw).force[1:]
-                    / f0 - 1 for b in (1e-4, 1e-5, 1e-6, 1e-7)])
+    dev = np.array(
+        [
+            simulate(100.0, 5.0, 1e-2, bending=b, mesh=Mesh.graded(320, smooth=True), **kw).force[1:] / f0 - 1
+            for b in (1e-4, 1e-5, 1e-6, 1e-7)
+        ]
+    )
     ratio = dev[-2] / dev[-1]
     assert np.all(np.abs(ratio / math.sqrt(10.0) - 1) < 0.05), ratio
 
@@ -226,8 +262,9 @@ def test_docs_code_blocks_run():
 
     path = os.path.join(os.path.dirname(__file__), os.pardir, "docs", "bending.md")
     with open(path, encoding="utf-8") as fh:
-        blocks = [b for b in re.findall(r"```python\n(.*?)```", fh.read(), flags=re.S)
-                  if "simulate(" in b or "Protocol(" in b]
+        blocks = [
+            b for b in re.findall(r"```python\n(.*?)```", fh.read(), flags=re.S) if "simulate(" in b or "Protocol(" in b
+        ]
     assert len(blocks) == 2
     for code in blocks:
         exec(compile(code, "docs/bending.md", "exec"), {"__name__": "__doc__"})

@@ -11,20 +11,21 @@ import math
 import numpy as np
 import pytest
 from scipy.special import iv, kv
+from test_dynamics_scheme import random_state
 
 from elastocap.dynamics import Mesh, discrete_equilibrium
-from elastocap.dynamics.bending import (BendingDiscretization, BendingLoadDiscretization,
-                                        closure_class)
+from elastocap.dynamics.bending import BendingDiscretization, BendingLoadDiscretization, closure_class
 from elastocap.dynamics.discretization import ControlValues, Discretization
 from elastocap.dynamics.force_control import LoadDiscretization
 from elastocap.dynamics.sheet import DryAnnulus
 from elastocap.physics import Physics
 from elastocap.statics import equilibria
 
-from test_dynamics_scheme import random_state
-
-MODELS = [Physics(film=0.0, bending=1e-3), Physics(film=2e-2, bending=1e-2, edge="pinned", poisson_ratio=0.3),
-          Physics(film=2e-2, adhesion=0.7, bending=1e-5)]
+MODELS = [
+    Physics(film=0.0, bending=1e-3),
+    Physics(film=2e-2, bending=1e-2, edge="pinned", poisson_ratio=0.3),
+    Physics(film=2e-2, adhesion=0.7, bending=1e-5),
+]
 
 #: static equilibria of tests/bending_statics_reference.py (solve_bvp, tol 1e-8; the same at
 #: tol 1e-10 to 1e-15): (Gamma, H_inf, beta, edge) -> (R_M, H_M, F)
@@ -66,8 +67,7 @@ def test_dry_annulus_relations_against_unscaled_bessel(beta, edge, nu):
     assert p * kap(r_m) + r * b == pytest.approx(dkap(r_m), rel=1e-11)
     assert dry.clamp_offset(r_m, kap(r_m), b) == pytest.approx(D(r_m), rel=1e-11)
     radii = np.linspace(r_m, 1.0, 9)
-    np.testing.assert_allclose(dry.profile(radii, r_m, D(r_m), b), D(radii), rtol=1e-10,
-                               atol=1e-12 * abs(D(r_m)))
+    np.testing.assert_allclose(dry.profile(radii, r_m, D(r_m), b), D(radii), rtol=1e-10, atol=1e-12 * abs(D(r_m)))
 
 
 def test_dry_annulus_jets_are_the_derivatives():
@@ -175,8 +175,7 @@ def test_arrow_lu_solves_band_plus_dense_last_columns(n):
         u, tail = rng.standard_normal(n), 10 * rng.standard_normal(3)
         t = np.zeros(n)
         t[-3:] = tail
-        A = np.eye(n) - 0.7 * (BorderedJacobian(band, np.zeros((n, 2)), np.zeros((n, 2))).toarray()
-                               + np.outer(u, t))
+        A = np.eye(n) - 0.7 * (BorderedJacobian(band, np.zeros((n, 2)), np.zeros((n, 2))).toarray() + np.outer(u, t))
         ab, cd, piv = np.empty((10, n)), np.empty((n, 3)), np.empty(n, dtype=np.int64)
         assert arrow_lu(band, u, tail, 0.7, ab, cd, piv) == 0
         r = rng.standard_normal(n)
@@ -201,8 +200,9 @@ def test_compiled_boundary_is_the_dry_annulus():
                 ref = disc.boundary(y[-2] + dz, y[-1], S + dz, at, href)
                 fast = disc.boundary_compiled(y[-2] + dz, y[-1], S + dz, at)
                 np.testing.assert_allclose(np.real(fast), np.real(ref), rtol=1e-13)
-                np.testing.assert_allclose(np.imag(fast), np.imag(ref), rtol=1e-11,
-                                           atol=1e-13 * np.abs(np.imag(ref)).max())
+                np.testing.assert_allclose(
+                    np.imag(fast), np.imag(ref), rtol=1e-11, atol=1e-13 * np.abs(np.imag(ref)).max()
+                )
 
 
 # ----------------------------------------------------------------------------- identities
@@ -244,8 +244,7 @@ def test_load_closure_returns_the_clamp_height_of_the_gap_closure():
     ctl = BendingLoadDiscretization(mesh, 20.0, model, href=4.0)
     at_l = ControlValues(20.0, load)
     assert ctl.hinf_of(y, at_l) == pytest.approx(4.0, rel=1e-12)
-    np.testing.assert_allclose(ctl.rhs(y, at_l), gap.rhs(y, at), rtol=1e-9,
-                               atol=1e-11 * np.abs(gap.rhs(y, at)).max())
+    np.testing.assert_allclose(ctl.rhs(y, at_l), gap.rhs(y, at), rtol=1e-9, atol=1e-11 * np.abs(gap.rhs(y, at)).max())
 
 
 def test_closure_selection_and_refusal():

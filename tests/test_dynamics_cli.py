@@ -10,8 +10,7 @@ from elastocap.dynamics import load
 
 def test_simulate_json_and_netcdf(tmp_path, capsys):
     out = tmp_path / "run.nc"
-    rc = main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-2", "--cells", "60",
-               "-o", str(out), "--json"])
+    rc = main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-2", "--cells", "60", "-o", str(out), "--json"])
     assert rc == 0
     info = json.loads(capsys.readouterr().out)
     assert info["status"] == "completed" and info["cells"] == 60
@@ -43,7 +42,6 @@ def test_simulate_progress_bar_on_a_terminal(monkeypatch, capsys):
     import sys
 
     monkeypatch.setattr(sys.stderr, "isatty", lambda: True, raising=False)
-    assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--cells", "40",
-                 "--json"]) == 0
+    assert main(["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1e-3", "--cells", "40", "--json"]) == 0
     out = capsys.readouterr()
     assert json.loads(out.out)["status"] == "completed"  # stdout stays pure JSON

@@ -27,11 +27,12 @@ def random_bordered(rng, n, half, rank=2):
     band = rng.standard_normal((2 * half + 1, n))
     for k in range(-half, half + 1):  # entries outside the matrix are unused: poison them
         if k < 0:
-            band[half + k, : -k] = np.nan
+            band[half + k, :-k] = np.nan
         elif k > 0:
-            band[half + k, n - k:] = np.nan
-    return BorderedJacobian(np.nan_to_num(band, nan=0.0), rng.standard_normal((n, rank)),
-                            rng.standard_normal((n, rank)))
+            band[half + k, n - k :] = np.nan
+    return BorderedJacobian(
+        np.nan_to_num(band, nan=0.0), rng.standard_normal((n, rank)), rng.standard_normal((n, rank))
+    )
 
 
 @pytest.mark.parametrize("half", [1, 2, 3, 4])
@@ -49,12 +50,10 @@ def test_structured_factor_matches_a_dense_solve(half, rank):
         cond = np.linalg.cond(A)
         assert np.max(np.abs(F.solve(r) - xd)) < 1e-13 * cond * np.abs(xd).max()
         # a new border on the same banded LU
-        other = BorderedJacobian(jac.band, rng.standard_normal((n, rank)),
-                                 rng.standard_normal((n, rank)))
+        other = BorderedJacobian(jac.band, rng.standard_normal((n, rank)), rng.standard_normal((n, rank)))
         A2 = np.eye(n) - c * dense(other, half)
         x2 = np.linalg.solve(A2, r)
-        assert np.max(np.abs(F.rebordered(other).solve(r) - x2)) \
-            < 1e-13 * np.linalg.cond(A2) * np.abs(x2).max()
+        assert np.max(np.abs(F.rebordered(other).solve(r) - x2)) < 1e-13 * np.linalg.cond(A2) * np.abs(x2).max()
 
 
 def test_structured_factor_on_the_scheme_and_singular_input():
@@ -65,8 +64,9 @@ def test_structured_factor_on_the_scheme_and_singular_input():
     jac = disc.jacobian(y, at)
     for c in (1e-9, 1e-2, 10.0):
         r = rng.standard_normal(60)
-        np.testing.assert_allclose(StructuredFactor(jac, c).solve(r), jac.factor(c).solve(r),
-                                   rtol=1e-9, atol=1e-12 * np.abs(r).max())
+        np.testing.assert_allclose(
+            StructuredFactor(jac, c).solve(r), jac.factor(c).solve(r), rtol=1e-9, atol=1e-12 * np.abs(r).max()
+        )
     bad = BorderedJacobian(np.zeros((5, 4)), np.zeros((4, 2)), np.zeros((4, 2)))
     bad.band[2] = 1.0  # I - 1 * I = 0
     with pytest.raises(np.linalg.LinAlgError):
@@ -110,8 +110,7 @@ def test_bdf_solves_a_stiff_linear_system_to_its_tolerance(factor):
     ref = prob.exact(10.0, y0)
     errs = []
     for rtol in (1e-4, 1e-6, 1e-8):
-        bdf = BDF(prob.fun, prob.jac, 0.0, y0, 10.0, rtol=rtol, atol=1e-12, first_step=1e-8,
-                  factor=factor)
+        bdf = BDF(prob.fun, prob.jac, 0.0, y0, 10.0, rtol=rtol, atol=1e-12, first_step=1e-8, factor=factor)
         while bdf.t < 10.0:
             ok, msg = bdf.step()
             assert ok, msg
@@ -139,8 +138,7 @@ def test_change_of_step_size_interpolates_the_history_exactly():
 
     D = differences(h)
     _change_D(D, order, 0.37)
-    np.testing.assert_allclose(D[: order + 1], differences(0.37 * h)[: order + 1], rtol=1e-12,
-                               atol=1e-14)
+    np.testing.assert_allclose(D[: order + 1], differences(0.37 * h)[: order + 1], rtol=1e-12, atol=1e-14)
 
 
 def test_a_failed_newton_iteration_gets_a_fresh_jacobian_at_the_retried_step():
@@ -158,8 +156,7 @@ def test_a_failed_newton_iteration_gets_a_fresh_jacobian_at_the_retried_step():
         return J
 
     y0 = np.ones(prob.lam.size)
-    bdf = BDF(prob.fun, jac, 0.0, y0, 1.0, rtol=1e-6, atol=1e-12, first_step=1e-6,
-              factor=structured_factor)
+    bdf = BDF(prob.fun, jac, 0.0, y0, 1.0, rtol=1e-6, atol=1e-12, first_step=1e-6, factor=structured_factor)
     while bdf.t < 1.0:
         ok, msg = bdf.step()
         assert ok, msg

@@ -8,7 +8,7 @@ from elastocap.dynamics.remesh import NECK_CELLS, neck_mesh, remap
 
 def neck_state(mesh, x0=0.6, width=0.012, depth=1e-2):
     x = mesh.nodes
-    return (0.3 + 0.1 * x**2) * (1 - (1 - depth) * np.exp(-((x - x0) / width) ** 2))
+    return (0.3 + 0.1 * x**2) * (1 - (1 - depth) * np.exp(-(((x - x0) / width) ** 2)))
 
 
 def test_remap_conserves_volume_and_positivity():
@@ -20,8 +20,7 @@ def test_remap_conserves_volume_and_positivity():
     assert abs((new.areas * b).sum() / (old.areas * a).sum() - 1) < 1e-14
     # a smooth profile is transferred accurately (node values; error falls with the spacing)
     smooth = lambda m: 1 + np.cos(3 * m.nodes)  # noqa: E731
-    err = [np.abs(remap(m, smooth(m), new) - smooth(new)).max()
-           for m in (Mesh.graded(80), Mesh.graded(160))]
+    err = [np.abs(remap(m, smooth(m), new) - smooth(new)).max() for m in (Mesh.graded(80), Mesh.graded(160))]
     assert max(err) < 2e-4  # PCHIP + the O(h^2) volume rescaling
 
 
@@ -49,8 +48,7 @@ def test_adaptive_run_through_a_transient_neck(tmp_path):
     assert r.status == "completed" and r.stats["nremesh"] >= 1
     assert np.max(np.abs(r.volume_error)) < 1e-10 and np.min(r.h) > 0
     assert not np.array_equal(r.nodes[0], r.nodes[-1])
-    ref = simulate(150.0, 5.0, 1.0, mesh=Mesh.graded(640, neck=(0.985, 0.01, 40.0)), film=0,
-                   times=[0.1, 0.5, 1.0])
+    ref = simulate(150.0, 5.0, 1.0, mesh=Mesh.graded(640, neck=(0.985, 0.01, 40.0)), film=0, times=[0.1, 0.5, 1.0])
     assert abs(r.force[-1] / ref.force[-1] - 1) < 2e-3
     assert abs(r.h_min[-1] / ref.h_min[-1] - 1) < 0.1
     path = tmp_path / "adaptive.nc"
@@ -115,7 +113,8 @@ def test_follow_run_remeshes_on_schedule_conserving_volume():
     assert np.max(np.abs(r.volume_error)) < 1e-12 and np.min(r.alpha) > 0
     a = r.alpha[-1]
     cells = np.count_nonzero(a < 2 * a.min())
-    fixed = simulate(10.0, 2.5, t_end, mesh=Mesh.graded(n, refinement=1.0), options=SolverOptions(adapt=False), film=0,
-                     times=[t_end])
+    fixed = simulate(
+        10.0, 2.5, t_end, mesh=Mesh.graded(n, refinement=1.0), options=SolverOptions(adapt=False), film=0, times=[t_end]
+    )
     b = fixed.alpha[-1]
     assert cells >= 0.7 * FOLLOW_CELLS and cells > 2 * np.count_nonzero(b < 2 * b.min())

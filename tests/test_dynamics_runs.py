@@ -3,8 +3,7 @@
 import numpy as np
 import pytest
 
-from elastocap.dynamics import (Jump, Mesh, Ramp, Result, discrete_equilibrium,
-                                discrete_growth_rate, load, simulate)
+from elastocap.dynamics import Jump, Mesh, Ramp, Result, discrete_equilibrium, discrete_growth_rate, load, simulate
 from elastocap.dynamics.discretization import ControlValues, Discretization
 from elastocap.statics import equilibria
 
@@ -44,8 +43,7 @@ def test_late_decay_rate_matches_discrete_growth_rate():
     at = ControlValues(g, h)
     y = discrete_equilibrium(disc, at, disc.state_from_profile(eq.r_m, eq.profile, at))
     f_inf = disc.diagnostics(y, at)["force"]
-    r = simulate(g, h, 1e-3, mesh=mesh, times=np.geomspace(1e-6, 1e-3, 300), rtol=1e-10,
-                 atol=1e-14, film=0)
+    r = simulate(g, h, 1e-3, mesh=mesh, times=np.geomspace(1e-6, 1e-3, 300), rtol=1e-10, atol=1e-14, film=0)
     dF = np.abs(r.force - f_inf) / f_inf
     ok = (dF < 1e-4) & (dF > 1e-7)
     assert ok.sum() > 5
@@ -85,8 +83,10 @@ def test_contacting_run_drains_dimple(run_contact):
 
 
 def test_force_at_t1_converges_at_second_order():
-    F = [simulate(100.0, 5.0, 1.0, mesh=Mesh.graded(n), times=[1.0], rtol=1e-9,
-                  atol=1e-13).force[-1] for n in (40, 80, 160)]
+    F = [
+        simulate(100.0, 5.0, 1.0, mesh=Mesh.graded(n), times=[1.0], rtol=1e-9, atol=1e-13).force[-1]
+        for n in (40, 80, 160)
+    ]
     order = np.log2((F[0] - F[1]) / (F[1] - F[2]))
     assert order > 1.9, (F, order)
 
@@ -129,8 +129,7 @@ def test_netcdf_round_trip(tmp_path, run_contact):
     run_contact.to_netcdf(path)
     back = load(path)
     assert isinstance(back, Result) and back.status == run_contact.status
-    for name in ("t", "force", "r_m", "h_m", "h_center", "h_min", "volume_error", "alpha",
-                 "gamma", "hinf"):
+    for name in ("t", "force", "r_m", "h_m", "h_center", "h_min", "volume_error", "alpha", "gamma", "hinf"):
         np.testing.assert_array_equal(getattr(back, name), getattr(run_contact, name))
     np.testing.assert_array_equal(back.mesh.faces, run_contact.mesh.faces)
     assert back.mesh.spec == run_contact.mesh.spec  # incl. the neck refinement tuple
@@ -142,18 +141,21 @@ def test_netcdf_round_trip(tmp_path, run_contact):
     assert more.status == "completed" and more.force[-1] >= back.force[-1]
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(gamma=1.0, hinf=5.0, t_end=0.0), "t_end"),
-    (dict(gamma=1.0, hinf=5.0, t_end=-1.0), "t_end"),
-    (dict(gamma=-1.0, hinf=5.0, t_end=1.0), "gamma"),
-    (dict(gamma=1.0, hinf=0.0, t_end=1.0), "hinf"),
-    (dict(gamma=1.0, hinf=float("nan"), t_end=1.0), "hinf"),
-    (dict(gamma=1.0, hinf=0.3, t_end=1.0), "floods"),
-    (dict(gamma=1.0, hinf=5.0, t_end=1.0, initial="round"), "initial"),
-    (dict(gamma=1.0, hinf=5.0, t_end=1.0, controls={"torque": 1}), "controls"),
-    (dict(gamma=1.0, hinf=5.0, t_end=1.0, times=[0.5, 0.2]), "times"),
-    (dict(gamma=1.0, hinf=5.0, t_end=1.0, mesh="fine"), "mesh"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(gamma=1.0, hinf=5.0, t_end=0.0), "t_end"),
+        (dict(gamma=1.0, hinf=5.0, t_end=-1.0), "t_end"),
+        (dict(gamma=-1.0, hinf=5.0, t_end=1.0), "gamma"),
+        (dict(gamma=1.0, hinf=0.0, t_end=1.0), "hinf"),
+        (dict(gamma=1.0, hinf=float("nan"), t_end=1.0), "hinf"),
+        (dict(gamma=1.0, hinf=0.3, t_end=1.0), "floods"),
+        (dict(gamma=1.0, hinf=5.0, t_end=1.0, initial="round"), "initial"),
+        (dict(gamma=1.0, hinf=5.0, t_end=1.0, controls={"torque": 1}), "controls"),
+        (dict(gamma=1.0, hinf=5.0, t_end=1.0, times=[0.5, 0.2]), "times"),
+        (dict(gamma=1.0, hinf=5.0, t_end=1.0, mesh="fine"), "mesh"),
+    ],
+)
 def test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         simulate(**kwargs)

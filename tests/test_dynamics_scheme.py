@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from elastocap.dynamics import Mesh, discrete_equilibrium
-from elastocap.physics import Physics
 from elastocap.dynamics.discretization import ControlValues, Discretization
+from elastocap.physics import Physics
 from elastocap.statics import equilibria
 
 
@@ -29,8 +29,10 @@ def test_mesh_geometry():
     h = np.diff(m.faces)
     assert h[-1] < h[1] / 5  # graded towards the meniscus
     # smooth grading: neighbouring width ratios tend to 1 like 1/n
-    dev = [np.max(np.abs(np.diff(mm.faces)[2:] / np.diff(mm.faces)[1:-1] - 1))
-           for mm in (m, Mesh.graded(200, refinement=12.0))]
+    dev = [
+        np.max(np.abs(np.diff(mm.faces)[2:] / np.diff(mm.faces)[1:-1] - 1))
+        for mm in (m, Mesh.graded(200, refinement=12.0))
+    ]
     assert dev[0] < 0.2 and dev[1] < dev[0] / 3
     u = Mesh.uniform(50)
     assert np.allclose(np.diff(u.nodes), np.diff(u.nodes)[0])
@@ -201,8 +203,10 @@ def test_compiled_kernels_reproduce_the_numpy_scheme(model):
 
     rng = np.random.default_rng(5)
     mesh = Mesh.graded(50, neck=(0.6, 0.05, 4.0))
-    for disc, at in [(Discretization(mesh, 40.0, model), ControlValues(50.0, 4.0, 0.3)),
-                     (LoadDiscretization(mesh, 40.0, model, href=4.0), ControlValues(50.0, 0.2))]:
+    for disc, at in [
+        (Discretization(mesh, 40.0, model), ControlValues(50.0, 4.0, 0.3)),
+        (LoadDiscretization(mesh, 40.0, model, href=4.0), ControlValues(50.0, 0.2)),
+    ]:
         y = random_state(disc, at, rng, dimple=True)
         fast, ref = disc.rhs(y, at), disc.rhs(y[:, None].astype(complex), at)[:, 0].real
         np.testing.assert_allclose(fast, ref, rtol=1e-12, atol=1e-13 * np.abs(ref).max())

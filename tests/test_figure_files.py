@@ -33,14 +33,17 @@ def test_the_same_figure_gives_the_same_bytes(tmp_path, monkeypatch, ext):
         assert b"/CreationDate" not in a.read_bytes()
 
 
-@pytest.mark.parametrize("kwargs, why", [
-    (dict(dpi=100000), "`dpi` must be an integer from 10 to 1200"),
-    (dict(dpi=0), "`dpi`"),
-    (dict(dpi=72.5), "`dpi`"),
-    (dict(path="x.gif"), "must end in .png, .pdf, .svg"),
-    (dict(path="/no/such/dir/x.png"), "does not exist"),
-    (dict(name="99"), "unknown figure"),
-])
+@pytest.mark.parametrize(
+    "kwargs, why",
+    [
+        (dict(dpi=100000), "`dpi` must be an integer from 10 to 1200"),
+        (dict(dpi=0), "`dpi`"),
+        (dict(dpi=72.5), "`dpi`"),
+        (dict(path="x.gif"), "must end in .png, .pdf, .svg"),
+        (dict(path="/no/such/dir/x.png"), "does not exist"),
+        (dict(name="99"), "unknown figure"),
+    ],
+)
 def test_bad_figure_requests_are_refused_before_the_figure_is_built(tmp_path, monkeypatch, kwargs, why):
     def never(name, quick=False):
         raise AssertionError("figure built before its arguments were checked")
@@ -69,6 +72,9 @@ def test_one_gravity_constant(monkeypatch):
     monkeypatch.setattr(presets, "STANDARD_GRAVITY", 1000.0)  # a heavier planet: the claim follows
     text, ok = claim.evaluate()
     assert "load 2700.0 mN" in text and not ok
-    literals = [(p.name, m.group()) for p in SRC.rglob("*.py")
-                for m in re.finditer(r"(?<![\d.])9\.8\d*", p.read_text(encoding="utf-8"))]
+    literals = [
+        (p.name, m.group())
+        for p in SRC.rglob("*.py")
+        for m in re.finditer(r"(?<![\d.])9\.8\d*", p.read_text(encoding="utf-8"))
+    ]
     assert literals == [("presets.py", "9.80665")]

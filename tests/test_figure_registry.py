@@ -63,8 +63,10 @@ def _graph():
     return modules, edges
 
 
-@pytest.mark.parametrize("packages", [("elastocap.figures", "elastocap.paperdata"),
-                                      ("elastocap.explorer",), ("elastocap.paper", "elastocap.cli")])
+@pytest.mark.parametrize(
+    "packages",
+    [("elastocap.figures", "elastocap.paperdata"), ("elastocap.explorer",), ("elastocap.paper", "elastocap.cli")],
+)
 def test_no_import_circle(packages):
     """No module of these packages reaches itself again through imports, local ones included, and
     paperdata never imports the figures (a package-level circle)."""
@@ -78,8 +80,10 @@ def test_no_import_circle(packages):
                 seen.add(m)
                 todo.extend(edges[m])
     for m in (m for m in modules if m.startswith("elastocap.paperdata")):
-        assert not any(t.startswith(("elastocap.figures", "elastocap.paper.", "elastocap.explorer"))
-                       or t == "elastocap.paper" for t in edges[m]), m
+        assert not any(
+            t.startswith(("elastocap.figures", "elastocap.paper.", "elastocap.explorer")) or t == "elastocap.paper"
+            for t in edges[m]
+        ), m
 
 
 @pytest.mark.parametrize("package", ["figures", "paperdata", "explorer", "cli"])

@@ -14,8 +14,8 @@ import pytest
 import elastocap as ec
 from elastocap.asymptotics import film as af
 from elastocap.asymptotics import film_study as fs
-from elastocap.physics import Physics
 from elastocap.dynamics import Mesh, default_mesh, simulate
+from elastocap.physics import Physics
 
 
 # ----------------------------------------------------------------------------- film -> 0
@@ -30,8 +30,7 @@ def test_force_converges_to_the_sharp_model_at_the_eighth_power():
     """
     kw = dict(mesh=80, rtol=1e-10, atol=1e-11)
     sharp = simulate(10.0, 2.5, 10.0, film=0, **kw)
-    dev = [fs.max_relative_deviation(simulate(10.0, 2.5, 10.0, film=e, **kw), sharp, t_min=1.0)
-           for e in (4e-3, 2e-3)]
+    dev = [fs.max_relative_deviation(simulate(10.0, 2.5, 10.0, film=e, **kw), sharp, t_min=1.0) for e in (4e-3, 2e-3)]
     assert 1e-8 < dev[0] < 1e-5
     assert dev[0] / dev[1] == pytest.approx(2.0**8, rel=0.15)
 
@@ -100,8 +99,10 @@ def test_steady_state_converges_to_the_statics_at_the_predicted_rate(adhesion, e
     with it (film at the energy minimum)."""
     sharp = [e for e in ec.equilibria(100.0, 5.0, adhesion=adhesion) if e.contact and e.stable][-1]
     epss = np.array([4e-4, 2e-4, 1e-4])
-    d = [af.regularised_equilibrium_asymptotic(100.0, 5.0, Physics(film=e, adhesion=adhesion))
-         .force - sharp.force for e in epss]
+    d = [
+        af.regularised_equilibrium_asymptotic(100.0, 5.0, Physics(film=e, adhesion=adhesion)).force - sharp.force
+        for e in epss
+    ]
     assert np.all(np.array(d) < 0)
     np.testing.assert_allclose(fs.local_exponents(epss, d), exponent, atol=0.01)
 
@@ -224,8 +225,9 @@ def test_force_converges_to_the_sharp_model_before_contact_at_gamma_100():
     finer = simulate(100.0, 5.0, 300.0, film=0, mesh=160, rtol=1e-11, atol=1e-12)
     noise = fs.max_relative_deviation(sharp, finer, t_min=1.0)
     films = 2e-3 / np.sqrt(2.0) ** np.arange(4)
-    dev = np.array([fs.max_relative_deviation(simulate(100.0, 5.0, 300.0, film=e, **kw), sharp, t_min=30.0)
-                    for e in films])
+    dev = np.array(
+        [fs.max_relative_deviation(simulate(100.0, 5.0, 300.0, film=e, **kw), sharp, t_min=30.0) for e in films]
+    )
     above = dev > NOISE_MARGIN * noise
     assert np.all(above[:3]), (dev, noise)  # at least two ratios above the floor
     ratios = dev[above][:-1] / dev[above][1:]
@@ -240,8 +242,7 @@ def test_contact_time_scales_as_eps_to_minus_sixteen_ninths():
     for eps in (1e-3, 5e-4):
         r = simulate(100.0, 5.0, 1e4, film=eps, mesh=160)
         t_c.append(fs.contact_time(r))
-        assert t_c[-1] == pytest.approx(
-            af.contact_time_prediction(100.0, 5.0, Physics(film=eps)).t_film, rel=0.05)
+        assert t_c[-1] == pytest.approx(af.contact_time_prediction(100.0, 5.0, Physics(film=eps)).t_film, rel=0.05)
     assert t_c[1] / t_c[0] == pytest.approx(2.0 ** (16 / 9), rel=0.03)
 
 
@@ -252,7 +253,7 @@ def test_dimple_drain_time_scaling():
     (ratio 4.66); measured ratios 4.36-4.55 at Gamma = 10, 4.04-4.44 at Gamma = 100 (k = 2.1)."""
     t_d = [fs.drain_time(simulate(10.0, 2.5, 3e4, film=eps, mesh=160)) for eps in (1e-3, 5e-4)]
     ratio = t_d[1] / t_d[0]
-    assert 2.0 ** (16 / 9) < ratio < 2.0 ** (20 / 9) * 1.05   # 3.43 < 4.48 < 4.89
+    assert 2.0 ** (16 / 9) < ratio < 2.0 ** (20 / 9) * 1.05  # 3.43 < 4.48 < 4.89
 
 
 @pytest.mark.slow
@@ -356,8 +357,9 @@ def test_sealed_stage_lasts_longer_for_thinner_films_but_not_like_a_film_flux():
     eps = 1e-3 and 5e-4 on meshes whose last cells are eps/90 wide."""
     t_open = []
     for eps in (1e-3, 5e-4):
-        mesh = Mesh.graded(320, refinement=1350.0 * 1e-3 / eps, width=2 * eps,
-                           neck=default_mesh(1000.0, 5.0).spec["neck"])
+        mesh = Mesh.graded(
+            320, refinement=1350.0 * 1e-3 / eps, width=2 * eps, neck=default_mesh(1000.0, 5.0).spec["neck"]
+        )
         t_open.append(fs.reopen_time(simulate(1000.0, 5.0, 60.0, film=eps, mesh=mesh)))
     assert 20.0 < t_open[0] < 40.0
     assert 1.2 < t_open[1] / t_open[0] < 2.0

@@ -8,8 +8,7 @@ import pytest
 
 from elastocap import simulate
 from elastocap.cli import main
-from elastocap.contact import ADHESION_MAX, ContactModel
-from elastocap.contact import ATTRACTION_MAX, FILM_RANGE
+from elastocap.contact import ADHESION_MAX, ATTRACTION_MAX, FILM_RANGE, ContactModel
 from elastocap.dynamics.simulate import run_physics
 from elastocap.physics import Physics
 
@@ -80,9 +79,15 @@ def test_continuing_with_sharp_film_names_the_inherited_adhesion():
     assert cont.params["film"] == 0.0 and cont.params["adhesion"] == 0.0
 
 
-@pytest.mark.parametrize("argv, key", [(["--film", "10"], "`film`"), (["--film", "1e-320"], "`film`"),
-                                       (["--film", "1e-3", "--adhesion", "1e6"], "`adhesion`"),
-                                       (["--film", "0", "--adhesion", "1"], "`adhesion`")])
+@pytest.mark.parametrize(
+    "argv, key",
+    [
+        (["--film", "10"], "`film`"),
+        (["--film", "1e-320"], "`film`"),
+        (["--film", "1e-3", "--adhesion", "1e6"], "`adhesion`"),
+        (["--film", "0", "--adhesion", "1"], "`adhesion`"),
+    ],
+)
 def test_cli_simulate_refuses_bad_films_with_one_line(argv, key, capsys):
     assert main(["simulate", "--gamma", "10", "--hinf", "5", "--t-end", "1", *argv]) == 2
     err = capsys.readouterr().err.strip()
@@ -104,8 +109,10 @@ def test_cli_negative_zero_adhesion_prints_zero(capsys):
 @pytest.mark.parametrize("value", ['"1 km"', "5.0", "1e-300", '"1e-30 m"'])
 def test_protocol_film_outside_the_dynamics_range_is_one_line_exit_2(tmp_path, value, capsys):
     p = tmp_path / "p.toml"
-    p.write_text(f'steps = ["hold for 1 s"]\n[system]\npreset = "load-test"\nfilm_thickness = {value}\n'
-                 '[run]\nsamples = 2\ncells = 20\n')
+    p.write_text(
+        f'steps = ["hold for 1 s"]\n[system]\npreset = "load-test"\nfilm_thickness = {value}\n'
+        "[run]\nsamples = 2\ncells = 20\n"
+    )
     rc = main(["lab", "run", str(p)])  # a bare 5.0 also warns: read as 5 m
     err = [ln for ln in capsys.readouterr().err.splitlines() if "warning:" not in ln]
     assert rc == 2 and len(err) == 1 and "film_thickness" in err[0] and str(p) in err[0]
@@ -114,8 +121,10 @@ def test_protocol_film_outside_the_dynamics_range_is_one_line_exit_2(tmp_path, v
 
 def test_protocol_adhesion_too_strong_for_the_film(tmp_path, capsys):
     p = tmp_path / "p.toml"
-    p.write_text('steps = ["hold for 1 s"]\n[system]\npreset = "load-test"\nfilm_thickness = "1 um"\n'
-                 'adhesion_energy = "5 J/m^2"\n[run]\nsamples = 2\ncells = 20\n')
+    p.write_text(
+        'steps = ["hold for 1 s"]\n[system]\npreset = "load-test"\nfilm_thickness = "1 um"\n'
+        'adhesion_energy = "5 J/m^2"\n[run]\nsamples = 2\ncells = 20\n'
+    )
     assert main(["lab", "run", str(p)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "adhesion_energy" in err[0] and "J/m^2" in err[0]
@@ -175,15 +184,20 @@ def test_protocol_record_keeps_the_film_the_runs_used(tmp_path):
 def test_statics_echo_negative_zero_adhesion_as_zero():
     from elastocap.statics import adhesive_capacity, contact_loss_gamma, equilibria
 
-    for echoed in (adhesive_capacity(100.0, -0.0).adhesion, contact_loss_gamma(5.0, -0.0).adhesion,
-                   equilibria(100.0, 5.0, adhesion=-0.0)[0].adhesion):
+    for echoed in (
+        adhesive_capacity(100.0, -0.0).adhesion,
+        contact_loss_gamma(5.0, -0.0).adhesion,
+        equilibria(100.0, 5.0, adhesion=-0.0)[0].adhesion,
+    ):
         assert math.copysign(1.0, echoed) == 1.0
 
 
 def test_lab_run_json_names_the_contact_model(tmp_path, capsys):
     p = tmp_path / "p.toml"
-    p.write_text('steps = ["hold for 1 ms"]\n[system]\npreset = "experiment-2"\nfilm_thickness = "20 nm"\n'
-                 'adhesion_energy = "0.3 mJ/m^2"\n[run]\nsamples = 2\ncells = 20\n')
+    p.write_text(
+        'steps = ["hold for 1 ms"]\n[system]\npreset = "experiment-2"\nfilm_thickness = "20 nm"\n'
+        'adhesion_energy = "0.3 mJ/m^2"\n[run]\nsamples = 2\ncells = 20\n'
+    )
     assert main(["lab", "run", str(p), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["film_thickness_m"] == pytest.approx(2e-8, rel=1e-12)
@@ -198,8 +212,10 @@ def test_lab_run_json_names_the_contact_model(tmp_path, capsys):
 def test_protocol_detach_gap_array_is_bad_input(tmp_path, value, capsys):
     # found by the fuzz test: an internal error (TypeError in float()) with exit 1
     p = tmp_path / "p.toml"
-    p.write_text(f'steps = ["hold for 0.01 s"]\n[system]\npreset = "experiment-2"\n[run]\ncells = 20\n'
-                 f'samples = 2\ndetach_gap = {value}\n')
+    p.write_text(
+        f'steps = ["hold for 0.01 s"]\n[system]\npreset = "experiment-2"\n[run]\ncells = 20\n'
+        f"samples = 2\ndetach_gap = {value}\n"
+    )
     assert main(["lab", "run", str(p)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "detach_gap" in err[0] and "internal error" not in err[0]

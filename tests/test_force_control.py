@@ -7,8 +7,7 @@ import pytest
 
 from elastocap.dynamics import Mesh, simulate
 from elastocap.dynamics.discretization import ControlValues, Discretization
-from elastocap.dynamics.force_control import (LoadDiscretization, hinf_under_load,
-                                              load_growth_rate, simulate_load)
+from elastocap.dynamics.force_control import LoadDiscretization, hinf_under_load, load_growth_rate, simulate_load
 from elastocap.statics import equilibria
 
 
@@ -105,8 +104,9 @@ def test_growth_rate_matches_a_simulated_perturbation():
     base = simulate(1.0, 1.0, 1e-12, initial=eq, mesh=120)  # the discrete equilibrium, as a Result
     F = base.force[-1]
     ts = np.linspace(0.1, 0.3, 5)
-    res = simulate(1.0, None, 0.3, initial=base, controls={"load": F * (1 + 1e-7)},
-                   times=base.t[-1] + ts, rtol=1e-9, atol=1e-13)
+    res = simulate(
+        1.0, None, 0.3, initial=base, controls={"load": F * (1 + 1e-7)}, times=base.t[-1] + ts, rtol=1e-9, atol=1e-13
+    )
     dev = np.abs(res.hinf[1:] - 1.0)
     rate = np.polyfit(ts, np.log(dev), 1)[0]
     assert rate == pytest.approx(lam, rel=0.02)
@@ -124,10 +124,15 @@ def test_flat_start_and_hinf_under_load():
     assert res.hinf[k] == pytest.approx(hinf_under_load(res.h_m[k], res.r_m[k], 10.0, 0.05))
 
 
-@pytest.mark.parametrize("controls, match", [
-    ({"load": -1.0}, "load"), ({"load": float("nan")}, "load"), ({"weight": 1.0}, "controls"),
-    ("load", "controls"),
-])
+@pytest.mark.parametrize(
+    "controls, match",
+    [
+        ({"load": -1.0}, "load"),
+        ({"load": float("nan")}, "load"),
+        ({"weight": 1.0}, "controls"),
+        ("load", "controls"),
+    ],
+)
 def test_bad_controls(controls, match):
     with pytest.raises(ValueError, match=match):
         simulate(1.0, 5.0, 1.0, controls=controls)

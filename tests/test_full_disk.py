@@ -48,8 +48,9 @@ def _full_disk(monkeypatch, code=errno.ENOSPC):
     monkeypatch.setattr(builtins, "open", full_open)
 
 
-@pytest.mark.parametrize("code, words", [(errno.ENOSPC, "no space left on device"),
-                                         (errno.EDQUOT, "disk quota exceeded")])
+@pytest.mark.parametrize(
+    "code, words", [(errno.ENOSPC, "no space left on device"), (errno.EDQUOT, "disk quota exceeded")]
+)
 def test_write_bytes_names_a_full_disk_and_keeps_the_old_file(code, words, tmp_path, monkeypatch):
     path = tmp_path / "out.bin"
     path.write_bytes(b"before")

@@ -22,14 +22,33 @@ GAMMA_S, THETA, T, V, L, MU = 72e-3, math.radians(30.0), 0.1, 20e-9, 10e-3, 1e-3
 W = GAMMA_S * math.cos(THETA)
 FORCE, HEIGHT, TIME, ENERGY = W * L**4 / V, V / L**2, 12 * MU * L**4 / (W * V), W * L**2
 GAMMA = W * L**6 / (T * V**2)
-OPTIONS = ["--tension", "0.1N/m", "--radius", "10mm", "--volume", "20uL", "--surface-tension", "72mN/m",
-           "--contact-angle", "30deg", "--viscosity", "1mPa.s"]
+OPTIONS = [
+    "--tension",
+    "0.1N/m",
+    "--radius",
+    "10mm",
+    "--volume",
+    "20uL",
+    "--surface-tension",
+    "72mN/m",
+    "--contact-angle",
+    "30deg",
+    "--viscosity",
+    "1mPa.s",
+]
 RUN = dict(t_end="60 s", cells=160)
 
 
 def _system(gap):
-    return PhysicalSystem(surface_tension="72 mN/m", contact_angle="30 deg", tension="0.1 N/m", volume="20 uL",
-                          radius="10 mm", viscosity="1 mPa*s", gap=gap)
+    return PhysicalSystem(
+        surface_tension="72 mN/m",
+        contact_angle="30 deg",
+        tension="0.1 N/m",
+        volume="20 uL",
+        radius="10 mm",
+        viscosity="1 mPa*s",
+        gap=gap,
+    )
 
 
 @pytest.fixture(scope="module")
@@ -74,7 +93,7 @@ def test_the_approach_times_are_those_of_the_dynamics_in_seconds(holding):
         k = int(np.argmax(f >= frac * target))
         assert f[k] >= frac * target and (k == 0 or f[k - 1] < frac * target)
         assert t[k - 1] * (1 - 1e-6) <= got <= t[k] * (1 + 1e-6)  # between the samples that bracket it
-        assert got == pytest.approx(np.interp(frac * target, f[k - 1:k + 1], t[k - 1:k + 1]), rel=1e-6)
+        assert got == pytest.approx(np.interp(frac * target, f[k - 1 : k + 1], t[k - 1 : k + 1]), rel=1e-6)
     assert a.load_time is not None and a.load_time < a.times[0.9]
     assert a.t_end == pytest.approx(60.0, rel=1e-12)
 
@@ -100,7 +119,7 @@ def test_the_new_users_question_is_answered_in_si_by_one_command(capsys):
     cap = statics.adhesive_capacity(GAMMA).force * FORCE
     assert statics.equilibria(GAMMA, 0.5e-3 / HEIGHT) == []  # it floods at 0.5 mm
     assert "equilibria at h_inf = 0.5 mm, T = 0.1 N/m:" in out and "none: the drop floods" in out
-    assert f"will it hold? no: at 0.5 mm no equilibrium" in out
+    assert "will it hold? no: at 0.5 mm no equilibrium" in out
     assert f"flooding below {flood * 1e3:.4g} mm" in out
     assert f"static capacity (largest force of a stable state at this tension): {cap * 1e3:.4g} mN" in out
     assert "approach (dynamics from the flat start at 0.5 mm" in out and "run to 10 s" in out
@@ -109,13 +128,13 @@ def test_the_new_users_question_is_answered_in_si_by_one_command(capsys):
 
 
 def test_the_json_answer_carries_the_same_numbers(holding, capsys):
-    assert main(["lab", *OPTIONS, "--gap", "1.5mm", "--load", "5mN", "--cells", "160", "--t-end", "60s",
-                 "--json"]) == 0
+    assert main(["lab", *OPTIONS, "--gap", "1.5mm", "--load", "5mN", "--cells", "160", "--t-end", "60s", "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
     assert rep["holds"] is True and rep["load_N"] == pytest.approx(5e-3)
     assert rep["approach"]["times_s"]["50%"] == pytest.approx(holding.approach.times[0.5], rel=1e-12)
     assert rep["detachment"]["strategies"][1]["work_J"] == pytest.approx(
-        holding.detachment["strategies"][1]["work_J"], rel=1e-12)
+        holding.detachment["strategies"][1]["work_J"], rel=1e-12
+    )
     assert rep["thresholds_m"]["flooding"] == pytest.approx(holding.thresholds["flooding"], rel=1e-12)
 
 

@@ -31,12 +31,15 @@ def test_lab_preset_table_and_overrides(capsys):
     assert table.count("non-contact") == 1 and "contact " not in table.replace("non-contact", "")
 
 
-@pytest.mark.parametrize("argv, msg", [
-    (["lab"], "give --preset"),
-    (["lab", "--preset", "nope"], "unknown preset"),
-    (["lab", "--preset", "experiment-1", "--tension", "3 mm"], "--tension: --tension must be a tension"),
-    (["lab", "run", "/nonexistent/x.toml"], "does not exist"),
-])
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (["lab"], "give --preset"),
+        (["lab", "--preset", "nope"], "unknown preset"),
+        (["lab", "--preset", "experiment-1", "--tension", "3 mm"], "--tension: --tension must be a tension"),
+        (["lab", "run", "/nonexistent/x.toml"], "does not exist"),
+    ],
+)
 def test_lab_usage_errors(argv, msg, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
@@ -56,22 +59,26 @@ def _write(tmp_path, text):
 
 
 def test_read_protocol_file(tmp_path):
-    p = _write(tmp_path, 'steps = ["hold for 1 s"]\n[system]\npreset = "experiment-2"\n'
-                         'gap = "800 um"\n[run]\nsamples = 3\n')
+    p = _write(
+        tmp_path, 'steps = ["hold for 1 s"]\n[system]\npreset = "experiment-2"\ngap = "800 um"\n[run]\nsamples = 3\n'
+    )
     proto, opts = read_protocol(p)
     assert proto.system.gap == pytest.approx(8e-4)
     assert proto.system.tension == PRESETS["experiment-2"].system.tension
     assert [s.text for s in proto.steps] == ["hold for 1 s"] and opts == {"samples": 3}
 
 
-@pytest.mark.parametrize("text, msg", [
-    ("steps = [\"hold for 1 s\"]\n[system]\npreset = 'load-test'\ncolour = 'red'\n", "colour"),
-    ("steps = [\"dance\"]\n[system]\npreset = 'load-test'\n", "cannot parse protocol step"),
-    ("[system]\ntension = '2 N/m'\n", "missing"),
-    ("steps = 3\n[system]\npreset = 'load-test'\n", "list of strings"),
-    ("steps = [\n", "not valid TOML"),
-    ("[run]\nfoo = 1\n[system]\npreset = 'experiment-1'\n", "foo"),
-])
+@pytest.mark.parametrize(
+    "text, msg",
+    [
+        ("steps = [\"hold for 1 s\"]\n[system]\npreset = 'load-test'\ncolour = 'red'\n", "colour"),
+        ("steps = [\"dance\"]\n[system]\npreset = 'load-test'\n", "cannot parse protocol step"),
+        ("[system]\ntension = '2 N/m'\n", "missing"),
+        ("steps = 3\n[system]\npreset = 'load-test'\n", "list of strings"),
+        ("steps = [\n", "not valid TOML"),
+        ("[run]\nfoo = 1\n[system]\npreset = 'experiment-1'\n", "foo"),
+    ],
+)
 def test_read_protocol_errors(tmp_path, text, msg):
     with pytest.raises(ValueError, match=msg):
         read_protocol(_write(tmp_path, text))
@@ -82,8 +89,11 @@ def test_lab_run_writes_netcdf_with_units(tmp_path, capsys):
         pytest.skip("elastocap.dynamics.simulate missing")
     import xarray as xr
 
-    p = _write(tmp_path, 'steps = ["hold for 20 s", "ramp tension to 7.1 N/m over 10 s"]\n'
-                         '[system]\npreset = "tension-change"\n[run]\nsamples = 4\ncells = 80\n')
+    p = _write(
+        tmp_path,
+        'steps = ["hold for 20 s", "ramp tension to 7.1 N/m over 10 s"]\n'
+        '[system]\npreset = "tension-change"\n[run]\nsamples = 4\ncells = 80\n',
+    )
     out = tmp_path / "r.nc"
     assert main(["lab", "run", str(p), "-o", str(out), "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)
@@ -100,9 +110,12 @@ def test_lab_run_load_step_runs_under_force_control(tmp_path, capsys):
     a 0.5 s wait, and the record shows the gap as an output."""
     import xarray as xr
 
-    p = _write(tmp_path, 'steps = ["hold for 0.5 s", "lift a 2.7 g load until detached or 1 hour"]'
-                         '\n[system]\npreset = "load-test"\ntension = "22.02 N/m"\n'
-                         '[run]\nsamples = 4\ncells = 80\n')
+    p = _write(
+        tmp_path,
+        'steps = ["hold for 0.5 s", "lift a 2.7 g load until detached or 1 hour"]'
+        '\n[system]\npreset = "load-test"\ntension = "22.02 N/m"\n'
+        "[run]\nsamples = 4\ncells = 80\n",
+    )
     out = tmp_path / "x.nc"
     assert main(["lab", "run", str(p), "-o", str(out), "--json"]) == 0
     summary = json.loads(capsys.readouterr().out)

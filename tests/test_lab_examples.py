@@ -18,9 +18,11 @@ EXPECTED = {"experiment-1", "experiment-2", "experiment-3", "tension-change", "a
 #: shortening of the examples' steps for a fast run; each replacement must apply (else the
 #: example changed and the shortened run would silently be the long one)
 SHORTEN = {
-    "experiment-1": [("until the force rises sharply or 1 hour", "2 times"),
-                     ("hold for 10 minutes", "hold for 20 s"),
-                     ("retract at 5 um/s until detached", "retract at 5 um/s for 20 s")],
+    "experiment-1": [
+        ("until the force rises sharply or 1 hour", "2 times"),
+        ("hold for 10 minutes", "hold for 20 s"),
+        ("retract at 5 um/s until detached", "retract at 5 um/s for 20 s"),
+    ],
     "tension-change": [("hold for 5 minutes", "hold for 20 s")],
     "adhesion-test": [("until detached or 1 hour", "for 20 s")],
 }
@@ -139,8 +141,11 @@ def test_shortened_example_runs_until_done_or_its_first_failure(name, tmp_path, 
     assert rc2 == rc
     status = text.strip().splitlines()[-1]
     if rc:
-        assert re.match(r"status: (failed|flooded|detached) at t = [\d.e+-]+ s in step \d+ \('.+'\): .+"
-                        r"; partial record written to ", status), status
+        assert re.match(
+            r"status: (failed|flooded|detached) at t = [\d.e+-]+ s in step \d+ \('.+'\): .+"
+            r"; partial record written to ",
+            status,
+        ), status
     else:
         assert status.startswith("status: completed at t = ")
 
@@ -149,8 +154,10 @@ def test_message_in_seconds():
     from elastocap.cli.lab import message_in_seconds
 
     assert message_in_seconds("reached t_end = 0.5", 400.0) == "reached t_end = 200 s"
-    assert (message_in_seconds("gap closed (H <= 0) near t = 2.5e-3; 12 consecutive rejected steps", 400.0)
-            == "gap closed (H <= 0) near t = 1 s; 12 consecutive rejected steps")
+    assert (
+        message_in_seconds("gap closed (H <= 0) near t = 2.5e-3; 12 consecutive rejected steps", 400.0)
+        == "gap closed (H <= 0) near t = 1 s; 12 consecutive rejected steps"
+    )
     assert message_in_seconds("H_inf reached 3.5 at t = 1", 10.0) == "H_inf reached 3.5 at t = 10 s"
     done = "gap closed near t = 60.0774 s"
     assert message_in_seconds(done, 400.0) == done  # seconds stay seconds

@@ -64,10 +64,8 @@ def test_figure_7_tension_change_ends_on_the_static_force():
 def test_figure_9d_at_the_tests_own_gamma():
     """fig:WaitExpt at Gamma = 1652 with the film: every wait up to 100 s drops the load, a longer
     wait holds it longer, and the force at lift stays below the load (the sealed drop)."""
-    from elastocap.figures import make_figure
+    from elastocap.figures import FIGURES, make_figure
     from elastocap.paperdata.lab import data_9d, load_of_test
-
-    from elastocap.figures import FIGURES
 
     fig = make_figure("9d", quick=True)
     ax, axf, axm = fig.axes

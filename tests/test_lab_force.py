@@ -9,8 +9,8 @@ import pytest
 
 from elastocap.dynamics import simulate
 from elastocap.lab import Protocol, preset
-from elastocap.lab.presets import STANDARD_GRAVITY
 from elastocap.lab.adhesion import adhesion_test
+from elastocap.lab.presets import STANDARD_GRAVITY
 from elastocap.statics import equilibria
 
 LOAD = 2.7e-3 * STANDARD_GRAVITY  # N
@@ -40,12 +40,16 @@ def test_protocol_equals_plain_hold_then_load(stiff):
     p = Protocol(["hold for 0.5 s", "hang a 2.7 g load for 0.2 s"], stiff)
     res = p.run(mesh=120)
     ts = stiff.time_scale
-    a = simulate(stiff.gamma, stiff.hinf, 0.5 / ts, mesh=120,
-                 times=np.linspace(0, 0.5 / ts, 41)[1:])
-    b = simulate(stiff.gamma, None, 0.2 / ts, initial=a,
-                 controls={"load": float(stiff.force_from_si(LOAD))},
-                 times=a.t[-1] + 0.2 / ts * np.geomspace(1e-7, 1.0, 40),
-                 stop_hinf=float(stiff.gap_to_hinf(0.15 * stiff.radius)))
+    a = simulate(stiff.gamma, stiff.hinf, 0.5 / ts, mesh=120, times=np.linspace(0, 0.5 / ts, 41)[1:])
+    b = simulate(
+        stiff.gamma,
+        None,
+        0.2 / ts,
+        initial=a,
+        controls={"load": float(stiff.force_from_si(LOAD))},
+        times=a.t[-1] + 0.2 / ts * np.geomspace(1e-7, 1.0, 40),
+        stop_hinf=float(stiff.gap_to_hinf(0.15 * stiff.radius)),
+    )
     assert b.status == res.status
     assert res.hinf[-1] == pytest.approx(b.hinf[-1], rel=1e-12)
     assert res.time_s[-1] == pytest.approx(b.t[-1] * ts, rel=1e-12)
@@ -89,10 +93,15 @@ def test_no_wait_from_the_flat_start_drops_at_once():
     assert a.outcome == "detached" and a.t_hold == 0.0 and a.force_at_lift == 0.0
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(load="3 m", t_wait=1.0), "load"), (dict(load=-1.0, t_wait=1.0), "load"),
-    (dict(load="2.7 g", t_wait=-1.0), "t_wait"), (dict(load="2.7 g", t_wait=1.0, t_max=0), "t_max"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(load="3 m", t_wait=1.0), "load"),
+        (dict(load=-1.0, t_wait=1.0), "load"),
+        (dict(load="2.7 g", t_wait=-1.0), "t_wait"),
+        (dict(load="2.7 g", t_wait=1.0, t_max=0), "t_max"),
+    ],
+)
 def test_adhesion_test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         adhesion_test(preset("load-test"), **kwargs)

@@ -5,32 +5,39 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from elastocap.lab import PRESETS, Protocol, Step, parse_step, preset, ureg
-from elastocap.lab.protocol import STAGE_SPEED, DETACH_ASPECT, PiecewiseLinear, sharp_rise
+from elastocap.lab import PRESETS, Protocol, parse_step, preset, ureg
+from elastocap.lab.protocol import DETACH_ASPECT, STAGE_SPEED, PiecewiseLinear, sharp_rise
 from elastocap.lab.steps import EXAMPLES
 
 Q = ureg.Quantity
 
 
 # ------------------------------------------------------------------ parsing
-@pytest.mark.parametrize("text, kind, checks", [
-    ("hold for 10 minutes", "hold", {"duration": Q(600, "s")}),
-    ("Rest for 1 h", "hold", {"duration": Q(3600, "s")}),
-    ("hold at 0.3 mm for 15 s", "hold", {"gap": Q(0.3, "mm"), "duration": Q(15, "s")}),
-    ("lower 5 um every 100 s until the force rises sharply", "stairs",
-     {"distance": Q(5, "um"), "period": Q(100, "s"), "until": "sharp_rise", "direction": -1}),
-    ("raise 10 µm every 1 min 4 times", "stairs", {"count": 4, "direction": 1}),
-    ("retract at 5 um/s until detached", "move",
-     {"speed": Q(5, "um/s"), "until": "detached", "direction": 1}),
-    ("retract at 5 um / s for 2 min", "move", {"duration": Q(120, "s")}),
-    ("lower to 0.6 mm at 2 um/s", "move", {"gap": Q(0.6, "mm"), "direction": -1}),
-    ("ramp tension to 7.1 N/m over 10 s", "tension",
-     {"tension": Q(7.1, "N/m"), "duration": Q(10, "s")}),
-    ("set tension to 7100 mN/m", "tension", {"tension": Q(7.1, "N/m"), "duration": None}),
-    ("lift a 2.7 g load until detached or 1 hour", "load",
-     {"load": Q(2.7, "g"), "until": "detached", "duration": Q(1, "hour")}),
-    ("hang a 26 mN load for 5 min", "load", {"load": Q(26, "mN")}),
-])
+@pytest.mark.parametrize(
+    "text, kind, checks",
+    [
+        ("hold for 10 minutes", "hold", {"duration": Q(600, "s")}),
+        ("Rest for 1 h", "hold", {"duration": Q(3600, "s")}),
+        ("hold at 0.3 mm for 15 s", "hold", {"gap": Q(0.3, "mm"), "duration": Q(15, "s")}),
+        (
+            "lower 5 um every 100 s until the force rises sharply",
+            "stairs",
+            {"distance": Q(5, "um"), "period": Q(100, "s"), "until": "sharp_rise", "direction": -1},
+        ),
+        ("raise 10 µm every 1 min 4 times", "stairs", {"count": 4, "direction": 1}),
+        ("retract at 5 um/s until detached", "move", {"speed": Q(5, "um/s"), "until": "detached", "direction": 1}),
+        ("retract at 5 um / s for 2 min", "move", {"duration": Q(120, "s")}),
+        ("lower to 0.6 mm at 2 um/s", "move", {"gap": Q(0.6, "mm"), "direction": -1}),
+        ("ramp tension to 7.1 N/m over 10 s", "tension", {"tension": Q(7.1, "N/m"), "duration": Q(10, "s")}),
+        ("set tension to 7100 mN/m", "tension", {"tension": Q(7.1, "N/m"), "duration": None}),
+        (
+            "lift a 2.7 g load until detached or 1 hour",
+            "load",
+            {"load": Q(2.7, "g"), "until": "detached", "duration": Q(1, "hour")},
+        ),
+        ("hang a 26 mN load for 5 min", "load", {"load": Q(26, "mN")}),
+    ],
+)
 def test_parse_valid_steps(text, kind, checks):
     step = parse_step(text)
     assert step.text == text and step.kind == kind and str(step) == text
@@ -50,21 +57,24 @@ def test_all_documented_examples_parse():
     assert {parse_step(e).kind for e in EXAMPLES} == {"hold", "stairs", "move", "tension", "load"}
 
 
-@pytest.mark.parametrize("text, why", [
-    ("jump for 3 s", "unknown wording"),
-    ("hold for 3 mm", "must be a time"),
-    ("hold", "needs 'for TIME'"),
-    ("hold for 10", "no units"),
-    ("lower 5 um every 100 s until tea time", "unknown stop condition"),
-    ("retract at 5 um until detached", "must be a speed"),
-    ("ramp tension to 7 N over 10 s", "must be a tension"),
-    ("lift a 2.7 m load", "mass or a force"),
-    ("hold for -3 s", "must be positive"),
-    ("hold until the force rises sharply", "applies to stepwise lowering"),
-    ("hold for 3 s until detached or 1 h", "not both"),
-    ("lower 5 um every 100 s 0 times", "must be positive"),
-    ("hold for 5 blorps", "'blorps' is not a unit"),
-])
+@pytest.mark.parametrize(
+    "text, why",
+    [
+        ("jump for 3 s", "unknown wording"),
+        ("hold for 3 mm", "must be a time"),
+        ("hold", "needs 'for TIME'"),
+        ("hold for 10", "no units"),
+        ("lower 5 um every 100 s until tea time", "unknown stop condition"),
+        ("retract at 5 um until detached", "must be a speed"),
+        ("ramp tension to 7 N over 10 s", "must be a tension"),
+        ("lift a 2.7 m load", "mass or a force"),
+        ("hold for -3 s", "must be positive"),
+        ("hold until the force rises sharply", "applies to stepwise lowering"),
+        ("hold for 3 s until detached or 1 h", "not both"),
+        ("lower 5 um every 100 s 0 times", "must be positive"),
+        ("hold for 5 blorps", "'blorps' is not a unit"),
+    ],
+)
 def test_parse_invalid_steps_name_the_step_and_list_examples(text, why):
     with pytest.raises(ValueError) as info:
         parse_step(text)
@@ -102,8 +112,7 @@ def test_compiled_tension_change():
 
 def test_compiled_staircase_and_retraction():
     s = preset("experiment-1")  # gap 0.75 mm
-    p = Protocol(["lower 5 um every 100 s 3 times", "hold for 50 s",
-                  "retract at 5 um/s until detached"], s)
+    p = Protocol(["lower 5 um every 100 s 3 times", "hold for 50 s", "retract at 5 um/s until detached"], s)
     c = p.compile()
     ts, gap = s.time_scale, (lambda t: s.hinf_to_gap(c.hinf(t / ts)))
     assert gap(0.5) == pytest.approx(0.75e-3 - STAGE_SPEED * 0.5)  # stairs move at stage speed
@@ -206,8 +215,7 @@ _mag = st.floats(1e-3, 1e4, allow_nan=False).map(lambda x: float(f"{x:.6g}"))
 
 
 @settings(max_examples=60, deadline=None)
-@given(x=_mag, y=_mag, tu=st.sampled_from(["s", "min", "hour", "ms"]),
-       lu=st.sampled_from(["um", "mm", "nm", "µm"]))
+@given(x=_mag, y=_mag, tu=st.sampled_from(["s", "min", "hour", "ms"]), lu=st.sampled_from(["um", "mm", "nm", "µm"]))
 def test_parse_round_trips_quantities(x, y, tu, lu):
     step = parse_step(f"lower {x} {lu} every {y} {tu} until the force rises sharply")
     assert step.si("distance") == pytest.approx(Q(x, lu).to("m").magnitude, rel=1e-12)

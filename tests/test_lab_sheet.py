@@ -60,8 +60,15 @@ def test_a_bending_run_is_carried_over_to_a_fresh_smooth_mesh():
     state = simulate(1.0, 5.0, 0.2, physics=phys, mesh=fine)
     assert fresh_mesh_start(state) is not None  # refined and not in contact: a fresh mesh is due
     t0 = float(state.t[-1])
-    res, note = next_segment(state, lambda origin: (5.0, 1.0), 0.1, np.array([t0 + 0.05, t0 + 0.1]),
-                             fresh=True, stop_hinf=100.0, physics=phys)
+    res, note = next_segment(
+        state,
+        lambda origin: (5.0, 1.0),
+        0.1,
+        np.array([t0 + 0.05, t0 + 0.1]),
+        fresh=True,
+        stop_hinf=100.0,
+        physics=phys,
+    )
     assert note and "fresh 60-cell mesh" in note
     assert np.array_equal(res.mesh.nodes, Mesh.graded(60, smooth=True).nodes)
     assert res.t[0] == t0 and res.t[-1] == pytest.approx(t0 + 0.1, rel=1e-14)
@@ -142,12 +149,33 @@ def test_seal_estimates_by_hand():
 
 
 def _map_numbers(reproducing):
-    return {"adhesions": [0.0, 2.0], "films": [5.0, 200.0], "waits": [4.0, 10.0], "viscosities": [0.03, 0.15],
-            "n": 16, "n_regions": 8, "reproducing": reproducing, "undecided": [], "outcomes": {"detached": 16},
-            "f_min": 3.6e-3, "f_max": 4.1e-3, "hold_max": 1.7, "load": 0.0265, "beta": 4.9e-5, "film_nm": 44.0,
-            "h_m": 5e-8, "r_m": 5e-3, "seal_wait": 15.0, "suction": 1.16e6, "suction_over_modulus": 5.8,
-            "seal_width": 5.6e-6, "coating_deflection": 2.4e-5, "coating_over_film": 550.0,
-            "perimeter_bending_lengths": 300.0, "bending_length": 1.05e-4}
+    return {
+        "adhesions": [0.0, 2.0],
+        "films": [5.0, 200.0],
+        "waits": [4.0, 10.0],
+        "viscosities": [0.03, 0.15],
+        "n": 16,
+        "n_regions": 8,
+        "reproducing": reproducing,
+        "undecided": [],
+        "outcomes": {"detached": 16},
+        "f_min": 3.6e-3,
+        "f_max": 4.1e-3,
+        "hold_max": 1.7,
+        "load": 0.0265,
+        "beta": 4.9e-5,
+        "film_nm": 44.0,
+        "h_m": 5e-8,
+        "r_m": 5e-3,
+        "seal_wait": 15.0,
+        "suction": 1.16e6,
+        "suction_over_modulus": 5.8,
+        "seal_width": 5.6e-6,
+        "coating_deflection": 2.4e-5,
+        "coating_over_film": 550.0,
+        "perimeter_bending_lengths": 300.0,
+        "bending_length": 1.05e-4,
+    }
 
 
 def test_the_map_claim_says_disagreement_unless_a_region_reproduces():
@@ -166,8 +194,10 @@ def test_a_finding_does_not_decide_the_exit_status():
     from elastocap.paper import ClaimResult, Report
 
     report = Report(outdir=".")
-    report.claims = [ClaimResult("a statics claim", "1", ("2a",), "1", True),
-                     ClaimResult("an experiment", "held", ("9d",), "dropped", False, finding=True)]
+    report.claims = [
+        ClaimResult("a statics claim", "1", ("2a",), "1", True),
+        ClaimResult("an experiment", "held", ("9d",), "dropped", False, finding=True),
+    ]
     assert report.complete
     report.claims.append(ClaimResult("another statics claim", "2", ("2a",), "3", False))
     assert not report.complete
@@ -201,9 +231,14 @@ def test_the_map_runs_as_a_sweep_and_matches_the_direct_call(tmp_path):
     :func:`adhesion_map_point` returns called directly (the outcome a string, the numbers equal)."""
     from elastocap.sweep import load_sweep, run_sweep
 
-    rep = run_sweep("adhesion_map", grid={"adhesion": [0.0], "film_nm": [44.0], "t_wait": [1.0, 4.0],
-                                          "viscosity": [0.15]},
-                    fixed={"cells": 60}, store=tmp_path / "map", workers=1, progress=False)
+    rep = run_sweep(
+        "adhesion_map",
+        grid={"adhesion": [0.0], "film_nm": [44.0], "t_wait": [1.0, 4.0], "viscosity": [0.15]},
+        fixed={"cells": 60},
+        store=tmp_path / "map",
+        workers=1,
+        progress=False,
+    )
     assert rep.n_run == 2 and rep.n_failed == 0
     ds = load_sweep(tmp_path / "map")
     for tw in (1.0, 4.0):
@@ -218,7 +253,9 @@ def test_the_table_shows_a_finding_as_agreement_or_disagreement():
     from elastocap.paper import ClaimResult, Report, render_html
 
     report = Report(outdir=".")
-    report.claims = [ClaimResult("an experiment", "held", ("9d",), "dropped", False, finding=True),
-                     ClaimResult("another", "held", ("9d",), "held", True, finding=True)]
+    report.claims = [
+        ClaimResult("an experiment", "held", ("9d",), "dropped", False, finding=True),
+        ClaimResult("another", "held", ("9d",), "held", True, finding=True),
+    ]
     page = render_html(report)
     assert "DISAGREEMENT" in page and "agreement</span>" in page and page.count("(experiment; a finding)") == 2

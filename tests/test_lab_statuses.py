@@ -31,8 +31,15 @@ samples = 16
 
 
 def _custom() -> PhysicalSystem:
-    return PhysicalSystem(surface_tension="72 mN/m", contact_angle="30 deg", tension="0.1 N/m", volume="20 uL",
-                          radius="10 mm", gap="0.5 mm", viscosity="1 mPa*s")
+    return PhysicalSystem(
+        surface_tension="72 mN/m",
+        contact_angle="30 deg",
+        tension="0.1 N/m",
+        volume="20 uL",
+        radius="10 mm",
+        gap="0.5 mm",
+        viscosity="1 mPa*s",
+    )
 
 
 def test_detachment_is_the_first_sample_below_the_fraction_of_the_running_peak():
@@ -81,8 +88,10 @@ def test_lowering_into_the_statically_flooded_range_ends_flooded(tmp_path, capsy
     s = preset("experiment-1")
     assert s.flooding_gap() > 1e-4 and s.with_(gap="0.1 mm").equilibria() == []
     path = tmp_path / "low.toml"
-    path.write_text('steps = ["lower to 0.1 mm at 5 um/s"]\n[system]\npreset = "experiment-1"\ngap = "0.62 mm"\n'
-                    '[run]\ninitial = "noncontact"\ncells = 40\nsamples = 8\n')
+    path.write_text(
+        'steps = ["lower to 0.1 mm at 5 um/s"]\n[system]\npreset = "experiment-1"\ngap = "0.62 mm"\n'
+        '[run]\ninitial = "noncontact"\ncells = 40\nsamples = 8\n'
+    )
     assert main(["lab", "run", str(path), "-o", str(tmp_path / "low.nc")]) == 1
     status = capsys.readouterr().out.strip().splitlines()[-1]
     assert status.startswith("status: flooded at t = 104 s in step 0")

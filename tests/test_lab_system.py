@@ -8,11 +8,11 @@ import warnings
 import numpy as np
 import pint
 import pytest
+from closed_form_branches import branch_curve, equilibria_closed_form
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from elastocap.lab import PRESETS, PhysicalSystem, preset, ureg
-from closed_form_branches import branch_curve, equilibria_closed_form
 from elastocap.lab.presets import STANDARD_GRAVITY
 from elastocap.lab.system import ValidityWarning
 from elastocap.lab.units import to_si
@@ -21,9 +21,17 @@ Q = ureg.Quantity
 
 
 def base(**kw):
-    d = dict(surface_tension="32.1 mN/m", contact_angle="23.5 deg", tension="4.9 N/m",
-             volume="7.8 uL", radius="15 mm", gap="0.75 mm", viscosity="0.15 Pa s",
-             youngs_modulus="200 kPa", thickness="100 um")
+    d = dict(
+        surface_tension="32.1 mN/m",
+        contact_angle="23.5 deg",
+        tension="4.9 N/m",
+        volume="7.8 uL",
+        radius="15 mm",
+        gap="0.75 mm",
+        viscosity="0.15 Pa s",
+        youngs_modulus="200 kPa",
+        thickness="100 um",
+    )
     d.update(kw)
     return PhysicalSystem(**d)
 
@@ -38,12 +46,15 @@ def test_to_si_accepts_quantities_strings_and_floats():
     assert to_si("v", other.Quantity(7.8, "uL"), "volume") == pytest.approx(7.8e-9)
 
 
-@pytest.mark.parametrize("value, match", [
-    ("3 mm", r"`tension` must be a tension \[force/length\], got 3 mm"),
-    ("bogus units", "`tension` must be a tension"),
-    (True, "`tension`"),
-    (None, "`tension`"),
-])
+@pytest.mark.parametrize(
+    "value, match",
+    [
+        ("3 mm", r"`tension` must be a tension \[force/length\], got 3 mm"),
+        ("bogus units", "`tension` must be a tension"),
+        (True, "`tension`"),
+        (None, "`tension`"),
+    ],
+)
 def test_to_si_rejects_wrong_dimension(value, match):
     with pytest.raises(ValueError, match=match):
         to_si("tension", value, "tension")
@@ -57,7 +68,7 @@ def test_constructor_errors_name_the_parameter():
     with pytest.raises(ValueError, match="`contact_angle`"):
         base(contact_angle="95 deg")
     with pytest.raises(ValueError, match="`viscosity` is not set"):
-        base(viscosity=None).time_scale
+        _ = base(viscosity=None).time_scale
     with pytest.raises(ValueError, match="unknown parameter"):
         base().with_(colour="red")
 
@@ -97,17 +108,22 @@ positive = st.floats(1e-3, 1e3, allow_nan=False, allow_infinity=False)
 
 
 @settings(max_examples=40, deadline=None)
-@given(gs=positive, th=st.floats(0, 1.5), T=positive, V=positive, L=positive, mu=positive,
-       x=st.floats(1e-3, 1e3))
+@given(gs=positive, th=st.floats(0, 1.5), T=positive, V=positive, L=positive, mu=positive, x=st.floats(1e-3, 1e3))
 def test_round_trip_si_dimensionless_si(gs, th, T, V, L, mu, x):
-    s = PhysicalSystem(Q(gs, "mN/m"), Q(th, "rad"), Q(T, "N/m"), Q(V, "uL"), Q(L, "mm"), gap=Q(L * 1e-2, "mm"),
-                       viscosity=Q(mu, "Pa*s"))
+    s = PhysicalSystem(
+        Q(gs, "mN/m"), Q(th, "rad"), Q(T, "N/m"), Q(V, "uL"), Q(L, "mm"), gap=Q(L * 1e-2, "mm"), viscosity=Q(mu, "Pa*s")
+    )
     rebuilt = s.with_(tension=Q(s.tension_from_gamma(s.gamma), "N/m"), gap=Q(s.hinf_to_gap(s.hinf), "m"))
     assert rebuilt.tension == pytest.approx(s.tension, rel=1e-12)
     assert rebuilt.gap == pytest.approx(s.gap, rel=1e-12)
-    for to, frm in [(s.force_to_si, s.force_from_si), (s.time_to_si, s.time_from_si),
-                    (s.radius_to_si, s.radius_from_si), (s.pressure_to_si, s.pressure_from_si),
-                    (s.hinf_to_gap, s.gap_to_hinf), (s.height_to_si, s.height_from_si)]:
+    for to, frm in [
+        (s.force_to_si, s.force_from_si),
+        (s.time_to_si, s.time_from_si),
+        (s.radius_to_si, s.radius_from_si),
+        (s.pressure_to_si, s.pressure_from_si),
+        (s.hinf_to_gap, s.gap_to_hinf),
+        (s.height_to_si, s.height_from_si),
+    ]:
         assert frm(to(x)) == pytest.approx(x, rel=1e-12)
     np.testing.assert_allclose(s.force_from_si(s.force_to_si(np.array([x, 2 * x]))), [x, 2 * x])
 

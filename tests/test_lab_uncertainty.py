@@ -90,8 +90,22 @@ def test_the_bands_of_figure_6_are_the_point_propagation(system):
 
 
 def test_lab_shows_the_propagated_sigmas(system, linear, tmp_path, capsys):
-    opts = ["--liquid", "mineral-oil", "--sheet", "pvs", "--radius", "15mm", "--tension", "4.9N/m",
-            "--volume", "7.8uL", "--gap", "0.75mm", "--no-dynamics", "--no-detach"]
+    opts = [
+        "--liquid",
+        "mineral-oil",
+        "--sheet",
+        "pvs",
+        "--radius",
+        "15mm",
+        "--tension",
+        "4.9N/m",
+        "--volume",
+        "7.8uL",
+        "--gap",
+        "0.75mm",
+        "--no-dynamics",
+        "--no-detach",
+    ]
     assert main(["lab", *opts, "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
     for name, entry in rep["uncertainty"].items():

@@ -86,8 +86,14 @@ def test_the_package_kernels_have_the_recovering_cache():
     from elastocap.dynamics import kernels
 
     cached = [obj for obj in vars(kernels).values() if isinstance(getattr(obj, "_cache", None), RecoveringCache)]
-    assert {k.py_func.__name__ for k in cached} >= {"cell_rates_kernel", "jacobian_columns", "band_lu",
-                                                     "band_solve", "border_kernel", "band_matrix"}
+    assert {k.py_func.__name__ for k in cached} >= {
+        "cell_rates_kernel",
+        "jacobian_columns",
+        "band_lu",
+        "band_solve",
+        "border_kernel",
+        "band_matrix",
+    }
 
 
 @pytest.mark.slow
@@ -95,8 +101,20 @@ def test_simulate_recovers_from_a_truncated_kernel_cache(tmp_path):
     """Three fresh processes on one cache directory: fill it, truncate every data file (each run
     then warns once per kernel and recompiles), and run clean again."""
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
-    argv = [sys.executable, "-m", "elastocap", "simulate", "--gamma", "1", "--hinf", "5", "--t-end",
-            "1e-3", "--cells", "20"]
+    argv = [
+        sys.executable,
+        "-m",
+        "elastocap",
+        "simulate",
+        "--gamma",
+        "1",
+        "--hinf",
+        "5",
+        "--t-end",
+        "1e-3",
+        "--cells",
+        "20",
+    ]
 
     def run():
         return subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)

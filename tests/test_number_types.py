@@ -17,12 +17,32 @@ from elastocap import Physics
 from elastocap.detachment import optimal_detachment, peel_then_yank, yank
 from elastocap.dynamics import growth_rate
 from elastocap.params import as_float
-from elastocap.statics import (adhesive_capacity, branch_table, classify, contact_loss_gamma,
-                               contact_onset_height, flood_reason, flooding_height, fold_of,
-                               fold_points, regime_map, trapped_pocket_equilibria)
+from elastocap.statics import (
+    adhesive_capacity,
+    branch_table,
+    classify,
+    contact_loss_gamma,
+    contact_onset_height,
+    flood_reason,
+    flooding_height,
+    fold_of,
+    fold_points,
+    regime_map,
+    trapped_pocket_equilibria,
+)
 
-TYPES = [int, float, np.int64, np.int32, np.uint16, np.float32, np.float64, np.longdouble, Fraction,
-         lambda x: np.asarray(x, dtype=float)]
+TYPES = [
+    int,
+    float,
+    np.int64,
+    np.int32,
+    np.uint16,
+    np.float32,
+    np.float64,
+    np.longdouble,
+    Fraction,
+    lambda x: np.asarray(x, dtype=float),
+]
 IDS = ["int", "float", "int64", "int32", "uint16", "float32", "float64", "longdouble", "Fraction", "0-d array"]
 
 
@@ -61,10 +81,12 @@ CALLS = {
     "peel_then_yank": lambda g, h: peel_then_yank(g, h, g / 4),
     "optimal_detachment": lambda g, h: optimal_detachment(g, h, n_scan=6),
     "simulate": lambda g, h: ec.simulate(g, h, h / 5, mesh=30).force[-1],
-    "simulate with physics": lambda g, h: ec.simulate(g, h, h / 5, mesh=30,
-                                                      physics=Physics(film=h / 5000)).force[-1],
-    "dimple_prediction": lambda g, h: ec.dimple_prediction(g, h).as_dict()
-    if hasattr(ec.dimple_prediction(g, h), "as_dict") else vars(ec.dimple_prediction(g, h)),
+    "simulate with physics": lambda g, h: ec.simulate(g, h, h / 5, mesh=30, physics=Physics(film=h / 5000)).force[-1],
+    "dimple_prediction": lambda g, h: (
+        ec.dimple_prediction(g, h).as_dict()
+        if hasattr(ec.dimple_prediction(g, h), "as_dict")
+        else vars(ec.dimple_prediction(g, h))
+    ),
 }
 
 

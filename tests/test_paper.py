@@ -40,8 +40,25 @@ def test_unknown_figure_is_a_clear_error(tmp_path):
 
 def test_every_paper_figure_has_a_caption():
     names = list(FIGURES)
-    for required in ("2a", "2b", "3a", "3b", "4", "6", "7", "9a", "9b", "9d", "10", "11", "12", "13", "14a",
-                     "14b", "jones-wilson"):
+    for required in (
+        "2a",
+        "2b",
+        "3a",
+        "3b",
+        "4",
+        "6",
+        "7",
+        "9a",
+        "9b",
+        "9d",
+        "10",
+        "11",
+        "12",
+        "13",
+        "14a",
+        "14b",
+        "jones-wilson",
+    ):
         assert required in names
 
 
@@ -171,13 +188,10 @@ def test_every_planned_run_survives_the_trip_to_a_worker(quick):
     """Runs go to worker processes by pickling: each spec comes back equal (same memo key)."""
     import pickle
 
-    from elastocap.paper import plan
-
-    from elastocap.paper import claim_parameters
+    from elastocap.paper import claim_parameters, plan
 
     units, claims = plan(quick=quick)
-    specs = {s for ss in units.values() for s in ss} | {s for c in claims
-                                                        for s in c.specs(claim_parameters(c, quick))}
+    specs = {s for ss in units.values() for s in ss} | {s for c in claims for s in c.specs(claim_parameters(c, quick))}
     assert len(specs) > 40
     for s in specs:
         back = pickle.loads(pickle.dumps(s))

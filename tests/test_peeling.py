@@ -7,8 +7,12 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from elastocap.asymptotics.peeling import (bending_peeling_speed, bending_tip_constant, peeling_front,
-                                           pulling_peeling_speed)
+from elastocap.asymptotics.peeling import (
+    bending_peeling_speed,
+    bending_tip_constant,
+    peeling_front,
+    pulling_peeling_speed,
+)
 
 
 def test_bending_tip_constant_is_lister_peng_neufelds():

@@ -79,17 +79,21 @@ _UNIT = r"(?:ms|milliseconds?|s|sec|seconds?|min|minutes?|h|hours?)"
 DURATION = re.compile(
     rf"(?:\b\d+(?:\.\d+)?(?:\s*[-–]\s*\d+(?:\.\d+)?)?\s*{_UNIT}\b(?!/)"
     r"|\b(?:a|one|a few|few|several|under a|within a|well under a)\s+(?:second|minute|hour)s?\b)",
-    re.I)
+    re.I,
+)
 #: words that mark a sentence as about physical time (an experiment, a protocol, the model's t*)
-PHYSICAL = re.compile(r"t\*|time scale|\bhold|\blower|retract|ramp|\bwait|load|tension|experiment|"
-                      r"protocol|settl|stage|every|over|t_wait|t_hold", re.I)
+PHYSICAL = re.compile(
+    r"t\*|time scale|\bhold|\blower|retract|ramp|\bwait|load|tension|experiment|"
+    r"protocol|settl|stage|every|over|t_wait|t_hold",
+    re.I,
+)
 BENCHMARK = re.compile(r"benchmarks/(\w+)\.py")
 
 
 def _prose(text):
     text = re.sub(r"```.*?```", "", text, flags=re.S)  # code blocks are run, not read
-    text = re.sub(r"^ {4}.*$", "", text, flags=re.M)   # indented shell examples
-    text = re.sub(r"`[^`]*`", "CODE", text)            # inline code: commands and expressions
+    text = re.sub(r"^ {4}.*$", "", text, flags=re.M)  # indented shell examples
+    text = re.sub(r"`[^`]*`", "CODE", text)  # inline code: commands and expressions
     return [s for s in re.split(r"(?<=[.!?])\s+|\n\s*\n|\n\s*[-|]", text) if s.strip()]
 
 
@@ -126,8 +130,11 @@ def test_every_stated_duration_is_measured_by_a_benchmark(source):
 
 
 def test_duration_scanner_catches_unmeasured_claims():
-    claims = ["It does the same on coarser meshes in well under a minute.",
-              "The run takes 124 s on two cores.", "About 20-50 ms per call."]
+    claims = [
+        "It does the same on coarser meshes in well under a minute.",
+        "The run takes 124 s on two cores.",
+        "About 20-50 ms per call.",
+    ]
     assert _unmeasured(claims) == claims
     assert _unmeasured(["The run takes 124 s on two cores (benchmarks/cli.py)."]) == []
     assert _unmeasured(["Hold for 10 minutes, then retract."]) == []
@@ -136,7 +143,7 @@ def test_duration_scanner_catches_unmeasured_claims():
 def test_readme_states_the_main_job_time_or_keeps_its_placeholder():
     text = _read(README)
     quick = text.index("## Quick start")
-    section = text[quick:text.index("\n## ", quick + 1)]
+    section = text[quick : text.index("\n## ", quick + 1)]
     filled = [s for s in _prose(section) if "paper" in s and DURATION.search(s) and BENCHMARK.search(s)]
     assert "<!-- main-job-time -->" in section or filled
     assert "under a minute" not in text

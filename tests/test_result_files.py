@@ -46,6 +46,7 @@ def _set(name, k, value):
             return ds.assign_coords({name: (ds[name].dims, arr, ds[name].attrs)})
         ds[name] = (ds[name].dims, arr, ds[name].attrs)
         return ds
+
     return edit
 
 
@@ -56,6 +57,7 @@ def _attr(key, value):
         else:
             ds.attrs[key] = value
         return ds
+
     return edit
 
 
@@ -68,6 +70,7 @@ def _transpose(name):
         out = ds.drop_vars(name)
         out[name] = (("xi", "time"), ds[name].values.T.copy())
         return out
+
     return edit
 
 
@@ -207,14 +210,33 @@ def test_a_result_in_memory_is_checked_before_continuing(run):
     late = Result(**{**_fields(run), "t": np.concatenate([run.t[:-1], [1e300]])})
     with pytest.raises(ValueError, match=r"`t` must end at most at"):
         simulate(1.0, 5.0, 1.0, initial=late)  # formerly 'completed' without a step
-    bad = Result(**{**_fields(run), "deflection": np.where(run.deflection == run.deflection[-1, 0],
-                                                           np.inf, run.deflection)})
+    bad = Result(
+        **{**_fields(run), "deflection": np.where(run.deflection == run.deflection[-1, 0], np.inf, run.deflection)}
+    )
     with pytest.raises(ValueError, match="`deflection` must be finite"):
         simulate(1.0, 5.0, 1e-3, initial=bad)  # formerly a ZeroDivisionError
     assert validate(run) is run
 
 
 def _fields(res):
-    names = ("t", "force", "r_m", "h_m", "h_center", "h_min", "volume_error", "gamma", "hinf", "alpha",
-             "mesh", "status", "message", "params", "stats", "nodes", "faces", "deflection")
+    names = (
+        "t",
+        "force",
+        "r_m",
+        "h_m",
+        "h_center",
+        "h_min",
+        "volume_error",
+        "gamma",
+        "hinf",
+        "alpha",
+        "mesh",
+        "status",
+        "message",
+        "params",
+        "stats",
+        "nodes",
+        "faces",
+        "deflection",
+    )
     return {name: getattr(res, name) for name in names}

@@ -7,14 +7,19 @@ import signal
 import stat
 import subprocess
 import sys
-import textwrap
 import time
 from pathlib import Path
 
 import pytest
 
-from elastocap.safe_write import (TEMP_SUFFIX, OutputPathError, atomic_path, check_output_dir,
-                                  check_output_file, write_text)
+from elastocap.safe_write import (
+    TEMP_SUFFIX,
+    OutputPathError,
+    atomic_path,
+    check_output_dir,
+    check_output_file,
+    write_text,
+)
 
 
 def _leftovers(directory):
@@ -88,14 +93,17 @@ def test_new_files_follow_the_umask_and_set_id_bits_are_not_carried_over(tmp_pat
     assert stat.S_IMODE(setuid.stat().st_mode) == 0o755
 
 
-@pytest.mark.parametrize("make, path, reason", [
-    (lambda d: None, "no/such/dir/x.nc", "does not exist"),
-    (lambda d: (d / "dir.png").mkdir(), "dir.png", "is a directory"),
-    (lambda d: (d / "file").write_text(""), "file/x.nc", "is not a directory"),
-    (lambda d: None, "/proc/x.nc", "cannot create files"),
-    (lambda d: None, "", "must be a file name"),
-    (lambda d: None, "x" * 300 + ".nc", "longer than the 255 bytes"),
-])
+@pytest.mark.parametrize(
+    "make, path, reason",
+    [
+        (lambda d: None, "no/such/dir/x.nc", "does not exist"),
+        (lambda d: (d / "dir.png").mkdir(), "dir.png", "is a directory"),
+        (lambda d: (d / "file").write_text(""), "file/x.nc", "is not a directory"),
+        (lambda d: None, "/proc/x.nc", "cannot create files"),
+        (lambda d: None, "", "must be a file name"),
+        (lambda d: None, "x" * 300 + ".nc", "longer than the 255 bytes"),
+    ],
+)
 def test_check_output_file_names_path_and_reason(tmp_path, make, path, reason):
     make(tmp_path)
     target = path if path.startswith("/") or not path else str(tmp_path / path)
@@ -191,8 +199,13 @@ for pid in children:
 """
 
 #: writer -> (output given to it, file that must not appear at its final name)
-_WRITERS = {"simulate": ("out.nc", "out.nc"), "lab": ("out.nc", "out.nc"), "figure": ("out.svg", "out.svg"),
-            "sweep": ("store", "store/sweep.json"), "paper": ("paper", "paper/index.html")}
+_WRITERS = {
+    "simulate": ("out.nc", "out.nc"),
+    "lab": ("out.nc", "out.nc"),
+    "figure": ("out.svg", "out.svg"),
+    "sweep": ("store", "store/sweep.json"),
+    "paper": ("paper", "paper/index.html"),
+}
 
 
 def test_sigkill_during_any_write_leaves_no_file_at_the_final_name(tmp_path):
@@ -201,16 +214,16 @@ def test_sigkill_during_any_write_leaves_no_file_at_the_final_name(tmp_path):
         d = tmp_path / name
         d.mkdir()
         args += [name, str(d / out), str(d / "paused")]
-    (tmp_path / "lab" / "out.nc.toml").write_text('steps = ["hold for 0.01 s"]\n[system]\n'
-                                                  'preset = "experiment-2"\n[run]\nsamples = 2\ncells = 20\n')
+    (tmp_path / "lab" / "out.nc.toml").write_text(
+        'steps = ["hold for 0.01 s"]\n[system]\npreset = "experiment-2"\n[run]\nsamples = 2\ncells = 20\n'
+    )
     (tmp_path / "paper" / "paper").mkdir()
     (tmp_path / "paper" / "paper" / "index.html").write_text("previous page")  # must survive the kill
-    proc = subprocess.Popen([sys.executable, "-c", _CHILD, *args], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE)
+    proc = subprocess.Popen([sys.executable, "-c", _CHILD, *args], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     pids = []
     try:
         deadline = time.monotonic() + 60
-        for name, (out, final) in _WRITERS.items():
+        for name, (_out, final) in _WRITERS.items():
             marker = tmp_path / name / "paused"
             while not marker.exists():
                 assert proc.poll() is None, f"{name}: ended before writing: {proc.stderr.read().decode()}"
@@ -247,16 +260,18 @@ def test_cli_output_paths_are_checked_before_computing(tmp_path, monkeypatch, ca
     (tmp_path / "dir.png").mkdir()
     (tmp_path / "file").write_text("x")
     (tmp_path / "p.toml").write_text('steps = ["hold for 1 s"]\n[system]\npreset = "experiment-2"\n')
-    for argv in (["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", "/no/such/dir/x.nc"],
-                 ["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", str(tmp_path / "dir.nc")],
-                 ["lab", "run", str(tmp_path / "p.toml"), "-o", str(tmp_path)],
-                 ["lab", "run", str(tmp_path / "p.toml"), "-o", "/proc/x.nc"],
-                 ["figure", "2a", "-o", str(tmp_path / "dir.png")],
-                 ["paper", "-o", str(tmp_path / "file"), "--only", "2a"],
-                 ["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", ""],  # not "no -o"
-                 ["lab", "run", str(tmp_path / "p.toml"), "-o", ""],
-                 ["sweep", "selftest", "--param", "x=1,2", "-o", "/proc/x"],
-                 ["sweep", "selftest", "--param", "x=1,2", "-o", str(tmp_path / "file")]):
+    for argv in (
+        ["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", "/no/such/dir/x.nc"],
+        ["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", str(tmp_path / "dir.nc")],
+        ["lab", "run", str(tmp_path / "p.toml"), "-o", str(tmp_path)],
+        ["lab", "run", str(tmp_path / "p.toml"), "-o", "/proc/x.nc"],
+        ["figure", "2a", "-o", str(tmp_path / "dir.png")],
+        ["paper", "-o", str(tmp_path / "file"), "--only", "2a"],
+        ["simulate", "--gamma", "1", "--hinf", "5", "--t-end", "1", "-o", ""],  # not "no -o"
+        ["lab", "run", str(tmp_path / "p.toml"), "-o", ""],
+        ["sweep", "selftest", "--param", "x=1,2", "-o", "/proc/x"],
+        ["sweep", "selftest", "--param", "x=1,2", "-o", str(tmp_path / "file")],
+    ):
         assert main(argv) == 2, argv
         err = capsys.readouterr().err
         assert err.startswith("elastocap: error: ") and len(err.splitlines()) == 1, (argv, err)

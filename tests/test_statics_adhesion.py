@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from reduced_energy import energy_contact, gradient_and_hessian
 from scipy.integrate import quad
 
 import elastocap as ec
@@ -14,13 +15,24 @@ from elastocap.contact import ContactModel
 from elastocap.physics import PAPER, Physics
 from elastocap.statics import branches as br
 from elastocap.statics.structure import GAMMA_CORNER, structure
-from reduced_energy import energy_contact, gradient_and_hessian, morse_index
 
 # (Gamma, H_inf, W): a lower corner (Gamma < 16.28), five equilibria after an upper corner,
 # strong adhesion, an island below Gamma = 8/pi^2, large Gamma
-POINTS = [(5.0, 1.9, 1.0), (5.0, 1.88, 1.0), (100.0, 8.25, 0.01), (100.0, 8.3, 0.01), (100.0, 8.1, 1.0),
-          (100.0, 5.0, 0.3), (1e4, 50.0, 0.01), (1e4, 100.0, 10.0), (0.5, 0.64, 1.0), (16.0, 3.44, 0.1),
-          (1e3, 20.0, 1e-3), (1.0, 0.75, 1.0), (30.0, 4.0, 3.0)]
+POINTS = [
+    (5.0, 1.9, 1.0),
+    (5.0, 1.88, 1.0),
+    (100.0, 8.25, 0.01),
+    (100.0, 8.3, 0.01),
+    (100.0, 8.1, 1.0),
+    (100.0, 5.0, 0.3),
+    (1e4, 50.0, 0.01),
+    (1e4, 100.0, 10.0),
+    (0.5, 0.64, 1.0),
+    (16.0, 3.44, 0.1),
+    (1e3, 20.0, 1e-3),
+    (1.0, 0.75, 1.0),
+    (30.0, 4.0, 3.0),
+]
 
 
 def adhesive_points():
@@ -37,8 +49,9 @@ def decimal_residuals(e):
     lc = (c / r).ln()
     cond = g / (2 * hm) * (r * r - c * c + 2 * c * c * lc) - sig * c * lc
     grad = hm - (g / hm * (r * r - c * c) + sig * c) * r.ln()
-    vol = (Decimal(math.pi) * g / hm * ((r**4 - c**4) / 4 + c * c * r * r * lc)
-           + Decimal(math.pi) * sig * c * (-r * r * lc - (r * r - c * c) / 2))
+    vol = Decimal(math.pi) * g / hm * ((r**4 - c**4) / 4 + c * c * r * r * lc) + Decimal(math.pi) * sig * c * (
+        -r * r * lc - (r * r - c * c) / 2
+    )
     return float((hm - cond) / hm), float((h - grad) / h), float(1 - vol)
 
 
@@ -96,14 +109,16 @@ def test_two_force_formulas_agree():
 def test_energy_matches_quadrature_with_the_adhesion_term():
     for e in adhesive_points():
         pts = [p for p in (e.c, e.r_m) if p > 0]
-        integral = quad(lambda r: r * float(e.slope(r)) ** 2, 0.0, 1.0, points=pts, epsabs=1e-13, epsrel=1e-12,
-                        limit=400)[0]
+        integral = quad(
+            lambda r: r * float(e.slope(r)) ** 2, 0.0, 1.0, points=pts, epsabs=1e-13, epsrel=1e-12, limit=400
+        )[0]
         u = math.pi * integral / e.gamma - 2 * math.pi * e.r_m**2 - math.pi * e.adhesion * e.c**2
         assert e.energy == pytest.approx(u, rel=1e-8, abs=1e-10)
 
 
-@pytest.mark.parametrize("gamma,hinf,w", [(100.0, 8.25, 0.01), (5.0, 1.95, 1.0), (1e4, 100.0, 10.0),
-                                          (0.5, 0.64, 1.0), (16.0, 3.44, 0.1)])
+@pytest.mark.parametrize(
+    "gamma,hinf,w", [(100.0, 8.25, 0.01), (5.0, 1.95, 1.0), (1e4, 100.0, 10.0), (0.5, 0.64, 1.0), (16.0, 3.44, 0.1)]
+)
 def test_virtual_work_with_adhesion_on_every_branch(gamma, hinf, w):
     """dU/dH_inf = F on every branch, stable or not, to 1e-6 (central differences)."""
     h = 1e-6 * hinf
@@ -113,8 +128,13 @@ def test_virtual_work_with_adhesion_on_every_branch(gamma, hinf, w):
         assert (e.contact, e.stable) == (eu.contact, eu.stable) == (ed.contact, ed.stable)
         assert (eu.energy - ed.energy) / (2 * h) == pytest.approx(e.force, rel=1e-6)
     if (gamma, hinf, w) == (100.0, 8.25, 0.01):
-        assert [(e.contact, e.stable) for e in here] == [(False, True), (True, False), (True, False),
-                                                         (False, False), (True, True)]
+        assert [(e.contact, e.stable) for e in here] == [
+            (False, True),
+            (True, False),
+            (True, False),
+            (False, False),
+            (True, True),
+        ]
 
 
 def test_stability_is_the_morse_index_of_the_reduced_energy():
@@ -140,7 +160,9 @@ def test_tau_family_energy_is_stationary_at_the_young_dupre_radius():
         c = e.c * (1 + dc)
         r = e.r_m
         h = 1e-6 * c
-        de = (energy_contact(r, c + h, e.gamma, e.hinf, 0.3)[0] - energy_contact(r, c - h, e.gamma, e.hinf, 0.3)[0]) / (2 * h)
+        de = (energy_contact(r, c + h, e.gamma, e.hinf, 0.3)[0] - energy_contact(r, c - h, e.gamma, e.hinf, 0.3)[0]) / (
+            2 * h
+        )
         tau = energy_contact(r, c, e.gamma, e.hinf, 0.3)[1]
         assert de == pytest.approx(math.pi * c / e.gamma * (tau**2 - 2 * e.gamma * 0.3), rel=1e-5, abs=1e-9)
     assert energy_contact(e.r_m, e.c, e.gamma, e.hinf, 0.3)[1] == pytest.approx(math.sqrt(60.0), rel=1e-9)
@@ -154,8 +176,9 @@ def test_w_to_zero_is_continuous(gamma, hinf):
     for w in (1e-4, 1e-6, 1e-8, 1e-10):
         eqs = ec.equilibria(gamma, hinf, adhesion=w)
         assert [(e.contact, e.stable) for e in eqs] == [(e.contact, e.stable) for e in sharp]
-        errs.append(max(max(abs(a.force - b.force) / b.force, abs(a.r_m - b.r_m), abs(a.c - b.c))
-                        for a, b in zip(eqs, sharp)))
+        errs.append(
+            max(max(abs(a.force - b.force) / b.force, abs(a.r_m - b.r_m), abs(a.c - b.c)) for a, b in zip(eqs, sharp))
+        )
     ratios = [a / b for a, b in zip(errs, errs[1:]) if b > 0]
     assert all(5.0 < q < 20.0 for q in ratios)  # a factor 10 per factor 100 in W
     assert errs[-1] < 1e-4
@@ -168,8 +191,11 @@ def test_physics_object_is_the_shorthand_and_zero_adhesion_is_the_paper():
     a = ec.equilibria(100.0, 8.3, physics=Physics(film=1e-3, adhesion=0.01))
     b = ec.equilibria(100.0, 8.3, adhesion=0.01)
     assert a == b and len(a) == 3
-    assert ec.equilibria(100.0, 8.3, physics=Physics()) == ec.equilibria(100.0, 8.3) \
+    assert (
+        ec.equilibria(100.0, 8.3, physics=Physics())
+        == ec.equilibria(100.0, 8.3)
         == ec.equilibria(100.0, 8.3, physics=PAPER)
+    )
     assert ec.equilibria(100.0, 8.3, adhesion=0.01) != ec.equilibria(100.0, 8.3)
     for bad in (-1.0, math.nan, math.inf, "0.1", True, ContactModel(adhesion=0.01)):
         with pytest.raises(ValueError, match="`adhesion`"):
@@ -191,8 +217,12 @@ def test_onset_corner_kind_changes_at_8e3_over_pi2():
     # the asymptotic slope of H_inf(s) at the onset, including the next-order (1/log s) correction
     g, w = 5.0, 1.0
     sig, r_on = math.sqrt(2 * g * w), br.onset_radius(g)
-    ratios = [br.adhesive_contact_dhinf(br.contact_logit(s), g, sig) / (s * (1 - s))
-              / (-sig * r_on * (1 + 2 * math.log(r_on)) * (math.log(s) + 1)) for s in (1e-6, 1e-9, 1e-12)]
+    ratios = [
+        br.adhesive_contact_dhinf(br.contact_logit(s), g, sig)
+        / (s * (1 - s))
+        / (-sig * r_on * (1 + 2 * math.log(r_on)) * (math.log(s) + 1))
+        for s in (1e-6, 1e-9, 1e-12)
+    ]
     assert all(abs(a - 1) > abs(b - 1) for a, b in zip(ratios, ratios[1:]))
     assert abs(ratios[-1] - 1) < 0.05
 
@@ -216,8 +246,7 @@ def test_folds_closer_than_round_off_keep_the_stability_of_their_neighbours():
     above = [(False, True), (False, False), (True, False), (True, False), (True, True)]
     allowed = (below, below[:2] + below[3:], above[:3] + above[4:], above)
     offsets = np.geomspace(1e-9, 1e-3, 13)
-    gammas = np.concatenate([GAMMA_CORNER * (1 - offsets), GAMMA_CORNER * (1 + offsets),
-                             np.linspace(17.2, 17.7, 41)])
+    gammas = np.concatenate([GAMMA_CORNER * (1 - offsets), GAMMA_CORNER * (1 + offsets), np.linspace(17.2, 17.7, 41)])
     for w in (0.01, 1.0):
         for g in gammas:
             labels = [(p.branch == "contact", p.stable) for p in structure(float(g), w).pieces]
@@ -237,7 +266,10 @@ def test_island_just_below_8_over_pi2_starts_at_its_flooding_crossing():
             g = 8 / math.pi**2 * (1 - d)
             pieces = structure(g, w).pieces
             assert [(p.branch, p.stable, p.p_lo_open, p.p_hi_open) for p in pieces] == [
-                ("non-contact", True, False, True), ("contact", False, True, False), ("contact", True, False, True)]
+                ("non-contact", True, False, True),
+                ("contact", False, True, False),
+                ("contact", True, False, True),
+            ]
             unstable = pieces[1]
             h = 0.5 * (unstable.h_lo + unstable.h_hi)
             eqs = ec.equilibria(g, h, adhesion=w)
@@ -265,11 +297,12 @@ def test_folds_are_exact_extrema_with_adhesion():
                 assert f.c == 0.0 and f.hinf == pytest.approx(ec.contact_onset_height(g), rel=1e-12)
                 continue
             p = f.parameter
-            assert abs(br.adhesive_contact_dhinf(p, g, sig) if f.branch == "contact"
-                       else br.noncontact_dhinf(p, g)) < 1e-7
+            assert (
+                abs(br.adhesive_contact_dhinf(p, g, sig) if f.branch == "contact" else br.noncontact_dhinf(p, g)) < 1e-7
+            )
             for d in (1e-4, -1e-4):
                 q = p * (1 + d)
-                h = (br.adhesive_contact_state(q, g, sig)[3] if f.branch == "contact" else br.noncontact_state(q, g)[1])
+                h = br.adhesive_contact_state(q, g, sig)[3] if f.branch == "contact" else br.noncontact_state(q, g)[1]
                 assert (h < f.hinf) == (f.kind == "upper")
 
 
@@ -312,8 +345,13 @@ def _brute_count(g, hinf, w, n=100_001):
 
 
 @settings(max_examples=40, deadline=None)
-@given(lg=st.floats(-0.5, 4.5), lw=st.floats(-4, 1.5), which=st.integers(0, 9), off=st.floats(-3, -0.5),
-       sign=st.sampled_from([-1.0, 1.0]))
+@given(
+    lg=st.floats(-0.5, 4.5),
+    lw=st.floats(-4, 1.5),
+    which=st.integers(0, 9),
+    off=st.floats(-3, -0.5),
+    sign=st.sampled_from([-1.0, 1.0]),
+)
 def test_no_root_missed_next_to_every_fold_against_dense_scan(lg, lw, which, off, sign):
     g, w = 10**lg, 10**lw
     marks = [f.hinf for f in ec.fold_points(g, adhesion=w)] + [ec.flooding_height(g, adhesion=w)]

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from bending_bvp import solve_bending_bvp
 from scipy.integrate import quad
 
-from bending_bvp import solve_bending_bvp
 from elastocap.statics.bending import bending_equilibria, bending_state, bending_structure
 from elastocap.statics.bending.structure import model_of
 
@@ -22,8 +22,12 @@ POINTS = [
     (3000.0, 10.0, 1.0, 0.0, "clamped"),
 ]
 #: the slow sweep: beta from 1e-6 to 1, Gamma from 1 to 1e4
-SWEEP = [(g, h, b, w, e) for b in (1e-6, 1e-5, 1e-3, 1e-1, 1.0) for (g, h) in ((1.0, 0.72), (100.0, 8.0), (1e4, 30.0))
-         for w, e in ((0.0, "clamped"), (0.2, "pinned"))]
+SWEEP = [
+    (g, h, b, w, e)
+    for b in (1e-6, 1e-5, 1e-3, 1e-1, 1.0)
+    for (g, h) in ((1.0, 0.72), (100.0, 8.0), (1e4, 30.0))
+    for w, e in ((0.0, "clamped"), (0.2, "pinned"))
+]
 TOL = 1e-7
 
 
@@ -32,8 +36,16 @@ def _check_against_bvp(gamma, hinf, beta, w, edge):
     assert eqs, "every point of the list has equilibria"
     for e in eqs:
         # the oracle starts from the membrane's profile at parameters perturbed by 1e-3
-        r = solve_bending_bvp(gamma, hinf, beta, r_m=e.r_m * (1 + 1e-3), q=e.pressure * (1 + 1e-3),
-                              c=(e.c * (1 - 1e-3) if e.contact else None), adhesion=w, edge=edge)
+        r = solve_bending_bvp(
+            gamma,
+            hinf,
+            beta,
+            r_m=e.r_m * (1 + 1e-3),
+            q=e.pressure * (1 + 1e-3),
+            c=(e.c * (1 - 1e-3) if e.contact else None),
+            adhesion=w,
+            edge=edge,
+        )
         assert r["status"] == 0, r["message"]
         assert abs(r["volume"] - 1.0) < 1e-9
         assert r["r_m"] == pytest.approx(e.r_m, rel=TOL, abs=TOL)
@@ -84,7 +96,9 @@ def test_conditions_hold(e):
         c1 = e.c * (1 + 1e-12)
         assert abs(e.profile(c1)) < 1e-10 * e.h_m
         assert abs(e.slope(c1)) < 1e-8 * max(abs(e.slope(e.r_m)), 1.0)
-        assert e.derivative(c1, 2) == pytest.approx(e.contact_curvature, rel=1e-6, abs=1e-8 * abs(e.derivative(e.r_m, 2)))
+        assert e.derivative(c1, 2) == pytest.approx(
+            e.contact_curvature, rel=1e-6, abs=1e-8 * abs(e.derivative(e.r_m, 2))
+        )
     else:
         assert abs(e.slope(1e-9)) < 1e-6
     vol = 2.0 * math.pi * quad(lambda r: r * e.profile(r), lo, e.r_m, epsabs=1e-14, epsrel=1e-13, limit=400)[0]
@@ -111,6 +125,7 @@ def test_two_force_formulas_agree(e):
 @pytest.mark.parametrize("e", STATES, ids=lambda e: f"G{e.gamma:g}-b{e.bending:g}-C{e.c:.3f}")
 def test_energy_equals_its_integral(e):
     """``U`` (boundary-term identity) against quadrature of ``pi int R (H'^2 + beta (lap H)^2) dR / Gamma - ...``."""
+
     def density(r):
         d1, d2 = e.derivative(r, 1), e.derivative(r, 2)
         lap = d2 + d1 / r
@@ -119,8 +134,7 @@ def test_energy_equals_its_integral(e):
     ell = math.sqrt(e.bending)
     pts = sorted({v for v in (e.r_m - ell, e.r_m + ell, 1 - 3 * ell, 1 - ell) if e.c < v < 1.0})
     lo = max(e.c * (1 + 1e-12), 1e-12)
-    total = sum(quad(density, a, b, epsabs=1e-14, epsrel=1e-12, limit=400)[0]
-                for a, b in zip([lo, *pts], [*pts, 1.0]))
+    total = sum(quad(density, a, b, epsabs=1e-14, epsrel=1e-12, limit=400)[0] for a, b in zip([lo, *pts], [*pts, 1.0]))
     if e.edge == "pinned":
         total -= e.bending * (1.0 - e.poisson_ratio) * e.slope(1.0) ** 2
     u = math.pi * total / e.gamma - 2.0 * math.pi * e.r_m**2 - math.pi * e.adhesion * e.c**2
@@ -139,7 +153,9 @@ def test_virtual_work_on_every_piece(point):
         for x in (0.3, 0.7):
             p = lo + x * (piece.p_hi - lo)
             dp = 1e-5 * (piece.p_hi - lo)
-            ep, em = (bending_state(piece.branch, p + s * dp, g, b, adhesion=w, edge=edge, model=model) for s in (1, -1))
+            ep, em = (
+                bending_state(piece.branch, p + s * dp, g, b, adhesion=w, edge=edge, model=model) for s in (1, -1)
+            )
             e0 = bending_state(piece.branch, p, g, b, adhesion=w, edge=edge, model=model)
             slope = (ep.energy - em.energy) / (ep.hinf - em.hinf)
             assert slope == pytest.approx(e0.force, rel=1e-5, abs=1e-9)
@@ -166,10 +182,13 @@ def test_contact_onset_is_at_the_centre():
 
 
 def test_bad_input_names_the_parameter():
-    for kwargs, name in (({"bending": 0.0}, "bending"), ({"bending": 1e9}, "bending"),
-                         ({"bending": 1e-3, "edge": "free"}, "edge"),
-                         ({"bending": 1e-3, "edge": "pinned", "poisson_ratio": 0.7}, "poisson_ratio"),
-                         ({"bending": 1e-3, "adhesion": -1.0}, "adhesion")):
+    for kwargs, name in (
+        ({"bending": 0.0}, "bending"),
+        ({"bending": 1e9}, "bending"),
+        ({"bending": 1e-3, "edge": "free"}, "edge"),
+        ({"bending": 1e-3, "edge": "pinned", "poisson_ratio": 0.7}, "poisson_ratio"),
+        ({"bending": 1e-3, "adhesion": -1.0}, "adhesion"),
+    ):
         with pytest.raises(ValueError, match=name):
             bending_equilibria(10.0, 2.0, **kwargs)
     with pytest.raises(ValueError, match="gamma"):

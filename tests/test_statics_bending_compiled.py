@@ -15,9 +15,18 @@ from elastocap.statics.bending.solve import find_bending_equilibria
 
 #: (beta, W, edge, Gamma): the range of beta, both edges, with and without adhesion, no onset
 #: (Gamma = 0.3), the fold pair born at the onset corner (beta = 1e-2, Gamma ~ 858), five equilibria
-CURVES = [(b, w, e, g) for b in (1e-8, 1e-4, 1e-1, 50.0) for w in (0.0, 0.05) for e in ("clamped", "pinned")
-          for g in (0.3, 30.0, 3e3)] + [(1e-2, 0.0, "clamped", 857.6958985908938), (1e-3, 0.05, "pinned", 100.0),
-                                        (1e-6, 1.0, "clamped", 1e4), (1e-3, 0.0, "pinned", 1000.0)]
+CURVES = [
+    (b, w, e, g)
+    for b in (1e-8, 1e-4, 1e-1, 50.0)
+    for w in (0.0, 0.05)
+    for e in ("clamped", "pinned")
+    for g in (0.3, 30.0, 3e3)
+] + [
+    (1e-2, 0.0, "clamped", 857.6958985908938),
+    (1e-3, 0.05, "pinned", 100.0),
+    (1e-6, 1.0, "clamped", 1e4),
+    (1e-3, 0.0, "pinned", 1000.0),
+]
 
 
 def exact(eqs):
@@ -61,8 +70,12 @@ def test_compiled_curve_and_points_are_the_python_ones_bit_for_bit(curve, mode):
 def test_the_onset_fold_pair_and_five_equilibria_are_in_the_sample():
     kinds = {c: [f.kind for f in module.structure(c[3], c[0], c[1], c[2], 0.5).folds] for c in CURVES}
     assert kinds[(1e-2, 0.0, "clamped", 857.6958985908938)] == ["lower", "upper", "lower", "upper"]
-    assert len(find_bending_equilibria(100.0, 8.233, Physics(film=0.0, bending=1e-3, adhesion=0.05,
-                                                              edge="pinned").statics)) == 5
+    assert (
+        len(
+            find_bending_equilibria(100.0, 8.233, Physics(film=0.0, bending=1e-3, adhesion=0.05, edge="pinned").statics)
+        )
+        == 5
+    )
 
 
 def test_a_point_does_not_depend_on_the_calls_before_it(mode):

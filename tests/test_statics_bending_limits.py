@@ -60,8 +60,9 @@ def test_membrane_limit_converges_like_sqrt_beta(gamma, hinf):
         eqs = bending_equilibria(gamma, hinf, bending=b)
         assert [e.contact for e in eqs] == [m.contact for m in mem]
         assert [e.stable for e in eqs] == [m.stable for m in mem]
-        errs.append([abs(e.force / m.force - 1.0) for e, m in zip(eqs, mem)]
-                    + [abs(e.r_m - m.r_m) for e, m in zip(eqs, mem)])
+        errs.append(
+            [abs(e.force / m.force - 1.0) for e, m in zip(eqs, mem)] + [abs(e.r_m - m.r_m) for e, m in zip(eqs, mem)]
+        )
     errs = np.array(errs)
     order = np.diff(np.log(errs), axis=0) / np.diff(np.log(betas))[:, None]
     assert np.all(np.abs(order - 0.5) < 0.01), order
@@ -110,7 +111,9 @@ def test_clamp_layer_moves_the_clamp_height_like_sqrt_beta():
     from elastocap.statics.bending import branches as bb
 
     h0 = membrane.noncontact_state(0.5, 10.0)[1]
-    coef = [(bb.noncontact_state(0.5, 10.0, math.sqrt(b), "clamped", 0.5)[1] - h0) / math.sqrt(b) for b in (1e-10, 1e-8)]
+    coef = [
+        (bb.noncontact_state(0.5, 10.0, math.sqrt(b), "clamped", 0.5)[1] - h0) / math.sqrt(b) for b in (1e-10, 1e-8)
+    ]
     assert coef[0] == pytest.approx(-1.51, abs=0.01)
     assert coef[1] == pytest.approx(coef[0], abs=0.01)
 
@@ -121,8 +124,11 @@ def test_docs_code_blocks_run():
 
     path = os.path.join(os.path.dirname(__file__), os.pardir, "docs", "bending.md")
     with open(path, encoding="utf-8") as fh:
-        blocks = [b for b in re.findall(r"```python\n(.*?)```", fh.read(), flags=re.S)
-                  if "simulate(" not in b and "Protocol(" not in b]  # the dynamics': test_dynamics_bending_runs
+        blocks = [
+            b
+            for b in re.findall(r"```python\n(.*?)```", fh.read(), flags=re.S)
+            if "simulate(" not in b and "Protocol(" not in b
+        ]  # the dynamics': test_dynamics_bending_runs
     assert blocks
     for code in blocks:
         exec(compile(code, "docs/bending.md", "exec"), {"__name__": "__bending_doc__"})

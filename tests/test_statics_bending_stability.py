@@ -6,10 +6,15 @@ import math
 
 import numpy as np
 import pytest
-
 from bending_reduced_energy import morse_index, reduced_energy
-from elastocap.statics.bending import (bending_equilibria, bending_regime_counts, bending_state,
-                                       bending_structure, bending_trapped_pockets)
+
+from elastocap.statics.bending import (
+    bending_equilibria,
+    bending_regime_counts,
+    bending_state,
+    bending_structure,
+    bending_trapped_pockets,
+)
 from elastocap.statics.bending.pocket import pocket_solution
 from elastocap.statics.bending.structure import contact_grid, model_of
 
@@ -31,8 +36,9 @@ def test_fold_parity_matches_the_morse_index(point):
         assert np.min(np.abs(eig)) > 1e-2  # the index is resolved
         assert np.max(np.abs(grad)) < 1e-5  # and the state is a critical point of the reduced energy
         assert index == e.unstable_modes
-        assert reduced_energy(e.r_m, e.c if e.contact else None, e.gamma, e.hinf, e.bending, e.adhesion,
-                              e.edge) == pytest.approx(e.energy, rel=1e-10, abs=1e-12)
+        assert reduced_energy(
+            e.r_m, e.c if e.contact else None, e.gamma, e.hinf, e.bending, e.adhesion, e.edge
+        ) == pytest.approx(e.energy, rel=1e-10, abs=1e-12)
 
 
 def test_energy_release_at_the_contact_edge():
@@ -112,7 +118,9 @@ def test_pocket_solution_satisfies_its_conditions():
     assert h(0.0) == pytest.approx(h0, rel=1e-12)
     from scipy.integrate import quad
 
-    assert 2 * math.pi * quad(lambda r: r * h(r), 0.0, c1, epsabs=1e-15, epsrel=1e-13)[0] == pytest.approx(vol, rel=1e-10)
+    assert 2 * math.pi * quad(lambda r: r * h(r), 0.0, c1, epsabs=1e-15, epsrel=1e-13)[0] == pytest.approx(
+        vol, rel=1e-10
+    )
     assert q_p < 0.0  # the pocket is pressurised
     assert pocket_solution(c1, 0.0, ell)[1] == 0.0
     assert bending_trapped_pockets(100.0, 3.0, bending=1e-3, adhesion=0.0, pocket_volume=0.1) == []
@@ -202,8 +210,12 @@ def test_sampling_finds_the_folds_of_a_four_times_finer_sampling(monkeypatch):
             for g in np.geomspace(1.0, 1e4, 16):
                 coarse = folds(g, b, w)
                 with monkeypatch.context() as m:
-                    for name, factor in (("CONTACT_SAMPLES_LOG", 4), ("CONTACT_SAMPLES", 4), ("NC_SAMPLES", 4),
-                                         ("JUNCTION_SAMPLES", 4)):
+                    for name, factor in (
+                        ("CONTACT_SAMPLES_LOG", 4),
+                        ("CONTACT_SAMPLES", 4),
+                        ("NC_SAMPLES", 4),
+                        ("JUNCTION_SAMPLES", 4),
+                    ):
                         m.setattr(module, name, factor * getattr(module, name))
                     fine = folds(g, b, w)
                 assert coarse == fine, (b, w, g)

@@ -7,9 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from elastocap.statics.bending import (bending_adhesive_capacity, bending_branch_table, bending_equilibria,
-                                       bending_flooding_height, bending_fold_curves, bending_fold_points,
-                                       bending_onset_height)
+from elastocap.statics.bending import (
+    bending_adhesive_capacity,
+    bending_branch_table,
+    bending_equilibria,
+    bending_flooding_height,
+    bending_fold_curves,
+    bending_fold_points,
+    bending_onset_height,
+)
 
 GAMMA, BETA = 100.0, 1e-3
 

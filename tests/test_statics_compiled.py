@@ -7,19 +7,22 @@ import subprocess
 import sys
 
 import pytest
+from test_statics_grid import special_points
 
 from elastocap.physics import Physics
 from elastocap.statics import compiled, equilibria
 from elastocap.statics.solve import find_equilibria
-from test_statics_grid import special_points
 
 FIELDS = ("gamma", "hinf", "r_m", "h_m", "c", "contact", "force", "stable", "energy", "branch_parameter")
 
 
 def exact(eqs):
     """Every field of every equilibrium, in a form that tells -0.0 from 0.0 and float from numpy."""
-    return [tuple((type(v).__name__, v.hex() if isinstance(v, float) else v) for v in
-                  (getattr(e, k) for k in FIELDS)) + (e.physics,) for e in eqs]
+    return [
+        tuple((type(v).__name__, v.hex() if isinstance(v, float) else v) for v in (getattr(e, k) for k in FIELDS))
+        + (e.physics,)
+        for e in eqs
+    ]
 
 
 @pytest.fixture
@@ -90,9 +93,15 @@ def test_modes_are_checked():
 
 
 def test_a_single_call_does_not_import_numba():
-    code = ("import sys, elastocap; e = elastocap.equilibria(100.0, 8.0); elastocap.equilibria(100.0, 8.0, 0.1); "
-            "print(len(e), 'numba' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                         env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)})
+    code = (
+        "import sys, elastocap; e = elastocap.equilibria(100.0, 8.0); elastocap.equilibria(100.0, 8.0, 0.1); "
+        "print(len(e), 'numba' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        check=True,
+        env={**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)},
+    )
     assert out.stdout.split() == ["3", "False"]
-

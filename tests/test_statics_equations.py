@@ -8,8 +8,20 @@ import pytest
 import elastocap as ec
 from elastocap.statics import branches as br
 
-POINTS = [(100.0, 8.0), (100.0, 5.0), (100.0, 7.0), (1.0, 5.0), (10.0, 2.71), (0.5, 1.0), (1e4, 50.0),
-          (1e5, 100.0), (30.0, 4.5), (1e3, 20.0), (0.02, 0.4), (8.5, 2.46)]
+POINTS = [
+    (100.0, 8.0),
+    (100.0, 5.0),
+    (100.0, 7.0),
+    (1.0, 5.0),
+    (10.0, 2.71),
+    (0.5, 1.0),
+    (1e4, 50.0),
+    (1e5, 100.0),
+    (30.0, 4.5),
+    (1e3, 20.0),
+    (0.02, 0.4),
+    (8.5, 2.46),
+]
 
 
 def rm_trans(r, hinf, gamma):
@@ -94,8 +106,7 @@ def test_energy_matches_quadrature_of_eq_QSEnergy():
         assert e.energy == pytest.approx(u, rel=1e-8, abs=1e-10)
 
 
-@pytest.mark.parametrize("gamma,hinf", [(100.0, 8.0), (100.0, 5.0), (1.0, 5.0), (1e3, 20.0), (30.0, 4.5),
-                                        (10.0, 2.71)])
+@pytest.mark.parametrize("gamma,hinf", [(100.0, 8.0), (100.0, 5.0), (1.0, 5.0), (1e3, 20.0), (30.0, 4.5), (10.0, 2.71)])
 def test_virtual_work_dU_dHinf_equals_force(gamma, hinf):
     """dU/dH_inf at fixed Gamma equals F on every branch, stable or not (central differences)."""
     h = 1e-5 * hinf

@@ -85,8 +85,10 @@ def test_the_regression_cases_of_version_0_1():
     assert check_answer(1e-300, 3.0)[0].force == pytest.approx(2 / 9, rel=1e-14)
 
 
-@pytest.mark.parametrize("gamma,hinf,name", [(2e9, 1.0, "gamma"), (1e300, 5.0, "gamma"), (1.0, 1e151, "hinf"),
-                                             (1.0, 1e-151, "hinf"), (1.0, 5e-324, "hinf")])
+@pytest.mark.parametrize(
+    "gamma,hinf,name",
+    [(2e9, 1.0, "gamma"), (1e300, 5.0, "gamma"), (1.0, 1e151, "hinf"), (1.0, 1e-151, "hinf"), (1.0, 5e-324, "hinf")],
+)
 def test_outside_the_representable_range_is_refused_by_name(gamma, hinf, name):
     with pytest.raises(ValueError, match=rf"`{name}` must .*representable range"):
         ec.equilibria(gamma, hinf)
@@ -109,8 +111,14 @@ def _strict_loads(text):
     return json.loads(text, parse_constant=bad_constant)
 
 
-@pytest.mark.parametrize("args", [["--gamma", "1e-8", "--hinf", "1e150"], ["--gamma", "1e9", "--hinf", "1e-150"],
-                                  ["--gamma", "100", "--hinf", "8.25", "--adhesion", "0.01"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--gamma", "1e-8", "--hinf", "1e150"],
+        ["--gamma", "1e9", "--hinf", "1e-150"],
+        ["--gamma", "100", "--hinf", "8.25", "--adhesion", "0.01"],
+    ],
+)
 def test_cli_json_is_strict(args, capsys):
     assert main(["equilibria", *args, "--json"]) == 0
     out = _strict_loads(capsys.readouterr().out)
@@ -118,12 +126,15 @@ def test_cli_json_is_strict(args, capsys):
     assert all(math.isfinite(e["force"]) for e in out["equilibria"])
 
 
-@pytest.mark.parametrize("args,fragment", [
-    (["--gamma", "1", "--hinf", "1e-200"], "representable range"),
-    (["--gamma", "1e20", "--hinf", "5"], "representable range"),
-    (["--gamma", "1", "--hinf", "5", "--adhesion", "-1"], "--adhesion must be a finite number >= 0"),
-    (["--gamma", "1", "--hinf", "5", "--adhesion", "inf"], "--adhesion must be a finite number >= 0"),
-])
+@pytest.mark.parametrize(
+    "args,fragment",
+    [
+        (["--gamma", "1", "--hinf", "1e-200"], "representable range"),
+        (["--gamma", "1e20", "--hinf", "5"], "representable range"),
+        (["--gamma", "1", "--hinf", "5", "--adhesion", "-1"], "--adhesion must be a finite number >= 0"),
+        (["--gamma", "1", "--hinf", "5", "--adhesion", "inf"], "--adhesion must be a finite number >= 0"),
+    ],
+)
 def test_cli_refuses_with_one_line(args, fragment, capsys):
     assert main(["equilibria", *args]) == 2
     err = capsys.readouterr().err
@@ -131,9 +142,9 @@ def test_cli_refuses_with_one_line(args, fragment, capsys):
 
 
 def test_print_json_maps_non_finite_values_to_null(capsys):
-    from elastocap.cli._common import print_json
-
     import numpy as np
+
+    from elastocap.cli._common import print_json
 
     print_json({"a": math.inf, "b": [np.float64(math.nan), 1.5], "c": np.int64(3)})
     assert _strict_loads(capsys.readouterr().out) == {"a": None, "b": [None, 1.5], "c": 3}

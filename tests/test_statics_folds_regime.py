@@ -1,10 +1,9 @@
 """Folds, branch tables, the regime map and the no-root-missed property."""
 
-import math
-
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import elastocap as ec
 from elastocap.statics import branches as br
@@ -50,7 +49,11 @@ def test_folds_are_exact_extrema():
         folds = ec.fold_points(gamma)
         assert [f.kind for f in folds] == ["lower", "upper"]
         for f in folds:
-            d = br.noncontact_dhinf(f.parameter, gamma) if f.branch == "non-contact" else br.contact_dhinf(f.parameter, gamma)
+            d = (
+                br.noncontact_dhinf(f.parameter, gamma)
+                if f.branch == "non-contact"
+                else br.contact_dhinf(f.parameter, gamma)
+            )
             # |dH/dp| at the fold relative to its typical size away from it
             assert abs(d) < 1e-9 * max(1.0, f.hinf)
             # H_inf 1e-10 beyond the fold value has one equilibrium fewer than 1e-10 inside
@@ -151,6 +154,6 @@ def test_fold_kinds_next_to_the_contact_onset_junction():
     for gamma in (17.65271104331145, 16.4, 20.0, 100.0):
         assert [f.kind for f in ec.fold_points(gamma)] == ["lower", "upper"]
     fc = ec.statics.fold_curves(1e3, 120)
-    for g, sub in fc.groupby("gamma"):
+    for _g, sub in fc.groupby("gamma"):
         assert sorted(sub.fold) == ["lower", "upper"]
         assert sub[sub.fold == "lower"].hinf.iloc[0] <= sub[sub.fold == "upper"].hinf.iloc[0]

@@ -9,6 +9,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from reduced_energy import gradient_and_hessian
 
 import elastocap as ec
 from elastocap.physics import Physics
@@ -18,7 +19,6 @@ from elastocap.statics import grid_kernels as gk
 from elastocap.statics import grid_structure as gs
 from elastocap.statics.regime import cusp
 from elastocap.statics.structure import BRANCH_CONTACT, BRANCH_NONCONTACT, structure
-from reduced_energy import gradient_and_hessian
 
 #: r_m, force and energy of the grid agree with equilibria to this (the kernels repeat its arithmetic)
 RTOL = 1e-12
@@ -68,8 +68,11 @@ def assert_same_as_equilibria(ds_or_batch, gammas, hinfs, adhesion):
 def grid_rows(ds):
     def row(i):
         n = int(ds.n_total.values[i])
-        return [{key: ds[key].values[i, k].item() for key in ("r_m", "h_m", "c", "force", "energy", "stable",
-                                                             "contact")} for k in range(n)]
+        return [
+            {key: ds[key].values[i, k].item() for key in ("r_m", "h_m", "c", "force", "energy", "stable", "contact")}
+            for k in range(n)
+        ]
+
     return row
 
 
@@ -121,16 +124,31 @@ def test_grid_equilibria_are_stationary_points_of_the_reduced_energy_with_its_mo
     """Independent of the package: the reduced energy (tests/reduced_energy.py) is stationary at every
     grid equilibrium, its value is the grid's energy, and its Hessian has no negative eigenvalue
     exactly where the grid says stable."""
-    pts = [(5.0, 1.9, 1.0), (100.0, 8.25, 0.01), (100.0, 8.3, 0.01), (100.0, 5.0, 0.3), (1e4, 50.0, 0.01),
-           (0.5, 0.64, 1.0), (30.0, 4.0, 3.0), (100.0, 8.0, 0.0), (1e3, 20.0, 0.0)]
+    pts = [
+        (5.0, 1.9, 1.0),
+        (100.0, 8.25, 0.01),
+        (100.0, 8.3, 0.01),
+        (100.0, 5.0, 0.3),
+        (1e4, 50.0, 0.01),
+        (0.5, 0.64, 1.0),
+        (30.0, 4.0, 3.0),
+        (100.0, 8.0, 0.0),
+        (1e3, 20.0, 0.0),
+    ]
     kinds = set()
     for w in sorted({p[2] for p in pts}):
         sub = [(g, h) for g, h, ww in pts if ww == w]
         ds = equilibria_grid([p[0] for p in sub], [p[1] for p in sub], adhesion=w)
         for i, (g, h) in enumerate(sub):
             for k in range(int(ds.n_total[i])):
-                e = SimpleNamespace(gamma=g, hinf=h, adhesion=w, r_m=float(ds.r_m[i, k]), c=float(ds.c[i, k]),
-                                    contact=bool(ds.contact[i, k]))
+                e = SimpleNamespace(
+                    gamma=g,
+                    hinf=h,
+                    adhesion=w,
+                    r_m=float(ds.r_m[i, k]),
+                    c=float(ds.c[i, k]),
+                    contact=bool(ds.contact[i, k]),
+                )
                 grad, eig, energy = gradient_and_hessian(e)
                 assert np.max(np.abs(grad)) < 1e-5 * max(1.0, np.max(np.abs(eig)))
                 assert energy == pytest.approx(float(ds.energy[i, k]), rel=1e-7, abs=1e-9)
@@ -178,8 +196,10 @@ def test_batch_is_nan_free_and_equals_equilibria(adhesion):
         assert not out[f"stable_{k}"][absent].any() and not out[f"contact_{k}"][absent].any()
 
     def row(i):
-        return [{key: out[f"{key}_{k}"][i].item() for key in ("r_m", "h_m", "c", "force", "energy", "stable",
-                                                              "contact")} for k in range(int(n[i]))]
+        return [
+            {key: out[f"{key}_{k}"][i].item() for key in ("r_m", "h_m", "c", "force", "energy", "stable", "contact")}
+            for k in range(int(n[i]))
+        ]
 
     assert_same_as_equilibria(row, g, h, adhesion)
 
@@ -196,9 +216,20 @@ def test_batch_width_and_its_checks():
 
 
 # --------------------------------------------------------------------------- inputs and outputs
-@pytest.mark.parametrize("gamma,hinf,name", [(0.0, 5.0, "gamma"), (-1.0, 5.0, "gamma"), (math.nan, 5.0, "gamma"),
-                                             (math.inf, 5.0, "gamma"), (2e9, 5.0, "gamma"), (1.0, 0.0, "hinf"),
-                                             (1.0, 1e-151, "hinf"), (1.0, 1e151, "hinf"), (1.0, math.nan, "hinf")])
+@pytest.mark.parametrize(
+    "gamma,hinf,name",
+    [
+        (0.0, 5.0, "gamma"),
+        (-1.0, 5.0, "gamma"),
+        (math.nan, 5.0, "gamma"),
+        (math.inf, 5.0, "gamma"),
+        (2e9, 5.0, "gamma"),
+        (1.0, 0.0, "hinf"),
+        (1.0, 1e-151, "hinf"),
+        (1.0, 1e151, "hinf"),
+        (1.0, math.nan, "hinf"),
+    ],
+)
 def test_a_bad_element_is_refused_by_name(gamma, hinf, name):
     with pytest.raises(ValueError, match=rf"`{name}` must"):
         equilibria_grid([1.0, gamma, 2.0], [3.0, hinf, 4.0])
@@ -227,8 +258,12 @@ def test_other_bad_inputs():
 
 def test_numbers_of_every_type_give_the_same_dataset():
     ref = equilibria_grid(np.array([[100.0], [1.0]]), np.array([[8.0, 2.0]]))
-    for g in ([[Fraction(100)], [Fraction(1)]], np.array([[100], [1]], dtype=np.int32),
-              np.array([[100.0], [1.0]], dtype=np.float32), np.array([[100.0], [1.0]], dtype=np.longdouble)):
+    for g in (
+        [[Fraction(100)], [Fraction(1)]],
+        np.array([[100], [1]], dtype=np.int32),
+        np.array([[100.0], [1.0]], dtype=np.float32),
+        np.array([[100.0], [1.0]], dtype=np.longdouble),
+    ):
         assert equilibria_grid(g, np.array([[8.0, 2.0]])).identical(ref)
     scalar = equilibria_grid(100.0, 8.0)
     assert scalar.r_m.dims == ("branch",) and int(scalar.n_total) == 3
@@ -251,10 +286,14 @@ def test_compiled_branch_functions_are_the_reference_ones():
         g = float(10 ** rng.uniform(-8, 9))
         r, s, q = float(rng.uniform(1e-4, 1.0)), float(1 - 10 ** rng.uniform(-14, -1e-3)), float(rng.uniform(-40, 32))
         sig = math.sqrt(2 * g * 10 ** rng.uniform(-6, 3))
-        pairs = [(gk.nc_hinf_slope(r, g), (br.noncontact_state(r, g)[1], br.noncontact_dhinf(r, g))),
-                 (gk.sharp_hinf_slope(s, g), (br.contact_state(s, g)[3], br.contact_dhinf(s, g))),
-                 (gk.adhesive_hinf_slope(q, g, sig), (br.adhesive_contact_state(q, g, sig)[3],
-                                                       br.adhesive_contact_dhinf(q, g, sig)))]
+        pairs = [
+            (gk.nc_hinf_slope(r, g), (br.noncontact_state(r, g)[1], br.noncontact_dhinf(r, g))),
+            (gk.sharp_hinf_slope(s, g), (br.contact_state(s, g)[3], br.contact_dhinf(s, g))),
+            (
+                gk.adhesive_hinf_slope(q, g, sig),
+                (br.adhesive_contact_state(q, g, sig)[3], br.adhesive_contact_dhinf(q, g, sig)),
+            ),
+        ]
         for got, ref in pairs:
             assert got == pytest.approx(ref, rel=1e-14, nan_ok=True)
 
@@ -264,9 +303,14 @@ def test_compiled_sharp_structure_is_the_python_structure():
     located to FOLD_XTOL (they are computed by the same iterations; equal to round-off here)."""
     rng = np.random.default_rng(11)
     cp = cusp()["gamma"]
-    gam = np.concatenate([10 ** rng.uniform(-8, 9, 1500), cp * (1 + 10 ** rng.uniform(-9, -1, 200)),
-                          16.36 + rng.uniform(-0.1, 0.1, 100),
-                          [17.65271104331145, 8 / math.pi**2, 8 / math.pi**2 * (1 + 1e-12), 7.97, 1e9, 1e-300]])
+    gam = np.concatenate(
+        [
+            10 ** rng.uniform(-8, 9, 1500),
+            cp * (1 + 10 ** rng.uniform(-9, -1, 200)),
+            16.36 + rng.uniform(-0.1, 0.1, 100),
+            [17.65271104331145, 8 / math.pi**2, 8 / math.pi**2 * (1 + 1e-12), 7.97, 1e9, 1e-300],
+        ]
+    )
     n, w = gam.size, gs.WIDTH
     code = np.zeros((n, w), np.int64)
     floats = [np.zeros((n, w)) for _ in range(4)]
@@ -313,9 +357,11 @@ def piece_range_counts(gamma, hinfs, adhesion):
 
 @pytest.mark.parametrize("adhesion", [0.0, 0.01, 0.1, 1.0])
 def test_regime_map_counts_are_the_piece_range_counts(adhesion):
-    grids = [(np.geomspace(1e-3, 1e9, 41), np.geomspace(1e-2, 1e6, 43)),
-             (np.geomspace(0.05, 1e5, 37), np.geomspace(0.31, 300.0, 41)),
-             (np.linspace(7.9, 200.0, 31), np.linspace(4.0, 12.0, 37))]
+    grids = [
+        (np.geomspace(1e-3, 1e9, 41), np.geomspace(1e-2, 1e6, 43)),
+        (np.geomspace(0.05, 1e5, 37), np.geomspace(0.31, 300.0, 41)),
+        (np.linspace(7.9, 200.0, 31), np.linspace(4.0, 12.0, 37)),
+    ]
     for gam, hin in grids:
         ds = ec.regime_map(gam, hin, adhesion=adhesion)
         for i, g in enumerate(gam):

@@ -55,8 +55,9 @@ def test_equilibria_match_version_0_1():
         eqs = ec.equilibria(pt["gamma"], pt["hinf"])
         assert len(eqs) == len(pt["equilibria"])
         for key in ("r_m", "h_m", "c", "force", "energy", "branch_parameter"):
-            assert_ulp_close([getattr(e, key) for e in eqs], [r[key] for r in pt["equilibria"]],
-                             (pt["gamma"], pt["hinf"], key))
+            assert_ulp_close(
+                [getattr(e, key) for e in eqs], [r[key] for r in pt["equilibria"]], (pt["gamma"], pt["hinf"], key)
+            )
         for e, r in zip(eqs, pt["equilibria"]):
             assert (e.contact, e.stable, e.adhesion) == (r["contact"], r["stable"], 0.0)
             n += 1

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import elastocap as ec
-from elastocap.lab import PhysicalSystem, Q_, preset
+from elastocap.lab import Q_, PhysicalSystem, preset
 from elastocap.lab.system import UnitsWarning
 
 
@@ -83,8 +83,14 @@ def test_capacity_grows_with_adhesion():
 
 # ---------------------------------------------------------------- the lab, in SI units
 def _system(**kw):
-    d = dict(surface_tension="32.1 mN/m", contact_angle="23.5 deg", tension="2 N/m", volume="10 uL",
-             radius="15 mm", gap="0.3 mm")
+    d = dict(
+        surface_tension="32.1 mN/m",
+        contact_angle="23.5 deg",
+        tension="2 N/m",
+        volume="10 uL",
+        radius="15 mm",
+        gap="0.3 mm",
+    )
     d.update(kw)
     return PhysicalSystem(**d)
 

@@ -11,8 +11,23 @@ from elastocap.sweep import load_sweep
 
 def test_cli_run_json_and_resume(tmp_path, capsys):
     store = str(tmp_path / "s")
-    rc = main(["sweep", "selftest", "--param", "x=linspace:-1:2:4", "--param", "y=1,10", "--set", "sleep=0",
-               "-o", store, "--workers", "2", "--json"])
+    rc = main(
+        [
+            "sweep",
+            "selftest",
+            "--param",
+            "x=linspace:-1:2:4",
+            "--param",
+            "y=1,10",
+            "--set",
+            "sleep=0",
+            "-o",
+            store,
+            "--workers",
+            "2",
+            "--json",
+        ]
+    )
     out = json.loads(capsys.readouterr().out)
     assert rc == 1  # x = -1 fails on purpose: exit status 1, the others ran
     assert out["n_total"] == 8 and out["n_run"] == 8 and out["n_failed"] == 2 and out["workers"] == 2
@@ -27,20 +42,23 @@ def test_cli_run_json_and_resume(tmp_path, capsys):
     assert table["failed in store"] == "2" and rc == 1
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["sweep", "selftest", "-o", "X"], "--param"),
-    (["sweep", "-o", "X"], "FUNCTION is required"),
-    (["sweep", "selftest", "--param", "x", "-o", "X"], "NAME=SPEC"),
-    (["sweep", "selftest", "--param", "x=1", "--set", "oops", "-o", "X"], "NAME=VALUE"),
-    (["sweep", "selftest", "--param", "x=1", "-o", "X", "--retry-failed"], "needs --resume"),
-    (["sweep", "selftest", "--param", "x=1", "-o", "X", "--scheduler", "nowhere"], "tcp://HOST:PORT"),
-    (["sweep", "selftest", "--param", "x=1", "--points", "pts.json", "-o", "X"], "not both"),
-    (["sweep", "selftest", "--points", "missing.json", "-o", "X"], "missing.json"),
-    (["sweep", "selftest", "--points", "bad.json", "-o", "X"], "list of parameter dicts"),
-    (["sweep", "selftest", "--param", "x=1,2", "--param", "x=3", "-o", "X"], "`--param x` is given twice"),
-    (["sweep", "selftest", "--param", "x=1", "--set", "y=1", "--set", "y=2", "-o", "X"], "given twice"),
-    (["sweep", "selftest", "--param", "x=1", "-o", ""], "`store` must be a directory name"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["sweep", "selftest", "-o", "X"], "--param"),
+        (["sweep", "-o", "X"], "FUNCTION is required"),
+        (["sweep", "selftest", "--param", "x", "-o", "X"], "NAME=SPEC"),
+        (["sweep", "selftest", "--param", "x=1", "--set", "oops", "-o", "X"], "NAME=VALUE"),
+        (["sweep", "selftest", "--param", "x=1", "-o", "X", "--retry-failed"], "needs --resume"),
+        (["sweep", "selftest", "--param", "x=1", "-o", "X", "--scheduler", "nowhere"], "tcp://HOST:PORT"),
+        (["sweep", "selftest", "--param", "x=1", "--points", "pts.json", "-o", "X"], "not both"),
+        (["sweep", "selftest", "--points", "missing.json", "-o", "X"], "missing.json"),
+        (["sweep", "selftest", "--points", "bad.json", "-o", "X"], "list of parameter dicts"),
+        (["sweep", "selftest", "--param", "x=1,2", "--param", "x=3", "-o", "X"], "`--param x` is given twice"),
+        (["sweep", "selftest", "--param", "x=1", "--set", "y=1", "--set", "y=2", "-o", "X"], "given twice"),
+        (["sweep", "selftest", "--param", "x=1", "-o", ""], "`store` must be a directory name"),
+    ],
+)
 def test_cli_usage_errors(tmp_path, monkeypatch, capsys, argv, match):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "pts.json").write_text('[{"x": 1.0}, {"x": 2.0}]')
@@ -54,10 +72,24 @@ def test_cli_usage_errors(tmp_path, monkeypatch, capsys, argv, match):
 def test_cli_scheduler_path(tmp_path, capsys):
     from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, processes=True, threads_per_worker=1, dashboard_address=":0",
-                      host="127.0.0.1", silence_logs=50) as c:
-        rc = main(["sweep", "equilibria", "--param", "gamma=logspace:0:2:3", "--param", "hinf=2,5,8",
-                   "-o", str(tmp_path / "s"), "--scheduler", c.scheduler_address, "--json"])
+    with LocalCluster(
+        n_workers=1, processes=True, threads_per_worker=1, dashboard_address=":0", host="127.0.0.1", silence_logs=50
+    ) as c:
+        rc = main(
+            [
+                "sweep",
+                "equilibria",
+                "--param",
+                "gamma=logspace:0:2:3",
+                "--param",
+                "hinf=2,5,8",
+                "-o",
+                str(tmp_path / "s"),
+                "--scheduler",
+                c.scheduler_address,
+                "--json",
+            ]
+        )
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["scheduler"] == c.scheduler_address and out["workers"] == 1 and out["n_run"] == 9
     ds = load_sweep(tmp_path / "s")

@@ -88,13 +88,16 @@ def test_garbled_manifest_line_in_the_middle_keeps_the_later_records(tmp_path):
     assert len(list((path / "shards").iterdir())) == 2  # the unlisted shard goes: its points run again
 
 
-@pytest.mark.parametrize("content, why", [
-    ('{"format": "elastocap-sweep/1"}', "has no `spec`"),
-    ("{\"format\": \"elastocap-sweep/1\", \"spec\": {\"function\": 3}}", "no valid `spec`"),
-    ("not json at all", "is not valid JSON"),
-    ("[1, 2]", "is not a JSON object"),
-    ("{}", "has no `format`"),
-])
+@pytest.mark.parametrize(
+    "content, why",
+    [
+        ('{"format": "elastocap-sweep/1"}', "has no `spec`"),
+        ('{"format": "elastocap-sweep/1", "spec": {"function": 3}}', "no valid `spec`"),
+        ("not json at all", "is not valid JSON"),
+        ("[1, 2]", "is not a JSON object"),
+        ("{}", "has no `format`"),
+    ],
+)
 def test_damaged_sweep_json_is_named_and_can_be_rebuilt(tmp_path, capsys, content, why):
     path = tmp_path / "s"
     _store(path)
@@ -111,12 +114,15 @@ def test_damaged_sweep_json_is_named_and_can_be_rebuilt(tmp_path, capsys, conten
     assert load_sweep(path).attrs["n_pending"] == 0
 
 
-@pytest.mark.parametrize("argv", [
-    ["sweep", "nosuchtask", "--param", "x=1,2"],
-    ["sweep", "no_such_module:f", "--param", "x=1,2"],
-    ["sweep", "elastocap.sweep.tasks:no_such_function", "--param", "x=1,2"],
-    ["sweep", "selftest", "--param", "x=1,2", "--scheduler", "tcp://127.0.0.1:9"],
-])
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["sweep", "nosuchtask", "--param", "x=1,2"],
+        ["sweep", "no_such_module:f", "--param", "x=1,2"],
+        ["sweep", "elastocap.sweep.tasks:no_such_function", "--param", "x=1,2"],
+        ["sweep", "selftest", "--param", "x=1,2", "--scheduler", "tcp://127.0.0.1:9"],
+    ],
+)
 def test_a_sweep_that_cannot_start_leaves_no_store(tmp_path, monkeypatch, capsys, argv):
     from elastocap.sweep import engine
 
@@ -128,16 +134,19 @@ def test_a_sweep_that_cannot_start_leaves_no_store(tmp_path, monkeypatch, capsys
     assert not store.exists()
 
 
-@pytest.mark.parametrize("text, why", [
-    ("x=linspace:0:1:1000000000000", f"at most {MAX_POINTS}"),
-    ("x=logspace:0:1:1e12", f"at most {MAX_POINTS}"),
-    ("x=arange:0:1:1e-13", f"at most {MAX_POINTS}"),
-    ("x=arange:0:10:0", "STEP != 0"),
-    ("x=arange:0:inf", "finite"),
-    ("x=linspace:0:nan:3", "finite"),
-    ("x=logspace:0:400:3", "overflow"),
-    ("x=geomspace:0:1:3", "same sign"),
-])
+@pytest.mark.parametrize(
+    "text, why",
+    [
+        ("x=linspace:0:1:1000000000000", f"at most {MAX_POINTS}"),
+        ("x=logspace:0:1:1e12", f"at most {MAX_POINTS}"),
+        ("x=arange:0:1:1e-13", f"at most {MAX_POINTS}"),
+        ("x=arange:0:10:0", "STEP != 0"),
+        ("x=arange:0:inf", "finite"),
+        ("x=linspace:0:nan:3", "finite"),
+        ("x=logspace:0:400:3", "overflow"),
+        ("x=geomspace:0:1:3", "same sign"),
+    ],
+)
 def test_grid_axes_are_sized_before_numpy_allocates_them(text, why):
     with pytest.raises(ValueError, match=why):
         parse_param(text)
@@ -177,15 +186,19 @@ def pristine(tmp_path_factory):
 def scheduler():
     from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, processes=False, threads_per_worker=1, dashboard_address=":0",
-                      silence_logs=50) as cluster:
+    with LocalCluster(
+        n_workers=1, processes=False, threads_per_worker=1, dashboard_address=":0", silence_logs=50
+    ) as cluster:
         yield cluster.scheduler_address
 
 
 damage = st.tuples(
     st.sampled_from(["sweep.json", MANIFEST_FILE, "shard 0", "shard 1", "shard 2"]),
     st.sampled_from(["truncate", "flip", "delete", "append", "replace", "insert"]),
-    st.integers(0, 10**6), st.integers(1, 255), st.binary(min_size=1, max_size=40))
+    st.integers(0, 10**6),
+    st.integers(1, 255),
+    st.binary(min_size=1, max_size=40),
+)
 
 
 def _damage(path, target, op, at, xor, junk):
@@ -198,8 +211,13 @@ def _damage(path, target, op, at, xor, junk):
     if op == "delete":
         file.unlink()
         return
-    new = {"truncate": data[:k], "flip": data[:k] + bytes([data[k] ^ xor]) + data[k + 1:] if data else junk,
-           "append": data + junk, "replace": junk, "insert": data[:k] + junk + data[k:]}[op]
+    new = {
+        "truncate": data[:k],
+        "flip": data[:k] + bytes([data[k] ^ xor]) + data[k + 1 :] if data else junk,
+        "append": data + junk,
+        "replace": junk,
+        "insert": data[:k] + junk + data[k:],
+    }[op]
     file.write_bytes(new)
 
 
@@ -215,8 +233,12 @@ def _truth_holds(ds):
     assert (ds.status.values[x < 0] != "ok").all()
 
 
-@settings(max_examples=15, deadline=None, database=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@settings(
+    max_examples=15,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
 @given(damage)
 def test_any_damage_is_reported_never_taken_for_results(pristine, scheduler, tmp_path_factory, change):
     import shutil

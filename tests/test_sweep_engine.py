@@ -16,8 +16,9 @@ EQ_GRID = {"gamma": [1.0, 10.0, 100.0], "hinf": [0.5, 2.5, 5.0, 7.0, 8.0, 9.0]}
 def cluster():
     from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0",
-                      host="127.0.0.1", silence_logs=50) as c:
+    with LocalCluster(
+        n_workers=2, processes=True, threads_per_worker=1, dashboard_address=":0", host="127.0.0.1", silence_logs=50
+    ) as c:
         yield c
 
 
@@ -34,8 +35,9 @@ def _assert_same(a, b):
 def test_scheduler_address_matches_local_run_selftest(tmp_path, cluster):
     assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
     local = run_sweep("selftest", grid=GRID, store=tmp_path / "local", workers=2, batch_size=2)
-    remote = run_sweep("selftest", grid=GRID, store=tmp_path / "remote", scheduler=cluster.scheduler_address,
-                       batch_size=5)
+    remote = run_sweep(
+        "selftest", grid=GRID, store=tmp_path / "remote", scheduler=cluster.scheduler_address, batch_size=5
+    )
     assert local.scheduler == "local" and remote.scheduler == cluster.scheduler_address
     assert remote.workers == 2 and local.workers == 2
     a, b = load_sweep(tmp_path / "local"), load_sweep(tmp_path / "remote")
@@ -70,10 +72,11 @@ def test_equilibria_scheduler_matches_local_and_statics(tmp_path, cluster):
                     assert float(p[f"contact_{k}"]) == float(eqs[k].contact) == float(eqs[k].c > 0)
                     # eq:AdhesForce, second form, from the stored r_m and h_m: an independent identity
                     rm, hm = float(p[f"r_m_{k}"]), float(p[f"h_m_{k}"])
-                    assert math.isclose(float(p[f"force_{k}"]), 2 * math.pi / g * (hm - h) / math.log(rm),
-                                        rel_tol=1e-8)
+                    assert math.isclose(float(p[f"force_{k}"]), 2 * math.pi / g * (hm - h) / math.log(rm), rel_tol=1e-8)
                 else:
-                    assert all(np.isnan(float(p[f"{v}_{k}"])) for v in ("r_m", "h_m", "c", "force", "stable", "contact"))
+                    assert all(
+                        np.isnan(float(p[f"{v}_{k}"])) for v in ("r_m", "h_m", "c", "force", "stable", "contact")
+                    )
     # the paper's numbers: three equilibria at Gamma = 100 for 6.7086 < H_inf < 8.3427, one at Gamma = 1
     np.testing.assert_array_equal(a.n_equilibria.sel(gamma=100.0).values, [0, 1, 1, 3, 3, 1])
     # ... none at Gamma = 100 below 2.1838 nor at Gamma = 1 below 0.6757, one at Gamma = 1 above
@@ -101,8 +104,7 @@ def test_resume_recomputes_nothing_and_retry_failed(tmp_path, cluster):
 
 def test_list_sweep_with_fixed_arguments(tmp_path, cluster):
     pts = [{"x": 1.0, "y": 2.0}, {"x": -1.0}, {"x": 3.0, "y": 0.5}]
-    run_sweep("selftest", points=pts, fixed={"sleep": 0.0}, store=tmp_path / "s",
-              scheduler=cluster.scheduler_address)
+    run_sweep("selftest", points=pts, fixed={"sleep": 0.0}, store=tmp_path / "s", scheduler=cluster.scheduler_address)
     ds = load_sweep(tmp_path / "s")
     assert ds.sizes["task"] == 3 and ds.attrs["kind"] == "list"
     np.testing.assert_array_equal(ds["product"].values, [2.0, np.nan, 1.5])
@@ -111,15 +113,18 @@ def test_list_sweep_with_fixed_arguments(tmp_path, cluster):
     assert np.isnan(ds.y.values[1])
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(grid=GRID), "function"),
-    (dict(function="selftest", grid=GRID, workers=0), "workers"),
-    (dict(function="selftest", grid=GRID, scheduler="localhost:8786"), "scheduler"),
-    (dict(function="selftest", grid=GRID, scheduler="tcp://127.0.0.1:1", workers=2), "either"),
-    (dict(function="selftest", grid=GRID, batch_size=0), "batch_size"),
-    (dict(function="nosuchtask", grid=GRID), "unknown sweep function"),
-    (dict(resume=True), "no sweep to resume"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(grid=GRID), "function"),
+        (dict(function="selftest", grid=GRID, workers=0), "workers"),
+        (dict(function="selftest", grid=GRID, scheduler="localhost:8786"), "scheduler"),
+        (dict(function="selftest", grid=GRID, scheduler="tcp://127.0.0.1:1", workers=2), "either"),
+        (dict(function="selftest", grid=GRID, batch_size=0), "batch_size"),
+        (dict(function="nosuchtask", grid=GRID), "unknown sweep function"),
+        (dict(resume=True), "no sweep to resume"),
+    ],
+)
 def test_bad_arguments(tmp_path, kwargs, match):
     with pytest.raises(ValueError, match=match):
         run_sweep(store=tmp_path / "s", **kwargs)
@@ -130,8 +135,13 @@ def test_simulate_sweep_relaxes_to_the_static_force(tmp_path, cluster):
     from elastocap import dynamics, statics
 
     pts = [{"gamma": 1.0, "hinf": 2.0}, {"gamma": 10.0, "hinf": 5.0}, {"gamma": 1.0, "hinf": 0.2}]
-    rep = run_sweep("simulate", points=pts, fixed={"t_end": 10.0, "mesh": 60}, store=tmp_path / "s",
-                    scheduler=cluster.scheduler_address)
+    rep = run_sweep(
+        "simulate",
+        points=pts,
+        fixed={"t_end": 10.0, "mesh": 60},
+        store=tmp_path / "s",
+        scheduler=cluster.scheduler_address,
+    )
     ds = load_sweep(tmp_path / "s")
     assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "ok", "failed"]
     assert "floods" in ds.error.values[2]  # pi*H_inf < 1: simulate refuses, the sweep goes on
@@ -179,8 +189,13 @@ def test_register_task_one_liner(tmp_path, cluster):
 
     try:
         register_task("cube", cube, batch_size=3, outputs={"cube": "a^3 + shift"})
-        rep = run_sweep("cube", grid={"a": [1.0, 2.0, 3.0, 4.0]}, fixed={"shift": 0.5}, store=tmp_path / "s",
-                        scheduler=cluster.scheduler_address)
+        rep = run_sweep(
+            "cube",
+            grid={"a": [1.0, 2.0, 3.0, 4.0]},
+            fixed={"shift": 0.5},
+            store=tmp_path / "s",
+            scheduler=cluster.scheduler_address,
+        )
     finally:
         TASKS.pop("cube", None)
     ds = load_sweep(tmp_path / "s")

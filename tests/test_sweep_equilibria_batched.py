@@ -55,13 +55,17 @@ def _assert_matches(out, rows):
                 assert got == pytest.approx(want, rel=REL, abs=1e-300), (i, key)
 
 
-@pytest.mark.parametrize("kwargs", [
-    {},
-    {"adhesion": 0.1},
-    {"adhesion": np.array([0.0, 0.1, 0.05, 0.05, 0.0, 0.2, 0.1, 0.0, 0.02, 0.0, 0.3])},
-    {"adhesion": 0.05, "bending": 1e-3},
-    {"adhesion": 0.05, "bending": 1e-3, "edge": np.array(["pinned", "clamped"] * 5 + ["pinned"], dtype=object)},
-], ids=["membrane", "adhesion", "adhesion-per-point", "bending", "edge-per-point"])
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        {},
+        {"adhesion": 0.1},
+        {"adhesion": np.array([0.0, 0.1, 0.05, 0.05, 0.0, 0.2, 0.1, 0.0, 0.02, 0.0, 0.3])},
+        {"adhesion": 0.05, "bending": 1e-3},
+        {"adhesion": 0.05, "bending": 1e-3, "edge": np.array(["pinned", "clamped"] * 5 + ["pinned"], dtype=object)},
+    ],
+    ids=["membrane", "adhesion", "adhesion-per-point", "bending", "edge-per-point"],
+)
 def test_batched_equilibria_match_the_point_by_point_task(kwargs):
     out = equilibria_batched_task(GAMMA, HINF, **kwargs)
     assert set(out) == set(TASKS["equilibria"].outputs) | {"error"}
@@ -103,8 +107,15 @@ def test_flooded_is_no_equilibrium_of_the_full_physics():
 
 def test_a_sweep_with_adhesion_as_an_axis_and_the_edge_as_a_string(tmp_path):
     grid = {"gamma": [10.0, 100.0], "hinf": [2.0, 7.0, 8.0], "adhesion": [0.0, 0.05]}
-    rep = run_sweep("equilibria", grid=grid, fixed={"bending": 1e-4, "edge": "pinned"}, store=tmp_path / "s",
-                    workers=1, batch_size=5, progress=False)
+    rep = run_sweep(
+        "equilibria",
+        grid=grid,
+        fixed={"bending": 1e-4, "edge": "pinned"},
+        store=tmp_path / "s",
+        workers=1,
+        batch_size=5,
+        progress=False,
+    )
     assert rep.n_batches == 3 and rep.n_run == 12
     ds = load_sweep(tmp_path / "s")
     for g in grid["gamma"]:

@@ -39,13 +39,19 @@ def test_equilibria_takes_adhesion_and_gives_the_statics_numbers(tmp_path, capsy
     assert not np.allclose(wet, dry, rtol=1e-6)  # the adhesion did reach the solver
 
 
-@pytest.mark.parametrize("task, allowed, not_allowed", [
-    ("equilibria", {"gamma", "hinf", "adhesion", "bending", "edge"}, {"hinf0", "physics"}),
-    ("simulate", {"gamma", "hinf", "t_end", "film", "adhesion", "bending", "rtol", "atol", "mesh", "stop_hinf"},
-     {"times", "controls", "progress", "initial", "options", "physics"}),
-    ("detachment", {"gamma", "hinf", "n_scan"}, {"hinf0"}),
-    ("selftest", {"x", "y", "sleep", "crash"}, set()),
-])
+@pytest.mark.parametrize(
+    "task, allowed, not_allowed",
+    [
+        ("equilibria", {"gamma", "hinf", "adhesion", "bending", "edge"}, {"hinf0", "physics"}),
+        (
+            "simulate",
+            {"gamma", "hinf", "t_end", "film", "adhesion", "bending", "rtol", "atol", "mesh", "stop_hinf"},
+            {"times", "controls", "progress", "initial", "options", "physics"},
+        ),
+        ("detachment", {"gamma", "hinf", "n_scan"}, {"hinf0"}),
+        ("selftest", {"x", "y", "sleep", "crash"}, set()),
+    ],
+)
 def test_each_task_takes_the_parameters_of_its_function(task, allowed, not_allowed):
     from elastocap.sweep.tasks import task_parameters
 
@@ -53,16 +59,26 @@ def test_each_task_takes_the_parameters_of_its_function(task, allowed, not_allow
     assert allowed <= set(required) | set(optional) and not (not_allowed & (set(required) | set(optional)))
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["equilibria", "--param", "gamma=10", "--param", "hinf=5", "--set", "adhesoin=0.1"],
-     "unknown parameter `adhesoin`; allowed: gamma, hinf, adhesion"),
-    (["equilibria", "--param", "gamma=10", "--param", "hinf=5", "--param", "bogus=1,2"], "unknown parameter `bogus`"),
-    (["simulate", "--param", "gamma=10", "--param", "hinf=5"], "parameter `t_end` is missing"),
-    (["simulate", "--param", "gamma=10", "--param", "hinf=5", "--set", "t_end=1", "--set", "times=1"],
-     "unknown parameter `times`"),
-    (["detachment", "--param", "gamma=10", "--param", "hinf0=5"], "unknown parameter `hinf0`"),
-    (["selftest", "--param", "y=1,2"], "parameter `x` is missing"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (
+            ["equilibria", "--param", "gamma=10", "--param", "hinf=5", "--set", "adhesoin=0.1"],
+            "unknown parameter `adhesoin`; allowed: gamma, hinf, adhesion",
+        ),
+        (
+            ["equilibria", "--param", "gamma=10", "--param", "hinf=5", "--param", "bogus=1,2"],
+            "unknown parameter `bogus`",
+        ),
+        (["simulate", "--param", "gamma=10", "--param", "hinf=5"], "parameter `t_end` is missing"),
+        (
+            ["simulate", "--param", "gamma=10", "--param", "hinf=5", "--set", "t_end=1", "--set", "times=1"],
+            "unknown parameter `times`",
+        ),
+        (["detachment", "--param", "gamma=10", "--param", "hinf0=5"], "unknown parameter `hinf0`"),
+        (["selftest", "--param", "y=1,2"], "parameter `x` is missing"),
+    ],
+)
 def test_parameters_a_task_does_not_take_are_refused_before_the_store_exists(tmp_path, capsys, argv, match):
     store = tmp_path / "s"
     assert _run(argv, store) == 2

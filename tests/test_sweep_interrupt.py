@@ -27,8 +27,7 @@ FIRST_POINT_S, DRIVER_MB, EXIT_S = 90.0, 600, 10.0
 
 
 def _start(argv):
-    return subprocess.Popen([*ELASTOCAP, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            start_new_session=True)
+    return subprocess.Popen([*ELASTOCAP, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
 
 
 def _ctrl_c(proc) -> tuple[int, str, float]:
@@ -65,8 +64,10 @@ def _workers_starting(proc, timeout=60.0) -> None:
     driver, t0 = psutil.Process(proc.pid), time.monotonic()
     while time.monotonic() - t0 < timeout and proc.poll() is None:
         try:
-            if any("spawn_main" in " ".join(c.cmdline()) or c.ppid() != proc.pid  # spawned, or forked
-                   for c in driver.children(recursive=True)):
+            if any(
+                "spawn_main" in " ".join(c.cmdline()) or c.ppid() != proc.pid  # spawned, or forked
+                for c in driver.children(recursive=True)
+            ):
                 return
         except psutil.Error:
             pass
@@ -77,8 +78,21 @@ def _workers_starting(proc, timeout=60.0) -> None:
 @pytest.mark.parametrize("after", [0.0, 0.1, 0.2, 0.5, None])
 def test_ctrl_c_while_the_cluster_starts_is_one_line_and_status_130(tmp_path, after):
     """SIGINT as the workers start (mid-import), a little later, and before any process started."""
-    proc = _start(["sweep", "selftest", "--param", "x=linspace:0:1:40", "--set", "sleep=0.05",
-                   "-o", str(tmp_path / "s"), "--workers", "2", "--no-progress"])
+    proc = _start(
+        [
+            "sweep",
+            "selftest",
+            "--param",
+            "x=linspace:0:1:40",
+            "--set",
+            "sleep=0.05",
+            "-o",
+            str(tmp_path / "s"),
+            "--workers",
+            "2",
+            "--no-progress",
+        ]
+    )
     if after is None:
         time.sleep(0.3)
     else:
@@ -91,8 +105,21 @@ def test_ctrl_c_while_the_cluster_starts_is_one_line_and_status_130(tmp_path, af
 
 def test_a_million_point_sweep_saves_points_at_once_in_bounded_memory_and_stops_on_ctrl_c(tmp_path):
     store = tmp_path / "s"
-    proc = _start(["sweep", "selftest", "--param", "x=linspace:0:1:1000", "--param", "y=linspace:0:1:1000",
-                   "-o", str(store), "--workers", "1", "--no-progress"])
+    proc = _start(
+        [
+            "sweep",
+            "selftest",
+            "--param",
+            "x=linspace:0:1:1000",
+            "--param",
+            "y=linspace:0:1:1000",
+            "-o",
+            str(store),
+            "--workers",
+            "1",
+            "--no-progress",
+        ]
+    )
     driver, t0, rss = psutil.Process(proc.pid), time.monotonic(), 0
     manifest = store / "manifest.jsonl"
     try:
@@ -133,7 +160,7 @@ def test_planning_a_million_points_holds_one_chunk_not_the_sweep(tmp_path):
             tracemalloc.stop()
     assert peak < 8e6, f"{peak / 1e6:.1f} MB to plan the first batch"
     assert engine.PLAN_CHUNK <= plan.pending_seen < engine.PLAN_CHUNK + 1000 and not plan.hashed_all  # whole rows
-    (pid, params), = chunk
+    ((pid, params),) = chunk
     assert params == {"x": 0.0, "y": 0.0} and pid == point_id("selftest", params)
     assert json.dumps(params)  # plain Python numbers reach the task, not numpy scalars
     assert type(params["x"]) is float
@@ -142,8 +169,21 @@ def test_planning_a_million_points_holds_one_chunk_not_the_sweep(tmp_path):
 @pytest.mark.parametrize("sig", ["SIGKILL", "SIGTERM"])
 def test_the_workers_of_a_killed_sweep_exit_within_seconds(tmp_path, sig):
     store = tmp_path / "s"
-    proc = _start(["sweep", "selftest", "--param", "x=linspace:0:1:400", "--set", "sleep=0.2",
-                   "-o", str(store), "--workers", "2", "--no-progress"])
+    proc = _start(
+        [
+            "sweep",
+            "selftest",
+            "--param",
+            "x=linspace:0:1:400",
+            "--set",
+            "sleep=0.2",
+            "-o",
+            str(store),
+            "--workers",
+            "2",
+            "--no-progress",
+        ]
+    )
     t0 = time.monotonic()
     try:
         while not ((store / "manifest.jsonl").exists() and (store / "manifest.jsonl").stat().st_size):

@@ -6,8 +6,6 @@ import subprocess
 import sys
 import time
 
-import pytest
-
 from elastocap.sweep import load_sweep, run_sweep
 from elastocap.sweep.spec import parse_param, point_id
 from elastocap.sweep.store import read_manifest
@@ -29,10 +27,25 @@ def _logged_ids(log):
 def test_sigkill_then_resume_runs_every_task_exactly_once(tmp_path, monkeypatch):
     store, log1, log2 = tmp_path / "store", tmp_path / "run1.log", tmp_path / "run2.log"
     env = dict(os.environ, **{SELFTEST_LOG_ENV: str(log1)})
-    cmd = [sys.executable, "-m", "elastocap", "sweep", "selftest", "--param", PARAM, "--set", "sleep=0.1",
-           "-o", str(store), "--workers", "2", "--batch-size", "1", "--no-progress"]
-    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                            start_new_session=True)
+    cmd = [
+        sys.executable,
+        "-m",
+        "elastocap",
+        "sweep",
+        "selftest",
+        "--param",
+        PARAM,
+        "--set",
+        "sleep=0.1",
+        "-o",
+        str(store),
+        "--workers",
+        "2",
+        "--batch-size",
+        "1",
+        "--no-progress",
+    ]
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
     try:
         t0 = time.monotonic()
         while sum(len(r["points"]) for r in read_manifest(store)[0]) < KILL_AFTER:

@@ -19,15 +19,30 @@ START_TIMEOUT = 20.0
 
 
 def _dask(*args):
-    return subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_" + args[0], *args[1:]],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    return subprocess.Popen(
+        [sys.executable, "-m", "distributed.cli.dask_" + args[0], *args[1:]],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
 
 
 @pytest.fixture
 def remote_scheduler(tmp_path):
     sched_file = tmp_path / "scheduler.json"
-    procs = [_dask("scheduler", "--host", "127.0.0.1", "--port", "0", "--dashboard-address", ":0",
-                   "--scheduler-file", str(sched_file))]
+    procs = [
+        _dask(
+            "scheduler",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            "0",
+            "--dashboard-address",
+            ":0",
+            "--scheduler-file",
+            str(sched_file),
+        )
+    ]
     try:
         t0 = time.monotonic()
         while not sched_file.exists():
@@ -35,8 +50,9 @@ def remote_scheduler(tmp_path):
             time.sleep(0.05)
         time.sleep(0.1)
         address = json.loads(sched_file.read_text())["address"]
-        procs.append(_dask("worker", address, "--nworkers", "2", "--nthreads", "1", "--no-dashboard",
-                           "--host", "127.0.0.1"))
+        procs.append(
+            _dask("worker", address, "--nworkers", "2", "--nthreads", "1", "--no-dashboard", "--host", "127.0.0.1")
+        )
         from dask.distributed import Client
 
         with Client(address, timeout=START_TIMEOUT) as c:

@@ -26,8 +26,20 @@ def test_explicit_lists_and_scalars():
     assert parse_value("1e3") == 1000.0 and isinstance(parse_value("1e3"), float)
 
 
-@pytest.mark.parametrize("bad", ["gamma", "=1,2", "gamma=", "gamma=linspace:1:2", "gamma=linspace:1:2:0",
-                                 "gamma=logspace:a:b:3", "gamma=linspace:1:2:2.5", "1x=3", "g=arange:5:1"])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        "gamma",
+        "=1,2",
+        "gamma=",
+        "gamma=linspace:1:2",
+        "gamma=linspace:1:2:0",
+        "gamma=logspace:a:b:3",
+        "gamma=linspace:1:2:2.5",
+        "1x=3",
+        "g=arange:5:1",
+    ],
+)
 def test_bad_params_name_the_option(bad):
     with pytest.raises(ValueError, match="param"):
         parse_param(bad)
@@ -57,17 +69,20 @@ def test_grid_order_shape_and_roundtrip():
     assert SweepSpec.from_json(lst.to_json()).ids() == lst.ids()
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(), "exactly one"),
-    (dict(axes={"x": [1]}, points=[{"x": 1}]), "exactly one"),
-    (dict(axes={"x": []}), "empty"),
-    (dict(axes={"x": [1, 1]}), "repeated"),
-    (dict(axes={"x": [1.0, float("nan")]}), "finite"),
-    (dict(axes={"x": [1]}, fixed={"x": 2}), "both"),
-    (dict(points=[{"x": 1}, {"x": 1}]), "more than once"),
-    (dict(points=[1, 2]), "dict"),
-    (dict(axes={"x": [object()]}), "number"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(), "exactly one"),
+        (dict(axes={"x": [1]}, points=[{"x": 1}]), "exactly one"),
+        (dict(axes={"x": []}), "empty"),
+        (dict(axes={"x": [1, 1]}), "repeated"),
+        (dict(axes={"x": [1.0, float("nan")]}), "finite"),
+        (dict(axes={"x": [1]}, fixed={"x": 2}), "both"),
+        (dict(points=[{"x": 1}, {"x": 1}]), "more than once"),
+        (dict(points=[1, 2]), "dict"),
+        (dict(axes={"x": [object()]}), "number"),
+    ],
+)
 def test_spec_validation(kwargs, match):
     with pytest.raises(ValueError, match=match):
         SweepSpec("selftest", **kwargs)

@@ -103,7 +103,7 @@ def test_kill_at_every_byte_of_the_manifest_leaves_a_consistent_store(tmp_path):
     pts = _points(SPEC)
     with SweepStore.create(path, SPEC) as st:
         for i in range(0, len(pts), 2):
-            _write(st, pts[i:i + 2])
+            _write(st, pts[i : i + 2])
     full = (path / MANIFEST_FILE).read_bytes()
     ends = [i + 1 for i, b in enumerate(full) if b == ord("\n")]
     for cut in range(len(full) + 1):

@@ -48,16 +48,25 @@ def _snapshot(root: Path) -> dict:
 
 
 def _resume(path, *extra, workers=True):
-    return main(["sweep", *extra, "--resume", "-o", str(path), *(["--workers", "1"] if workers else []),
-                 "--no-progress", "--json"])
+    return main(
+        [
+            "sweep",
+            *extra,
+            "--resume",
+            "-o",
+            str(path),
+            *(["--workers", "1"] if workers else []),
+            "--no-progress",
+            "--json",
+        ]
+    )
 
 
 def _hostile_spec_json(path: Path, spec: dict, fmt="elastocap-sweep/1"):
     """A well-formed sweep.json for ``spec`` (its SHA-256 recorded as elastocap records it)."""
     from elastocap.sweep.records import spec_digest
 
-    meta = {"format": fmt, "elastocap_version": "0.1.0", "created": "", "spec": spec,
-            "spec_sha256": spec_digest(spec)}
+    meta = {"format": fmt, "elastocap_version": "0.1.0", "created": "", "spec": spec, "spec_sha256": spec_digest(spec)}
     (path / "sweep.json").write_text(json.dumps(meta))
 
 
@@ -65,8 +74,9 @@ def _hostile_spec_json(path: Path, spec: dict, fmt="elastocap-sweep/1"):
 def test_resume_never_runs_a_function_the_store_names(tmp_path, capsys):
     store, sentinel = tmp_path / "s", tmp_path / "ran"
     store.mkdir()
-    _hostile_spec_json(store, {"function": "os:system", "kind": "list", "fixed": {},
-                               "points": [{"command": f"touch {sentinel}"}]})
+    _hostile_spec_json(
+        store, {"function": "os:system", "kind": "list", "fixed": {}, "points": [{"command": f"touch {sentinel}"}]}
+    )
     assert _resume(store) == 2
     err = capsys.readouterr().err
     assert "'os:system'" in err and "not a registered sweep task" in err and len(err.splitlines()) == 1
@@ -119,6 +129,7 @@ def _link_file(name):
         target = out / name
         shutil.move(store / name, target)
         (store / name).symlink_to(target)
+
     return make
 
 
@@ -139,16 +150,19 @@ def _fifo_in_shards(store, out):
     os.mkfifo(store / "shards" / "pipe.nc")
 
 
-@pytest.mark.parametrize("make, why", [
-    (_link_shards, "shards"),
-    (_link_damaged, "damaged"),
-    (_link_file(MANIFEST_FILE), MANIFEST_FILE),
-    (_link_file("sweep.json"), "sweep.json"),
-    (_dangling_lock, ".lock"),
-    (_link_one_shard, "shards/b9.nc"),
-    (_hard_linked_manifest, "hard links"),
-    (_fifo_in_shards, "shards/pipe.nc"),
-])
+@pytest.mark.parametrize(
+    "make, why",
+    [
+        (_link_shards, "shards"),
+        (_link_damaged, "damaged"),
+        (_link_file(MANIFEST_FILE), MANIFEST_FILE),
+        (_link_file("sweep.json"), "sweep.json"),
+        (_dangling_lock, ".lock"),
+        (_link_one_shard, "shards/b9.nc"),
+        (_hard_linked_manifest, "hard links"),
+        (_fifo_in_shards, "shards/pipe.nc"),
+    ],
+)
 def test_a_store_with_a_link_out_of_it_is_refused_and_nothing_is_touched(tmp_path, capsys, make, why):
     store, out = tmp_path / "s", _outside(tmp_path)
     _store(store)
@@ -170,8 +184,20 @@ def test_a_store_reached_through_a_link_the_user_named_is_fine(tmp_path):
     assert load_sweep(link).attrs["n_ok"] == 6
 
 
-@pytest.mark.parametrize("shard", ["shards/", "shards/..", "shards/.", "../outside/b0.nc", "/etc/passwd",
-                                   "shards/../../outside/b0.nc", "shards/sub/b0.nc", "shards/.hidden.nc", "shards/b0"])
+@pytest.mark.parametrize(
+    "shard",
+    [
+        "shards/",
+        "shards/..",
+        "shards/.",
+        "../outside/b0.nc",
+        "/etc/passwd",
+        "shards/../../outside/b0.nc",
+        "shards/sub/b0.nc",
+        "shards/.hidden.nc",
+        "shards/b0",
+    ],
+)
 def test_a_manifest_line_naming_anything_but_a_shard_file_is_damage(tmp_path, capsys, shard):
     store, out = tmp_path / "s", _outside(tmp_path)
     _store(store)
@@ -252,8 +278,9 @@ def test_points_keep_the_version_that_computed_them_and_a_resume_says_so(tmp_pat
 
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # the warning becomes the error message: caught below
-        with pytest.raises(UserWarning, match=f"computed by elastocap 0.0.1; this resume computes the others "
-                                              f"with {__version__}"):
+        with pytest.raises(
+            UserWarning, match=f"computed by elastocap 0.0.1; this resume computes the others with {__version__}"
+        ):
             run_sweep(store=store, resume=True, workers=1, progress=False)
     assert _resume(store) == 0
     assert "keeps points computed by elastocap 0.0.1" in capsys.readouterr().err

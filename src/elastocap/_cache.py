@@ -93,8 +93,7 @@ def spec(func, *args, **kwargs) -> Spec:
     """The :class:`Spec` of ``func(*args, **kwargs)`` with canonical (hashable) arguments."""
     if not callable(func) or "<locals>" in getattr(func, "__qualname__", ""):
         raise ValueError(f"`func` must be a module-level function, got {func!r}")
-    return Spec(func, tuple(_canonical(a) for a in args),
-                tuple(sorted((k, _canonical(v)) for k, v in kwargs.items())))
+    return Spec(func, tuple(_canonical(a) for a in args), tuple(sorted((k, _canonical(v)) for k, v in kwargs.items())))
 
 
 class Memo:

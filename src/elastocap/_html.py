@@ -85,8 +85,18 @@ def _tick_label(v: float, log: bool) -> str:
     return f"{v:.4g}" if abs(v) > 1e-12 else "0"
 
 
-def svg_plot(series, *, xlabel: str, ylabel: str, xlog: bool = False, xlim=None, ylim=None,
-             width: int = PLOT_WIDTH, height: int = PLOT_HEIGHT, alt: str = "plot") -> str:
+def svg_plot(
+    series,
+    *,
+    xlabel: str,
+    ylabel: str,
+    xlog: bool = False,
+    xlim=None,
+    ylim=None,
+    width: int = PLOT_WIDTH,
+    height: int = PLOT_HEIGHT,
+    alt: str = "plot",
+) -> str:
     """A small line plot as an ``<img>`` with an SVG ``data:`` URI.
 
     ``series`` is a list of dicts with ``x``, ``y`` (sequences), optional ``color``,
@@ -96,8 +106,11 @@ def svg_plot(series, *, xlabel: str, ylabel: str, xlog: bool = False, xlim=None,
     """
     pts = []
     for s in series:
-        xy = [(float(x), float(y)) for x, y in zip(s["x"], s["y"])
-              if math.isfinite(x) and math.isfinite(y) and (x > 0 or not xlog)]
+        xy = [
+            (float(x), float(y))
+            for x, y in zip(s["x"], s["y"])
+            if math.isfinite(x) and math.isfinite(y) and (x > 0 or not xlog)
+        ]
         pts.append(xy)
     xs = [p[0] for xy in pts for p in xy]
     ys = [p[1] for xy in pts for p in xy]
@@ -124,9 +137,11 @@ def svg_plot(series, *, xlabel: str, ylabel: str, xlog: bool = False, xlim=None,
     def py(y):
         return m["top"] + ph * (1.0 - (y - y0) / (y1 - y0))
 
-    el = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-          f'font-family="sans-serif" font-size="10">',
-          f'<rect x="{m["left"]}" y="{m["top"]}" width="{pw}" height="{ph}" fill="none" stroke="#999"/>']
+    el = [
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'font-family="sans-serif" font-size="10">',
+        f'<rect x="{m["left"]}" y="{m["top"]}" width="{pw}" height="{ph}" fill="none" stroke="#999"/>',
+    ]
     for xy, s in zip(pts, series):
         if not xy:
             continue
@@ -134,26 +149,34 @@ def svg_plot(series, *, xlabel: str, ylabel: str, xlog: bool = False, xlim=None,
         color = s.get("color", MEMBRANE)
         if s.get("fill"):
             base = py(max(y0, 0.0))
-            el.append(f'<polygon points="{px(xy[0][0]):.2f},{base:.2f} {path} {px(xy[-1][0]):.2f},{base:.2f}" '
-                      f'fill="{color}" stroke="none" opacity="0.8"/>')
+            el.append(
+                f'<polygon points="{px(xy[0][0]):.2f},{base:.2f} {path} {px(xy[-1][0]):.2f},{base:.2f}" '
+                f'fill="{color}" stroke="none" opacity="0.8"/>'
+            )
         else:
             dash = f' stroke-dasharray="{s["dash"]}"' if s.get("dash") else ""
-            el.append(f'<polyline points="{path}" fill="none" stroke="{color}" '
-                      f'stroke-width="{s.get("width", 1.5)}"{dash}/>')
+            el.append(
+                f'<polyline points="{path}" fill="none" stroke="{color}" stroke-width="{s.get("width", 1.5)}"{dash}/>'
+            )
     for t in _ticks(x0, x1, xlog):
-        el.append(f'<text x="{px(t):.1f}" y="{m["top"] + ph + 12}" text-anchor="middle">'
-                  f'{_tick_label(t, xlog)}</text>')
+        el.append(f'<text x="{px(t):.1f}" y="{m["top"] + ph + 12}" text-anchor="middle">{_tick_label(t, xlog)}</text>')
     for t in _ticks(y0, y1, False):
         el.append(f'<text x="{m["left"] - 4}" y="{py(t) + 3:.1f}" text-anchor="end">{_tick_label(t, False)}</text>')
-    el.append(f'<text x="{m["left"] + pw / 2}" y="{height - 4}" text-anchor="middle" font-style="italic">'
-              f'{html.escape(xlabel)}</text>')
-    el.append(f'<text x="12" y="{m["top"] + ph / 2}" text-anchor="middle" font-style="italic" '
-              f'transform="rotate(-90 12 {m["top"] + ph / 2})">{html.escape(ylabel)}</text>')
+    el.append(
+        f'<text x="{m["left"] + pw / 2}" y="{height - 4}" text-anchor="middle" font-style="italic">'
+        f"{html.escape(xlabel)}</text>"
+    )
+    el.append(
+        f'<text x="12" y="{m["top"] + ph / 2}" text-anchor="middle" font-style="italic" '
+        f'transform="rotate(-90 12 {m["top"] + ph / 2})">{html.escape(ylabel)}</text>'
+    )
     for k, s in enumerate(legend):
         y, x = m["top"] + 8 + 13 * k, m["left"] + pw + 8
         dash = f' stroke-dasharray="{s["dash"]}"' if s.get("dash") else ""
-        el.append(f'<line x1="{x}" y1="{y - 3}" x2="{x + 14}" y2="{y - 3}" stroke="{s.get("color", MEMBRANE)}" '
-                  f'stroke-width="{4 if s.get("fill") else 1.5}"{dash}/>')
+        el.append(
+            f'<line x1="{x}" y1="{y - 3}" x2="{x + 14}" y2="{y - 3}" stroke="{s.get("color", MEMBRANE)}" '
+            f'stroke-width="{4 if s.get("fill") else 1.5}"{dash}/>'
+        )
         el.append(f'<text x="{x + 18}" y="{y}">{html.escape(s["label"])}</text>')
     el.append("</svg>")
     data = base64.b64encode("".join(el).encode()).decode()
@@ -168,9 +191,11 @@ def _side_by_side(*parts) -> str:
 def _profile_series(r, h, r_m, c):
     """Membrane line, drop fill (R < R_M) and contact disc (R < C) for :func:`svg_plot`."""
     wet = [(x, y) for x, y in zip(r, h) if x <= r_m]
-    out = [{"x": [p[0] for p in wet], "y": [p[1] for p in wet], "color": DROP, "fill": True, "label": "drop"},
-           {"x": [0.0, 1.0], "y": [0.0, 0.0], "color": PLATE, "width": 1},
-           {"x": list(r), "y": list(h), "color": MEMBRANE, "label": "membrane H"}]
+    out = [
+        {"x": [p[0] for p in wet], "y": [p[1] for p in wet], "color": DROP, "fill": True, "label": "drop"},
+        {"x": [0.0, 1.0], "y": [0.0, 0.0], "color": PLATE, "width": 1},
+        {"x": list(r), "y": list(h), "color": MEMBRANE, "label": "membrane H"},
+    ]
     if c > 0:
         out.append({"x": [0.0, c], "y": [0.0, 0.0], "color": CONTACT, "width": 4, "label": "contact"})
     return out
@@ -179,38 +204,60 @@ def _profile_series(r, h, r_m, c):
 # --------------------------------------------------------------------- renderers
 def _equilibrium(eq) -> str:
     rigid = 2.0 / eq.hinf**2  # eq:RigidForce
-    rows = [("Gamma, H_inf", f"{eq.gamma:.6g}, {eq.hinf:.6g}"),
-            ("state", ("contact" if eq.contact else "no contact") + ", "
-             + ("stable" if eq.stable else "unstable")),
-            ("R_M (meniscus radius)", eq.r_m), ("H_M (meniscus height)", eq.h_m),
-            ("C (contact radius)", eq.c), ("H(0)", eq.h_center),
-            ("F (eq:AdhesForce)", eq.force), ("F / F_rigid", eq.force / rigid), ("U (eq:QSEnergy)", eq.energy)]
+    rows = [
+        ("Gamma, H_inf", f"{eq.gamma:.6g}, {eq.hinf:.6g}"),
+        ("state", ("contact" if eq.contact else "no contact") + ", " + ("stable" if eq.stable else "unstable")),
+        ("R_M (meniscus radius)", eq.r_m),
+        ("H_M (meniscus height)", eq.h_m),
+        ("C (contact radius)", eq.c),
+        ("H(0)", eq.h_center),
+        ("F (eq:AdhesForce)", eq.force),
+        ("F / F_rigid", eq.force / rigid),
+        ("U (eq:QSEnergy)", eq.energy),
+    ]
     n = 121
     r = [k / (n - 1) for k in range(n)]
     r = sorted(set(r) | {eq.r_m, eq.c})
     h = [float(v) for v in eq.profile(r)]
-    plot = svg_plot(_profile_series(r, h, eq.r_m, eq.c), xlabel="R", ylabel="H", xlim=(0.0, 1.0),
-                    alt="membrane profile H(R)")
+    plot = svg_plot(
+        _profile_series(r, h, eq.r_m, eq.c), xlabel="R", ylabel="H", xlim=(0.0, 1.0), alt="membrane profile H(R)"
+    )
     return _side_by_side(table(rows, caption="Equilibrium"), plot)
 
 
 def _result(res) -> str:
     stats = res.stats or {}
-    rows = [("status", f"{res.status}" + (f" ({res.message})" if res.message else "")),
-            ("t (last output)", float(res.t[-1])), ("F", float(res.force[-1])), ("R_M", float(res.r_m[-1])),
-            ("H_M", float(res.h_m[-1])), ("H_min", float(res.h_min[-1])), ("H(0)", float(res.h_center[-1])),
-            ("Gamma, H_inf", f"{float(res.gamma[-1]):.6g}, {float(res.hinf[-1]):.6g}"),
-            ("max |volume error|", float(max(abs(float(v)) for v in res.volume_error))),
-            ("cells, outputs", f"{res.mesh.n}, {len(res.t)}"), ("solver steps", stats.get("nsteps", "-")),
-            ("wall time, solver loop [s]", stats.get("wall_time", math.nan))]
+    rows = [
+        ("status", f"{res.status}" + (f" ({res.message})" if res.message else "")),
+        ("t (last output)", float(res.t[-1])),
+        ("F", float(res.force[-1])),
+        ("R_M", float(res.r_m[-1])),
+        ("H_M", float(res.h_m[-1])),
+        ("H_min", float(res.h_min[-1])),
+        ("H(0)", float(res.h_center[-1])),
+        ("Gamma, H_inf", f"{float(res.gamma[-1]):.6g}, {float(res.hinf[-1]):.6g}"),
+        ("max |volume error|", float(max(abs(float(v)) for v in res.volume_error))),
+        ("cells, outputs", f"{res.mesh.n}, {len(res.t)}"),
+        ("solver steps", stats.get("nsteps", "-")),
+        ("wall time, solver loop [s]", stats.get("wall_time", math.nan)),
+    ]
     if "wall_time_total" in stats:
         rows.append(("wall time, whole call [s]", stats["wall_time_total"]))
     r, h = res.profile(-1)
-    prof = svg_plot(_profile_series([float(x) for x in r], [float(y) for y in h], float(res.r_m[-1]), 0.0),
-                    xlabel="R", ylabel=f"H at t = {float(res.t[-1]):.3g}", xlim=(0.0, 1.0),
-                    alt="membrane profile at the last output")
-    force = svg_plot([{"x": list(res.t), "y": list(res.force), "color": MEMBRANE}], xlabel="t (log)",
-                     ylabel="F", xlog=True, alt="force against time")
+    prof = svg_plot(
+        _profile_series([float(x) for x in r], [float(y) for y in h], float(res.r_m[-1]), 0.0),
+        xlabel="R",
+        ylabel=f"H at t = {float(res.t[-1]):.3g}",
+        xlim=(0.0, 1.0),
+        alt="membrane profile at the last output",
+    )
+    force = svg_plot(
+        [{"x": list(res.t), "y": list(res.force), "color": MEMBRANE}],
+        xlabel="t (log)",
+        ylabel="F",
+        xlog=True,
+        alt="force against time",
+    )
     return _side_by_side(table(rows, caption="Dynamic run (Result)"), prof, force)
 
 
@@ -219,22 +266,41 @@ def _system(system) -> str:
     groups = [("Gamma (eq:DimlessVars)", system.gamma)]
     if system.gap is not None:
         groups.append(("H_inf", system.hinf))
-    groups += [("L (radial scale) [mm]", system.horizontal_scale * 1e3),
-               ("V/L^2 (height scale) [um]", system.vertical_scale * 1e6),
-               ("force scale [mN]", system.force_scale * 1e3)]
+    groups += [
+        ("L (radial scale) [mm]", system.horizontal_scale * 1e3),
+        ("V/L^2 (height scale) [um]", system.vertical_scale * 1e6),
+        ("force scale [mN]", system.force_scale * 1e3),
+    ]
     if system.viscosity is not None:
         groups.append(("t* [s]", system.time_scale))
-    valid = [(a.name, a.condition, "-" if a.ratio is None else a.ratio, a.verdict)
-             for a in system.validity(warn=False)]
-    parts = [table(params, caption="PhysicalSystem"), table(groups, caption="dimensionless groups, scales"),
-             table(valid, header=("assumption", "condition", "ratio", "verdict"), caption="validity")]
+    valid = [(a.name, a.condition, "-" if a.ratio is None else a.ratio, a.verdict) for a in system.validity(warn=False)]
+    parts = [
+        table(params, caption="PhysicalSystem"),
+        table(groups, caption="dimensionless groups, scales"),
+        table(valid, header=("assumption", "condition", "ratio", "verdict"), caption="validity"),
+    ]
     if system.gap is not None:
         eqs = system.equilibria()
         if eqs:
-            rows = [(i, "contact" if e.contact else "no contact", "stable" if e.stable else "unstable",
-                     e.force * 1e3, e.r_m * 1e3, e.c * 1e3, e.h_m * 1e6) for i, e in enumerate(eqs, 1)]
-            parts.append(table(rows, header=("#", "state", "stability", "F [mN]", "r_M [mm]", "c [mm]",
-                                             "h_M [um]"), caption="equilibria (SI)"))
+            rows = [
+                (
+                    i,
+                    "contact" if e.contact else "no contact",
+                    "stable" if e.stable else "unstable",
+                    e.force * 1e3,
+                    e.r_m * 1e3,
+                    e.c * 1e3,
+                    e.h_m * 1e6,
+                )
+                for i, e in enumerate(eqs, 1)
+            ]
+            parts.append(
+                table(
+                    rows,
+                    header=("#", "state", "stability", "F [mN]", "r_M [mm]", "c [mm]", "h_M [um]"),
+                    caption="equilibria (SI)",
+                )
+            )
             n = 121
             series = [{"x": [0.0, system.radius * 1e3], "y": [0.0, 0.0], "color": PLATE, "width": 1}]
             colors = (MEMBRANE, OTHER, CONTACT)
@@ -242,12 +308,24 @@ def _system(system) -> str:
                 d = e.dimensionless
                 r = [k / (n - 1) for k in range(n)]
                 h = d.profile(r)
-                series.append({"x": [float(system.radius_to_si(x)) * 1e3 for x in r],
-                               "y": [float(system.hinf_to_gap(y)) * 1e3 for y in h],
-                               "color": colors[i % 3], "dash": None if e.stable else "4 3",
-                               "label": f"#{i + 1} {'contact' if e.contact else 'no contact'}"})
-            parts.append(svg_plot(series, xlabel="r [mm]", ylabel="h [mm]", xlim=(0.0, system.radius * 1e3),
-                                  alt="membrane profiles of the equilibria"))
+                series.append(
+                    {
+                        "x": [float(system.radius_to_si(x)) * 1e3 for x in r],
+                        "y": [float(system.hinf_to_gap(y)) * 1e3 for y in h],
+                        "color": colors[i % 3],
+                        "dash": None if e.stable else "4 3",
+                        "label": f"#{i + 1} {'contact' if e.contact else 'no contact'}",
+                    }
+                )
+            parts.append(
+                svg_plot(
+                    series,
+                    xlabel="r [mm]",
+                    ylabel="h [mm]",
+                    xlim=(0.0, system.radius * 1e3),
+                    alt="membrane profiles of the equilibria",
+                )
+            )
         else:
             parts.append("<p>no equilibrium: the drop floods the clamp (R_M &gt;= 1)</p>")
     return _side_by_side(*parts)
@@ -255,8 +333,11 @@ def _system(system) -> str:
 
 def _detachment(d) -> str:
     info = d.as_dict()
-    rows = [("strategy", info["strategy"]), ("Gamma, H_inf (start)", f"{info['gamma']:.6g}, {info['hinf']:.6g}"),
-            ("work of separation W (eq:Wadh)", info["work"])]
+    rows = [
+        ("strategy", info["strategy"]),
+        ("Gamma, H_inf (start)", f"{info['gamma']:.6g}, {info['hinf']:.6g}"),
+        ("work of separation W (eq:Wadh)", info["work"]),
+    ]
     rows += [(k.replace("_", " "), v) for k, v in info.get("parts", {}).items()]
     if info.get("strategy") != "yank":
         rows.append(("saving vs yank", f"{100 * info['saving_vs_yank']:.4g} %"))
@@ -266,19 +347,39 @@ def _detachment(d) -> str:
     parts = [table(rows, caption=type(d).__name__)]
     path = info.get("path")
     if isinstance(path, dict) and path.get("pieces"):
-        pieces = [(p["variable"], p["gamma_start"], p["hinf_start"], p["gamma_end"], p["hinf_end"], p["work"],
-                   f"{'yes' if p['contact_start'] else 'no'} -> {'yes' if p['contact_end'] else 'no'}")
-                  for p in path["pieces"]]
-        parts.append(table(pieces, header=("vary", "Gamma", "H_inf", "Gamma end", "H_inf end", "dU", "contact"),
-                           caption="path pieces"))
+        pieces = [
+            (
+                p["variable"],
+                p["gamma_start"],
+                p["hinf_start"],
+                p["gamma_end"],
+                p["hinf_end"],
+                p["work"],
+                f"{'yes' if p['contact_start'] else 'no'} -> {'yes' if p['contact_end'] else 'no'}",
+            )
+            for p in path["pieces"]
+        ]
+        parts.append(
+            table(
+                pieces,
+                header=("vary", "Gamma", "H_inf", "Gamma end", "H_inf end", "dU", "contact"),
+                caption="path pieces",
+            )
+        )
         if path.get("snaps"):
-            snaps = [(s["gamma"], s["hinf"], s["fold"], s["u_before"], s["u_after"], s["loss"])
-                     for s in path["snaps"]]
-            parts.append(table(snaps, header=("Gamma", "H_inf", "fold", "U before", "U after", "lost"),
-                               caption="snaps"))
+            snaps = [(s["gamma"], s["hinf"], s["fold"], s["u_before"], s["u_after"], s["loss"]) for s in path["snaps"]]
+            parts.append(
+                table(snaps, header=("Gamma", "H_inf", "fold", "U before", "U after", "lost"), caption="snaps")
+            )
     if getattr(d, "pull_hinf", None) is not None and getattr(d, "pull_force", None) is not None:
-        parts.append(svg_plot([{"x": list(d.pull_hinf), "y": list(d.pull_force), "color": MEMBRANE}],
-                              xlabel="H_inf", ylabel="F", alt="force during the pull"))
+        parts.append(
+            svg_plot(
+                [{"x": list(d.pull_hinf), "y": list(d.pull_force), "color": MEMBRANE}],
+                xlabel="H_inf",
+                ylabel="F",
+                alt="force during the pull",
+            )
+        )
     return _side_by_side(*parts)
 
 

@@ -44,9 +44,13 @@ class RecoveringCache(FunctionCache):
             super().save_overload(sig, data)
         except Exception as exc:  # noqa: BLE001 - e.g. an index damaged again meanwhile
             self.disable()
-            warnings.warn(f"could not write numba's cache of {self._py_func.__qualname__} in {self.cache_path!r} "
-                          f"({type(exc).__name__}: {exc}); it is compiled in every process until "
-                          "that directory is deleted", CacheRecoveryWarning, stacklevel=2)
+            warnings.warn(
+                f"could not write numba's cache of {self._py_func.__qualname__} in {self.cache_path!r} "
+                f"({type(exc).__name__}: {exc}); it is compiled in every process until "
+                "that directory is deleted",
+                CacheRecoveryWarning,
+                stacklevel=2,
+            )
 
     def _files(self):
         base = os.path.join(self.cache_path, self._impl.filename_base)
@@ -60,12 +64,20 @@ class RecoveringCache(FunctionCache):
                     os.unlink(path)
         except OSError as err:
             self.disable()
-            warnings.warn(f"numba's cache of {self._py_func.__qualname__} in {self.cache_path!r} is damaged ({problem}) "
-                          f"and could not be removed ({err.strerror}); compiling it again in this "
-                          "process: delete that directory", CacheRecoveryWarning, stacklevel=3)
+            warnings.warn(
+                f"numba's cache of {self._py_func.__qualname__} in {self.cache_path!r} is damaged ({problem}) "
+                f"and could not be removed ({err.strerror}); compiling it again in this "
+                "process: delete that directory",
+                CacheRecoveryWarning,
+                stacklevel=3,
+            )
             return
-        warnings.warn(f"numba's cache of {self._py_func.__qualname__} in {self.cache_path!r} was damaged ({problem}); "
-                      "removed it and compiling the kernel again", CacheRecoveryWarning, stacklevel=3)
+        warnings.warn(
+            f"numba's cache of {self._py_func.__qualname__} in {self.cache_path!r} was damaged ({problem}); "
+            "removed it and compiling the kernel again",
+            CacheRecoveryWarning,
+            stacklevel=3,
+        )
 
 
 def recover_damaged_entries(namespace: dict) -> int:
@@ -74,8 +86,7 @@ def recover_damaged_entries(namespace: dict) -> int:
     count = 0
     for obj in list(namespace.values()):
         cache = getattr(obj, "_cache", None)
-        if isinstance(obj, Dispatcher) and isinstance(cache, FunctionCache) \
-                and not isinstance(cache, RecoveringCache):
+        if isinstance(obj, Dispatcher) and isinstance(cache, FunctionCache) and not isinstance(cache, RecoveringCache):
             obj._cache = RecoveringCache(obj.py_func)
             count += 1
     return count

@@ -125,8 +125,9 @@ def _worker_init(parent: int) -> None:
     _prctl_deathsig(signal.SIGKILL)
     if os.getppid() != parent:  # the parent died before the request took effect
         os._exit(1)
-    threading.Thread(target=_watch_parent, args=(parent, PARENT_POLL), name="elastocap-parent-watch",
-                     daemon=True).start()
+    threading.Thread(
+        target=_watch_parent, args=(parent, PARENT_POLL), name="elastocap-parent-watch", daemon=True
+    ).start()
 
 
 def check_jobs(jobs) -> int:
@@ -189,8 +190,9 @@ def run_tasks(tasks, *, jobs: int = 1, on_done=None, memo=None) -> dict:
                 finish(task, Outcome(*execute(task.func, task.args, {})))
         return outcomes
     _load_prctl()
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=_context(), initializer=_worker_init,
-                             initargs=(os.getpid(),)) as pool:
+    with ProcessPoolExecutor(
+        max_workers=jobs, mp_context=_context(), initializer=_worker_init, initargs=(os.getpid(),)
+    ) as pool:
         running = {}
         while pending or running:
             while len(running) < jobs:

@@ -70,7 +70,12 @@ def render() -> str:
             if not (inspect.isclass(obj) or callable(obj)):
                 continue
             kind = "class" if inspect.isclass(obj) else "function"
-            out += [f"### {kind} `{modname}.{name}{_signature(obj)}`", "", inspect.cleandoc(obj.__doc__ or "(undocumented)"), ""]
+            out += [
+                f"### {kind} `{modname}.{name}{_signature(obj)}`",
+                "",
+                inspect.cleandoc(obj.__doc__ or "(undocumented)"),
+                "",
+            ]
     return "\n".join(out) + "\n"
 
 

@@ -64,8 +64,7 @@ from dataclasses import dataclass
 
 from .params import check_finite
 
-__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANGE", "ATTRACTION_MAX",
-           "ADHESION_MAX"]
+__all__ = ["ContactModel", "SHARP", "FILM_EXPONENTS", "DEFAULT_FILM", "FILM_RANGE", "ATTRACTION_MAX", "ADHESION_MAX"]
 
 #: film thickness used by the dynamics when none is given (``simulate(film=None)``): the
 #: thickest film that changes runs without touchdown by about 1e-4 in F(t) (Gamma = 100,
@@ -158,9 +157,11 @@ class ContactModel:
         if self.film > 0.0:
             a_eps = (b + _CONTACT_PRESSURE) / self.film
             if not math.isfinite(a_eps):  # Pi would be inf * 0 = NaN far from the plate
-                raise ValueError(f"`film` = {self.film!r} with `adhesion` = {self.adhesion!r}: the "
-                                 f"film's pressure scale A/eps = {a_eps} overflows (give a thicker film "
-                                 "or a smaller adhesion).")
+                raise ValueError(
+                    f"`film` = {self.film!r} with `adhesion` = {self.adhesion!r}: the "
+                    f"film's pressure scale A/eps = {a_eps} overflows (give a thicker film "
+                    "or a smaller adhesion)."
+                )
             object.__setattr__(self, "_a_eps", a_eps)
             object.__setattr__(self, "_b_eps", b / self.film)
 
@@ -231,8 +232,7 @@ class ContactModel:
         if suction < 0.0:
             raise ValueError(f"`suction` must be >= 0, got {suction!r}.")
         if self.attraction == 0.0:
-            return self.film * (_CONTACT_PRESSURE / (self.film * suction)) ** (1.0 / 9.0) \
-                if suction > 0.0 else math.inf
+            return self.film * (_CONTACT_PRESSURE / (self.film * suction)) ** (1.0 / 9.0) if suction > 0.0 else math.inf
         lo = self.film * 1e-3
         hi = self.film * (self.repulsion / self.attraction) ** (1.0 / 6.0)  # Pi = 0 here
         for _ in range(200):

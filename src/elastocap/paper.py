@@ -24,25 +24,56 @@ from dataclasses import dataclass, field
 from .figures.registry import FIGURES
 from .paperdata.claims import CLAIMS, Claim
 
-__all__ = ["reproduce", "plan", "claims_for", "claim_parameters", "render_html", "Report", "FigureRecord",
-           "ClaimResult", "Claim", "CLAIMS"]
+__all__ = [
+    "reproduce",
+    "plan",
+    "claims_for",
+    "claim_parameters",
+    "render_html",
+    "Report",
+    "FigureRecord",
+    "ClaimResult",
+    "Claim",
+    "CLAIMS",
+]
 
 #: estimated seconds of each kind of run: the longest run of that kind, CPU seconds measured one
 #: after another in one process on the shared 2-core machine (``benchmarks/paper.py --cases costs``);
 #: the longest start first, and only the order in which runs start depends on these numbers
 RUN_COSTS = {  # adhesion_map_point: the longest test of the map's sweep on 2 workers (docs/bending.md)
-    "adhesion_map_point": 23.5, "experiment_protocol_run": 13.7, "contact_approach": 2.8, "load_test": 2.5,
+    "adhesion_map_point": 23.5,
+    "experiment_protocol_run": 13.7,
+    "contact_approach": 2.8,
+    "load_test": 2.5,
     "dynamic_yank": 2.4,
-    "hold_force": 2.3, "tension_change_run": 1.6, "force_approach": 1.4, "noncontact_approach": 0.7,
-    "optimal_detachment": 0.55, "decay_fit": 0.5, "dimple_snapshots": 0.3, "branch_table_gamma": 0.3,
-    "regime_map": 0.2, "fold_curves": 0.06, "branch_table": 0.01, "PhysicalSystem.branch_table": 0.01,
+    "hold_force": 2.3,
+    "tension_change_run": 1.6,
+    "force_approach": 1.4,
+    "noncontact_approach": 0.7,
+    "optimal_detachment": 0.55,
+    "decay_fit": 0.5,
+    "dimple_snapshots": 0.3,
+    "branch_table_gamma": 0.3,
+    "regime_map": 0.2,
+    "fold_curves": 0.06,
+    "branch_table": 0.01,
+    "PhysicalSystem.branch_table": 0.01,
 }
 #: the same in quick mode (coarser meshes where they help; the protocols of 6d are not coarsened)
 QUICK_RUN_COSTS = {
-    **RUN_COSTS, "adhesion_map_point": 3.0, "experiment_protocol_run": 8.9, "load_test": 1.7, "dynamic_yank": 1.5,
+    **RUN_COSTS,
+    "adhesion_map_point": 3.0,
+    "experiment_protocol_run": 8.9,
+    "load_test": 1.7,
+    "dynamic_yank": 1.5,
     "hold_force": 1.5,
-    "contact_approach": 1.2, "tension_change_run": 0.9, "force_approach": 0.9, "noncontact_approach": 0.5,
-    "dimple_snapshots": 0.2, "branch_table_gamma": 0.2, "regime_map": 0.05,
+    "contact_approach": 1.2,
+    "tension_change_run": 0.9,
+    "force_approach": 0.9,
+    "noncontact_approach": 0.5,
+    "dimple_snapshots": 0.2,
+    "branch_table_gamma": 0.2,
+    "regime_map": 0.05,
 }
 #: estimate for a run not listed, and for evaluating one claim once its runs are done
 DEFAULT_RUN_COST = 0.3
@@ -110,8 +141,11 @@ class Report:
     def complete(self) -> bool:
         """Every figure was produced, every claim computed and reproduced (a finding, a comparison
         with the experiments, only computed), and the explorer written when it was asked for."""
-        return (not self.failed and all(not c.error and (c.ok or c.finding) for c in self.claims)
-                and not self.explorer_error)
+        return (
+            not self.failed
+            and all(not c.error and (c.ok or c.finding) for c in self.claims)
+            and not self.explorer_error
+        )
 
 
 def claims_for(figures) -> list:
@@ -178,8 +212,15 @@ def evaluate_claim(index: int, quick: bool = False) -> ClaimResult:
     return c
 
 
-def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, jobs: int | None = None,
-              explorer: bool | None = None) -> Report:
+def reproduce(
+    outdir: str,
+    *,
+    quick: bool = False,
+    figures=None,
+    progress=None,
+    jobs: int | None = None,
+    explorer: bool | None = None,
+) -> Report:
     """Regenerate the paper's figures and claims into ``outdir`` (created if needed).
 
     Every expensive run (a :class:`~elastocap._cache.Spec` from :mod:`elastocap.paperdata`)
@@ -233,8 +274,10 @@ def reproduce(outdir: str, *, quick: bool = False, figures=None, progress=None, 
     report = Report(outdir, jobs=jobs)
     collect = _Collector(report, memo, units)
     bar = StageProgress(len(tasks), mode=_progress_mode(progress))
-    bar.note(f"{_count(n_runs, 'run')}, {_count(len(units), 'figure')}, {_count(len(claims), 'claim')} "
-             f"on {_count(jobs, 'process')}")
+    bar.note(
+        f"{_count(n_runs, 'run')}, {_count(len(units), 'figure')}, {_count(len(claims), 'claim')} "
+        f"on {_count(jobs, 'process')}"
+    )
 
     def done(task, outcome):
         bar.stage(task.label, outcome.seconds, failed=outcome.error is not None)
@@ -266,29 +309,58 @@ def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) 
     for claim in claims:
         specs.extend(s for s in claim.specs(claim_parameters(claim, quick)) if s not in specs)
     costs = QUICK_RUN_COSTS if quick else RUN_COSTS
-    tasks = [Task(s, compute_spec, (s,), costs.get(s.name, DEFAULT_RUN_COST), label=f"run {s.label}")
-             for s in specs]
+    tasks = [Task(s, compute_spec, (s,), costs.get(s.name, DEFAULT_RUN_COST), label=f"run {s.label}") for s in specs]
     for claim in claims:
         i = CLAIMS.index(claim)
-        tasks.append(Task(("claim", i), evaluate_claim, (i, quick), CLAIM_COST,
-                          tuple(claim.specs(claim_parameters(claim, quick))),
-                          label=f"claim {i + 1} ({claim.text[:40]}...)"))
+        tasks.append(
+            Task(
+                ("claim", i),
+                evaluate_claim,
+                (i, quick),
+                CLAIM_COST,
+                tuple(claim.specs(claim_parameters(claim, quick))),
+                label=f"claim {i + 1} ({claim.text[:40]}...)",
+            )
+        )
     dpi = 110 if quick else 160
     for name in units:
-        tasks.append(Task(("figure", name), draw_figure, (name, quick, outdir, dpi), FIGURES[name].draw_cost,
-                          tuple(units[name]), label=f"figure {name}"))
+        tasks.append(
+            Task(
+                ("figure", name),
+                draw_figure,
+                (name, quick, outdir, dpi),
+                FIGURES[name].draw_cost,
+                tuple(units[name]),
+                label=f"figure {name}",
+            )
+        )
     if explorer:
         from .explorer import page as explorer_page
 
         # each landscape and each animated run is its own task (they balance over the workers);
         # the page reads them from the memo
         lands, runs = explorer_page.explorer_specs(**explorer_options(quick))
-        tasks.extend(Task(s, compute_spec, (s,), LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
-                          label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}") for s in lands)
-        tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}")
-                     for s in runs)
-        tasks.append(Task(("explorer",), write_explorer_page, (outdir, quick), EXPLORER_COST,
-                          tuple(lands + runs), label="explorer page"))
+        tasks.extend(
+            Task(
+                s,
+                compute_spec,
+                (s,),
+                LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
+                label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}",
+            )
+            for s in lands
+        )
+        tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}") for s in runs)
+        tasks.append(
+            Task(
+                ("explorer",),
+                write_explorer_page,
+                (outdir, quick),
+                EXPLORER_COST,
+                tuple(lands + runs),
+                label="explorer page",
+            )
+        )
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
     return tasks, sum(not isinstance(task.key, tuple) for task in tasks)
@@ -308,8 +380,11 @@ class _Collector:
         first_line = error.splitlines()[0] if error else ""
         if isinstance(key, tuple) and key[0] == "claim":
             claim = CLAIMS[key[1]]
-            self.claims[key[1]] = outcome.value if error is None else ClaimResult(
-                claim.text, claim.paper, claim.figures, error=first_line, finding=claim.finding)
+            self.claims[key[1]] = (
+                outcome.value
+                if error is None
+                else ClaimResult(claim.text, claim.paper, claim.figures, error=first_line, finding=claim.finding)
+            )
         elif key == ("explorer",):
             self.report.explorer = outcome.value or ""
             self.report.explorer_error = first_line
@@ -343,9 +418,14 @@ def render_html(report: Report, *, quick: bool = False, subset: bool = False) ->
         f"elastocap {esc(__version__)}{' (quick mode)' if quick else ''}.</p>",
         f"<p><small>{_count(len(report.runs), 'run')} on {_count(report.jobs, 'process')}, "
         f"{report.elapsed:.0f} s in all.</small></p>",
-        (f'<p><a href="{esc(report.explorer)}">Interactive explorer</a>: the regime map, every equilibrium '
-         "at a clicked point, the force curve and dynamic runs (one offline page).</p>" if report.explorer else
-         f'<p class="err">explorer not written: {esc(report.explorer_error)}</p>' if report.explorer_error else ""),
+        (
+            f'<p><a href="{esc(report.explorer)}">Interactive explorer</a>: the regime map, every equilibrium '
+            "at a clicked point, the force curve and dynamic runs (one offline page).</p>"
+            if report.explorer
+            else f'<p class="err">explorer not written: {esc(report.explorer_error)}</p>'
+            if report.explorer_error
+            else ""
+        ),
         "<h2>Quantitative claims</h2>",
         "<p>The claims tied to the figures on this page.</p>" if subset else "",
         "<table><tr><th>claim</th><th>paper</th><th>computed</th><th>agrees</th></tr>",
@@ -356,8 +436,9 @@ def render_html(report: Report, *, quick: bool = False, subset: bool = False) ->
         else:
             verdict = '<span class="ok">yes</span>' if c.ok else '<span class="bad">no</span>'
             if c.finding:  # a comparison with the experiments: a finding either way
-                verdict = ('<span class="ok">agreement</span>' if c.ok else
-                           '<span class="bad">DISAGREEMENT</span>') + "<br><small>(experiment; a finding)</small>"
+                verdict = (
+                    '<span class="ok">agreement</span>' if c.ok else '<span class="bad">DISAGREEMENT</span>'
+                ) + "<br><small>(experiment; a finding)</small>"
             value = esc(c.value)
         parts.append(f"<tr><td>{esc(c.text)}</td><td>{esc(c.paper)}</td><td>{value}</td><td>{verdict}</td></tr>")
     parts.append("</table><h2>Figures</h2>")
@@ -372,8 +453,10 @@ def render_html(report: Report, *, quick: bool = False, subset: bool = False) ->
             parts.append(f"<p><small>computed in {f.seconds:.1f} s (its runs and drawing)</small></p>")
         parts.append("</div></div>")
     # lets a headless browser report how many images actually decoded (tests/test_paper.py)
-    parts.append("<script>window.addEventListener('load',function(){var im=document.images,n=0;"
-                 "for(var i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0)n++;}"
-                 "document.body.setAttribute('data-images-loaded',n+'/'+im.length);});</script>")
+    parts.append(
+        "<script>window.addEventListener('load',function(){var im=document.images,n=0;"
+        "for(var i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0)n++;}"
+        "document.body.setAttribute('data-images-loaded',n+'/'+im.length);});</script>"
+    )
     parts.append("</body></html>")
     return "\n".join(parts)

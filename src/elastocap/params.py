@@ -18,9 +18,24 @@ import math
 from dataclasses import dataclass
 from numbers import Real
 
-__all__ = ["as_float", "Range", "RANGES", "check", "check_positive", "check_finite", "check_gamma",
-           "check_hinf", "check_adhesion", "GAMMA_MAX", "HINF_MIN", "HINF_MAX", "RTOL_RANGE",
-           "ATOL_RANGE", "PAPER_ADHESION", "CELLS_RANGE"]
+__all__ = [
+    "as_float",
+    "Range",
+    "RANGES",
+    "check",
+    "check_positive",
+    "check_finite",
+    "check_gamma",
+    "check_hinf",
+    "check_adhesion",
+    "GAMMA_MAX",
+    "HINF_MIN",
+    "HINF_MAX",
+    "RTOL_RANGE",
+    "ATOL_RANGE",
+    "PAPER_ADHESION",
+    "CELLS_RANGE",
+]
 
 #: largest deformability the statics answer to 1e-10: the sharp contacting branch is
 #: parametrised by ``s = C/R_M``, which near flooding (``1 - s ~ Gamma^(-1/4)``) resolves the
@@ -135,8 +150,9 @@ def check_gamma(value) -> float:
     """The deformability, in ``(0, GAMMA_MAX]`` (:data:`RANGES`)."""
     x = check_positive("gamma", value)
     if x > GAMMA_MAX:
-        raise ValueError(f"`gamma` must be at most {GAMMA_MAX:g} (the representable range of the statics), "
-                         f"got {value!r}.")
+        raise ValueError(
+            f"`gamma` must be at most {GAMMA_MAX:g} (the representable range of the statics), got {value!r}."
+        )
     return x
 
 
@@ -144,8 +160,9 @@ def check_hinf(value) -> float:
     """The clamp height, within ``[HINF_MIN, HINF_MAX]`` (:data:`RANGES`)."""
     x = check_positive("hinf", value)
     if not HINF_MIN <= x <= HINF_MAX:
-        raise ValueError(f"`hinf` must lie in [{HINF_MIN:g}, {HINF_MAX:g}] (the representable range of the "
-                         f"statics), got {value!r}.")
+        raise ValueError(
+            f"`hinf` must lie in [{HINF_MIN:g}, {HINF_MAX:g}] (the representable range of the statics), got {value!r}."
+        )
     return x
 
 

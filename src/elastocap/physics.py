@@ -125,8 +125,7 @@ class Physics:
         if self.membrane:
             return Physics(film=0.0, adhesion=self.adhesion)
         nu = self.poisson_ratio if self.edge == "pinned" else 0.5
-        return Physics(film=0.0, adhesion=self.adhesion, bending=self.bending, edge=self.edge,
-                       poisson_ratio=nu)
+        return Physics(film=0.0, adhesion=self.adhesion, bending=self.bending, edge=self.edge, poisson_ratio=nu)
 
     @property
     def bending_length(self) -> float:
@@ -147,19 +146,26 @@ class Physics:
         """
         if self.sharp:
             if self.adhesion > 0.0:
-                raise ValueError("`adhesion` > 0 needs a film (`film` > 0) in the dynamics: the sharp "
-                                 "model has no interaction between sheet and plate to carry it.")
+                raise ValueError(
+                    "`adhesion` > 0 needs a film (`film` > 0) in the dynamics: the sharp "
+                    "model has no interaction between sheet and plate to carry it."
+                )
             return self
         lo, hi = FILM_RANGE
         if not lo <= self.film <= hi:
-            raise ValueError(f"`film` must be 0 (sharp contact) or from {lo:g} to {hi:g} (units of V/L^2) "
-                             f"in the dynamics, got {self.film!r}.")
+            raise ValueError(
+                f"`film` must be 0 (sharp contact) or from {lo:g} to {hi:g} (units of V/L^2) "
+                f"in the dynamics, got {self.film!r}."
+            )
         w_max = min(ADHESION_MAX, ATTRACTION_MAX / self.film**2)
-        if self.adhesion > ADHESION_MAX or \
-                self.adhesion * self.film**2 > ATTRACTION_MAX * (1.0 + 1e-12):  # W = w_max is allowed
-            raise ValueError(f"`adhesion` must be at most {w_max:.4g} with `film` = {self.film:g} in the "
-                             f"dynamics (W <= {ADHESION_MAX:g} and W eps^2 <= {ATTRACTION_MAX:g}: a stronger "
-                             f"film attraction acts across the gap), got {self.adhesion!r}.")
+        if self.adhesion > ADHESION_MAX or self.adhesion * self.film**2 > ATTRACTION_MAX * (
+            1.0 + 1e-12
+        ):  # W = w_max is allowed
+            raise ValueError(
+                f"`adhesion` must be at most {w_max:.4g} with `film` = {self.film:g} in the "
+                f"dynamics (W <= {ADHESION_MAX:g} and W eps^2 <= {ATTRACTION_MAX:g}: a stronger "
+                f"film attraction acts across the gap), got {self.adhesion!r}."
+            )
         return self
 
     # ------------------------------------------------------------------ records
@@ -172,8 +178,9 @@ class Physics:
         """The inverse of :meth:`as_dict`; unknown keys are refused, missing ones take defaults."""
         unknown = set(values) - {f.name for f in fields(cls)}
         if unknown:
-            raise ValueError(f"unknown physics field(s) {sorted(unknown)}; allowed: "
-                             f"{', '.join(f.name for f in fields(cls))}.")
+            raise ValueError(
+                f"unknown physics field(s) {sorted(unknown)}; allowed: {', '.join(f.name for f in fields(cls))}."
+            )
         return cls(**values)
 
     def __str__(self) -> str:

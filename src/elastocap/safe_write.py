@@ -30,8 +30,18 @@ import secrets
 import stat
 from pathlib import Path
 
-__all__ = ["OutputPathError", "NoSpaceError", "check_output_file", "check_output_dir", "atomic_path",
-           "write_bytes", "write_text", "fsync_dir", "TEMP_SUFFIX", "TEMP_STEM_CHARS"]
+__all__ = [
+    "OutputPathError",
+    "NoSpaceError",
+    "check_output_file",
+    "check_output_dir",
+    "atomic_path",
+    "write_bytes",
+    "write_text",
+    "fsync_dir",
+    "TEMP_SUFFIX",
+    "TEMP_STEM_CHARS",
+]
 
 #: suffix of the temporary files (hidden, next to the final name) that :func:`atomic_path` uses
 TEMP_SUFFIX = ".tmp"
@@ -55,8 +65,9 @@ def _check_name_length(p: Path, what: str, path) -> None:
     except (OSError, ValueError):
         return
     if len(os.fsencode(p.name)) > limit:
-        raise OutputPathError(f"{what} {str(path)!r}: the file name is longer than the {limit} bytes "
-                              "this file system allows.")
+        raise OutputPathError(
+            f"{what} {str(path)!r}: the file name is longer than the {limit} bytes this file system allows."
+        )
 
 
 def _probe_directory(directory: Path, what: str, path) -> None:
@@ -65,8 +76,9 @@ def _probe_directory(directory: Path, what: str, path) -> None:
     try:
         fd = os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
     except OSError as exc:
-        raise OutputPathError(f"{what} {str(path)!r}: cannot create files in directory "
-                              f"{str(directory)!r} ({_reason(exc)}).") from None
+        raise OutputPathError(
+            f"{what} {str(path)!r}: cannot create files in directory {str(directory)!r} ({_reason(exc)})."
+        ) from None
     os.close(fd)
     with contextlib.suppress(OSError):
         os.unlink(probe)
@@ -109,8 +121,9 @@ def _check_file(p: Path, what: str, path) -> Path:
     if p.is_dir():
         raise OutputPathError(f"{what} {str(path)!r} is a directory; give a file name.")
     if p.exists() and not p.is_file():
-        raise OutputPathError(f"{what} {str(path)!r} is not a regular file (a device, pipe or socket); "
-                              "give a file name.")
+        raise OutputPathError(
+            f"{what} {str(path)!r} is not a regular file (a device, pipe or socket); give a file name."
+        )
     p = _real(p)
     parent = p.parent
     if not parent.exists():
@@ -240,8 +253,9 @@ def write_bytes(path, data: bytes) -> None:
         if exc.errno not in _NO_SPACE:
             raise
         what = "disk quota exceeded" if exc.errno == errno.EDQUOT else "no space left on device"
-        raise NoSpaceError(exc.errno, f"{what} writing {len(data)} bytes to {str(path)!r} (nothing was "
-                                      "written there)") from None
+        raise NoSpaceError(
+            exc.errno, f"{what} writing {len(data)} bytes to {str(path)!r} (nothing was written there)"
+        ) from None
 
 
 def write_text(path, text: str, encoding: str = "utf-8") -> None:

@@ -114,8 +114,9 @@ class ForceApproach:
         return self.deficit - self.theory
 
 
-def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int = CELLS,
-                   times=None, levels: int = 2) -> ForceApproach:
+def force_approach(
+    gamma: float, hinf: float, t_end: float = 1e7, *, cells: int = CELLS, times=None, levels: int = 2
+) -> ForceApproach:
     """Simulate the approach to a contacting equilibrium on ``levels`` meshes and extrapolate.
 
     Parameters
@@ -147,14 +148,22 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
         raise ValueError(f"`levels` must be 2 or 3, got {levels!r}.")
     pred = dimple_prediction(gamma, hinf)
     if times is None:
-        times = np.geomspace(1.0, t_end, int(round(20 * np.log10(t_end))) + 1) if t_end > 1 \
-            else np.array([t_end])
+        times = np.geomspace(1.0, t_end, int(round(20 * np.log10(t_end))) + 1) if t_end > 1 else np.array([t_end])
     sizes = tuple(int(cells) * 2**j for j in range(levels))
     band = (pred.c / pred.r_m, NECK_WIDTH, NECK_REFINEMENT)  # the default mesh's neck band
     # the sharp model of the paper: the asymptotic theory is that of a neck closing without a film
-    runs = [simulate(gamma, hinf, t_end, times=times, options=SolverOptions(adapt=ADAPT), film=0,
-                     mesh=Mesh.graded(n, refinement=MENISCUS_REFINEMENT, neck=band))
-            for n in sizes]
+    runs = [
+        simulate(
+            gamma,
+            hinf,
+            t_end,
+            times=times,
+            options=SolverOptions(adapt=ADAPT),
+            film=0,
+            mesh=Mesh.graded(n, refinement=MENISCUS_REFINEMENT, neck=band),
+        )
+        for n in sizes
+    ]
     status = next((r.status for r in runs if r.status != "completed"), "completed")
     m = min(len(r.t) for r in runs)
     t = np.asarray(runs[0].t)[:m]
@@ -175,6 +184,5 @@ def force_approach(gamma: float, hinf: float, t_end: float = 1e7, *, cells: int 
         levels=sizes,
         deficits=defs,
         stats=tuple(dict(r.stats) for r in runs),
-        neck_cells=tuple(int(np.count_nonzero(r.alpha[-1] < 2.0 * r.alpha[-1].min()))
-                         for r in runs),
+        neck_cells=tuple(int(np.count_nonzero(r.alpha[-1] < 2.0 * r.alpha[-1].min())) for r in runs),
     )

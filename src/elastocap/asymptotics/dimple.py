@@ -194,12 +194,16 @@ def _contacting_equilibrium(gamma, hinf):
     if contacting:
         return contacting[-1]
     if not eqs:  # the drop floods the clamp: contact needs a larger clamp height
-        raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g}: "
-                         f"{flood_reason(gamma, hinf)}; the dimple law needs a contacting state "
-                         "(increase hinf).")
-    raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g} (the membrane "
-                     "does not touch the plate); the dimple law needs a contacting state "
-                     "(decrease hinf or increase gamma).")
+        raise ValueError(
+            f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g}: "
+            f"{flood_reason(gamma, hinf)}; the dimple law needs a contacting state "
+            "(increase hinf)."
+        )
+    raise ValueError(
+        f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g} (the membrane "
+        "does not touch the plate); the dimple law needs a contacting state "
+        "(decrease hinf or increase gamma)."
+    )
 
 
 def dimple_prediction(gamma: float, hinf: float) -> DimplePrediction:
@@ -305,9 +309,7 @@ def fit_power_law(t, y, t_range=None) -> PowerLawFit:
     if np.any(sel & ((t <= 0) | (y <= 0))):
         raise ValueError("`t` and `y` must be positive inside `t_range` for a log-log fit.")
     if sel.sum() < MIN_FIT_POINTS:
-        raise ValueError(
-            f"`t_range` must contain at least {MIN_FIT_POINTS} finite points, got {int(sel.sum())}."
-        )
+        raise ValueError(f"`t_range` must contain at least {MIN_FIT_POINTS} finite points, got {int(sel.sum())}.")
     lt, ly = np.log(t[sel]), np.log(y[sel])
     n = lt.size
     lt_mean = lt.mean()

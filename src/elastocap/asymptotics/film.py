@@ -98,13 +98,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..contact import ContactModel
-from ..physics import Physics
 from ..params import check_positive
+from ..physics import Physics
 
-__all__ = ["RegularisedEquilibrium", "film_residuals", "regularised_equilibrium_asymptotic",
-           "edge_offset", "edge_curvature_integral", "ContactTimePrediction",
-           "contact_time_prediction", "sealed_meniscus_height", "reopening_radius", "ring_flux",
-           "STEADY_STATE_EXPONENT", "CONTACT_TIME_EXPONENT"]
+__all__ = [
+    "RegularisedEquilibrium",
+    "film_residuals",
+    "regularised_equilibrium_asymptotic",
+    "edge_offset",
+    "edge_curvature_integral",
+    "ContactTimePrediction",
+    "contact_time_prediction",
+    "sealed_meniscus_height",
+    "reopening_radius",
+    "ring_flux",
+    "STEADY_STATE_EXPONENT",
+    "CONTACT_TIME_EXPONENT",
+]
 
 #: leading power of eps in the steady-state correction: eps^(8/9) without adhesion (the film
 #: under a suction P_s is (2 eps^8/P_s)^(1/9) thick), eps with adhesion (film at the energy minimum)
@@ -124,8 +134,9 @@ def _model(physics) -> ContactModel:
     raise ValueError(f"`physics` must be an elastocap.Physics, got {physics!r}.")
 
 
-def edge_offset(physics: Physics, suction: float, gamma: float | None = None,
-                c: float | None = None) -> tuple[float, float]:
+def edge_offset(
+    physics: Physics, suction: float, gamma: float | None = None, c: float | None = None
+) -> tuple[float, float]:
     """``(h_f, delta)``: flat-film thickness and lift of the outer membrane (module docstring).
 
     ``delta = h_f + (W + e(h_f))/P_s + K/(Gamma C P_s)``: ``(9/8) h_f`` for ``W = 0``; both 0
@@ -167,14 +178,12 @@ def edge_curvature_integral(physics: Physics, suction: float, gamma: float) -> f
         h = h_f * math.exp(s)
         edge = suction * (h - h_f) + float(contact.film_energy(h)) - e_f
         outer = suction * (h - h_f) - e_f
-        return (math.sqrt(2.0 * gamma * max(edge, 0.0))
-                - math.sqrt(2.0 * gamma * max(outer, 0.0))) * h
+        return (math.sqrt(2.0 * gamma * max(edge, 0.0)) - math.sqrt(2.0 * gamma * max(outer, 0.0))) * h
 
     # without adhesion H'_outer vanishes below h_f + e(h_f)/P_s: a kink, integrated piecewise
     kink = math.log1p(e_f / (suction * h_f)) if e_f > 0.0 else 0.0
     pieces = [(0.0, kink), (kink, math.log(1e5))] if kink > 0.0 else [(0.0, math.log(1e5))]
-    return float(sum(quad(integrand, a, b, limit=200, epsabs=1e-16, epsrel=1e-9)[0]
-                     for a, b in pieces))
+    return float(sum(quad(integrand, a, b, limit=200, epsabs=1e-16, epsrel=1e-9)[0] for a, b in pieces))
 
 
 def film_residuals(x, gamma: float, hinf: float, physics: Physics) -> np.ndarray:
@@ -193,11 +202,14 @@ def film_residuals(x, gamma: float, hinf: float, physics: Physics) -> np.ndarray
     lrc = math.log(r / c)
     h_r = delta + b * lrc + a * (r * r - c * c)
     slope = b / r + 2.0 * a * r
-    outer = (delta * 0.5 * (r * r - c * c) + b * (0.5 * r * r * lrc - 0.25 * (r * r - c * c))
-             + 0.25 * a * (r * r - c * c) ** 2)
-    return np.array([h_r - h,
-                     r * math.log(r) * slope - (h - hinf),
-                     math.pi * c * c * h_f + 2.0 * math.pi * outer - 1.0])
+    outer = (
+        delta * 0.5 * (r * r - c * c)
+        + b * (0.5 * r * r * lrc - 0.25 * (r * r - c * c))
+        + 0.25 * a * (r * r - c * c) ** 2
+    )
+    return np.array(
+        [h_r - h, r * math.log(r) * slope - (h - hinf), math.pi * c * c * h_f + 2.0 * math.pi * outer - 1.0]
+    )
 
 
 @dataclass(frozen=True)
@@ -229,8 +241,9 @@ class RegularisedEquilibrium:
     force: float
 
 
-def regularised_equilibrium_asymptotic(gamma: float, hinf: float, physics: Physics,
-                                       start=None) -> RegularisedEquilibrium:
+def regularised_equilibrium_asymptotic(
+    gamma: float, hinf: float, physics: Physics, start=None
+) -> RegularisedEquilibrium:
     """Solve :func:`film_residuals` by Newton's method from the sharp statics (or ``start``).
 
     Parameters
@@ -256,11 +269,11 @@ def regularised_equilibrium_asymptotic(gamma: float, hinf: float, physics: Physi
     if start is None:
         from ..statics import equilibria
 
-        eqs = [e for e in equilibria(gamma, hinf, physics=physics)
-               if e.contact and e.stable]
+        eqs = [e for e in equilibria(gamma, hinf, physics=physics) if e.contact and e.stable]
         if not eqs:
-            raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, "
-                             f"hinf={hinf:g}, adhesion={contact.adhesion:g}.")
+            raise ValueError(
+                f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g}, adhesion={contact.adhesion:g}."
+            )
         start = (eqs[-1].r_m, eqs[-1].h_m, eqs[-1].c)
     x = np.array(start, dtype=float)
     step = 1e-7
@@ -270,12 +283,12 @@ def regularised_equilibrium_asymptotic(gamma: float, hinf: float, physics: Physi
         for j in range(3):  # central differences: the residuals are smooth, 3x3
             dx = np.zeros(3)
             dx[j] = step * max(abs(x[j]), 1e-3)
-            jac[:, j] = (film_residuals(x + dx, gamma, hinf, physics)
-                         - film_residuals(x - dx, gamma, hinf, physics)) / (2.0 * dx[j])
+            jac[:, j] = (
+                film_residuals(x + dx, gamma, hinf, physics) - film_residuals(x - dx, gamma, hinf, physics)
+            ) / (2.0 * dx[j])
         dx = np.linalg.solve(jac, -f)
         lam = 1.0
-        while not (0.0 < x[2] + lam * dx[2] < x[0] + lam * dx[0] < 1.0
-                   and x[1] + lam * dx[1] > 0.0):
+        while not (0.0 < x[2] + lam * dx[2] < x[0] + lam * dx[0] < 1.0 and x[1] + lam * dx[1] > 0.0):
             lam *= 0.5
             if lam < 1e-8:
                 raise RuntimeError("regularised equilibrium: Newton step leaves 0 < C < R_M < 1")
@@ -286,8 +299,9 @@ def regularised_equilibrium_asymptotic(gamma: float, hinf: float, physics: Physi
         raise RuntimeError("regularised equilibrium: Newton did not converge")
     r, h, c = (float(v) for v in x)
     h_f, delta = edge_offset(physics, 2.0 / h, gamma, c)
-    return RegularisedEquilibrium(gamma, hinf, physics, r, h, c, h_f, delta,
-                                  2.0 * math.pi / gamma * (h - hinf) / math.log(r))
+    return RegularisedEquilibrium(
+        gamma, hinf, physics, r, h, c, h_f, delta, 2.0 * math.pi / gamma * (h - hinf) / math.log(r)
+    )
 
 
 @dataclass(frozen=True)
@@ -318,8 +332,7 @@ class ContactTimePrediction:
     t_eps: float
 
 
-def contact_time_prediction(gamma: float, hinf: float, physics: Physics,
-                            theta: float = 2.0) -> ContactTimePrediction:
+def contact_time_prediction(gamma: float, hinf: float, physics: Physics, theta: float = 2.0) -> ContactTimePrediction:
     """Predicted contact time of the dimple neck (module docstring), for ``W = 0`` films."""
     from .dimple import dimple_prediction
 
@@ -328,13 +341,19 @@ def contact_time_prediction(gamma: float, hinf: float, physics: Physics,
     if contact.sharp:
         raise ValueError("`physics` must have a film (film > 0): the sharp neck never closes.")
     if contact.adhesion:
-        raise ValueError("`physics` must have adhesion 0: the neck law eq:DimpleScaling is the "
-                         "statics without adhesion.")
+        raise ValueError(
+            "`physics` must have adhesion 0: the neck law eq:DimpleScaling is the statics without adhesion."
+        )
     p = dimple_prediction(gamma, hinf)
     h_f = contact.film_thickness(p.suction)
-    return ContactTimePrediction(p.hmin_coef, p.suction, h_f, theta,
-                                 (p.hmin_coef / (theta * h_f)) ** 2,
-                                 (p.hmin_coef / (theta * contact.film)) ** 2)
+    return ContactTimePrediction(
+        p.hmin_coef,
+        p.suction,
+        h_f,
+        theta,
+        (p.hmin_coef / (theta * h_f)) ** 2,
+        (p.hmin_coef / (theta * contact.film)) ** 2,
+    )
 
 
 def _dry_slope(hinf, r_m, h_m):
@@ -364,8 +383,9 @@ def sealed_meniscus_height(gamma: float, hinf: float, r_m: float, physics: Physi
         ps = 2.0 / h_m
         h_f = contact.film_thickness(ps)
         s = _dry_slope(hinf, r_m, h_m)
-        return (ps * (h_m - h_f) + float(contact.film_energy(h_m)) - float(contact.film_energy(h_f))
-                - s * s / (2.0 * gamma))
+        return (
+            ps * (h_m - h_f) + float(contact.film_energy(h_m)) - float(contact.film_energy(h_f)) - s * s / (2.0 * gamma)
+        )
 
     lo, hi = contact.film * (1.0 + 1e-9), hinf * (1.0 - 1e-12)
     if excess(lo) >= 0.0 or excess(hi) <= 0.0:

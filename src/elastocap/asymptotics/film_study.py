@@ -29,11 +29,26 @@ import numpy as np
 
 from ..physics import Physics
 
-__all__ = ["SteadyState", "regularised_steady_state", "richardson", "crossing_time",
-           "equilibrium_suction", "meniscus_gap", "seal_time", "reopen_time", "contact_time",
-           "drain_time",
-           "MeniscusRing", "meniscus_ring", "max_relative_deviation", "local_exponents",
-           "SEAL_FACTOR", "REOPEN_FACTOR", "CONTACT_THETA", "DRAIN_FACTOR"]
+__all__ = [
+    "SteadyState",
+    "regularised_steady_state",
+    "richardson",
+    "crossing_time",
+    "equilibrium_suction",
+    "meniscus_gap",
+    "seal_time",
+    "reopen_time",
+    "contact_time",
+    "drain_time",
+    "MeniscusRing",
+    "meniscus_ring",
+    "max_relative_deviation",
+    "local_exponents",
+    "SEAL_FACTOR",
+    "REOPEN_FACTOR",
+    "CONTACT_THETA",
+    "DRAIN_FACTOR",
+]
 
 #: the meniscus is sealed while ``H_M <= SEAL_FACTOR eps`` (a sealed meniscus sits at ~1.15 eps)
 SEAL_FACTOR = 3.0
@@ -98,8 +113,7 @@ class SteadyState:
         return replace(self, start=how)
 
 
-def regularised_steady_state(gamma: float, hinf: float, physics: Physics, mesh=None, *,
-                             start=None) -> SteadyState:
+def regularised_steady_state(gamma: float, hinf: float, physics: Physics, mesh=None, *, start=None) -> SteadyState:
     """Steady state of the regularised dynamics on a mesh (module docstring).
 
     Parameters
@@ -133,8 +147,10 @@ def regularised_steady_state(gamma: float, hinf: float, physics: Physics, mesh=N
     hinf = check_positive("hinf", hinf)
     model = _physics(physics)
     if model.sharp:
-        raise ValueError("`physics` must have a film (film > 0): the sharp discrete model has no "
-                         "contacting steady state (use elastocap.equilibria).")
+        raise ValueError(
+            "`physics` must have a film (film > 0): the sharp discrete model has no "
+            "contacting steady state (use elastocap.equilibria)."
+        )
     at = ControlValues(gamma, hinf)
     if isinstance(start, Result):
         if mesh is not None:
@@ -150,26 +166,25 @@ def regularised_steady_state(gamma: float, hinf: float, physics: Physics, mesh=N
     if isinstance(mesh, Mesh):
         msh = mesh
     elif mesh is None or (isinstance(mesh, (int, np.integer)) and not isinstance(mesh, bool)):
-        msh = default_mesh(gamma, hinf, **({} if mesh is None else {"n": int(mesh)}),
-                           physics=model)
+        msh = default_mesh(gamma, hinf, **({} if mesh is None else {"n": int(mesh)}), physics=model)
     else:
         raise ValueError(f"`mesh` must be a Mesh, a number of cells or None, got {mesh!r}.")
     eq = start
     if eq is None:
         from ..statics import equilibria
 
-        eqs = [e for e in equilibria(gamma, hinf, physics=model)
-               if e.contact and e.stable]
+        eqs = [e for e in equilibria(gamma, hinf, physics=model) if e.contact and e.stable]
         if not eqs:
-            raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, "
-                             f"hinf={hinf:g}, adhesion={model.adhesion:g} to start from.")
+            raise ValueError(
+                f"no stable contacting equilibrium at gamma={gamma:g}, "
+                f"hinf={hinf:g}, adhesion={model.adhesion:g} to start from."
+            )
         eq = eqs[-1]
     if not (hasattr(eq, "profile") and hasattr(eq, "r_m") and hasattr(eq, "h_m")):
         raise ValueError("`start` must be None, an Equilibrium or a Result.")
     disc = Discretization(msh, gamma_ref=gamma, physics=model)
     floor = model.contact.film_thickness(2.0 / eq.h_m)
-    return _steady(disc, at, disc.state_from_profile(eq.r_m, eq.profile, at, floor=floor), model,
-                   "statics")
+    return _steady(disc, at, disc.state_from_profile(eq.r_m, eq.profile, at, floor=floor), model, "statics")
 
 
 def _steady(disc, at, y0, model, how) -> SteadyState:
@@ -177,8 +192,21 @@ def _steady(disc, at, y0, model, how) -> SteadyState:
 
     y = discrete_equilibrium(disc, at, y0)
     d = disc.diagnostics(y, at)
-    return SteadyState(at.gamma, at.control, model, d["force"], d["r_m"], d["h_m"], d["h_center"],
-                       d["h_min"], model.contact.film_thickness(2.0 / d["h_m"]), disc.n, how, y, disc.mesh)
+    return SteadyState(
+        at.gamma,
+        at.control,
+        model,
+        d["force"],
+        d["r_m"],
+        d["h_m"],
+        d["h_center"],
+        d["h_min"],
+        model.contact.film_thickness(2.0 / d["h_m"]),
+        disc.n,
+        how,
+        y,
+        disc.mesh,
+    )
 
 
 def richardson(coarse: float, fine: float, order: float = 2.0, ratio: float = 2.0) -> float:
@@ -226,8 +254,7 @@ def equilibrium_suction(result) -> float:
     gamma, hinf = result.params.get("gamma"), result.params.get("hinf")
     if not all(isinstance(v, (int, float)) for v in (gamma, hinf)):
         raise ValueError("the run's gamma and hinf must be numbers to find its equilibrium.")
-    eqs = [e for e in equilibria(float(gamma), float(hinf), physics=result.physics)
-           if e.contact and e.stable]
+    eqs = [e for e in equilibria(float(gamma), float(hinf), physics=result.physics) if e.contact and e.stable]
     if not eqs:
         raise ValueError(f"no stable contacting equilibrium at gamma={gamma:g}, hinf={hinf:g}.")
     return 2.0 / eqs[-1].h_m
@@ -261,15 +288,13 @@ def reopen_time(result, factor: float = REOPEN_FACTOR, seal_factor: float = SEAL
     return crossing_time(result.t, meniscus_gap(result), factor * eps, after=t_seal)
 
 
-def contact_time(result, theta: float = CONTACT_THETA, suction: float | None = None,
-                 after: float = 0.0) -> float:
+def contact_time(result, theta: float = CONTACT_THETA, suction: float | None = None, after: float = 0.0) -> float:
     """First time ``> after`` at which ``H_min <= theta h_f`` (``h_f`` under ``suction``, default
     the equilibrium meniscus suction :func:`equilibrium_suction`).  For a run whose meniscus
     sealed, pass ``after=reopen_time(result)``: the sealed meniscus itself is on the film."""
     model = _film_of(result)
     ps = equilibrium_suction(result) if suction is None else suction
-    return crossing_time(result.t, result.h_min, theta * model.contact.film_thickness(ps), falling=True,
-                         after=after)
+    return crossing_time(result.t, result.h_min, theta * model.contact.film_thickness(ps), falling=True, after=after)
 
 
 def drain_time(result, factor: float = DRAIN_FACTOR, suction: float | None = None) -> float:
@@ -323,8 +348,9 @@ def meniscus_ring(result, k: int = -1, factor: float = SEAL_FACTOR) -> MeniscusR
         f = math.log(h[j - 1] / level) / math.log(h[j - 1] / h[j])
         inner = float(x[j - 1] + f * (x[j] - x[j - 1]))
     speed = float(np.gradient(result.r_m, result.t)[k]) if nt > 2 else math.nan
-    return MeniscusRing(float(result.t[k]), float(result.r_m[k]), float(result.h_m[k]), inner,
-                        float(result.r_m[k]) - inner, speed)
+    return MeniscusRing(
+        float(result.t[k]), float(result.r_m[k]), float(result.h_m[k]), inner, float(result.r_m[k]) - inner, speed
+    )
 
 
 # --------------------------------------------------------------------------- convergence

@@ -179,8 +179,13 @@ class JonesWilson:
 
         pts = [p for p in (-10.0, 0.0, 10.0) if z1 < p < z2]
         val, _ = quad(
-            lambda s: self(s) ** -3, z1, z2, points=pts or None,
-            epsabs=1e-15, epsrel=1e-12, limit=500,
+            lambda s: self(s) ** -3,
+            z1,
+            z2,
+            points=pts or None,
+            epsabs=1e-15,
+            epsrel=1e-12,
+            limit=500,
         )
         return float(self(z2, 2) - self(z1, 2)), float(val)
 

@@ -46,8 +46,14 @@ from functools import lru_cache
 
 import numpy as np
 
-__all__ = ["bending_tip_constant", "bending_peeling_speed", "pulling_peeling_speed", "PeelingFront",
-           "peeling_front", "FRONT_LEVEL"]
+__all__ = [
+    "bending_tip_constant",
+    "bending_peeling_speed",
+    "pulling_peeling_speed",
+    "PeelingFront",
+    "peeling_front",
+    "FRONT_LEVEL",
+]
 
 #: the front is where the gap, going out from the blister, first falls below this many film
 #: thicknesses h_f (the tip's shape is that of a travelling wave: any level in it moves at U)
@@ -76,14 +82,21 @@ def bending_tip_constant(extent: float = 80.0) -> float:
     def bc(ya, yb, p):
         k = p[0]
         c = w @ (yb - np.array([1.0, 0.0, 0.0, 0.0, 0.0]))
-        return np.array([ya[4] - 4.0 / (3.0 * k * k * z0**3), ya[3] + 2.0 / (3.0 * k * k * z0**2),
-                         ya[2] - (k + 2.0 / (3.0 * k * k * z0)), c.real, c.imag, ya[0] - 0.5 * k * z0 * z0])
+        return np.array(
+            [
+                ya[4] - 4.0 / (3.0 * k * k * z0**3),
+                ya[3] + 2.0 / (3.0 * k * k * z0**2),
+                ya[2] - (k + 2.0 / (3.0 * k * k * z0)),
+                c.real,
+                c.imag,
+                ya[0] - 0.5 * k * z0 * z0,
+            ]
+        )
 
     z = np.linspace(z0, 20.0, 4001)
     blend = 0.5 * (1.0 - np.tanh(z))
     eta = 1.0 + blend * 0.66 * z * z
-    y = np.vstack([eta, np.gradient(eta, z), np.gradient(np.gradient(eta, z), z), np.zeros_like(z),
-                   np.zeros_like(z)])
+    y = np.vstack([eta, np.gradient(eta, z), np.gradient(np.gradient(eta, z), z), np.zeros_like(z), np.zeros_like(z)])
     sol = solve_bvp(fun, bc, z, y, p=[1.33], tol=1e-10, max_nodes=500000)
     if not sol.success:
         raise RuntimeError(f"the bending tip did not converge: {sol.message}")
@@ -148,5 +161,5 @@ def peeling_front(result, k: int = -1, level: float = FRONT_LEVEL) -> PeelingFro
     curv = 2.0 * (slope[j] - slope[j - 1]) / (R[j + 1] - R[j - 1])
     behind = R[j] > 0.5 * r_f
     kappa = float(curv[behind].max())
-    theta = float(np.abs(slope[: i]).max())
+    theta = float(np.abs(slope[:i]).max())
     return PeelingFront(float(r_f), h_f, kappa, theta, math.sqrt(bending_tip_constant() * h_f / kappa))

@@ -7,9 +7,35 @@ the user there, in one place); :mod:`.outcome` says what the outcomes mean (exit
 input, one-line messages).
 """
 
-from .commands import COMMANDS, _command_module, build_parser, exit_status_table, main
-from .outcome import (DEBUG_ENV, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK, EXIT_STATUS, EXIT_USAGE, UsageError,
-                      exit_status_help)
+from .commands import (
+    COMMANDS,
+    _command_module,  # noqa: F401 - re-exported for the tests
+    build_parser,
+    exit_status_table,
+    main,
+)
+from .outcome import (
+    DEBUG_ENV,
+    EXIT_INCOMPLETE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_STATUS,
+    EXIT_USAGE,
+    UsageError,
+    exit_status_help,
+)
 
-__all__ = ["main", "build_parser", "COMMANDS", "exit_status_table", "exit_status_help", "UsageError", "EXIT_OK",
-           "EXIT_INCOMPLETE", "EXIT_USAGE", "EXIT_INTERRUPTED", "EXIT_STATUS", "DEBUG_ENV"]
+__all__ = [
+    "main",
+    "build_parser",
+    "COMMANDS",
+    "exit_status_table",
+    "exit_status_help",
+    "UsageError",
+    "EXIT_OK",
+    "EXIT_INCOMPLETE",
+    "EXIT_USAGE",
+    "EXIT_INTERRUPTED",
+    "EXIT_STATUS",
+    "DEBUG_ENV",
+]

@@ -38,8 +38,10 @@ def _equilibria(answer) -> None:
     for i, e in enumerate(answer.equilibria, 1):
         state = "contact" if e.contact else "non-contact"
         force = with_sigma(e.force, _sigma(answer, f"force[{i}]"), 1e3, "").strip()
-        print(f"  {i:>2} {state:<12} {'stable' if e.stable else 'unstable':<9} {force:>20} "
-              f"{e.r_m * 1e3:>9.4g} {e.c * 1e3:>8.4g} {e.h_m * 1e6:>9.4g}")
+        print(
+            f"  {i:>2} {state:<12} {'stable' if e.stable else 'unstable':<9} {force:>20} "
+            f"{e.r_m * 1e3:>9.4g} {e.c * 1e3:>8.4g} {e.h_m * 1e6:>9.4g}"
+        )
 
 
 def _verdict(answer) -> None:
@@ -48,9 +50,11 @@ def _verdict(answer) -> None:
     load = answer.load
     if not stable:
         flood = answer.thresholds["flooding"]
-        print(f"\nwill it hold? no: at {s.gap * 1e3:.4g} mm no equilibrium holds the drop inside the clamp "
-              f"(the statics flood below {flood * 1e3:.4g} mm at this tension); above that gap a stable state "
-              f"holds with at most {answer.capacity.force * 1e3:.4g} mN, the static capacity")
+        print(
+            f"\nwill it hold? no: at {s.gap * 1e3:.4g} mm no equilibrium holds the drop inside the clamp "
+            f"(the statics flood below {flood * 1e3:.4g} mm at this tension); above that gap a stable state "
+            f"holds with at most {answer.capacity.force * 1e3:.4g} mN, the static capacity"
+        )
         return
     e = stable[-1]
     state = "contacting" if e.contact else "non-contacting"
@@ -71,16 +75,22 @@ def _thresholds(answer) -> None:
     th = answer.thresholds
     parts = [f"flooding below {with_sigma(th['flooding'], _sigma(answer, 'gap_flooding'), 1e3, 'mm')}"]
     if th.get("contact_onset") is not None:
-        parts.append(f"contact onset at {with_sigma(th['contact_onset'], _sigma(answer, 'gap_contact_onset'), 1e3, 'mm')}")
+        parts.append(
+            f"contact onset at {with_sigma(th['contact_onset'], _sigma(answer, 'gap_contact_onset'), 1e3, 'mm')}"
+        )
     for key, gap in th.items():
         if key.endswith("fold") or key.endswith("'"):
             name = "gap_" + key.replace("'", "")
             parts.append(f"{key.replace('_', ' ')} at {with_sigma(gap, _sigma(answer, name), 1e3, 'mm')}")
     print(f"\ngaps at T = {s.tension:.4g} N/m: " + ", ".join(parts))
     cap = answer.capacity
-    where = ("approached as the gap closes to " if not cap.attained else "at ") + f"{cap.gap * 1e3:.4g} mm ({cap.where})"
-    print(f"static capacity (largest force of a stable state at this tension): "
-          f"{with_sigma(cap.force, _sigma(answer, 'capacity'), 1e3, 'mN')}, {where}")
+    where = (
+        "approached as the gap closes to " if not cap.attained else "at "
+    ) + f"{cap.gap * 1e3:.4g} mm ({cap.where})"
+    print(
+        f"static capacity (largest force of a stable state at this tension): "
+        f"{with_sigma(cap.force, _sigma(answer, 'capacity'), 1e3, 'mN')}, {where}"
+    )
 
 
 def _approach(answer) -> None:
@@ -91,22 +101,30 @@ def _approach(answer) -> None:
     if a.reason:
         print(f"\napproach (dynamics): not run: {a.reason}")
         return
-    print(f"\napproach (dynamics from the flat start at {s.gap * 1e3:.4g} mm; {a.physics}, {a.cells} cells, "
-          f"run to {a.t_end:.4g} s, status {a.status}):")
+    print(
+        f"\napproach (dynamics from the flat start at {s.gap * 1e3:.4g} mm; {a.physics}, {a.cells} cells, "
+        f"run to {a.t_end:.4g} s, status {a.status}):"
+    )
     if a.target_force is None:
-        print(f"  no static state to approach: at {a.t_end:.4g} s the force is {a.final_force * 1e3:.4g} mN and "
-              f"the meniscus at r_M = {a.final_radius * 1e3:.4g} mm of the clamp's {s.radius * 1e3:.4g} mm"
-              + (f" ({a.message})" if a.status != "completed" else ""))
+        print(
+            f"  no static state to approach: at {a.t_end:.4g} s the force is {a.final_force * 1e3:.4g} mN and "
+            f"the meniscus at r_M = {a.final_radius * 1e3:.4g} mm of the clamp's {s.radius * 1e3:.4g} mm"
+            + (f" ({a.message})" if a.status != "completed" else "")
+        )
     else:
-        parts = [f"{int(round(100 * f))} % at " + (f"{t:.4g} s" if t is not None else "- (not within the run)")
-                 for f, t in a.times.items()]
+        parts = [
+            f"{int(round(100 * f))} % at " + (f"{t:.4g} s" if t is not None else "- (not within the run)")
+            for f, t in a.times.items()
+        ]
         print(f"  the force reaches {a.target_force * 1e3:.4g} mN ({a.target_state}): " + "; ".join(parts))
         if any(t is None for t in a.times.values()):
             print(f"  (at the end of the run, {a.t_end:.4g} s, the force is {a.final_force * 1e3:.4g} mN)")
     if answer.load is not None:
         t = a.load_time
-        print(f"  the load of {answer.load * 1e3:.4g} mN is reached " +
-              (f"at {t:.4g} s" if t is not None else "not within the run"))
+        print(
+            f"  the load of {answer.load * 1e3:.4g} mN is reached "
+            + (f"at {t:.4g} s" if t is not None else "not within the run")
+        )
 
 
 def _detachment(answer) -> None:
@@ -121,8 +139,10 @@ def _detachment(answer) -> None:
     for row in d["strategies"]:
         extra = ""
         if row["strategy"] == "optimal":
-            extra = (f"  ({100 * row['saving_vs_yank']:.3g} % less than yank: raise the tension to "
-                     f"{row['peel_to_tension_N_per_m']:.4g} N/m, then pull)")
+            extra = (
+                f"  ({100 * row['saving_vs_yank']:.3g} % less than yank: raise the tension to "
+                f"{row['peel_to_tension_N_per_m']:.4g} N/m, then pull)"
+            )
         elif answer.detachment["start"] == "contact":
             extra = "  (pull off at fixed tension)"
         print(f"  {row['strategy']:<8} {row['work_J']:.4g} J{extra}")

@@ -30,15 +30,26 @@ def _rule(name: str, option: str):
 def add_sheet_options(parser) -> None:
     """Add ``--bending``, ``--edge`` and ``--poisson-ratio`` (defaults: the paper's membrane)."""
     lo, hi = BENDING_RANGE
-    parser.add_argument("--bending", type=_rule("bending", "--bending"), default=0.0, metavar="BETA",
-                        help=f"bending stiffness beta = B/(T L^2) of the sheet: 0 (the paper's membrane, "
-                             f"default) or {lo:g}..{hi:g}")
-    parser.add_argument("--edge", choices=EDGES, default=EDGES[0],
-                        help="support of a bending sheet at R = 1: clamped (H' = 0) or pinned (no moment) "
-                             "(default: %(default)s)")
-    parser.add_argument("--poisson-ratio", type=_rule("poisson_ratio", "--poisson-ratio"), default=0.5,
-                        metavar="NU", help="Poisson ratio of a pinned bending sheet, in (-1, 0.5] "
-                                           "(default: %(default)s)")
+    parser.add_argument(
+        "--bending",
+        type=_rule("bending", "--bending"),
+        default=0.0,
+        metavar="BETA",
+        help=f"bending stiffness beta = B/(T L^2) of the sheet: 0 (the paper's membrane, default) or {lo:g}..{hi:g}",
+    )
+    parser.add_argument(
+        "--edge",
+        choices=EDGES,
+        default=EDGES[0],
+        help="support of a bending sheet at R = 1: clamped (H' = 0) or pinned (no moment) (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--poisson-ratio",
+        type=_rule("poisson_ratio", "--poisson-ratio"),
+        default=0.5,
+        metavar="NU",
+        help="Poisson ratio of a pinned bending sheet, in (-1, 0.5] (default: %(default)s)",
+    )
 
 
 def sheet_shorthands(args) -> dict:

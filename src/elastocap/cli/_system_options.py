@@ -17,15 +17,32 @@ from ._common import _usage
 __all__ = ["add_system_options", "system_changes", "build_from_args", "option_of", "in_option_names"]
 
 #: an example of each field, for the help
-EXAMPLES = {"surface_tension": "72mN/m", "contact_angle": "30deg", "tension": "0.1N/m", "volume": "20uL",
-            "radius": "10mm", "gap": "0.5mm", "viscosity": "1mPa.s", "youngs_modulus": "200kPa",
-            "thickness": "100um", "adhesion_energy": "2.9mJ/m^2", "film_thickness": "35nm"}
-WHAT = {"surface_tension": "surface tension of the liquid", "contact_angle": "contact angle",
-        "tension": "tension of the sheet", "volume": "drop volume", "radius": "clamp radius L",
-        "gap": "clamp height h_inf above the plate", "viscosity": "viscosity of the liquid",
-        "youngs_modulus": "Young's modulus of the sheet", "thickness": "thickness of the sheet",
-        "adhesion_energy": "work of adhesion of sheet and plate in the liquid",
-        "film_thickness": "liquid film the sheet keeps on the plate in the dynamics"}
+EXAMPLES = {
+    "surface_tension": "72mN/m",
+    "contact_angle": "30deg",
+    "tension": "0.1N/m",
+    "volume": "20uL",
+    "radius": "10mm",
+    "gap": "0.5mm",
+    "viscosity": "1mPa.s",
+    "youngs_modulus": "200kPa",
+    "thickness": "100um",
+    "adhesion_energy": "2.9mJ/m^2",
+    "film_thickness": "35nm",
+}
+WHAT = {
+    "surface_tension": "surface tension of the liquid",
+    "contact_angle": "contact angle",
+    "tension": "tension of the sheet",
+    "volume": "drop volume",
+    "radius": "clamp radius L",
+    "gap": "clamp height h_inf above the plate",
+    "viscosity": "viscosity of the liquid",
+    "youngs_modulus": "Young's modulus of the sheet",
+    "thickness": "thickness of the sheet",
+    "adhesion_energy": "work of adhesion of sheet and plate in the liquid",
+    "film_thickness": "liquid film the sheet keeps on the plate in the dynamics",
+}
 
 
 def option_of(name: str) -> str:
@@ -77,23 +94,36 @@ def add_system_options(parser, *, fields=tuple(FIELDS), with_preset: bool = True
 
     if with_preset:
         parser.add_argument("--preset", help="a preset of the paper as the base (see 'elastocap lab --list')")
-    parser.add_argument("--liquid", choices=list(LIQUIDS),
-                        help="a named liquid: its surface tension and viscosity (and, for the paper's oil, contact "
-                             "angle), with their sources ('elastocap lab --materials')")
-    parser.add_argument("--sheet", choices=list(SHEETS),
-                        help="a named sheet: its Young's modulus, Poisson ratio (and thickness)")
-    group = parser.add_argument_group("system", "PhysicalSystem fields, written as in a protocol file's [system] "
-                                                "table (a number and a unit; a bare number is SI; a value may carry "
-                                                "its uncertainty, e.g. '32.1 +- 0.2 mN/m')")
+    parser.add_argument(
+        "--liquid",
+        choices=list(LIQUIDS),
+        help="a named liquid: its surface tension and viscosity (and, for the paper's oil, contact "
+        "angle), with their sources ('elastocap lab --materials')",
+    )
+    parser.add_argument(
+        "--sheet", choices=list(SHEETS), help="a named sheet: its Young's modulus, Poisson ratio (and thickness)"
+    )
+    group = parser.add_argument_group(
+        "system",
+        "PhysicalSystem fields, written as in a protocol file's [system] "
+        "table (a number and a unit; a bare number is SI; a value may carry "
+        "its uncertainty, e.g. '32.1 +- 0.2 mN/m')",
+    )
     for name in fields:
-        group.add_argument(option_of(name), type=_field(name), metavar="Q",
-                           help=f"{WHAT[name]}, e.g. {EXAMPLES[name]}")
-    group.add_argument("--poisson-ratio", type=_poisson, metavar="NU",
-                       help="Poisson ratio of the sheet, in (-1, 0.5] (default: the sheet's, or the elastomer's)")
+        group.add_argument(option_of(name), type=_field(name), metavar="Q", help=f"{WHAT[name]}, e.g. {EXAMPLES[name]}")
+    group.add_argument(
+        "--poisson-ratio",
+        type=_poisson,
+        metavar="NU",
+        help="Poisson ratio of the sheet, in (-1, 0.5] (default: the sheet's, or the elastomer's)",
+    )
     group.add_argument("--edge", choices=EDGES, help="support of the sheet at the clamp (default: clamped)")
-    group.add_argument("--sheet-model", choices=SHEET_MODELS,
-                       help="membrane (the paper's, beta = 0; default) or bending (the sheet's own bending "
-                            "stiffness, from its Young's modulus, thickness and Poisson ratio)")
+    group.add_argument(
+        "--sheet-model",
+        choices=SHEET_MODELS,
+        help="membrane (the paper's, beta = 0; default) or bending (the sheet's own bending "
+        "stiffness, from its Young's modulus, thickness and Poisson ratio)",
+    )
 
 
 def system_changes(args) -> dict:
@@ -103,12 +133,11 @@ def system_changes(args) -> dict:
 
 def build_from_args(args, *, what: str):
     """The :class:`~elastocap.lab.PhysicalSystem` of the options (``UsageError`` naming the option)."""
-    from . import UsageError
     from ..lab.materials import build_system
+    from . import UsageError
 
     preset = getattr(args, "preset", None)
     try:
         return build_system(preset=preset, liquid=args.liquid, sheet=args.sheet, **system_changes(args))
     except ValueError as exc:
         raise UsageError(f"{what}: {in_option_names(str(exc)).rstrip('.')}") from None
-

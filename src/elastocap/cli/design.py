@@ -8,7 +8,6 @@ from __future__ import annotations
 
 from ._common import bounded_int, check_writable, print_json
 
-
 EPILOG = """\
 The system: the paper's load test (--preset load-test: the light mineral oil, the PVS sheet, L = 15 mm)
 unless a preset, materials (--liquid, --sheet) or fields (--radius, --surface-tension, ...) are given.
@@ -31,24 +30,41 @@ def register(sub) -> None:
     from ..lab.parameters import FIELDS
     from ._system_options import add_system_options
 
-    p = sub.add_parser("design", help="settings (volume, tension, gap) that hold a load within a wait",
-                       description="Design an adhesive: the drop volume, tension and gap that hold a load "
-                                   "with a margin within a wait, and the work to release it.",
-                       epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "design",
+        help="settings (volume, tension, gap) that hold a load within a wait",
+        description="Design an adhesive: the drop volume, tension and gap that hold a load "
+        "with a margin within a wait, and the work to release it.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--load", required=True, help="the load to hold: a force or a mass, e.g. 26.5mN or 2.7g")
-    p.add_argument("--max-wait", required=True, metavar="TIME",
-                   help="the longest wait from the flat start until the load is held, e.g. 30s")
+    p.add_argument(
+        "--max-wait",
+        required=True,
+        metavar="TIME",
+        help="the longest wait from the flat start until the load is held, e.g. 30s",
+    )
     p.add_argument("--volume", metavar="RANGE", help="drop volume range, e.g. 1uL..20uL (default), or one value")
     p.add_argument("--tension", metavar="RANGE", help="tension range, e.g. 0.5..10N/m (default), or one value")
     p.add_argument("--gap", metavar="RANGE", help="clamp height range, e.g. 0.1..2mm (default), or one value")
     p.add_argument("--max-release-work", metavar="WORK", help="the largest acceptable release work, e.g. 20uJ")
     p.add_argument("--margin", default="1.25", help="static force over load required (default: %(default)s)")
-    p.add_argument("--candidates", type=bounded_int("candidates", 1, 200), default=12,
-                   help="settings examined by the dynamics and the detachment (default: %(default)s)")
-    p.add_argument("--cells", type=bounded_int("cells", 10, 20_000),
-                   help="mesh cells of the dynamics runs (default: the dynamics' default mesh)")
+    p.add_argument(
+        "--candidates",
+        type=bounded_int("candidates", 1, 200),
+        default=12,
+        help="settings examined by the dynamics and the detachment (default: %(default)s)",
+    )
+    p.add_argument(
+        "--cells",
+        type=bounded_int("cells", 10, 20_000),
+        help="mesh cells of the dynamics runs (default: the dynamics' default mesh)",
+    )
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
-    p.add_argument("-o", "--output", metavar="FIG", help="write the figure of the scan and the trade-off (.png/.pdf/.svg)")
+    p.add_argument(
+        "-o", "--output", metavar="FIG", help="write the figure of the scan and the trade-off (.png/.pdf/.svg)"
+    )
     add_system_options(p, fields=tuple(k for k in FIELDS if k not in ("volume", "tension", "gap")))
     p.set_defaults(func=run)
 
@@ -82,8 +98,7 @@ def _inputs(args) -> dict:
     from ._system_options import system_changes
 
     try:
-        out = {"load": _load_newtons(args.load),
-               "max_wait": to_si("max_wait", args.max_wait, "time", positive=True)}
+        out = {"load": _load_newtons(args.load), "max_wait": to_si("max_wait", args.max_wait, "time", positive=True)}
         if args.max_release_work is not None:
             out["max_release_work"] = to_si("max_release_work", args.max_release_work, "energy", positive=True)
         for key in ("volume", "tension", "gap"):
@@ -107,8 +122,12 @@ def _base(args, fields):
         args.preset = "load-test"
     placeholder = {"volume": Q_(10.0, "uL"), "tension": Q_(1.0, "N/m"), "gap": Q_(1.0, "mm")}
     try:
-        return build_system(preset=args.preset, liquid=args.liquid, sheet=args.sheet,
-                            **{**({} if args.preset else placeholder), **fields})
+        return build_system(
+            preset=args.preset,
+            liquid=args.liquid,
+            sheet=args.sheet,
+            **{**({} if args.preset else placeholder), **fields},
+        )
     except ValueError as exc:
         raise _option_error(str(exc)) from None
 
@@ -138,33 +157,45 @@ def run(args) -> int:
 def _print(answer, figure) -> None:
     b = answer.base
     r = answer.ranges
-    print(f"design for a load of {answer.load * 1e3:.4g} mN (margin {answer.margin:g}: a static force of at least "
-          f"{answer.margin * answer.load * 1e3:.4g} mN), held within {answer.max_wait:.4g} s"
-          + (f", released with at most {answer.max_release_work:.4g} J" if answer.max_release_work else ""))
-    print(f"system: gamma_s = {b.surface_tension * 1e3:.4g} mN/m, theta = {b.contact_angle * 57.29577951308232:.4g} deg, "
-          f"L = {b.radius * 1e3:.4g} mm, mu = {b.viscosity:.4g} Pa s, {b.sheet_model}; V {r['volume'][0] * 1e9:.3g}.."
-          f"{r['volume'][1] * 1e9:.3g} uL, T {r['tension'][0]:.3g}..{r['tension'][1]:.3g} N/m, h_inf "
-          f"{r['gap'][0] * 1e3:.3g}..{r['gap'][1] * 1e3:.3g} mm")
-    print(f"capacity scan (statics): {answer.scanned} settings, {answer.held} hold the load with the margin; "
-          f"{len(answer.settings)} examined by the dynamics (flat start, run for {answer.max_wait:.4g} s) and the "
-          "detachment")
-    head = (f"   {'V [uL]':>7} {'T [N/m]':>8} {'h [mm]':>7} {'force [mN]':>10} {'x load':>6} {'state':<11} "
-            f"{'wait [s]':>9} {'release [J]':>11}  fails, warnings")
+    print(
+        f"design for a load of {answer.load * 1e3:.4g} mN (margin {answer.margin:g}: a static force of at least "
+        f"{answer.margin * answer.load * 1e3:.4g} mN), held within {answer.max_wait:.4g} s"
+        + (f", released with at most {answer.max_release_work:.4g} J" if answer.max_release_work else "")
+    )
+    print(
+        f"system: gamma_s = {b.surface_tension * 1e3:.4g} mN/m, theta = {b.contact_angle * 57.29577951308232:.4g} deg, "
+        f"L = {b.radius * 1e3:.4g} mm, mu = {b.viscosity:.4g} Pa s, {b.sheet_model}; V {r['volume'][0] * 1e9:.3g}.."
+        f"{r['volume'][1] * 1e9:.3g} uL, T {r['tension'][0]:.3g}..{r['tension'][1]:.3g} N/m, h_inf "
+        f"{r['gap'][0] * 1e3:.3g}..{r['gap'][1] * 1e3:.3g} mm"
+    )
+    print(
+        f"capacity scan (statics): {answer.scanned} settings, {answer.held} hold the load with the margin; "
+        f"{len(answer.settings)} examined by the dynamics (flat start, run for {answer.max_wait:.4g} s) and the "
+        "detachment"
+    )
+    head = (
+        f"   {'V [uL]':>7} {'T [N/m]':>8} {'h [mm]':>7} {'force [mN]':>10} {'x load':>6} {'state':<11} "
+        f"{'wait [s]':>9} {'release [J]':>11}  fails, warnings"
+    )
     print("\n" + head + "\n   " + "-" * (len(head) - 3))
     for s in sorted(answer.settings, key=lambda s: (not s.pareto, not s.feasible, s.release_work or 0.0)):
         wait = f"{s.wait:.4g}" if s.wait is not None else f">{answer.max_wait:.4g}"
         work = f"{s.release_work:.4g}" if s.release_work is not None else "-"
-        print(f" {'*' if s.pareto else ' '} {s.volume * 1e9:>7.4g} {s.tension:>8.4g} {s.gap * 1e3:>7.4g} "
-              f"{s.force * 1e3:>10.4g} {s.margin:>6.3g} {s.state:<11} {wait:>9} {work:>11}  "
-              + ", ".join((*s.fails, *(["validity warning"] if s.warnings else []))))
+        print(
+            f" {'*' if s.pareto else ' '} {s.volume * 1e9:>7.4g} {s.tension:>8.4g} {s.gap * 1e3:>7.4g} "
+            f"{s.force * 1e3:>10.4g} {s.margin:>6.3g} {s.state:<11} {wait:>9} {work:>11}  "
+            + ", ".join((*s.fails, *(["validity warning"] if s.warnings else [])))
+        )
     print(f"\nstatus: {answer.status}")
     if answer.recommended is None:
         print(f"binding constraint: {answer.binding}")
     else:
         s = answer.recommended
-        print(f"recommended (the Pareto setting with the least release work, {s.release_strategy} strategy): "
-              f"V = {s.volume * 1e9:.4g} uL, T = {s.tension:.4g} N/m, h_inf = {s.gap * 1e3:.4g} mm: "
-              f"{s.force * 1e3:.4g} mN static, the load held after {s.wait:.4g} s, released with {s.release_work:.4g} J")
+        print(
+            f"recommended (the Pareto setting with the least release work, {s.release_strategy} strategy): "
+            f"V = {s.volume * 1e9:.4g} uL, T = {s.tension:.4g} N/m, h_inf = {s.gap * 1e3:.4g} mm: "
+            f"{s.force * 1e3:.4g} mN static, the load held after {s.wait:.4g} s, released with {s.release_work:.4g} J"
+        )
         for w in s.warnings:
             print(f"warning (recommended setting): {w}")
         print(f"confirm: elastocap lab {_base_options(answer)}{answer.lab_command()}")
@@ -175,10 +206,18 @@ def _print(answer, figure) -> None:
 def _base_options(answer) -> str:
     """``elastocap lab`` options of the base system's fixed fields (every field, SI units)."""
     b = answer.base
-    parts = [f"--surface-tension {b.surface_tension:.10g}N/m", f"--contact-angle {b.contact_angle:.10g}rad",
-             f"--radius {b.radius:.10g}m", f"--viscosity {b.viscosity:.10g}Pa.s"]
-    for key, unit in (("youngs_modulus", "Pa"), ("thickness", "m"), ("adhesion_energy", "J/m^2"),
-                      ("film_thickness", "m")):
+    parts = [
+        f"--surface-tension {b.surface_tension:.10g}N/m",
+        f"--contact-angle {b.contact_angle:.10g}rad",
+        f"--radius {b.radius:.10g}m",
+        f"--viscosity {b.viscosity:.10g}Pa.s",
+    ]
+    for key, unit in (
+        ("youngs_modulus", "Pa"),
+        ("thickness", "m"),
+        ("adhesion_energy", "J/m^2"),
+        ("film_thickness", "m"),
+    ):
         if getattr(b, key) is not None:
             parts.append(f"--{key.replace('_', '-')} {getattr(b, key):.10g}{unit}")
     if b.youngs_modulus is not None:

@@ -14,24 +14,43 @@ STRATEGIES = ("yank", "peel", "optimal", "dynamic")
 #: e.g. the optimal peel ends a hair past the contact-loss fold (``PLATEAU_STEP``), leaving a
 #: piece of ~1e-8 relative after the snap
 PIECE_PRINT_RTOL = 1e-6
-PART_LABELS = {"before_snap": "before the snap", "lost_in_snap": "lost in the snap (not work)",
-               "after_snap": "after the snap", "dynamic_to_h_star": "dynamic, H_inf0 to H*",
-               "quasi_static_tail": "quasi-static, H* to inf"}
+PART_LABELS = {
+    "before_snap": "before the snap",
+    "lost_in_snap": "lost in the snap (not work)",
+    "after_snap": "after the snap",
+    "dynamic_to_h_star": "dynamic, H_inf0 to H*",
+    "quasi_static_tail": "quasi-static, H* to inf",
+}
 
 
 def register(sub) -> None:
     p = sub.add_parser("detach", help="work of separation: yank, peel-then-yank, optimal or dynamic yank")
     p.add_argument("--gamma", type=positive_float("gamma"), required=True, help="deformability Gamma > 0")
-    p.add_argument("--hinf", type=positive_float("hinf"), required=True,
-                   help="initial clamp height H_inf (a stable contacting state)")
+    p.add_argument(
+        "--hinf",
+        type=positive_float("hinf"),
+        required=True,
+        help="initial clamp height H_inf (a stable contacting state)",
+    )
     p.add_argument("--strategy", choices=STRATEGIES, default="yank", help="detachment strategy (default: %(default)s)")
-    p.add_argument("--delta-gamma", type=finite_float("delta-gamma"), default=None,
-                   help="peel: decrease of Gamma before the pull, 0 <= D < Gamma")
-    p.add_argument("--rate", type=positive_float("rate"), default=None, help="dynamic: pulling rate dH_inf/dt > 0 (at least 39 H_inf / 1e+14: the pull must fit in t <= 1e+14)")
-    p.add_argument("--adhesion", type=nonnegative_float("adhesion"),
-                   default=CodeDefault("elastocap.params:PAPER_ADHESION"),
-                   help="solid-solid work of adhesion W = w/(gamma cos theta) >= 0; 0 is the paper's model "
-                        "(default: %(default)s)")
+    p.add_argument(
+        "--delta-gamma",
+        type=finite_float("delta-gamma"),
+        default=None,
+        help="peel: decrease of Gamma before the pull, 0 <= D < Gamma",
+    )
+    p.add_argument(
+        "--rate",
+        type=positive_float("rate"),
+        default=None,
+        help="dynamic: pulling rate dH_inf/dt > 0 (at least 39 H_inf / 1e+14: the pull must fit in t <= 1e+14)",
+    )
+    p.add_argument(
+        "--adhesion",
+        type=nonnegative_float("adhesion"),
+        default=CodeDefault("elastocap.params:PAPER_ADHESION"),
+        help="solid-solid work of adhesion W = w/(gamma cos theta) >= 0; 0 is the paper's model (default: %(default)s)",
+    )
     add_sheet_options(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
     p.set_defaults(func=run)
@@ -96,19 +115,27 @@ def run(args) -> int:
     path = d.get("path")
     if isinstance(path, dict) and path.get("pieces") is not None:
         print("  path (continuous pieces, then snaps):")
-        print(f"    {'seg':>3} {'vary':<5} {'Gamma':>10} {'H_inf':>10} -> {'Gamma':>10} {'H_inf':>10} {'dU':>12} contact")
+        print(
+            f"    {'seg':>3} {'vary':<5} {'Gamma':>10} {'H_inf':>10} -> {'Gamma':>10} {'H_inf':>10} {'dU':>12} contact"
+        )
         shown = [p for p in path["pieces"] if _span(p) > PIECE_PRINT_RTOL]
         for p in shown:
             c = f"{'yes' if p['contact_start'] else 'no'}->{'yes' if p['contact_end'] else 'no'}"
-            print(f"    {p['segment']:>3} {p['variable']:<5} {p['gamma_start']:>10.6g} {p['hinf_start']:>10.6g} -> "
-                  f"{p['gamma_end']:>10.6g} {p['hinf_end']:>10.6g} {p['work']:>12.6g} {c}")
+            print(
+                f"    {p['segment']:>3} {p['variable']:<5} {p['gamma_start']:>10.6g} {p['hinf_start']:>10.6g} -> "
+                f"{p['gamma_end']:>10.6g} {p['hinf_end']:>10.6g} {p['work']:>12.6g} {c}"
+            )
         for s in path["snaps"]:
-            print(f"    snap at Gamma = {s['gamma']:.6g}, H_inf = {s['hinf']:.6g} ({s['fold']} fold): "
-                  f"U {s['u_before']:.6g} -> {s['u_after']:.6g}, lost {s['loss']:.6g}")
+            print(
+                f"    snap at Gamma = {s['gamma']:.6g}, H_inf = {s['hinf']:.6g} ({s['fold']} fold): "
+                f"U {s['u_before']:.6g} -> {s['u_after']:.6g}, lost {s['loss']:.6g}"
+            )
         hidden = len(path["pieces"]) - len(shown)
         if hidden:
-            print(f"    ({hidden} piece{'s' if hidden > 1 else ''} shorter than {PIECE_PRINT_RTOL:g} "
-                  "relative not shown; --json lists every piece)")
+            print(
+                f"    ({hidden} piece{'s' if hidden > 1 else ''} shorter than {PIECE_PRINT_RTOL:g} "
+                "relative not shown; --json lists every piece)"
+            )
     return rc
 
 
@@ -119,8 +146,10 @@ def _sheet(physics) -> str:
     parts = [f"adhesion {physics['adhesion']:g}"] if physics["adhesion"] else []
     if physics["bending"]:
         pinned = physics["edge"] == "pinned"
-        parts.append(f"bending {physics['bending']:g} ({physics['edge']}"
-                     + (f", nu = {physics['poisson_ratio']:g})" if pinned else ")"))
+        parts.append(
+            f"bending {physics['bending']:g} ({physics['edge']}"
+            + (f", nu = {physics['poisson_ratio']:g})" if pinned else ")")
+        )
     return "; " + ", ".join(parts) if parts else ""
 
 

@@ -15,16 +15,20 @@ def register(sub) -> None:
     p.add_argument("name", help="figure name: " + ", ".join(FIGURES))
     p.add_argument("-o", "--output", default=None, help="output file (.png, .pdf or .svg); default fig<NAME>.png")
     p.add_argument("--quick", action="store_true", help="coarser, faster rendering")
-    p.add_argument("--dpi", type=bounded_int("dpi", MIN_DPI, MAX_DPI), default=200,
-                   help=f"resolution for PNG output, {MIN_DPI}..{MAX_DPI} (default: %(default)s)")
+    p.add_argument(
+        "--dpi",
+        type=bounded_int("dpi", MIN_DPI, MAX_DPI),
+        default=200,
+        help=f"resolution for PNG output, {MIN_DPI}..{MAX_DPI} (default: %(default)s)",
+    )
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from . import UsageError
-    from ._common import check_writable
     from ..figures.registry import FIGURES
     from ..figures.render import FORMATS, save_figure
+    from . import UsageError
+    from ._common import check_writable
 
     if args.name not in FIGURES:
         raise UsageError(f"unknown figure {args.name!r}; allowed: {', '.join(FIGURES)}")

@@ -8,8 +8,10 @@ import sys
 
 from ._common import bounded_int, check_writable, print_json
 
-EXIT_1 = ("`lab run`: the run did not end as the protocol asks (status failed, flooded or gap_limit, or "
-          "detached outside an 'until detached' step; see `lab run --help`); its partial record is still written")
+EXIT_1 = (
+    "`lab run`: the run did not end as the protocol asks (status failed, flooded or gap_limit, or "
+    "detached outside an 'until detached' step; see `lab run --help`); its partial record is still written"
+)
 
 RUN_EPILOG = """\
 protocol file format (TOML; quantities are strings with units, or bare numbers in SI units):
@@ -63,33 +65,53 @@ def register(sub) -> None:
 
     from ._system_options import add_system_options
 
-    p = sub.add_parser("lab", help="any physical system in SI: equilibria, approach time, release work; protocols",
-                       description="A physical system in SI units: will it hold, with what force, how soon, and "
-                                   "what does it cost to release?",
-                       epilog=LAB_EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "lab",
+        help="any physical system in SI: equilibria, approach time, release work; protocols",
+        description="A physical system in SI units: will it hold, with what force, how soon, and "
+        "what does it cost to release?",
+        epilog=LAB_EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     add_system_options(p)
-    p.add_argument("--load", type=_load_type, help="a load to hold: a force or a mass, e.g. 26.5mN or 2.7g "
-                                                   "(default: the preset's load, if it has one)")
+    p.add_argument(
+        "--load",
+        type=_load_type,
+        help="a load to hold: a force or a mass, e.g. 26.5mN or 2.7g (default: the preset's load, if it has one)",
+    )
     p.add_argument("--no-dynamics", action="store_true", help="skip the dynamics run (the approach times)")
     p.add_argument("--no-detach", action="store_true", help="skip the detachment strategies")
-    p.add_argument("--t-end", type=_time_type, metavar="TIME",
-                   help="length of the dynamics run, a time with its unit: s, min or h "
-                        "(default: ten thousand times t*, the time scale)")
-    p.add_argument("--cells", type=bounded_int("cells", 10, 20_000), help="mesh cells of the dynamics run "
-                                                                           "(default: the dynamics' default mesh)")
+    p.add_argument(
+        "--t-end",
+        type=_time_type,
+        metavar="TIME",
+        help="length of the dynamics run, a time with its unit: s, min or h "
+        "(default: ten thousand times t*, the time scale)",
+    )
+    p.add_argument(
+        "--cells",
+        type=bounded_int("cells", 10, 20_000),
+        help="mesh cells of the dynamics run (default: the dynamics' default mesh)",
+    )
     p.add_argument("--list", action="store_true", help="list the presets and exit")
     p.add_argument("--materials", action="store_true", help="list the named liquids and sheets with their sources")
     p.add_argument("--json", action="store_true", help="print JSON instead of tables")
-    p.add_argument("--uncertainty-figure", metavar="FIG",
-                   help="write figure 6 of this system with the bands of its uncertainties (.png/.pdf/.svg)")
+    p.add_argument(
+        "--uncertainty-figure",
+        metavar="FIG",
+        help="write figure 6 of this system with the bands of its uncertainties (.png/.pdf/.svg)",
+    )
     p.set_defaults(func=show, lab_command=None)
     lab_sub = p.add_subparsers(dest="lab_command", metavar="{run,examples}")
 
-    r = lab_sub.add_parser("run", help="run a TOML protocol file; results to NetCDF",
-                           description="Run a protocol file (a system and its experiment steps) "
-                                       "through the dynamics; write the record to NetCDF.",
-                           epilog=RUN_EPILOG.format(statuses=_statuses()),
-                           formatter_class=argparse.RawDescriptionHelpFormatter)
+    r = lab_sub.add_parser(
+        "run",
+        help="run a TOML protocol file; results to NetCDF",
+        description="Run a protocol file (a system and its experiment steps) "
+        "through the dynamics; write the record to NetCDF.",
+        epilog=RUN_EPILOG.format(statuses=_statuses()),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     r.add_argument("file", nargs="?", help="protocol file (TOML: [system], [protocol] steps, [run])")
     r.add_argument("--example", metavar="NAME", help="run a shipped example instead (see 'lab examples')")
     r.add_argument("-o", "--output", help="NetCDF output (default: FILE with suffix .nc, or NAME.nc)")
@@ -132,11 +154,19 @@ def _usage_error(message: str):
 
 
 #: how the header names each field: (label, kind, unit)
-LABELS = {"surface_tension": ("gamma_s", "surface_tension", "mN/m"), "contact_angle": ("theta", "angle", "deg"),
-          "tension": ("T", "tension", "N/m"), "volume": ("V", "volume", "uL"), "radius": ("L", "length", "mm"),
-          "gap": ("h_inf", "length", "mm"), "viscosity": ("mu", "viscosity", "Pa*s"),
-          "youngs_modulus": ("E", "modulus", "kPa"), "thickness": ("tau", "length", "um"),
-          "adhesion_energy": ("w", "energy_per_area", "mJ/m**2"), "film_thickness": ("h_film", "length", "nm")}
+LABELS = {
+    "surface_tension": ("gamma_s", "surface_tension", "mN/m"),
+    "contact_angle": ("theta", "angle", "deg"),
+    "tension": ("T", "tension", "N/m"),
+    "volume": ("V", "volume", "uL"),
+    "radius": ("L", "length", "mm"),
+    "gap": ("h_inf", "length", "mm"),
+    "viscosity": ("mu", "viscosity", "Pa*s"),
+    "youngs_modulus": ("E", "modulus", "kPa"),
+    "thickness": ("tau", "length", "um"),
+    "adhesion_energy": ("w", "energy_per_area", "mJ/m**2"),
+    "film_thickness": ("h_film", "length", "nm"),
+}
 
 
 def _header(args, base, system, changes) -> str:
@@ -156,8 +186,10 @@ def _header(args, base, system, changes) -> str:
             continue
         label, kind, unit = LABELS[key]
         was = getattr(base.system, key)
-        parts.append(f"{label} = {format_si(getattr(system, key), kind, unit)} (preset: "
-                     f"{format_si(was, kind, unit) if was is not None else 'unset'})")
+        parts.append(
+            f"{label} = {format_si(getattr(system, key), kind, unit)} (preset: "
+            f"{format_si(was, kind, unit) if was is not None else 'unset'})"
+        )
     return f"{head} with " + ", ".join(parts)
 
 
@@ -167,8 +199,12 @@ def _list(args) -> int:
 
     if args.materials:
         if args.json:
-            print_json({"liquids": {n: m.as_dict() for n, m in LIQUIDS.items()},
-                        "sheets": {n: m.as_dict() for n, m in SHEETS.items()}})
+            print_json(
+                {
+                    "liquids": {n: m.as_dict() for n, m in LIQUIDS.items()},
+                    "sheets": {n: m.as_dict() for n, m in SHEETS.items()},
+                }
+            )
             return 0
         for m in (*LIQUIDS.values(), *SHEETS.values()):
             values = ", ".join(f"{k} = {v}" for k, v in m.values)
@@ -176,8 +212,12 @@ def _list(args) -> int:
             print(f"--{m.kind} {m.name}: {m.description}: {values}{needs}\n    source: {m.source}")
         return 0
     if args.json:
-        print_json({n: {"description": p.description, "source": p.source,
-                        "protocol": list(p.protocol)} for n, p in PRESETS.items()})
+        print_json(
+            {
+                n: {"description": p.description, "source": p.source, "protocol": list(p.protocol)}
+                for n, p in PRESETS.items()
+            }
+        )
     else:
         for n, p in PRESETS.items():
             print(f"{n:<16} {p.source:<20} {p.description}")
@@ -192,8 +232,10 @@ def show(args) -> int:
         return _list(args)
     changes = system_changes(args)
     if not (args.preset or args.liquid or args.sheet or changes):
-        raise _usage_error("lab: give --preset NAME (see --list) or the system's fields (--tension 0.1N/m "
-                           "--radius 10mm ...; see --help), 'lab run FILE.toml' or 'lab examples'")
+        raise _usage_error(
+            "lab: give --preset NAME (see --list) or the system's fields (--tension 0.1N/m "
+            "--radius 10mm ...; see --help), 'lab run FILE.toml' or 'lab examples'"
+        )
     if args.preset is not None and args.preset not in PRESETS:
         raise _usage_error(f"lab: unknown preset {args.preset!r}; allowed: {', '.join(PRESETS)}")
     if args.uncertainty_figure is not None:
@@ -212,8 +254,14 @@ def show(args) -> int:
     if system.gap is not None:
         from ..lab.assessment import assess
 
-        answer = assess(system, load=load, dynamics=not args.no_dynamics, detachment=not args.no_detach,
-                        t_end=args.t_end, cells=args.cells)
+        answer = assess(
+            system,
+            load=load,
+            dynamics=not args.no_dynamics,
+            detachment=not args.no_detach,
+            t_end=args.t_end,
+            cells=args.cells,
+        )
     # the paper's Gamma belongs to the preset's tension and materials (Gamma does not depend on the gap)
     same_gamma = base is not None and math.isclose(system.gamma, base.system.gamma, rel_tol=1e-12)
     paper_gamma = base.paper_gamma if same_gamma else None
@@ -223,8 +271,15 @@ def show(args) -> int:
         save_uncertainty_figure(system, args.uncertainty_figure)
     if args.json:
         rep = system.report()
-        rep.update({"preset": args.preset, "liquid": args.liquid, "sheet": args.sheet,
-                    "paper_gamma": paper_gamma, "changed": sorted(changes)})
+        rep.update(
+            {
+                "preset": args.preset,
+                "liquid": args.liquid,
+                "sheet": args.sheet,
+                "paper_gamma": paper_gamma,
+                "changed": sorted(changes),
+            }
+        )
         if answer is not None:
             rep.update({k: v for k, v in answer.as_dict().items() if k != "equilibria"})
         print_json(rep)
@@ -248,9 +303,11 @@ def _print_system(system, paper_gamma) -> None:
     if sm["hinf"] is not None:
         print(f"H_inf = {sm['hinf']:.5g}")
     sc = sm["scales"]
-    print(f"scales: L = {sc['horizontal_m'] * 1e3:.4g} mm, V/L^2 = {sc['vertical_m'] * 1e6:.4g} um, "
-          f"force {sc['force_N'] * 1e3:.4g} mN, pressure {sc['pressure_Pa']:.4g} Pa"
-          + (f", t* = {sc['time_s']:.4g} s" if sc["time_s"] else ""))
+    print(
+        f"scales: L = {sc['horizontal_m'] * 1e3:.4g} mm, V/L^2 = {sc['vertical_m'] * 1e6:.4g} um, "
+        f"force {sc['force_N'] * 1e3:.4g} mN, pressure {sc['pressure_Pa']:.4g} Pa"
+        + (f", t* = {sc['time_s']:.4g} s" if sc["time_s"] else "")
+    )
     print("\n" + str(system.validity(warn=False)))
 
 
@@ -283,8 +340,9 @@ def run(args) -> int:
     from . import UsageError
 
     if (args.file is None) == (args.example is None):
-        raise UsageError("lab run: give a protocol FILE or --example NAME (not both); "
-                         "'elastocap lab examples' lists the examples")
+        raise UsageError(
+            "lab run: give a protocol FILE or --example NAME (not both); 'elastocap lab examples' lists the examples"
+        )
     if args.example is not None:
         from ..lab.examples import example_path
 
@@ -337,10 +395,17 @@ def _step_rows(res) -> list[dict]:
         sel = res.step == i
         if not sel.any():
             continue
-        rows.append({"step": i, "text": step.text, "t_start_s": float(res.time_s[sel][0]),
-                     "t_end_s": float(res.time_s[sel][-1]), "gap_mm": float(res.gap_m[sel][-1] * 1e3),
-                     "force_mN": float(res.force_N[sel][-1] * 1e3),
-                     "radius_mm": float(res.radius_m[sel][-1] * 1e3)})
+        rows.append(
+            {
+                "step": i,
+                "text": step.text,
+                "t_start_s": float(res.time_s[sel][0]),
+                "t_end_s": float(res.time_s[sel][-1]),
+                "gap_mm": float(res.gap_m[sel][-1] * 1e3),
+                "force_mN": float(res.force_N[sel][-1] * 1e3),
+                "radius_mm": float(res.radius_m[sel][-1] * 1e3),
+            }
+        )
     return rows
 
 
@@ -348,24 +413,37 @@ def _summary(res, out, done, validity) -> dict:
     """The ``--json`` summary of a run."""
     ts = res.system.time_scale
     solver = res.segments[-1].message if res.segments else ""
-    return {"status": res.status, "completed": done, "message": message_in_seconds(res.message, ts),
-            "solver_message": solver, "time_unit": "s", "time_scale_s": ts,
-            "t_stop_s": float(res.time_s[-1]) if res.t.size else 0.0,
-            "stopped_in_step": int(res.step[-1]) if res.step.size else 0, "events": res.events,
-            "notes": res.notes, "warnings": validity.violations(), "validity": validity.to_dict(),
-            "detachment": res.detachment,
-            "peak_force_mN": float(res.force_N.max() * 1e3) if res.t.size else None,
-            "film": res.contact_used[0], "adhesion": res.contact_used[1],
-            "film_thickness_m": res.contact_used[0] * res.system.vertical_scale,
-            "output": out, "steps": _step_rows(res)}
+    return {
+        "status": res.status,
+        "completed": done,
+        "message": message_in_seconds(res.message, ts),
+        "solver_message": solver,
+        "time_unit": "s",
+        "time_scale_s": ts,
+        "t_stop_s": float(res.time_s[-1]) if res.t.size else 0.0,
+        "stopped_in_step": int(res.step[-1]) if res.step.size else 0,
+        "events": res.events,
+        "notes": res.notes,
+        "warnings": validity.violations(),
+        "validity": validity.to_dict(),
+        "detachment": res.detachment,
+        "peak_force_mN": float(res.force_N.max() * 1e3) if res.t.size else None,
+        "film": res.contact_used[0],
+        "adhesion": res.contact_used[1],
+        "film_thickness_m": res.contact_used[0] * res.system.vertical_scale,
+        "output": out,
+        "steps": _step_rows(res),
+    }
 
 
 def _print_table(res, out, done) -> None:
     head = f"{'#':>2} {'t_end [s]':>10} {'gap [mm]':>9} {'force [mN]':>11} {'r_m [mm]':>9}  step"
     print(head + "\n" + "-" * len(head))
     for r in _step_rows(res):
-        print(f"{r['step']:>2} {r['t_end_s']:>10.5g} {r['gap_mm']:>9.5g} {r['force_mN']:>11.5g} "
-              f"{r['radius_mm']:>9.4g}  {r['text']}")
+        print(
+            f"{r['step']:>2} {r['t_end_s']:>10.5g} {r['gap_mm']:>9.5g} {r['force_mN']:>11.5g} "
+            f"{r['radius_mm']:>9.4g}  {r['text']}"
+        )
     for e in res.events:
         print(e)
     for note in res.notes:
@@ -377,8 +455,10 @@ def _print_table(res, out, done) -> None:
         return
     last = int(res.step[-1]) if res.step.size else 0
     step = res.protocol.steps[last].text
-    print(f"status: {res.status} at t = {t_stop:.6g} s in step {last} ({step!r}): {message}; "
-          f"partial record written to {out}")
+    print(
+        f"status: {res.status} at t = {t_stop:.6g} s in step {last} ({step!r}): {message}; "
+        f"partial record written to {out}"
+    )
 
 
 def examples(args) -> int:

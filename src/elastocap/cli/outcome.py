@@ -12,8 +12,18 @@ from __future__ import annotations
 import os
 import re
 
-__all__ = ["EXIT_OK", "EXIT_INCOMPLETE", "EXIT_USAGE", "EXIT_INTERRUPTED", "EXIT_STATUS", "DEBUG_ENV", "UsageError",
-           "exit_status_help", "is_bad_input", "one_line"]
+__all__ = [
+    "EXIT_OK",
+    "EXIT_INCOMPLETE",
+    "EXIT_USAGE",
+    "EXIT_INTERRUPTED",
+    "EXIT_STATUS",
+    "DEBUG_ENV",
+    "UsageError",
+    "exit_status_help",
+    "is_bad_input",
+    "one_line",
+]
 
 #: exit statuses of every subcommand
 EXIT_OK, EXIT_INCOMPLETE, EXIT_USAGE = 0, 1, 2
@@ -36,8 +46,10 @@ class UsageError(Exception):
 def exit_status_help(meaning_of_1: str | None = None) -> str:
     """The exit-status paragraph of a subcommand's ``--help``."""
     one = f"{meaning_of_1}, or an internal error" if meaning_of_1 else "an internal error (one line on stderr)"
-    return (f"exit status: {EXIT_OK} {EXIT_STATUS[EXIT_OK]}; {EXIT_INCOMPLETE} {one}; "
-            f"{EXIT_USAGE} {EXIT_STATUS[EXIT_USAGE]}.")
+    return (
+        f"exit status: {EXIT_OK} {EXIT_STATUS[EXIT_OK]}; {EXIT_INCOMPLETE} {one}; "
+        f"{EXIT_USAGE} {EXIT_STATUS[EXIT_USAGE]}."
+    )
 
 
 def one_line(text: str) -> str:

@@ -15,21 +15,31 @@ def register(sub) -> None:
     p = sub.add_parser("paper", help="regenerate every figure of the paper and an index.html")
     p.add_argument("-o", "--output", default="paper", help="output directory (default: %(default)s)")
     p.add_argument("--quick", action="store_true", help="coarser meshes and fewer points")
-    p.add_argument("--only", default=None,
-                   help="comma-separated subset of figure names: only their runs and claims are computed")
-    p.add_argument("--jobs", type=bounded_int("jobs", 1, MAX_JOBS), default=None, metavar="N",
-                   help=f"worker processes, 1 to {MAX_JOBS} and never more than tasks; with one, everything "
-                        "runs in this process (default: CPU count)")
-    p.add_argument("--explorer", action=argparse.BooleanOptionalAction, default=None,
-                   help="also write the interactive explorer.html (default: when every figure is drawn)")
+    p.add_argument(
+        "--only", default=None, help="comma-separated subset of figure names: only their runs and claims are computed"
+    )
+    p.add_argument(
+        "--jobs",
+        type=bounded_int("jobs", 1, MAX_JOBS),
+        default=None,
+        metavar="N",
+        help=f"worker processes, 1 to {MAX_JOBS} and never more than tasks; with one, everything "
+        "runs in this process (default: CPU count)",
+    )
+    p.add_argument(
+        "--explorer",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="also write the interactive explorer.html (default: when every figure is drawn)",
+    )
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from . import UsageError
     from ..figures.registry import FIGURES
     from ..paper import reproduce
     from ..safe_write import check_output_dir
+    from . import UsageError
 
     check_output_dir(args.output, what="-o/--output")
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None

@@ -8,47 +8,90 @@ import time
 from ..contact import ADHESION_MAX, ATTRACTION_MAX, FILM_RANGE
 from ..params import RTOL_RANGE
 from ..physics import BENDING_RANGE
-from ._common import (CodeDefault, _usage, bounded_float, bounded_int, check_writable,
-                      nonnegative_float, positive_float, print_json, resolve)
+from ._common import (
+    CodeDefault,
+    _usage,
+    bounded_float,
+    bounded_int,
+    check_writable,
+    nonnegative_float,
+    positive_float,
+    print_json,
+    resolve,
+)
 
-EXIT_1 = ("the run ended with status failed (partial results are still written with -o), or -o could "
-          "not be written (a full disk: nothing at the name)")
+EXIT_1 = (
+    "the run ended with status failed (partial results are still written with -o), or -o could "
+    "not be written (a full disk: nothing at the name)"
+)
 #: mesh cells the command line accepts
 MIN_CELLS, MAX_CELLS = 10, 20_000
 
 
 def register(sub) -> None:
     p = sub.add_parser("simulate", help="lubrication dynamics from the flat start H = H_inf, or continued from a file")
-    p.add_argument("--gamma", type=positive_float("gamma"), default=None,
-                   help="deformability Gamma > 0 (required unless --continue, which keeps the run's last one)")
-    p.add_argument("--hinf", type=positive_float("hinf"), default=None,
-                   help="clamp height H_inf > 0, pi*H_inf > 1 (required unless --continue, which keeps the "
-                        "run's last one)")
-    p.add_argument("--t-end", type=positive_float("t-end"), required=True,
-                   help="duration t > 0 (with --continue: counted from the end of the run)")
-    p.add_argument("--continue", dest="continue_from", metavar="FILE", default=None,
-                   help="continue the run in FILE (written by -o) from its last state and mesh; the file is "
-                        "checked first (complete, finite, written by this version or an older one)")
-    p.add_argument("--cells", type=bounded_int("cells", MIN_CELLS, MAX_CELLS),
-                   default=CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS"),
-                   help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS}; not with --continue (default: %(default)s)")
-    p.add_argument("--rtol", type=bounded_float("rtol", *RTOL_RANGE),
-                   default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
-                   help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g} (default: %(default)s)")
-    p.add_argument("--film", type=nonnegative_float("film"),
-                   default=CodeDefault("elastocap.contact:DEFAULT_FILM"),
-                   help=f"film thickness eps of the disjoining pressure in units of V/L^2: 0 (the "
-                        f"paper's sharp contact) or {FILM_RANGE[0]:g}..{FILM_RANGE[1]:g}; --continue keeps "
-                        f"the run's own (default: %(default)s)")
-    p.add_argument("--adhesion", type=nonnegative_float("adhesion"),
-                   default=CodeDefault("elastocap.params:PAPER_ADHESION"),
-                   help="solid-solid adhesion W = w/(gamma cos theta) carried by the film, needs "
-                        f"--film > 0, W <= {ADHESION_MAX:g} and W*eps^2 <= {ATTRACTION_MAX:g}; --continue "
-                        "keeps the run's own (default: %(default)s)")
-    p.add_argument("--bending", type=nonnegative_float("bending"), default=None,
-                   help=f"bending stiffness beta = B/(T L^2) of the sheet: 0 (the paper's membrane) "
-                        f"or {BENDING_RANGE[0]:g}..{BENDING_RANGE[1]:g}; --continue keeps the run's own "
-                        "(default: the membrane)")
+    p.add_argument(
+        "--gamma",
+        type=positive_float("gamma"),
+        default=None,
+        help="deformability Gamma > 0 (required unless --continue, which keeps the run's last one)",
+    )
+    p.add_argument(
+        "--hinf",
+        type=positive_float("hinf"),
+        default=None,
+        help="clamp height H_inf > 0, pi*H_inf > 1 (required unless --continue, which keeps the run's last one)",
+    )
+    p.add_argument(
+        "--t-end",
+        type=positive_float("t-end"),
+        required=True,
+        help="duration t > 0 (with --continue: counted from the end of the run)",
+    )
+    p.add_argument(
+        "--continue",
+        dest="continue_from",
+        metavar="FILE",
+        default=None,
+        help="continue the run in FILE (written by -o) from its last state and mesh; the file is "
+        "checked first (complete, finite, written by this version or an older one)",
+    )
+    p.add_argument(
+        "--cells",
+        type=bounded_int("cells", MIN_CELLS, MAX_CELLS),
+        default=CodeDefault("elastocap.dynamics.mesh:DEFAULT_CELLS"),
+        help=f"number of mesh cells, {MIN_CELLS}..{MAX_CELLS}; not with --continue (default: %(default)s)",
+    )
+    p.add_argument(
+        "--rtol",
+        type=bounded_float("rtol", *RTOL_RANGE),
+        default=CodeDefault("elastocap.dynamics.solver:DEFAULT_RTOL"),
+        help=f"BDF relative tolerance, {RTOL_RANGE[0]:g}..{RTOL_RANGE[1]:g} (default: %(default)s)",
+    )
+    p.add_argument(
+        "--film",
+        type=nonnegative_float("film"),
+        default=CodeDefault("elastocap.contact:DEFAULT_FILM"),
+        help=f"film thickness eps of the disjoining pressure in units of V/L^2: 0 (the "
+        f"paper's sharp contact) or {FILM_RANGE[0]:g}..{FILM_RANGE[1]:g}; --continue keeps "
+        f"the run's own (default: %(default)s)",
+    )
+    p.add_argument(
+        "--adhesion",
+        type=nonnegative_float("adhesion"),
+        default=CodeDefault("elastocap.params:PAPER_ADHESION"),
+        help="solid-solid adhesion W = w/(gamma cos theta) carried by the film, needs "
+        f"--film > 0, W <= {ADHESION_MAX:g} and W*eps^2 <= {ATTRACTION_MAX:g}; --continue "
+        "keeps the run's own (default: %(default)s)",
+    )
+    p.add_argument(
+        "--bending",
+        type=nonnegative_float("bending"),
+        default=None,
+        help=f"bending stiffness beta = B/(T L^2) of the sheet: 0 (the paper's membrane) "
+        f"or {BENDING_RANGE[0]:g}..{BENDING_RANGE[1]:g}; --continue keeps the run's own "
+        "(default: the membrane)",
+    )
     p.add_argument("-o", "--output", default=None, help="write the Result to this NetCDF file")
     p.add_argument("--json", action="store_true", help="print a JSON summary instead of a table")
     p.set_defaults(func=run)
@@ -62,8 +105,9 @@ def _progress(t_end, start=0.0):
     from tqdm import tqdm
 
     lo = math.log10(min(1e-12, t_end))
-    bar = tqdm(total=1000, file=sys.stderr, desc="simulate", unit="", leave=False,
-               bar_format="{l_bar}{bar}| t={postfix}")
+    bar = tqdm(
+        total=1000, file=sys.stderr, desc="simulate", unit="", leave=False, bar_format="{l_bar}{bar}| t={postfix}"
+    )
 
     def update(t):
         frac = (math.log10(max(t - start, 1e-300)) - lo) / (math.log10(t_end) - lo)
@@ -86,23 +130,36 @@ def summary(res) -> dict:
         eqs = []
     target = min(eqs, key=lambda e: abs(e.r_m - res.r_m[-1])) if eqs else None
     out = {
-        "gamma": float(g), "hinf": float(h), "t_end": float(res.t[-1]),
-        "film": physics.film, "adhesion": physics.adhesion, "bending": physics.bending,
-        "status": res.status, "message": res.message,
-        "force": float(res.force[-1]), "r_m": float(res.r_m[-1]), "h_m": float(res.h_m[-1]),
-        "h_min": float(res.h_min[-1]), "h_center": float(res.h_center[-1]),
+        "gamma": float(g),
+        "hinf": float(h),
+        "t_end": float(res.t[-1]),
+        "film": physics.film,
+        "adhesion": physics.adhesion,
+        "bending": physics.bending,
+        "status": res.status,
+        "message": res.message,
+        "force": float(res.force[-1]),
+        "r_m": float(res.r_m[-1]),
+        "h_m": float(res.h_m[-1]),
+        "h_min": float(res.h_min[-1]),
+        "h_center": float(res.h_center[-1]),
         "volume_error": float(abs(res.volume_error).max()),
         "cells": int(res.mesh.n),
         "wall_time": float(res.stats.get("wall_time", 0.0)),
         "wall_time_total": float(res.stats.get("wall_time_total", 0.0)),
         "steps": int(res.stats.get("nsteps", 0)),
-        "nfev": int(res.stats.get("nfev", 0)), "njev": int(res.stats.get("njev", 0)),
+        "nfev": int(res.stats.get("nfev", 0)),
+        "njev": int(res.stats.get("njev", 0)),
         "equilibrium": None,
     }
     if target is not None:
         out["equilibrium"] = {
-            "contact": bool(target.contact), "r_m": target.r_m, "h_m": target.h_m, "c": target.c,
-            "force": target.force, "force_rel_diff": float(res.force[-1] / target.force - 1),
+            "contact": bool(target.contact),
+            "r_m": target.r_m,
+            "h_m": target.h_m,
+            "c": target.c,
+            "force": target.force,
+            "force_rel_diff": float(res.force[-1] / target.force - 1),
         }
     return out
 
@@ -120,8 +177,10 @@ def _inputs(args):
 
         initial = load(args.continue_from)
         if initial.params.get("control", "gap") != "gap":
-            raise _usage(f"--continue {args.continue_from!r}: a {initial.params['control']}-controlled "
-                         "run; the command line continues gap-controlled runs only")
+            raise _usage(
+                f"--continue {args.continue_from!r}: a {initial.params['control']}-controlled "
+                "run; the command line continues gap-controlled runs only"
+            )
         # the contact model is the run's own unless given (simulate inherits it)
         kwargs["film"] = None if isinstance(args.film, CodeDefault) else args.film
         kwargs["adhesion"] = None if isinstance(args.adhesion, CodeDefault) else args.adhesion
@@ -145,8 +204,12 @@ def _inputs(args):
 
     check_dynamics_controls(gamma, hinf)
     # bad combinations refused before running (a continued run's own physics by simulate)
-    run_physics(initial if not isinstance(initial, str) else None, film=kwargs["film"],
-                adhesion=kwargs["adhesion"], bending=kwargs["bending"])
+    run_physics(
+        initial if not isinstance(initial, str) else None,
+        film=kwargs["film"],
+        adhesion=kwargs["adhesion"],
+        bending=kwargs["bending"],
+    )
     return gamma, hinf, initial, kwargs
 
 
@@ -179,17 +242,27 @@ def run(args) -> int:
         print_json(info)
         return rc
     print(f"Gamma = {info['gamma']:g}, H_inf = {info['hinf']:g}: {info['status']} ({info['message']})")
-    rows = [("t", info["t_end"]), ("force F", info["force"]), ("R_M", info["r_m"]),
-            ("H_M", info["h_m"]), ("H_min", info["h_min"]), ("H(0)", info["h_center"]),
-            ("|volume error|", info["volume_error"]), ("wall time, solver loop [s]", info["wall_time"]),
-            ("wall time, simulate call [s]", info["wall_time_total"]),
-            ("wall time, with imports [s]", info["wall_time_command"]),
-            ("steps", info["steps"])]
+    rows = [
+        ("t", info["t_end"]),
+        ("force F", info["force"]),
+        ("R_M", info["r_m"]),
+        ("H_M", info["h_m"]),
+        ("H_min", info["h_min"]),
+        ("H(0)", info["h_center"]),
+        ("|volume error|", info["volume_error"]),
+        ("wall time, solver loop [s]", info["wall_time"]),
+        ("wall time, simulate call [s]", info["wall_time_total"]),
+        ("wall time, with imports [s]", info["wall_time_command"]),
+        ("steps", info["steps"]),
+    ]
     eq = info["equilibrium"]
     if eq is not None:
         state = "contacting" if eq["contact"] else "non-contacting"
-        rows += [(f"static F ({state})", eq["force"]), ("static R_M", eq["r_m"]),
-                 ("F/F_static - 1", eq["force_rel_diff"])]
+        rows += [
+            (f"static F ({state})", eq["force"]),
+            ("static R_M", eq["r_m"]),
+            ("F/F_static - 1", eq["force_rel_diff"]),
+        ]
     for name, val in rows:
         print(f"  {name:<28} {val:>14.8g}")
     if args.output is not None:

@@ -40,20 +40,29 @@ def register(subparsers) -> None:
     from ..sweep.tasks import TASKS
 
     names = ", ".join(f"{k} ({v.doc})" if v.doc else k for k, v in TASKS.items())
-    p = subparsers.add_parser("sweep", help=HELP, description=HELP, epilog=EPILOG,
-                              formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("function", nargs="?", help=f"task: {names}; or module:function (optional with --resume, "
-                   "required there to resume a module:function)")
+    p = subparsers.add_parser(
+        "sweep", help=HELP, description=HELP, epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument(
+        "function",
+        nargs="?",
+        help=f"task: {names}; or module:function (optional with --resume, required there to resume a module:function)",
+    )
     p.add_argument("--param", action="append", default=[], metavar="NAME=SPEC", help="a grid axis (see below)")
-    p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE", dest="fixed",
-                   help="fixed argument for every call")
+    p.add_argument(
+        "--set", action="append", default=[], metavar="NAME=VALUE", dest="fixed", help="fixed argument for every call"
+    )
     p.add_argument("--points", metavar="FILE", help="JSON file with a list of parameter dicts")
     p.add_argument("-o", "--output", required=True, metavar="STORE", help="store directory")
-    p.add_argument("--workers", type=bounded_int("workers", 1, MAX_LOCAL_WORKERS),
-                   help="local worker processes (default: CPU count)")
+    p.add_argument(
+        "--workers",
+        type=bounded_int("workers", 1, MAX_LOCAL_WORKERS),
+        help="local worker processes (default: CPU count)",
+    )
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT", help="address of a running dask scheduler")
-    p.add_argument("--batch-size", type=bounded_int("batch-size", 1, MAX_POINTS),
-                   help="points per dask task (default: the task's)")
+    p.add_argument(
+        "--batch-size", type=bounded_int("batch-size", 1, MAX_POINTS), help="points per dask task (default: the task's)"
+    )
     p.add_argument("--resume", action="store_true", help="continue the sweep in STORE; finished points are kept")
     p.add_argument("--retry-failed", action="store_true", help="with --resume, rerun failed points")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -121,23 +130,42 @@ def run(args) -> int:
     grid, points, fixed = _parse(args)
     from ..sweep import run_sweep
 
-    report = run_sweep(args.function, grid=grid, points=points, fixed=fixed or None, store=args.output,
-                       workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                       retry_failed=args.retry_failed, batch_size=args.batch_size,
-                       progress=False if args.no_progress else None)
+    report = run_sweep(
+        args.function,
+        grid=grid,
+        points=points,
+        fixed=fixed or None,
+        store=args.output,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        resume=args.resume,
+        retry_failed=args.retry_failed,
+        batch_size=args.batch_size,
+        progress=False if args.no_progress else None,
+    )
     d = report.to_dict()
     if not d["n_run"] or not math.isfinite(d["rate"]):  # nothing ran (--resume on a finished store)
         d["rate"] = None
     if args.json:
         print_json(d, indent=1)
     else:
-        rows = [("store", d["store"]), ("function", d["function"]), ("scheduler", d["scheduler"]),
-                ("workers", d["workers"]), ("points", d["n_total"]), ("run now", d["n_run"]),
-                ("failed", d["n_failed"]), ("already done", d["n_skipped"]),
-                ("failed in store", d["n_failed_total"]), ("damaged", d["n_damaged"]),
-                ("pending", d["n_pending"]), ("batches", d["n_batches"]), ("elapsed [s]", f"{d['elapsed']:.3f}"),
-                ("start-up [s]", f"{d['startup']:.3f}"),
-                ("tasks/s", "- (nothing to run)" if d["rate"] is None else f"{d['rate']:.1f}")]
+        rows = [
+            ("store", d["store"]),
+            ("function", d["function"]),
+            ("scheduler", d["scheduler"]),
+            ("workers", d["workers"]),
+            ("points", d["n_total"]),
+            ("run now", d["n_run"]),
+            ("failed", d["n_failed"]),
+            ("already done", d["n_skipped"]),
+            ("failed in store", d["n_failed_total"]),
+            ("damaged", d["n_damaged"]),
+            ("pending", d["n_pending"]),
+            ("batches", d["n_batches"]),
+            ("elapsed [s]", f"{d['elapsed']:.3f}"),
+            ("start-up [s]", f"{d['startup']:.3f}"),
+            ("tasks/s", "- (nothing to run)" if d["rate"] is None else f"{d['rate']:.1f}"),
+        ]
         width = max(len(k) for k, _ in rows)
         for k, v in rows:
             print(f"{k:<{width}}  {v}")

@@ -13,6 +13,7 @@ sheet with bending stiffness ``beta`` (the states follow the stable runs of
 :func:`elastocap.statics.solve.curve`, :mod:`.runs`; peels, :mod:`.peeling`).
 """
 
+from .dynamic import DynamicDetachment, dynamic_yank
 from .quasistatic import PathWork, Piece, Segment, Snap, follow_path, gamma_to, hinf_to, limit_energy
 from .strategies import (
     Detachment,
@@ -22,12 +23,24 @@ from .strategies import (
     peel_then_yank,
     yank,
 )
-from .dynamic import DynamicDetachment, dynamic_yank
 
 __all__ = [
-    "PathWork", "Piece", "Segment", "Snap", "follow_path", "gamma_to", "hinf_to", "limit_energy",
-    "Detachment", "OptimalDetachment", "peel_contact_loss", "optimal_detachment", "peel_then_yank", "yank",
-    "DynamicDetachment", "dynamic_yank",
+    "PathWork",
+    "Piece",
+    "Segment",
+    "Snap",
+    "follow_path",
+    "gamma_to",
+    "hinf_to",
+    "limit_energy",
+    "Detachment",
+    "OptimalDetachment",
+    "peel_contact_loss",
+    "optimal_detachment",
+    "peel_then_yank",
+    "yank",
+    "DynamicDetachment",
+    "dynamic_yank",
 ]
 
 
@@ -35,7 +48,11 @@ def __getattr__(name):
     if name == "contact_loss_gamma":  # version 0.2's name, which the statics' threshold also bears
         import warnings
 
-        warnings.warn("elastocap.detachment.contact_loss_gamma(gamma, hinf0) is deprecated; use "
-                      "elastocap.detachment.peel_contact_loss", DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "elastocap.detachment.contact_loss_gamma(gamma, hinf0) is deprecated; use "
+            "elastocap.detachment.peel_contact_loss",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         return peel_contact_loss
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

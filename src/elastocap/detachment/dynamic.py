@@ -137,6 +137,7 @@ class DynamicDetachment:
     """
 
     from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
+
     gamma: float
     hinf0: float
     rate: float
@@ -164,8 +165,11 @@ class DynamicDetachment:
     @property
     def hinf(self) -> np.ndarray:
         """Deprecated name of :attr:`pull_hinf` (the start height is :attr:`hinf0`)."""
-        warnings.warn("DynamicDetachment.hinf is deprecated: use pull_hinf (the start height is hinf0)",
-                      DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "DynamicDetachment.hinf is deprecated: use pull_hinf (the start height is hinf0)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         return self.pull_hinf
 
     @property
@@ -188,25 +192,41 @@ class DynamicDetachment:
         return -self.gap_vs_quasi_static
 
     def as_dict(self) -> dict:
-        return {"strategy": "dynamic", "gamma": self.gamma, "hinf": self.hinf0, "rate": self.rate,
-                "work": self.work, "parts": self.parts, "saving_vs_yank": self.saving_vs_yank,
-                "yank_work": self.quasi_static_work, "h_star": self.h_star, "force_error": self.force_error,
-                "work_error": self.work_error, "peak_force": self.peak_force, "peak_hinf": self.peak_hinf,
-                "status": self.status, "message": self.message, "physics": self.physics.as_dict(),
-                "stats": dict(self.stats)}
+        return {
+            "strategy": "dynamic",
+            "gamma": self.gamma,
+            "hinf": self.hinf0,
+            "rate": self.rate,
+            "work": self.work,
+            "parts": self.parts,
+            "saving_vs_yank": self.saving_vs_yank,
+            "yank_work": self.quasi_static_work,
+            "h_star": self.h_star,
+            "force_error": self.force_error,
+            "work_error": self.work_error,
+            "peak_force": self.peak_force,
+            "peak_hinf": self.peak_hinf,
+            "status": self.status,
+            "message": self.message,
+            "physics": self.physics.as_dict(),
+            "stats": dict(self.stats),
+        }
 
 
 @lru_cache(maxsize=8)
-def settled_state(gamma: float, hinf0: float, t_settle: float = T_SETTLE, cells: int = CELL_LADDER[0],
-                  options=None, physics=None):
+def settled_state(
+    gamma: float, hinf0: float, t_settle: float = T_SETTLE, cells: int = CELL_LADDER[0], options=None, physics=None
+):
     """The flat start evolved for ``t_settle`` at fixed ``(gamma, hinf0)`` (cached ``Result``);
     ``options`` and ``physics`` as in :func:`elastocap.simulate` (the pull continues with them)."""
     from ..dynamics import simulate
 
     res = simulate(gamma, hinf0, t_settle, initial="flat", mesh=cells, options=options, physics=physics)
     if res.status != "completed":
-        raise ValueError(f"`hinf` = {hinf0:g}: the settling run at gamma = {gamma:g} ended with status "
-                         f"{res.status!r} ({res.message}).")
+        raise ValueError(
+            f"`hinf` = {hinf0:g}: the settling run at gamma = {gamma:g} ended with status "
+            f"{res.status!r} ({res.message})."
+        )
     return res
 
 
@@ -266,9 +286,22 @@ def _cumulative(hs, fs):
     return h, f, np.concatenate([[0.0], np.cumsum(0.5 * (f[1:] + f[:-1]) * np.diff(h))])
 
 
-def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, options=None,
-                 rtol: float | None = None, stages=STAGES, lifted_cells=LIFTED_CELLS, physics=None,
-                 film=None, adhesion=None, bending=None) -> DynamicDetachment:
+def dynamic_yank(
+    gamma,
+    hinf0,
+    rate,
+    *,
+    t_settle: float = T_SETTLE,
+    cells=None,
+    options=None,
+    rtol: float | None = None,
+    stages=STAGES,
+    lifted_cells=LIFTED_CELLS,
+    physics=None,
+    film=None,
+    adhesion=None,
+    bending=None,
+) -> DynamicDetachment:
     """Constant-rate pull-off from the settled contacting start (``Ap:Dynamic Work Calc``).
 
     Parameters
@@ -313,24 +346,29 @@ def dynamic_yank(gamma, hinf0, rate, *, t_settle: float = T_SETTLE, cells=None, 
 
     slowest = (max(stages, default=1.0) - 1.0) * hinf0 / MAX_TIME  # the pull must fit in MAX_TIME
     if rate < slowest:
-        raise ValueError(f"`rate` must be at least {slowest:.3g} at H_inf = {hinf0:g} (the pull to "
-                         f"{max(stages):g} H_inf must last at most {MAX_TIME:g}), got {rate!r}.")
+        raise ValueError(
+            f"`rate` must be at least {slowest:.3g} at H_inf = {hinf0:g} (the pull to "
+            f"{max(stages):g} H_inf must last at most {MAX_TIME:g}), got {rate!r}."
+        )
     from ..dynamics.simulate import run_physics, solver_options
     from ..dynamics.solver import SolverOptions
 
     options = solver_options(SolverOptions(rtol=RTOL) if options is None else options, rtol=rtol)
     sheet = physics_from(physics, film=film, adhesion=adhesion, bending=bending)
     if not sheet.membrane:
-        raise ValueError(f"`bending` = {sheet.bending:g}: the dynamic yank of a bending sheet needs its "
-                         "dynamics, which are not available yet (the quasi-static yank is: "
-                         "elastocap.detachment.yank(..., bending=...)); use bending=0.")
+        raise ValueError(
+            f"`bending` = {sheet.bending:g}: the dynamic yank of a bending sheet needs its "
+            "dynamics, which are not available yet (the quasi-static yank is: "
+            "elastocap.detachment.yank(..., bending=...)); use bending=0."
+        )
     physics = run_physics(None, sheet)  # a bad film (or adhesion without one) is refused before the runs
     t_settle = check_positive("t_settle", t_settle)
     ladder = CELL_LADDER if cells is None else (int(cells),)
     if any(c < 10 for c in ladder):
         raise ValueError("`cells` must be at least 10.")
-    if lifted_cells is not None and (isinstance(lifted_cells, bool) or int(lifted_cells) != lifted_cells
-                                     or lifted_cells < 10):
+    if lifted_cells is not None and (
+        isinstance(lifted_cells, bool) or int(lifted_cells) != lifted_cells or lifted_cells < 10
+    ):
         raise ValueError(f"`lifted_cells` must be None or an integer >= 10, got {lifted_cells!r}.")
     from .strategies import _check_start
 
@@ -405,8 +443,7 @@ def _pull(gamma, hinf0, rate, cells, options, stages, t_settle, qs, lifted_cells
         span = float(times[-1] - prev.t[-1])
         times[-1] = float(prev.t[-1]) + span  # simulate stops at t_start + span: the same float
         try:
-            res = simulate(gamma, ramp, span, initial=prev, times=times, mesh=mesh,
-                           stop_hinf=h_end, options=options)
+            res = simulate(gamma, ramp, span, initial=prev, times=times, mesh=mesh, stop_hinf=h_end, options=options)
         except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as exc:
             status, message = STATUS_FAILED, f"solver raised {type(exc).__name__}: {exc}"
             break
@@ -445,6 +482,22 @@ def _pull(gamma, hinf0, rate, cells, options, stages, t_settle, qs, lifted_cells
         e_f = e_w = math.nan
     tail = _qs_work(gamma, hinf0, float(h[k]), math.inf, qs.path.physics)
     i_peak = int(np.argmax(f[: k + 1]))
-    return DynamicDetachment(gamma, hinf0, rate, float(cum[k]), tail, float(h[k]), float(e_f), float(e_w),
-                             float(f[i_peak]), float(h[i_peak]), qs.work, status, message, h[: k + 1], f[: k + 1],
-                             stats, physics)
+    return DynamicDetachment(
+        gamma,
+        hinf0,
+        rate,
+        float(cum[k]),
+        tail,
+        float(h[k]),
+        float(e_f),
+        float(e_w),
+        float(f[i_peak]),
+        float(h[i_peak]),
+        qs.work,
+        status,
+        message,
+        h[: k + 1],
+        f[: k + 1],
+        stats,
+        physics,
+    )

@@ -30,8 +30,7 @@ import math
 
 from .runs import curve_key, states_at
 
-__all__ = ["GRID_PER_DECADE", "BISECT_RTOL", "grid_point", "brackets", "align", "nearest", "Crossing",
-           "cross"]
+__all__ = ["GRID_PER_DECADE", "BISECT_RTOL", "grid_point", "brackets", "align", "nearest", "Crossing", "cross"]
 
 #: points per decade of the Gamma grid on which the equilibria at fixed H_inf are compared
 GRID_PER_DECADE = 48
@@ -122,8 +121,11 @@ def align(before, after) -> list:
         cost[0][j] = j * UNMATCHED_COST
     for i in range(1, n + 1):
         for j in range(1, m + 1):
-            cost[i][j] = min(cost[i - 1][j - 1] + _distance(before[i - 1], after[j - 1]),
-                             cost[i - 1][j] + UNMATCHED_COST, cost[i][j - 1] + UNMATCHED_COST)
+            cost[i][j] = min(
+                cost[i - 1][j - 1] + _distance(before[i - 1], after[j - 1]),
+                cost[i - 1][j] + UNMATCHED_COST,
+                cost[i][j - 1] + UNMATCHED_COST,
+            )
     out: list = [None] * n
     i, j = n, m
     while i > 0 and j > 0:
@@ -139,8 +141,9 @@ def align(before, after) -> list:
 
 def nearest(states, eq) -> int:
     """Index of the state of ``states`` closest to ``eq`` in ``(R_M, C)`` (same stability first)."""
-    return min(range(len(states)), key=lambda i: (_distance(states[i], eq), abs(curve_key(states[i])[0]
-                                                                                 - curve_key(eq)[0])))
+    return min(
+        range(len(states)), key=lambda i: (_distance(states[i], eq), abs(curve_key(states[i])[0] - curve_key(eq)[0]))
+    )
 
 
 class Crossing:

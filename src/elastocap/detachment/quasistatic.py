@@ -90,8 +90,18 @@ from ..statics.solve import statics_physics
 from . import peeling
 from .runs import FLOOD, FOLD, INF, end_state, run_of, runs_at, state_on_run, states_at
 
-__all__ = ["Segment", "hinf_to", "gamma_to", "Piece", "Snap", "PathWork", "follow_path",
-           "limit_energy", "SMALL", "LARGE"]
+__all__ = [
+    "Segment",
+    "hinf_to",
+    "gamma_to",
+    "Piece",
+    "Snap",
+    "PathWork",
+    "follow_path",
+    "limit_energy",
+    "SMALL",
+    "LARGE",
+]
 
 #: relative step back from a flooding point, where the last piece of work is recorded
 FLOOD_BACKOFF = 1e-9
@@ -190,9 +200,23 @@ class Snap:
         return self.u_before - self.u_after
 
     def as_dict(self) -> dict:
-        out = {f: getattr(self, f) for f in ("segment", "gamma", "hinf", "fold", "u_before", "u_after",
-                                             "contact_before", "contact_after", "r_m_before", "r_m_after",
-                                             "pieces_before", "corner")}
+        out = {
+            f: getattr(self, f)
+            for f in (
+                "segment",
+                "gamma",
+                "hinf",
+                "fold",
+                "u_before",
+                "u_after",
+                "contact_before",
+                "contact_after",
+                "r_m_before",
+                "r_m_after",
+                "pieces_before",
+                "corner",
+            )
+        }
         out["loss"] = self.loss
         return out
 
@@ -253,8 +277,14 @@ class PathWork:
 
     def as_dict(self) -> dict:
         return {
-            "gamma0": self.gamma0, "hinf0": self.hinf0, "work": self.work, "parts": self.parts,
-            "status": self.status, "message": self.message, "u_initial": self.u_initial, "u_final": self.u_final,
+            "gamma0": self.gamma0,
+            "hinf0": self.hinf0,
+            "work": self.work,
+            "parts": self.parts,
+            "status": self.status,
+            "message": self.message,
+            "u_initial": self.u_initial,
+            "u_final": self.u_final,
             "physics": self.physics.as_dict(),
             "segments": [asdict(s) for s in self.segments],
             "pieces": [{**asdict(p), "work": p.work} for p in self.pieces],
@@ -274,13 +304,15 @@ def start_state(gamma, hinf, start="contact", physics: Physics = PAPER):
     """
     stable = [e for e in states_at(gamma, hinf, physics) if e.stable]
     if not stable:
-        raise ValueError(f"`hinf` = {hinf:g} floods the gap at gamma = {gamma:g}{_where(physics)}: no "
-                         f"equilibrium to start from.")
+        raise ValueError(
+            f"`hinf` = {hinf:g} floods the gap at gamma = {gamma:g}{_where(physics)}: no equilibrium to start from."
+        )
     if start == "contact":
         if not stable[-1].contact:
             raise ValueError(
                 f"`hinf` = {hinf:g} at gamma = {gamma:g}{_where(physics)} has no stable contacting equilibrium: "
-                f"the start must be in contact (decrease hinf or increase gamma).")
+                f"the start must be in contact (decrease hinf or increase gamma)."
+            )
         return stable[-1]
     if start == SMALL:
         return stable[0]
@@ -315,14 +347,17 @@ def check_tension_range(physics: Physics, gamma0: float, gamma: float, name: str
     lo, hi = BENDING_RANGE
     beta = physics.bending * gamma / gamma0
     if not lo <= beta <= hi:
-        raise ValueError(f"`{name}`: Gamma = {gamma:g} takes the sheet's bending stiffness, which scales "
-                         f"with Gamma as the tension changes (beta = {physics.bending:g} Gamma / {gamma0:g}), "
-                         f"to {beta:.3g}, outside [{lo:g}, {hi:g}].")
+        raise ValueError(
+            f"`{name}`: Gamma = {gamma:g} takes the sheet's bending stiffness, which scales "
+            f"with Gamma as the tension changes (beta = {physics.bending:g} Gamma / {gamma0:g}), "
+            f"to {beta:.3g}, outside [{lo:g}, {hi:g}]."
+        )
 
 
 def _where(physics: Physics) -> str:
-    return (f", adhesion = {physics.adhesion:g}" if physics.adhesion else "") + \
-        (f", bending = {physics.bending:g}" if physics.bending else "")
+    return (f", adhesion = {physics.adhesion:g}" if physics.adhesion else "") + (
+        f", bending = {physics.bending:g}" if physics.bending else ""
+    )
 
 
 def snap_target(gamma: float, hinf: float, physics: Physics, run, forward: bool):
@@ -332,7 +367,7 @@ def snap_target(gamma: float, hinf: float, physics: Physics, run, forward: bool)
     state lies beyond at ``hinf`` (the drop floods).
     """
     runs = runs_at(gamma, physics)
-    beyond = runs[run.index + 1:] if forward else runs[:run.index][::-1]
+    beyond = runs[run.index + 1 :] if forward else runs[: run.index][::-1]
     for other in beyond:
         eq = state_on_run(gamma, hinf, physics, other)
         if eq is not None:
@@ -358,8 +393,24 @@ class _Follower:
 
     def snap_to(self, k, before, after, kind, corner):
         """Record the jump from ``before`` (where the path now is) to the stable state ``after``."""
-        self.snaps.append(Snap(k, self.g, self.h, kind, before.energy, after.energy, before.contact,
-                               after.contact, before.r_m, after.r_m, len(self.pieces), corner, before, after))
+        self.snaps.append(
+            Snap(
+                k,
+                self.g,
+                self.h,
+                kind,
+                before.energy,
+                after.energy,
+                before.contact,
+                after.contact,
+                before.r_m,
+                after.r_m,
+                len(self.pieces),
+                corner,
+                before,
+                after,
+            )
+        )
         self.eq, self.u, self.contact = after, after.energy, after.contact
 
     def physics(self, g: float) -> Physics:
@@ -380,8 +431,10 @@ class _Follower:
         while True:
             run = run_of(g, ph, self.eq)
             if run is None:  # pragma: no cover - the statics lost a stable state
-                raise RuntimeError(f"the followed state at Gamma = {g:g}, H_inf = {self.h:g} lies on no stable "
-                                   "piece of the equilibrium curve.")
+                raise RuntimeError(
+                    f"the followed state at Gamma = {g:g}, H_inf = {self.h:g} lies on no stable "
+                    "piece of the equilibrium curve."
+                )
             if math.isinf(target) and run.top.kind == INF:
                 self.piece_to(k, "hinf", g, target, limit_energy(g), False)
                 self.status = STATUS_DETACHED
@@ -408,8 +461,11 @@ class _Follower:
         if eq is not None:
             self.eq = eq
             self.piece_to(k, "hinf", g, h_b, eq.energy, eq.contact)
-        why = "the followed state floods the gap (R_M -> 1)" if run.top.kind == FLOOD or run.bottom.kind == FLOOD \
+        why = (
+            "the followed state floods the gap (R_M -> 1)"
+            if run.top.kind == FLOOD or run.bottom.kind == FLOOD
             else "the followed state reaches the end of the equilibrium curve"
+        )
         self.stop_flooded(k, g, h, why)
 
     # -- fixed H_inf ----------------------------------------------------------
@@ -435,14 +491,22 @@ class _Follower:
         c = peeling.cross(s_lo, s_hi, idx)
         if c.kind == "continues":
             if not s_hi[c.index].stable:  # pragma: no cover - a stability change without a fold
-                raise RuntimeError(f"the statics label the followed state unstable at Gamma = {g_lo:.15g}, "
-                                   f"H_inf = {self.h:g} without a fold.")
+                raise RuntimeError(
+                    f"the statics label the followed state unstable at Gamma = {g_lo:.15g}, "
+                    f"H_inf = {self.h:g} without a fold."
+                )
             return c.index
         before, ph = s_lo[idx], self.physics(g_lo)
         if c.kind == "flood" or c.index is None:
             self.piece_to(k, "gamma", g_lo, self.h, before.energy, before.contact)
-            self.stop_flooded(k, g_lo, self.h, "the followed state floods the gap (R_M -> 1)" if c.kind == "flood"
-                              else "no stable state beyond the fold (the drop floods)")
+            self.stop_flooded(
+                k,
+                g_lo,
+                self.h,
+                "the followed state floods the gap (R_M -> 1)"
+                if c.kind == "flood"
+                else "no stable state beyond the fold (the drop floods)",
+            )
             return None
         run = run_of(g_lo, ph, before)
         end = None if run is None else (run.last if c.forward else run.first)
@@ -497,8 +561,7 @@ def follow_path(gamma, hinf, segments, *, start="contact", physics=None, adhesio
     return trace_path(gamma, hinf, segs, start, ph)
 
 
-def trace_path(gamma: float, hinf: float, segs: tuple, start: str = "contact",
-               physics: Physics = PAPER) -> PathWork:
+def trace_path(gamma: float, hinf: float, segs: tuple, start: str = "contact", physics: Physics = PAPER) -> PathWork:
     """:func:`follow_path` for validated arguments and statics physics (no checks: the package's own callers)."""
     eq = start_state(gamma, hinf, start, physics)
     fol = _Follower(gamma, hinf, eq, physics)
@@ -506,5 +569,16 @@ def trace_path(gamma: float, hinf: float, segs: tuple, start: str = "contact",
         ok = fol.hinf_segment(k, seg.target) if seg.variable == "hinf" else fol.gamma_segment(k, seg.target)
         if not ok:
             break
-    return PathWork(gamma, hinf, segs, tuple(fol.pieces), tuple(fol.snaps), eq.energy, fol.u,
-                    fol.status, fol.message, tuple(fol.vertices), physics)
+    return PathWork(
+        gamma,
+        hinf,
+        segs,
+        tuple(fol.pieces),
+        tuple(fol.snaps),
+        eq.energy,
+        fol.u,
+        fol.status,
+        fol.message,
+        tuple(fol.vertices),
+        physics,
+    )

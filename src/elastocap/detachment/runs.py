@@ -137,7 +137,7 @@ def runs_at(gamma: float, physics: Physics = PAPER) -> tuple[Run, ...]:
     for i, piece in enumerate(pieces):
         if not piece.stable:
             continue
-        joined = (chains and chains[-1][-1] == i - 1 and not pieces[i - 1].p_hi_open and not piece.p_lo_open)
+        joined = chains and chains[-1][-1] == i - 1 and not pieces[i - 1].p_hi_open and not piece.p_lo_open
         if joined:
             chains[-1].append(i)
         else:
@@ -175,5 +175,13 @@ def end_state(gamma: float, physics: Physics, end: End):
         return make_equilibrium(piece.branch, end.parameter, gamma, end.hinf, False, physics)
     from ..statics.bending.solve import bending_state
 
-    return bending_state(piece.branch, end.parameter, gamma, physics.bending, adhesion=physics.adhesion,
-                         edge=physics.edge, poisson_ratio=physics.poisson_ratio, modes=piece.modes)
+    return bending_state(
+        piece.branch,
+        end.parameter,
+        gamma,
+        physics.bending,
+        adhesion=physics.adhesion,
+        edge=physics.edge,
+        poisson_ratio=physics.poisson_ratio,
+        modes=piece.modes,
+    )

@@ -47,8 +47,15 @@ from ..statics.thresholds import contact_loss_gamma as _statics_contact_loss
 from .quasistatic import PathWork, check_tension_range, gamma_to, hinf_to, start_state
 from .quasistatic import trace_path as _follow
 
-__all__ = ["Detachment", "OptimalDetachment", "ContactLoss", "yank", "peel_then_yank", "optimal_detachment",
-           "peel_contact_loss"]
+__all__ = [
+    "Detachment",
+    "OptimalDetachment",
+    "ContactLoss",
+    "yank",
+    "peel_then_yank",
+    "optimal_detachment",
+    "peel_contact_loss",
+]
 
 #: points of the delta_gamma scan (guards the bounded minimisation against local minima)
 SCAN_POINTS = 33
@@ -66,7 +73,7 @@ LOSS_GAMMA_FLOOR = 1e-6
 #: relative precision in Gamma of a sheet's continuous contact loss (bisection)
 LOSS_RTOL = 1e-13
 #: the search for a sheet's contact loss lowers Gamma by this factor at a time
-LOSS_STEP = 10.0 ** -0.25
+LOSS_STEP = 10.0**-0.25
 
 
 @dataclass(frozen=True)
@@ -74,6 +81,7 @@ class Detachment:
     """A detachment strategy and its quasi-static work of separation ``eq:Wadh``."""
 
     from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
+
     strategy: str
     gamma0: float
     hinf0: float
@@ -100,10 +108,19 @@ class Detachment:
         return (self.yank_work - self.work) / self.yank_work
 
     def as_dict(self) -> dict:
-        return {"strategy": self.strategy, "gamma": self.gamma0, "hinf": self.hinf0,
-                "delta_gamma": self.delta_gamma, "work": self.work, "parts": self.parts,
-                "saving_vs_yank": self.saving_vs_yank, "yank_work": self.yank_work,
-                "status": self.path.status, "physics": self.physics.as_dict(), "path": self.path.as_dict()}
+        return {
+            "strategy": self.strategy,
+            "gamma": self.gamma0,
+            "hinf": self.hinf0,
+            "delta_gamma": self.delta_gamma,
+            "work": self.work,
+            "parts": self.parts,
+            "saving_vs_yank": self.saving_vs_yank,
+            "yank_work": self.yank_work,
+            "status": self.path.status,
+            "physics": self.physics.as_dict(),
+            "path": self.path.as_dict(),
+        }
 
 
 @dataclass(frozen=True)
@@ -111,6 +128,7 @@ class OptimalDetachment:
     """The optimal peel-then-yank strategy found by :func:`optimal_detachment`."""
 
     from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
+
     gamma0: float
     hinf0: float
     delta_gamma: float
@@ -147,9 +165,15 @@ class OptimalDetachment:
 
     def as_dict(self) -> dict:
         d = self.best.as_dict()
-        d.update({"strategy": "optimal", "contact_loss": self.contact_loss.as_dict(),
-                  "contact_loss_delta_gamma": self.gamma0 - self.contact_loss.gamma,
-                  "plateau": self.plateau, "scan": [list(p) for p in self.scan]})
+        d.update(
+            {
+                "strategy": "optimal",
+                "contact_loss": self.contact_loss.as_dict(),
+                "contact_loss_delta_gamma": self.gamma0 - self.contact_loss.gamma,
+                "plateau": self.plateau,
+                "scan": [list(p) for p in self.scan],
+            }
+        )
         return d
 
 
@@ -179,8 +203,9 @@ def _yank(gamma: float, hinf0: float, physics: Physics = PAPER) -> Detachment:
     return Detachment("yank", gamma, hinf0, 0.0, pw, pw.work)
 
 
-def peel_then_yank(gamma, hinf0, delta_gamma, *, yank_work=None, physics=None, adhesion=None,
-                   bending=None) -> Detachment:
+def peel_then_yank(
+    gamma, hinf0, delta_gamma, *, yank_work=None, physics=None, adhesion=None, bending=None
+) -> Detachment:
     """Lower ``Gamma`` by ``delta_gamma`` at fixed ``H_inf``, then pull off (`fig:WorkofAdhesion` b).
 
     Parameters
@@ -252,8 +277,10 @@ def _contact_loss(gamma: float, hinf0: float, physics: Physics) -> ContactLoss:
             break
     lost = next((p for p in pw.pieces if p.contact_start and not p.contact_end), None)
     if lost is None:
-        raise ValueError(f"`hinf` = {hinf0:g}: the sheet stays in contact down to Gamma = {g_low:g} "
-                         f"(beta = {physics.bending * g_low / gamma:.3g}), the end of the bending range.")
+        raise ValueError(
+            f"`hinf` = {hinf0:g}: the sheet stays in contact down to Gamma = {g_low:g} "
+            f"(beta = {physics.bending * g_low / gamma:.3g}), the end of the bending range."
+        )
 
     def in_contact(g):
         return _follow(gamma, hinf0, (gamma_to(g),), "contact", physics).pieces[-1].contact_end
@@ -265,8 +292,9 @@ def _contact_loss(gamma: float, hinf0: float, physics: Physics) -> ContactLoss:
     return ContactLoss(math.exp(hi), hinf0, "onset", physics.adhesion)
 
 
-def optimal_detachment(gamma, hinf0, *, n_scan: int = SCAN_POINTS, physics=None, adhesion=None,
-                       bending=None) -> OptimalDetachment:
+def optimal_detachment(
+    gamma, hinf0, *, n_scan: int = SCAN_POINTS, physics=None, adhesion=None, bending=None
+) -> OptimalDetachment:
     """The peel-then-yank ``delta_gamma`` with the least work of separation ``eq:Wadh``.
 
     A scan of ``n_scan`` values of ``delta_gamma`` in ``[0, 0.999 gamma]``
@@ -313,5 +341,6 @@ def optimal_detachment(gamma, hinf0, *, n_scan: int = SCAN_POINTS, physics=None,
         dg_opt = float(res.x) if res.fun <= vals[i] else float(grid[i])
     best = _peel_then_yank(gamma, hinf0, _check_delta(dg_opt, gamma), w_yank, ph)
     loss = _contact_loss(gamma, hinf0, ph)
-    return OptimalDetachment(gamma, hinf0, float(dg_opt), best, loss, plateau,
-                             tuple((float(x), float(v)) for x, v in zip(grid, vals)))
+    return OptimalDetachment(
+        gamma, hinf0, float(dg_opt), best, loss, plateau, tuple((float(x), float(v)) for x, v in zip(grid, vals))
+    )

@@ -19,21 +19,40 @@ from .equilibrium import discrete_equilibrium, discrete_growth_rate, jacobian_at
 from .mesh import DEFAULT_CELLS, Mesh
 from .result import Result, load
 from .simulate import simulate
-from .start import CONTACT_FLOOR, NECK_REFINEMENT, NECK_WIDTH, default_mesh, default_times
 from .solver import DEFAULT_ATOL, DEFAULT_RTOL, FIRST_STEP, SolverOptions
+from .start import CONTACT_FLOOR, NECK_REFINEMENT, NECK_WIDTH, default_mesh, default_times
 
-__all__ = ["simulate", "Result", "load", "Mesh", "Ramp", "Jump", "SolverOptions",
-           "discrete_growth_rate", "discrete_equilibrium", "jacobian_at", "default_times",
-           "default_mesh", "growth_rate", "DEFAULT_CELLS", "DEFAULT_RTOL", "DEFAULT_ATOL",
-           "FIRST_STEP", "NECK_WIDTH", "NECK_REFINEMENT", "CONTACT_FLOOR"]
+__all__ = [
+    "simulate",
+    "Result",
+    "load",
+    "Mesh",
+    "Ramp",
+    "Jump",
+    "SolverOptions",
+    "discrete_growth_rate",
+    "discrete_equilibrium",
+    "jacobian_at",
+    "default_times",
+    "default_mesh",
+    "growth_rate",
+    "DEFAULT_CELLS",
+    "DEFAULT_RTOL",
+    "DEFAULT_ATOL",
+    "FIRST_STEP",
+    "NECK_WIDTH",
+    "NECK_REFINEMENT",
+    "CONTACT_FLOOR",
+]
 
 
 def __getattr__(name):
     if name == "Step":  # the name of version 0.2, which the laboratory's protocol steps also bear
         import warnings
 
-        warnings.warn("elastocap.dynamics.Step is deprecated; use elastocap.dynamics.Jump",
-                      DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "elastocap.dynamics.Step is deprecated; use elastocap.dynamics.Jump", DeprecationWarning, stacklevel=2
+        )
         return Jump
     if name == "growth_rate":
         from .linstab import growth_rate

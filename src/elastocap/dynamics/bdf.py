@@ -192,8 +192,22 @@ class BDF:
         :func:`.linsolve.structured_factor`.
     """
 
-    def __init__(self, fun, jac, t0, y0, t_bound, *, rtol, atol, magnitude=None,
-                 first_step, max_step=np.inf, refresh=None, factor=None):
+    def __init__(
+        self,
+        fun,
+        jac,
+        t0,
+        y0,
+        t_bound,
+        *,
+        rtol,
+        atol,
+        magnitude=None,
+        first_step,
+        max_step=np.inf,
+        refresh=None,
+        factor=None,
+    ):
         self.fun, self.jac, self.refresh = fun, jac, refresh
         self.factor = factor if factor is not None else (lambda J, c: J.factor(c))
         self.t = float(t0)

@@ -55,14 +55,27 @@ import math
 import numpy as np
 
 from ..physics import Physics
-from .bending_kernels import (arrow_lu, arrow_solve, band_from_columns, bending_columns,
-                              bending_rates_kernel, gap_boundary, load_boundary)
+from .bending_kernels import (
+    arrow_lu,
+    arrow_solve,
+    band_from_columns,
+    bending_columns,
+    bending_rates_kernel,
+    gap_boundary,
+    load_boundary,
+)
 from .discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
 from .mesh import Mesh
 from .sheet import DryAnnulus
 
-__all__ = ["BendingDiscretization", "BendingLoadDiscretization", "BendingJacobian", "BendingFactor",
-           "closure_class", "BAND_HALF_WIDTH"]
+__all__ = [
+    "BendingDiscretization",
+    "BendingLoadDiscretization",
+    "BendingJacobian",
+    "BendingFactor",
+    "closure_class",
+    "BAND_HALF_WIDTH",
+]
 
 #: band half-width of the bending scheme's Jacobian (module docstring)
 BAND_HALF_WIDTH = 3
@@ -87,16 +100,28 @@ class BendingDiscretization(Discretization):
 
     def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = Physics(bending=1e-4)):
         if physics.membrane:
-            raise ValueError("`physics.bending` must be > 0 for a BendingDiscretization "
-                             "(use Discretization for the membrane).")
+            raise ValueError(
+                "`physics.bending` must be > 0 for a BendingDiscretization (use Discretization for the membrane)."
+            )
         super().__init__(mesh, gamma_ref, physics)
         self.beta = physics.bending
         self.dry = DryAnnulus(physics.bending, physics.edge, physics.poisson_ratio)
         self._q_grad = float(self._grad1[-1])
         self._a_last = float(mesh.areas[-1])
         dry = self.dry  # constants of the compiled boundary (bending_kernels.gap_boundary)
-        self._dry_args = (dry.ell, dry._big, dry._di1, dry._i0x, dry._k0x, dry._k1x, dry.e, dry.beta,
-                          self._a_last, self._h, self._q_grad)
+        self._dry_args = (
+            dry.ell,
+            dry._big,
+            dry._di1,
+            dry._i0x,
+            dry._k0x,
+            dry._k1x,
+            dry.e,
+            dry.beta,
+            self._a_last,
+            self._h,
+            self._q_grad,
+        )
         # second Laplacian: the kappa_i are cell averages; the central disc's average sits lower
         # (in xi^2) than the annuli's, so its face gradient is taken between those averages
         f = mesh.faces
@@ -157,8 +182,23 @@ class BendingDiscretization(Discretization):
 
     def _kernel_args(self, at, href, hrate):
         film, a_eps, b_eps = self._film
-        return (href, hrate, self.gamma_ref, at.gamma, self.beta, self._grad1, self._grad2,
-                self._inv_a1, self._w1, self._fi1, self._flux_q, self._h, a_eps, b_eps, film)
+        return (
+            href,
+            hrate,
+            self.gamma_ref,
+            at.gamma,
+            self.beta,
+            self._grad1,
+            self._grad2,
+            self._inv_a1,
+            self._w1,
+            self._fi1,
+            self._flux_q,
+            self._h,
+            a_eps,
+            b_eps,
+            film,
+        )
 
     def _rhs_real(self, d, at: ControlValues):
         """``(rates, S, Sdot)`` of one real state by the compiled kernel."""
@@ -183,8 +223,9 @@ class BendingDiscretization(Discretization):
         for k in range(ncol):
             meniscus[:, k] = self.boundary_compiled(Z[-2, k], Z[-1, k], Sc[k], at)
         D, dK = np.empty((self.n, ncol)), np.empty(ncol)
-        bending_columns(Z, Sc, sd, meniscus[0], meniscus[1], meniscus[2], COMPLEX_STEP,
-                        *self._kernel_args(at, href, hrate), D, dK)
+        bending_columns(
+            Z, Sc, sd, meniscus[0], meniscus[1], meniscus[2], COMPLEX_STEP, *self._kernel_args(at, href, hrate), D, dK
+        )
         return D, dK
 
     def jacobian(self, y, at: ControlValues) -> "BendingJacobian":
@@ -308,7 +349,7 @@ class BendingJacobian(BorderedJacobian):
         self.dks, self.tail = float(dks), np.asarray(tail, dtype=float)
         n = band.shape[1]
         vt = dks * w
-        vt[n - 3:] += self.tail
+        vt[n - 3 :] += self.tail
         super().__init__(band, np.column_stack([g, u]), np.column_stack([w, vt]))
 
     def factor(self, c: float) -> "BendingFactor":
@@ -374,8 +415,7 @@ class BendingLoadDiscretization(BendingDiscretization):
     reference height of the deflection variable.
     """
 
-    def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = Physics(bending=1e-4),
-                 *, href: float):
+    def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = Physics(bending=1e-4), *, href: float):
         super().__init__(mesh, gamma_ref, physics)
         self.href = float(href)
 

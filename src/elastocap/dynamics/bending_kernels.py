@@ -15,13 +15,42 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["bending_rates_kernel", "bending_columns", "band_from_columns", "arrow_lu", "arrow_solve",
-           "gap_boundary", "load_boundary"]
+__all__ = [
+    "bending_rates_kernel",
+    "bending_columns",
+    "band_from_columns",
+    "arrow_lu",
+    "arrow_solve",
+    "gap_boundary",
+    "load_boundary",
+]
 
 
 @njit(cache=True, error_model="numpy")
-def bending_rates_kernel(d, S, d_m, s_d, s_k, sdot_given, href, hrate, g, gamma, beta, grad, grad2,
-                         inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film, out):
+def bending_rates_kernel(
+    d,
+    S,
+    d_m,
+    s_d,
+    s_k,
+    sdot_given,
+    href,
+    hrate,
+    g,
+    gamma,
+    beta,
+    grad,
+    grad2,
+    inv_a,
+    w,
+    fi,
+    flux_q,
+    last_gap,
+    a_eps,
+    b_eps,
+    film,
+    out,
+):
     """Rates ``d d_i / dt`` into ``out``; returns the kinematic meniscus rate ``dS/dt``.
 
     ``kappa_i`` is the finite-volume Laplacian of ``d`` (face fluxes ``grad (d_{i+1} - d_i)``,
@@ -69,8 +98,32 @@ def bending_rates_kernel(d, S, d_m, s_d, s_k, sdot_given, href, hrate, g, gamma,
 
 
 @njit(cache=True, error_model="numpy")
-def bending_columns(Z, S, sdot, d_m, s_d, s_k, eps, href, hrate, g, gamma, beta, grad, grad2, inv_a,
-                    w, fi, flux_q, last_gap, a_eps, b_eps, film, D, dK):
+def bending_columns(
+    Z,
+    S,
+    sdot,
+    d_m,
+    s_d,
+    s_k,
+    eps,
+    href,
+    hrate,
+    g,
+    gamma,
+    beta,
+    grad,
+    grad2,
+    inv_a,
+    w,
+    fi,
+    flux_q,
+    last_gap,
+    a_eps,
+    b_eps,
+    film,
+    D,
+    dK,
+):
     """Complex-step columns: ``D[:, k] = Im G(Z[:, k]; S[k], sdot[k]) / eps`` and ``dK[k]`` the
     same of the kinematic ``dS/dt`` (``sdot[k]`` frozen in the moving-frame flux).  ``d_m, s_d,
     s_k`` are the closure's meniscus data of each column."""
@@ -80,9 +133,30 @@ def bending_columns(Z, S, sdot, d_m, s_d, s_k, eps, href, hrate, g, gamma, beta,
     for k in range(ncol):
         for i in range(n):
             z[i] = Z[i, k]
-        sk = bending_rates_kernel(z, S[k], d_m[k], s_d[k], s_k[k], sdot[k], href, hrate, g, gamma,
-                                  beta, grad, grad2, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps,
-                                  film, out)
+        sk = bending_rates_kernel(
+            z,
+            S[k],
+            d_m[k],
+            s_d[k],
+            s_k[k],
+            sdot[k],
+            href,
+            hrate,
+            g,
+            gamma,
+            beta,
+            grad,
+            grad2,
+            inv_a,
+            w,
+            fi,
+            flux_q,
+            last_gap,
+            a_eps,
+            b_eps,
+            film,
+            out,
+        )
         for i in range(n):
             D[i, k] = out[i].imag / eps
         dK[k] = sk.imag / eps
@@ -270,7 +344,7 @@ def _layers(R, ell, big, i0x, k0x, k1x):
 @njit(error_model="numpy")
 def gap_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad):
     """``(d_M, s_d, s_k)`` of :meth:`.bending.BendingDiscretization.boundary` (gap control)."""
-    R = S ** 0.5
+    R = S**0.5
     i_m, di_m, dk_m, k_1, dk_1 = _layers(R, ell, big, i0x, k0x, k1x)
     L = np.log(R)
     eb = e / beta
@@ -299,7 +373,7 @@ def gap_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_
 @njit(error_model="numpy")
 def load_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad, b, g):
     """``(d_M, s_d, s_k)`` of :meth:`.bending.BendingLoadDiscretization.boundary` (force ``b``)."""
-    R = S ** 0.5
+    R = S**0.5
     i_m, di_m, dk_m, k_1, dk_1 = _layers(R, ell, big, i0x, k0x, k1x)
     e1 = -beta * di1 + e
     e2 = -beta * dk_1 + e * k_1

@@ -38,9 +38,20 @@ from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH, Mesh, _necks
 from .remesh import UNSEAL_LEVEL
 from .start import NECK_REFINEMENT, NECK_WIDTH
 
-__all__ = ["seal_layer", "bending_seal_mesh", "peeling_front", "front_mesh", "BENDING_SEAL_CELLS",
-           "BENDING_SEAL_LEVEL", "SEALED_HEIGHT",
-           "BENDING_SEAL_SPREAD", "FRONT_LEVEL", "FRONT_CELLS", "FRONT_SPREAD", "FRONT_SHIFT"]
+__all__ = [
+    "seal_layer",
+    "bending_seal_mesh",
+    "peeling_front",
+    "front_mesh",
+    "BENDING_SEAL_CELLS",
+    "BENDING_SEAL_LEVEL",
+    "SEALED_HEIGHT",
+    "BENDING_SEAL_SPREAD",
+    "FRONT_LEVEL",
+    "FRONT_CELLS",
+    "FRONT_SPREAD",
+    "FRONT_SHIFT",
+]
 
 #: cells per seal layer l_seal at the meniscus of a sealed sheet
 BENDING_SEAL_CELLS = 10.0
@@ -105,8 +116,9 @@ def bending_seal_mesh(mesh: Mesh, heights, h_m: float, film: float, layer: float
         refinement = _grading(mesh.n, layer / BENDING_SEAL_CELLS, width, necks)
         return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=True)
     if sealed and lowest > UNSEAL_LEVEL * film:
-        return Mesh.graded(mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH,
-                           neck=spec.get("neck"), smooth=True)
+        return Mesh.graded(
+            mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH, neck=spec.get("neck"), smooth=True
+        )
     return None
 
 
@@ -126,7 +138,7 @@ def peeling_front(mesh: Mesh, heights, film: float, r_m: float):
     if below.size == 0 or below[0] < 2 or below[0] + 3 > H.size:
         return None
     i = int(below[0])
-    if np.any(H[i:i + 3] >= level):
+    if np.any(H[i : i + 3] >= level):
         return None
     x = mesh.nodes
     xf = x[i - 1] + (H[i - 1] - level) / (H[i - 1] - H[i]) * (x[i] - x[i - 1])
@@ -135,10 +147,11 @@ def peeling_front(mesh: Mesh, heights, film: float, r_m: float):
         lo -= 1
     R = x * r_m
     j = np.arange(max(lo, 1), min(i + 3, H.size - 1))
-    curvature = 2.0 * ((H[j + 1] - H[j]) / (R[j + 1] - R[j]) - (H[j] - H[j - 1]) / (R[j] - R[j - 1])) \
-        / (R[j + 1] - R[j - 1])
+    curvature = (
+        2.0 * ((H[j + 1] - H[j]) / (R[j + 1] - R[j]) - (H[j] - H[j - 1]) / (R[j] - R[j - 1])) / (R[j + 1] - R[j - 1])
+    )
     kappa = float(curvature.max()) if curvature.size else 0.0
-    h_f = float(H[i:i + 10].min())
+    h_f = float(H[i : i + 10].min())
     if not kappa > 0.0:
         return None
     return float(xf), math.sqrt(h_f / kappa)
@@ -167,10 +180,16 @@ def front_mesh(mesh: Mesh, heights, film: float, r_m: float) -> Mesh | None:
     share = math.sqrt(2.0 * math.pi) * w0 / cell  # cells the bump would take
     if share > FRONT_SHARE * n:
         cell *= share / (FRONT_SHARE * n)
-    base = 1.0 + (ref - 1.0) * width * (1.0 - math.exp(-1.0 / width)) \
+    base = (
+        1.0
+        + (ref - 1.0) * width * (1.0 - math.exp(-1.0 / width))
         + sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in keep)
-    there = 1.0 + (ref - 1.0) * math.exp((xf - 1.0) / width) \
+    )
+    there = (
+        1.0
+        + (ref - 1.0) * math.exp((xf - 1.0) / width)
         + sum(f * math.exp(-0.5 * ((xf - x0) / w) ** 2) for x0, w, f in keep)
+    )
     denom = (n - 0.5) * cell - w0 * math.sqrt(2.0 * math.pi)
     fac = max((base - (n - 0.5) * cell * there) / denom, 0.0)
     return Mesh.graded(n, refinement=ref, width=width, neck=[*keep, (xf, w0, fac)], smooth=True)

@@ -70,20 +70,17 @@ independent check of the tests.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..physics import PAPER, Physics
-from .kernels import (band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel,
-                      jacobian_columns)
+from .kernels import band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel, jacobian_columns
 from .linsolve import structured_factor
 from .mesh import Mesh
 
-__all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP",
-           "force_from_meniscus"]
+__all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP", "force_from_meniscus"]
 
 #: imaginary step of the complex-step derivatives (any tiny value is exact to round-off)
 COMPLEX_STEP = 1e-30
@@ -126,8 +123,9 @@ class Discretization:
 
     def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = PAPER):
         if not physics.membrane and not self.supports_bending:
-            raise ValueError("`physics.bending` > 0 needs the bending closure "
-                             "(elastocap.dynamics.bending.BendingDiscretization).")
+            raise ValueError(
+                "`physics.bending` > 0 needs the bending closure (elastocap.dynamics.bending.BendingDiscretization)."
+            )
         self.mesh = mesh
         self.n = mesh.n
         self.gamma_ref = float(gamma_ref)
@@ -140,7 +138,7 @@ class Discretization:
         self._h = mesh.last_gap
         self._areas = mesh.areas
         # 1-D copies for the real right-hand side (the hot path of the integrator)
-        self._grad1 = mesh.faces[1:-1] / mesh.spacing          # f_{i+1/2} / dx
+        self._grad1 = mesh.faces[1:-1] / mesh.spacing  # f_{i+1/2} / dx
         self._inv_a1 = 1.0 / mesh.areas
         self._w1 = mesh.face_weights
         self._fi1 = mesh.faces[1:-1]
@@ -232,8 +230,21 @@ class Discretization:
     # ------------------------------------------------------------ public maps
     def _kernel_args(self, at, href, hrate):
         film, a_eps, b_eps = self._film
-        return (href, hrate, self.gamma_ref, at.gamma, self._grad1, self._inv_a1, self._w1,
-                self._fi1, self._flux_q, self._h, a_eps, b_eps, film)
+        return (
+            href,
+            hrate,
+            self.gamma_ref,
+            at.gamma,
+            self._grad1,
+            self._inv_a1,
+            self._w1,
+            self._fi1,
+            self._flux_q,
+            self._h,
+            a_eps,
+            b_eps,
+            film,
+        )
 
     def _rhs_real(self, d, at: ControlValues):
         """``(rates, S, Sdot)`` of one real state by the compiled kernel (:mod:`.kernels`); the
@@ -242,8 +253,7 @@ class Discretization:
         S = 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self._areas @ d)))
         d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)  # nan for a bad iterate
         rate = np.empty(self.n)
-        sdot = cell_rates_kernel(d, S, float(d_m), float(slope), np.nan,
-                                 *self._kernel_args(at, href, hrate), rate)
+        sdot = cell_rates_kernel(d, S, float(d_m), float(slope), np.nan, *self._kernel_args(at, href, hrate), rate)
         return rate, S, sdot
 
     def rhs(self, y, at: ControlValues):
@@ -290,8 +300,19 @@ class Discretization:
         band = np.empty((2 * _KL + 1, n))
         D = np.empty((n, ncol))
         dK = np.empty(ncol)
-        jacobian_columns(y, S0, np.asarray(d_m, dtype=complex), np.asarray(slope, dtype=complex) + 0j,
-                         sdot0, eps, _NCOLOURS, *args, band, D, dK)
+        jacobian_columns(
+            y,
+            S0,
+            np.asarray(d_m, dtype=complex),
+            np.asarray(slope, dtype=complex) + 0j,
+            sdot0,
+            eps,
+            _NCOLOURS,
+            *args,
+            band,
+            D,
+            dK,
+        )
         w = self._area_gradient(S0)
         vt = dK[_NCOLOURS] * w
         vt[n - 2] += dK[(n - 2) % _NCOLOURS]
@@ -319,9 +340,24 @@ class Discretization:
         R = np.sqrt(S)
         _, slope_c = self.meniscus_condition(complex(d[-1]), complex(R, 0.5 * eps / R), at, href)
         U, V = np.empty((n, 2)), np.empty((n, 2))
-        border_kernel(d, S, rate, slope_c.real, slope_c.imag / eps, href,
-                      hrate, self.gamma_ref, at.gamma, self._grad1, self._inv_a1, self._w1,
-                      self._fi1, self._flux_q, U[:, 0], U[:, 1])
+        border_kernel(
+            d,
+            S,
+            rate,
+            slope_c.real,
+            slope_c.imag / eps,
+            href,
+            hrate,
+            self.gamma_ref,
+            at.gamma,
+            self._grad1,
+            self._inv_a1,
+            self._w1,
+            self._fi1,
+            self._flux_q,
+            U[:, 0],
+            U[:, 1],
+        )
         dk2, dk1, dks = self._tail_rate_gradient(d[-2], d[-1], S, at, href)
         V[:, 0] = self._area_gradient(S)
         V[:, 1] = dks * V[:, 0]
@@ -344,8 +380,7 @@ class Discretization:
             return -2.0 * h_m * h_m * (-2.0 / h_m - p) / h
 
         step = 1j * eps
-        return (rate(d2 + step, d1, S).imag / eps, rate(d2, d1 + step, S).imag / eps,
-                rate(d2, d1, S + step).imag / eps)
+        return (rate(d2 + step, d1, S).imag / eps, rate(d2, d1 + step, S).imag / eps, rate(d2, d1, S + step).imag / eps)
 
     def dense_jacobian(self, y, at: ControlValues) -> np.ndarray:
         """Dense complex-step Jacobian of :meth:`rhs`, one column per unknown (for tests)."""

@@ -15,8 +15,14 @@ from ..physics import PAPER, Physics
 from .discretization import COMPLEX_STEP, ControlValues, Discretization
 from .mesh import DEFAULT_CELLS, Mesh
 
-__all__ = ["discrete_equilibrium", "jacobian_at", "discrete_growth_rate", "sheet_physics", "NEWTON_TOL",
-           "NEWTON_MAXITER"]
+__all__ = [
+    "discrete_equilibrium",
+    "jacobian_at",
+    "discrete_growth_rate",
+    "sheet_physics",
+    "NEWTON_TOL",
+    "NEWTON_MAXITER",
+]
 
 #: Newton tolerance / iteration cap for the discrete equilibrium
 NEWTON_TOL = 1e-13
@@ -70,12 +76,15 @@ def sheet_physics(equilibrium) -> Physics:
     if bending == 0.0:
         return ph
     adhesion = float(getattr(equilibrium, "adhesion", ph.adhesion) or 0.0)
-    return ph.replace(bending=bending, adhesion=adhesion, edge=getattr(equilibrium, "edge", "clamped"),
-                      poisson_ratio=getattr(equilibrium, "poisson_ratio", 0.5))
+    return ph.replace(
+        bending=bending,
+        adhesion=adhesion,
+        edge=getattr(equilibrium, "edge", "clamped"),
+        poisson_ratio=getattr(equilibrium, "poisson_ratio", 0.5),
+    )
 
 
-def jacobian_at(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None, closure=Discretization,
-                control=None):
+def jacobian_at(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None, closure=Discretization, control=None):
     """``(J, y, disc, at)``: exact Jacobian at the discrete equilibrium nearest ``equilibrium``.
 
     ``closure`` (gap control by default) and its ``control`` value (``H_inf``; the load for
@@ -104,8 +113,9 @@ def jacobian_at(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None, closure=Discr
     return disc.jacobian(y, at_load), y, disc, at_load
 
 
-def discrete_growth_rate(equilibrium, n: int = DEFAULT_CELLS, *, mesh=None,
-                         return_all: bool = False, closure=Discretization):
+def discrete_growth_rate(
+    equilibrium, n: int = DEFAULT_CELLS, *, mesh=None, return_all: bool = False, closure=Discretization
+):
     """Leading eigenvalue (largest real part) of the linearised discrete system at ``equilibrium``.
 
     The state carries the volume constraint exactly (``R_M`` is eliminated by it,

@@ -45,8 +45,14 @@ from .result import Result
 from .solver import Problem, SolverOptions, integrate
 from .start import check_t_end, initial_state, make_result, output_times
 
-__all__ = ["LoadDiscretization", "simulate_load", "load_from_controls", "load_growth_rate",
-           "hinf_under_load", "DEFAULT_STOP_FACTOR"]
+__all__ = [
+    "LoadDiscretization",
+    "simulate_load",
+    "load_from_controls",
+    "load_growth_rate",
+    "hinf_under_load",
+    "DEFAULT_STOP_FACTOR",
+]
 
 #: default detachment threshold: stop when H_inf exceeds this multiple of its value at the start
 DEFAULT_STOP_FACTOR = 10.0
@@ -65,8 +71,7 @@ class LoadDiscretization(Discretization):
     ``H_inf``; ``href`` is the fixed reference height of the deflection variable.
     """
 
-    def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = PAPER, *,
-                 href: float):
+    def __init__(self, mesh: Mesh, gamma_ref: float = 1.0, physics: Physics = PAPER, *, href: float):
         super().__init__(mesh, gamma_ref, physics)
         self.href = float(href)
 
@@ -97,14 +102,27 @@ class LoadDiscretization(Discretization):
 def load_from_controls(controls):
     """The load control (number or callable of t) from ``simulate``'s ``controls`` argument."""
     if not isinstance(controls, dict) or set(controls) != {"load"}:
-        raise ValueError(f"`controls` must be None or {{'load': L}} with L > 0 (a number or a "
-                         f"function of t), got {controls!r}.")
+        raise ValueError(
+            f"`controls` must be None or {{'load': L}} with L > 0 (a number or a function of t), got {controls!r}."
+        )
     return as_control("load", controls["load"])
 
 
-def simulate_load(gamma, load, t_end, *, initial="flat", hinf=None, times=None,
-                  options: SolverOptions | None = None, mesh=None, stop_hinf: float | None = None,
-                  progress=None, physics: Physics = PAPER, wall0=None) -> Result:
+def simulate_load(
+    gamma,
+    load,
+    t_end,
+    *,
+    initial="flat",
+    hinf=None,
+    times=None,
+    options: SolverOptions | None = None,
+    mesh=None,
+    stop_hinf: float | None = None,
+    progress=None,
+    physics: Physics = PAPER,
+    wall0=None,
+) -> Result:
     """Evolve the membrane under a hanging load ``L`` (force control, module docstring).
 
     Parameters
@@ -161,23 +179,36 @@ def simulate_load(gamma, load, t_end, *, initial="flat", hinf=None, times=None,
     def closure(msh, g0):
         return closure_type(msh, g0, physics, href=href)
 
-    disc, y0, t0 = initial_state(initial, mesh, gamma, hinf, closure,
-                                 lambda t: ControlValues(gamma_fn(t), load_fn(t)),
-                                 flat_height=flat_height, physics=physics)
+    disc, y0, t0 = initial_state(
+        initial,
+        mesh,
+        gamma,
+        hinf,
+        closure,
+        lambda t: ControlValues(gamma_fn(t), load_fn(t)),
+        flat_height=flat_height,
+        physics=physics,
+    )
     at0 = ControlValues(gamma_fn(t0), load_fn(t0))
     if stop_hinf is None:
         stop_hinf = DEFAULT_STOP_FACTOR * max(disc.hinf_of(y0, at0), 1.0)
     stop_hinf = check_positive("stop_hinf", stop_hinf)
-    problem = Problem(disc, gamma_fn, load_fn, lambda t: 0.0,
-                      tuple(breakpoints_of(gamma_fn, load_fn)), stop_hinf)
+    problem = Problem(disc, gamma_fn, load_fn, lambda t: 0.0, tuple(breakpoints_of(gamma_fn, load_fn)), stop_hinf)
     t_stop = t0 + t_end
     traj = integrate(problem, y0, t_stop, output_times(times, t0, t_stop), options, progress)
-    params = {"gamma": gamma if not callable(gamma) else repr(gamma),
-              "load": load if not callable(load) else repr(load), "control": "load",
-              "hinf": "output", "t_end": t_end, "t_start": t0,
-              "cells": disc.n, "stop_hinf": stop_hinf,
-              "initial": initial if isinstance(initial, str) else type(initial).__name__,
-              **options.as_params(), **physics.as_dict()}
+    params = {
+        "gamma": gamma if not callable(gamma) else repr(gamma),
+        "load": load if not callable(load) else repr(load),
+        "control": "load",
+        "hinf": "output",
+        "t_end": t_end,
+        "t_start": t0,
+        "cells": disc.n,
+        "stop_hinf": stop_hinf,
+        "initial": initial if isinstance(initial, str) else type(initial).__name__,
+        **options.as_params(),
+        **physics.as_dict(),
+    }
     return make_result(traj, problem, params, wall0)
 
 
@@ -191,5 +222,4 @@ def load_growth_rate(equilibrium, n: int = 160, *, mesh=None, return_all: bool =
     """
     from .equilibrium import discrete_growth_rate
 
-    return discrete_growth_rate(equilibrium, n, mesh=mesh, return_all=return_all,
-                                closure=LoadDiscretization)
+    return discrete_growth_rate(equilibrium, n, mesh=mesh, return_all=return_all, closure=LoadDiscretization)

@@ -22,8 +22,9 @@ __all__ = ["cell_rates_kernel", "border_kernel"]
 
 
 @njit(cache=True, error_model="numpy")
-def cell_rates_kernel(d, S, d_m, slope, sdot_given, href, hrate, g, gamma, grad, inv_a, w, fi,
-                      flux_q, last_gap, a_eps, b_eps, film, out):
+def cell_rates_kernel(
+    d, S, d_m, slope, sdot_given, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film, out
+):
     """Rates ``d d_i / dt`` into ``out`` and the meniscus rate ``dS/dt`` (returned).
 
     ``sdot_given`` NaN: the kinematic rate of ``eq:BCmeniscus`` is used in the moving-frame
@@ -62,8 +63,7 @@ def cell_rates_kernel(d, S, d_m, slope, sdot_given, href, hrate, g, gamma, grad,
 
 
 @njit(cache=True, error_model="numpy")
-def border_kernel(d, S, rate, slope, dslope, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q,
-                  col, u):
+def border_kernel(d, S, rate, slope, dslope, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, col, u):
     """The border columns at frozen ``Sdot``: ``u = dG/dSdot`` and ``col = dG/dS``.
 
     ``u`` is the moving-frame flux per unit ``Sdot`` (faces ``-f^2 d_f / 2``, meniscus face
@@ -169,8 +169,31 @@ def band_solve(ab, kl, ku, piv, b):
 
 
 @njit(cache=True, error_model="numpy")
-def jacobian_columns(y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a,
-                     w, fi, flux_q, last_gap, a_eps, b_eps, film, band, D, dK):
+def jacobian_columns(
+    y,
+    S0,
+    d_m,
+    slope,
+    sdot0,
+    eps,
+    ncolours,
+    href,
+    hrate,
+    g,
+    gamma,
+    grad,
+    inv_a,
+    w,
+    fi,
+    flux_q,
+    last_gap,
+    a_eps,
+    b_eps,
+    film,
+    band,
+    D,
+    dK,
+):
     """Complex-step columns of the Jacobian at frozen ``S`` and ``Sdot`` (``ncolours`` colours of
     the band, then the ``S`` column, then the ``Sdot`` column) and the band they contain.
 
@@ -190,8 +213,27 @@ def jacobian_columns(y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, ga
                 z[i] += 1j * eps
         s = S0 + (1j * eps if k == ncolours else 0.0)
         frozen = sdot0 + (1j * eps if k == ncol - 1 else 0.0)
-        sk = cell_rates_kernel(z, s, d_m[k], slope[k], frozen, href, hrate, g, gamma, grad, inv_a,
-                               w, fi, flux_q, last_gap, a_eps, b_eps, film, out)
+        sk = cell_rates_kernel(
+            z,
+            s,
+            d_m[k],
+            slope[k],
+            frozen,
+            href,
+            hrate,
+            g,
+            gamma,
+            grad,
+            inv_a,
+            w,
+            fi,
+            flux_q,
+            last_gap,
+            a_eps,
+            b_eps,
+            film,
+            out,
+        )
         for i in range(n):
             D[i, k] = out[i].imag / eps
         dK[k] = sk.imag / eps

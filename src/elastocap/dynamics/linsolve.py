@@ -130,8 +130,18 @@ class StructuredFactor:
         if _lu is None:
             self.ab = np.empty((2 * self.kl + self.ku + 1, n))
             self.piv = np.empty(n, dtype=np.int64)
-            ok = _factor(np.ascontiguousarray(band, dtype=float), c, self.kl, self.ku, U, self.V,
-                         self.ab, self.piv, self.Z, self.K)
+            ok = _factor(
+                np.ascontiguousarray(band, dtype=float),
+                c,
+                self.kl,
+                self.ku,
+                U,
+                self.V,
+                self.ab,
+                self.piv,
+                self.Z,
+                self.K,
+            )
         else:
             self.ab, self.piv = _lu
             ok = _border(self.ab, self.kl, self.ku, self.piv, c, U, self.V, self.Z, self.K)
@@ -145,8 +155,7 @@ class StructuredFactor:
     def solve(self, b) -> np.ndarray:
         """``(I - c J)^-1 b`` for one vector ``b``."""
         x = np.empty(self.ab.shape[1])
-        _solve(self.ab, self.kl, self.ku, self.piv, self.Z, self.K, self.V,
-               np.asarray(b, dtype=float), x)
+        _solve(self.ab, self.kl, self.ku, self.piv, self.Z, self.K, self.V, np.asarray(b, dtype=float), x)
         return x
 
 

@@ -58,8 +58,14 @@ import math
 
 import numpy as np
 
-__all__ = ["growth_rate", "spectral_growth_rate", "spectral_modes", "bvp_growth_rate",
-           "meniscus_conditions", "CONTACT_MESSAGE"]
+__all__ = [
+    "growth_rate",
+    "spectral_growth_rate",
+    "spectral_modes",
+    "bvp_growth_rate",
+    "meniscus_conditions",
+    "CONTACT_MESSAGE",
+]
 
 #: why a contacting equilibrium has no growth rate, and what to use instead (module docstring)
 CONTACT_MESSAGE = (
@@ -347,8 +353,7 @@ def bvp_growth_rate(equilibrium, *, n_guess: int = N_CHEB_GUESS, tol: float = BV
     sigma = float(sol.p[0] / scale)
     if abs(sigma - sigma0) > MODE_MATCH_RTOL * max(abs(sigma0), gap):
         raise RuntimeError(
-            f"solve_bvp converged to sigma = {sigma:.6g}, not the leading spectral mode "
-            f"{sigma0:.6g}; increase n_guess."
+            f"solve_bvp converged to sigma = {sigma:.6g}, not the leading spectral mode {sigma0:.6g}; increase n_guess."
         )
     if full_output:
         scaled = sol.sol

@@ -59,16 +59,22 @@ class Mesh:
             raise ValueError("`faces` must have one more entry than `nodes` (n >= 3 cells).")
         if f[0] != 0.0 or f[-1] != 1.0 or x[0] != 0.0:
             raise ValueError("`faces` must run from 0 to 1 and `nodes[0]` must be 0.")
-        if not (np.all(np.diff(f) > 0) and np.all(f[1:-1] > x[:-1]) and np.all(f[1:-1] < x[1:])
-                and x[-1] < 1.0):
+        if not (np.all(np.diff(f) > 0) and np.all(f[1:-1] > x[:-1]) and np.all(f[1:-1] < x[1:]) and x[-1] < 1.0):
             raise ValueError("`nodes` and `faces` must interleave strictly increasingly.")
         object.__setattr__(self, "nodes", x)
         object.__setattr__(self, "faces", f)
 
     # ----------------------------------------------------------------- factories
     @classmethod
-    def graded(cls, n: int = DEFAULT_CELLS, *, refinement: float = MENISCUS_REFINEMENT,
-               width: float = MENISCUS_WIDTH, neck=None, smooth: bool = False) -> "Mesh":
+    def graded(
+        cls,
+        n: int = DEFAULT_CELLS,
+        *,
+        refinement: float = MENISCUS_REFINEMENT,
+        width: float = MENISCUS_WIDTH,
+        neck=None,
+        smooth: bool = False,
+    ) -> "Mesh":
         """Mesh with ``n`` cells graded towards the meniscus.
 
         Parameters
@@ -98,8 +104,7 @@ class Mesh:
         rho = 1.0 + (refinement - 1.0) * np.exp((xi - 1.0) / width)
         for x0, w0, fac in _necks(neck):
             if not (0.0 < x0 < 1.0 and w0 > 0.0 and fac >= 0.0):
-                raise ValueError("`neck` must be (xi0 in (0,1), width > 0, factor >= 0) "
-                                 "or a sequence of such triples.")
+                raise ValueError("`neck` must be (xi0 in (0,1), width > 0, factor >= 0) or a sequence of such triples.")
             rho = rho + fac * np.exp(-0.5 * ((xi - x0) / w0) ** 2)
         s = np.concatenate([[0.0], np.cumsum(0.5 * (rho[1:] + rho[:-1]) * np.diff(xi))])
         s /= s[-1]
@@ -205,8 +210,7 @@ def _necks(neck) -> list[tuple[float, float, float]]:
     try:
         items = list(neck)
     except TypeError:
-        raise ValueError("`neck` must be a (xi0, width, factor) triple or a sequence of them.") \
-            from None
+        raise ValueError("`neck` must be a (xi0, width, factor) triple or a sequence of them.") from None
     if len(items) == 3 and all(np.ndim(v) == 0 for v in items):
         items = [items]
     out = []

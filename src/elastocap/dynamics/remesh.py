@@ -34,8 +34,20 @@ from scipy.interpolate import PchipInterpolator
 
 from .mesh import Mesh, _necks
 
-__all__ = ["neck_mesh", "follow_mesh", "seal_mesh", "neck_half_width", "remap", "NECK_CELLS", "NECK_DEPTH",
-           "MAX_REMESHES", "FOLLOW_CELLS", "SEAL_LEVEL", "SEAL_REFINEMENT", "SEAL_WIDTH"]
+__all__ = [
+    "neck_mesh",
+    "follow_mesh",
+    "seal_mesh",
+    "neck_half_width",
+    "remap",
+    "NECK_CELLS",
+    "NECK_DEPTH",
+    "MAX_REMESHES",
+    "FOLLOW_CELLS",
+    "SEAL_LEVEL",
+    "SEAL_REFINEMENT",
+    "SEAL_WIDTH",
+]
 
 #: a neck is resolved when the region where H < 2 H_min spans at least this many cells
 NECK_CELLS = 6
@@ -102,8 +114,9 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     if not sealed and lowest < SEAL_LEVEL * film and h_m < UNSEAL_LEVEL * film:
         return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=smooth)
     if sealed and lowest > UNSEAL_LEVEL * film:
-        return Mesh.graded(mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH, neck=spec.get("neck"),
-                           smooth=smooth)
+        return Mesh.graded(
+            mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH, neck=spec.get("neck"), smooth=smooth
+        )
     return None
 
 
@@ -199,16 +212,18 @@ def _refine_at(mesh, found, target_cells, *, keep_broad, alpha=None, spread=NECK
         return None  # the neck is too narrow for this number of cells
     old = _necks(spec.get("neck"))
     if keep_broad:
-        others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)
-                  or nk[1] >= FOLLOW_BACKGROUND][-(MAX_NECKS - 1):]
+        others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0) or nk[1] >= FOLLOW_BACKGROUND][
+            -(MAX_NECKS - 1) :
+        ]
     else:
-        others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1):]
+        others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1) :]
     # density of the other refinements at the neck adds to what the new Gaussian must supply
     there = sum(f * math.exp(-0.5 * ((x[k] - x0) / w) ** 2) for x0, w, f in others)
     base += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in others)
     fac = max((target * base - n * (1.0 + there)) / denom, 0.0)
-    return Mesh.graded(n, refinement=ref, width=width, neck=[*others, (float(x[k]), w0, fac)],
-                       smooth=bool(spec.get("smooth", False)))
+    return Mesh.graded(
+        n, refinement=ref, width=width, neck=[*others, (float(x[k]), w0, fac)], smooth=bool(spec.get("smooth", False))
+    )
 
 
 def remap(old: Mesh, alpha, new: Mesh, a_m: float | None = None) -> np.ndarray:

@@ -17,18 +17,16 @@ newer than this package) and refuse it with a ``ValueError`` naming the field.  
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 import math
 import re
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .._version import __version__
 from .mesh import Mesh
 
-__all__ = ["Result", "load", "validate", "STATUSES", "VARIABLES", "COORDINATES", "VERSION_ATTR",
-           "REQUIRED_PARAMS"]
+__all__ = ["Result", "load", "validate", "STATUSES", "VARIABLES", "COORDINATES", "VERSION_ATTR", "REQUIRED_PARAMS"]
 
 #: allowed values of :attr:`Result.status`
 STATUSES = ("completed", "flooded", "detached", "failed")
@@ -51,8 +49,7 @@ VARIABLES = {
 }
 #: coordinate name -> attributes; time is in units of t* = 12 mu L^4/(gamma_s V cos theta)
 COORDINATES = {
-    "time": {"long_name": "time t (units of t* = 12 mu L^4/(gamma_s V cos theta), section 'Dynamics')",
-             "units": "1"},
+    "time": {"long_name": "time t (units of t* = 12 mu L^4/(gamma_s V cos theta), section 'Dynamics')", "units": "1"},
     "xi": {"long_name": "node position xi = R/R_M", "units": "1"},
     "xi_face": {"long_name": "cell faces in xi", "units": "1"},
 }
@@ -96,6 +93,7 @@ class Result:
     """
 
     from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
+
     t: np.ndarray
     force: np.ndarray
     r_m: np.ndarray
@@ -148,8 +146,10 @@ class Result:
         from ..physics import Physics
 
         if "film" not in self.params:
-            raise ValueError("this Result does not record its film (`params['film']`, the NetCDF "
-                             "attribute `param_film`): its physics is unknown.")
+            raise ValueError(
+                "this Result does not record its film (`params['film']`, the NetCDF "
+                "attribute `param_film`): its physics is unknown."
+            )
         names = Physics.__dataclass_fields__
         return Physics.from_dict({k: v for k, v in self.params.items() if k in names})
 
@@ -186,9 +186,11 @@ class Result:
         return np.concatenate([r_in, r_out[1:]]), np.concatenate([h_in, h_out[1:]])
 
     def __repr__(self) -> str:
-        return (f"Result(status={self.status!r}, t_end={self.t[-1]:.4g}, "
-                f"force={self.force[-1]:.6g}, r_m={self.r_m[-1]:.6g}, n={self.mesh.n}, "
-                f"steps={self.stats.get('nsteps')})")
+        return (
+            f"Result(status={self.status!r}, t_end={self.t[-1]:.4g}, "
+            f"force={self.force[-1]:.6g}, r_m={self.r_m[-1]:.6g}, n={self.mesh.n}, "
+            f"steps={self.stats.get('nsteps')})"
+        )
 
     # ------------------------------------------------------------------ I/O
     def to_dataset(self):
@@ -197,9 +199,14 @@ class Result:
 
         data = {name: getattr(self, name) for name in VARIABLES}
         ds = xr.Dataset(
-            {name: (VARIABLES[name][0], np.asarray(data[name], dtype=float),
-                    {"long_name": VARIABLES[name][1], "units": VARIABLES[name][2]})
-             for name in VARIABLES},
+            {
+                name: (
+                    VARIABLES[name][0],
+                    np.asarray(data[name], dtype=float),
+                    {"long_name": VARIABLES[name][1], "units": VARIABLES[name][2]},
+                )
+                for name in VARIABLES
+            },
             coords={
                 "time": ("time", np.asarray(self.t, dtype=float), COORDINATES["time"]),
                 "xi": ("xi", self.mesh.nodes, COORDINATES["xi"]),
@@ -244,10 +251,11 @@ class Result:
             mesh = Mesh(ds["xi"].values.copy(), ds["xi_face"].values.copy(), spec or None)
         except ValueError as exc:
             raise ValueError(f"{source}: coordinates `xi`, `xi_face` are not a mesh ({exc})") from None
-        kwargs = {name: ds[name].values.astype(float) for name in (*_SERIES, "alpha", "nodes", "faces",
-                                                                  "deflection")}
+        kwargs = {name: ds[name].values.astype(float) for name in (*_SERIES, "alpha", "nodes", "faces", "deflection")}
         res = cls(
-            t=ds["time"].values.astype(float), mesh=mesh, status=str(ds.attrs["status"]),
+            t=ds["time"].values.astype(float),
+            mesh=mesh,
+            status=str(ds.attrs["status"]),
             message=str(ds.attrs["message"]),
             params={k[6:]: _unattr(v) for k, v in ds.attrs.items() if k.startswith("param_")},
             stats={k[5:]: _unattr(v) for k, v in ds.attrs.items() if k.startswith("stat_")},
@@ -257,8 +265,10 @@ class Result:
         h = ds["h"].values.astype(float)  # the file's copy of a derived variable
         h_off = ~(np.abs(h - res.h) <= _DEFLECTION_RTOL * np.abs(res.h))
         if h_off.any():
-            raise ValueError(f"{source}: `h` must equal alpha/r_m^2 (to {_DEFLECTION_RTOL:g} relative), "
-                             f"differs at index {tuple(int(i) for i in np.argwhere(h_off)[0])}.")
+            raise ValueError(
+                f"{source}: `h` must equal alpha/r_m^2 (to {_DEFLECTION_RTOL:g} relative), "
+                f"differs at index {tuple(int(i) for i in np.argwhere(h_off)[0])}."
+            )
         return res
 
 
@@ -316,18 +326,20 @@ def load(path) -> Result:
     try:
         ds = xr.open_dataset(source)  # lazy: nothing but the metadata is read yet
     except unreadable as exc:
-        raise ValueError(f"result file {source!r}: cannot be read as NetCDF "
-                         f"({type(exc).__name__}: {exc}).") from None
+        raise ValueError(f"result file {source!r}: cannot be read as NetCDF ({type(exc).__name__}: {exc}).") from None
     with ds:
         largest = max((math.prod(v.shape) for v in ds.variables.values()), default=0)
         if largest > MAX_VALUES:  # a small compressed file can expand to any size
-            raise ValueError(f"result file {source!r}: a variable of {largest} values is larger than "
-                             f"any result (at most {MAX_VALUES}).")
+            raise ValueError(
+                f"result file {source!r}: a variable of {largest} values is larger than "
+                f"any result (at most {MAX_VALUES})."
+            )
         try:
             ds.load()
         except unreadable as exc:
-            raise ValueError(f"result file {source!r}: cannot be read as NetCDF "
-                             f"({type(exc).__name__}: {exc}).") from None
+            raise ValueError(
+                f"result file {source!r}: cannot be read as NetCDF ({type(exc).__name__}: {exc})."
+            ) from None
     return Result.from_dataset(ds, source=f"result file {source!r}")
 
 
@@ -415,9 +427,14 @@ def _check_times(t, field, fail):
 
 def _check_meshes(result, fail):
     nodes, faces = np.asarray(result.nodes, dtype=float), np.asarray(result.faces, dtype=float)
-    ok = (np.all(faces[:, 0] == 0.0) and np.all(faces[:, -1] == 1.0) and np.all(nodes[:, 0] == 0.0)
-          and np.all(np.diff(faces, axis=1) > 0) and np.all(faces[:, 1:-1] > nodes[:, :-1])
-          and np.all(faces[:, 1:-1] < nodes[:, 1:]))
+    ok = (
+        np.all(faces[:, 0] == 0.0)
+        and np.all(faces[:, -1] == 1.0)
+        and np.all(nodes[:, 0] == 0.0)
+        and np.all(np.diff(faces, axis=1) > 0)
+        and np.all(faces[:, 1:-1] > nodes[:, :-1])
+        and np.all(faces[:, 1:-1] < nodes[:, 1:])
+    )
     if not ok:
         fail("nodes/faces", "must be meshes of [0, 1]: faces from 0 to 1 interleaving the nodes strictly")
     # identity: the last output's mesh is written from the Result's mesh itself
@@ -443,8 +460,11 @@ def _check_deflection(result, fail):
         off = np.abs(hinf - h - result.deflection) > _DEFLECTION_RTOL * (hinf + np.abs(h))
     if off.any():
         k, i = (int(v) for v in np.argwhere(off)[0])
-        fail("deflection", f"must equal H_inf - H = H_inf - alpha/r_m^2 (to {_DEFLECTION_RTOL:g} "
-                           f"relative), differs at time index {k}, cell {i}")
+        fail(
+            "deflection",
+            f"must equal H_inf - H = H_inf - alpha/r_m^2 (to {_DEFLECTION_RTOL:g} "
+            f"relative), differs at time index {k}, cell {i}",
+        )
 
 
 def _check_params(result, file, fail):
@@ -465,12 +485,15 @@ def _check_last_state(result, file, fail):
     if not np.all(result.h[-1] > 0.0):
         fail("alpha", "must give positive gaps H = alpha/r_m^2 in the last state")
     if result.t[-1] > MAX_TIME:
-        fail("time" if file else "t", f"must end at most at {MAX_TIME:g} (where every run ends), "
-                                      f"got {float(result.t[-1])!r}")
+        fail(
+            "time" if file else "t",
+            f"must end at most at {MAX_TIME:g} (where every run ends), got {float(result.t[-1])!r}",
+        )
 
 
 def _check_dataset(ds, source):
     """The file-level part of :func:`validate`: version, attributes, variables and their dims."""
+
     def fail(field, what):
         raise ValueError(f"{source}: `{field}` {what}.")
 
@@ -502,13 +525,18 @@ _VERSION = re.compile(r"(\d+)\.(\d+)(?:\.\d+)?(?:[.+-]?[0-9A-Za-z.+-]*)?")
 
 def _check_version(value, fail):
     if value is None:
-        fail(VERSION_ATTR, "attribute is missing: the file was written before elastocap recorded its "
-                           "version in result files (or was edited), so what it holds is not known; "
-                           "run it again")
+        fail(
+            VERSION_ATTR,
+            "attribute is missing: the file was written before elastocap recorded its "
+            "version in result files (or was edited), so what it holds is not known; "
+            "run it again",
+        )
     text = str(value.item() if isinstance(value, np.generic) else value)
     mine, theirs = _VERSION.fullmatch(__version__), _VERSION.fullmatch(text)
     if theirs is None:
         fail(VERSION_ATTR, f"must be a version such as {__version__!r}, got {text[:80]!r}")
     if (int(theirs[1]), int(theirs[2])) > (int(mine[1]), int(mine[2])):
-        fail(VERSION_ATTR, f"is {text}: the file was written by a newer elastocap than this "
-                           f"{__version__}; read it with that version")
+        fail(
+            VERSION_ATTR,
+            f"is {text}: the file was written by a newer elastocap than this {__version__}; read it with that version",
+        )

@@ -111,11 +111,13 @@ class DryAnnulus:
         if not np.iscomplexobj(R):
             return i_m, di_m, dk_m, k_1, dk_1
         step = np.imag(R) / ell  # delta a
-        return (i_m + 1j * step * (i1 * grow),
-                di_m + 1j * step * ((i0 - i1 / a) * grow / ell),
-                dk_m + 1j * step * ((1.0 + ratio / a - ratio * ratio) / ell),
-                k_1 + 1j * step * (k_1 * ratio),
-                dk_1 + 1j * step * (dk_1 * ratio))
+        return (
+            i_m + 1j * step * (i1 * grow),
+            di_m + 1j * step * ((i0 - i1 / a) * grow / ell),
+            dk_m + 1j * step * ((1.0 + ratio / a - ratio * ratio) / ell),
+            k_1 + 1j * step * (k_1 * ratio),
+            dk_1 + 1j * step * (dk_1 * ratio),
+        )
 
     def _g(self, R, lay):
         i_m, di_m, dk_m, k_1, dk_1 = lay
@@ -134,8 +136,12 @@ class DryAnnulus:
         i_m, di_m, dk_m = lay[0], lay[1], lay[2]
         g11, g12, g21, g22 = self._g(R, lay)
         det = self.beta * (g11 * g22 - g12 * g21)
-        return ((i_m * g22 - g21) / det, (g11 - i_m * g12) / det,
-                (di_m * g22 - dk_m * g21) / det, (dk_m * g11 - di_m * g12) / det)
+        return (
+            (i_m * g22 - g21) / det,
+            (g11 - i_m * g12) / det,
+            (di_m * g22 - dk_m * g21) / det,
+            (dk_m * g11 - di_m * g12) / det,
+        )
 
     def _load_matrix(self, lay):
         i_m, di_m, dk_m, k_1, dk_1 = lay

@@ -17,15 +17,47 @@ from .discretization import Discretization
 from .force_control import load_from_controls, simulate_load
 from .result import Result, validate
 from .solver import Problem, SolverOptions, integrate
-from .start import (CONTACT_FLOOR, DYNAMICS_GAMMA_MIN, DYNAMICS_HINF_MAX,  # noqa: F401 (re-exported)
-                    FIRST_OUTPUT, MAX_TIME, MIN_DURATION_RATIO, NECK_REFINEMENT, NECK_WIDTH,
-                    OUTPUTS_PER_DECADE, check_dynamics_controls, check_t_end, controls_at,
-                    default_mesh, default_times, initial_state, make_result, output_times)
+from .start import (  # noqa: F401 (re-exported)
+    CONTACT_FLOOR,
+    DYNAMICS_GAMMA_MIN,
+    DYNAMICS_HINF_MAX,
+    FIRST_OUTPUT,
+    MAX_TIME,
+    MIN_DURATION_RATIO,
+    NECK_REFINEMENT,
+    NECK_WIDTH,
+    OUTPUTS_PER_DECADE,
+    check_dynamics_controls,
+    check_t_end,
+    controls_at,
+    default_mesh,
+    default_times,
+    initial_state,
+    make_result,
+    output_times,
+)
 
-__all__ = ["simulate", "run_physics", "solver_options", "default_times", "default_mesh",
-           "initial_state", "output_times", "make_result", "OUTPUTS_PER_DECADE", "FIRST_OUTPUT",
-           "NECK_WIDTH", "NECK_REFINEMENT", "CONTACT_FLOOR", "MAX_TIME", "MIN_DURATION_RATIO",
-           "DYNAMICS_GAMMA_MIN", "DYNAMICS_HINF_MAX", "check_t_end", "check_dynamics_controls"]
+__all__ = [
+    "simulate",
+    "run_physics",
+    "solver_options",
+    "default_times",
+    "default_mesh",
+    "initial_state",
+    "output_times",
+    "make_result",
+    "OUTPUTS_PER_DECADE",
+    "FIRST_OUTPUT",
+    "NECK_WIDTH",
+    "NECK_REFINEMENT",
+    "CONTACT_FLOOR",
+    "MAX_TIME",
+    "MIN_DURATION_RATIO",
+    "DYNAMICS_GAMMA_MIN",
+    "DYNAMICS_HINF_MAX",
+    "check_t_end",
+    "check_dynamics_controls",
+]
 
 
 def run_physics(initial=None, physics: Physics | None = None, **shorthands) -> Physics:
@@ -38,10 +70,11 @@ def run_physics(initial=None, physics: Physics | None = None, **shorthands) -> P
     """
     if isinstance(initial, Result):
         base = initial.physics
-        if shorthands.get("film") == 0.0 and base.adhesion and shorthands.get("adhesion") is None \
-                and physics is None:
-            raise ValueError(f"`film` = 0 (sharp contact) cannot continue a Result with adhesion "
-                             f"{base.adhesion:g}: give `adhesion=0` too, or a film > 0.")
+        if shorthands.get("film") == 0.0 and base.adhesion and shorthands.get("adhesion") is None and physics is None:
+            raise ValueError(
+                f"`film` = 0 (sharp contact) cannot continue a Result with adhesion "
+                f"{base.adhesion:g}: give `adhesion=0` too, or a film > 0."
+            )
     elif hasattr(initial, "physics") and isinstance(initial.physics, Physics):
         base = initial.physics.replace(film=Physics().film)
     else:
@@ -59,10 +92,25 @@ def solver_options(options: SolverOptions | None = None, *, rtol=None, atol=None
     return options.replace(**changes) if changes else options
 
 
-def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
-             options: SolverOptions | None = None, rtol: float | None = None,
-             atol: float | None = None, mesh=None, stop_hinf: float | None = None, progress=None,
-             physics: Physics | None = None, film=None, adhesion=None, bending=None) -> Result:
+def simulate(
+    gamma,
+    hinf,
+    t_end,
+    *,
+    initial="flat",
+    times=None,
+    controls=None,
+    options: SolverOptions | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    mesh=None,
+    stop_hinf: float | None = None,
+    progress=None,
+    physics: Physics | None = None,
+    film=None,
+    adhesion=None,
+    bending=None,
+) -> Result:
     """Evolve the membrane (or sheet) from ``initial`` until ``t_end`` (``eq:PDE``-``eq:BCmeniscus``).
 
     With ``bending > 0`` the liquid pressure carries the sheet's bending term and the dry annulus
@@ -126,10 +174,20 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
     gamma = gamma if callable(gamma) else check_positive("gamma", gamma)
     check_dynamics_controls(gamma, hinf if controls is None else None, start)
     if controls is not None:
-        return simulate_load(gamma, load_from_controls(controls), t_end, initial=initial,
-                             hinf=None if isinstance(initial, Result) else hinf, times=times,
-                             options=options, mesh=mesh, stop_hinf=stop_hinf, progress=progress,
-                             physics=physics, wall0=wall0)
+        return simulate_load(
+            gamma,
+            load_from_controls(controls),
+            t_end,
+            initial=initial,
+            hinf=None if isinstance(initial, Result) else hinf,
+            times=times,
+            options=options,
+            mesh=mesh,
+            stop_hinf=stop_hinf,
+            progress=progress,
+            physics=physics,
+            wall0=wall0,
+        )
     hinf = hinf if callable(hinf) or hinf is None else check_positive("hinf", hinf)
     if stop_hinf is not None:
         stop_hinf = check_positive("stop_hinf", stop_hinf)
@@ -140,16 +198,27 @@ def simulate(gamma, hinf, t_end, *, initial="flat", times=None, controls=None,
     def closure(msh, g0):
         return closure_type(msh, gamma_ref=g0, physics=physics)
 
-    disc, y0, t0 = initial_state(initial, mesh, gamma, hinf, closure, controls_at(gamma_fn, hinf_fn),
-                                 flat_height=lambda: check_positive("hinf(0)", hinf_fn(0.0)),
-                                 physics=physics)
-    problem = Problem(disc, gamma_fn, hinf_fn, rate_of(hinf_fn),
-                      tuple(breakpoints_of(gamma_fn, hinf_fn)), stop_hinf)
+    disc, y0, t0 = initial_state(
+        initial,
+        mesh,
+        gamma,
+        hinf,
+        closure,
+        controls_at(gamma_fn, hinf_fn),
+        flat_height=lambda: check_positive("hinf(0)", hinf_fn(0.0)),
+        physics=physics,
+    )
+    problem = Problem(disc, gamma_fn, hinf_fn, rate_of(hinf_fn), tuple(breakpoints_of(gamma_fn, hinf_fn)), stop_hinf)
     t_stop = t0 + t_end
     traj = integrate(problem, y0, t_stop, output_times(times, t0, t_stop), options, progress)
-    params = {"gamma": gamma if not callable(gamma) else repr(gamma),
-              "hinf": hinf if not callable(hinf) else repr(hinf),
-              "t_end": t_end, "t_start": t0, "cells": disc.n,
-              "initial": initial if isinstance(initial, str) else type(initial).__name__,
-              **options.as_params(), **physics.as_dict()}
+    params = {
+        "gamma": gamma if not callable(gamma) else repr(gamma),
+        "hinf": hinf if not callable(hinf) else repr(hinf),
+        "t_end": t_end,
+        "t_start": t0,
+        "cells": disc.n,
+        "initial": initial if isinstance(initial, str) else type(initial).__name__,
+        **options.as_params(),
+        **physics.as_dict(),
+    }
     return make_result(traj, problem, params, wall0)

@@ -31,8 +31,18 @@ from .bdf import BDF
 from .discretization import ControlValues, Discretization
 from .remesh import MAX_REMESHES, remap
 
-__all__ = ["integrate", "Problem", "SolverOptions", "Trajectory", "FIRST_STEP", "FLOOD_RADIUS",
-           "DEFAULT_RTOL", "DEFAULT_ATOL", "FOLLOW_START", "FOLLOW_PER_DECADE"]
+__all__ = [
+    "integrate",
+    "Problem",
+    "SolverOptions",
+    "Trajectory",
+    "FIRST_STEP",
+    "FLOOD_RADIUS",
+    "DEFAULT_RTOL",
+    "DEFAULT_ATOL",
+    "FOLLOW_START",
+    "FOLLOW_PER_DECADE",
+]
 
 #: refresh the Jacobian's border (the meniscus coupling) at every step that reuses an older
 #: Jacobian (``BDF(refresh=...)``).  It pays when many iterations run on one Jacobian; with the
@@ -217,9 +227,19 @@ class _Stepper:
         # on d = (H_ref - H)/Gamma_ref, whose natural size is min(1/Gamma_ref, 1/(pi H_ref^2))
         atol = self.options.atol * min(1.0 / disc.gamma_ref, 1.0 / (np.pi * href * href))
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
-            self.bdf = BDF(fun, jac, t, y, t_bound, rtol=self.options.rtol, atol=atol,
-                           magnitude=magnitude, first_step=min(first_step, t_bound - t),
-                           refresh=refresh if REFRESH_BORDER else None, factor=disc.newton_factor)
+            self.bdf = BDF(
+                fun,
+                jac,
+                t,
+                y,
+                t_bound,
+                rtol=self.options.rtol,
+                atol=atol,
+                magnitude=magnitude,
+                first_step=min(first_step, t_bound - t),
+                refresh=refresh if REFRESH_BORDER else None,
+                factor=disc.newton_factor,
+            )
 
     def stop(self):
         if self.bdf is not None:
@@ -251,8 +271,9 @@ def _remeshed(disc, y, at, follow=False, H=None):
     return nd, nd.transferred_state(at, heights)  # the closure's state of the remapped gaps
 
 
-def integrate(problem: Problem, y0, t_end: float, times, options: SolverOptions = SolverOptions(),
-              progress=None) -> Trajectory:
+def integrate(
+    problem: Problem, y0, t_end: float, times, options: SolverOptions = SolverOptions(), progress=None
+) -> Trajectory:
     """Integrate ``problem`` from ``times[0]`` to ``t_end``, recording states at ``times``.
 
     Parameters
@@ -305,8 +326,18 @@ class _Integration:
         self.out = Trajectory()
         self.out.add(self.t, y0, problem.disc)
         self.out_times, self.k_out = [float(s) for s in times[1:]], 0
-        self.stats = {"nfev": 0, "nniter": 0, "njev": 0, "nrefresh": 0, "nlu": 0, "nsteps": 0,
-                      "nrejected_error": 0, "nnewton_failures": 0, "nrejected_positivity": 0, "nremesh": 0}
+        self.stats = {
+            "nfev": 0,
+            "nniter": 0,
+            "njev": 0,
+            "nrefresh": 0,
+            "nlu": 0,
+            "nsteps": 0,
+            "nrejected_error": 0,
+            "nnewton_failures": 0,
+            "nrejected_positivity": 0,
+            "nremesh": 0,
+        }
         self.out.stats = self.stats
         self.stepper = _Stepper(problem, options, self.stats)
         self.rejections = self.stalled = 0
@@ -342,8 +373,9 @@ class _Integration:
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
             ok, msg = bdf.step()
         if not ok:
-            self.finish("failed", f"integrator failed at t = {t_old:.6g}: {msg}"
-                                  f"{_gap_report(stepper.disc, y_old, at(t_old))}")
+            self.finish(
+                "failed", f"integrator failed at t = {t_old:.6g}: {msg}{_gap_report(stepper.disc, y_old, at(t_old))}"
+            )
             return
         disc = stepper.disc
         t_new, y_new = bdf.t, bdf.y
@@ -356,8 +388,11 @@ class _Integration:
         self.stats["nsteps"] += 1
         self.stalled = self.stalled + 1 if t_new - t_old < STALL_RATIO * t_new else 0
         if self.stalled >= STALL_STEPS:
-            self.finish("failed", f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
-                                  f"the solution is singular there{_gap_report(disc, y_new, at(t_new))}")
+            self.finish(
+                "failed",
+                f"step size collapsed to {t_new - t_old:.3g} near t = {t_new:.6g}: "
+                f"the solution is singular there{_gap_report(disc, y_new, at(t_new))}",
+            )
             self.out.add(t_new, y_new, disc)
             self.t, self.y = t_new, y_new
             return
@@ -371,8 +406,9 @@ class _Integration:
         self.stats["nrejected_positivity"] += 1
         self.stepper.stop()
         if self.rejections > MAX_REJECTIONS:
-            self.finish("failed", f"gap closed (H <= 0) near t = {t_new:.6g}; "
-                                  f"{MAX_REJECTIONS} consecutive rejected steps")
+            self.finish(
+                "failed", f"gap closed (H <= 0) near t = {t_new:.6g}; {MAX_REJECTIONS} consecutive rejected steps"
+            )
         self.step0 = 0.25 * (t_new - t_old)
 
     def accept(self, disc, bdf, t_old: float, y_old, H) -> None:
@@ -426,8 +462,10 @@ def _gap_report(disc, y, at):
     href, _ = disc.reference(at)
     hint = ""
     if disc.physics.sharp and h_min < 1e-3 * href:
-        hint = (" (the sharp model's gap closes without bound -- at the meniscus seal, or in the "
-                "dimple neck at late times; a film > 0 regularises it)")
+        hint = (
+            " (the sharp model's gap closes without bound -- at the meniscus seal, or in the "
+            "dimple neck at late times; a film > 0 regularises it)"
+        )
     return f"; min H = {h_min:.3g}, H_M = {h_m:.3g}{hint}"
 
 
@@ -439,11 +477,11 @@ def _event(problem, disc, dense, t_old, y_old, t, y):
         return disc.meniscus_area(v, problem.at(s))
 
     if area(t, y) >= flood_s:
-        tf = brentq(lambda s: area(s, dense(s)) - flood_s, t_old, t) \
-            if area(t_old, y_old) < flood_s else t_old
+        tf = brentq(lambda s: area(s, dense(s)) - flood_s, t_old, t) if area(t_old, y_old) < flood_s else t_old
         return tf, "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
     stop = problem.stop_hinf
     if stop is not None:
+
         def excess(s):
             at = problem.at(s)
             return disc.hinf_of(dense(s), at) - stop

@@ -23,10 +23,27 @@ from .mesh import DEFAULT_CELLS, Mesh
 from .remesh import remap
 from .result import Result
 
-__all__ = ["default_times", "default_mesh", "mesh_from", "check_t_end", "check_dynamics_controls",
-           "MIN_DURATION_RATIO", "DYNAMICS_GAMMA_MIN", "DYNAMICS_HINF_MAX", "initial_state",
-           "transfer", "output_times", "make_result", "physics_params", "OUTPUTS_PER_DECADE",
-           "FIRST_OUTPUT", "NECK_WIDTH", "NECK_REFINEMENT", "CONTACT_FLOOR", "MAX_TIME"]
+__all__ = [
+    "default_times",
+    "default_mesh",
+    "mesh_from",
+    "check_t_end",
+    "check_dynamics_controls",
+    "MIN_DURATION_RATIO",
+    "DYNAMICS_GAMMA_MIN",
+    "DYNAMICS_HINF_MAX",
+    "initial_state",
+    "transfer",
+    "output_times",
+    "make_result",
+    "physics_params",
+    "OUTPUTS_PER_DECADE",
+    "FIRST_OUTPUT",
+    "NECK_WIDTH",
+    "NECK_REFINEMENT",
+    "CONTACT_FLOOR",
+    "MAX_TIME",
+]
 
 #: output times per decade of the default log-spaced output
 OUTPUTS_PER_DECADE = 20
@@ -117,11 +134,15 @@ def check_t_end(t_end, start: float = 0.0) -> float:
     t_end = check_positive("t_end", t_end)
     if start + t_end > MAX_TIME:
         reach = f" from the start time {start:g}" if start else ""
-        raise ValueError(f"`t_end` must be at most {MAX_TIME - start:g}{reach} (a run ends by t = "
-                         f"{MAX_TIME:g}, dimensionless time), got {t_end!r}.")
+        raise ValueError(
+            f"`t_end` must be at most {MAX_TIME - start:g}{reach} (a run ends by t = "
+            f"{MAX_TIME:g}, dimensionless time), got {t_end!r}."
+        )
     if t_end < MIN_DURATION_RATIO * abs(start):
-        raise ValueError(f"`t_end` must be at least {MIN_DURATION_RATIO:g} of the start time |{start:g}| "
-                         f"(shorter durations are lost in the rounding of the time), got {t_end!r}.")
+        raise ValueError(
+            f"`t_end` must be at least {MIN_DURATION_RATIO:g} of the start time |{start:g}| "
+            f"(shorter durations are lost in the rounding of the time), got {t_end!r}."
+        )
     return t_end
 
 
@@ -130,13 +151,17 @@ def check_dynamics_controls(gamma, hinf=None, t: float = 0.0) -> None:
     ``DYNAMICS_GAMMA_MIN <= Gamma`` and ``H_inf <= DYNAMICS_HINF_MAX`` (``ValueError``)."""
     g = gamma(t) if callable(gamma) else gamma
     if isinstance(g, (int, float, np.integer, np.floating)) and 0.0 < g < DYNAMICS_GAMMA_MIN:
-        raise ValueError(f"`gamma` must be at least {DYNAMICS_GAMMA_MIN:g} in the dynamics (below it the "
-                         f"scaled deflection unknowns leave the floating-point range; the membrane is "
-                         f"rigid there: use the statics), got {g!r}.")
+        raise ValueError(
+            f"`gamma` must be at least {DYNAMICS_GAMMA_MIN:g} in the dynamics (below it the "
+            f"scaled deflection unknowns leave the floating-point range; the membrane is "
+            f"rigid there: use the statics), got {g!r}."
+        )
     h = hinf(t) if callable(hinf) else hinf
     if isinstance(h, (int, float, np.integer, np.floating)) and h > DYNAMICS_HINF_MAX:
-        raise ValueError(f"`hinf` must be at most {DYNAMICS_HINF_MAX:g} in the dynamics (the relaxation "
-                         f"rates ~ H_inf^5 leave the floating-point range), got {h!r}.")
+        raise ValueError(
+            f"`hinf` must be at most {DYNAMICS_HINF_MAX:g} in the dynamics (the relaxation "
+            f"rates ~ H_inf^5 leave the floating-point range), got {h!r}."
+        )
 
 
 def _constant(value):
@@ -158,8 +183,9 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
             raise ValueError(f"`initial` must be 'flat', an Equilibrium or a Result, got {initial!r}.")
         h0 = flat_height()
         if math.pi * h0 <= 1.0:
-            raise ValueError(f"`hinf` = {h0:g} floods from the flat start: pi*H_inf must exceed 1 "
-                             "(R_M(0) = 1/sqrt(pi H_inf) < 1).")
+            raise ValueError(
+                f"`hinf` = {h0:g} floods from the flat start: pi*H_inf must exceed 1 (R_M(0) = 1/sqrt(pi H_inf) < 1)."
+            )
         at = controls_at(0.0)
         disc = closure(mesh_from(mesh, g, h, physics), at.gamma)
         return disc, disc.flat_state(at), 0.0
@@ -168,8 +194,9 @@ def initial_state(initial, mesh, gamma, hinf, closure, controls_at, *, flat_heig
         at = controls_at(t0)
         if mesh is None or (isinstance(mesh, Mesh) and np.array_equal(mesh.nodes, initial.mesh.nodes)):
             disc = closure(initial.mesh, at.gamma)
-            y0 = disc.state(at, heights=initial.h[-1], deflection=initial.deflection_at(-1),
-                            hinf=float(initial.hinf[-1]))
+            y0 = disc.state(
+                at, heights=initial.h[-1], deflection=initial.deflection_at(-1), hinf=float(initial.hinf[-1])
+            )
             return disc, y0, t0
         new = mesh_from(mesh, float(initial.gamma[-1]), float(initial.hinf[-1]), physics)
         disc = closure(new, at.gamma)  # the closure's restart state (a sheet's relaxes its transient)
@@ -194,8 +221,15 @@ def transfer(result: Result, mesh: Mesh, k: int = -1) -> np.ndarray:
     """Cell gaps of ``result``'s output ``k`` on another ``mesh``: conservative and
     positivity-preserving (:func:`.remesh.remap`), so that the volume and ``R_M`` are unchanged."""
     S = float(result.r_m[k]) ** 2
-    return remap(result.mesh if k == -1 else Mesh(result.nodes[k], result.faces[k]),
-                 S * result.h[k], mesh, S * float(result.h_m[k])) / S
+    return (
+        remap(
+            result.mesh if k == -1 else Mesh(result.nodes[k], result.faces[k]),
+            S * result.h[k],
+            mesh,
+            S * float(result.h_m[k]),
+        )
+        / S
+    )
 
 
 def output_times(times, t0: float, t_stop: float) -> np.ndarray:
@@ -203,8 +237,7 @@ def output_times(times, t0: float, t_stop: float) -> np.ndarray:
     if times is None:
         return default_times(t_stop, t0)
     out = np.asarray(times, dtype=float).ravel()
-    if out.size == 0 or not np.all(np.isfinite(out)) or np.any(np.diff(out) <= 0) \
-            or out[0] <= t0 or out[-1] > t_stop:
+    if out.size == 0 or not np.all(np.isfinite(out)) or np.any(np.diff(out) <= 0) or out[0] <= t0 or out[-1] > t_stop:
         raise ValueError(f"`times` must increase strictly within ({t0:g}, {t_stop:g}].")
     return np.concatenate([[t0], out] + ([[t_stop]] if out[-1] < t_stop else []))
 
@@ -237,9 +270,19 @@ def make_result(traj, problem, params, wall0=None) -> Result:
         stats["wall_time_total"] = _time.perf_counter() - wall0
     nodes = np.array([d.mesh.nodes for d in traj.discs])
     faces = np.array([d.mesh.faces for d in traj.discs])
-    return Result(t=np.array(traj.t), alpha=alpha, deflection=deflection, mesh=traj.discs[-1].mesh,
-                  status=traj.status, message=traj.message, params=params, stats=stats,
-                  nodes=nodes, faces=faces, **series)
+    return Result(
+        t=np.array(traj.t),
+        alpha=alpha,
+        deflection=deflection,
+        mesh=traj.discs[-1].mesh,
+        status=traj.status,
+        message=traj.message,
+        params=params,
+        stats=stats,
+        nodes=nodes,
+        faces=faces,
+        **series,
+    )
 
 
 def controls_at(gamma_fn, control_fn):

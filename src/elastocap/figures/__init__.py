@@ -11,5 +11,15 @@ not import every solver; they never solve equations themselves: their numbers co
 from .registry import DRAW_COST, FIGURES, FigureEntry, figure_entry
 from .render import FORMATS, MAX_DPI, MIN_DPI, NO_DATES, make_figure, save_figure
 
-__all__ = ["FIGURES", "FigureEntry", "figure_entry", "DRAW_COST", "make_figure", "save_figure", "FORMATS",
-           "MIN_DPI", "MAX_DPI", "NO_DATES"]
+__all__ = [
+    "FIGURES",
+    "FigureEntry",
+    "figure_entry",
+    "DRAW_COST",
+    "make_figure",
+    "save_figure",
+    "FORMATS",
+    "MIN_DPI",
+    "MAX_DPI",
+    "NO_DATES",
+]

@@ -27,16 +27,28 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     z = d.z
     ax.plot(z, d.g, color="k", lw=2.0, label=r"$g(z)$")
     zl = z[z < -0.5]
-    ax.plot(z[z < 2], -z[z < 2] + jw.c_left, color="tab:blue", ls="--", lw=1.1,
-            label=rf"$-z + c$, $c = {jw.c_left:.4f}$")
-    ax.plot(zl, -zl + jw.c_left - 0.5 * np.log(-zl), color="tab:blue", ls=":", lw=1.3,
-            label=r"$-z + c - \frac{1}{2}\ln(-z)$")
+    ax.plot(
+        z[z < 2], -z[z < 2] + jw.c_left, color="tab:blue", ls="--", lw=1.1, label=rf"$-z + c$, $c = {jw.c_left:.4f}$"
+    )
+    ax.plot(
+        zl,
+        -zl + jw.c_left - 0.5 * np.log(-zl),
+        color="tab:blue",
+        ls=":",
+        lw=1.3,
+        label=r"$-z + c - \frac{1}{2}\ln(-z)$",
+    )
     zr = z[z > -1.0]
-    ax.plot(zr, 0.5 * jw.k * zr**2 + jw.b_right * zr + jw.d_right, color="tab:red", ls="--", lw=1.1,
-            label=rf"$\frac{{k}}{{2}} z^2 + b z + d$, $k = {jw.k:.6f}$")
+    ax.plot(
+        zr,
+        0.5 * jw.k * zr**2 + jw.b_right * zr + jw.d_right,
+        color="tab:red",
+        ls="--",
+        lw=1.1,
+        label=rf"$\frac{{k}}{{2}} z^2 + b z + d$, $k = {jw.k:.6f}$",
+    )
     ax.plot([0.0], [jw.g_min], "o", color="k", ms=4)
-    ax.annotate(rf"$g_{{\min}} = {jw.g_min:.4f}$", (0.0, jw.g_min), xytext=(0.8, 0.4),
-                fontsize=8)
+    ax.annotate(rf"$g_{{\min}} = {jw.g_min:.4f}$", (0.0, jw.g_min), xytext=(0.8, 0.4), fontsize=8)
     ax.set_xlim(-z_profile, z_profile)
     ax.set_ylim(0.0, 2.0 * z_profile)
     ax.set_xlabel(r"$z$")
@@ -48,8 +60,7 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     bx.loglog(u, left, color="tab:blue", lw=1.8, label=r"$1 + g'(-|z|)$")
     bx.loglog(u, 0.5 / u, color="tab:blue", ls="--", lw=1.0, label=r"$1/(2|z|)$")
     bx.loglog(u, right, color="tab:red", lw=1.8, label=r"$k - g''(|z|)$")
-    bx.loglog(u, 8.0 / (5.0 * jw.k**3 * u**5), color="tab:red", ls="--", lw=1.0,
-              label=r"$8/(5 k^3 |z|^5)$")
+    bx.loglog(u, 8.0 / (5.0 * jw.k**3 * u**5), color="tab:red", ls="--", lw=1.0, label=r"$8/(5 k^3 |z|^5)$")
     bx.set_xlim(1.0, z_deriv)
     bx.set_xlabel(r"$|z|$")
     bx.set_ylabel(r"distance to the far field")
@@ -58,9 +69,7 @@ def figure_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, 
     return fig
 
 
-
-def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11,
-              cells: int = CELLS_11):
+def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11, cells: int = CELLS_11):
     """`fig:ForceDynamics`: ``F_inf - F(t)`` from the numerics against ``F1 t^{-1/4}``.
 
     The numerics (``elastocap.asymptotics.compare.force_approach``: two meshes,
@@ -81,14 +90,14 @@ def figure_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_E
     ax.loglog(t, fa.deficit_fine, color="0.35", lw=0.9, label=f"numerics, {2 * cells} cells")
     ax.loglog(t, fa.deficit, color="k", lw=2.0, label="numerics, extrapolated")
     tt = t[t >= 1.0]
-    ax.loglog(tt, p.f1 * tt**-0.25, color="tab:red", ls="--", lw=1.4,
-              label=rf"theory $F_1 t^{{-1/4}}$, $F_1 = {p.f1:.4g}$")
+    ax.loglog(
+        tt, p.f1 * tt**-0.25, color="tab:red", ls="--", lw=1.4, label=rf"theory $F_1 t^{{-1/4}}$, $F_1 = {p.f1:.4g}$"
+    )
     ax.set_xlabel(r"time $t$")
     ax.set_ylabel(r"$F_\infty - F(t)$")
     ax.set_xlim(t[0], t[-1])
     ax.legend(loc="lower left", frameon=False, fontsize=7)
-    ax.set_title(rf"$\Gamma = {gamma:g}$, $H_\infty = {hinf:g}$, $F_\infty = {p.force_inf:.5g}$",
-                 fontsize=10)
+    ax.set_title(rf"$\Gamma = {gamma:g}$, $H_\infty = {hinf:g}$, $F_\infty = {p.force_inf:.5g}$", fontsize=10)
     x, err, slope = d.inset_x, d.inset_err, d.inset_slope
     ins = ax.inset_axes([0.58, 0.58, 0.38, 0.36])
     ins.plot(x, err, color="k", lw=1.5)

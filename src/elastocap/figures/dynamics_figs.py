@@ -32,13 +32,11 @@ def figure_9a(gammas=GAMMAS_9A, hinf: float = HINF, cells: int | None = None):
         ax.semilogy(a.t[keep], np.abs(dF[keep]), color=color, lw=1.4, label=rf"$\Gamma = {g:g}$")
         mid = np.flatnonzero(keep)[len(np.flatnonzero(keep)) // 2]
         tt = np.array([a.t[mid] - 0.25 * t_end, a.t[mid] + 0.25 * t_end])
-        ax.semilogy(tt, 3 * abs(dF[mid]) * np.exp(sigma * (tt - a.t[mid])), "--",
-                    color=color, lw=1.0)
+        ax.semilogy(tt, 3 * abs(dF[mid]) * np.exp(sigma * (tt - a.t[mid])), "--", color=color, lw=1.0)
     ax.set_xlabel(r"time $t$")
     ax.set_ylabel(r"$|F - F_\infty| / F_\infty$")
     ax.set_xlim(0, t_max)
-    ax.set_title(rf"(a) non-contacting, $H_\infty = {hinf:g}$ (dashed: slope $\sigma$ of Ap:LinStab)",
-                 fontsize=9)
+    ax.set_title(rf"(a) non-contacting, $H_\infty = {hinf:g}$ (dashed: slope $\sigma$ of Ap:LinStab)", fontsize=9)
     ax.legend(frameon=False)
     return fig
 
@@ -55,9 +53,16 @@ def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cel
         dF = a.deficit
         keep = (a.t > T_MIN_9B) & (dF > 0)
         film = getattr(a, "film", 0.0)
-        ax.loglog(a.t[keep], dF[keep], color=f"C{k}", lw=1.4, ls="-" if film == 0 else "--",
-                  label=rf"$\Gamma = {g:g}$" + ("" if film == 0 else rf", thin film $\epsilon = {film:g}$")
-                  + ("" if a.status == "completed" else f" ({a.status} at t = {a.t_stop:.2g})"))
+        ax.loglog(
+            a.t[keep],
+            dF[keep],
+            color=f"C{k}",
+            lw=1.4,
+            ls="-" if film == 0 else "--",
+            label=rf"$\Gamma = {g:g}$"
+            + ("" if film == 0 else rf", thin film $\epsilon = {film:g}$")
+            + ("" if a.status == "completed" else f" ({a.status} at t = {a.t_stop:.2g})"),
+        )
     tt = np.array([1e2, t_end])
     ax.loglog(tt, 0.3 * (tt / tt[0]) ** -0.25 * 1e-1, "k:", lw=1.0, label=r"$\propto t^{-1/4}$")
     ax.set_xlabel(r"time $t$")
@@ -65,11 +70,25 @@ def figure_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cel
     ax.set_title(rf"(b) contacting, $H_\infty = {hinf:g}$", fontsize=10)
     ax.legend(frameon=False, fontsize=7)
     if d.flood_hinf > hinf:  # no equilibrium below the flooding height
-        ax.text(0.98, 0.02, rf"$\Gamma = 10^{{{np.log10(d.floods_gamma):.0f}}}$ floods at $H_\infty = {hinf:g}$ "
-                rf"(flooding below $H_\infty$ = {d.flood_hinf:.3g})",
-                transform=ax.transAxes, fontsize=7, color="0.3", ha="right")
-    ax.text(0.98, 0.07, "solid: the paper's sharp model; dashed: with a thin film",
-            transform=ax.transAxes, fontsize=7, color="0.3", ha="right")
+        ax.text(
+            0.98,
+            0.02,
+            rf"$\Gamma = 10^{{{np.log10(d.floods_gamma):.0f}}}$ floods at $H_\infty = {hinf:g}$ "
+            rf"(flooding below $H_\infty$ = {d.flood_hinf:.3g})",
+            transform=ax.transAxes,
+            fontsize=7,
+            color="0.3",
+            ha="right",
+        )
+    ax.text(
+        0.98,
+        0.07,
+        "solid: the paper's sharp model; dashed: with a thin film",
+        transform=ax.transAxes,
+        fontsize=7,
+        color="0.3",
+        ha="right",
+    )
     ax.set_ylim(1e-5, 2.0)
     return fig
 
@@ -94,6 +113,5 @@ def figure_10(gamma: float = 100.0, hinf: float = HINF, times=TIMES_10, cells: i
     for ax in axes[:, 0]:
         ax.set_ylabel(r"$H$")
     axes[0, 0].legend(frameon=False, fontsize=7, loc="upper center")
-    fig.suptitle(rf"$\Gamma = {gamma:g}$, $H_\infty = {hinf:g}$ (vertical scale exaggerated)",
-                 fontsize=10)
+    fig.suptitle(rf"$\Gamma = {gamma:g}$, $H_\infty = {hinf:g}$ (vertical scale exaggerated)", fontsize=10)
     return fig

@@ -16,8 +16,18 @@ import numpy as np
 
 from ..paperdata import lab as data
 from ..paperdata.adhesion_map import MAP_ADHESIONS, MAP_CELLS, MAP_FILMS_NM, MAP_VISCOSITIES, MAP_WAITS
-from ..paperdata.lab import (APPROACH_GAP_9D, APPROACH_WAITS_9D, EXPERIMENTS, FILMS_7, FINAL_T_7,  # noqa: F401
-                             GAP_MAX, HOLD_7, RAMP_7, T_MAX_9D, WAITS_9D)
+from ..paperdata.lab import (  # noqa: F401
+    APPROACH_GAP_9D,
+    APPROACH_WAITS_9D,
+    EXPERIMENTS,
+    FILMS_7,
+    FINAL_T_7,
+    GAP_MAX,
+    HOLD_7,
+    RAMP_7,
+    T_MAX_9D,
+    WAITS_9D,
+)
 from .style import new_figure, segments, style_for, style_legend
 
 
@@ -27,8 +37,10 @@ def figure_6(gap_max: float = GAP_MAX, n: int = 500):
     fig, (ax_f, ax_r) = new_figure(1, 2, size=(9.0, 3.8))
     for name, color in EXPERIMENTS:
         s, df = tables[name]
-        label = (rf"$T = {s.tension:g}$ N/m, $V = {s.volume * 1e9:.2g}\,\mu$L "
-                 rf"($\Gamma = {s.gamma:.0f}$)")
+        label = (
+            rf"$T = {s.tension:g}$ N/m, $V = {s.volume * 1e9:.2g}\,\mu$L "
+            rf"($\Gamma = {s.gamma:.0f}$)"
+        )
         first = True
         for contact, stable, seg in segments(df):
             kw = style_for(contact, stable)
@@ -59,9 +71,17 @@ def figure_6(gap_max: float = GAP_MAX, n: int = 500):
 PAPER_DROP, PAPER_HOLD, PAPER_OVERNIGHT = 4.0, 10.0, (15.0, 12 * 3600.0)
 
 
-def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-              cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS):
+def figure_9d(
+    t_waits=WAITS_9D,
+    approach_waits=APPROACH_WAITS_9D,
+    t_max: float = T_MAX_9D,
+    cells: int | None = None,
+    map_adhesions=MAP_ADHESIONS,
+    map_films=MAP_FILMS_NM,
+    map_waits=MAP_WAITS,
+    map_viscosities=MAP_VISCOSITIES,
+    map_cells: int | None = MAP_CELLS,
+):
     """``fig:WaitExpt`` (d) at the test's own parameters: hold time against wait time, 2.7 g.
 
     The load-test preset (Gamma = 1652, h_inf = 0.3 mm) with the dynamics' default thin film
@@ -75,8 +95,9 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     model the meniscus seals on the film within a second and the sealed drop keeps the force near
     that of a dry membrane (4-7 mN) for far longer than the waits of the experiment.
     """
-    d = data.data_9d(t_waits, approach_waits, t_max, cells, map_adhesions, map_films, map_waits, map_viscosities,
-                     map_cells)
+    d = data.data_9d(
+        t_waits, approach_waits, t_max, cells, map_adhesions, map_films, map_waits, map_viscosities, map_cells
+    )
     base, load_n = d.system, d.load
     fig, (ax, axf, axm) = new_figure(1, 3, size=(15.0, 4.0))
     for a in (ax, axf):
@@ -87,18 +108,17 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     ax.text(11.0, 1.5e2, "experiment:\nheld for hours\n($t_{wait}\\gtrsim 10$ s)", fontsize=7, color="#1a6e1a")
     ax.plot(*PAPER_OVERNIGHT, "*", color="#1a6e1a", ms=11, label="experiment: 15 s, held overnight")
     eps_nm = base.film_thickness_used * 1e9
-    for tests, color, marker, lab in ((d.tests_flat, "#1f3b73", "o", "flat start at 0.3 mm"),
-                                      (d.tests_approach, "#e3a505", "s",
-                                       f"lowered from {APPROACH_GAP_9D * 1e3:g} mm at 5 $\\mu$m/s"),
-                                      (d.tests_sheet, "#8c2d9c", "D",
-                                       f"sheet $\\beta$ = {d.sheet.bending:.1e}, flat start")):
+    for tests, color, marker, lab in (
+        (d.tests_flat, "#1f3b73", "o", "flat start at 0.3 mm"),
+        (d.tests_approach, "#e3a505", "s", f"lowered from {APPROACH_GAP_9D * 1e3:g} mm at 5 $\\mu$m/s"),
+        (d.tests_sheet, "#8c2d9c", "D", f"sheet $\\beta$ = {d.sheet.bending:.1e}, flat start"),
+    ):
         det = [(r.t_wait, max(r.t_hold, y_bot)) for r in tests if r.outcome == "detached"]
         held = [r.t_wait for r in tests if r.outcome in ("attached", "held")]
         if det:
             ax.plot(*zip(*det), marker + "-", color=color, ms=4, label=f"model, {lab}: detaches")
         if held:
-            ax.plot(held, [t_max] * len(held), "^", color=color, ms=7,
-                    label=f"model, {lab}: held for $t_{{max}}$")
+            ax.plot(held, [t_max] * len(held), "^", color=color, ms=7, label=f"model, {lab}: held for $t_{{max}}$")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlim(0.5, 2e3)
@@ -108,19 +128,42 @@ def figure_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float =
     ax.set_xlabel(r"wait at fixed gap $t_{wait}$ (s)")
     ax.set_ylabel(r"hold time $t_{hold}$ (s)")
     ax.legend(loc="center right", fontsize=6.5, frameon=False)
-    ax.set_title(rf"(a) 2.7 g at $h_\infty$ = 0.3 mm, $\Gamma = {base.gamma:.0f}$: $t_{{hold}}$ against $t_{{wait}}$",
-                 fontsize=10)
-    ax.text(0.99, 0.01, f"axisymmetric model with a {eps_nm:.0f} nm film ($\\epsilon$ = {base.film:.0e}), "
-            "quasi-static plate;\npaper, sec:concl: in practice the adhesion fails by peeling from one edge,\n"
-            "which this model cannot represent",
-            transform=ax.transAxes, ha="right", va="bottom", fontsize=6, color="0.35")
-    for hold, color, lab in ((d.hold_flat, "#1f3b73", "flat start"), (d.hold_approach, "#e3a505", "after the approach"),
-                             (d.hold_sheet, "#8c2d9c", "sheet, flat start")):
-        axf.plot(hold.t, hold.force * 1e3, color=color, lw=1.5,
-                 label=f"wait, {lab}" + ("" if hold.status == "completed" else f" ({hold.status})"))
+    ax.set_title(
+        rf"(a) 2.7 g at $h_\infty$ = 0.3 mm, $\Gamma = {base.gamma:.0f}$: $t_{{hold}}$ against $t_{{wait}}$",
+        fontsize=10,
+    )
+    ax.text(
+        0.99,
+        0.01,
+        f"axisymmetric model with a {eps_nm:.0f} nm film ($\\epsilon$ = {base.film:.0e}), "
+        "quasi-static plate;\npaper, sec:concl: in practice the adhesion fails by peeling from one edge,\n"
+        "which this model cannot represent",
+        transform=ax.transAxes,
+        ha="right",
+        va="bottom",
+        fontsize=6,
+        color="0.35",
+    )
+    for hold, color, lab in (
+        (d.hold_flat, "#1f3b73", "flat start"),
+        (d.hold_approach, "#e3a505", "after the approach"),
+        (d.hold_sheet, "#8c2d9c", "sheet, flat start"),
+    ):
+        axf.plot(
+            hold.t,
+            hold.force * 1e3,
+            color=color,
+            lw=1.5,
+            label=f"wait, {lab}" + ("" if hold.status == "completed" else f" ({hold.status})"),
+        )
     f_eq = d.hold_flat.static_force
-    axf.axhline(f_eq * 1e3, color="0.3", ls="--", lw=1.0,
-                label=f"static {'contact' if d.hold_flat.static_contact else 'equilibrium'}, {f_eq * 1e3:.3g} mN")
+    axf.axhline(
+        f_eq * 1e3,
+        color="0.3",
+        ls="--",
+        lw=1.0,
+        label=f"static {'contact' if d.hold_flat.static_contact else 'equilibrium'}, {f_eq * 1e3:.3g} mN",
+    )
     axf.axhline(load_n * 1e3, color="k", lw=1.2, label=f"load 2.7 g = {load_n * 1e3:.3g} mN")
     axf.set_xscale("log")
     axf.set_yscale("log")
@@ -154,11 +197,16 @@ def _map_panel(ax, d) -> None:
             films = [f for f, _ in pts]
             ratio = [p["force_at_lift"] / p["load"] for _, p in pts]
             c = colors[i % len(colors)]
-            ax.plot(films, ratio, MAP_STYLES[j % len(MAP_STYLES)], color=c, lw=1.0,
-                    label=rf"$W$ = {w:g}, $\mu$ = {mu:g} Pa s")
+            ax.plot(
+                films,
+                ratio,
+                MAP_STYLES[j % len(MAP_STYLES)],
+                color=c,
+                lw=1.0,
+                label=rf"$W$ = {w:g}, $\mu$ = {mu:g} Pa s",
+            )
             for f, (_, p) in zip(films, pts):
-                ax.plot(f, p["force_at_lift"] / p["load"], "o", color=c, ms=4,
-                        mfc=c if p["held"] == 1.0 else "white")
+                ax.plot(f, p["force_at_lift"] / p["load"], "o", color=c, ms=4, mfc=c if p["held"] == 1.0 else "white")
     ax.axhline(1.0, color="k", lw=1.2)
     ax.text(0.02, 1.02, "load 2.7 g", fontsize=7, transform=ax.get_yaxis_transform())
     ax.set_xscale("log")
@@ -166,8 +214,11 @@ def _map_panel(ax, d) -> None:
     ax.set_xlabel("film thickness (nm)")
     ax.set_ylabel("force at lift / load")
     n_repro = len(m.reproducing)
-    ax.set_title(f"(c) map at the sheet's $\\beta$, $t_{{wait}}$ = {wait:g} s: "
-                 f"{n_repro} of {len(m.regions)} regions show the experiment", fontsize=9)
+    ax.set_title(
+        f"(c) map at the sheet's $\\beta$, $t_{{wait}}$ = {wait:g} s: "
+        f"{n_repro} of {len(m.regions)} regions show the experiment",
+        fontsize=9,
+    )
     ax.legend(loc="center right", fontsize=6, frameon=False)
 
 
@@ -185,33 +236,60 @@ def figure_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_stati
     d = data.data_7(films, cells, samples, n_static)
     s = d.system
     fig, ax = new_figure(size=(6.0, 4.0))
-    ax.axvspan(HOLD_7, HOLD_7 + RAMP_7, color="#e3b505", alpha=0.25, lw=0,
-               label=rf"tension ramp {s.tension:g} $\to$ {FINAL_T_7:g} N/m")
+    ax.axvspan(
+        HOLD_7,
+        HOLD_7 + RAMP_7,
+        color="#e3b505",
+        alpha=0.25,
+        lw=0,
+        label=rf"tension ramp {s.tension:g} $\to$ {FINAL_T_7:g} N/m",
+    )
     for k, res in enumerate(d.runs):
         film_um = res.film_um
-        ax.plot(res.time_s, res.force_N * 1e3, color="#1f3b73", lw=2.0 if k == 0 else 1.0,
-                ls="-" if k == 0 else "-.",
-                label=f"dynamics, residual film {film_um:.2g} $\\mu$m"
-                      + ("" if res.status == "completed" else f" ({res.status})"))
+        ax.plot(
+            res.time_s,
+            res.force_N * 1e3,
+            color="#1f3b73",
+            lw=2.0 if k == 0 else 1.0,
+            ls="-" if k == 0 else "-.",
+            label=f"dynamics, residual film {film_um:.2g} $\\mu$m"
+            + ("" if res.status == "completed" else f" ({res.status})"),
+        )
     if d.run_sheet is not None:
         rs = d.run_sheet
-        ax.plot(rs.time_s, rs.force_N * 1e3, color="#8c2d9c", lw=1.2, ls="--",
-                label=f"sheet $\\beta$ = {d.sheet.bending:.1e}, residual film {rs.film_um:.2g} $\\mu$m"
-                      + ("" if rs.status == "completed" else f" ({rs.status})"))
+        ax.plot(
+            rs.time_s,
+            rs.force_N * 1e3,
+            color="#8c2d9c",
+            lw=1.2,
+            ls="--",
+            label=f"sheet $\\beta$ = {d.sheet.bending:.1e}, residual film {rs.film_um:.2g} $\\mu$m"
+            + ("" if rs.status == "completed" else f" ({rs.status})"),
+        )
     tq, fq = d.static_t, d.static_force
     f_qs = fq[1:-1]
     ax.plot(tq, fq * 1e3, ":", color="k", lw=1.2, label="quasi-static (equilibria)")
     for f, lab in ((f_qs[0], "before"), (f_qs[-1], "after")):
         ax.axhline(f * 1e3, color="0.4", ls="--", lw=0.9)
-        ax.text(2 * HOLD_7 + RAMP_7, f * 1e3, f" static {lab}: {f * 1e3:.3g} mN", fontsize=7,
-                va="bottom", ha="right", color="0.3")
+        ax.text(
+            2 * HOLD_7 + RAMP_7,
+            f * 1e3,
+            f" static {lab}: {f * 1e3:.3g} mN",
+            fontsize=7,
+            va="bottom",
+            ha="right",
+            color="0.3",
+        )
     ax.set_xlim(0.0, 2 * HOLD_7 + RAMP_7)
     ax.set_ylim(0.0, None)
     ax.set_xlabel(r"time (s)")
     ax.set_ylabel(r"adhesive force $f$ (mN)")
-    ax.set_title(r"tension change at $h_\infty$ = 1.1 mm, $V = 7.8\,\mu$L "
-                 rf"($\Gamma$: {s.gamma:.0f} $\to$ "
-                 rf"{d.final_gamma:.0f})", fontsize=10)
+    ax.set_title(
+        r"tension change at $h_\infty$ = 1.1 mm, $V = 7.8\,\mu$L "
+        rf"($\Gamma$: {s.gamma:.0f} $\to$ "
+        rf"{d.final_gamma:.0f})",
+        fontsize=10,
+    )
     ax.legend(loc="center right", fontsize=7, frameon=False, bbox_to_anchor=(1.0, 0.45))
     return fig
 
@@ -226,12 +304,21 @@ PHASE_NAMES = ("lowering", "hold", "retraction")
 def _arrow(ax, x, y, i, color):
     """A small arrowhead from sample ``i`` to ``i + 1`` of the path (direction of travel)."""
     if 0 <= i < len(x) - 1:
-        ax.annotate("", xy=(x[i + 1], y[i + 1]), xytext=(x[i], y[i]),
-                    arrowprops=dict(arrowstyle="-|>", color=color, lw=0, mutation_scale=11))
+        ax.annotate(
+            "",
+            xy=(x[i + 1], y[i + 1]),
+            xytext=(x[i], y[i]),
+            arrowprops=dict(arrowstyle="-|>", color=color, lw=0, mutation_scale=11),
+        )
 
 
-def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX, n: int = 500,
-              sheet_runs=data.PROTOCOLS_6D):
+def figure_6d(
+    cells: int | None = None,
+    samples: int | None = None,
+    gap_max: float = GAP_MAX,
+    n: int = 500,
+    sheet_runs=data.PROTOCOLS_6D,
+):
     """The loading protocol of `sec:expts` at the parameters of the three experiments of `fig:Experiment`.
 
     Beyond the paper: each shipped protocol ``experiment-N`` (lower 5 um every 100 s until the
@@ -256,8 +343,9 @@ def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: flo
             ax_r.plot(seg.gap_mm, seg.r_mm, color=color, alpha=STATIC_ALPHA, **kw)
         g, f, r, t = run.gap_m * 1e3, run.force_N * 1e3, run.radius_m * 1e3, run.time_s
         gap_hi = max(gap_hi, float(g.max()))
-        label = (rf"$\Gamma = {s.gamma:.0f}$ ($T = {s.tension:g}$ N/m, $V = {s.volume * 1e9:.2g}\,\mu$L)"
-                 + ("" if run.status in ("completed", "detached") else f" ({run.status})"))
+        label = rf"$\Gamma = {s.gamma:.0f}$ ($T = {s.tension:g}$ N/m, $V = {s.volume * 1e9:.2g}\,\mu$L)" + (
+            "" if run.status in ("completed", "detached") else f" ({run.status})"
+        )
         lower = run.step == data.LOWER
         stair_ends = np.flatnonzero(lower[:-1] & (np.diff(g) != 0.0))
         zoom = [min(zoom[0], float(g[lower].min(initial=np.inf))), max(zoom[1], float(g[lower].max(initial=-np.inf)))]
@@ -281,14 +369,23 @@ def figure_6d(cells: int | None = None, samples: int | None = None, gap_max: flo
         for phase in range(3):
             m = np.flatnonzero(run.step == phase)
             if m.size and name == EXPERIMENTS[0][0]:
-                ax_t.text(t[m].mean(), 0.12 if phase else 0.12, PHASE_NAMES[phase], ha="center", fontsize=7,
-                          transform=ax_t.get_xaxis_transform(), color="0.3")
+                ax_t.text(
+                    t[m].mean(),
+                    0.12 if phase else 0.12,
+                    PHASE_NAMES[phase],
+                    ha="center",
+                    fontsize=7,
+                    transform=ax_t.get_xaxis_transform(),
+                    color="0.3",
+                )
         ax_t.plot(t[-1], f[-1], "s", color=color, ms=5, mec="k", mew=0.5)
         sheet = (d.runs_sheet or {}).get(name)
         if sheet is not None:
-            for ax, x, y in ((ax_f, sheet.gap_m * 1e3, sheet.force_N * 1e3), (ax_r, sheet.gap_m * 1e3,
-                                                                             sheet.radius_m * 1e3),
-                             (ax_t, sheet.time_s, sheet.force_N * 1e3)):
+            for ax, x, y in (
+                (ax_f, sheet.gap_m * 1e3, sheet.force_N * 1e3),
+                (ax_r, sheet.gap_m * 1e3, sheet.radius_m * 1e3),
+                (ax_t, sheet.time_s, sheet.force_N * 1e3),
+            ):
                 ax.plot(x, y, color=color, lw=1.0, ls="--")
                 ax.plot(x[-1], y[-1], "s", color=color, ms=4, mfc="white", mec="k", mew=0.5)
             gap_hi = max(gap_hi, float(sheet.gap_m.max()) * 1e3)
@@ -320,17 +417,33 @@ def _finish_6d(d, axes, gap_max: float, gap_hi: float, zoom) -> None:
     ax_t.set_xlim(0.0, None)
     leg = ax_f.legend(loc="lower left", frameon=False, fontsize=7)
     ax_f.add_artist(leg)
-    path = [Line2D([], [], color="0.2", lw=1.3, label="dynamic protocol"),
-            Line2D([], [], color="0.2", marker="o", ls="", ms=2.5, label="end of a 5 $\\mu$m stair"),
-            Line2D([], [], color="0.2", marker="*", ls="", ms=9, mec="k", mew=0.5, label="snap to contact"),
-            Line2D([], [], color="0.2", marker="s", ls="", ms=5, mec="k", mew=0.5, label="rupture")]
+    path = [
+        Line2D([], [], color="0.2", lw=1.3, label="dynamic protocol"),
+        Line2D([], [], color="0.2", marker="o", ls="", ms=2.5, label="end of a 5 $\\mu$m stair"),
+        Line2D([], [], color="0.2", marker="*", ls="", ms=9, mec="k", mew=0.5, label="snap to contact"),
+        Line2D([], [], color="0.2", marker="s", ls="", ms=5, mec="k", mew=0.5, label="rupture"),
+    ]
     if d.runs_sheet:
         path.append(Line2D([], [], color="0.2", lw=1.0, ls="--", label="sheet with its bending stiffness"))
-    static = [Line2D(h.get_xdata(), h.get_ydata(), color=h.get_color(), lw=h.get_linewidth(), ls=h.get_linestyle(),
-                     alpha=STATIC_ALPHA, label="static: " + h.get_label()) for h in style_legend(ax_r)]
+    static = [
+        Line2D(
+            h.get_xdata(),
+            h.get_ydata(),
+            color=h.get_color(),
+            lw=h.get_linewidth(),
+            ls=h.get_linestyle(),
+            alpha=STATIC_ALPHA,
+            label="static: " + h.get_label(),
+        )
+        for h in style_legend(ax_r)
+    ]
     ax_r.legend(handles=path + static, loc="upper right", frameon=False, fontsize=7)
-    ax_t.legend(handles=[Line2D([], [], color="0.2", ls=":", lw=1.0, label="static contact force at the hold gap")],
-                loc="lower left", frameon=False, fontsize=7)
+    ax_t.legend(
+        handles=[Line2D([], [], color="0.2", ls=":", lw=1.0, label="static contact force at the hold gap")],
+        loc="lower left",
+        frameon=False,
+        fontsize=7,
+    )
     film_nm = d.tables[EXPERIMENTS[0][0]][0].film_thickness_used * 1e9
     ax_f.set_title("(a) force against the gap", fontsize=10)
     ax_r.set_title("(b) meniscus radius against the gap", fontsize=10)

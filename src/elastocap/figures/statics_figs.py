@@ -75,8 +75,9 @@ def figure_3a(gamma: float = GAMMA_3, hinf_inset: float = HINF_INSET):
     ax.set_ylabel(r"$R_M$, $C$")
     ax.set_xlim(df.hinf.min() * 0.9, 20.0)
     ax.set_ylim(0.0, 1.0)
-    ax.legend(handles=ax.get_legend_handles_labels()[0][:2] + style_legend(ax), loc="lower left",
-              frameon=False, fontsize=7)
+    ax.legend(
+        handles=ax.get_legend_handles_labels()[0][:2] + style_legend(ax), loc="lower left", frameon=False, fontsize=7
+    )
     ax.set_title(rf"(a) $\Gamma = {gamma:g}$", fontsize=10)
     ins = ax.inset_axes([0.55, 0.52, 0.42, 0.36])
     r = d.inset_r
@@ -132,15 +133,16 @@ REGIONS = [  # (label, hatch, facecolor)
 ]
 
 
-def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 0.3, hinf_max: float = 300.0,
-             n: int = 300):
+def figure_4(
+    gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 0.3, hinf_max: float = 300.0, n: int = 300
+):
     """`fig:Multiple Solns`: number and type of equilibria over (Gamma, H_inf), with computed boundaries."""
     from matplotlib.patches import Patch
 
     d = data.data_4(gamma_min, gamma_max, hinf_min, hinf_max, n)
     g, h, code = d.gamma, d.hinf, d.code
     fig, ax = new_figure(size=(5.4, 4.2))
-    for i, (name, hatch, face) in enumerate(REGIONS):
+    for i, (_name, hatch, face) in enumerate(REGIONS):
         mask = np.where(code == i, 1.0, np.nan)
         if np.all(np.isnan(mask)):
             continue
@@ -155,10 +157,16 @@ def figure_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 
     ax.set_ylim(hinf_min, hinf_max)
     ax.set_xlabel(r"deformability $\Gamma$")
     ax.set_ylabel(r"edge height $H_\infty$")
-    patches = [Patch(facecolor=face, edgecolor="0.45", hatch=hatch, label=name.replace("NC", "non-contact")
-                     .replace(" C", " contact")) for name, hatch, face in REGIONS]
-    leg = ax.legend(handles=patches, loc="upper left", fontsize=7, title="equilibria", title_fontsize=7,
-                    framealpha=0.9)
+    patches = [
+        Patch(
+            facecolor=face,
+            edgecolor="0.45",
+            hatch=hatch,
+            label=name.replace("NC", "non-contact").replace(" C", " contact"),
+        )
+        for name, hatch, face in REGIONS
+    ]
+    leg = ax.legend(handles=patches, loc="upper left", fontsize=7, title="equilibria", title_fontsize=7, framealpha=0.9)
     ax.add_artist(leg)
     ax.legend(loc="lower right", fontsize=7, framealpha=0.9)
     return fig

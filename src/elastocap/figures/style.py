@@ -46,7 +46,7 @@ def segments(df):
     cuts = [0] + [i for i in range(1, len(key)) if key[i] != key[i - 1]] + [len(key)]
     out = []
     for a, b in zip(cuts[:-1], cuts[1:]):
-        seg = df.iloc[max(a - 1, 0):b]
+        seg = df.iloc[max(a - 1, 0) : b]
         out.append((bool(df["contact"].iloc[a]), bool(df["stable"].iloc[a]), seg))
     return out
 

@@ -54,8 +54,17 @@ class AdhesionTest:
     result: ProtocolResult = field(repr=False)
 
 
-def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATION, *,
-                  initial="flat", approach_from=None, detach_gap=None, **run_kwargs) -> AdhesionTest:
+def adhesion_test(
+    system: PhysicalSystem,
+    load,
+    t_wait,
+    t_max=DEFAULT_MAX_DURATION,
+    *,
+    initial="flat",
+    approach_from=None,
+    detach_gap=None,
+    **run_kwargs,
+) -> AdhesionTest:
     """Hold the gap for ``t_wait``, lift ``load``, return how long it stays (``fig:WaitExpt``).
 
     The protocol ``["hold for t_wait", "hang a LOAD load until detached or t_max"]`` on
@@ -84,8 +93,7 @@ def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATI
     load_n = _load_newtons(load)
     wait = _seconds("t_wait", t_wait, zero=True)
     t_max = _seconds("t_max", t_max)
-    steps = ([f"hold for {wait!r} s"] if wait > 0 else []) + \
-        [f"hang a {load_n!r} N load until detached or {t_max!r} s"]
+    steps = ([f"hold for {wait!r} s"] if wait > 0 else []) + [f"hang a {load_n!r} N load until detached or {t_max!r} s"]
     start = system
     if approach_from is not None:
         from .protocol import STAGE_SPEED
@@ -100,8 +108,9 @@ def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATI
     seg = res.segments[-1] if res.segments else None
     if seg is None or seg.params.get("control") != "load":  # the wait did not finish
         f = float(res.force_N[-1]) if res.force.size else float("nan")
-        return AdhesionTest(wait, float("nan"), "failed", f, load_n, float("nan"), float("nan"),
-                            f"during the wait: {res.message}", res)
+        return AdhesionTest(
+            wait, float("nan"), "failed", f, load_n, float("nan"), float("nan"), f"during the wait: {res.message}", res
+        )
     s = system
     t_lift = float(s.time_to_si(seg.t[0]))
     # the load step's first state is the wait's last one: its force is the force at lift
@@ -120,9 +129,17 @@ def adhesion_test(system: PhysicalSystem, load, t_wait, t_max=DEFAULT_MAX_DURATI
         outcome, t_hold = "attached", math.inf
     else:
         outcome, t_hold = "failed", float("nan")
-    return AdhesionTest(t_wait=wait, t_hold=t_hold, outcome=outcome, force_at_lift=f_lift,
-                        load=load_n, hinf_at_lift=h_lift, hinf_end=h_end,
-                        message=seg.message, result=res)
+    return AdhesionTest(
+        t_wait=wait,
+        t_hold=t_hold,
+        outcome=outcome,
+        force_at_lift=f_lift,
+        load=load_n,
+        hinf_at_lift=h_lift,
+        hinf_end=h_end,
+        message=seg.message,
+        result=res,
+    )
 
 
 def _load_newtons(load) -> float:
@@ -203,6 +220,7 @@ def contact_start(system: PhysicalSystem, film: float = RESIDUAL_FILM) -> Contac
     film = check_positive("film", film)
     eqs = [e for e in equilibria(system.gamma, system.hinf, physics=system.physics) if e.stable and e.contact]
     if not eqs:
-        raise ValueError(f"`system` has no stable contacting equilibrium at Gamma = "
-                         f"{system.gamma:.4g}, H_inf = {system.hinf:.4g}.")
+        raise ValueError(
+            f"`system` has no stable contacting equilibrium at Gamma = {system.gamma:.4g}, H_inf = {system.hinf:.4g}."
+        )
     return ContactStart(eqs[-1], film)

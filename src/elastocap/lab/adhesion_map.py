@@ -23,8 +23,17 @@ from __future__ import annotations
 import math
 import time
 
-__all__ = ["adhesion_map_point", "reproduces", "lift_meniscus", "map_system", "MAP_OUTPUTS", "DROP_WAIT", "HOLD_WAIT",
-           "MAP_T_MAX", "HELD_OUTCOMES"]
+__all__ = [
+    "adhesion_map_point",
+    "reproduces",
+    "lift_meniscus",
+    "map_system",
+    "MAP_OUTPUTS",
+    "DROP_WAIT",
+    "HOLD_WAIT",
+    "MAP_T_MAX",
+    "HELD_OUTCOMES",
+]
 
 #: the experiment: dropped for every t_wait <= DROP_WAIT, held for every t_wait >= HOLD_WAIT [s]
 DROP_WAIT, HOLD_WAIT = 4.0, 10.0
@@ -48,8 +57,9 @@ MAP_OUTPUTS = {
 }
 
 
-def map_system(adhesion: float = 0.0, film_nm: float | None = None, viscosity: float | None = None,
-               sheet_model: str = "bending"):
+def map_system(
+    adhesion: float = 0.0, film_nm: float | None = None, viscosity: float | None = None, sheet_model: str = "bending"
+):
     """The load-test preset with the dimensionless adhesion ``W``, a film of ``film_nm`` nm (default:
     the dynamics' default film, 44 nm here), a viscosity [Pa s] (default the preset's 0.15) and
     ``sheet_model`` ("bending": the paper's PVS sheet, E = 200 kPa, tau = 100 um, nu = 0.5)."""
@@ -66,8 +76,16 @@ def map_system(adhesion: float = 0.0, film_nm: float | None = None, viscosity: f
     return base.with_(**changes)
 
 
-def adhesion_map_point(adhesion, film_nm, t_wait, viscosity, sheet_model: str = "bending",
-                       load_mass: float = 2.7e-3, t_max: float = MAP_T_MAX, cells: int | None = None) -> dict:
+def adhesion_map_point(
+    adhesion,
+    film_nm,
+    t_wait,
+    viscosity,
+    sheet_model: str = "bending",
+    load_mass: float = 2.7e-3,
+    t_max: float = MAP_T_MAX,
+    cells: int | None = None,
+) -> dict:
     """One adhesion test of the map (module docstring): hold ``t_wait`` s, lift ``load_mass`` kg.
 
     Parameters
@@ -102,9 +120,19 @@ def adhesion_map_point(adhesion, film_nm, t_wait, viscosity, sheet_model: str = 
     r = adhesion_test(system, float(load_mass) * STANDARD_GRAVITY, float(t_wait), float(t_max), **kw)
     h_m, r_m = lift_meniscus(r)
     held = 1.0 if r.outcome in HELD_OUTCOMES else 0.0 if r.outcome == "detached" else math.nan
-    return {"outcome": r.outcome, "held": held, "t_hold": float(r.t_hold), "force_at_lift": float(r.force_at_lift),
-            "h_m_at_lift": h_m, "r_m_at_lift": r_m, "load": float(r.load), "beta": float(system.physics.bending),
-            "eps": float(system.film), "t_star": float(system.time_scale), "wall_time": time.perf_counter() - wall}
+    return {
+        "outcome": r.outcome,
+        "held": held,
+        "t_hold": float(r.t_hold),
+        "force_at_lift": float(r.force_at_lift),
+        "h_m_at_lift": h_m,
+        "r_m_at_lift": r_m,
+        "load": float(r.load),
+        "beta": float(system.physics.bending),
+        "eps": float(system.film),
+        "t_star": float(system.time_scale),
+        "wall_time": time.perf_counter() - wall,
+    }
 
 
 def lift_meniscus(test) -> tuple[float, float]:

@@ -129,13 +129,19 @@ def approach(system, *, t_end=None, cells=None, load: float | None = None, fract
     stable = [e for e in system.equilibria() if e.stable]
     target = min(stable, key=lambda e: abs(e.force - f[-1])) if stable and res.status == "completed" else None
     times = {} if target is None else {fr: _first_crossing(t, f, fr * target.force) for fr in fractions}
-    return Approach(status=res.status, message=res.message,
-                    target_force=None if target is None else target.force,
-                    target_state=None if target is None else ("contact" if target.contact else "non-contact"),
-                    times=times, load_time=None if load is None else _first_crossing(t, f, load),
-                    t_end=float(t[-1]) if t.size else 0.0, final_force=float(f[-1]) if f.size else math.nan,
-                    final_radius=float(system.radius_to_si(res.r_m[-1])) if t.size else math.nan,
-                    cells=int(res.mesh.n) if hasattr(res, "mesh") else 0, physics=str(physics))
+    return Approach(
+        status=res.status,
+        message=res.message,
+        target_force=None if target is None else target.force,
+        target_state=None if target is None else ("contact" if target.contact else "non-contact"),
+        times=times,
+        load_time=None if load is None else _first_crossing(t, f, load),
+        t_end=float(t[-1]) if t.size else 0.0,
+        final_force=float(f[-1]) if f.size else math.nan,
+        final_radius=float(system.radius_to_si(res.r_m[-1])) if t.size else math.nan,
+        cells=int(res.mesh.n) if hasattr(res, "mesh") else 0,
+        physics=str(physics),
+    )
 
 
 def _accepts_physics(fn) -> bool:
@@ -182,13 +188,19 @@ def detachment_work(system) -> dict:
         if _accepts_physics(fn):
             kwargs["physics"] = physics
         elif not physics.is_paper:
-            out["note"] = (f"the detachment strategies of this version solve the paper's model only; this "
-                           f"system has {physics} (elastocap.detachment.{fn.__name__} takes no physics)")
+            out["note"] = (
+                f"the detachment strategies of this version solve the paper's model only; this "
+                f"system has {physics} (elastocap.detachment.{fn.__name__} takes no physics)"
+            )
             out["strategies"] = []
             return out
         res = fn(g, h, *extra, **kwargs)
-        row = {"strategy": name, "work": float(res.work), "work_J": float(res.work) * scale,
-               "status": getattr(res, "status", None) or res.path.status}
+        row = {
+            "strategy": name,
+            "work": float(res.work),
+            "work_J": float(res.work) * scale,
+            "status": getattr(res, "status", None) or res.path.status,
+        }
         if name == "optimal":
             row["saving_vs_yank"] = float(res.saving_vs_yank)
             row["peel_to_tension_N_per_m"] = float(system.tension_from_gamma(g - res.delta_gamma))
@@ -220,15 +232,22 @@ class Assessment:
         return self.load is None or stable[-1].force >= self.load
 
     def as_dict(self) -> dict:
-        eqs = [{"force_N": e.force, "r_m_m": e.r_m, "h_m_m": e.h_m, "c_m": e.c, "contact": e.contact,
-                "stable": e.stable} for e in self.equilibria]
+        eqs = [
+            {"force_N": e.force, "r_m_m": e.r_m, "h_m_m": e.h_m, "c_m": e.c, "contact": e.contact, "stable": e.stable}
+            for e in self.equilibria
+        ]
         cap = self.capacity
-        return {"holds": self.holds, "load_N": self.load, "equilibria": eqs,
-                "capacity": {"force_N": cap.force, "gap_m": cap.gap, "attained": cap.attained, "where": cap.where},
-                "thresholds_m": self.thresholds,
-                "approach": None if self.approach is None else self.approach.as_dict(),
-                "detachment": self.detachment, "warnings": list(self.warnings),
-                "uncertainty": None if self.uncertainty is None else self.uncertainty.as_dict()}
+        return {
+            "holds": self.holds,
+            "load_N": self.load,
+            "equilibria": eqs,
+            "capacity": {"force_N": cap.force, "gap_m": cap.gap, "attained": cap.attained, "where": cap.where},
+            "thresholds_m": self.thresholds,
+            "approach": None if self.approach is None else self.approach.as_dict(),
+            "detachment": self.detachment,
+            "warnings": list(self.warnings),
+            "uncertainty": None if self.uncertainty is None else self.uncertainty.as_dict(),
+        }
 
 
 def thresholds(system) -> dict:
@@ -244,8 +263,7 @@ def thresholds(system) -> dict:
     return out
 
 
-def assess(system, *, load=None, dynamics: bool = True, detachment: bool = True, t_end=None,
-           cells=None) -> Assessment:
+def assess(system, *, load=None, dynamics: bool = True, detachment: bool = True, t_end=None, cells=None) -> Assessment:
     """Assess ``system`` at its gap (module docstring).
 
     Parameters
@@ -270,5 +288,6 @@ def assess(system, *, load=None, dynamics: bool = True, detachment: bool = True,
     run = approach(system, t_end=t_end, cells=cells, load=load_n) if dynamics else None
     work = detachment_work(system) if detachment else None
     prop = propagate(system) if system.sigmas else None
-    return Assessment(system, eqs, system.adhesive_capacity(), thresholds(system), run, work,
-                      report.violations(), prop, load_n)
+    return Assessment(
+        system, eqs, system.adhesive_capacity(), thresholds(system), run, work, report.violations(), prop, load_n
+    )

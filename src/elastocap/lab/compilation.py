@@ -29,9 +29,21 @@ import numpy as np
 from .steps import MAX_DURATION, Step
 from .system import PhysicalSystem
 
-__all__ = ["PiecewiseLinear", "CompiledProtocol", "Program", "program", "split_move", "most_stairs",
-           "controls", "simplify", "StepError", "DEFAULT_MAX_DURATION", "STAGE_SPEED", "SET_TIME",
-           "MAX_STAIRS"]
+__all__ = [
+    "PiecewiseLinear",
+    "CompiledProtocol",
+    "Program",
+    "program",
+    "split_move",
+    "most_stairs",
+    "controls",
+    "simplify",
+    "StepError",
+    "DEFAULT_MAX_DURATION",
+    "STAGE_SPEED",
+    "SET_TIME",
+    "MAX_STAIRS",
+]
 
 #: seconds; cap for open-ended steps without an explicit limit
 DEFAULT_MAX_DURATION = 3600.0
@@ -108,7 +120,7 @@ class Program:
 
 def split_move(prog: Program, k: int) -> list:
     """A one-piece move split into ``k`` consecutive moves of equal duration."""
-    (a, b, ga, gb, ta, tb), = prog.pieces
+    ((a, b, ga, gb, ta, tb),) = prog.pieces
     out = []
     for j in range(k):
         g0, g1 = ga + (gb - ga) * j / k, ga + (gb - ga) * (j + 1) / k
@@ -117,8 +129,9 @@ def split_move(prog: Program, k: int) -> list:
     return out
 
 
-def program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
-            detach_gap: float, stairs: int | None = None) -> Program:
+def program(
+    step: Step, gap0: float, t0: float, system: PhysicalSystem, *, detach_gap: float, stairs: int | None = None
+) -> Program:
     """The gap/tension programme of ``step`` starting from gap ``gap0`` and tension ``t0``.
 
     Raises
@@ -129,14 +142,18 @@ def program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
     """
     prog = _program(step, gap0, t0, system, detach_gap=detach_gap, stairs=stairs)
     if not prog.duration <= MAX_DURATION:
-        raise StepError(step, f"it would last {prog.duration:.4g} s from a gap of {gap0:.4g} m, more than "
-                              f"{MAX_DURATION:g} s (about three years): give a faster speed, a nearer target "
-                              "or 'or TIME'")
+        raise StepError(
+            step,
+            f"it would last {prog.duration:.4g} s from a gap of {gap0:.4g} m, more than "
+            f"{MAX_DURATION:g} s (about three years): give a faster speed, a nearer target "
+            "or 'or TIME'",
+        )
     return prog
 
 
-def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
-             detach_gap: float, stairs: int | None = None) -> Program:
+def _program(
+    step: Step, gap0: float, t0: float, system: PhysicalSystem, *, detach_gap: float, stairs: int | None = None
+) -> Program:
     limit = step.si("duration")
     if step.kind == "hold":
         g = step.si("gap") if step.gap is not None else gap0
@@ -164,23 +181,23 @@ def _program(step: Step, gap0: float, t0: float, system: PhysicalSystem, *,
         pieces = []
         for k in range(stairs):
             ga, gb = gap0 + step.direction * dz * k, gap0 + step.direction * dz * (k + 1)
-            pieces += [(k * period, k * period + tm, ga, gb, t0, t0),
-                       (k * period + tm, (k + 1) * period, gb, gb, t0, t0)]
+            pieces += [
+                (k * period, k * period + tm, ga, gb, t0, t0),
+                (k * period + tm, (k + 1) * period, gb, gb, t0, t0),
+            ]
         return Program(tuple(pieces), stairs * period, pieces[-1][3], t0, stairs)
     if step.kind == "move":
         speed = step.si("speed")
         if step.gap is not None:
             target = step.si("gap")
             if (target - gap0) * step.direction < 0:
-                raise StepError(step, f"the target gap {target:g} m is on the wrong side of the current "
-                                      f"gap {gap0:g} m")
+                raise StepError(step, f"the target gap {target:g} m is on the wrong side of the current gap {gap0:g} m")
             d = abs(target - gap0) / speed if speed is not None else limit
         else:
             if limit is not None:
                 d = limit
             elif step.direction > 0:
-                d = max(detach_gap - gap0, 0.0) / speed * (1 + 1e-9) if step.until else \
-                    DEFAULT_MAX_DURATION
+                d = max(detach_gap - gap0, 0.0) / speed * (1 + 1e-9) if step.until else DEFAULT_MAX_DURATION
             else:
                 d = min(DEFAULT_MAX_DURATION, 0.999 * gap0 / speed)
             target = gap0 + step.direction * speed * d
@@ -285,4 +302,3 @@ class CompiledProtocol:
         b = self.boundaries
         k = np.searchsorted(b[:-1], np.asarray(t, dtype=float), side="right") - 1
         return np.clip(k, 0, len(self.steps) - 1)
-

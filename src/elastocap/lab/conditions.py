@@ -58,9 +58,20 @@ import numpy as np
 
 from .statuses import CAPACITY_TOLERANCE, DETACH_ASPECT, DETACHED_FRACTION, STATUSES
 
-__all__ = ["sharp_rise", "stair_times", "detachment", "static_flooding", "above_capacity", "STATUSES",
-           "DETACH_ASPECT", "DETACHED_FRACTION", "CAPACITY_TOLERANCE", "SHARP_RISE", "SAMPLES_PER_STAIR",
-           "STAIR_FIRST_SAMPLE"]
+__all__ = [
+    "sharp_rise",
+    "stair_times",
+    "detachment",
+    "static_flooding",
+    "above_capacity",
+    "STATUSES",
+    "DETACH_ASPECT",
+    "DETACHED_FRACTION",
+    "CAPACITY_TOLERANCE",
+    "SHARP_RISE",
+    "SAMPLES_PER_STAIR",
+    "STAIR_FIRST_SAMPLE",
+]
 
 #: relative force increase over the second half of a stair period that counts as sharp
 SHARP_RISE = 0.10
@@ -101,7 +112,6 @@ def stair_times(duration: float, stop: float, n: int) -> np.ndarray:
     rest = stop + (duration - stop) * np.geomspace(STAIR_FIRST_SAMPLE, 1.0, n - 1)
     rest[-1] = duration
     return np.concatenate([[stop], rest])
-
 
 
 def detachment(force, peak: float = -np.inf, fraction: float = DETACHED_FRACTION):

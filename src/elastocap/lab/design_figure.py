@@ -25,8 +25,14 @@ def design_figure(answer):
     ok = np.isfinite(f)
     held = ok & (f >= answer.margin * answer.load)
     ax.plot(scan["gap"][ok & ~held] * 1e3, f[ok & ~held] * 1e3, ".", color="0.75", ms=2, label="does not hold")
-    sc = ax.scatter(scan["gap"][held] * 1e3, f[held] * 1e3, c=scan["volume"][held] * 1e9, s=4, cmap="viridis",
-                    label="holds with the margin")
+    sc = ax.scatter(
+        scan["gap"][held] * 1e3,
+        f[held] * 1e3,
+        c=scan["volume"][held] * 1e9,
+        s=4,
+        cmap="viridis",
+        label="holds with the margin",
+    )
     fig.colorbar(sc, ax=ax, label=r"drop volume ($\mu$L)")
     for s in answer.settings:
         ax.plot(s.gap * 1e3, s.force * 1e3, "o", mfc="none", mec="k", ms=6)

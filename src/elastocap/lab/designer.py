@@ -171,22 +171,46 @@ class Design:
         """Every examined setting as a :class:`pandas.DataFrame` in readable units (mN, mm, uL, s, J)."""
         import pandas as pd
 
-        rows = [{"volume_uL": s.volume * 1e9, "tension_N_per_m": s.tension, "gap_mm": s.gap * 1e3,
-                 "Gamma": s.gamma, "H_inf": s.hinf, "force_mN": s.force * 1e3, "force_over_load": s.margin,
-                 "state": s.state, "wait_s": s.wait, "release_work_J": s.release_work,
-                 "strategy": s.release_strategy, "feasible": s.feasible, "pareto": s.pareto,
-                 "fails": ", ".join(s.fails), "warnings": "; ".join(s.warnings)} for s in self.settings]
+        rows = [
+            {
+                "volume_uL": s.volume * 1e9,
+                "tension_N_per_m": s.tension,
+                "gap_mm": s.gap * 1e3,
+                "Gamma": s.gamma,
+                "H_inf": s.hinf,
+                "force_mN": s.force * 1e3,
+                "force_over_load": s.margin,
+                "state": s.state,
+                "wait_s": s.wait,
+                "release_work_J": s.release_work,
+                "strategy": s.release_strategy,
+                "feasible": s.feasible,
+                "pareto": s.pareto,
+                "fails": ", ".join(s.fails),
+                "warnings": "; ".join(s.warnings),
+            }
+            for s in self.settings
+        ]
         return pd.DataFrame(rows)
 
     def as_dict(self) -> dict:
         rec = self.recommended
-        return {"status": self.status, "binding": self.binding, "load_N": self.load, "margin": self.margin,
-                "max_wait_s": self.max_wait, "max_release_work_J": self.max_release_work,
-                "ranges_SI": {k: list(v) for k, v in self.ranges.items()}, "scanned": self.scanned,
-                "held_with_margin": self.held, "best_static_force_N": self.best_static,
-                "recommended": None if rec is None else rec.as_dict(),
-                "lab_command": None if rec is None else self.lab_command(),
-                "settings": [s.as_dict() for s in self.settings], "base": self.base.summary()}
+        return {
+            "status": self.status,
+            "binding": self.binding,
+            "load_N": self.load,
+            "margin": self.margin,
+            "max_wait_s": self.max_wait,
+            "max_release_work_J": self.max_release_work,
+            "ranges_SI": {k: list(v) for k, v in self.ranges.items()},
+            "scanned": self.scanned,
+            "held_with_margin": self.held,
+            "best_static_force_N": self.best_static,
+            "recommended": None if rec is None else rec.as_dict(),
+            "lab_command": None if rec is None else self.lab_command(),
+            "settings": [s.as_dict() for s in self.settings],
+            "base": self.base.summary(),
+        }
 
     def lab_command(self, setting: Setting | None = None) -> str:
         """The ``elastocap lab`` options that rerun ``setting``'s dynamics exactly (module docstring)."""
@@ -237,8 +261,14 @@ def _scan(base, grid: dict) -> dict:
             k += 1
         force[sel] = np.where(np.isfinite(best_f), best_f * w * L**4 / v[sel], np.nan)
         energy[sel], contact[sel] = best_u, best_c
-    return {**grid, "gamma": gamma, "hinf": hinf, "force": force, "release_proxy": -energy * w * L**2,
-            "contact": contact}
+    return {
+        **grid,
+        "gamma": gamma,
+        "hinf": hinf,
+        "force": force,
+        "release_proxy": -energy * w * L**2,
+        "contact": contact,
+    }
 
 
 def _pareto_mask(objectives: np.ndarray) -> np.ndarray:
@@ -269,8 +299,9 @@ def _candidates(scan: dict, held: np.ndarray, base, count: int) -> np.ndarray:
     return order[np.unique(np.round(np.linspace(0, order.size - 1, count)).astype(int))]
 
 
-def _evaluate(base, scan: dict, i: int, load: float, margin: float, max_wait: float,
-              max_release_work: float | None, cells) -> Setting:
+def _evaluate(
+    base, scan: dict, i: int, load: float, margin: float, max_wait: float, max_release_work: float | None, cells
+) -> Setting:
     """Step 3 for the setting ``i`` of the scan."""
     from .assessment import approach, detachment_work
 
@@ -288,31 +319,60 @@ def _evaluate(base, scan: dict, i: int, load: float, margin: float, max_wait: fl
     if release is None or (max_release_work is not None and release > max_release_work):
         fails.append("max_release_work")
     note = run.reason or ("" if run.status == "completed" else run.message)
-    return Setting(float(scan["volume"][i]), float(scan["tension"][i]), float(scan["gap"][i]),
-                   float(scan["gamma"][i]), float(scan["hinf"][i]), float(scan["force"][i]),
-                   "contact" if scan["contact"][i] else "non-contact", float(scan["force"][i] / load),
-                   run.load_time, run.status or "not run", note, release,
-                   "" if row is None else row["strategy"], not fails, False, tuple(fails),
-                   tuple(system.validity(warn=False).violations()))
+    return Setting(
+        float(scan["volume"][i]),
+        float(scan["tension"][i]),
+        float(scan["gap"][i]),
+        float(scan["gamma"][i]),
+        float(scan["hinf"][i]),
+        float(scan["force"][i]),
+        "contact" if scan["contact"][i] else "non-contact",
+        float(scan["force"][i] / load),
+        run.load_time,
+        run.status or "not run",
+        note,
+        release,
+        "" if row is None else row["strategy"],
+        not fails,
+        False,
+        tuple(fails),
+        tuple(system.validity(warn=False).violations()),
+    )
 
 
-def _binding(settings: list, held: int, best_static: float, load: float, margin: float, max_wait: float,
-             max_release_work: float | None) -> str:
+def _binding(
+    settings: list,
+    held: int,
+    best_static: float,
+    load: float,
+    margin: float,
+    max_wait: float,
+    max_release_work: float | None,
+) -> str:
     """Which constraint no setting meets, and the best value reached (module docstring, step 4)."""
     if not held:
-        return (f"load: no setting holds {margin:g} x {load * 1e3:.4g} mN; the strongest static force of the "
-                f"scan is {best_static * 1e3:.4g} mN (a lower load, a smaller margin or wider ranges)")
+        return (
+            f"load: no setting holds {margin:g} x {load * 1e3:.4g} mN; the strongest static force of the "
+            f"scan is {best_static * 1e3:.4g} mN (a lower load, a smaller margin or wider ranges)"
+        )
     if not settings:
-        return ("max_wait: every setting that holds has a flat start that floods the clamp (pi H_inf <= 1), "
-                "so the dynamics cannot start there (larger gaps or smaller volumes)")
+        return (
+            "max_wait: every setting that holds has a flat start that floods the clamp (pi H_inf <= 1), "
+            "so the dynamics cannot start there (larger gaps or smaller volumes)"
+        )
     waits = [s.wait for s in settings if s.wait is not None]
     if not any("max_wait" not in s.fails for s in settings):
-        best = f"the shortest wait found is {min(waits):.4g} s" if waits else \
-            f"no examined setting reaches the load within {max_wait:.4g} s"
+        best = (
+            f"the shortest wait found is {min(waits):.4g} s"
+            if waits
+            else f"no examined setting reaches the load within {max_wait:.4g} s"
+        )
         return f"max_wait: {best} (a longer --max-wait, a larger volume or gap)"
     works = [s.release_work for s in settings if s.release_work is not None and "max_wait" not in s.fails]
-    return (f"max_release_work: the least release work of the settings that hold in time is "
-            f"{min(works):.4g} J, above {max_release_work:.4g} J")
+    return (
+        f"max_release_work: the least release work of the settings that hold in time is "
+        f"{min(works):.4g} J, above {max_release_work:.4g} J"
+    )
 
 
 def _base_system(base, fields: dict):
@@ -329,8 +389,21 @@ def _base_system(base, fields: dict):
     return base.nominal()
 
 
-def design(load, *, max_wait, base=None, volume=None, tension=None, gap=None, max_release_work=None,
-           margin: float = DEFAULT_MARGIN, points=None, candidates: int = 12, cells=None, **fields) -> Design:
+def design(
+    load,
+    *,
+    max_wait,
+    base=None,
+    volume=None,
+    tension=None,
+    gap=None,
+    max_release_work=None,
+    margin: float = DEFAULT_MARGIN,
+    points=None,
+    candidates: int = 12,
+    cells=None,
+    **fields,
+) -> Design:
     """The settings (volume, tension, gap) that hold ``load`` within ``max_wait`` (module docstring).
 
     Parameters
@@ -369,8 +442,9 @@ def design(load, *, max_wait, base=None, volume=None, tension=None, gap=None, ma
 
     load_n = _load_newtons(load)
     wait = to_si("max_wait", max_wait, "time", positive=True)
-    release_max = None if max_release_work is None else to_si("max_release_work", max_release_work, "energy",
-                                                                positive=True)
+    release_max = (
+        None if max_release_work is None else to_si("max_release_work", max_release_work, "energy", positive=True)
+    )
     if isinstance(margin, bool) or not isinstance(margin, (int, float)) or not 1.0 <= margin < math.inf:
         raise ValueError(f"`margin` must be a number >= 1 (static force over load), got {margin!r}.")
     if isinstance(candidates, bool) or not isinstance(candidates, int) or not 1 <= candidates <= 200:
@@ -394,5 +468,19 @@ def design(load, *, max_wait, base=None, volume=None, tension=None, gap=None, ma
         settings = [Setting(**{**s.__dict__, "pareto": id(s) in front}) for s in settings]
     status = "feasible" if feasible else "infeasible"
     binding = "" if feasible else _binding(settings, int(held.sum()), best_static, load_n, margin, wait, release_max)
-    return Design(load_n, float(margin), wait, release_max, ranges, base_system, int(scan["force"].size),
-                  int(held.sum()), best_static, settings, status, binding, cells, scan)
+    return Design(
+        load_n,
+        float(margin),
+        wait,
+        release_max,
+        ranges,
+        base_system,
+        int(scan["force"].size),
+        int(held.sum()),
+        best_static,
+        settings,
+        status,
+        binding,
+        cells,
+        scan,
+    )

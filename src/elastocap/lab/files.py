@@ -101,8 +101,12 @@ def _run_options(run: dict, fail) -> dict:
                 raise fail(f"[run] {key} must be an integer from {lo} to {hi}, got {value!r}")
         elif key in ("rtol", "atol"):
             lo, hi = RTOL_RANGE if key == "rtol" else ATOL_RANGE
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
-                    or not lo <= value <= hi:
+            if (
+                isinstance(value, bool)
+                or not isinstance(value, (int, float))
+                or not math.isfinite(value)
+                or not lo <= value <= hi
+            ):
                 raise fail(f"[run] {key} must be a number from {lo:g} to {hi:g} (e.g. 1e-6), got {value!r}")
             value = float(value)
         elif key == "detach_gap":
@@ -112,7 +116,7 @@ def _run_options(run: dict, fail) -> dict:
             try:
                 gap = to_si("detach_gap", value, "length", positive=True)
                 if not isinstance(gap, float):
-                    raise ValueError(f"`detach_gap` must be a single length such as \"5 mm\", got {value!r}.")
+                    raise ValueError(f'`detach_gap` must be a single length such as "5 mm", got {value!r}.')
                 check_range("detach_gap", gap, *STEP_RANGES["gap"][:2], "length", value, STEP_RANGES["gap"][2])
             except ValueError as exc:
                 raise fail(f"[run] {str(exc).rstrip('.')}") from None
@@ -168,7 +172,7 @@ def read_protocol(path) -> tuple[Protocol, dict]:
             raise fail("give `steps = [...]` (or a preset with a protocol)")
         steps = list(PRESETS[base].protocol)
     if not isinstance(steps, list) or not steps or not all(isinstance(s, str) for s in steps):
-        raise fail(f"`steps` must be a non-empty list of strings such as \"hold for 60 s\", got {steps!r}")
+        raise fail(f'`steps` must be a non-empty list of strings such as "hold for 60 s", got {steps!r}')
     from .steps import parse_step
 
     parsed = []
@@ -200,8 +204,12 @@ def run_protocol(protocol: Protocol, options: dict, *, progress=None):
             kwargs[key] = options[key]
     if progress is not None:
         kwargs["progress"] = progress
-    return protocol.run(initial=options.get("initial", "flat"), detach_gap=options.get("detach_gap"),
-                        samples=options.get("samples", 40), **kwargs)
+    return protocol.run(
+        initial=options.get("initial", "flat"),
+        detach_gap=options.get("detach_gap"),
+        samples=options.get("samples", 40),
+        **kwargs,
+    )
 
 
 def run_protocol_file(path, *, progress=None):

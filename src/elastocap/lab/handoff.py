@@ -80,9 +80,17 @@ def _default_mesh_of(result, n: int):
     return Mesh.graded(n, smooth=_bending(result))
 
 
-
-def next_segment(state, controls_from, duration: float, times, *, fresh: bool, stop_hinf: float,
-                 load: float | None = None, **simulate_kwargs):
+def next_segment(
+    state,
+    controls_from,
+    duration: float,
+    times,
+    *,
+    fresh: bool,
+    stop_hinf: float,
+    load: float | None = None,
+    **simulate_kwargs,
+):
     """Run the next segment of a protocol from ``state``; return ``(result, note)``.
 
     Parameters
@@ -118,13 +126,20 @@ def next_segment(state, controls_from, duration: float, times, *, fresh: bool, s
         kwargs.pop("mesh", None)
     if load is not None:  # force control: the gap is an output
         hinf, gamma = controls_from(t0)
-        res = simulate(gamma, None if continued else hinf, duration, initial=state, times=times,
-                       controls={"load": load}, stop_hinf=stop_hinf, **kwargs)
+        res = simulate(
+            gamma,
+            None if continued else hinf,
+            duration,
+            initial=state,
+            times=times,
+            controls={"load": load},
+            stop_hinf=stop_hinf,
+            **kwargs,
+        )
         return res, None
     if remapped is None:
         hinf, gamma = controls_from(t0)
-        return simulate(gamma, hinf, duration, initial=state, times=times, stop_hinf=stop_hinf,
-                        **kwargs), None
+        return simulate(gamma, hinf, duration, initial=state, times=times, stop_hinf=stop_hinf, **kwargs), None
     if _bending(state):  # the sheet: the conservative transfer of the Result (module docstring)
         hinf, gamma = controls_from(t0)
         kwargs["mesh"] = _default_mesh_of(state, len(state.mesh.nodes))

@@ -60,34 +60,70 @@ class Material:
     source: str
 
     def as_dict(self) -> dict:
-        return {"name": self.name, "kind": self.kind, "description": self.description,
-                "values": dict(self.values), "requires": list(self.requires), "source": self.source}
+        return {
+            "name": self.name,
+            "kind": self.kind,
+            "description": self.description,
+            "values": dict(self.values),
+            "requires": list(self.requires),
+            "source": self.source,
+        }
 
 
-LIQUIDS = {m.name: m for m in (
-    Material("water", "liquid", "water at 20 C",
-             (("surface_tension", "72.75 mN/m"), ("viscosity", "1.0016 mPa*s")), ("contact_angle",),
-             "CRC Handbook of Chemistry and Physics: surface tension and viscosity of water at 20 C"),
-    Material("glycerol", "liquid", "glycerol at 20 C",
-             (("surface_tension", "63.4 mN/m"), ("viscosity", "1.412 Pa*s")), ("contact_angle",),
-             "surface tension: Jasper, J. Phys. Chem. Ref. Data 1, 841 (1972) (CRC Handbook); viscosity: "
-             "Segur & Oberstar, Ind. Eng. Chem. 43, 2117 (1951) (CRC Handbook), both at 20 C"),
-    Material("mineral-oil", "liquid", "the paper's light mineral oil on PVS",
-             (("surface_tension", "32.1 +- 0.2 mN/m"), ("contact_angle", "23.5 +- 2.5 deg"),
-              ("viscosity", "0.15 Pa*s")), (),
-             "surface tension and contact angle as measured in section 'Experiments' of the paper; the "
-             "viscosity is the presets' 0.15 Pa s, inferred from the paper's t* ~ 400 s"),
-)}
+LIQUIDS = {
+    m.name: m
+    for m in (
+        Material(
+            "water",
+            "liquid",
+            "water at 20 C",
+            (("surface_tension", "72.75 mN/m"), ("viscosity", "1.0016 mPa*s")),
+            ("contact_angle",),
+            "CRC Handbook of Chemistry and Physics: surface tension and viscosity of water at 20 C",
+        ),
+        Material(
+            "glycerol",
+            "liquid",
+            "glycerol at 20 C",
+            (("surface_tension", "63.4 mN/m"), ("viscosity", "1.412 Pa*s")),
+            ("contact_angle",),
+            "surface tension: Jasper, J. Phys. Chem. Ref. Data 1, 841 (1972) (CRC Handbook); viscosity: "
+            "Segur & Oberstar, Ind. Eng. Chem. 43, 2117 (1951) (CRC Handbook), both at 20 C",
+        ),
+        Material(
+            "mineral-oil",
+            "liquid",
+            "the paper's light mineral oil on PVS",
+            (("surface_tension", "32.1 +- 0.2 mN/m"), ("contact_angle", "23.5 +- 2.5 deg"), ("viscosity", "0.15 Pa*s")),
+            (),
+            "surface tension and contact angle as measured in section 'Experiments' of the paper; the "
+            "viscosity is the presets' 0.15 Pa s, inferred from the paper's t* ~ 400 s",
+        ),
+    )
+}
 
-SHEETS = {m.name: m for m in (
-    Material("pvs", "sheet", "the paper's poly-vinyl siloxane sheet",
-             (("youngs_modulus", "200 kPa"), ("thickness", "100 um"), ("poisson_ratio", 0.5)), (),
-             "E and tau from section 'Experiments' of the paper; nu = 0.5 (incompressible elastomer, "
-             "not given in the paper)"),
-    Material("pdms", "sheet", "Sylgard 184 PDMS, 10:1, cured at 25 C",
-             (("youngs_modulus", "1.32 MPa"), ("poisson_ratio", 0.5)), ("thickness",),
-             "Johnston et al., J. Micromech. Microeng. 24, 035017 (2014); nu = 0.5 (incompressible)"),
-)}
+SHEETS = {
+    m.name: m
+    for m in (
+        Material(
+            "pvs",
+            "sheet",
+            "the paper's poly-vinyl siloxane sheet",
+            (("youngs_modulus", "200 kPa"), ("thickness", "100 um"), ("poisson_ratio", 0.5)),
+            (),
+            "E and tau from section 'Experiments' of the paper; nu = 0.5 (incompressible elastomer, "
+            "not given in the paper)",
+        ),
+        Material(
+            "pdms",
+            "sheet",
+            "Sylgard 184 PDMS, 10:1, cured at 25 C",
+            (("youngs_modulus", "1.32 MPa"), ("poisson_ratio", 0.5)),
+            ("thickness",),
+            "Johnston et al., J. Micromech. Microeng. 24, 035017 (2014); nu = 0.5 (incompressible)",
+        ),
+    )
+}
 
 #: the kinds of material sets and their tables
 MATERIAL_KINDS = {"liquid": LIQUIDS, "sheet": SHEETS}
@@ -109,8 +145,7 @@ def material(kind: str, name: str) -> Material:
     return table[name]
 
 
-def build_system(*, preset: str | None = None, liquid: str | None = None, sheet: str | None = None,
-                 **fields):
+def build_system(*, preset: str | None = None, liquid: str | None = None, sheet: str | None = None, **fields):
     """A :class:`~elastocap.lab.PhysicalSystem` from a preset, material sets and fields.
 
     Parameters
@@ -141,15 +176,19 @@ def build_system(*, preset: str | None = None, liquid: str | None = None, sheet:
     for m in sets:
         missing = [key for key in m.requires if key not in fields]
         if missing:
-            raise ValueError(f"`{m.kind}` = {m.name!r} does not fix {', '.join(f'`{k}`' for k in missing)} "
-                             f"(it depends on more than the {m.kind}): give {'it' if len(missing) == 1 else 'them'}.")
+            raise ValueError(
+                f"`{m.kind}` = {m.name!r} does not fix {', '.join(f'`{k}`' for k in missing)} "
+                f"(it depends on more than the {m.kind}): give {'it' if len(missing) == 1 else 'them'}."
+            )
         values.update(dict(m.values))
     values.update(fields)
     if preset is not None:
         return preset_system(preset).with_(**values)
     missing = [name for name, (_, required) in FIELDS.items() if required and name not in values]
     if missing:
-        raise ValueError(f"missing {', '.join(f'`{k}`' for k in missing)}: give {'it' if len(missing) == 1 else 'them'} "
-                         "or a preset to start from (a system needs surface_tension, contact_angle, tension, "
-                         "volume and radius).")
+        raise ValueError(
+            f"missing {', '.join(f'`{k}`' for k in missing)}: give {'it' if len(missing) == 1 else 'them'} "
+            "or a preset to start from (a system needs surface_tension, contact_angle, tension, "
+            "volume and radius)."
+        )
     return PhysicalSystem(**values)

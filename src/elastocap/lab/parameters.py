@@ -30,8 +30,20 @@ from __future__ import annotations
 import math
 import warnings
 
-__all__ = ["check_parameter", "check_option", "check_sigma", "split_uncertainty", "PLAUSIBLE_SI",
-           "ACCEPTED_SI", "UnitsWarning", "FIELDS", "OPTIONS", "SYSTEM_KEYS", "SHEET_MODELS", "EDGES"]
+__all__ = [
+    "check_parameter",
+    "check_option",
+    "check_sigma",
+    "split_uncertainty",
+    "PLAUSIBLE_SI",
+    "ACCEPTED_SI",
+    "UnitsWarning",
+    "FIELDS",
+    "OPTIONS",
+    "SYSTEM_KEYS",
+    "SHEET_MODELS",
+    "EDGES",
+]
 
 #: parameter -> (kind of :data:`elastocap.lab.units.KINDS`, required)
 FIELDS = {
@@ -75,8 +87,11 @@ PLAUSIBLE_SI = {
 #: SI ranges every value must lie in, however given (module docstring): (low, high, why); the
 #: contact angle has its own rule ([0, 90) degrees) and the film thickness the dynamics' range
 ACCEPTED_SI = {
-    "surface_tension": (1e-8, 10.0, "below the ultralow interfacial tensions of microemulsions, "
-                                    "1e-6 N/m, to above molten metals' 2 N/m"),
+    "surface_tension": (
+        1e-8,
+        10.0,
+        "below the ultralow interfacial tensions of microemulsions, 1e-6 N/m, to above molten metals' 2 N/m",
+    ),
     "tension": (1e-7, 1e8, "from a lipid bilayer's 1e-6 N/m to a steel plate at its yield stress"),
     "volume": (1e-30, 1e9, "from an atom's volume to a cubic kilometre"),
     "radius": (1e-10, 1e3, "from the size of an atom to a kilometre"),
@@ -87,13 +102,23 @@ ACCEPTED_SI = {
     "adhesion_energy": (0.0, 1e4, "none to a thousand times the strongest solid-solid bonds"),
 }
 #: a unit to suggest for each parameter in warnings
-_SUGGEST = {"surface_tension": "mN/m", "contact_angle": "deg", "tension": "N/m", "volume": "uL", "radius": "mm",
-            "gap": "mm", "viscosity": "Pa*s", "youngs_modulus": "kPa", "thickness": "um",
-            "adhesion_energy": "mJ/m^2", "film_thickness": "nm"}
+_SUGGEST = {
+    "surface_tension": "mN/m",
+    "contact_angle": "deg",
+    "tension": "N/m",
+    "volume": "uL",
+    "radius": "mm",
+    "gap": "mm",
+    "viscosity": "Pa*s",
+    "youngs_modulus": "kPa",
+    "thickness": "um",
+    "adhesion_energy": "mJ/m^2",
+    "film_thickness": "nm",
+}
+
 
 class UnitsWarning(UserWarning):
     """A bare number for a dimensional parameter is implausible when read in SI units."""
-
 
 
 def check_parameter(name: str, value, *, stacklevel: int = 2) -> float:
@@ -114,14 +139,15 @@ def check_parameter(name: str, value, *, stacklevel: int = 2) -> float:
         raise ValueError(f"unknown parameter {name!r}; allowed: {', '.join(FIELDS)}.")
     kind = FIELDS[name][0]
     bare = is_bare_number(value)
-    si = to_si(name, value, kind,
-               positive=kind not in ("angle", "energy_per_area") and name != "film_thickness")
+    si = to_si(name, value, kind, positive=kind not in ("angle", "energy_per_area") and name != "film_thickness")
     if not isinstance(si, float):
         raise ValueError(f"`{name}` must be a single value, got an array.")
     if name == "contact_angle" and not 0.0 <= si < math.pi / 2:
-        hint = (f" (a bare number is read in radians: did you mean '{value} deg'?)" if bare else "")
-        raise ValueError(f"`contact_angle` must be in [0, 90) degrees (a wetting liquid, cos > 0), "
-                         f"got {math.degrees(si):.4g} deg{hint}.")
+        hint = f" (a bare number is read in radians: did you mean '{value} deg'?)" if bare else ""
+        raise ValueError(
+            f"`contact_angle` must be in [0, 90) degrees (a wetting liquid, cos > 0), "
+            f"got {math.degrees(si):.4g} deg{hint}."
+        )
     if name in ("adhesion_energy", "film_thickness") and not (math.isfinite(si) and si >= 0.0):
         raise ValueError(f"`{name}` must be >= 0 (and finite), got {value!r}.")
     if name in ACCEPTED_SI:
@@ -135,7 +161,9 @@ def check_parameter(name: str, value, *, stacklevel: int = 2) -> float:
                 f"`{name}` = {value!r} has no units and is read as {si:g} {si_unit(kind)} (SI), "
                 f"outside the plausible range [{lo:g}, {hi:g}] {si_unit(kind)} for this model; "
                 f"give units, e.g. Q_({number}, {_SUGGEST[name]!r}) or '{number} {_SUGGEST[name]}'.",
-                UnitsWarning, stacklevel=stacklevel)
+                UnitsWarning,
+                stacklevel=stacklevel,
+            )
     return si
 
 
@@ -157,8 +185,9 @@ def check_option(name: str, value):
             if unit is not None:
                 raise ValueError(f"`poisson_ratio` is a number without units, got {value!r}.")
         if isinstance(number, bool) or not isinstance(number, (int, float)) or not -1.0 < number <= 0.5:
-            raise ValueError(f"`poisson_ratio` must be a number in (-1, 0.5] (0.5: an incompressible "
-                             f"elastomer), got {value!r}.")
+            raise ValueError(
+                f"`poisson_ratio` must be a number in (-1, 0.5] (0.5: an incompressible elastomer), got {value!r}."
+            )
         return float(number)
     allowed = {"edge": EDGES, "sheet_model": SHEET_MODELS}.get(name)
     if allowed is None:
@@ -177,8 +206,10 @@ def check_sigma(name: str, sigma, *, bare_value: bool) -> float:
 
     kind = FIELDS[name][0]
     if is_bare_number(sigma) and not bare_value:
-        raise ValueError(f"the uncertainty of `{name}` must carry units like its value (e.g. "
-                         f"'{_SUGGEST[name]}'), got the bare number {sigma!r}.")
+        raise ValueError(
+            f"the uncertainty of `{name}` must carry units like its value (e.g. "
+            f"'{_SUGGEST[name]}'), got the bare number {sigma!r}."
+        )
     si = to_si(f"{name} (uncertainty)", sigma, kind)
     if not isinstance(si, float) or not (math.isfinite(si) and si >= 0.0):
         raise ValueError(f"the uncertainty of `{name}` must be a single value >= 0, got {sigma!r}.")

@@ -45,8 +45,7 @@ from dataclasses import dataclass, field
 from .system import PhysicalSystem
 from .units import Q_
 
-__all__ = ["Preset", "PRESETS", "preset", "preset_names", "MATERIALS", "VISCOSITY",
-           "STANDARD_GRAVITY"]
+__all__ = ["Preset", "PRESETS", "preset", "preset_names", "MATERIALS", "VISCOSITY", "STANDARD_GRAVITY"]
 
 #: Pa s; chosen so that t* ~ 400 s for the main experiment (module docstring)
 VISCOSITY = 0.15
@@ -116,24 +115,35 @@ def _build() -> dict[str, Preset]:
             f"experiment-{i}",
             f"fixed-tension experiment, T = {t} N/m, V = {v} uL (paper: Gamma = {g:g})",
             _system(tension=Q_(t, "N/m"), volume=Q_(v, "uL"), gap=EXPERIMENT_GAP),
-            "fig:Experiment", g, _FIXED_GAP_PROTOCOL)
+            "fig:Experiment",
+            g,
+            _FIXED_GAP_PROTOCOL,
+        )
     presets["tension-change"] = Preset(
         "tension-change",
         "tension raised 2.5 -> 7.1 N/m over ~10 s at h_inf = 1.1 mm, V = 7.8 uL",
         _system(tension=Q_(2.5, "N/m"), volume=Q_(7.8, "uL"), gap=Q_(1.1, "mm")),
-        "fig:TensionChange", None,
+        "fig:TensionChange",
+        None,
         ("hold for 60 s", "ramp tension to 7.1 N/m over 10 s", "hold for 60 s"),
-        {"final_tension": 7.1, "ramp_time": 10.0})
+        {"final_tension": 7.1, "ramp_time": 10.0},
+    )
     wetting = Q_(29.0, "mN/m")
     theta = MATERIALS["contact_angle"]
     presets["load-test"] = Preset(
         "load-test",
         "adhesion test: gamma cos(theta) = 29 mN/m, T = 2 N/m, V = 10 uL, h_inf = 0.3 mm, 2.7 g",
-        _system(surface_tension=wetting / math.cos(theta.to("rad").magnitude),
-                tension=Q_(2.0, "N/m"), volume=Q_(10.0, "uL"), gap=Q_(0.3, "mm")),
-        "sec:AdhesionTest", None,
+        _system(
+            surface_tension=wetting / math.cos(theta.to("rad").magnitude),
+            tension=Q_(2.0, "N/m"),
+            volume=Q_(10.0, "uL"),
+            gap=Q_(0.3, "mm"),
+        ),
+        "sec:AdhesionTest",
+        None,
         ("hold at 0.3 mm for 15 s", "lift a 2.7 g load until detached or 1 hour"),
-        {"load_mass": 2.7e-3})
+        {"load_mass": 2.7e-3},
+    )
     return presets
 
 

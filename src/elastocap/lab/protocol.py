@@ -44,17 +44,49 @@ import math
 
 import numpy as np
 
-from .compilation import (DEFAULT_MAX_DURATION, MAX_STAIRS, SET_TIME, STAGE_SPEED, CompiledProtocol,  # noqa: F401
-                          PiecewiseLinear, StepError, controls, most_stairs, program, simplify, split_move)
-from .conditions import (DETACH_ASPECT, DETACHED_FRACTION, SAMPLES_PER_STAIR, SHARP_RISE,  # noqa: F401
-                         above_capacity, detachment, sharp_rise, stair_times, static_flooding)
+from .compilation import (  # noqa: F401
+    DEFAULT_MAX_DURATION,
+    MAX_STAIRS,
+    SET_TIME,
+    STAGE_SPEED,
+    CompiledProtocol,
+    PiecewiseLinear,
+    StepError,
+    controls,
+    most_stairs,
+    program,
+    simplify,
+    split_move,
+)
+from .conditions import (  # noqa: F401
+    DETACH_ASPECT,
+    DETACHED_FRACTION,
+    SAMPLES_PER_STAIR,
+    SHARP_RISE,
+    above_capacity,
+    detachment,
+    sharp_rise,
+    stair_times,
+    static_flooding,
+)
 from .handoff import MOVE_CHUNKS, fresh_mesh_start, next_segment  # noqa: F401
 from .result import ProtocolResult
 from .steps import Step, parse_step
 from .system import PhysicalSystem
 
-__all__ = ["Protocol", "CompiledProtocol", "PiecewiseLinear", "ProtocolResult", "sharp_rise", "fresh_mesh_start",
-           "DETACH_ASPECT", "SHARP_RISE", "DEFAULT_MAX_DURATION", "MAX_STAIRS", "MAX_SAMPLES"]
+__all__ = [
+    "Protocol",
+    "CompiledProtocol",
+    "PiecewiseLinear",
+    "ProtocolResult",
+    "sharp_rise",
+    "fresh_mesh_start",
+    "DETACH_ASPECT",
+    "SHARP_RISE",
+    "DEFAULT_MAX_DURATION",
+    "MAX_STAIRS",
+    "MAX_SAMPLES",
+]
 
 #: most output samples per step :meth:`Protocol.run` accepts
 MAX_SAMPLES = 100_000
@@ -77,14 +109,18 @@ def _check_dynamics_contact(system: PhysicalSystem) -> None:
         lo, hi = (system.vertical_scale * x for x in FILM_RANGE)
         eps = system.film
         if eps != 0.0 and not FILM_RANGE[0] <= eps <= FILM_RANGE[1]:
-            raise ValueError(f"`system.film_thickness` = {system.film_thickness_used:.4g} m is eps = {eps:.4g} "
-                             f"in units of V/L^2; the dynamics take 0 (sharp contact) or eps from "
-                             f"{FILM_RANGE[0]:g} to {FILM_RANGE[1]:g}, i.e. {lo:.3g} m to {hi:.3g} m "
-                             "for this system.") from None
+            raise ValueError(
+                f"`system.film_thickness` = {system.film_thickness_used:.4g} m is eps = {eps:.4g} "
+                f"in units of V/L^2; the dynamics take 0 (sharp contact) or eps from "
+                f"{FILM_RANGE[0]:g} to {FILM_RANGE[1]:g}, i.e. {lo:.3g} m to {hi:.3g} m "
+                "for this system."
+            ) from None
         w_max = min(ADHESION_MAX, ATTRACTION_MAX / eps**2) * system.wetting_tension
-        raise ValueError(f"`system.adhesion_energy` = {system.adhesion_energy:.4g} J/m^2 is too strong for "
-                         f"the film eps = {eps:.4g}: the dynamics take W <= {ADHESION_MAX:g} and W eps^2 <= "
-                         f"{ATTRACTION_MAX:g}, i.e. adhesion_energy <= {w_max:.3g} J/m^2 with this film.") from None
+        raise ValueError(
+            f"`system.adhesion_energy` = {system.adhesion_energy:.4g} J/m^2 is too strong for "
+            f"the film eps = {eps:.4g}: the dynamics take W <= {ADHESION_MAX:g} and W eps^2 <= "
+            f"{ATTRACTION_MAX:g}, i.e. adhesion_energy <= {w_max:.3g} J/m^2 with this film."
+        ) from None
     dynamics_refusal(physics, "`system.sheet_model` = 'bending'")
 
 
@@ -141,8 +177,10 @@ class Protocol:
         for i, step in enumerate(self.steps):  # refused before anything runs (each stair is a run of its own)
             n = most_stairs(step)
             if n > MAX_STAIRS:
-                raise ValueError(f"steps[{i}] {step.text!r}: up to {n:.4g} stairs, at most {MAX_STAIRS} are "
-                                 "allowed (use a longer period, a larger step or fewer times).")
+                raise ValueError(
+                    f"steps[{i}] {step.text!r}: up to {n:.4g} stairs, at most {MAX_STAIRS} are "
+                    "allowed (use a longer period, a larger step or fewer times)."
+                )
         if not isinstance(system, PhysicalSystem):
             raise ValueError(f"`system` must be a PhysicalSystem, got {type(system).__name__}.")
         if system.gap is None:
@@ -150,8 +188,10 @@ class Protocol:
         if system.viscosity is None:
             raise ValueError("`system.viscosity` must be set: it fixes the time scale t*.")
         if system.film == 0.0 and system.adhesion > 0.0:
-            raise ValueError("`system.film_thickness` = 0 (the sharp model) cannot carry "
-                             "`adhesion_energy` > 0 in the dynamics: give a film thickness > 0.")
+            raise ValueError(
+                "`system.film_thickness` = 0 (the sharp model) cannot carry "
+                "`adhesion_energy` > 0 in the dynamics: give a film thickness > 0."
+            )
         _check_dynamics_contact(system)
         system.model_gamma(what="`system.tension`")
         for i, step in enumerate(self.steps):
@@ -192,9 +232,11 @@ class Protocol:
             check_range("detach_gap", gap, lo, hi, "length", detach_gap, why)
         if not gap > self.system.gap:
             given = "" if detach_gap is None else f" = {detach_gap!r}"
-            raise ValueError(f"`detach_gap`{given} (the gap limit, {gap * 1e3:.4g} mm; default {DETACH_ASPECT:g} L, "
-                             f"where the thin-gap model ends) must be above the starting gap "
-                             f"{self.system.gap * 1e3:.4g} mm.")
+            raise ValueError(
+                f"`detach_gap`{given} (the gap limit, {gap * 1e3:.4g} mm; default {DETACH_ASPECT:g} L, "
+                f"where the thin-gap model ends) must be above the starting gap "
+                f"{self.system.gap * 1e3:.4g} mm."
+            )
         return gap
 
     def compile(self, *, stairs: dict | None = None, detach_gap=None) -> CompiledProtocol:
@@ -219,8 +261,9 @@ class Protocol:
         b = np.array([*starts, start]) / self.system.time_scale
         return CompiledProtocol(hinf, gamma, b, self.steps)
 
-    def run(self, *, initial="flat", detach_gap=None, samples: int = SAMPLES_PER_STEP,
-            **simulate_kwargs) -> ProtocolResult:
+    def run(
+        self, *, initial="flat", detach_gap=None, samples: int = SAMPLES_PER_STEP, **simulate_kwargs
+    ) -> ProtocolResult:
         """Run the protocol with :func:`elastocap.dynamics.simulate`, step by step.
 
         Parameters
@@ -247,19 +290,26 @@ class Protocol:
     def _initial(self, initial):
         if isinstance(initial, str) and initial == "flat" and not math.pi * self.system.hinf > 1.0:
             s = self.system
-            raise ValueError(f"`initial` = 'flat' (H = H_inf everywhere, R_M = 1/sqrt(pi H_inf)) needs pi H_inf > 1, "
-                             f"i.e. a starting gap above V/(pi L^2) = {s.volume / (math.pi * s.radius**2) * 1e3:.4g} mm, "
-                             f"got {s.gap * 1e3:.4g} mm: the flat drop would flood the clamp.")
+            raise ValueError(
+                f"`initial` = 'flat' (H = H_inf everywhere, R_M = 1/sqrt(pi H_inf)) needs pi H_inf > 1, "
+                f"i.e. a starting gap above V/(pi L^2) = {s.volume / (math.pi * s.radius**2) * 1e3:.4g} mm, "
+                f"got {s.gap * 1e3:.4g} mm: the flat drop would flood the clamp."
+            )
         if isinstance(initial, str) and initial in ("contact", "noncontact"):
             from elastocap.statics import equilibria
 
             want = initial == "contact"
-            eqs = [e for e in equilibria(self.system.gamma, self.system.hinf, physics=self.system.physics)
-                   if e.stable and bool(e.contact) == want]
+            eqs = [
+                e
+                for e in equilibria(self.system.gamma, self.system.hinf, physics=self.system.physics)
+                if e.stable and bool(e.contact) == want
+            ]
             if not eqs:
-                raise ValueError(f"`initial`: no stable {initial} equilibrium at the starting "
-                                 f"gap and tension (Gamma = {self.system.gamma:.4g}, "
-                                 f"H_inf = {self.system.hinf:.4g}).")
+                raise ValueError(
+                    f"`initial`: no stable {initial} equilibrium at the starting "
+                    f"gap and tension (Gamma = {self.system.gamma:.4g}, "
+                    f"H_inf = {self.system.hinf:.4g})."
+                )
             return eqs[0]
         return initial
 
@@ -301,15 +351,26 @@ class _Run:
             times = t0 + dur * np.linspace(0.0, 1.0, n + 1)[1:]
         times[-1] = t0 + dur
         if not np.all(np.diff(np.concatenate([[t0], times])) > 0.0):
-            raise StepError(self.protocol.steps[idx], f"its {prog.duration:.4g} s cannot be resolved after "
-                                                      f"{t0 * s.time_scale:.6g} s of protocol (floating point)")
+            raise StepError(
+                self.protocol.steps[idx],
+                f"its {prog.duration:.4g} s cannot be resolved after "
+                f"{t0 * s.time_scale:.6g} s of protocol (floating point)",
+            )
 
         def controls_from(origin):
             return simplify(*controls([prog], [origin * s.time_scale], s, f"[{idx}]"), s)
 
         load = None if prog.load is None else float(s.force_from_si(prog.load))
-        res, note = next_segment(state, controls_from, dur, times, fresh=prog.chunked,
-                                 stop_hinf=self.stop_hinf, load=load, **self.simulate_kwargs)
+        res, note = next_segment(
+            state,
+            controls_from,
+            dur,
+            times,
+            fresh=prog.chunked,
+            stop_hinf=self.stop_hinf,
+            load=load,
+            **self.simulate_kwargs,
+        )
         if note:
             self.events.append(f"step {idx}: {note} at t = {t0 * s.time_scale:.6g} s (no contact)")
         self.segments.append(res)
@@ -318,7 +379,7 @@ class _Run:
         self.state = res
         if prog.load is None and self.protocol.steps[idx].until == "detached":
             self.stop = self._detached(res, idx)
-        self.peak = max(self.peak, float(np.max(res.force[:self.ends[-1]], initial=-np.inf)))
+        self.peak = max(self.peak, float(np.max(res.force[: self.ends[-1]], initial=-np.inf)))
         return res
 
     def _detached(self, res, idx: int):
@@ -329,31 +390,44 @@ class _Run:
             return None
         self.ends[-1] = j + 1
         s, force = self.system, np.asarray(res.force, float)
-        peak = max(self.peak, float(force[:j + 1].max()))
+        peak = max(self.peak, float(force[: j + 1].max()))
         threshold = DETACHED_FRACTION * peak
         t, h = float(res.t[j]), float(res.hinf[j])
         if j > 0 and force[j - 1] >= threshold:  # interpolate the crossing between the two samples
             w = (force[j - 1] - threshold) / (force[j - 1] - force[j])
             t, h = res.t[j - 1] + w * (res.t[j] - res.t[j - 1]), res.hinf[j - 1] + w * (res.hinf[j] - res.hinf[j - 1])
-        self.detachment = {"time_s": float(s.time_to_si(t)), "gap_m": float(s.hinf_to_gap(h)),
-                           "force_N": float(s.force_to_si(threshold)), "peak_force_N": float(s.force_to_si(peak))}
-        message = (f"the force fell below {100 * DETACHED_FRACTION:g} % of its peak {s.force_to_si(peak) * 1e3:.4g} mN "
-                   f"at t = {s.time_to_si(t):.6g} s, gap {s.hinf_to_gap(h) * 1e3:.4g} mm: the bridge let go")
-        self.events.append(f"step {idx}: detached at t = {s.time_to_si(t):.6g} s (gap {s.hinf_to_gap(h) * 1e3:.4g} mm,"
-                           f" force {s.force_to_si(force[j]) * 1e3:.4g} mN)")
+        self.detachment = {
+            "time_s": float(s.time_to_si(t)),
+            "gap_m": float(s.hinf_to_gap(h)),
+            "force_N": float(s.force_to_si(threshold)),
+            "peak_force_N": float(s.force_to_si(peak)),
+        }
+        message = (
+            f"the force fell below {100 * DETACHED_FRACTION:g} % of its peak {s.force_to_si(peak) * 1e3:.4g} mN "
+            f"at t = {s.time_to_si(t):.6g} s, gap {s.hinf_to_gap(h) * 1e3:.4g} mm: the bridge let go"
+        )
+        self.events.append(
+            f"step {idx}: detached at t = {s.time_to_si(t):.6g} s (gap {s.hinf_to_gap(h) * 1e3:.4g} mm,"
+            f" force {s.force_to_si(force[j]) * 1e3:.4g} mN)"
+        )
         return "detached", message
 
     def _gap_limit(self, res):
         """``("gap_limit", message)`` for a gap-controlled segment stopped at the gap limit."""
         s = self.system
         f = float(res.force[-1])
-        share = f"{100 * f / self.peak:.3g} % of its peak {s.force_to_si(self.peak) * 1e3:.4g} mN" if self.peak > 0 \
+        share = (
+            f"{100 * f / self.peak:.3g} % of its peak {s.force_to_si(self.peak) * 1e3:.4g} mN"
+            if self.peak > 0
             else "no adhesive force before"
-        return "gap_limit", (f"the clamp reached the gap limit {self.detach_gap * 1e3:.4g} mm "
-                             f"({self.detach_gap / s.radius:.3g} L, where the thin-gap model ends; [run] detach_gap) "
-                             f"at t = {s.time_to_si(res.t[-1]):.6g} s with the force still {s.force_to_si(f) * 1e3:.4g} "
-                             f"mN, {share}: the bridge still holds (detached means a force below "
-                             f"{100 * DETACHED_FRACTION:g} % of the peak)")
+        )
+        return "gap_limit", (
+            f"the clamp reached the gap limit {self.detach_gap * 1e3:.4g} mm "
+            f"({self.detach_gap / s.radius:.3g} L, where the thin-gap model ends; [run] detach_gap) "
+            f"at t = {s.time_to_si(res.t[-1]):.6g} s with the force still {s.force_to_si(f) * 1e3:.4g} "
+            f"mN, {share}: the bridge still holds (detached means a force below "
+            f"{100 * DETACHED_FRACTION:g} % of the peak)"
+        )
 
     def stairs_until_rise(self, i: int, step: Step):
         """Stepwise lowering stair by stair until :func:`sharp_rise` (or the step's limit)."""
@@ -367,15 +441,19 @@ class _Run:
             if res.status != "completed":
                 f0, f1 = s.force_to_si(res.force[0]), s.force_to_si(res.force[-1])
                 if f1 > (1.0 + SHARP_RISE) * f0:
-                    self.events.append(f"step {i}: force rose from {f0 * 1e3:.4g} to {f1 * 1e3:.4g} mN "
-                                       f"during stair {k + 1} (gap {self.gap * 1e3:.6g} mm) before the run "
-                                       f"stopped ({res.status})")
+                    self.events.append(
+                        f"step {i}: force rose from {f0 * 1e3:.4g} to {f1 * 1e3:.4g} mN "
+                        f"during stair {k + 1} (gap {self.gap * 1e3:.6g} mm) before the run "
+                        f"stopped ({res.status})"
+                    )
                 break
             stopped = res.t[0] + one.pieces[0][1] / s.time_scale  # the gap stops here
             if sharp_rise(res.t, res.force, stopped * (1 - 1e-12), res.t[-1]):
                 rose = True
-                self.events.append(f"step {i}: force rose sharply after stair {k + 1} "
-                                   f"at t = {s.time_to_si(res.t[-1]):.6g} s, gap {self.gap * 1e3:.6g} mm")
+                self.events.append(
+                    f"step {i}: force rose sharply after stair {k + 1} "
+                    f"at t = {s.time_to_si(res.t[-1]):.6g} s, gap {self.gap * 1e3:.6g} mm"
+                )
                 break
             one = program(step, self.gap, self.tension, s, detach_gap=dg, stairs=1)
         if not rose and res.status == "completed":
@@ -410,8 +488,10 @@ class _Run:
             return self._gap_limit(res)
         if res.status == "detached":
             s = self.system
-            return "detached", (f"the load pulled the plate away: the gap passed the gap limit "
-                                f"{self.detach_gap * 1e3:.4g} mm at t = {s.time_to_si(res.t[-1]):.6g} s")
+            return "detached", (
+                f"the load pulled the plate away: the gap passed the gap limit "
+                f"{self.detach_gap * 1e3:.4g} mm at t = {s.time_to_si(res.t[-1]):.6g} s"
+            )
         return res.status, res.message
 
     def run(self) -> ProtocolResult:
@@ -427,8 +507,10 @@ class _Run:
             status, message = self.status_of(res)
             if status != "completed":
                 if status == "detached" and not self.stop:  # under a load: the plate fell away
-                    self.events.append(f"step {i}: detached at t = {self.system.time_to_si(res.t[-1]):.6g} s "
-                                       "(the load pulled the plate away)")
+                    self.events.append(
+                        f"step {i}: detached at t = {self.system.time_to_si(res.t[-1]):.6g} s "
+                        "(the load pulled the plate away)"
+                    )
                 break
             flood = self._no_static_state(i, res)
             if flood and i == len(steps) - 1:
@@ -443,12 +525,16 @@ class _Run:
         h_flood = static_flooding(gamma, hinf, self.physics)
         if h_flood is None:
             return None
-        text = (f"the run ended at a gap of {s.hinf_to_gap(hinf) * 1e3:.4g} mm, below the flooding gap "
-                f"{s.hinf_to_gap(h_flood) * 1e3:.4g} mm of the statics at T = {s.tension_from_gamma(gamma):.4g} N/m: "
-                f"no equilibrium holds the drop inside the clamp, and its meniscus (r_M = {res.r_m[k]:.3g} L "
-                f"at t = {s.time_to_si(res.t[k]):.6g} s) is spreading towards it")
-        self.events.append(f"step {i}: ended below the flooding gap ({s.hinf_to_gap(hinf) * 1e3:.4g} mm < "
-                           f"{s.hinf_to_gap(h_flood) * 1e3:.4g} mm): no static state, the drop floods")
+        text = (
+            f"the run ended at a gap of {s.hinf_to_gap(hinf) * 1e3:.4g} mm, below the flooding gap "
+            f"{s.hinf_to_gap(h_flood) * 1e3:.4g} mm of the statics at T = {s.tension_from_gamma(gamma):.4g} N/m: "
+            f"no equilibrium holds the drop inside the clamp, and its meniscus (r_M = {res.r_m[k]:.3g} L "
+            f"at t = {s.time_to_si(res.t[k]):.6g} s) is spreading towards it"
+        )
+        self.events.append(
+            f"step {i}: ended below the flooding gap ({s.hinf_to_gap(hinf) * 1e3:.4g} mm < "
+            f"{s.hinf_to_gap(h_flood) * 1e3:.4g} mm): no static state, the drop floods"
+        )
         return text
 
     def collect(self, status: str, message: str) -> ProtocolResult:
@@ -465,9 +551,16 @@ class _Run:
             if keep.any():
                 last = res.t[:end][keep][-1]
         arr = {k: np.concatenate(v) if v else np.empty(0) for k, v in cols.items()}
-        out = ProtocolResult(self.protocol, step=np.concatenate(idx) if idx else np.empty(0, int),
-                             status=status, message=message, segments=self.segments, events=self.events,
-                             detachment=self.detachment if status == "detached" else None, **arr)
+        out = ProtocolResult(
+            self.protocol,
+            step=np.concatenate(idx) if idx else np.empty(0, int),
+            status=status,
+            message=message,
+            segments=self.segments,
+            events=self.events,
+            detachment=self.detachment if status == "detached" else None,
+            **arr,
+        )
         out.notes.extend(self._capacity_notes(out))
         return out
 
@@ -480,18 +573,25 @@ class _Run:
         cap = above_capacity(float(out.force[k]), float(out.gamma[k]), self.physics)
         if cap is None:
             return []
-        moving = any(abs(out.hinf[j] - out.hinf[k]) > 1e-9 * out.hinf[k]
-                     for j in (k - 1, k + 1) if 0 <= j < out.t.size and out.step[j] == out.step[k])
+        moving = any(
+            abs(out.hinf[j] - out.hinf[k]) > 1e-9 * out.hinf[k]
+            for j in (k - 1, k + 1)
+            if 0 <= j < out.t.size and out.step[j] == out.step[k]
+        )
         if static_flooding(float(out.gamma[k]), float(out.hinf[k]), self.physics) is not None:
-            why = ("there is no equilibrium at this gap: the force is that of a drop spreading towards the "
-                   "clamp (flooding), not of a state")
+            why = (
+                "there is no equilibrium at this gap: the force is that of a drop spreading towards the "
+                "clamp (flooding), not of a state"
+            )
         elif moving:
             why = "viscous (Stefan) adhesion while the clamp moves, which a static state does not have"
         else:
             why = "the membrane is still relaxing towards an equilibrium"
         where = "as the drop floods" if not cap.attained else f"at {cap.where}"
-        return [f"the largest force, {s.force_to_si(out.force[k]) * 1e3:.4g} mN at t = {s.time_to_si(out.t[k]):.6g} s "
-                f"(step {int(out.step[k])}, gap {s.hinf_to_gap(out.hinf[k]) * 1e3:.4g} mm), exceeds the static capacity "
-                f"{s.force_to_si(cap.force) * 1e3:.4g} mN at T = {s.tension_from_gamma(out.gamma[k]):.4g} N/m (the "
-                f"largest force of any stable equilibrium, approached at gap {s.hinf_to_gap(cap.hinf) * 1e3:.4g} mm "
-                f"{where}): a transient, {why}"]
+        return [
+            f"the largest force, {s.force_to_si(out.force[k]) * 1e3:.4g} mN at t = {s.time_to_si(out.t[k]):.6g} s "
+            f"(step {int(out.step[k])}, gap {s.hinf_to_gap(out.hinf[k]) * 1e3:.4g} mm), exceeds the static capacity "
+            f"{s.force_to_si(cap.force) * 1e3:.4g} mN at T = {s.tension_from_gamma(out.gamma[k]):.4g} N/m (the "
+            f"largest force of any stable equilibrium, approached at gap {s.hinf_to_gap(cap.hinf) * 1e3:.4g} mm "
+            f"{where}): a transient, {why}"
+        ]

@@ -87,21 +87,34 @@ class ProtocolResult:
             "t_dimensionless": (self.t, "1", "time / t*"),
             "step": (self.step.astype("int32"), "1", "index of the protocol step"),
         }
-        ds = xr.Dataset({k: ("time", np.asarray(v), {"units": u, "long_name": n})
-                         for k, (v, u, n) in data.items()},
-                        coords={"time": ("time", self.time_s, {"units": "s", "long_name": "time"})})
-        ds.attrs.update({"status": self.status, "message": self.message,
-                         "steps": "\n".join(st.text for st in self.protocol.steps),
-                         "events": "\n".join(self.events), "notes": "\n".join(self.notes),
-                         "time_scale_s": s.time_scale})
+        ds = xr.Dataset(
+            {k: ("time", np.asarray(v), {"units": u, "long_name": n}) for k, (v, u, n) in data.items()},
+            coords={"time": ("time", self.time_s, {"units": "s", "long_name": "time"})},
+        )
+        ds.attrs.update(
+            {
+                "status": self.status,
+                "message": self.message,
+                "steps": "\n".join(st.text for st in self.protocol.steps),
+                "events": "\n".join(self.events),
+                "notes": "\n".join(self.notes),
+                "time_scale_s": s.time_scale,
+            }
+        )
         for k, v in s.summary().items():
             if not isinstance(v, dict):
                 ds.attrs[f"system_{k}"] = "None" if v is None else v
         # the contact model the runs used (``Protocol.run(film=..., adhesion=...)`` may override
         # the system's): eps in units of V/L^2 and W
         film, adhesion = self.contact_used
-        ds.attrs.update({"dynamics_film": film, "dynamics_adhesion": adhesion,
-                         "dynamics_bending": self.physics_used.bending, "dynamics_edge": self.physics_used.edge})
+        ds.attrs.update(
+            {
+                "dynamics_film": film,
+                "dynamics_adhesion": adhesion,
+                "dynamics_bending": self.physics_used.bending,
+                "dynamics_edge": self.physics_used.edge,
+            }
+        )
         return ds
 
     @property
@@ -133,4 +146,3 @@ class ProtocolResult:
     def to_dataframe(self):
         """The time series of :meth:`to_dataset` as a :class:`pandas.DataFrame` (SI columns)."""
         return self.to_dataset().to_dataframe()
-

@@ -5,11 +5,11 @@ line's help reads them while its parser is built).  :mod:`elastocap.lab.conditio
 STATUSES = {
     "completed": "every step ran to its end",
     "detached": "the bridge let go: under gap control its force fell below DETACHED_FRACTION of its peak "
-                "(the model has no rupture), under a hanging load the plate fell away to the gap limit",
+    "(the model has no rupture), under a hanging load the plate fell away to the gap limit",
     "gap_limit": "the clamp reached the gap limit ([run] detach_gap, default 0.15 L, where the thin-gap "
-                 "model ends) while the bridge still held more than DETACHED_FRACTION of its peak force",
+    "model ends) while the bridge still held more than DETACHED_FRACTION of its peak force",
     "flooded": "the meniscus reached the clamp, or the run ended at a gap where the statics have no "
-               "equilibrium: the drop is spreading to the clamp",
+    "equilibrium: the drop is spreading to the clamp",
     "failed": "the integrator stopped (the message says why)",
 }
 #: clamp height / clamp radius of the default gap limit (module docstring, ``gap_limit``)

@@ -39,8 +39,16 @@ import pint
 
 from .units import KINDS, Q_, parse_quantity
 
-__all__ = ["Step", "parse_step", "EXAMPLES", "CONDITIONS", "STEP_RANGES", "MAX_STEP_LENGTH",
-           "MIN_DURATION", "MAX_DURATION"]
+__all__ = [
+    "Step",
+    "parse_step",
+    "EXAMPLES",
+    "CONDITIONS",
+    "STEP_RANGES",
+    "MAX_STEP_LENGTH",
+    "MIN_DURATION",
+    "MAX_DURATION",
+]
 
 #: longest step sentence accepted, in characters (the examples need up to 50)
 MAX_STEP_LENGTH = 200
@@ -95,24 +103,61 @@ def _re(pattern):
 
 
 _PATTERNS = [
-    ("hold", _re(rf"^(?:hold|rest|wait)(?:\s+at\s+(?P<gap>{_Q}))?"
-                        rf"(?:\s+for\s+(?P<duration>{_Q}))?{_COND}$")),
-    ("stairs", _re(rf"^{_MOVE}\s+(?:by\s+)?(?P<distance>{_Q})\s+every\s+"
-                          rf"(?P<period>{_Q})(?:\s+for\s+(?P<duration>{_Q})|"
-                          rf"\s+(?P<count>\d+)\s+times)?{_COND}$")),
-    ("move", _re(rf"^{_MOVE}\s+at\s+(?P<speed>{_Q})(?:\s+for\s+(?P<duration>{_Q})|"
-                        rf"\s+to\s+(?P<gap>{_Q}))?{_COND}$")),
-    ("move", _re(rf"^{_MOVE}\s+to\s+(?P<gap>{_Q})\s+(?:at\s+(?P<speed>{_Q})|"
-                        rf"over\s+(?P<duration>{_Q}))$")),
-    ("tension", _re(rf"^(?:ramp|change|increase|decrease)\s+(?:the\s+)?tension\s+to\s+"
-                           rf"(?P<tension>{_Q})\s+over\s+(?P<duration>{_Q})$")),
+    (
+        "hold",
+        _re(
+            rf"^(?:hold|rest|wait)(?:\s+at\s+(?P<gap>{_Q}))?"
+            rf"(?:\s+for\s+(?P<duration>{_Q}))?{_COND}$"
+        ),
+    ),
+    (
+        "stairs",
+        _re(
+            rf"^{_MOVE}\s+(?:by\s+)?(?P<distance>{_Q})\s+every\s+"
+            rf"(?P<period>{_Q})(?:\s+for\s+(?P<duration>{_Q})|"
+            rf"\s+(?P<count>\d+)\s+times)?{_COND}$"
+        ),
+    ),
+    (
+        "move",
+        _re(
+            rf"^{_MOVE}\s+at\s+(?P<speed>{_Q})(?:\s+for\s+(?P<duration>{_Q})|"
+            rf"\s+to\s+(?P<gap>{_Q}))?{_COND}$"
+        ),
+    ),
+    (
+        "move",
+        _re(
+            rf"^{_MOVE}\s+to\s+(?P<gap>{_Q})\s+(?:at\s+(?P<speed>{_Q})|"
+            rf"over\s+(?P<duration>{_Q}))$"
+        ),
+    ),
+    (
+        "tension",
+        _re(
+            rf"^(?:ramp|change|increase|decrease)\s+(?:the\s+)?tension\s+to\s+"
+            rf"(?P<tension>{_Q})\s+over\s+(?P<duration>{_Q})$"
+        ),
+    ),
     ("tension", _re(rf"^set\s+(?:the\s+)?tension\s+to\s+(?P<tension>{_Q})$")),
-    ("load", _re(rf"^(?:lift|hang|apply)\s+(?:a\s+|an\s+)?(?P<load>{_Q})\s+load"
-                        rf"(?:\s+for\s+(?P<duration>{_Q}))?{_COND}$")),
+    (
+        "load",
+        _re(
+            rf"^(?:lift|hang|apply)\s+(?:a\s+|an\s+)?(?P<load>{_Q})\s+load"
+            rf"(?:\s+for\s+(?P<duration>{_Q}))?{_COND}$"
+        ),
+    ),
 ]
 
-_FIELD_KINDS = {"gap": "length", "distance": "length", "period": "time", "duration": "time",
-                "limit": "time", "speed": "speed", "tension": "tension"}
+_FIELD_KINDS = {
+    "gap": "length",
+    "distance": "length",
+    "period": "time",
+    "duration": "time",
+    "limit": "time",
+    "speed": "speed",
+    "tension": "tension",
+}
 
 
 @dataclass(frozen=True)
@@ -227,11 +272,13 @@ def parse_step(text) -> Step:
     if not isinstance(text, str):
         raise _error(text, "a step must be a string")
     if len(text) > MAX_STEP_LENGTH:
-        raise ValueError(f"cannot parse protocol step {text[:40] + '...'!r}: a step has at most "
-                         f"{MAX_STEP_LENGTH} characters, this one {len(text)}.")
+        raise ValueError(
+            f"cannot parse protocol step {text[:40] + '...'!r}: a step has at most "
+            f"{MAX_STEP_LENGTH} characters, this one {len(text)}."
+        )
     norm = re.sub(r"\s+", " ", text.strip()).rstrip(".")
     norm = re.sub(r"\s*/\s*", "/", norm)
-    for kind, pattern in _PATTERNS:
+    for kind, pattern in _PATTERNS:  # noqa: B007 - the matching kind is used after the loop
         m = pattern.match(norm)  # keywords case-insensitive, units keep their case
         if m:
             break
@@ -250,8 +297,9 @@ def parse_step(text) -> Step:
     if "until" in g:
         until = CONDITIONS.get(g["until"].strip().lower())
         if until is None:
-            raise _error(text, f"unknown stop condition {g['until']!r} (allowed: "
-                               f"{', '.join(repr(c) for c in CONDITIONS)})")
+            raise _error(
+                text, f"unknown stop condition {g['until']!r} (allowed: {', '.join(repr(c) for c in CONDITIONS)})"
+            )
     count = int(g["count"]) if "count" in g else None
     if count == 0:
         raise _error(text, "the number of stairs must be positive")
@@ -259,10 +307,12 @@ def parse_step(text) -> Step:
     direction = {"lower": -1, "raise": 1, "retract": 1}.get(verb, 0)
     if kind == "hold" and until is None and "duration" not in fields:
         raise _error(text, "a hold needs 'for TIME' or 'until CONDITION'")
-    if kind == "move" and "speed" in fields and "gap" not in fields and "duration" not in fields \
-            and until is None:
+    if kind == "move" and "speed" in fields and "gap" not in fields and "duration" not in fields and until is None:
         raise _error(text, "a move at constant speed needs 'for TIME', 'to GAP' or 'until ...'")
     if until == "sharp_rise" and kind != "stairs":
-        raise _error(text, "'until the force rises sharply' applies to stepwise lowering "
-                           "('lower 5 um every 100 s until the force rises sharply')")
+        raise _error(
+            text,
+            "'until the force rises sharply' applies to stepwise lowering "
+            "('lower 5 um every 100 s until the force rises sharply')",
+        )
     return Step(text=text, kind=kind, direction=direction, count=count, until=until, **fields)

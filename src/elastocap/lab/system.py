@@ -65,14 +65,33 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .parameters import ACCEPTED_SI, PLAUSIBLE_SI, UnitsWarning, check_parameter  # noqa: F401
+from .parameters import (  # noqa: F401
+    ACCEPTED_SI,
+    OPTIONS,
+    PLAUSIBLE_SI,
+    SYSTEM_KEYS,
+    UnitsWarning,
+    check_option,
+    check_parameter,
+    check_sigma,
+    split_uncertainty,
+)
 from .parameters import FIELDS as _FIELDS
-from .parameters import OPTIONS, SYSTEM_KEYS, check_option, check_sigma, split_uncertainty
 from .units import Q_, format_si, si_unit, to_si
 from .validity import MARGINAL, MUCH_LESS, Assumption, ValidityReport, ValidityWarning, evaluate  # noqa: F401
 
-__all__ = ["PhysicalSystem", "Assumption", "ValidityReport", "EquilibriumSI", "ValidityWarning",
-           "UnitsWarning", "AdhesiveCapacitySI", "PLAUSIBLE_SI", "ACCEPTED_SI", "check_parameter"]
+__all__ = [
+    "PhysicalSystem",
+    "Assumption",
+    "ValidityReport",
+    "EquilibriumSI",
+    "ValidityWarning",
+    "UnitsWarning",
+    "AdhesiveCapacitySI",
+    "PLAUSIBLE_SI",
+    "ACCEPTED_SI",
+    "check_parameter",
+]
 
 
 @dataclass(frozen=True)
@@ -148,6 +167,7 @@ class PhysicalSystem:
     """
 
     from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
+
     surface_tension: float
     contact_angle: float
     tension: float
@@ -166,7 +186,7 @@ class PhysicalSystem:
 
     def __post_init__(self):
         sigmas = self._given_sigmas()
-        for name, (kind, required) in _FIELDS.items():
+        for name, (_kind, required) in _FIELDS.items():
             value = getattr(self, name)
             if value is None:
                 if required:
@@ -204,15 +224,19 @@ class PhysicalSystem:
         if self.sheet_model != "bending":
             return
         if self.bending is None:
-            raise ValueError("`sheet_model` = 'bending' needs the sheet's `youngs_modulus` and `thickness` "
-                             "(its bending stiffness B = E tau^3/(12 (1 - nu^2))).")
+            raise ValueError(
+                "`sheet_model` = 'bending' needs the sheet's `youngs_modulus` and `thickness` "
+                "(its bending stiffness B = E tau^3/(12 (1 - nu^2)))."
+            )
         from elastocap.physics import BENDING_RANGE
 
         lo, hi = BENDING_RANGE
         if not lo <= self.bending <= hi:
-            raise ValueError(f"`sheet_model` = 'bending': the sheet gives beta = B/(T L^2) = {self.bending:.3g}, "
-                             f"outside {lo:g} to {hi:g}, the range the solvers answer; use sheet_model='membrane' "
-                             "or another sheet.")
+            raise ValueError(
+                f"`sheet_model` = 'bending': the sheet gives beta = B/(T L^2) = {self.bending:.3g}, "
+                f"outside {lo:g} to {hi:g}, the range the solvers answer; use sheet_model='membrane' "
+                "or another sheet."
+            )
 
     # ----------------------------------------------------------------- groups
     def with_(self, **changes) -> "PhysicalSystem":
@@ -224,12 +248,16 @@ class PhysicalSystem:
         unknown = set(changes) - set(SYSTEM_KEYS) - {"uncertainties"}
         if unknown:
             raise ValueError(f"unknown parameter(s) {sorted(unknown)}; allowed: {', '.join(SYSTEM_KEYS)}.")
-        kept = {name: (None if getattr(self, name) is None else Q_(getattr(self, name), si_unit(kind)))
-                for name, (kind, _) in _FIELDS.items() if name not in changes}
+        kept = {
+            name: (None if getattr(self, name) is None else Q_(getattr(self, name), si_unit(kind)))
+            for name, (kind, _) in _FIELDS.items()
+            if name not in changes
+        }
         kept.update({name: getattr(self, name) for name in OPTIONS if name not in changes})
         if "uncertainties" not in changes:
-            kept["uncertainties"] = {n: Q_(v, si_unit(_FIELDS[n][0])) for n, v in self.uncertainties
-                                     if n not in changes}
+            kept["uncertainties"] = {
+                n: Q_(v, si_unit(_FIELDS[n][0])) for n, v in self.uncertainties if n not in changes
+            }
         return PhysicalSystem(**kept, **changes)
 
     @property
@@ -264,9 +292,11 @@ class PhysicalSystem:
         t = self.tension if tension is None else to_si("tension", tension, "tension", positive=True)
         g = self.gamma_from_tension(t)
         if not (math.isfinite(g) and 0.0 < g <= GAMMA_MAX):
-            raise ValueError(f"{what} = {t:.4g} N/m gives Gamma = gamma_s L^6 cos(theta)/(T V^2) = {g:.3g} "
-                             f"(eq:DimlessVars), above {GAMMA_MAX:g}, the largest the statics answer: "
-                             "give a larger tension or volume, or a smaller radius.")
+            raise ValueError(
+                f"{what} = {t:.4g} N/m gives Gamma = gamma_s L^6 cos(theta)/(T V^2) = {g:.3g} "
+                f"(eq:DimlessVars), above {GAMMA_MAX:g}, the largest the statics answer: "
+                "give a larger tension or volume, or a smaller radius."
+            )
         return g
 
     @property
@@ -280,8 +310,9 @@ class PhysicalSystem:
         ``ContactModel(adhesion=W)``, the sharp contact with this system's adhesion."""
         from elastocap.contact import ContactModel
 
-        warnings.warn("PhysicalSystem.contact_model is deprecated; use PhysicalSystem.physics",
-                      DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "PhysicalSystem.contact_model is deprecated; use PhysicalSystem.physics", DeprecationWarning, stacklevel=2
+        )
         return ContactModel(adhesion=self.adhesion)
 
     # ------------------------------------------------------------------ the sheet
@@ -317,8 +348,9 @@ class PhysicalSystem:
         from elastocap.physics import Physics
 
         beta = self.bending if self.sheet_model == "bending" else 0.0
-        return Physics(film=self.film, adhesion=self.adhesion, bending=beta, edge=self.edge,
-                       poisson_ratio=self.poisson_ratio)
+        return Physics(
+            film=self.film, adhesion=self.adhesion, bending=beta, edge=self.edge, poisson_ratio=self.poisson_ratio
+        )
 
     @property
     def film(self) -> float:
@@ -455,13 +487,21 @@ class PhysicalSystem:
         """
         from elastocap.statics import equilibria
 
-        return [self._to_si_eq(e.force, e.r_m, e.h_m, e.c, e.contact, e.stable, e)
-                for e in equilibria(self.gamma, self.hinf, physics=self.physics)]
+        return [
+            self._to_si_eq(e.force, e.r_m, e.h_m, e.c, e.contact, e.stable, e)
+            for e in equilibria(self.gamma, self.hinf, physics=self.physics)
+        ]
 
     def _to_si_eq(self, force, r_m, h_m, c, contact, stable, raw) -> EquilibriumSI:
-        return EquilibriumSI(float(self.force_to_si(force)), float(self.radius_to_si(r_m)),
-                             float(self.hinf_to_gap(h_m)), float(self.radius_to_si(c)),
-                             bool(contact), bool(stable), raw)
+        return EquilibriumSI(
+            float(self.force_to_si(force)),
+            float(self.radius_to_si(r_m)),
+            float(self.hinf_to_gap(h_m)),
+            float(self.radius_to_si(c)),
+            bool(contact),
+            bool(stable),
+            raw,
+        )
 
     def branch_table(self, gap_max=None, n: int = 400):
         """The equilibrium curve at this tension in SI units, as a :class:`pandas.DataFrame`.
@@ -473,19 +513,25 @@ class PhysicalSystem:
         """
         import pandas as pd
 
-        gmax = 0.15 * self.radius if gap_max is None else to_si("gap_max", gap_max, "length",
-                                                                  positive=True)
+        gmax = 0.15 * self.radius if gap_max is None else to_si("gap_max", gap_max, "length", positive=True)
         hmax = float(self.gap_to_hinf(gmax))
         from elastocap.statics import branch_table
 
         df = branch_table(self.gamma, hinf_max=hmax, n=n, physics=self.physics)
         tab = {k: df[k].to_numpy() for k in ("hinf", "force", "r_m", "c", "h_m", "contact", "stable")}
-        return pd.DataFrame({
-            "gap": self.hinf_to_gap(tab["hinf"]), "force": self.force_to_si(tab["force"]),
-            "r_m": self.radius_to_si(tab["r_m"]), "c": self.radius_to_si(tab["c"]),
-            "h_m": self.hinf_to_gap(tab["h_m"]), "contact": tab["contact"].astype(bool),
-            "stable": tab["stable"].astype(bool), "hinf": tab["hinf"], "F": tab["force"],
-        })
+        return pd.DataFrame(
+            {
+                "gap": self.hinf_to_gap(tab["hinf"]),
+                "force": self.force_to_si(tab["force"]),
+                "r_m": self.radius_to_si(tab["r_m"]),
+                "c": self.radius_to_si(tab["c"]),
+                "h_m": self.hinf_to_gap(tab["h_m"]),
+                "contact": tab["contact"].astype(bool),
+                "stable": tab["stable"].astype(bool),
+                "hinf": tab["hinf"],
+                "F": tab["force"],
+            }
+        )
 
     # -------------------------------------------------------------- thresholds
     def contact_onset_gap(self) -> float | None:
@@ -526,8 +572,9 @@ class PhysicalSystem:
         from elastocap.statics import adhesive_capacity
 
         cap = adhesive_capacity(self.gamma, physics=self.physics)
-        return AdhesiveCapacitySI(float(self.force_to_si(cap.force)), float(self.hinf_to_gap(cap.hinf)),
-                                  cap.attained, cap.where, cap)
+        return AdhesiveCapacitySI(
+            float(self.force_to_si(cap.force)), float(self.hinf_to_gap(cap.hinf)), cap.attained, cap.where, cap
+        )
 
     # ----------------------------------------------------------------- summary
     def summary(self) -> dict:
@@ -564,25 +611,36 @@ class PhysicalSystem:
         return {
             "system": self.summary(),
             "validity": self.validity(warn=False).to_dict(),
-            "equilibria": [{"force_N": e.force, "r_m_m": e.r_m, "h_m_m": e.h_m, "c_m": e.c,
-                            "contact": e.contact, "stable": e.stable} for e in eqs],
+            "equilibria": [
+                {
+                    "force_N": e.force,
+                    "r_m_m": e.r_m,
+                    "h_m_m": e.h_m,
+                    "c_m": e.c,
+                    "contact": e.contact,
+                    "stable": e.stable,
+                }
+                for e in eqs
+            ],
         }
 
     def describe(self) -> str:
         """A short human-readable table of the parameters (with their uncertainties)."""
         sig = self.sigmas
         rows = []
-        for label, name, kind, unit in [("gamma_s", "surface_tension", "tension", "mN/m"),
-                                        ("theta", "contact_angle", "angle", "deg"),
-                                        ("T", "tension", "tension", "N/m"),
-                                        ("V", "volume", "volume", "uL"),
-                                        ("L", "radius", "length", "mm"),
-                                        ("h_inf", "gap", "length", "mm"),
-                                        ("mu", "viscosity", "viscosity", "Pa*s"),
-                                        ("E", "youngs_modulus", "modulus", "kPa"),
-                                        ("tau", "thickness", "length", "um"),
-                                        ("w", "adhesion_energy", "energy_per_area", "mJ/m**2"),
-                                        ("h_film", "film_thickness", "length", "nm")]:
+        for label, name, kind, unit in [
+            ("gamma_s", "surface_tension", "tension", "mN/m"),
+            ("theta", "contact_angle", "angle", "deg"),
+            ("T", "tension", "tension", "N/m"),
+            ("V", "volume", "volume", "uL"),
+            ("L", "radius", "length", "mm"),
+            ("h_inf", "gap", "length", "mm"),
+            ("mu", "viscosity", "viscosity", "Pa*s"),
+            ("E", "youngs_modulus", "modulus", "kPa"),
+            ("tau", "thickness", "length", "um"),
+            ("w", "adhesion_energy", "energy_per_area", "mJ/m**2"),
+            ("h_film", "film_thickness", "length", "nm"),
+        ]:
             v = getattr(self, name)
             if v is None:
                 continue

@@ -29,9 +29,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Propagation", "linearised", "sampled", "system_outputs", "propagate", "branch_bands", "STEP",
-           "uncertainty_figure", "save_uncertainty_figure",
-           "OUTPUT_UNITS"]
+__all__ = [
+    "Propagation",
+    "linearised",
+    "sampled",
+    "system_outputs",
+    "propagate",
+    "branch_bands",
+    "STEP",
+    "uncertainty_figure",
+    "save_uncertainty_figure",
+    "OUTPUT_UNITS",
+]
 
 #: central-difference step in units of each input's sigma (module docstring)
 STEP = 1e-2
@@ -53,8 +62,10 @@ class Propagation:
     parts: dict
 
     def as_dict(self) -> dict:
-        return {name: {"value": self.values[name], "sigma": self.sigmas[name], "parts": self.parts[name]}
-                for name in self.values}
+        return {
+            name: {"value": self.values[name], "sigma": self.sigmas[name], "parts": self.parts[name]}
+            for name in self.values
+        }
 
 
 def _shifted(system, name: str, delta: float):
@@ -95,8 +106,10 @@ def sampled(system, outputs, n: int = 400, seed: int = 0) -> tuple[dict, dict]:
         from .parameters import FIELDS
         from .units import Q_, si_unit
 
-        changes = {name: Q_(getattr(system, name) + s * rng.standard_normal(), si_unit(FIELDS[name][0]))
-                   for name, s in sig.items()}
+        changes = {
+            name: Q_(getattr(system, name) + s * rng.standard_normal(), si_unit(FIELDS[name][0]))
+            for name, s in sig.items()
+        }
         out = outputs(nominal.with_(**changes))
         for k in base:
             draws[k].append(out.get(k, math.nan))
@@ -173,7 +186,11 @@ def branch_bands(system, gap_max=None, n: int = 200):
     """
     df = system.branch_table(gap_max, n=n)
     inner = df.iloc[:-1]  # the last row floods (R_M = 1): no equilibrium to perturb
-    table = {"contact": inner.contact.to_numpy(), "stable": inner.stable.to_numpy(), "r_m": inner.r_m.to_numpy() / system.radius}
+    table = {
+        "contact": inner.contact.to_numpy(),
+        "stable": inner.stable.to_numpy(),
+        "r_m": inner.r_m.to_numpy() / system.radius,
+    }
     hinf = inner.hinf.to_numpy()
 
     def outputs(s):
@@ -202,8 +219,13 @@ def uncertainty_figure(system, gap_max=None, n: int = 150):
     from elastocap.figures.style import new_figure, segments, style_for, style_legend
 
     df = branch_bands(system, gap_max, n=n)
-    df = df.assign(gap_mm=df.gap * 1e3, force_mN=df.force * 1e3, r_mm=df.r_m * 1e3,
-                   sf_mN=df.sigma_force * 1e3, sr_mm=df.sigma_r_m * 1e3)
+    df = df.assign(
+        gap_mm=df.gap * 1e3,
+        force_mN=df.force * 1e3,
+        r_mm=df.r_m * 1e3,
+        sf_mN=df.sigma_force * 1e3,
+        sr_mm=df.sigma_r_m * 1e3,
+    )
     fig, (ax_f, ax_r, ax_u) = new_figure(1, 3, size=(13.0, 3.8))
     for contact, stable, seg in segments(df):
         kw = style_for(contact, stable)
@@ -218,9 +240,11 @@ def uncertainty_figure(system, gap_max=None, n: int = 150):
     from .parameters import FIELDS
     from .units import Q_, si_unit
 
-    sig = ", ".join(f"{name.replace('_', ' ')} +- "
-                    f"{Q_(v, si_unit(FIELDS[name][0])).to(units.get(FIELDS[name][0], si_unit(FIELDS[name][0]))):.3g~P}"
-                    for name, v in system.sigmas.items())
+    sig = ", ".join(
+        f"{name.replace('_', ' ')} +- "
+        f"{Q_(v, si_unit(FIELDS[name][0])).to(units.get(FIELDS[name][0], si_unit(FIELDS[name][0]))):.3g~P}"
+        for name, v in system.sigmas.items()
+    )
     for ax in (ax_f, ax_r, ax_u):
         ax.set_xlabel(r"clamp height $h_\infty$ (mm)")
         if system.gap is not None:
@@ -230,11 +254,17 @@ def uncertainty_figure(system, gap_max=None, n: int = 150):
     ax_r.set_ylabel(r"meniscus radius $r_M$ (mm)")
     ax_u.set_ylabel(r"relative standard uncertainty (%)")
     ax_u.set_ylim(0.0, 25.0)  # the linearisation diverges at the folds (module docstring)
-    ax_u.legend(handles=[Line2D([], [], color="C0", label="force"), Line2D([], [], color="C1", label="meniscus radius")],
-                loc="upper left", frameon=False, fontsize=7)
+    ax_u.legend(
+        handles=[Line2D([], [], color="C0", label="force"), Line2D([], [], color="C1", label="meniscus radius")],
+        loc="upper left",
+        frameon=False,
+        fontsize=7,
+    )
     ax_r.legend(handles=style_legend(ax_r), loc="upper right", frameon=False, fontsize=7)
-    ax_f.set_title(rf"(a) force, $\pm 1\sigma$ band (T = {system.tension:.3g} N/m, V = {system.volume * 1e9:.3g} $\mu$L)",
-                   fontsize=9)
+    ax_f.set_title(
+        rf"(a) force, $\pm 1\sigma$ band (T = {system.tension:.3g} N/m, V = {system.volume * 1e9:.3g} $\mu$L)",
+        fontsize=9,
+    )
     ax_r.set_title(r"(b) meniscus radius, $\pm 1\sigma$ band", fontsize=9)
     ax_u.set_title("(c) stable states; " + (sig or "no uncertainties"), fontsize=8)
     return fig

@@ -52,9 +52,23 @@ import numpy as np
 import pint
 from pint.util import UnitsContainer
 
-__all__ = ["ureg", "Q_", "KINDS", "to_si", "as_quantity", "si_unit", "format_si", "is_bare_number",
-           "parse_quantity", "parse_measurement", "parse_unit", "check_range", "MAX_QUANTITY_LENGTH",
-           "MAX_UNIT_POWER", "EXAMPLE_OF"]
+__all__ = [
+    "ureg",
+    "Q_",
+    "KINDS",
+    "to_si",
+    "as_quantity",
+    "si_unit",
+    "format_si",
+    "is_bare_number",
+    "parse_quantity",
+    "parse_measurement",
+    "parse_unit",
+    "check_range",
+    "MAX_QUANTITY_LENGTH",
+    "MAX_UNIT_POWER",
+    "EXAMPLE_OF",
+]
 
 #: The package's unit registry (shared by every module of elastocap).
 ureg = pint.UnitRegistry()
@@ -103,15 +117,31 @@ class _UnitSyntax(ValueError):
 
 
 #: an example quantity of each kind, for error messages
-EXAMPLE_OF = {"length": "0.62 mm", "volume": "7.8 uL", "tension": "4.9 N/m", "surface_tension": "32.1 mN/m",
-              "force": "26 mN", "mass": "2.7 g", "pressure": "100 Pa", "modulus": "200 kPa",
-              "viscosity": "0.15 Pa*s", "time": "10 minutes", "speed": "5 um/s", "tension_rate": "0.5 N/m/s",
-              "angle": "23.5 deg", "energy_per_area": "0.3 mJ/m^2", "energy": "30 uJ"}
+EXAMPLE_OF = {
+    "length": "0.62 mm",
+    "volume": "7.8 uL",
+    "tension": "4.9 N/m",
+    "surface_tension": "32.1 mN/m",
+    "force": "26 mN",
+    "mass": "2.7 g",
+    "pressure": "100 Pa",
+    "modulus": "200 kPa",
+    "viscosity": "0.15 Pa*s",
+    "time": "10 minutes",
+    "speed": "5 um/s",
+    "tension_rate": "0.5 N/m/s",
+    "angle": "23.5 deg",
+    "energy_per_area": "0.3 mJ/m^2",
+    "energy": "30 uJ",
+}
 
 
 def _bad(name: str, text: str, why: str, kind: str | None = None) -> ValueError:
-    what = f"{KINDS[kind][2]} written as a number and a unit such as {EXAMPLE_OF[kind]!r}" if kind \
+    what = (
+        f"{KINDS[kind][2]} written as a number and a unit such as {EXAMPLE_OF[kind]!r}"
+        if kind
         else "a number with a unit such as '0.62 mm' or '5 um/s'"
+    )
     return ValueError(f"`{name}` must be {what}, got {text!r}: {why}.")
 
 
@@ -129,8 +159,11 @@ def _parse_unit(text: str) -> pint.Unit:
     while True:
         m = _NAME.match(text, pos)
         if m is None:
-            raise _UnitSyntax(f"expected a unit name at {text[pos:]!r} (arithmetic is not read)"
-                              if pos < end else "a unit is missing after the operator")
+            raise _UnitSyntax(
+                f"expected a unit name at {text[pos:]!r} (arithmetic is not read)"
+                if pos < end
+                else "a unit is missing after the operator"
+            )
         unit = _unit_name(m.group())
         pos = m.end()
         power = 1
@@ -138,8 +171,10 @@ def _parse_unit(text: str) -> pint.Unit:
         if p is not None:
             power = int(p.group(1))
             if not 0 < abs(power) <= MAX_UNIT_POWER:
-                raise _UnitSyntax(f"powers of units must be integers from -{MAX_UNIT_POWER} to "
-                                  f"{MAX_UNIT_POWER} other than 0, got {p.group(1)}")
+                raise _UnitSyntax(
+                    f"powers of units must be integers from -{MAX_UNIT_POWER} to "
+                    f"{MAX_UNIT_POWER} other than 0, got {p.group(1)}"
+                )
             pos = p.end()
         powers[unit] = powers.get(unit, 0) + sign * power
         if pos >= end:
@@ -165,8 +200,10 @@ def parse_unit(text: str, name: str = "unit") -> pint.Unit:
         characters, naming ``name``.
     """
     if not isinstance(text, str) or len(text) > MAX_QUANTITY_LENGTH:
-        raise ValueError(f"`{name}` must be a unit of at most {MAX_QUANTITY_LENGTH} characters such as "
-                         f"'mm' or 'um/s', got {text if not isinstance(text, str) else text[:20] + '...'!r}.")
+        raise ValueError(
+            f"`{name}` must be a unit of at most {MAX_QUANTITY_LENGTH} characters such as "
+            f"'mm' or 'um/s', got {text if not isinstance(text, str) else text[:20] + '...'!r}."
+        )
     try:
         return _parse_unit(text.strip())
     except _UnitSyntax as exc:
@@ -195,23 +232,32 @@ def parse_quantity(name: str, text: str, kind: str | None = None):
     if not isinstance(text, str):
         raise ValueError(f"`{name}` must be a string such as '0.62 mm', got {text!r}.")
     if len(text) > MAX_QUANTITY_LENGTH:
-        raise ValueError(f"`{name}` must be a quantity of at most {MAX_QUANTITY_LENGTH} characters "
-                         f"such as '0.62 mm', got a string of {len(text)} characters.")
+        raise ValueError(
+            f"`{name}` must be a quantity of at most {MAX_QUANTITY_LENGTH} characters "
+            f"such as '0.62 mm', got a string of {len(text)} characters."
+        )
     body = text.strip()
     m = _NUMBER.match(body)
     if m is None:
         raise _bad(name, text, "it does not start with a number", kind)
     value = float(m.group())
     if not math.isfinite(value):
-        raise _bad(name, text, f"{m.group()} is not a finite number (beyond the floating-point range, about 1.8e308)", kind)
+        raise _bad(
+            name, text, f"{m.group()} is not a finite number (beyond the floating-point range, about 1.8e308)", kind
+        )
     if value == 0.0 and re.search(r"[1-9]", re.split("[eE]", m.group())[0]):
         raise _bad(name, text, f"{m.group()} is too small to represent (it would be 0)", kind)
-    rest = body[m.end():].strip()
+    rest = body[m.end() :].strip()
     if not rest:
         return value, None
     if _PLUS_MINUS.match(rest):
-        raise _bad(name, text, "an uncertainty ('+-') is read only for the parameters of a system "
-                               "(PhysicalSystem fields, [system] keys, the options of `elastocap lab`)", kind)
+        raise _bad(
+            name,
+            text,
+            "an uncertainty ('+-') is read only for the parameters of a system "
+            "(PhysicalSystem fields, [system] keys, the options of `elastocap lab`)",
+            kind,
+        )
     try:
         return value, _parse_unit(rest)
     except _UnitSyntax as exc:
@@ -248,7 +294,7 @@ def parse_measurement(name: str, text: str, kind: str | None = None):
     s = _NUMBER.match(body, pm.end())
     if s is None:
         raise _bad(name, text, "expected the uncertainty, a number, after '+-'", kind)
-    unit_text = body[s.end():]
+    unit_text = body[s.end() :]
     value, unit = parse_quantity(name, m.group() + unit_text, kind)
     sigma, _ = parse_quantity(f"{name} (uncertainty)", s.group() + unit_text, kind)
     if not sigma >= 0.0:
@@ -373,8 +419,10 @@ def check_range(name: str, si: float, lo: float, hi: float, kind: str, given, wh
     if not lo <= si <= hi:
         unit = si_unit(kind)
         reason = f" ({why})" if why else ""
-        raise ValueError(f"`{name}` must be from {lo:g} to {hi:g} {unit}{reason}, got "
-                         f"{_describe(given) if not isinstance(given, float) else f'{given:g} {unit}'}.")
+        raise ValueError(
+            f"`{name}` must be from {lo:g} to {hi:g} {unit}{reason}, got "
+            f"{_describe(given) if not isinstance(given, float) else f'{given:g} {unit}'}."
+        )
     return si
 
 

@@ -81,8 +81,10 @@ class ValidityReport:
 
     def to_dict(self) -> dict:
         """``{name: {"condition", "ratio", "verdict", **details}}`` (JSON-ready)."""
-        return {a.name: {"condition": a.condition, "ratio": a.ratio, "verdict": a.verdict, **a.details}
-                for a in self.assumptions}
+        return {
+            a.name: {"condition": a.condition, "ratio": a.ratio, "verdict": a.verdict, **a.details}
+            for a in self.assumptions
+        }
 
     def violations(self) -> list[str]:
         """One sentence per violated assumption (the text of its :class:`ValidityWarning`)."""
@@ -98,11 +100,16 @@ class ValidityReport:
         d = self["bending"].details
         if "beta" not in d:
             return None
-        model = ("in the model (sheet_model='bending')" if d["sheet_model"] == "bending" else
-                 "not in the model: membrane, beta = 0 as in the paper (sheet_model='bending' includes it)")
-        return (f"sheet: B = E tau^3/(12 (1 - nu^2)) = {d['bending_stiffness_Nm']:.3g} N m (nu = {d['poisson_ratio']:g}), "
-                f"beta = B/(T L^2) = {d['beta']:.3g}, bending length sqrt(B/T) = {d['bending_length_m'] * 1e3:.3g} mm "
-                f"= {d['bending_length_over_L']:.3g} L; bending {model}")
+        model = (
+            "in the model (sheet_model='bending')"
+            if d["sheet_model"] == "bending"
+            else "not in the model: membrane, beta = 0 as in the paper (sheet_model='bending' includes it)"
+        )
+        return (
+            f"sheet: B = E tau^3/(12 (1 - nu^2)) = {d['bending_stiffness_Nm']:.3g} N m (nu = {d['poisson_ratio']:g}), "
+            f"beta = B/(T L^2) = {d['beta']:.3g}, bending length sqrt(B/T) = {d['bending_length_m'] * 1e3:.3g} mm "
+            f"= {d['bending_length_over_L']:.3g} L; bending {model}"
+        )
 
     def __str__(self) -> str:
         lines = [f"{'assumption':<16} {'condition':<30} {'ratio':>10}  verdict"]
@@ -134,9 +141,14 @@ def _bending_row(system) -> Assumption:
         needs = ", ".join(n for n in ("youngs_modulus", "thickness") if getattr(system, n) is None)
         return Assumption("bending", condition, None, "unknown", needs)
     ratio = system.bending_length / system.radius
-    details = {"sheet_model": system.sheet_model, "bending_stiffness_Nm": system.bending_stiffness,
-               "poisson_ratio": system.poisson_ratio, "beta": system.bending,
-               "bending_length_m": system.bending_length, "bending_length_over_L": ratio}
+    details = {
+        "sheet_model": system.sheet_model,
+        "bending_stiffness_Nm": system.bending_stiffness,
+        "poisson_ratio": system.poisson_ratio,
+        "beta": system.bending,
+        "bending_length_m": system.bending_length,
+        "bending_length_over_L": ratio,
+    }
     return Assumption("bending", condition, ratio, _verdict(ratio) if membrane else "modelled", details=details)
 
 
@@ -150,20 +162,24 @@ def evaluate(system, *, warn: bool = True) -> ValidityReport:
         ("aspect_ratio", "h_inf/L << 1", None if h is None else h / L, "gap"),
         ("drop_aspect", "V/L^3 << 1", system.volume / L**3, ""),
         ("surface_tension", "gamma_s/T << 1", system.surface_tension / T, ""),
-        ("stretching", "T >> E tau (h_inf/L)^2",
-         E * tau * (h / L) ** 2 / T if have_sheet and h is not None else None,
-         "gap, youngs_modulus, thickness"),
+        (
+            "stretching",
+            "T >> E tau (h_inf/L)^2",
+            E * tau * (h / L) ** 2 / T if have_sheet and h is not None else None,
+            "gap, youngs_modulus, thickness",
+        ),
     ]
     missing = [n for n in ("gap", "youngs_modulus", "thickness") if getattr(system, n) is None]
-    assumptions = [Assumption(n, c, r, _verdict(r), ", ".join(m for m in missing if m in needs))
-                   for n, c, r, needs in rows]
+    assumptions = [
+        Assumption(n, c, r, _verdict(r), ", ".join(m for m in missing if m in needs)) for n, c, r, needs in rows
+    ]
     assumptions.append(_bending_row(system))
     hooke = T / (E * tau) if have_sheet else None
-    assumptions.append(Assumption("hookean", "T/(E tau) << 1", hooke, _verdict(hooke),
-                                  ", ".join(m for m in missing if m != "gap")))
+    assumptions.append(
+        Assumption("hookean", "T/(E tau) << 1", hooke, _verdict(hooke), ", ".join(m for m in missing if m != "gap"))
+    )
     report = ValidityReport(tuple(assumptions))
     if warn:
         for text in report.violations():
             warnings.warn(text, ValidityWarning, stacklevel=3)
     return report
-

@@ -25,9 +25,22 @@ from dataclasses import dataclass, field
 
 from .._cache import spec
 
-__all__ = ["MAP_ADHESIONS", "MAP_FILMS_NM", "MAP_WAITS", "MAP_VISCOSITIES", "MAP_CELLS", "FULL_MAP_ADHESIONS",
-           "FULL_MAP_FILMS_NM", "FULL_MAP_WAITS", "FULL_MAP_VISCOSITIES", "units_map", "AdhesionMap",
-           "seal_estimates", "COATING_THICKNESS", "COATING_MODULUS"]
+__all__ = [
+    "MAP_ADHESIONS",
+    "MAP_FILMS_NM",
+    "MAP_WAITS",
+    "MAP_VISCOSITIES",
+    "MAP_CELLS",
+    "FULL_MAP_ADHESIONS",
+    "FULL_MAP_FILMS_NM",
+    "FULL_MAP_WAITS",
+    "FULL_MAP_VISCOSITIES",
+    "units_map",
+    "AdhesionMap",
+    "seal_estimates",
+    "COATING_THICKNESS",
+    "COATING_MODULUS",
+]
 
 #: the axes of the map that ``elastocap paper`` runs: W, film [nm], t_wait [s] (one wait on each side
 #: of the experiment's threshold), viscosity [Pa s] (the catalogue's 0.03, the end that drains
@@ -52,20 +65,30 @@ COATING_MODULUS = 200e3
 
 
 def _grid(map_adhesions, map_films, map_waits, map_viscosities):
-    return [(float(w), float(f), float(t), float(m)) for w in map_adhesions for f in map_films
-            for m in map_viscosities for t in map_waits]
+    return [
+        (float(w), float(f), float(t), float(m))
+        for w in map_adhesions
+        for f in map_films
+        for m in map_viscosities
+        for t in map_waits
+    ]
 
 
-def units_map(map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-              map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS, map_t_max: float | None = None) -> dict:
+def units_map(
+    map_adhesions=MAP_ADHESIONS,
+    map_films=MAP_FILMS_NM,
+    map_waits=MAP_WAITS,
+    map_viscosities=MAP_VISCOSITIES,
+    map_cells: int | None = MAP_CELLS,
+    map_t_max: float | None = None,
+) -> dict:
     """``{(W, film_nm, t_wait, viscosity): Spec}`` of the map's tests (module docstring)."""
     from ..lab.adhesion_map import adhesion_map_point
 
     kw = {} if map_cells is None else {"cells": int(map_cells)}
     if map_t_max is not None:
         kw["t_max"] = float(map_t_max)
-    return {p: spec(adhesion_map_point, *p, **kw)
-            for p in _grid(map_adhesions, map_films, map_waits, map_viscosities)}
+    return {p: spec(adhesion_map_point, *p, **kw) for p in _grid(map_adhesions, map_films, map_waits, map_viscosities)}
 
 
 @dataclass(frozen=True)
@@ -86,8 +109,10 @@ class AdhesionMap:
         rows: dict = {}
         for (w, f, t, m), out in points.items():
             rows.setdefault((w, f, m), {})[t] = out
-        regions = {key: reproduces(waits, [row[t]["held"] if t in row else math.nan for t in waits])
-                   for key, row in rows.items()}
+        regions = {
+            key: reproduces(waits, [row[t]["held"] if t in row else math.nan for t in waits])
+            for key, row in rows.items()
+        }
         return cls(dict(points), waits, regions)
 
     @property
@@ -138,7 +163,12 @@ def seal_estimates(system, h_m: float, r_m: float) -> dict:
     e_star = COATING_MODULUS / (1.0 - 0.5**2)
     deflection = suction * width / e_star
     lb = system.bending_length
-    return {"suction": suction, "suction_over_modulus": suction / COATING_MODULUS, "seal_width": width,
-            "coating_deflection": deflection, "coating_over_film": deflection / system.film_thickness_used,
-            "perimeter_bending_lengths": 2.0 * math.pi * r_m / lb if lb else math.nan,
-            "bending_length": lb if lb else math.nan}
+    return {
+        "suction": suction,
+        "suction_over_modulus": suction / COATING_MODULUS,
+        "seal_width": width,
+        "coating_deflection": deflection,
+        "coating_over_film": deflection / system.film_thickness_used,
+        "perimeter_bending_lengths": 2.0 * math.pi * r_m / lb if lb else math.nan,
+        "bending_length": lb if lb else math.nan,
+    }

@@ -45,8 +45,7 @@ def data_jones_wilson(z_profile: float = Z_PROFILE, z_deriv: float = Z_DERIV, n:
     return NeckSolution(jw, z, jw(z), u, 1.0 + jw(-u, 1), jw.k - jw(u, 2))
 
 
-def units_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11,
-             cells: int = CELLS_11) -> dict:
+def units_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11, cells: int = CELLS_11) -> dict:
     from ..asymptotics.compare import force_approach
 
     return {"runs": spec(force_approach, float(gamma), float(hinf), float(t_end), cells=int(cells))}
@@ -69,8 +68,9 @@ class DimpleForce:
     inset_slope: float
 
 
-def data_11(gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11,
-            cells: int = CELLS_11) -> DimpleForce:
+def data_11(
+    gamma: float = GAMMA_11, hinf: float = HINF_11, t_end: float = T_END_11, cells: int = CELLS_11
+) -> DimpleForce:
     """`fig:ForceDynamics`: numerics on ``cells`` and ``2 cells`` against ``F1 t^-1/4``."""
     fa = resolve(units_11(gamma, hinf, t_end, cells))["runs"]
     t = fa.t

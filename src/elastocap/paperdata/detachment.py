@@ -87,7 +87,7 @@ def followed(df, hinf0, h_snap, hinf_end=HINF_PLOT_MAX):
         part = df[df.stable & (df.hinf > hinf0) & (df.hinf < hinf_end)].sort_values("hinf")
         return pd.concat([start, part[["hinf", "force"]], end], ignore_index=True), start.iloc[:0]
     small = df.iloc[: unstable[0]]
-    large = df.iloc[unstable[-1] + 1:]
+    large = df.iloc[unstable[-1] + 1 :]
     a = large[(large.hinf > hinf0) & (large.hinf < h_snap)].sort_values("hinf")
     b = small[(small.hinf > h_snap) & (small.hinf < hinf_end)].sort_values("hinf")
     fold = pd.DataFrame({"hinf": [h_snap], "force": [float(large.sort_values("hinf").force.iloc[-1])]})
@@ -115,8 +115,10 @@ class YankPanel:
     @property
     def path(self):
         """``(H_inf, F)`` of the whole followed path (both pieces)."""
-        return (np.concatenate([self.before.hinf, self.after.hinf]),
-                np.concatenate([self.before.force, self.after.force]))
+        return (
+            np.concatenate([self.before.hinf, self.after.hinf]),
+            np.concatenate([self.before.force, self.after.force]),
+        )
 
 
 def yank_panel(gamma, hinf0, det, *, last_snap_only=True) -> YankPanel:
@@ -167,8 +169,9 @@ def data_12(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = DE
     f0 = np.interp(hh, *reference.path)
     f1 = np.interp(hh, *panel_b.path)
     stretch = p.path.pieces[0].work if p.path.pieces[0].variable == "gamma" else 0.0
-    return WorkOfAdhesion(float(gamma), float(hinf0), float(delta_gamma), panel_a, reference, panel_b,
-                          hh, f1, f0, float(stretch))
+    return WorkOfAdhesion(
+        float(gamma), float(hinf0), float(delta_gamma), panel_a, reference, panel_b, hh, f1, f0, float(stretch)
+    )
 
 
 # ------------------------------------------------------------------------ fig:DetachPaths
@@ -195,8 +198,7 @@ def units_13(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = D
     return {"map": regime_spec(g, h), **units_boundaries(1.0, 1e4, 200), "optimal": optimal_spec(gamma, hinf0)}
 
 
-def data_13(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = DELTA_GAMMA,
-            n: int = 220) -> DetachPaths:
+def data_13(gamma: float = GAMMA0, hinf0: float = HINF0, delta_gamma: float = DELTA_GAMMA, n: int = 220) -> DetachPaths:
     """`fig:DetachPaths`: yank, peel-then-yank and the optimum over the regime map."""
     from ..detachment import peel_then_yank
 
@@ -224,13 +226,15 @@ class DynamicYanks:
     optimal_work: float = float("nan")
 
 
-def units_14a(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14A, cells=None,
-              hinf_max: float = HINF_PLOT_MAX) -> dict:
+def units_14a(
+    gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14A, cells=None, hinf_max: float = HINF_PLOT_MAX
+) -> dict:
     return {float(r): dynamic_spec(gamma, hinf0, r, cells) for r in rates}
 
 
-def data_14a(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14A, cells=None,
-             hinf_max: float = HINF_PLOT_MAX) -> DynamicYanks:
+def data_14a(
+    gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14A, cells=None, hinf_max: float = HINF_PLOT_MAX
+) -> DynamicYanks:
     """F against H_inf for several pulling rates, with the quasi-static yank path."""
     runs = resolve(units_14a(gamma, hinf0, rates, cells, hinf_max))
     y = _yank(gamma, hinf0)
@@ -247,6 +251,11 @@ def units_14b(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14B, cell
 def data_14b(gamma: float = GAMMA0, hinf0: float = HINF0, rates=RATES_14B, cells=None) -> DynamicYanks:
     """Work of separation against the pulling rate, with the quasi-static yank and optimal works."""
     units = resolve(units_14b(gamma, hinf0, rates, cells))
-    return DynamicYanks(float(gamma), float(hinf0), tuple(float(r) for r in rates),
-                        tuple(units[float(r)] for r in rates), yank_work=_yank(gamma, hinf0).work,
-                        optimal_work=units["optimal"].work)
+    return DynamicYanks(
+        float(gamma),
+        float(hinf0),
+        tuple(float(r) for r in rates),
+        tuple(units[float(r)] for r in rates),
+        yank_work=_yank(gamma, hinf0).work,
+        optimal_work=units["optimal"].work,
+    )

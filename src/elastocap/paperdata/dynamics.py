@@ -75,8 +75,17 @@ def noncontact_approach(gamma, hinf, cells=None) -> Approach | None:
     t_end = EFOLDS_9A / abs(sigma)
     times = np.linspace(t_end / SAMPLES_9A, t_end, SAMPLES_9A)
     res = simulate(gamma, hinf, t_end, times=times, mesh=cells, rtol=1e-10, atol=1e-14, film=0.0)
-    return Approach(gamma, hinf, eq.force, res.t, (eq.force - res.force) / eq.force, res.status,
-                    float(res.t[-1]), float(sigma), float(t_end))
+    return Approach(
+        gamma,
+        hinf,
+        eq.force,
+        res.t,
+        (eq.force - res.force) / eq.force,
+        res.status,
+        float(res.t[-1]),
+        float(sigma),
+        float(t_end),
+    )
 
 
 def contact_approach(gamma, hinf, t_end, cells=None, film=0.0) -> Approach | None:
@@ -90,8 +99,9 @@ def contact_approach(gamma, hinf, t_end, cells=None, film=0.0) -> Approach | Non
         return None
     eq = eq[-1]
     res = simulate(gamma, hinf, t_end, mesh=cells, film=film)
-    return Approach(gamma, hinf, eq.force, res.t, (eq.force - res.force) / eq.force, res.status,
-                    float(res.t[-1]), film=float(film))
+    return Approach(
+        gamma, hinf, eq.force, res.t, (eq.force - res.force) / eq.force, res.status, float(res.t[-1]), film=float(film)
+    )
 
 
 def units_9a(gammas=GAMMAS_9A, hinf: float = HINF, cells: int | None = None) -> dict:
@@ -104,8 +114,10 @@ def data_9a(gammas=GAMMAS_9A, hinf: float = HINF, cells: int | None = None) -> d
 
 
 def units_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cells: int | None = None) -> dict:
-    return {g: spec(contact_approach, float(g), float(hinf), float(t_end), cells,
-                    0.0 if g <= SHARP_LIMIT_9B else FILM_9B) for g in gammas}
+    return {
+        g: spec(contact_approach, float(g), float(hinf), float(t_end), cells, 0.0 if g <= SHARP_LIMIT_9B else FILM_9B)
+        for g in gammas
+    }
 
 
 @dataclass(frozen=True)
@@ -118,8 +130,9 @@ class ContactApproaches:
     flood_hinf: float
 
 
-def data_9b(gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B,
-            cells: int | None = None) -> ContactApproaches:
+def data_9b(
+    gammas=GAMMAS_9B, hinf: float = HINF, t_end: float = T_END_9B, cells: int | None = None
+) -> ContactApproaches:
     """``fig:DynamicForce`` (b): the runs of the contacting Gammas only."""
     from ..statics import flooding_height
 
@@ -147,8 +160,9 @@ def dimple_snapshots(gamma, hinf, times, cells=None) -> tuple:
     for t in times:
         k = int(np.argmin(np.abs(res.t - t)))
         r, h = res.profile(k)
-        snaps.append(Snapshot(float(res.t[k]), np.concatenate([-r[::-1], r]), np.concatenate([h[::-1], h]),
-                              float(res.r_m[k])))
+        snaps.append(
+            Snapshot(float(res.t[k]), np.concatenate([-r[::-1], r]), np.concatenate([h[::-1], h]), float(res.r_m[k]))
+        )
     return tuple(snaps)
 
 

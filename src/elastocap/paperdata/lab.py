@@ -61,8 +61,10 @@ def _model_kwargs(sheet_model: str) -> dict:
 def units_6(gap_max: float = GAP_MAX, n: int = 500) -> dict:
     from ..lab import preset
 
-    return {name: spec(type(preset(name)).branch_table, preset(name), gap_max=float(gap_max), n=int(n))
-            for name, _ in EXPERIMENTS}
+    return {
+        name: spec(type(preset(name)).branch_table, preset(name), gap_max=float(gap_max), n=int(n))
+        for name, _ in EXPERIMENTS
+    }
 
 
 def data_6(gap_max: float = GAP_MAX, n: int = 500) -> dict:
@@ -125,7 +127,6 @@ def load_test(start, t_wait, t_max, cells=None, sheet_model: str = "membrane") -
     return TestOutcome(float(t_wait), r.outcome, float(r.t_hold), float(r.force_at_lift), h_m, r_m)
 
 
-
 @dataclass(frozen=True)
 class Hold:
     """Force [N] against the time since the clamp reached 0.3 mm [s], and the static force."""
@@ -154,32 +155,59 @@ def hold_force(start, t_end_s, cells=None, sheet_model: str = "membrane") -> Hol
     if "approach_from" in start_kw:
         begin = system.with_(gap=start_kw["approach_from"])
         run = Protocol([f"lower to {system.gap!r} m at {STAGE_SPEED!r} m/s"], begin).run(
-            initial=start_kw["initial"], **({} if cells is None else {"mesh": cells}))
+            initial=start_kw["initial"], **({} if cells is None else {"mesh": cells})
+        )
         initial, t0, hinf = run.segments[-1], float(run.segments[-1].t[-1]), None
     else:
         initial, t0, hinf = "flat", 0.0, system.hinf
         if cells is not None:
             kw["mesh"] = cells
-    res = simulate(system.gamma, system.hinf if hinf is None else hinf, t_end_s / ts, initial=initial,
-                   times=t0 + np.geomspace(1e-3, t_end_s, HOLD_SAMPLES) / ts, **kw)
+    res = simulate(
+        system.gamma,
+        system.hinf if hinf is None else hinf,
+        t_end_s / ts,
+        initial=initial,
+        times=t0 + np.geomspace(1e-3, t_end_s, HOLD_SAMPLES) / ts,
+        **kw,
+    )
     keep = res.t > t0
     eqs = [e for e in equilibria(system.gamma, system.hinf, physics=system.physics.statics) if e.stable]
-    return Hold((res.t[keep] - t0) * ts, system.force_to_si(res.force[keep]), res.status,
-                float(system.force_to_si(eqs[-1].force)), bool(eqs[-1].contact), res.r_m[keep])
+    return Hold(
+        (res.t[keep] - t0) * ts,
+        system.force_to_si(res.force[keep]),
+        res.status,
+        float(system.force_to_si(eqs[-1].force)),
+        bool(eqs[-1].contact),
+        res.r_m[keep],
+    )
 
 
-def units_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-             cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-             map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS) -> dict:
+def units_9d(
+    t_waits=WAITS_9D,
+    approach_waits=APPROACH_WAITS_9D,
+    t_max: float = T_MAX_9D,
+    cells: int | None = None,
+    map_adhesions=MAP_ADHESIONS,
+    map_films=MAP_FILMS_NM,
+    map_waits=MAP_WAITS,
+    map_viscosities=MAP_VISCOSITIES,
+    map_cells: int | None = MAP_CELLS,
+) -> dict:
     """The runs of 9d: the membrane's tests from both starts and its holds, the sheet's tests from the
     flat start and its hold, and the adhesion-test map (the ``map_*`` axes, :mod:`.adhesion_map`)."""
     from .adhesion_map import units_map
 
-    map_grid = dict(map_adhesions=map_adhesions, map_films=map_films, map_waits=map_waits,
-                    map_viscosities=map_viscosities, map_cells=map_cells)
+    map_grid = dict(
+        map_adhesions=map_adhesions,
+        map_films=map_films,
+        map_waits=map_waits,
+        map_viscosities=map_viscosities,
+        map_cells=map_cells,
+    )
     units = {("flat", tw): spec(load_test, "flat", float(tw), float(t_max), cells) for tw in t_waits}
-    units.update({("approach", tw): spec(load_test, "approach", float(tw), float(t_max), cells)
-                  for tw in approach_waits})
+    units.update(
+        {("approach", tw): spec(load_test, "approach", float(tw), float(t_max), cells) for tw in approach_waits}
+    )
     units["hold flat"] = spec(hold_force, "flat", float(max(t_waits)), cells)
     units["hold approach"] = spec(hold_force, "approach", float(max(approach_waits)), cells)
     sheet = _model_kwargs("bending")
@@ -206,21 +234,38 @@ class WaitTests:
     map: object = None
 
 
-def data_9d(t_waits=WAITS_9D, approach_waits=APPROACH_WAITS_9D, t_max: float = T_MAX_9D,
-            cells: int | None = None, map_adhesions=MAP_ADHESIONS, map_films=MAP_FILMS_NM, map_waits=MAP_WAITS,
-            map_viscosities=MAP_VISCOSITIES, map_cells: int | None = MAP_CELLS) -> WaitTests:
+def data_9d(
+    t_waits=WAITS_9D,
+    approach_waits=APPROACH_WAITS_9D,
+    t_max: float = T_MAX_9D,
+    cells: int | None = None,
+    map_adhesions=MAP_ADHESIONS,
+    map_films=MAP_FILMS_NM,
+    map_waits=MAP_WAITS,
+    map_viscosities=MAP_VISCOSITIES,
+    map_cells: int | None = MAP_CELLS,
+) -> WaitTests:
     """Hold time against wait for the 2.7 g load test (membrane from both starts, the sheet with its
     own beta from the flat start), the force during the wait, and the map (:mod:`.adhesion_map`)."""
     from .adhesion_map import AdhesionMap
 
-    r = resolve(units_9d(t_waits, approach_waits, t_max, cells, map_adhesions, map_films, map_waits,
-                         map_viscosities, map_cells))
+    r = resolve(
+        units_9d(t_waits, approach_waits, t_max, cells, map_adhesions, map_films, map_waits, map_viscosities, map_cells)
+    )
     points = {k[1]: v for k, v in r.items() if isinstance(k, tuple) and k[0] == "map"}
-    return WaitTests(load_test_system(), load_of_test(), t_max,
-                     tuple(r[("flat", tw)] for tw in t_waits),
-                     tuple(r[("approach", tw)] for tw in approach_waits), r["hold flat"], r["hold approach"],
-                     tuple(r[("sheet", tw)] for tw in t_waits), r["hold sheet"], load_test_system("bending"),
-                     AdhesionMap.from_points(points, map_waits))
+    return WaitTests(
+        load_test_system(),
+        load_of_test(),
+        t_max,
+        tuple(r[("flat", tw)] for tw in t_waits),
+        tuple(r[("approach", tw)] for tw in approach_waits),
+        r["hold flat"],
+        r["hold approach"],
+        tuple(r[("sheet", tw)] for tw in t_waits),
+        r["hold sheet"],
+        load_test_system("bending"),
+        AdhesionMap.from_points(points, map_waits),
+    )
 
 
 # --------------------------------------------------------------------- fig:TensionChange
@@ -243,13 +288,13 @@ def tension_change_run(film, cells=None, samples=60, sheet_model: str = "membran
 
     s = preset("tension-change")
     s = s if sheet_model == s.sheet_model else s.with_(sheet_model=sheet_model)
-    steps = [f"hold for {HOLD_7:g} s", f"ramp tension to {FINAL_T_7:g} N/m over {RAMP_7:g} s",
-             f"hold for {HOLD_7:g} s"]
+    steps = [f"hold for {HOLD_7:g} s", f"ramp tension to {FINAL_T_7:g} N/m over {RAMP_7:g} s", f"hold for {HOLD_7:g} s"]
     kw = {} if cells is None else {"mesh": cells}
     start = contact_start(s, film)
     res = Protocol(steps, s).run(initial=start, samples=samples, **kw)
-    return ProtocolRun(float(film), float(film * start.h_m * s.vertical_scale * 1e6), res.time_s, res.force_N,
-                       res.status)
+    return ProtocolRun(
+        float(film), float(film * start.h_m * s.vertical_scale * 1e6), res.time_s, res.force_N, res.status
+    )
 
 
 def quasi_static_tension_force(tensions) -> np.ndarray:
@@ -310,8 +355,15 @@ def data_7(films=FILMS_7, cells: int | None = None, samples: int = 60, n_static:
     tq = np.concatenate([[0.0], HOLD_7 + t_ramp, [2 * HOLD_7 + RAMP_7]])
     fq = np.concatenate([[f_qs[0]], f_qs, [f_qs[-1]]])
     system = preset("tension-change")
-    return TensionChange(system, tuple(r[f] for f in films), tq, fq, float(system.gamma_from_tension(FINAL_T_7)),
-                         r["sheet"], system.with_(sheet_model="bending"))
+    return TensionChange(
+        system,
+        tuple(r[f] for f in films),
+        tq,
+        fq,
+        float(system.gamma_from_tension(FINAL_T_7)),
+        r["sheet"],
+        system.with_(sheet_model="bending"),
+    )
 
 
 # ----------------------------------------------------------- fig:Experiment, dynamic (6d)
@@ -339,8 +391,9 @@ class ExperimentRun:
 LOWER, HOLD, RETRACT = 0, 1, 2
 
 
-def experiment_protocol_run(name: str, cells: int | None = None, samples: int | None = None,
-                            sheet_model: str = "membrane") -> ExperimentRun:
+def experiment_protocol_run(
+    name: str, cells: int | None = None, samples: int | None = None, sheet_model: str = "membrane"
+) -> ExperimentRun:
     """Run the shipped loading protocol ``name`` (``experiment-1..3``: lower 5 um every 100 s until
     the force rises sharply, hold 10 min, retract at 5 um/s until detached) with the system's default
     film and the sheet of ``sheet_model``; ``cells`` / ``samples`` override the file's ``[run]`` options."""
@@ -360,8 +413,18 @@ def experiment_protocol_run(name: str, cells: int | None = None, samples: int | 
     lowered = r.gap_m[r.step == LOWER]
     rose = any("force rose" in e for e in r.events)
     stair = float(protocol.steps[LOWER].distance.to("m").magnitude)
-    return ExperimentRun(name, r.time_s, r.gap_m, r.force_N, r.radius_m, r.step, r.status, tuple(r.events),
-                         float(lowered[-1]) if rose and lowered.size else float("nan"), stair)
+    return ExperimentRun(
+        name,
+        r.time_s,
+        r.gap_m,
+        r.force_N,
+        r.radius_m,
+        r.step,
+        r.status,
+        tuple(r.events),
+        float(lowered[-1]) if rose and lowered.size else float("nan"),
+        stair,
+    )
 
 
 def static_fold_gap(table) -> float:
@@ -377,12 +440,21 @@ def static_fold_gap(table) -> float:
 PROTOCOLS_6D = tuple(name for name, _ in EXPERIMENTS)
 
 
-def units_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX,
-             n: int = 500, sheet_runs=PROTOCOLS_6D) -> dict:
+def units_6d(
+    cells: int | None = None,
+    samples: int | None = None,
+    gap_max: float = GAP_MAX,
+    n: int = 500,
+    sheet_runs=PROTOCOLS_6D,
+) -> dict:
     """The membrane's protocol runs, the sheet's runs of ``sheet_runs`` and the static tables."""
     units = {("run", name): spec(experiment_protocol_run, name, cells, samples) for name in PROTOCOLS_6D}
-    units.update({("sheet", name): spec(experiment_protocol_run, name, cells, samples, **_model_kwargs("bending"))
-                  for name in sheet_runs})
+    units.update(
+        {
+            ("sheet", name): spec(experiment_protocol_run, name, cells, samples, **_model_kwargs("bending"))
+            for name in sheet_runs
+        }
+    )
     units.update({("static", name): s for name, s in units_6(gap_max, n).items()})
     return units
 
@@ -410,13 +482,22 @@ def hold_static_force(system, run: ExperimentRun) -> float:
     return max((float(e.force) for e in eqs), default=float("nan"))
 
 
-def data_6d(cells: int | None = None, samples: int | None = None, gap_max: float = GAP_MAX,
-            n: int = 500, sheet_runs=PROTOCOLS_6D) -> ExperimentDynamics:
+def data_6d(
+    cells: int | None = None,
+    samples: int | None = None,
+    gap_max: float = GAP_MAX,
+    n: int = 500,
+    sheet_runs=PROTOCOLS_6D,
+) -> ExperimentDynamics:
     """The loading protocol of `sec:expts` at each experiment's own parameters, with its static curve
     (the membrane's), for the membrane and, for ``sheet_runs``, the sheet with its own beta."""
     r = resolve(units_6d(cells, samples, gap_max, n, sheet_runs))
     tables = data_6(gap_max, n)
     runs = {name: r[("run", name)] for name in PROTOCOLS_6D}
-    return ExperimentDynamics(runs, tables, {name: static_fold_gap(tables[name][1]) for name in PROTOCOLS_6D},
-                              {name: hold_static_force(tables[name][0], runs[name]) for name in PROTOCOLS_6D},
-                              {name: r[("sheet", name)] for name in sheet_runs})
+    return ExperimentDynamics(
+        runs,
+        tables,
+        {name: static_fold_gap(tables[name][1]) for name in PROTOCOLS_6D},
+        {name: hold_static_force(tables[name][0], runs[name]) for name in PROTOCOLS_6D},
+        {name: r[("sheet", name)] for name in sheet_runs},
+    )

@@ -31,8 +31,7 @@ def _branch_table(gamma, hinf_max, n):
 def _branch_table_gamma(hinf, gamma_min, gamma_max, n):
     from ..statics.continuation import branch_table_gamma
 
-    return spec(branch_table_gamma, float(hinf), gamma_min=float(gamma_min), gamma_max=float(gamma_max),
-                n=int(n))
+    return spec(branch_table_gamma, float(hinf), gamma_min=float(gamma_min), gamma_max=float(gamma_max), n=int(n))
 
 
 def rigid_force(hinf_min: float, hinf_max: float, n: int = 200):
@@ -118,9 +117,11 @@ class RegimeBoundaries:
 def units_boundaries(gamma_min, gamma_max, n_folds) -> dict:
     from ..statics.regime import flood_curve, fold_curves, onset_curve
 
-    return {"folds": spec(fold_curves, gamma_max=float(gamma_max), n=int(n_folds)),
-            "onset": spec(onset_curve, np.geomspace(gamma_min, gamma_max, 300)),
-            "flood": spec(flood_curve, float(gamma_min), float(gamma_max))}
+    return {
+        "folds": spec(fold_curves, gamma_max=float(gamma_max), n=int(n_folds)),
+        "onset": spec(onset_curve, np.geomspace(gamma_min, gamma_max, 300)),
+        "flood": spec(flood_curve, float(gamma_min), float(gamma_max)),
+    }
 
 
 def regime_boundaries(gamma_min, gamma_max, n_folds=300) -> RegimeBoundaries:
@@ -148,14 +149,16 @@ def _grid(gamma_min, gamma_max, hinf_min, hinf_max, n):
     return np.geomspace(gamma_min, gamma_max, n), np.geomspace(hinf_min, hinf_max, n)
 
 
-def units_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 0.3, hinf_max: float = 300.0,
-            n: int = 300) -> dict:
+def units_4(
+    gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 0.3, hinf_max: float = 300.0, n: int = 300
+) -> dict:
     g, h = _grid(gamma_min, gamma_max, hinf_min, hinf_max, n)
     return {"map": regime_spec(g, h), **units_boundaries(gamma_min, gamma_max, 300)}
 
 
-def data_4(gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 0.3, hinf_max: float = 300.0,
-           n: int = 300) -> RegimeMap:
+def data_4(
+    gamma_min: float = 1e-2, gamma_max: float = 1e5, hinf_min: float = 0.3, hinf_max: float = 300.0, n: int = 300
+) -> RegimeMap:
     """Number and type of equilibria over (Gamma, H_inf), with the computed boundaries."""
     from ..statics.regime import label
 

@@ -13,8 +13,17 @@ import math
 EPS = 2.220446049250313e-16
 
 
-def brent(f, a: float, b: float, *, xtol: float = 1e-15, rtol: float = 4 * EPS, maxiter: int = 200,
-          fa: float | None = None, fb: float | None = None) -> float:
+def brent(
+    f,
+    a: float,
+    b: float,
+    *,
+    xtol: float = 1e-15,
+    rtol: float = 4 * EPS,
+    maxiter: int = 200,
+    fa: float | None = None,
+    fb: float | None = None,
+) -> float:
     """Root of ``f`` in ``[a, b]`` where ``f(a)`` and ``f(b)`` differ in sign.
 
     Raises ``ValueError`` if the bracket is not a sign change or ``f`` returns NaN.
@@ -68,8 +77,9 @@ def brent(f, a: float, b: float, *, xtol: float = 1e-15, rtol: float = 4 * EPS, 
     return b
 
 
-def newton_bracketed(f, df, a: float, b: float, fa: float, fb: float, *, xtol: float = 1e-15,
-                     rtol: float = 4 * EPS, maxiter: int = 100) -> float:
+def newton_bracketed(
+    f, df, a: float, b: float, fa: float, fb: float, *, xtol: float = 1e-15, rtol: float = 4 * EPS, maxiter: int = 100
+) -> float:
     """Root of a monotone ``f`` on ``[a, b]`` (``f(a)``, ``f(b)`` of opposite signs) by Newton's
     method with the exact derivative ``df``, safeguarded by bisection.
 
@@ -106,8 +116,9 @@ def newton_bracketed(f, df, a: float, b: float, fa: float, fb: float, *, xtol: f
     raise RuntimeError(f"newton_bracketed: no convergence in {maxiter} iterations (bracket [{a!r}, {b!r}])")
 
 
-def newton_fdf(fdf, a: float, b: float, fa: float, fb: float, *, xtol: float = 1e-15,
-               rtol: float = 4 * EPS, maxiter: int = 100) -> float:
+def newton_fdf(
+    fdf, a: float, b: float, fa: float, fb: float, *, xtol: float = 1e-15, rtol: float = 4 * EPS, maxiter: int = 100
+) -> float:
     """:func:`newton_bracketed` with ``fdf(x) = (f(x), df(x))`` from one call: the same iterates,
     bit for bit, for a function whose value and slope share most of their arithmetic."""
     if fa == 0.0:
@@ -215,8 +226,19 @@ def fminbound(f, a: float, b: float, *, xatol: float = 1e-5, maxiter: int = 500)
     return xf, fx
 
 
-def brent_carry(f, a: float, b: float, fa: float, fb: float, pa, pb, *, xtol: float = 1e-15,
-                rtol: float = 4 * EPS, maxiter: int = 200):
+def brent_carry(
+    f,
+    a: float,
+    b: float,
+    fa: float,
+    fb: float,
+    pa,
+    pb,
+    *,
+    xtol: float = 1e-15,
+    rtol: float = 4 * EPS,
+    maxiter: int = 200,
+):
     """:func:`brent` for ``f(x) = (value, payload)``: the same iterates, and the root's payload.
 
     ``pa, pb`` are the payloads of the bracket ends.  The payload travels with its point through

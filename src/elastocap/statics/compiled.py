@@ -143,8 +143,22 @@ def _membrane_table(gamma: float, adhesion: float):
     from .structure import BRANCH_NONCONTACT, structure
 
     pieces = structure(gamma, adhesion).pieces
-    table = np.array([(NONCONTACT if p.branch == BRANCH_NONCONTACT else ADHESIVE, p.p_lo, p.p_hi, p.h_lo, p.h_hi,
-                       p.p_lo_open, p.p_hi_open, p.stable) for p in pieces], dtype=float).reshape(-1, 8)
+    table = np.array(
+        [
+            (
+                NONCONTACT if p.branch == BRANCH_NONCONTACT else ADHESIVE,
+                p.p_lo,
+                p.p_hi,
+                p.h_lo,
+                p.h_hi,
+                p.p_lo_open,
+                p.p_hi_open,
+                p.stable,
+            )
+            for p in pieces
+        ],
+        dtype=float,
+    ).reshape(-1, 8)
     return table, len(pieces)
 
 

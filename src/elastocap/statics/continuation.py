@@ -31,18 +31,52 @@ from scipy.optimize import brentq
 
 from ..params import check_gamma, check_positive
 from . import branches as br
-from .solve import statics_physics
-from .solve import BRANCH_CONTACT, BRANCH_NONCONTACT, RTOL, XTOL, _solve_piece, fold_of, make_equilibrium, structure
+from .solve import (
+    BRANCH_CONTACT,
+    BRANCH_NONCONTACT,
+    RTOL,
+    XTOL,
+    _solve_piece,
+    fold_of,
+    make_equilibrium,
+    statics_physics,
+    structure,
+)
 from .structure import at_junction, piece_parameters
 
-COLUMNS = ["branch", "contact", "stable", "fold", "gamma", "hinf", "r_m", "h_m", "c", "force", "energy",
-           "h_center", "parameter"]
+COLUMNS = [
+    "branch",
+    "contact",
+    "stable",
+    "fold",
+    "gamma",
+    "hinf",
+    "r_m",
+    "h_m",
+    "c",
+    "force",
+    "energy",
+    "h_center",
+    "parameter",
+]
 
 
 def _row(eq, fold=False):
-    return {"branch": eq.branch, "contact": eq.contact, "stable": eq.stable, "fold": fold, "gamma": eq.gamma,
-            "hinf": eq.hinf, "r_m": eq.r_m, "h_m": eq.h_m, "c": eq.c, "force": eq.force, "energy": eq.energy,
-            "h_center": eq.h_center, "parameter": eq.branch_parameter}
+    return {
+        "branch": eq.branch,
+        "contact": eq.contact,
+        "stable": eq.stable,
+        "fold": fold,
+        "gamma": eq.gamma,
+        "hinf": eq.hinf,
+        "r_m": eq.r_m,
+        "h_m": eq.h_m,
+        "c": eq.c,
+        "force": eq.force,
+        "energy": eq.energy,
+        "h_center": eq.h_center,
+        "parameter": eq.branch_parameter,
+    }
 
 
 def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400, adhesion=None, physics=None) -> pd.DataFrame:
@@ -77,9 +111,15 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400, adhesion=None,
     if not ph.membrane:
         from .bending import bending_branch_table
 
-        return bending_branch_table(gamma, bending=ph.bending, adhesion=adhesion, edge=ph.edge,
-                                    poisson_ratio=ph.poisson_ratio, hinf_max=hinf_max,
-                                    rows_per_piece=max(3, int(n) // 8))
+        return bending_branch_table(
+            gamma,
+            bending=ph.bending,
+            adhesion=adhesion,
+            edge=ph.edge,
+            poisson_ratio=ph.poisson_ratio,
+            hinf_max=hinf_max,
+            rows_per_piece=max(3, int(n) // 8),
+        )
     st = structure(gamma, adhesion)
     sigma = br.contact_slope(gamma, adhesion)
     # trim the small-drop end at hinf_max
@@ -113,8 +153,9 @@ def branch_table(gamma, *, hinf_max: float = 100.0, n: int = 400, adhesion=None,
         df = branch_arrays(p.branch, params, gamma, adhesion)
         df["stable"] = p.stable
         fold_params = [f.parameter for f in st.folds if f.branch == p.branch]
-        if p.branch == BRANCH_NONCONTACT and any(f.branch == BRANCH_CONTACT and at_junction(f.parameter, adhesion)
-                                                 for f in st.folds):
+        if p.branch == BRANCH_NONCONTACT and any(
+            f.branch == BRANCH_CONTACT and at_junction(f.parameter, adhesion) for f in st.folds
+        ):
             fold_params.append(br.onset_radius(gamma))  # a fold at the junction: the row is on this side
         df["fold"] = np.isin(params, fold_params)
         frames.append(df)
@@ -146,11 +187,23 @@ def branch_arrays(branch: str, params, gamma: float, adhesion: float = 0.0) -> p
         energy = br.adhesive_contact_energy(r_m, h_m, c, gamma, sigma)
         h_center = np.zeros_like(q)
         force = 2.0 * br.PI * dry / gamma
-    return pd.DataFrame({
-        "branch": branch, "contact": c > 0.0, "stable": True, "fold": False,
-        "gamma": np.full_like(q, gamma), "hinf": hinf, "r_m": r_m, "h_m": h_m, "c": c,
-        "force": force, "energy": energy, "h_center": h_center, "parameter": q,
-    })
+    return pd.DataFrame(
+        {
+            "branch": branch,
+            "contact": c > 0.0,
+            "stable": True,
+            "fold": False,
+            "gamma": np.full_like(q, gamma),
+            "hinf": hinf,
+            "r_m": r_m,
+            "h_m": h_m,
+            "c": c,
+            "force": force,
+            "energy": energy,
+            "h_center": h_center,
+            "parameter": q,
+        }
+    )
 
 
 # ---------------------------------------------------------------------------
@@ -245,6 +298,7 @@ def _folds_at_hinf(hinf, gamma_min, gamma_max):
     out = []
     grid = np.geomspace(lo, gamma_max, 60)
     for kind in ("lower", "upper"):
+
         def fold_h(g, kind=kind):
             return fold_of(float(g), kind).hinf - hinf
 

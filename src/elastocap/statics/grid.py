@@ -118,8 +118,10 @@ def _inputs(gamma, hinf):
     try:
         shape = np.broadcast_shapes(g.shape, h.shape)
     except ValueError:
-        raise ValueError(f"`gamma` (shape {g.shape}) and `hinf` (shape {h.shape}) must broadcast against "
-                         "each other (e.g. gamma[:, None] and hinf[None, :] for a grid).") from None
+        raise ValueError(
+            f"`gamma` (shape {g.shape}) and `hinf` (shape {h.shape}) must broadcast against "
+            "each other (e.g. gamma[:, None] and hinf[None, :] for a grid)."
+        ) from None
     return g, h, shape
 
 
@@ -130,9 +132,23 @@ def _piece_tables(gammas: np.ndarray, adhesion: float):
     n_pieces = np.array([len(p) for p in pieces], dtype=np.int64)
     width = int(n_pieces.max()) if len(pieces) else 1
     contact_code = gk.ADHESIVE if adhesion else gk.SHARP
-    rows = [[(gk.NONCONTACT if p.branch == BRANCH_NONCONTACT else contact_code, p.p_lo, p.p_hi, p.h_lo, p.h_hi,
-              p.p_lo_open, p.p_hi_open, p.stable) for p in row] + [(0, 0.0, 0.0, 0.0, 0.0, False, False, False)]
-            * (width - len(row)) for row in pieces]
+    rows = [
+        [
+            (
+                gk.NONCONTACT if p.branch == BRANCH_NONCONTACT else contact_code,
+                p.p_lo,
+                p.p_hi,
+                p.h_lo,
+                p.h_hi,
+                p.p_lo_open,
+                p.p_hi_open,
+                p.stable,
+            )
+            for p in row
+        ]
+        + [(0, 0.0, 0.0, 0.0, 0.0, False, False, False)] * (width - len(row))
+        for row in pieces
+    ]
     table = np.array(rows, dtype=float).reshape(len(pieces), width, 8)
     code = table[..., 0].astype(np.int64)
     flags = table[..., 5:].astype(np.bool_)
@@ -165,13 +181,23 @@ def _membrane(g: np.ndarray, h: np.ndarray, shape, physics: Physics, fill: float
     sigmas = np.array([br.contact_slope(float(x), adhesion) for x in gammas]) if adhesion else np.zeros(gammas.size)
     most = int(tables[-1].max()) if gammas.size else 1
     out = gk.empty_outputs(hflat.size, max(most, width or 0, 1), fill)
-    gk.solve_points(gidx, hflat, gammas, sigmas, *tables, *(out[k] for k in FLOAT_FIELDS),
-                    out["stable"], out["contact"], out["n_total"], out["n_contact"], out["n_stable"],
-                    out["status"])
+    gk.solve_points(
+        gidx,
+        hflat,
+        gammas,
+        sigmas,
+        *tables,
+        *(out[k] for k in FLOAT_FIELDS),
+        out["stable"],
+        out["contact"],
+        out["n_total"],
+        out["n_contact"],
+        out["n_stable"],
+        out["status"],
+    )
     if np.any(out["status"] != gk.OK):  # pragma: no cover - never observed
         i = int(np.flatnonzero(out["status"])[0])
-        raise RuntimeError(f"no convergence of the root iteration at gamma = {gammas[gidx[i]]!r}, "
-                           f"hinf = {hflat[i]!r}.")
+        raise RuntimeError(f"no convergence of the root iteration at gamma = {gammas[gidx[i]]!r}, hinf = {hflat[i]!r}.")
     return out
 
 
@@ -217,10 +243,24 @@ def _bending(g: np.ndarray, h: np.ndarray, shape, physics: Physics, fill: float,
     order = np.argsort(gidx, kind="stable")
     bounds = np.searchsorted(gidx[order], np.arange(gammas.size + 1))
     for j, (pieces, node_p, node_h, node_w, _, info, ctx) in enumerate(curves):
-        points = order[bounds[j]:bounds[j + 1]]
-        if kernels.solve_points(points, hflat, ctx, pieces, int(info[3]), node_p, node_h, node_w, ONSET_TIE,
-                                *(out[k] for k in FLOAT_FIELDS), out["stable"], out["contact"], out["n_total"],
-                                out["n_contact"], out["n_stable"]):
+        points = order[bounds[j] : bounds[j + 1]]
+        if kernels.solve_points(
+            points,
+            hflat,
+            ctx,
+            pieces,
+            int(info[3]),
+            node_p,
+            node_h,
+            node_w,
+            ONSET_TIE,
+            *(out[k] for k in FLOAT_FIELDS),
+            out["stable"],
+            out["contact"],
+            out["n_total"],
+            out["n_contact"],
+            out["n_stable"],
+        ):
             return _pointwise(g, h, shape, physics, fill, width)
     return out
 
@@ -284,27 +324,41 @@ def equilibria_grid(gamma, hinf, *, adhesion=None, physics=None, dims=None):
     width = max(1, int(out["n_total"].max())) if out["n_total"].size else 1
     if dims is None and len(shape) == 2 and g_in.shape == (shape[0], 1) and h_in.shape in ((1, shape[1]), (shape[1],)):
         dims = ("gamma", "hinf")
-        coords = {"gamma": ("gamma", _real_array("gamma", g_in)[:, 0], {"long_name": "deformability Gamma"}),
-                  "hinf": ("hinf", _real_array("hinf", h_in).ravel(), {"long_name": "clamp height H_inf"})}
+        coords = {
+            "gamma": ("gamma", _real_array("gamma", g_in)[:, 0], {"long_name": "deformability Gamma"}),
+            "hinf": ("hinf", _real_array("hinf", h_in).ravel(), {"long_name": "clamp height H_inf"}),
+        }
     else:
         if dims is None:
             dims = ("point",) if len(shape) == 1 else tuple(f"dim_{k}" for k in range(len(shape)))
         dims = tuple(dims)
         if len(dims) != len(shape):
             raise ValueError(f"`dims` must name {len(shape)} dimension(s), got {dims!r}.")
-        coords = {name: (dims, np.broadcast_to(_real_array(name, v), shape), {"long_name": text})
-                  for name, v, text in (("gamma", gamma, "deformability Gamma"), ("hinf", hinf, "clamp height H_inf"))}
+        coords = {
+            name: (dims, np.broadcast_to(_real_array(name, v), shape), {"long_name": text})
+            for name, v, text in (("gamma", gamma, "deformability Gamma"), ("hinf", hinf, "clamp height H_inf"))
+        }
     coords["branch"] = ("branch", np.arange(width), {"long_name": "equilibrium index, by increasing R_M"})
     full = (*dims, "branch")
-    data = {key: (full, out[key][:, :width].reshape(*shape, width), {"long_name": _ATTRS[key], "absent": ABSENT})
-            for key in (*FLOAT_FIELDS, *BOOL_FIELDS)}
+    data = {
+        key: (full, out[key][:, :width].reshape(*shape, width), {"long_name": _ATTRS[key], "absent": ABSENT})
+        for key in (*FLOAT_FIELDS, *BOOL_FIELDS)
+    }
     counts = {key: out[key].reshape(shape) for key in ("n_total", "n_contact", "n_stable")}
     counts["n_noncontact"] = (counts["n_total"] - counts["n_contact"]).astype(np.int8)
-    for key, text in (("n_total", "equilibria"), ("n_contact", "contacting equilibria"),
-                      ("n_noncontact", "non-contacting equilibria"), ("n_stable", "stable equilibria")):
+    for key, text in (
+        ("n_total", "equilibria"),
+        ("n_contact", "contacting equilibria"),
+        ("n_noncontact", "non-contacting equilibria"),
+        ("n_stable", "stable equilibria"),
+    ):
         data[key] = (dims, counts[key], {"long_name": f"number of {text}"})
-    attrs = {"description": "every static equilibrium with R_M < 1 (Butler et al. 2019, eq:RmTrans, "
-                            "eq:ContactCondition-eq:ContactVol)", **ph.as_dict(), "physics": str(ph)}
+    attrs = {
+        "description": "every static equilibrium with R_M < 1 (Butler et al. 2019, eq:RmTrans, "
+        "eq:ContactCondition-eq:ContactVol)",
+        **ph.as_dict(),
+        "physics": str(ph),
+    }
     return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
@@ -347,8 +401,9 @@ def equilibria_batch(gamma, hinf, adhesion=None, *, physics=None, max_branches=N
     """
     ph = statics_physics(physics, adhesion=adhesion)
     default = MAX_BRANCHES["adhesive" if ph.adhesion else "sharp"]
-    if max_branches is not None and (isinstance(max_branches, bool) or not isinstance(max_branches, int)
-                                     or max_branches < 1):
+    if max_branches is not None and (
+        isinstance(max_branches, bool) or not isinstance(max_branches, int) or max_branches < 1
+    ):
         raise ValueError(f"`max_branches` must be a positive integer, got {max_branches!r}.")
     out, _ = solve(gamma, hinf, ph, fill=0.0, width=max_branches or default)
     most = int(out["n_total"].max()) if out["n_total"].size else 0
@@ -356,8 +411,13 @@ def equilibria_batch(gamma, hinf, adhesion=None, *, physics=None, max_branches=N
         raise ValueError(f"a point has {most} equilibria, more than `max_branches` = {max_branches}.")
     width = max(max_branches or default, most)
     n = out["n_total"]
-    res = {"n_equilibria": n, "n_contact": out["n_contact"], "n_noncontact": (n - out["n_contact"]).astype(np.int8),
-           "n_stable": out["n_stable"], "flooded": n == 0}
+    res = {
+        "n_equilibria": n,
+        "n_contact": out["n_contact"],
+        "n_noncontact": (n - out["n_contact"]).astype(np.int8),
+        "n_stable": out["n_stable"],
+        "flooded": n == 0,
+    }
     for k in range(width):
         res[f"present_{k}"] = n > k
         for key in (*FLOAT_FIELDS, *BOOL_FIELDS):

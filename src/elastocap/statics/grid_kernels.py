@@ -402,8 +402,32 @@ def state(code, p, gamma, sigma):
 
 # --------------------------------------------------------------------------- points
 @njit(cache=True, error_model="numpy")
-def solve_points(gidx, hinf, gammas, sigmas, code, p_lo, p_hi, h_lo, h_hi, lo_open, hi_open, stable, n_pieces,
-                 r_m, h_m, c, force, energy, is_stable, is_contact, n_total, n_contact, n_stable, status):
+def solve_points(
+    gidx,
+    hinf,
+    gammas,
+    sigmas,
+    code,
+    p_lo,
+    p_hi,
+    h_lo,
+    h_hi,
+    lo_open,
+    hi_open,
+    stable,
+    n_pieces,
+    r_m,
+    h_m,
+    c,
+    force,
+    energy,
+    is_stable,
+    is_contact,
+    n_total,
+    n_contact,
+    n_stable,
+    status,
+):
     """Every equilibrium at each point ``(gammas[gidx[i]], hinf[i])``, sorted by ``R_M``
     (:func:`.solve.find_equilibria`, step for step).
 
@@ -420,8 +444,9 @@ def solve_points(gidx, hinf, gammas, sigmas, code, p_lo, p_hi, h_lo, h_hi, lo_op
         n = 0
         for k in range(n_pieces[j]):
             cd = code[j, k]
-            p, found, converged = solve_piece(cd, p_lo[j, k], p_hi[j, k], h_lo[j, k], h_hi[j, k],
-                                              lo_open[j, k], hi_open[j, k], gamma, h, sigma)
+            p, found, converged = solve_piece(
+                cd, p_lo[j, k], p_hi[j, k], h_lo[j, k], h_hi[j, k], lo_open[j, k], hi_open[j, k], gamma, h, sigma
+            )
             if not converged:
                 status[i] = NO_CONVERGENCE
             if not found:

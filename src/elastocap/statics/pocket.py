@@ -119,10 +119,19 @@ class TrappedPocket:
         return float(out) if out.ndim == 0 else out
 
     def as_dict(self) -> dict:
-        return {"c_inner": self.c_inner, "c_outer": self.c_outer, "r_m": self.r_m, "h_m": self.h_m,
-                "pocket_volume": self.pocket_volume, "pocket_pressure": self.pocket_pressure,
-                "pocket_height": self.pocket_height, "force": self.force, "energy": self.energy,
-                "stable": self.stable, "adhesion": self.adhesion}
+        return {
+            "c_inner": self.c_inner,
+            "c_outer": self.c_outer,
+            "r_m": self.r_m,
+            "h_m": self.h_m,
+            "pocket_volume": self.pocket_volume,
+            "pocket_pressure": self.pocket_pressure,
+            "pocket_height": self.pocket_height,
+            "force": self.force,
+            "energy": self.energy,
+            "stable": self.stable,
+            "adhesion": self.adhesion,
+        }
 
 
 def pocket_radius(gamma, adhesion=None, pocket_volume=None, *, physics=None) -> float:
@@ -139,8 +148,7 @@ def _check_volume(value) -> float:
     except ValueError:
         x = math.nan
     if not 0.0 < x < 1.0:
-        raise ValueError(f"`pocket_volume` must be a number in (0, 1) (a fraction of the drop volume), "
-                         f"got {value!r}.")
+        raise ValueError(f"`pocket_volume` must be a number in (0, 1) (a fraction of the drop volume), got {value!r}.")
     return x
 
 
@@ -168,8 +176,15 @@ def trapped_pocket_equilibria(gamma, hinf, adhesion=None, pocket_volume=None, *,
     if not ph.membrane:
         from .bending import bending_trapped_pockets
 
-        return bending_trapped_pockets(gamma, hinf, bending=ph.bending, adhesion=adhesion, pocket_volume=vp,
-                                       edge=ph.edge, poisson_ratio=ph.poisson_ratio)
+        return bending_trapped_pockets(
+            gamma,
+            hinf,
+            bending=ph.bending,
+            adhesion=adhesion,
+            pocket_volume=vp,
+            edge=ph.edge,
+            poisson_ratio=ph.poisson_ratio,
+        )
     if adhesion == 0.0:
         return []
     v = 1.0 - vp
@@ -182,7 +197,22 @@ def trapped_pocket_equilibria(gamma, hinf, adhesion=None, pocket_volume=None, *,
     for e in find_equilibria(g_o, h_o, ph):
         if not e.contact or e.c <= c1:
             continue
-        out.append(TrappedPocket(gamma, hinf, adhesion, vp, c1, e.c, e.r_m, v * e.h_m,
-                                 2.0 * sigma / (gamma * c1), 0.5 * sigma * c1, e.force / v,
-                                 e.energy + pocket_energy, e.stable, e))
+        out.append(
+            TrappedPocket(
+                gamma,
+                hinf,
+                adhesion,
+                vp,
+                c1,
+                e.c,
+                e.r_m,
+                v * e.h_m,
+                2.0 * sigma / (gamma * c1),
+                0.5 * sigma * c1,
+                e.force / v,
+                e.energy + pocket_energy,
+                e.stable,
+                e,
+            )
+        )
     return out

@@ -50,8 +50,18 @@ def solve_point(gamma, hinf, sigma, table, n_pieces):
     n, status = 0, gk.OK
     for k in range(n_pieces):
         cd = int(table[k, 0])
-        p, found, converged = gk.solve_piece(cd, table[k, 1], table[k, 2], table[k, 3], table[k, 4],
-                                             table[k, 5] != 0.0, table[k, 6] != 0.0, gamma, hinf, sigma)
+        p, found, converged = gk.solve_piece(
+            cd,
+            table[k, 1],
+            table[k, 2],
+            table[k, 3],
+            table[k, 4],
+            table[k, 5] != 0.0,
+            table[k, 6] != 0.0,
+            gamma,
+            hinf,
+            sigma,
+        )
         if not converged:
             status = gk.NO_CONVERGENCE
         if not found:

@@ -83,8 +83,20 @@ def fold_curves(gamma_max: float = 1e5, n: int = 200, *, adhesion=None, gamma_mi
         x = np.linspace(0.0, 1.0, n)[1:]
         gammas = cp["gamma"] * (gamma_max / cp["gamma"]) ** (x**1.5)
         h_c, _ = br.noncontact_state(cp["r_m"], cp["gamma"])
-        rows = [{"fold": f, "rank": 0, "gamma": cp["gamma"], "hinf": cp["hinf"], "r_m": cp["r_m"], "h_m": h_c,
-                 "c": 0.0, "branch": "non-contact", "corner": False} for f in (LOWER, UPPER)]
+        rows = [
+            {
+                "fold": f,
+                "rank": 0,
+                "gamma": cp["gamma"],
+                "hinf": cp["hinf"],
+                "r_m": cp["r_m"],
+                "h_m": h_c,
+                "c": 0.0,
+                "branch": "non-contact",
+                "corner": False,
+            }
+            for f in (LOWER, UPPER)
+        ]
     else:
         g_lo = 1e-2 if gamma_min is None else check_gamma(gamma_min)
         if gamma_max <= g_lo:
@@ -93,13 +105,24 @@ def fold_curves(gamma_max: float = 1e5, n: int = 200, *, adhesion=None, gamma_mi
     for g in gammas:
         ranks = {LOWER: 0, UPPER: 0}
         for fold in curve(float(g), ph).folds:
-            rows.append({"fold": fold.kind, "rank": ranks[fold.kind], "gamma": fold.gamma, "hinf": fold.hinf,
-                         "r_m": fold.r_m, "h_m": fold.h_m, "c": fold.c, "branch": fold.branch,
-                         "corner": fold.corner})
+            rows.append(
+                {
+                    "fold": fold.kind,
+                    "rank": ranks[fold.kind],
+                    "gamma": fold.gamma,
+                    "hinf": fold.hinf,
+                    "r_m": fold.r_m,
+                    "h_m": fold.h_m,
+                    "c": fold.c,
+                    "branch": fold.branch,
+                    "corner": fold.corner,
+                }
+            )
             ranks[fold.kind] += 1
     columns = ["fold", "rank", "gamma", "hinf", "r_m", "h_m", "c", "branch", "corner"]
-    return (pd.DataFrame(rows, columns=columns).sort_values(["fold", "rank", "gamma"], kind="stable")
-            .reset_index(drop=True))
+    return (
+        pd.DataFrame(rows, columns=columns).sort_values(["fold", "rank", "gamma"], kind="stable").reset_index(drop=True)
+    )
 
 
 #: kinds of contact onset (column ``kind`` of :func:`onset_curve`)
@@ -127,8 +150,9 @@ def onset_curve(gammas, adhesion=None, *, physics=None) -> pd.DataFrame:
     kinds = []
     for gi in g:
         corner = [f for f in structure(float(gi), adhesion).folds if f.corner] if adhesion else []
-        kinds.append(ONSET_CONTINUOUS if not corner else
-                     ONSET_LOWER_CORNER if corner[0].kind == LOWER else ONSET_UPPER_CORNER)
+        kinds.append(
+            ONSET_CONTINUOUS if not corner else ONSET_LOWER_CORNER if corner[0].kind == LOWER else ONSET_UPPER_CORNER
+        )
     return pd.DataFrame({"gamma": g, "hinf": hinf, "r_m": r, "h_m": h_m, "kind": kinds})
 
 
@@ -143,15 +167,34 @@ def _sheet_onset_curve(gammas: np.ndarray, physics) -> pd.DataFrame:
         if st.onset_hinf is None:
             continue
         corner = [f for f in st.folds if f.corner]
-        e = bending_state(BRANCH_NONCONTACT, st.onset_radius, float(gi), physics.bending, adhesion=physics.adhesion,
-                          edge=physics.edge, poisson_ratio=physics.poisson_ratio)
-        rows.append({"gamma": float(gi), "hinf": st.onset_hinf, "r_m": st.onset_radius, "h_m": e.h_m,
-                     "kind": ONSET_CONTINUOUS if not corner else
-                     ONSET_LOWER_CORNER if corner[0].kind == LOWER else ONSET_UPPER_CORNER})
+        e = bending_state(
+            BRANCH_NONCONTACT,
+            st.onset_radius,
+            float(gi),
+            physics.bending,
+            adhesion=physics.adhesion,
+            edge=physics.edge,
+            poisson_ratio=physics.poisson_ratio,
+        )
+        rows.append(
+            {
+                "gamma": float(gi),
+                "hinf": st.onset_hinf,
+                "r_m": st.onset_radius,
+                "h_m": e.h_m,
+                "kind": ONSET_CONTINUOUS
+                if not corner
+                else ONSET_LOWER_CORNER
+                if corner[0].kind == LOWER
+                else ONSET_UPPER_CORNER,
+            }
+        )
     return pd.DataFrame(rows, columns=["gamma", "hinf", "r_m", "h_m", "kind"])
 
 
-def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300, *, adhesion=None, physics=None) -> pd.DataFrame:
+def flood_curve(
+    gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300, *, adhesion=None, physics=None
+) -> pd.DataFrame:
     """Flooding curve ``R_M = 1`` in the (Gamma, H_inf) plane (explicit for ``W = 0``, see module docstring).
 
     With adhesion: the height where the last branch floods (:func:`~elastocap.statics.flooding_height`)
@@ -183,8 +226,9 @@ def flood_curve(gamma_min: float = 1e-2, gamma_max: float = 1e5, n: int = 300, *
         s_lo = contact_flood_parameter(max(gamma_min, GAMMA_CONTACT_MIN * (1 + 1e-12)))
         s = np.linspace(s_lo, s_hi, n - n // 3)
         _, a, b = br.contact_ab(s)
-        rows.append(pd.DataFrame({"gamma": a / (2 * br.PI2 * b * b), "hinf": a / (2 * br.PI * b), "c": s,
-                                  "branch": "contact"}))
+        rows.append(
+            pd.DataFrame({"gamma": a / (2 * br.PI2 * b * b), "hinf": a / (2 * br.PI * b), "c": s, "branch": "contact"})
+        )
     return pd.concat(rows, ignore_index=True)
 
 
@@ -197,8 +241,15 @@ def _sheet_flood_curve(gammas: np.ndarray, physics) -> pd.DataFrame:
         last = curve(float(g), physics).pieces[-1]
         if not last.p_hi_open:
             continue  # the curve ends at a fold inside the clamp: no flooding height at this Gamma
-        e = bending_state(last.branch, last.p_hi, float(g), physics.bending, adhesion=physics.adhesion,
-                          edge=physics.edge, poisson_ratio=physics.poisson_ratio)
+        e = bending_state(
+            last.branch,
+            last.p_hi,
+            float(g),
+            physics.bending,
+            adhesion=physics.adhesion,
+            edge=physics.edge,
+            poisson_ratio=physics.poisson_ratio,
+        )
         rows.append({"gamma": float(g), "hinf": last.h_hi, "c": 0.0 if e is None else e.c, "branch": last.branch})
     return pd.DataFrame(rows, columns=["gamma", "hinf", "c", "branch"])
 
@@ -225,10 +276,14 @@ def regime_map(gammas, hinfs, adhesion=None, *, physics=None) -> xr.Dataset:
             "n_contact": (("gamma", "hinf"), grid.n_contact.values, {"long_name": "contacting equilibria"}),
             "n_stable": (("gamma", "hinf"), grid.n_stable.values, {"long_name": "stable equilibria"}),
         },
-        coords={"gamma": ("gamma", g, {"long_name": "deformability Gamma"}),
-                "hinf": ("hinf", h, {"long_name": "clamp height H_inf"})},
-        attrs={"description": "number and type of equilibria (Butler et al. 2019, fig:Multiple Solns)",
-               "adhesion": ph.adhesion},
+        coords={
+            "gamma": ("gamma", g, {"long_name": "deformability Gamma"}),
+            "hinf": ("hinf", h, {"long_name": "clamp height H_inf"}),
+        },
+        attrs={
+            "description": "number and type of equilibria (Butler et al. 2019, fig:Multiple Solns)",
+            "adhesion": ph.adhesion,
+        },
     )
     ds["n_total"] = ds.n_noncontact + ds.n_contact
     return ds

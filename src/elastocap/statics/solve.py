@@ -43,9 +43,9 @@ from . import branches as br
 from ._roots import newton_fdf
 from .compiled import compiled_active, membrane_rows, note_python_call
 from .structure import (  # noqa: F401  (re-exported: the historical home of these names)
-    COMPUTED,
     BRANCH_CONTACT,
     BRANCH_NONCONTACT,
+    COMPUTED,
     CONTACT_END_OFFSET,
     CUSP_GAMMA_BELOW,
     FOLD_XTOL,
@@ -54,9 +54,9 @@ from .structure import (  # noqa: F401  (re-exported: the historical home of the
     UPPER,
     XTOL,
     Fold,
-    at_junction,
     Piece,
     Structure,
+    at_junction,
     contact_flood_parameter,
     dhinf_at,
     hinf_at,
@@ -96,6 +96,7 @@ class Equilibrium:
     """
 
     from .._html import repr_html as _repr_html_  # Jupyter: table and profile plot
+
     gamma: float
     hinf: float
     r_m: float
@@ -132,8 +133,9 @@ class Equilibrium:
         arr = np.asarray(r, dtype=float)
         if np.any(~np.isfinite(arr)) or np.any(arr < 0.0) or np.any(arr > 1.0):
             raise ValueError("`r` must lie in [0, 1].")
-        out = br.profile(arr, gamma=self.gamma, hinf=self.hinf, r_m=self.r_m, h_m=self.h_m, c=self.c,
-                         sigma=self.contact_slope)
+        out = br.profile(
+            arr, gamma=self.gamma, hinf=self.hinf, r_m=self.r_m, h_m=self.h_m, c=self.c, sigma=self.contact_slope
+        )
         return float(out) if np.ndim(r) == 0 else out
 
     def slope(self, r):
@@ -165,14 +167,16 @@ class Equilibrium:
 SMALL_ROOT = 1e-2
 
 
-def make_equilibrium(branch: str, p: float, gamma: float, hinf: float, stable: bool,
-                     physics: Physics = PAPER) -> Equilibrium:
+def make_equilibrium(
+    branch: str, p: float, gamma: float, hinf: float, stable: bool, physics: Physics = PAPER
+) -> Equilibrium:
     """Build an :class:`Equilibrium` of the membrane from a branch parameter (no solving)."""
     adhesion = physics.adhesion
     if branch == BRANCH_NONCONTACT:
         h_m, _ = br.noncontact_state(p, gamma)
-        return Equilibrium(gamma, hinf, p, h_m, 0.0, False, br.force(p, h_m), stable,
-                           br.noncontact_energy(p, h_m, gamma), p, physics)
+        return Equilibrium(
+            gamma, hinf, p, h_m, 0.0, False, br.force(p, h_m), stable, br.noncontact_energy(p, h_m, gamma), p, physics
+        )
     if adhesion == 0.0:
         r_m, h_m, c, _ = br.contact_state(p, gamma)
         contact = c > 0.0
@@ -238,8 +242,7 @@ def statics_physics(physics=None, *, adhesion=None, bending=None, edge=None, poi
                 return _adhesive_statics(adhesion)
         elif type(physics) is Physics and adhesion is None:
             return physics.statics
-    return physics_from(physics, adhesion=adhesion, bending=bending, edge=edge,
-                        poisson_ratio=poisson_ratio).statics
+    return physics_from(physics, adhesion=adhesion, bending=bending, edge=edge, poisson_ratio=poisson_ratio).statics
 
 
 @lru_cache(maxsize=256)
@@ -373,13 +376,20 @@ def flood_reason(gamma, hinf, adhesion=None, *, physics=None) -> str | None:
     if find_equilibria(gamma, hinf, ph):
         return None
     h = curve(gamma, ph).flood_hinf
-    where = f"Gamma = {gamma:g}" + (f", W = {ph.adhesion:g}" if ph.adhesion else "") \
+    where = (
+        f"Gamma = {gamma:g}"
+        + (f", W = {ph.adhesion:g}" if ph.adhesion else "")
         + (f", beta = {ph.bending:g}" if ph.bending else "")
+    )
     if hinf <= h:
-        return (f"no equilibrium with R_M < 1: at {where} the meniscus reaches the clamp "
-                f"(R_M = 1) at H_inf = {h:.6g}, and H_inf = {hinf:g} is at or below it")
-    return (f"no equilibrium with R_M < 1: at {where} every equilibrium branch that reaches "
-            f"H_inf = {hinf:g} has already flooded (R_M = 1)")
+        return (
+            f"no equilibrium with R_M < 1: at {where} the meniscus reaches the clamp "
+            f"(R_M = 1) at H_inf = {h:.6g}, and H_inf = {hinf:g} is at or below it"
+        )
+    return (
+        f"no equilibrium with R_M < 1: at {where} every equilibrium branch that reaches "
+        f"H_inf = {hinf:g} has already flooded (R_M = 1)"
+    )
 
 
 def fold_points(gamma, adhesion=None, *, physics=None) -> list[Fold]:
@@ -402,8 +412,7 @@ def fold_of(gamma, kind: str, adhesion=None, *, physics=None) -> Fold | None:
     and ``"max"`` still work, with a ``DeprecationWarning``.
     """
     if kind in _OLD_KIND:
-        warnings.warn(f"fold kind {kind!r} is deprecated; use {_OLD_KIND[kind]!r}", DeprecationWarning,
-                      stacklevel=2)
+        warnings.warn(f"fold kind {kind!r} is deprecated; use {_OLD_KIND[kind]!r}", DeprecationWarning, stacklevel=2)
         kind = _OLD_KIND[kind]
     if kind not in (LOWER, UPPER):
         raise ValueError(f"`kind` must be 'lower' or 'upper', got {kind!r}.")

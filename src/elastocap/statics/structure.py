@@ -341,8 +341,10 @@ def _noncontact_folds(hi, gamma):
         x_max, f_min = fminbound(lambda r: -br._noncontact_dhinf_scalar(r, gamma), a, hi, xatol=1e-14)
         if -f_min > 0.0:
             brackets = [(a, x_max), (x_max, hi)]
-    out = [brentq(lambda q: br._noncontact_dhinf_scalar(q, gamma), x0, x1, xtol=FOLD_XTOL, rtol=RTOL)
-           for x0, x1 in brackets]
+    out = [
+        brentq(lambda q: br._noncontact_dhinf_scalar(q, gamma), x0, x1, xtol=FOLD_XTOL, rtol=RTOL)
+        for x0, x1 in brackets
+    ]
     return out, math.copysign(1.0, d_lo), math.copysign(1.0, d_hi)
 
 
@@ -352,8 +354,9 @@ def _sharp_contact_folds(lo, hi, gamma):
     a, b = lo + CONTACT_END_OFFSET * (hi - lo), hi - CONTACT_END_OFFSET * (hi - lo)
     d_lo, d_hi = br.contact_dhinf(a, gamma), br.contact_dhinf(b, gamma)
     brackets = [(a, b)] if d_lo * d_hi < 0.0 else []
-    out = [brentq(lambda q: br._contact_dhinf_scalar(q, gamma), x0, x1, xtol=FOLD_XTOL, rtol=RTOL)
-           for x0, x1 in brackets]
+    out = [
+        brentq(lambda q: br._contact_dhinf_scalar(q, gamma), x0, x1, xtol=FOLD_XTOL, rtol=RTOL) for x0, x1 in brackets
+    ]
     return out, math.copysign(1.0, d_lo), math.copysign(1.0, d_hi)
 
 
@@ -372,8 +375,9 @@ def _sharp_structure(gamma: float) -> Structure:
             unstable = not unstable
             folds.append(make_fold(gamma, 0.0, branch, lo, LOWER if prev_sign < 0 else UPPER))
         edges = [lo, *fps, hi]
-        heights = [math.inf if (branch == BRANCH_NONCONTACT and p == 0.0) else hinf_at(branch, p, gamma)
-                   for p in edges]  # each edge once: a fold ends one piece and starts the next
+        heights = [
+            math.inf if (branch == BRANCH_NONCONTACT and p == 0.0) else hinf_at(branch, p, gamma) for p in edges
+        ]  # each edge once: a fold ends one piece and starts the next
         sign = s_first  # sign of dH_inf/dp on the current piece; it flips at every fold
         for k in range(len(edges) - 1):
             a, b = edges[k], edges[k + 1]
@@ -415,8 +419,10 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
         # beyond the representable range the grid overflows (inf/nan): refused just below
         lq, dh = br.adhesive_grid(_GRID_TERMS, gamma, sigma)
     if not lq[-1] < 0.0:
-        raise ValueError(f"gamma = {gamma:g} with adhesion = {adhesion:g} is outside the representable range: "
-                         f"the contacting branch would not flood before 1 - C/R_M = 1e-14.")
+        raise ValueError(
+            f"gamma = {gamma:g} with adhesion = {adhesion:g} is outside the representable range: "
+            f"the contacting branch would not flood before 1 - C/R_M = 1e-14."
+        )
     floods = sampled_zeros(log_q, grid, lq)
     if r_on > 1.0 and lq[0] > 0.0:
         # just below Gamma = 8/pi^2 the branch leaves the onset point outside the clamp and
@@ -444,8 +450,13 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
             continue  # the junction: no stretch between the two branch ends
         h0 = math.inf if k0 == _START else hinf_at(b0, p0, gamma, sigma)
         h1 = hinf_at(b1, p1, gamma, sigma)
-        stretches.append((Piece(b0, p0, p1, h0, h1, True, k1 == _FLOOD, k0 == _FLOOD), k0,
-                          _physical(b0, 0.5 * (p0 + p1), gamma, sigma, r_on)))
+        stretches.append(
+            (
+                Piece(b0, p0, p1, h0, h1, True, k1 == _FLOOD, k0 == _FLOOD),
+                k0,
+                _physical(b0, 0.5 * (p0 + p1), gamma, sigma, r_on),
+            )
+        )
     changes = _mode_changes(stretches, gamma, sigma)
     pieces: list[Piece] = []
     folds: list[Fold] = []
@@ -455,11 +466,24 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
             upper = _is_upper(stretches[i - 1][0], piece)
             modes += changes[i]
             if _physical(piece.branch, piece.p_lo, gamma, sigma, r_on):
-                folds.append(make_fold(gamma, adhesion, piece.branch, piece.p_lo, UPPER if upper else LOWER,
-                                       corner=(k0 == _CORNER)))
+                folds.append(
+                    make_fold(
+                        gamma, adhesion, piece.branch, piece.p_lo, UPPER if upper else LOWER, corner=(k0 == _CORNER)
+                    )
+                )
         if physical:
-            pieces.append(Piece(piece.branch, piece.p_lo, piece.p_hi, piece.h_lo, piece.h_hi, modes == 0,
-                                piece.p_hi_open, piece.p_lo_open))
+            pieces.append(
+                Piece(
+                    piece.branch,
+                    piece.p_lo,
+                    piece.p_hi,
+                    piece.h_lo,
+                    piece.h_hi,
+                    modes == 0,
+                    piece.p_hi_open,
+                    piece.p_lo_open,
+                )
+            )
     flood = pieces[-1].h_hi
     return Structure(gamma, tuple(pieces), tuple(folds), flood, adhesion)
 
@@ -499,15 +523,17 @@ def _mode_changes(stretches, gamma, sigma) -> dict:
         while lo > 0 and stretches[lo][1] == _FLOOD and stretches[lo - 1][0].branch == stretches[lo][0].branch:
             lo -= 1
         hi = i
-        while (hi + 1 < len(stretches) and stretches[hi + 1][1] == _FLOOD
-               and stretches[hi + 1][0].branch == stretches[hi][0].branch):
+        while (
+            hi + 1 < len(stretches)
+            and stretches[hi + 1][1] == _FLOOD
+            and stretches[hi + 1][0].branch == stretches[hi][0].branch
+        ):
             hi += 1
-        runs[i] = (_joined(stretches[lo:i]), _joined(stretches[i:hi + 1]), lo, hi)
+        runs[i] = (_joined(stretches[lo:i]), _joined(stretches[i : hi + 1]), lo, hi)
     changes = {}
     for i in folds:
         before, after, _, _ = runs[i]
-        changes[i] = _mode_change(before, after, _is_upper(before, after), stretches[i][1] == _CORNER,
-                                  gamma, sigma)
+        changes[i] = _mode_change(before, after, _is_upper(before, after), stretches[i][1] == _CORNER, gamma, sigma)
     for _ in range(len(folds)):
         for i in folds:
             if changes[i] is not None:
@@ -523,16 +549,17 @@ def _mode_changes(stretches, gamma, sigma) -> dict:
                 changes[i] = -known[0]
     missing = [i for i in folds if changes[i] is None]
     if missing:  # pragma: no cover - three folds within RESOLVED_SPAN of each other
-        raise ValueError(f"gamma = {gamma:g}: the stability at {len(missing)} fold(s) is not resolved "
-                         "(folds closer in H_inf than floating point can compare).")
+        raise ValueError(
+            f"gamma = {gamma:g}: the stability at {len(missing)} fold(s) is not resolved "
+            "(folds closer in H_inf than floating point can compare)."
+        )
     return changes
 
 
 def _joined(run) -> Piece:
     """Consecutive stretches of one branch (``(piece, mark, physical)``) as one monotone stretch."""
     first, last = run[0][0], run[-1][0]
-    return Piece(first.branch, first.p_lo, last.p_hi, first.h_lo, last.h_hi, True, last.p_hi_open,
-                 first.p_lo_open)
+    return Piece(first.branch, first.p_lo, last.p_hi, first.h_lo, last.h_hi, True, last.p_hi_open, first.p_lo_open)
 
 
 def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, sigma) -> int | None:
@@ -553,8 +580,11 @@ def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, 
     sign = 1.0 if upper else -1.0  # +1 mode when F_after < F_before (upper), > (lower)
     if not corner:
         p = after.p_lo
-        df = br.noncontact_dforce(p, gamma) if after.branch == BRANCH_NONCONTACT else \
-            br.adhesive_contact_dforce(p, gamma, sigma)
+        df = (
+            br.noncontact_dforce(p, gamma)
+            if after.branch == BRANCH_NONCONTACT
+            else br.adhesive_contact_dforce(p, gamma, sigma)
+        )
         if df != 0.0:
             return 1 if sign * df < 0.0 else -1
     if not (_span_resolved(before) and _span_resolved(after)):
@@ -562,8 +592,10 @@ def _mode_change(before: Piece, after: Piece, upper: bool, corner: bool, gamma, 
     h_f = before.h_hi
     span = min(abs(before.h_hi - before.h_lo), abs(after.h_hi - after.h_lo))
     h_test = h_f - sign * MODE_PROBE * span
-    f_before, f_after = (_force_at(piece.branch, _solve_unbounded(piece, gamma, h_test, sigma), gamma, sigma)
-                         for piece in (before, after))
+    f_before, f_after = (
+        _force_at(piece.branch, _solve_unbounded(piece, gamma, h_test, sigma), gamma, sigma)
+        for piece in (before, after)
+    )
     return 1 if sign * (f_after - f_before) < 0.0 else -1
 
 

@@ -20,12 +20,17 @@ import numpy as np
 
 from ..params import GAMMA_MAX, check_gamma, check_hinf
 from . import branches as br
-from .solve import curve, statics_physics
-from .solve import Equilibrium, make_equilibrium
+from .solve import Equilibrium, curve, make_equilibrium, statics_physics
 from .structure import BRANCH_CONTACT, at_junction, hinf_at, piece_parameters, structure
 
-__all__ = ["contact_onset_height", "contact_loss_gamma", "ContactLoss", "adhesive_capacity",
-           "AdhesiveCapacity", "flooding_gamma"]
+__all__ = [
+    "contact_onset_height",
+    "contact_loss_gamma",
+    "ContactLoss",
+    "adhesive_capacity",
+    "AdhesiveCapacity",
+    "flooding_gamma",
+]
 
 #: geometric Gamma grid per decade used to bracket changes of the piece structure
 GAMMA_SCAN_PER_DECADE = 24
@@ -127,8 +132,11 @@ def contact_loss_gamma(hinf, adhesion=None, *, gamma_start=None, physics=None) -
     else:
         g0 = check_gamma(gamma_start)
     if _largest_contact_piece(g0, hinf, ph) is None:
-        raise ValueError(f"no stable contacting equilibrium at gamma = {g0:g}, hinf = {hinf:g}"
-                         + (f", adhesion = {adhesion:g}" if adhesion else "") + ": nothing to lose.")
+        raise ValueError(
+            f"no stable contacting equilibrium at gamma = {g0:g}, hinf = {hinf:g}"
+            + (f", adhesion = {adhesion:g}" if adhesion else "")
+            + ": nothing to lose."
+        )
     n = max(2, int(math.ceil(GAMMA_SCAN_PER_DECADE * (math.log10(g0) + 12.0))))
     grid = np.geomspace(g0, 1e-12, n)
     ok, bad = g0, None
@@ -201,8 +209,9 @@ def adhesive_capacity(gamma, adhesion=None, *, physics=None) -> AdhesiveCapacity
     if not ph.membrane:
         from .bending import bending_adhesive_capacity
 
-        return bending_adhesive_capacity(gamma, bending=ph.bending, adhesion=adhesion, edge=ph.edge,
-                                         poisson_ratio=ph.poisson_ratio)
+        return bending_adhesive_capacity(
+            gamma, bending=ph.bending, adhesion=adhesion, edge=ph.edge, poisson_ratio=ph.poisson_ratio
+        )
     st = structure(gamma, adhesion)
     best = None
     for piece in st.pieces:
@@ -215,7 +224,7 @@ def adhesive_capacity(gamma, adhesion=None, *, physics=None) -> AdhesiveCapacity
         fs = np.array([_state(piece.branch, float(p), gamma, ph).force for p in ps])
         k = int(np.argmax(fs))
         if 0 < k < len(ps) - 1:
-            p_best = _golden_max(lambda p: _state(piece.branch, p, gamma, ph).force, ps[k - 1], ps[k + 1])
+            p_best = _golden_max(lambda p, b=piece.branch: _state(b, p, gamma, ph).force, ps[k - 1], ps[k + 1])
             where = "interior"
         elif k == len(ps) - 1:
             p_best, where = float(ps[-1]), ("flood" if piece.p_hi_open else "fold")
@@ -225,8 +234,9 @@ def adhesive_capacity(gamma, adhesion=None, *, physics=None) -> AdhesiveCapacity
         if best is None or e.force > best[0].force:
             best = (e, where)
     e, where = best
-    return AdhesiveCapacity(gamma, adhesion, float(e.force), float(e.hinf), where != "flood", where,
-                            float(e.r_m), float(e.h_m), float(e.c))
+    return AdhesiveCapacity(
+        gamma, adhesion, float(e.force), float(e.hinf), where != "flood", where, float(e.r_m), float(e.h_m), float(e.c)
+    )
 
 
 def _state(branch, p, gamma, physics) -> Equilibrium:

@@ -22,10 +22,15 @@ from __future__ import annotations
 from .._lazy import lazy_exports
 
 _LAZY = {
-    "run_sweep": "engine", "SweepReport": "engine",
+    "run_sweep": "engine",
+    "SweepReport": "engine",
     "load_sweep": "load",
-    "SweepSpec": "spec", "parse_param": "spec", "point_id": "spec",
-    "TASKS": "tasks", "TaskSpec": "tasks", "register_task": "tasks",
+    "SweepSpec": "spec",
+    "parse_param": "spec",
+    "point_id": "spec",
+    "TASKS": "tasks",
+    "TaskSpec": "tasks",
+    "register_task": "tasks",
 }
 
 __all__ = list(_LAZY)

@@ -87,8 +87,10 @@ def _quiet_if_orphaned(prog: str) -> str:
     more (its semaphores are gone) and would print that traceback; with its parent alive it
     fails as before.
     """
-    return (f"import os\ntry:\n    {prog}\nexcept SystemExit:\n    raise\nexcept BaseException:\n"
-            f"    if os.getppid() != {os.getpid()}:\n        os._exit(1)\n    raise\n")
+    return (
+        f"import os\ntry:\n    {prog}\nexcept SystemExit:\n    raise\nexcept BaseException:\n"
+        f"    if os.getppid() != {os.getpid()}:\n        os._exit(1)\n    raise\n"
+    )
 
 
 def _spawn_ignoring_sigint(path, args, passfds) -> int:
@@ -105,8 +107,9 @@ def _spawn_ignoring_sigint(path, args, passfds) -> int:
         args[-2] = _quiet_if_orphaned(args[-2])
     if "resource_tracker" in args[-1]:
         args.insert(1, "-Wignore::UserWarning:multiprocessing.resource_tracker")
-    proc = subprocess.Popen(args, executable=path, pass_fds=tuple(sorted(map(int, passfds))), close_fds=True,
-                            preexec_fn=_ignore_sigint)
+    proc = subprocess.Popen(
+        args, executable=path, pass_fds=tuple(sorted(map(int, passfds))), close_fds=True, preexec_fn=_ignore_sigint
+    )
     _SPAWNED.append(proc)  # never polled either: that would reap the process too
     return proc.pid
 
@@ -175,8 +178,13 @@ class _Local:
             self._instances = SpecCluster._instances
             self._before = set(map(id, self._instances))
             with dask.config.set(LOCAL_SCHEDULER_CONFIG):
-                self.cluster = LocalCluster(n_workers=self.workers, processes=True, threads_per_worker=1,
-                                            dashboard_address=":0", silence_logs=CLUSTER_LOG_LEVEL)
+                self.cluster = LocalCluster(
+                    n_workers=self.workers,
+                    processes=True,
+                    threads_per_worker=1,
+                    dashboard_address=":0",
+                    silence_logs=CLUSTER_LOG_LEVEL,
+                )
             if self.abandoned:  # Ctrl-C came while it started: it is not to be used, nor closed at exit
                 self.abandon()
                 return
@@ -193,8 +201,9 @@ class _Local:
     def start(self, meanwhile=None):
         threads = [threading.Thread(target=self._start, name="elastocap-sweep-cluster", daemon=True)]
         if meanwhile is not None:
-            threads.append(threading.Thread(target=self._run, args=(meanwhile,), name="elastocap-sweep-prepare",
-                                            daemon=True))
+            threads.append(
+                threading.Thread(target=self._run, args=(meanwhile,), name="elastocap-sweep-prepare", daemon=True)
+            )
         for thread in threads:
             thread.start()
         for thread in threads:

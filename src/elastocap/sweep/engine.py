@@ -147,15 +147,15 @@ def _check_task(spec: SweepSpec, local: bool) -> None:
 
 
 def _check_options(workers, scheduler, batch_size, store) -> None:
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or not 1 <= workers <= MAX_LOCAL_WORKERS):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or not 1 <= workers <= MAX_LOCAL_WORKERS
+    ):
         raise ValueError(f"`workers` must be an integer from 1 to {MAX_LOCAL_WORKERS}, got {workers!r}.")
     if scheduler is not None:
         _check_scheduler(scheduler)
         if workers is not None:
             raise ValueError("give either `workers` (local cluster) or `scheduler`, not both.")
-    if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int)
-                                   or batch_size < 1):
+    if batch_size is not None and (isinstance(batch_size, bool) or not isinstance(batch_size, int) or batch_size < 1):
         raise ValueError(f"`batch_size` must be a positive integer, got {batch_size!r}.")
     if not isinstance(store, (str, os.PathLike)) or not str(store).strip():
         raise ValueError(f"`store` must be a directory name, got {store!r}.")
@@ -171,14 +171,23 @@ def _progress_bar(total: int, initial: int, enabled):
         enabled = sys.stderr.isatty()
     from tqdm.auto import tqdm
 
-    return tqdm(total=total, initial=initial, disable=not enabled, file=sys.stderr,
-                unit="task", desc="sweep")
+    return tqdm(total=total, initial=initial, disable=not enabled, file=sys.stderr, unit="task", desc="sweep")
 
 
-def run_sweep(function: str | None = None, *, grid: dict | None = None, points: list | None = None,
-              store, fixed: dict | None = None, workers: int | None = None,
-              scheduler: str | None = None, resume: bool = False, retry_failed: bool = False,
-              batch_size: int | None = None, progress: bool | None = None) -> SweepReport:
+def run_sweep(
+    function: str | None = None,
+    *,
+    grid: dict | None = None,
+    points: list | None = None,
+    store,
+    fixed: dict | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    resume: bool = False,
+    retry_failed: bool = False,
+    batch_size: int | None = None,
+    progress: bool | None = None,
+) -> SweepReport:
     """Run ``function`` over a grid or list of points, recording results in ``store``.
 
     Parameters
@@ -276,8 +285,12 @@ def _prepare() -> None:
 
 def _warm_up_writer() -> None:
     """Write a shard in memory once, in this thread, while the first batches run."""
-    pack_shard("warm-up", columns_of_rows([{"id": "0" * 16, "status": "ok", "error": "", "elapsed": 0.0,
-                                            "outputs": {"x": 0.0, "s": ""}}]))
+    pack_shard(
+        "warm-up",
+        columns_of_rows(
+            [{"id": "0" * 16, "status": "ok", "error": "", "elapsed": 0.0, "outputs": {"x": 0.0, "s": ""}}]
+        ),
+    )
 
 
 def _resume(path, spec, function, workers, scheduler, retry_failed, batch_size, progress) -> SweepReport:
@@ -302,10 +315,12 @@ def _warn_versions(st: SweepStore) -> None:
     now = worker_version()
     other = sorted(v or "an unrecorded version" for v in st.versions if v != now)
     if other:
-        warnings.warn(f"sweep store {str(st.path)!r} keeps points computed by elastocap {', '.join(other)}; this "
-                      f"resume computes the others with {now}. Each point keeps the version that computed it "
-                      "(load_sweep's `elastocap_version`); start a new store to compute all with one version.",
-                      stacklevel=3)
+        warnings.warn(
+            f"sweep store {str(st.path)!r} keeps points computed by elastocap {', '.join(other)}; this "
+            f"resume computes the others with {now}. Each point keeps the version that computed it "
+            "(load_sweep's `elastocap_version`); start a new store to compute all with one version.",
+            stacklevel=3,
+        )
 
 
 class _Plan:
@@ -394,15 +409,26 @@ class _Plan:
             pass
 
 
-def _report(st: SweepStore, plan: _Plan, scheduler, *, n_run, n_failed, workers, elapsed,
-            startup) -> SweepReport:
+def _report(st: SweepStore, plan: _Plan, scheduler, *, n_run, n_failed, workers, elapsed, startup) -> SweepReport:
     n_total, skipped = plan.n_total, plan.skipped
-    return SweepReport(store=str(st.path), function=st.spec.function, n_total=n_total, n_run=n_run,
-                       n_failed=n_failed, n_skipped=skipped, n_pending=n_total - skipped - n_run,
-                       n_batches=plan.n_batches, workers=workers, scheduler=scheduler or "local",
-                       elapsed=elapsed, startup=startup, rate=n_run / elapsed if elapsed > 0 else 0.0,
-                       n_failed_total=plan.failed_kept + n_failed, n_damaged=plan.n_damaged,
-                       damage=tuple(str(d) for d in st.damage))
+    return SweepReport(
+        store=str(st.path),
+        function=st.spec.function,
+        n_total=n_total,
+        n_run=n_run,
+        n_failed=n_failed,
+        n_skipped=skipped,
+        n_pending=n_total - skipped - n_run,
+        n_batches=plan.n_batches,
+        workers=workers,
+        scheduler=scheduler or "local",
+        elapsed=elapsed,
+        startup=startup,
+        rate=n_run / elapsed if elapsed > 0 else 0.0,
+        n_failed_total=plan.failed_kept + n_failed,
+        n_damaged=plan.n_damaged,
+        damage=tuple(str(d) for d in st.damage),
+    )
 
 
 def _lost(chunk, fut) -> dict:
@@ -412,8 +438,12 @@ def _lost(chunk, fut) -> dict:
     except Exception as exc:  # noqa: BLE001 - cancelled or unreachable: still lost
         err = f"batch lost: {type(exc).__name__}"
     ids = id_strings(chunk[0]) if isinstance(chunk, tuple) else [pid for pid, _ in chunk]
-    return columns_of_rows([{"id": pid, "status": "failed", "error": err, "elapsed": float("nan"),
-                             "outputs": {}, "version": ""} for pid in ids])
+    return columns_of_rows(
+        [
+            {"id": pid, "status": "failed", "error": err, "elapsed": float("nan"), "outputs": {}, "version": ""}
+            for pid in ids
+        ]
+    )
 
 
 class _Run:
@@ -438,8 +468,9 @@ class _Run:
             if nxt is None:
                 return
             bid, chunk = nxt
-            fut = self.client.submit(run_chunk, task.target, chunk, fixed, task.batched,
-                                     key=f"elastocap-sweep-{bid}", pure=False)
+            fut = self.client.submit(
+                run_chunk, task.target, chunk, fixed, task.batched, key=f"elastocap-sweep-{bid}", pure=False
+            )
             self.inflight[fut.key] = (bid, chunk, fut)
             fut.add_done_callback(self.done.put)
 
@@ -485,16 +516,22 @@ class _Run:
         if bar is not None:
             plan = self.plan
             new_skipped, self.shown_skipped = plan.skipped - self.shown_skipped, plan.skipped
-            bar.set_postfix(done=plan.skipped - plan.failed_kept + self.n_run - self.n_failed,
-                            failed=plan.failed_kept + self.n_failed,
-                            remaining=plan.n_total - plan.skipped - self.n_run, refresh=False)
+            bar.set_postfix(
+                done=plan.skipped - plan.failed_kept + self.n_run - self.n_failed,
+                failed=plan.failed_kept + self.n_failed,
+                remaining=plan.n_total - plan.skipped - self.n_run,
+                refresh=False,
+            )
             bar.update(n + new_skipped)
 
     def due(self) -> bool:
         if not self.parts:
             return False
-        return (not self.inflight or sum(len(p["id"]) for p in self.parts) >= COMMIT_POINTS
-                or time.monotonic() - self.since >= self.interval)
+        return (
+            not self.inflight
+            or sum(len(p["id"]) for p in self.parts) >= COMMIT_POINTS
+            or time.monotonic() - self.since >= self.interval
+        )
 
     def loop(self, bar) -> None:
         self.submit()
@@ -538,5 +575,13 @@ def _execute(st: SweepStore, plan: _Plan, conn, scheduler, progress) -> SweepRep
     finally:
         if bar is not None:
             bar.close()
-    return _report(st, plan, scheduler, n_run=run.n_run, n_failed=run.n_failed, workers=conn.workers,
-                   elapsed=elapsed, startup=conn.startup)
+    return _report(
+        st,
+        plan,
+        scheduler,
+        n_run=run.n_run,
+        n_failed=run.n_failed,
+        workers=conn.workers,
+        elapsed=elapsed,
+        startup=conn.startup,
+    )

@@ -99,9 +99,11 @@ class StoreDir:
         return str(self.path / sub / name if sub else self.path / name)
 
     def _refuse(self, rel: str, what: str) -> UnsafeStoreError:
-        return UnsafeStoreError(f"sweep store {str(self.path)!r} is refused, nothing in it was touched: "
-                                f"{rel} {what}; a store holds only its own regular files and directories "
-                                "(copy it without links, e.g. `cp -rL`, or start a new store).")
+        return UnsafeStoreError(
+            f"sweep store {str(self.path)!r} is refused, nothing in it was touched: "
+            f"{rel} {what}; a store holds only its own regular files and directories "
+            "(copy it without links, e.g. `cp -rL`, or start a new store)."
+        )
 
     def dir_fd(self, sub: str | None, create: bool = False) -> int:
         """Descriptor of the store or of its subdirectory ``sub`` (never through a link)."""
@@ -163,8 +165,10 @@ class StoreDir:
             if name in self.files and not stat.S_ISREG(st.st_mode):
                 raise self._refuse(name, f"is {kind}, not a file")
             if name in self.in_place and st.st_nlink != 1:
-                raise self._refuse(name, f"has {st.st_nlink} hard links: appending to it would change "
-                                         "the same file under its other names")
+                raise self._refuse(
+                    name,
+                    f"has {st.st_nlink} hard links: appending to it would change the same file under its other names",
+                )
             if name in SUBDIRS:
                 if not stat.S_ISDIR(st.st_mode):
                     raise self._refuse(f"{name}/", f"is {kind}, not a directory")
@@ -229,7 +233,7 @@ class StoreDir:
             try:
                 view = memoryview(data)
                 while view:
-                    view = view[os.write(fd, view):]
+                    view = view[os.write(fd, view) :]
                 os.fsync(fd)
             finally:
                 os.close(fd)
@@ -246,7 +250,7 @@ class StoreDir:
         try:
             view = memoryview(data)
             while view:
-                view = view[os.write(fd, view):]
+                view = view[os.write(fd, view) :]
             os.fsync(fd)
         finally:
             os.close(fd)

@@ -179,30 +179,42 @@ def load_sweep(path):
     for k in out_names:
         name = k if k not in coords and k not in _BOOKKEEPING and k != "task_id" else f"out_{k}"
         data[name] = var(outs[k], {"description": described.get(k, "")})
-    data["status"] = var(status, {"description": "ok, failed (see error), pending (not run yet) or "
-                                            "damaged (its record is damaged; resume to recompute)"})
+    data["status"] = var(
+        status,
+        {
+            "description": "ok, failed (see error), pending (not run yet) or "
+            "damaged (its record is damaged; resume to recompute)"
+        },
+    )
     data["error"] = var(error, {"description": "error text of a failed point"})
     data["elapsed"] = var(elapsed, {"description": "wall time of the point on its worker", "units": "s"})
     data["task_id"] = var(np.asarray(spec.ids(), dtype=object), {"description": "deterministic id of the point"})
-    data["elastocap_version"] = var(version, {"description": "elastocap version that computed the point "
-                                              "('' if pending, damaged or not recorded)"})
+    data["elastocap_version"] = var(
+        version, {"description": "elastocap version that computed the point ('' if pending, damaged or not recorded)"}
+    )
 
     counts = {s: int(np.sum(status == s)) for s in ("ok", "failed", "pending", "damaged")}
     if damage:
-        warnings.warn(f"sweep store {str(path)!r} is damaged ({'; '.join(map(str, damage))}): "
-                      f"{counts['damaged']} point(s) marked 'damaged'; resume the sweep to recompute them.",
-                      stacklevel=2)
+        warnings.warn(
+            f"sweep store {str(path)!r} is damaged ({'; '.join(map(str, damage))}): "
+            f"{counts['damaged']} point(s) marked 'damaged'; resume the sweep to recompute them.",
+            stacklevel=2,
+        )
     attrs = {
         "function": spec.function,
         "kind": spec.kind,
         "fixed": json.dumps(spec.fixed),
         "parameters": json.dumps(meta["spec"].get("axes") or meta["spec"].get("points")),
-        "n_ok": counts["ok"], "n_failed": counts["failed"], "n_pending": counts["pending"],
-        "n_damaged": counts["damaged"], "damage": "; ".join(map(str, damage)),
-        "store_format": meta["format"], "elastocap_version": meta.get("elastocap_version", ""),
+        "n_ok": counts["ok"],
+        "n_failed": counts["failed"],
+        "n_pending": counts["pending"],
+        "n_damaged": counts["damaged"],
+        "damage": "; ".join(map(str, damage)),
+        "store_format": meta["format"],
+        "elastocap_version": meta.get("elastocap_version", ""),
         "point_versions": ", ".join(sorted({v for v in version if v})),
         "created": meta.get("created", ""),
         "nan_means": "absent (e.g. fewer equilibria than the branch index), failed or pending; "
-                     f"see status. {ABSENT_NOTE}",
+        f"see status. {ABSENT_NOTE}",
     }
     return xr.Dataset(data, coords=coords, attrs=attrs)

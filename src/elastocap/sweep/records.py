@@ -26,10 +26,29 @@ import numpy as np
 from .fs import StoreDir, is_shard_name
 from .spec import SweepSpec, id_integers, id_strings
 
-__all__ = ["STORE_FORMAT", "LEGACY_FORMAT", "SPEC_FILE", "MANIFEST_FILE", "SHARD_DIR", "DAMAGED_DIR",
-           "LOCK_FILE", "NETCDF_ENGINE", "POINT_STATUSES", "DamagedStoreError", "Damage", "open_dir",
-           "record_problem", "scan_manifest", "shard_problem", "read_shard", "pack_shard", "columns_of_rows",
-           "load_meta", "spec_of", "meta_of"]
+__all__ = [
+    "STORE_FORMAT",
+    "LEGACY_FORMAT",
+    "SPEC_FILE",
+    "MANIFEST_FILE",
+    "SHARD_DIR",
+    "DAMAGED_DIR",
+    "LOCK_FILE",
+    "NETCDF_ENGINE",
+    "POINT_STATUSES",
+    "DamagedStoreError",
+    "Damage",
+    "open_dir",
+    "record_problem",
+    "scan_manifest",
+    "shard_problem",
+    "read_shard",
+    "pack_shard",
+    "columns_of_rows",
+    "load_meta",
+    "spec_of",
+    "meta_of",
+]
 
 #: format of the stores this version writes (task ids cover the fixed arguments)
 STORE_FORMAT = "elastocap-sweep/2"
@@ -79,6 +98,7 @@ def open_dir(path) -> StoreDir:
 
 def _loads(data: bytes):
     """``json.loads`` that refuses NaN/Infinity and turns any failure, deep nesting included, into ValueError."""
+
     def constant(name):
         raise ValueError(f"{name} is not a JSON number")
 
@@ -93,8 +113,11 @@ def record_problem(rec) -> str | None:
     if not isinstance(rec, dict):
         return "not a JSON object"
     shard, points, status = rec.get("shard"), rec.get("points"), rec.get("status")
-    if not isinstance(shard, str) or not shard.startswith(f"{SHARD_DIR}/") \
-            or not is_shard_name(shard[len(SHARD_DIR) + 1:]):
+    if (
+        not isinstance(shard, str)
+        or not shard.startswith(f"{SHARD_DIR}/")
+        or not is_shard_name(shard[len(SHARD_DIR) + 1 :])
+    ):
         return "no valid `shard` (a shard file name inside shards/)"
     if not isinstance(points, list) or not _are_ids(points):
         return "no valid `points`"
@@ -107,7 +130,9 @@ def record_problem(rec) -> str | None:
     for key in ("sha256", "spec_sha256"):
         if key in rec and not isinstance(rec[key], str):
             return f"no valid `{key}`"
-    if "versions" in rec and not (isinstance(rec["versions"], list) and all(isinstance(v, str) for v in rec["versions"])):
+    if "versions" in rec and not (
+        isinstance(rec["versions"], list) and all(isinstance(v, str) for v in rec["versions"])
+    ):
         return "no valid `versions`"
     return None
 
@@ -149,7 +174,7 @@ def read_shard(fs: StoreDir, rec: dict) -> tuple[bytes | None, str | None]:
     The size and SHA-256 recorded in the manifest are compared with the file's (stores
     written before they were recorded have their shard opened instead).
     """
-    name = rec["shard"][len(SHARD_DIR) + 1:]
+    name = rec["shard"][len(SHARD_DIR) + 1 :]
     st = fs.lstat(name, SHARD_DIR)
     if st is None:
         return None, "shard file missing"
@@ -193,10 +218,14 @@ def columns_of_rows(rows: list[dict]) -> dict:
             outputs[k] = np.array(["" if v is None else str(v) for v in vals], dtype=object)
         else:
             outputs[k] = np.array([math.nan if v is None else float(v) for v in vals], dtype=float)
-    return {"id": id_integers([r["id"] for r in rows]), "status": [r["status"] for r in rows],
-            "error": [r["error"] or "" for r in rows],
-            "elapsed": np.array([r["elapsed"] for r in rows], dtype=float),
-            "version": [r.get("version", "") for r in rows], "outputs": outputs}
+    return {
+        "id": id_integers([r["id"] for r in rows]),
+        "status": [r["status"] for r in rows],
+        "error": [r["error"] or "" for r in rows],
+        "elapsed": np.array([r["elapsed"] for r in rows], dtype=float),
+        "version": [r.get("version", "") for r in rows],
+        "outputs": outputs,
+    }
 
 
 def concat_columns(parts: list[dict]) -> dict:
@@ -248,10 +277,15 @@ def pack_shard(batch_id: str, cols: dict) -> bytes:
     for j, k in enumerate(numeric):
         values[:, j] = np.asarray(cols["outputs"][k], dtype=float)
     codes = status_codes(cols["status"])
-    data = {"status": ("point", codes, {"flag_values": np.arange(len(POINT_STATUSES), dtype=np.uint8),
-                                        "flag_meanings": " ".join(POINT_STATUSES)}),
-            "elapsed": ("point", np.asarray(cols["elapsed"], dtype=float), {"units": "s"}),
-            "values": (("point", "output"), values)}
+    data = {
+        "status": (
+            "point",
+            codes,
+            {"flag_values": np.arange(len(POINT_STATUSES), dtype=np.uint8), "flag_meanings": " ".join(POINT_STATUSES)},
+        ),
+        "elapsed": ("point", np.asarray(cols["elapsed"], dtype=float), {"units": "s"}),
+        "values": (("point", "output"), values),
+    }
     failed = np.flatnonzero(codes != 0)
     if len(failed):
         data["failed_point"] = ("failed", failed.astype(np.int64))
@@ -297,9 +331,16 @@ def unpack_shard(data: bytes) -> dict:
         versions = np.asarray(json.loads(ds.attrs.get("elastocap_versions", '[""]')) or [""], dtype=object)
         version = versions[ds["version"].values] if "version" in ds else np.full(n, versions[0], dtype=object)
     names = [str(o) for o in ds["output"].values] if "output" in ds.coords else []
-    return {"point": point, "names": names, "status": status, "error": error, "elapsed": ds["elapsed"].values,
-            "version": version, "values": ds["values"].values if "values" in ds else np.empty((n, 0)),
-            "strings": {name[4:]: ds[name].values for name in ds.data_vars if name.startswith("str_")}}
+    return {
+        "point": point,
+        "names": names,
+        "status": status,
+        "error": error,
+        "elapsed": ds["elapsed"].values,
+        "version": version,
+        "values": ds["values"].values if "values" in ds else np.empty((n, 0)),
+        "strings": {name[4:]: ds[name].values for name in ds.data_vars if name.startswith("str_")},
+    }
 
 
 # ----------------------------------------------------------------------------- sweep.json
@@ -314,9 +355,14 @@ def meta_of(spec: SweepSpec, **extra) -> bytes:
 
     from .._version import __version__
 
-    meta = {"format": STORE_FORMAT, "elastocap_version": __version__,
-            "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()), "spec": spec.to_json(),
-            "spec_sha256": spec.digest(), **extra}
+    meta = {
+        "format": STORE_FORMAT,
+        "elastocap_version": __version__,
+        "created": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "spec": spec.to_json(),
+        "spec_sha256": spec.digest(),
+        **extra,
+    }
     return json.dumps(meta, indent=1).encode()
 
 
@@ -343,8 +389,9 @@ def load_meta(fs: StoreDir) -> dict:
     if "format" not in meta:
         raise DamagedStoreError(f"{damaged} has no `format`.")
     if meta.get("format") not in (STORE_FORMAT, LEGACY_FORMAT):
-        raise ValueError(f"{str(path)!r} has store format {repr(meta.get('format'))[:QUOTE_CHARS]}, "
-                         f"expected {STORE_FORMAT!r}.")
+        raise ValueError(
+            f"{str(path)!r} has store format {repr(meta.get('format'))[:QUOTE_CHARS]}, expected {STORE_FORMAT!r}."
+        )
     if not isinstance(meta.get("spec"), dict):
         raise DamagedStoreError(f"{damaged} has no `spec`.")
     if "spec_sha256" in meta and meta["spec_sha256"] != spec_digest(meta["spec"]):
@@ -357,5 +404,7 @@ def spec_of(fs: StoreDir, meta: dict) -> SweepSpec:
     try:
         return SweepSpec.from_json(meta["spec"], legacy_ids=meta.get("format") == LEGACY_FORMAT)
     except (KeyError, TypeError, ValueError, AttributeError, RecursionError) as exc:
-        raise DamagedStoreError(f"sweep store {str(fs.path)!r} is damaged: {SPEC_FILE} holds no valid `spec` "
-                                f"({type(exc).__name__}: {str(exc)[:QUOTE_CHARS]}).") from None
+        raise DamagedStoreError(
+            f"sweep store {str(fs.path)!r} is damaged: {SPEC_FILE} holds no valid `spec` "
+            f"({type(exc).__name__}: {str(exc)[:QUOTE_CHARS]})."
+        ) from None

@@ -82,16 +82,16 @@ def parse_param(text: str) -> tuple[str, list]:
             count = max(0, math.ceil((stop - start) / step))
         else:
             if nums is None or len(nums) != 3 or not float(nums[2]).is_integer() or nums[2] < 1:
-                raise ValueError(
-                    f"`--param {name}`: {head} needs START:STOP:NUM with integer NUM >= 1, got {spec!r}."
-                )
+                raise ValueError(f"`--param {name}`: {head} needs START:STOP:NUM with integer NUM >= 1, got {spec!r}.")
             if head == "geomspace" and nums[0] * nums[1] <= 0:
-                raise ValueError(f"`--param {name}`: geomspace needs START and STOP of the same sign, "
-                                 f"not zero, got {spec!r}.")
+                raise ValueError(
+                    f"`--param {name}`: geomspace needs START and STOP of the same sign, not zero, got {spec!r}."
+                )
             count = int(nums[2])
         if count > MAX_POINTS:  # refused before numpy allocates it
-            raise ValueError(f"`--param {name}`: {spec!r} has {count:.4g} values; a sweep may hold at most "
-                             f"{MAX_POINTS} points.")
+            raise ValueError(
+                f"`--param {name}`: {spec!r} has {count:.4g} values; a sweep may hold at most {MAX_POINTS} points."
+            )
         if head == "arange":
             values = np.arange(start, stop, step).tolist()
         else:
@@ -160,7 +160,7 @@ def _grid_id_rows(function: str, axes: dict, fixed: dict | None):
     for combo in itertools.product(*(pieces[name] for name in outer)):
         by_name = dict(zip(outer, combo))
         before = "".join(by_name[name] + "," for name in ordered[:j])
-        after = "".join("," + by_name[name] for name in ordered[j + 1:])
+        after = "".join("," + by_name[name] for name in ordered[j + 1 :])
         start = hashlib.sha1((head + before).encode()).copy
         tail = (after + "}}").encode()
         buf = bytearray()
@@ -175,7 +175,7 @@ def _grid_id_rows(function: str, axes: dict, fixed: dict | None):
 def id_strings(ids) -> list[str]:
     """Task ids as the hex strings :func:`point_id` gives, from :meth:`SweepSpec.id_array` integers."""
     text = np.asarray(ids, dtype=np.uint64).astype(">u8").tobytes().hex()
-    return [text[i:i + ID_LENGTH] for i in range(0, len(text), ID_LENGTH)]
+    return [text[i : i + ID_LENGTH] for i in range(0, len(text), ID_LENGTH)]
 
 
 def id_text(ids, sep: str = ",", quote: str = "") -> str:
@@ -185,12 +185,12 @@ def id_text(ids, sep: str = ",", quote: str = "") -> str:
     hexes = np.frombuffer(ids.astype(">u8").tobytes().hex().encode("ascii"), dtype=np.uint8)
     q, s = (np.frombuffer(x.encode("ascii"), dtype=np.uint8) for x in (quote, sep))
     rows = np.empty((len(ids), 2 * len(q) + ID_LENGTH + len(s)), dtype=np.uint8)
-    rows[:, :len(q)] = q
-    rows[:, len(q):len(q) + ID_LENGTH] = hexes.reshape(-1, ID_LENGTH)
-    rows[:, len(q) + ID_LENGTH:2 * len(q) + ID_LENGTH] = q
-    rows[:, 2 * len(q) + ID_LENGTH:] = s
+    rows[:, : len(q)] = q
+    rows[:, len(q) : len(q) + ID_LENGTH] = hexes.reshape(-1, ID_LENGTH)
+    rows[:, len(q) + ID_LENGTH : 2 * len(q) + ID_LENGTH] = q
+    rows[:, 2 * len(q) + ID_LENGTH :] = s
     data = rows.tobytes()
-    return data[:max(0, len(data) - len(s))].decode("ascii")
+    return data[: max(0, len(data) - len(s))].decode("ascii")
 
 
 def id_integers(ids) -> np.ndarray:
@@ -334,13 +334,12 @@ class SweepSpec:
         cached = self.__dict__.get("_id_array")
         if cached is not None:
             for start in range(0, len(cached), size):
-                yield start, cached[start:start + size]
+                yield start, cached[start : start + size]
             return
         fixed = None if self.legacy_ids else self.fixed
         if self.axes is None:
             for start in range(0, len(self.points), size):
-                yield start, id_integers([point_id(self.function, p, fixed)
-                                          for p in self.points[start:start + size]])
+                yield start, id_integers([point_id(self.function, p, fixed) for p in self.points[start : start + size]])
             return
         start, rows, n = 0, [], 0
         for row in _grid_id_rows(self.function, self.axes, fixed):
@@ -366,8 +365,10 @@ class SweepSpec:
             names = list(dict.fromkeys(k for p in pts for k in p))
             lacking = [k for k in names if any(k not in p for p in pts) and k not in (defaults or {})]
             if lacking:
-                raise ValueError(f"a batched task needs the same parameters at every point of the list "
-                                 f"(`{lacking[0]}` is missing at some point and has no default)")
+                raise ValueError(
+                    f"a batched task needs the same parameters at every point of the list "
+                    f"(`{lacking[0]}` is missing at some point and has no default)"
+                )
             return {k: _array([p.get(k, (defaults or {}).get(k)) for p in pts]) for k in names}
         subs = np.unravel_index(indices, self.shape)
         return {name: _array(self.axes[name])[sub] for name, sub in zip(self.axes, subs)}
@@ -416,8 +417,9 @@ class SweepSpec:
             if len(set(map(str, names))) != len(names):
                 raise ValueError("`axes` names an axis twice.")
             axes = dict((k, v) for k, v in axes)
-        return cls(data["function"], axes=axes, points=data.get("points"), fixed=data.get("fixed", {}),
-                   legacy_ids=legacy_ids)
+        return cls(
+            data["function"], axes=axes, points=data.get("points"), fixed=data.get("fixed", {}), legacy_ids=legacy_ids
+        )
 
 
 def _array(values: list) -> np.ndarray:

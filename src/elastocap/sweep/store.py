@@ -45,15 +45,48 @@ import numpy as np
 
 from ..safe_write import OutputPathError, check_output_dir
 from .fs import TEMP_NAME, StoreDir, is_shard_name
-from .records import (DAMAGED_DIR, LEGACY_FORMAT, LOCK_FILE, MANIFEST_FILE, NETCDF_ENGINE, POINT_STATUSES,
-                      SHARD_DIR, SPEC_FILE, STORE_FORMAT, Damage, DamagedStoreError, columns_of_rows, load_meta,
-                      meta_of, open_dir, pack_shard, read_shard, scan_manifest as _scan_manifest, spec_of,
-                      status_codes)
+from .records import (
+    DAMAGED_DIR,
+    LEGACY_FORMAT,
+    LOCK_FILE,
+    MANIFEST_FILE,
+    NETCDF_ENGINE,
+    POINT_STATUSES,
+    SHARD_DIR,
+    SPEC_FILE,
+    STORE_FORMAT,
+    Damage,
+    DamagedStoreError,
+    columns_of_rows,
+    load_meta,
+    meta_of,
+    open_dir,
+    pack_shard,
+    read_shard,
+    spec_of,
+    status_codes,
+)
+from .records import scan_manifest as _scan_manifest
 from .spec import SweepSpec, id_integers, id_text
 
-__all__ = ["SweepStore", "STORE_FORMAT", "LEGACY_FORMAT", "DamagedStoreError", "Damage", "scan_store",
-           "scan_manifest", "read_manifest", "holds_sweep", "load_meta", "load_spec", "shard_problem",
-           "NETCDF_ENGINE", "MANIFEST_FILE", "SPEC_FILE", "STATUS_CODES"]
+__all__ = [
+    "SweepStore",
+    "STORE_FORMAT",
+    "LEGACY_FORMAT",
+    "DamagedStoreError",
+    "Damage",
+    "scan_store",
+    "scan_manifest",
+    "read_manifest",
+    "holds_sweep",
+    "load_meta",
+    "load_spec",
+    "shard_problem",
+    "NETCDF_ENGINE",
+    "MANIFEST_FILE",
+    "SPEC_FILE",
+    "STATUS_CODES",
+]
 
 #: compact status codes of :meth:`SweepStore.finished_arrays`
 STATUS_CODES = {s: i for i, s in enumerate(POINT_STATUSES)}
@@ -140,8 +173,10 @@ def load_spec(path, meta: dict | None = None) -> SweepSpec:
 
 
 def _store_error(path, exc: OSError, doing: str) -> OutputPathError:
-    return OutputPathError(f"`store` {str(path)!r}: cannot {doing} ({exc.strerror or type(exc).__name__}); "
-                           "a store is resumed where it can be written.")
+    return OutputPathError(
+        f"`store` {str(path)!r}: cannot {doing} ({exc.strerror or type(exc).__name__}); "
+        "a store is resumed where it can be written."
+    )
 
 
 class SweepStore:
@@ -190,8 +225,10 @@ class SweepStore:
         """
         path = Path(path)
         if holds_sweep(path):
-            raise ValueError(f"`store` {str(path)!r} already holds a sweep; pass resume=True (--resume) "
-                             "to continue it or choose a new path.")
+            raise ValueError(
+                f"`store` {str(path)!r} already holds a sweep; pass resume=True (--resume) "
+                "to continue it or choose a new path."
+            )
         return check_output_dir(path, what="`store`")
 
     @classmethod
@@ -240,10 +277,20 @@ class SweepStore:
             raise
         try:
             if rebuild:
-                fs.write_atomic(SPEC_FILE, meta_of(stored, elastocap_version="", created="",
-                                                   rebuilt=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())))
-                warnings.warn(f"{rebuild} Rebuilt it from the sweep given, whose SHA-256 is the one recorded "
-                              "with every finished shard.", stacklevel=2)
+                fs.write_atomic(
+                    SPEC_FILE,
+                    meta_of(
+                        stored,
+                        elastocap_version="",
+                        created="",
+                        rebuilt=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+                    ),
+                )
+                warnings.warn(
+                    f"{rebuild} Rebuilt it from the sweep given, whose SHA-256 is the one recorded "
+                    "with every finished shard.",
+                    stacklevel=2,
+                )
             store = cls(fs, stored, fd)
             store._repair()
         except BaseException:
@@ -252,8 +299,11 @@ class SweepStore:
             raise
         if store.damage:
             n = len({p for d in store.damage for p in d.points})
-            warnings.warn(f"sweep store {str(fs.path)!r} was damaged ({'; '.join(map(str, store.damage))}); "
-                          f"{n} point(s) held there will be recomputed.", stacklevel=2)
+            warnings.warn(
+                f"sweep store {str(fs.path)!r} was damaged ({'; '.join(map(str, store.damage))}); "
+                f"{n} point(s) held there will be recomputed.",
+                stacklevel=2,
+            )
         return store
 
     def _repair(self) -> None:
@@ -263,7 +313,7 @@ class SweepStore:
         false line naming a good shard never costs that shard.
         """
         fs = self.fs
-        listed = {r["shard"][len(SHARD_DIR) + 1:] for r in self.records}
+        listed = {r["shard"][len(SHARD_DIR) + 1 :] for r in self.records}
         if fs.exists(MANIFEST_FILE):
             _, good, bad_lines = _scan_manifest(fs)
             bad_records = [d for d in self.damage if d.points]
@@ -271,7 +321,7 @@ class SweepStore:
                 fs.write_atomic(MANIFEST_FILE, b"".join(self._trusted_lines))
             elif good != fs.size(MANIFEST_FILE):  # only a torn last line: cut it off
                 fs.truncate(MANIFEST_FILE, good)
-            for name in sorted({d.where[len(SHARD_DIR) + 1:] for d in bad_records} - listed):
+            for name in sorted({d.where[len(SHARD_DIR) + 1 :] for d in bad_records} - listed):
                 if is_shard_name(name) and fs.exists(name, SHARD_DIR):  # a plain name inside shards/
                     fs.move(name, SHARD_DIR, DAMAGED_DIR)
         fs.dir_fd(SHARD_DIR, create=True)
@@ -279,7 +329,9 @@ class SweepStore:
             if name not in listed:
                 fs.unlink(name, SHARD_DIR)
         for name in fs.listdir():  # temporaries of sweep.json / manifest rewrites killed half-way
-            if TEMP_NAME.fullmatch(name) and (name.startswith(f".{SPEC_FILE}.") or name.startswith(f".{MANIFEST_FILE}.")):
+            if TEMP_NAME.fullmatch(name) and (
+                name.startswith(f".{SPEC_FILE}.") or name.startswith(f".{MANIFEST_FILE}.")
+            ):
                 fs.unlink(name)
 
     def close(self) -> None:
@@ -337,14 +389,21 @@ class SweepStore:
         self.fs.write_atomic(name, data, SHARD_DIR, replace=False)
         versions = sorted(set(np.asarray(cols["version"], dtype=object).tolist()))
         codes = status_codes(cols["status"])
-        rec = {"batch": batch_id, "batches": batches or [batch_id], "shard": f"{SHARD_DIR}/{name}",
-               "bytes": len(data), "sha256": hashlib.sha256(data).hexdigest(), "n_failed": int(codes.sum()),
-               "n": len(cols["id"]), "spec_sha256": self.spec.digest(), "versions": versions,
-               "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())}
+        rec = {
+            "batch": batch_id,
+            "batches": batches or [batch_id],
+            "shard": f"{SHARD_DIR}/{name}",
+            "bytes": len(data),
+            "sha256": hashlib.sha256(data).hexdigest(),
+            "n_failed": int(codes.sum()),
+            "n": len(cols["id"]),
+            "spec_sha256": self.spec.digest(),
+            "versions": versions,
+            "finished": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        }
         # the per-point lists as text, written without a Python string per point (large sweeps)
         quoted = np.asarray([json.dumps(x) for x in POINT_STATUSES], dtype=object)
-        lists = (f',"points":[{id_text(cols["id"], quote=chr(34))}],'
-                 f'"status":[{",".join(quoted[codes].tolist())}]}}')
+        lists = f',"points":[{id_text(cols["id"], quote=chr(34))}],"status":[{",".join(quoted[codes].tolist())}]}}'
         self.fs.append(MANIFEST_FILE, (json.dumps(rec, separators=(",", ":"))[:-1] + lists + "\n").encode())
         self._remember(rec, cols["id"], codes)
         return rec
@@ -358,26 +417,34 @@ def _stored_spec(fs: StoreDir, given: SweepSpec | None) -> tuple[SweepSpec, str]
     except DamagedStoreError as exc:
         return given, _verify_rebuild(fs, given, str(exc))
     if given is not None and given.to_json() != stored.to_json():
-        raise ValueError(f"the sweep asked for differs from the one stored in {str(fs.path)!r} "
-                         f"(stored: function {stored.function!r:.80}, {stored.kind} of shape {stored.shape}); "
-                         "resume without function/parameters or use a new store.")
+        raise ValueError(
+            f"the sweep asked for differs from the one stored in {str(fs.path)!r} "
+            f"(stored: function {stored.function!r:.80}, {stored.kind} of shape {stored.shape}); "
+            "resume without function/parameters or use a new store."
+        )
     return stored, ""
 
 
 def _verify_rebuild(fs: StoreDir, given: SweepSpec | None, reason: str) -> str:
     """``reason`` if ``given`` may rebuild a damaged ``sweep.json``; else raise :class:`DamagedStoreError`."""
-    hint = ("Resume with the sweep's function, --param/--points and --set values exactly as it was started to "
-            "rebuild it (accepted only if its SHA-256 is the one recorded with every finished shard), restore "
-            f"{SPEC_FILE} from a copy, or start a new store.")
+    hint = (
+        "Resume with the sweep's function, --param/--points and --set values exactly as it was started to "
+        "rebuild it (accepted only if its SHA-256 is the one recorded with every finished shard), restore "
+        f"{SPEC_FILE} from a copy, or start a new store."
+    )
     if given is None:
         raise DamagedStoreError(f"{reason} {hint}")
     pairs, _, _ = _scan_manifest(fs)
     digests = {rec.get("spec_sha256") for rec, _ in pairs}
     if None in digests:
-        raise DamagedStoreError(f"{reason} Its shards do not record which sweep they belong to (written before "
-                                f"elastocap recorded it), so it is not rebuilt from a guess: restore {SPEC_FILE} "
-                                "from a copy or start a new store.")
+        raise DamagedStoreError(
+            f"{reason} Its shards do not record which sweep they belong to (written before "
+            f"elastocap recorded it), so it is not rebuilt from a guess: restore {SPEC_FILE} "
+            "from a copy or start a new store."
+        )
     if digests - {given.digest()}:
-        raise DamagedStoreError(f"{reason} The sweep given is not the one its finished shards were computed for "
-                                f"(their SHA-256 differs), so it is not rebuilt. {hint}")
+        raise DamagedStoreError(
+            f"{reason} The sweep given is not the one its finished shards were computed for "
+            f"(their SHA-256 differs), so it is not rebuilt. {hint}"
+        )
     return reason

@@ -46,10 +46,25 @@ from dataclasses import dataclass, field
 
 from ..params import GAMMA_MAX, HINF_MAX, HINF_MIN
 
-__all__ = ["TaskSpec", "TASKS", "register_task", "get_task", "resolve", "check_trusted", "task_parameters",
-           "check_arguments", "task_defaults", "equilibria_task", "equilibria_batched_task",
-           "simulate_task", "detachment_task", "selftest_task", "selftest_batched_task", "MAX_BRANCHES",
-           "ABSENT_NOTE"]
+__all__ = [
+    "TaskSpec",
+    "TASKS",
+    "register_task",
+    "get_task",
+    "resolve",
+    "check_trusted",
+    "task_parameters",
+    "check_arguments",
+    "task_defaults",
+    "equilibria_task",
+    "equilibria_batched_task",
+    "simulate_task",
+    "detachment_task",
+    "selftest_task",
+    "selftest_batched_task",
+    "MAX_BRANCHES",
+    "ABSENT_NOTE",
+]
 
 #: the number of equilibria reported per point (at most 3 coexist, see the folds of ``eq:RmTrans``)
 MAX_BRANCHES = 3
@@ -102,8 +117,10 @@ class TaskSpec:
 
 
 def _branch_outputs():
-    out = {"n_equilibria": "number of equilibria at (gamma, hinf)",
-           "flooded": "1 if the clamp floods (no equilibrium meniscus), else 0"}
+    out = {
+        "n_equilibria": "number of equilibria at (gamma, hinf)",
+        "flooded": "1 if the clamp floods (no equilibrium meniscus), else 0",
+    }
     for k in range(MAX_BRANCHES):
         out |= {
             f"r_m_{k}": f"meniscus radius R_M of equilibrium {k} (sorted by R_M); {ABSENT_NOTE}",
@@ -124,47 +141,80 @@ def _map_outputs():
 
 
 TASKS: dict[str, TaskSpec] = {
-    "equilibria": TaskSpec("elastocap.sweep.tasks:equilibria_batched_task", batch_size=EQUILIBRIA_BATCH,
-                           outputs=_branch_outputs(), batched=True,
-                           doc="all static equilibria at (gamma, hinf), whole batches on the grid statics"),
-    "simulate": TaskSpec("elastocap.sweep.tasks:simulate_task", batch_size=1,
-                         outputs={"force": "final adhesion force F (eq:AdhesForce)",
-                                  "r_m": "final meniscus radius R_M", "h_m": "final meniscus height H_M",
-                                  "h_min": "final minimum film thickness", "h_center": "final H(0)",
-                                  "t_final": "time the run stopped", "volume_error": "max |volume error|",
-                                  "run_status": "completed, flooded, detached or failed",
-                                  "message": "why the run stopped", "success": "1 unless the integrator failed",
-                                  "nsteps": "BDF steps", "nfev": "residual evaluations",
-                                  "njev": "Jacobian evaluations", "nlu": "LU factorisations",
-                                  "wall_time": "run time on the worker [s]"},
-                         doc="one dynamic run (gamma, hinf, t_end, ...), summarised",
-                         wraps="elastocap.dynamics:simulate", consumes=("gamma", "hinf", "t_end"),
-                         exclude=("initial", "times", "controls", "progress", "options", "physics")),
-    "detachment": TaskSpec("elastocap.sweep.tasks:detachment_task", batch_size=4,
-                           outputs={"work": "work of separation W (eq:Wadh) of the optimal peel-then-yank",
-                                    "yank_work": "work of separation of a straight yank",
-                                    "saving_vs_yank": "(W_yank - W) / W_yank",
-                                    "delta_gamma": "optimal decrease of Gamma before the pull",
-                                    "contact_loss_gamma": "Gamma at which contact is lost at fixed H_inf",
-                                    "contact_loss_kind": "fold (snap off) or onset (C -> 0 continuously)",
-                                    "plateau": "1 if W is flat beyond the contact-loss point",
-                                    "path_status": "status of the optimal quasi-static path"},
-                           doc="optimal quasi-static detachment from a contacting state (gamma, hinf)",
-                           wraps="elastocap.detachment:optimal_detachment", consumes=("gamma", "hinf0")),
-    "adhesion_map": TaskSpec("elastocap.lab.adhesion_map:adhesion_map_point", batch_size=1,
-                             outputs=_map_outputs(),
-                             doc="one adhesion test of sec:AdhesionTest (adhesion, film_nm, t_wait, viscosity)"),
-    "selftest": TaskSpec("elastocap.sweep.tasks:selftest_task", batch_size=1,
-                         outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
-                         doc="cheap arithmetic for checking a cluster (fails for x < 0)"),
-    "selftest_batched": TaskSpec("elastocap.sweep.tasks:selftest_batched_task", batch_size=1000, batched=True,
-                                 outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
-                                 doc="selftest on whole batches of arrays (fails for x < 0)"),
+    "equilibria": TaskSpec(
+        "elastocap.sweep.tasks:equilibria_batched_task",
+        batch_size=EQUILIBRIA_BATCH,
+        outputs=_branch_outputs(),
+        batched=True,
+        doc="all static equilibria at (gamma, hinf), whole batches on the grid statics",
+    ),
+    "simulate": TaskSpec(
+        "elastocap.sweep.tasks:simulate_task",
+        batch_size=1,
+        outputs={
+            "force": "final adhesion force F (eq:AdhesForce)",
+            "r_m": "final meniscus radius R_M",
+            "h_m": "final meniscus height H_M",
+            "h_min": "final minimum film thickness",
+            "h_center": "final H(0)",
+            "t_final": "time the run stopped",
+            "volume_error": "max |volume error|",
+            "run_status": "completed, flooded, detached or failed",
+            "message": "why the run stopped",
+            "success": "1 unless the integrator failed",
+            "nsteps": "BDF steps",
+            "nfev": "residual evaluations",
+            "njev": "Jacobian evaluations",
+            "nlu": "LU factorisations",
+            "wall_time": "run time on the worker [s]",
+        },
+        doc="one dynamic run (gamma, hinf, t_end, ...), summarised",
+        wraps="elastocap.dynamics:simulate",
+        consumes=("gamma", "hinf", "t_end"),
+        exclude=("initial", "times", "controls", "progress", "options", "physics"),
+    ),
+    "detachment": TaskSpec(
+        "elastocap.sweep.tasks:detachment_task",
+        batch_size=4,
+        outputs={
+            "work": "work of separation W (eq:Wadh) of the optimal peel-then-yank",
+            "yank_work": "work of separation of a straight yank",
+            "saving_vs_yank": "(W_yank - W) / W_yank",
+            "delta_gamma": "optimal decrease of Gamma before the pull",
+            "contact_loss_gamma": "Gamma at which contact is lost at fixed H_inf",
+            "contact_loss_kind": "fold (snap off) or onset (C -> 0 continuously)",
+            "plateau": "1 if W is flat beyond the contact-loss point",
+            "path_status": "status of the optimal quasi-static path",
+        },
+        doc="optimal quasi-static detachment from a contacting state (gamma, hinf)",
+        wraps="elastocap.detachment:optimal_detachment",
+        consumes=("gamma", "hinf0"),
+    ),
+    "adhesion_map": TaskSpec(
+        "elastocap.lab.adhesion_map:adhesion_map_point",
+        batch_size=1,
+        outputs=_map_outputs(),
+        doc="one adhesion test of sec:AdhesionTest (adhesion, film_nm, t_wait, viscosity)",
+    ),
+    "selftest": TaskSpec(
+        "elastocap.sweep.tasks:selftest_task",
+        batch_size=1,
+        outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
+        doc="cheap arithmetic for checking a cluster (fails for x < 0)",
+    ),
+    "selftest_batched": TaskSpec(
+        "elastocap.sweep.tasks:selftest_batched_task",
+        batch_size=1000,
+        batched=True,
+        outputs={"sum": "x + y", "product": "x * y", "sin_x": "sin(x)"},
+        doc="selftest on whole batches of arrays (fails for x < 0)",
+    ),
 }
 
 
-def register_task(name: str, target, *, batch_size: int = 1, outputs: dict | None = None,
-                  doc: str = "", batched: bool = False) -> TaskSpec:
+def register_task(
+    name: str, target, *, batch_size: int = 1, outputs: dict | None = None, doc: str = "", batched: bool = False
+) -> TaskSpec:
     """Register (or replace) task ``name``; returns its :class:`TaskSpec`.
 
     ``target`` is ``"module:function"`` or a callable.  Callables registered
@@ -188,8 +238,9 @@ def get_task(function: str) -> TaskSpec:
         return TASKS[function]
     if isinstance(function, str) and ":" in function:
         return TaskSpec(function)
-    raise ValueError(f"unknown sweep function {function!r}; registered: {', '.join(sorted(TASKS))} "
-                     "(or give 'module:function').")
+    raise ValueError(
+        f"unknown sweep function {function!r}; registered: {', '.join(sorted(TASKS))} (or give 'module:function')."
+    )
 
 
 def resolve(target):
@@ -214,10 +265,12 @@ def check_trusted(stored: str, named: str | None) -> None:
     if stored in TASKS or (named is not None and named == stored):
         return
     shown = repr(stored)[:100]
-    raise ValueError(f"the sweep store names function {shown}, which is not a registered sweep task "
-                     f"({', '.join(sorted(TASKS))}); it is not run on the store's word. If you trust it, "
-                     f"name it yourself: `elastocap sweep {shown} --resume -o STORE` "
-                     f"(run_sweep({shown}, store=..., resume=True)).")
+    raise ValueError(
+        f"the sweep store names function {shown}, which is not a registered sweep task "
+        f"({', '.join(sorted(TASKS))}); it is not run on the store's word. If you trust it, "
+        f"name it yourself: `elastocap sweep {shown} --resume -o STORE` "
+        f"(run_sweep({shown}, store=..., resume=True))."
+    )
 
 
 _NAMED_KINDS = (inspect.Parameter.POSITIONAL_OR_KEYWORD, inspect.Parameter.KEYWORD_ONLY)
@@ -237,16 +290,22 @@ def task_parameters(task: TaskSpec) -> tuple[list[str], list[str] | None]:
         if not task.wraps:
             return required, None
         skip = set(task.consumes) | set(task.exclude) | set(required) | set(optional)
-        optional += [p.name for p in inspect.signature(resolve(task.wraps)).parameters.values()
-                     if p.kind in _NAMED_KINDS and p.name not in skip]
+        optional += [
+            p.name
+            for p in inspect.signature(resolve(task.wraps)).parameters.values()
+            if p.kind in _NAMED_KINDS and p.name not in skip
+        ]
     return required, optional
 
 
 def task_defaults(task: TaskSpec) -> dict:
     """The default value of each optional parameter of ``task``'s target (for batched tasks:
     what a point of a list that does not give the parameter gets)."""
-    return {p.name: p.default for p in inspect.signature(resolve(task.target)).parameters.values()
-            if p.kind in _NAMED_KINDS and p.default is not inspect.Parameter.empty}
+    return {
+        p.name: p.default
+        for p in inspect.signature(resolve(task.target)).parameters.values()
+        if p.kind in _NAMED_KINDS and p.default is not inspect.Parameter.empty
+    }
 
 
 def check_arguments(function: str, names, task: TaskSpec | None = None) -> None:
@@ -263,8 +322,10 @@ def check_arguments(function: str, names, task: TaskSpec | None = None) -> None:
         raise ValueError(f"sweep {function}: unknown parameter `{unknown[0]}`; allowed: {', '.join(allowed)}.")
     missing = [n for n in required if n not in names]
     if missing:
-        raise ValueError(f"sweep {function}: parameter `{missing[0]}` is missing (give it with --param, "
-                         f"--points or --set); allowed: {', '.join(allowed if optional is not None else required)}.")
+        raise ValueError(
+            f"sweep {function}: parameter `{missing[0]}` is missing (give it with --param, "
+            f"--points or --set); allowed: {', '.join(allowed if optional is not None else required)}."
+        )
 
 
 def _accepted(func, kwargs: dict) -> dict:
@@ -274,6 +335,7 @@ def _accepted(func, kwargs: dict) -> dict:
 
 
 # --------------------------------------------------------------------------- built-in tasks
+
 
 def equilibria_task(gamma, hinf, **kwargs) -> dict:
     """All equilibria at ``(gamma, hinf)`` as a flat dict, padded with NaN ('absent').
@@ -345,8 +407,11 @@ def equilibria_batched_task(gamma, hinf, adhesion=None, bending=None, edge=None,
     for k in range(MAX_BRANCHES):
         for key in ("r_m", "h_m", "c", "force", "stable", "contact", "energy"):
             out[f"{key}_{k}"] = np.full(n, math.nan)
-    given = {name: value for name, value in zip(EQUILIBRIA_PHYSICS, (adhesion, bending, edge, poisson_ratio))
-             if value is not None}
+    given = {
+        name: value
+        for name, value in zip(EQUILIBRIA_PHYSICS, (adhesion, bending, edge, poisson_ratio))
+        if value is not None
+    }
     for shorthands, idx in _physics_groups(given, n):
         _equilibria_group(g, h, shorthands, idx[error[idx] == ""], out, error)
     out["error"] = error
@@ -390,7 +455,7 @@ def _physics_groups(given: dict, n: int):
         yield fixed, np.arange(n)
         return
     code = np.zeros(n, dtype=np.int64)
-    for k, v in per_point.items():
+    for v in per_point.values():
         v = np.broadcast_to(v, (n,))
         if v.dtype == object:  # tell 0.1 from "0.1": keys with the type
             v = np.array([f"{type(x).__name__}:{x!r}" for x in v])
@@ -399,8 +464,10 @@ def _physics_groups(given: dict, n: int):
     _, first, inverse = np.unique(code, return_index=True, return_inverse=True)
     for j, i in enumerate(first):
         point = {k: np.broadcast_to(v, (n,))[i] for k, v in per_point.items()}
-        yield fixed | {k: v.item() if isinstance(v, np.generic) else v for k, v in point.items()}, \
-            np.flatnonzero(inverse.ravel() == j)
+        yield (
+            fixed | {k: v.item() if isinstance(v, np.generic) else v for k, v in point.items()},
+            np.flatnonzero(inverse.ravel() == j),
+        )
 
 
 def _equilibria_group(g, h, shorthands: dict, idx, out: dict, error) -> None:
@@ -421,8 +488,9 @@ def _equilibria_group(g, h, shorthands: dict, idx, out: dict, error) -> None:
     count = res["n_equilibria"].astype(int)
     for i in np.flatnonzero(count > MAX_BRANCHES):
         gamma, hinf = float(g[idx[i]]), float(h[idx[i]])
-        error[idx[i]] = (f"RuntimeError: {count[i]} equilibria at gamma={gamma!r}, hinf={hinf!r}; "
-                         f"at most {MAX_BRANCHES} expected")
+        error[idx[i]] = (
+            f"RuntimeError: {count[i]} equilibria at gamma={gamma!r}, hinf={hinf!r}; at most {MAX_BRANCHES} expected"
+        )
     out["n_equilibria"][idx] = count
     out["flooded"][idx] = res["flooded"]
     for k in range(MAX_BRANCHES):
@@ -478,10 +546,16 @@ def detachment_task(gamma, hinf, **kwargs) -> dict:
     from elastocap import detachment
 
     opt = detachment.optimal_detachment(gamma, hinf, **kwargs)
-    return {"work": float(opt.work), "yank_work": float(opt.yank_work),
-            "saving_vs_yank": float(opt.saving_vs_yank), "delta_gamma": float(opt.delta_gamma),
-            "contact_loss_gamma": float(opt.contact_loss.gamma), "contact_loss_kind": str(opt.contact_loss.kind),
-            "plateau": float(bool(opt.plateau)), "path_status": str(opt.path.status)}
+    return {
+        "work": float(opt.work),
+        "yank_work": float(opt.yank_work),
+        "saving_vs_yank": float(opt.saving_vs_yank),
+        "delta_gamma": float(opt.delta_gamma),
+        "contact_loss_gamma": float(opt.contact_loss.gamma),
+        "contact_loss_kind": str(opt.contact_loss.kind),
+        "plateau": float(bool(opt.plateau)),
+        "path_status": str(opt.path.status),
+    }
 
 
 def selftest_task(x, y=0.0, sleep=0.0, crash=False) -> dict:

@@ -51,8 +51,16 @@ def run_batch(target, points: list, fixed: dict) -> list[dict]:
             status, error = "ok", ""
         except Exception as exc:  # noqa: BLE001 - recorded, the sweep goes on
             out, status, error = {}, "failed", error_text(exc)
-        rows.append({"id": pid, "status": status, "error": error,
-                     "elapsed": time.perf_counter() - t0, "outputs": out, "version": version})
+        rows.append(
+            {
+                "id": pid,
+                "status": status,
+                "error": error,
+                "elapsed": time.perf_counter() - t0,
+                "outputs": out,
+                "version": version,
+            }
+        )
     return rows
 
 
@@ -90,8 +98,12 @@ def run_chunk(target, batch, fixed: dict, batched: bool = False) -> dict:
         out = _batched_call(func, columns, fixed, n)
     except Exception as exc:  # noqa: BLE001 - isolate the failing points
         if n > 1:
-            return concat_columns([run_chunk(func, (ids[i:i + 1], {k: v[i:i + 1] for k, v in columns.items()}),
-                                             fixed, True) for i in range(n)])
+            return concat_columns(
+                [
+                    run_chunk(func, (ids[i : i + 1], {k: v[i : i + 1] for k, v in columns.items()}), fixed, True)
+                    for i in range(n)
+                ]
+            )
         out, errors = {}, [error_text(exc)]
     else:
         errors = out.pop("error", None)
@@ -99,6 +111,11 @@ def run_chunk(target, batch, fixed: dict, batched: bool = False) -> dict:
     failed = np.array([bool(e) for e in errors])
     for v in out.values():  # a failed point has no outputs
         v[failed] = "" if v.dtype == object else math.nan
-    return {"id": np.asarray(ids, dtype=np.uint64), "status": ["failed" if f else "ok" for f in failed],
-            "error": errors, "elapsed": np.full(n, (time.perf_counter() - t0) / n),
-            "version": [worker_version()] * n, "outputs": out}
+    return {
+        "id": np.asarray(ids, dtype=np.uint64),
+        "status": ["failed" if f else "ok" for f in failed],
+        "error": errors,
+        "elapsed": np.full(n, (time.perf_counter() - t0) / n),
+        "version": [worker_version()] * n,
+        "outputs": out,
+    }

@@ -112,6 +112,7 @@ def noncontact_hinf(r_m, gamma, ell, edge, nu) -> float:
 
 def onset_radius(gamma: float, ell: float, edge: str, nu: float) -> float | None:
     """Meniscus radius at which the centre touches the plate (``H(0) = 0``), or None if ``>= 1``."""
+
     def centre(r):
         return noncontact_state(r, gamma, ell, edge, nu)[3]
 

@@ -60,8 +60,7 @@ def structure_arrays(gamma: float, beta: float, adhesion: float, edge: str, nu: 
     arrays = _ARRAYS.get(key)
     if arrays is None:
         fractions, grid = _samples(so.layer_length(beta), counts)
-        arrays = _kernels().structure_arrays(gamma, beta, adhesion, edge == so.PINNED, nu, fractions, grid,
-                                             _params())
+        arrays = _kernels().structure_arrays(gamma, beta, adhesion, edge == so.PINNED, nu, fractions, grid, _params())
         if arrays[5][6] != 0.0:
             return None
         if len(_ARRAYS) >= ARRAYS_MAX:
@@ -78,18 +77,43 @@ def structure_object(gamma: float, beta: float, adhesion: float, edge: str, nu: 
     table, node_p, node_h, node_w, fold_table, info, _ = arrays
     r_on, h_on, flood, n_pieces, _, n_folds, _ = info.tolist()
     pieces = []
-    for row in table[:int(n_pieces)].tolist():
+    for row in table[: int(n_pieces)].tolist():
         contact = row[0] != 0.0
         first, count = int(row[8]), int(row[9])
-        ps, hs = node_p[first:first + count].tolist(), node_h[first:first + count].tolist()
-        widths = tuple(node_w[first:first + count].tolist()) if contact else ()
-        pieces.append(st.Piece(st.BRANCH_CONTACT if contact else st.BRANCH_NONCONTACT, row[1], row[2], row[3], row[4],
-                               int(row[5]), row[6] != 0.0, row[7] != 0.0, tuple(zip(ps[1:-1], hs[1:-1])), widths))
-    folds = tuple(st.Fold(gamma, f[4], f[5], f[6], f[7], st.BRANCH_CONTACT if f[0] else st.BRANCH_NONCONTACT, f[1],
-                          st.UPPER if f[2] else st.LOWER, f[3] != 0.0) for f in fold_table[:int(n_folds)].tolist())
+        ps, hs = node_p[first : first + count].tolist(), node_h[first : first + count].tolist()
+        widths = tuple(node_w[first : first + count].tolist()) if contact else ()
+        pieces.append(
+            st.Piece(
+                st.BRANCH_CONTACT if contact else st.BRANCH_NONCONTACT,
+                row[1],
+                row[2],
+                row[3],
+                row[4],
+                int(row[5]),
+                row[6] != 0.0,
+                row[7] != 0.0,
+                tuple(zip(ps[1:-1], hs[1:-1])),
+                widths,
+            )
+        )
+    folds = tuple(
+        st.Fold(
+            gamma,
+            f[4],
+            f[5],
+            f[6],
+            f[7],
+            st.BRANCH_CONTACT if f[0] else st.BRANCH_NONCONTACT,
+            f[1],
+            st.UPPER if f[2] else st.LOWER,
+            f[3] != 0.0,
+        )
+        for f in fold_table[: int(n_folds)].tolist()
+    )
     onset = None if math.isnan(r_on) else r_on
-    return st.Structure(gamma, beta, adhesion, edge, nu, tuple(pieces), folds, onset,
-                        None if onset is None else h_on, flood)
+    return st.Structure(
+        gamma, beta, adhesion, edge, nu, tuple(pieces), folds, onset, None if onset is None else h_on, flood
+    )
 
 
 def point(gamma: float, hinf: float, physics):
@@ -109,11 +133,45 @@ def point(gamma: float, hinf: float, physics):
     for branch, p, h, r_m, h_m, c, force, modes, energy, q, a, b, cc, dd, lx, line, _ in rows.tolist():
         m = int(modes)
         if branch == 0.0:
-            out.append(make(gamma, h, r_m, h_m, c, False, force, m == 0, energy, p, sheet, pressure=q,
-                            coefficients=(a, b, cc, dd), unstable_modes=m))
+            out.append(
+                make(
+                    gamma,
+                    h,
+                    r_m,
+                    h_m,
+                    c,
+                    False,
+                    force,
+                    m == 0,
+                    energy,
+                    p,
+                    sheet,
+                    pressure=q,
+                    coefficients=(a, b, cc, dd),
+                    unstable_modes=m,
+                )
+            )
         else:
-            out.append(make(gamma, h, r_m, h_m, c, True, force, m == 0, energy, p, sheet, log_contact_ratio=lx,
-                            pressure=q, coefficients=(a, b, cc, dd), contact_line_force=line, unstable_modes=m))
+            out.append(
+                make(
+                    gamma,
+                    h,
+                    r_m,
+                    h_m,
+                    c,
+                    True,
+                    force,
+                    m == 0,
+                    energy,
+                    p,
+                    sheet,
+                    log_contact_ratio=lx,
+                    pressure=q,
+                    coefficients=(a, b, cc, dd),
+                    contact_line_force=line,
+                    unstable_modes=m,
+                )
+            )
     return out
 
 

@@ -26,8 +26,16 @@ from numba.extending import get_cython_function_address
 from . import branches as bb
 from . import solution as so
 
-__all__ = ["context", "noncontact_state", "contact_width", "contact_state", "hinf_width", "brent_kind",
-           "brent_plain", "brent_contact"]
+__all__ = [
+    "context",
+    "noncontact_state",
+    "contact_width",
+    "contact_state",
+    "hinf_width",
+    "brent_kind",
+    "brent_plain",
+    "brent_contact",
+]
 
 
 def _scaled_bessel(name: str):
@@ -157,8 +165,7 @@ def contact_constants(log_xc, ctx):
     det = m22 - e_b * m12
     log_c = log_xc + math.log(ell)
     dk_1 = k0x * e_c / k0c - 1.0
-    return (xc, k0c, xk1c, c, i0c, i1c, e_c, i_c, ck_c, e_b, e_k, w1, w2, m12, det, log_c,
-            _log_c(xc, k0c, ell), dk_1)
+    return (xc, k0c, xk1c, c, i0c, i1c, e_c, i_c, ck_c, e_b, e_k, w1, w2, m12, det, log_c, _log_c(xc, k0c, ell), dk_1)
 
 
 @_jit
@@ -172,10 +179,15 @@ def _source(src_q, src_k, beta, u_c, cdp_c, ck_c, w1, w2, dp1, d2p1, e_k, e_b, d
     cc = (b4 - e_b * b2) / det
     bb_ = b2 - m12 * cc
     dd = s3 - cc * i_c
-    return (src_q * dp_m + bb_ * dlog_m + cc * di_m + dd * dk_m,
-            src_q * dp_1 + bb_ * dlog_1 + cc * di_1 + dd * dk_1,
-            2.0 * math.pi * (src_q * vp + bb_ * vlog + cc * vi + dd * vk),
-            -(src_q * p_c + bb_ * log_c + cc * i_c + dd), bb_, cc, dd)
+    return (
+        src_q * dp_m + bb_ * dlog_m + cc * di_m + dd * dk_m,
+        src_q * dp_1 + bb_ * dlog_1 + cc * di_1 + dd * dk_1,
+        2.0 * math.pi * (src_q * vp + bb_ * vlog + cc * vi + dd * vk),
+        -(src_q * p_c + bb_ * log_c + cc * i_c + dd),
+        bb_,
+        cc,
+        dd,
+    )
 
 
 @_jit
@@ -202,8 +214,11 @@ def contact_terms_at(k, width, ctx):
     e_ax = math.exp(a - big_x)
     dp_m = 0.25 * width * sum_r - beta * a * k1a * (i0a - i0c * e_ca)
     p_1 = 0.25 * r_m * r_m - 0.5 * r_m * r_m * math.log(r_m) + beta * a * i1a * k0x * e_ax
-    int_p = (width * sum_r * (r_m * r_m + c * c) / 16.0 + 0.5 * beta * width * sum_r
-             - beta * beta * a * k1a * (a * i1a - xc * i1c * e_ca))
+    int_p = (
+        width * sum_r * (r_m * r_m + c * c) / 16.0
+        + 0.5 * beta * width * sum_r
+        - beta * beta * a * k1a * (a * i1a - xc * i1c * e_ca)
+    )
     vp = int_p - p_c * area
     lrc = math.log1p(width / c) if c > 0.0 else math.log(r_m) - log_c_exact
     vlog = 0.25 * (r_m * r_m * (2.0 * lrc - 1.0) + c * c)
@@ -289,8 +304,12 @@ def contact_state_k(theta, k, width, ctx):
     _, q, terms = residual_at(k, width, ctx)
     hm_q, hm_k, h1_q, h1_k, coef_q, coef_k = terms[0], terms[1], terms[4], terms[5], terms[6], terms[7]
     c = contact_radius(theta, ctx[ELL])
-    coef = (q * coef_q[0] + kappa * coef_k[0], q * coef_q[1] + kappa * coef_k[1],
-            q * coef_q[2] + kappa * coef_k[2], q * coef_q[3] + kappa * coef_k[3])
+    coef = (
+        q * coef_q[0] + kappa * coef_k[0],
+        q * coef_q[1] + kappa * coef_k[1],
+        q * coef_q[2] + kappa * coef_k[2],
+        q * coef_q[3] + kappa * coef_k[3],
+    )
     return c + width, q * hm_q + kappa * hm_k, c, q * h1_q + kappa * h1_k, q, coef
 
 

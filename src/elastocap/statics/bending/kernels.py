@@ -35,8 +35,25 @@ LOWER, UPPER = 0, 1
 #: params: ROUNDOFF, MODE_PROBE, FD_STEP, SLOPE_TIE, FOLD_XTOL of :mod:`.structure`; ONSET_TIE of :mod:`.solve`
 ROUNDOFF, MODE_PROBE, FD_STEP, SLOPE_TIE, FOLD_XTOL, ONSET_TIE = range(6)
 #: columns of the rows of :func:`solve_point`
-ROW = ("branch", "parameter", "hinf", "r_m", "h_m", "c", "force", "modes", "energy", "pressure",
-       "A", "B", "c_coef", "d", "log_contact_ratio", "contact_line_force", "width")
+ROW = (
+    "branch",
+    "parameter",
+    "hinf",
+    "r_m",
+    "h_m",
+    "c",
+    "force",
+    "modes",
+    "energy",
+    "pressure",
+    "A",
+    "B",
+    "c_coef",
+    "d",
+    "log_contact_ratio",
+    "contact_line_force",
+    "width",
+)
 
 _jit = njit(cache=True, error_model="numpy")
 
@@ -178,8 +195,7 @@ def flood_crossing(outside, inside, w_inside, ctx):
     f_out, f_in = kf.flood_residual(outside, ctx), kf.flood_residual(inside, ctx)
     if not (f_out > 0.0 > f_in):
         return 0.0, 0.0, False
-    t, ok = kf.brent_plain(kf.FLOOD, min(outside, inside), max(outside, inside), 1e-15, 8.9e-16, ctx,
-                           kf.NO_TERMS, 0.0)
+    t, ok = kf.brent_plain(kf.FLOOD, min(outside, inside), max(outside, inside), 1e-15, 8.9e-16, ctx, kf.NO_TERMS, 0.0)
     if not ok:
         ctx[kf.FAIL] = 1.0
     step = 4.0 * ulp(t) * (1.0 if inside > t else -1.0)  # _inside
@@ -278,8 +294,9 @@ def mode_change(before, after, kind, corner, pieces, node_p, node_h, node_w, ctx
     b_branch, a_branch = int(pieces[before, 0]), int(pieces[after, 0])
     if not corner:
         p = pieces[after, 1]
-        dp = params[FD_STEP] * max(min(pieces[after, 2] - pieces[after, 1], pieces[before, 2] - pieces[before, 1]),
-                                   1e-300)
+        dp = params[FD_STEP] * max(
+            min(pieces[after, 2] - pieces[after, 1], pieces[before, 2] - pieces[before, 1]), 1e-300
+        )
         _seed(_end_width(after, False, pieces, node_w), ctx)
         f_after = _force(a_branch, p + dp, ctx)
         _seed(_end_width(before, True, pieces, node_w), ctx)
@@ -431,13 +448,28 @@ def structure_arrays(gamma, beta, adhesion, pinned, nu, nc_fractions, grid, para
         runs[n_runs, 3], runs[n_runs, 4] = 1 if open_lo else 0, 1 if open_hi else 0
         n_runs += 1
         k = j + 1
-    store = (np.zeros((used + 2, 10)), np.empty(3 * used + 4), np.empty(3 * used + 4), np.empty(3 * used + 4),
-             np.zeros((used + 2, 8)))
+    store = (
+        np.zeros((used + 2, 10)),
+        np.empty(3 * used + 4),
+        np.empty(3 * used + 4),
+        np.empty(3 * used + 4),
+        np.zeros((used + 2, 8)),
+    )
     counts = np.array([0, 0, 0, 0, -1], dtype=np.int64)
     for r in range(n_runs):
         a, m = runs[r, 0], runs[r, 1]
-        assemble_run(runs[r, 2], run_p[a:a + m], run_h[a:a + m], run_w[a:a + m], runs[r, 3] != 0, runs[r, 4] != 0,
-                     store, counts, ctx, params)
+        assemble_run(
+            runs[r, 2],
+            run_p[a : a + m],
+            run_h[a : a + m],
+            run_w[a : a + m],
+            runs[r, 3] != 0,
+            runs[r, 4] != 0,
+            store,
+            counts,
+            ctx,
+            params,
+        )
     pieces = store[0]
     last = counts[0] - 1
     flood = pieces[last, 4] if pieces[last, 7] != 0.0 else math.nan
@@ -461,8 +493,25 @@ def _state_row(branch, p, w, modes, ctx, out, n):
         line = -(force - 2.0 * math.pi * w * (r_m + c) / h_m)
         lx = kf.log_xc(p)
     energy = 0.5 * force * hinf - 1.0 / h_m - 2.0 * math.pi * r_m * r_m - math.pi * adhesion * c * c
-    row = (float(branch), p, hinf, r_m, h_m, c, force, float(modes), energy, q, coef[0], coef[1], coef[2], coef[3],
-           lx, line, w)
+    row = (
+        float(branch),
+        p,
+        hinf,
+        r_m,
+        h_m,
+        c,
+        force,
+        float(modes),
+        energy,
+        q,
+        coef[0],
+        coef[1],
+        coef[2],
+        coef[3],
+        lx,
+        line,
+        w,
+    )
     for i in range(17):
         out[n, i] = row[i]
 
@@ -511,8 +560,27 @@ def solve_point(hinf, curve_ctx, pieces, n_pieces, node_p, node_h, node_w, onset
 
 
 @njit(cache=True, error_model="numpy")
-def solve_points(points, hinf, curve_ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie,
-                 r_m, h_m, c, force, energy, stable, contact, n_total, n_contact, n_stable):
+def solve_points(
+    points,
+    hinf,
+    curve_ctx,
+    pieces,
+    n_pieces,
+    node_p,
+    node_h,
+    node_w,
+    onset_tie,
+    r_m,
+    h_m,
+    c,
+    force,
+    energy,
+    stable,
+    contact,
+    n_total,
+    n_contact,
+    n_stable,
+):
     """:func:`solve_point` at each ``hinf[i]``, ``i`` in ``points`` (one curve), into the grid's
     outputs (:func:`elastocap.statics.grid.solve`): the status (1 if any point failed)."""
     ctx = _fresh(curve_ctx)
@@ -521,8 +589,13 @@ def solve_points(points, hinf, curve_ctx, pieces, n_pieces, node_p, node_h, node
         n = _solve(hinf[i], ctx, pieces, n_pieces, node_p, node_h, node_w, onset_tie, out)
         nc = ns = 0
         for k in range(n):
-            r_m[i, k], h_m[i, k], c[i, k], force[i, k], energy[i, k] = out[k, 3], out[k, 4], out[k, 5], out[k, 6], \
-                out[k, 8]
+            r_m[i, k], h_m[i, k], c[i, k], force[i, k], energy[i, k] = (
+                out[k, 3],
+                out[k, 4],
+                out[k, 5],
+                out[k, 6],
+                out[k, 8],
+            )
             stable[i, k], contact[i, k] = out[k, 7] == 0.0, out[k, 0] == CONTACT
             nc += out[k, 0] == CONTACT
             ns += out[k, 7] == 0.0

@@ -32,8 +32,8 @@ from dataclasses import dataclass
 
 from scipy.special import i0e, i1e
 
-from .._roots import brent
 from ...params import check_adhesion, check_gamma, check_hinf
+from .._roots import brent
 from . import solution as so
 from .solve import BendingEquilibrium, bending_equilibria, check_bending, check_edge
 
@@ -74,20 +74,40 @@ class BendingPocket:
     outer: BendingEquilibrium
 
     def as_dict(self) -> dict:
-        out = {k: getattr(self, k) for k in ("gamma", "hinf", "bending", "adhesion", "pocket_volume", "c_inner",
-                                              "c_outer", "r_m", "h_m", "pocket_pressure", "pocket_height", "force",
-                                              "energy", "stable")}
+        out = {
+            k: getattr(self, k)
+            for k in (
+                "gamma",
+                "hinf",
+                "bending",
+                "adhesion",
+                "pocket_volume",
+                "c_inner",
+                "c_outer",
+                "r_m",
+                "h_m",
+                "pocket_pressure",
+                "pocket_height",
+                "force",
+                "energy",
+                "stable",
+            )
+        }
         return out
 
 
-def bending_trapped_pockets(gamma, hinf, *, bending, adhesion, pocket_volume, edge=so.CLAMPED,
-                            poisson_ratio=0.5) -> list[BendingPocket]:
+def bending_trapped_pockets(
+    gamma, hinf, *, bending, adhesion, pocket_volume, edge=so.CLAMPED, poisson_ratio=0.5
+) -> list[BendingPocket]:
     """All trapped-pocket states at ``(gamma, hinf)`` with pocket volume ``V_p`` (empty for ``W = 0``)."""
     gamma, hinf, beta = check_gamma(gamma), check_hinf(hinf), check_bending(bending)
     adhesion = check_adhesion(adhesion)
     edge, nu = check_edge(edge, poisson_ratio)
-    if isinstance(pocket_volume, bool) or not isinstance(pocket_volume, (int, float)) \
-            or not 0.0 < float(pocket_volume) < 1.0:
+    if (
+        isinstance(pocket_volume, bool)
+        or not isinstance(pocket_volume, (int, float))
+        or not 0.0 < float(pocket_volume) < 1.0
+    ):
         raise ValueError(f"`pocket_volume` must be a number in (0, 1), got {pocket_volume!r}.")
     vp = float(pocket_volume)
     if adhesion == 0.0:
@@ -99,16 +119,35 @@ def bending_trapped_pockets(gamma, hinf, *, bending, adhesion, pocket_volume, ed
     v = 1.0 - vp
     extra = -q_p * vp / (2.0 * gamma) + math.pi * adhesion * c1 * c1
     out = []
-    for e in bending_equilibria(gamma / (v * v), hinf / v, bending=beta, adhesion=adhesion, edge=edge,
-                                poisson_ratio=nu):
+    for e in bending_equilibria(
+        gamma / (v * v), hinf / v, bending=beta, adhesion=adhesion, edge=edge, poisson_ratio=nu
+    ):
         if e.contact and e.c > c1:
-            out.append(BendingPocket(gamma, hinf, beta, adhesion, vp, c1, e.c, e.r_m, v * e.h_m,
-                                     -q_p / gamma, h0, e.force / v, e.energy + extra, e.stable, e))
+            out.append(
+                BendingPocket(
+                    gamma,
+                    hinf,
+                    beta,
+                    adhesion,
+                    vp,
+                    c1,
+                    e.c,
+                    e.r_m,
+                    v * e.h_m,
+                    -q_p / gamma,
+                    h0,
+                    e.force / v,
+                    e.energy + extra,
+                    e.stable,
+                    e,
+                )
+            )
     return out
 
 
 def _pocket_radius(vp, kappa, ell):
     """The pocket radius holding ``vp`` (``V_p`` grows monotonically with ``C_1``)."""
+
     def f(lc):
         return math.log(pocket_solution(math.exp(lc), kappa, ell)[1]) - math.log(vp)
 

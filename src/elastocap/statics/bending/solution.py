@@ -221,8 +221,7 @@ def contact_constants(log_xc: float, ell: float, edge: str = CLAMPED, nu: float 
     det = m22 - e_b * m12
     log_c = log_xc + math.log(ell)
     dk_1 = k0x * e_c / k0c - 1.0
-    return (xc, k0c, xk1c, c, i0c, i1c, e_c, i_c, ck_c, e_b, e_k, w1, w2, m12, det, log_c,
-            _log_c(xc, k0c, ell), dk_1)
+    return (xc, k0c, xk1c, c, i0c, i1c, e_c, i_c, ck_c, e_b, e_k, w1, w2, m12, det, log_c, _log_c(xc, k0c, ell), dk_1)
 
 
 def contact_terms_at(constants: tuple, width: float, ell: float):
@@ -240,8 +239,9 @@ def contact_terms_at(constants: tuple, width: float, ell: float):
     iw = bess_a[1] * math.exp(a - big_x)  # I1(a) K0(X) / k0e(X)
     dp1 = 0.5 * r_m * r_m - r_m * iw * k1x
     d2p1 = -0.5 * r_m * r_m + (r_m / ell) * iw * (k0x + k1x / big_x)
-    diffs = _annulus_differences(xc, c, width, r_m, ell, k0c, xk1c, (i0x, k0x), (i0c, i1c), bess_a, p_c,
-                                 (e_c, i_c, log_c_exact, dk_1))
+    diffs = _annulus_differences(
+        xc, c, width, r_m, ell, k0c, xk1c, (i0x, k0x), (i0c, i1c), bess_a, p_c, (e_c, i_c, log_c_exact, dk_1)
+    )
     dp_m, dp_1, vp, dlog_m, dlog_1, vlog, di_m, di_1, vi, dk_m, dk_1, vk = diffs
     out = []
     for src_q, src_k in ((1.0, 0.0), (0.0, 1.0)):
@@ -251,10 +251,14 @@ def contact_terms_at(constants: tuple, width: float, ell: float):
         cc = (b4 - e_b * b2) / det
         bb = b2 - m12 * cc
         dd = s3 - cc * i_c
-        out.append((src_q * dp_m + bb * dlog_m + cc * di_m + dd * dk_m,
-                    src_q * dp_1 + bb * dlog_1 + cc * di_1 + dd * dk_1,
-                    2.0 * math.pi * (src_q * vp + bb * vlog + cc * vi + dd * vk),
-                    (-(src_q * p_c + bb * log_c + cc * i_c + dd), bb, cc, dd)))
+        out.append(
+            (
+                src_q * dp_m + bb * dlog_m + cc * di_m + dd * dk_m,
+                src_q * dp_1 + bb * dlog_1 + cc * di_1 + dd * dk_1,
+                2.0 * math.pi * (src_q * vp + bb * vlog + cc * vi + dd * vk),
+                (-(src_q * p_c + bb * log_c + cc * i_c + dd), bb, cc, dd),
+            )
+        )
     (hm_q, h1_q, v_q, coef_q), (hm_k, h1_k, v_k, coef_k) = out
     return hm_q, hm_k, v_q, v_k, h1_q, h1_k, coef_q, coef_k
 
@@ -283,8 +287,11 @@ def _annulus_differences(xc, c, width, r_m, ell, k0c, xk1c, clamp, bess_c, bess_
     # P
     dp_m = 0.25 * width * sum_r - beta * a * k1a * (i0a - i0c * e_ca)
     p_1 = 0.25 * r_m * r_m - 0.5 * r_m * r_m * math.log(r_m) + beta * a * i1a * k0x * e_ax
-    int_p = (width * sum_r * (r_m * r_m + c * c) / 16.0 + 0.5 * beta * width * sum_r
-             - beta * beta * a * k1a * (a * i1a - xc * i1c * e_ca))
+    int_p = (
+        width * sum_r * (r_m * r_m + c * c) / 16.0
+        + 0.5 * beta * width * sum_r
+        - beta * beta * a * k1a * (a * i1a - xc * i1c * e_ca)
+    )
     vp = int_p - p_c * area
     # log R - log C
     lrc = math.log1p(width / c) if c > 0.0 else math.log(r_m) - log_c

@@ -22,8 +22,17 @@ from . import branches as bb
 from . import solution as so
 from .structure import BRANCH_CONTACT, BRANCH_NONCONTACT, Model, model_of, solve_piece_state, structure
 
-__all__ = ["BendingEquilibrium", "bending_equilibria", "find_bending_equilibria", "bending_state", "check_bending", "check_edge",
-           "BETA_MIN", "BETA_MAX", "EDGES"]
+__all__ = [
+    "BendingEquilibrium",
+    "bending_equilibria",
+    "find_bending_equilibria",
+    "bending_state",
+    "check_bending",
+    "check_edge",
+    "BETA_MIN",
+    "BETA_MAX",
+    "EDGES",
+]
 
 #: the range of the bending stiffness beta = B / (T L^2) answered to 1e-7 (tests): below it the
 #: layers are thinner than 1e-5 (use the membrane); above it the closed forms lose
@@ -40,8 +49,10 @@ def check_bending(value) -> float:
     """``beta`` as a float in ``[BETA_MIN, BETA_MAX]``, or ``ValueError`` naming it."""
     x = check("bending", value, PHYSICS_RANGES["bending"])
     if x == 0.0:
-        raise ValueError("`bending` = 0 is the membrane: use elastocap.statics.equilibria (or give "
-                         f"beta in [{BETA_MIN:g}, {BETA_MAX:g}]).")
+        raise ValueError(
+            "`bending` = 0 is the membrane: use elastocap.statics.equilibria (or give "
+            f"beta in [{BETA_MIN:g}, {BETA_MAX:g}])."
+        )
     return x
 
 
@@ -115,8 +126,16 @@ class BendingEquilibrium(Equilibrium):
         if order not in (0, 1, 2, 3):
             raise ValueError(f"`order` must be 0, 1, 2 or 3, got {order!r}.")
         ell = math.sqrt(self.bending)
-        out = so.profile_derivatives(arr, order, ell=ell, r_m=self.r_m, c=self.c, log_xc=self.log_contact_ratio,
-                                     q=self.pressure, coef=self.coefficients)
+        out = so.profile_derivatives(
+            arr,
+            order,
+            ell=ell,
+            r_m=self.r_m,
+            c=self.c,
+            log_xc=self.log_contact_ratio,
+            q=self.pressure,
+            coef=self.coefficients,
+        )
         if self.contact:
             out = np.where(arr <= self.c, 0.0, out)
         return float(out) if np.ndim(r) == 0 else out
@@ -131,14 +150,31 @@ class BendingEquilibrium(Equilibrium):
 
     def as_dict(self) -> dict:
         out = super().as_dict()
-        out.update({"bending": self.bending, "edge": self.edge, "poisson_ratio": self.poisson_ratio,
-                    "contact_line_force": self.contact_line_force, "unstable_modes": self.unstable_modes})
+        out.update(
+            {
+                "bending": self.bending,
+                "edge": self.edge,
+                "poisson_ratio": self.poisson_ratio,
+                "contact_line_force": self.contact_line_force,
+                "unstable_modes": self.unstable_modes,
+            }
+        )
         return out
 
 
-def bending_state(branch: str, p: float, gamma: float, beta: float, *, adhesion: float = 0.0,
-                  edge: str = so.CLAMPED, poisson_ratio: float = 0.5, modes: int = 0,
-                  model: Model | None = None, width: float | None = None) -> BendingEquilibrium | None:
+def bending_state(
+    branch: str,
+    p: float,
+    gamma: float,
+    beta: float,
+    *,
+    adhesion: float = 0.0,
+    edge: str = so.CLAMPED,
+    poisson_ratio: float = 0.5,
+    modes: int = 0,
+    model: Model | None = None,
+    width: float | None = None,
+) -> BendingEquilibrium | None:
     """The equilibrium at curve parameter ``p`` (``R_M``, or ``theta`` in contact), with its own ``H_inf``.
 
     ``width``: the annulus width of the contacting state when known (from the root solve that found
@@ -153,19 +189,46 @@ def bending_state(branch: str, p: float, gamma: float, beta: float, *, adhesion:
         h_m, hinf, q, _, c1 = bb.noncontact_state(p, gamma, m.ell, edge, poisson_ratio)
         force = 2.0 * math.pi * p * p / h_m
         a_coef = bb.noncontact_constant(p, h_m, q, c1, m.ell)
-        return BendingEquilibrium(gamma, hinf, p, h_m, 0.0, False, force, stable,
-                                  bb.energy(force, hinf, h_m, p, 0.0, adhesion), p, physics,
-                                  pressure=q, coefficients=(a_coef, 0.0, q * c1, 0.0), **common)
+        return BendingEquilibrium(
+            gamma,
+            hinf,
+            p,
+            h_m,
+            0.0,
+            False,
+            force,
+            stable,
+            bb.energy(force, hinf, h_m, p, 0.0, adhesion),
+            p,
+            physics,
+            pressure=q,
+            coefficients=(a_coef, 0.0, q * c1, 0.0),
+            **common,
+        )
     w = m.width(p) if width is None else width
     if w is None:
         return None
     r_m, h_m, c, hinf, q, coef = bb.contact_state(p, w, gamma, m.ell, m.kappa, edge, poisson_ratio)
     force = bb.clamp_force(gamma, q, r_m, coef[1])
     line = force - 2.0 * math.pi * w * (r_m + c) / h_m  # F minus the pressure on the wet annulus
-    return BendingEquilibrium(gamma, hinf, r_m, h_m, c, True, force, stable,
-                              bb.energy(force, hinf, h_m, r_m, c, adhesion), p, physics,
-                              log_contact_ratio=bb.log_xc(p), pressure=q, coefficients=coef,
-                              contact_line_force=-line, **common)
+    return BendingEquilibrium(
+        gamma,
+        hinf,
+        r_m,
+        h_m,
+        c,
+        True,
+        force,
+        stable,
+        bb.energy(force, hinf, h_m, r_m, c, adhesion),
+        p,
+        physics,
+        log_contact_ratio=bb.log_xc(p),
+        pressure=q,
+        coefficients=coef,
+        contact_line_force=-line,
+        **common,
+    )
 
 
 @lru_cache(maxsize=256)
@@ -174,8 +237,9 @@ def _sheet_physics(adhesion: float, beta: float, edge: str, nu: float) -> Physic
     return Physics(film=0.0, adhesion=adhesion, bending=beta, edge=edge, poisson_ratio=nu).statics
 
 
-def bending_equilibria(gamma, hinf, *, bending, adhesion=0.0, edge=so.CLAMPED,
-                       poisson_ratio=0.5) -> list[BendingEquilibrium]:
+def bending_equilibria(
+    gamma, hinf, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_ratio=0.5
+) -> list[BendingEquilibrium]:
     """All equilibria with ``R_M < 1`` of the sheet with bending at ``(gamma, hinf)``, sorted by ``R_M``.
 
     Parameters
@@ -197,8 +261,9 @@ def bending_equilibria(gamma, hinf, *, bending, adhesion=0.0, edge=so.CLAMPED,
     list of BendingEquilibrium
         Empty when the drop floods.  The contact onset (``C = 0``) is reported as non-contacting.
     """
-    physics = Physics(film=0.0, adhesion=adhesion, bending=check_bending(bending), edge=edge,
-                      poisson_ratio=poisson_ratio)
+    physics = Physics(
+        film=0.0, adhesion=adhesion, bending=check_bending(bending), edge=edge, poisson_ratio=poisson_ratio
+    )
     return find_bending_equilibria(check_gamma(gamma), check_hinf(hinf), physics)
 
 
@@ -224,8 +289,18 @@ def find_bending_equilibria(gamma: float, hinf: float, physics: Physics) -> list
         p, w = found
         if piece.branch == BRANCH_CONTACT and p <= ONSET_TIE and out and not out[-1].contact:
             continue  # the onset point, already found on the non-contacting side
-        eq = bending_state(piece.branch, p, gamma, beta, adhesion=adhesion, edge=edge, poisson_ratio=nu,
-                           modes=piece.modes, model=model, width=w)
+        eq = bending_state(
+            piece.branch,
+            p,
+            gamma,
+            beta,
+            adhesion=adhesion,
+            edge=edge,
+            poisson_ratio=nu,
+            modes=piece.modes,
+            model=model,
+            width=w,
+        )
         if eq is None:
             continue
         if out and abs(eq.r_m - out[-1].r_m) <= 1e-12 * eq.r_m and eq.contact == out[-1].contact:

@@ -214,8 +214,16 @@ def _runs(model, r_on):
     if r_on is None:
         r = r[:-1]  # R_M = 1 floods
     ps = [float(v) for v in r]
-    runs = [(BRANCH_NONCONTACT, ps, [model.hinf(BRANCH_NONCONTACT, v) for v in ps], [math.nan] * len(ps), False,
-             r_on is None)]
+    runs = [
+        (
+            BRANCH_NONCONTACT,
+            ps,
+            [model.hinf(BRANCH_NONCONTACT, v) for v in ps],
+            [math.nan] * len(ps),
+            False,
+            r_on is None,
+        )
+    ]
     grid = [float(v) for v in contact_grid(model.ell)]
     samples = [model.hinf_width(BRANCH_CONTACT, t) for t in grid]
     ok = [w is not None for _, w in samples]
@@ -227,7 +235,7 @@ def _runs(model, r_on):
         j = k
         while j + 1 < len(grid) and ok[j + 1]:
             j += 1
-        ps, hs, ws = grid[k:j + 1], [h for h, _ in samples[k:j + 1]], [w for _, w in samples[k:j + 1]]
+        ps, hs, ws = grid[k : j + 1], [h for h, _ in samples[k : j + 1]], [w for _, w in samples[k : j + 1]]
         open_lo, open_hi = k > 0, j < len(grid) - 1
         if open_lo:  # the flooding crossing between the samples k-1 and k
             t = _flood_crossing(model, grid[k - 1], grid[k], ws[0])
@@ -409,8 +417,18 @@ def _assemble(model, runs):
             inner = [i for i, p in enumerate(ps) if p0 < p < p1]
             samples = tuple((ps[i], hs[i]) for i in inner)
             widths = (w0, *(ws[i] for i in inner), w1) if branch == BRANCH_CONTACT else ()
-            piece = Piece(branch, p0, p1, h_first if k == 0 else h0, h1, modes,
-                          open_lo and k == 0, open_hi and k == len(cuts) - 2, samples, widths)
+            piece = Piece(
+                branch,
+                p0,
+                p1,
+                h_first if k == 0 else h0,
+                h1,
+                modes,
+                open_lo and k == 0,
+                open_hi and k == len(cuts) - 2,
+                samples,
+                widths,
+            )
             corner = k == 0 and prev is not None and branch == BRANCH_CONTACT and not open_lo
             if corner:
                 d_prev = prev.h_hi - prev.h_lo
@@ -418,8 +436,7 @@ def _assemble(model, runs):
                 kind0 = (UPPER if d_prev > 0.0 else LOWER) if d_prev * d_here < 0.0 else None
             if kind0 is not None and prev is not None:
                 modes += _mode_change(model, prev, piece, kind0, corner)
-                piece = Piece(branch, p0, p1, piece.h_lo, h1, modes, piece.p_lo_open, piece.p_hi_open, samples,
-                              widths)
+                piece = Piece(branch, p0, p1, piece.h_lo, h1, modes, piece.p_lo_open, piece.p_hi_open, samples, widths)
                 folds.append(_fold(model, branch, p0, w0, kind0, corner))
             pieces.append(piece)
             prev = piece
@@ -437,8 +454,7 @@ def _fold(model, branch, p, w, kind, corner) -> Fold:
 
 
 @lru_cache(maxsize=1024)
-def structure(gamma: float, beta: float, adhesion: float = 0.0, edge: str = so.CLAMPED,
-              nu: float = 0.5) -> Structure:
+def structure(gamma: float, beta: float, adhesion: float = 0.0, edge: str = so.CLAMPED, nu: float = 0.5) -> Structure:
     """Pieces and folds of the equilibrium curve (cached; no validation: done at the public edges).
 
     Computed by the compiled twin (:mod:`.compiled`, the same structure bit for bit) when

@@ -21,12 +21,35 @@ from .thresholds import bending_structure
 
 __all__ = ["bending_branch_table", "bending_fold_curves", "bending_regime_counts", "COLUMNS"]
 
-COLUMNS = ["branch", "contact", "stable", "unstable_modes", "fold", "gamma", "bending", "hinf", "r_m", "h_m",
-           "c", "force", "energy", "h_center", "parameter"]
+COLUMNS = [
+    "branch",
+    "contact",
+    "stable",
+    "unstable_modes",
+    "fold",
+    "gamma",
+    "bending",
+    "hinf",
+    "r_m",
+    "h_m",
+    "c",
+    "force",
+    "energy",
+    "h_center",
+    "parameter",
+]
 
 
-def bending_branch_table(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_ratio=0.5,
-                         hinf_max: float = 100.0, rows_per_piece: int = 40):
+def bending_branch_table(
+    gamma,
+    *,
+    bending,
+    adhesion=0.0,
+    edge=so.CLAMPED,
+    poisson_ratio=0.5,
+    hinf_max: float = 100.0,
+    rows_per_piece: int = 40,
+):
     """All equilibria at fixed ``gamma`` with ``H_inf <= hinf_max``, ordered along the curve (a DataFrame)."""
     import pandas as pd
 
@@ -49,13 +72,36 @@ def bending_branch_table(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poiss
         params = params[1:] if (k > 0 or piece.p_lo_open) else params
         params = params[:-1] if piece.p_hi_open else params
         for p in params:
-            e = bending_state(piece.branch, float(p), st.gamma, st.beta, adhesion=st.adhesion, edge=st.edge,
-                              poisson_ratio=st.nu, modes=piece.modes, model=model)
-            rows.append({"branch": piece.branch, "contact": e.contact, "stable": e.stable,
-                         "unstable_modes": e.unstable_modes, "fold": (piece.branch, float(p)) in fold_params,
-                         "gamma": st.gamma, "bending": st.beta, "hinf": e.hinf, "r_m": e.r_m, "h_m": e.h_m,
-                         "c": e.c, "force": e.force, "energy": e.energy, "h_center": e.h_center,
-                         "parameter": float(p)})
+            e = bending_state(
+                piece.branch,
+                float(p),
+                st.gamma,
+                st.beta,
+                adhesion=st.adhesion,
+                edge=st.edge,
+                poisson_ratio=st.nu,
+                modes=piece.modes,
+                model=model,
+            )
+            rows.append(
+                {
+                    "branch": piece.branch,
+                    "contact": e.contact,
+                    "stable": e.stable,
+                    "unstable_modes": e.unstable_modes,
+                    "fold": (piece.branch, float(p)) in fold_params,
+                    "gamma": st.gamma,
+                    "bending": st.beta,
+                    "hinf": e.hinf,
+                    "r_m": e.r_m,
+                    "h_m": e.h_m,
+                    "c": e.c,
+                    "force": e.force,
+                    "energy": e.energy,
+                    "h_center": e.h_center,
+                    "parameter": float(p),
+                }
+            )
     return pd.DataFrame(rows, columns=COLUMNS)
 
 
@@ -66,11 +112,23 @@ def bending_fold_curves(gammas, *, bending, adhesion=0.0, edge=so.CLAMPED, poiss
     rows = []
     for g in np.asarray(gammas, dtype=float):
         ranks: dict = {}
-        for f in bending_structure(float(g), bending=bending, adhesion=adhesion, edge=edge,
-                                   poisson_ratio=poisson_ratio).folds:
+        for f in bending_structure(
+            float(g), bending=bending, adhesion=adhesion, edge=edge, poisson_ratio=poisson_ratio
+        ).folds:
             ranks[f.kind] = ranks.get(f.kind, -1) + 1
-            rows.append({"gamma": float(g), "kind": f.kind, "rank": ranks[f.kind], "hinf": f.hinf, "r_m": f.r_m,
-                         "h_m": f.h_m, "c": f.c, "branch": f.branch, "corner": f.corner})
+            rows.append(
+                {
+                    "gamma": float(g),
+                    "kind": f.kind,
+                    "rank": ranks[f.kind],
+                    "hinf": f.hinf,
+                    "r_m": f.r_m,
+                    "h_m": f.h_m,
+                    "c": f.c,
+                    "branch": f.branch,
+                    "corner": f.corner,
+                }
+            )
     return pd.DataFrame(rows, columns=["gamma", "kind", "rank", "hinf", "r_m", "h_m", "c", "branch", "corner"])
 
 
@@ -105,5 +163,4 @@ def bending_regime_counts(gammas, hinfs, *, bending, adhesion=0.0, edge=so.CLAMP
                 n_nc[i] += inside
             n_st[i] += inside & p.stable
             prev = p
-    return {"gamma": g, "hinf": h, "n_noncontact": n_nc, "n_contact": n_c, "n_stable": n_st,
-            "n_total": n_nc + n_c}
+    return {"gamma": g, "hinf": h, "n_noncontact": n_nc, "n_contact": n_c, "n_stable": n_st, "n_total": n_nc + n_c}

@@ -23,8 +23,14 @@ from . import solution as so
 from .solve import bending_state, check_bending, check_edge
 from .structure import Structure, model_of, structure
 
-__all__ = ["bending_structure", "bending_fold_points", "bending_onset_height", "bending_flooding_height",
-           "bending_adhesive_capacity", "BendingCapacity"]
+__all__ = [
+    "bending_structure",
+    "bending_fold_points",
+    "bending_onset_height",
+    "bending_flooding_height",
+    "bending_adhesive_capacity",
+    "BendingCapacity",
+]
 
 #: samples per stable piece when locating the largest force
 CAPACITY_SAMPLES = 65
@@ -38,8 +44,9 @@ def bending_structure(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_
 
 def bending_fold_points(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_ratio=0.5) -> list:
     """The saddle-node folds at fixed ``gamma`` in curve order (``Fold.corner``: at the onset junction)."""
-    return list(bending_structure(gamma, bending=bending, adhesion=adhesion, edge=edge,
-                                  poisson_ratio=poisson_ratio).folds)
+    return list(
+        bending_structure(gamma, bending=bending, adhesion=adhesion, edge=edge, poisson_ratio=poisson_ratio).folds
+    )
 
 
 def bending_onset_height(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_ratio=0.5) -> float | None:
@@ -47,14 +54,16 @@ def bending_onset_height(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poiss
 
     None when the drop floods (``R_M = 1``) before the centre touches.  Independent of ``W``.
     """
-    return bending_structure(gamma, bending=bending, adhesion=adhesion, edge=edge,
-                             poisson_ratio=poisson_ratio).onset_hinf
+    return bending_structure(
+        gamma, bending=bending, adhesion=adhesion, edge=edge, poisson_ratio=poisson_ratio
+    ).onset_hinf
 
 
 def bending_flooding_height(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_ratio=0.5) -> float:
     """Clamp height at which the last piece of the curve floods (NaN if it ends at a fold)."""
-    return bending_structure(gamma, bending=bending, adhesion=adhesion, edge=edge,
-                             poisson_ratio=poisson_ratio).flood_hinf
+    return bending_structure(
+        gamma, bending=bending, adhesion=adhesion, edge=edge, poisson_ratio=poisson_ratio
+    ).flood_hinf
 
 
 @dataclass(frozen=True)
@@ -76,8 +85,7 @@ class BendingCapacity:
         return dict(self.__dict__)
 
 
-def bending_adhesive_capacity(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED,
-                              poisson_ratio=0.5) -> BendingCapacity:
+def bending_adhesive_capacity(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED, poisson_ratio=0.5) -> BendingCapacity:
     """``sup F`` over the stable equilibria at ``gamma`` and all ``H_inf``.
 
     Each stable piece is sampled at :data:`CAPACITY_SAMPLES` parameters (ends included); an
@@ -88,8 +96,9 @@ def bending_adhesive_capacity(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED,
     model = model_of(st.gamma, st.beta, st.adhesion, st.edge, st.nu)
 
     def state(branch, p):
-        return bending_state(branch, p, st.gamma, st.beta, adhesion=st.adhesion, edge=st.edge,
-                             poisson_ratio=st.nu, model=model)
+        return bending_state(
+            branch, p, st.gamma, st.beta, adhesion=st.adhesion, edge=st.edge, poisson_ratio=st.nu, model=model
+        )
 
     best = None
     for piece in st.pieces:
@@ -102,7 +111,7 @@ def bending_adhesive_capacity(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED,
         fs = np.array([state(piece.branch, float(p)).force for p in ps])
         k = int(np.argmax(fs))
         if 0 < k < len(ps) - 1:
-            p_best, where = _golden_max(lambda p: state(piece.branch, p).force, ps[k - 1], ps[k + 1]), "interior"
+            p_best, where = _golden_max(lambda p, b=piece.branch: state(b, p).force, ps[k - 1], ps[k + 1]), "interior"
         elif k == len(ps) - 1:
             p_best, where = float(ps[-1]), ("flood" if piece.p_hi_open else "fold")
         else:
@@ -111,8 +120,18 @@ def bending_adhesive_capacity(gamma, *, bending, adhesion=0.0, edge=so.CLAMPED,
         if best is None or e.force > best[0].force:
             best = (e, where)
     e, where = best
-    return BendingCapacity(st.gamma, st.beta, st.adhesion, float(e.force), float(e.hinf), where != "flood",
-                           where, float(e.r_m), float(e.h_m), float(e.c))
+    return BendingCapacity(
+        st.gamma,
+        st.beta,
+        st.adhesion,
+        float(e.force),
+        float(e.hinf),
+        where != "flood",
+        where,
+        float(e.r_m),
+        float(e.h_m),
+        float(e.c),
+    )
 
 
 def _golden_max(f, a, b, iters=60):
