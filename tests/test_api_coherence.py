@@ -171,3 +171,33 @@ def test_every_promised_class_renders():
 
     for cls in (Equilibrium, Result, PhysicalSystem, Detachment, OptimalDetachment, DynamicDetachment):
         assert cls._repr_html_ is _html.repr_html, cls
+
+
+#: longest function body the package allows, in lines of code (its docstring not counted)
+FUNCTION_LINES_MAX = 80
+
+
+def test_no_function_is_longer_than_the_limit():
+    """Every function of the package fits in FUNCTION_LINES_MAX lines of code (a long docstring
+    is allowed: it is where the derivations and measured numbers live)."""
+    import ast
+    import pathlib
+
+    import elastocap
+
+    root = pathlib.Path(elastocap.__file__).parent
+    long = []
+    for path in sorted(root.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                lines = node.end_lineno - node.lineno + 1
+                first = node.body[0]
+                if (
+                    isinstance(first, ast.Expr)
+                    and isinstance(first.value, ast.Constant)
+                    and isinstance(first.value.value, str)
+                ):
+                    lines -= first.end_lineno - first.lineno + 1
+                if lines > FUNCTION_LINES_MAX:
+                    long.append(f"{path.relative_to(root)}:{node.lineno} {node.name} ({lines} lines)")
+    assert long == []

@@ -162,25 +162,35 @@ def svg_plot(
         el.append(f'<text x="{px(t):.1f}" y="{m["top"] + ph + 12}" text-anchor="middle">{_tick_label(t, xlog)}</text>')
     for t in _ticks(y0, y1, False):
         el.append(f'<text x="{m["left"] - 4}" y="{py(t) + 3:.1f}" text-anchor="end">{_tick_label(t, False)}</text>')
-    el.append(
+    el += _svg_axis_labels(xlabel, ylabel, m, pw, ph, height)
+    el += _svg_legend(legend, m["left"] + pw + 8, m["top"])
+    el.append("</svg>")
+    data = base64.b64encode("".join(el).encode()).decode()
+    return f'<img alt="{html.escape(alt)}" src="data:image/svg+xml;base64,{data}"/>'
+
+
+def _svg_axis_labels(xlabel: str, ylabel: str, m: dict, pw: float, ph: float, height: int) -> list:
+    """The axis labels of :func:`svg_plot` (``m`` its margins, ``pw``, ``ph`` the axes' size)."""
+    return [
         f'<text x="{m["left"] + pw / 2}" y="{height - 4}" text-anchor="middle" font-style="italic">'
-        f"{html.escape(xlabel)}</text>"
-    )
-    el.append(
+        f"{html.escape(xlabel)}</text>",
         f'<text x="12" y="{m["top"] + ph / 2}" text-anchor="middle" font-style="italic" '
-        f'transform="rotate(-90 12 {m["top"] + ph / 2})">{html.escape(ylabel)}</text>'
-    )
+        f'transform="rotate(-90 12 {m["top"] + ph / 2})">{html.escape(ylabel)}</text>',
+    ]
+
+
+def _svg_legend(legend, x: float, top: float) -> list:
+    """The legend entries of :func:`svg_plot`'s labelled ``series``, in a column at ``x``."""
+    el = []
     for k, s in enumerate(legend):
-        y, x = m["top"] + 8 + 13 * k, m["left"] + pw + 8
+        y = top + 8 + 13 * k
         dash = f' stroke-dasharray="{s["dash"]}"' if s.get("dash") else ""
         el.append(
             f'<line x1="{x}" y1="{y - 3}" x2="{x + 14}" y2="{y - 3}" stroke="{s.get("color", MEMBRANE)}" '
             f'stroke-width="{4 if s.get("fill") else 1.5}"{dash}/>'
         )
         el.append(f'<text x="{x + 18}" y="{y}">{html.escape(s["label"])}</text>')
-    el.append("</svg>")
-    data = base64.b64encode("".join(el).encode()).decode()
-    return f'<img alt="{html.escape(alt)}" src="data:image/svg+xml;base64,{data}"/>'
+    return el
 
 
 def _side_by_side(*parts) -> str:

@@ -462,18 +462,30 @@ def _pull(gamma, hinf0, rate, cells, options, stages, t_settle, qs, lifted_cells
             stats["lifted_at"] = h_reached
         if not is_stage:
             continue
-        h, f, cum = _cumulative(hs, fs)
-        cand = np.nonzero((h >= WINDOW_RATIO * hinf0) & (h > h_checked))[0]
-        for k in cand[:: max(1, len(cand) // CHECKS_PER_STAGE)]:
-            e_f, e_w = _criteria(path, h, f, cum, int(k))
-            if e_f <= FORCE_RTOL and e_w <= WORK_RTOL:
-                k_star = int(k)
-                break
+        k_star = _first_converged(path, hs, fs, hinf0, h_checked)
         h_checked = h_reached
         if k_star is not None:
             status, message = STATUS_DETACHED, "both 1 % criteria met"
             break
     stats["cells"] = int(cells)
+    return _detachment(gamma, hinf0, rate, qs, path, hs, fs, k_star, status, message, stats, physics)
+
+
+def _first_converged(path, hs, fs, hinf0: float, h_checked: float):
+    """The first sample above ``h_checked`` (among :data:`CHECKS_PER_STAGE` of the stage) where both
+    1 % criteria hold, or None."""
+    h, f, cum = _cumulative(hs, fs)
+    cand = np.nonzero((h >= WINDOW_RATIO * hinf0) & (h > h_checked))[0]
+    for k in cand[:: max(1, len(cand) // CHECKS_PER_STAGE)]:
+        e_f, e_w = _criteria(path, h, f, cum, int(k))
+        if e_f <= FORCE_RTOL and e_w <= WORK_RTOL:
+            return int(k)
+    return None
+
+
+def _detachment(gamma, hinf0, rate, qs, path, hs, fs, k_star, status, message, stats, physics) -> DynamicDetachment:
+    """The :class:`DynamicDetachment` of a pull sampled at ``(hs, fs)``, cut at ``k_star`` (or at
+    its last sample), with the quasi-static tail from there."""
     h, f, cum = _cumulative(hs, fs)
     k = k_star if k_star is not None else len(h) - 1
     if h[k] >= WINDOW_RATIO * hinf0:

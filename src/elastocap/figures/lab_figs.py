@@ -144,6 +144,13 @@ def figure_9d(
         fontsize=6,
         color="0.35",
     )
+    _wait_force_panel(axf, d, load_n)
+    _map_panel(axm, d)
+    return fig
+
+
+def _wait_force_panel(axf, d, load_n: float) -> None:
+    """Panel (b) of 9d: the force during the wait, against the load and the static force."""
     for hold, color, lab in (
         (d.hold_flat, "#1f3b73", "flat start"),
         (d.hold_approach, "#e3a505", "after the approach"),
@@ -173,8 +180,6 @@ def figure_9d(
     axf.set_ylabel(r"adhesive force $f$ (mN)")
     axf.legend(loc="lower right", fontsize=6.5, frameon=False)
     axf.set_title("(b) force during the wait (the force at lift)", fontsize=10)
-    _map_panel(axm, d)
-    return fig
 
 
 #: line styles of the map's viscosities (panel c of 9d)

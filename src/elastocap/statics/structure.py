@@ -442,7 +442,12 @@ def _adhesive_structure(gamma: float, adhesion: float) -> Structure:
     marks = [(BRANCH_NONCONTACT, p, k) for p, k in nc_marks]
     marks.append((BRANCH_CONTACT, Q_JUNCTION, _CORNER if corner else _JOIN))
     marks += [(BRANCH_CONTACT, p, k) for p, k in c_marks]
+    return _adhesive_pieces(gamma, adhesion, sigma, r_on, marks)
 
+
+def _adhesive_pieces(gamma: float, adhesion: float, sigma: float, r_on: float, marks) -> Structure:
+    """The :class:`Structure` from the ``marks`` ``(branch, p, kind)`` of :func:`_adhesive_structure`:
+    the stretches between them, their unstable modes counted fold by fold, the physical ones kept."""
     # every stretch between two marks, physical or not (the unstable-mode count runs through all)
     stretches = []
     for (b0, p0, k0), (b1, p1, k1) in zip(marks, marks[1:]):
