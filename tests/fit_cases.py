@@ -3,9 +3,9 @@
 ``RETRACT``: a drop under the paper's experiment-1 sheet, lowered to 0.7 mm from flat, held 6 s and
 retracted 4 s at 20 um/s; the hold's rise is set by the viscosity over the tension, the plateau and
 the retraction by the tension (Gamma, ``eq:DimlessVars``), so the two are separately identifiable.
-``SHORT_HOLD``: a 4 s hold at 500 Pa s, far from equilibrium: the force depends on time only
-through t / t* with t* proportional to viscosity / tension (section 'Dynamics'), so the record
-constrains their ratio and not each.
+``SHORT_HOLD``: a 4 s hold at 500 Pa s, far from equilibrium: the sheet's deflection is paced by
+its tension against the viscosity (the tension term of ``eq:PDE`` sets a time proportional to
+viscosity / tension), so the record constrains mostly their ratio (correlation above 0.95).
 """
 
 import numpy as np

@@ -72,7 +72,7 @@ def test_standard_error_grows_with_the_noise_and_shrinks_as_one_over_sqrt_n(hold
 
 
 def test_ratio_only_record_is_flagged_not_reported_as_precise(hold):
-    """On the short hold the force depends on viscosity / tension (t*): a correlation near +1."""
+    """On the short hold the force depends mostly on viscosity / tension (eq:PDE): correlation > 0.95."""
     rec = synthetic_record(hold, SHORT_HOLD_TIMES, noise=5e-6, seed=4)
     res = fit(rec, hold, "tension,viscosity", start={"tension": "6 N/m", "viscosity": "600 Pa*s"},
               check=False, max_evaluations=10)
