@@ -31,14 +31,14 @@ __all__ = ["reproduce", "plan", "claims_for", "claim_parameters", "render_html",
 #: after another in one process on the shared 2-core machine (``benchmarks/paper.py --cases costs``);
 #: the longest start first, and only the order in which runs start depends on these numbers
 RUN_COSTS = {
-    "experiment_protocol_run": 3.8, "contact_approach": 2.8, "load_test": 2.5, "dynamic_yank": 2.4,
+    "adhesion_map_point": 23.5, "experiment_protocol_run": 13.7, "contact_approach": 2.8, "load_test": 2.5, "dynamic_yank": 2.4,
     "hold_force": 2.3, "tension_change_run": 1.6, "force_approach": 1.4, "noncontact_approach": 0.7,
     "optimal_detachment": 0.55, "decay_fit": 0.5, "dimple_snapshots": 0.3, "branch_table_gamma": 0.3,
     "regime_map": 0.2, "fold_curves": 0.06, "branch_table": 0.01, "PhysicalSystem.branch_table": 0.01,
 }
 #: the same in quick mode (coarser meshes where they help; the protocols of 6d are not coarsened)
 QUICK_RUN_COSTS = {
-    **RUN_COSTS, "experiment_protocol_run": 2.8, "load_test": 1.7, "dynamic_yank": 1.5, "hold_force": 1.5,
+    **RUN_COSTS, "adhesion_map_point": 3.0, "experiment_protocol_run": 8.9, "load_test": 1.7, "dynamic_yank": 1.5, "hold_force": 1.5,
     "contact_approach": 1.2, "tension_change_run": 0.9, "force_approach": 0.9, "noncontact_approach": 0.5,
     "dimple_snapshots": 0.2, "branch_table_gamma": 0.2, "regime_map": 0.05,
 }
@@ -56,7 +56,9 @@ EXPLORER_COST = 2.0
 
 @dataclass
 class ClaimResult:
-    """A claim of :data:`CLAIMS` as evaluated: ``value`` text and agreement ``ok``, or ``error``."""
+    """A claim of :data:`CLAIMS` as evaluated: ``value`` text and agreement ``ok``, or ``error``;
+    ``finding``: a comparison with the experiments (:attr:`Claim.finding`), whose disagreement is
+    reported but does not make the reproduction incomplete."""
 
     text: str
     paper: str
@@ -64,6 +66,7 @@ class ClaimResult:
     value: str = ""
     ok: bool | None = None
     error: str = ""
+    finding: bool = False
 
 
 @dataclass
@@ -103,9 +106,9 @@ class Report:
 
     @property
     def complete(self) -> bool:
-        """Every figure was produced, every claim computed and reproduced, and the explorer
-        written when it was asked for."""
-        return (not self.failed and all(not c.error and c.ok for c in self.claims)
+        """Every figure was produced, every claim computed and reproduced (a finding, a comparison
+        with the experiments, only computed), and the explorer written when it was asked for."""
+        return (not self.failed and all(not c.error and (c.ok or c.finding) for c in self.claims)
                 and not self.explorer_error)
 
 
@@ -165,7 +168,7 @@ def write_explorer_page(outdir: str, quick: bool) -> str:
 def evaluate_claim(index: int, quick: bool = False) -> ClaimResult:
     """Task: evaluate ``CLAIMS[index]`` (its runs are in the memo) in this mode."""
     claim = CLAIMS[index]
-    c = ClaimResult(claim.text, claim.paper, tuple(claim.figures))
+    c = ClaimResult(claim.text, claim.paper, tuple(claim.figures), finding=claim.finding)
     try:
         c.value, c.ok = claim.evaluate(claim_parameters(claim, quick))
     except Exception as exc:  # noqa: BLE001 - reported in the table, the others go on
@@ -304,7 +307,7 @@ class _Collector:
         if isinstance(key, tuple) and key[0] == "claim":
             claim = CLAIMS[key[1]]
             self.claims[key[1]] = outcome.value if error is None else ClaimResult(
-                claim.text, claim.paper, claim.figures, error=first_line)
+                claim.text, claim.paper, claim.figures, error=first_line, finding=claim.finding)
         elif key == ("explorer",):
             self.report.explorer = outcome.value or ""
             self.report.explorer_error = first_line
@@ -350,6 +353,9 @@ def render_html(report: Report, *, quick: bool = False, subset: bool = False) ->
             verdict, value = '<span class="bad">error</span>', f'<span class="err">{esc(c.error)}</span>'
         else:
             verdict = '<span class="ok">yes</span>' if c.ok else '<span class="bad">no</span>'
+            if c.finding:  # a comparison with the experiments: a finding either way
+                verdict = ('<span class="ok">agreement</span>' if c.ok else
+                           '<span class="bad">DISAGREEMENT</span>') + "<br><small>(experiment; a finding)</small>"
             value = esc(c.value)
         parts.append(f"<tr><td>{esc(c.text)}</td><td>{esc(c.paper)}</td><td>{value}</td><td>{verdict}</td></tr>")
     parts.append("</table><h2>Figures</h2>")
