@@ -82,6 +82,12 @@ def test_ratio_only_record_is_flagged_not_reported_as_precise(hold):
     d = res.to_dict()
     assert d["fields"]["tension"]["identifiable"] is False
     assert "flag: `tension` and `viscosity` are not separately identifiable" in str(res)
+    # what the record does determine: about tension / viscosity (the tension term of eq:PDE sets a
+    # time proportional to viscosity / tension), to a fraction of a per cent; the other direction not
+    best, worst = res.checks["combinations"]
+    assert best["exponents"]["tension"] == 1.0 and best["exponents"]["viscosity"] == pytest.approx(-1.0, abs=0.1)
+    assert best["relative_std_error"] < 0.02 and worst["relative_std_error"] > 0.5
+    assert d["checks"]["combinations"][0]["exponents"] == best["exponents"]
 
 
 def test_field_the_force_does_not_depend_on_is_unidentifiable(hold):

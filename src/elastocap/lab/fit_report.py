@@ -65,6 +65,13 @@ def text(res) -> str:
                      f"{c['max_change_N'] * 1e3:.3g} mN ({c['over_noise']:.2g} x the noise)")
     for f in res.flags:
         lines.append(f"flag: {f}")
+    if res.flags and "combinations" in res.checks:
+        from .fitting import combination_text
+
+        lines.append("combinations the record determines (best first; relative standard error):")
+        for c in res.checks["combinations"]:
+            rel = c["relative_std_error"]
+            lines.append(f"  {combination_text(c)}: " + ("not constrained" if rel is None else f"{100 * rel:.3g} %"))
     for w in res.warnings:
         lines.append(f"warning: {w}")
     if res.posterior is not None:
@@ -106,6 +113,9 @@ def as_dict(res) -> dict:
 def _checks(checks: dict) -> dict:
     out = {}
     for k, v in checks.items():
+        if k == "combinations":
+            out[k] = [{"exponents": c["exponents"], "relative_std_error": _finite(c["relative_std_error"])} for c in v]
+            continue
         out[k] = {a: (_finite(b) if isinstance(b, float) else b) for a, b in v.items()} if isinstance(v, dict) \
             else _finite(v)
     return out

@@ -32,7 +32,10 @@ minimised over the scaled parameters ``z`` (logarithms, :mod:`.fit_model`) by
 * **Identifiability**: a parameter the record does not depend on, a pair whose correlation
   exceeds :data:`CORRELATION_FLAG` in absolute value (the record constrains a combination of
   the two, not each) and a standard error above the estimate are flagged in
-  :attr:`FitResult.flags`; their intervals are reported but are not precise numbers.
+  :attr:`FitResult.flags`; their intervals are reported but are not precise numbers.  What such
+  a record does determine is a combination: ``checks["combinations"]`` lists the products of
+  powers of the fields along the singular vectors of ``J``, best determined first, with the
+  relative standard errors (:func:`_combinations`); the report prints them with the flags.
 * **Checks of the forward model** at the estimate: the run on twice the cells and twice the
   samples (``checks["resolution"]``: its largest change of the force, against the noise) -- a
   fit is only as good as the model's numerical error is small against the measurement's.
@@ -286,6 +289,33 @@ def _covariance(jac: np.ndarray, s2: float):
     return cov, var, corr, zero_column
 
 
+def _combinations(params, jac: np.ndarray, s2: float) -> list[dict]:
+    """The combinations of the fitted fields the record determines, best first (module docstring).
+
+    The right singular vectors ``v`` of the Jacobian in ``z`` are the directions of independent
+    uncertainty: ``sum_i v_i z_i`` has the standard error ``s / sigma``.  Each is reported as a
+    product of powers of the fields (of ``tan`` for the contact angle), scaled so that its largest
+    exponent is 1, with the standard error of its logarithm (a relative error); ``None`` (JSON
+    ``null``) for a direction the record does not constrain.
+    """
+    _, sv, vt = np.linalg.svd(jac, full_matrices=False)
+    tiny = sv.max(initial=0.0) * 1e-10
+    out = []
+    for sigma, v in zip(sv, vt):
+        k = int(np.argmax(np.abs(v)))
+        exponents = {q.name: float(v[i] / v[k]) for i, q in enumerate(params)}
+        rel = math.sqrt(s2) / (sigma * abs(v[k])) if sigma > tiny else None
+        out.append({"exponents": exponents, "relative_std_error": rel})
+    return out
+
+
+def combination_text(combo: dict) -> str:
+    """``viscosity^1 * tension^-0.98`` for one entry of ``checks["combinations"]``."""
+    terms = [(f"tan({n})" if n == "contact_angle" else n, e) for n, e in combo["exponents"].items()
+             if abs(e) >= 0.005]
+    return " * ".join(f"{n}^{e:.3g}" for n, e in sorted(terms, key=lambda t: -abs(t[1])))
+
+
 def _flags(names, est, se, corr, zero_column) -> list[str]:
     flags = []
     for i, n in enumerate(names):
@@ -440,6 +470,8 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
         seconds_per_evaluation=0.0, flags=_flags(names, est, se, corr, zero_column), parameters=params, z=z,
         model=obj.model)
     result.checks["jacobian"] = _jacobian_check(sol.jac, jac_c)
+    if len(params) > 1:
+        result.checks["combinations"] = _combinations(params, jac_c, s2)
     result.system = obj.model.system_at(z)
     result.run = obj.model.run(z)  # the whole record at the estimate, for the report (one more run)
     obj.runs += 1
