@@ -115,8 +115,9 @@ class FitResult:
         Everything else a reader must know (the forward model's resolution, a gap that departs
         from the protocol's, the model's validity).
     checks : dict
-        ``jacobian`` (relative difference of forward and central differences) and
-        ``resolution`` (``max_change_N``, ``over_noise``, ``cells``, ``samples``).
+        ``jacobian`` (relative difference of forward and central differences),
+        ``resolution`` (``max_change_N``, ``over_noise``, ``cells``, ``samples``) and, with two
+        fields or more, ``combinations`` (:func:`_combinations`).
     system : PhysicalSystem
         The system at the estimate.
     run : ProtocolResult
