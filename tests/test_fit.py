@@ -9,9 +9,17 @@ import math
 
 import numpy as np
 import pytest
+from fit_cases import (
+    RETRACT,
+    RETRACT_NOISE,
+    RETRACT_START,
+    RETRACT_TIMES,
+    RETRACT_TRUTH,
+    SHORT_HOLD,
+    SHORT_HOLD_TIMES,
+    protocol_file,
+)
 
-from fit_cases import (RETRACT, RETRACT_NOISE, RETRACT_START, RETRACT_TIMES, RETRACT_TRUTH, SHORT_HOLD,
-                       SHORT_HOLD_TIMES, protocol_file)
 from elastocap.lab import fit, read_protocol, synthetic_record
 from elastocap.lab.protocol import Protocol
 
@@ -74,8 +82,14 @@ def test_standard_error_grows_with_the_noise_and_shrinks_as_one_over_sqrt_n(hold
 def test_ratio_only_record_is_flagged_not_reported_as_precise(hold):
     """On the short hold the force depends mostly on viscosity / tension (eq:PDE): correlation > 0.95."""
     rec = synthetic_record(hold, SHORT_HOLD_TIMES, noise=5e-6, seed=4)
-    res = fit(rec, hold, "tension,viscosity", start={"tension": "6 N/m", "viscosity": "600 Pa*s"},
-              check=False, max_evaluations=10)
+    res = fit(
+        rec,
+        hold,
+        "tension,viscosity",
+        start={"tension": "6 N/m", "viscosity": "600 Pa*s"},
+        check=False,
+        max_evaluations=10,
+    )
     assert res.correlation[0, 1] > 0.95
     assert res.identifiable == {"tension": False, "viscosity": False}
     assert any("not separately identifiable" in f and "`tension`" in f and "`viscosity`" in f for f in res.flags)
@@ -116,15 +130,18 @@ def test_two_fields_of_the_retraction_record(tmp_path):
     assert res.checks["jacobian"] < 1e-2
 
 
-@pytest.mark.parametrize("kwargs, msg", [
-    ({"parameters": "nope"}, "unknown field(s) 'nope'"),
-    ({"parameters": "tension,tension"}, "given twice"),
-    ({"parameters": ""}, "must name at least one field"),
-    ({"parameters": "tension", "start": {"viscosity": "1 Pa*s"}}, "not fitted"),
-    ({"parameters": "adhesion_energy"}, "`adhesion_energy` is not set"),
-    ({"parameters": "tension", "max_evaluations": 0}, "`max_evaluations` must be an integer"),
-    ({"parameters": "tension", "cells": 5}, "`cells` must be an integer"),
-])
+@pytest.mark.parametrize(
+    "kwargs, msg",
+    [
+        ({"parameters": "nope"}, "unknown field(s) 'nope'"),
+        ({"parameters": "tension,tension"}, "given twice"),
+        ({"parameters": ""}, "must name at least one field"),
+        ({"parameters": "tension", "start": {"viscosity": "1 Pa*s"}}, "not fitted"),
+        ({"parameters": "adhesion_energy"}, "`adhesion_energy` is not set"),
+        ({"parameters": "tension", "max_evaluations": 0}, "`max_evaluations` must be an integer"),
+        ({"parameters": "tension", "cells": 5}, "`cells` must be an integer"),
+    ],
+)
 def test_bad_arguments_name_the_parameter(hold, kwargs, msg):
     rec = synthetic_record(hold, SHORT_HOLD_TIMES[:4])
     with pytest.raises(ValueError) as exc:

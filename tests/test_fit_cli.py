@@ -7,8 +7,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from fit_cases import SHORT_HOLD, protocol_file
 
-from fit_cases import SHORT_HOLD, SHORT_HOLD_TIMES, protocol_file
 from elastocap.cli import main
 from elastocap.lab import synthetic_record, write_record
 
@@ -29,23 +29,30 @@ def _bad(tmp_path, text):
     return "bad.csv"
 
 
-@pytest.mark.parametrize("argv, msg", [
-    (["d.csv", "--fit", "nope"], "--fit: unknown field 'nope'; allowed: surface_tension"),
-    (["d.csv", "--fit", "tension,tension"], "--fit: field 'tension' is given twice"),
-    (["d.csv", "--fit", "tension=5 mm"], "--fit: "),
-    (["missing.csv", "--fit", "tension"], "record file 'missing.csv': does not exist"),
-    ([b"time [s], gap [mm], force [kg]\n0,1,0\n1,1,0\n2,1,0\n", "--fit", "tension"],
-     "column 'force' is the adhesive force, which must be a force; its unit 'kg' is not"),
-    ([b"time [s], gap [mm], force [blorps]\n0,1,0\n", "--fit", "tension"], "the unit of column 'force'"),
-    ([b"time [s], force [mN]\n0,0\n1,0\n2,0\n", "--fit", "tension"], "missing column(s) 'gap'"),
-    ([b"time [s], gap [mm], force [mN]\n0,0.7,0\n1,0.7,nan\n2,0.7,0\n", "--fit", "tension"],
-     "line 3, column 'force': 'nan' is not a finite decimal number"),
-    ([b"", "--fit", "tension"], "holds no header"),
-    (["d.csv", "--fit", "tension", "--protocol", "none.toml"], "none.toml"),
-    (["d.csv", "--fit", "tension", "-o", "p.toml"], "exists and is not a directory"),
-    (["d.csv", "--fit", "tension", "--max-evaluations", "0"], "--max-evaluations"),
-    (["d.csv", "--fit", "adhesion_energy"], "`adhesion_energy` is not set in the protocol's system"),
-])
+@pytest.mark.parametrize(
+    "argv, msg",
+    [
+        (["d.csv", "--fit", "nope"], "--fit: unknown field 'nope'; allowed: surface_tension"),
+        (["d.csv", "--fit", "tension,tension"], "--fit: field 'tension' is given twice"),
+        (["d.csv", "--fit", "tension=5 mm"], "--fit: "),
+        (["missing.csv", "--fit", "tension"], "record file 'missing.csv': does not exist"),
+        (
+            [b"time [s], gap [mm], force [kg]\n0,1,0\n1,1,0\n2,1,0\n", "--fit", "tension"],
+            "column 'force' is the adhesive force, which must be a force; its unit 'kg' is not",
+        ),
+        ([b"time [s], gap [mm], force [blorps]\n0,1,0\n", "--fit", "tension"], "the unit of column 'force'"),
+        ([b"time [s], force [mN]\n0,0\n1,0\n2,0\n", "--fit", "tension"], "missing column(s) 'gap'"),
+        (
+            [b"time [s], gap [mm], force [mN]\n0,0.7,0\n1,0.7,nan\n2,0.7,0\n", "--fit", "tension"],
+            "line 3, column 'force': 'nan' is not a finite decimal number",
+        ),
+        ([b"", "--fit", "tension"], "holds no header"),
+        (["d.csv", "--fit", "tension", "--protocol", "none.toml"], "none.toml"),
+        (["d.csv", "--fit", "tension", "-o", "p.toml"], "exists and is not a directory"),
+        (["d.csv", "--fit", "tension", "--max-evaluations", "0"], "--max-evaluations"),
+        (["d.csv", "--fit", "adhesion_energy"], "`adhesion_energy` is not set in the protocol's system"),
+    ],
+)
 def test_bad_input_exits_2_with_one_line_naming_it(files, capsys, argv, msg):
     if isinstance(argv[0], bytes):
         argv = [_bad(files, argv[0]), *argv[1:]]
@@ -92,8 +99,23 @@ def test_mcmc_without_emcee_is_bad_input(files, capsys, monkeypatch):
 
 def test_mcmc_end_to_end_writes_posterior_and_corner(files, capsys):
     pytest.importorskip("emcee")
-    argv = ["fit", "d.csv", "--protocol", "p.toml", "--fit", "tension", "--mcmc", "8", "--walkers", "4",
-            "--seed", "1", "--json", "-o", "rep"]
+    argv = [
+        "fit",
+        "d.csv",
+        "--protocol",
+        "p.toml",
+        "--fit",
+        "tension",
+        "--mcmc",
+        "8",
+        "--walkers",
+        "4",
+        "--seed",
+        "1",
+        "--json",
+        "-o",
+        "rep",
+    ]
     assert main(argv) == 0
     out = json.loads(capsys.readouterr().out)
     post = out["posterior"]
@@ -134,10 +156,20 @@ def test_posterior_of_a_linear_model_matches_the_closed_form(sigma_given):
         s_hat = math.sqrt(float(np.sum((data - b * z_hat) ** 2)) / (n - 1))
         dof = n - 1
         sd = s_hat / math.sqrt(b @ b) * math.sqrt(dof / (dof - 2))
-    result = SimpleNamespace(names=("tension",), covariance_z=np.array([[sd ** 2]]), z=np.array([z_hat]),
-                             sigma_given=sigma_given, parameters=(FitParameter("tension", 1.0),))
-    objective = SimpleNamespace(model=_LinearModel(b, data), scale=np.full(n, s if sigma_given else 1.0),
-                                lower=np.array([-50.0]), upper=np.array([50.0]), jobs=1)
+    result = SimpleNamespace(
+        names=("tension",),
+        covariance_z=np.array([[sd**2]]),
+        z=np.array([z_hat]),
+        sigma_given=sigma_given,
+        parameters=(FitParameter("tension", 1.0),),
+    )
+    objective = SimpleNamespace(
+        model=_LinearModel(b, data),
+        scale=np.full(n, s if sigma_given else 1.0),
+        lower=np.array([-50.0]),
+        upper=np.array([50.0]),
+        jobs=1,
+    )
     post = sample_posterior(result, objective, steps=1500, walkers=8, seed=2)
     z = np.log(post.samples[:, 0])  # samples are in SI: tension = 1 * exp(z)
     assert z.mean() == pytest.approx(z_hat, abs=0.1 * sd)
@@ -149,8 +181,17 @@ def test_wetting_tension_pair_is_flagged_with_finite_intervals(files, capsys):
     """The model sees surface tension and contact angle only through gamma cos(theta) (eq:DimlessVars):
     the Jacobian's two columns are parallel, the pair is flagged, and the intervals reach the bounds
     (found by the fuzz test: an angle's infinite interval once overflowed)."""
-    argv = ["fit", "d.csv", "--protocol", "p.toml", "--fit", "surface_tension,contact_angle",
-            "--max-evaluations", "1", "--json"]
+    argv = [
+        "fit",
+        "d.csv",
+        "--protocol",
+        "p.toml",
+        "--fit",
+        "surface_tension,contact_angle",
+        "--max-evaluations",
+        "1",
+        "--json",
+    ]
     assert main(argv) == 1  # not converged at one evaluation, but a complete report
     out = json.loads(capsys.readouterr().out)
     assert abs(out["correlation"][0][1]) > 0.999

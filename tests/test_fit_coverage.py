@@ -11,7 +11,6 @@ viscosity 17).  The count of every block of 20 is printed.
 
 import numpy as np
 import pytest
-
 from fit_cases import RETRACT, RETRACT_NOISE, RETRACT_START, RETRACT_TIMES, RETRACT_TRUTH, protocol_file
 
 SEEDS = range(60)
@@ -33,7 +32,7 @@ def test_truth_inside_the_95_percent_interval_in_90_percent_of_seeds(tmp_path):
         for n, truth in RETRACT_TRUTH.items():
             lo, hi = res.interval[n]
             inside[n].append(lo <= truth <= hi)
-    blocks = {n: [int(np.sum(v[k:k + 20])) for k in range(0, len(v), 20)] for n, v in inside.items()}
+    blocks = {n: [int(np.sum(v[k : k + 20])) for k in range(0, len(v), 20)] for n, v in inside.items()}
     counts = {n: int(np.sum(v)) for n, v in inside.items()}
     print(f"coverage over {len(SEEDS)} seeds: {counts}; per block of 20: {blocks}")
     assert all(k >= LEAST for k in counts.values()), (counts, blocks)

@@ -6,8 +6,10 @@ import argparse
 
 from ._common import CodeDefault, bounded_int, print_json, resolve
 
-EXIT_1 = ("the fit did not converge (the optimiser reached --max-evaluations); the partial report is still "
-          "printed and written with -o")
+EXIT_1 = (
+    "the fit did not converge (the optimiser reached --max-evaluations); the partial report is still "
+    "printed and written with -o"
+)
 
 EPILOG = """\
 DATA.csv: the measured record, UTF-8, with units in the header, e.g.
@@ -27,26 +29,52 @@ and corner.png.  --mcmc needs emcee (pip install 'elastocap[fit]').
 
 
 def register(sub) -> None:
-    p = sub.add_parser("fit", help="fit system fields (adhesion energy, film, tension ...) to a force record",
-                       description="Estimate fields of a protocol's PhysicalSystem from a measured force "
-                                   "record by weighted least squares (and optionally MCMC).",
-                       epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "fit",
+        help="fit system fields (adhesion energy, film, tension ...) to a force record",
+        description="Estimate fields of a protocol's PhysicalSystem from a measured force "
+        "record by weighted least squares (and optionally MCMC).",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("data", help="the measured record: CSV with 'time [s], gap [mm], force [mN]' header")
     p.add_argument("--protocol", required=True, metavar="P.toml", help="protocol file of the experiment")
-    p.add_argument("--fit", required=True, dest="fields", metavar="NAME[=START],...",
-                   help="fields to fit, e.g. adhesion_energy,film_thickness or tension=5N/m")
-    p.add_argument("--cells", type=bounded_int("cells", 10, 20_000),
-                   help="mesh cells of the forward model (default: the protocol's [run] cells, else "
-                        "elastocap.lab.fitting.FIT_CELLS)")
-    p.add_argument("--max-evaluations", type=bounded_int("max-evaluations", 1, 100_000),
-                   default=CodeDefault("elastocap.lab.fitting:MAX_EVALUATIONS"),
-                   help="limit of the optimiser's evaluations, Jacobian runs not counted (default %(default)s)")
-    p.add_argument("--jobs", type=bounded_int("jobs", 1, 256), default=1,
-                   help="processes for the Jacobian's runs and the MCMC (default %(default)s)")
-    p.add_argument("--mcmc", type=bounded_int("mcmc", 1, 1_000_000), metavar="N",
-                   help="also sample the posterior: N steps of each walker (emcee)")
-    p.add_argument("--walkers", type=bounded_int("walkers", 2, 10_000),
-                   help="MCMC walkers, an even number (default: four per fitted field, at least eight)")
+    p.add_argument(
+        "--fit",
+        required=True,
+        dest="fields",
+        metavar="NAME[=START],...",
+        help="fields to fit, e.g. adhesion_energy,film_thickness or tension=5N/m",
+    )
+    p.add_argument(
+        "--cells",
+        type=bounded_int("cells", 10, 20_000),
+        help="mesh cells of the forward model (default: the protocol's [run] cells, else "
+        "elastocap.lab.fitting.FIT_CELLS)",
+    )
+    p.add_argument(
+        "--max-evaluations",
+        type=bounded_int("max-evaluations", 1, 100_000),
+        default=CodeDefault("elastocap.lab.fitting:MAX_EVALUATIONS"),
+        help="limit of the optimiser's evaluations, Jacobian runs not counted (default %(default)s)",
+    )
+    p.add_argument(
+        "--jobs",
+        type=bounded_int("jobs", 1, 256),
+        default=1,
+        help="processes for the Jacobian's runs and the MCMC (default %(default)s)",
+    )
+    p.add_argument(
+        "--mcmc",
+        type=bounded_int("mcmc", 1, 1_000_000),
+        metavar="N",
+        help="also sample the posterior: N steps of each walker (emcee)",
+    )
+    p.add_argument(
+        "--walkers",
+        type=bounded_int("walkers", 2, 10_000),
+        help="MCMC walkers, an even number (default: four per fitted field, at least eight)",
+    )
     p.add_argument("--seed", type=bounded_int("seed", 0, 2**32 - 1), help="seed of the MCMC")
     p.add_argument("-o", "--output", metavar="DIR", help="write the report files into this directory")
     p.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -55,8 +83,8 @@ def register(sub) -> None:
 
 def _fields(text: str):
     """``NAME[=START],...`` -> (names, starts), refused with a message naming --fit."""
-    from . import UsageError
     from ..lab.parameters import FIELDS, check_parameter
+    from . import UsageError
 
     names, starts = [], {}
     for item in text.split(","):
@@ -81,10 +109,10 @@ def _fields(text: str):
 
 
 def run(args) -> int:
-    from . import UsageError
-    from ..lab.fitting import fit
     from ..lab.files import read_protocol
+    from ..lab.fitting import fit
     from ..lab.records import read_record
+    from . import UsageError
 
     names, starts = _fields(args.fields)
     read_record(args.data)  # bad input is reported (exit 2) before the output is checked
@@ -98,8 +126,18 @@ def run(args) -> int:
             import emcee  # noqa: F401
         except ImportError:
             raise UsageError("--mcmc needs emcee: pip install 'elastocap[fit]'") from None
-    res = fit(args.data, args.protocol, names, start=starts, cells=args.cells, jobs=args.jobs,
-              max_evaluations=resolve(args.max_evaluations), mcmc=args.mcmc or 0, walkers=args.walkers, seed=args.seed)
+    res = fit(
+        args.data,
+        args.protocol,
+        names,
+        start=starts,
+        cells=args.cells,
+        jobs=args.jobs,
+        max_evaluations=resolve(args.max_evaluations),
+        mcmc=args.mcmc or 0,
+        walkers=args.walkers,
+        seed=args.seed,
+    )
     written = []
     if args.output is not None:
         from ..lab.fit_report import write_report

@@ -36,8 +36,16 @@ from .parameters import ACCEPTED_SI, FIELDS
 from .protocol import Protocol
 from .records import ForceRecord
 
-__all__ = ["FitParameter", "ForwardModel", "ModelFailure", "Prediction", "parse_parameters",
-           "MIN_SAMPLES", "MAX_SAMPLES_PER_STEP", "SAMPLES_PER_RECORD_SAMPLE"]
+__all__ = [
+    "FitParameter",
+    "ForwardModel",
+    "ModelFailure",
+    "Prediction",
+    "parse_parameters",
+    "MIN_SAMPLES",
+    "MAX_SAMPLES_PER_STEP",
+    "SAMPLES_PER_RECORD_SAMPLE",
+]
 
 #: fewest output samples per step of a run (the protocols' default)
 MIN_SAMPLES = 40
@@ -121,8 +129,10 @@ def parse_parameters(names, system, start=None) -> tuple[FitParameter, ...]:
         names = [n.strip() for n in names.split(",")]
     names = list(names)
     if not names or any(not isinstance(n, str) or not n for n in names):
-        raise ValueError(f"`parameters` must name at least one field to fit, e.g. 'adhesion_energy,film_thickness'; "
-                         f"allowed: {', '.join(FIELDS)}; got {names!r}.")
+        raise ValueError(
+            f"`parameters` must name at least one field to fit, e.g. 'adhesion_energy,film_thickness'; "
+            f"allowed: {', '.join(FIELDS)}; got {names!r}."
+        )
     start = dict(start or {})
     unknown = [n for n in [*names, *start] if n not in FIELDS]
     if unknown:
@@ -132,17 +142,23 @@ def parse_parameters(names, system, start=None) -> tuple[FitParameter, ...]:
         raise ValueError(f"field(s) {', '.join(map(repr, twice))} given twice in `parameters`.")
     extra = sorted(set(start) - set(names))
     if extra:
-        raise ValueError(f"`start` gives {', '.join(map(repr, extra))}, which is not fitted (add it to the fitted fields).")
+        raise ValueError(
+            f"`start` gives {', '.join(map(repr, extra))}, which is not fitted (add it to the fitted fields)."
+        )
     out = []
     for n in names:
         value = check_parameter(n, start[n]) if n in start else getattr(system, n)
         if value is None:
-            raise ValueError(f"`{n}` is not set in the protocol's system: give a starting value "
-                             f"(--fit {n}=VALUE, or start={{'{n}': ...}}).")
+            raise ValueError(
+                f"`{n}` is not set in the protocol's system: give a starting value "
+                f"(--fit {n}=VALUE, or start={{'{n}': ...}})."
+            )
         if not value > 0:
             what = "0 degrees" if FIELDS[n][0] == "angle" else "0"
-            raise ValueError(f"`{n}` starts at {what}; a fitted field must start above it (the fit works in "
-                             f"its logarithm): give a starting value > 0 (--fit {n}=VALUE).")
+            raise ValueError(
+                f"`{n}` starts at {what}; a fitted field must start above it (the fit works in "
+                f"its logarithm): give a starting value > 0 (--fit {n}=VALUE)."
+            )
         out.append(FitParameter(n, float(value)))
     return tuple(out)
 
@@ -183,9 +199,11 @@ class ForwardModel:
         """The model with :attr:`samples` chosen for the record (module docstring); refuses load steps."""
         for i, step in enumerate(protocol.steps):
             if step.kind == "load":
-                raise ValueError(f"steps[{i}] {step.text!r} hangs a load (force control): the force is imposed "
-                                 "and the gap is what it measures; fit fits force records under gap and tension "
-                                 "control only.")
+                raise ValueError(
+                    f"steps[{i}] {step.text!r} hangs a load (force control): the force is imposed "
+                    "and the gap is what it measures; fit fits force records under gap and tension "
+                    "control only."
+                )
         compiled = protocol.compile(detach_gap=options.get("detach_gap"))
         bounds = compiled.boundaries * protocol.system.time_scale
         counts = np.histogram(record.time, bins=np.maximum.accumulate(bounds))[0] if bounds.size > 1 else [len(record)]
@@ -213,9 +231,12 @@ class ForwardModel:
                 mesh = cells if cells is not None else self.options.get("cells")
                 if mesh is not None:
                     kwargs["mesh"] = mesh
-                return protocol.run(initial=self.options.get("initial", "flat"),
-                                    detach_gap=self.options.get("detach_gap"),
-                                    samples=samples or self.samples, **kwargs)
+                return protocol.run(
+                    initial=self.options.get("initial", "flat"),
+                    detach_gap=self.options.get("detach_gap"),
+                    samples=samples or self.samples,
+                    **kwargs,
+                )
         except StepError as exc:
             raise ModelFailure(str(exc).rstrip(".")) from None
         except _RUN_ERRORS as exc:
@@ -231,8 +252,10 @@ class ForwardModel:
         end = self.record.time[-1]
         after = self.record.time > t[-1] * (1 + 1e-12)
         if after.any() and res.status != "detached":
-            raise ModelFailure(f"the run stopped at t = {t[-1]:.6g} s with status {res.status} "
-                               f"({res.message}), before the record ends at {end:.6g} s")
+            raise ModelFailure(
+                f"the run stopped at t = {t[-1]:.6g} s with status {res.status} "
+                f"({res.message}), before the record ends at {end:.6g} s"
+            )
         force = np.interp(self.record.time, t, res.force_N)
         force[after] = 0.0  # the bridge let go (module docstring)
         gap = np.interp(self.record.time, t, res.gap_m)

@@ -21,9 +21,19 @@ from .units import si_unit, ureg
 __all__ = ["text", "as_dict", "figure_fit", "figure_pairs", "write_report", "DISPLAY_UNITS", "REPORT_FILES"]
 
 #: the unit each field is shown in (SI in JSON)
-DISPLAY_UNITS = {"surface_tension": "mN/m", "contact_angle": "deg", "tension": "N/m", "volume": "uL",
-                 "radius": "mm", "gap": "mm", "viscosity": "Pa*s", "youngs_modulus": "kPa", "thickness": "um",
-                 "adhesion_energy": "mJ/m^2", "film_thickness": "nm"}
+DISPLAY_UNITS = {
+    "surface_tension": "mN/m",
+    "contact_angle": "deg",
+    "tension": "N/m",
+    "volume": "uL",
+    "radius": "mm",
+    "gap": "mm",
+    "viscosity": "Pa*s",
+    "youngs_modulus": "kPa",
+    "thickness": "um",
+    "adhesion_energy": "mJ/m^2",
+    "film_thickness": "nm",
+}
 #: files :func:`write_report` writes (the posterior's only with one)
 REPORT_FILES = ("fit.json", "fit.csv", "fit.png", "posterior.csv", "corner.png")
 
@@ -45,24 +55,32 @@ def text(res) -> str:
     lines.append("-" * len(lines[0]))
     for n in res.names:
         lo, hi = res.interval[n]
-        lines.append(f"{n:<18} {_shown(n, res.start[n]):>11.5g} {_shown(n, res.estimate[n]):>11.5g} "
-                     f"{_shown(n, res.std_error[n]):>11.3g}  [{_shown(n, lo):.5g}, {_shown(n, hi):.5g}]".ljust(82)
-                     + f" {_unit(n)}")
+        lines.append(
+            f"{n:<18} {_shown(n, res.start[n]):>11.5g} {_shown(n, res.estimate[n]):>11.5g} "
+            f"{_shown(n, res.std_error[n]):>11.3g}  [{_shown(n, lo):.5g}, {_shown(n, hi):.5g}]".ljust(82)
+            + f" {_unit(n)}"
+        )
     if len(res.names) > 1:
         lines.append("\ncorrelation")
         lines.append(" " * 18 + "".join(f"{n[:10]:>11}" for n in res.names))
         for i, n in enumerate(res.names):
             lines.append(f"{n:<18}" + "".join(f"{_rho(res.correlation[i, j]):>11}" for j in range(len(res.names))))
-    rms = float(np.sqrt(np.mean(res.residual ** 2)))
+    rms = float(np.sqrt(np.mean(res.residual**2)))
     given = "the record's sigma" if res.sigma_given else "estimated from the residual"
-    lines.append(f"\nresidual: rms {rms * 1e3:.4g} mN over {len(res.record)} samples; noise {res.noise * 1e3:.4g} mN "
-                 f"({given}); chi2 = {res.chi2:.4g} for {res.dof} degrees of freedom")
-    lines.append(f"cost: {res.evaluations} forward-model runs ({res.failed_evaluations} failed), "
-                 f"{res.seconds_per_evaluation:.3g} s of CPU each, {res.seconds:.3g} s of CPU in this process")
+    lines.append(
+        f"\nresidual: rms {rms * 1e3:.4g} mN over {len(res.record)} samples; noise {res.noise * 1e3:.4g} mN "
+        f"({given}); chi2 = {res.chi2:.4g} for {res.dof} degrees of freedom"
+    )
+    lines.append(
+        f"cost: {res.evaluations} forward-model runs ({res.failed_evaluations} failed), "
+        f"{res.seconds_per_evaluation:.3g} s of CPU each, {res.seconds:.3g} s of CPU in this process"
+    )
     if "resolution" in res.checks:
         c = res.checks["resolution"]
-        lines.append(f"forward-model check: on {c['cells']} cells the force changes by up to "
-                     f"{c['max_change_N'] * 1e3:.3g} mN ({c['over_noise']:.2g} x the noise)")
+        lines.append(
+            f"forward-model check: on {c['cells']} cells the force changes by up to "
+            f"{c['max_change_N'] * 1e3:.3g} mN ({c['over_noise']:.2g} x the noise)"
+        )
     for f in res.flags:
         lines.append(f"flag: {f}")
     if res.flags and "combinations" in res.checks:
@@ -93,20 +111,43 @@ def as_dict(res) -> dict:
     fields = {}
     for n in res.names:
         lo, hi = res.interval[n]
-        fields[n] = {"unit": si_unit(FIELDS[n][0]), "start": res.start[n], "estimate": res.estimate[n],
-                     "std_error": _finite(res.std_error[n]), "interval_95": [_finite(lo), _finite(hi)],
-                     "identifiable": res.identifiable[n]}
+        fields[n] = {
+            "unit": si_unit(FIELDS[n][0]),
+            "start": res.start[n],
+            "estimate": res.estimate[n],
+            "std_error": _finite(res.std_error[n]),
+            "interval_95": [_finite(lo), _finite(hi)],
+            "identifiable": res.identifiable[n],
+        }
     corr = [[_finite(x) for x in row] for row in np.asarray(res.correlation)]
-    out = {"converged": res.converged, "message": res.message, "fields": fields, "correlation": corr,
-           "residual": {"rms_N": float(np.sqrt(np.mean(res.residual ** 2))), "noise_N": res.noise,
-                        "sigma_given": res.sigma_given, "chi2": res.chi2, "dof": res.dof, "samples": len(res.record)},
-           "flags": list(res.flags), "warnings": list(res.warnings), "checks": _checks(res.checks),
-           "cost": {"evaluations": res.evaluations, "failed_evaluations": res.failed_evaluations,
-                    "cpu_s_per_evaluation": res.seconds_per_evaluation, "cpu_s": res.seconds},
-           "record": res.record.source, "protocol": [s.text for s in res.model.protocol.steps] if res.model else [],
-           "options": dict(res.model.options) if res.model else {},
-           "system": res.system.summary() if res.system is not None else None,
-           "posterior": res.posterior.as_dict() if res.posterior is not None else None}
+    out = {
+        "converged": res.converged,
+        "message": res.message,
+        "fields": fields,
+        "correlation": corr,
+        "residual": {
+            "rms_N": float(np.sqrt(np.mean(res.residual**2))),
+            "noise_N": res.noise,
+            "sigma_given": res.sigma_given,
+            "chi2": res.chi2,
+            "dof": res.dof,
+            "samples": len(res.record),
+        },
+        "flags": list(res.flags),
+        "warnings": list(res.warnings),
+        "checks": _checks(res.checks),
+        "cost": {
+            "evaluations": res.evaluations,
+            "failed_evaluations": res.failed_evaluations,
+            "cpu_s_per_evaluation": res.seconds_per_evaluation,
+            "cpu_s": res.seconds,
+        },
+        "record": res.record.source,
+        "protocol": [s.text for s in res.model.protocol.steps] if res.model else [],
+        "options": dict(res.model.options) if res.model else {},
+        "system": res.system.summary() if res.system is not None else None,
+        "posterior": res.posterior.as_dict() if res.posterior is not None else None,
+    }
     return out
 
 
@@ -116,8 +157,11 @@ def _checks(checks: dict) -> dict:
         if k == "combinations":
             out[k] = [{"exponents": c["exponents"], "relative_std_error": _finite(c["relative_std_error"])} for c in v]
             continue
-        out[k] = {a: (_finite(b) if isinstance(b, float) else b) for a, b in v.items()} if isinstance(v, dict) \
+        out[k] = (
+            {a: (_finite(b) if isinstance(b, float) else b) for a, b in v.items()}
+            if isinstance(v, dict)
             else _finite(v)
+        )
     return out
 
 
@@ -130,8 +174,16 @@ def figure_fit(res):
     fig, axes = new_figure(3 if moving else 2, 1, size=(6.4, 7.6 if moving else 5.6))
     ax = axes[0]
     if rec.sigma is not None:
-        ax.errorbar(rec.time, rec.force * 1e3, yerr=rec.sigma * 1e3, fmt=".", ms=3, color="0.45", elinewidth=0.6,
-                    label="measured (with sigma)")
+        ax.errorbar(
+            rec.time,
+            rec.force * 1e3,
+            yerr=rec.sigma * 1e3,
+            fmt=".",
+            ms=3,
+            color="0.45",
+            elinewidth=0.6,
+            label="measured (with sigma)",
+        )
     else:
         ax.plot(rec.time, rec.force * 1e3, ".", ms=3, color="0.45", label="measured")
     ax.plot(rec.time, res.model_force * 1e3, "-", color="C3", lw=1.4, label="fitted model")
@@ -179,8 +231,14 @@ def figure_pairs(res):
                     ax.legend(fontsize=7, loc="upper right")
             else:
                 ax.plot(samples[:, j], samples[:, i], ".", ms=1.5, alpha=0.3, color="C0")
-                ax.plot(_shown(names[j], res.estimate[names[j]]), _shown(names[i], res.estimate[names[i]]),
-                        "+", color="C3", ms=10, mew=1.5)
+                ax.plot(
+                    _shown(names[j], res.estimate[names[j]]),
+                    _shown(names[i], res.estimate[names[i]]),
+                    "+",
+                    color="C3",
+                    ms=10,
+                    mew=1.5,
+                )
             if i == p - 1:
                 ax.set_xlabel(f"{names[j]} [{_unit(names[j])}]")
             if j == 0 and i > 0:

@@ -312,8 +312,7 @@ def _combinations(params, jac: np.ndarray, s2: float) -> list[dict]:
 
 def combination_text(combo: dict) -> str:
     """``viscosity^1 * tension^-0.98`` for one entry of ``checks["combinations"]``."""
-    terms = [(f"tan({n})" if n == "contact_angle" else n, e) for n, e in combo["exponents"].items()
-             if abs(e) >= 0.005]
+    terms = [(f"tan({n})" if n == "contact_angle" else n, e) for n, e in combo["exponents"].items() if abs(e) >= 0.005]
     return " * ".join(f"{n}^{e:.3g}" for n, e in sorted(terms, key=lambda t: -abs(t[1])))
 
 
@@ -321,15 +320,19 @@ def _flags(names, est, se, corr, zero_column) -> list[str]:
     flags = []
     for i, n in enumerate(names):
         if zero_column[i]:
-            flags.append(f"`{n}` is not identifiable: the forward model's force does not change with it "
-                         "on this protocol and record")
+            flags.append(
+                f"`{n}` is not identifiable: the forward model's force does not change with it "
+                "on this protocol and record"
+            )
     for a in range(len(names)):
         for b in range(a + 1, len(names)):
             rho = corr[a, b]
             if np.isfinite(rho) and abs(rho) > CORRELATION_FLAG:
-                flags.append(f"`{names[a]}` and `{names[b]}` are not separately identifiable: correlation "
-                             f"{rho:+.3f} (|rho| > {CORRELATION_FLAG}); the record constrains a combination of "
-                             "them, and their intervals are not precise numbers")
+                flags.append(
+                    f"`{names[a]}` and `{names[b]}` are not separately identifiable: correlation "
+                    f"{rho:+.3f} (|rho| > {CORRELATION_FLAG}); the record constrains a combination of "
+                    "them, and their intervals are not precise numbers"
+                )
     for i, n in enumerate(names):
         if not zero_column[i] and not se[n] < abs(est[n]):
             flags.append(f"`{n}` is poorly determined: its standard error is not below its estimate")
@@ -352,9 +355,22 @@ def _load_inputs(record, protocol, options):
     return record, protocol, options, source
 
 
-def fit(record, protocol, parameters, *, start=None, options=None, cells=None, jobs: int = 1,
-        diff_step: float = DIFF_STEP, max_evaluations: int = MAX_EVALUATIONS, mcmc: int = 0,
-        walkers: int | None = None, seed=None, check: bool = True) -> FitResult:
+def fit(
+    record,
+    protocol,
+    parameters,
+    *,
+    start=None,
+    options=None,
+    cells=None,
+    jobs: int = 1,
+    diff_step: float = DIFF_STEP,
+    max_evaluations: int = MAX_EVALUATIONS,
+    mcmc: int = 0,
+    walkers: int | None = None,
+    seed=None,
+    check: bool = True,
+) -> FitResult:
     """Estimate fields of the protocol's system from a measured force record (module docstring).
 
     Parameters
@@ -411,8 +427,10 @@ def fit(record, protocol, parameters, *, start=None, options=None, cells=None, j
     params = parse_parameters(parameters, protocol.system, start)
     length = protocol.compile(detach_gap=options.get("detach_gap")).t_end * protocol.system.time_scale
     if record.time[-1] > length * (1 + 1e-9):
-        raise ValueError(f"{record.source}: the record lasts {record.time[-1]:.6g} s, longer than {source} "
-                         f"({length:.6g} s with its open-ended steps at their limits).")
+        raise ValueError(
+            f"{record.source}: the record lasts {record.time[-1]:.6g} s, longer than {source} "
+            f"({length:.6g} s with its open-ended steps at their limits)."
+        )
     model = ForwardModel.build(protocol, params, record, options)
     scale = record.sigma if record.sigma is not None else np.full(len(record), np.abs(record.force).max() or 1.0)
     obj = _Objective(model, scale, jobs, float(diff_step))
@@ -435,8 +453,18 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
     lower, upper = obj.lower, obj.upper
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        sol = least_squares(obj.residual, z0, jac=obj.jacobian, bounds=(lower, upper), method="trf",
-                            x_scale=1.0, ftol=FTOL, xtol=XTOL, gtol=GTOL, max_nfev=max_evaluations)
+        sol = least_squares(
+            obj.residual,
+            z0,
+            jac=obj.jacobian,
+            bounds=(lower, upper),
+            method="trf",
+            x_scale=1.0,
+            ftol=FTOL,
+            xtol=XTOL,
+            gtol=GTOL,
+            max_nfev=max_evaluations,
+        )
     z = sol.x
     converged = sol.status > 0
     message = sol.message
@@ -458,18 +486,40 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
     interval = {}
     for i, q in enumerate(params):
         half = quantile * math.sqrt(var[i])
-        lo_z, hi_z = (max(z[i] - half, lower[i]), min(z[i] + half, upper[i])) if math.isfinite(half) else (lower[i], upper[i])
+        lo_z, hi_z = (
+            (max(z[i] - half, lower[i]), min(z[i] + half, upper[i])) if math.isfinite(half) else (lower[i], upper[i])
+        )
         interval[q.name] = (q.to_si(lo_z), q.to_si(hi_z))
     record = obj.model.record
     residual = record.force - best[0]
-    noise = float(np.sqrt(np.mean(record.sigma ** 2))) if sigma_given else float(np.sqrt(s2) * obj.scale[0])
+    noise = float(np.sqrt(np.mean(record.sigma**2))) if sigma_given else float(np.sqrt(s2) * obj.scale[0])
     result = FitResult(
-        names=names, estimate=est, std_error=se, interval=interval, correlation=corr, covariance_z=cov,
-        start={q.name: q.start for q in params}, record=record, model_force=best[0], model_gap=best[1],
-        residual=residual, noise=noise, sigma_given=sigma_given, chi2=chi2_scaled if sigma_given else float(dof),
-        dof=dof, converged=converged, message=message, evaluations=0, failed_evaluations=0, seconds=0.0,
-        seconds_per_evaluation=0.0, flags=_flags(names, est, se, corr, zero_column), parameters=params, z=z,
-        model=obj.model)
+        names=names,
+        estimate=est,
+        std_error=se,
+        interval=interval,
+        correlation=corr,
+        covariance_z=cov,
+        start={q.name: q.start for q in params},
+        record=record,
+        model_force=best[0],
+        model_gap=best[1],
+        residual=residual,
+        noise=noise,
+        sigma_given=sigma_given,
+        chi2=chi2_scaled if sigma_given else float(dof),
+        dof=dof,
+        converged=converged,
+        message=message,
+        evaluations=0,
+        failed_evaluations=0,
+        seconds=0.0,
+        seconds_per_evaluation=0.0,
+        flags=_flags(names, est, se, corr, zero_column),
+        parameters=params,
+        z=z,
+        model=obj.model,
+    )
     result.checks["jacobian"] = _jacobian_check(sol.jac, jac_c)
     if len(params) > 1:
         result.checks["combinations"] = _combinations(params, jac_c, s2)
@@ -484,7 +534,8 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
             result.warnings.append(
                 f"the forward model's numerical error is not small against the noise: on {c['cells']} cells and "
                 f"{c['samples']} samples per step the force changes by up to {c['max_change_N'] * 1e3:.3g} mN, "
-                f"{c['over_noise']:.2g} times the noise {noise * 1e3:.3g} mN; give more cells (--cells)")
+                f"{c['over_noise']:.2g} times the noise {noise * 1e3:.3g} mN; give more cells (--cells)"
+            )
     if mcmc:
         from .posterior import sample_posterior
 
@@ -494,8 +545,11 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
     result.seconds_per_evaluation = obj.run_seconds / ok_runs if ok_runs else 0.0
     result.seconds = time.process_time() - t_cpu
     if not converged:
-        result.warnings.insert(0, f"the fit did not converge: {message} (after {sol.nfev} evaluations; "
-                                  "raise max_evaluations or start nearer)")
+        result.warnings.insert(
+            0,
+            f"the fit did not converge: {message} (after {sol.nfev} evaluations; "
+            "raise max_evaluations or start nearer)",
+        )
     return result
 
 
@@ -520,11 +574,20 @@ def _resolution_check(obj: _Objective, z, force, noise) -> dict:
     try:
         fine = obj.model.predict(z, cells=cells, samples=min(samples, 2 * 4000))
     except ModelFailure as exc:
-        return {"cells": cells, "samples": samples, "max_change_N": math.inf, "over_noise": math.inf,
-                "failed": str(exc)}
+        return {
+            "cells": cells,
+            "samples": samples,
+            "max_change_N": math.inf,
+            "over_noise": math.inf,
+            "failed": str(exc),
+        }
     change = float(np.abs(fine.force - force).max())
-    return {"cells": cells, "samples": samples, "max_change_N": change,
-            "over_noise": change / noise if noise > 0 else math.inf}
+    return {
+        "cells": cells,
+        "samples": samples,
+        "max_change_N": change,
+        "over_noise": change / noise if noise > 0 else math.inf,
+    }
 
 
 def _warnings(result: FitResult, obj: _Objective) -> list[str]:
@@ -533,27 +596,44 @@ def _warnings(result: FitResult, obj: _Objective) -> list[str]:
     gap_off = np.abs(result.model_gap - rec.gap)
     if gap_off.max() > 0.01 * rec.gap.max():
         k = int(np.argmax(gap_off))
-        out.append(f"the record's gap departs from the protocol's by {gap_off[k] * 1e3:.4g} mm at t = {rec.time[k]:.6g} s "
-                   "(more than 1 % of the largest gap): check the protocol's starting gap and speeds")
+        out.append(
+            f"the record's gap departs from the protocol's by {gap_off[k] * 1e3:.4g} mm at t = {rec.time[k]:.6g} s "
+            "(more than 1 % of the largest gap): check the protocol's starting gap and speeds"
+        )
     for i, step in enumerate(obj.model.protocol.steps):
         if step.until == "sharp_rise":
-            out.append(f"steps[{i}] {step.text!r} ends when the model's force rises sharply: its length jumps with "
-                       "the parameters; write it as the experiment ran, with a fixed count ('... 10 times')")
+            out.append(
+                f"steps[{i}] {step.text!r} ends when the model's force rises sharply: its length jumps with "
+                "the parameters; write it as the experiment ran, with a fixed count ('... 10 times')"
+            )
     if result.sigma_given and result.dof > 0:
         from scipy import stats
 
         p_value = float(stats.chi2.sf(result.chi2, result.dof))
         if p_value < 1e-3:
-            out.append(f"chi2 = {result.chi2:.4g} for {result.dof} degrees of freedom (p = {p_value:.2g}): the residuals "
-                       "are larger than the record's sigma; the model or the sigma is off")
+            out.append(
+                f"chi2 = {result.chi2:.4g} for {result.dof} degrees of freedom (p = {p_value:.2g}): the residuals "
+                "are larger than the record's sigma; the model or the sigma is off"
+            )
     out.extend(result.system.validity(warn=False).violations())
     if obj.failures:
-        out.append(f"{obj.failures} of {obj.runs} forward-model runs failed (rejected steps); the last: {obj.last_failure}")
+        out.append(
+            f"{obj.failures} of {obj.runs} forward-model runs failed (rejected steps); the last: {obj.last_failure}"
+        )
     return out
 
 
-def synthetic_record(protocol, times, *, noise: float = 0.0, sigma: bool = False, options=None, cells=None,
-                     seed=None, source: str = "synthetic record") -> ForceRecord:
+def synthetic_record(
+    protocol,
+    times,
+    *,
+    noise: float = 0.0,
+    sigma: bool = False,
+    options=None,
+    cells=None,
+    seed=None,
+    source: str = "synthetic record",
+) -> ForceRecord:
     """A record made by the forward model: the protocol's force at ``times`` [s] plus Gaussian noise.
 
     The model is the one :func:`fit` uses (the same samples and interpolation, ``cells`` or the
@@ -561,7 +641,6 @@ def synthetic_record(protocol, times, *, noise: float = 0.0, sigma: bool = False
     within its reported uncertainty.  ``noise`` is the standard deviation [N]; ``sigma`` writes it
     as the record's sigma column.  ``seed`` seeds :func:`numpy.random.default_rng`.
     """
-    from .fit_model import FitParameter
 
     record_stub = ForceRecord(np.asarray(times, float), np.ones(len(times)), np.zeros(len(times)), source=source)
     _, protocol, options, where = _load_inputs(record_stub, protocol, options)
@@ -577,5 +656,6 @@ def synthetic_record(protocol, times, *, noise: float = 0.0, sigma: bool = False
         raise ValueError(f"{where} does not run: {exc}.") from None
     rng = np.random.default_rng(seed)
     force = pred.force + noise * rng.standard_normal(pred.force.size)
-    return ForceRecord(record_stub.time, pred.gap, force, np.full(force.size, noise) if sigma and noise > 0 else None,
-                       source=source)
+    return ForceRecord(
+        record_stub.time, pred.gap, force, np.full(force.size, noise) if sigma and noise > 0 else None, source=source
+    )

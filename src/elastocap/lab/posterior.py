@@ -49,28 +49,46 @@ class Posterior:
         for i, n in enumerate(self.names):
             x = self.samples[:, i]
             lo, med, hi = np.percentile(x, [2.5, 50.0, 97.5])
-            out[n] = {"mean": float(x.mean()), "median": float(med), "std": float(x.std(ddof=1)),
-                      "interval_95": [float(lo), float(hi)]}
+            out[n] = {
+                "mean": float(x.mean()),
+                "median": float(med),
+                "std": float(x.std(ddof=1)),
+                "interval_95": [float(lo), float(hi)],
+            }
         return out
 
     def as_dict(self) -> dict:
         tau = [float(t) if math.isfinite(t) else None for t in self.autocorrelation]
-        return {"fields": self.summary(), "acceptance": self.acceptance, "autocorrelation_steps": tau,
-                "walkers": self.walkers, "steps": self.steps, "burn_in": BURN_IN, "samples": int(self.samples.shape[0]),
-                "evaluations": self.evaluations, "cpu_s": self.seconds}
+        return {
+            "fields": self.summary(),
+            "acceptance": self.acceptance,
+            "autocorrelation_steps": tau,
+            "walkers": self.walkers,
+            "steps": self.steps,
+            "burn_in": BURN_IN,
+            "samples": int(self.samples.shape[0]),
+            "evaluations": self.evaluations,
+            "cpu_s": self.seconds,
+        }
 
     def text(self, shown, unit) -> str:
-        lines = [f"posterior (emcee: {self.walkers} walkers x {self.steps} steps, first {BURN_IN:.0%} discarded; "
-                 f"acceptance {self.acceptance:.2f})",
-                 f"{'field':<18} {'median':>11} {'std':>11}  95 % credible interval"]
+        lines = [
+            f"posterior (emcee: {self.walkers} walkers x {self.steps} steps, first {BURN_IN:.0%} discarded; "
+            f"acceptance {self.acceptance:.2f})",
+            f"{'field':<18} {'median':>11} {'std':>11}  95 % credible interval",
+        ]
         for n, s in self.summary().items():
             lo, hi = s["interval_95"]
-            lines.append(f"{n:<18} {shown(n, s['median']):>11.5g} {shown(n, s['std']):>11.3g}  "
-                         f"[{shown(n, lo):.5g}, {shown(n, hi):.5g}] {unit(n)}")
+            lines.append(
+                f"{n:<18} {shown(n, s['median']):>11.5g} {shown(n, s['std']):>11.3g}  "
+                f"[{shown(n, lo):.5g}, {shown(n, hi):.5g}] {unit(n)}"
+            )
         short = [n for n, t in zip(self.names, self.autocorrelation) if not t * 50 < self.steps]
         if short:
-            lines.append(f"warning: the chains are shorter than 50 autocorrelation times for {', '.join(short)}: "
-                         "the intervals are rough; give more steps (--mcmc)")
+            lines.append(
+                f"warning: the chains are shorter than 50 autocorrelation times for {', '.join(short)}: "
+                "the intervals are rough; give more steps (--mcmc)"
+            )
         return "\n".join(lines)
 
     def csv(self, shown, unit) -> str:
@@ -110,11 +128,15 @@ def sample_posterior(result, objective, *, steps: int, walkers: int | None = Non
     try:
         import emcee
     except ImportError:
-        raise ValueError("the MCMC posterior needs emcee: pip install 'elastocap[fit]' (or pip install emcee).") from None
+        raise ValueError(
+            "the MCMC posterior needs emcee: pip install 'elastocap[fit]' (or pip install emcee)."
+        ) from None
     p = len(result.names)
     walkers = max(8, 4 * p) if walkers is None else walkers
     if isinstance(walkers, bool) or not isinstance(walkers, int) or walkers < 2 * p or walkers % 2:
-        raise ValueError(f"`walkers` must be an even integer of at least {2 * p} (twice the fitted fields), got {walkers!r}.")
+        raise ValueError(
+            f"`walkers` must be an even integer of at least {2 * p} (twice the fitted fields), got {walkers!r}."
+        )
     t0 = time.process_time()
     rng = np.random.default_rng(seed)
     sd = np.sqrt(np.clip(np.diag(result.covariance_z), 0.0, None))
@@ -142,8 +164,16 @@ def sample_posterior(result, objective, *, steps: int, walkers: int | None = Non
         tau = list(sampler.get_autocorr_time(discard=burn, quiet=True, tol=0))
     except Exception:  # noqa: BLE001 - a chain too short to estimate it
         tau = [math.inf] * p
-    return Posterior(result.names, samples, float(np.mean(sampler.acceptance_fraction)), [float(t) for t in tau],
-                     walkers, steps, walkers * steps, time.process_time() - t0)
+    return Posterior(
+        result.names,
+        samples,
+        float(np.mean(sampler.acceptance_fraction)),
+        [float(t) for t in tau],
+        walkers,
+        steps,
+        walkers * steps,
+        time.process_time() - t0,
+    )
 
 
 def _pool(jobs: int):

@@ -93,8 +93,9 @@ class ForceRecord:
                 continue
             arr = np.asarray(value, dtype=float)
             if arr.ndim != 1 or arr.size != n:
-                raise ValueError(f"{self.source}: `{name}` must be a 1-D array as long as `time` ({n}), "
-                                 f"got shape {arr.shape}.")
+                raise ValueError(
+                    f"{self.source}: `{name}` must be a 1-D array as long as `time` ({n}), got shape {arr.shape}."
+                )
             if not np.all(np.isfinite(arr)):
                 raise ValueError(f"{self.source}: `{name}` holds a value that is not finite.")
             object.__setattr__(self, name, arr)
@@ -112,8 +113,11 @@ def _check_values(rec: ForceRecord, fail) -> None:
     steps = np.diff(rec.time)
     if np.any(steps <= 0):
         i = int(np.argmax(steps <= 0)) + 1
-        raise fail(i, "time", f"is {rec.time[i]:g} s, not after the previous {rec.time[i - 1]:g} s "
-                              "(times must increase strictly)")
+        raise fail(
+            i,
+            "time",
+            f"is {rec.time[i]:g} s, not after the previous {rec.time[i - 1]:g} s (times must increase strictly)",
+        )
     for name, arr in (("gap", rec.gap), ("sigma", rec.sigma)):
         if arr is not None and np.any(arr <= 0):
             i = int(np.argmax(arr <= 0))
@@ -125,12 +129,16 @@ def _header(line: str, fail) -> tuple[list[str], dict]:
     for k, label in enumerate(line.split(",")):
         m = _LABEL.match(label)
         if m is None:
-            raise fail(f"header column {k + 1} {label.strip()!r} must be a name and its unit in brackets, "
-                       "such as 'time [s]', 'gap [mm]' or 'force [mN]'")
+            raise fail(
+                f"header column {k + 1} {label.strip()!r} must be a name and its unit in brackets, "
+                "such as 'time [s]', 'gap [mm]' or 'force [mN]'"
+            )
         name, unit_text = m.group(1).lower(), m.group(2)
         if name not in COLUMNS:
-            raise fail(f"unknown column {name!r}; allowed: {', '.join(COLUMNS)} "
-                       f"({'; '.join(f'{n}: {w[2]}' for n, w in COLUMNS.items())})")
+            raise fail(
+                f"unknown column {name!r}; allowed: {', '.join(COLUMNS)} "
+                f"({'; '.join(f'{n}: {w[2]}' for n, w in COLUMNS.items())})"
+            )
         if name in units:
             raise fail(f"column {name!r} appears twice")
         kind = COLUMNS[name][0]
@@ -139,14 +147,17 @@ def _header(line: str, fail) -> tuple[list[str], dict]:
         except ValueError as exc:
             raise fail(str(exc).rstrip(".")) from None
         if not ureg.Quantity(1.0, unit).check(KINDS[kind][0]):
-            raise fail(f"column {name!r} is {COLUMNS[name][2]}, which must be {KINDS[kind][2]}; "
-                       f"its unit {unit_text!r} is not")
+            raise fail(
+                f"column {name!r} is {COLUMNS[name][2]}, which must be {KINDS[kind][2]}; its unit {unit_text!r} is not"
+            )
         names.append(name)
         units[name] = unit
     missing = [n for n, (_, required, _) in COLUMNS.items() if required and n not in units]
     if missing:
-        raise fail(f"missing column(s) {', '.join(map(repr, missing))}; the header must name "
-                   "'time [UNIT]', 'gap [UNIT]' and 'force [UNIT]' (and optionally 'sigma [UNIT]')")
+        raise fail(
+            f"missing column(s) {', '.join(map(repr, missing))}; the header must name "
+            "'time [UNIT]', 'gap [UNIT]' and 'force [UNIT]' (and optionally 'sigma [UNIT]')"
+        )
     return names, units
 
 
@@ -203,8 +214,9 @@ def read_record(path) -> ForceRecord:
                 raise fail(f"line {lineno}, column {names[c]!r}: {text.strip()!r} is not a finite decimal number")
             data[r, c] = float(text)
     with np.errstate(over="ignore", invalid="ignore"):
-        cols = {n: ureg.Quantity(data[:, k], units[n]).to(KINDS[COLUMNS[n][0]][1]).magnitude
-                for k, n in enumerate(names)}
+        cols = {
+            n: ureg.Quantity(data[:, k], units[n]).to(KINDS[COLUMNS[n][0]][1]).magnitude for k, n in enumerate(names)
+        }
     for n, arr in cols.items():
         if not np.all(np.isfinite(arr)):
             lineno = rows[int(np.argmax(~np.isfinite(arr)))][0]
@@ -217,8 +229,14 @@ def read_record(path) -> ForceRecord:
     from types import SimpleNamespace
 
     _check_values(SimpleNamespace(time=cols["time"], gap=cols["gap"], sigma=cols.get("sigma")), value_error)
-    rec = ForceRecord(cols["time"], cols["gap"], cols["force"], cols.get("sigma"), source=str(path),
-                      units={n: f"{u:~}" for n, u in units.items()})
+    rec = ForceRecord(
+        cols["time"],
+        cols["gap"],
+        cols["force"],
+        cols.get("sigma"),
+        source=str(path),
+        units={n: f"{u:~}" for n, u in units.items()},
+    )
     return rec
 
 
