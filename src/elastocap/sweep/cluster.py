@@ -65,7 +65,27 @@ def quiet_dask():
 
 # ----------------------------------------------------------------------------- workers ignore Ctrl-C
 def _ignore_sigint() -> None:
+    """In the child, between fork and exec: SIGINT ignored, then unblocked (see :func:`_sigint_blocked`;
+    a Ctrl-C that arrived since the fork was held pending and is discarded)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
+@contextlib.contextmanager
+def _sigint_blocked():
+    """SIGINT blocked in this thread while it forks a worker: the child inherits the mask, so a
+    Ctrl-C landing between the fork and :func:`_ignore_sigint` waits instead of raising
+    KeyboardInterrupt inside the interpreter's after-fork hooks ("Exception ignored in
+    _after_fork", an extra stderr line).  The parent sees a Ctrl-C of that moment once unblocked."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 #: Popen objects of the spawned processes, kept so that they are never collected (multiprocessing
@@ -84,11 +104,13 @@ def _quiet_if_orphaned(prog: str) -> str:
     """``prog`` (a worker's bootstrap) ending silently if it fails once its parent is gone.
 
     A worker spawned just before an interrupted driver exits cannot read its start-up data any
-    more (its semaphores are gone) and would print that traceback; with its parent alive it
-    fails as before.
+    more (its semaphores are gone, or the pipe is closed: ``EOFError``) and would print that
+    traceback; a start-up data pipe that ends early only ever means that the driver abandoned the
+    spawn.  Any other failure with its parent alive fails as before.
     """
     return (
-        f"import os\ntry:\n    {prog}\nexcept SystemExit:\n    raise\nexcept BaseException:\n"
+        f"import os\ntry:\n    {prog}\nexcept SystemExit:\n    raise\nexcept EOFError:\n    os._exit(1)\n"
+        f"except BaseException:\n"
         f"    if os.getppid() != {os.getpid()}:\n        os._exit(1)\n    raise\n"
     )
 
@@ -107,9 +129,10 @@ def _spawn_ignoring_sigint(path, args, passfds) -> int:
         args[-2] = _quiet_if_orphaned(args[-2])
     if "resource_tracker" in args[-1]:
         args.insert(1, "-Wignore::UserWarning:multiprocessing.resource_tracker")
-    proc = subprocess.Popen(
-        args, executable=path, pass_fds=tuple(sorted(map(int, passfds))), close_fds=True, preexec_fn=_ignore_sigint
-    )
+    with _sigint_blocked():
+        proc = subprocess.Popen(
+            args, executable=path, pass_fds=tuple(sorted(map(int, passfds))), close_fds=True, preexec_fn=_ignore_sigint
+        )
     _SPAWNED.append(proc)  # never polled either: that would reap the process too
     return proc.pid
 
