@@ -60,8 +60,13 @@ def landscape_payload(land: Landscape) -> dict:
             "heights": encode(s.heights),
             "table": encode(s.table),
         })
-    return {"adhesion": land.adhesion, "nodes": land.nodes, "hinf_max": land.hinf_max,
-            "gamma_range": list(land.gamma_range), "segments": segs}
+        if s.profiles is not None:  # a sheet with bending: its heights at the node radii
+            segs[-1]["profiles"] = encode(s.profiles)
+    out = {"adhesion": land.adhesion, "nodes": land.nodes, "hinf_max": land.hinf_max,
+           "gamma_range": list(land.gamma_range), "segments": segs, "bending": land.bending}
+    if land.segments and land.segments[0].profiles is not None:
+        out["profile_points"] = int(land.segments[0].profiles.shape[2]) // 2
+    return out
 
 
 def landscape_from_payload(payload: dict) -> Landscape:
@@ -75,11 +80,15 @@ def landscape_from_payload(payload: dict) -> Landscape:
         table = decode(s["table"], (rows, pieces, 4, m))
         scaled = np.array(s["log_scaled"], dtype=bool)
         values = np.where(scaled[None, :, :, None], np.exp(table), table)
-        seg = Segment(kinds, np.array(s["log_gamma"]), heights, values)
+        profiles = None
+        if "profiles" in s:
+            profiles = decode(s["profiles"], (rows, pieces, 2 * payload["profile_points"], m))
+        seg = Segment(kinds, np.array(s["log_gamma"]), heights, values, profiles)
         seg.table, seg.log_scaled = table, scaled  # exactly the page's numbers
         seg.sqrt_start, seg.origin = bool(s["sqrt_start"]), float(s["origin"])
         segs.append(seg)
-    return Landscape(float(payload["adhesion"]), m, float(payload["hinf_max"]), segs)
+    return Landscape(float(payload["adhesion"]), m, float(payload["hinf_max"]), segs,
+                     float(payload.get("bending", 0.0)))
 
 
 def regime_payload(land: Landscape, hinf_range=HINF_RANGE, columns: int = MAP_COLUMNS) -> dict:

@@ -40,11 +40,14 @@
     return num / den;
   }
   function prepare(p) {
-    var m = p.nodes, land = {adhesion: p.adhesion, m: m, nodes: chebyshevNodes(m), weights: baryWeights(m),
-                             gammaRange: p.gamma_range, hinfMax: p.hinf_max, segments: []};
+    var m = p.nodes, land = {adhesion: p.adhesion, bending: p.bending || 0, m: m, nodes: chebyshevNodes(m),
+                             weights: baryWeights(m), gammaRange: p.gamma_range, hinfMax: p.hinf_max, segments: [],
+                             radii: p.profile_points ? 2 * p.profile_points : 0,
+                             u: p.profile_points ? chebyshevNodes(p.profile_points) : null};
     p.segments.forEach(function (s) {
       land.segments.push({kinds: s.kinds, lg: s.log_gamma, sqrt: s.sqrt_start, origin: s.origin,
                           scaled: s.log_scaled, heights: decode(s.heights), table: decode(s.table),
+                          profiles: s.profiles ? decode(s.profiles) : null,
                           rows: s.log_gamma.length, pieces: s.kinds.length});
     });
     return land;
@@ -83,11 +86,13 @@
     var st = stencil(grid, coordinate(seg, lg));
     var nh = seg.pieces * m, nt = seg.pieces * 4 * m;
     var heights = new Float64Array(nh), table = new Float64Array(nt);
+    var np_ = seg.profiles ? seg.pieces * land.radii * m : 0, profiles = seg.profiles ? new Float64Array(np_) : null;
     st.idx.forEach(function (r, k) {
       for (var i = 0; i < nh; i++) heights[i] += st.w[k] * seg.heights[r * nh + i];
       for (var j = 0; j < nt; j++) table[j] += st.w[k] * seg.table[r * nt + j];
+      for (var l = 0; l < np_; l++) profiles[l] += st.w[k] * seg.profiles[r * np_ + l];
     });
-    return {seg: seg, heights: heights, table: table};
+    return {seg: seg, heights: heights, table: table, profiles: profiles};
   }
   // linear: the piece's H_inf is interpolated as it is, not in its logarithm (kind.linear_height)
   function position(land, heights, off, lh, linear) {
@@ -131,6 +136,7 @@
       if (x === 0.0 && prevEnd !== null && prevEnd[0] === j - 1 && prevEnd[1]) return;
       var eq = valuesAt(land, row, j, x);
       if (!kind.contact) eq.c = 0.0;
+      if (row.profiles) eq.shape = shapeAt(land, row, j, x, eq);
       eq.contact = kind.contact; eq.stable = kind.stable; eq.piece = j; eq.x = x;
       out.push(eq);
       prevEnd = [j, x === 1.0];
@@ -151,8 +157,28 @@
     });
     return out;
   }
-  // membrane height from R_M, H_M, C alone (lookup.profile)
+  // a sheet with bending: its heights at the node radii (bending_rows.profile_radii), interpolated
+  // like the other quantities, at the radii of the interpolated R_M and C
+  function shapeAt(land, row, j, x, eq) {
+    var m = land.m, n = land.radii, k = n / 2, r = [], h = [];
+    for (var i = 0; i < n; i++) {
+      var u = land.u[i % k];
+      r.push(i < k ? eq.c + (eq.r_m - eq.c) * u : eq.r_m + (1.0 - eq.r_m) * u);
+      h.push(bary(land.nodes, land.weights, row.profiles, (j * n + i) * m, x));
+    }
+    return {r: r, h: h};
+  }
+  function shapeHeight(shape, r) {  // piecewise linear in the stored radii
+    var rs = shape.r, hs = shape.h;
+    if (r <= rs[0]) return hs[0];
+    for (var i = 1; i < rs.length; i++) {
+      if (r <= rs[i]) return rs[i] > rs[i - 1] ? hs[i - 1] + (hs[i] - hs[i - 1]) * (r - rs[i - 1]) / (rs[i] - rs[i - 1]) : hs[i];
+    }
+    return hs[hs.length - 1];
+  }
+  // membrane height from R_M, H_M, C alone (lookup.profile); a sheet's from its stored shape
   function profile(r, eq, gamma, hinf) {
+    if (eq.shape) return (eq.c > 0.0 && r <= eq.c) ? 0.0 : shapeHeight(eq.shape, r);
     var k = gamma / (2.0 * eq.h_m), c = eq.c, rm = eq.r_m;
     if (r >= rm) return hinf + (eq.h_m - hinf) * Math.log(r > 0 ? r : 1.0) / Math.log(rm);
     if (c > 0.0) {
@@ -165,7 +191,8 @@
 
   // ------------------------------------------------------------------ state and units
   var lands = DATA.landscapes.map(prepare);
-  var state = {w: 0, units: -1, gamma: DATA.initial.gamma, hinf: DATA.initial.hinf, run: 0, frame: 0, timer: null};
+  var state = {w: 0, b: 0, units: -1, gamma: DATA.initial.gamma, hinf: DATA.initial.hinf, run: 0, frame: 0, timer: null};
+  function current() { return state.b > 0 ? state.b : state.w; }  // the landscape shown
   function preset() { return state.units >= 0 ? DATA.presets[state.units] : null; }
   function fmt(v) { return (v === 0) ? "0" : Number(v).toPrecision(6); }
   var U = {
@@ -191,7 +218,8 @@
   function renderPanel(eqs) {
     var p = preset(), g = state.gamma, h = state.hinf;
     var head = "<p class='point'>Γ = <b id='eq-gamma'>" + fmt(g) + "</b>, H∞ = <b id='eq-hinf'>" + fmt(h) +
-      "</b>, W = " + fmt(lands[state.w].adhesion) + "</p>";
+      "</b>, W = " + fmt(lands[current()].adhesion) +
+      ", β = " + fmt(lands[current()].bending) + "</p>";
     if (p) {
       head += "<p class='si'>" + p.name + ": tension T = " + fmt(p.tension_coefficient / g) + " N/m, gap h∞ = " +
         fmt(h * p.vertical_m * 1e3) + " mm (L = " + fmt(p.radial_m * 1e3) + " mm, V/L² = " +
@@ -222,6 +250,7 @@
     eqs.forEach(function (e) {
       var rs = [], n = 160, xs = [], ys = [];
       for (var k = 0; k <= n; k++) rs.push(k / n);
+      if (e.shape) rs = rs.concat(e.shape.r);
       [e.c, e.r_m].forEach(function (v) { if (v > 0 && v < 1) rs.push(v); });
       rs.sort(function (a, b) { return a - b; });
       var hs = rs.map(function (r) { return profile(r, e, g, h); });
@@ -241,7 +270,7 @@
     setData("profile_disc", disc);
   }
   function renderCurve(eqs) {
-    var land = lands[state.w], g = state.gamma, pieces = curveAt(land, g, 64);
+    var land = lands[current()], g = state.gamma, pieces = curveAt(land, g, 64);
     var groups = {nc: {xs: [], ys: []}, c: {xs: [], ys: []}, nc_unstable: {xs: [], ys: []}, c_unstable: {xs: [], ys: []}};
     var folds = {x: [], y: []}, flood = {x: [], y: []}, jumps = {x0: [], y0: [], x1: [], y1: []};
     var hTop = land.hinfMax;
@@ -298,7 +327,7 @@
     Object.keys(labels).forEach(function (k) { var a = model(k); if (a) a.axis_label = labels[k]; });
   }
   function renderMap() {
-    var r = DATA.regimes[state.w], legend = model("map_legend");
+    var r = DATA.regimes[current()], legend = model("map_legend");
     r.regions.forEach(function (quads, k) {
       setData("map_region_" + k, quads);
       if (legend && k < r.regions.length - 1) legend.items[k].visible = quads.left.length > 0;
@@ -312,7 +341,7 @@
   // ------------------------------------------------------------------ selection
   function clamp(v, lo, hi) { return Math.min(Math.max(v, lo), hi); }
   function select(gamma, hinf) {
-    var land = lands[state.w];
+    var land = lands[current()];
     if (!(gamma > 0) || !(hinf > 0)) return [];
     state.gamma = clamp(gamma, land.gammaRange[0], land.gammaRange[1]);
     state.hinf = clamp(hinf, DATA.hinf_range[0], DATA.hinf_range[1]);
@@ -372,7 +401,15 @@
   function init() {
     var wSel = document.getElementById("w-select"), uSel = document.getElementById("units-select"),
         rSel = document.getElementById("run-select");
+    var bSel = document.getElementById("b-select");
     wSel.addEventListener("change", function () { state.w = +wSel.value; refresh(); });
+    bSel.addEventListener("change", function () {  // beta > 0 is tabulated at W = 0 only
+      state.b = +bSel.value;
+      if (state.b > 0) { state.w = 0; wSel.value = "0"; }
+      wSel.disabled = state.b > 0;
+      document.getElementById("b-note").style.fontWeight = state.b > 0 ? "600" : "normal";
+      refresh();
+    });
     uSel.addEventListener("change", function () {
       state.units = +uSel.value;
       var p = preset();
@@ -392,7 +429,8 @@
   window.elastocapExplorer = {
     select: select,
     selectOnCurve: function (x) { var p = preset(); select(state.gamma, p ? x / (p.vertical_m * 1e3) : x); },
-    equilibriaAt: function (gamma, hinf, w) { return equilibriaAt(lands[w || 0], gamma, hinf); },
+    equilibriaAt: function (gamma, hinf, w) { return equilibriaAt(lands[w === undefined ? current() : w], gamma, hinf); },
+    current: current,
     state: state
   };
   (function waitForBokeh() {

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .bending_rows import bending_signature, sample_bending_row
 from .interpolation import lagrange_stencil
 from .rows import GAMMA_RANGE, HINF_RANGE, QUANTITIES, PieceKind, RowCurve, sample_row
 
@@ -67,6 +68,8 @@ class Segment:
     log_gamma: np.ndarray
     heights: np.ndarray
     values: np.ndarray
+    #: a sheet with bending: heights (rows, pieces, radii, nodes) of :func:`.bending_rows.profile_radii`
+    profiles: np.ndarray | None = None
 
     def __post_init__(self):
         # a piece born at the first row (the middle piece at the cusp) grows like the square
@@ -98,12 +101,14 @@ class Segment:
 
 @dataclass
 class Landscape:
-    """The tabulated equilibrium landscape for one adhesion W: segments ordered in Gamma."""
+    """The tabulated equilibrium landscape for one adhesion W (or one bending stiffness beta at
+    W = 0): segments ordered in Gamma."""
 
     adhesion: float
     nodes: int
     hinf_max: float
     segments: list[Segment]
+    bending: float = 0.0
 
     @property
     def rows(self) -> int:
@@ -114,9 +119,21 @@ class Landscape:
         return float(np.exp(self.segments[0].log_gamma[0])), float(np.exp(self.segments[-1].log_gamma[-1]))
 
 
-def _transition(sample, row_a: RowCurve, row_b: RowCurve):
+def _transition(sample, row_a: RowCurve, row_b: RowCurve, signature=None):
     """Rows at both sides of the first signature change after ``row_a`` towards ``row_b``
-    (bisection; ``row_b`` may have a signature of its own beyond a second change)."""
+    (bisection; ``row_b`` may have a signature of its own beyond a second change).
+
+    ``signature(gamma)``, when given, is the signature of the row at ``gamma`` without its nodes:
+    the bisection uses it and samples only the two rows it ends on."""
+    if signature is not None:
+        g_a, g_b = row_a.gamma, row_b.gamma
+        while math.log(g_b / g_a) > TRANSITION_TOL:
+            mid = math.sqrt(g_a * g_b)
+            if signature(mid) == row_a.signature:
+                g_a = mid
+            else:
+                g_b = mid
+        return (row_a if g_a == row_a.gamma else sample(g_a)), (row_b if g_b == row_b.gamma else sample(g_b))
     while math.log(row_b.gamma / row_a.gamma) > TRANSITION_TOL:
         mid = sample(math.sqrt(row_a.gamma * row_b.gamma))
         if mid.signature == row_a.signature:
@@ -128,7 +145,7 @@ def _transition(sample, row_a: RowCurve, row_b: RowCurve):
 
 def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_decade: int = 24,
                     nodes: int = 24, hinf_max: float = HINF_RANGE[1], refine: bool = True,
-                    progress=None) -> Landscape:
+                    bending: float = 0.0, progress=None) -> Landscape:
     """Tabulate the landscape on a log-Gamma grid with exact segment breaks (module docstring).
 
     Parameters
@@ -147,6 +164,9 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         Add rows where the interpolation in Gamma misses a row sampled between two neighbours
         (:func:`_refine`; default True).  Without it, the folds just above the cusp and where the
         upper fold meets contact onset are off by up to 5e-3 at W = 0 (``benchmarks/explorer.py``).
+    bending : float
+        The sheet's bending stiffness ``beta`` (0: the membrane); ``beta > 0`` only at ``W = 0``,
+        rows from :func:`.bending_rows.sample_bending_row` (with the node profiles).
     progress : callable(done, total), optional
         Called after each grid row.
     """
@@ -155,9 +175,13 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         raise ValueError("`gamma_range` must be two increasing positive numbers.")
     if rows_per_decade < 2:
         raise ValueError("`rows_per_decade` must be at least 2.")
-    adhesion = float(adhesion)
+    adhesion, bending = float(adhesion), float(bending)
+    if bending and adhesion:
+        raise ValueError("`bending` > 0 is tabulated at `adhesion` = 0 only.")
 
     def sample(g):
+        if bending:
+            return sample_bending_row(g, bending, nodes=nodes, hinf_max=hinf_max)
         return sample_row(g, adhesion, nodes=nodes, hinf_max=hinf_max)
 
     n = max(2, int(math.ceil(rows_per_decade * math.log10(g_hi / g_lo))) + 1)
@@ -166,7 +190,9 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         rows.append(sample(float(g)))
         if progress is not None:
             progress(k + 1, n)
-    rows = _with_transitions(sample, rows, REFINED_TRANSITION_ROWS if refine else TRANSITION_ROWS)
+    signature = (lambda g: bending_signature(g, bending)) if bending else None
+    rows = _with_transitions(sample, rows, REFINED_TRANSITION_ROWS if refine or bending else TRANSITION_ROWS,
+                             signature)
     segments = []
     for r in rows:
         if segments and segments[-1][0].signature == r.signature:
@@ -175,17 +201,17 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
             segments.append([r])
     if refine:
         segments = [_refine(sample, rs) for rs in segments]
-    return Landscape(adhesion, nodes, float(hinf_max), [_segment_of(rs) for rs in segments])
+    return Landscape(adhesion, nodes, float(hinf_max), [_segment_of(rs) for rs in segments], bending)
 
 
-def _with_transitions(sample, rows: list[RowCurve], offsets) -> list[RowCurve]:
+def _with_transitions(sample, rows: list[RowCurve], offsets, signature=None) -> list[RowCurve]:
     """The grid ``rows`` with, at every change of signature between two of them, the rows on both
     sides of it (:func:`_transition`) and rows at the relative ``offsets`` from it."""
     out: list[RowCurve] = [rows[0]]
     for prev, cur in zip(rows[:-1], rows[1:]):
         row = prev
         while cur.signature != row.signature:  # one or more changes between two grid rows
-            left, right = _transition(sample, row, cur)
+            left, right = _transition(sample, row, cur, signature)
             gt = math.sqrt(left.gamma * right.gamma)
             extra = [sample(gt * math.exp(-d)) for d in reversed(offsets) if gt * math.exp(-d) > row.gamma]
             out.extend(sorted((r for r in extra if r.signature == row.signature), key=lambda r: r.gamma))
@@ -203,8 +229,9 @@ def _with_transitions(sample, rows: list[RowCurve], offsets) -> list[RowCurve]:
 
 
 def _segment_of(rows: list[RowCurve]) -> Segment:
+    profiles = None if rows[0].profiles is None else np.array([r.profiles for r in rows])
     return Segment(rows[0].kinds, np.log([r.gamma for r in rows]), np.array([r.heights for r in rows]),
-                   np.array([r.values for r in rows]))
+                   np.array([r.values for r in rows]), profiles)
 
 
 def _refine(sample, rows: list[RowCurve]) -> list[RowCurve]:

@@ -36,7 +36,7 @@ from .rows import FLOOD, QUANTITIES, chebyshev_nodes
 #: bisection steps for the position on a piece (2^-48 ~ 4e-15)
 BISECTIONS = 48
 
-__all__ = ["position", "row_at", "equilibria_at", "curve_at", "profile", "regime_columns"]
+__all__ = ["position", "row_at", "equilibria_at", "curve_at", "profile", "sheet_profile", "regime_columns"]
 
 
 def _segment(land: Landscape, lg: float):
@@ -161,6 +161,24 @@ def profile(r, *, gamma: float, hinf: float, r_m: float, h_m: float, c: float):
     with np.errstate(divide="ignore"):
         dry = hinf + (h_m - hinf) * np.log(np.where(r > 0.0, r, 1.0)) / math.log(r_m)
     return np.where(r < r_m, wet, dry)
+
+
+def sheet_profile(land: Landscape, gamma: float, eq: dict):
+    """``(R, H)`` of an equilibrium ``eq`` of :func:`equilibria_at` on a landscape of a sheet with
+    bending (its tables hold heights at the node radii, :mod:`.bending_rows`): the stored heights
+    interpolated like the other quantities (4-point Lagrange in Gamma, barycentric along the
+    piece), at the radii :func:`.bending_rows.profile_radii` of the interpolated ``R_M`` and ``C``;
+    the page draws them joined by straight lines, with ``H = 0`` on the contact disc."""
+    from .bending_rows import profile_radii
+
+    lg = math.log(gamma)
+    seg = _segment(land, lg)
+    if seg.profiles is None:
+        raise ValueError("`land` holds no sheet profiles (a membrane's landscape: use `profile`).")
+    idx, w = lagrange_stencil(seg.coordinate(seg.log_gamma), float(seg.coordinate(lg)))
+    table = np.tensordot(w, seg.profiles[idx, eq["piece"]], axes=1)  # (radii, nodes)
+    h = barycentric(chebyshev_nodes(land.nodes), barycentric_weights(land.nodes), table, eq["x"])
+    return profile_radii(eq["r_m"], eq["c"], table.shape[0] // 2), h
 
 
 def regime_columns(land: Landscape, gammas, hinf_range) -> list[dict]:

@@ -35,6 +35,13 @@ __all__ = ["write_explorer", "explorer_html", "explorer_data", "explorer_specs",
 
 #: the solid-solid adhesion values W offered by the page (0 is the paper's model)
 ADHESIONS = (0.0, 0.01, 0.1, 1.0)
+#: the sheet's bending stiffnesses beta > 0 offered by the page beside the membrane (at W = 0 only)
+BENDINGS = (1e-5, 1e-4, 1e-3)
+#: the tables of a sheet with bending: rows per decade and nodes per piece (coarser than the
+#: membrane's, each node being a root solve in Python with its profile; ``benchmarks/explorer.py``)
+BENDING_ROWS_PER_DECADE, BENDING_NODES = 6, 20
+#: what the footer says of the sheet's tables (measured by ``tests/test_explorer_bending.py``)
+BENDING_ACCURACY = "with bending β > 0, on coarser tables: to 2e-3"
 #: tabulated deformabilities per decade of Gamma (rows are added around each change of structure)
 DEFAULT_ROWS_PER_DECADE = 16
 #: mesh cells of the precomputed dynamic runs
@@ -69,54 +76,71 @@ class ExplorerReport:
     path: str
     bytes: int = 0
     adhesions: tuple = ()
+    bendings: tuple = ()
     rows: int = 0
     seconds: dict = field(default_factory=dict)
 
 
 def landscape_tables(*, adhesion: float, gamma_range=GAMMA_RANGE, rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
-                     nodes: int = 24) -> dict:
+                     nodes: int = 24, bending: float = 0.0) -> dict:
     """The page's part of one landscape (:func:`build_landscape`): ``landscape``, its JSON payload
     (float32 tables, :func:`.data.landscape_payload`), ``regime``, the regime map drawn from
-    exactly those float32 numbers, and ``rows``."""
+    exactly those float32 numbers, and ``rows``.  ``bending`` > 0 (at ``adhesion`` = 0): the sheet's
+    tables, without adaptive rows (:func:`build_landscape`)."""
     from . import data as payload
 
     pl = payload.landscape_payload(build_landscape(adhesion=adhesion, gamma_range=gamma_range,
-                                                   rows_per_decade=rows_per_decade, nodes=nodes))
+                                                   rows_per_decade=rows_per_decade, nodes=nodes, bending=bending,
+                                                   refine=not bending))
     land = payload.landscape_from_payload(pl)  # the page and everything drawn from it use these numbers
     reg = payload.regime_payload(land)
     return {"landscape": pl, "regime": {"regions": _regions(reg.pop("quads")), **reg}, "rows": land.rows}
 
 
 def landscape_spec(adhesion: float, gamma_range=GAMMA_RANGE, rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
-                   nodes: int = 24):
+                   nodes: int = 24, bending: float = 0.0):
     """The :class:`~elastocap._cache.Spec` of one landscape of the page (:func:`landscape_tables`):
     :func:`explorer_data` reads it through the active memo, so ``elastocap paper`` and
     ``elastocap explore`` can build the landscapes (tables and regime maps) as separate tasks on
     worker processes and the page finds them."""
     from .._cache import spec
 
+    extra = {"bending": float(bending)} if bending else {}  # the membrane's specs keep their keys
     return spec(landscape_tables, adhesion=float(adhesion), gamma_range=tuple(float(g) for g in gamma_range),
-                rows_per_decade=int(rows_per_decade), nodes=int(nodes))
+                rows_per_decade=int(rows_per_decade), nodes=int(nodes), **extra)
 
 
 def explorer_specs(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
-                   nodes: int = 24, cells: int = DEFAULT_CELLS, runs=None) -> tuple[list, list]:
+                   nodes: int = 24, cells: int = DEFAULT_CELLS, runs=None, bendings=BENDINGS) -> tuple[list, list]:
     """``(landscapes, runs)``: the specs of the expensive parts of the page that
-    :func:`explorer_data` with these options reads through the active memo."""
+    :func:`explorer_data` with these options reads through the active memo (the membrane's
+    landscapes, one per W, then the sheet's, one per beta)."""
     from .data import DEFAULT_RUNS, run_spec
 
-    return ([landscape_spec(w, gamma_range, rows_per_decade, nodes) for w in adhesions],
+    return (_landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings),
             [run_spec(r, cells=cells) for r in (DEFAULT_RUNS if runs is None else runs)])
+
+
+def _landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings) -> list:
+    """The specs of the page's landscapes: one per W, then one per beta > 0 (at W = 0, on the
+    coarser :data:`BENDING_ROWS_PER_DECADE` x :data:`BENDING_NODES` tables)."""
+    specs = [landscape_spec(w, gamma_range, rows_per_decade, nodes) for w in adhesions]
+    for b in bendings:
+        if not float(b) > 0.0:
+            raise ValueError(f"`bendings` must be positive numbers (beta = 0 is the membrane), got {b!r}.")
+        specs.append(landscape_spec(0.0, gamma_range, BENDING_ROWS_PER_DECADE, BENDING_NODES, bending=b))
+    return specs
 
 
 def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
                   rows_per_decade: int = DEFAULT_ROWS_PER_DECADE, nodes: int = 24, cells: int = DEFAULT_CELLS,
-                  runs=None, progress=None) -> tuple[dict, ExplorerReport]:
+                  runs=None, bendings=BENDINGS, progress=None) -> tuple[dict, ExplorerReport]:
     """Compute everything the page shows; returns ``(data, report)``.
 
     One landscape (and its regime map) per solid-solid adhesion ``W`` in ``adhesions``, read
-    through the active memo (:func:`landscape_spec`), and the dynamic runs ``runs`` (default
-    :data:`.data.DEFAULT_RUNS`).
+    through the active memo (:func:`landscape_spec`), then one per bending stiffness ``beta`` in
+    ``bendings`` (at W = 0: the page offers beta > 0 with W = 0 only), and the dynamic runs
+    ``runs`` (default :data:`.data.DEFAULT_RUNS`, membranes).
     """
     from .._cache import active
     from . import data as payload
@@ -124,23 +148,30 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
     report = ExplorerReport("")
     lands, regimes = [], []
     t0 = time.perf_counter()
-    for w in adhesions:
-        tables = active().get(landscape_spec(w, gamma_range, rows_per_decade, nodes))
+    for s in _landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings):
+        tables = active().get(s)
         lands.append(tables["landscape"])
         regimes.append(tables["regime"])
         report.rows += tables["rows"]
         if progress is not None:
-            progress(f"landscape W = {w:g}: {tables['rows']} rows")
+            progress(f"landscape {_landscape_label(s)}: {tables['rows']} rows")
     report.seconds["landscapes"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     dyn = payload.dynamic_runs(cells=cells, progress=progress) if runs is None else \
         payload.dynamic_runs(runs, cells=cells, progress=progress)
     report.seconds["dynamics"] = time.perf_counter() - t1
     report.adhesions = tuple(float(w) for w in adhesions)
+    report.bendings = tuple(float(b) for b in bendings)
     data = {"landscapes": lands, "regimes": regimes, "presets": payload.preset_payload(), "runs": dyn,
             "hinf_range": list(HINF_RANGE), "gamma_range": [float(g) for g in gamma_range],
             "initial": {"gamma": INITIAL_POINT[0], "hinf": INITIAL_POINT[1]}}
     return data, report
+
+
+def _landscape_label(s) -> str:
+    """``W = ...`` or ``beta = ...`` of a landscape spec."""
+    kw = dict(s.kwargs)
+    return f"beta = {kw['bending']:g}" if kw.get("bending") else f"W = {kw['adhesion']:g}"
 
 
 def _regions(quads: dict) -> list[dict]:
@@ -254,13 +285,16 @@ def explorer_html(data: dict) -> str:
     payload = json.dumps(data, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
     esc = html.escape
     w_options = "".join(f'<option value="{k}">W = {land["adhesion"]:g}</option>'
-                        for k, land in enumerate(data["landscapes"]))
+                        for k, land in enumerate(data["landscapes"]) if not land.get("bending"))
+    b_options = '<option value="0">β = 0 (membrane)</option>' + "".join(
+        f'<option value="{k}">β = {land["bending"]:g}</option>'
+        for k, land in enumerate(data["landscapes"]) if land.get("bending"))
     u_options = '<option value="-1">dimensionless</option>' + "".join(
         f'<option value="{k}">{esc(p["name"])} (SI)</option>' for k, p in enumerate(data["presets"]))
     r_options = "".join(f'<option value="{k}">{esc(r["label"])}</option>' for k, r in enumerate(data["runs"]))
     return TEMPLATE.format(
         version=esc(__version__), bokeh_js=bokeh_js, bokeh_script=script, payload=payload, js=_script(),
-        w_options=w_options, u_options=u_options, r_options=r_options, **divs)
+        bending_accuracy=BENDING_ACCURACY, w_options=w_options, b_options=b_options, u_options=u_options, r_options=r_options, **divs)
 
 
 def write_explorer(path: str, *, progress=None, jobs: int | None = 1, **options) -> ExplorerReport:
@@ -310,7 +344,7 @@ def _compute_in_parallel(specs, jobs: int, progress) -> None:
             progress(f"{task.label} ({outcome.seconds:.1f} s)")
 
     tasks = [Task(s, compute_spec, (s,), LANDSCAPE_COST if s.name == "landscape_tables" else RUN_COST,
-                  label=s.label if s.name != "landscape_tables" else f"landscape W = {dict(s.kwargs)['adhesion']:g}")
+                  label=s.label if s.name != "landscape_tables" else f"landscape {_landscape_label(s)}")
              for s in specs]
     run_tasks(tasks, jobs=jobs, on_done=done, memo=active())
 
@@ -340,12 +374,16 @@ Vella 2019). Click or drag on the map: every equilibrium at that (Γ, H∞) is l
 R<sub>M</sub>, contact radius C and meniscus height H<sub>M</sub>, drawn below, and marked on the force curve at that Γ
 (thick: contact, thin: no contact, dashed: unstable; dotted: the jump to the other stable state at a fold).
 With solid–solid adhesion W &gt; 0 the contact onset is a corner of the curve (a fold where H∞ turns back there),
-up to five equilibria coexist, and below Γ = 8/π² contact exists as an island flooded at both ends.</p>
+up to five equilibria coexist, and below Γ = 8/π² contact exists as an island flooded at both ends.
+The bending menu makes the membrane a sheet of dimensionless bending stiffness β = B/(T L²) (at W = 0): the sheet
+leaves the plate and the clamp tangentially, over layers of width √β.</p>
 <form class="controls" id="point-form">
 <label>Γ <input id="gamma-input" type="text"></label>
 <label>H∞ <input id="hinf-input" type="text"></label>
 <button type="submit">go</button>
 <label>solid–solid adhesion <select id="w-select">{w_options}</select></label>
+<label>bending stiffness <select id="b-select">{b_options}</select></label>
+<span class="note" id="b-note">a sheet with bending (β &gt; 0) is tabulated at W = 0 only</span>
 <label>units <select id="units-select">{u_options}</select></label>
 </form>
 <div class="grid">
@@ -367,7 +405,7 @@ up to five equilibria coexist, and below Γ = 8/π² contact exists as an island
 </div>
 <footer>Generated by elastocap {version} (<code>elastocap explore</code>). Equilibria are read off tables of the
 branch curves computed with <code>elastocap.equilibria</code>; forces, radii and heights agree with it to 1e-3, also
-next to folds.</footer>
+next to folds ({bending_accuracy}).</footer>
 <script type="application/json" id="explorer-data">{payload}</script>
 {bokeh_script}
 <script>

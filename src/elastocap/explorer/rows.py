@@ -45,10 +45,10 @@ End types (:class:`PieceKind`): ``top`` (the small-drop piece cut at ``hinf_max`
 (the onset point when it is no fold) and ``flood`` (``R_M = 1``), which an island piece can
 have at its start too.
 
-A row's physics is ``(Gamma, W)``; a further parameter of the sheet (a bending stiffness, say)
-would enter where :func:`sample_row` asks the statics for the structure and the branch states, and
-travel as one more keyword of :func:`.landscape.build_landscape` and of the page's
-``landscape_spec`` (one landscape, and one menu entry of the page, per value).
+A row's physics is ``(Gamma, W)``; the sheet's bending stiffness ``beta`` enters through
+:func:`.bending_rows.sample_bending_row` (the same rows from the sheet's structure), one more
+keyword of :func:`.landscape.build_landscape` and of the page's ``landscape_spec`` (one
+landscape, and one entry of the bending menu, per value).
 
 The rows do not depend on how the structure was found: ``tests/discovered_rows.py``
 rediscovers the same curve from :func:`elastocap.statics.equilibria` alone (bisection on the
@@ -104,13 +104,15 @@ class RowCurve:
     """The equilibrium curve at one ``gamma``: pieces, their end heights and node values.
 
     ``heights[j, k]`` is ``log H_inf`` and ``values[j, q, k]`` quantity ``QUANTITIES[q]`` of
-    piece ``j`` at node ``k``.
+    piece ``j`` at node ``k``; for a sheet with bending ``profiles[j, i, k]`` is its height at
+    radius ``i`` of node ``k`` (:func:`.bending_rows.profile_radii`), else None.
     """
 
     gamma: float
     kinds: tuple[PieceKind, ...]
     heights: np.ndarray
     values: np.ndarray
+    profiles: np.ndarray | None = None
 
     @property
     def signature(self) -> tuple[PieceKind, ...]:
