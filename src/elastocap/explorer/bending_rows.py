@@ -29,6 +29,8 @@ __all__ = ["sample_bending_row", "PROFILE_POINTS", "profile_radii"]
 
 #: sheet heights stored per node on each of the wetted and the dry annulus
 PROFILE_POINTS = 20
+#: relative step to a neighbouring Gamma where the sheet's structure fails (:func:`bending_signature`)
+SIGNATURE_NUDGE = 1e-11
 #: pieces that end at flooding: nodes at ``p = p_lo + (p_hi - p_lo) (1 - (1 - x)^g)`` (``p``:
 #: ``theta``, or ``log R_M`` without contact), clustered towards the flooding end
 FLOOD_GRADING = 3
@@ -116,7 +118,12 @@ def bending_signature(gamma: float, beta: float) -> tuple:
     for a change of signature needs, without the states at the nodes."""
     from ..statics.bending.structure import BRANCH_CONTACT
 
-    st = sheet_curve(gamma, beta)
+    try:
+        st = sheet_curve(gamma, beta)
+    except ZeroDivisionError:
+        # the sheet's structure divides by zero at isolated Gamma where a fold meets contact onset
+        # (e.g. Gamma = 28.19481739790386, beta = 1e-4); the bisection takes a neighbour's signature
+        st = sheet_curve(gamma * (1.0 + SIGNATURE_NUDGE), beta)
     folds = {(f.branch, f.parameter) for f in st.folds}
     out = []
     for j, piece in enumerate(st.pieces):

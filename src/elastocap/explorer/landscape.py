@@ -44,11 +44,18 @@ REFINE_TOL = 1e-5
 #: square root of the distance to the fold height, which must be as exact as its float32 copy
 REFINE_HEIGHT_TOL = 3e-7
 REFINE_ROUNDS = 12
+#: ... for a sheet with bending (coarser tables); its heights as strictly, or next to a fold the
+#: states move like the square root of their error
+BENDING_REFINE_TOL, BENDING_REFINE_HEIGHT_TOL = 5e-4, 1e-6
 REFINE_MIN_STEP = 1e-7
 #: relative offsets of the rows added on both sides of a change of signature
 TRANSITION_ROWS = (3e-1, 1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5, 1e-6)
 #: ... when rows are placed adaptively (:func:`_refine` adds what the interpolation needs)
 REFINED_TRANSITION_ROWS = (1e-2, 1e-4, 1e-6)
+#: ... for a sheet with bending (no adaptive rows): spaced by at most ~3 up to 1e-3, so that the
+#: 4-point stencil of a point away from the change never spans rows 1e-4 apart beside rows 0.1
+#: apart (whose weights amplify the float32 rounding of the tables ~1e4 times)
+BENDING_TRANSITION_ROWS = (1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-6)
 
 
 # --------------------------------------------------------------------------- all rows
@@ -166,7 +173,9 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         upper fold meets contact onset are off by up to 5e-3 at W = 0 (``benchmarks/explorer.py``).
     bending : float
         The sheet's bending stiffness ``beta`` (0: the membrane); ``beta > 0`` only at ``W = 0``,
-        rows from :func:`.bending_rows.sample_bending_row` (with the node profiles).
+        rows from :func:`.bending_rows.sample_bending_row` (with the node profiles) and
+        :data:`BENDING_TRANSITION_ROWS` at each change; with ``refine``, to the looser
+        :data:`BENDING_REFINE_TOL` (the page does not: it costs ~5 times more).
     progress : callable(done, total), optional
         Called after each grid row.
     """
@@ -191,7 +200,8 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         if progress is not None:
             progress(k + 1, n)
     signature = (lambda g: bending_signature(g, bending)) if bending else None
-    rows = _with_transitions(sample, rows, REFINED_TRANSITION_ROWS if refine or bending else TRANSITION_ROWS,
+    offsets = BENDING_TRANSITION_ROWS if bending else REFINED_TRANSITION_ROWS if refine else TRANSITION_ROWS
+    rows = _with_transitions(sample, rows, offsets,
                              signature)
     segments = []
     for r in rows:
@@ -200,7 +210,8 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
         else:
             segments.append([r])
     if refine:
-        segments = [_refine(sample, rs) for rs in segments]
+        tols = (BENDING_REFINE_TOL, BENDING_REFINE_HEIGHT_TOL) if bending else (REFINE_TOL, REFINE_HEIGHT_TOL)
+        segments = [_refine(sample, rs, tols) for rs in segments]
     return Landscape(adhesion, nodes, float(hinf_max), [_segment_of(rs) for rs in segments], bending)
 
 
@@ -234,7 +245,7 @@ def _segment_of(rows: list[RowCurve]) -> Segment:
                    np.array([r.values for r in rows]), profiles)
 
 
-def _refine(sample, rows: list[RowCurve]) -> list[RowCurve]:
+def _refine(sample, rows: list[RowCurve], tols=(REFINE_TOL, REFINE_HEIGHT_TOL)) -> list[RowCurve]:
     """Rows of one segment, with a row added between two neighbours wherever the interpolant of the
     others misses the row sampled there by more than :data:`REFINE_TOL` (:func:`_misses`), until
     none does (at most :data:`REFINE_ROUNDS` halvings)."""
@@ -246,7 +257,7 @@ def _refine(sample, rows: list[RowCurve]) -> list[RowCurve]:
             if (a.gamma, b.gamma) in passed or math.log(b.gamma / a.gamma) < REFINE_MIN_STEP:
                 continue
             mid = sample(math.sqrt(a.gamma * b.gamma))
-            if mid.signature == a.signature and _misses(seg, mid):
+            if mid.signature == a.signature and _misses(seg, mid, *tols):
                 added.append(mid)
             else:
                 passed.add((a.gamma, b.gamma))
@@ -256,7 +267,7 @@ def _refine(sample, rows: list[RowCurve]) -> list[RowCurve]:
     return rows
 
 
-def _misses(seg: Segment, row: RowCurve) -> bool:
+def _misses(seg: Segment, row: RowCurve, tol: float = REFINE_TOL, height_tol: float = REFINE_HEIGHT_TOL) -> bool:
     """Whether the segment's interpolant at the Gamma of ``row`` (the lookup's 4-point Lagrange
     rule) misses it: by more than :data:`REFINE_HEIGHT_TOL` in ``log H_inf``, or more than
     :data:`REFINE_TOL` in the logarithms of the log-scaled quantities or in ``C / R_M``."""
@@ -270,4 +281,4 @@ def _misses(seg: Segment, row: RowCurve) -> bool:
     diff = np.abs(table - exact)
     c = QUANTITIES.index("c")
     diff[:, c, :] /= row.values[:, QUANTITIES.index("r_m"), :]
-    return bool(np.max(np.abs(heights - row.heights)) > REFINE_HEIGHT_TOL or np.max(diff) > REFINE_TOL)
+    return bool(np.max(np.abs(heights - row.heights)) > height_tol or np.max(diff) > tol)

@@ -41,7 +41,7 @@ BENDINGS = (1e-5, 1e-4, 1e-3)
 #: membrane's, each node being a root solve in Python with its profile; ``benchmarks/explorer.py``)
 BENDING_ROWS_PER_DECADE, BENDING_NODES = 6, 20
 #: what the footer says of the sheet's tables (measured by ``tests/test_explorer_bending.py``)
-BENDING_ACCURACY = "with bending β > 0, on coarser tables: to 2e-3"
+BENDING_ACCURACY = "with bending, β &gt; 0, on coarser tables: to 2e-3, and 1e-2 within 1 % of a fold"
 #: tabulated deformabilities per decade of Gamma (rows are added around each change of structure)
 DEFAULT_ROWS_PER_DECADE = 16
 #: mesh cells of the precomputed dynamic runs
