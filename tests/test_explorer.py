@@ -48,7 +48,8 @@ RUNS = (("flat start, Γ = 10, H∞ = 5", 10.0, 5.0, None, None),)
 
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
-    data, report = explorer_data(adhesions=(0.0, 0.1), gamma_range=GAMMAS, runs=RUNS, cells=40)
+    data, report = explorer_data(adhesions=(0.0, 0.1), gamma_range=GAMMAS, runs=RUNS, cells=40,
+                                 bendings=())  # the sheet's tables: test_explorer_bending.py
     path = tmp_path_factory.mktemp("explorer") / "explorer.html"
     path.write_text(explorer_html(data), encoding="utf-8")
     return str(path), data, report
@@ -281,7 +282,8 @@ def test_five_equilibria_and_the_count_at_an_upper_corner(adhesive_land):
 
 
 def test_explorer_data_builds_every_adhesion():
-    data, report = explorer_data(adhesions=(0.01, 1.0), gamma_range=(20.0, 40.0), rows_per_decade=4, runs=())
+    data, report = explorer_data(adhesions=(0.01, 1.0), gamma_range=(20.0, 40.0), rows_per_decade=4, runs=(),
+                                 bendings=())
     assert report.adhesions == (0.01, 1.0)
     assert [d["adhesion"] for d in data["landscapes"]] == [0.01, 1.0]
     from elastocap.explorer.page import REGION_STYLE

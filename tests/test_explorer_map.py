@@ -31,7 +31,7 @@ LINE_CLEARANCE = 3
 
 @pytest.fixture(scope="module")
 def data():
-    data, _ = explorer_data(adhesions=ADHESIONS, gamma_range=GAMMAS, runs=RUNS, cells=40)
+    data, _ = explorer_data(adhesions=ADHESIONS, gamma_range=GAMMAS, runs=RUNS, cells=40, bendings=())
     return data
 
 

@@ -28,7 +28,7 @@ from .rows import FLOOD, FOLD, HINF_RANGE, JUNCTION, TOP, PieceKind, RowCurve, c
 __all__ = ["sample_bending_row", "PROFILE_POINTS", "profile_radii"]
 
 #: sheet heights stored per node on each of the wetted and the dry annulus
-PROFILE_POINTS = 20
+PROFILE_POINTS = 10
 #: relative step to a neighbouring Gamma where the sheet's structure fails (:func:`bending_signature`)
 SIGNATURE_NUDGE = 1e-11
 #: pieces that end at flooding: nodes at ``p = p_lo + (p_hi - p_lo) (1 - (1 - x)^g)`` (``p``:
