@@ -18,7 +18,7 @@ import pytest
 from browser import chromium_page, needs_browser
 from elastocap import Physics
 from elastocap.explorer import data as payload
-from elastocap.explorer.bending_rows import profile_radii, sample_bending_row
+from elastocap.explorer.bending_rows import bending_signature, profile_radii, sample_bending_row, sheet_curve
 from elastocap.explorer.landscape import build_landscape
 from elastocap.explorer.lookup import equilibria_at, sheet_profile
 from elastocap.explorer.page import (BENDING_NODES, BENDING_ROWS_PER_DECADE, BENDINGS, explorer_data,
@@ -102,13 +102,25 @@ def test_sheet_row_nodes_are_exact_states():
             np.testing.assert_allclose(row.profiles[j, :, k], prof, rtol=0, atol=1e-12 * h)
 
 
+def test_rows_where_the_sheets_structure_divides_by_zero():
+    """At Gamma = 28.19481739790386 (beta = 1e-4, where a fold meets contact onset) the sheet's
+    structure divided by zero; the row is then that of a neighbour within 1e-7 (or of Gamma
+    itself once the structure no longer fails), and the bisection for changes of signature
+    passes through it (it did not: the window test's tables failed to build)."""
+    g = 28.19481739790386
+    used, st = sheet_curve(g, BETA)
+    assert abs(used / g - 1.0) <= 1e-7 and st.pieces
+    row = sample_bending_row(g, BETA, nodes=6)
+    assert row.gamma == used and row.kinds == bending_signature(g, BETA)
+
+
 def test_payload_keeps_the_sheet(sheet):
     assert sheet.bending == BETA and sheet.segments[0].profiles is not None
     reg = payload.regime_payload(sheet)
     assert {"3 (1 C + 2 NC)", "3 (2 C + 1 NC)", "1 NC", "1 C", "flooded"} <= set(reg["quads"]["label"])
     # a membrane's payload carries no profiles
-    assert "profile_points" not in payload.landscape_payload(build_landscape(gamma_range=(90.0, 110.0), rows_per_decade=2,
-                                                                                   refine=False))
+    membrane = build_landscape(gamma_range=(90.0, 110.0), rows_per_decade=2, refine=False)
+    assert "profile_points" not in payload.landscape_payload(membrane)
 
 
 def test_bad_bending_options():
@@ -156,6 +168,7 @@ def test_bending_menu_switches_the_page(page):
                           " elastocapExplorer.current()]") == [True, "0", 2]
         b.evaluate(_POINT % (g, h))
         b.wait_for_function("document.querySelectorAll('#eq-table tr.eq').length === 3")
+        assert b.evaluate("Bokeh.documents[0].get_model_by_name('profile').title.text").startswith("Sheet (β = 0.0001")
         rows = b.evaluate(_PANEL)
         ref, tab = equilibria(g, h, bending=BETA), equilibria_at(sheet, g, h)
         for row, e, q in zip(rows, ref, tab):
@@ -181,4 +194,5 @@ def test_bending_menu_switches_the_page(page):
         for row, e in zip(rows, membrane):
             assert abs(row["force"] / e.force - 1) < 1e-3
         assert any(abs(e.force / m.force - 1) > 10 * TOL for e, m in zip(ref, membrane))
+        assert b.evaluate("Bokeh.documents[0].get_model_by_name('profile').title.text").startswith("Membrane")
         assert errors == []

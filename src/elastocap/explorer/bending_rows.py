@@ -29,8 +29,8 @@ __all__ = ["sample_bending_row", "PROFILE_POINTS", "profile_radii"]
 
 #: sheet heights stored per node on each of the wetted and the dry annulus
 PROFILE_POINTS = 10
-#: relative step to a neighbouring Gamma where the sheet's structure fails (:func:`bending_signature`)
-SIGNATURE_NUDGE = 1e-11
+#: relative steps to a neighbouring Gamma where the sheet's structure fails (:func:`sheet_curve`)
+SIGNATURE_NUDGES = (1e-11, 1e-10, 1e-9, 1e-8, 1e-7)
 #: pieces that end at flooding: nodes at ``p = p_lo + (p_hi - p_lo) (1 - (1 - x)^g)`` (``p``:
 #: ``theta``, or ``log R_M`` without contact), clustered towards the flooding end
 FLOOD_GRADING = 3
@@ -61,7 +61,7 @@ def sample_bending_row(gamma: float, beta: float, *, nodes: int = 16, hinf_max: 
     if nodes < 4:
         raise ValueError("`nodes` must be at least 4.")
     physics = Physics(bending=beta)
-    st = sheet_curve(gamma, beta)
+    gamma, st = sheet_curve(gamma, beta)  # gamma itself, or a neighbour where the structure fails
     model = model_of(gamma, beta, 0.0, physics.edge, physics.poisson_ratio)
     folds = {(f.branch, f.parameter) for f in st.folds}
     x = chebyshev_nodes(nodes)
@@ -99,17 +99,25 @@ def sample_bending_row(gamma: float, beta: float, *, nodes: int = 16, hinf_max: 
 
 
 def sheet_curve(gamma: float, beta: float):
-    """The sheet's curve at ``(gamma, beta)``, ``W = 0``, clamped edge: the compiled structure
-    (:func:`elastocap.statics.bending.compiled.structure_object`), else
-    :func:`elastocap.statics.solve.curve` (the same pieces and folds)."""
+    """``(gamma', structure)``: the sheet's curve at ``(gamma, beta)``, ``W = 0``, clamped edge --
+    the compiled structure (:func:`elastocap.statics.bending.compiled.structure_object`), else
+    :func:`elastocap.statics.solve.curve` (the same pieces and folds) -- at ``gamma' = gamma``, or
+    where the structure divides by zero (isolated Gamma where a fold meets contact onset, e.g.
+    Gamma = 28.19481739790386 at beta = 1e-4) at the nearest of the neighbours
+    ``gamma (1 +- d)``, ``d`` in :data:`SIGNATURE_NUDGES`."""
     from ..physics import Physics
     from ..statics.bending import compiled as bc
     from ..statics.compiled import compiled_active
     from ..statics.solve import curve
 
     physics = Physics(bending=beta)
-    st = bc.structure_object(gamma, beta, 0.0, physics.edge, physics.poisson_ratio) if compiled_active() else None
-    return curve(gamma, physics.statics) if st is None else st
+    for g in (gamma, *(gamma * (1.0 + s * d) for d in SIGNATURE_NUDGES for s in (1.0, -1.0))):
+        try:
+            st = bc.structure_object(g, beta, 0.0, physics.edge, physics.poisson_ratio) if compiled_active() else None
+            return g, (curve(g, physics.statics) if st is None else st)
+        except ZeroDivisionError:
+            continue
+    raise RuntimeError(f"gamma = {gamma!r}, beta = {beta:g}: the sheet's structure fails here and at its neighbours.")
 
 
 def bending_signature(gamma: float, beta: float) -> tuple:
@@ -118,12 +126,7 @@ def bending_signature(gamma: float, beta: float) -> tuple:
     for a change of signature needs, without the states at the nodes."""
     from ..statics.bending.structure import BRANCH_CONTACT
 
-    try:
-        st = sheet_curve(gamma, beta)
-    except ZeroDivisionError:
-        # the sheet's structure divides by zero at isolated Gamma where a fold meets contact onset
-        # (e.g. Gamma = 28.19481739790386, beta = 1e-4); the bisection takes a neighbour's signature
-        st = sheet_curve(gamma * (1.0 + SIGNATURE_NUDGE), beta)
+    st = sheet_curve(gamma, beta)[1]
     folds = {(f.branch, f.parameter) for f in st.folds}
     out = []
     for j, piece in enumerate(st.pieces):

@@ -172,7 +172,8 @@
     var rs = shape.r, hs = shape.h;
     if (r <= rs[0]) return hs[0];
     for (var i = 1; i < rs.length; i++) {
-      if (r <= rs[i]) return rs[i] > rs[i - 1] ? hs[i - 1] + (hs[i] - hs[i - 1]) * (r - rs[i - 1]) / (rs[i] - rs[i - 1]) : hs[i];
+      if (r > rs[i]) continue;
+      return rs[i] > rs[i - 1] ? hs[i - 1] + (hs[i] - hs[i - 1]) * (r - rs[i - 1]) / (rs[i] - rs[i - 1]) : hs[i];
     }
     return hs[hs.length - 1];
   }
@@ -191,7 +192,8 @@
 
   // ------------------------------------------------------------------ state and units
   var lands = DATA.landscapes.map(prepare);
-  var state = {w: 0, b: 0, units: -1, gamma: DATA.initial.gamma, hinf: DATA.initial.hinf, run: 0, frame: 0, timer: null};
+  var state = {w: 0, b: 0, units: -1, gamma: DATA.initial.gamma, hinf: DATA.initial.hinf, run: 0, frame: 0,
+               timer: null};
   function current() { return state.b > 0 ? state.b : state.w; }  // the landscape shown
   function preset() { return state.units >= 0 ? DATA.presets[state.units] : null; }
   function fmt(v) { return (v === 0) ? "0" : Number(v).toPrecision(6); }
@@ -352,7 +354,12 @@
     document.getElementById("hinf-input").value = fmt(state.hinf);
     return eqs;
   }
-  function refresh() { renderAxes(); renderMap(); select(state.gamma, state.hinf); renderRun(); }
+  function refresh() {
+    var pr = model("profile");
+    if (pr) pr.title.text = (lands[current()].bending > 0 ? "Sheet (β = " + fmt(lands[current()].bending) + ")" :
+                             "Membrane") + " H(R) and drop (shaded) of each equilibrium";
+    renderAxes(); renderMap(); select(state.gamma, state.hinf); renderRun();
+  }
 
   // ------------------------------------------------------------------ dynamics
   var runs = DATA.runs.map(function (run) {
@@ -429,7 +436,9 @@
   window.elastocapExplorer = {
     select: select,
     selectOnCurve: function (x) { var p = preset(); select(state.gamma, p ? x / (p.vertical_m * 1e3) : x); },
-    equilibriaAt: function (gamma, hinf, w) { return equilibriaAt(lands[w === undefined ? current() : w], gamma, hinf); },
+    equilibriaAt: function (gamma, hinf, w) {
+      return equilibriaAt(lands[w === undefined ? current() : w], gamma, hinf);
+    },
     current: current,
     state: state
   };

@@ -294,7 +294,8 @@ def explorer_html(data: dict) -> str:
     r_options = "".join(f'<option value="{k}">{esc(r["label"])}</option>' for k, r in enumerate(data["runs"]))
     return TEMPLATE.format(
         version=esc(__version__), bokeh_js=bokeh_js, bokeh_script=script, payload=payload, js=_script(),
-        bending_accuracy=BENDING_ACCURACY, w_options=w_options, b_options=b_options, u_options=u_options, r_options=r_options, **divs)
+        bending_accuracy=BENDING_ACCURACY, w_options=w_options, b_options=b_options, u_options=u_options,
+        r_options=r_options, **divs)
 
 
 def write_explorer(path: str, *, progress=None, jobs: int | None = 1, **options) -> ExplorerReport:
