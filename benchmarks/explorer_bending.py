@@ -58,8 +58,9 @@ def main():
         times = []
         for _ in range(args.repeat):
             t0 = time.process_time()
-            tables = landscape_tables(adhesion=0.0, rows_per_decade=BENDING_ROWS_PER_DECADE, nodes=BENDING_NODES,
-                                      bending=beta)
+            tables = landscape_tables(
+                adhesion=0.0, rows_per_decade=BENDING_ROWS_PER_DECADE, nodes=BENDING_NODES, bending=beta
+            )
             times.append(time.process_time() - t0)
         cpu = statistics.median(times)
         total += cpu
@@ -68,8 +69,9 @@ def main():
         land = payload.landscape_from_payload(tables["landscape"])
         rng = np.random.default_rng(18)
         lo, hi = (math.log(g) for g in land.gamma_range)
-        points = list(zip(np.exp(rng.uniform(lo, hi, args.points)),
-                          np.exp(rng.uniform(*np.log(HINF_RANGE), args.points))))
+        points = list(
+            zip(np.exp(rng.uniform(lo, hi, args.points)), np.exp(rng.uniform(*np.log(HINF_RANGE), args.points)))
+        )
         sets = [("random", points)]
         for eps in (1e-2, 1e-3):
             near = []
@@ -79,8 +81,14 @@ def main():
             sets.append((f"{eps:g} from folds", near))
         for name, pts in sets:
             w = errors(land, pts, beta)
-            accuracy.append((f"{beta:g}", name, len(pts),
-                             *(("label",) * 4 if w is None else (f"{w[k]:.1e}" for k in ("force", "r_m", "h_m", "c")))))
+            accuracy.append(
+                (
+                    f"{beta:g}",
+                    name,
+                    len(pts),
+                    *(("label",) * 4 if w is None else (f"{w[k]:.1e}" for k in ("force", "r_m", "h_m", "c"))),
+                )
+            )
     builds.append(("all", f"{total:.2f} s", "", ""))
     print_table(builds, ["beta", "build CPU (median)", "rows", "payload"])
     print()

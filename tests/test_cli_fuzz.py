@@ -47,13 +47,44 @@ KNOWN_DEFECTS: tuple = (
     ("lab", r"internal error: ZeroDivisionError: division by zero"),
 )
 
-FUZZ = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
-                database=None)
+FUZZ = settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much], database=None)
 
 # ----------------------------------------------------------------------------- building blocks
-BAD_NUMBERS = ["nan", "NaN", "-nan", "inf", "-inf", "Infinity", "1e400", "-1e400", "-1", "0", "-0", "0.0",
-               "5e-324", "1e-320", "1e308", "", " ", "abc", "1,5", "0x10", "1_0", "١٢", "½", "🙂", "None",
-               "True", "[1]", "1e", "e5", "+", "--json", "ﬁ", "1" * 400]
+BAD_NUMBERS = [
+    "nan",
+    "NaN",
+    "-nan",
+    "inf",
+    "-inf",
+    "Infinity",
+    "1e400",
+    "-1e400",
+    "-1",
+    "0",
+    "-0",
+    "0.0",
+    "5e-324",
+    "1e-320",
+    "1e308",
+    "",
+    " ",
+    "abc",
+    "1,5",
+    "0x10",
+    "1_0",
+    "١٢",
+    "½",
+    "🙂",
+    "None",
+    "True",
+    "[1]",
+    "1e",
+    "e5",
+    "+",
+    "--json",
+    "ﬁ",
+    "1" * 400,
+]
 JUNK = ["--bogus", "-x", "--json=1", "--", "---", "é", "-o", "--help=no", "\x00", "--quick=3"]
 
 
@@ -76,12 +107,21 @@ def path_token(*exts):
     file, in /proc, a named pipe (never a real device: a writer that renamed onto /dev/null would
     replace the machine's /dev/null -- fuzzing found exactly that), empty."""
     ext = st.sampled_from(exts)
-    good = st.one_of(ext.map(lambda e: f"out{e}"), ext.map(lambda e: f"ünï cödé{e}"),
-                     ext.map(lambda e: os.fsdecode(b"not utf-8 \xff") + e), ext.map(lambda e: "x" * 240 + e))
-    bad = st.one_of(ext.map(lambda e: f"no/such/dir/x{e}"), ext.map(lambda e: f"file/x{e}"),
-                    ext.map(lambda e: "x" * 300 + e), ext.map(lambda e: "x/" * 2100 + e),
-                    ext.map(lambda e: f"/proc/x{e}"), ext.map(lambda e: f"dir{e}"),
-                    st.sampled_from(["dir", "file", "", ".", "/", "fifo"]))
+    good = st.one_of(
+        ext.map(lambda e: f"out{e}"),
+        ext.map(lambda e: f"ünï cödé{e}"),
+        ext.map(lambda e: os.fsdecode(b"not utf-8 \xff") + e),
+        ext.map(lambda e: "x" * 240 + e),
+    )
+    bad = st.one_of(
+        ext.map(lambda e: f"no/such/dir/x{e}"),
+        ext.map(lambda e: f"file/x{e}"),
+        ext.map(lambda e: "x" * 300 + e),
+        ext.map(lambda e: "x/" * 2100 + e),
+        ext.map(lambda e: f"/proc/x{e}"),
+        ext.map(lambda e: f"dir{e}"),
+        st.sampled_from(["dir", "file", "", ".", "/", "fifo"]),
+    )
     return mostly(good, bad, 60)
 
 
@@ -102,23 +142,44 @@ def options(draw, spec: dict, required=(), always=()):
 
 # ----------------------------------------------------------------------------- per command
 def equilibria_argv():
-    return options({"--gamma": positive(1e-4, 1e5), "--hinf": positive(0.05, 1e3), "--json": None,
-                    "--adhesion": mostly(st.sampled_from(["0", "-0.0", "0.5", "1e-300"]), st.sampled_from(
-                        ["1e300", "1e301", "nan", "inf", "-1", "abc", *BAD_NUMBERS]), 60)},
-                   required=("--gamma", "--hinf")).map(lambda a: ["equilibria", *a])
+    return options(
+        {
+            "--gamma": positive(1e-4, 1e5),
+            "--hinf": positive(0.05, 1e3),
+            "--json": None,
+            "--adhesion": mostly(
+                st.sampled_from(["0", "-0.0", "0.5", "1e-300"]),
+                st.sampled_from(["1e300", "1e301", "nan", "inf", "-1", "abc", *BAD_NUMBERS]),
+                60,
+            ),
+        },
+        required=("--gamma", "--hinf"),
+    ).map(lambda a: ["equilibria", *a])
 
 
 def simulate_argv():
-    return options({"--gamma": positive(1e-2, 1e3), "--hinf": positive(0.35, 50.0),
-                    "--t-end": numbers(st.floats(1e-7, 1e-3)).filter(_tiny_or_invalid),
-                    "--cells": mostly(st.integers(10, 40).map(str), st.sampled_from(
-                        ["2.7", "9", "-5", "1e9", "100000", "abc", "", "20.0"])),
-                    "--rtol": positive(1e-8, 1e-3), "-o": path_token(".nc"), "--json": None,
-                    "--film": mostly(st.sampled_from(["0", "1e-3", "1e-12", "0.1", "-0.0"]), st.sampled_from(
-                        ["10", "1e300", "1e-300", "1e-320", "0.2", *BAD_NUMBERS]), 60),
-                    "--adhesion": mostly(st.sampled_from(["0", "1", "1e3"]), st.sampled_from(
-                        ["1e6", "1e300", "-0.0", *BAD_NUMBERS]), 60)},
-                   required=("--gamma", "--hinf", "--t-end")).map(lambda a: ["simulate", *a])
+    return options(
+        {
+            "--gamma": positive(1e-2, 1e3),
+            "--hinf": positive(0.35, 50.0),
+            "--t-end": numbers(st.floats(1e-7, 1e-3)).filter(_tiny_or_invalid),
+            "--cells": mostly(
+                st.integers(10, 40).map(str), st.sampled_from(["2.7", "9", "-5", "1e9", "100000", "abc", "", "20.0"])
+            ),
+            "--rtol": positive(1e-8, 1e-3),
+            "-o": path_token(".nc"),
+            "--json": None,
+            "--film": mostly(
+                st.sampled_from(["0", "1e-3", "1e-12", "0.1", "-0.0"]),
+                st.sampled_from(["10", "1e300", "1e-300", "1e-320", "0.2", *BAD_NUMBERS]),
+                60,
+            ),
+            "--adhesion": mostly(
+                st.sampled_from(["0", "1", "1e3"]), st.sampled_from(["1e6", "1e300", "-0.0", *BAD_NUMBERS]), 60
+            ),
+        },
+        required=("--gamma", "--hinf", "--t-end"),
+    ).map(lambda a: ["simulate", *a])
 
 
 def _tiny_or_invalid(text):
@@ -130,7 +191,8 @@ def _tiny_or_invalid(text):
 
 def asymptotics_argv():
     return options({"--gamma": positive(1e-2, 1e5), "--hinf": positive(0.1, 100.0), "--json": None}).map(
-        lambda a: ["asymptotics", *a])
+        lambda a: ["asymptotics", *a]
+    )
 
 
 #: (Gamma, H_inf) with a stable contacting equilibrium, where every strategy can start
@@ -140,11 +202,24 @@ CONTACTING = [(100.0, 5.0), (10.0, 2.0), (1000.0, 10.0), (30.0, 3.0)]
 @st.composite
 def detach_argv(draw):
     gamma, hinf = draw(mostly(st.sampled_from(CONTACTING), st.tuples(st.floats(1.0, 1e4), st.floats(0.5, 30.0)), 70))
-    argv = ["detach", *draw(options({"--gamma": mostly(st.just(repr(gamma)), numbers(st.floats(1.0, 1e4))),
-                                     "--hinf": mostly(st.just(repr(hinf)), numbers(st.floats(0.5, 30.0))),
-                                     "--json": None}, required=("--gamma", "--hinf")))]
-    strategy = draw(mostly(st.sampled_from(["yank", "yank", "yank", "peel", "optimal"]),
-                           st.sampled_from(["dynamic", "sideways", ""])))
+    argv = [
+        "detach",
+        *draw(
+            options(
+                {
+                    "--gamma": mostly(st.just(repr(gamma)), numbers(st.floats(1.0, 1e4))),
+                    "--hinf": mostly(st.just(repr(hinf)), numbers(st.floats(0.5, 30.0))),
+                    "--json": None,
+                },
+                required=("--gamma", "--hinf"),
+            )
+        ),
+    ]
+    strategy = draw(
+        mostly(
+            st.sampled_from(["yank", "yank", "yank", "peel", "optimal"]), st.sampled_from(["dynamic", "sideways", ""])
+        )
+    )
     if draw(st.integers(0, 9)) < 9:
         argv += ["--strategy", strategy]
     if strategy == "peel" or draw(st.integers(0, 9)) == 9:
@@ -154,50 +229,122 @@ def detach_argv(draw):
     return argv
 
 
-QUANTITIES = ["0.6 mm", "600 um", "5 N/m", "2.5 N/m", "1 mm", "abc", "5", "-1 mm", "0 mm", "1e400 mm",
-              "nan mm", "3 s", "", "mm", "1e-30 mm", "1e30 N/m", "5 N/m/s", "0.3 mm + 1 s"]
+QUANTITIES = [
+    "0.6 mm",
+    "600 um",
+    "5 N/m",
+    "2.5 N/m",
+    "1 mm",
+    "abc",
+    "5",
+    "-1 mm",
+    "0 mm",
+    "1e400 mm",
+    "nan mm",
+    "3 s",
+    "",
+    "mm",
+    "1e-30 mm",
+    "1e30 N/m",
+    "5 N/m/s",
+    "0.3 mm + 1 s",
+]
 
 
 def lab_argv():
-    preset = mostly(st.sampled_from(["experiment-1", "experiment-2", "load-test", "tension-change"]),
-                    st.sampled_from(["nope", "", "EXPERIMENT-1"]))
-    return options({"--preset": preset, "--gap": mostly(st.sampled_from(QUANTITIES[:5]), st.sampled_from(QUANTITIES)),
-                    "--tension": mostly(st.sampled_from(QUANTITIES[:5]), st.sampled_from(QUANTITIES)),
-                    "--list": None, "--json": None}, required=("--preset",)).map(
-        lambda a: ["lab", *a])
+    preset = mostly(
+        st.sampled_from(["experiment-1", "experiment-2", "load-test", "tension-change"]),
+        st.sampled_from(["nope", "", "EXPERIMENT-1"]),
+    )
+    return options(
+        {
+            "--preset": preset,
+            "--gap": mostly(st.sampled_from(QUANTITIES[:5]), st.sampled_from(QUANTITIES)),
+            "--tension": mostly(st.sampled_from(QUANTITIES[:5]), st.sampled_from(QUANTITIES)),
+            "--list": None,
+            "--json": None,
+        },
+        required=("--preset",),
+    ).map(lambda a: ["lab", *a])
 
 
-
-STEPS = ["hold for 0.01 s", "hold for 0.02 s", "set tension to 5 N/m", "hold at 0.74 mm for 0.01 s",
-         "hold for 1e400 s", "hold for -1 s", "hold for nan s", "jump", "", "hold for 1 parsec",
-         "lower 5 um every 0.01 s 1 times", "ramp tension to 7 N/m over 0.01 s", "lower to 0 mm at 1 um/s"]
-TOML_VALUES = ['"abc"', "2.7", "-1", "0", "true", "[1, 2]", "{a = 1}", "1e400", "nan", "20", "3", '"20"',
-               "1e-7", '"2 mm"', '"flat"', '"contact"']
+STEPS = [
+    "hold for 0.01 s",
+    "hold for 0.02 s",
+    "set tension to 5 N/m",
+    "hold at 0.74 mm for 0.01 s",
+    "hold for 1e400 s",
+    "hold for -1 s",
+    "hold for nan s",
+    "jump",
+    "",
+    "hold for 1 parsec",
+    "lower 5 um every 0.01 s 1 times",
+    "ramp tension to 7 N/m over 0.01 s",
+    "lower to 0 mm at 1 um/s",
+]
+TOML_VALUES = [
+    '"abc"',
+    "2.7",
+    "-1",
+    "0",
+    "true",
+    "[1, 2]",
+    "{a = 1}",
+    "1e400",
+    "nan",
+    "20",
+    "3",
+    '"20"',
+    "1e-7",
+    '"2 mm"',
+    '"flat"',
+    '"contact"',
+]
 
 
 @st.composite
 def protocol_file(draw):
     """A protocol file: mostly valid TOML that is cheap to run, with the odd adversarial part."""
     if draw(st.integers(0, 19)) == 19:
-        return draw(st.sampled_from([b"\xff\xfe" + 'steps = ["hold for 1 s"]'.encode("utf-16-le"),
-                                     b"\x80\x81 not utf-8", b"steps = [", b"", b"[system]\n[system]\n"]))
+        return draw(
+            st.sampled_from(
+                [
+                    b"\xff\xfe" + 'steps = ["hold for 1 s"]'.encode("utf-16-le"),
+                    b"\x80\x81 not utf-8",
+                    b"steps = [",
+                    b"",
+                    b"[system]\n[system]\n",
+                ]
+            )
+        )
     lines = []
     if draw(st.integers(0, 9)) < 9:
-        steps = draw(st.lists(mostly(st.sampled_from(STEPS[:4]), st.sampled_from(STEPS), 90),
-                              min_size=0 if draw(st.integers(0, 9)) == 9 else 1, max_size=3))
+        steps = draw(
+            st.lists(
+                mostly(st.sampled_from(STEPS[:4]), st.sampled_from(STEPS), 90),
+                min_size=0 if draw(st.integers(0, 9)) == 9 else 1,
+                max_size=3,
+            )
+        )
         lines.append("steps = " + json.dumps(steps))
     if draw(st.integers(0, 9)) == 9:
-        lines.append(draw(st.sampled_from(['protocol = "hold for 1 s"', "run = [1, 2]", 'system = "x"',
-                                           "colour = 1"])))
+        lines.append(draw(st.sampled_from(['protocol = "hold for 1 s"', "run = [1, 2]", 'system = "x"', "colour = 1"])))
     preset = draw(mostly(st.sampled_from(["experiment-2", "load-test"]), st.just("nope"), 90))
     lines += ["[system]", f'preset = "{preset}"']
     if draw(st.integers(0, 3)) == 3:
-        key = draw(st.sampled_from(["gap", "tension", "volume", "viscosity", "colour", "film_thickness",
-                                    "adhesion_energy"]))
-        lines.append(f"{key} = " + draw(mostly(st.sampled_from(['"0.74 mm"', '"5 N/m"', '"35 nm"', '"0 nm"',
-                                                                 '"5 mJ/m^2"']),
-                                               st.sampled_from([*TOML_VALUES, '"1 km"', "5.0", "1e-300",
-                                                                '"5 s"', '"1e4 J/m^2"']))))
+        key = draw(
+            st.sampled_from(["gap", "tension", "volume", "viscosity", "colour", "film_thickness", "adhesion_energy"])
+        )
+        lines.append(
+            f"{key} = "
+            + draw(
+                mostly(
+                    st.sampled_from(['"0.74 mm"', '"5 N/m"', '"35 nm"', '"0 nm"', '"5 mJ/m^2"']),
+                    st.sampled_from([*TOML_VALUES, '"1 km"', "5.0", "1e-300", '"5 s"', '"1e4 J/m^2"']),
+                )
+            )
+        )
     lines += ["[run]", "cells = 20", "samples = 2"]
     if draw(st.integers(0, 4)) == 4:
         key = draw(st.sampled_from(["cells", "samples", "rtol", "atol", "initial", "detach_gap", "colour"]))
@@ -207,9 +354,11 @@ def protocol_file(draw):
 
 
 def lab_run_argv():
-    return st.tuples(protocol_file(), options({"-o": path_token(".nc"), "--json": None}),
-                     mostly(st.just("p.toml"), st.sampled_from(["dir", "missing.toml", "file", ""]), 90)).map(
-        lambda t: ["lab", "run", t[2], *t[1], {"file_bytes": t[0]}])
+    return st.tuples(
+        protocol_file(),
+        options({"-o": path_token(".nc"), "--json": None}),
+        mostly(st.just("p.toml"), st.sampled_from(["dir", "missing.toml", "file", ""]), 90),
+    ).map(lambda t: ["lab", "run", t[2], *t[1], {"file_bytes": t[0]}])
 
 
 FIT_PROTOCOL = b"""[system]
@@ -222,77 +371,159 @@ steps = ["hold for 4 s"]
 initial = "flat"
 cells = 20
 """
-RECORDS = [b"time [s], gap [mm], force [mN]\n0, 0.7, 0\n2, 0.7, 0.25\n4, 0.7, 0.42\n",
-           b"time [s], gap [mm], force [mN], sigma [mN]\n0, 0.7, 0, 0.01\n2, 0.7, 0.25, 0.01\n4, 0.7, 0.42, 0.01\n",
-           b"time [s], gap [mm]\n0, 0.7\n1, 0.7\n2, 0.7\n", b"time [s], gap [mm], force [kg]\n0, 0.7, 0\n1, 0.7, 0\n2, 0.7, 0\n",
-           b"time [s], gap [mm], force [mN]\n0, 0.7, nan\n1, 0.7, 0\n2, 0.7, 0\n", b"time, gap, force\n0, 1, 2\n",
-           b"time [s], gap [mm], force [mN]\n0, 0.7, 0\n9, 0.7, 0\n99, 0.7, 0\n", b"\xff\xfe", b"",
-           b"time [s], gap [mm], force [10**3 mN]\n0, 0.7, 0\n1, 0.7, 0\n2, 0.7, 0\n"]
+RECORDS = [
+    b"time [s], gap [mm], force [mN]\n0, 0.7, 0\n2, 0.7, 0.25\n4, 0.7, 0.42\n",
+    b"time [s], gap [mm], force [mN], sigma [mN]\n0, 0.7, 0, 0.01\n2, 0.7, 0.25, 0.01\n4, 0.7, 0.42, 0.01\n",
+    b"time [s], gap [mm]\n0, 0.7\n1, 0.7\n2, 0.7\n",
+    b"time [s], gap [mm], force [kg]\n0, 0.7, 0\n1, 0.7, 0\n2, 0.7, 0\n",
+    b"time [s], gap [mm], force [mN]\n0, 0.7, nan\n1, 0.7, 0\n2, 0.7, 0\n",
+    b"time, gap, force\n0, 1, 2\n",
+    b"time [s], gap [mm], force [mN]\n0, 0.7, 0\n9, 0.7, 0\n99, 0.7, 0\n",
+    b"\xff\xfe",
+    b"",
+    b"time [s], gap [mm], force [10**3 mN]\n0, 0.7, 0\n1, 0.7, 0\n2, 0.7, 0\n",
+]
 
 
 def fit_argv():
     """``fit DATA --protocol P --fit ...`` on a cheap protocol (a 4 s hold on 20 cells)."""
-    fields = mostly(st.sampled_from(["tension", "viscosity", "tension,viscosity", "tension=5N/m",
-                                     "surface_tension,contact_angle"]),
-                    st.sampled_from(["", "nope", "tension,tension", "tension=5 mm", "gap=-1mm", ",", "tension="]))
-    opts = options({"--max-evaluations": mostly(st.integers(1, 2).map(str), st.sampled_from(["0", "-1", "abc", "2.5"])),
-                    "--cells": mostly(st.sampled_from(["20"]), st.sampled_from(["9", "abc", "1e9"])),
-                    "-o": mostly(st.sampled_from(["rep", "dir"]), st.sampled_from(["file", "/proc/x", "", "no/such/r"])),
-                    "--json": None}, always=("--max-evaluations",))
-    return st.tuples(mostly(st.sampled_from(RECORDS[:2]), st.sampled_from(RECORDS)), fields, opts,
-                     mostly(st.just("p.toml"), st.sampled_from(["missing.toml", "dir", "file"]), 90)).map(
-        lambda t: ["fit", "d.csv", "--protocol", t[3], "--fit", t[1], *t[2],
-                   {"file_bytes": FIT_PROTOCOL, "data_bytes": t[0]}])
+    fields = mostly(
+        st.sampled_from(["tension", "viscosity", "tension,viscosity", "tension=5N/m", "surface_tension,contact_angle"]),
+        st.sampled_from(["", "nope", "tension,tension", "tension=5 mm", "gap=-1mm", ",", "tension="]),
+    )
+    opts = options(
+        {
+            "--max-evaluations": mostly(st.integers(1, 2).map(str), st.sampled_from(["0", "-1", "abc", "2.5"])),
+            "--cells": mostly(st.sampled_from(["20"]), st.sampled_from(["9", "abc", "1e9"])),
+            "-o": mostly(st.sampled_from(["rep", "dir"]), st.sampled_from(["file", "/proc/x", "", "no/such/r"])),
+            "--json": None,
+        },
+        always=("--max-evaluations",),
+    )
+    return st.tuples(
+        mostly(st.sampled_from(RECORDS[:2]), st.sampled_from(RECORDS)),
+        fields,
+        opts,
+        mostly(st.just("p.toml"), st.sampled_from(["missing.toml", "dir", "file"]), 90),
+    ).map(
+        lambda t: [
+            "fit",
+            "d.csv",
+            "--protocol",
+            t[3],
+            "--fit",
+            t[1],
+            *t[2],
+            {"file_bytes": FIT_PROTOCOL, "data_bytes": t[0]},
+        ]
+    )
 
 
 def design_argv():
     """``design`` on a cheap request: one volume and tension, a short gap range, one candidate on 40 cells."""
-    opts = options({
-        "--load": mostly(st.sampled_from(["2.7g", "26.5mN", "2N"]), st.sampled_from(["0 N", "abc", "-1 g", "1e400 mN", "5 mm"])),
-        "--max-wait": mostly(st.sampled_from(["30s", "0.05s"]), st.sampled_from(["0 s", "abc", "30 mN", "nan s", ""])),
-        "--volume": mostly(st.sampled_from(["20uL"]), st.sampled_from(["20uL..1uL", "abc", "-1uL", "1..", "..", "20 N/m"])),
-        "--tension": mostly(st.sampled_from(["10N/m"]), st.sampled_from(["0.5..", "0", "1e400 N/m", "5 mm", "nan N/m"])),
-        "--gap": mostly(st.sampled_from(["0.3..0.6mm", "0.5mm"]), st.sampled_from(["2..0.1mm", "0 mm", "abc", "1e30 mm"])),
-        "--max-release-work": mostly(st.sampled_from(["20uJ", "1 nJ"]), st.sampled_from(["-1 J", "abc", "3 mm"])),
-        "--margin": mostly(st.sampled_from(["1.25", "2"]), st.sampled_from(["0.5", "nan", "inf", "abc"])),
-        "--candidates": st.just("1"), "--cells": st.just("40"),
-        "-o": mostly(st.sampled_from(["d.png"]), st.sampled_from(["dir.png", "file", "/proc/x.png", "x.txt"])),
-        "--json": None}, required=("--load", "--max-wait", "--volume", "--tension", "--gap"),
-        always=("--candidates", "--cells"))
+    opts = options(
+        {
+            "--load": mostly(
+                st.sampled_from(["2.7g", "26.5mN", "2N"]), st.sampled_from(["0 N", "abc", "-1 g", "1e400 mN", "5 mm"])
+            ),
+            "--max-wait": mostly(
+                st.sampled_from(["30s", "0.05s"]), st.sampled_from(["0 s", "abc", "30 mN", "nan s", ""])
+            ),
+            "--volume": mostly(
+                st.sampled_from(["20uL"]), st.sampled_from(["20uL..1uL", "abc", "-1uL", "1..", "..", "20 N/m"])
+            ),
+            "--tension": mostly(
+                st.sampled_from(["10N/m"]), st.sampled_from(["0.5..", "0", "1e400 N/m", "5 mm", "nan N/m"])
+            ),
+            "--gap": mostly(
+                st.sampled_from(["0.3..0.6mm", "0.5mm"]), st.sampled_from(["2..0.1mm", "0 mm", "abc", "1e30 mm"])
+            ),
+            "--max-release-work": mostly(st.sampled_from(["20uJ", "1 nJ"]), st.sampled_from(["-1 J", "abc", "3 mm"])),
+            "--margin": mostly(st.sampled_from(["1.25", "2"]), st.sampled_from(["0.5", "nan", "inf", "abc"])),
+            "--candidates": st.just("1"),
+            "--cells": st.just("40"),
+            "-o": mostly(st.sampled_from(["d.png"]), st.sampled_from(["dir.png", "file", "/proc/x.png", "x.txt"])),
+            "--json": None,
+        },
+        required=("--load", "--max-wait", "--volume", "--tension", "--gap"),
+        always=("--candidates", "--cells"),
+    )
     return opts.map(lambda a: ["design", *a])
 
 
-PARAMS = ["x=1,2", "x=linspace:0:1:3", "x=-1,1", "y=1,2", "x", "=1", "x=", "x=linspace:0:1:1e12",
-          "x=arange:0:1:0", "x=nan", "x=inf,1", "1x=2", "x=logspace:0:400:3", "x=1,1", "gamma=1,10",
-          "hinf=2,5", "x=arange:0:3"]
+PARAMS = [
+    "x=1,2",
+    "x=linspace:0:1:3",
+    "x=-1,1",
+    "y=1,2",
+    "x",
+    "=1",
+    "x=",
+    "x=linspace:0:1:1e12",
+    "x=arange:0:1:0",
+    "x=nan",
+    "x=inf,1",
+    "1x=2",
+    "x=logspace:0:400:3",
+    "x=1,1",
+    "gamma=1,10",
+    "hinf=2,5",
+    "x=arange:0:3",
+]
 
 
 @st.composite
 def sweep_argv(draw):
     argv = ["sweep"]
     if draw(st.integers(0, 9)) < 9:
-        argv.append(draw(mostly(st.sampled_from(["selftest", "selftest", "equilibria",
-                                                 "elastocap.sweep.tasks:selftest_task"]),
-                                st.sampled_from(["nosuch", "x:y", "", "elastocap:no_such"]))))
+        argv.append(
+            draw(
+                mostly(
+                    st.sampled_from(["selftest", "selftest", "equilibria", "elastocap.sweep.tasks:selftest_task"]),
+                    st.sampled_from(["nosuch", "x:y", "", "elastocap:no_such"]),
+                )
+            )
+        )
     if draw(st.integers(0, 9)) < 8:
-        names = draw(st.lists(st.sampled_from(["x", "y"] if "equilibria" not in argv else ["gamma", "hinf"]),
-                              min_size=1, max_size=2, unique=True))
+        names = draw(
+            st.lists(
+                st.sampled_from(["x", "y"] if "equilibria" not in argv else ["gamma", "hinf"]),
+                min_size=1,
+                max_size=2,
+                unique=True,
+            )
+        )
         for name in names:
-            spec = draw(mostly(st.sampled_from(["1,2", "linspace:0:1:3", "-1,1", "arange:0:3", "5"]),
-                               st.sampled_from(["", "linspace:0:1:1e12", "arange:0:1:0", "nan", "inf,1",
-                                                "logspace:0:400:3", "1,1"])))
+            spec = draw(
+                mostly(
+                    st.sampled_from(["1,2", "linspace:0:1:3", "-1,1", "arange:0:3", "5"]),
+                    st.sampled_from(
+                        ["", "linspace:0:1:1e12", "arange:0:1:0", "nan", "inf,1", "logspace:0:400:3", "1,1"]
+                    ),
+                )
+            )
             argv += ["--param", draw(mostly(st.just(f"{name}={spec}"), st.sampled_from(["x", "=1", "1x=2"]), 90))]
     else:
         argv += ["--points", draw(st.sampled_from(["points.json", "bad.json", "missing.json", "dir"]))]
     if draw(st.integers(0, 3)) == 3:
-        argv += ["--set", draw(mostly(st.sampled_from(["sleep=0", "y=2"]),
-                                      st.sampled_from(["sleep=abc", "sleep=-1", "oops", "x=1", "=2"])))]
+        argv += [
+            "--set",
+            draw(
+                mostly(
+                    st.sampled_from(["sleep=0", "y=2"]), st.sampled_from(["sleep=abc", "sleep=-1", "oops", "x=1", "=2"])
+                )
+            ),
+        ]
     if draw(st.integers(0, 19)) < 19:
-        argv += ["-o", draw(mostly(st.sampled_from(["s", "store", "dir"]),
-                                   st.sampled_from(["file", "/proc/x", "", "no/such/s"])))]
+        argv += [
+            "-o",
+            draw(mostly(st.sampled_from(["s", "store", "dir"]), st.sampled_from(["file", "/proc/x", "", "no/such/s"]))),
+        ]
     # always a scheduler: a local process cluster takes seconds to start
-    argv += ["--scheduler", draw(mostly(st.just("{scheduler}"), st.sampled_from(["tcp://127.0.0.1:9", "nowhere", ""]),
-                                        90))]
+    argv += [
+        "--scheduler",
+        draw(mostly(st.just("{scheduler}"), st.sampled_from(["tcp://127.0.0.1:9", "nowhere", ""]), 90)),
+    ]
     if draw(st.integers(0, 19)) == 19:
         argv += ["--workers", draw(st.sampled_from(["0", "-1", "abc", "1000", "2.5"]))]
     if draw(st.booleans()):
@@ -307,17 +538,32 @@ def figure_argv():
     from elastocap.figures import FIGURES
 
     name = mostly(st.sampled_from(list(FIGURES)), st.sampled_from(["99", "", "2A", "../2a"]))
-    return st.tuples(name, options({"-o": mostly(path_token(".png", ".svg", ".pdf"), path_token(".gif", "")),
-                                    "--dpi": mostly(st.integers(10, 120).map(str), st.sampled_from(
-                                        ["100000", "0", "-1", "9", "72.5", "abc", "1201"])),
-                                    "--quick": None})).map(lambda t: ["figure", t[0], *t[1]])
+    return st.tuples(
+        name,
+        options(
+            {
+                "-o": mostly(path_token(".png", ".svg", ".pdf"), path_token(".gif", "")),
+                "--dpi": mostly(
+                    st.integers(10, 120).map(str), st.sampled_from(["100000", "0", "-1", "9", "72.5", "abc", "1201"])
+                ),
+                "--quick": None,
+            }
+        ),
+    ).map(lambda t: ["figure", t[0], *t[1]])
 
 
 def paper_argv():
     only = mostly(st.sampled_from(["2a", "jones-wilson,4"]), st.sampled_from(["99", "", ",", "2a,,4", "ünï"]))
-    return options({"-o": mostly(st.sampled_from(["paper", "dir"]),
-                                 st.sampled_from(["file", "/proc/x", "", "no/such/p", "out/paper"])),
-                    "--only": only, "--quick": None}, required=("--only",)).map(lambda a: ["paper", *a])
+    return options(
+        {
+            "-o": mostly(
+                st.sampled_from(["paper", "dir"]), st.sampled_from(["file", "/proc/x", "", "no/such/p", "out/paper"])
+            ),
+            "--only": only,
+            "--quick": None,
+        },
+        required=("--only",),
+    ).map(lambda a: ["paper", *a])
 
 
 EXAMPLES = ["adhesion-test", "experiment-1", "experiment-2", "experiment-3", "tension-change"]
@@ -328,27 +574,49 @@ def lab_examples_argv():
     those are the paper's whole experiments, minutes each)."""
     examples = options({"-o": mostly(path_token(".toml"), st.sampled_from(["dir", "file", ""]))}).flatmap(
         lambda opts: mostly(st.sampled_from(EXAMPLES), st.sampled_from(["nope", "", "../x"])).map(
-            lambda name: ["lab", "examples", name, *opts]))
+            lambda name: ["lab", "examples", name, *opts]
+        )
+    )
     listing = st.just(["lab", "examples"])
-    run_bad = st.sampled_from([["lab", "run", "--example", "nope"], ["lab", "run", "p.toml", "--example", "experiment-1"],
-                               ["lab", "run"], ["lab", "run", "--example", "experiment-1", "-o", "dir"],
-                               ["lab", "run", "--example", "experiment-1", "-o", "/proc/x.nc"]])
+    run_bad = st.sampled_from(
+        [
+            ["lab", "run", "--example", "nope"],
+            ["lab", "run", "p.toml", "--example", "experiment-1"],
+            ["lab", "run"],
+            ["lab", "run", "--example", "experiment-1", "-o", "dir"],
+            ["lab", "run", "--example", "experiment-1", "-o", "/proc/x.nc"],
+        ]
+    )
     return st.one_of(examples, listing, run_bad)
 
 
 def explore_argv():
-    return options({"-o": mostly(path_token(".html", ".htm"), path_token(".txt", "")),
-                    "--rows-per-decade": mostly(st.integers(2, 40).map(str),
-                                                st.sampled_from(["1", "0", "-3", "1e9", "abc", "2.5", "201"])),
-                    "--cells": mostly(st.integers(20, 200).map(str),
-                                      st.sampled_from(["19", "0", "abc", "1e12", "2001"]))}).map(
-        lambda a: ["explore", *a])
+    return options(
+        {
+            "-o": mostly(path_token(".html", ".htm"), path_token(".txt", "")),
+            "--rows-per-decade": mostly(
+                st.integers(2, 40).map(str), st.sampled_from(["1", "0", "-3", "1e9", "abc", "2.5", "201"])
+            ),
+            "--cells": mostly(st.integers(20, 200).map(str), st.sampled_from(["19", "0", "abc", "1e12", "2001"])),
+        }
+    ).map(lambda a: ["explore", *a])
 
 
-STRATEGIES = {"equilibria": (equilibria_argv, 60), "simulate": (simulate_argv, 25),
-              "asymptotics": (asymptotics_argv, 30), "detach": (lambda: detach_argv(), 25), "lab": (lab_argv, 20), "fit": (fit_argv, 15), "design": (design_argv, 15),
-              "lab run": (lab_run_argv, 30), "lab examples": (lab_examples_argv, 20), "sweep": (lambda: sweep_argv(), 30), "figure": (figure_argv, 40),
-              "paper": (paper_argv, 20), "explore": (explore_argv, 20)}
+STRATEGIES = {
+    "equilibria": (equilibria_argv, 60),
+    "simulate": (simulate_argv, 25),
+    "asymptotics": (asymptotics_argv, 30),
+    "detach": (lambda: detach_argv(), 25),
+    "lab": (lab_argv, 20),
+    "fit": (fit_argv, 15),
+    "design": (design_argv, 15),
+    "lab run": (lab_run_argv, 30),
+    "lab examples": (lab_examples_argv, 20),
+    "sweep": (lambda: sweep_argv(), 30),
+    "figure": (figure_argv, 40),
+    "paper": (paper_argv, 20),
+    "explore": (explore_argv, 20),
+}
 
 
 def test_every_subcommand_is_fuzzed():
@@ -365,8 +633,7 @@ def _alarm(signum, frame):
 
 
 def _snapshot(root: Path) -> dict:
-    return {p.relative_to(root): (p.is_dir(), p.stat().st_size if p.is_file() else 0)
-            for p in root.rglob("*")}
+    return {p.relative_to(root): (p.is_dir(), p.stat().st_size if p.is_file() else 0) for p in root.rglob("*")}
 
 
 def _complete(path: Path) -> bool:
@@ -386,7 +653,7 @@ def _complete(path: Path) -> bool:
     if path.suffix in (".html", ".htm"):
         return data.rstrip().endswith(b"</html>")
     if path.suffix in (".json", ".jsonl"):
-        for line in ([data] if path.suffix == ".json" else data.splitlines()):
+        for line in [data] if path.suffix == ".json" else data.splitlines():
             json.loads(line)
     return True
 
@@ -456,8 +723,9 @@ def scheduler():
     """An in-process dask cluster (threads), so that fuzzed sweeps start in milliseconds."""
     from dask.distributed import LocalCluster
 
-    with LocalCluster(n_workers=1, processes=False, threads_per_worker=1, dashboard_address=":0",
-                      silence_logs=50) as cluster:
+    with LocalCluster(
+        n_workers=1, processes=False, threads_per_worker=1, dashboard_address=":0", silence_logs=50
+    ) as cluster:
         yield cluster.scheduler_address
 
 
@@ -484,8 +752,14 @@ def cheap_figures_and_claims():
         mp.setattr(explorer_page, "explorer_specs", lambda **kw: ([], []))
         mp.setattr(explorer_page, "explorer_html", lambda data: "<!DOCTYPE html><html></html>\n")
         every = tuple(FIGURES)
-        mp.setattr(paper, "CLAIMS", [paper.Claim("cheap", "1", dict, every, "1", lambda n: True),
-                                     paper.Claim("wrong", "1", dict, every, "2", lambda n: False)])
+        mp.setattr(
+            paper,
+            "CLAIMS",
+            [
+                paper.Claim("cheap", "1", dict, every, "1", lambda n: True),
+                paper.Claim("wrong", "1", dict, every, "2", lambda n: False),
+            ],
+        )
         mp.setattr(engine, "SCHEDULER_TIMEOUT", 0.2)
         yield
 

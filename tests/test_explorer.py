@@ -19,15 +19,15 @@ import sys
 
 import numpy as np
 import pytest
-
 from browser import chromium_page, drag, needs_browser
 from discovered_rows import discover_row
+
 from elastocap.explorer import data as payload
 from elastocap.explorer.interpolation import barycentric, barycentric_weights
 from elastocap.explorer.landscape import build_landscape
 from elastocap.explorer.lookup import equilibria_at, position, profile
-from elastocap.explorer.rows import chebyshev_nodes, sample_row
 from elastocap.explorer.page import explorer_data, explorer_html
+from elastocap.explorer.rows import chebyshev_nodes, sample_row
 from elastocap.statics import equilibria, fold_points
 from elastocap.statics.regime import cusp
 
@@ -48,8 +48,9 @@ RUNS = (("flat start, Γ = 10, H∞ = 5", 10.0, 5.0, None, None),)
 
 @pytest.fixture(scope="module")
 def page(tmp_path_factory):
-    data, report = explorer_data(adhesions=(0.0, 0.1), gamma_range=GAMMAS, runs=RUNS, cells=40,
-                                 bendings=())  # the sheet's tables: test_explorer_bending.py
+    data, report = explorer_data(
+        adhesions=(0.0, 0.1), gamma_range=GAMMAS, runs=RUNS, cells=40, bendings=()
+    )  # the sheet's tables: test_explorer_bending.py
     path = tmp_path_factory.mktemp("explorer") / "explorer.html"
     path.write_text(explorer_html(data), encoding="utf-8")
     return str(path), data, report
@@ -177,10 +178,11 @@ def test_rows_from_the_structure_match_the_rediscovered_curve(gamma):
     round-off: the oracle bisects them to 1e-15 in log H), and along each piece the same states
     (the oracle's nodes are equilibria; the row is interpolated there, to 1e-7)."""
     exact, found = sample_row(gamma), discover_row(gamma)
-    assert [(k.contact, k.stable, k.start, k.end) for k in exact.kinds] == \
-        [(k.contact, k.stable, k.start, k.end) for k in found.kinds]
+    assert [(k.contact, k.stable, k.start, k.end) for k in exact.kinds] == [
+        (k.contact, k.stable, k.start, k.end) for k in found.kinds
+    ]
     np.testing.assert_allclose(exact.heights[:, [0, -1]], found.heights[:, [0, -1]], rtol=0, atol=1e-10)
-    for j, kind in enumerate(exact.kinds):
+    for j, _kind in enumerate(exact.kinds):
         for k in range(1, found.heights.shape[1] - 1):
             got = _interpolated(exact, j, found.heights[j, k])
             want = found.values[j, :, k]
@@ -248,8 +250,13 @@ def test_adhesive_segments_follow_the_statics_structure(adhesive_land):
     kinds = {tuple((k.contact, k.stable, k.start, k.end) for k in s.kinds) for s in adhesive_land.segments}
     # the island (flooded at both ends) and the five pieces after an upper corner fold
     assert ((False, True, "top", "flood"), (True, False, "flood", "fold"), (True, True, "fold", "flood")) in kinds
-    assert ((False, True, "top", "fold"), (False, False, "fold", "fold"), (True, False, "fold", "fold"),
-            (True, False, "fold", "fold"), (True, True, "fold", "flood")) in kinds
+    assert (
+        (False, True, "top", "fold"),
+        (False, False, "fold", "fold"),
+        (True, False, "fold", "fold"),
+        (True, False, "fold", "fold"),
+        (True, True, "fold", "flood"),
+    ) in kinds
 
 
 def test_adhesive_lookup_matches_equilibria_at_random_points(adhesive_land):
@@ -272,18 +279,25 @@ def test_five_equilibria_and_the_count_at_an_upper_corner(adhesive_land):
     assert corner.corner and corner.kind == "upper" and lower.kind == "lower" and upper.kind == "upper"
     inside = 0.5 * (lower.hinf + corner.hinf)
     got = equilibria_at(adhesive_land, g, inside)
-    assert [(q["contact"], q["stable"]) for q in got] == [(e.contact, e.stable) for e in
-                                                         equilibria(g, inside, adhesion=W_TEST)]
-    assert sorted((q["contact"], q["stable"]) for q in got) == [(False, False), (False, True), (True, False),
-                                                                (True, False), (True, True)]
+    assert [(q["contact"], q["stable"]) for q in got] == [
+        (e.contact, e.stable) for e in equilibria(g, inside, adhesion=W_TEST)
+    ]
+    assert sorted((q["contact"], q["stable"]) for q in got) == [
+        (False, False),
+        (False, True),
+        (True, False),
+        (True, False),
+        (True, True),
+    ]
     assert len(equilibria_at(adhesive_land, g, corner.hinf * (1 - 1e-6))) == 5
     assert len(equilibria_at(adhesive_land, g, corner.hinf * (1 + 1e-6))) == 3
     assert len(equilibria_at(adhesive_land, g, lower.hinf * (1 - 1e-6))) == 3
 
 
 def test_explorer_data_builds_every_adhesion():
-    data, report = explorer_data(adhesions=(0.01, 1.0), gamma_range=(20.0, 40.0), rows_per_decade=4, runs=(),
-                                 bendings=())
+    data, report = explorer_data(
+        adhesions=(0.01, 1.0), gamma_range=(20.0, 40.0), rows_per_decade=4, runs=(), bendings=()
+    )
     assert report.adhesions == (0.01, 1.0)
     assert [d["adhesion"] for d in data["landscapes"]] == [0.01, 1.0]
     from elastocap.explorer.page import REGION_STYLE
@@ -340,10 +354,19 @@ def test_page_is_self_contained(page):
 
 def test_cli_rejects_bad_output(tmp_path):
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    for args, msg in ((["-o", str(tmp_path / "x.txt")], ".html"), (["-o", str(tmp_path / "no" / "x.html")], "directory"),
-                      (["--cells", "3"], "--cells")):
-        res = subprocess.run([sys.executable, "-m", "elastocap.cli", "explore", *args], capture_output=True,
-                             text=True, env=env, cwd=tmp_path, timeout=60)
+    for args, msg in (
+        (["-o", str(tmp_path / "x.txt")], ".html"),
+        (["-o", str(tmp_path / "no" / "x.html")], "directory"),
+        (["--cells", "3"], "--cells"),
+    ):
+        res = subprocess.run(
+            [sys.executable, "-m", "elastocap.cli", "explore", *args],
+            capture_output=True,
+            text=True,
+            env=env,
+            cwd=tmp_path,
+            timeout=60,
+        )
         assert res.returncode == 2
         assert res.stderr.count("\n") == 1 and msg in res.stderr
 
@@ -410,8 +433,10 @@ def test_page_in_headless_chromium(page):
 
         names = [p["name"] for p in data["presets"]]
         k = names.index("experiment-1")
-        b.evaluate(f"(function(s){{s.value='{k}';s.dispatchEvent(new Event('change'));}})"
-                   "(document.getElementById('units-select'))")
+        b.evaluate(
+            f"(function(s){{s.value='{k}';s.dispatchEvent(new Event('change'));}})"
+            "(document.getElementById('units-select'))"
+        )
         system = PRESETS["experiment-1"].system
         g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
         assert abs(g / system.gamma - 1) < 1e-9 and abs(h / system.hinf - 1) < 1e-9
@@ -428,9 +453,11 @@ def test_page_in_headless_chromium(page):
             w = data["landscapes"][1]["adhesion"]
             land_w = payload.landscape_from_payload(data["landscapes"][1])
             b.evaluate("document.getElementById('play').click()")  # pause
-            b.evaluate("(function(u, s){u.value='-1';u.dispatchEvent(new Event('change'));"
-                       "s.value='1';s.dispatchEvent(new Event('change'));})"
-                       "(document.getElementById('units-select'), document.getElementById('w-select'))")
+            b.evaluate(
+                "(function(u, s){u.value='-1';u.dispatchEvent(new Event('change'));"
+                "s.value='1';s.dispatchEvent(new Event('change'));})"
+                "(document.getElementById('units-select'), document.getElementById('w-select'))"
+            )
             b.mouse.click(*b.evaluate(_PIXEL % ("map", 100.0, 7.5)))
             b.wait_for_function("Math.abs(window.elastocapExplorer.state.hinf / 7.5 - 1) < 0.02")
             g, h = b.evaluate("[elastocapExplorer.state.gamma, elastocapExplorer.state.hinf]")
@@ -440,9 +467,11 @@ def test_page_in_headless_chromium(page):
             for row, q in zip(rows, equilibria_at(land_w, g, h)):
                 for k in ("force", "r_m", "c", "h_m"):
                     assert abs(row[k + "_data"] - q[k]) <= 1e-9 * max(abs(q[k]), 1e-9)
-            b.evaluate("(function(){document.getElementById('gamma-input').value='100';"
-                       "document.getElementById('hinf-input').value='8.22';"
-                       "document.getElementById('point-form').requestSubmit();})()")
+            b.evaluate(
+                "(function(){document.getElementById('gamma-input').value='100';"
+                "document.getElementById('hinf-input').value='8.22';"
+                "document.getElementById('point-form').requestSubmit();})()"
+            )
             b.wait_for_function("document.querySelectorAll('#eq-table tr.eq').length === 5")
             _panel_matches(b.evaluate(_PANEL), equilibria(100.0, 8.22, adhesion=w))
         assert errors == []

@@ -14,15 +14,14 @@ import math
 
 import numpy as np
 import pytest
-
 from browser import chromium_page, needs_browser
+
 from elastocap import Physics
 from elastocap.explorer import data as payload
 from elastocap.explorer.bending_rows import bending_signature, profile_radii, sample_bending_row, sheet_curve
 from elastocap.explorer.landscape import build_landscape
 from elastocap.explorer.lookup import equilibria_at, sheet_profile
-from elastocap.explorer.page import (BENDING_NODES, BENDING_ROWS_PER_DECADE, BENDINGS, explorer_data,
-                                     explorer_html)
+from elastocap.explorer.page import BENDING_NODES, BENDING_ROWS_PER_DECADE, BENDINGS, explorer_data, explorer_html
 from elastocap.statics import equilibria, fold_points
 
 WINDOW = (20.0, 300.0)
@@ -35,8 +34,9 @@ NEAR_FOLD_TOL = 1e-2
 
 @pytest.fixture(scope="module")
 def sheet():
-    land = build_landscape(bending=BETA, gamma_range=WINDOW, rows_per_decade=BENDING_ROWS_PER_DECADE,
-                           nodes=BENDING_NODES, refine=False)
+    land = build_landscape(
+        bending=BETA, gamma_range=WINDOW, rows_per_decade=BENDING_ROWS_PER_DECADE, nodes=BENDING_NODES, refine=False
+    )
     return payload.landscape_from_payload(payload.landscape_payload(land))  # the page's float32 numbers
 
 
@@ -56,8 +56,12 @@ def _check(land, beta, points, tol=TOL):
 
 def test_sheet_tables_agree_with_the_bending_statics(sheet):
     rng = np.random.default_rng(18)
-    points = [(float(g), float(h)) for g, h in zip(np.exp(rng.uniform(*np.log(WINDOW), 60)),
-                                                   np.exp(rng.uniform(math.log(0.3), math.log(300.0), 60)))]
+    points = [
+        (float(g), float(h))
+        for g, h in zip(
+            np.exp(rng.uniform(*np.log(WINDOW), 60)), np.exp(rng.uniform(math.log(0.3), math.log(300.0), 60))
+        )
+    ]
     points += [(100.0, 8.0), (100.0, 7.5), (50.0, 5.0)]  # three equilibria (fig:Bifurcation's band)
     assert _check(sheet, BETA, points) > len(points) // 2  # some points flood
     assert len(equilibria_at(sheet, 100.0, 8.0)) == 3
@@ -97,8 +101,9 @@ def test_sheet_row_nodes_are_exact_states():
             r_m = row.values[j, 0, k]
             found = [e for e in equilibria(100.0, h, bending=BETA) if abs(e.r_m / r_m - 1) < 1e-9]
             assert len(found) == 1 and found[0].contact == kind.contact and found[0].stable == kind.stable
-            prof = found[0].profile(np.clip(profile_radii(found[0].r_m, found[0].c, row.profiles.shape[1] // 2),
-                                            0.0, 1.0))
+            prof = found[0].profile(
+                np.clip(profile_radii(found[0].r_m, found[0].c, row.profiles.shape[1] // 2), 0.0, 1.0)
+            )
             np.testing.assert_allclose(row.profiles[j, :, k], prof, rtol=0, atol=1e-12 * h)
 
 
@@ -138,9 +143,11 @@ _PANEL = """Array.from(document.querySelectorAll('#eq-table tr.eq')).map(functio
   var d = {}; ['force', 'r_m', 'c', 'h_m'].forEach(function (k) { d[k] = parseFloat(tr.dataset[k]); });
   d.contact = tr.dataset.contact === 'true'; d.stable = tr.dataset.stable === 'true'; return d; })"""
 _SELECT = "(function(s, v){s.value=v;s.dispatchEvent(new Event('change'));})(document.getElementById(%r), %r)"
-_POINT = ("(function(){document.getElementById('gamma-input').value='%r';"
-          "document.getElementById('hinf-input').value='%r';"
-          "document.getElementById('point-form').requestSubmit();})()")
+_POINT = (
+    "(function(){document.getElementById('gamma-input').value='%r';"
+    "document.getElementById('hinf-input').value='%r';"
+    "document.getElementById('point-form').requestSubmit();})()"
+)
 
 
 @pytest.fixture(scope="module")
@@ -164,8 +171,10 @@ def test_bending_menu_switches_the_page(page):
         b.wait_for_function("document.body.getAttribute('data-explorer-ready')", timeout=60000)
         b.evaluate(_SELECT % ("w-select", "1"))  # W = 0.1, then beta > 0: W goes back to 0
         b.evaluate(_SELECT % ("b-select", "2"))
-        assert b.evaluate("[document.getElementById('w-select').disabled, document.getElementById('w-select').value,"
-                          " elastocapExplorer.current()]") == [True, "0", 2]
+        assert b.evaluate(
+            "[document.getElementById('w-select').disabled, document.getElementById('w-select').value,"
+            " elastocapExplorer.current()]"
+        ) == [True, "0", 2]
         b.evaluate(_POINT % (g, h))
         b.wait_for_function("document.querySelectorAll('#eq-table tr.eq').length === 3")
         assert b.evaluate("Bokeh.documents[0].get_model_by_name('profile').title.text").startswith("Sheet (β = 0.0001")
@@ -177,14 +186,21 @@ def test_bending_menu_switches_the_page(page):
                 assert abs(row[k] / getattr(e, k) - 1) < TOL
                 assert abs(row[k] - q[k]) <= 1e-9 * abs(q[k])  # the page runs explorer.lookup
         # the drawn profiles are the sheet's: the first one's heights at its stored radii
-        drawn = b.evaluate("(function(){var m=Bokeh.documents[0].get_model_by_name('profile_membrane');"
-                           "return [Array.from(m.data.xs[0]), Array.from(m.data.ys[0])];})()")
+        drawn = b.evaluate(
+            "(function(){var m=Bokeh.documents[0].get_model_by_name('profile_membrane');"
+            "return [Array.from(m.data.xs[0]), Array.from(m.data.ys[0])];})()"
+        )
         r0, h0 = sheet_profile(sheet, g, tab[0])
         xs, ys = np.array(drawn[0]), np.array(drawn[1])
         right = xs >= 0
         np.testing.assert_allclose(np.interp(r0, xs[right], ys[right]), ref[0].profile(r0), atol=TOL * h)
-        assert abs(b.evaluate("parseFloat(document.querySelector('#eq-table tr.eq td.h0').textContent)")
-                   - ref[0].profile(0.0)) < TOL * h  # H(0) in the panel
+        assert (
+            abs(
+                b.evaluate("parseFloat(document.querySelector('#eq-table tr.eq td.h0').textContent)")
+                - ref[0].profile(0.0)
+            )
+            < TOL * h
+        )  # H(0) in the panel
         # the membrane's answer differs there: back to beta = 0 the W menu is enabled again
         b.evaluate(_SELECT % ("b-select", "0"))
         assert b.evaluate("[document.getElementById('w-select').disabled, elastocapExplorer.current()]") == [False, 0]

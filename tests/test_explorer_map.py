@@ -12,8 +12,8 @@ import math
 
 import numpy as np
 import pytest
-
 from browser import chromium_page, needs_browser
+
 from elastocap.explorer.page import ADHESIONS, explorer_data, explorer_html
 from elastocap.statics import fold_points
 
@@ -99,19 +99,24 @@ def test_each_maps_band_is_not_black_and_its_legend_is_beside_the_data(data, tmp
         b.goto(path.as_uri())
         b.wait_for_function("document.body.getAttribute('data-explorer-ready')", timeout=60000)
         for k, w in enumerate(ADHESIONS):
-            b.evaluate(f"(function(s){{s.value='{k}';s.dispatchEvent(new Event('change'));}})"
-                       "(document.getElementById('w-select'))")
+            b.evaluate(
+                f"(function(s){{s.value='{k}';s.dispatchEvent(new Event('change'));}})"
+                "(document.getElementById('w-select'))"
+            )
             b.wait_for_timeout(300)  # the map repaints on the next animation frames
             columns = _between_folds(w, np.geomspace(20.0, 1000.0, 60))
             points = [[g, h] for g, hs in columns for h in hs]
             geo = b.evaluate(_GEOMETRY % points)
             frame, legend = geo["frame"], geo["legend"]
-            assert legend[0] >= frame[2] or legend[2] <= frame[0] or legend[1] >= frame[3] or legend[3] <= frame[1], \
-                (w, frame, legend)
+            assert legend[0] >= frame[2] or legend[2] <= frame[0] or legend[1] >= frame[3] or legend[3] <= frame[1], (
+                w,
+                frame,
+                legend,
+            )
             image = np.asarray(Image.open(io.BytesIO(b.screenshot())).convert("RGB")).astype(int)
             band, at = [], 0
-            for g, hs in columns:
-                xy = geo["pixels"][at:at + len(hs)]
+            for _g, hs in columns:
+                xy = geo["pixels"][at : at + len(hs)]
                 at += len(hs)
                 x = int(round(xy[0][0]))
                 ys = sorted(y for _, y in xy)

@@ -30,8 +30,18 @@ import textwrap
 import warnings
 
 from .._version import __version__
-from .outcome import (DEBUG_ENV, EXIT_INCOMPLETE, EXIT_INTERRUPTED, EXIT_OK, EXIT_USAGE, UsageError,
-                      caused_by_interrupt, exit_status_help, is_bad_input, one_line)
+from .outcome import (
+    DEBUG_ENV,
+    EXIT_INCOMPLETE,
+    EXIT_INTERRUPTED,
+    EXIT_OK,
+    EXIT_USAGE,
+    UsageError,
+    caused_by_interrupt,
+    exit_status_help,
+    is_bad_input,
+    one_line,
+)
 
 #: Subcommand modules, in the order ``--help`` lists them.
 COMMANDS = [
@@ -47,6 +57,7 @@ COMMANDS = [
     "paper",
     "explore",
 ]
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage dump, exit 2

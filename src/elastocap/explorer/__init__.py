@@ -10,5 +10,4 @@ from .landscape import build_landscape
 from .lookup import equilibria_at
 from .page import ExplorerReport, explorer_data, explorer_html, write_explorer
 
-__all__ = ["write_explorer", "explorer_data", "explorer_html", "ExplorerReport", "build_landscape",
-           "equilibria_at"]
+__all__ = ["write_explorer", "explorer_data", "explorer_html", "ExplorerReport", "build_landscape", "equilibria_at"]

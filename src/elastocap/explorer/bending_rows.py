@@ -44,8 +44,9 @@ def profile_radii(r_m, c, points: int = PROFILE_POINTS) -> np.ndarray:
     return np.concatenate([c + (r_m - c) * u, r_m + (1.0 - r_m) * u], axis=-1)
 
 
-def sample_bending_row(gamma: float, beta: float, *, nodes: int = 16, hinf_max: float = HINF_RANGE[1],
-                       points: int = PROFILE_POINTS) -> RowCurve:
+def sample_bending_row(
+    gamma: float, beta: float, *, nodes: int = 16, hinf_max: float = HINF_RANGE[1], points: int = PROFILE_POINTS
+) -> RowCurve:
     """Tabulate the sheet's equilibrium curve at ``(gamma, beta)``, ``W = 0`` (module docstring).
 
     Returns a :class:`~.rows.RowCurve` whose ``profiles[j, :, k]`` is the sheet height at the
@@ -166,6 +167,7 @@ def _end_types(j: int, piece, following, folds: set) -> tuple[str, str]:
 def _top_radius(eqs, piece, hinf_max: float) -> float:
     """``R_M`` of the small-drop state at ``hinf_max`` (the root on the first piece)."""
     if not piece.h_hi < hinf_max:
-        raise ValueError(f"`hinf_max` = {hinf_max:g} must exceed the end of the small-drop branch "
-                         f"(H_inf = {piece.h_hi:g}).")
+        raise ValueError(
+            f"`hinf_max` = {hinf_max:g} must exceed the end of the small-drop branch (H_inf = {piece.h_hi:g})."
+        )
     return min(e.r_m for e in eqs if not e.contact and e.r_m <= piece.p_hi)

@@ -22,8 +22,19 @@ from .landscape import Landscape, Segment
 from .lookup import regime_columns, row_at
 from .rows import FLOOD, FOLD, HINF_RANGE, JUNCTION, PieceKind
 
-__all__ = ["landscape_payload", "landscape_from_payload", "regime_payload", "preset_payload",
-           "dynamic_runs", "dynamic_run", "run_spec", "encode", "decode", "DEFAULT_RUNS", "MAP_COLUMNS"]
+__all__ = [
+    "landscape_payload",
+    "landscape_from_payload",
+    "regime_payload",
+    "preset_payload",
+    "dynamic_runs",
+    "dynamic_run",
+    "run_spec",
+    "encode",
+    "decode",
+    "DEFAULT_RUNS",
+    "MAP_COLUMNS",
+]
 
 #: columns of the regime map (equally spaced in log Gamma)
 MAP_COLUMNS = 280
@@ -50,20 +61,36 @@ def landscape_payload(land: Landscape) -> dict:
     """The landscape as a JSON-ready dict (what ``explorer.js`` reads)."""
     segs = []
     for s in land.segments:
-        segs.append({
-            "kinds": [{"contact": k.contact, "stable": k.stable, "start": k.start, "end": k.end,
-                       "linear_height": k.linear_height} for k in s.kinds],
-            "log_gamma": [float(v) for v in s.log_gamma],
-            "sqrt_start": s.sqrt_start,
-            "origin": float(s.origin),
-            "log_scaled": s.log_scaled.astype(int).tolist(),
-            "heights": encode(s.heights),
-            "table": encode(s.table),
-        })
+        segs.append(
+            {
+                "kinds": [
+                    {
+                        "contact": k.contact,
+                        "stable": k.stable,
+                        "start": k.start,
+                        "end": k.end,
+                        "linear_height": k.linear_height,
+                    }
+                    for k in s.kinds
+                ],
+                "log_gamma": [float(v) for v in s.log_gamma],
+                "sqrt_start": s.sqrt_start,
+                "origin": float(s.origin),
+                "log_scaled": s.log_scaled.astype(int).tolist(),
+                "heights": encode(s.heights),
+                "table": encode(s.table),
+            }
+        )
         if s.profiles is not None:  # a sheet with bending: its heights at the node radii
             segs[-1]["profiles"] = encode(s.profiles)
-    out = {"adhesion": land.adhesion, "nodes": land.nodes, "hinf_max": land.hinf_max,
-           "gamma_range": list(land.gamma_range), "segments": segs, "bending": land.bending}
+    out = {
+        "adhesion": land.adhesion,
+        "nodes": land.nodes,
+        "hinf_max": land.hinf_max,
+        "gamma_range": list(land.gamma_range),
+        "segments": segs,
+        "bending": land.bending,
+    }
     if land.segments and land.segments[0].profiles is not None:
         out["profile_points"] = int(land.segments[0].profiles.shape[2]) // 2
     return out
@@ -87,8 +114,9 @@ def landscape_from_payload(payload: dict) -> Landscape:
         seg.table, seg.log_scaled = table, scaled  # exactly the page's numbers
         seg.sqrt_start, seg.origin = bool(s["sqrt_start"]), float(s["origin"])
         segs.append(seg)
-    return Landscape(float(payload["adhesion"]), m, float(payload["hinf_max"]), segs,
-                     float(payload.get("bending", 0.0)))
+    return Landscape(
+        float(payload["adhesion"]), m, float(payload["hinf_max"]), segs, float(payload.get("bending", 0.0))
+    )
 
 
 def regime_payload(land: Landscape, hinf_range=HINF_RANGE, columns: int = MAP_COLUMNS) -> dict:
@@ -187,18 +215,25 @@ def preset_payload() -> list[dict]:
     out = []
     for name, p in PRESETS.items():
         s = p.system
-        out.append({
-            "name": name, "description": p.description, "gamma": s.gamma,
-            "hinf": s.hinf if s.gap is not None else None,
-            "force_N": s.force_scale, "radial_m": s.horizontal_scale, "vertical_m": s.vertical_scale,
-            "time_s": s.time_scale if s.viscosity is not None else None,
-            "tension_coefficient": s.tension * s.gamma,
-        })
+        out.append(
+            {
+                "name": name,
+                "description": p.description,
+                "gamma": s.gamma,
+                "hinf": s.hinf if s.gap is not None else None,
+                "force_N": s.force_scale,
+                "radial_m": s.horizontal_scale,
+                "vertical_m": s.vertical_scale,
+                "time_s": s.time_scale if s.viscosity is not None else None,
+                "tension_coefficient": s.tension * s.gamma,
+            }
+        )
     return out
 
 
-def dynamic_runs(runs=DEFAULT_RUNS, *, cells: int = 100, t_end: float = 1e6, frames: int = 90,
-                 progress=None) -> list[dict]:
+def dynamic_runs(
+    runs=DEFAULT_RUNS, *, cells: int = 100, t_end: float = 1e6, frames: int = 90, progress=None
+) -> list[dict]:
     """Precomputed lubrication runs (``eq:PDE``) as animation frames.
 
     Each run is ``elastocap.simulate`` on a coarse mesh of ``cells`` cells: from the flat start,
@@ -224,12 +259,20 @@ def run_spec(run, *, cells: int = 100, t_end: float = 1e6, frames: int = 90):
     from .._cache import spec
 
     label, gamma, hinf, rate, h_low = run
-    return spec(dynamic_run, str(label), float(gamma), float(hinf), None if rate is None else float(rate),
-                None if h_low is None else float(h_low), cells=int(cells), t_end=float(t_end), frames=int(frames))
+    return spec(
+        dynamic_run,
+        str(label),
+        float(gamma),
+        float(hinf),
+        None if rate is None else float(rate),
+        None if h_low is None else float(h_low),
+        cells=int(cells),
+        t_end=float(t_end),
+        frames=int(frames),
+    )
 
 
-def dynamic_run(label, gamma, hinf, rate, h_low, *, cells: int = 100, t_end: float = 1e6,
-                frames: int = 90) -> dict:
+def dynamic_run(label, gamma, hinf, rate, h_low, *, cells: int = 100, t_end: float = 1e6, frames: int = 90) -> dict:
     """One run of :func:`dynamic_runs` as its animation frames."""
     from ..dynamics import Ramp, simulate
     from ..statics import equilibria
@@ -267,6 +310,17 @@ def _frames(label: str, gamma: float, parts) -> dict:
             hs.append(h)
         status, message = res.status, res.message
     lengths = [len(r) for r in rs]
-    return {"label": label, "gamma": gamma, "status": status, "message": message,
-            "t": t, "force": force, "r_m": r_m, "h_m": h_m, "hinf": hinf, "lengths": lengths,
-            "r": encode(np.concatenate(rs)), "h": encode(np.concatenate(hs))}
+    return {
+        "label": label,
+        "gamma": gamma,
+        "status": status,
+        "message": message,
+        "t": t,
+        "force": force,
+        "r_m": r_m,
+        "h_m": h_m,
+        "hinf": hinf,
+        "lengths": lengths,
+        "r": encode(np.concatenate(rs)),
+        "h": encode(np.concatenate(hs)),
+    }

@@ -91,8 +91,9 @@ class Segment:
         positive = np.all(self.values > 0.0, axis=(0, 3))
         positive[:, QUANTITIES.index("c")] = False
         self.log_scaled = positive
-        self.table = np.where(positive[None, :, :, None],
-                              np.log(np.where(self.values > 0.0, self.values, 1.0)), self.values)
+        self.table = np.where(
+            positive[None, :, :, None], np.log(np.where(self.values > 0.0, self.values, 1.0)), self.values
+        )
 
     def coordinate(self, log_gamma):
         """The interpolation coordinate in Gamma: ``log Gamma``, or ``sqrt(log Gamma - origin)``
@@ -150,9 +151,17 @@ def _transition(sample, row_a: RowCurve, row_b: RowCurve, signature=None):
     return row_a, row_b
 
 
-def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_decade: int = 24,
-                    nodes: int = 24, hinf_max: float = HINF_RANGE[1], refine: bool = True,
-                    bending: float = 0.0, progress=None) -> Landscape:
+def build_landscape(
+    *,
+    adhesion: float = 0.0,
+    gamma_range=GAMMA_RANGE,
+    rows_per_decade: int = 24,
+    nodes: int = 24,
+    hinf_max: float = HINF_RANGE[1],
+    refine: bool = True,
+    bending: float = 0.0,
+    progress=None,
+) -> Landscape:
     """Tabulate the landscape on a log-Gamma grid with exact segment breaks (module docstring).
 
     Parameters
@@ -201,8 +210,7 @@ def build_landscape(*, adhesion: float = 0.0, gamma_range=GAMMA_RANGE, rows_per_
             progress(k + 1, n)
     signature = (lambda g: bending_signature(g, bending)) if bending else None
     offsets = BENDING_TRANSITION_ROWS if bending else REFINED_TRANSITION_ROWS if refine else TRANSITION_ROWS
-    rows = _with_transitions(sample, rows, offsets,
-                             signature)
+    rows = _with_transitions(sample, rows, offsets, signature)
     segments = []
     for r in rows:
         if segments and segments[-1][0].signature == r.signature:
@@ -241,8 +249,13 @@ def _with_transitions(sample, rows: list[RowCurve], offsets, signature=None) -> 
 
 def _segment_of(rows: list[RowCurve]) -> Segment:
     profiles = None if rows[0].profiles is None else np.array([r.profiles for r in rows])
-    return Segment(rows[0].kinds, np.log([r.gamma for r in rows]), np.array([r.heights for r in rows]),
-                   np.array([r.values for r in rows]), profiles)
+    return Segment(
+        rows[0].kinds,
+        np.log([r.gamma for r in rows]),
+        np.array([r.heights for r in rows]),
+        np.array([r.values for r in rows]),
+        profiles,
+    )
 
 
 def _refine(sample, rows: list[RowCurve], tols=(REFINE_TOL, REFINE_HEIGHT_TOL)) -> list[RowCurve]:
@@ -276,8 +289,7 @@ def _misses(seg: Segment, row: RowCurve, tol: float = REFINE_TOL, height_tol: fl
     heights = np.tensordot(w, seg.heights[idx], axes=1)
     table = np.tensordot(w, seg.table[idx], axes=1)
     positive = row.values > 0.0
-    exact = np.where(seg.log_scaled[:, :, None] & positive, np.log(np.where(positive, row.values, 1.0)),
-                     row.values)
+    exact = np.where(seg.log_scaled[:, :, None] & positive, np.log(np.where(positive, row.values, 1.0)), row.values)
     diff = np.abs(table - exact)
     c = QUANTITIES.index("c")
     diff[:, c, :] /= row.values[:, QUANTITIES.index("r_m"), :]

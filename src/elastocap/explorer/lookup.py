@@ -204,6 +204,13 @@ def regime_columns(land: Landscape, gammas, hinf_range) -> list[dict]:
             if out and out[-1]["gamma"] == g and (out[-1]["n_noncontact"], out[-1]["n_contact"]) == (n_nc, n_c):
                 out[-1]["top"] = math.exp(b)
             else:
-                out.append({"gamma": float(g), "bottom": math.exp(a), "top": math.exp(b),
-                            "n_noncontact": n_nc, "n_contact": n_c})
+                out.append(
+                    {
+                        "gamma": float(g),
+                        "bottom": math.exp(a),
+                        "top": math.exp(b),
+                        "n_noncontact": n_nc,
+                        "n_contact": n_c,
+                    }
+                )
     return out

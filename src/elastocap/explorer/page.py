@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import html
 import json
-import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -30,8 +29,19 @@ from importlib import resources as importlib_resources
 from .landscape import build_landscape
 from .rows import GAMMA_RANGE, HINF_RANGE
 
-__all__ = ["write_explorer", "explorer_html", "explorer_data", "explorer_specs", "landscape_tables", "ExplorerReport",
-           "ADHESIONS", "REGION_STYLE", "DEFAULT_ROWS_PER_DECADE", "DEFAULT_CELLS", "DEFAULT_OUTPUT"]
+__all__ = [
+    "write_explorer",
+    "explorer_html",
+    "explorer_data",
+    "explorer_specs",
+    "landscape_tables",
+    "ExplorerReport",
+    "ADHESIONS",
+    "REGION_STYLE",
+    "DEFAULT_ROWS_PER_DECADE",
+    "DEFAULT_CELLS",
+    "DEFAULT_OUTPUT",
+]
 
 #: the solid-solid adhesion values W offered by the page (0 is the paper's model)
 ADHESIONS = (0.0, 0.01, 0.1, 1.0)
@@ -81,24 +91,42 @@ class ExplorerReport:
     seconds: dict = field(default_factory=dict)
 
 
-def landscape_tables(*, adhesion: float, gamma_range=GAMMA_RANGE, rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
-                     nodes: int = 24, bending: float = 0.0) -> dict:
+def landscape_tables(
+    *,
+    adhesion: float,
+    gamma_range=GAMMA_RANGE,
+    rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
+    nodes: int = 24,
+    bending: float = 0.0,
+) -> dict:
     """The page's part of one landscape (:func:`build_landscape`): ``landscape``, its JSON payload
     (float32 tables, :func:`.data.landscape_payload`), ``regime``, the regime map drawn from
     exactly those float32 numbers, and ``rows``.  ``bending`` > 0 (at ``adhesion`` = 0): the sheet's
     tables, without adaptive rows (:func:`build_landscape`)."""
     from . import data as payload
 
-    pl = payload.landscape_payload(build_landscape(adhesion=adhesion, gamma_range=gamma_range,
-                                                   rows_per_decade=rows_per_decade, nodes=nodes, bending=bending,
-                                                   refine=not bending))
+    pl = payload.landscape_payload(
+        build_landscape(
+            adhesion=adhesion,
+            gamma_range=gamma_range,
+            rows_per_decade=rows_per_decade,
+            nodes=nodes,
+            bending=bending,
+            refine=not bending,
+        )
+    )
     land = payload.landscape_from_payload(pl)  # the page and everything drawn from it use these numbers
     reg = payload.regime_payload(land)
     return {"landscape": pl, "regime": {"regions": _regions(reg.pop("quads")), **reg}, "rows": land.rows}
 
 
-def landscape_spec(adhesion: float, gamma_range=GAMMA_RANGE, rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
-                   nodes: int = 24, bending: float = 0.0):
+def landscape_spec(
+    adhesion: float,
+    gamma_range=GAMMA_RANGE,
+    rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
+    nodes: int = 24,
+    bending: float = 0.0,
+):
     """The :class:`~elastocap._cache.Spec` of one landscape of the page (:func:`landscape_tables`):
     :func:`explorer_data` reads it through the active memo, so ``elastocap paper`` and
     ``elastocap explore`` can build the landscapes (tables and regime maps) as separate tasks on
@@ -106,19 +134,35 @@ def landscape_spec(adhesion: float, gamma_range=GAMMA_RANGE, rows_per_decade: in
     from .._cache import spec
 
     extra = {"bending": float(bending)} if bending else {}  # the membrane's specs keep their keys
-    return spec(landscape_tables, adhesion=float(adhesion), gamma_range=tuple(float(g) for g in gamma_range),
-                rows_per_decade=int(rows_per_decade), nodes=int(nodes), **extra)
+    return spec(
+        landscape_tables,
+        adhesion=float(adhesion),
+        gamma_range=tuple(float(g) for g in gamma_range),
+        rows_per_decade=int(rows_per_decade),
+        nodes=int(nodes),
+        **extra,
+    )
 
 
-def explorer_specs(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE, rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
-                   nodes: int = 24, cells: int = DEFAULT_CELLS, runs=None, bendings=BENDINGS) -> tuple[list, list]:
+def explorer_specs(
+    *,
+    adhesions=ADHESIONS,
+    gamma_range=GAMMA_RANGE,
+    rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
+    nodes: int = 24,
+    cells: int = DEFAULT_CELLS,
+    runs=None,
+    bendings=BENDINGS,
+) -> tuple[list, list]:
     """``(landscapes, runs)``: the specs of the expensive parts of the page that
     :func:`explorer_data` with these options reads through the active memo (the membrane's
     landscapes, one per W, then the sheet's, one per beta)."""
     from .data import DEFAULT_RUNS, run_spec
 
-    return (_landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings),
-            [run_spec(r, cells=cells) for r in (DEFAULT_RUNS if runs is None else runs)])
+    return (
+        _landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings),
+        [run_spec(r, cells=cells) for r in (DEFAULT_RUNS if runs is None else runs)],
+    )
 
 
 def _landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings) -> list:
@@ -132,9 +176,17 @@ def _landscape_specs(adhesions, gamma_range, rows_per_decade, nodes, bendings) -
     return specs
 
 
-def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
-                  rows_per_decade: int = DEFAULT_ROWS_PER_DECADE, nodes: int = 24, cells: int = DEFAULT_CELLS,
-                  runs=None, bendings=BENDINGS, progress=None) -> tuple[dict, ExplorerReport]:
+def explorer_data(
+    *,
+    adhesions=ADHESIONS,
+    gamma_range=GAMMA_RANGE,
+    rows_per_decade: int = DEFAULT_ROWS_PER_DECADE,
+    nodes: int = 24,
+    cells: int = DEFAULT_CELLS,
+    runs=None,
+    bendings=BENDINGS,
+    progress=None,
+) -> tuple[dict, ExplorerReport]:
     """Compute everything the page shows; returns ``(data, report)``.
 
     One landscape (and its regime map) per solid-solid adhesion ``W`` in ``adhesions``, read
@@ -157,14 +209,23 @@ def explorer_data(*, adhesions=ADHESIONS, gamma_range=GAMMA_RANGE,
             progress(f"landscape {_landscape_label(s)}: {tables['rows']} rows")
     report.seconds["landscapes"] = time.perf_counter() - t0
     t1 = time.perf_counter()
-    dyn = payload.dynamic_runs(cells=cells, progress=progress) if runs is None else \
-        payload.dynamic_runs(runs, cells=cells, progress=progress)
+    dyn = (
+        payload.dynamic_runs(cells=cells, progress=progress)
+        if runs is None
+        else payload.dynamic_runs(runs, cells=cells, progress=progress)
+    )
     report.seconds["dynamics"] = time.perf_counter() - t1
     report.adhesions = tuple(float(w) for w in adhesions)
     report.bendings = tuple(float(b) for b in bendings)
-    data = {"landscapes": lands, "regimes": regimes, "presets": payload.preset_payload(), "runs": dyn,
-            "hinf_range": list(HINF_RANGE), "gamma_range": [float(g) for g in gamma_range],
-            "initial": {"gamma": INITIAL_POINT[0], "hinf": INITIAL_POINT[1]}}
+    data = {
+        "landscapes": lands,
+        "regimes": regimes,
+        "presets": payload.preset_payload(),
+        "runs": dyn,
+        "hinf_range": list(HINF_RANGE),
+        "gamma_range": [float(g) for g in gamma_range],
+        "initial": {"gamma": INITIAL_POINT[0], "hinf": INITIAL_POINT[1]},
+    }
     return data, report
 
 
@@ -191,36 +252,87 @@ def _regions(quads: dict) -> list[dict]:
 
 def _figures():
     """The Bokeh models of the page, every one the script touches named."""
-    from bokeh import events
-    from bokeh.models import ColumnDataSource, CustomJS, Span
+    return {"map": _map_figure(), "curve": _curve_figure(), **_profile_figures()}
+
+
+def _src(name, **cols):
+    from bokeh.models import ColumnDataSource
+
+    return ColumnDataSource({k: v for k, v in cols.items()}, name=name)
+
+
+def _fig(name, **kw):
     from bokeh.plotting import figure
 
-    def src(name, **cols):
-        return ColumnDataSource({k: v for k, v in cols.items()}, name=name)
+    p = figure(name=name, tools="", toolbar_location=None, sizing_mode="stretch_width", **kw)
+    p.xaxis[0].name, p.yaxis[0].name = f"{name}_x", f"{name}_y"
+    p.title.text_font_size = "11pt"
+    return p
 
-    def fig(name, **kw):
-        p = figure(name=name, tools="", toolbar_location=None, sizing_mode="stretch_width", **kw)
-        p.xaxis[0].name, p.yaxis[0].name = f"{name}_x", f"{name}_y"
-        p.title.text_font_size = "11pt"
-        return p
+
+def _map_figure():
+    """The regime map (regions, folds, onset, flooding, presets, the picked point)."""
+    from bokeh import events
+    from bokeh.models import CustomJS
 
     pick = CustomJS(code="window.elastocapExplorer && window.elastocapExplorer.select(cb_obj.x, cb_obj.y);")
-    m = fig("map", x_axis_type="log", y_axis_type="log", height=430, x_range=GAMMA_RANGE, y_range=HINF_RANGE,
-            title="Equilibria over (Γ, H∞): click or drag")
+    m = _fig(
+        "map",
+        x_axis_type="log",
+        y_axis_type="log",
+        height=430,
+        x_range=GAMMA_RANGE,
+        y_range=HINF_RANGE,
+        title="Equilibria over (Γ, H∞): click or drag",
+    )
     for k, (label, (color, hatch)) in enumerate([*REGION_STYLE.items(), (None, OTHER_REGION)]):
         extra = {"legend_label": label} if label else {}
-        m.quad(left="left", right="right", bottom="bottom", top="top", fill_color=color, hatch_pattern=hatch,
-               hatch_color="#8a8a8a", hatch_alpha=0.5, hatch_scale=8, line_color=None,
-               source=src(f"map_region_{k}", left=[], right=[], bottom=[], top=[]), **extra)
-    m.line("x", "y", source=src("map_fold", x=[], y=[]), color="black", line_width=1.8, legend_label="folds")
-    m.line("x", "y", source=src("map_onset", x=[], y=[]), color="#c0392b", line_dash="dashed", line_width=1.4,
-           legend_label="contact onset H(0) = 0")
-    m.line("x", "y", source=src("map_flood", x=[], y=[]), color="#1f5fa8", line_width=1.6,
-           legend_label="flooding R_M = 1")
-    m.scatter("x", "y", source=src("map_preset", x=[], y=[]), marker="diamond", size=13, fill_color="#f1c40f",
-              line_color="black")
-    m.scatter("x", "y", source=src("map_point", x=[], y=[]), marker="circle_cross", size=15, fill_alpha=0.0,
-              line_color="black", line_width=2)
+        m.quad(
+            left="left",
+            right="right",
+            bottom="bottom",
+            top="top",
+            fill_color=color,
+            hatch_pattern=hatch,
+            hatch_color="#8a8a8a",
+            hatch_alpha=0.5,
+            hatch_scale=8,
+            line_color=None,
+            source=_src(f"map_region_{k}", left=[], right=[], bottom=[], top=[]),
+            **extra,
+        )
+    m.line("x", "y", source=_src("map_fold", x=[], y=[]), color="black", line_width=1.8, legend_label="folds")
+    m.line(
+        "x",
+        "y",
+        source=_src("map_onset", x=[], y=[]),
+        color="#c0392b",
+        line_dash="dashed",
+        line_width=1.4,
+        legend_label="contact onset H(0) = 0",
+    )
+    m.line(
+        "x", "y", source=_src("map_flood", x=[], y=[]), color="#1f5fa8", line_width=1.6, legend_label="flooding R_M = 1"
+    )
+    m.scatter(
+        "x",
+        "y",
+        source=_src("map_preset", x=[], y=[]),
+        marker="diamond",
+        size=13,
+        fill_color="#f1c40f",
+        line_color="black",
+    )
+    m.scatter(
+        "x",
+        "y",
+        source=_src("map_point", x=[], y=[]),
+        marker="circle_cross",
+        size=15,
+        fill_alpha=0.0,
+        line_color="black",
+        line_width=2,
+    )
     m.legend[0].name = "map_legend"  # its first items are the regions, shown where they occur
     m.add_layout(m.legend[0], "right")  # beside the data, never over a region (the corner it covered)
     m.legend.location = "top_left"
@@ -229,43 +341,101 @@ def _figures():
     m.xaxis.axis_label, m.yaxis.axis_label = "deformability Γ", "clamp height H∞"
     for ev in (events.Tap, events.PanStart, events.Pan):
         m.js_on_event(ev, pick)
+    return m
 
-    c = fig("curve", x_axis_type="log", y_axis_type="log", height=330, title="F against H∞")
-    styles = {"nc": (1.2, "solid", "stable, no contact"), "c": (3.0, "solid", "stable, contact"),
-              "nc_unstable": (1.2, "dashed", "unstable"), "c_unstable": (3.0, "dashed", "unstable, contact")}
+
+def _curve_figure():
+    """F against H_inf at the picked Gamma."""
+    from bokeh import events
+    from bokeh.models import CustomJS, Span
+
+    c = _fig("curve", x_axis_type="log", y_axis_type="log", height=330, title="F against H∞")
+    styles = {
+        "nc": (1.2, "solid", "stable, no contact"),
+        "c": (3.0, "solid", "stable, contact"),
+        "nc_unstable": (1.2, "dashed", "unstable"),
+        "c_unstable": (3.0, "dashed", "unstable, contact"),
+    }
     for key, (width, dash, label) in styles.items():
-        c.multi_line("xs", "ys", source=src(f"curve_{key}", xs=[], ys=[]), line_width=width, line_dash=dash,
-                     color="black" if "unstable" not in key else "#555555", legend_label=label)
-    c.segment("x0", "y0", "x1", "y1", source=src("curve_jumps", x0=[], y0=[], x1=[], y1=[]), color="#8e44ad",
-              line_dash="dotted", line_width=1.6, legend_label="jump at a fold")
-    c.scatter("x", "y", source=src("curve_folds", x=[], y=[]), size=6, color="black", legend_label="fold")
-    c.scatter("x", "y", source=src("curve_flood", x=[], y=[]), size=7, marker="circle", fill_color="white",
-              line_color="black", legend_label="flooding")
+        c.multi_line(
+            "xs",
+            "ys",
+            source=_src(f"curve_{key}", xs=[], ys=[]),
+            line_width=width,
+            line_dash=dash,
+            color="black" if "unstable" not in key else "#555555",
+            legend_label=label,
+        )
+    c.segment(
+        "x0",
+        "y0",
+        "x1",
+        "y1",
+        source=_src("curve_jumps", x0=[], y0=[], x1=[], y1=[]),
+        color="#8e44ad",
+        line_dash="dotted",
+        line_width=1.6,
+        legend_label="jump at a fold",
+    )
+    c.scatter("x", "y", source=_src("curve_folds", x=[], y=[]), size=6, color="black", legend_label="fold")
+    c.scatter(
+        "x",
+        "y",
+        source=_src("curve_flood", x=[], y=[]),
+        size=7,
+        marker="circle",
+        fill_color="white",
+        line_color="black",
+        legend_label="flooding",
+    )
     c.add_layout(Span(name="curve_span", location=1.0, dimension="height", line_color="#999999", line_dash="dashed"))
-    c.scatter("x", "y", source=src("curve_point", x=[], y=[], color=[]), size=11, color="color", line_color="black")
+    c.scatter("x", "y", source=_src("curve_point", x=[], y=[], color=[]), size=11, color="color", line_color="black")
     c.legend.location = "top_right"
     c.legend.label_text_font_size = "8pt"
     c.legend.background_fill_alpha = 0.85
-    c.js_on_event(events.Tap, CustomJS(code="window.elastocapExplorer && window.elastocapExplorer.selectOnCurve(cb_obj.x);"))
+    c.js_on_event(
+        events.Tap, CustomJS(code="window.elastocapExplorer && window.elastocapExplorer.selectOnCurve(cb_obj.x);")
+    )
+    return c
 
-    pr = fig("profile", height=330, x_range=(-1.02, 1.02), title="Membrane H(R) and drop (shaded) of each equilibrium")
-    pr.patches("xs", "ys", source=src("profile_drop", xs=[], ys=[], color=[]), fill_color="color", fill_alpha=0.22,
-               line_color=None)
-    pr.multi_line("xs", "ys", source=src("profile_membrane", xs=[], ys=[], color=[], dash=[]), color="color",
-                  line_dash="dash", line_width=2)
-    pr.multi_line("xs", "ys", source=src("profile_disc", xs=[], ys=[], color=[]), color="color", line_width=6,
-                  line_alpha=0.8)
+
+def _profile_figures():
+    """The profiles of the equilibria and the animated run (its profile and force)."""
+    from bokeh.models import Span
+
+    pr = _fig("profile", height=330, x_range=(-1.02, 1.02), title="Membrane H(R) and drop (shaded) of each equilibrium")
+    pr.patches(
+        "xs",
+        "ys",
+        source=_src("profile_drop", xs=[], ys=[], color=[]),
+        fill_color="color",
+        fill_alpha=0.22,
+        line_color=None,
+    )
+    pr.multi_line(
+        "xs",
+        "ys",
+        source=_src("profile_membrane", xs=[], ys=[], color=[], dash=[]),
+        color="color",
+        line_dash="dash",
+        line_width=2,
+    )
+    pr.multi_line(
+        "xs", "ys", source=_src("profile_disc", xs=[], ys=[], color=[]), color="color", line_width=6, line_alpha=0.8
+    )
     pr.add_layout(Span(location=0.0, dimension="width", line_color="#444444", line_width=2))
 
-    dp = fig("dyn_profile", height=300, x_range=(-1.02, 1.02), title="Membrane and drop during the run")
-    dp.patches("xs", "ys", source=src("dyn_drop", xs=[], ys=[]), fill_color="#5dade2", fill_alpha=0.35, line_color=None)
-    dp.line("x", "y", source=src("dyn_membrane", x=[], y=[]), color="black", line_width=2)
+    dp = _fig("dyn_profile", height=300, x_range=(-1.02, 1.02), title="Membrane and drop during the run")
+    dp.patches(
+        "xs", "ys", source=_src("dyn_drop", xs=[], ys=[]), fill_color="#5dade2", fill_alpha=0.35, line_color=None
+    )
+    dp.line("x", "y", source=_src("dyn_membrane", x=[], y=[]), color="black", line_width=2)
     dp.add_layout(Span(location=0.0, dimension="width", line_color="#444444", line_width=2))
 
-    df = fig("dyn_force", x_axis_type="log", height=300, title="Force F(t)")
-    df.line("x", "y", source=src("dyn_force_line", x=[], y=[]), color="black", line_width=1.6)
-    df.scatter("x", "y", source=src("dyn_force_point", x=[], y=[]), size=10, color="#c0392b")
-    return {"map": m, "curve": c, "profile": pr, "dyn_profile": dp, "dyn_force": df}
+    df = _fig("dyn_force", x_axis_type="log", height=300, title="Force F(t)")
+    df.line("x", "y", source=_src("dyn_force_line", x=[], y=[]), color="black", line_width=1.6)
+    df.scatter("x", "y", source=_src("dyn_force_point", x=[], y=[]), size=10, color="#c0392b")
+    return {"profile": pr, "dyn_profile": dp, "dyn_force": df}
 
 
 def _script() -> str:
@@ -284,18 +454,33 @@ def explorer_html(data: dict) -> str:
     bokeh_js = Resources(mode="inline", components=["bokeh"]).render_js()
     payload = json.dumps(data, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
     esc = html.escape
-    w_options = "".join(f'<option value="{k}">W = {land["adhesion"]:g}</option>'
-                        for k, land in enumerate(data["landscapes"]) if not land.get("bending"))
+    w_options = "".join(
+        f'<option value="{k}">W = {land["adhesion"]:g}</option>'
+        for k, land in enumerate(data["landscapes"])
+        if not land.get("bending")
+    )
     b_options = '<option value="0">β = 0 (membrane)</option>' + "".join(
         f'<option value="{k}">β = {land["bending"]:g}</option>'
-        for k, land in enumerate(data["landscapes"]) if land.get("bending"))
+        for k, land in enumerate(data["landscapes"])
+        if land.get("bending")
+    )
     u_options = '<option value="-1">dimensionless</option>' + "".join(
-        f'<option value="{k}">{esc(p["name"])} (SI)</option>' for k, p in enumerate(data["presets"]))
+        f'<option value="{k}">{esc(p["name"])} (SI)</option>' for k, p in enumerate(data["presets"])
+    )
     r_options = "".join(f'<option value="{k}">{esc(r["label"])}</option>' for k, r in enumerate(data["runs"]))
     return TEMPLATE.format(
-        version=esc(__version__), bokeh_js=bokeh_js, bokeh_script=script, payload=payload, js=_script(),
-        bending_accuracy=BENDING_ACCURACY, w_options=w_options, b_options=b_options, u_options=u_options,
-        r_options=r_options, **divs)
+        version=esc(__version__),
+        bokeh_js=bokeh_js,
+        bokeh_script=script,
+        payload=payload,
+        js=_script(),
+        bending_accuracy=BENDING_ACCURACY,
+        w_options=w_options,
+        b_options=b_options,
+        u_options=u_options,
+        r_options=r_options,
+        **divs,
+    )
 
 
 def write_explorer(path: str, *, progress=None, jobs: int | None = 1, **options) -> ExplorerReport:
@@ -344,9 +529,16 @@ def _compute_in_parallel(specs, jobs: int, progress) -> None:
         if progress is not None:
             progress(f"{task.label} ({outcome.seconds:.1f} s)")
 
-    tasks = [Task(s, compute_spec, (s,), LANDSCAPE_COST if s.name == "landscape_tables" else RUN_COST,
-                  label=s.label if s.name != "landscape_tables" else f"landscape {_landscape_label(s)}")
-             for s in specs]
+    tasks = [
+        Task(
+            s,
+            compute_spec,
+            (s,),
+            LANDSCAPE_COST if s.name == "landscape_tables" else RUN_COST,
+            label=s.label if s.name != "landscape_tables" else f"landscape {_landscape_label(s)}",
+        )
+        for s in specs
+    ]
     run_tasks(tasks, jobs=jobs, on_done=done, memo=active())
 
 

@@ -64,8 +64,20 @@ import numpy as np
 
 from ..params import check_adhesion, check_gamma
 
-__all__ = ["PieceKind", "RowCurve", "sample_row", "chebyshev_nodes", "QUANTITIES", "GAMMA_RANGE",
-           "HINF_RANGE", "TOP", "FOLD", "JUNCTION", "FLOOD", "CONTACT_GRADING"]
+__all__ = [
+    "PieceKind",
+    "RowCurve",
+    "sample_row",
+    "chebyshev_nodes",
+    "QUANTITIES",
+    "GAMMA_RANGE",
+    "HINF_RANGE",
+    "TOP",
+    "FOLD",
+    "JUNCTION",
+    "FLOOD",
+    "CONTACT_GRADING",
+]
 
 #: tabulated quantities of every equilibrium, in this order (``eq:AdhesForce`` for the force)
 QUANTITIES = ("r_m", "c", "h_m", "force")
@@ -120,8 +132,7 @@ class RowCurve:
         return self.kinds
 
 
-def sample_row(gamma: float, adhesion: float = 0.0, *, nodes: int = 24,
-               hinf_max: float = HINF_RANGE[1]) -> RowCurve:
+def sample_row(gamma: float, adhesion: float = 0.0, *, nodes: int = 24, hinf_max: float = HINF_RANGE[1]) -> RowCurve:
     """Tabulate the equilibrium curve at ``(gamma, adhesion)`` from its structure (module docstring).
 
     Parameters
@@ -250,7 +261,8 @@ def _softplus(q: float) -> float:
 def _top_radius(eqs, piece, hinf_max: float) -> float:
     """``R_M`` of the small-drop state at ``hinf_max`` (the root on the first piece)."""
     if not piece.h_hi < hinf_max:
-        raise ValueError(f"`hinf_max` = {hinf_max:g} must exceed the end of the small-drop branch "
-                         f"(H_inf = {piece.h_hi:g}).")
+        raise ValueError(
+            f"`hinf_max` = {hinf_max:g} must exceed the end of the small-drop branch (H_inf = {piece.h_hi:g})."
+        )
     radii = [e.r_m for e in eqs if not e.contact and e.r_m < piece.p_hi]
     return min(radii)

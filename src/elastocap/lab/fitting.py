@@ -520,6 +520,13 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
         z=z,
         model=obj.model,
     )
+    _finish(result, obj, sol, jac_c, s2, best, noise, t_cpu, check=check, mcmc=mcmc, walkers=walkers, seed=seed)
+    return result
+
+
+def _finish(result, obj, sol, jac_c, s2, best, noise, t_cpu, *, check, mcmc, walkers, seed) -> None:
+    """The checks, the run at the estimate, the posterior and the counters of ``result`` (in place)."""
+    params, z, converged, message = result.parameters, result.z, result.converged, result.message
     result.checks["jacobian"] = _jacobian_check(sol.jac, jac_c)
     if len(params) > 1:
         result.checks["combinations"] = _combinations(params, jac_c, s2)
@@ -550,7 +557,6 @@ def _solve(obj: _Objective, params, z0, max_evaluations, t_cpu, *, check, mcmc, 
             f"the fit did not converge: {message} (after {sol.nfev} evaluations; "
             "raise max_evaluations or start nearer)",
         )
-    return result
 
 
 def _quantile(dof: int, sigma_given: bool) -> float:
