@@ -52,6 +52,7 @@ ALLOWED_SHELL = (
     re.compile(r"^python3 -m venv \.venv$"),
     re.compile(r"^\. \.venv/bin/activate$"),
     re.compile(r"^python -m pytest( -m slow)?$"),
+    re.compile(r"^ruff (check|format --check)$"),
 )
 
 
