@@ -30,6 +30,13 @@ def _start(argv):
     return subprocess.Popen([*ELASTOCAP, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
 
 
+def _shell_status(rc: int) -> int:
+    """The status a shell reports: 128 + N for a process ended by signal N (Popen's ``-N``).  A
+    Ctrl-C that lands while the interpreter shuts down (its handlers already restored) ends the
+    process by SIGINT after it printed its line: the shell sees 130 either way."""
+    return 128 - rc if rc < 0 else rc
+
+
 def _ctrl_c(proc) -> tuple[int, str, float]:
     """What a terminal's Ctrl-C does (SIGINT to the whole foreground group): status, stderr, seconds to exit."""
     t0 = time.monotonic()
@@ -99,7 +106,7 @@ def test_ctrl_c_while_the_cluster_starts_is_one_line_and_status_130(tmp_path, af
         _workers_starting(proc)
         time.sleep(after)
     rc, err, took = _ctrl_c(proc)
-    assert (rc, err) == (130, "elastocap: interrupted\n") and took < EXIT_S, (rc, err, took)
+    assert (_shell_status(rc), err) == (130, "elastocap: interrupted\n") and took < EXIT_S, (rc, err, took)
     assert _left_in_session(proc.pid) == []
 
 
@@ -134,7 +141,7 @@ def test_a_million_point_sweep_saves_points_at_once_in_bounded_memory_and_stops_
         os.killpg(proc.pid, signal.SIGKILL)
         raise
     rc, err, took = _ctrl_c(proc)
-    assert (rc, err) == (130, "elastocap: interrupted\n") and took < EXIT_S, (rc, err, took)
+    assert (_shell_status(rc), err) == (130, "elastocap: interrupted\n") and took < EXIT_S, (rc, err, took)
     assert rss < DRIVER_MB * 1e6, f"driver used {rss / 1e6:.0f} MB"
     assert _left_in_session(proc.pid) == []
     ds = load_sweep(store)
