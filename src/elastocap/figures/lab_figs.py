@@ -105,7 +105,7 @@ def figure_9d(
         a.axvspan(PAPER_HOLD, 1e5, color="#2ca02c", alpha=0.10, lw=0)
     y_top, y_bot = 3e5, 1e-3
     ax.text(0.6, 1.5e4, "experiment:\nload dropped\nat once\n($t_{wait}\\leq 4$ s)", fontsize=7, color="#a01010")
-    ax.text(11.0, 1.5e2, "experiment:\nheld for hours\n($t_{wait}\\gtrsim 10$ s)", fontsize=7, color="#1a6e1a")
+    ax.text(120.0, 1.5e4, "experiment:\nheld for hours\n($t_{wait}\\gtrsim 10$ s)", fontsize=7, color="#1a6e1a")
     ax.plot(*PAPER_OVERNIGHT, "*", color="#1a6e1a", ms=11, label="experiment: 15 s, held overnight")
     eps_nm = base.film_thickness_used * 1e9
     for tests, color, marker, lab in (
