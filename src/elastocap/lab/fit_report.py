@@ -15,25 +15,11 @@ from pathlib import Path
 
 import numpy as np
 
-from .parameters import FIELDS
+from .parameters import DISPLAY_UNITS, FIELDS
 from .units import si_unit, ureg
 
 __all__ = ["text", "as_dict", "figure_fit", "figure_pairs", "write_report", "DISPLAY_UNITS", "REPORT_FILES"]
 
-#: the unit each field is shown in (SI in JSON)
-DISPLAY_UNITS = {
-    "surface_tension": "mN/m",
-    "contact_angle": "deg",
-    "tension": "N/m",
-    "volume": "uL",
-    "radius": "mm",
-    "gap": "mm",
-    "viscosity": "Pa*s",
-    "youngs_modulus": "kPa",
-    "thickness": "um",
-    "adhesion_energy": "mJ/m^2",
-    "film_thickness": "nm",
-}
 #: files :func:`write_report` writes (the posterior's only with one)
 REPORT_FILES = ("fit.json", "fit.csv", "fit.png", "posterior.csv", "corner.png")
 

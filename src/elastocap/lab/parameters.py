@@ -101,8 +101,8 @@ ACCEPTED_SI = {
     "thickness": (1e-10, 1e3, "from a single atomic layer to a kilometre"),
     "adhesion_energy": (0.0, 1e4, "none to a thousand times the strongest solid-solid bonds"),
 }
-#: a unit to suggest for each parameter in warnings
-_SUGGEST = {
+#: the unit each parameter is suggested in (messages) and shown in (reports)
+DISPLAY_UNITS = {
     "surface_tension": "mN/m",
     "contact_angle": "deg",
     "tension": "N/m",
@@ -160,7 +160,7 @@ def check_parameter(name: str, value, *, stacklevel: int = 2) -> float:
             warnings.warn(
                 f"`{name}` = {value!r} has no units and is read as {si:g} {si_unit(kind)} (SI), "
                 f"outside the plausible range [{lo:g}, {hi:g}] {si_unit(kind)} for this model; "
-                f"give units, e.g. Q_({number}, {_SUGGEST[name]!r}) or '{number} {_SUGGEST[name]}'.",
+                f"give units, e.g. Q_({number}, {DISPLAY_UNITS[name]!r}) or '{number} {DISPLAY_UNITS[name]}'.",
                 UnitsWarning,
                 stacklevel=stacklevel,
             )
@@ -208,7 +208,7 @@ def check_sigma(name: str, sigma, *, bare_value: bool) -> float:
     if is_bare_number(sigma) and not bare_value:
         raise ValueError(
             f"the uncertainty of `{name}` must carry units like its value (e.g. "
-            f"'{_SUGGEST[name]}'), got the bare number {sigma!r}."
+            f"'{DISPLAY_UNITS[name]}'), got the bare number {sigma!r}."
         )
     si = to_si(f"{name} (uncertainty)", sigma, kind)
     if not isinstance(si, float) or not (math.isfinite(si) and si >= 0.0):
