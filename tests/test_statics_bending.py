@@ -204,3 +204,21 @@ def test_result_object_behaves_like_an_equilibrium():
     assert e.profile(0.5 * e.c) == 0.0
     with pytest.raises(ValueError, match="r"):
         e.profile(1.5)
+
+
+def test_a_fold_at_the_onset_corner_with_no_slope_is_probed_not_divided_by_zero():
+    """Gamma = 28.19481739790386, beta = 1e-4: H_inf is stationary over the slope step at the onset
+    corner (it raised ZeroDivisionError); the Python path now agrees with its compiled twin (the
+    grid) and with the state just below that Gamma."""
+    import elastocap as ec
+    from elastocap.physics import Physics
+    from elastocap.statics.grid import equilibria_grid
+
+    g, h = 28.19481739790386, 4.0
+    (e,) = ec.equilibria(g, h, bending=1e-4)
+    (below,) = ec.equilibria(g * (1 - 1e-7), h, bending=1e-4)
+    assert e.contact and e.stable and below.stable
+    assert e.force == pytest.approx(below.force, rel=1e-5)
+    ds = equilibria_grid(np.array([g]), np.array([h]), physics=Physics(bending=1e-4))
+    assert int(ds.n_total[0]) == 1 and bool(ds.stable[0, 0])
+    assert float(ds.force[0, 0]) == pytest.approx(e.force, rel=1e-12)

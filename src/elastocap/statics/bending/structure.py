@@ -355,6 +355,8 @@ def _end_slope(model, piece: Piece, at_end: bool) -> float:
     model.seed(w0)
     w1 = math.nan if piece.branch == BRANCH_NONCONTACT else model.width(p1)
     h1, f1 = model.state_at(piece.branch, p1, w1)
+    if h0 == h1:  # H_inf stationary over the step (a fold at the onset corner): no slope, NaN as
+        return math.nan  # the compiled twin's numpy error model gives; the caller then probes
     return (f0 - f1) / (h0 - h1)
 
 
