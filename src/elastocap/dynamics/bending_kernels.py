@@ -15,6 +15,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .kernels import rates_from_pressure, subtract_film_pressure
+
 __all__ = [
     "bending_rates_kernel",
     "bending_columns",
@@ -77,24 +79,8 @@ def bending_rates_kernel(
     kb = beta / S
     for i in range(n):
         P[i] = k * (kap[i] - kb * P[i])
-        if film > 0.0:
-            x = film / (href - g * d[i])
-            x3 = x * x * x
-            P[i] -= x3 * (a_eps * (x3 * x3) - b_eps)
-    h_m = href - g * d_m
-    sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P[n - 1]) / last_gap
-    s_frame = sdot if sdot_given != sdot_given else sdot_given + 0.0 * sdot  # NaN test
-    prevq = P[0] * 0.0
-    for i in range(n - 1):
-        df = d[i] + w[i] * (d[i + 1] - d[i])
-        hf = href - g * df
-        q = (fi[i] * (-0.5 * s_frame)) * (fi[i] * df) + (hf * hf * hf) * (P[i + 1] - P[i]) * flux_q[i]
-        out[i] = -(q - prevq) * inv_a[i]
-        prevq = q
-    out[n - 1] = -((-0.5 * s_frame * href / g) - prevq) * inv_a[n - 1]
-    for i in range(n):
-        out[i] = (out[i] + S * (hrate / g) - s_frame * d[i]) / S
-    return sdot
+    subtract_film_pressure(P, d, href, g, a_eps, b_eps, film)
+    return rates_from_pressure(P, d, S, d_m, sdot_given, href, hrate, g, inv_a, w, fi, flux_q, last_gap, out)
 
 
 @njit(cache=True, error_model="numpy")

@@ -42,10 +42,25 @@ def cell_rates_kernel(
     k = g / (gamma * S)
     for i in range(n):
         P[i] = P[i] * k
-        if film > 0.0:
+    subtract_film_pressure(P, d, href, g, a_eps, b_eps, film)
+    return rates_from_pressure(P, d, S, d_m, sdot_given, href, hrate, g, inv_a, w, fi, flux_q, last_gap, out)
+
+
+@njit(cache=True, error_model="numpy")
+def subtract_film_pressure(P, d, href, g, a_eps, b_eps, film):
+    """``P_i -= Pi(H_i)``, the film's disjoining pressure (none for ``film == 0``), in place."""
+    if film > 0.0:
+        for i in range(d.shape[0]):
             x = film / (href - g * d[i])
             x3 = x * x * x
             P[i] -= x3 * (a_eps * (x3 * x3) - b_eps)
+
+
+@njit(cache=True, error_model="numpy")
+def rates_from_pressure(P, d, S, d_m, sdot_given, href, hrate, g, inv_a, w, fi, flux_q, last_gap, out):
+    """Rates ``d d_i / dt`` into ``out`` from the cell pressures ``P`` (membrane or sheet: the flux,
+    the moving frame and the clamp's rate are the same); returns the kinematic ``dS/dt``."""
+    n = d.shape[0]
     h_m = href - g * d_m
     sdot = -2.0 * h_m * h_m * (-2.0 / h_m - P[n - 1]) / last_gap
     s_frame = sdot if sdot_given != sdot_given else sdot_given + 0.0 * sdot  # NaN test
