@@ -240,3 +240,18 @@ def _fields(res):
         "deflection",
     )
     return {name: getattr(res, name) for name in names}
+
+
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (_attr("param_bending", None), r"`param_bending` attribute is missing"),
+        (_attr("param_edge", "welded"), r"`param_edge` must be one of clamped, pinned"),
+        (_attr("param_poisson_ratio", np.nan), r"`param_poisson_ratio` must be a finite number"),
+    ],
+    ids=["no param_bending", "unknown param_edge", "NaN param_poisson_ratio"],
+)
+def test_a_sheet_field_edited_out_is_refused_not_read_as_a_membrane(edit, match, base):
+    """A file without its bending stiffness used to continue silently as the paper's membrane."""
+    with pytest.raises(ValueError, match=match):
+        Result.from_dataset(edit(base.copy(deep=True)), source="result file 'x.nc'")

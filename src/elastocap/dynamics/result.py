@@ -57,7 +57,7 @@ _SERIES = ("force", "r_m", "h_m", "h_center", "h_min", "volume_error", "gamma", 
 #: attribute holding the version of elastocap that wrote a file (every file written carries it)
 VERSION_ATTR = "elastocap_version"
 #: inputs a Result must record: a continuation inherits its contact model from them
-REQUIRED_PARAMS = ("film", "adhesion")
+REQUIRED_PARAMS = ("film", "adhesion", "bending", "edge", "poisson_ratio")
 #: keys of the mesh specification (``mesh_*`` attributes; :meth:`Mesh.graded`'s arguments)
 _MESH_SPEC = ("refinement", "width", "neck", "smooth")
 #: relative agreement of the stored deflection with ``H_inf - H`` (written to ~4e-16, measured)
@@ -470,13 +470,24 @@ def _check_deflection(result, fail):
 def _check_params(result, file, fail):
     if not isinstance(result.params, dict):
         fail("params", "must be a dict")
+    from ..physics import EDGES, Physics
+
     for key in REQUIRED_PARAMS:
         field = f"param_{key}" if file else f"params[{key!r}]"
         if key not in result.params:
-            fail(field, "is missing (the contact model of the run is not recorded)")
+            fail(field, "is missing (the physics of the run is not recorded)")
         val = result.params[key]
-        if isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val) or val < 0:
+        if key == "edge":
+            if val not in EDGES:
+                fail(field, f"must be one of {', '.join(EDGES)}, got {val!r}")
+        elif isinstance(val, bool) or not isinstance(val, (int, float)) or not math.isfinite(val):
+            fail(field, f"must be a finite number, got {val!r}")
+        elif key != "poisson_ratio" and val < 0:
             fail(field, f"must be a finite number >= 0, got {val!r}")
+    try:  # the ranges of the physics object, named by its field
+        Physics.from_dict({k: result.params[k] for k in REQUIRED_PARAMS})
+    except ValueError as exc:
+        fail("param_*" if file else "params", f"must be a valid physics ({exc})")
 
 
 def _check_last_state(result, file, fail):
@@ -508,7 +519,7 @@ def _check_dataset(ds, source):
         fail("status", f"must be one of {', '.join(STATUSES)}, got {str(ds.attrs['status'])[:80]!r}")
     for key in REQUIRED_PARAMS:
         if f"param_{key}" not in ds.attrs:
-            fail(f"param_{key}", "attribute is missing (the contact model of the run is not recorded)")
+            fail(f"param_{key}", "attribute is missing (the physics of the run is not recorded)")
     dims = {"time": ("time",), "xi": ("xi",), "xi_face": ("xi_face",)}
     dims.update({name: spec[0] for name, spec in VARIABLES.items()})
     for name, want in dims.items():
