@@ -158,9 +158,11 @@ def test_simulate_sweep_relaxes_to_the_static_force(tmp_path, cluster):
 def test_worker_crash_loses_only_its_batch(tmp_path):
     import dask
 
-    pts = [{"x": 1.0}, {"x": 2.0, "crash": True}, {"x": 3.0}, {"x": 4.0}]
-    # the crashing task is retried on a fresh worker `allowed-failures` times, then given up;
-    # the local cluster queues no task behind a running one, so no other batch is lost with it
+    pts = [{"x": 1.0, "sleep": 0.5}, {"x": 2.0, "crash": True}, {"x": 3.0}, {"x": 4.0, "sleep": 0.5}]
+    # the crashing task is retried on a fresh worker `allowed-failures` times, then given up; a
+    # few tasks are assigned to a worker ahead of time (too few to be queued at the scheduler:
+    # dask's root-task queuing needs more than 2 per thread) and die with it, so every lost batch
+    # is run once more alone: only the culprit is lost again
     with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
         rep = run_sweep("selftest", points=pts, store=tmp_path / "s", workers=2, batch_size=1)
     ds = load_sweep(tmp_path / "s")

@@ -13,8 +13,11 @@ threads_per_worker=1``, never more workers than batches) and for an existing sch
 
 A point whose function raises is recorded with status ``"failed"`` and the error text; the
 other points of its batch and the sweep go on.  A batch lost as a whole (a worker died, say)
-records all its points as failed.  These errors live in the store: dask's own log lines about
-them are silenced.  Ctrl-C commits what has finished, abandons the cluster and ends the sweep
+is run once more on its own, with nothing else in flight: dask assigns a few tasks to a
+worker ahead of time, and a dying worker takes those with it, as well as finished results it
+still held when the driver came to gather them.  Only a batch lost again alone records all
+its points as failed (:meth:`_Run.collect`).  These errors live in the store: dask's own log
+lines about them are silenced.  Ctrl-C commits what has finished, abandons the cluster and ends the sweep
 at once (``KeyboardInterrupt``); resuming continues from there.
 
 A task may take a whole batch at once (:attr:`~elastocap.sweep.tasks.TaskSpec.batched`): its
@@ -244,8 +247,10 @@ def run_sweep(
     ``if __name__ == "__main__":`` guard (as for :mod:`multiprocessing`), and
     a task given as a function defined in such a script reaches the workers by
     pickling.  A worker that dies (segfault, out of memory) loses its running
-    batch: after dask's ``distributed.scheduler.allowed-failures`` retries its
-    points are recorded as failed with ``"batch lost: ..."``; rerun them with
+    batch and any batch queued on it; each lost batch is run once more alone, and
+    one lost again (after dask's ``distributed.scheduler.allowed-failures``
+    retries each time) has its points recorded as failed with
+    ``"batch lost: ..."``; rerun them with
     ``resume=True, retry_failed=True, batch_size=1`` to isolate the culprit.
     """
     if not resume and function is None:
@@ -434,7 +439,8 @@ def _report(st: SweepStore, plan: _Plan, scheduler, *, n_run, n_failed, workers,
 def _lost(chunk, fut) -> dict:
     """The columns of a batch lost as a whole (its worker died, say): every point failed."""
     try:
-        err = f"batch lost: {error_text(fut.exception(timeout=SCHEDULER_TIMEOUT))}"
+        exc = fut.exception(timeout=SCHEDULER_TIMEOUT) if fut.status == "error" else None
+        err = f"batch lost: {error_text(exc) if exc is not None else f'result {fut.status}'}"
     except Exception as exc:  # noqa: BLE001 - cancelled or unreachable: still lost
         err = f"batch lost: {type(exc).__name__}"
     ids = id_strings(chunk[0]) if isinstance(chunk, tuple) else [pid for pid, _ in chunk]
@@ -460,19 +466,26 @@ class _Run:
         self.parts, self.part_ids, self.since = [], [], None
         self.n_run = self.n_failed = 0
         self.shown_skipped = 0
+        self.suspects: list = []  # batches lost with others in flight, to be run again alone
+        self.alone: set = set()  # batch ids run (or running) alone
 
     def submit(self) -> None:
-        task, fixed = self.plan.task, self.st.spec.fixed
+        """Fill the window with new batches; once none is left, run the suspects one at a time."""
         while len(self.inflight) < self.window:
             nxt = next(self.batches, None)
             if nxt is None:
-                return
-            bid, chunk = nxt
-            fut = self.client.submit(
-                run_chunk, task.target, chunk, fixed, task.batched, key=f"elastocap-sweep-{bid}", pure=False
-            )
-            self.inflight[fut.key] = (bid, chunk, fut)
-            fut.add_done_callback(self.done.put)
+                break
+            self._submit(*nxt, key=f"elastocap-sweep-{nxt[0]}")
+        if not self.inflight and self.suspects:
+            bid, chunk = self.suspects.pop(0)
+            self.alone.add(bid)
+            self._submit(bid, chunk, key=f"elastocap-sweep-{bid}-alone")
+
+    def _submit(self, bid, chunk, key: str) -> None:
+        task, fixed = self.plan.task, self.st.spec.fixed
+        fut = self.client.submit(run_chunk, task.target, chunk, fixed, task.batched, key=key, pure=False)
+        self.inflight[fut.key] = (bid, chunk, fut)
+        fut.add_done_callback(self.done.put)
 
     def collect(self, timeout: float) -> None:
         """Wait up to ``timeout`` for finished batches and buffer their results."""
@@ -491,8 +504,13 @@ class _Run:
         by_key = dict(zip([f.key for f in ok], results))
         for fut in got:
             bid, chunk, _ = self.inflight.pop(fut.key)
-            self.parts.append(by_key[fut.key] if fut.key in by_key else _lost(chunk, fut))
-            self.part_ids.append(bid)
+            if fut.key not in by_key and bid not in self.alone:
+                # erred (maybe only queued on the worker that died) or finished and then lost
+                # with that worker's memory before it was gathered: run it again alone
+                self.suspects.append((bid, chunk))
+            else:
+                self.parts.append(by_key[fut.key] if fut.key in by_key else _lost(chunk, fut))
+                self.part_ids.append(bid)
             fut.release()
         if self.since is None and self.parts:
             self.since = time.monotonic()
@@ -536,7 +554,7 @@ class _Run:
     def loop(self, bar) -> None:
         self.submit()
         _warm_up_writer()
-        while self.inflight or self.parts:
+        while self.inflight or self.parts or self.suspects:
             wait = POLL if not self.parts else max(0.0, self.interval - (time.monotonic() - self.since))
             if self.inflight:
                 self.collect(min(wait, POLL))
