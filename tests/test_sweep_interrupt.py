@@ -206,3 +206,49 @@ def test_the_workers_of_a_killed_sweep_exit_within_seconds(tmp_path, sig):
             os.killpg(proc.pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
+
+
+def test_the_first_ctrl_c_is_remembered_and_a_second_one_raises_at_once():
+    from elastocap.sweep.ctrl_c import deferred_sigint
+
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with deferred_sigint() as flag:
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.01)  # the handler runs in this thread at the next bytecode
+        assert flag.pressed
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(1.0)
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    with pytest.raises(KeyboardInterrupt):
+        flag.check()
+
+
+def test_a_ctrl_c_landing_in_a_weakref_callback_still_stops_the_sweep(tmp_path, monkeypatch):
+    """Python prints and drops an exception raised in a weakref callback (h5py runs some while a
+    shard is packed): a Ctrl-C arriving there was lost and the sweep ran on to its end."""
+    import weakref
+
+    from elastocap.sweep import engine, run_sweep
+
+    commit, state = engine._Run.commit, {"sent": False}
+
+    class Anything:
+        pass
+
+    def commit_with_a_ctrl_c_inside_a_callback(self, bar=None):
+        if self.parts and not state["sent"]:
+            state["sent"] = True
+            obj = Anything()
+            ref = weakref.ref(obj, lambda _: (os.kill(os.getpid(), signal.SIGINT), time.sleep(0.01)))
+            del obj  # the callback runs now; the signal handler runs inside it
+            assert ref() is None
+        commit(self, bar)
+
+    monkeypatch.setattr(engine._Run, "commit", commit_with_a_ctrl_c_inside_a_callback)
+    pts = [{"x": float(i), "sleep": 0.1} for i in range(60)]
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep("selftest", points=pts, store=tmp_path / "s", workers=1, batch_size=1)
+    assert state["sent"]
+    ds = load_sweep(tmp_path / "s")
+    assert 0 < ds.attrs["n_ok"] < 60 and ds.attrs["n_pending"] == 60 - ds.attrs["n_ok"]

@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from .cluster import SCHEDULER_TIMEOUT, connect, quiet_dask  # noqa: F401 - SCHEDULER_TIMEOUT re-exported
+from .ctrl_c import InterruptFlag, deferred_sigint
 from .limits import MAX_LOCAL_WORKERS
 from .records import columns_of_rows, concat_columns, pack_shard, status_codes
 from .spec import SweepSpec, id_integers, id_strings, id_text
@@ -551,10 +552,11 @@ class _Run:
             or time.monotonic() - self.since >= self.interval
         )
 
-    def loop(self, bar) -> None:
+    def loop(self, bar, ctrl_c: InterruptFlag) -> None:
         self.submit()
         _warm_up_writer()
         while self.inflight or self.parts or self.suspects:
+            ctrl_c.check()
             wait = POLL if not self.parts else max(0.0, self.interval - (time.monotonic() - self.since))
             if self.inflight:
                 self.collect(min(wait, POLL))
@@ -585,7 +587,9 @@ def _execute(st: SweepStore, plan: _Plan, conn, scheduler, progress) -> SweepRep
         with quiet_dask():
             bar = _progress_bar(plan.n_total, 0, progress)
             try:
-                run.loop(bar)
+                with deferred_sigint() as ctrl_c:
+                    run.loop(bar, ctrl_c)
+                ctrl_c.check()  # pressed during the last commit
             except KeyboardInterrupt:
                 run.interrupted()
                 raise
