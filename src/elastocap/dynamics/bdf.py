@@ -190,6 +190,11 @@ class BDF:
     factor : callable(J, c) -> object with ``solve(b)``, optional
         Factorisation of ``I - c J`` (default ``J.factor(c)``), e.g.
         :func:`.linsolve.structured_factor`.
+    newton : callable, optional
+        ``newton(t, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down)``: the
+        whole simplified-Newton iteration of :meth:`_newton` (same test, same constants) in one
+        call, returning ``(converged, iterations, y, d)`` -- or ``None``, and the iteration runs
+        in Python (e.g. :meth:`.discretization.Discretization.newton_iteration`, compiled).
     """
 
     def __init__(
@@ -207,8 +212,9 @@ class BDF:
         max_step=np.inf,
         refresh=None,
         factor=None,
+        newton=None,
     ):
-        self.fun, self.jac, self.refresh = fun, jac, refresh
+        self.fun, self.jac, self.refresh, self.newton = fun, jac, refresh, newton
         self.factor = factor if factor is not None else (lambda J, c: J.factor(c))
         self.t = float(t0)
         self.y = np.array(y0, dtype=float)
@@ -265,12 +271,18 @@ class BDF:
         Unlike a test that extrapolates ``rate^k / (1 - rate)``, it accepts an increment that has
         reached the round-off floor of the residual, where the measured rate is noise.
         """
+        tol = max(self.newton_tol, NEWTON_TOL_FRACTION / _ERROR_CONST[self.order])
+        if self.newton is not None:
+            got = self.newton(t_new, y_predict, psi, c, LU, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN)
+            if got is not None:
+                self.nniter += got[1]
+                self.nfev += got[1]
+                return got
         d = np.zeros_like(y_predict)
         y = y_predict.copy()
         r = self._rhs
         dy_norm_old = None
         crate = 1.0
-        tol = max(self.newton_tol, NEWTON_TOL_FRACTION / _ERROR_CONST[self.order])
         for k in range(maxiter):
             self.nniter += 1
             f = self._f(t_new, y)

@@ -77,8 +77,9 @@ import scipy.sparse as sp
 
 from ..physics import PAPER, Physics
 from .kernels import band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel, jacobian_columns
-from .linsolve import structured_factor
+from .linsolve import StructuredFactor, structured_factor
 from .mesh import Mesh
+from .newton_kernel import GAP, error_magnitude_kernel, membrane_jacobian, membrane_rates, newton_iterate
 
 __all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP", "force_from_meniscus"]
 
@@ -249,12 +250,64 @@ class Discretization:
     def _rhs_real(self, d, at: ControlValues):
         """``(rates, S, Sdot)`` of one real state by the compiled kernel (:mod:`.kernels`); the
         arithmetic of :meth:`fields` and :meth:`cell_rates`."""
+        rate = np.empty(self.n)
+        res = self.compiled_arguments(at)
+        if res is not None:
+            S, sdot = membrane_rates(np.ascontiguousarray(d, dtype=float), *res, rate)
+            return rate, S, sdot
         href, hrate = self.reference(at)
         S = 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self._areas @ d)))
         d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)  # nan for a bad iterate
-        rate = np.empty(self.n)
         sdot = cell_rates_kernel(d, S, float(d_m), float(slope), np.nan, *self._kernel_args(at, href, hrate), rate)
         return rate, S, sdot
+
+    def compiled_meniscus(self, at: ControlValues):
+        """``(mode, load_slope)`` of this closure's meniscus condition for the compiled step
+        (:mod:`.newton_kernel`), or ``None`` if it has none: gap control unless a subclass
+        replaced :meth:`meniscus_condition` (and did not say how to compile it)."""
+        if type(self).meniscus_condition is Discretization.meniscus_condition:
+            return GAP, 0.0
+        return None
+
+    def compiled_arguments(self, at: ControlValues):
+        """The arguments after ``d`` of :func:`.newton_kernel.membrane_rates` at ``at``, or
+        ``None`` when this closure's right-hand side is not the membrane's (the sheet's)."""
+        if type(self)._rhs_real is not Discretization._rhs_real:
+            return None
+        meniscus = self.compiled_meniscus(at)
+        if meniscus is None:
+            return None
+        href, hrate = self.reference(at)
+        film, a_eps, b_eps = self._film
+        return (
+            *meniscus,
+            float(href),
+            float(hrate),
+            self.gamma_ref,
+            float(at.gamma),
+            self._areas,
+            self._grad1,
+            self._inv_a1,
+            self._w1,
+            self._fi1,
+            self._flux_q,
+            self._h,
+            a_eps,
+            b_eps,
+            film,
+        )
+
+    def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
+        """The simplified Newton iteration of :meth:`.bdf.BDF._newton` in one compiled call
+        (:func:`.newton_kernel.newton_iterate`): ``(converged, iterations, y, d)``, or ``None``
+        when this closure or factor has no compiled form (the integrator then iterates in Python)."""
+        res = self.compiled_arguments(at)
+        if res is None or type(LU) is not StructuredFactor:
+            return None
+        y, d = np.empty_like(y_predict), np.empty_like(y_predict)
+        lu = (LU.ab, LU.kl, LU.ku, LU.piv, LU.Z, LU.K, LU.V)
+        converged, k = newton_iterate(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, lu, res, y, d)
+        return converged, k, y, d
 
     def rhs(self, y, at: ControlValues):
         """Right-hand side ``dd/dt`` of the semi-discrete system, same shape as ``y``."""
@@ -286,7 +339,12 @@ class Discretization:
         five colours for the band, the ``S`` column, the ``Sdot`` column.
         """
         n, eps = self.n, COMPLEX_STEP
-        y = np.asarray(y, dtype=float)
+        y = np.ascontiguousarray(y, dtype=float)
+        res = self.compiled_arguments(at)
+        if res is not None:  # the same in one compiled call
+            band, U, V = np.empty((2 * _KL + 1, n)), np.empty((n, 2)), np.empty((n, 2))
+            membrane_jacobian(y, eps, _NCOLOURS, res, band, U, V)
+            return BorderedJacobian(band, U, V)
         href, hrate = self.reference(at)
         S0 = self.meniscus_area(y, at)
         ncol = _NCOLOURS + 2
@@ -412,8 +470,10 @@ class Discretization:
         starts of Gamma = 1, 100, 1000, 1e4: against relative control of every cell's deflection
         this halves the steps to t = 1e-2 at the same force error (~1e-6 at rtol = 1e-6).
         """
-        d = np.asarray(y, dtype=float)
-        return np.minimum(np.max(np.abs(d)), np.abs(self.gaps(d, at)) / self.gamma_ref)
+        d = np.ascontiguousarray(y, dtype=float)
+        out = np.empty(d.shape[0])
+        error_magnitude_kernel(d, float(self.reference(at)[0]), self.gamma_ref, out)
+        return out
 
     def state(self, at: ControlValues, *, heights=None, deflection=None, hinf=None):
         """State of cell gaps ``heights`` -- or, keeping every digit of a small deflection, of

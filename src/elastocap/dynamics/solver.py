@@ -223,6 +223,9 @@ class _Stepper:
         def refresh(J, s, v):
             return disc.border(v, at(s), J)
 
+        def newton(s, *args):
+            return disc.newton_iteration(at(s), *args)
+
         href, _ = disc.reference(at(t))
         # on d = (H_ref - H)/Gamma_ref, whose natural size is min(1/Gamma_ref, 1/(pi H_ref^2))
         atol = self.options.atol * min(1.0 / disc.gamma_ref, 1.0 / (np.pi * href * href))
@@ -239,6 +242,7 @@ class _Stepper:
                 first_step=min(first_step, t_bound - t),
                 refresh=refresh if REFRESH_BORDER else None,
                 factor=disc.newton_factor,
+                newton=newton,
             )
 
     def stop(self):

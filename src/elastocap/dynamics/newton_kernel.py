@@ -1,0 +1,176 @@
+"""The membrane's integrator step in compiled calls: residual, Jacobian and simplified Newton.
+
+On the 320 cells of the default mesh a right-hand side is ~3 us of arithmetic and a bordered
+solve ~3 us, but the Python around them (the closure's hooks, the controls, the argument
+tuples, the counters) cost ~30 us per Newton iteration, most of a step's time.  Here the whole
+simplified-Newton iteration of :meth:`.bdf.BDF._newton` -- residual, ``c f - psi - d``, the
+bordered solve of :mod:`.linsolve`, update, CVODE's convergence test -- is one compiled call
+(:func:`newton_iterate`), and so are the right-hand side with its meniscus condition
+(:func:`membrane_rates`) and the structured complex-step Jacobian (:func:`membrane_jacobian`).
+
+The arithmetic is that of :class:`~.discretization.Discretization` (the volume constraint for
+``S``, the closure's ghost-node meniscus condition, :func:`.kernels.cell_rates_kernel`); the
+meniscus condition is selected by ``mode``: 0 gap control (``d_xi(1) = d_M / log R_M``), 1 force
+control (a given slope ``load_slope``, :mod:`.force_control`).  The tests check every function
+against the Python reference it replaces.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .kernels import cell_rates_kernel, jacobian_columns
+from .linsolve import _solve
+
+__all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel"]
+
+#: gap control and force control (the ``mode`` argument)
+GAP, LOAD = 0, 1
+
+
+@njit(cache=True, error_model="numpy")
+def _area(d, href, g, areas):
+    """``S = 1 / (pi (H_ref - 2 Gamma_ref sum(A_i d_i)))``, the volume constraint."""
+    s = 0.0
+    for i in range(d.shape[0]):
+        s += areas[i] * d[i]
+    return 1.0 / (np.pi * (href - 2.0 * g * s))
+
+
+@njit(cache=True, error_model="numpy")
+def _meniscus(mode, load_slope, d_last, R, last_gap):
+    """``(d_M, d_xi(1))`` of the closure (``Discretization.meniscus_condition``); real or complex."""
+    if mode == GAP:
+        L = np.log(R)
+        d_m = L * d_last / (L - last_gap)
+        return d_m, d_m / L
+    slope = load_slope + 0.0 * R
+    return d_last + last_gap * slope, slope
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_rates(
+    d, mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film, out
+):
+    """Rates ``dd/dt`` of a real state into ``out``; returns ``(S, dS/dt)``."""
+    S = _area(d, href, g, areas)
+    d_m, slope = _meniscus(mode, load_slope, d[d.shape[0] - 1], np.sqrt(S), last_gap)
+    sdot = cell_rates_kernel(
+        d, S, d_m, slope, np.nan, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film, out
+    )
+    return S, sdot
+
+
+@njit(cache=True, error_model="numpy")
+def _update(y, d, dy, scale):
+    """``y += dy``, ``d += dy``; the rms of ``dy / scale`` (inf if not finite)."""
+    s = 0.0
+    n = dy.shape[0]
+    for i in range(n):
+        v = dy[i] / scale[i]
+        s += v * v
+        y[i] += dy[i]
+        d[i] += dy[i]
+    s = math.sqrt(s / n)
+    return s if s < math.inf else math.inf
+
+
+@njit(cache=True, error_model="numpy")
+def newton_iterate(
+    y_predict,
+    psi,
+    c,
+    scale,
+    tol,
+    maxiter,
+    divergence,
+    crate_down,
+    lu,
+    res,
+    y,
+    d,
+):
+    """Simplified Newton on ``y - c f(y) = y_predict - psi`` into ``y`` and ``d = y - y_predict``.
+
+    ``lu = (ab, kl, ku, piv, Z, K, V)`` is a :class:`~.linsolve.StructuredFactor`'s arrays,
+    ``res`` the arguments of :func:`membrane_rates` after ``d``.  The convergence test is that
+    of :meth:`.bdf.BDF._newton` (CVODE's, with ``divergence`` and ``crate_down``).  Returns
+    ``(converged, iterations)``.
+    """
+    ab, kl, ku, piv, Z, K, V = lu
+    n = y.shape[0]
+    f, r, dy = np.empty(n), np.empty(n), np.empty(n)
+    for i in range(n):
+        y[i] = y_predict[i]
+        d[i] = 0.0
+    dy_norm_old = -1.0
+    crate = 1.0
+    for k in range(maxiter):
+        membrane_rates(y, *res, f)
+        for i in range(n):
+            r[i] = c * f[i] - psi[i] - d[i]
+        _solve(ab, kl, ku, piv, Z, K, V, r, dy)
+        dy_norm = _update(y, d, dy, scale)
+        if not dy_norm < math.inf:  # a non-finite residual or solve
+            return False, k + 1
+        if dy_norm_old >= 0.0:
+            if dy_norm > divergence * dy_norm_old:
+                return False, k + 1
+            crate = max(crate_down * crate, dy_norm / dy_norm_old)
+        if dy_norm * min(1.0, crate) <= tol:
+            return True, k + 1
+        dy_norm_old = dy_norm
+    return False, maxiter
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_jacobian(y, eps, ncolours, res, band, U, V):
+    """``J = band + U V^T`` at ``y`` (``Discretization.jacobian``): ``ncolours`` complex-step
+    colours for the band, the ``S`` and the ``Sdot`` columns at frozen ``S``, ``Sdot``, and the
+    rank-two border ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``."""
+    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = res
+    n = y.shape[0]
+    ncol = ncolours + 2
+    rate = np.empty(n)
+    S0, sdot0 = membrane_rates(y, *res, rate)
+    d_m = np.empty(ncol, dtype=np.complex128)
+    slope = np.empty(ncol, dtype=np.complex128)
+    for k in range(ncol):
+        last = complex(y[n - 1])
+        if k == (n - 1) % ncolours:
+            last += 1j * eps
+        Sb = complex(S0)
+        if k == ncolours:
+            Sb += 1j * eps
+        d_m[k], slope[k] = _meniscus(mode, load_slope, last, np.sqrt(Sb), last_gap)
+    D = np.empty((n, ncol))
+    dK = np.empty(ncol)
+    jacobian_columns(
+        y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap,
+        a_eps, b_eps, film, band, D, dK,
+    )  # fmt: skip
+    dS = 2.0 * np.pi * g * S0 * S0
+    for i in range(n):
+        wi = dS * areas[i]
+        U[i, 0] = D[i, ncolours]
+        U[i, 1] = D[i, ncol - 1]
+        V[i, 0] = wi
+        V[i, 1] = dK[ncolours] * wi
+    V[n - 2, 1] += dK[(n - 2) % ncolours]
+    V[n - 1, 1] += dK[(n - 1) % ncolours]
+
+
+@njit(cache=True, error_model="numpy")
+def error_magnitude_kernel(d, href, g, out):
+    """``out_i = min(max_j |d_j|, |H_ref - g d_i| / g)`` (``Discretization.error_magnitude``)."""
+    big = 0.0
+    for i in range(d.shape[0]):
+        a = abs(d[i])
+        if a > big or a != a:  # a NaN stays (as np.max propagates it)
+            big = a
+    for i in range(d.shape[0]):
+        h = abs(href - g * d[i]) / g
+        out[i] = h if h < big or h != h else big

@@ -1,0 +1,110 @@
+"""The membrane's compiled step (elastocap.dynamics.newton_kernel) against the Python it replaces."""
+
+import numpy as np
+import pytest
+
+from elastocap.dynamics import Mesh, simulate
+from elastocap.dynamics.bdf import CRATE_DOWN, NEWTON_DIVERGENCE, BDF
+from elastocap.dynamics.discretization import ControlValues, Discretization
+from elastocap.dynamics.force_control import LoadDiscretization
+from elastocap.dynamics.newton_kernel import error_magnitude_kernel
+from elastocap.physics import Physics
+
+from test_dynamics_scheme import random_state
+
+MODELS = [Physics(film=0.0), Physics(film=2e-2, adhesion=0.7)]
+#: error weights of the Newton test (relative to the magnitude of the state)
+SCALE = 1e-6
+
+
+def _numpy_rates(disc, y, at):
+    """The vectorised numpy reference (``fields`` + ``meniscus_rate`` + ``cell_rates``)."""
+    Y = y[:, None]
+    S, H, _, h_m, P, _ = disc.fields(Y, at)
+    sdot = disc.meniscus_rate(P, h_m)
+    return disc.cell_rates(Y, H, S, sdot, P, at)[:, 0], float(S[0]), float(sdot[0])
+
+
+@pytest.mark.parametrize("model", MODELS, ids=str)
+@pytest.mark.parametrize("dimple", [False, True])
+def test_compiled_rates_match_the_numpy_scheme(model, dimple):
+    disc = Discretization(Mesh.graded(60), 30.0, model)
+    at = ControlValues(40.0, 3.0, 0.2)
+    y = random_state(disc, at, np.random.default_rng(3), dimple=dimple)
+    assert disc.compiled_arguments(at) is not None
+    rate, S, sdot = disc._rhs_real(y, at)
+    ref, S_ref, sdot_ref = _numpy_rates(disc, y, at)
+    assert np.allclose(rate, ref, rtol=1e-11, atol=1e-11 * np.max(np.abs(ref)))
+    assert S == pytest.approx(S_ref, rel=1e-14) and sdot == pytest.approx(sdot_ref, rel=1e-11)
+
+
+def test_closures_without_a_compiled_form_keep_the_python_path():
+    """Force control replaces the meniscus condition: no compiled arguments, Python iteration."""
+    disc = LoadDiscretization(Mesh.graded(20), 10.0, href=3.0)
+    at = ControlValues(10.0, 0.1)
+    assert disc.compiled_arguments(at) is None
+    y = random_state(disc, at, np.random.default_rng(1))
+    factor = disc.newton_factor(disc.jacobian(y, at), 1e-3)
+    assert disc.newton_iteration(at, y, 0 * y, 1e-3, factor, np.ones_like(y), 1e-3, 3, 2.0, 0.3) is None
+
+
+def test_error_magnitude_kernel_is_the_numpy_expression_and_propagates_nan():
+    rng = np.random.default_rng(0)
+    d = rng.standard_normal(50)
+    out = np.empty(50)
+    error_magnitude_kernel(d, 1.3, 2.0, out)
+    assert np.array_equal(out, np.minimum(np.max(np.abs(d)), np.abs(1.3 - 2.0 * d) / 2.0))
+    d[7] = np.nan
+    error_magnitude_kernel(d, 1.3, 2.0, out)
+    assert np.all(np.isnan(out))
+
+
+def _newton_both_ways(disc, at, y, c):
+    """One simplified-Newton solve of ``y - c f(y) = y_p - psi`` by the compiled and the Python loop."""
+    jac = disc.jacobian(y, at)
+    results = []
+    for compiled in (True, False):
+        bdf = BDF(
+            lambda t, v: disc.rhs(v, at),
+            lambda t, v: jac,
+            0.0,
+            y,
+            1.0,
+            rtol=1e-6,
+            atol=1e-9,
+            first_step=c,
+            factor=disc.newton_factor,
+            newton=(lambda t, *a: disc.newton_iteration(at, *a)) if compiled else None,
+        )
+        lu = bdf._factor(c)
+        psi = np.zeros_like(y)  # a backward-Euler step of size c from y
+        scale = SCALE * (1e-3 + disc.error_magnitude(y, at))
+        results.append(bdf._newton(0.0, y, c, psi, lu, scale, 14) + (bdf.nniter,))
+    return results
+
+
+
+
+@pytest.mark.parametrize("model", MODELS, ids=str)
+@pytest.mark.parametrize("c", [1e-4, 1e-2])
+def test_compiled_newton_iteration_is_the_python_iteration(model, c):
+    """A backward-Euler step of size ``c`` from a state of a run (t = 1): converged, with the
+    same iterations and iterates (to round-off) in both loops."""
+    run = simulate(30.0, 3.0, 1.0, times=[1.0], physics=model)
+    disc = Discretization(run.mesh, 30.0, model)
+    at = ControlValues(30.0, 3.0)
+    y = disc.state(at, deflection=run.deflection[-1], hinf=3.0)
+    (ok_c, k_c, y_c, d_c, n_c), (ok_p, k_p, y_p, d_p, n_p) = _newton_both_ways(disc, at, y, c)
+    assert ok_c and ok_p and k_c == k_p == n_c == n_p and k_c >= 2
+    assert np.allclose(y_c, y_p, rtol=1e-12, atol=1e-13 * np.max(np.abs(y_p)))
+    assert np.allclose(d_c, d_p, rtol=1e-9, atol=1e-12 * np.max(np.abs(d_p)))
+
+
+def test_run_with_the_compiled_step_matches_the_python_loop(monkeypatch):
+    """Gamma = 100, H_inf = 5 to t = 10 (default film): the force of the two loops agrees to the
+    error of the run (rtol 1e-6), and the step counts to a few steps."""
+    fast = simulate(100.0, 5.0, 10.0, times=[1e-3, 1.0, 10.0])
+    monkeypatch.setattr(Discretization, "newton_iteration", lambda self, *a: None)
+    slow = simulate(100.0, 5.0, 10.0, times=[1e-3, 1.0, 10.0])
+    assert np.allclose(fast.force, slow.force, rtol=1e-7)
+    assert abs(fast.stats["nsteps"] - slow.stats["nsteps"]) <= 0.02 * slow.stats["nsteps"] + 2
