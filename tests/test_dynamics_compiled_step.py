@@ -5,9 +5,10 @@ import pytest
 
 from elastocap.dynamics import Mesh, simulate
 from elastocap.dynamics.bdf import CRATE_DOWN, NEWTON_DIVERGENCE, BDF
-from elastocap.dynamics.discretization import ControlValues, Discretization
+from elastocap.dynamics.discretization import COMPLEX_STEP, ControlValues, Discretization
 from elastocap.dynamics.force_control import LoadDiscretization
-from elastocap.dynamics.newton_kernel import error_magnitude_kernel
+from elastocap.dynamics.newton_kernel import error_magnitude_kernel, membrane_jacobian
+from elastocap.dynamics.tangent_kernel import meniscus_tangent
 from elastocap.physics import Physics
 
 from test_dynamics_scheme import random_state
@@ -108,3 +109,37 @@ def test_run_with_the_compiled_step_matches_the_python_loop(monkeypatch):
     slow = simulate(100.0, 5.0, 10.0, times=[1e-3, 1.0, 10.0])
     assert np.allclose(fast.force, slow.force, rtol=1e-7)
     assert abs(fast.stats["nsteps"] - slow.stats["nsteps"]) <= 0.02 * slow.stats["nsteps"] + 2
+
+
+@pytest.mark.parametrize("model", MODELS + [Physics(film=5e-2)], ids=str)
+@pytest.mark.parametrize("dimple", [False, True])
+def test_tangent_jacobian_is_the_complex_step_jacobian(model, dimple):
+    """Forward-mode columns in real arithmetic against the complex-step kernel, to round-off of
+    each array's largest entry (the two differ only in rounding)."""
+    disc = Discretization(Mesh.graded(90), 30.0, model)
+    at = ControlValues(40.0, 3.0, 0.2)
+    y = random_state(disc, at, np.random.default_rng(11), dimple=dimple)
+    res = disc.compiled_arguments(at)
+    got = []
+    for complex_step in (False, True):
+        band, U, V = np.empty((5, disc.n)), np.empty((disc.n, 2)), np.empty((disc.n, 2))
+        membrane_jacobian(y, COMPLEX_STEP, 5, res, band, U, V, complex_step)
+        got.append((band, U, V))
+    for tangent, cstep in zip(*got):
+        assert np.max(np.abs(tangent - cstep)) <= 1e-13 * np.max(np.abs(cstep))
+        big = np.abs(cstep) > 1e-6 * np.max(np.abs(cstep))
+        assert np.allclose(tangent[big], cstep[big], rtol=1e-10, atol=0)
+
+
+def test_meniscus_tangent_is_the_derivative_of_the_meniscus_condition():
+    """Gap control: the tangents of (d_M, slope) in d_last and S against complex steps of
+    ``Discretization.meniscus_condition``."""
+    disc = Discretization(Mesh.graded(30), 10.0)
+    at = ControlValues(10.0, 3.0)
+    d_last, S, h = 0.03, 0.2, disc.mesh.last_gap
+    for t_last, tS in ((1.0, 0.0), (0.0, 1.0)):
+        d_m, td_m, slope, tslope = meniscus_tangent(0, 0.0, d_last, t_last, S, tS, h)
+        z = disc.meniscus_condition(d_last + 1e-30j * t_last, np.sqrt(S + 1e-30j * tS), at, 3.0)
+        assert d_m == pytest.approx(z[0].real, rel=1e-15) and slope == pytest.approx(z[1].real, rel=1e-15)
+        assert td_m == pytest.approx(z[0].imag / 1e-30, rel=1e-13)
+        assert tslope == pytest.approx(z[1].imag / 1e-30, rel=1e-13)

@@ -506,23 +506,35 @@ class Discretization:
 
     # ------------------------------------------------------------ diagnostics
     def diagnostics(self, y, at: ControlValues) -> dict:
-        """Force, meniscus data and gaps of a state (scalars)."""
-        Y = np.asarray(y, dtype=float)[:, None]
-        S, H, d_m, h_m, P, R = self.fields(Y, at)
-        r, hm = float(R[0]), float(h_m[0])
-        hinf = self.hinf_of(y, at)
+        """Force, meniscus data and gaps of a state (scalars).
+
+        ``force_pressure`` integrates the curvature pressure ``P + Pi(H) = (Gamma_ref/Gamma)
+        lap_xi(d)/S`` of :meth:`fields` (here on the 1-D state: the solver asks at every output).
+        """
+        d = np.asarray(y, dtype=float)
+        g = self.gamma_ref
         href, _ = self.reference(at)
+        S = float(self.meniscus_area(d, at))
+        r = float(np.sqrt(S))  # NaN, not an exception, for a state without a meniscus
+        d_m, slope = self.meniscus_condition(d[-1], r, at, href)
+        hm = float(href - g * d_m)
+        H = href - g * d
+        flux = np.empty(self.n + 1)
+        flux[0] = 0.0
+        flux[1:-1] = self._grad1 * np.diff(d)
+        flux[-1] = slope  # faces[-1] == 1
+        curvature = (g / at.gamma) * np.diff(flux) * self._inv_a1 / S
+        hinf = self.hinf_of(y, at)
         # (2 pi/Gamma)(H_M - H_inf)/log R_M with H_M - H_inf = (href - hinf) - Gamma_ref d_M
-        deflection_m = self.gamma_ref * float(d_m[0]) - (href - hinf)
-        pi_h = self.contact.disjoining_pressure(H[:, 0])
+        deflection_m = g * float(d_m) - (href - hinf)
         return {
             "force": float(-2.0 * np.pi / at.gamma * deflection_m / np.log(r)),
-            "force_pressure": float(-2.0 * np.pi * r**2 * (self._A[:, 0] @ (P[:, 0] + pi_h))),
+            "force_pressure": float(-2.0 * np.pi * S * (self._areas @ curvature)),
             "r_m": r,
             "h_m": hm,
-            "h_center": float(H[0, 0]),
-            "h_min": float(min(H[:, 0].min(), hm)),
-            "volume": self.volume(Y[:, 0], at),
+            "h_center": float(H[0]),
+            "h_min": float(min(H.min(), hm)),
+            "volume": float(2.0 * np.pi * S * (self._areas @ H)),
             "hinf": hinf,
         }
 

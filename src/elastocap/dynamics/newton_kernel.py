@@ -24,6 +24,7 @@ from numba import njit
 
 from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
+from .tangent_kernel import tangent_columns
 
 __all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel"]
 
@@ -127,31 +128,36 @@ def newton_iterate(
 
 
 @njit(cache=True, error_model="numpy")
-def membrane_jacobian(y, eps, ncolours, res, band, U, V):
-    """``J = band + U V^T`` at ``y`` (``Discretization.jacobian``): ``ncolours`` complex-step
+def membrane_jacobian(y, eps, ncolours, res, band, U, V, complex_step=False):
+    """``J = band + U V^T`` at ``y`` (``Discretization.jacobian``): ``ncolours``
     colours for the band, the ``S`` and the ``Sdot`` columns at frozen ``S``, ``Sdot``, and the
-    rank-two border ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``."""
+    rank-two border ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``.
+    The columns are tangents in real arithmetic (:func:`.tangent_kernel.tangent_columns`), or
+    with ``complex_step`` complex steps of size ``eps`` (:func:`.kernels.jacobian_columns`)."""
     mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = res
     n = y.shape[0]
     ncol = ncolours + 2
     rate = np.empty(n)
     S0, sdot0 = membrane_rates(y, *res, rate)
-    d_m = np.empty(ncol, dtype=np.complex128)
-    slope = np.empty(ncol, dtype=np.complex128)
-    for k in range(ncol):
-        last = complex(y[n - 1])
-        if k == (n - 1) % ncolours:
-            last += 1j * eps
-        Sb = complex(S0)
-        if k == ncolours:
-            Sb += 1j * eps
-        d_m[k], slope[k] = _meniscus(mode, load_slope, last, np.sqrt(Sb), last_gap)
     D = np.empty((n, ncol))
     dK = np.empty(ncol)
-    jacobian_columns(
-        y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap,
-        a_eps, b_eps, film, band, D, dK,
-    )  # fmt: skip
+    if complex_step:
+        d_m = np.empty(ncol, dtype=np.complex128)
+        slope = np.empty(ncol, dtype=np.complex128)
+        for k in range(ncol):
+            last = complex(y[n - 1])
+            if k == (n - 1) % ncolours:
+                last += 1j * eps
+            Sb = complex(S0)
+            if k == ncolours:
+                Sb += 1j * eps
+            d_m[k], slope[k] = _meniscus(mode, load_slope, last, np.sqrt(Sb), last_gap)
+        jacobian_columns(
+            y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap,
+            a_eps, b_eps, film, band, D, dK,
+        )  # fmt: skip
+    else:
+        tangent_columns(y, S0, sdot0, ncolours, res, band, D, dK)
     dS = 2.0 * np.pi * g * S0 * S0
     for i in range(n):
         wi = dS * areas[i]

@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 from scipy.interpolate import PchipInterpolator
 
 from .mesh import Mesh, _necks
@@ -108,8 +109,8 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     sealed = spec.get("refinement", 0.0) >= refinement
     width = SEAL_WIDTH * film
     heights = np.asarray(heights, dtype=float)
-    near = heights[mesh.nodes >= 1.0 - max(width, 1.0 - mesh.nodes[-1])]
-    lowest = min(float(h_m), float(near.min()) if near.size else np.inf)
+    first = np.searchsorted(mesh.nodes, 1.0 - max(width, 1.0 - mesh.nodes[-1]))  # nodes ascend
+    lowest = min(float(h_m), float(heights[first:].min()) if first < heights.size else np.inf)
     smooth = bool(spec.get("smooth", False))  # the bending scheme's exact map (Mesh.graded)
     if not sealed and lowest < SEAL_LEVEL * film and h_m < UNSEAL_LEVEL * film:
         return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=smooth)
@@ -120,19 +121,30 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     return None
 
 
-def _neck(alpha, a_m):
-    """Index and half-width (in cells, and as xi-interval bounds) of the deepest minimum."""
-    k = int(np.argmin(alpha))
+@njit(cache=True)
+def _neck_bounds(alpha, a_m, depth):
+    """``(k, lo, hi)`` of :func:`_neck`, ``k = -1`` for no neck (compiled: the solver asks at
+    every accepted step, and the walk over a wide neck was ~20 us in Python)."""
+    k = 0
+    for i in range(1, alpha.shape[0]):
+        if alpha[i] < alpha[k]:
+            k = i
     a_min = alpha[k]
-    if a_min > NECK_DEPTH * a_m or k == 0:
-        return None
+    if a_min > depth * a_m or k == 0:
+        return -1, 0, 0
     lo = k
     while lo > 0 and alpha[lo - 1] < 2 * a_min:
         lo -= 1
     hi = k
-    while hi < alpha.size - 1 and alpha[hi + 1] < 2 * a_min:
+    while hi < alpha.shape[0] - 1 and alpha[hi + 1] < 2 * a_min:
         hi += 1
     return k, lo, hi
+
+
+def _neck(alpha, a_m):
+    """Index and half-width (in cells, and as xi-interval bounds) of the deepest minimum."""
+    k, lo, hi = _neck_bounds(np.ascontiguousarray(alpha, dtype=float), float(a_m), NECK_DEPTH)
+    return None if k < 0 else (int(k), int(lo), int(hi))
 
 
 def neck_mesh(mesh: Mesh, alpha, a_m) -> Mesh | None:
