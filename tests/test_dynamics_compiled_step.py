@@ -143,3 +143,16 @@ def test_meniscus_tangent_is_the_derivative_of_the_meniscus_condition():
         assert d_m == pytest.approx(z[0].real, rel=1e-15) and slope == pytest.approx(z[1].real, rel=1e-15)
         assert td_m == pytest.approx(z[0].imag / 1e-30, rel=1e-13)
         assert tslope == pytest.approx(z[1].imag / 1e-30, rel=1e-13)
+
+
+def test_admissibility_is_gaps_and_area_and_flags_non_finite_states():
+    disc = Discretization(Mesh.graded(40), 10.0)
+    at = ControlValues(10.0, 3.0)
+    y = random_state(disc, at, np.random.default_rng(2))
+    H, h_min, S = disc.admissibility(y, at)
+    assert np.array_equal(H, disc.gaps(y, at)) and h_min == H.min()
+    assert S == pytest.approx(disc.meniscus_area(y, at), rel=1e-14)
+    y[3] = np.nan
+    assert np.isnan(disc.admissibility(y, at)[1])
+    y[3] = -np.inf  # an infinite gap: no meniscus (S = 0), rejected by the solver
+    assert disc.admissibility(y, at)[2] == 0.0

@@ -79,7 +79,14 @@ from ..physics import PAPER, Physics
 from .kernels import band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel, jacobian_columns
 from .linsolve import StructuredFactor, structured_factor
 from .mesh import Mesh
-from .newton_kernel import GAP, error_magnitude_kernel, membrane_jacobian, membrane_rates, newton_iterate
+from .newton_kernel import (
+    GAP,
+    error_magnitude_kernel,
+    gaps_and_area,
+    membrane_jacobian,
+    membrane_rates,
+    newton_iterate,
+)
 
 __all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP", "force_from_meniscus"]
 
@@ -272,11 +279,17 @@ class Discretization:
     def compiled_arguments(self, at: ControlValues):
         """The arguments after ``d`` of :func:`.newton_kernel.membrane_rates` at ``at``, or
         ``None`` when this closure's right-hand side is not the membrane's (the sheet's)."""
-        if type(self)._rhs_real is not Discretization._rhs_real:
-            return None
-        meniscus = self.compiled_meniscus(at)
-        if meniscus is None:
-            return None
+        cached = self.__dict__.get("_compiled_at")
+        if cached is not None and cached[0] is at:  # Newton and the Jacobian ask at one t
+            return cached[1]
+        res = None
+        if type(self)._rhs_real is Discretization._rhs_real:
+            meniscus = self.compiled_meniscus(at)
+            res = None if meniscus is None else self._compiled_tuple(meniscus, at)
+        self._compiled_at = (at, res)
+        return res
+
+    def _compiled_tuple(self, meniscus, at):
         href, hrate = self.reference(at)
         film, a_eps, b_eps = self._film
         return (
@@ -305,8 +318,7 @@ class Discretization:
         if res is None or type(LU) is not StructuredFactor:
             return None
         y, d = np.empty_like(y_predict), np.empty_like(y_predict)
-        lu = (LU.ab, LU.kl, LU.ku, LU.piv, LU.Z, LU.K, LU.V)
-        converged, k = newton_iterate(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, lu, res, y, d)
+        converged, k = newton_iterate(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, LU.arrays, res, y, d)
         return converged, k, y, d
 
     def rhs(self, y, at: ControlValues):
@@ -458,6 +470,14 @@ class Discretization:
         """Cell gaps ``H_i`` of a state."""
         href, _ = self.reference(at)
         return href - self.gamma_ref * np.asarray(y, dtype=float)
+
+    def admissibility(self, y, at: ControlValues):
+        """``(H, min H, S)`` of a state in one compiled pass (:meth:`gaps`, :meth:`meniscus_area`;
+        ``min H`` NaN if a gap is not finite): what the solver checks after every step."""
+        d = np.ascontiguousarray(y, dtype=float)
+        H = np.empty(d.shape[0])
+        h_min, S = gaps_and_area(d, float(self.reference(at)[0]), self.gamma_ref, self._areas, H)
+        return H, h_min, S
 
     def error_magnitude(self, y, at: ControlValues) -> np.ndarray:
         """Per-unknown magnitude that the relative tolerance applies to.

@@ -26,7 +26,7 @@ from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
 from .tangent_kernel import tangent_columns
 
-__all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel"]
+__all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel", "gaps_and_area"]
 
 #: gap control and force control (the ``mode`` argument)
 GAP, LOAD = 0, 1
@@ -96,12 +96,12 @@ def newton_iterate(
 ):
     """Simplified Newton on ``y - c f(y) = y_predict - psi`` into ``y`` and ``d = y - y_predict``.
 
-    ``lu = (ab, kl, ku, piv, Z, K, V)`` is a :class:`~.linsolve.StructuredFactor`'s arrays,
+    ``lu = (ab, kl, ku, piv, dinv, Z, K, V)`` is a :class:`~.linsolve.StructuredFactor`'s arrays,
     ``res`` the arguments of :func:`membrane_rates` after ``d``.  The convergence test is that
     of :meth:`.bdf.BDF._newton` (CVODE's, with ``divergence`` and ``crate_down``).  Returns
     ``(converged, iterations)``.
     """
-    ab, kl, ku, piv, Z, K, V = lu
+    ab, kl, ku, piv, dinv, Z, K, V = lu
     n = y.shape[0]
     f, r, dy = np.empty(n), np.empty(n), np.empty(n)
     for i in range(n):
@@ -113,7 +113,7 @@ def newton_iterate(
         membrane_rates(y, *res, f)
         for i in range(n):
             r[i] = c * f[i] - psi[i] - d[i]
-        _solve(ab, kl, ku, piv, Z, K, V, r, dy)
+        _solve(ab, kl, ku, piv, dinv, Z, K, V, r, dy)
         dy_norm = _update(y, d, dy, scale)
         if not dy_norm < math.inf:  # a non-finite residual or solve
             return False, k + 1
@@ -180,3 +180,18 @@ def error_magnitude_kernel(d, href, g, out):
     for i in range(d.shape[0]):
         h = abs(href - g * d[i]) / g
         out[i] = h if h < big or h != h else big
+
+
+@njit(cache=True, error_model="numpy")
+def gaps_and_area(d, href, g, areas, H):
+    """Gaps ``H = H_ref - g d`` into ``H``; returns ``(min H, S)`` (NaN if any is not finite), the
+    admissibility test of an accepted step (:mod:`.solver`) in one pass."""
+    h_min = np.inf
+    s = 0.0
+    for i in range(d.shape[0]):
+        h = href - g * d[i]
+        H[i] = h
+        if h < h_min or h != h:
+            h_min = h if h_min == h_min else h_min
+        s += areas[i] * d[i]
+    return h_min, 1.0 / (np.pi * (href - 2.0 * g * s))

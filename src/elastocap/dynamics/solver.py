@@ -261,15 +261,15 @@ def _follow_times(t0, t_end, adapt):
     return {float(v) for v in FOLLOW_START * 10.0 ** (j / FOLLOW_PER_DECADE) if t0 < v < t_end}
 
 
-def _remeshed(disc, y, at, follow=False, H=None):
+def _remeshed(disc, y, at, follow=False, H=None, S=None):
     """``(new_disc, new_y)`` refined at a sealed meniscus or at a neck of state ``y``, or ``None``;
-    ``H``: the cell gaps of ``y`` when the caller has them."""
+    ``H``, ``S``: the cell gaps and meniscus area of ``y`` when the caller has them."""
     H = disc.gaps(y, at) if H is None else H
     h_m = disc.meniscus_height(y, at)
     new = disc.adapted_mesh(y, at, H, h_m, follow)  # the closure's remeshing rules (.remesh)
     if new is None:
         return None
-    S = float(disc.meniscus_area(y, at))
+    S = float(disc.meniscus_area(y, at) if S is None else S)
     heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
     return nd, nd.transferred_state(at, heights)  # the closure's state of the remapped gaps
@@ -383,9 +383,8 @@ class _Integration:
             return
         disc = stepper.disc
         t_new, y_new = bdf.t, bdf.y
-        H = disc.gaps(y_new, at(t_new))
-        s_new = disc.meniscus_area(y_new, at(t_new))
-        if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < s_new < 4.0):
+        H, h_min, s_new = disc.admissibility(y_new, at(t_new))
+        if not (h_min > 0.0 and 0.0 < s_new < 4.0):  # False for a NaN; an infinite gap gives S = 0
             self.reject(t_old, t_new)
             return
         self.rejections = 0
@@ -400,7 +399,7 @@ class _Integration:
             self.out.add(t_new, y_new, disc)
             self.t, self.y = t_new, y_new
             return
-        self.accept(disc, bdf, t_old, y_old, H)
+        self.accept(disc, bdf, t_old, y_old, H, s_new)
         if self.progress is not None:
             self.progress(self.t)
 
@@ -415,7 +414,7 @@ class _Integration:
             )
         self.step0 = 0.25 * (t_new - t_old)
 
-    def accept(self, disc, bdf, t_old: float, y_old, H) -> None:
+    def accept(self, disc, bdf, t_old: float, y_old, H, s_new) -> None:
         """Record the outputs inside the step, then look for an event, the substrate, a remesh."""
         at, out = self.at, self.out
         t_new, y_new = bdf.t, bdf.y
@@ -425,7 +424,7 @@ class _Integration:
             out.add(s, dense(s), disc)
             self.k_out += 1
         self.t, self.y = t_new, y_new
-        event = _event(self.problem, disc, dense, t_old, y_old, t_new, y_new)
+        event = _event(self.problem, disc, dense, t_old, y_old, t_new, y_new, s_new)
         if event is not None:
             te, status, message = event
             out.truncate(te)
@@ -435,7 +434,7 @@ class _Integration:
         elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
             self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
         elif self.options.adapt and self.stats["nremesh"] < MAX_REMESHES:
-            new = _remeshed(disc, self.y, at(self.t), H=H)  # no event: y is the accepted step's y_new
+            new = _remeshed(disc, self.y, at(self.t), H=H, S=s_new)  # no event: y is the step's y_new
             if new is not None:
                 self.stepper.stop()
                 self.stepper.disc, self.y = new
@@ -473,14 +472,15 @@ def _gap_report(disc, y, at):
     return f"; min H = {h_min:.3g}, H_M = {h_m:.3g}{hint}"
 
 
-def _event(problem, disc, dense, t_old, y_old, t, y):
-    """``(t_event, status, message)`` if the step ``[t_old, t]`` crossed a stopping event."""
+def _event(problem, disc, dense, t_old, y_old, t, y, s_new):
+    """``(t_event, status, message)`` if the step ``[t_old, t]`` (meniscus area ``s_new`` at its
+    end) crossed a stopping event."""
     flood_s = FLOOD_RADIUS**2
 
     def area(s, v):
         return disc.meniscus_area(v, problem.at(s))
 
-    if area(t, y) >= flood_s:
+    if s_new >= flood_s:
         tf = brentq(lambda s: area(s, dense(s)) - flood_s, t_old, t) if area(t_old, y_old) < flood_s else t_old
         return tf, "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
     stop = problem.stop_hinf
