@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 from scipy.interpolate import PchipInterpolator
 
-from .mesh import Mesh, _necks
+from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH, Mesh, _necks
 
 __all__ = [
     "neck_mesh",
@@ -102,17 +102,18 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     """
     if not film > 0.0:
         return None
-    from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH
-
-    spec = dict(mesh.spec or {})
+    spec = mesh.spec or {}
     refinement = SEAL_REFINEMENT * 1e-3 / film
     sealed = spec.get("refinement", 0.0) >= refinement
+    # h_m alone decides most steps: lowest <= h_m (asked at every accepted step)
+    if (h_m >= UNSEAL_LEVEL * film) if not sealed else not (h_m > UNSEAL_LEVEL * film):
+        return None
     width = SEAL_WIDTH * film
     heights = np.asarray(heights, dtype=float)
     first = np.searchsorted(mesh.nodes, 1.0 - max(width, 1.0 - mesh.nodes[-1]))  # nodes ascend
     lowest = min(float(h_m), float(heights[first:].min()) if first < heights.size else np.inf)
     smooth = bool(spec.get("smooth", False))  # the bending scheme's exact map (Mesh.graded)
-    if not sealed and lowest < SEAL_LEVEL * film and h_m < UNSEAL_LEVEL * film:
+    if not sealed and lowest < SEAL_LEVEL * film:
         return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=smooth)
     if sealed and lowest > UNSEAL_LEVEL * film:
         return Mesh.graded(
