@@ -5,8 +5,10 @@ import pytest
 
 from elastocap.dynamics import Mesh, simulate
 from elastocap.dynamics.bdf import CRATE_DOWN, NEWTON_DIVERGENCE, BDF
-from elastocap.dynamics.discretization import COMPLEX_STEP, ControlValues, Discretization
+from elastocap.dynamics.discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
 from elastocap.dynamics.force_control import LoadDiscretization
+from elastocap.dynamics.kernels import band_lu, band_matrix, band_solve
+from elastocap.dynamics.linsolve import _pentadiagonal_lu, _pentadiagonal_substitute
 from elastocap.dynamics.newton_kernel import error_magnitude_kernel, membrane_jacobian
 from elastocap.dynamics.tangent_kernel import meniscus_tangent
 from elastocap.physics import Physics
@@ -156,3 +158,25 @@ def test_admissibility_is_gaps_and_area_and_flags_non_finite_states():
     assert np.isnan(disc.admissibility(y, at)[1])
     y[3] = -np.inf  # an infinite gap: no meniscus (S = 0), rejected by the solver
     assert disc.admissibility(y, at)[2] == 0.0
+
+
+@pytest.mark.parametrize("n", [5, 6, 41])
+def test_pentadiagonal_kernels_are_the_general_band_kernels(n):
+    """The unrolled LU and substitution of kl = ku = 2 against LAPACK-order general ones, with
+    pivoting (a random band, c = 3)."""
+    rng = np.random.default_rng(n)
+    band = rng.standard_normal((5, n))
+    ab = np.empty((7, n))
+    assert band_matrix(band, 3.0, 2, 2, ab)
+    general, penta = ab.copy(), ab.copy()
+    piv_g, piv_p = np.empty(n, dtype=np.int64), np.empty(n, dtype=np.int64)
+    assert band_lu(general, 2, 2, piv_g) == 0 and _pentadiagonal_lu(penta, piv_p) == 0
+    assert np.array_equal(piv_g, piv_p) and np.any(piv_g != np.arange(n))
+    assert np.allclose(penta, general, rtol=1e-14, atol=1e-14)
+    b = rng.standard_normal(n)
+    x_g, x_p = b.copy(), b.copy()
+    band_solve(general, 2, 2, piv_g, x_g)
+    _pentadiagonal_substitute(penta, piv_p, 1.0 / penta[4], x_p)
+    A = np.eye(n) - 3.0 * BorderedJacobian(band, np.zeros((n, 1)), np.zeros((n, 1))).toarray()
+    assert np.allclose(x_p, x_g, rtol=1e-12, atol=1e-12 * np.abs(x_g).max())
+    assert np.allclose(A @ x_p, b, atol=1e-10 * np.linalg.cond(A))
