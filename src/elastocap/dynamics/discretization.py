@@ -277,8 +277,8 @@ class Discretization:
         return None
 
     def compiled_arguments(self, at: ControlValues):
-        """The arguments after ``d`` of :func:`.newton_kernel.membrane_rates` at ``at``, or
-        ``None`` when this closure's right-hand side is not the membrane's (the sheet's)."""
+        """``(par, geom)``, the arguments after ``d`` of :func:`.newton_kernel.membrane_rates` at
+        ``at``, or ``None`` when this closure's right-hand side is not the membrane's (the sheet's)."""
         cached = self.__dict__.get("_compiled_at")
         if cached is not None and cached[0] is at:  # Newton and the Jacobian ask at one t
             return cached[1]
@@ -292,23 +292,15 @@ class Discretization:
     def _compiled_tuple(self, meniscus, at):
         href, hrate = self.reference(at)
         film, a_eps, b_eps = self._film
-        return (
-            *meniscus,
-            float(href),
-            float(hrate),
-            self.gamma_ref,
-            float(at.gamma),
-            self._areas,
-            self._grad1,
-            self._inv_a1,
-            self._w1,
-            self._fi1,
-            self._flux_q,
-            self._h,
-            a_eps,
-            b_eps,
-            film,
-        )
+        par = np.array([*meniscus, href, hrate, self.gamma_ref, at.gamma, self._h, a_eps, b_eps, film], dtype=float)
+        geom = self.__dict__.get("_geom")
+        if geom is None:
+            geom = self._geom = np.zeros((6, self.n))
+            for row, values in enumerate(
+                (self._areas, self._grad1, self._inv_a1, self._w1, self._fi1, self._flux_q)
+            ):
+                geom[row, : values.size] = values
+        return par, geom
 
     def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
         """The simplified Newton iteration of :meth:`.bdf.BDF._newton` in one compiled call

@@ -24,7 +24,7 @@ from numba import njit
 
 from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
-from .tangent_kernel import tangent_columns
+from .tangent_kernel import tangent_columns, unpack_arguments
 
 __all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel", "gaps_and_area"]
 
@@ -53,10 +53,12 @@ def _meniscus(mode, load_slope, d_last, R, last_gap):
 
 
 @njit(cache=True, error_model="numpy")
-def membrane_rates(
-    d, mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film, out
-):
-    """Rates ``dd/dt`` of a real state into ``out``; returns ``(S, dS/dt)``."""
+def membrane_rates(d, par, geom, out):
+    """Rates ``dd/dt`` of a real state into ``out``; returns ``(S, dS/dt)``.  ``par``, ``geom``:
+    the closure's numbers and mesh rows (:func:`.tangent_kernel.unpack_arguments`)."""
+    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
+        unpack_arguments(par, geom)
+    )
     S = _area(d, href, g, areas)
     d_m, slope = _meniscus(mode, load_slope, d[d.shape[0] - 1], np.sqrt(S), last_gap)
     sdot = cell_rates_kernel(
@@ -97,7 +99,7 @@ def newton_iterate(
     """Simplified Newton on ``y - c f(y) = y_predict - psi`` into ``y`` and ``d = y - y_predict``.
 
     ``lu = (ab, kl, ku, piv, dinv, Z, K, V)`` is a :class:`~.linsolve.StructuredFactor`'s arrays,
-    ``res`` the arguments of :func:`membrane_rates` after ``d``.  The convergence test is that
+    ``res = (par, geom)`` the arguments of :func:`membrane_rates`.  The convergence test is that
     of :meth:`.bdf.BDF._newton` (CVODE's, with ``divergence`` and ``crate_down``).  Returns
     ``(converged, iterations)``.
     """
@@ -134,7 +136,9 @@ def membrane_jacobian(y, eps, ncolours, res, band, U, V, complex_step=False):
     rank-two border ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``.
     The columns are tangents in real arithmetic (:func:`.tangent_kernel.tangent_columns`), or
     with ``complex_step`` complex steps of size ``eps`` (:func:`.kernels.jacobian_columns`)."""
-    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = res
+    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
+        unpack_arguments(*res)
+    )
     n = y.shape[0]
     ncol = ncolours + 2
     rate = np.empty(n)

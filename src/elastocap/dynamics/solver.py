@@ -167,12 +167,15 @@ class Problem:
     stop_hinf: float | None = None
 
     def at(self, t) -> ControlValues:
-        """The controls at ``t`` (the last value is kept: Newton asks for one ``t`` many times)."""
-        cached = self.__dict__.get("_last")
-        if cached is not None and cached[0] == t:
-            return cached[1]
+        """The controls at ``t``.  The last two are kept: a step asks for its start (the error
+        weights) and its end (Newton, the Jacobian, the checks) many times, alternately."""
+        cache = self.__dict__.setdefault("_last", [])
+        for s, value in cache:
+            if s == t:
+                return value
         value = ControlValues(self.gamma(t), self.control(t), self.rate(t))
-        self.__dict__["_last"] = (t, value)
+        cache.insert(0, (t, value))
+        del cache[2:]
         return value
 
 

@@ -15,7 +15,20 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["rates_tangent", "meniscus_tangent", "tangent_columns"]
+__all__ = ["rates_tangent", "meniscus_tangent", "tangent_columns", "unpack_arguments"]
+
+
+@njit(cache=True)
+def unpack_arguments(par, geom):
+    """The compiled membrane's arguments from their two arrays (two arguments dispatch in ~1 us,
+    sixteen in ~4): ``par = [mode, load_slope, H_ref, dH_ref/dt, Gamma_ref, Gamma, last_gap,
+    a_eps, b_eps, eps]`` and the mesh rows ``geom = [areas, grad, 1/areas, face weights,
+    faces, flux factors]`` (the face rows padded to ``n``).  Returns ``(mode, load_slope, href,
+    hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film)``."""
+    return (
+        int(par[0]), par[1], par[2], par[3], par[4], par[5], geom[0], geom[1], geom[2], geom[3], geom[4], geom[5],
+        par[6], par[7], par[8], par[9],
+    )  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy")
@@ -63,9 +76,9 @@ def _pressure_tangent(d, td, S, tS, slope, tslope, href, g, gamma, grad, inv_a, 
 @njit(cache=True, error_model="numpy")
 def rates_tangent(d, td, S, tS, d_m, td_m, slope, tslope, frame, tframe, res, P, tP, out, tout):
     """Rates at the frozen frame speed ``frame`` (``Sdot``) into ``out`` and their tangent into
-    ``tout``; returns the tangent of the kinematic ``Sdot``.  ``res`` as in
-    :func:`.newton_kernel.membrane_rates` (its first two entries, the meniscus mode, unused)."""
-    _, _, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = res
+    ``tout``; returns the tangent of the kinematic ``Sdot``.  ``res = (par, geom)`` as in
+    :func:`.newton_kernel.membrane_rates` (the meniscus mode unused)."""
+    _, _, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = unpack_arguments(*res)
     n = d.shape[0]
     _pressure_tangent(d, td, S, tS, slope, tslope, href, g, gamma, grad, inv_a, a_eps, b_eps, film, P, tP)
     h_m = href - g * d_m
@@ -100,8 +113,8 @@ def tangent_columns(y, S0, sdot0, ncolours, res, band, D, dK):
     """The columns of :func:`.kernels.jacobian_columns` (same layout of ``band``, ``D``, ``dK``)
     by :func:`rates_tangent`: column ``k < ncolours`` is the direction of every ``d_j`` with
     ``j % ncolours == k``, then ``S``, then the frozen ``Sdot``."""
-    mode, load_slope = res[0], res[1]
-    last_gap = res[12]
+    par = res[0]
+    mode, load_slope, last_gap = int(par[0]), par[1], par[6]
     n = y.shape[0]
     td = np.empty(n)
     P, tP, out, tout = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
