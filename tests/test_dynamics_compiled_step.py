@@ -180,3 +180,50 @@ def test_pentadiagonal_kernels_are_the_general_band_kernels(n):
     A = np.eye(n) - 3.0 * BorderedJacobian(band, np.zeros((n, 1)), np.zeros((n, 1))).toarray()
     assert np.allclose(x_p, x_g, rtol=1e-12, atol=1e-12 * np.abs(x_g).max())
     assert np.allclose(A @ x_p, b, atol=1e-10 * np.linalg.cond(A))
+
+
+@pytest.mark.parametrize("model", MODELS, ids=str)
+def test_compiled_diagnostics_are_the_numpy_ones(model):
+    """``diagnostics`` by one compiled pass and by numpy (the path of closures without one);
+    the pressure force equals the meniscus force (the scheme's discrete identity)."""
+    disc = Discretization(Mesh.graded(50), 30.0, model)
+    at = ControlValues(40.0, 3.0)
+    y = random_state(disc, at, np.random.default_rng(4), dimple=True)
+    fast = disc.diagnostics(y, at)
+    href = disc.reference(at)[0]
+    S, d_m, h_min, h_center, vol, curv = disc._summary(y, at, href)
+    assert fast["r_m"] == pytest.approx(np.sqrt(S), rel=1e-14)
+    assert fast["h_m"] == pytest.approx(href - 30.0 * d_m, rel=1e-13)
+    assert fast["h_min"] == pytest.approx(h_min, rel=1e-14) and fast["h_center"] == pytest.approx(h_center, rel=1e-14)
+    assert fast["volume"] == pytest.approx(1.0, rel=1e-13)
+    assert fast["force_pressure"] == pytest.approx(-2 * np.pi * S * curv, rel=1e-10)
+    assert fast["force_pressure"] == pytest.approx(fast["force"], rel=1e-9)
+
+
+def test_dense_output_is_the_backward_difference_polynomial():
+    """The compiled interpolant against the polynomial written in numpy, and through the step's
+    end points (y at t, and the previous step's y at t - h)."""
+    A = -np.diag(np.linspace(1.0, 50.0, 6))
+    bdf = BDF(lambda t, y: A @ y, lambda t, y: _Dense(A), 0.0, np.ones(6), 1.0, rtol=1e-6, atol=1e-9, first_step=1e-4)
+    for _ in range(12):
+        y_prev = bdf.y.copy()
+        assert bdf.step()[0]
+    interp = bdf.dense_output()
+    order, h = bdf.order, bdf.h_abs
+    D = bdf.D[: order + 1]
+    for s in (bdf.t - 0.3 * h, bdf.t - 0.9 * h, bdf.t):
+        p = np.cumprod((s - (bdf.t - h * np.arange(order))) / (h * (1 + np.arange(order))))
+        assert np.allclose(interp(s), D[0] + D[1:].T @ p, rtol=1e-14, atol=1e-15)
+    assert np.allclose(interp(bdf.t), bdf.y, rtol=1e-14)
+    assert np.allclose(interp(bdf.t_old), y_prev, rtol=1e-6)
+
+
+class _Dense:
+    """A dense Jacobian with the factor interface of :class:`.bdf.BDF`."""
+
+    def __init__(self, A):
+        self.A = A
+
+    def factor(self, c):
+        lu = np.linalg.inv(np.eye(len(self.A)) - c * self.A)
+        return type("F", (), {"solve": lambda self, b: lu @ b})()

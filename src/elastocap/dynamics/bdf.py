@@ -155,6 +155,19 @@ def _change_D(D, order, factor):
 
 
 @njit(cache=True)
+def _interpolate(D, order, t, h, s, out):
+    """``out = D_0 + sum_j D_j prod_{m<j} (s - (t - m h)) / ((m + 1) h)``, the dense output."""
+    n = D.shape[1]
+    for i in range(n):
+        out[i] = D[0, i]
+    p = 1.0
+    for j in range(order):
+        p *= (s - (t - h * j)) / (h * (1 + j))
+        for i in range(n):
+            out[i] += D[j + 1, i] * p
+
+
+@njit(cache=True)
 def _accept(D, order, d):
     """Update the differences with the accepted correction ``d``."""
     n = D.shape[1]
@@ -415,13 +428,12 @@ class BDF:
 
     def dense_output(self):
         """Interpolant ``y(t)`` on the last step ``[t_old, t]`` (backward-difference polynomial)."""
-        order, h = self.order, self.h_abs
-        t_shift = self.t - h * np.arange(order)
-        denom = h * (1 + np.arange(order))
+        order, h, t = self.order, self.h_abs, self.t
         D = self.D[: order + 1].copy()
 
         def interp(s):
-            p = np.cumprod((s - t_shift) / denom)
-            return D[0] + D[1:].T @ p
+            out = np.empty(D.shape[1])
+            _interpolate(D, order, t, h, float(s), out)
+            return out
 
         return interp

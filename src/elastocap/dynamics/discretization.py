@@ -86,6 +86,7 @@ from .newton_kernel import (
     membrane_jacobian,
     membrane_rates,
     newton_iterate,
+    state_summary,
 )
 
 __all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP", "force_from_meniscus"]
@@ -523,32 +524,42 @@ class Discretization:
         ``force_pressure`` integrates the curvature pressure ``P + Pi(H) = (Gamma_ref/Gamma)
         lap_xi(d)/S`` of :meth:`fields` (here on the 1-D state: the solver asks at every output).
         """
-        d = np.asarray(y, dtype=float)
+        d = np.ascontiguousarray(y, dtype=float)
         g = self.gamma_ref
         href, _ = self.reference(at)
-        S = float(self.meniscus_area(d, at))
+        res = self.compiled_arguments(at)
+        if res is not None:  # one compiled pass (newton_kernel.state_summary)
+            S, d_m, h_min, h_center, vol, curv = state_summary(d, *res)
+        else:
+            S, d_m, h_min, h_center, vol, curv = self._summary(d, at, href)
         r = float(np.sqrt(S))  # NaN, not an exception, for a state without a meniscus
-        d_m, slope = self.meniscus_condition(d[-1], r, at, href)
-        hm = float(href - g * d_m)
+        hinf = self.hinf_of(y, at)
+        # (2 pi/Gamma)(H_M - H_inf)/log R_M with H_M - H_inf = (href - hinf) - Gamma_ref d_M
+        deflection_m = g * float(d_m) - (href - hinf)
+        return {
+            "force": float(-2.0 * np.pi / at.gamma * deflection_m / np.log(r)),
+            "force_pressure": float(-2.0 * np.pi * S * curv),
+            "r_m": r,
+            "h_m": float(href - g * d_m),
+            "h_center": float(h_center),
+            "h_min": float(h_min),
+            "volume": float(2.0 * np.pi * S * vol),
+            "hinf": hinf,
+        }
+
+    def _summary(self, d, at, href):
+        """:func:`.newton_kernel.state_summary` in numpy, for closures without a compiled form."""
+        g = self.gamma_ref
+        S = float(self.meniscus_area(d, at))
+        d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)
         H = href - g * d
         flux = np.empty(self.n + 1)
         flux[0] = 0.0
         flux[1:-1] = self._grad1 * np.diff(d)
         flux[-1] = slope  # faces[-1] == 1
         curvature = (g / at.gamma) * np.diff(flux) * self._inv_a1 / S
-        hinf = self.hinf_of(y, at)
-        # (2 pi/Gamma)(H_M - H_inf)/log R_M with H_M - H_inf = (href - hinf) - Gamma_ref d_M
-        deflection_m = g * float(d_m) - (href - hinf)
-        return {
-            "force": float(-2.0 * np.pi / at.gamma * deflection_m / np.log(r)),
-            "force_pressure": float(-2.0 * np.pi * S * (self._areas @ curvature)),
-            "r_m": r,
-            "h_m": hm,
-            "h_center": float(H[0]),
-            "h_min": float(min(H.min(), hm)),
-            "volume": float(2.0 * np.pi * S * (self._areas @ H)),
-            "hinf": hinf,
-        }
+        h_min = min(float(H.min()), float(href - g * d_m))
+        return S, float(d_m), h_min, float(H[0]), float(self._areas @ H), float(self._areas @ curvature)
 
     def profile(self, y, at: ControlValues):
         """Node positions ``R = R_M xi`` and heights ``H`` (cell values)."""

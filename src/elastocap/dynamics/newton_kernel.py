@@ -26,7 +26,7 @@ from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
 from .tangent_kernel import tangent_columns, unpack_arguments
 
-__all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel", "gaps_and_area"]
+__all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel", "gaps_and_area", "state_summary"]
 
 #: gap control and force control (the ``mode`` argument)
 GAP, LOAD = 0, 1
@@ -199,3 +199,28 @@ def gaps_and_area(d, href, g, areas, H):
             h_min = h if h_min == h_min else h_min
         s += areas[i] * d[i]
     return h_min, 1.0 / (np.pi * (href - 2.0 * g * s))
+
+
+@njit(cache=True, error_model="numpy")
+def state_summary(d, par, geom):
+    """``(S, d_M, min H, H_0, sum A_i H_i, sum A_i (P_i + Pi(H_i)))`` of a state: the numbers of
+    ``Discretization.diagnostics`` in one pass (the curvature pressure summed cell by cell, so
+    that its identity with the meniscus slope stays a check of the scheme, not a rewriting)."""
+    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
+        unpack_arguments(par, geom)
+    )
+    n = d.shape[0]
+    S = _area(d, href, g, areas)
+    d_m, slope = _meniscus(mode, load_slope, d[n - 1], np.sqrt(S), last_gap)
+    k = g / (gamma * S)
+    h_min = href - g * d_m
+    vol = curv = prev = 0.0
+    for i in range(n):
+        h = href - g * d[i]
+        if h < h_min or h != h:
+            h_min = h if h_min == h_min else h_min
+        vol += areas[i] * h
+        flux = grad[i] * (d[i + 1] - d[i]) if i < n - 1 else slope
+        curv += areas[i] * ((flux - prev) * inv_a[i] * k)
+        prev = flux
+    return S, d_m, h_min, href - g * d[0], vol, curv
