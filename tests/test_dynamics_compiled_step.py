@@ -191,7 +191,8 @@ def test_compiled_diagnostics_are_the_numpy_ones(model):
     y = random_state(disc, at, np.random.default_rng(4), dimple=True)
     fast = disc.diagnostics(y, at)
     href = disc.reference(at)[0]
-    S, d_m, h_min, h_center, vol, curv = disc._summary(y, at, href)
+    S = disc.meniscus_area(y, at)
+    d_m, h_min, h_center, curv = disc._summary(y, S, at, href)
     assert fast["r_m"] == pytest.approx(np.sqrt(S), rel=1e-14)
     assert fast["h_m"] == pytest.approx(href - 30.0 * d_m, rel=1e-13)
     assert fast["h_min"] == pytest.approx(h_min, rel=1e-14) and fast["h_center"] == pytest.approx(h_center, rel=1e-14)

@@ -527,11 +527,14 @@ class Discretization:
         d = np.ascontiguousarray(y, dtype=float)
         g = self.gamma_ref
         href, _ = self.reference(at)
+        # the sums of the volume by numpy's dot (its blocked accumulation keeps them to ~1e-15)
+        S = float(self.meniscus_area(d, at))
+        vol = float(self._areas @ (href - g * d))
         res = self.compiled_arguments(at)
         if res is not None:  # one compiled pass (newton_kernel.state_summary)
-            S, d_m, h_min, h_center, vol, curv = state_summary(d, *res)
+            d_m, h_min, h_center, curv = state_summary(d, S, *res)
         else:
-            S, d_m, h_min, h_center, vol, curv = self._summary(d, at, href)
+            d_m, h_min, h_center, curv = self._summary(d, S, at, href)
         r = float(np.sqrt(S))  # NaN, not an exception, for a state without a meniscus
         hinf = self.hinf_of(y, at)
         # (2 pi/Gamma)(H_M - H_inf)/log R_M with H_M - H_inf = (href - hinf) - Gamma_ref d_M
@@ -547,10 +550,9 @@ class Discretization:
             "hinf": hinf,
         }
 
-    def _summary(self, d, at, href):
+    def _summary(self, d, S, at, href):
         """:func:`.newton_kernel.state_summary` in numpy, for closures without a compiled form."""
         g = self.gamma_ref
-        S = float(self.meniscus_area(d, at))
         d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)
         H = href - g * d
         flux = np.empty(self.n + 1)
@@ -559,7 +561,7 @@ class Discretization:
         flux[-1] = slope  # faces[-1] == 1
         curvature = (g / at.gamma) * np.diff(flux) * self._inv_a1 / S
         h_min = min(float(H.min()), float(href - g * d_m))
-        return S, float(d_m), h_min, float(H[0]), float(self._areas @ H), float(self._areas @ curvature)
+        return float(d_m), h_min, float(H[0]), float(self._areas @ curvature)
 
     def profile(self, y, at: ControlValues):
         """Node positions ``R = R_M xi`` and heights ``H`` (cell values)."""

@@ -202,25 +202,23 @@ def gaps_and_area(d, href, g, areas, H):
 
 
 @njit(cache=True, error_model="numpy")
-def state_summary(d, par, geom):
-    """``(S, d_M, min H, H_0, sum A_i H_i, sum A_i (P_i + Pi(H_i)))`` of a state: the numbers of
-    ``Discretization.diagnostics`` in one pass (the curvature pressure summed cell by cell, so
-    that its identity with the meniscus slope stays a check of the scheme, not a rewriting)."""
+def state_summary(d, S, par, geom):
+    """``(d_M, min H, H_0, sum A_i (P_i + Pi(H_i)))`` of a state with meniscus area ``S``: the
+    numbers of ``Discretization.diagnostics`` in one pass (the curvature pressure summed cell by
+    cell, so that its identity with the meniscus slope stays a check of the scheme)."""
     mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
         unpack_arguments(par, geom)
     )
     n = d.shape[0]
-    S = _area(d, href, g, areas)
     d_m, slope = _meniscus(mode, load_slope, d[n - 1], np.sqrt(S), last_gap)
     k = g / (gamma * S)
     h_min = href - g * d_m
-    vol = curv = prev = 0.0
+    curv = prev = 0.0
     for i in range(n):
         h = href - g * d[i]
         if h < h_min or h != h:
             h_min = h if h_min == h_min else h_min
-        vol += areas[i] * h
         flux = grad[i] * (d[i + 1] - d[i]) if i < n - 1 else slope
         curv += areas[i] * ((flux - prev) * inv_a[i] * k)
         prev = flux
-    return S, d_m, h_min, href - g * d[0], vol, curv
+    return d_m, h_min, href - g * d[0], curv
