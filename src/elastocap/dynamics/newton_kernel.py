@@ -161,7 +161,7 @@ def membrane_jacobian(y, eps, ncolours, res, band, U, V, complex_step=False):
             a_eps, b_eps, film, band, D, dK,
         )  # fmt: skip
     else:
-        tangent_columns(y, S0, sdot0, ncolours, res, band, D, dK)
+        tangent_columns(y, S0, sdot0, rate, ncolours, res, band, D, dK)
     dS = 2.0 * np.pi * g * S0 * S0
     for i in range(n):
         wi = dS * areas[i]

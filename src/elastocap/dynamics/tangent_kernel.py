@@ -3,11 +3,14 @@
 :func:`.kernels.jacobian_columns` differentiates the compiled right-hand side by complex step:
 seven complex evaluations of the whole scheme (five colours of the band, the ``S`` column at
 frozen ``Sdot``, the ``Sdot`` column), exact to round-off.  Complex division and powers make
-that ~100 us on 320 cells, a third of a dimple run once the Newton loop is compiled.  Here the
-same seven directional derivatives are propagated by hand through the same arithmetic
+that the dearest call of the membrane's step once the Newton loop is compiled.  Here the scheme
 (:func:`.kernels.cell_rates_kernel`: pressure, film pressure, fluxes in the moving frame, the
-kinematic meniscus rate) in real numbers, a value and a tangent per quantity; the tests check
-the Jacobian against the complex-step one to round-off.
+kinematic meniscus rate) is linearised once at the state in real arithmetic -- the film
+pressure's derivative, the flux coefficients of ``t H_f`` and ``t (P_{i+1} - P_i)`` -- and the
+seven directions are pushed through that linear map, each a cheap pass without divisions or
+powers.  Measured on 320 cells, in one process: 0.4-0.5 of the complex-step kernel's time
+(that was ~25 us, quiet).  The tests check the Jacobian against the complex-step one to
+round-off of each array's largest entry.
 """
 
 from __future__ import annotations
@@ -15,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-__all__ = ["rates_tangent", "meniscus_tangent", "tangent_columns", "unpack_arguments"]
+__all__ = ["meniscus_tangent", "tangent_columns", "unpack_arguments"]
 
 
 @njit(cache=True)
@@ -46,85 +49,94 @@ def meniscus_tangent(mode, load_slope, d_last, t_last, S, tS, last_gap):
 
 
 @njit(cache=True, error_model="numpy")
-def _pressure_tangent(d, td, S, tS, slope, tslope, href, g, gamma, grad, inv_a, a_eps, b_eps, film, P, tP):
-    """Cell pressures ``P`` (curvature and film) and their tangents ``tP``."""
+def _linearise_pressure(d, S, slope, href, g, gamma, grad, inv_a, a_eps, b_eps, film, P, Pc, fp):
+    """Cell pressures ``P`` (curvature and film), the curvature part before its factor
+    ``Gamma_ref / (Gamma S)`` (``Pc``) and the film pressure's derivative ``fp = dPi/dd_i``."""
     n = d.shape[0]
-    prev = tprev = 0.0
+    prev = 0.0
     for i in range(n - 1):
         gr = grad[i] * (d[i + 1] - d[i])
-        tgr = grad[i] * (td[i + 1] - td[i])
-        P[i] = (gr - prev) * inv_a[i]
-        tP[i] = (tgr - tprev) * inv_a[i]
-        prev, tprev = gr, tgr
-    P[n - 1] = (slope - prev) * inv_a[n - 1]
-    tP[n - 1] = (tslope - tprev) * inv_a[n - 1]
+        Pc[i] = (gr - prev) * inv_a[i]
+        prev = gr
+    Pc[n - 1] = (slope - prev) * inv_a[n - 1]
     k = g / (gamma * S)
-    tk = -k * tS / S
     for i in range(n):
-        tP[i] = tP[i] * k + P[i] * tk
-        P[i] *= k
+        P[i] = Pc[i] * k
+        fp[i] = 0.0
     if film > 0.0:
         for i in range(n):
             hh = href - g * d[i]
             x = film / hh
-            tx = x * g * td[i] / hh
             x3 = x * x * x
             P[i] -= x3 * (a_eps * (x3 * x3) - b_eps)
-            tP[i] -= 3.0 * x * x * (3.0 * a_eps * (x3 * x3) - b_eps) * tx
+            fp[i] = 3.0 * x * x * (3.0 * a_eps * (x3 * x3) - b_eps) * (x * g / hh)
 
 
 @njit(cache=True, error_model="numpy")
-def rates_tangent(d, td, S, tS, d_m, td_m, slope, tslope, frame, tframe, res, P, tP, out, tout):
-    """Rates at the frozen frame speed ``frame`` (``Sdot``) into ``out`` and their tangent into
-    ``tout``; returns the tangent of the kinematic ``Sdot``.  ``res = (par, geom)`` as in
-    :func:`.newton_kernel.membrane_rates` (the meniscus mode unused)."""
+def _linearise_fluxes(d, P, frame, href, g, w, fi, flux_q, df, cdf, c3):
+    """Face deflections ``df`` and the coefficients of the flux's tangent: ``cdf`` of ``t df``
+    (through ``H_f^3``) and ``c3`` of ``t (P_{i+1} - P_i)``."""
+    for i in range(d.shape[0] - 1):
+        df[i] = d[i] + w[i] * (d[i + 1] - d[i])
+        hf = href - g * df[i]
+        c3[i] = hf * hf * hf * flux_q[i]
+        cdf[i] = -3.0 * g * hf * hf * (P[i + 1] - P[i]) * flux_q[i]
+
+
+@njit(cache=True, error_model="numpy")
+def _tangent(d, td, tS, td_m, tslope, tframe, frame, S, k, rate, lin, res, tP, tout):
+    """The tangent ``tout`` of the rates at frozen frame speed ``frame`` along ``(td, tS, td_m,
+    tslope, tframe)`` from the linearisation ``lin``; returns the tangent of the kinematic ``Sdot``."""
     _, _, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = unpack_arguments(*res)
+    Pc, fp, df, cdf, c3, sdot_coef = lin
     n = d.shape[0]
-    _pressure_tangent(d, td, S, tS, slope, tslope, href, g, gamma, grad, inv_a, a_eps, b_eps, film, P, tP)
-    h_m = href - g * d_m
-    th_m = -g * td_m
-    pl, tpl = P[n - 1], tP[n - 1]
-    tsdot = (4.0 * th_m + 4.0 * h_m * th_m * pl + 2.0 * h_m * h_m * tpl) / last_gap
-    prevq = tprevq = 0.0
+    tk = -k * tS / S
+    tprev = 0.0
     for i in range(n - 1):
-        df = d[i] + w[i] * (d[i + 1] - d[i])
-        tdf = td[i] + w[i] * (td[i + 1] - td[i])
-        hf = href - g * df
-        thf = -g * tdf
+        tgr = grad[i] * (td[i + 1] - td[i])
+        tP[i] = (tgr - tprev) * inv_a[i] * k + Pc[i] * tk - fp[i] * td[i]
+        tprev = tgr
+    tP[n - 1] = (tslope - tprev) * inv_a[n - 1] * k + Pc[n - 1] * tk - fp[n - 1] * td[n - 1]
+    tsdot = (sdot_coef[0] * (-g * td_m) + sdot_coef[1] * tP[n - 1]) / last_gap
+    tprevq = 0.0
+    for i in range(n - 1):
         a1 = -0.5 * fi[i] * fi[i]
-        dp, tdp = P[i + 1] - P[i], tP[i + 1] - tP[i]
-        q = a1 * frame * df + hf * hf * hf * dp * flux_q[i]
-        tq = a1 * (tframe * df + frame * tdf) + (3.0 * hf * hf * thf * dp + hf * hf * hf * tdp) * flux_q[i]
-        out[i] = -(q - prevq) * inv_a[i]
+        tdf = td[i] + w[i] * (td[i + 1] - td[i])
+        tq = a1 * (tframe * df[i] + frame * tdf) + cdf[i] * tdf + c3[i] * (tP[i + 1] - tP[i])
         tout[i] = -(tq - tprevq) * inv_a[i]
-        prevq, tprevq = q, tq
-    out[n - 1] = -((-0.5 * frame * href / g) - prevq) * inv_a[n - 1]
+        tprevq = tq
     tout[n - 1] = -((-0.5 * tframe * href / g) - tprevq) * inv_a[n - 1]
     for i in range(n):
-        rate = (out[i] + S * (hrate / g) - frame * d[i]) / S
-        tnum = tout[i] + tS * (hrate / g) - tframe * d[i] - frame * td[i]
-        out[i] = rate
-        tout[i] = (tnum - rate * tS) / S
+        tout[i] = (tout[i] + tS * (hrate / g) - tframe * d[i] - frame * td[i] - rate[i] * tS) / S
     return tsdot
 
 
 @njit(cache=True, error_model="numpy")
-def tangent_columns(y, S0, sdot0, ncolours, res, band, D, dK):
+def tangent_columns(y, S0, sdot0, rate, ncolours, res, band, D, dK):
     """The columns of :func:`.kernels.jacobian_columns` (same layout of ``band``, ``D``, ``dK``)
-    by :func:`rates_tangent`: column ``k < ncolours`` is the direction of every ``d_j`` with
-    ``j % ncolours == k``, then ``S``, then the frozen ``Sdot``."""
-    par = res[0]
-    mode, load_slope, last_gap = int(par[0]), par[1], par[6]
+    as tangents of the scheme linearised once at ``y`` (``rate``: its right-hand side): column
+    ``k < ncolours`` is the direction of every ``d_j`` with ``j % ncolours == k``, then ``S``,
+    then the frozen ``Sdot``."""
+    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
+        unpack_arguments(*res)
+    )
     n = y.shape[0]
-    td = np.empty(n)
-    P, tP, out, tout = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    P, Pc, fp, tP, td, tout = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+    df, cdf, c3 = np.zeros(n), np.zeros(n), np.zeros(n)
+    d_m, _, slope, _ = meniscus_tangent(mode, load_slope, y[n - 1], 0.0, S0, 0.0, last_gap)
+    _linearise_pressure(y, S0, slope, href, g, gamma, grad, inv_a, a_eps, b_eps, film, P, Pc, fp)
+    _linearise_fluxes(y, P, sdot0, href, g, w, fi, flux_q, df, cdf, c3)
+    h_m = href - g * d_m
+    sdot_coef = np.array([4.0 + 4.0 * h_m * P[n - 1], 2.0 * h_m * h_m])
+    lin = (Pc, fp, df, cdf, c3, sdot_coef)
+    k_s = g / (gamma * S0)
     for k in range(ncolours + 2):
         for i in range(n):
             td[i] = 1.0 if (k < ncolours and i % ncolours == k) else 0.0
         tS = 1.0 if k == ncolours else 0.0
         tframe = 1.0 if k == ncolours + 1 else 0.0
-        d_m, td_m, slope, tslope = meniscus_tangent(mode, load_slope, y[n - 1], td[n - 1], S0, tS, last_gap)
-        dK[k] = rates_tangent(y, td, S0, tS, d_m, td_m, slope, tslope, sdot0, tframe, res, P, tP, out, tout)
+        _, td_m, _, tslope = meniscus_tangent(mode, load_slope, y[n - 1], td[n - 1], S0, tS, last_gap)
+        dK[k] = _tangent(y, td, tS, td_m, tslope, tframe, sdot0, S0, k_s, rate, lin, res, tP, tout)
         for i in range(n):
             D[i, k] = tout[i]
     half = band.shape[0] // 2
