@@ -228,3 +228,37 @@ class _Dense:
     def factor(self, c):
         lu = np.linalg.inv(np.eye(len(self.A)) - c * self.A)
         return type("F", (), {"solve": lambda self, b: lu @ b})()
+
+
+@pytest.mark.parametrize("film", [0.0, None])
+def test_compiled_bdf_step_takes_the_steps_of_the_python_step(monkeypatch, film):
+    """Gamma = 100, H_inf = 5 to t = 100, sharp and default film: the whole compiled step
+    (bdf_kernel) and the Python step (compiled Newton inside) take the same steps, iterations
+    and Jacobians (to a few, from round-off), and the same forces to 1e-8."""
+    kw = {} if film is None else {"film": film}
+    times = [1e-6, 1e-2, 1.0, 100.0]
+    fast = simulate(100.0, 5.0, 100.0, times=times, **kw)
+    monkeypatch.setattr(Discretization, "compiled_step_arguments", lambda self, at: None)
+    slow = simulate(100.0, 5.0, 100.0, times=times, **kw)
+    assert np.allclose(fast.force, slow.force, rtol=1e-8, atol=0)
+    for key in ("nsteps", "nniter", "njev", "nlu", "nrejected_error"):
+        assert abs(fast.stats[key] - slow.stats[key]) <= 0.01 * slow.stats[key] + 2, key
+    assert fast.stats["nsteps"] > 100
+
+
+def test_compiled_bdf_step_only_under_constant_controls(monkeypatch):
+    """A ramped clamp (its right-hand side changes with t) keeps the Python step."""
+    from elastocap.dynamics import Ramp
+
+    calls = []
+    original = BDF._compiled_step
+
+    def spy(self):
+        calls.append(1)
+        return original(self)
+
+    monkeypatch.setattr(BDF, "_compiled_step", spy)
+    simulate(100.0, Ramp(5.0, 1e-3), 1.0, times=[1.0])
+    assert not calls
+    simulate(100.0, 5.0, 1.0, times=[1.0])
+    assert len(calls) > 50

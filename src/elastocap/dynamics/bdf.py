@@ -208,6 +208,12 @@ class BDF:
         whole simplified-Newton iteration of :meth:`_newton` (same test, same constants) in one
         call, returning ``(converged, iterations, y, d)`` -- or ``None``, and the iteration runs
         in Python (e.g. :meth:`.discretization.Discretization.newton_iteration`, compiled).
+    compiled : tuple, optional
+        ``(par, geom)`` of a membrane with constant controls
+        (:meth:`.discretization.Discretization.compiled_step_arguments`): every step is then
+        one compiled call, :func:`.bdf_kernel.membrane_step` (the same algorithm; ``fun``,
+        ``jac``, ``factor``, ``newton`` and ``magnitude`` serve the first right-hand side and
+        Jacobian only).  Needs a scalar ``atol`` and no ``refresh``.
     """
 
     def __init__(
@@ -226,6 +232,7 @@ class BDF:
         refresh=None,
         factor=None,
         newton=None,
+        compiled=None,
     ):
         self.fun, self.jac, self.refresh, self.newton = fun, jac, refresh, newton
         self.factor = factor if factor is not None else (lambda J, c: J.factor(c))
@@ -254,6 +261,42 @@ class BDF:
         self.want_jac = False  # evaluate a fresh Jacobian at the next attempt
         self.LU = None
         self.t_old = None
+        self._compiled = None
+        if compiled is not None and refresh is None and np.ndim(atol) == 0:
+            self._compile_state(compiled)
+
+    # ----------------------------------------------------------------- compiled stepping
+    def _compile_state(self, compiled):
+        """The state arrays of :func:`.bdf_kernel.membrane_step` (its module docstring)."""
+        n = self.y.size
+        J = self.J
+        self._compiled = compiled
+        self._ints = np.array([1, 0, 1, 0, 0, self.nfev, self.njev, 0, 0, 0, 0], dtype=np.int64)
+        self._flts = np.array(
+            [self.t, self.h_abs, MAX_FACTOR, self.t_bound, self.max_step, self.rtol, float(self.atol), self.newton_tol, 0.0]
+        )
+        self._jac_arrays = (np.ascontiguousarray(J.band, dtype=float), np.array(J.U, dtype=float), np.array(J.V, dtype=float))
+        k = J.U.shape[1]
+        self._lu_arrays = (np.empty((7, n)), np.empty(n, dtype=np.int64), np.empty(n), np.empty((n, k)), np.empty((k, k)))
+        self._work = tuple(np.empty(n) for _ in range(5))
+
+    def _compiled_step(self):
+        from .bdf_kernel import STEP_TOO_SMALL, membrane_step
+
+        ints, flts = self._ints, self._flts
+        y_new = np.empty(self.y.size)
+        status = membrane_step(ints, flts, self.D, *self._compiled, self._jac_arrays, self._lu_arrays, self._work, y_new)
+        self.order, self.n_equal_steps = int(ints[0]), int(ints[1])
+        self.current_jac, self.want_jac = bool(ints[2]), bool(ints[3])
+        self.nfev, self.njev, self.nlu, self.nniter = int(ints[5]), int(ints[6]), int(ints[7]), int(ints[8])
+        self.nrejected, self.nnewton_fail = int(ints[9]), int(ints[10])
+        self.h_abs, self.growth_cap = float(flts[1]), float(flts[2])
+        if status == STEP_TOO_SMALL:
+            t = self.t
+            return False, f"step size {self.h_abs:.3g} below the spacing of floating-point numbers at t = {t:.6g}"
+        self.naccepted += 1
+        self.t_old, self.t, self.y = float(flts[8]), float(flts[0]), y_new
+        return True, None
 
     # ----------------------------------------------------------------- helpers
     def _f(self, t, y):
@@ -348,6 +391,8 @@ class BDF:
 
     def step(self):
         """Advance by one accepted step; returns ``(True, None)`` or ``(False, message)``."""
+        if self._compiled is not None:
+            return self._compiled_step()
         t, D = self.t, self.D
         min_step = 10.0 * abs(math.nextafter(t, math.inf) - t)
         h_abs = self.h_abs

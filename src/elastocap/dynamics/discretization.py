@@ -303,6 +303,16 @@ class Discretization:
                 geom[row, : values.size] = values
         return par, geom
 
+    def compiled_step_arguments(self, at: ControlValues):
+        """``(par, geom)`` for whole compiled steps (:mod:`.bdf_kernel`: this closure's
+        right-hand side, Jacobian, factor and error weights, the membrane's), else ``None``."""
+        cls = type(self)
+        own = all(
+            getattr(cls, name) is getattr(Discretization, name)
+            for name in ("jacobian", "newton_factor", "error_magnitude", "gaps", "reference")
+        )
+        return self.compiled_arguments(at) if own else None
+
     def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
         """The simplified Newton iteration of :meth:`.bdf.BDF._newton` in one compiled call
         (:func:`.newton_kernel.newton_iterate`): ``(converged, iterations, y, d)``, or ``None``

@@ -230,6 +230,9 @@ class _Stepper:
             return disc.newton_iteration(at(s), *args)
 
         href, _ = disc.reference(at(t))
+        # constant controls: every attempt's right-hand side is known, the whole step compiles
+        constant = all(getattr(f, "constant", False) for f in (self.problem.gamma, self.problem.control))
+        compiled = disc.compiled_step_arguments(at(t)) if constant and not REFRESH_BORDER else None
         # on d = (H_ref - H)/Gamma_ref, whose natural size is min(1/Gamma_ref, 1/(pi H_ref^2))
         atol = self.options.atol * min(1.0 / disc.gamma_ref, 1.0 / (np.pi * href * href))
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -246,6 +249,7 @@ class _Stepper:
                 refresh=refresh if REFRESH_BORDER else None,
                 factor=disc.newton_factor,
                 newton=newton,
+                compiled=compiled,
             )
 
     def stop(self):

@@ -1,0 +1,181 @@
+"""One whole step of :class:`.bdf.BDF` for the membrane under constant controls, compiled.
+
+With the Newton iteration, the Jacobian and the factorisation compiled (:mod:`.newton_kernel`,
+:mod:`.linsolve`), what remained of a dimple step (Gamma = 100, H_inf = 5, 320 cells) was the
+Python of :meth:`.bdf.BDF.step` around them -- ~100 Python calls per step (prediction, error
+weights, the Jacobian's age, the factor, the error test, the rescaling of the differences, the
+order change), ~30-40 us.  :func:`membrane_step` is the same algorithm, decision for decision,
+as one compiled call: :class:`.bdf.BDF` uses it when the closure has a compiled right-hand side
+and the controls are constant (the right-hand side of every attempt is then known without
+calling Python); the sheet, force control and time-dependent controls keep the Python step.
+The tests check that both steppers take the same steps to round-off.
+
+State: ``ints = [order, n_equal_steps, current_jac, want_jac, have_lu, nfev, njev, nlu,
+nniter, nrejected, nnewton_fail]``, ``flts = [t, h_abs, growth_cap, t_bound, max_step, rtol,
+atol, newton_tol, t_old]``; the differences ``D``, the Jacobian ``(band, U, V)`` and the factor
+``(ab, piv, dinv, Z, K)`` are updated in place.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .bdf import (
+    _ALPHA,
+    _ERROR_CONST,
+    CRATE_DOWN,
+    FAIL_FACTOR,
+    MAX_FACTOR,
+    MAX_ORDER,
+    MIN_FACTOR,
+    NEWTON_DIVERGENCE,
+    NEWTON_MAXITER,
+    NEWTON_MAXITER_STALE,
+    NEWTON_TOL_FRACTION,
+    SLOW_NEWTON,
+    _accept,
+    _change_D,
+    _predict,
+    _wrms,
+)
+from .discretization import COMPLEX_STEP
+from .linsolve import _factor
+from .newton_kernel import error_magnitude_kernel, membrane_jacobian, newton_iterate
+
+__all__ = ["membrane_step", "STEP_OK", "STEP_TOO_SMALL"]
+
+#: returns of :func:`membrane_step`
+STEP_OK, STEP_TOO_SMALL = 0, 1
+_ORDER, _NEQUAL, _CURRENT, _WANT, _HAVE_LU, _NFEV, _NJEV, _NLU, _NNITER, _NREJ, _NFAIL = range(11)
+_T, _H, _CAP, _TBOUND, _MAXSTEP, _RTOL, _ATOL, _NTOL, _TOLD = range(9)
+_NCOLOURS = 5
+
+
+@njit(cache=True, error_model="numpy")
+def _jacobian(ints, y, par, geom, jac):
+    band, U, V = jac
+    membrane_jacobian(y, COMPLEX_STEP, _NCOLOURS, (par, geom), band, U, V)
+    ints[_NJEV] += 1
+    ints[_CURRENT], ints[_WANT], ints[_HAVE_LU] = 1, 0, 0
+
+
+@njit(cache=True, error_model="numpy")
+def _attempt(ints, flts, D, h, par, geom, jac, lu, work):
+    """:meth:`.bdf.BDF._attempt` and ``_newton``: ``(converged, iterations)`` into ``work``'s
+    ``y``, ``d``; the prediction's error weights into ``scale``."""
+    y_predict, psi, scale, y, d = work
+    band, U, V = jac
+    ab, piv, dinv, Z, K = lu
+    order = ints[_ORDER]
+    _predict(D, order, _ALPHA[order], y_predict, psi)
+    error_magnitude_kernel(y_predict, par[2], par[4], scale)
+    for i in range(scale.shape[0]):
+        scale[i] = flts[_ATOL] + flts[_RTOL] * scale[i]
+    c = h / _ALPHA[order]
+    if ints[_WANT]:
+        _jacobian(ints, y_predict, par, geom, jac)
+    tol = max(flts[_NTOL], NEWTON_TOL_FRACTION / _ERROR_CONST[order])
+    while True:
+        if not ints[_HAVE_LU]:
+            ints[_NLU] += 1
+            if not _factor(band, c, 2, 2, U, V, ab, piv, dinv, Z, K):
+                return False, 0
+            ints[_HAVE_LU] = 1
+        maxiter = NEWTON_MAXITER if ints[_CURRENT] else NEWTON_MAXITER_STALE
+        converged, k = newton_iterate(
+            y_predict, psi, c, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN, (ab, 2, 2, piv, dinv, Z, K, V),
+            (par, geom), y, d,
+        )  # fmt: skip
+        ints[_NNITER] += k
+        ints[_NFEV] += k
+        if converged:
+            return True, k
+        if ints[_CURRENT]:
+            return False, k
+        _jacobian(ints, y_predict, par, geom, jac)
+
+
+@njit(cache=True, error_model="numpy")
+def _rescale(ints, D, factor):
+    """Step-size change by ``factor``: the differences rescaled, the factor dropped."""
+    _change_D(D, ints[_ORDER], factor)
+    ints[_NEQUAL], ints[_HAVE_LU] = 0, 0
+
+
+@njit(cache=True, error_model="numpy")
+def _change_order(ints, flts, D, scale, error_norm, safety):
+    """:meth:`.bdf.BDF._change_order`."""
+    order = ints[_ORDER]
+    error_m = _wrms(D[order], scale, _ERROR_CONST[order - 1]) if order > 1 else math.inf
+    error_p = _wrms(D[order + 2], scale, _ERROR_CONST[order + 1]) if order < MAX_ORDER else math.inf
+    best, new_order = -1.0, order
+    for k in range(order - 1, order + 2):
+        err = error_m if k == order - 1 else (error_norm if k == order else error_p)
+        fac = math.inf if err == 0.0 else err ** (-1.0 / (k + 1))
+        if fac > best:
+            best, new_order = fac, k
+    ints[_ORDER] = new_order
+    factor = min(flts[_CAP], safety * best)
+    flts[_CAP] = MAX_FACTOR
+    _rescale(ints, D, factor)
+    flts[_H] *= factor
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_step(ints, flts, D, par, geom, jac, lu, work, y_out):
+    """:meth:`.bdf.BDF.step` (module docstring): ``STEP_OK`` with the new state in ``y_out``, or
+    ``STEP_TOO_SMALL`` (the step size fell below the spacing of floats at ``t``)."""
+    t = flts[_T]
+    d = work[4]
+    min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+    h_abs = flts[_H]
+    if h_abs > flts[_MAXSTEP]:
+        _rescale(ints, D, flts[_MAXSTEP] / h_abs)
+        h_abs = flts[_MAXSTEP]
+    elif h_abs < min_step:
+        _rescale(ints, D, min_step / h_abs)
+        h_abs = min_step
+    newton_failed = False
+    while True:
+        if h_abs < min_step:
+            flts[_H] = h_abs
+            return STEP_TOO_SMALL
+        t_new = t + h_abs
+        if t_new >= flts[_TBOUND]:
+            t_new = flts[_TBOUND]
+            _rescale(ints, D, (t_new - t) / h_abs)
+        h = t_new - t
+        h_abs = h
+        ok, n_iter = _attempt(ints, flts, D, h, par, geom, jac, lu, work)
+        order = ints[_ORDER]
+        if not ok:  # a fresh Jacobian at the retried step's own prediction
+            ints[_NFAIL] += 1
+            newton_failed = True
+            ints[_CURRENT], ints[_WANT] = 0, 1
+            _rescale(ints, D, FAIL_FACTOR)
+            h_abs *= FAIL_FACTOR
+            continue
+        safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+        error_norm = _wrms(d, work[2], _ERROR_CONST[order])
+        if error_norm > 1.0:
+            ints[_NREJ] += 1
+            factor = max(MIN_FACTOR, safety * error_norm ** (-1.0 / (order + 1)))
+            _rescale(ints, D, factor)
+            h_abs *= factor
+            continue
+        break
+    ints[_NEQUAL] += 1
+    flts[_TOLD], flts[_T], flts[_H] = t, t_new, h_abs
+    y_out[:] = work[3]
+    if not ints[_CURRENT] and n_iter >= SLOW_NEWTON:
+        ints[_WANT] = 1
+    ints[_CURRENT] = 0
+    _accept(D, order, d)
+    if newton_failed:
+        flts[_CAP] = 1.0
+    if ints[_NEQUAL] >= order + 1:
+        _change_order(ints, flts, D, work[2], error_norm, safety)
+    return STEP_OK
