@@ -5,6 +5,9 @@ Rows (``--cases``, all by default):
 ``b``   the dimple, Gamma = 100, H_inf = 5 to t = 1e4, default mesh, the paper's sharp model
         (film 0); force error against the Richardson extrapolation of the same run on 2x and 4x
         the cells.
+``bd``  the same dimple as users call it, ``simulate(100, 5, 1e4)``: the default film and the
+        default output times (283 states); force error against the Richardson extrapolation of
+        the same run on 2x and 4x the cells.
 ``d640``, ``d1280``
         the late dimple, Gamma = 10, H_inf = 2.5 to t = 1e7 on the neck-following dimple mesh of
         ``elastocap.asymptotics.compare`` with 640 and 1280 cells (sharp model); error of
@@ -59,7 +62,7 @@ from elastocap.dynamics import Mesh, SolverOptions, simulate
 from elastocap.statics import equilibria
 
 NAIVE_CELLS = 200
-DEFAULT_CASES = ("a", "b", "d640", "d1280", "t1000", "t1e4", "tb1000", "bb")
+DEFAULT_CASES = ("a", "b", "bd", "d640", "d1280", "t1000", "t1e4", "tb1000", "bb")
 #: bending stiffness of the bending rows
 BENDING = 1e-4
 
@@ -124,6 +127,16 @@ def case_b(repeat):
     ref = f4 + (f4 - f2) / 3.0
     err = abs(res.force[-1] / ref - 1)
     return row("b  dimple Gamma=100, H=5, 1e4", res, wall, cpu, f"|dF/F| vs Richardson: {err:.1e}"), (wall, cpu)
+
+
+def case_bd(repeat):
+    """Row ``bd``: ``simulate(100, 5, 1e4)`` with every default (film, output times)."""
+    res, wall, cpu = timed(repeat, lambda: simulate(100.0, 5.0, 1e4))
+    f2 = simulate(100.0, 5.0, 1e4, times=[1e4], mesh=res.mesh.refined(2)).force[-1]
+    f4 = simulate(100.0, 5.0, 1e4, times=[1e4], mesh=res.mesh.refined(4)).force[-1]
+    ref = f4 + (f4 - f2) / 3.0
+    err = abs(res.force[-1] / ref - 1)
+    return row("bd dimple, defaults (film, outputs)", res, wall, cpu, f"|dF/F| vs Richardson: {err:.1e}")
 
 
 def case_d(repeat, n):
@@ -233,6 +246,8 @@ def run_case(key, repeat, b_times=None):
         return case_b(repeat)
     if key == "a":
         return case_a(repeat), None
+    if key == "bd":
+        return case_bd(repeat), None
     if key in ("d640", "d1280"):
         return case_d(repeat, int(key[1:])), None
     if key == "t1000":

@@ -2,9 +2,10 @@
 
 import numpy as np
 import pytest
+from test_dynamics_scheme import random_state
 
 from elastocap.dynamics import Mesh, simulate
-from elastocap.dynamics.bdf import CRATE_DOWN, NEWTON_DIVERGENCE, BDF
+from elastocap.dynamics.bdf import BDF
 from elastocap.dynamics.discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
 from elastocap.dynamics.force_control import LoadDiscretization
 from elastocap.dynamics.kernels import band_lu, band_matrix, band_solve
@@ -12,8 +13,6 @@ from elastocap.dynamics.linsolve import _pentadiagonal_lu, _pentadiagonal_substi
 from elastocap.dynamics.newton_kernel import error_magnitude_kernel, membrane_jacobian
 from elastocap.dynamics.tangent_kernel import meniscus_tangent
 from elastocap.physics import Physics
-
-from test_dynamics_scheme import random_state
 
 MODELS = [Physics(film=0.0), Physics(film=2e-2, adhesion=0.7)]
 #: error weights of the Newton test (relative to the magnitude of the state)
@@ -84,8 +83,6 @@ def _newton_both_ways(disc, at, y, c):
         scale = SCALE * (1e-3 + disc.error_magnitude(y, at))
         results.append(bdf._newton(0.0, y, c, psi, lu, scale, 14) + (bdf.nniter,))
     return results
-
-
 
 
 @pytest.mark.parametrize("model", MODELS, ids=str)

@@ -273,11 +273,31 @@ class BDF:
         self._compiled = compiled
         self._ints = np.array([1, 0, 1, 0, 0, self.nfev, self.njev, 0, 0, 0, 0], dtype=np.int64)
         self._flts = np.array(
-            [self.t, self.h_abs, MAX_FACTOR, self.t_bound, self.max_step, self.rtol, float(self.atol), self.newton_tol, 0.0]
+            [
+                self.t,
+                self.h_abs,
+                MAX_FACTOR,
+                self.t_bound,
+                self.max_step,
+                self.rtol,
+                float(self.atol),
+                self.newton_tol,
+                0.0,
+            ]
         )
-        self._jac_arrays = (np.ascontiguousarray(J.band, dtype=float), np.array(J.U, dtype=float), np.array(J.V, dtype=float))
+        self._jac_arrays = (
+            np.ascontiguousarray(J.band, dtype=float),
+            np.array(J.U, dtype=float),
+            np.array(J.V, dtype=float),
+        )
         k = J.U.shape[1]
-        self._lu_arrays = (np.empty((7, n)), np.empty(n, dtype=np.int64), np.empty(n), np.empty((n, k)), np.empty((k, k)))
+        self._lu_arrays = (
+            np.empty((7, n)),
+            np.empty(n, dtype=np.int64),
+            np.empty(n),
+            np.empty((n, k)),
+            np.empty((k, k)),
+        )
         self._work = tuple(np.empty(n) for _ in range(5))
 
     def _compiled_step(self):
@@ -285,7 +305,9 @@ class BDF:
 
         ints, flts = self._ints, self._flts
         y_new = np.empty(self.y.size)
-        status = membrane_step(ints, flts, self.D, *self._compiled, self._jac_arrays, self._lu_arrays, self._work, y_new)
+        status = membrane_step(
+            ints, flts, self.D, *self._compiled, self._jac_arrays, self._lu_arrays, self._work, y_new
+        )
         self.order, self.n_equal_steps = int(ints[0]), int(ints[1])
         self.current_jac, self.want_jac = bool(ints[2]), bool(ints[3])
         self.nfev, self.njev, self.nlu, self.nniter = int(ints[5]), int(ints[6]), int(ints[7]), int(ints[8])

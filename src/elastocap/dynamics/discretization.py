@@ -76,16 +76,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..physics import PAPER, Physics
-from .kernels import band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel, jacobian_columns
-from .linsolve import StructuredFactor, structured_factor
+from .compiled_closure import CompiledMembrane
+from .kernels import border_kernel, cell_rates_kernel, jacobian_columns
+from .linsolve import BandFactor, BorderedFactor, structured_factor  # noqa: F401 (BandFactor re-exported)
 from .mesh import Mesh
 from .newton_kernel import (
-    GAP,
     error_magnitude_kernel,
-    gaps_and_area,
     membrane_jacobian,
     membrane_rates,
-    newton_iterate,
     state_summary,
 )
 
@@ -106,7 +104,7 @@ class ControlValues(NamedTuple):
     rate: float = 0.0
 
 
-class Discretization:
+class Discretization(CompiledMembrane):
     """The semi-discrete system ``dy/dt = rhs(y; controls)`` on a mesh (module docstring).
 
     Parameters
@@ -269,61 +267,6 @@ class Discretization:
         sdot = cell_rates_kernel(d, S, float(d_m), float(slope), np.nan, *self._kernel_args(at, href, hrate), rate)
         return rate, S, sdot
 
-    def compiled_meniscus(self, at: ControlValues):
-        """``(mode, load_slope)`` of this closure's meniscus condition for the compiled step
-        (:mod:`.newton_kernel`), or ``None`` if it has none: gap control unless a subclass
-        replaced :meth:`meniscus_condition` (and did not say how to compile it)."""
-        if type(self).meniscus_condition is Discretization.meniscus_condition:
-            return GAP, 0.0
-        return None
-
-    def compiled_arguments(self, at: ControlValues):
-        """``(par, geom)``, the arguments after ``d`` of :func:`.newton_kernel.membrane_rates` at
-        ``at``, or ``None`` when this closure's right-hand side is not the membrane's (the sheet's)."""
-        cached = self.__dict__.get("_compiled_at")
-        if cached is not None and cached[0] is at:  # Newton and the Jacobian ask at one t
-            return cached[1]
-        res = None
-        if type(self)._rhs_real is Discretization._rhs_real:
-            meniscus = self.compiled_meniscus(at)
-            res = None if meniscus is None else self._compiled_tuple(meniscus, at)
-        self._compiled_at = (at, res)
-        return res
-
-    def _compiled_tuple(self, meniscus, at):
-        href, hrate = self.reference(at)
-        film, a_eps, b_eps = self._film
-        par = np.array([*meniscus, href, hrate, self.gamma_ref, at.gamma, self._h, a_eps, b_eps, film], dtype=float)
-        geom = self.__dict__.get("_geom")
-        if geom is None:
-            geom = self._geom = np.zeros((6, self.n))
-            for row, values in enumerate(
-                (self._areas, self._grad1, self._inv_a1, self._w1, self._fi1, self._flux_q)
-            ):
-                geom[row, : values.size] = values
-        return par, geom
-
-    def compiled_step_arguments(self, at: ControlValues):
-        """``(par, geom)`` for whole compiled steps (:mod:`.bdf_kernel`: this closure's
-        right-hand side, Jacobian, factor and error weights, the membrane's), else ``None``."""
-        cls = type(self)
-        own = all(
-            getattr(cls, name) is getattr(Discretization, name)
-            for name in ("jacobian", "newton_factor", "error_magnitude", "gaps", "reference")
-        )
-        return self.compiled_arguments(at) if own else None
-
-    def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
-        """The simplified Newton iteration of :meth:`.bdf.BDF._newton` in one compiled call
-        (:func:`.newton_kernel.newton_iterate`): ``(converged, iterations, y, d)``, or ``None``
-        when this closure or factor has no compiled form (the integrator then iterates in Python)."""
-        res = self.compiled_arguments(at)
-        if res is None or type(LU) is not StructuredFactor:
-            return None
-        y, d = np.empty_like(y_predict), np.empty_like(y_predict)
-        converged, k = newton_iterate(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, LU.arrays, res, y, d)
-        return converged, k, y, d
-
     def rhs(self, y, at: ControlValues):
         """Right-hand side ``dd/dt`` of the semi-discrete system, same shape as ``y``."""
         y = np.asarray(y)
@@ -474,14 +417,6 @@ class Discretization:
         href, _ = self.reference(at)
         return href - self.gamma_ref * np.asarray(y, dtype=float)
 
-    def admissibility(self, y, at: ControlValues):
-        """``(H, min H, S)`` of a state in one compiled pass (:meth:`gaps`, :meth:`meniscus_area`;
-        ``min H`` NaN if a gap is not finite): what the solver checks after every step."""
-        d = np.ascontiguousarray(y, dtype=float)
-        H = np.empty(d.shape[0])
-        h_min, S = gaps_and_area(d, float(self.reference(at)[0]), self.gamma_ref, self._areas, H)
-        return H, h_min, S
-
     def error_magnitude(self, y, at: ControlValues) -> np.ndarray:
         """Per-unknown magnitude that the relative tolerance applies to.
 
@@ -612,55 +547,6 @@ class BorderedJacobian:
     def factor(self, c: float) -> "BorderedFactor":
         """LU of ``I - c J`` (banded LAPACK factorisation plus Woodbury)."""
         return BorderedFactor(self, c)
-
-
-class BandFactor:
-    """Banded LU of ``I - c B`` with partial pivoting (:func:`.kernels.band_lu`, LAPACK's
-    ``dgbtf2`` compiled: the LAPACK wrappers cost more in call overhead than the work at a few
-    hundred cells); reused while ``c`` and ``B`` are unchanged."""
-
-    def __init__(self, band, c: float):
-        n = band.shape[1]
-        self.n, self.c = n, c
-        self.kl = self.ku = kl = ku = band.shape[0] // 2  # 2: the membrane's _KL = _KU
-        ab = np.empty((2 * kl + ku + 1, n))
-        self.piv = np.empty(n, dtype=np.int64)
-        if not band_matrix(band, c, kl, ku, ab) or band_lu(ab, kl, ku, self.piv) != 0:
-            raise np.linalg.LinAlgError("banded Newton matrix is singular")
-        self.lu = ab
-
-    def solve(self, b):
-        x = np.array(b, dtype=float)  # a contiguous copy, solved in place
-        band_solve(self.lu, self.kl, self.ku, self.piv, x)
-        return x
-
-
-class BorderedFactor:
-    """Solver for ``(I - c J) x = r`` with ``J = B + U V^T`` (O(n) per solve).
-
-    Woodbury: with ``A0 = I - c B`` (banded LU), ``Z = A0^-1 U`` and the 2x2 capacitance
-    ``C = (I - c V^T Z)^-1``, ``x = A0^-1 r + c Z C V^T A0^-1 r``.  :meth:`rebordered` keeps the
-    banded LU and takes a new border.  Raises ``numpy.linalg.LinAlgError`` if singular.
-    """
-
-    def __init__(self, jac: BorderedJacobian, c: float, band_factor: BandFactor | None = None):
-        self.c = c
-        self.band = BandFactor(jac.band, c) if band_factor is None else band_factor
-        self.V = jac.V
-        self.Z = self.band.solve(jac.U)
-        cap = np.eye(2) - c * (jac.V.T @ self.Z)
-        det = cap[0, 0] * cap[1, 1] - cap[0, 1] * cap[1, 0]
-        if not np.isfinite(det) or det == 0.0:
-            raise np.linalg.LinAlgError("bordered Newton matrix is singular")
-        self.C = np.array([[cap[1, 1], -cap[0, 1]], [-cap[1, 0], cap[0, 0]]]) * (c / det)
-
-    def rebordered(self, jac: BorderedJacobian) -> "BorderedFactor":
-        """The factor of ``I - c J`` for ``jac`` with the same band (two banded solves)."""
-        return BorderedFactor(jac, self.c, self.band)
-
-    def solve(self, r) -> np.ndarray:
-        x = self.band.solve(r)
-        return x + self.Z @ (self.C @ (self.V.T @ x))
 
 
 def force_from_meniscus(h_m, r_m, gamma, hinf):

@@ -17,12 +17,17 @@ call each.  The tests check it against a dense solve, for band half-widths 2 and
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numba import njit
 
-from .kernels import band_lu, band_matrix
+from .kernels import band_lu, band_matrix, band_solve
 
-__all__ = ["StructuredFactor", "structured_factor"]
+if TYPE_CHECKING:
+    from .discretization import BorderedJacobian
+
+__all__ = ["StructuredFactor", "structured_factor", "BandFactor", "BorderedFactor"]
 
 
 @njit(cache=True, error_model="numpy")
@@ -261,3 +266,52 @@ class StructuredFactor:
 def structured_factor(jac, c: float) -> StructuredFactor:
     """``StructuredFactor(jac, c)``: the ``factor`` argument of :class:`.bdf.BDF`."""
     return StructuredFactor(jac, c)
+
+
+class BandFactor:
+    """Banded LU of ``I - c B`` with partial pivoting (:func:`.kernels.band_lu`, LAPACK's
+    ``dgbtf2`` compiled: the LAPACK wrappers cost more in call overhead than the work at a few
+    hundred cells); reused while ``c`` and ``B`` are unchanged."""
+
+    def __init__(self, band, c: float):
+        n = band.shape[1]
+        self.n, self.c = n, c
+        self.kl = self.ku = kl = ku = band.shape[0] // 2  # 2: the membrane's _KL = _KU
+        ab = np.empty((2 * kl + ku + 1, n))
+        self.piv = np.empty(n, dtype=np.int64)
+        if not band_matrix(band, c, kl, ku, ab) or band_lu(ab, kl, ku, self.piv) != 0:
+            raise np.linalg.LinAlgError("banded Newton matrix is singular")
+        self.lu = ab
+
+    def solve(self, b):
+        x = np.array(b, dtype=float)  # a contiguous copy, solved in place
+        band_solve(self.lu, self.kl, self.ku, self.piv, x)
+        return x
+
+
+class BorderedFactor:
+    """Solver for ``(I - c J) x = r`` with ``J = B + U V^T`` (O(n) per solve).
+
+    Woodbury: with ``A0 = I - c B`` (banded LU), ``Z = A0^-1 U`` and the 2x2 capacitance
+    ``C = (I - c V^T Z)^-1``, ``x = A0^-1 r + c Z C V^T A0^-1 r``.  :meth:`rebordered` keeps the
+    banded LU and takes a new border.  Raises ``numpy.linalg.LinAlgError`` if singular.
+    """
+
+    def __init__(self, jac: BorderedJacobian, c: float, band_factor: BandFactor | None = None):
+        self.c = c
+        self.band = BandFactor(jac.band, c) if band_factor is None else band_factor
+        self.V = jac.V
+        self.Z = self.band.solve(jac.U)
+        cap = np.eye(2) - c * (jac.V.T @ self.Z)
+        det = cap[0, 0] * cap[1, 1] - cap[0, 1] * cap[1, 0]
+        if not np.isfinite(det) or det == 0.0:
+            raise np.linalg.LinAlgError("bordered Newton matrix is singular")
+        self.C = np.array([[cap[1, 1], -cap[0, 1]], [-cap[1, 0], cap[0, 0]]]) * (c / det)
+
+    def rebordered(self, jac: BorderedJacobian) -> "BorderedFactor":
+        """The factor of ``I - c J`` for ``jac`` with the same band (two banded solves)."""
+        return BorderedFactor(jac, self.c, self.band)
+
+    def solve(self, r) -> np.ndarray:
+        x = self.band.solve(r)
+        return x + self.Z @ (self.C @ (self.V.T @ x))

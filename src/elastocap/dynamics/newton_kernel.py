@@ -26,7 +26,14 @@ from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
 from .tangent_kernel import tangent_columns, unpack_arguments
 
-__all__ = ["membrane_rates", "newton_iterate", "membrane_jacobian", "error_magnitude_kernel", "gaps_and_area", "state_summary"]
+__all__ = [
+    "membrane_rates",
+    "newton_iterate",
+    "membrane_jacobian",
+    "error_magnitude_kernel",
+    "gaps_and_area",
+    "state_summary",
+]
 
 #: gap control and force control (the ``mode`` argument)
 GAP, LOAD = 0, 1

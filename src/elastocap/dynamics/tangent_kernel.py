@@ -87,7 +87,9 @@ def _linearise_fluxes(d, P, frame, href, g, w, fi, flux_q, df, cdf, c3):
 def _tangent(d, td, tS, td_m, tslope, tframe, frame, S, k, rate, lin, res, tP, tout):
     """The tangent ``tout`` of the rates at frozen frame speed ``frame`` along ``(td, tS, td_m,
     tslope, tframe)`` from the linearisation ``lin``; returns the tangent of the kinematic ``Sdot``."""
-    _, _, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = unpack_arguments(*res)
+    _, _, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = unpack_arguments(
+        *res
+    )
     Pc, fp, df, cdf, c3, sdot_coef = lin
     n = d.shape[0]
     tk = -k * tS / S
