@@ -44,6 +44,24 @@ robust numbers.  ``--base DIR`` runs every row also with the code of another che
 code case by case, and prints the before/after table.
 
 Run: ``python benchmarks/dynamics.py [--repeat 3] [--cases b,d640,t1000] [--base DIR]``.
+
+Recorded: the compiled step (``elastocap.dynamics.newton_kernel``, ``bdf_kernel``) against the
+Python step of the commit before it, ``--base`` (CPU s, median of 3, d640 of 1; 2-core machine
+shared with other jobs, load average 3-6)::
+
+    case                                 cpu before  cpu after  steps before/after  accuracy before / after
+    b  dimple Gamma=100, H=5, 1e4        0.147       0.049      562 / 562           |dF/F| vs Richardson 7.6e-07 / 7.7e-07
+    bd dimple, defaults (film, outputs)  0.201       0.066      567 / 568           |dF/F| vs Richardson 6.7e-07 / 6.7e-07
+    a  Gamma=1, H=5, t<=1e-2             0.042       0.018      286 / 286           max |dF/F| 1.3e-06 / 1.3e-06
+    d  late dimple to 1e7, 640 cells     0.411       0.199      1361 / 1361         F_inf-F vs Richardson 2.4e-02 / 2.5e-02 (*)
+    t  touchdown Gamma=1000, H=5, 1e4    0.755       0.252      2804 / 2806         F/F_stat-1 -9.60e-03 / -9.60e-03; 5.1x / 5.2x row b
+    t  touchdown Gamma=10000, H=10, 1e4  0.973       0.334      3602 / 3613         F/F_stat-1 -1.12e-02 / -1.12e-02
+    bb dimple, beta=1e-4 (Python step)   0.239       0.212      595 / 595           |dF/F| vs Richardson 4.2e-06 / 4.2e-06
+    tb touchdown, beta=1e-4 (Python)     1.026       0.988      2282 / 2269         |dF/F| vs 2x cells 2.6e-05 / 2.1e-05
+
+(*) F(1e7) moved by 6e-10 (640 cells) and 8e-9 (1280 cells) relative, far inside the run's
+rtol = 1e-6; the figure is the relative error of the 3e-5 difference F_inf - F, so 2e-8 of F
+shows in its second digit.
 """
 
 from __future__ import annotations

@@ -24,7 +24,16 @@ measurements on this problem made decisive:
   long) and after a slowly converging step (:data:`NEWTON_MAXITER_STALE`, :data:`SLOW_NEWTON`);
 * the per-step vector work (prediction, the Newton update and its norm, the rescaling and
   update of the differences, the error norms) is compiled (numba), one call each: on a few
-  hundred unknowns a numpy expression costs more in call overhead than in arithmetic.
+  hundred unknowns a numpy expression costs more in call overhead than in arithmetic;
+* the simplified Newton iteration can be one compiled call (``newton``: residual, bordered
+  solve, update, convergence test), and for the membrane under constant controls the whole
+  step is (``compiled``: :func:`.bdf_kernel.membrane_step`, this algorithm decision for
+  decision).  Measured on the dimple Gamma = 100, H_inf = 5 to t = 1e4 (320 cells, default film
+  and outputs; CPU s, medians, same invocation): Python step with compiled kernels 0.201,
+  compiled Newton loop ~0.09, compiled step 0.066, at 568 steps and 2024 Newton iterations as
+  before to a few and the same force error (6.7e-7 against Richardson): the ~100 Python calls
+  of a step cost more than its ~75 us of arithmetic (:data:`.solver.MEASURED_COMPILED`).  The
+  sheet, force control and time-dependent controls run the Python step.
 
 A failed step is a status, not an exception (``step()`` returns ``(False, message)``); the
 counters ``nfev``, ``njev``, ``nlu``, ``nrefresh``, ``nniter`` (Newton iterations) and the

@@ -15,7 +15,9 @@ the integrator produces has volume 1 to round-off, whatever the step.
 The flat start is inconsistent with the meniscus curvature condition, so the first step is
 tiny (``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
 
-Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`MEASURED`.
+Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`MEASURED` and,
+for the compiled step (:mod:`.bdf_kernel`, used for the membrane under constant controls), in
+:data:`MEASURED_COMPILED`.
 """
 
 from __future__ import annotations
@@ -89,6 +91,26 @@ b  dimple Gamma=100, H=5, 1e4        0.742     0.223    562    1980   3.52      
 t  touchdown Gamma=1000, H=5, 1e4    3.169     0.912    2804   9581   3.42         1340  8            F/F_stat-1 = -9.60e-03; cpu 4.1x row b
 t  touchdown Gamma=10000, H=10, 1e4  4.517     1.165    3602   12708  3.53         1637  33           F/F_stat-1 = -1.12e-02; cpu 5.2x row b
 a  Gamma=1, H=5, t<=1e-2             0.207     0.055    286    592    2.07         2     0            max |dF/F|, t>=1e-6: 1.3e-06
+"""
+#: The compiled step (:mod:`.newton_kernel`: the simplified-Newton iteration, the right-hand side
+#: and the tangent Jacobian each one call; :mod:`.bdf_kernel`: the whole BDF step of the membrane
+#: under constant controls one call), ``benchmarks/dynamics.py --base`` against the Python step
+#: in the same invocation, alternating case by case: CPU seconds (``time.process_time``), median
+#: of 3 runs, 2-core machine shared by other jobs (load average 3-6).  Row ``bd`` is
+#: ``simulate(100, 5, 1e4)`` with every default (the film, 283 output times).  Steps, iterations
+#: and Jacobians are those of the Python step to a few (round-off of reordered sums); no accuracy
+#: figure changed beyond its last digit.  The touchdown stays ~5x row b: its steps (2806 against
+#: 562) are not bought by the tolerance (rtol 1e-8 takes 3090) but by the contact front crossing
+#: cells (h/t ~ 3e-3 for 1 < t < 1e3 at rtol 1e-6 and 1e-8 alike); the step's cost is now the same.
+MEASURED_COMPILED = """
+case                                 cpu before [s]  cpu after [s]  steps before/after  accuracy before/after
+b  dimple Gamma=100, H=5, 1e4        0.147           0.049          562 / 562           |dF/F| vs Richardson 7.6e-07 / 7.7e-07
+bd dimple, defaults (film, outputs)  0.201           0.066          567 / 568           |dF/F| vs Richardson 6.7e-07 / 6.7e-07
+a  Gamma=1, H=5, t<=1e-2             0.042           0.018          286 / 286           max |dF/F| 1.3e-06 / 1.3e-06
+t  touchdown Gamma=1000, H=5, 1e4    0.755           0.252          2804 / 2806         F/F_stat-1 -9.60e-03 / -9.60e-03 (5.1x / 5.2x row b)
+t  touchdown Gamma=10000, H=10, 1e4  0.973           0.334          3602 / 3613         F/F_stat-1 -1.12e-02 / -1.12e-02
+bb dimple, beta=1e-4 (Python step)   0.239           0.212          595 / 595           |dF/F| vs Richardson 4.2e-06 / 4.2e-06
+tb touchdown, beta=1e-4 (Python)     1.026           0.988          2282 / 2269         |dF/F| vs 2x cells 2.6e-05 / 2.1e-05
 """
 #: Where the touchdown's steps go (Gamma = 1000, H_inf = 5, 320 cells, after): ~600 of the 2800
 #: climb back from ``FIRST_STEP`` after the four remeshes (seal at t = 1e-3, unseal at 117, seal
