@@ -10,7 +10,7 @@ from elastocap.dynamics.discretization import COMPLEX_STEP, BorderedJacobian, Co
 from elastocap.dynamics.force_control import LoadDiscretization
 from elastocap.dynamics.kernels import band_lu, band_matrix, band_solve
 from elastocap.dynamics.linsolve import _pentadiagonal_lu, _pentadiagonal_substitute
-from elastocap.dynamics.newton_kernel import error_magnitude_kernel, membrane_jacobian
+from elastocap.dynamics.newton_kernel import error_magnitude_kernel, membrane_jacobian, membrane_jacobian_complex
 from elastocap.dynamics.tangent_kernel import meniscus_tangent
 from elastocap.physics import Physics
 
@@ -122,7 +122,7 @@ def test_tangent_jacobian_is_the_complex_step_jacobian(model, dimple):
     got = []
     for complex_step in (False, True):
         band, U, V = np.empty((5, disc.n)), np.empty((disc.n, 2)), np.empty((disc.n, 2))
-        membrane_jacobian(y, COMPLEX_STEP, 5, res, band, U, V, complex_step)
+        (membrane_jacobian_complex if complex_step else membrane_jacobian)(y, COMPLEX_STEP, 5, res, band, U, V)
         got.append((band, U, V))
     for tangent, cstep in zip(*got):
         assert np.max(np.abs(tangent - cstep)) <= 1e-13 * np.max(np.abs(cstep))

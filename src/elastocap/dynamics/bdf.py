@@ -152,7 +152,11 @@ def _change_D(D, order, factor):
     U = np.empty((k, k))
     _change_matrix(order, factor, R)
     _change_matrix(order, 1.0, U)
-    RU = R @ U
+    RU = np.zeros((k, k))  # R @ U by loops (k <= 6; numba's matmul compiles BLAS for seconds)
+    for a in range(k):
+        for b in range(k):
+            for m in range(k):
+                RU[a, b] += R[a, m] * U[m, b]
     n = D.shape[1]
     old = D[:k].copy()
     for r in range(k):

@@ -10,6 +10,13 @@ and the controls are constant (the right-hand side of every attempt is then know
 calling Python); the sheet, force control and time-dependent controls keep the Python step.
 The tests check that both steppers take the same steps to round-off.
 
+Compile cost (numba, ``cache=True``: once per installation): the first dimple run with an empty
+cache took 11.5 s CPU before the compiled kernels, 18 s with the compiled Newton loop and
+Jacobian and 23-29 s with this step (shared machine, load 5-17; warm: 0.21, 0.10, 0.07 s).  Of
+that, numba's shape-error path of a slice assignment, BLAS ``matmul`` and LAPACK ``inv`` cost
+~8 s and are written as loops here and in :mod:`.bdf`, :mod:`.linsolve`; calls between kernels
+pass ``int64``/``float64`` (not literals) so that each kernel compiles once for both steppers.
+
 State: ``ints = [order, n_equal_steps, current_jac, want_jac, have_lu, nfev, njev, nlu,
 nniter, nrejected, nnewton_fail]``, ``flts = [t, h_abs, growth_cap, t_bound, max_step, rtol,
 atol, newton_tol, t_old]``; the differences ``D``, the Jacobian ``(band, U, V)`` and the factor
@@ -57,7 +64,8 @@ _NCOLOURS = 5
 @njit(cache=True, error_model="numpy")
 def _jacobian(ints, y, par, geom, jac):
     band, U, V = jac
-    membrane_jacobian(y, COMPLEX_STEP, _NCOLOURS, (par, geom), band, U, V)
+    # typed int64 / float64 as from Python, not as literals: one compiled version serves both
+    membrane_jacobian(y, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), (par, geom), band, U, V)
     ints[_NJEV] += 1
     ints[_CURRENT], ints[_WANT], ints[_HAVE_LU] = 1, 0, 0
 
@@ -78,15 +86,16 @@ def _attempt(ints, flts, D, h, par, geom, jac, lu, work):
     if ints[_WANT]:
         _jacobian(ints, y_predict, par, geom, jac)
     tol = max(flts[_NTOL], NEWTON_TOL_FRACTION / _ERROR_CONST[order])
+    half = np.int64(2)  # the membrane's band half-width (int64, as StructuredFactor passes it)
     while True:
         if not ints[_HAVE_LU]:
             ints[_NLU] += 1
-            if not _factor(band, c, 2, 2, U, V, ab, piv, dinv, Z, K):
+            if not _factor(band, c, half, half, U, V, ab, piv, dinv, Z, K):
                 return False, 0
             ints[_HAVE_LU] = 1
         maxiter = NEWTON_MAXITER if ints[_CURRENT] else NEWTON_MAXITER_STALE
         converged, k = newton_iterate(
-            y_predict, psi, c, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN, (ab, 2, 2, piv, dinv, Z, K, V),
+            y_predict, psi, c, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN, (ab, half, half, piv, dinv, Z, K, V),
             (par, geom), y, d,
         )  # fmt: skip
         ints[_NNITER] += k
@@ -169,7 +178,9 @@ def membrane_step(ints, flts, D, par, geom, jac, lu, work, y_out):
         break
     ints[_NEQUAL] += 1
     flts[_TOLD], flts[_T], flts[_H] = t, t_new, h_abs
-    y_out[:] = work[3]
+    y_new = work[3]
+    for i in range(y_out.shape[0]):  # (a slice assignment compiles numba's shape-error path)
+        y_out[i] = y_new[i]
     if not ints[_CURRENT] and n_iter >= SLOW_NEWTON:
         ints[_WANT] = 1
     ints[_CURRENT] = 0

@@ -162,11 +162,43 @@ def _border(ab, kl, ku, piv, dinv, c, U, V, Z, K):
         K[0, 0], K[0, 1] = cap[1, 1] * c / det, -cap[0, 1] * c / det
         K[1, 0], K[1, 1] = -cap[1, 0] * c / det, cap[0, 0] * c / det
         return True
-    inv = np.linalg.inv(cap)
+    return _scaled_inverse(cap, c, K)
+
+
+@njit(cache=True, error_model="numpy")
+def _scaled_inverse(A, c, K):
+    """``K = c A^-1`` by Gauss-Jordan with partial pivoting (the capacitance is k x k, k a few;
+    LAPACK's ``inv`` through numba compiled for seconds, at every cold start); False if ``A`` is
+    singular or an entry is not finite.  ``A`` is overwritten."""
+    k = A.shape[0]
     for a in range(k):
         for b in range(k):
-            K[a, b] = c * inv[a, b]
-    return np.all(np.isfinite(K))
+            K[a, b] = c if a == b else 0.0
+    for j in range(k):
+        p = j
+        for r in range(j + 1, k):
+            if abs(A[r, j]) > abs(A[p, j]):
+                p = r
+        if not (A[p, j] != 0.0 and abs(A[p, j]) < np.inf):
+            return False
+        for col in range(k):
+            A[j, col], A[p, col] = A[p, col], A[j, col]
+            K[j, col], K[p, col] = K[p, col], K[j, col]
+        inv = 1.0 / A[j, j]
+        for col in range(k):
+            A[j, col] *= inv
+            K[j, col] *= inv
+        for r in range(k):
+            if r != j:
+                f = A[r, j]
+                for col in range(k):
+                    A[r, col] -= f * A[j, col]
+                    K[r, col] -= f * K[j, col]
+    for a in range(k):
+        for b in range(k):
+            if not abs(K[a, b]) < np.inf:
+                return False
+    return True
 
 
 @njit(cache=True, error_model="numpy")

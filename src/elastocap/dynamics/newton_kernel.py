@@ -30,6 +30,7 @@ __all__ = [
     "membrane_rates",
     "newton_iterate",
     "membrane_jacobian",
+    "membrane_jacobian_complex",
     "error_magnitude_kernel",
     "gaps_and_area",
     "state_summary",
@@ -137,38 +138,60 @@ def newton_iterate(
 
 
 @njit(cache=True, error_model="numpy")
-def membrane_jacobian(y, eps, ncolours, res, band, U, V, complex_step=False):
-    """``J = band + U V^T`` at ``y`` (``Discretization.jacobian``): ``ncolours``
-    colours for the band, the ``S`` and the ``Sdot`` columns at frozen ``S``, ``Sdot``, and the
-    rank-two border ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``.
-    The columns are tangents in real arithmetic (:func:`.tangent_kernel.tangent_columns`), or
-    with ``complex_step`` complex steps of size ``eps`` (:func:`.kernels.jacobian_columns`)."""
+def _complex_columns(y, S0, sdot0, eps, ncolours, res, band, D, dK):
+    """The columns of :func:`membrane_jacobian` by complex steps (:func:`.kernels.jacobian_columns`)."""
     mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
         unpack_arguments(*res)
     )
-    n = y.shape[0]
-    ncol = ncolours + 2
+    n, ncol = y.shape[0], ncolours + 2
+    d_m = np.empty(ncol, dtype=np.complex128)
+    slope = np.empty(ncol, dtype=np.complex128)
+    for k in range(ncol):
+        last = complex(y[n - 1])
+        if k == (n - 1) % ncolours:
+            last += 1j * eps
+        Sb = complex(S0)
+        if k == ncolours:
+            Sb += 1j * eps
+        d_m[k], slope[k] = _meniscus(mode, load_slope, last, np.sqrt(Sb), last_gap)
+    jacobian_columns(
+        y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap,
+        a_eps, b_eps, film, band, D, dK,
+    )  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_jacobian(y, eps, ncolours, res, band, U, V):
+    """``J = band + U V^T`` at ``y`` (``Discretization.jacobian``): ``ncolours`` colours for the
+    band, the ``S`` and the ``Sdot`` columns at frozen ``S``, ``Sdot``, and the rank-two border
+    ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``; the columns are
+    tangents in real arithmetic (:func:`.tangent_kernel.tangent_columns`; ``eps`` unused)."""
+    n, ncol = y.shape[0], ncolours + 2
     rate = np.empty(n)
     S0, sdot0 = membrane_rates(y, *res, rate)
-    D = np.empty((n, ncol))
-    dK = np.empty(ncol)
-    if complex_step:
-        d_m = np.empty(ncol, dtype=np.complex128)
-        slope = np.empty(ncol, dtype=np.complex128)
-        for k in range(ncol):
-            last = complex(y[n - 1])
-            if k == (n - 1) % ncolours:
-                last += 1j * eps
-            Sb = complex(S0)
-            if k == ncolours:
-                Sb += 1j * eps
-            d_m[k], slope[k] = _meniscus(mode, load_slope, last, np.sqrt(Sb), last_gap)
-        jacobian_columns(
-            y, S0, d_m, slope, sdot0, eps, ncolours, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap,
-            a_eps, b_eps, film, band, D, dK,
-        )  # fmt: skip
-    else:
-        tangent_columns(y, S0, sdot0, rate, ncolours, res, band, D, dK)
+    D, dK = np.empty((n, ncol)), np.empty(ncol)
+    tangent_columns(y, S0, sdot0, rate, ncolours, res, band, D, dK)
+    _border_columns(S0, D, dK, ncolours, res, U, V)
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_jacobian_complex(y, eps, ncolours, res, band, U, V):
+    """:func:`membrane_jacobian` with complex-step columns of size ``eps`` (the reference of the
+    tests; a separate function, so that the complex kernels compile only when asked for)."""
+    n, ncol = y.shape[0], ncolours + 2
+    rate = np.empty(n)
+    S0, sdot0 = membrane_rates(y, *res, rate)
+    D, dK = np.empty((n, ncol)), np.empty(ncol)
+    _complex_columns(y, S0, sdot0, eps, ncolours, res, band, D, dK)
+    _border_columns(S0, D, dK, ncolours, res, U, V)
+
+
+@njit(cache=True, error_model="numpy")
+def _border_columns(S0, D, dK, ncolours, res, U, V):
+    """The rank-two border from the ``S`` and ``Sdot`` columns and the gradient ``dK``."""
+    par, geom = res
+    g, areas = par[4], geom[0]
+    n, ncol = D.shape
     dS = 2.0 * np.pi * g * S0 * S0
     for i in range(n):
         wi = dS * areas[i]
