@@ -24,7 +24,16 @@ measurements on this problem made decisive:
   long) and after a slowly converging step (:data:`NEWTON_MAXITER_STALE`, :data:`SLOW_NEWTON`);
 * the per-step vector work (prediction, the Newton update and its norm, the rescaling and
   update of the differences, the error norms) is compiled (numba), one call each: on a few
-  hundred unknowns a numpy expression costs more in call overhead than in arithmetic.
+  hundred unknowns a numpy expression costs more in call overhead than in arithmetic;
+* the simplified Newton iteration can be one compiled call (``newton``: residual, bordered
+  solve, update, convergence test), and for the membrane under constant controls the whole
+  step is (``compiled``: :func:`.bdf_kernel.membrane_step`, this algorithm decision for
+  decision).  Measured on the dimple Gamma = 100, H_inf = 5 to t = 1e4 (320 cells, default film
+  and outputs; CPU s, medians, same invocation): Python step with compiled kernels 0.201,
+  compiled Newton loop ~0.09, compiled step 0.066, at 568 steps and 2024 Newton iterations as
+  before to a few and the same force error (6.7e-7 against Richardson): the ~100 Python calls
+  of a step cost more than its ~75 us of arithmetic (:data:`.solver.MEASURED_COMPILED`).  The
+  sheet, force control and time-dependent controls run the Python step.
 
 A failed step is a status, not an exception (``step()`` returns ``(False, message)``); the
 counters ``nfev``, ``njev``, ``nlu``, ``nrefresh``, ``nniter`` (Newton iterations) and the
@@ -143,7 +152,11 @@ def _change_D(D, order, factor):
     U = np.empty((k, k))
     _change_matrix(order, factor, R)
     _change_matrix(order, 1.0, U)
-    RU = R @ U
+    RU = np.zeros((k, k))  # R @ U by loops (k <= 6; numba's matmul compiles BLAS for seconds)
+    for a in range(k):
+        for b in range(k):
+            for m in range(k):
+                RU[a, b] += R[a, m] * U[m, b]
     n = D.shape[1]
     old = D[:k].copy()
     for r in range(k):
@@ -152,6 +165,19 @@ def _change_D(D, order, factor):
             for j in range(k):
                 s += RU[j, r] * old[j, i]
             D[r, i] = s
+
+
+@njit(cache=True)
+def _interpolate(D, order, t, h, s, out):
+    """``out = D_0 + sum_j D_j prod_{m<j} (s - (t - m h)) / ((m + 1) h)``, the dense output."""
+    n = D.shape[1]
+    for i in range(n):
+        out[i] = D[0, i]
+    p = 1.0
+    for j in range(order):
+        p *= (s - (t - h * j)) / (h * (1 + j))
+        for i in range(n):
+            out[i] += D[j + 1, i] * p
 
 
 @njit(cache=True)
@@ -190,6 +216,17 @@ class BDF:
     factor : callable(J, c) -> object with ``solve(b)``, optional
         Factorisation of ``I - c J`` (default ``J.factor(c)``), e.g.
         :func:`.linsolve.structured_factor`.
+    newton : callable, optional
+        ``newton(t, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down)``: the
+        whole simplified-Newton iteration of :meth:`_newton` (same test, same constants) in one
+        call, returning ``(converged, iterations, y, d)`` -- or ``None``, and the iteration runs
+        in Python (e.g. :meth:`.discretization.Discretization.newton_iteration`, compiled).
+    compiled : tuple, optional
+        ``(par, geom)`` of a membrane with constant controls
+        (:meth:`.discretization.Discretization.compiled_step_arguments`): every step is then
+        one compiled call, :func:`.bdf_kernel.membrane_step` (the same algorithm; ``fun``,
+        ``jac``, ``factor``, ``newton`` and ``magnitude`` serve the first right-hand side and
+        Jacobian only).  Needs a scalar ``atol`` and no ``refresh``.
     """
 
     def __init__(
@@ -207,8 +244,10 @@ class BDF:
         max_step=np.inf,
         refresh=None,
         factor=None,
+        newton=None,
+        compiled=None,
     ):
-        self.fun, self.jac, self.refresh = fun, jac, refresh
+        self.fun, self.jac, self.refresh, self.newton = fun, jac, refresh, newton
         self.factor = factor if factor is not None else (lambda J, c: J.factor(c))
         self.t = float(t0)
         self.y = np.array(y0, dtype=float)
@@ -235,6 +274,64 @@ class BDF:
         self.want_jac = False  # evaluate a fresh Jacobian at the next attempt
         self.LU = None
         self.t_old = None
+        self._compiled = None
+        if compiled is not None and refresh is None and np.ndim(atol) == 0:
+            self._compile_state(compiled)
+
+    # ----------------------------------------------------------------- compiled stepping
+    def _compile_state(self, compiled):
+        """The state arrays of :func:`.bdf_kernel.membrane_step` (its module docstring)."""
+        n = self.y.size
+        J = self.J
+        self._compiled = compiled
+        self._ints = np.array([1, 0, 1, 0, 0, self.nfev, self.njev, 0, 0, 0, 0], dtype=np.int64)
+        self._flts = np.array(
+            [
+                self.t,
+                self.h_abs,
+                MAX_FACTOR,
+                self.t_bound,
+                self.max_step,
+                self.rtol,
+                float(self.atol),
+                self.newton_tol,
+                0.0,
+            ]
+        )
+        self._jac_arrays = (
+            np.ascontiguousarray(J.band, dtype=float),
+            np.array(J.U, dtype=float),
+            np.array(J.V, dtype=float),
+        )
+        k = J.U.shape[1]
+        self._lu_arrays = (
+            np.empty((7, n)),
+            np.empty(n, dtype=np.int64),
+            np.empty(n),
+            np.empty((n, k)),
+            np.empty((k, k)),
+        )
+        self._work = tuple(np.empty(n) for _ in range(5))
+
+    def _compiled_step(self):
+        from .bdf_kernel import STEP_TOO_SMALL, membrane_step
+
+        ints, flts = self._ints, self._flts
+        y_new = np.empty(self.y.size)
+        status = membrane_step(
+            ints, flts, self.D, *self._compiled, self._jac_arrays, self._lu_arrays, self._work, y_new
+        )
+        self.order, self.n_equal_steps = int(ints[0]), int(ints[1])
+        self.current_jac, self.want_jac = bool(ints[2]), bool(ints[3])
+        self.nfev, self.njev, self.nlu, self.nniter = int(ints[5]), int(ints[6]), int(ints[7]), int(ints[8])
+        self.nrejected, self.nnewton_fail = int(ints[9]), int(ints[10])
+        self.h_abs, self.growth_cap = float(flts[1]), float(flts[2])
+        if status == STEP_TOO_SMALL:
+            t = self.t
+            return False, f"step size {self.h_abs:.3g} below the spacing of floating-point numbers at t = {t:.6g}"
+        self.naccepted += 1
+        self.t_old, self.t, self.y = float(flts[8]), float(flts[0]), y_new
+        return True, None
 
     # ----------------------------------------------------------------- helpers
     def _f(self, t, y):
@@ -265,12 +362,18 @@ class BDF:
         Unlike a test that extrapolates ``rate^k / (1 - rate)``, it accepts an increment that has
         reached the round-off floor of the residual, where the measured rate is noise.
         """
+        tol = max(self.newton_tol, NEWTON_TOL_FRACTION / _ERROR_CONST[self.order])
+        if self.newton is not None:
+            got = self.newton(t_new, y_predict, psi, c, LU, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN)
+            if got is not None:
+                self.nniter += got[1]
+                self.nfev += got[1]
+                return got
         d = np.zeros_like(y_predict)
         y = y_predict.copy()
         r = self._rhs
         dy_norm_old = None
         crate = 1.0
-        tol = max(self.newton_tol, NEWTON_TOL_FRACTION / _ERROR_CONST[self.order])
         for k in range(maxiter):
             self.nniter += 1
             f = self._f(t_new, y)
@@ -323,6 +426,8 @@ class BDF:
 
     def step(self):
         """Advance by one accepted step; returns ``(True, None)`` or ``(False, message)``."""
+        if self._compiled is not None:
+            return self._compiled_step()
         t, D = self.t, self.D
         min_step = 10.0 * abs(math.nextafter(t, math.inf) - t)
         h_abs = self.h_abs
@@ -403,13 +508,12 @@ class BDF:
 
     def dense_output(self):
         """Interpolant ``y(t)`` on the last step ``[t_old, t]`` (backward-difference polynomial)."""
-        order, h = self.order, self.h_abs
-        t_shift = self.t - h * np.arange(order)
-        denom = h * (1 + np.arange(order))
+        order, h, t = self.order, self.h_abs, self.t
         D = self.D[: order + 1].copy()
 
         def interp(s):
-            p = np.cumprod((s - t_shift) / denom)
-            return D[0] + D[1:].T @ p
+            out = np.empty(D.shape[1])
+            _interpolate(D, order, t, h, float(s), out)
+            return out
 
         return interp

@@ -76,9 +76,16 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..physics import PAPER, Physics
-from .kernels import band_lu, band_matrix, band_solve, border_kernel, cell_rates_kernel, jacobian_columns
-from .linsolve import structured_factor
+from .compiled_closure import CompiledMembrane
+from .kernels import border_kernel, cell_rates_kernel, jacobian_columns
+from .linsolve import BandFactor, BorderedFactor, structured_factor  # noqa: F401 (BandFactor re-exported)
 from .mesh import Mesh
+from .newton_kernel import (
+    error_magnitude_kernel,
+    membrane_jacobian,
+    membrane_rates,
+    state_summary,
+)
 
 __all__ = ["Discretization", "BorderedJacobian", "ControlValues", "COMPLEX_STEP", "force_from_meniscus"]
 
@@ -97,7 +104,7 @@ class ControlValues(NamedTuple):
     rate: float = 0.0
 
 
-class Discretization:
+class Discretization(CompiledMembrane):
     """The semi-discrete system ``dy/dt = rhs(y; controls)`` on a mesh (module docstring).
 
     Parameters
@@ -249,10 +256,14 @@ class Discretization:
     def _rhs_real(self, d, at: ControlValues):
         """``(rates, S, Sdot)`` of one real state by the compiled kernel (:mod:`.kernels`); the
         arithmetic of :meth:`fields` and :meth:`cell_rates`."""
+        rate = np.empty(self.n)
+        res = self.compiled_arguments(at)
+        if res is not None:
+            S, sdot = membrane_rates(np.ascontiguousarray(d, dtype=float), *res, rate)
+            return rate, S, sdot
         href, hrate = self.reference(at)
         S = 1.0 / (np.pi * (href - 2.0 * self.gamma_ref * (self._areas @ d)))
         d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)  # nan for a bad iterate
-        rate = np.empty(self.n)
         sdot = cell_rates_kernel(d, S, float(d_m), float(slope), np.nan, *self._kernel_args(at, href, hrate), rate)
         return rate, S, sdot
 
@@ -286,7 +297,12 @@ class Discretization:
         five colours for the band, the ``S`` column, the ``Sdot`` column.
         """
         n, eps = self.n, COMPLEX_STEP
-        y = np.asarray(y, dtype=float)
+        y = np.ascontiguousarray(y, dtype=float)
+        res = self.compiled_arguments(at)
+        if res is not None:  # the same in one compiled call
+            band, U, V = np.empty((2 * _KL + 1, n)), np.empty((n, 2)), np.empty((n, 2))
+            membrane_jacobian(y, eps, _NCOLOURS, res, band, U, V)
+            return BorderedJacobian(band, U, V)
         href, hrate = self.reference(at)
         S0 = self.meniscus_area(y, at)
         ncol = _NCOLOURS + 2
@@ -412,8 +428,10 @@ class Discretization:
         starts of Gamma = 1, 100, 1000, 1e4: against relative control of every cell's deflection
         this halves the steps to t = 1e-2 at the same force error (~1e-6 at rtol = 1e-6).
         """
-        d = np.asarray(y, dtype=float)
-        return np.minimum(np.max(np.abs(d)), np.abs(self.gaps(d, at)) / self.gamma_ref)
+        d = np.ascontiguousarray(y, dtype=float)
+        out = np.empty(d.shape[0])
+        error_magnitude_kernel(d, float(self.reference(at)[0]), self.gamma_ref, out)
+        return out
 
     def state(self, at: ControlValues, *, heights=None, deflection=None, hinf=None):
         """State of cell gaps ``heights`` -- or, keeping every digit of a small deflection, of
@@ -446,25 +464,49 @@ class Discretization:
 
     # ------------------------------------------------------------ diagnostics
     def diagnostics(self, y, at: ControlValues) -> dict:
-        """Force, meniscus data and gaps of a state (scalars)."""
-        Y = np.asarray(y, dtype=float)[:, None]
-        S, H, d_m, h_m, P, R = self.fields(Y, at)
-        r, hm = float(R[0]), float(h_m[0])
-        hinf = self.hinf_of(y, at)
+        """Force, meniscus data and gaps of a state (scalars).
+
+        ``force_pressure`` integrates the curvature pressure ``P + Pi(H) = (Gamma_ref/Gamma)
+        lap_xi(d)/S`` of :meth:`fields` (here on the 1-D state: the solver asks at every output).
+        """
+        d = np.ascontiguousarray(y, dtype=float)
+        g = self.gamma_ref
         href, _ = self.reference(at)
+        # the sums of the volume by numpy's dot (its blocked accumulation keeps them to ~1e-15)
+        S = float(self.meniscus_area(d, at))
+        vol = float(self._areas @ (href - g * d))
+        res = self.compiled_arguments(at)
+        if res is not None:  # one compiled pass (newton_kernel.state_summary)
+            d_m, h_min, h_center, curv = state_summary(d, S, *res)
+        else:
+            d_m, h_min, h_center, curv = self._summary(d, S, at, href)
+        r = float(np.sqrt(S))  # NaN, not an exception, for a state without a meniscus
+        hinf = self.hinf_of(y, at)
         # (2 pi/Gamma)(H_M - H_inf)/log R_M with H_M - H_inf = (href - hinf) - Gamma_ref d_M
-        deflection_m = self.gamma_ref * float(d_m[0]) - (href - hinf)
-        pi_h = self.contact.disjoining_pressure(H[:, 0])
+        deflection_m = g * float(d_m) - (href - hinf)
         return {
             "force": float(-2.0 * np.pi / at.gamma * deflection_m / np.log(r)),
-            "force_pressure": float(-2.0 * np.pi * r**2 * (self._A[:, 0] @ (P[:, 0] + pi_h))),
+            "force_pressure": float(-2.0 * np.pi * S * curv),
             "r_m": r,
-            "h_m": hm,
-            "h_center": float(H[0, 0]),
-            "h_min": float(min(H[:, 0].min(), hm)),
-            "volume": self.volume(Y[:, 0], at),
+            "h_m": float(href - g * d_m),
+            "h_center": float(h_center),
+            "h_min": float(h_min),
+            "volume": float(2.0 * np.pi * S * vol),
             "hinf": hinf,
         }
+
+    def _summary(self, d, S, at, href):
+        """:func:`.newton_kernel.state_summary` in numpy, for closures without a compiled form."""
+        g = self.gamma_ref
+        d_m, slope = self.meniscus_condition(d[-1], np.sqrt(S), at, href)
+        H = href - g * d
+        flux = np.empty(self.n + 1)
+        flux[0] = 0.0
+        flux[1:-1] = self._grad1 * np.diff(d)
+        flux[-1] = slope  # faces[-1] == 1
+        curvature = (g / at.gamma) * np.diff(flux) * self._inv_a1 / S
+        h_min = min(float(H.min()), float(href - g * d_m))
+        return float(d_m), h_min, float(H[0]), float(self._areas @ curvature)
 
     def profile(self, y, at: ControlValues):
         """Node positions ``R = R_M xi`` and heights ``H`` (cell values)."""
@@ -505,55 +547,6 @@ class BorderedJacobian:
     def factor(self, c: float) -> "BorderedFactor":
         """LU of ``I - c J`` (banded LAPACK factorisation plus Woodbury)."""
         return BorderedFactor(self, c)
-
-
-class BandFactor:
-    """Banded LU of ``I - c B`` with partial pivoting (:func:`.kernels.band_lu`, LAPACK's
-    ``dgbtf2`` compiled: the LAPACK wrappers cost more in call overhead than the work at a few
-    hundred cells); reused while ``c`` and ``B`` are unchanged."""
-
-    def __init__(self, band, c: float):
-        n = band.shape[1]
-        self.n, self.c = n, c
-        self.kl = self.ku = kl = ku = band.shape[0] // 2  # 2: the membrane's _KL = _KU
-        ab = np.empty((2 * kl + ku + 1, n))
-        self.piv = np.empty(n, dtype=np.int64)
-        if not band_matrix(band, c, kl, ku, ab) or band_lu(ab, kl, ku, self.piv) != 0:
-            raise np.linalg.LinAlgError("banded Newton matrix is singular")
-        self.lu = ab
-
-    def solve(self, b):
-        x = np.array(b, dtype=float)  # a contiguous copy, solved in place
-        band_solve(self.lu, self.kl, self.ku, self.piv, x)
-        return x
-
-
-class BorderedFactor:
-    """Solver for ``(I - c J) x = r`` with ``J = B + U V^T`` (O(n) per solve).
-
-    Woodbury: with ``A0 = I - c B`` (banded LU), ``Z = A0^-1 U`` and the 2x2 capacitance
-    ``C = (I - c V^T Z)^-1``, ``x = A0^-1 r + c Z C V^T A0^-1 r``.  :meth:`rebordered` keeps the
-    banded LU and takes a new border.  Raises ``numpy.linalg.LinAlgError`` if singular.
-    """
-
-    def __init__(self, jac: BorderedJacobian, c: float, band_factor: BandFactor | None = None):
-        self.c = c
-        self.band = BandFactor(jac.band, c) if band_factor is None else band_factor
-        self.V = jac.V
-        self.Z = self.band.solve(jac.U)
-        cap = np.eye(2) - c * (jac.V.T @ self.Z)
-        det = cap[0, 0] * cap[1, 1] - cap[0, 1] * cap[1, 0]
-        if not np.isfinite(det) or det == 0.0:
-            raise np.linalg.LinAlgError("bordered Newton matrix is singular")
-        self.C = np.array([[cap[1, 1], -cap[0, 1]], [-cap[1, 0], cap[0, 0]]]) * (c / det)
-
-    def rebordered(self, jac: BorderedJacobian) -> "BorderedFactor":
-        """The factor of ``I - c J`` for ``jac`` with the same band (two banded solves)."""
-        return BorderedFactor(jac, self.c, self.band)
-
-    def solve(self, r) -> np.ndarray:
-        x = self.band.solve(r)
-        return x + self.Z @ (self.C @ (self.V.T @ x))
 
 
 def force_from_meniscus(h_m, r_m, gamma, hinf):

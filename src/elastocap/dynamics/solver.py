@@ -15,7 +15,9 @@ the integrator produces has volume 1 to round-off, whatever the step.
 The flat start is inconsistent with the meniscus curvature condition, so the first step is
 tiny (``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
 
-Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`MEASURED`.
+Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`MEASURED` and,
+for the compiled step (:mod:`.bdf_kernel`, used for the membrane under constant controls), in
+:data:`MEASURED_COMPILED`.
 """
 
 from __future__ import annotations
@@ -89,6 +91,26 @@ b  dimple Gamma=100, H=5, 1e4        0.742     0.223    562    1980   3.52      
 t  touchdown Gamma=1000, H=5, 1e4    3.169     0.912    2804   9581   3.42         1340  8            F/F_stat-1 = -9.60e-03; cpu 4.1x row b
 t  touchdown Gamma=10000, H=10, 1e4  4.517     1.165    3602   12708  3.53         1637  33           F/F_stat-1 = -1.12e-02; cpu 5.2x row b
 a  Gamma=1, H=5, t<=1e-2             0.207     0.055    286    592    2.07         2     0            max |dF/F|, t>=1e-6: 1.3e-06
+"""
+#: The compiled step (:mod:`.newton_kernel`: the simplified-Newton iteration, the right-hand side
+#: and the tangent Jacobian each one call; :mod:`.bdf_kernel`: the whole BDF step of the membrane
+#: under constant controls one call), ``benchmarks/dynamics.py --base`` against the Python step
+#: in the same invocation, alternating case by case: CPU seconds (``time.process_time``), median
+#: of 3 runs, 2-core machine shared by other jobs (load average 3-6).  Row ``bd`` is
+#: ``simulate(100, 5, 1e4)`` with every default (the film, 283 output times).  Steps, iterations
+#: and Jacobians are those of the Python step to a few (round-off of reordered sums); no accuracy
+#: figure changed beyond its last digit.  The touchdown stays ~5x row b: its steps (2806 against
+#: 562) are not bought by the tolerance (rtol 1e-8 takes 3090) but by the contact front crossing
+#: cells (h/t ~ 3e-3 for 1 < t < 1e3 at rtol 1e-6 and 1e-8 alike); the step's cost is now the same.
+MEASURED_COMPILED = """
+case                                 cpu before [s]  cpu after [s]  steps before/after  accuracy before/after
+b  dimple Gamma=100, H=5, 1e4        0.147           0.049          562 / 562           |dF/F| vs Richardson 7.6e-07 / 7.7e-07
+bd dimple, defaults (film, outputs)  0.201           0.066          567 / 568           |dF/F| vs Richardson 6.7e-07 / 6.7e-07
+a  Gamma=1, H=5, t<=1e-2             0.042           0.018          286 / 286           max |dF/F| 1.3e-06 / 1.3e-06
+t  touchdown Gamma=1000, H=5, 1e4    0.755           0.252          2804 / 2806         F/F_stat-1 -9.60e-03 / -9.60e-03 (5.1x / 5.2x row b)
+t  touchdown Gamma=10000, H=10, 1e4  0.973           0.334          3602 / 3613         F/F_stat-1 -1.12e-02 / -1.12e-02
+bb dimple, beta=1e-4 (Python step)   0.239           0.212          595 / 595           |dF/F| vs Richardson 4.2e-06 / 4.2e-06
+tb touchdown, beta=1e-4 (Python)     1.026           0.988          2282 / 2269         |dF/F| vs 2x cells 2.6e-05 / 2.1e-05
 """
 #: Where the touchdown's steps go (Gamma = 1000, H_inf = 5, 320 cells, after): ~600 of the 2800
 #: climb back from ``FIRST_STEP`` after the four remeshes (seal at t = 1e-3, unseal at 117, seal
@@ -167,12 +189,15 @@ class Problem:
     stop_hinf: float | None = None
 
     def at(self, t) -> ControlValues:
-        """The controls at ``t`` (the last value is kept: Newton asks for one ``t`` many times)."""
-        cached = self.__dict__.get("_last")
-        if cached is not None and cached[0] == t:
-            return cached[1]
+        """The controls at ``t``.  The last two are kept: a step asks for its start (the error
+        weights) and its end (Newton, the Jacobian, the checks) many times, alternately."""
+        cache = self.__dict__.setdefault("_last", [])
+        for s, value in cache:
+            if s == t:
+                return value
         value = ControlValues(self.gamma(t), self.control(t), self.rate(t))
-        self.__dict__["_last"] = (t, value)
+        cache.insert(0, (t, value))
+        del cache[2:]
         return value
 
 
@@ -223,7 +248,13 @@ class _Stepper:
         def refresh(J, s, v):
             return disc.border(v, at(s), J)
 
+        def newton(s, *args):
+            return disc.newton_iteration(at(s), *args)
+
         href, _ = disc.reference(at(t))
+        # constant controls: every attempt's right-hand side is known, the whole step compiles
+        constant = all(getattr(f, "constant", False) for f in (self.problem.gamma, self.problem.control))
+        compiled = disc.compiled_step_arguments(at(t)) if constant and not REFRESH_BORDER else None
         # on d = (H_ref - H)/Gamma_ref, whose natural size is min(1/Gamma_ref, 1/(pi H_ref^2))
         atol = self.options.atol * min(1.0 / disc.gamma_ref, 1.0 / (np.pi * href * href))
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
@@ -239,6 +270,8 @@ class _Stepper:
                 first_step=min(first_step, t_bound - t),
                 refresh=refresh if REFRESH_BORDER else None,
                 factor=disc.newton_factor,
+                newton=newton,
+                compiled=compiled,
             )
 
     def stop(self):
@@ -257,15 +290,15 @@ def _follow_times(t0, t_end, adapt):
     return {float(v) for v in FOLLOW_START * 10.0 ** (j / FOLLOW_PER_DECADE) if t0 < v < t_end}
 
 
-def _remeshed(disc, y, at, follow=False, H=None):
+def _remeshed(disc, y, at, follow=False, H=None, S=None):
     """``(new_disc, new_y)`` refined at a sealed meniscus or at a neck of state ``y``, or ``None``;
-    ``H``: the cell gaps of ``y`` when the caller has them."""
+    ``H``, ``S``: the cell gaps and meniscus area of ``y`` when the caller has them."""
     H = disc.gaps(y, at) if H is None else H
     h_m = disc.meniscus_height(y, at)
     new = disc.adapted_mesh(y, at, H, h_m, follow)  # the closure's remeshing rules (.remesh)
     if new is None:
         return None
-    S = float(disc.meniscus_area(y, at))
+    S = float(disc.meniscus_area(y, at) if S is None else S)
     heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
     return nd, nd.transferred_state(at, heights)  # the closure's state of the remapped gaps
@@ -379,9 +412,8 @@ class _Integration:
             return
         disc = stepper.disc
         t_new, y_new = bdf.t, bdf.y
-        H = disc.gaps(y_new, at(t_new))
-        s_new = disc.meniscus_area(y_new, at(t_new))
-        if not (np.all(np.isfinite(y_new)) and np.min(H) > 0.0 and 0.0 < s_new < 4.0):
+        H, h_min, s_new = disc.admissibility(y_new, at(t_new))
+        if not (h_min > 0.0 and 0.0 < s_new < 4.0):  # False for a NaN; an infinite gap gives S = 0
             self.reject(t_old, t_new)
             return
         self.rejections = 0
@@ -396,7 +428,7 @@ class _Integration:
             self.out.add(t_new, y_new, disc)
             self.t, self.y = t_new, y_new
             return
-        self.accept(disc, bdf, t_old, y_old, H)
+        self.accept(disc, bdf, t_old, y_old, H, s_new)
         if self.progress is not None:
             self.progress(self.t)
 
@@ -411,7 +443,7 @@ class _Integration:
             )
         self.step0 = 0.25 * (t_new - t_old)
 
-    def accept(self, disc, bdf, t_old: float, y_old, H) -> None:
+    def accept(self, disc, bdf, t_old: float, y_old, H, s_new) -> None:
         """Record the outputs inside the step, then look for an event, the substrate, a remesh."""
         at, out = self.at, self.out
         t_new, y_new = bdf.t, bdf.y
@@ -421,7 +453,7 @@ class _Integration:
             out.add(s, dense(s), disc)
             self.k_out += 1
         self.t, self.y = t_new, y_new
-        event = _event(self.problem, disc, dense, t_old, y_old, t_new, y_new)
+        event = _event(self.problem, disc, dense, t_old, y_old, t_new, y_new, s_new)
         if event is not None:
             te, status, message = event
             out.truncate(te)
@@ -431,7 +463,7 @@ class _Integration:
         elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
             self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
         elif self.options.adapt and self.stats["nremesh"] < MAX_REMESHES:
-            new = _remeshed(disc, self.y, at(self.t), H=H)  # no event: y is the accepted step's y_new
+            new = _remeshed(disc, self.y, at(self.t), H=H, S=s_new)  # no event: y is the step's y_new
             if new is not None:
                 self.stepper.stop()
                 self.stepper.disc, self.y = new
@@ -469,14 +501,15 @@ def _gap_report(disc, y, at):
     return f"; min H = {h_min:.3g}, H_M = {h_m:.3g}{hint}"
 
 
-def _event(problem, disc, dense, t_old, y_old, t, y):
-    """``(t_event, status, message)`` if the step ``[t_old, t]`` crossed a stopping event."""
+def _event(problem, disc, dense, t_old, y_old, t, y, s_new):
+    """``(t_event, status, message)`` if the step ``[t_old, t]`` (meniscus area ``s_new`` at its
+    end) crossed a stopping event."""
     flood_s = FLOOD_RADIUS**2
 
     def area(s, v):
         return disc.meniscus_area(v, problem.at(s))
 
-    if area(t, y) >= flood_s:
+    if s_new >= flood_s:
         tf = brentq(lambda s: area(s, dense(s)) - flood_s, t_old, t) if area(t_old, y_old) < flood_s else t_old
         return tf, "flooded", f"meniscus reached the clamp (R_M = 1) at t = {tf:.6g}"
     stop = problem.stop_hinf
