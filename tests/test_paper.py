@@ -224,3 +224,26 @@ def test_explorer_page_is_a_task_linked_from_the_index_and_its_failure_reported(
     assert "explorer not written: OverflowError" in (tmp_path / "b" / "index.html").read_text(encoding="utf-8")
     assert main(["paper", "-o", str(tmp_path / "c"), "--only", "3b", "--jobs", "1"]) == 0  # --only: no explorer
     assert not (tmp_path / "c" / "explorer.html").exists()
+
+
+@pytest.mark.parametrize("quick", [False, True])
+def test_explorer_landscape_tasks_name_their_table_and_cost_what_it_costs(quick, tmp_path):
+    """Each explorer landscape task says which table it builds (``W = ...`` for the membrane's,
+    ``beta = ...`` for a sheet's, which are at W = 0 and were all labelled "W = 0") and is
+    scheduled with the cost of that kind of table (a sheet's ~1.3 s, not the membrane's W = 0 0.3 s)."""
+    import elastocap.paper as paper
+    from elastocap.explorer.page import BENDINGS
+
+    tasks, _ = paper._tasks({}, [], quick, str(tmp_path), True)
+    lands = [t for t in tasks if t.label.startswith("explorer landscape")]
+    labels = [t.label.removeprefix("explorer landscape ") for t in lands]
+    assert len(set(labels)) == len(labels)  # no two tables share a label
+    wanted = [f"W = {w:g}" for w in paper.explorer_options(quick)["adhesions"]] + [f"beta = {b:g}" for b in BENDINGS]
+    assert labels == wanted
+    for task, label in zip(lands, labels):
+        bending = dict(task.key.kwargs).get("bending", 0.0)
+        assert (bending > 0.0) == label.startswith("beta")
+        if bending:
+            assert task.cost == paper.BENDING_LANDSCAPE_COST > paper.LANDSCAPE_COSTS[0.0]
+        else:
+            assert task.cost == paper.LANDSCAPE_COSTS[dict(task.key.kwargs)["adhesion"]]

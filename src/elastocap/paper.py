@@ -78,8 +78,10 @@ QUICK_RUN_COSTS = {
 #: estimate for a run not listed, and for evaluating one claim once its runs are done
 DEFAULT_RUN_COST = 0.3
 CLAIM_COST = 0.2
-#: estimated seconds of the explorer's landscapes by adhesion W (CPU, measured as above)
+#: estimated seconds of the explorer's membrane landscapes by adhesion W (CPU, measured as above)
 LANDSCAPE_COSTS = {0.0: 0.3, 0.01: 0.8, 0.1: 0.85, 1.0: 1.0}
+#: ... of one of its landscapes of a sheet with bending (beta > 0, at W = 0; 1.2-1.3 s measured)
+BENDING_LANDSCAPE_COST = 1.3
 #: ... of one of its animated dynamic runs (0.5-0.7 s measured)
 EXPLORER_RUN_COST = 0.7
 #: estimated seconds of the explorer page once its landscapes and runs are built (Bokeh's import
@@ -335,35 +337,37 @@ def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) 
             )
         )
     if explorer:
-        from .explorer import page as explorer_page
-
-        # each landscape and each animated run is its own task (they balance over the workers);
-        # the page reads them from the memo
-        lands, runs = explorer_page.explorer_specs(**explorer_options(quick))
-        tasks.extend(
-            Task(
-                s,
-                compute_spec,
-                (s,),
-                LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
-                label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}",
-            )
-            for s in lands
-        )
-        tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}") for s in runs)
-        tasks.append(
-            Task(
-                ("explorer",),
-                write_explorer_page,
-                (outdir, quick),
-                EXPLORER_COST,
-                tuple(lands + runs),
-                label="explorer page",
-            )
-        )
+        tasks.extend(_explorer_tasks(quick, outdir))
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
     return tasks, sum(not isinstance(task.key, tuple) for task in tasks)
+
+
+def landscape_cost(s) -> float:
+    """Estimated seconds of the explorer landscape ``s``: a sheet's (``bending`` > 0) or the
+    membrane's at its adhesion (:data:`LANDSCAPE_COSTS`)."""
+    kw = dict(s.kwargs)
+    if kw.get("bending"):
+        return BENDING_LANDSCAPE_COST
+    return LANDSCAPE_COSTS.get(kw["adhesion"], 1.0)
+
+
+def _explorer_tasks(quick: bool, outdir: str) -> list:
+    """The explorer's tasks: each landscape (labelled ``W = ...`` or ``beta = ...``) and each animated
+    run is its own task (they balance over the workers), then the page, which reads them from the memo."""
+    from ._parallel import Task, compute_spec
+    from .explorer import page as explorer_page
+
+    lands, runs = explorer_page.explorer_specs(**explorer_options(quick))
+    tasks = [
+        Task(s, compute_spec, (s,), landscape_cost(s), label=f"explorer landscape {explorer_page.landscape_label(s)}")
+        for s in lands
+    ]
+    tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}") for s in runs)
+    tasks.append(
+        Task(("explorer",), write_explorer_page, (outdir, quick), EXPLORER_COST, tuple(lands + runs), label="explorer page")
+    )
+    return tasks
 
 
 class _Collector:

@@ -35,6 +35,7 @@ __all__ = [
     "explorer_data",
     "explorer_specs",
     "landscape_tables",
+    "landscape_label",
     "ExplorerReport",
     "ADHESIONS",
     "REGION_STYLE",
@@ -206,7 +207,7 @@ def explorer_data(
         regimes.append(tables["regime"])
         report.rows += tables["rows"]
         if progress is not None:
-            progress(f"landscape {_landscape_label(s)}: {tables['rows']} rows")
+            progress(f"landscape {landscape_label(s)}: {tables['rows']} rows")
     report.seconds["landscapes"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     dyn = (
@@ -229,7 +230,7 @@ def explorer_data(
     return data, report
 
 
-def _landscape_label(s) -> str:
+def landscape_label(s) -> str:
     """``W = ...`` or ``beta = ...`` of a landscape spec."""
     kw = dict(s.kwargs)
     return f"beta = {kw['bending']:g}" if kw.get("bending") else f"W = {kw['adhesion']:g}"
@@ -535,7 +536,7 @@ def _compute_in_parallel(specs, jobs: int, progress) -> None:
             compute_spec,
             (s,),
             LANDSCAPE_COST if s.name == "landscape_tables" else RUN_COST,
-            label=s.label if s.name != "landscape_tables" else f"landscape {_landscape_label(s)}",
+            label=s.label if s.name != "landscape_tables" else f"landscape {landscape_label(s)}",
         )
         for s in specs
     ]
