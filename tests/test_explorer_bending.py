@@ -18,7 +18,13 @@ from browser import chromium_page, needs_browser
 
 from elastocap import Physics
 from elastocap.explorer import data as payload
-from elastocap.explorer.bending_rows import bending_signature, profile_radii, sample_bending_row, sheet_curve
+from elastocap.explorer.bending_rows import (
+    bending_signature,
+    node_profiles,
+    profile_radii,
+    sample_bending_row,
+    sheet_curve,
+)
 from elastocap.explorer.landscape import build_landscape
 from elastocap.explorer.lookup import equilibria_at, sheet_profile
 from elastocap.explorer.page import BENDING_NODES, BENDING_ROWS_PER_DECADE, BENDINGS, explorer_data, explorer_html
@@ -105,6 +111,28 @@ def test_sheet_row_nodes_are_exact_states():
                 np.clip(profile_radii(found[0].r_m, found[0].c, row.profiles.shape[1] // 2), 0.0, 1.0)
             )
             np.testing.assert_allclose(row.profiles[j, :, k], prof, rtol=0, atol=1e-12 * h)
+
+
+@pytest.mark.parametrize("beta", BENDINGS)
+def test_node_profiles_are_each_states_own_profile_to_the_last_bit(beta):
+    """The rows' profiles, computed for all nodes at once (:func:`node_profiles`), are exactly
+    ``BendingEquilibrium.profile`` at each state's radii: every piece (contact and not) of curves
+    from below contact's existence to the large-Gamma end, interior points of each piece."""
+    from elastocap.statics.bending.solve import bending_state, model_of
+
+    physics = Physics(bending=beta)
+    kinds = set()
+    for gamma in (0.3, 3.0, 30.0, 300.0, 3000.0):
+        g, st = sheet_curve(gamma, beta)
+        model = model_of(g, beta, 0.0, physics.edge, physics.poisson_ratio)
+        for piece in st.pieces:
+            ps = np.linspace(piece.p_lo, piece.p_hi, 9)[1:-1]
+            states = [bending_state(piece.branch, float(p), g, beta, modes=piece.modes, model=model) for p in ps]
+            states = [e for e in states if e is not None]
+            ref = np.array([e.profile(np.clip(profile_radii(e.r_m, e.c), 0.0, 1.0)) for e in states])
+            assert np.array_equal(node_profiles(states, beta), ref), (gamma, piece)
+            kinds.update(e.contact for e in states)
+    assert kinds == {False, True}
 
 
 def test_rows_where_the_sheets_structure_divides_by_zero():

@@ -25,7 +25,7 @@ import numpy as np
 
 from .rows import FLOOD, FOLD, HINF_RANGE, JUNCTION, TOP, PieceKind, RowCurve, chebyshev_nodes
 
-__all__ = ["sample_bending_row", "PROFILE_POINTS", "profile_radii"]
+__all__ = ["sample_bending_row", "PROFILE_POINTS", "profile_radii", "node_profiles"]
 
 #: sheet heights stored per node on each of the wetted and the dry annulus
 PROFILE_POINTS = 10
@@ -42,6 +42,49 @@ def profile_radii(r_m, c, points: int = PROFILE_POINTS) -> np.ndarray:
     u = chebyshev_nodes(points)
     r_m, c = np.asarray(r_m, dtype=float)[..., None], np.asarray(c, dtype=float)[..., None]
     return np.concatenate([c + (r_m - c) * u, r_m + (1.0 - r_m) * u], axis=-1)
+
+
+def node_profiles(states, beta: float, points: int = PROFILE_POINTS) -> np.ndarray:
+    """``(nodes, 2 * points)``: each state's sheet height at its :func:`profile_radii` (clipped to
+    ``[0, 1]``), ``states[k].profile(radii_k)`` for all nodes at once.
+
+    The non-contacting states' ``H = q P + A + c i`` (``B = d = 0``) is
+    :func:`~elastocap.statics.bending.solution.profile_derivatives` with the nodes' constants as
+    columns; for the contacting states that function (scalar in its contact terms) gives
+    ``q P + c i`` and the ``d k + B log R`` terms and ``A`` are added here, in its order, with the
+    contact disc set to 0: the same floating-point operations as the states' own ``profile``
+    (``tests/test_explorer_bending.py`` checks it to the last bit on the page's rows), without a
+    call per node.
+    """
+    from scipy.special import k0e
+
+    from ..statics.bending import solution as so
+
+    out = np.empty((len(states), 2 * points))
+    ell = math.sqrt(beta)
+    for contact in (False, True):
+        idx = [k for k, e in enumerate(states) if bool(e.contact) == contact]
+        if not idx:
+            continue
+        sel = [states[k] for k in idx]
+        r_m, c, q = (np.array([getattr(e, name) for e in sel])[:, None] for name in ("r_m", "c", "pressure"))
+        aa, bb, cc, dd = (np.array([e.coefficients[i] for e in sel], dtype=float)[:, None] for i in range(4))
+        r = np.clip(profile_radii(r_m[:, 0], c[:, 0], points), 0.0, 1.0)
+        if not contact:
+            out[idx] = so.profile_derivatives(r, 0, ell=ell, r_m=r_m, c=c, log_xc=-math.inf, q=q, coef=(aa, 0.0, cc, 0.0))
+            continue
+        h = so.profile_derivatives(r, 0, ell=ell, r_m=r_m, c=c, log_xc=-math.inf, q=q, coef=(0.0, 0.0, cc, 0.0))
+        scales = np.array([so.contact_scales(e.log_contact_ratio)[:2] for e in sel])
+        xc, k0c = scales[:, :1], scales[:, 1:]
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            x = r / ell
+            xs = np.where(x > 0.0, x, 1.0)
+            rs = np.where(r > 0.0, r, 1.0)
+            h = h + dd * (np.exp(xc - x) / k0c) * k0e(xs) / ell**0
+            h = h + bb * np.log(rs)
+            h = h + aa
+        out[idx] = np.where(r <= c, 0.0, h)
+    return out
 
 
 def sample_bending_row(
@@ -89,7 +132,7 @@ def sample_bending_row(
         hinf = np.array([e.hinf for e in states])
         if j == 0:
             hinf[0] = hinf_max
-        prof = np.array([e.profile(np.clip(profile_radii(e.r_m, e.c, points), 0.0, 1.0)) for e in states]).T
+        prof = node_profiles(states, beta, points).T
         if not (np.all(np.isfinite(vals)) and np.all(hinf > 0.0) and np.all(np.isfinite(prof))):  # pragma: no cover
             raise RuntimeError(f"gamma = {gamma:g}, beta = {beta:g}: non-finite state on piece {j}.")
         kinds.append(PieceKind(contact, bool(piece.stable), start, end, FLOOD in (start, end)))
