@@ -750,6 +750,7 @@ def cheap_figures_and_claims():
         mp.setattr(figs, "make_figure", tiny)
         mp.setattr(explorer_page, "explorer_data", lambda **kw: ({}, explorer_page.ExplorerReport("")))
         mp.setattr(explorer_page, "explorer_specs", lambda **kw: ([], []))
+        mp.setattr(explorer_page, "part_specs", lambda: [])  # Bokeh's plots and the presets: not built
         mp.setattr(explorer_page, "explorer_html", lambda data: "<!DOCTYPE html><html></html>\n")
         every = tuple(FIGURES)
         mp.setattr(

@@ -212,6 +212,7 @@ def test_explorer_page_is_a_task_linked_from_the_index_and_its_failure_reported(
 
     monkeypatch.setattr(paper, "write_explorer_page", fake_explorer)
     monkeypatch.setattr(explorer_page, "explorer_specs", lambda **kw: ([], []))  # only the page is faked
+    monkeypatch.setattr(explorer_page, "part_specs", lambda: [])  # (and its parts, which it reads)
     assert main(["paper", "-o", str(tmp_path / "a"), "--only", "3b", "--jobs", "1", "--explorer"]) == 0
     assert 'href="explorer.html"' in (tmp_path / "a" / "index.html").read_text(encoding="utf-8")
     assert "explorer page done" in capsys.readouterr().err

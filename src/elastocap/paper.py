@@ -84,9 +84,9 @@ LANDSCAPE_COSTS = {0.0: 0.3, 0.01: 0.8, 0.1: 0.85, 1.0: 1.0}
 BENDING_LANDSCAPE_COST = 1.3
 #: ... of one of its animated dynamic runs (0.5-0.7 s measured)
 EXPLORER_RUN_COST = 0.7
-#: estimated seconds of the explorer page once its landscapes and runs are built (Bokeh's import
-#: and the render)
-EXPLORER_COST = 2.0
+#: estimated seconds of the explorer page once its landscapes, runs and parts (Bokeh's plots, the
+#: presets: tasks of their own) are built: the JSON payload and the file
+EXPLORER_COST = 0.3
 
 
 @dataclass
@@ -340,7 +340,7 @@ def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) 
         tasks.extend(_explorer_tasks(quick, outdir))
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
-    return tasks, sum(not isinstance(task.key, tuple) for task in tasks)
+    return tasks, sum(_is_run(task) for task in tasks)
 
 
 def landscape_cost(s) -> float:
@@ -364,10 +364,28 @@ def _explorer_tasks(quick: bool, outdir: str) -> list:
         for s in lands
     ]
     tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}") for s in runs)
+    parts = explorer_page.part_specs()  # Bokeh's plots and the SI presets: no run, and need none
+    tasks.extend(
+        Task(s, compute_spec, (s,), explorer_page.PART_COSTS[s.name], label=f"explorer {s.name}") for s in parts
+    )
     tasks.append(
-        Task(("explorer",), write_explorer_page, (outdir, quick), EXPLORER_COST, tuple(lands + runs), label="explorer page")
+        Task(
+            ("explorer",),
+            write_explorer_page,
+            (outdir, quick),
+            EXPLORER_COST,
+            tuple(lands + runs + parts),
+            label="explorer page",
+        )
     )
     return tasks
+
+
+def _is_run(task) -> bool:
+    """Whether ``task`` computes a run (any spec but the explorer page's parts), as the index counts them."""
+    from .explorer.page import part_specs
+
+    return not isinstance(task.key, tuple) and task.key not in part_specs()
 
 
 class _Collector:
@@ -399,7 +417,7 @@ class _Collector:
                 rec.file = outcome.value
             else:
                 rec.error = error
-        else:
+        elif _is_run(task):
             self.report.runs.append((key.label, outcome.seconds, error or ""))
 
 

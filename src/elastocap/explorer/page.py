@@ -34,6 +34,8 @@ __all__ = [
     "explorer_html",
     "explorer_data",
     "explorer_specs",
+    "part_specs",
+    "page_parts",
     "landscape_tables",
     "landscape_label",
     "ExplorerReport",
@@ -221,7 +223,7 @@ def explorer_data(
     data = {
         "landscapes": lands,
         "regimes": regimes,
-        "presets": payload.preset_payload(),
+        "presets": active().get(part_specs()[1]),
         "runs": dyn,
         "hinf_range": list(HINF_RANGE),
         "gamma_range": [float(g) for g in gamma_range],
@@ -443,16 +445,34 @@ def _script() -> str:
     return importlib_resources.files(__package__).joinpath("explorer.js").read_text(encoding="utf-8")
 
 
-def explorer_html(data: dict) -> str:
-    """The page for ``data`` (from :func:`explorer_data`): one self-contained HTML document."""
+def page_parts() -> dict:
+    """The parts of the page that do not depend on its data: ``bokeh_js`` (BokehJS, inlined),
+    and the ``script`` and ``divs`` of the plots (:func:`_figures`, Bokeh's ``components``)."""
     from bokeh.embed import components
     from bokeh.resources import Resources
 
+    script, divs = components(_figures())
+    return {"bokeh_js": Resources(mode="inline", components=["bokeh"]).render_js(), "script": script, "divs": divs}
+
+
+def part_specs() -> list:
+    """The specs of :func:`page_parts` and of the SI presets (:func:`.data.preset_payload`): read
+    through the active memo by :func:`explorer_html` and :func:`explorer_data`, so that
+    :func:`write_explorer` and ``elastocap paper`` build them (Bokeh's and pint's imports, ~1.3 s
+    and ~0.6 s of CPU) on a worker beside the tables instead of after them."""
+    from .._cache import spec
+    from .data import preset_payload
+
+    return [spec(page_parts), spec(preset_payload)]
+
+
+def explorer_html(data: dict) -> str:
+    """The page for ``data`` (from :func:`explorer_data`): one self-contained HTML document."""
+    from .._cache import active
     from .._version import __version__
 
-    figs = _figures()
-    script, divs = components(figs)
-    bokeh_js = Resources(mode="inline", components=["bokeh"]).render_js()
+    parts = active().get(part_specs()[0])
+    script, divs, bokeh_js = parts["script"], parts["divs"], parts["bokeh_js"]
     payload = json.dumps(data, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
     esc = html.escape
     w_options = "".join(
@@ -501,7 +521,7 @@ def write_explorer(path: str, *, progress=None, jobs: int | None = 1, **options)
         raise ValueError(f"`jobs` must be at least 1, got {jobs}.")
     t0 = time.perf_counter()
     lands, runs = explorer_specs(**options)
-    todo = [s for s in lands + runs if s not in active()]
+    todo = [s for s in lands + runs + part_specs() if s not in active()]
     if jobs > 1 and len(todo) > 1:
         _compute_in_parallel(todo, jobs, progress)
     data, report = explorer_data(progress=progress, **options)
@@ -515,9 +535,11 @@ def write_explorer(path: str, *, progress=None, jobs: int | None = 1, **options)
     return report
 
 
-#: estimated seconds of a landscape (W > 0: about 1 s, W = 0 0.3 s; ``benchmarks/explorer.py``)
-#: and of an animated run (about 1 s): only the order in which they start depends on them
+#: estimated seconds of a landscape (W > 0: about 1 s, W = 0 0.3 s; ``benchmarks/explorer.py``),
+#: of an animated run (about 1 s) and of the page's parts (:func:`part_specs`: Bokeh's 1.3 s, the
+#: presets' 0.6 s): only the order in which they start depends on them
 LANDSCAPE_COST, RUN_COST = 1.0, 1.0
+PART_COSTS = {"page_parts": 1.3, "preset_payload": 0.6}
 
 
 def _compute_in_parallel(specs, jobs: int, progress) -> None:
@@ -535,7 +557,7 @@ def _compute_in_parallel(specs, jobs: int, progress) -> None:
             s,
             compute_spec,
             (s,),
-            LANDSCAPE_COST if s.name == "landscape_tables" else RUN_COST,
+            LANDSCAPE_COST if s.name == "landscape_tables" else PART_COSTS.get(s.name, RUN_COST),
             label=s.label if s.name != "landscape_tables" else f"landscape {landscape_label(s)}",
         )
         for s in specs
