@@ -76,6 +76,7 @@ def test_the_account_switches_after_the_cost_of_loading(mode, monkeypatch):
     mode("auto")
     compiled.clear_caches()
     monkeypatch.setitem(compiled._state, "on", False)
+    monkeypatch.setitem(compiled._state, "cold", False)  # the kernels in numba's disk cache
     for key in compiled.SWITCH_COST_US:
         monkeypatch.setitem(compiled.SWITCH_COST_US, key, 10 * compiled.SAVING_US["fresh"])
     calls = 0
@@ -85,6 +86,38 @@ def test_the_account_switches_after_the_cost_of_loading(mode, monkeypatch):
         calls += 1
     assert calls == 10
     assert compiled._state["on"]
+
+
+def test_without_cached_kernels_the_account_must_pay_for_their_compilation(mode, monkeypatch):
+    """Where numba's disk cache lacks the kernels (a fresh clone), switching costs their compilation
+    (:data:`COMPILE_COST_US`, seconds), not their loading: the account that would have switched
+    stays in Python, and switches once it reaches the compilation's cost."""
+    mode("auto")
+    compiled.clear_caches()
+    monkeypatch.setitem(compiled._state, "on", False)
+    monkeypatch.setitem(compiled._state, "cold", None)
+    monkeypatch.setattr(compiled, "kernels_uncached", lambda: True)
+    for key in compiled.SWITCH_COST_US:
+        monkeypatch.setitem(compiled.SWITCH_COST_US, key, 10 * compiled.SAVING_US["fresh"])
+    for k in range(30):
+        equilibria(100.0 + k, 8.0)
+        assert not compiled.compiled_active()
+    assert compiled._state["cold"] is True
+    monkeypatch.setitem(compiled._state, "account", compiled.COMPILE_COST_US)
+    assert compiled.compiled_active()
+
+
+def test_an_empty_numba_cache_is_cold_and_one_holding_the_kernels_is_not(mode, tmp_path):
+    """:func:`kernels_uncached`: True in a process whose numba cache directory is empty, False here
+    once the kernels have run compiled (numba wrote them to its cache)."""
+    code = "from elastocap.statics import compiled; print(compiled.kernels_uncached())"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path), "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    assert out.stdout.split() == ["True"]
+    mode("compiled")
+    equilibria(100.0, 8.0)
+    equilibria(100.0, 8.0, bending=1e-4)
+    assert compiled.kernels_uncached() is False
 
 
 def test_modes_are_checked():

@@ -36,6 +36,14 @@ With adhesion the curve structure of a new ``Gamma`` stays in Python (~0.5 ms,
 :func:`.structure._adhesive_structure`) and only the roots are compiled (cached ``Gamma``: 30 us
 -> 7 us).
 
+Those switch costs hold when numba's disk cache holds the kernels.  In a fresh clone it holds
+none and the first compiled call compiles them, ~7 s of CPU for the membrane's point and ~17 s for
+the sheet's (``NUMBA_CACHE_DIR`` set to an empty directory, 2-core machine): a process whose
+account reaches the switch cost then looks at the cache once (:func:`kernels_uncached`) and, when
+the kernels are not there, stays in Python until the account reaches :data:`COMPILE_COST_US` --
+the same rule with the real price; e.g. ``elastocap paper`` in a fresh clone had both its workers
+compile the sheet's kernels, ~50 s of wall time each under load, to save about a second.
+
 The account is per process and is not shared by worker processes.  :func:`set_mode` fixes the
 choice (tests, benchmarks); :func:`clear_caches` empties the caches of both paths.
 """
@@ -44,7 +52,16 @@ from __future__ import annotations
 
 import sys
 
-__all__ = ["mode", "set_mode", "clear_caches", "compiled_active", "SWITCH_COST_US", "SAVING_US"]
+__all__ = [
+    "mode",
+    "set_mode",
+    "clear_caches",
+    "compiled_active",
+    "kernels_uncached",
+    "SWITCH_COST_US",
+    "SAVING_US",
+    "COMPILE_COST_US",
+]
 
 #: microseconds of CPU to start the compiled path: numba not yet imported; numba imported by
 #: someone else (its compiler still to start); other kernels of the package in use (the grid,
@@ -56,8 +73,13 @@ _KERNEL_MODULES = ("elastocap.statics.grid_kernels", "elastocap.dynamics.kernels
 #: structure computed) and a cached one, for the membrane and for the sheet with bending
 SAVING_US = {"fresh": 120.0, "cached": 20.0, "bending fresh": 5000.0, "bending cached": 120.0}
 
+#: microseconds of CPU to compile this path's kernels when numba's disk cache does not hold them
+#: (module docstring: ~7 s for the membrane's point kernels, ~17 s for the sheet's)
+COMPILE_COST_US = 20_000_000.0
+
 _MODES = ("auto", "python", "compiled")
-_state = {"mode": "auto", "account": 0.0, "on": False, "kernels": None}
+#: ``cold``: None until looked up, then whether the kernels were missing from numba's disk cache
+_state = {"mode": "auto", "account": 0.0, "on": False, "kernels": None, "cold": None}
 #: packed piece tables of the compiled path, per (gamma, adhesion); emptied when full
 _TABLES: dict = {}
 TABLES_MAX = 4096
@@ -99,7 +121,25 @@ def clear_caches() -> None:
 _OWN_KERNELS = ("elastocap.statics.point_kernels", "elastocap.statics.bending.kernels")
 
 
+def kernels_uncached() -> bool:
+    """Whether numba's disk cache lacks this path's kernels (the membrane's point solve, the sheet's
+    curve structure): then the first compiled call compiles them.  Imports the kernel modules (and
+    numba), which compiles nothing; False when the cache cannot be inspected."""
+    import os
+
+    try:
+        from . import point_kernels
+        from .bending import kernels as bending_kernels
+
+        dispatchers = (point_kernels.solve_point, bending_kernels.structure_arrays, bending_kernels.solve_point)
+        return not all(os.path.exists(d._cache._cache_file._index_path) for d in dispatchers)
+    except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
+        return False
+
+
 def _switch_cost() -> float:
+    if _state["cold"]:
+        return COMPILE_COST_US
     modules = sys.modules
     if any(name in modules for name in _OWN_KERNELS):
         return SWITCH_COST_US["loaded"]
@@ -117,6 +157,10 @@ def compiled_active() -> bool:
         return True
     if _state["account"] < _switch_cost():
         return False
+    if _state["cold"] is None:  # about to switch: are the kernels compiled already?
+        _state["cold"] = kernels_uncached()
+        if _state["cold"] and _state["account"] < COMPILE_COST_US:
+            return False
     _state["on"] = True
     return True
 
