@@ -248,3 +248,66 @@ def test_explorer_landscape_tasks_name_their_table_and_cost_what_it_costs(quick,
             assert task.cost == paper.BENDING_LANDSCAPE_COST > paper.LANDSCAPE_COSTS[0.0]
         else:
             assert task.cost == paper.LANDSCAPE_COSTS[dict(task.key.kwargs)["adhesion"]]
+
+
+def test_a_cold_kernel_cache_has_the_dynamics_compiled_once_while_the_statics_run(tmp_path):
+    """With the dynamics kernels not in numba's cache, one task compiles them first (the largest
+    cost), every run that calls the dynamics waits for it, and the statics runs and the explorer's
+    tables do not: the other worker computes them meanwhile instead of compiling the same kernels.
+    The warm-up is no run of the count."""
+    import elastocap.paper as paper
+
+    units, claims = paper.plan()
+    plain, n_plain = paper._tasks(units, claims, False, str(tmp_path), True)
+    tasks, n_runs = paper._tasks(units, claims, False, str(tmp_path), True, warm_up=True)
+    assert n_runs == n_plain and len(tasks) == len(plain) + 1
+    first = max((t for t in tasks if not t.needs), key=lambda t: t.cost)  # the costliest of those ready
+    assert first.key == paper.WARM_UP
+    waiting = {t.key.name for t in tasks if paper.WARM_UP in t.needs}
+    free = {t.key.name for t in tasks if not isinstance(t.key, tuple) and t.key != paper.WARM_UP} - waiting
+    assert free == paper.STATICS_RUNS & free and {"regime_map", "landscape_tables", "page_parts"} <= free
+    assert {"adhesion_map_point", "dynamic_yank", "load_test", "dynamic_run"} <= waiting
+    assert all(paper.WARM_UP not in t.needs for t in tasks if isinstance(t.key, tuple))  # figures: their runs
+    before = {t.key: t.needs for t in plain}
+    assert all(set(before[t.key]) <= set(t.needs) for t in tasks if t.key != paper.WARM_UP)
+
+
+def test_an_empty_numba_cache_is_a_cold_one_for_the_dynamics(tmp_path):
+    """:func:`dynamics_uncached`: True where numba's cache directory is empty; False in this process
+    once a simulation has run (its kernels compiled into, or loaded from, the cache)."""
+    import subprocess
+    import sys
+
+    import elastocap.paper as paper
+    from elastocap.dynamics import simulate
+
+    code = "import elastocap.paper as p; print(p.dynamics_uncached())"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path), "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    assert out.stdout.split() == ["True"]
+    simulate(100.0, 5.0, 1.0, mesh=20)
+    simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
+    assert paper.dynamics_uncached() is False
+
+
+@pytest.mark.slow
+def test_the_warm_up_compiles_every_dynamics_kernel_of_the_main_job(tmp_path):
+    """After :func:`compile_dynamics` in a fresh numba cache, the paper's kinds of dynamic run (the
+    adhesion-test map point, the load test from an approach, the yank, the sheet's protocol)
+    compile nothing more: no new cache entry."""
+    import subprocess
+    import sys
+
+    code = (
+        "import glob, sys; from elastocap import paper; paper.compile_dynamics(); "
+        "n = lambda: len(glob.glob(sys.argv[1] + '/**/*.nbi', recursive=True)); a = n(); "
+        "from elastocap.lab.adhesion_map import adhesion_map_point; adhesion_map_point(1, 200, 4, 0.03, cells=80); "
+        "from elastocap.paperdata import lab; lab.load_test('approach', 1.0, 3600.0, None); "
+        "from elastocap.detachment.dynamic import dynamic_yank; dynamic_yank(100, 5, 1.0, cells=None, film=0); "
+        "lab.experiment_protocol_run('experiment-3', None, None, sheet_model='bending'); print(a > 10, n() - a)"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path), "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, check=True, env=env
+    )
+    assert out.stdout.split() == ["True", "0"]

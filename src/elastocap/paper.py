@@ -270,7 +270,7 @@ def reproduce(
     t_start = time.perf_counter()
     units, claims = plan(figures, quick=quick)
     with_explorer = explorer if explorer is not None else figures is None
-    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer)
+    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer, warm_up=jobs > 1 and dynamics_uncached())
     memo = Memo()
     jobs = max(1, min(jobs, len(tasks)))  # never more worker processes than tasks (run_tasks starts no more)
     report = Report(outdir, jobs=jobs)
@@ -302,9 +302,13 @@ def _progress_mode(progress) -> str:
     return "off" if progress is False else progress
 
 
-def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) -> tuple[list, int]:
+def _tasks(
+    units: dict, claims: list, quick: bool, outdir: str, explorer: bool, *, warm_up: bool = False
+) -> tuple[list, int]:
     """The tasks of a reproduction: every distinct run, each claim, each figure and, with
-    ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks."""
+    ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks.  With
+    ``warm_up``, first a task that compiles the dynamics kernels (:func:`compile_dynamics`), which
+    every run but those of :data:`STATICS_RUNS` waits for."""
     from ._parallel import Task, compute_spec
 
     specs = list(dict.fromkeys(s for n in units for s in units[n]))
@@ -338,6 +342,8 @@ def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) 
         )
     if explorer:
         tasks.extend(_explorer_tasks(quick, outdir))
+    if warm_up:
+        tasks = _after_compiling_dynamics(tasks)
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
     return tasks, sum(_is_run(task) for task in tasks)
@@ -382,10 +388,103 @@ def _explorer_tasks(quick: bool, outdir: str) -> list:
 
 
 def _is_run(task) -> bool:
-    """Whether ``task`` computes a run (any spec but the explorer page's parts), as the index counts them."""
+    """Whether ``task`` computes a run (any spec but the explorer page's parts and the compilation of
+    the dynamics kernels), as the index counts them."""
     from .explorer.page import part_specs
 
-    return not isinstance(task.key, tuple) and task.key not in part_specs()
+    return not isinstance(task.key, tuple) and task.key not in (*part_specs(), WARM_UP)
+
+
+#: spec names of the runs that call no dynamics solver (statics, tables, the explorer's landscapes and
+#: page parts): with the dynamics kernels not yet compiled they run while one worker compiles them
+STATICS_RUNS = frozenset(
+    {
+        "regime_map",
+        "fold_curves",
+        "onset_curve",
+        "flood_curve",
+        "branch_table",
+        "branch_table_gamma",
+        "PhysicalSystem.branch_table",
+        "quasi_static_tension_force",
+        "optimal_detachment",
+        "yank",
+        "peel_then_yank",
+        "landscape_tables",
+        "page_parts",
+        "preset_payload",
+    }
+)
+#: estimated seconds of :func:`compile_dynamics` (CPU, 16 s measured on the shared 2-core machine):
+#: the costliest of the tasks ready at the start, so it starts first
+COMPILE_COST = 16.0
+
+
+def compile_dynamics() -> bool:
+    """Task: compile numba's dynamics kernels into its disk cache, once, on one worker (a short run of
+    the membrane and one of the sheet with bending compile every kernel the paper's runs use, ~16 s
+    of CPU); without it every worker compiles them at once at its first run.  Returns True."""
+    from .dynamics import simulate
+
+    simulate(100.0, 5.0, 1.0, mesh=20)
+    simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
+    return True
+
+
+def _warm_up_spec():
+    from ._cache import spec
+
+    return spec(compile_dynamics)
+
+
+WARM_UP = _warm_up_spec()
+
+#: the dynamics kernel modules (their numba disk cache is looked at by :func:`dynamics_uncached`)
+DYNAMICS_KERNELS = (
+    "elastocap.dynamics.kernels",
+    "elastocap.dynamics.bending_kernels",
+    "elastocap.dynamics.bdf",
+    "elastocap.dynamics.linsolve",
+)
+
+
+def dynamics_uncached() -> bool:
+    """Whether numba's disk cache lacks the dynamics kernels (a fresh clone: then the first run in
+    each process compiles them): at most half of the disk-cached kernels of :data:`DYNAMICS_KERNELS`
+    have an entry (a few are never called by the paper's runs).  Imports the kernel modules (and
+    numba; compiling nothing) before the workers are forked, which inherit them; False when the
+    cache cannot be inspected."""
+    import importlib
+
+    try:
+        from numba.core.caching import FunctionCache
+        from numba.core.dispatcher import Dispatcher
+
+        found = []
+        for name in DYNAMICS_KERNELS:
+            for obj in vars(importlib.import_module(name)).values():
+                cache = getattr(obj, "_cache", None)
+                if isinstance(obj, Dispatcher) and isinstance(cache, FunctionCache):
+                    found.append(os.path.exists(cache._cache_file._index_path))
+    except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
+        return False
+    return bool(found) and 2 * sum(found) <= len(found)
+
+
+def _after_compiling_dynamics(tasks: list) -> list:
+    """``tasks`` with :func:`compile_dynamics` first and every run outside :data:`STATICS_RUNS`
+    waiting for it (the statics runs, and the figures drawn from them only, fill the other workers)."""
+    from dataclasses import replace
+
+    from ._parallel import Task, compute_spec
+
+    out = [Task(WARM_UP, compute_spec, (WARM_UP,), COMPILE_COST, label="compile the dynamics kernels (numba)")]
+    for task in tasks:
+        if isinstance(task.key, tuple) or task.key.name in STATICS_RUNS:
+            out.append(task)
+        else:
+            out.append(replace(task, needs=(*task.needs, WARM_UP)))
+    return out
 
 
 class _Collector:
