@@ -270,7 +270,8 @@ def reproduce(
     t_start = time.perf_counter()
     units, claims = plan(figures, quick=quick)
     with_explorer = explorer if explorer is not None else figures is None
-    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer, warm_up=jobs > 1 and dynamics_uncached())
+    warm_up = jobs > 1 and dynamics_uncached()
+    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer, warm_up=warm_up)
     memo = Memo()
     jobs = max(1, min(jobs, len(tasks)))  # never more worker processes than tasks (run_tasks starts no more)
     report = Report(outdir, jobs=jobs)
@@ -285,6 +286,8 @@ def reproduce(
         bar.stage(task.label, outcome.seconds, failed=outcome.error is not None)
         collect(task, outcome)
 
+    if jobs > 1:
+        prepare_workers(load_dynamics=not warm_up)
     try:
         run_tasks(tasks, jobs=jobs, on_done=done, memo=memo)
     finally:
@@ -469,6 +472,39 @@ def dynamics_uncached() -> bool:
     except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
         return False
     return bool(found) and 2 * sum(found) <= len(found)
+
+
+#: modules that every worker of the main job imports (~2 s of CPU: scipy 0.4, matplotlib 0.4, pint
+#: 0.4, numba 0.2, ...): :func:`prepare_workers` imports them once, before the workers are forked
+PRELOAD = (
+    "scipy.special",
+    "scipy.optimize",
+    "scipy.integrate",
+    "pandas",
+    "xarray",
+    "numba",
+    "elastocap.figures.style",
+    "elastocap.statics",
+    "elastocap.dynamics",
+    "elastocap.lab",
+    "elastocap.lab.presets",
+    "elastocap.detachment",
+    "elastocap.asymptotics",
+)
+
+
+def prepare_workers(*, load_dynamics: bool) -> None:
+    """In this process, before the workers are forked (they inherit its modules and compiled
+    kernels instead of each repeating the work): import :data:`PRELOAD` and, with ``load_dynamics``
+    (the kernels in numba's cache), run :func:`compile_dynamics`, which then loads the cached kernels
+    and compiles the few that numba does not cache (~1.8 s of CPU).  Saves that CPU once per worker
+    but one; on free cores the wall time is the same (the workers did it side by side)."""
+    import importlib
+
+    for name in PRELOAD:
+        importlib.import_module(name)
+    if load_dynamics:
+        compile_dynamics()
 
 
 def _after_compiling_dynamics(tasks: list) -> list:
