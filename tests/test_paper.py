@@ -231,7 +231,7 @@ def test_explorer_page_is_a_task_linked_from_the_index_and_its_failure_reported(
 def test_explorer_landscape_tasks_name_their_table_and_cost_what_it_costs(quick, tmp_path):
     """Each explorer landscape task says which table it builds (``W = ...`` for the membrane's,
     ``beta = ...`` for a sheet's, which are at W = 0 and were all labelled "W = 0") and is
-    scheduled with the cost of that kind of table (a sheet's ~1.3 s, not the membrane's W = 0 0.3 s)."""
+    scheduled with the cost of that kind of table (a sheet's 0.6 s, not the membrane's W = 0 0.3 s)."""
     import elastocap.paper as paper
     from elastocap.explorer.page import BENDINGS
 
@@ -255,6 +255,7 @@ def test_a_cold_kernel_cache_has_the_dynamics_compiled_once_while_the_statics_ru
     cost), every run that calls the dynamics waits for it, and the statics runs and the explorer's
     tables do not: the other worker computes them meanwhile instead of compiling the same kernels.
     The warm-up is no run of the count."""
+    import elastocap._paper_workers as workers
     import elastocap.paper as paper
 
     units, claims = paper.plan()
@@ -265,11 +266,14 @@ def test_a_cold_kernel_cache_has_the_dynamics_compiled_once_while_the_statics_ru
     assert first.key == paper.WARM_UP
     waiting = {t.key.name for t in tasks if paper.WARM_UP in t.needs}
     free = {t.key.name for t in tasks if not isinstance(t.key, tuple) and t.key != paper.WARM_UP} - waiting
-    assert free == paper.STATICS_RUNS & free and {"regime_map", "landscape_tables", "page_parts"} <= free
+    assert free == workers.STATICS_RUNS & free and {"regime_map", "landscape_tables", "page_parts"} <= free
     assert {"adhesion_map_point", "dynamic_yank", "load_test", "dynamic_run"} <= waiting
     assert all(paper.WARM_UP not in t.needs for t in tasks if isinstance(t.key, tuple))  # figures: their runs
     before = {t.key: t.needs for t in plain}
     assert all(set(before[t.key]) <= set(t.needs) for t in tasks if t.key != paper.WARM_UP)
+    # the regime map compiles the grid kernels (seconds cold): the costliest statics run, started first
+    statics = sorted((t for t in tasks if not t.needs and t.key != paper.WARM_UP), key=lambda t: -t.cost)
+    assert statics[0].key.name == "regime_map"
 
 
 def test_an_empty_numba_cache_is_a_cold_one_for_the_dynamics(tmp_path):
@@ -299,7 +303,7 @@ def test_the_warm_up_compiles_every_dynamics_kernel_of_the_main_job(tmp_path):
     import sys
 
     code = (
-        "import glob, sys; from elastocap import paper; paper.compile_dynamics(); "
+        "import glob, sys; from elastocap import _paper_workers; _paper_workers.compile_dynamics(); "
         "n = lambda: len(glob.glob(sys.argv[1] + '/**/*.nbi', recursive=True)); a = n(); "
         "from elastocap.lab.adhesion_map import adhesion_map_point; adhesion_map_point(1, 200, 4, 0.03, cells=80); "
         "from elastocap.paperdata import lab; lab.load_test('approach', 1.0, 3600.0, None); "

@@ -11,7 +11,9 @@ How the work is done: :func:`plan` lists the expensive runs each figure needs
 (:mod:`elastocap.paperdata`); each distinct run is computed once on local worker
 processes, longest first (:mod:`elastocap._parallel`), into one memo
 (:mod:`elastocap._cache`); each figure is drawn, and each claim evaluated, as a task of its own
-once the runs it reads are stored.  Measured times: ``benchmarks/paper.py``.
+once the runs it reads are stored.  The workers are prepared by :mod:`elastocap._paper_workers`
+(imports and kernels loaded before they are forked; with a cold numba cache the dynamics compiled
+once, by a first task).  Measured times: ``benchmarks/paper.py``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import os
 import time
 from dataclasses import dataclass, field
 
+from ._paper_workers import WARM_UP, after_compiling_dynamics, dynamics_uncached, prepare_workers
 from .figures.registry import FIGURES
 from .paperdata.claims import CLAIMS, Claim
 
@@ -80,8 +83,9 @@ DEFAULT_RUN_COST = 0.3
 CLAIM_COST = 0.2
 #: estimated seconds of the explorer's membrane landscapes by adhesion W (CPU, measured as above)
 LANDSCAPE_COSTS = {0.0: 0.3, 0.01: 0.8, 0.1: 0.85, 1.0: 1.0}
-#: ... of one of its landscapes of a sheet with bending (beta > 0, at W = 0; 1.2-1.3 s measured)
-BENDING_LANDSCAPE_COST = 1.3
+#: ... of one of its landscapes of a sheet with bending (beta > 0, at W = 0; 0.6 s measured, 1.6 s
+#: where the statics stay in Python: numba's cache without their kernels)
+BENDING_LANDSCAPE_COST = 0.6
 #: ... of one of its animated dynamic runs (0.5-0.7 s measured)
 EXPLORER_RUN_COST = 0.7
 #: estimated seconds of the explorer page once its landscapes, runs and parts (Bokeh's plots, the
@@ -310,8 +314,8 @@ def _tasks(
 ) -> tuple[list, int]:
     """The tasks of a reproduction: every distinct run, each claim, each figure and, with
     ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks.  With
-    ``warm_up``, first a task that compiles the dynamics kernels (:func:`compile_dynamics`), which
-    every run but those of :data:`STATICS_RUNS` waits for."""
+    ``warm_up``, first a task that compiles the dynamics kernels, which every run but the statics
+    runs waits for (:func:`._paper_workers.after_compiling_dynamics`)."""
     from ._parallel import Task, compute_spec
 
     specs = list(dict.fromkeys(s for n in units for s in units[n]))
@@ -346,7 +350,7 @@ def _tasks(
     if explorer:
         tasks.extend(_explorer_tasks(quick, outdir))
     if warm_up:
-        tasks = _after_compiling_dynamics(tasks)
+        tasks = after_compiling_dynamics(tasks)
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
     return tasks, sum(_is_run(task) for task in tasks)
@@ -396,131 +400,6 @@ def _is_run(task) -> bool:
     from .explorer.page import part_specs
 
     return not isinstance(task.key, tuple) and task.key not in (*part_specs(), WARM_UP)
-
-
-#: spec names of the runs that call no dynamics solver (statics, tables, the explorer's landscapes and
-#: page parts): with the dynamics kernels not yet compiled they run while one worker compiles them
-STATICS_RUNS = frozenset(
-    {
-        "regime_map",
-        "fold_curves",
-        "onset_curve",
-        "flood_curve",
-        "branch_table",
-        "branch_table_gamma",
-        "PhysicalSystem.branch_table",
-        "quasi_static_tension_force",
-        "optimal_detachment",
-        "yank",
-        "peel_then_yank",
-        "landscape_tables",
-        "page_parts",
-        "preset_payload",
-    }
-)
-#: estimated seconds of :func:`compile_dynamics` (CPU, 16 s measured on the shared 2-core machine):
-#: the costliest of the tasks ready at the start, so it starts first
-COMPILE_COST = 16.0
-
-
-def compile_dynamics() -> bool:
-    """Task: compile numba's dynamics kernels into its disk cache, once, on one worker (a short run of
-    the membrane and one of the sheet with bending compile every kernel the paper's runs use, ~16 s
-    of CPU); without it every worker compiles them at once at its first run.  Returns True."""
-    from .dynamics import simulate
-
-    simulate(100.0, 5.0, 1.0, mesh=20)
-    simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
-    return True
-
-
-def _warm_up_spec():
-    from ._cache import spec
-
-    return spec(compile_dynamics)
-
-
-WARM_UP = _warm_up_spec()
-
-#: the dynamics kernel modules (their numba disk cache is looked at by :func:`dynamics_uncached`)
-DYNAMICS_KERNELS = (
-    "elastocap.dynamics.kernels",
-    "elastocap.dynamics.bending_kernels",
-    "elastocap.dynamics.bdf",
-    "elastocap.dynamics.linsolve",
-)
-
-
-def dynamics_uncached() -> bool:
-    """Whether numba's disk cache lacks the dynamics kernels (a fresh clone: then the first run in
-    each process compiles them): at most half of the disk-cached kernels of :data:`DYNAMICS_KERNELS`
-    have an entry (a few are never called by the paper's runs).  Imports the kernel modules (and
-    numba; compiling nothing) before the workers are forked, which inherit them; False when the
-    cache cannot be inspected."""
-    import importlib
-
-    try:
-        from numba.core.caching import FunctionCache
-        from numba.core.dispatcher import Dispatcher
-
-        found = []
-        for name in DYNAMICS_KERNELS:
-            for obj in vars(importlib.import_module(name)).values():
-                cache = getattr(obj, "_cache", None)
-                if isinstance(obj, Dispatcher) and isinstance(cache, FunctionCache):
-                    found.append(os.path.exists(cache._cache_file._index_path))
-    except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
-        return False
-    return bool(found) and 2 * sum(found) <= len(found)
-
-
-#: modules that every worker of the main job imports (~2 s of CPU: scipy 0.4, matplotlib 0.4, pint
-#: 0.4, numba 0.2, ...): :func:`prepare_workers` imports them once, before the workers are forked
-PRELOAD = (
-    "scipy.special",
-    "scipy.optimize",
-    "scipy.integrate",
-    "pandas",
-    "xarray",
-    "numba",
-    "elastocap.figures.style",
-    "elastocap.statics",
-    "elastocap.dynamics",
-    "elastocap.lab",
-    "elastocap.lab.presets",
-    "elastocap.detachment",
-    "elastocap.asymptotics",
-)
-
-
-def prepare_workers(*, load_dynamics: bool) -> None:
-    """In this process, before the workers are forked (they inherit its modules and compiled
-    kernels instead of each repeating the work): import :data:`PRELOAD` and, with ``load_dynamics``
-    (the kernels in numba's cache), run :func:`compile_dynamics`, which then loads the cached kernels
-    and compiles the few that numba does not cache (~1.8 s of CPU).  Saves that CPU once per worker
-    but one; on free cores the wall time is the same (the workers did it side by side)."""
-    import importlib
-
-    for name in PRELOAD:
-        importlib.import_module(name)
-    if load_dynamics:
-        compile_dynamics()
-
-
-def _after_compiling_dynamics(tasks: list) -> list:
-    """``tasks`` with :func:`compile_dynamics` first and every run outside :data:`STATICS_RUNS`
-    waiting for it (the statics runs, and the figures drawn from them only, fill the other workers)."""
-    from dataclasses import replace
-
-    from ._parallel import Task, compute_spec
-
-    out = [Task(WARM_UP, compute_spec, (WARM_UP,), COMPILE_COST, label="compile the dynamics kernels (numba)")]
-    for task in tasks:
-        if isinstance(task.key, tuple) or task.key.name in STATICS_RUNS:
-            out.append(task)
-        else:
-            out.append(replace(task, needs=(*task.needs, WARM_UP)))
-    return out
 
 
 class _Collector:

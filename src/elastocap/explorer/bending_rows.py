@@ -71,7 +71,9 @@ def node_profiles(states, beta: float, points: int = PROFILE_POINTS) -> np.ndarr
         aa, bb, cc, dd = (np.array([e.coefficients[i] for e in sel], dtype=float)[:, None] for i in range(4))
         r = np.clip(profile_radii(r_m[:, 0], c[:, 0], points), 0.0, 1.0)
         if not contact:
-            out[idx] = so.profile_derivatives(r, 0, ell=ell, r_m=r_m, c=c, log_xc=-math.inf, q=q, coef=(aa, 0.0, cc, 0.0))
+            out[idx] = so.profile_derivatives(
+                r, 0, ell=ell, r_m=r_m, c=c, log_xc=-math.inf, q=q, coef=(aa, 0.0, cc, 0.0)
+            )
             continue
         h = so.profile_derivatives(r, 0, ell=ell, r_m=r_m, c=c, log_xc=-math.inf, q=q, coef=(0.0, 0.0, cc, 0.0))
         scales = np.array([so.contact_scales(e.log_contact_ratio)[:2] for e in sel])

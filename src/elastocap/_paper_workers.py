@@ -1,0 +1,153 @@
+"""How the main job (:mod:`elastocap.paper`) prepares its worker processes.
+
+* **A cold numba cache** (a fresh clone): the dynamics kernels are compiled once, by a first task
+  (:func:`compile_dynamics`, ~16 s of CPU), while the other workers compute the runs that call no
+  dynamics (:data:`STATICS_RUNS`: the statics, the explorer's tables and page parts) and the
+  figures drawn from them only; every other run waits for it (:func:`after_compiling_dynamics`).
+  Before, each worker compiled the same kernels at its first run, side by side.
+* **Before the workers are forked** (:func:`prepare_workers`) the job imports what every worker
+  imports and, with the kernels cached, loads them: the workers inherit both.
+
+Measured times: ``benchmarks/paper.py``.
+"""
+
+from __future__ import annotations
+
+import os
+
+from ._cache import spec
+
+__all__ = [
+    "STATICS_RUNS",
+    "WARM_UP",
+    "PRELOAD",
+    "COMPILE_COST",
+    "COLD_RUN_COSTS",
+    "compile_dynamics",
+    "dynamics_uncached",
+    "prepare_workers",
+    "after_compiling_dynamics",
+]
+
+#: spec names of the runs that call no dynamics solver (statics, tables, the explorer's landscapes and
+#: page parts): with the dynamics kernels not yet compiled they run while one worker compiles them
+STATICS_RUNS = frozenset(
+    {
+        "regime_map",
+        "fold_curves",
+        "onset_curve",
+        "flood_curve",
+        "branch_table",
+        "branch_table_gamma",
+        "PhysicalSystem.branch_table",
+        "quasi_static_tension_force",
+        "optimal_detachment",
+        "yank",
+        "peel_then_yank",
+        "landscape_tables",
+        "page_parts",
+        "preset_payload",
+    }
+)
+#: estimated seconds of the statics runs that compile kernels of their own with a cold cache (the
+#: grid statics of the regime map, ~7 s of CPU, against 0.2 s warm): started first beside the warm-up
+COLD_RUN_COSTS = {"regime_map": 7.0}
+#: estimated seconds of :func:`compile_dynamics` (CPU, 16 s measured on the shared 2-core machine):
+#: the costliest of the tasks ready at the start, so it starts first
+COMPILE_COST = 16.0
+
+
+def compile_dynamics() -> bool:
+    """Task: compile numba's dynamics kernels into its disk cache, once, on one worker (a short run of
+    the membrane and one of the sheet with bending compile every kernel the paper's runs use, ~16 s
+    of CPU); without it every worker compiles them at once at its first run.  Returns True."""
+    from .dynamics import simulate
+
+    simulate(100.0, 5.0, 1.0, mesh=20)
+    simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
+    return True
+
+
+#: the spec of :func:`compile_dynamics` (a task of its own, no run of the count)
+WARM_UP = spec(compile_dynamics)
+
+#: the dynamics kernel modules (their numba disk cache is looked at by :func:`dynamics_uncached`)
+DYNAMICS_KERNELS = (
+    "elastocap.dynamics.kernels",
+    "elastocap.dynamics.bending_kernels",
+    "elastocap.dynamics.bdf",
+    "elastocap.dynamics.linsolve",
+)
+
+
+def dynamics_uncached() -> bool:
+    """Whether numba's disk cache lacks the dynamics kernels (a fresh clone: then the first run in
+    each process compiles them): at most half of the disk-cached kernels of :data:`DYNAMICS_KERNELS`
+    have an entry (a few are never called by the paper's runs).  Imports the kernel modules (and
+    numba; compiling nothing) before the workers are forked, which inherit them; False when the
+    cache cannot be inspected."""
+    import importlib
+
+    try:
+        from numba.core.caching import FunctionCache
+        from numba.core.dispatcher import Dispatcher
+
+        found = []
+        for name in DYNAMICS_KERNELS:
+            for obj in vars(importlib.import_module(name)).values():
+                cache = getattr(obj, "_cache", None)
+                if isinstance(obj, Dispatcher) and isinstance(cache, FunctionCache):
+                    found.append(os.path.exists(cache._cache_file._index_path))
+    except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
+        return False
+    return bool(found) and 2 * sum(found) <= len(found)
+
+
+#: modules that every worker of the main job imports (~2 s of CPU: scipy 0.4, matplotlib 0.4, pint
+#: 0.4, numba 0.2, ...): :func:`prepare_workers` imports them once, before the workers are forked
+PRELOAD = (
+    "scipy.special",
+    "scipy.optimize",
+    "scipy.integrate",
+    "pandas",
+    "xarray",
+    "numba",
+    "elastocap.figures.style",
+    "elastocap.statics",
+    "elastocap.dynamics",
+    "elastocap.lab",
+    "elastocap.lab.presets",
+    "elastocap.detachment",
+    "elastocap.asymptotics",
+)
+
+
+def prepare_workers(*, load_dynamics: bool) -> None:
+    """In this process, before the workers are forked (they inherit its modules and compiled
+    kernels instead of each repeating the work): import :data:`PRELOAD` and, with ``load_dynamics``
+    (the kernels in numba's cache), run :func:`compile_dynamics`, which then loads the cached kernels
+    and compiles the few that numba does not cache (~1.8 s of CPU).  Saves that CPU once per worker
+    but one; on free cores the wall time is the same (the workers did it side by side)."""
+    import importlib
+
+    for name in PRELOAD:
+        importlib.import_module(name)
+    if load_dynamics:
+        compile_dynamics()
+
+
+def after_compiling_dynamics(tasks: list) -> list:
+    """``tasks`` with :func:`compile_dynamics` first and every run outside :data:`STATICS_RUNS`
+    waiting for it (the statics runs, and the figures drawn from them only, fill the other workers)."""
+    from dataclasses import replace
+
+    from ._parallel import Task, compute_spec
+
+    out = [Task(WARM_UP, compute_spec, (WARM_UP,), COMPILE_COST, label="compile the dynamics kernels (numba)")]
+    for task in tasks:
+        if isinstance(task.key, tuple) or task.key.name in STATICS_RUNS:
+            cold = None if isinstance(task.key, tuple) else COLD_RUN_COSTS.get(task.key.name)
+            out.append(task if cold is None else replace(task, cost=max(task.cost, cold)))
+        else:
+            out.append(replace(task, needs=(*task.needs, WARM_UP)))
+    return out
