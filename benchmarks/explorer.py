@@ -44,6 +44,19 @@ imports 0.16 s, landscapes W = 0 / 0.01 / 0.1 / 1 (tables, payload, regime map) 
 1.18 s, write 0.02 s: 8.99 s; the page is 4.49 MB.  Against the target of ``elastocap explore``
 (<= 8 s wall): it needs 8.5-9.2 s of CPU, of which the landscapes and runs (~6.3 s) can run on
 the two job processes; whether it holds on free cores was not measured here.
+
+Measured 2026-12-18 at load 3-4 after the sheet's node profiles were computed for all nodes of a row
+at once (``bending_rows.node_profiles``, bit for bit the states' own profiles) and Bokeh's plots and
+the SI presets became tasks of their own (``page.part_specs``): ``elastocap explore`` 11.6-12.0 s
+CPU and 6.4-7.2 s wall with the default jobs at load 3 (301b253: 14.2 s CPU, 27.6 s wall at load
+5.5; the batched profiles alone: 11.1-11.4 s CPU, 11.5-12.2 s wall at load 4; the JSON payload
+identical); ``--jobs 1`` 9.7 s CPU. By stage (CPU, one process, warm): the membrane's tables W = 0 /
+0.01 / 0.1 / 1 0.33 / 0.74 / 0.78 / 1.02 s, the sheet's beta = 1e-5 / 1e-4 / 1e-3 0.61 / 0.61 / 0.59
+s (1.33 / 1.33 / 1.25 s before; 1.6 s each where numba's cache lacks the sheet's statics kernels and
+the statics stay in Python), the two runs 0.7 s, Bokeh's plots 1.3 s (import 0.6 s), the presets
+0.4-0.6 s (pint), JSON and file 0.1 s. Left: the W > 0 tables, whose time is the Python curve
+structure of each new Gamma (``statics.structure._adhesive_structure``, ~1 ms, 866 rows sampled for
+the 362 kept at W = 1).
 """
 
 from __future__ import annotations

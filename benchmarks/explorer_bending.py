@@ -9,6 +9,11 @@ in units of R_M) on random points of the window and at 1e-2 and 1e-3 relative di
 from every fold.  A count, contact state or stability that differs is printed as "label".
 
 Run: ``python benchmarks/explorer_bending.py [--repeat 3] [--points 300]``.
+
+Measured 2026-12-18 (CPU, one process, load 3-5), ``landscape_tables`` per beta = 1e-5 / 1e-4 /
+1e-3: 1.33 / 1.33 / 1.25 s before, 0.61 / 0.61 / 0.59 s once the node profiles of a row are
+computed at once (``bending_rows.node_profiles``); the tables, hence every error, are unchanged
+(their JSON identical).  With the statics in Python (numba's cache without their kernels): 1.6 s.
 """
 
 from __future__ import annotations

@@ -14,6 +14,41 @@ jobs with ``explorer.html``, one run each; "cold" the whole default job in a fre
 source, numba compiling its kernels, then warm; "stages" the task seconds of the whole job by
 stage; "costs" the CPU seconds of every run, serially, behind ``elastocap.paper.RUN_COSTS``).
 
+Measured 2026-12-18, 14:48-15:07, after the workers' preparation (``elastocap._paper_workers``),
+the explorer's batched sheet profiles and its page parts as tasks, and the statics' cold-cache rule:
+each version in a fresh copy of the source (``git archive``, so numba's cache starts empty: "cold"),
+then twice again in that copy ("warm"), the two versions alternately, with ``python -m elastocap
+paper -o DIR`` (default jobs, explorer.html); the 1-minute load rose from 3.7 to 12 while they ran
+(other engineers' jobs), so the wall times say little and even the CPU of a run varies by ~10 %
+with the load::
+
+    case (CPU = all processes)          before (301b253): wall   CPU     after: wall   CPU     load
+    paper -o DIR, fresh copy (cold)                156.2 s  152.8 s         229.5 s  114.5 s  3.7-6.0
+    the same again (warm), run 1                   166.9 s   84.1 s         163.5 s   82.1 s  6.0-10.2
+    the same again (warm), run 2                   147.2 s   85.2 s         154.3 s   94.4 s  10.2-12.4
+    elastocap explore (3 runs)                     16.8-27.9 s 14.3-15.0 s  18.0-26.6 s 14.7-15.9 s  12-15
+
+The 18 PNG files are byte for byte those of before, the claims table the same and the explorer's
+JSON payload identical (cold and warm).  What changed, measured stage by stage (CPU, one process,
+load 3-5):
+
+* **cold**: both workers compiled the dynamics kernels side by side at their first run (~16 s of CPU
+  each) and then, under the statics' ski-rental, the sheet's statics kernels (~17 s each; the
+  account assumed their loading, 50 ms): now one task compiles the dynamics while the other worker
+  computes the statics runs, and the statics stay in Python without cached kernels (their results
+  are the same): 152.8 -> 114.5 s CPU.
+* **warm, the same copy**: the statics kernels were never compiled there, so the explorer's sheet
+  tables are built in Python (1.6 s each against 0.6 s compiled); in a tree whose cache holds them
+  (any where the tests ran) ``elastocap explore`` went 14.2 -> 11.6-12.0 s CPU and 27.6 s (load 5.5) ->
+  6.4-7.2 s wall (load 3): each sheet table 1.3 -> 0.6 s (its node profiles at once), Bokeh's plots and the
+  presets (1.9 s) on a worker beside the tables instead of after them.
+* **before the fork** the job imports what every worker imports (~2 s) and loads the dynamics
+  kernels, compiling the two numba does not cache (``dynamics.bending_kernels.gap_boundary`` and
+  ``load_boundary``, ~1.3 s in every process that runs the sheet): once instead of once per worker.
+* figures: 11.4 s of CPU to draw the 18 PNGs (savefig; 9d 1.8 s, 6d 1.3 s), of which constrained
+  layout ~45 % and mathtext parsing of tick labels ~25 %; 110 dpi instead of 160 saves 5 %,
+  ``bbox_inches="tight"`` costs 22 %: left as they are (the images would change).
+
 Measured 2026-12-18 on the shared 2-core machine under heavy load from other engineers' jobs
 (1-minute load 10-13: wall times are 3-4 times the CPU and vary with the load, so compare the
 CPU).  "before" is version 0.2 (e93d4a3), "after" this version (the explorer's W = 0 tables from
