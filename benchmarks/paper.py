@@ -27,6 +27,15 @@ with the load::
     the same again (warm), run 1                   166.9 s   84.1 s         163.5 s   82.1 s  6.0-10.2
     the same again (warm), run 2                   147.2 s   85.2 s         154.3 s   94.4 s  10.2-12.4
     elastocap explore (3 runs)                     16.8-27.9 s 14.3-15.0 s  18.0-26.6 s 14.7-15.9 s  12-15
+    again at 15:22, warm trees (before: its copy, which had compiled the statics kernels; after: this
+    worktree), alternately:
+    paper -o DIR (warm)                             41.9 s   79.9 s          43.3 s   79.1 s  2.9-3.5
+    paper -o DIR (warm), load rising                136.4 s  97.4 s         101.5 s   88.7 s  2.4-7.2
+    elastocap explore (3 runs, medians)             30.8 s   20.7 s          25.7 s   15.8 s  3.7-5.9
+
+So the gain is the cold job's (~38 s of CPU); warm, the main job's CPU is the same within the noise
+(the preparation before the fork saves what it costs the main process at best), the explorer's
+~5 s of CPU less.
 
 The 18 PNG files are byte for byte those of before, the claims table the same and the explorer's
 JSON payload identical (cold and warm).  What changed, measured stage by stage (CPU, one process,
