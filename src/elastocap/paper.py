@@ -11,7 +11,9 @@ How the work is done: :func:`plan` lists the expensive runs each figure needs
 (:mod:`elastocap.paperdata`); each distinct run is computed once on local worker
 processes, longest first (:mod:`elastocap._parallel`), into one memo
 (:mod:`elastocap._cache`); each figure is drawn, and each claim evaluated, as a task of its own
-once the runs it reads are stored.  Measured times: ``benchmarks/paper.py``.
+once the runs it reads are stored.  The workers are prepared by :mod:`elastocap._paper_workers`
+(imports and kernels loaded before they are forked; with a cold numba cache the dynamics compiled
+once, by a first task).  Measured times: ``benchmarks/paper.py``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import os
 import time
 from dataclasses import dataclass, field
 
+from ._paper_workers import WARM_UP, after_compiling_dynamics, dynamics_uncached, prepare_workers
 from .figures.registry import FIGURES
 from .paperdata.claims import CLAIMS, Claim
 
@@ -78,13 +81,16 @@ QUICK_RUN_COSTS = {
 #: estimate for a run not listed, and for evaluating one claim once its runs are done
 DEFAULT_RUN_COST = 0.3
 CLAIM_COST = 0.2
-#: estimated seconds of the explorer's landscapes by adhesion W (CPU, measured as above)
+#: estimated seconds of the explorer's membrane landscapes by adhesion W (CPU, measured as above)
 LANDSCAPE_COSTS = {0.0: 0.3, 0.01: 0.8, 0.1: 0.85, 1.0: 1.0}
+#: ... of one of its landscapes of a sheet with bending (beta > 0, at W = 0; 0.6 s measured, 1.6 s
+#: where the statics stay in Python: numba's cache without their kernels)
+BENDING_LANDSCAPE_COST = 0.6
 #: ... of one of its animated dynamic runs (0.5-0.7 s measured)
 EXPLORER_RUN_COST = 0.7
-#: estimated seconds of the explorer page once its landscapes and runs are built (Bokeh's import
-#: and the render)
-EXPLORER_COST = 2.0
+#: estimated seconds of the explorer page once its landscapes, runs and parts (Bokeh's plots, the
+#: presets: tasks of their own) are built: the JSON payload and the file
+EXPLORER_COST = 0.3
 
 
 @dataclass
@@ -268,7 +274,8 @@ def reproduce(
     t_start = time.perf_counter()
     units, claims = plan(figures, quick=quick)
     with_explorer = explorer if explorer is not None else figures is None
-    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer)
+    warm_up = jobs > 1 and dynamics_uncached()
+    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer, warm_up=warm_up)
     memo = Memo()
     jobs = max(1, min(jobs, len(tasks)))  # never more worker processes than tasks (run_tasks starts no more)
     report = Report(outdir, jobs=jobs)
@@ -283,6 +290,8 @@ def reproduce(
         bar.stage(task.label, outcome.seconds, failed=outcome.error is not None)
         collect(task, outcome)
 
+    if jobs > 1:
+        prepare_workers(load_dynamics=not warm_up)
     try:
         run_tasks(tasks, jobs=jobs, on_done=done, memo=memo)
     finally:
@@ -300,9 +309,13 @@ def _progress_mode(progress) -> str:
     return "off" if progress is False else progress
 
 
-def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) -> tuple[list, int]:
+def _tasks(
+    units: dict, claims: list, quick: bool, outdir: str, explorer: bool, *, warm_up: bool = False
+) -> tuple[list, int]:
     """The tasks of a reproduction: every distinct run, each claim, each figure and, with
-    ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks."""
+    ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks.  With
+    ``warm_up``, first a task that compiles the dynamics kernels, which every run but the statics
+    runs waits for (:func:`._paper_workers.after_compiling_dynamics`)."""
     from ._parallel import Task, compute_spec
 
     specs = list(dict.fromkeys(s for n in units for s in units[n]))
@@ -335,35 +348,58 @@ def _tasks(units: dict, claims: list, quick: bool, outdir: str, explorer: bool) 
             )
         )
     if explorer:
-        from .explorer import page as explorer_page
-
-        # each landscape and each animated run is its own task (they balance over the workers);
-        # the page reads them from the memo
-        lands, runs = explorer_page.explorer_specs(**explorer_options(quick))
-        tasks.extend(
-            Task(
-                s,
-                compute_spec,
-                (s,),
-                LANDSCAPE_COSTS.get(dict(s.kwargs)["adhesion"], 1.0),
-                label=f"explorer landscape W = {dict(s.kwargs)['adhesion']:g}",
-            )
-            for s in lands
-        )
-        tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}") for s in runs)
-        tasks.append(
-            Task(
-                ("explorer",),
-                write_explorer_page,
-                (outdir, quick),
-                EXPLORER_COST,
-                tuple(lands + runs),
-                label="explorer page",
-            )
-        )
+        tasks.extend(_explorer_tasks(quick, outdir))
+    if warm_up:
+        tasks = after_compiling_dynamics(tasks)
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
-    return tasks, sum(not isinstance(task.key, tuple) for task in tasks)
+    return tasks, sum(_is_run(task) for task in tasks)
+
+
+def landscape_cost(s) -> float:
+    """Estimated seconds of the explorer landscape ``s``: a sheet's (``bending`` > 0) or the
+    membrane's at its adhesion (:data:`LANDSCAPE_COSTS`)."""
+    kw = dict(s.kwargs)
+    if kw.get("bending"):
+        return BENDING_LANDSCAPE_COST
+    return LANDSCAPE_COSTS.get(kw["adhesion"], 1.0)
+
+
+def _explorer_tasks(quick: bool, outdir: str) -> list:
+    """The explorer's tasks: each landscape (labelled ``W = ...`` or ``beta = ...``) and each animated
+    run is its own task (they balance over the workers), then the page, which reads them from the memo."""
+    from ._parallel import Task, compute_spec
+    from .explorer import page as explorer_page
+
+    lands, runs = explorer_page.explorer_specs(**explorer_options(quick))
+    tasks = [
+        Task(s, compute_spec, (s,), landscape_cost(s), label=f"explorer landscape {explorer_page.landscape_label(s)}")
+        for s in lands
+    ]
+    tasks.extend(Task(s, compute_spec, (s,), EXPLORER_RUN_COST, label=f"explorer run {s.args[0]}") for s in runs)
+    parts = explorer_page.part_specs()  # Bokeh's plots and the SI presets: no run, and need none
+    tasks.extend(
+        Task(s, compute_spec, (s,), explorer_page.PART_COSTS[s.name], label=f"explorer {s.name}") for s in parts
+    )
+    tasks.append(
+        Task(
+            ("explorer",),
+            write_explorer_page,
+            (outdir, quick),
+            EXPLORER_COST,
+            tuple(lands + runs + parts),
+            label="explorer page",
+        )
+    )
+    return tasks
+
+
+def _is_run(task) -> bool:
+    """Whether ``task`` computes a run (any spec but the explorer page's parts and the compilation of
+    the dynamics kernels), as the index counts them."""
+    from .explorer.page import part_specs
+
+    return not isinstance(task.key, tuple) and task.key not in (*part_specs(), WARM_UP)
 
 
 class _Collector:
@@ -395,7 +431,7 @@ class _Collector:
                 rec.file = outcome.value
             else:
                 rec.error = error
-        else:
+        elif _is_run(task):
             self.report.runs.append((key.label, outcome.seconds, error or ""))
 
 
