@@ -118,3 +118,25 @@ def test_follow_run_remeshes_on_schedule_conserving_volume():
     )
     b = fixed.alpha[-1]
     assert cells >= 0.7 * FOLLOW_CELLS and cells > 2 * np.count_nonzero(b < 2 * b.min())
+
+
+def test_a_remesh_transfer_failing_in_its_arithmetic_is_a_failed_run_with_its_data(monkeypatch):
+    """A transfer whose Jacobian divides by zero (seen with the sheet on a coarse mesh: numba's
+    'complex division by zero') ended `simulate` with a ZeroDivisionError and nothing kept."""
+    import elastocap as ec
+    from elastocap.dynamics import solver
+
+    complete = ec.simulate(1000.0, 5.0, 100.0)
+    assert complete.stats["nremesh"] >= 1 and complete.status == "completed"
+
+    def singular(*args, **kwargs):
+        raise ZeroDivisionError("complex division by zero")
+
+    monkeypatch.setattr(solver, "_remeshed", singular)
+    r = ec.simulate(1000.0, 5.0, 100.0)
+    assert r.status == "failed" and "remeshing failed" in r.message and "ZeroDivisionError" in r.message
+    assert r.stats["nremesh"] == 0 and 0.0 < r.t[-1] < 100.0 and r.t.size >= 2
+    assert np.all(np.isfinite(r.force))
+    # the run up to the failure is the complete run's (same steps until the first remesh)
+    k = np.searchsorted(complete.t, r.t[-2])
+    assert complete.t[k] == r.t[-2] and abs(complete.force[k] - r.force[-2]) <= 1e-12 * abs(complete.force[k])

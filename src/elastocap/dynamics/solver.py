@@ -391,10 +391,7 @@ class _Integration:
             self.step(seg_end)
         self.stepper.stop()
         if follow and self.running and self.t >= seg_end and self.stats["nremesh"] < MAX_REMESHES:
-            new = _remeshed(self.stepper.disc, self.y, self.at(self.t), follow=True)
-            if new is not None:
-                self.stepper.disc, self.y = new
-                self.stats["nremesh"] += 1
+            self.remesh(follow=True)
 
     def step(self, seg_end: float) -> None:
         """One attempted step: rejected (non-positive gap, lost meniscus), failed, or accepted."""
@@ -463,12 +460,29 @@ class _Integration:
         elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
             self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
         elif self.options.adapt and self.stats["nremesh"] < MAX_REMESHES:
-            new = _remeshed(disc, self.y, at(self.t), H=H, S=s_new)  # no event: y is the step's y_new
-            if new is not None:
-                self.stepper.stop()
-                self.stepper.disc, self.y = new
-                self.stats["nremesh"] += 1
+            if self.remesh(H=H, S=s_new):  # no event: y is the step's y_new
                 self.step0 = self.options.first_step  # the remapped state has a stiff layer
+
+    def remesh(self, **where) -> bool:
+        """Move to the mesh :func:`_remeshed` proposes, if any; True if it did.  A transfer that
+        fails in its arithmetic (a singular Jacobian of the remapped state, a division by zero)
+        ends the run with status "failed" on the mesh it had, keeping everything computed."""
+        disc = self.stepper.disc
+        try:
+            new = _remeshed(disc, self.y, self.at(self.t), **where)
+        except (ArithmeticError, np.linalg.LinAlgError) as exc:
+            self.finish(
+                "failed",
+                f"remeshing failed at t = {self.t:.6g}: {type(exc).__name__}: {exc}"
+                f"{_gap_report(disc, self.y, self.at(self.t))}",
+            )
+            return False
+        if new is None:
+            return False
+        self.stepper.stop()
+        self.stepper.disc, self.y = new
+        self.stats["nremesh"] += 1
+        return True
 
 
 class _LazyDense:
