@@ -59,12 +59,14 @@ COMPILE_COST = 16.0
 
 def compile_dynamics() -> bool:
     """Task: compile numba's dynamics kernels into its disk cache, once, on one worker (a short run of
-    the membrane and one of the sheet with bending compile every kernel the paper's runs use, ~16 s
+    the membrane, one under a load and one of the sheet with bending compile every kernel the paper's runs use, ~16 s
     of CPU); without it every worker compiles them at once at its first run.  Returns True."""
     from .dynamics import simulate
+    from .dynamics.force_control import simulate_load
 
     simulate(100.0, 5.0, 1.0, mesh=20)
     simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
+    simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20)  # force control keeps the Python step
     return True
 
 
@@ -77,6 +79,10 @@ DYNAMICS_KERNELS = (
     "elastocap.dynamics.bending_kernels",
     "elastocap.dynamics.bdf",
     "elastocap.dynamics.linsolve",
+    "elastocap.dynamics.bdf_kernel",
+    "elastocap.dynamics.newton_kernel",
+    "elastocap.dynamics.tangent_kernel",
+    "elastocap.dynamics.remesh",
 )
 
 
