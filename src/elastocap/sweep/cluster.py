@@ -25,7 +25,14 @@ import threading
 import time
 from dataclasses import dataclass
 
-__all__ = ["connect", "Connection", "SCHEDULER_TIMEOUT", "CLUSTER_LOG_LEVEL", "LOCAL_SCHEDULER_CONFIG"]
+__all__ = [
+    "connect",
+    "Connection",
+    "SCHEDULER_TIMEOUT",
+    "CLUSTER_LOG_LEVEL",
+    "LOCAL_SCHEDULER_CONFIG",
+    "LOCAL_CLUSTER_CONFIG",
+]
 
 #: seconds to wait for a connection to a ``scheduler`` address
 SCHEDULER_TIMEOUT = 10
@@ -35,6 +42,11 @@ CLUSTER_LOG_LEVEL = logging.CRITICAL
 #: scheduler settings of the local cluster: no tasks queued on a busy worker, so that a
 #: worker that dies (segfault, out of memory) takes only its running batch with it
 LOCAL_SCHEDULER_CONFIG = {"distributed.scheduler.worker-saturation": 1.0}
+#: settings held for the whole life of the local cluster: dask closes a worker's nanny for good
+#: once its worker has not come back ``lost-worker-timeout`` (15 s) after it died; a task that
+#: crashes its worker again and again (each lost batch is retried, then run once more alone)
+#: on a loaded machine then left the sweep without workers, waiting for ever
+LOCAL_CLUSTER_CONFIG = {"distributed.deploy.lost-worker-timeout": f"{10**9}s"}
 #: seconds between checks for Ctrl-C while the cluster starts
 POLL = 0.05
 
@@ -191,6 +203,7 @@ class _Local:
         self.abandoned = False
         self._instances, self._before = None, set()
         self._children = _children()
+        self._config = None  # LOCAL_CLUSTER_CONFIG, set while the cluster lives
 
     def _start(self) -> None:
         try:
@@ -200,6 +213,7 @@ class _Local:
 
             self._instances = SpecCluster._instances
             self._before = set(map(id, self._instances))
+            self._config = dask.config.set(LOCAL_CLUSTER_CONFIG)  # read by the cluster as workers die
             with dask.config.set(LOCAL_SCHEDULER_CONFIG):
                 self.cluster = LocalCluster(
                     n_workers=self.workers,
@@ -252,6 +266,7 @@ class _Local:
                 proc = psutil.Process(pid)
                 if "spawn_main" in " ".join(proc.cmdline()):
                     proc.kill()  # a worker (the resource tracker cleans up after them and exits itself)
+        self._restore_config()
 
     def close(self) -> None:
         with contextlib.suppress(Exception):
@@ -260,6 +275,12 @@ class _Local:
         with contextlib.suppress(Exception):
             if self.cluster is not None:
                 self.cluster.close()
+        self._restore_config()
+
+    def _restore_config(self) -> None:
+        config, self._config = self._config, None
+        if config is not None:
+            config.__exit__(None, None, None)
 
 
 @contextlib.contextmanager

@@ -500,9 +500,11 @@ class _Run:
             except queue.Empty:
                 break
         got = [f for f in got if f.key in self.inflight]
-        ok = [f for f in got if f.status == "finished"]
-        results = self.client.gather(ok, errors="skip") if ok else []
-        by_key = dict(zip([f.key for f in ok], results))
+        ok = {f.key: f for f in got if f.status == "finished"}
+        # a dict, not a list: a result lost with its worker while being gathered (and not
+        # recomputed) is None here, where a list would just be shorter and shift the others
+        results = self.client.gather(ok, errors="skip") if ok else {}
+        by_key = {k: v for k, v in results.items() if v is not None}
         for fut in got:
             bid, chunk, _ = self.inflight.pop(fut.key)
             if fut.key not in by_key and bid not in self.alone:

@@ -1,0 +1,106 @@
+"""Batches lost with a dying worker: each is recorded once, the sweep ends, the counts add up.
+
+Hostile cases of the engine's "lost batch is run once more alone" rule (:meth:`_Run.collect`),
+each on real dask: a result that looked finished but could not be gathered, and a local
+cluster whose workers crash again and again.
+"""
+
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+from collections import Counter
+
+import numpy as np
+import pytest
+
+from elastocap.sweep import engine, load_sweep
+from elastocap.sweep.cluster import Connection
+from elastocap.sweep.spec import SweepSpec
+from elastocap.sweep.store import SweepStore, read_manifest
+
+
+def _recorded(path) -> Counter:
+    return Counter(pid for rec in read_manifest(path)[0] for pid in rec["points"])
+
+
+@pytest.fixture()
+def inprocess_client():
+    from dask.distributed import Client, LocalCluster
+
+    with LocalCluster(n_workers=1, processes=False, threads_per_worker=1, dashboard_address=":0") as cluster:
+        with Client(cluster, set_as_default=False) as client:
+            yield client
+
+
+def test_a_result_that_cannot_be_gathered_is_run_again_not_swapped_with_another(tmp_path, inprocess_client):
+    """dask's ``gather(..., errors="skip")`` leaves a future that erred meanwhile (its worker died with
+    its result, the recomputation was killed too) out of the list it returns: the results that
+    followed it were then filed under the wrong batch, one batch was recorded twice and one never."""
+    client = inprocess_client
+    spec = SweepSpec("selftest", axes={"x": [1.0, 2.0, 3.0, 4.0]})
+    with SweepStore.create(tmp_path / "s", spec) as st:
+        run = engine._Run(st, engine._Plan(st, False, 1), Connection(client, 1, 0.0))
+        run.submit()
+        futures = [f for _, _, f in run.inflight.values()]
+        client.gather(futures)  # every batch finished; now all are collected in one step
+        while run.done.qsize() < len(futures):
+            pass  # the done callbacks run in a helper thread
+        real_gather = type(client).gather
+        first = futures[0]
+
+        def gather_losing_the_first(self, fs, errors="raise", **kw):
+            if first.key in {f.key for f in (fs.values() if isinstance(fs, dict) else fs)}:
+                first.cancel()  # what a result lost with its worker turns into while being gathered
+            return real_gather(self, fs, errors=errors, **kw)
+
+        type(client).gather = gather_losing_the_first
+        try:
+            run.collect(timeout=30)
+        finally:
+            type(client).gather = real_gather
+        run.loop(None)  # the suspect runs again alone
+    counts = _recorded(tmp_path / "s")
+    assert sorted(counts.values()) == [1, 1, 1, 1] and len(counts) == 4  # each point exactly once
+    ds = load_sweep(tmp_path / "s")
+    assert ds.attrs["n_ok"] == 4 and ds.attrs["n_pending"] == 0
+    np.testing.assert_array_equal(ds["sum"].values, [1.0, 2.0, 3.0, 4.0])
+    assert run.n_run == 4 and run.n_failed == 0
+
+
+CRASHING_SWEEP = """
+import sys
+import dask
+from elastocap.sweep import run_sweep
+
+if __name__ == "__main__":
+    pts = [{"x": 1.0, "crash": True}] + [{"x": float(i)} for i in range(2, 8)]
+    with dask.config.set({"distributed.deploy.lost-worker-timeout": "10ms", "distributed.scheduler.allowed-failures": 1}):
+        rep = run_sweep("selftest", points=pts, store=sys.argv[1], workers=2, batch_size=1, progress=False)
+        assert dask.config.get("distributed.deploy.lost-worker-timeout") == "10ms"  # the caller's, restored
+    print(rep.n_run, rep.n_failed, rep.n_pending)
+"""
+
+
+def test_workers_that_keep_dying_are_restarted_until_the_sweep_ends(tmp_path):
+    """dask closes for good a worker that has not come back ``lost-worker-timeout`` after it died
+    (15 s; here 10 ms, shorter than any restart, as a loaded machine's repeated crashes make it):
+    the local cluster then ran out of workers and the sweep waited for ever."""
+    proc = subprocess.Popen(
+        [sys.executable, "-c", textwrap.dedent(CRASHING_SWEEP), str(tmp_path / "s")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+    try:
+        out, err = proc.communicate(timeout=180)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        pytest.fail("the sweep never ended: its local cluster lost its workers for good")
+    assert proc.returncode == 0, err.decode()[-2000:]
+    assert out.decode().split() == ["7", "1", "0"]
+    ds = load_sweep(tmp_path / "s")
+    assert list(ds.status.values) == ["failed"] + ["ok"] * 6 and ds.error.values[0].startswith("batch lost:")
+    assert sorted(_recorded(tmp_path / "s").values()) == [1] * 7
