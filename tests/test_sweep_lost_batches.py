@@ -15,7 +15,7 @@ from collections import Counter
 import numpy as np
 import pytest
 
-from elastocap.sweep import engine, load_sweep
+from elastocap.sweep import engine, load_sweep, run_sweep
 from elastocap.sweep.cluster import Connection
 from elastocap.sweep.spec import SweepSpec
 from elastocap.sweep.store import SweepStore, read_manifest
@@ -72,6 +72,7 @@ def test_a_result_that_cannot_be_gathered_is_run_again_not_swapped_with_another(
 CRASHING_SWEEP = """
 import sys
 import dask
+import distributed  # noqa: F401 - its defaults loaded before the config below is set
 from elastocap.sweep import run_sweep
 
 if __name__ == "__main__":
@@ -104,3 +105,56 @@ def test_workers_that_keep_dying_are_restarted_until_the_sweep_ends(tmp_path):
     ds = load_sweep(tmp_path / "s")
     assert list(ds.status.values) == ["failed"] + ["ok"] * 6 and ds.error.values[0].startswith("batch lost:")
     assert sorted(_recorded(tmp_path / "s").values()) == [1] * 7
+
+
+DYING_CLUSTER = """
+import sys
+import distributed  # noqa: F401
+from elastocap.cli import main
+from elastocap.sweep import cluster
+
+if __name__ == "__main__":
+    # as if dask closed the workers for good: each nanny is closed 10 ms after its worker died
+    cluster.LOCAL_CLUSTER_CONFIG = {"distributed.deploy.lost-worker-timeout": "10ms",
+                                    "distributed.scheduler.allowed-failures": 1}
+    sys.exit(main(sys.argv[1:]))
+"""
+
+
+def test_a_local_cluster_that_lost_every_worker_for_good_ends_the_sweep_with_the_rest_pending(tmp_path):
+    """Once every nanny of the local cluster has closed, no task will ever run: the sweep stops
+    waiting, keeps what finished, leaves the rest pending, says so in one line, exit status 1;
+    resuming (with a cluster that works) completes it."""
+    points = tmp_path / "points.json"
+    points.write_text('[{"x": 1.0, "crash": true}' + "".join(f', {{"x": {i}.0}}' for i in range(2, 8)) + "]")
+    store = tmp_path / "s"
+    argv = ["sweep", "selftest", "--points", str(points), "-o", str(store), "--workers", "2", "--no-progress"]
+    proc = subprocess.Popen(
+        [sys.executable, "-c", textwrap.dedent(DYING_CLUSTER), *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+    )
+    try:
+        out, err = proc.communicate(timeout=180)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        pytest.fail("the sweep never ended: it waited for ever on a cluster without workers")
+    lines = err.decode().splitlines()
+    assert proc.returncode == 1 and len(lines) == 1 and lines[0].startswith("elastocap: warning: sweep stopped:"), err
+    counts = _recorded(store)
+    assert set(counts.values()) <= {1}  # nothing recorded twice
+    ds = load_sweep(store)
+    assert ds.attrs["n_pending"] == 7 - len(counts) > 0  # the crashing point at least
+    (pending,) = [line.split()[1] for line in out.decode().splitlines() if line.startswith("pending ")]
+    assert int(pending) == ds.attrs["n_pending"]
+
+    import dask
+
+    with dask.config.set({"distributed.scheduler.allowed-failures": 1}):
+        report = run_sweep(store=store, resume=True, workers=2, progress=False)
+    assert report.n_run == 7 - len(counts) and report.n_pending == 0 and report.n_failed_total == 1
+    assert sorted(_recorded(store).values()) == [1] * 7
+    ds = load_sweep(store)
+    assert list(ds.status.values) == ["failed"] + ["ok"] * 6 and ds.attrs["n_pending"] == 0

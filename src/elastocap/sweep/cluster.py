@@ -51,13 +51,23 @@ LOCAL_CLUSTER_CONFIG = {"distributed.deploy.lost-worker-timeout": f"{10**9}s"}
 POLL = 0.05
 
 
+def _never() -> bool:
+    return False
+
+
 @dataclass
 class Connection:
-    """A connected dask ``client`` with ``workers`` workers, ``startup`` seconds to connect."""
+    """A connected dask ``client`` with ``workers`` workers, ``startup`` seconds to connect.
+
+    ``dead()`` is True once the cluster can never run a task again: a local cluster whose every
+    worker's nanny has closed (:meth:`_Local.dead`).  A remote cluster may get workers back at any
+    time, so it is never dead.
+    """
 
     client: object
     workers: int
     startup: float
+    dead: object = _never
 
 
 @contextlib.contextmanager
@@ -268,6 +278,18 @@ class _Local:
                     proc.kill()  # a worker (the resource tracker cleans up after them and exits itself)
         self._restore_config()
 
+    def dead(self) -> bool:
+        """Every worker's nanny has closed (or failed) for good: no task will run here again."""
+        from distributed.core import Status
+
+        try:
+            nannies = list(self.cluster.workers.values())
+        except Exception:  # noqa: BLE001 - changed while read (the cluster's own thread): ask again later
+            return False
+        return not any(
+            getattr(n, "status", None) not in (Status.closing, Status.closed, Status.failed) for n in nannies
+        )
+
     def close(self) -> None:
         with contextlib.suppress(Exception):
             if self.client is not None:
@@ -299,7 +321,7 @@ def connect(workers, scheduler, meanwhile=None):
                 local = _Local(workers or os.cpu_count() or 1)
                 try:
                     client = local.start(meanwhile)
-                    yield Connection(client, len(client.nthreads()), time.perf_counter() - t0)
+                    yield Connection(client, len(client.nthreads()), time.perf_counter() - t0, local.dead)
                 except KeyboardInterrupt:
                     local.abandon()
                     raise

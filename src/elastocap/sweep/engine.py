@@ -32,6 +32,7 @@ only a function the caller named or the package registered
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import queue
@@ -75,6 +76,8 @@ POLL = 0.2
 PLAN_CHUNK = 65536
 #: status code of a point the store does not record
 NOT_RECORDED = 255
+#: seconds between checks whether the cluster has lost every worker for good
+DEAD_CHECK_SECONDS = 1.0
 
 
 @dataclass(frozen=True)
@@ -252,7 +255,10 @@ def run_sweep(
     one lost again (after dask's ``distributed.scheduler.allowed-failures``
     retries each time) has its points recorded as failed with
     ``"batch lost: ..."``; rerun them with
-    ``resume=True, retry_failed=True, batch_size=1`` to isolate the culprit.
+    ``resume=True, retry_failed=True, batch_size=1`` to isolate the culprit.  Should every
+    worker of the local cluster be gone for good (a nanny that cannot restart its worker),
+    the sweep stops with a ``RuntimeWarning``, the points not finished left pending for a
+    resume; a remote cluster's workers may come back, so a sweep on one waits for them.
     """
     if not resume and function is None:
         raise ValueError("`function` is required unless resume=True.")
@@ -453,11 +459,16 @@ def _lost(chunk, fut) -> dict:
     )
 
 
+def _chunk_size(chunk) -> int:
+    return len(chunk[0]) if isinstance(chunk, tuple) else len(chunk)
+
+
 class _Run:
     """The streaming loop of one sweep: a window of batches in flight, commits as they finish."""
 
     def __init__(self, st: SweepStore, plan: _Plan, conn):
-        self.st, self.plan, self.client = st, plan, conn.client
+        self.st, self.plan, self.client, self.dead = st, plan, conn.client, conn.dead
+        self.checked = time.monotonic()
         self.batches = iter(plan)
         workers = max(1, conn.workers)
         self.window = max(2 * workers, min(INFLIGHT_PER_WORKER * workers, INFLIGHT_POINTS // plan.size))
@@ -562,11 +573,39 @@ class _Run:
             wait = POLL if not self.parts else max(0.0, self.interval - (time.monotonic() - self.since))
             if self.inflight:
                 self.collect(min(wait, POLL))
+                if self._cluster_dead():
+                    self._abandon_dead_cluster()
+                    break
             self.submit()
             if self.due():
                 self.commit(bar)
         self.plan.finish()
         self.commit(bar)
+
+    def _cluster_dead(self) -> bool:
+        """Has the cluster lost every worker for good (asked every :data:`DEAD_CHECK_SECONDS`)?"""
+        now = time.monotonic()
+        if now - self.checked < DEAD_CHECK_SECONDS:
+            return False
+        self.checked = now
+        return self.dead()
+
+    def _abandon_dead_cluster(self) -> None:
+        """No task will ever run again: stop waiting, leave the unfinished points pending (say so)."""
+        n = sum(_chunk_size(chunk) for bid, chunk, _ in self.inflight.values()) + sum(
+            _chunk_size(chunk) for _, chunk in self.suspects
+        )
+        with contextlib.suppress(Exception):  # the cluster is gone: nothing to cancel there
+            self.client.cancel([f for _, _, f in self.inflight.values()])
+        self.inflight.clear()
+        self.suspects.clear()
+        warnings.warn(
+            f"sweep stopped: every worker of the local cluster is gone for good (dask closed them after "
+            f"they kept dying); the {n} points in flight and the rest of the sweep are left pending: "
+            "resume it to run them.",
+            RuntimeWarning,
+            stacklevel=2,
+        )
 
     def interrupted(self) -> None:
         """Ctrl-C: commit what finished, cancel the rest."""
