@@ -33,6 +33,7 @@ from pathlib import Path
 __all__ = [
     "OutputPathError",
     "NoSpaceError",
+    "no_space",
     "check_output_file",
     "check_output_dir",
     "atomic_path",
@@ -250,12 +251,19 @@ def write_bytes(path, data: bytes) -> None:
         with atomic_path(path) as tmp, open(tmp, "wb") as fh:
             fh.write(data)
     except OSError as exc:
-        if exc.errno not in _NO_SPACE:
+        full = no_space(exc, len(data), path)
+        if full is None:
             raise
-        what = "disk quota exceeded" if exc.errno == errno.EDQUOT else "no space left on device"
-        raise NoSpaceError(
-            exc.errno, f"{what} writing {len(data)} bytes to {str(path)!r} (nothing was written there)"
-        ) from None
+        raise full from None
+
+
+def no_space(exc: BaseException, size: int, path) -> NoSpaceError | None:
+    """The :class:`NoSpaceError` naming ``path`` and ``size`` if ``exc`` is a full file system
+    (``ENOSPC``, ``EDQUOT``) and the write left nothing at ``path``; None for any other error."""
+    if not isinstance(exc, OSError) or exc.errno not in _NO_SPACE:
+        return None
+    what = "disk quota exceeded" if exc.errno == errno.EDQUOT else "no space left on device"
+    return NoSpaceError(exc.errno, f"{what} writing {size} bytes to {str(path)!r} (nothing was written there)")
 
 
 def write_text(path, text: str, encoding: str = "utf-8") -> None:

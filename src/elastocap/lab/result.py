@@ -136,12 +136,15 @@ class ProtocolResult:
 
     def to_netcdf(self, path) -> None:
         """Write :meth:`to_dataset` to a NetCDF file, atomically (temporary file, fsync, rename;
-        :func:`elastocap.safe_write.atomic_path`)."""
-        from elastocap.safe_write import atomic_path
+        :func:`elastocap.safe_write.write_bytes`).
 
-        ds = self.to_dataset()
-        with atomic_path(path) as tmp:
-            ds.to_netcdf(tmp)
+        The file is serialised in memory first, so that the NetCDF library never writes to a file
+        system that may fail under it: a full disk is a :class:`~elastocap.safe_write.NoSpaceError`
+        (an ``OSError``) naming ``path``, with nothing written there.
+        """
+        from elastocap.safe_write import write_bytes
+
+        write_bytes(path, bytes(self.to_dataset().to_netcdf()))
 
     def to_dataframe(self):
         """The time series of :meth:`to_dataset` as a :class:`pandas.DataFrame` (SI columns)."""

@@ -28,6 +28,8 @@ import secrets
 import stat
 from pathlib import Path
 
+from ..safe_write import no_space
+
 __all__ = ["StoreDir", "UnsafeStoreError", "SHARD_NAME", "is_shard_name"]
 
 #: a file name a shard may have: letters, digits, ``_`` and ``-`` (at most 64), then ``.nc``
@@ -238,20 +240,36 @@ class StoreDir:
             finally:
                 os.close(fd)
             os.replace(tmp, name, src_dir_fd=dfd, dst_dir_fd=dfd)
-        except BaseException:
+        except BaseException as exc:
             with contextlib.suppress(OSError):
                 os.unlink(tmp, dir_fd=dfd)
+            full = no_space(exc, len(data), self.where(name, sub))
+            if full is not None:
+                raise full from None
             raise
         os.fsync(dfd)
 
     def append(self, name: str, data: bytes) -> None:
-        """Append ``data`` to a top-level file (created if missing), then fsync it."""
+        """Append ``data`` to a top-level file (created if missing), then fsync it.
+
+        A write that fails leaves the file as it was (cut back to its former size); a full file
+        system raises :class:`~elastocap.safe_write.NoSpaceError`.
+        """
         fd = self.open_regular(name, None, os.O_WRONLY | os.O_APPEND | os.O_CREAT)
         try:
-            view = memoryview(data)
-            while view:
-                view = view[os.write(fd, view) :]
-            os.fsync(fd)
+            size = os.fstat(fd).st_size
+            try:
+                view = memoryview(data)
+                while view:
+                    view = view[os.write(fd, view) :]
+                os.fsync(fd)
+            except OSError as exc:
+                with contextlib.suppress(OSError):
+                    os.ftruncate(fd, size)  # no torn line left behind
+                full = no_space(exc, len(data), self.where(name))
+                if full is not None:
+                    raise full from None
+                raise
         finally:
             os.close(fd)
 

@@ -35,6 +35,7 @@ computed it.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import time
@@ -404,7 +405,12 @@ class SweepStore:
         # the per-point lists as text, written without a Python string per point (large sweeps)
         quoted = np.asarray([json.dumps(x) for x in POINT_STATUSES], dtype=object)
         lists = f',"points":[{id_text(cols["id"], quote=chr(34))}],"status":[{",".join(quoted[codes].tolist())}]}}'
-        self.fs.append(MANIFEST_FILE, (json.dumps(rec, separators=(",", ":"))[:-1] + lists + "\n").encode())
+        try:
+            self.fs.append(MANIFEST_FILE, (json.dumps(rec, separators=(",", ":"))[:-1] + lists + "\n").encode())
+        except OSError:  # the shard is listed nowhere: remove it now (a resume would)
+            with contextlib.suppress(OSError):
+                self.fs.unlink(name, SHARD_DIR)
+            raise
         self._remember(rec, cols["id"], codes)
         return rec
 
