@@ -17,6 +17,7 @@ import pytest
 
 from elastocap.sweep import engine, load_sweep, run_sweep
 from elastocap.sweep.cluster import Connection
+from elastocap.sweep.ctrl_c import InterruptFlag
 from elastocap.sweep.spec import SweepSpec
 from elastocap.sweep.store import SweepStore, read_manifest
 
@@ -60,7 +61,7 @@ def test_a_result_that_cannot_be_gathered_is_run_again_not_swapped_with_another(
             run.collect(timeout=30)
         finally:
             type(client).gather = real_gather
-        run.loop(None)  # the suspect runs again alone
+        run.loop(None, InterruptFlag())  # the suspect runs again alone
     counts = _recorded(tmp_path / "s")
     assert sorted(counts.values()) == [1, 1, 1, 1] and len(counts) == 4  # each point exactly once
     ds = load_sweep(tmp_path / "s")
