@@ -36,9 +36,10 @@ def inprocess_client():
 
 
 def test_a_result_that_cannot_be_gathered_is_run_again_not_swapped_with_another(tmp_path, inprocess_client):
-    """dask's ``gather(..., errors="skip")`` leaves a future that erred meanwhile (its worker died with
-    its result, the recomputation was killed too) out of the list it returns: the results that
-    followed it were then filed under the wrong batch, one batch was recorded twice and one never."""
+    """A finished result that cannot be fetched (its worker died with it, the recomputation was killed
+    too) is run again alone.  dask's ``gather(list, errors="skip")`` left it out of the list it
+    returned: the results that followed it were filed under the wrong batch, one batch was recorded
+    twice and one never.  Results are now fetched one by one, keyed, with a timeout."""
     client = inprocess_client
     spec = SweepSpec("selftest", axes={"x": [1.0, 2.0, 3.0, 4.0]})
     with SweepStore.create(tmp_path / "s", spec) as st:
@@ -48,19 +49,20 @@ def test_a_result_that_cannot_be_gathered_is_run_again_not_swapped_with_another(
         client.gather(futures)  # every batch finished; now all are collected in one step
         while run.done.qsize() < len(futures):
             pass  # the done callbacks run in a helper thread
-        real_gather = type(client).gather
-        first = futures[0]
+        real_result, first, fired = type(futures[0]).result, futures[0], []
 
-        def gather_losing_the_first(self, fs, errors="raise", **kw):
-            if first.key in {f.key for f in (fs.values() if isinstance(fs, dict) else fs)}:
+        def result_losing_the_first(self, timeout=None):
+            if self.key == first.key:
+                fired.append(self.key)
                 first.cancel()  # what a result lost with its worker turns into while being gathered
-            return real_gather(self, fs, errors=errors, **kw)
+            return real_result(self, timeout=timeout)
 
-        type(client).gather = gather_losing_the_first
+        type(first).result = result_losing_the_first
         try:
             run.collect(timeout=30)
         finally:
-            type(client).gather = real_gather
+            type(first).result = real_result
+        assert fired == [first.key] and len(run.suspects) == 1 and len(run.parts) == 3
         run.loop(None, InterruptFlag())  # the suspect runs again alone
     counts = _recorded(tmp_path / "s")
     assert sorted(counts.values()) == [1, 1, 1, 1] and len(counts) == 4  # each point exactly once

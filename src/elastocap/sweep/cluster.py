@@ -72,17 +72,21 @@ class Connection:
 
 @contextlib.contextmanager
 def quiet_dask():
-    """Silence the driver's dask loggers (the scheduler of a local cluster runs here)."""
-    logger = logging.getLogger("distributed")
-    level = logger.level
-    logger.setLevel(CLUSTER_LOG_LEVEL)
+    """Silence the driver's dask loggers (the scheduler of a local cluster runs here), and asyncio's,
+    which reports the exception of a result fetch that dask abandoned when its worker was lost
+    ("Task exception was never retrieved ... AllExit"): the sweep records that loss itself."""
+    loggers = [logging.getLogger("distributed"), logging.getLogger("asyncio")]
+    levels = [logger.level for logger in loggers]
+    for logger in loggers:
+        logger.setLevel(CLUSTER_LOG_LEVEL)
     try:
         yield
     except KeyboardInterrupt:  # an abandoned cluster may still log as it falls apart: stay quiet
-        level = CLUSTER_LOG_LEVEL
+        levels = [CLUSTER_LOG_LEVEL] * len(loggers)
         raise
     finally:
-        logger.setLevel(level)
+        for logger, level in zip(loggers, levels):
+            logger.setLevel(level)
 
 
 # ----------------------------------------------------------------------------- workers ignore Ctrl-C

@@ -57,6 +57,9 @@ __all__ = ["run_sweep", "SweepReport", "run_batch", "run_chunk"]
 
 #: schemes accepted in ``scheduler`` addresses
 SCHEDULER_SCHEMES = ("tcp://", "tls://", "ucx://", "inproc://")
+#: longest wait for one finished batch's result [s]: a transfer takes milliseconds; longer means
+#: the result was lost with its worker and dask is recomputing it (see :func:`_gathered`)
+GATHER_TIMEOUT = 20.0
 #: dask tasks in flight per worker (the rest of the sweep is not even planned into batches yet):
 #: enough to keep the workers busy while the driver writes a shard
 INFLIGHT_PER_WORKER = 64
@@ -443,6 +446,21 @@ def _report(st: SweepStore, plan: _Plan, scheduler, *, n_run, n_failed, workers,
     )
 
 
+def _gathered(futures) -> dict:
+    """``{key: result}`` of the finished ``futures`` whose result arrives within
+    :data:`GATHER_TIMEOUT` seconds each.  A result lost with its worker after it finished is
+    recomputed by dask before a gather returns -- for ever, on a cluster that has lost its
+    workers -- so each is fetched with a timeout; one not fetched is left out (the caller runs
+    its batch again alone), never confused with another's (results are keyed)."""
+    out = {}
+    for fut in futures:
+        try:
+            out[fut.key] = fut.result(timeout=GATHER_TIMEOUT)
+        except Exception:  # noqa: BLE001 - timed out, lost or cancelled: not gathered
+            continue
+    return out
+
+
 def _lost(chunk, fut) -> dict:
     """The columns of a batch lost as a whole (its worker died, say): every point failed."""
     try:
@@ -511,11 +529,7 @@ class _Run:
             except queue.Empty:
                 break
         got = [f for f in got if f.key in self.inflight]
-        ok = {f.key: f for f in got if f.status == "finished"}
-        # a dict, not a list: a result lost with its worker while being gathered (and not
-        # recomputed) is None here, where a list would just be shorter and shift the others
-        results = self.client.gather(ok, errors="skip") if ok else {}
-        by_key = {k: v for k, v in results.items() if v is not None}
+        by_key = _gathered([f for f in got if f.status == "finished"])
         for fut in got:
             bid, chunk, _ = self.inflight.pop(fut.key)
             if fut.key not in by_key and bid not in self.alone:
