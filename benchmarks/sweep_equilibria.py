@@ -33,6 +33,15 @@ points that is all of it (one batch: one worker).  At 1e6 the 12.9 CPU-s would b
 free cores; on this loaded machine the target (<= 10 s) was not reached in wall time.  With
 5000 points per task the 1e6 sweep took 17-18 CPU-s.
 
+Again at 16:40 the same day on the machine with nothing else running (load average 0.8 before,
+1.5 at the end), median of 3, ``--sizes 1e6 --check 100``::
+
+    task                     points  batch  wall [s]  start-up [s]  CPU driver [s]  CPU workers [s]  CPU us/point  count differs
+    point by point (before)  1e+04   200    1.48      0.7           1.10            2.98             408.0         0/100
+    batched, compiled        1e+06   20000  6.09      0.7           4.28            8.10             12.4          0/100
+
+so a sweep of a million points takes 6.1 s of wall time on two free cores (target <= 10 s).
+
 Run: ``python benchmarks/sweep_equilibria.py [--repeats 3] [--sizes 1e4 1e5 1e6] [--check 300] [--batch N ...]``.
 """
 
