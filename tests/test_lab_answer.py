@@ -143,3 +143,47 @@ def test_an_approach_short_of_99_percent_says_where_the_run_ended(capsys):
     out = capsys.readouterr().out
     assert "99 % at - (not within the run)" in out
     assert "(at the end of the run, 60 s, the force is " in out
+
+
+@pytest.mark.parametrize("margin, warned", [(0.9, True), (1.1, False)])
+def test_an_optimal_peel_beyond_hookes_law_is_warned(margin, warned):
+    # the optimal strategy ends at T_peel (eq:NonDim by hand); "violated" is T/(E tau) > MARGINAL = 0.5
+    opt = detachment.optimal_detachment(GAMMA, 1.5e-3 / HEIGHT)
+    t_peel = W * L**6 / ((GAMMA - opt.delta_gamma) * V**2)
+    e_tau = margin * t_peel / 0.5
+    s = PhysicalSystem(
+        surface_tension="72 mN/m",
+        contact_angle="30 deg",
+        tension="0.1 N/m",
+        volume="20 uL",
+        radius="10 mm",
+        viscosity="1 mPa*s",
+        gap="1.5 mm",
+        youngs_modulus=e_tau / 1e-4,
+        thickness=1e-4,
+    )
+    a = assess(s, dynamics=False)
+    peel = [w for w in a.warnings if "optimal strategy raises the tension" in w]
+    assert bool(peel) is warned
+    if warned:
+        assert f"{t_peel:.3g} N/m" in peel[0] and f"T/(E tau) = {t_peel / e_tau:.2g}" in peel[0]
+
+
+def test_the_command_line_warns_of_the_peel_beyond_hookes_law_in_one_line(capsys):
+    opt = detachment.optimal_detachment(GAMMA, 1.5e-3 / HEIGHT)
+    t_peel = W * L**6 / ((GAMMA - opt.delta_gamma) * V**2)
+    e = 0.9 * t_peel / 0.5 / 1e-4  # E tau just below 2 T_peel
+    args = [
+        "lab",
+        *OPTIONS,
+        "--gap",
+        "1.5mm",
+        "--no-dynamics",
+        "--youngs-modulus",
+        f"{e:.6g}Pa",
+        "--thickness",
+        "0.1mm",
+    ]
+    assert main(args) == 0
+    lines = [x for x in capsys.readouterr().err.splitlines() if "optimal strategy raises the tension" in x]
+    assert len(lines) == 1 and f"{t_peel:.3g} N/m" in lines[0]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import re
 import sys
+import warnings
 
 from ._common import bounded_int, check_writable, print_json
 
@@ -262,6 +263,11 @@ def show(args) -> int:
             t_end=args.t_end,
             cells=args.cells,
         )
+        from ..lab.assessment import strategy_warnings
+        from ..lab.validity import ValidityWarning
+
+        for text in strategy_warnings(system, answer.detachment):  # one warning line each, as above
+            warnings.warn(text, ValidityWarning, stacklevel=2)
     # the paper's Gamma belongs to the preset's tension and materials (Gamma does not depend on the gap)
     same_gamma = base is not None and math.isclose(system.gamma, base.system.gamma, rel_tol=1e-12)
     paper_gamma = base.paper_gamma if same_gamma else None

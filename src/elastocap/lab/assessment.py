@@ -30,7 +30,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["Assessment", "Approach", "assess", "approach", "detachment_work", "FRACTIONS", "DEFAULT_T_END"]
+__all__ = [
+    "Assessment",
+    "Approach",
+    "assess",
+    "approach",
+    "detachment_work",
+    "strategy_warnings",
+    "FRACTIONS",
+    "DEFAULT_T_END",
+]
 
 #: fractions of the static force whose first arrival :func:`approach` reports
 FRACTIONS = (0.5, 0.9, 0.99)
@@ -288,6 +297,28 @@ def assess(system, *, load=None, dynamics: bool = True, detachment: bool = True,
     run = approach(system, t_end=t_end, cells=cells, load=load_n) if dynamics else None
     work = detachment_work(system) if detachment else None
     prop = propagate(system) if system.sigmas else None
-    return Assessment(
-        system, eqs, system.adhesive_capacity(), thresholds(system), run, work, report.violations(), prop, load_n
-    )
+    warned = [*report.violations(), *strategy_warnings(system, work)]
+    return Assessment(system, eqs, system.adhesive_capacity(), thresholds(system), run, work, warned, prop, load_n)
+
+
+def strategy_warnings(system, work: dict | None) -> list[str]:
+    """What a detachment strategy asks beyond the model's range: the tension the optimal peel ends
+    at, ``T_peel``, judged like the system's own tension by the Hookean assumption ``T/(E tau) << 1``
+    (:mod:`.validity`; a warning when its verdict is "violated").  Nothing without the sheet's
+    ``E`` and ``tau``."""
+    from .validity import _verdict
+
+    if not work or system.youngs_modulus is None or system.thickness is None:
+        return []
+    out = []
+    for row in work["strategies"]:
+        tension = row.get("peel_to_tension_N_per_m")
+        if tension is None:
+            continue
+        ratio = tension / (system.youngs_modulus * system.thickness)
+        if _verdict(ratio) == "violated":
+            out.append(
+                f"the optimal strategy raises the tension to {tension:.3g} N/m: T/(E tau) = {ratio:.2g}, "
+                "beyond the Hookean range the model assumes (T/(E tau) << 1)"
+            )
+    return out
