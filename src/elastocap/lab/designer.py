@@ -303,7 +303,7 @@ def _evaluate(
     base, scan: dict, i: int, load: float, margin: float, max_wait: float, max_release_work: float | None, cells
 ) -> Setting:
     """Step 3 for the setting ``i`` of the scan."""
-    from .assessment import approach, detachment_work
+    from .assessment import approach, detachment_work, strategy_warnings
 
     system = _at(base, float(scan["volume"][i]), float(scan["tension"][i]), float(scan["gap"][i]))
     run = approach(system, t_end=max_wait, cells=cells, load=load)
@@ -336,7 +336,7 @@ def _evaluate(
         not fails,
         False,
         tuple(fails),
-        tuple(system.validity(warn=False).violations()),
+        (*system.validity(warn=False).violations(), *strategy_warnings(system, work)),
     )
 
 
