@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import builtins
 import errno
+import json
 import os
 from collections import Counter
 
@@ -123,10 +124,17 @@ def test_lab_run_on_a_full_disk_is_one_line_exit_1_and_leaves_nothing(tmp_path, 
     out.parent.mkdir()
     _full_write_bytes(monkeypatch)
     rc = main(["lab", "run", str(protocol), "-o", str(out)])
-    err = capsys.readouterr().err.strip().splitlines()
+    captured = capsys.readouterr()
+    err = captured.err.strip().splitlines()
     assert rc == 1 and len(err) == 1, err
     assert "no space left on device" in err[0] and str(out) in err[0], err
     assert os.listdir(out.parent) == []  # neither the file nor its temporary
+    # what was computed is not lost with the file: the run's table is printed, saying it was not saved
+    assert "force [mN]" in captured.out and f"NOT written to {out}" in captured.out, captured.out
+    rc = main(["lab", "run", str(protocol), "-o", str(out), "--json"])
+    summary = json.loads(capsys.readouterr().out)
+    assert rc == 1 and summary["output"] is None and "no space left on device" in summary["output_error"]
+    assert summary["completed"] and summary["steps"], summary
     monkeypatch.undo()
     assert main(["lab", "run", str(protocol), "-o", str(out)]) == 0  # with space: the same command works
     import xarray as xr

@@ -386,12 +386,22 @@ def _run_file(path, out, args) -> int:
     finally:
         if bar is not None:
             bar.close()
-    res.to_netcdf(out)  # atomic: a kill leaves no partial file at ``out``
+    from ..safe_write import NoSpaceError
+    from .outcome import one_line
+
+    try:
+        res.to_netcdf(out)  # atomic: a kill leaves no partial file at ``out``
+        unsaved = None
+    except NoSpaceError as exc:  # the run is not lost with its file: its summary is still printed
+        unsaved = one_line(exc)
     done = _completed(res)
     if args.json:
-        print_json(_summary(res, out, done, validity))
+        print_json(_summary(res, None if unsaved else out, done, validity) | {"output_error": unsaved})
     else:
-        _print_table(res, out, done)
+        _print_table(res, out, done, unsaved)
+    if unsaved:
+        print(f"elastocap: error: {unsaved}", file=sys.stderr)
+        return 1
     return 0 if done else 1
 
 
@@ -442,7 +452,7 @@ def _summary(res, out, done, validity) -> dict:
     }
 
 
-def _print_table(res, out, done) -> None:
+def _print_table(res, out, done, unsaved=None) -> None:
     head = f"{'#':>2} {'t_end [s]':>10} {'gap [mm]':>9} {'force [mN]':>11} {'r_m [mm]':>9}  step"
     print(head + "\n" + "-" * len(head))
     for r in _step_rows(res):
@@ -457,14 +467,13 @@ def _print_table(res, out, done) -> None:
     message = message_in_seconds(res.message, res.system.time_scale)
     t_stop = float(res.time_s[-1]) if res.t.size else 0.0
     if done:
-        print(f"status: {res.status} at t = {t_stop:.6g} s ({message}); wrote {out}")
+        saved = f"NOT written to {out} (the disk is full)" if unsaved else f"wrote {out}"
+        print(f"status: {res.status} at t = {t_stop:.6g} s ({message}); {saved}")
         return
     last = int(res.step[-1]) if res.step.size else 0
     step = res.protocol.steps[last].text
-    print(
-        f"status: {res.status} at t = {t_stop:.6g} s in step {last} ({step!r}): {message}; "
-        f"partial record written to {out}"
-    )
+    saved = f"partial record NOT written to {out} (the disk is full)" if unsaved else f"partial record written to {out}"
+    print(f"status: {res.status} at t = {t_stop:.6g} s in step {last} ({step!r}): {message}; {saved}")
 
 
 def examples(args) -> int:
