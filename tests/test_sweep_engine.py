@@ -225,3 +225,30 @@ def test_detachment_sweep_matches_direct_call(tmp_path, cluster):
     # the optimum is the contact-loss point (the paper's statement), up to the plateau step
     assert math.isclose(float(ds.contact_loss_gamma[0]), 100.0 - float(ds.delta_gamma[0]), rel_tol=1e-6)
     assert ds.contact_loss_kind.values[0] in ("fold", "onset")
+
+
+def test_a_remote_cluster_without_workers_is_waited_for_and_said_once(tmp_path, monkeypatch):
+    """A scheduler with no worker: the sweep says once that it waits, then finishes when one joins."""
+    import threading
+    import warnings
+
+    from dask.distributed import LocalCluster
+
+    from elastocap.sweep import engine
+
+    monkeypatch.setattr(engine, "NO_WORKERS_WARN_SECONDS", 1.0)
+    with LocalCluster(
+        n_workers=0, processes=True, threads_per_worker=1, dashboard_address=":0", host="127.0.0.1", silence_logs=50
+    ) as c:
+        joined = threading.Timer(4.0, lambda: c.scale(1))
+        joined.start()
+        try:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                rep = run_sweep("selftest", grid=GRID, store=tmp_path / "s", scheduler=c.scheduler_address)
+        finally:
+            joined.cancel()
+    said = [str(w.message) for w in caught if "no worker" in str(w.message)]
+    assert len(said) == 1 and said[0].startswith("sweep waiting: the cluster has had no worker for"), said
+    ds = load_sweep(tmp_path / "s")
+    assert rep.n_run == ds.status.size == 21 and int((ds.status.values == "ok").sum()) == 15  # x < 0 fails on purpose

@@ -61,13 +61,15 @@ class Connection:
 
     ``dead()`` is True once the cluster can never run a task again: a local cluster whose every
     worker's nanny has closed (:meth:`_Local.dead`).  A remote cluster may get workers back at any
-    time, so it is never dead.
+    time, so it is never dead; ``idle()`` is True while it has no worker at all (the sweep then says
+    that it waits, see :data:`.engine.NO_WORKERS_WARN_SECONDS`), None for a local cluster.
     """
 
     client: object
     workers: int
     startup: float
     dead: object = _never
+    idle: object = None
 
 
 @contextlib.contextmanager
@@ -344,7 +346,9 @@ def connect(workers, scheduler, meanwhile=None):
         except (OSError, TimeoutError) as exc:
             raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
         try:
-            yield Connection(client, len(client.nthreads()), time.perf_counter() - t0)
+            yield Connection(
+                client, len(client.nthreads()), time.perf_counter() - t0, idle=lambda: not client.nthreads()
+            )
         finally:
             with contextlib.suppress(Exception):
                 client.close(timeout=2)

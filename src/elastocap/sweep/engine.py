@@ -81,6 +81,9 @@ PLAN_CHUNK = 65536
 NOT_RECORDED = 255
 #: seconds between checks whether the cluster has lost every worker for good
 DEAD_CHECK_SECONDS = 1.0
+#: a remote cluster without any worker for this long, with points waiting: the sweep says, once, that
+#: it waits for workers (it goes on when they join; Ctrl-C stops it, to be resumed)
+NO_WORKERS_WARN_SECONDS = 60.0
 
 
 @dataclass(frozen=True)
@@ -261,7 +264,8 @@ def run_sweep(
     ``resume=True, retry_failed=True, batch_size=1`` to isolate the culprit.  Should every
     worker of the local cluster be gone for good (a nanny that cannot restart its worker),
     the sweep stops with a ``RuntimeWarning``, the points not finished left pending for a
-    resume; a remote cluster's workers may come back, so a sweep on one waits for them.
+    resume; a remote cluster's workers may come back, so a sweep on one waits for them, and says so
+    with one ``RuntimeWarning`` once it has had no worker for :data:`NO_WORKERS_WARN_SECONDS`.
     """
     if not resume and function is None:
         raise ValueError("`function` is required unless resume=True.")
@@ -485,8 +489,9 @@ class _Run:
     """The streaming loop of one sweep: a window of batches in flight, commits as they finish."""
 
     def __init__(self, st: SweepStore, plan: _Plan, conn):
-        self.st, self.plan, self.client, self.dead = st, plan, conn.client, conn.dead
+        self.st, self.plan, self.client, self.dead, self.idle = st, plan, conn.client, conn.dead, conn.idle
         self.checked = time.monotonic()
+        self.idle_since, self.idle_warned = None, False
         self.batches = iter(plan)
         workers = max(1, conn.workers)
         self.window = max(2 * workers, min(INFLIGHT_PER_WORKER * workers, INFLIGHT_POINTS // plan.size))
@@ -602,7 +607,32 @@ class _Run:
         if now - self.checked < DEAD_CHECK_SECONDS:
             return False
         self.checked = now
-        return self.dead()
+        if self.dead():
+            return True
+        self._watch_idle(now)
+        return False
+
+    def _watch_idle(self, now: float) -> None:
+        """A remote cluster with no worker for :data:`NO_WORKERS_WARN_SECONDS`: say once that the sweep
+        waits (again after workers came and went)."""
+        if self.idle is None:
+            return
+        try:
+            idle = self.idle()
+        except Exception:  # noqa: BLE001 - the scheduler did not answer: ask again at the next check
+            return
+        if not idle:
+            self.idle_since, self.idle_warned = None, False
+            return
+        self.idle_since = self.idle_since or now
+        if not self.idle_warned and now - self.idle_since >= NO_WORKERS_WARN_SECONDS:
+            self.idle_warned = True
+            warnings.warn(
+                f"sweep waiting: the cluster has had no worker for {now - self.idle_since:.0f} s; it goes on when "
+                "workers join (Ctrl-C stops it, and a resume runs the rest).",
+                RuntimeWarning,
+                stacklevel=2,
+            )
 
     def _abandon_dead_cluster(self) -> None:
         """No task will ever run again: stop waiting, leave the unfinished points pending (say so)."""
