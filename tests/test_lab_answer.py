@@ -39,7 +39,7 @@ OPTIONS = [
 RUN = dict(t_end="60 s", cells=160)
 
 
-def _system(gap):
+def _system(gap, **sheet):
     return PhysicalSystem(
         surface_tension="72 mN/m",
         contact_angle="30 deg",
@@ -48,6 +48,7 @@ def _system(gap):
         radius="10 mm",
         viscosity="1 mPa*s",
         gap=gap,
+        **sheet,
     )
 
 
@@ -151,18 +152,7 @@ def test_an_optimal_peel_beyond_hookes_law_is_warned(margin, warned):
     opt = detachment.optimal_detachment(GAMMA, 1.5e-3 / HEIGHT)
     t_peel = W * L**6 / ((GAMMA - opt.delta_gamma) * V**2)
     e_tau = margin * t_peel / 0.5
-    s = PhysicalSystem(
-        surface_tension="72 mN/m",
-        contact_angle="30 deg",
-        tension="0.1 N/m",
-        volume="20 uL",
-        radius="10 mm",
-        viscosity="1 mPa*s",
-        gap="1.5 mm",
-        youngs_modulus=e_tau / 1e-4,
-        thickness=1e-4,
-    )
-    a = assess(s, dynamics=False)
+    a = assess(_system("1.5 mm", youngs_modulus=e_tau / 1e-4, thickness=1e-4), dynamics=False)
     peel = [w for w in a.warnings if "optimal strategy raises the tension" in w]
     assert bool(peel) is warned
     if warned:
