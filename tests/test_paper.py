@@ -276,6 +276,47 @@ def test_a_cold_kernel_cache_has_the_dynamics_compiled_once_while_the_statics_ru
     assert statics[0].key.name == "regime_map"
 
 
+def test_a_cold_statics_cache_is_compiled_last_by_a_worker_with_nothing_else_ready(tmp_path, monkeypatch):
+    """With the statics kernels not in numba's cache, one more task compiles them, which a worker takes
+    only when no other task is ready (the lowest cost) and which no task waits for; it is no run of
+    the count, and with the kernels cached there is no such task."""
+    import elastocap._paper_workers as workers
+    import elastocap.paper as paper
+    from elastocap.statics import compiled
+
+    units, claims = paper.plan()
+    plain, n_plain = paper._tasks(units, claims, False, str(tmp_path), True, warm_up=True)
+    monkeypatch.setattr(compiled, "kernels_uncached", lambda: True)
+    tasks, n_runs = paper._tasks(units, claims, False, str(tmp_path), True, warm_up=True, compile_statics=True)
+    assert n_runs == n_plain and len(tasks) == len(plain) + 1
+    (extra,) = [t for t in tasks if t.key == workers.STATICS_WARM_UP]
+    assert not extra.needs and extra.cost < min(t.cost for t in tasks if t is not extra)
+    assert all(workers.STATICS_WARM_UP not in t.needs for t in tasks)
+    monkeypatch.setattr(compiled, "kernels_uncached", lambda: False)
+    again, _ = paper._tasks(units, claims, False, str(tmp_path), True, warm_up=True, compile_statics=True)
+    assert len(again) == len(plain)
+
+
+@pytest.mark.slow
+def test_the_statics_warm_up_fills_an_empty_cache_and_switches_its_process(tmp_path):
+    """:func:`compile_statics` in a fresh numba cache: the statics kernels are cached afterwards (a
+    new process finds them) and the process that compiled them takes the compiled path at once."""
+    import subprocess
+    import sys
+
+    code = (
+        "from elastocap.statics import compiled; a = compiled.kernels_uncached(); "
+        "from elastocap import _paper_workers; _paper_workers.compile_statics(); "
+        "print(a, compiled.kernels_uncached(), compiled.compiled_active())"
+    )
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path), "NUMBA_CACHE_DIR": str(tmp_path)}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    assert out.stdout.split() == ["True", "False", "True"]
+    code = "from elastocap.statics import compiled; print(compiled.kernels_uncached())"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env)
+    assert out.stdout.split() == ["False"]
+
+
 def test_an_empty_numba_cache_is_a_cold_one_for_the_dynamics(tmp_path):
     """:func:`dynamics_uncached`: True where numba's cache directory is empty; False in this process
     once a simulation has run (its kernels compiled into, or loaded from, the cache)."""

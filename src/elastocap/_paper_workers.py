@@ -5,6 +5,12 @@
   dynamics (:data:`STATICS_RUNS`: the statics, the explorer's tables and page parts) and the
   figures drawn from them only; every other run waits for it (:func:`after_compiling_dynamics`).
   Before, each worker compiled the same kernels at its first run, side by side.
+* **The statics kernels, cold** (the membrane's point and the sheet's curve and point, ~28 s of CPU
+  to compile): the statics' own rule (:mod:`.statics.compiled`) keeps each process in Python until
+  it has spent their compile cost, which no process of the main job does, so a fresh clone stayed in
+  Python for good (the sheet's experiment runs ~3.5x slower on every later job).  A last task
+  (:func:`compile_statics`, :func:`with_statics_compile`) compiles them on a worker that has nothing
+  else ready -- beside the dynamics' compilation, whose runs it would otherwise wait for.
 * **Before the workers are forked** (:func:`prepare_workers`) the job imports what every worker
   imports and, with the kernels cached, loads them: the workers inherit both.
 
@@ -24,6 +30,9 @@ __all__ = [
     "COMPILE_COST",
     "COLD_RUN_COSTS",
     "compile_dynamics",
+    "compile_statics",
+    "with_statics_compile",
+    "STATICS_WARM_UP",
     "dynamics_uncached",
     "prepare_workers",
     "after_compiling_dynamics",
@@ -72,6 +81,34 @@ def compile_dynamics() -> bool:
 
 #: the spec of :func:`compile_dynamics` (a task of its own, no run of the count)
 WARM_UP = spec(compile_dynamics)
+
+
+def compile_statics() -> bool:
+    """Task: compile the statics' point and sheet kernels into numba's disk cache
+    (:func:`.statics.compiled.compile_kernels`, ~28 s of CPU with an empty cache).  Returns True."""
+    from .statics.compiled import compile_kernels
+
+    compile_kernels()
+    return True
+
+
+#: the spec of :func:`compile_statics` (a task of its own, no run of the count)
+STATICS_WARM_UP = spec(compile_statics)
+#: its task's cost: below every other task's, so that a worker takes it only when nothing else is ready
+STATICS_WARM_UP_COST = -1.0
+
+
+def with_statics_compile(tasks: list) -> list:
+    """``tasks`` and, when numba's cache lacks the statics kernels, :func:`compile_statics` as the task
+    a worker takes last (no task waits for it)."""
+    from ._parallel import Task, compute_spec
+    from .statics.compiled import kernels_uncached
+
+    if not kernels_uncached():
+        return tasks
+    label = "compile the statics kernels (numba)"
+    return [*tasks, Task(STATICS_WARM_UP, compute_spec, (STATICS_WARM_UP,), STATICS_WARM_UP_COST, label=label)]
+
 
 #: the dynamics kernel modules (their numba disk cache is looked at by :func:`dynamics_uncached`)
 DYNAMICS_KERNELS = (

@@ -23,7 +23,14 @@ import os
 import time
 from dataclasses import dataclass, field
 
-from ._paper_workers import WARM_UP, after_compiling_dynamics, dynamics_uncached, prepare_workers
+from ._paper_workers import (
+    STATICS_WARM_UP,
+    WARM_UP,
+    after_compiling_dynamics,
+    dynamics_uncached,
+    prepare_workers,
+    with_statics_compile,
+)
 from .figures.registry import FIGURES
 from .paperdata.claims import CLAIMS, Claim
 
@@ -275,7 +282,7 @@ def reproduce(
     units, claims = plan(figures, quick=quick)
     with_explorer = explorer if explorer is not None else figures is None
     warm_up = jobs > 1 and dynamics_uncached()
-    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer, warm_up=warm_up)
+    tasks, n_runs = _tasks(units, claims, quick, outdir, with_explorer, warm_up=warm_up, compile_statics=jobs > 1)
     memo = Memo()
     jobs = max(1, min(jobs, len(tasks)))  # never more worker processes than tasks (run_tasks starts no more)
     report = Report(outdir, jobs=jobs)
@@ -310,12 +317,21 @@ def _progress_mode(progress) -> str:
 
 
 def _tasks(
-    units: dict, claims: list, quick: bool, outdir: str, explorer: bool, *, warm_up: bool = False
+    units: dict,
+    claims: list,
+    quick: bool,
+    outdir: str,
+    explorer: bool,
+    *,
+    warm_up: bool = False,
+    compile_statics: bool = False,
 ) -> tuple[list, int]:
     """The tasks of a reproduction: every distinct run, each claim, each figure and, with
     ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks.  With
     ``warm_up``, first a task that compiles the dynamics kernels, which every run but the statics
-    runs waits for (:func:`._paper_workers.after_compiling_dynamics`)."""
+    runs waits for (:func:`._paper_workers.after_compiling_dynamics`); with ``compile_statics``, a
+    last task that compiles the statics kernels if numba's cache lacks them
+    (:func:`._paper_workers.with_statics_compile`)."""
     from ._parallel import Task, compute_spec
 
     specs = list(dict.fromkeys(s for n in units for s in units[n]))
@@ -351,6 +367,8 @@ def _tasks(
         tasks.extend(_explorer_tasks(quick, outdir))
     if warm_up:
         tasks = after_compiling_dynamics(tasks)
+    if compile_statics:
+        tasks = with_statics_compile(tasks)
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
     return tasks, sum(_is_run(task) for task in tasks)
@@ -396,10 +414,10 @@ def _explorer_tasks(quick: bool, outdir: str) -> list:
 
 def _is_run(task) -> bool:
     """Whether ``task`` computes a run (any spec but the explorer page's parts and the compilation of
-    the dynamics kernels), as the index counts them."""
+    the dynamics and statics kernels), as the index counts them."""
     from .explorer.page import part_specs
 
-    return not isinstance(task.key, tuple) and task.key not in (*part_specs(), WARM_UP)
+    return not isinstance(task.key, tuple) and task.key not in (*part_specs(), WARM_UP, STATICS_WARM_UP)
 
 
 class _Collector:

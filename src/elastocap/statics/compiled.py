@@ -58,6 +58,7 @@ __all__ = [
     "clear_caches",
     "compiled_active",
     "kernels_uncached",
+    "compile_kernels",
     "SWITCH_COST_US",
     "SAVING_US",
     "COMPILE_COST_US",
@@ -135,6 +136,24 @@ def kernels_uncached() -> bool:
         return not all(os.path.exists(d._cache._cache_file._index_path) for d in dispatchers)
     except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
         return False
+
+
+def compile_kernels() -> None:
+    """Compile this path's kernels now (or load them from numba's disk cache): one compiled call of
+    the membrane's point, with and without adhesion, and of the sheet's.  With the cache empty that is
+    the compile cost of the module docstring (~24 s of CPU); it is how ``elastocap paper`` fills the
+    cache in a fresh clone on a worker with nothing else to do, so that later processes find the
+    kernels.  Afterwards this process counts them as loaded (its account switches at once)."""
+    from .solve import equilibria
+
+    previous = set_mode("compiled")
+    try:
+        equilibria(3.0, 5.0)
+        equilibria(100.0, 8.0, 0.1)
+        equilibria(100.0, 8.0, bending=1e-4)
+    finally:
+        set_mode(previous)
+    _state["cold"] = False
 
 
 def _switch_cost() -> float:
