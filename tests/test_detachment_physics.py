@@ -349,21 +349,50 @@ def test_cli_detach_with_adhesion_and_bending(capsys):
     assert "bending 0.001" in text and f"{yank(G0, H0, bending=1e-3).work:.8g}" in text
     assert main(["detach", "--gamma", "100", "--hinf", "5", "--bending", "-1"]) == 2
     assert "--bending" in capsys.readouterr().err
-    assert (
-        main(["detach", "--gamma", "100", "--hinf", "5", "--bending", "1e-3", "--strategy", "dynamic", "--rate", "1"])
-        == 2
-    )
-    assert "`bending`" in capsys.readouterr().err
+    argv = ["detach", "--gamma", "100", "--hinf", "5", "--bending", "1e-3", "--strategy", "dynamic", "--rate", "1"]
+    assert main([*argv, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "detached" and out["physics"]["bending"] == 1e-3
+    assert out["yank_work"] == pytest.approx(yank(G0, H0, bending=1e-3).work, rel=1e-12)
 
 
 # --------------------------------------------------------------------------- dynamic yank
-def test_dynamic_yank_refuses_bending_and_sharp_adhesion():
+def test_dynamic_yank_refuses_sharp_adhesion_and_a_bad_bending():
     from elastocap.detachment import dynamic_yank
 
-    with pytest.raises(ValueError, match="`bending`"):
-        dynamic_yank(G0, H0, 1.0, bending=1e-3)
     with pytest.raises(ValueError, match="`adhesion`"):
         dynamic_yank(G0, H0, 1.0, adhesion=0.01, film=0.0)  # sharp contact cannot carry adhesion
+    with pytest.raises(ValueError, match="`bending`"):
+        dynamic_yank(G0, H0, 1.0, bending=-1e-3)
+
+
+def test_dynamic_yank_of_a_sheet_compares_with_the_sheets_yank():
+    """beta = 1e-3: the sheet's dynamics pull it off; the criteria are met against the sheet's own
+    quasi-static yank (5 % below the membrane's), the tail is exact, and the viscous pull costs more."""
+    from elastocap.detachment import dynamic_yank
+
+    d = dynamic_yank(G0, H0, 1.0, cells=100, bending=1e-3)
+    assert d.status == "detached", d.message
+    qs = yank(G0, H0, bending=1e-3)
+    assert d.quasi_static_work == pytest.approx(qs.work, rel=1e-12) and d.physics.bending == 1e-3
+    assert qs.work < 0.95 * yank(G0, H0).work  # the comparison is the sheet's, not the membrane's
+    assert d.force_error <= 0.01 and d.work_error <= 0.01
+    small = _stable(G0, d.h_star, d.physics)[0]  # past the snap the followed state is the small drop
+    assert d.work_tail == pytest.approx(-small.energy, rel=1e-12)
+    assert d.work / qs.work - 1 == pytest.approx(0.020, abs=0.002)  # rate 1: 2.0 % of viscous work (docs/guide.md)
+
+
+@pytest.mark.slow
+def test_dynamic_yank_of_a_nearly_flexible_sheet_is_the_membranes():
+    """beta -> 0: the sheet's dynamic yank tends to the membrane's (beta = 1e-7: bending length
+    3e-4 of the radius, below the meniscus cells)."""
+    from elastocap.detachment import dynamic_yank
+
+    sheet = dynamic_yank(G0, H0, 1.0, cells=100, bending=1e-7)
+    membrane = dynamic_yank(G0, H0, 1.0, cells=100)
+    assert sheet.status == membrane.status == "detached"
+    assert sheet.work == pytest.approx(membrane.work, rel=2e-3)
+    assert sheet.peak_force == pytest.approx(membrane.peak_force, rel=2e-3)
 
 
 def test_dynamic_yank_with_adhesion_compares_with_the_adhesive_yank():

@@ -330,8 +330,9 @@ def dynamic_yank(
         :data:`~elastocap.contact.DEFAULT_FILM`; ``Physics(film=0)`` is the paper's sharp model
         (``Ap:Dynamic Work Calc``, figure 14).  With adhesion ``W > 0`` (which the dynamics carry
         through the film, so a film is needed) the H* criteria and the tail compare with the
-        adhesive quasi-static yank (:func:`.strategies.yank` with the same physics).  A bending
-        sheet is refused: its dynamics are not available yet.
+        adhesive quasi-static yank (:func:`.strategies.yank` with the same physics).  With bending
+        ``beta > 0`` the runs are the sheet's lubrication dynamics (:mod:`elastocap.dynamics.bending`)
+        and the criteria and the tail compare with the sheet's quasi-static yank.
     film, adhesion, bending : float, optional
         Shorthands for ``physics.film``, ``physics.adhesion`` and ``physics.bending``.
 
@@ -355,12 +356,6 @@ def dynamic_yank(
 
     options = solver_options(SolverOptions(rtol=RTOL) if options is None else options, rtol=rtol)
     sheet = physics_from(physics, film=film, adhesion=adhesion, bending=bending)
-    if not sheet.membrane:
-        raise ValueError(
-            f"`bending` = {sheet.bending:g}: the dynamic yank of a bending sheet needs its "
-            "dynamics, which are not available yet (the quasi-static yank is: "
-            "elastocap.detachment.yank(..., bending=...)); use bending=0."
-        )
     physics = run_physics(None, sheet)  # a bad film (or adhesion without one) is refused before the runs
     t_settle = check_positive("t_settle", t_settle)
     ladder = CELL_LADDER if cells is None else (int(cells),)
