@@ -221,3 +221,27 @@ def test_sampling_finds_the_folds_of_a_four_times_finer_sampling(monkeypatch):
                 assert coarse == fine, (b, w, g)
                 assert min(coarse[1]) >= 0
     module.structure.cache_clear()
+
+
+@pytest.mark.parametrize("path", ["python", "compiled"])
+def test_a_fold_unresolved_next_to_the_onset_corner_keeps_the_parity(path):
+    """beta = 1e-4, Gamma = 28.19482-28.1949: the contacting branch turns within 1e-6 of its parameter
+    span from the onset (an upper fold the samples do not resolve; at 28.1949 they do).  The corner
+    was judged by the slopes dF/dH_inf there (~1e6, of either sign) and the single equilibrium at
+    H_inf = 4 came out with 2 unstable modes; the forces compared at a probe height give 0, as the
+    Morse index of the reduced energy does and as on either side of the window."""
+    from elastocap.statics import compiled
+
+    previous = compiled.set_mode(path)
+    try:
+        compiled.clear_caches()
+        for gamma in np.linspace(28.1947, 28.1951, 9):
+            (e,) = bending_equilibria(float(gamma), 4.0, bending=1e-4)
+            assert e.contact and e.unstable_modes == 0, gamma
+        assert [p.modes for p in bending_structure(28.19485, bending=1e-4).pieces] == [0, 1, 0]
+    finally:
+        compiled.set_mode(previous)
+        compiled.clear_caches()
+    (e,) = bending_equilibria(28.19485, 4.0, bending=1e-4)
+    index, eig, _ = morse_index(e)
+    assert index == 0 and np.min(np.abs(eig)) > 1e-2

@@ -80,12 +80,17 @@ def render() -> str:
 
 
 def main(argv=None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
+    """``python -m elastocap.apidoc [OUTPUT]``: the reference to ``OUTPUT`` (atomically) or to stdout."""
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m elastocap.apidoc", description=main.__doc__)
+    parser.add_argument("output", nargs="?", help="file to write (default: standard output)")
+    args = parser.parse_args(argv)
     text = render()
-    if argv:
+    if args.output:
         from .safe_write import write_text
 
-        write_text(argv[0], text)
+        write_text(args.output, text)
     else:
         sys.stdout.write(text)
     return 0

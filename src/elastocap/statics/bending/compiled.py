@@ -44,7 +44,7 @@ def _samples(ell: float, counts: tuple) -> tuple:
 def _params() -> np.ndarray:
     from .solve import ONSET_TIE
 
-    return np.array([st.ROUNDOFF, st.MODE_PROBE, st.FD_STEP, st.SLOPE_TIE, st.FOLD_XTOL, ONSET_TIE])
+    return np.array([st.ROUNDOFF, st.MODE_PROBE, st.FD_STEP, st.FOLD_XTOL, ONSET_TIE])
 
 
 def clear() -> None:

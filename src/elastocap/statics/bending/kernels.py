@@ -32,8 +32,8 @@ __all__ = ["structure_arrays", "solve_point", "solve_points", "ROW"]
 
 NONCONTACT, CONTACT = 0, 1
 LOWER, UPPER = 0, 1
-#: params: ROUNDOFF, MODE_PROBE, FD_STEP, SLOPE_TIE, FOLD_XTOL of :mod:`.structure`; ONSET_TIE of :mod:`.solve`
-ROUNDOFF, MODE_PROBE, FD_STEP, SLOPE_TIE, FOLD_XTOL, ONSET_TIE = range(6)
+#: params: ROUNDOFF, MODE_PROBE, FD_STEP, FOLD_XTOL of :mod:`.structure`; ONSET_TIE of :mod:`.solve`
+ROUNDOFF, MODE_PROBE, FD_STEP, FOLD_XTOL, ONSET_TIE = range(5)
 #: columns of the rows of :func:`solve_point`
 ROW = (
     "branch",
@@ -273,21 +273,6 @@ def solve_piece_state(row, hinf, strict, pieces, node_p, node_h, node_w, ctx):
 
 
 @_jit
-def _end_slope(row, at_end, pieces, node_w, ctx, params):
-    """:func:`.structure._end_slope`."""
-    branch = int(pieces[row, 0])
-    p_lo, p_hi = pieces[row, 1], pieces[row, 2]
-    p0 = p_hi if at_end else p_lo
-    p1 = p0 - params[FD_STEP] * (p_hi - p_lo) * (1.0 if at_end else -1.0)
-    w0 = _end_width(row, at_end, pieces, node_w)
-    h0, f0 = state_at(branch, p0, w0, ctx)
-    _seed(w0, ctx)
-    w1 = math.nan if branch == NONCONTACT else kf.contact_width(p1, ctx)[0]
-    h1, f1 = state_at(branch, p1, w1, ctx)
-    return (f0 - f1) / (h0 - h1)
-
-
-@_jit
 def mode_change(before, after, kind, corner, pieces, node_p, node_h, node_w, ctx, params):
     """:func:`.structure._mode_change`: +1 or -1."""
     sign = 1.0 if kind == UPPER else -1.0
@@ -303,11 +288,6 @@ def mode_change(before, after, kind, corner, pieces, node_p, node_h, node_w, ctx
         df = f_after - _force(b_branch, p - dp, ctx)
         if df != 0.0:
             return 1 if sign * df < 0.0 else -1
-    else:
-        s_b = _end_slope(before, True, pieces, node_w, ctx, params)
-        s_a = _end_slope(after, False, pieces, node_w, ctx, params)
-        if abs(s_a - s_b) > params[SLOPE_TIE] * max(abs(s_a), abs(s_b)):
-            return 1 if sign * (-(s_a - s_b) * sign) < 0.0 else -1
     span = min(abs(pieces[before, 4] - pieces[before, 3]), abs(pieces[after, 4] - pieces[after, 3]))
     h_probe = pieces[after, 3] - sign * params[MODE_PROBE] * span
     p, w, found = solve_piece_state(before, h_probe, False, pieces, node_p, node_h, node_w, ctx)

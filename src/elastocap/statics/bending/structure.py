@@ -62,8 +62,6 @@ ROUNDOFF = 1e-13
 MODE_PROBE = 1e-3
 #: relative parameter step of the force differences at a fold
 FD_STEP = 1e-6
-#: corner slopes dF/dH_inf closer than this (relative) are compared at a probe height instead
-SLOPE_TIE = 1e-3
 
 
 @dataclass(frozen=True)
@@ -314,8 +312,11 @@ def _mode_change(model, before: Piece, after: Piece, kind: str, corner: bool) ->
 
     Upper fold: ``+1`` when the force on ``after`` is below that on ``before`` at a common height
     just under the fold (lower fold: above it, just over).  At a smooth fold this is the sign of
-    ``dF/dp`` there (Maddocks); at the onset corner, that of the difference of the slopes
-    ``dF/dH_inf`` of the two stretches; when those tie, the forces are compared at a probe height.
+    ``dF/dp`` there (Maddocks); at the onset corner, and where that difference vanishes, the forces
+    are compared at a probe height (:data:`MODE_PROBE` of the shorter stretch, inside both: the
+    pieces are monotone in ``H_inf``).  The corner used to be judged by the slopes ``dF/dH_inf`` of
+    the two stretches, which a smooth fold closer to the onset than the samples resolve (Gamma =
+    28.19482, beta = 1e-4, where the contacting stretch's slope is ~1e6) turned the wrong way.
     """
     sign = 1.0 if kind == UPPER else -1.0
     if not corner:
@@ -327,11 +328,6 @@ def _mode_change(model, before: Piece, after: Piece, kind: str, corner: bool) ->
         df = f_after - model.force(before.branch, p - dp)
         if df != 0.0:
             return 1 if sign * df < 0.0 else -1
-    else:
-        s_b, s_a = _end_slope(model, before, at_end=True), _end_slope(model, after, at_end=False)
-        if abs(s_a - s_b) > SLOPE_TIE * max(abs(s_a), abs(s_b)):
-            # F_after - F_before ~ (s_a - s_b)(h - h_fold) at h - h_fold = -sign * eps
-            return 1 if sign * (-(s_a - s_b) * sign) < 0.0 else -1
     span = min(abs(before.h_hi - before.h_lo), abs(after.h_hi - after.h_lo))
     h_probe = after.h_lo - sign * MODE_PROBE * span
     f_before = model.state_at(before.branch, *solve_piece_state(model, before, h_probe, strict=False))[1]
@@ -344,20 +340,6 @@ def _end_width(piece: Piece, at_end: bool) -> float:
     if not piece.widths:
         return math.nan
     return piece.widths[-1] if at_end else piece.widths[0]
-
-
-def _end_slope(model, piece: Piece, at_end: bool) -> float:
-    """``dF/dH_inf`` at one end of a piece (one-sided difference over :data:`FD_STEP` of its parameter span)."""
-    p0 = piece.p_hi if at_end else piece.p_lo
-    p1 = p0 - FD_STEP * (piece.p_hi - piece.p_lo) * (1.0 if at_end else -1.0)
-    w0 = _end_width(piece, at_end)
-    h0, f0 = model.state_at(piece.branch, p0, w0)
-    model.seed(w0)
-    w1 = math.nan if piece.branch == BRANCH_NONCONTACT else model.width(p1)
-    h1, f1 = model.state_at(piece.branch, p1, w1)
-    if h0 == h1:  # H_inf stationary over the step (a fold at the onset corner): no slope, NaN as
-        return math.nan  # the compiled twin's numpy error model gives; the caller then probes
-    return (f0 - f1) / (h0 - h1)
 
 
 def solve_piece(model, piece: Piece, hinf: float, strict: bool = True):
