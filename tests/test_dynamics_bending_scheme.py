@@ -205,6 +205,30 @@ def test_compiled_boundary_is_the_dry_annulus():
                 )
 
 
+def test_the_dry_annulus_kernels_are_cached_on_disk():
+    """The boundary kernels call scipy's Bessel functions by symbol (the statics' kernel_forms), so
+    numba caches them like every other kernel: no warning at compile, and an index on disk (with
+    the former ctypes pointers numba could not cache them and each process compiled them, ~1.7 s)."""
+    import os
+    import warnings
+
+    from numba.core.errors import NumbaWarning
+
+    from elastocap.dynamics import bending_kernels as bk
+
+    mesh = Mesh.graded(12)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", NumbaWarning)
+        for model in MODELS:
+            for disc, at in closures(model, mesh, 20.0, 20.0, 4.0, 0.0):
+                y = random_state(disc, at, np.random.default_rng(5))
+                disc.rhs(y, at)
+                disc.jacobian(y, at)
+    assert bk.gap_boundary.signatures and bk.load_boundary.signatures
+    for kernel in (bk._layers, bk.gap_boundary, bk.load_boundary):  # (_layers: inside the others)
+        assert os.path.exists(kernel._cache._cache_file._index_path), kernel
+
+
 # ----------------------------------------------------------------------------- identities
 @pytest.mark.parametrize("model", MODELS, ids=str)
 def test_volume_is_exact_and_the_force_is_the_pressure_integral(model):

@@ -58,15 +58,18 @@ COMPILE_COST = 16.0
 
 
 def compile_dynamics() -> bool:
-    """Task: compile numba's dynamics kernels into its disk cache, once, on one worker (a short run of
-    the membrane, one under a load and one of the sheet with bending compile every kernel the paper's runs use, ~16 s
-    of CPU); without it every worker compiles them at once at its first run.  Returns True."""
+    """Task: compile numba's dynamics kernels into its disk cache, once, on one worker (short runs of
+    the membrane and of the sheet with bending, each under gap and force control, compile every
+    kernel the paper's runs use, ~16 s of CPU); without it every worker compiles them at once at
+    its first run.  Returns True."""
     from .dynamics import simulate
     from .dynamics.force_control import simulate_load
+    from .physics import Physics
 
     simulate(100.0, 5.0, 1.0, mesh=20)
     simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
     simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20)  # force control keeps the Python step
+    simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20, physics=Physics(bending=1e-4))  # the sheet's
     return True
 
 
@@ -132,8 +135,7 @@ def prepare_workers(*, load_dynamics: bool) -> None:
     """In this process, before the workers are forked (they inherit its modules and compiled
     kernels instead of each repeating the work): import :data:`PRELOAD` and, with ``load_dynamics``
     (the kernels in numba's cache), run :func:`compile_dynamics`, which then loads the cached kernels
-    and compiles the few that numba does not cache (~1.8 s of CPU).  Saves that CPU once per worker
-    but one; on free cores the wall time is the same (the workers did it side by side)."""
+    (every dynamics kernel is cached).  Saves that CPU once per worker but one; on free cores the wall time is the same (the workers did it side by side)."""
     import importlib
 
     for name in PRELOAD:

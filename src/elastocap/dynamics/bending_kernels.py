@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..statics.bending.kernel_forms import i0e, i1e, k0e, k1e
 from .kernels import rates_from_pressure, subtract_film_pressure
 
 __all__ = [
@@ -290,29 +291,16 @@ def arrow_solve(ab, cd, piv, m, b):
 
 
 # ---------------------------------------------------------------------------------------------
-# the dry annulus in compiled code (the arithmetic of .sheet.DryAnnulus, for the hot path)
+# the dry annulus in compiled code (the arithmetic of .sheet.DryAnnulus, for the hot path); the
+# exponentially scaled Bessel functions are scipy's own (cython_special), bound to symbols by the
+# statics' kernels so that these kernels are cached like the others
 # ---------------------------------------------------------------------------------------------
-def _cephes(name):
-    """scipy's own exponentially scaled Bessel function ``name`` (Cephes, via cython_special),
-    callable from compiled code: the same digits as ``scipy.special.<name>``."""
-    import ctypes
-
-    from numba.extending import get_cython_function_address
-
-    addr = get_cython_function_address("scipy.special.cython_special", name)
-    return ctypes.CFUNCTYPE(ctypes.c_double, ctypes.c_double)(addr)
-
-
-_i0e, _i1e, _k0e, _k1e = (_cephes(name) for name in ("i0e", "i1e", "k0e", "k1e"))
-
-
-# not cached: the Bessel functions are addresses in this process
-@njit(error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _layers(R, ell, big, i0x, k0x, k1x):
     """``(i_M, i'_M, k'_M, k(1), k'(1))`` of :meth:`.sheet.DryAnnulus.layers` at ``R`` (a complex
     ``R`` as the first-order jet of the complex step)."""
     a = R.real / ell
-    i0, i1, k0, k1 = _i0e(a), _i1e(a), _k0e(a), _k1e(a)
+    i0, i1, k0, k1 = i0e(a), i1e(a), k0e(a), k1e(a)
     grow = math.exp(a - big) / i0x
     decay = math.exp(a - big) / k0
     ratio = k1 / k0
@@ -327,7 +315,7 @@ def _layers(R, ell, big, i0x, k0x, k1x):
     return i_m, di_m, dk_m, k_1, dk_1
 
 
-@njit(error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def gap_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad):
     """``(d_M, s_d, s_k)`` of :meth:`.bending.BendingDiscretization.boundary` (gap control)."""
     R = S**0.5
@@ -356,7 +344,7 @@ def gap_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_
     return d1 + h * s_d, s_d, s_k
 
 
-@njit(error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def load_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad, b, g):
     """``(d_M, s_d, s_k)`` of :meth:`.bending.BendingLoadDiscretization.boundary` (force ``b``)."""
     R = S**0.5
