@@ -26,14 +26,15 @@ measurements on this problem made decisive:
   update of the differences, the error norms) is compiled (numba), one call each: on a few
   hundred unknowns a numpy expression costs more in call overhead than in arithmetic;
 * the simplified Newton iteration can be one compiled call (``newton``: residual, bordered
-  solve, update, convergence test), and for the membrane under constant controls the whole
-  step is (``compiled``: :func:`.bdf_kernel.membrane_step`, this algorithm decision for
+  solve, update, convergence test), and for the membrane and the sheet under constant gap
+  control the whole step is (``compiled``: :func:`.bdf_kernel.bdf_step`, this algorithm decision for
   decision).  Measured on the dimple Gamma = 100, H_inf = 5 to t = 1e4 (320 cells, default film
   and outputs; CPU s, medians, same invocation): Python step with compiled kernels 0.201,
   compiled Newton loop ~0.09, compiled step 0.066, at 568 steps and 2024 Newton iterations as
   before to a few and the same force error (6.7e-7 against Richardson): the ~100 Python calls
-  of a step cost more than its ~75 us of arithmetic (:data:`.solver.MEASURED_COMPILED`).  The
-  sheet, force control and time-dependent controls run the Python step.
+  of a step cost more than its ~75 us of arithmetic (:data:`.solver.MEASURED_COMPILED`; the
+  sheet's in :mod:`.bending_step`).  Force control and time-dependent controls run the Python
+  step (with the compiled Newton iteration).
 
 A failed step is a status, not an exception (``step()`` returns ``(False, message)``); the
 counters ``nfev``, ``njev``, ``nlu``, ``nrefresh``, ``nniter`` (Newton iterations) and the
@@ -222,9 +223,9 @@ class BDF:
         call, returning ``(converged, iterations, y, d)`` -- or ``None``, and the iteration runs
         in Python (e.g. :meth:`.discretization.Discretization.newton_iteration`, compiled).
     compiled : tuple, optional
-        ``(par, geom)`` of a membrane with constant controls
-        (:meth:`.discretization.Discretization.compiled_step_arguments`): every step is then
-        one compiled call, :func:`.bdf_kernel.membrane_step` (the same algorithm; ``fun``,
+        The closure's arguments under constant controls (``compiled_step_arguments`` of the
+        membrane's or the sheet's closure): every step is then one compiled call,
+        :func:`.bdf_kernel.bdf_step` (the same algorithm; ``fun``,
         ``jac``, ``factor``, ``newton`` and ``magnitude`` serve the first right-hand side and
         Jacobian only).  Needs a scalar ``atol`` and no ``refresh``.
     """
@@ -280,7 +281,7 @@ class BDF:
 
     # ----------------------------------------------------------------- compiled stepping
     def _compile_state(self, compiled):
-        """The state arrays of :func:`.bdf_kernel.membrane_step` (its module docstring)."""
+        """The state arrays of :func:`.bdf_kernel.bdf_step` (its module docstring)."""
         n = self.y.size
         J = self.J
         self._compiled = compiled
@@ -298,29 +299,31 @@ class BDF:
                 0.0,
             ]
         )
-        self._jac_arrays = (
-            np.ascontiguousarray(J.band, dtype=float),
-            np.array(J.U, dtype=float),
-            np.array(J.V, dtype=float),
-        )
-        k = J.U.shape[1]
-        self._lu_arrays = (
-            np.empty((7, n)),
-            np.empty(n, dtype=np.int64),
-            np.empty(n),
-            np.empty((n, k)),
-            np.empty((k, k)),
-        )
+        step_arrays = getattr(J, "step_arrays", None)  # a closure's own Jacobian (the sheet's)
+        if step_arrays is not None:
+            self._jac_arrays, self._lu_arrays = step_arrays()
+        else:
+            self._jac_arrays = (
+                np.ascontiguousarray(J.band, dtype=float),
+                np.array(J.U, dtype=float),
+                np.array(J.V, dtype=float),
+            )
+            k = J.U.shape[1]
+            self._lu_arrays = (
+                np.empty((7, n)),
+                np.empty(n, dtype=np.int64),
+                np.empty(n),
+                np.empty((n, k)),
+                np.empty((k, k)),
+            )
         self._work = tuple(np.empty(n) for _ in range(5))
 
     def _compiled_step(self):
-        from .bdf_kernel import STEP_TOO_SMALL, membrane_step
+        from .bdf_kernel import STEP_TOO_SMALL, bdf_step
 
         ints, flts = self._ints, self._flts
         y_new = np.empty(self.y.size)
-        status = membrane_step(
-            ints, flts, self.D, *self._compiled, self._jac_arrays, self._lu_arrays, self._work, y_new
-        )
+        status = bdf_step(ints, flts, self.D, self._compiled, self._jac_arrays, self._lu_arrays, self._work, y_new)
         self.order, self.n_equal_steps = int(ints[0]), int(ints[1])
         self.current_jac, self.want_jac = bool(ints[2]), bool(ints[3])
         self.nfev, self.njev, self.nlu, self.nniter = int(ints[5]), int(ints[6]), int(ints[7]), int(ints[8])

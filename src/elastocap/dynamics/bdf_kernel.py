@@ -1,14 +1,24 @@
-"""One whole step of :class:`.bdf.BDF` for the membrane under constant controls, compiled.
+"""One whole step of :class:`.bdf.BDF` under constant controls, compiled: the membrane and the sheet.
 
 With the Newton iteration, the Jacobian and the factorisation compiled (:mod:`.newton_kernel`,
 :mod:`.linsolve`), what remained of a dimple step (Gamma = 100, H_inf = 5, 320 cells) was the
 Python of :meth:`.bdf.BDF.step` around them -- ~100 Python calls per step (prediction, error
 weights, the Jacobian's age, the factor, the error test, the rescaling of the differences, the
-order change), ~30-40 us.  :func:`membrane_step` is the same algorithm, decision for decision,
-as one compiled call: :class:`.bdf.BDF` uses it when the closure has a compiled right-hand side
+order change), ~30-40 us.  :func:`bdf_step` is the same algorithm, decision for decision,
+as one compiled call: :class:`.bdf.BDF` uses it when the closure has compiled step arguments
 and the controls are constant (the right-hand side of every attempt is then known without
-calling Python); the sheet, force control and time-dependent controls keep the Python step.
-The tests check that both steppers take the same steps to round-off.
+calling Python): the membrane under gap control, and the sheet with bending under gap control
+(:mod:`.bending_step`); force control and time-dependent controls keep the Python step.  The
+tests check that both steppers take the same steps to round-off.
+
+One step logic, two closures.  The closure enters through four operations -- the error weights,
+the Jacobian, the factor of ``I - c J`` and the simplified Newton iteration -- chosen at compile
+time by the type of ``problem``: the membrane's ``(par, geom)`` (:mod:`.newton_kernel`,
+:mod:`.linsolve`), the sheet's ``(par, geom, dry)`` (:mod:`.bending_step`), as numba overloads.
+Passing the kernels as arguments (numba's first-class functions or dispatcher arguments) would be
+shorter, but a kernel taking a dispatcher is typed by that object's identity, so numba's disk
+cache never hits and it compiles again in every process (measured with numba 0.68: a new cache
+entry per process, no hit).
 
 Compile cost (numba, ``cache=True``: once per installation): the first dimple run with an empty
 cache took 11.5 s CPU before the compiled kernels, 18 s with the compiled Newton loop and
@@ -19,8 +29,9 @@ pass ``int64``/``float64`` (not literals) so that each kernel compiles once for 
 
 State: ``ints = [order, n_equal_steps, current_jac, want_jac, have_lu, nfev, njev, nlu,
 nniter, nrejected, nnewton_fail]``, ``flts = [t, h_abs, growth_cap, t_bound, max_step, rtol,
-atol, newton_tol, t_old]``; the differences ``D``, the Jacobian ``(band, U, V)`` and the factor
-``(ab, piv, dinv, Z, K)`` are updated in place.
+atol, newton_tol, t_old]``; the differences ``D``, the Jacobian ``jac`` and the factor ``lu``
+(the membrane's ``(band, U, V)`` and ``(ab, piv, dinv, Z, K)``, the sheet's as in
+:mod:`.bending_step`) are updated in place.
 """
 
 from __future__ import annotations
@@ -28,7 +39,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from .bdf import (
     _ALPHA,
@@ -48,63 +60,136 @@ from .bdf import (
     _predict,
     _wrms,
 )
+from .bending_step import sheet_factor, sheet_jacobian, sheet_newton, sheet_weights
 from .discretization import COMPLEX_STEP
 from .linsolve import _factor
 from .newton_kernel import error_magnitude_kernel, membrane_jacobian, newton_iterate
 
-__all__ = ["membrane_step", "STEP_OK", "STEP_TOO_SMALL"]
+__all__ = ["bdf_step", "STEP_OK", "STEP_TOO_SMALL"]
 
-#: returns of :func:`membrane_step`
+#: returns of :func:`bdf_step`
 STEP_OK, STEP_TOO_SMALL = 0, 1
 _ORDER, _NEQUAL, _CURRENT, _WANT, _HAVE_LU, _NFEV, _NJEV, _NLU, _NNITER, _NREJ, _NFAIL = range(11)
 _T, _H, _CAP, _TBOUND, _MAXSTEP, _RTOL, _ATOL, _NTOL, _TOLD = range(9)
 _NCOLOURS = 5
+_OVERLOAD = {"cache": True, "error_model": "numpy"}
 
 
-@njit(cache=True, error_model="numpy")
-def _jacobian(ints, y, par, geom, jac):
-    band, U, V = jac
+# ------------------------------------------------------------------ the closure's four operations
+def _is_sheet(problem) -> bool:
+    """At compile time: the sheet's ``problem`` is ``(par, geom, dry)``, the membrane's ``(par, geom)``."""
+    return isinstance(problem, types.BaseTuple) and len(problem) == 3
+
+
+def _weights(y, problem, out):
+    """``out``: the magnitude the relative tolerance applies to (``error_magnitude``)."""
+
+
+def _evaluate_jacobian(y, problem, jac):
+    """The closure's Jacobian at ``y`` into ``jac``."""
+
+
+def _factorise(jac, c, lu):
+    """The factor of ``I - c J`` into ``lu``; False if singular."""
+
+
+def _iterate(y_predict, psi, c, scale, tol, maxiter, problem, jac, lu, y, d):
+    """The simplified Newton iteration: ``(converged, iterations)``."""
+
+
+@overload(_weights, jit_options=_OVERLOAD)
+def _weights_impl(y, problem, out):
+    if _is_sheet(problem):
+        return lambda y, problem, out: sheet_weights(y, problem, out)
+    return lambda y, problem, out: error_magnitude_kernel(y, problem[0][2], problem[0][4], out)
+
+
+@overload(_evaluate_jacobian, jit_options=_OVERLOAD)
+def _evaluate_jacobian_impl(y, problem, jac):
     # typed int64 / float64 as from Python, not as literals: one compiled version serves both
-    membrane_jacobian(y, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), (par, geom), band, U, V)
+    if _is_sheet(problem):
+        return lambda y, problem, jac: sheet_jacobian(y, np.float64(COMPLEX_STEP), problem, jac)
+
+    def membrane(y, problem, jac):
+        band, U, V = jac
+        membrane_jacobian(y, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), problem, band, U, V)
+
+    return membrane
+
+
+@overload(_factorise, jit_options=_OVERLOAD)
+def _factorise_impl(jac, c, lu):
+    if len(lu) == 6:  # the sheet's factor (:mod:`.bending_step`); the membrane's has five arrays
+        return lambda jac, c, lu: sheet_factor(jac, c, lu)
+
+    def membrane(jac, c, lu):
+        band, U, V = jac
+        ab, piv, dinv, Z, K = lu
+        half = np.int64(2)  # the membrane's band half-width (int64, as StructuredFactor passes it)
+        return _factor(band, c, half, half, U, V, ab, piv, dinv, Z, K)
+
+    return membrane
+
+
+@overload(_iterate, jit_options=_OVERLOAD)
+def _iterate_impl(y_predict, psi, c, scale, tol, maxiter, problem, jac, lu, y, d):
+    if _is_sheet(problem):
+
+        def sheet(y_predict, psi, c, scale, tol, maxiter, problem, jac, lu, y, d):
+            return sheet_newton(
+                y_predict, psi, c, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN, lu, problem, y, d
+            )
+
+        return sheet
+
+    def membrane(y_predict, psi, c, scale, tol, maxiter, problem, jac, lu, y, d):
+        ab, piv, dinv, Z, K = lu
+        half = np.int64(2)
+        factor = (ab, half, half, piv, dinv, Z, K, jac[2])
+        return newton_iterate(
+            y_predict, psi, c, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN, factor, problem, y, d
+        )
+
+    return membrane
+
+
+# ------------------------------------------------------------------ the step
+@njit(cache=True, error_model="numpy")
+def _jacobian(ints, y, problem, jac):
+    _evaluate_jacobian(y, problem, jac)
     ints[_NJEV] += 1
     ints[_CURRENT], ints[_WANT], ints[_HAVE_LU] = 1, 0, 0
 
 
 @njit(cache=True, error_model="numpy")
-def _attempt(ints, flts, D, h, par, geom, jac, lu, work):
+def _attempt(ints, flts, D, h, problem, jac, lu, work):
     """:meth:`.bdf.BDF._attempt` and ``_newton``: ``(converged, iterations)`` into ``work``'s
     ``y``, ``d``; the prediction's error weights into ``scale``."""
     y_predict, psi, scale, y, d = work
-    band, U, V = jac
-    ab, piv, dinv, Z, K = lu
     order = ints[_ORDER]
     _predict(D, order, _ALPHA[order], y_predict, psi)
-    error_magnitude_kernel(y_predict, par[2], par[4], scale)
+    _weights(y_predict, problem, scale)
     for i in range(scale.shape[0]):
         scale[i] = flts[_ATOL] + flts[_RTOL] * scale[i]
     c = h / _ALPHA[order]
     if ints[_WANT]:
-        _jacobian(ints, y_predict, par, geom, jac)
+        _jacobian(ints, y_predict, problem, jac)
     tol = max(flts[_NTOL], NEWTON_TOL_FRACTION / _ERROR_CONST[order])
-    half = np.int64(2)  # the membrane's band half-width (int64, as StructuredFactor passes it)
     while True:
         if not ints[_HAVE_LU]:
             ints[_NLU] += 1
-            if not _factor(band, c, half, half, U, V, ab, piv, dinv, Z, K):
+            if not _factorise(jac, c, lu):
                 return False, 0
             ints[_HAVE_LU] = 1
         maxiter = NEWTON_MAXITER if ints[_CURRENT] else NEWTON_MAXITER_STALE
-        converged, k = newton_iterate(
-            y_predict, psi, c, scale, tol, maxiter, NEWTON_DIVERGENCE, CRATE_DOWN, (ab, half, half, piv, dinv, Z, K, V),
-            (par, geom), y, d,
-        )  # fmt: skip
+        converged, k = _iterate(y_predict, psi, c, scale, tol, maxiter, problem, jac, lu, y, d)
         ints[_NNITER] += k
         ints[_NFEV] += k
         if converged:
             return True, k
         if ints[_CURRENT]:
             return False, k
-        _jacobian(ints, y_predict, par, geom, jac)
+        _jacobian(ints, y_predict, problem, jac)
 
 
 @njit(cache=True, error_model="numpy")
@@ -134,7 +219,7 @@ def _change_order(ints, flts, D, scale, error_norm, safety):
 
 
 @njit(cache=True, error_model="numpy")
-def membrane_step(ints, flts, D, par, geom, jac, lu, work, y_out):
+def bdf_step(ints, flts, D, problem, jac, lu, work, y_out):
     """:meth:`.bdf.BDF.step` (module docstring): ``STEP_OK`` with the new state in ``y_out``, or
     ``STEP_TOO_SMALL`` (the step size fell below the spacing of floats at ``t``)."""
     t = flts[_T]
@@ -158,7 +243,7 @@ def membrane_step(ints, flts, D, par, geom, jac, lu, work, y_out):
             _rescale(ints, D, (t_new - t) / h_abs)
         h = t_new - t
         h_abs = h
-        ok, n_iter = _attempt(ints, flts, D, h, par, geom, jac, lu, work)
+        ok, n_iter = _attempt(ints, flts, D, h, problem, jac, lu, work)
         order = ints[_ORDER]
         if not ok:  # a fresh Jacobian at the retried step's own prediction
             ints[_NFAIL] += 1

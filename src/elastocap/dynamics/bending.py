@@ -64,6 +64,7 @@ from .bending_kernels import (
     gap_boundary,
     load_boundary,
 )
+from .bending_step import GAP, LOAD, sheet_newton
 from .discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
 from .mesh import Mesh
 from .sheet import DryAnnulus
@@ -263,6 +264,60 @@ class BendingDiscretization(Discretization):
         D, dK = self._columns(y, at, Z, Sc, sd)
         return BendingJacobian(jac.band, D[:, 0], D[:, 1], self._area_gradient(S0), dK[0], dK[2:5])
 
+    # ------------------------------------------------------------ compiled step (.bending_step)
+    def compiled_problem(self, at: ControlValues):
+        """``(par, geom, dry)`` of :mod:`.bending_step` at ``at`` (cached for one ``at``)."""
+        cached = self.__dict__.get("_problem_at")
+        if cached is not None and cached[0] is at:  # Newton and the Jacobian ask at one t
+            return cached[1]
+        href, hrate = self.reference(at)
+        film, a_eps, b_eps = self._film
+        mode, load = (LOAD, self._load(at)[0]) if isinstance(self, BendingLoadDiscretization) else (GAP, 0.0)
+        par = np.array(
+            [mode, load, href, hrate, self.gamma_ref, at.gamma, self.beta, self._h, a_eps, b_eps, film], dtype=float
+        )
+        rows = self.__dict__.get("_sheet_rows")
+        if rows is None:
+            geom = np.zeros((7, self.n))
+            values = (self._areas, self._grad1, self._grad2, self._inv_a1, self._w1, self._fi1, self._flux_q)
+            for row, v in enumerate(values):
+                geom[row, : v.size] = v
+            rows = self._sheet_rows = (geom, np.array(self._dry_args, dtype=float))
+        problem = (par, *rows)
+        self._problem_at = (at, problem)
+        return problem
+
+    def compiled_step_arguments(self, at: ControlValues):
+        """The sheet's ``problem`` for whole compiled steps (:func:`.bdf_kernel.bdf_step`) under gap
+        control, when this closure's right-hand side, Jacobian, factor and error weights are the
+        sheet's; else ``None`` (force control keeps the Python step)."""
+        cls = type(self)
+        own = all(
+            getattr(cls, name) is getattr(BendingDiscretization, name)
+            for name in (
+                "_rhs_real",
+                "jacobian",
+                "newton_factor",
+                "error_magnitude",
+                "gaps",
+                "reference",
+                "boundary_compiled",
+            )
+        )
+        return self.compiled_problem(at) if own else None
+
+    def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
+        """The simplified Newton iteration of :meth:`.bdf.BDF._newton` in one compiled call
+        (:func:`.bending_step.sheet_newton`): ``(converged, iterations, y, d)``, or ``None`` for a
+        factor that is not a :class:`BendingFactor` or a closure with its own right-hand side."""
+        if type(LU) is not BendingFactor or type(self)._rhs_real is not BendingDiscretization._rhs_real:
+            return None
+        y, d = np.empty_like(y_predict), np.empty_like(y_predict)
+        converged, k = sheet_newton(
+            y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, LU.arrays, self.compiled_problem(at), y, d
+        )
+        return converged, k, y, d
+
     # ------------------------------------------------------------ remeshing
     def adapted_mesh(self, y, at: ControlValues, heights, h_m, follow=False) -> Mesh | None:
         """The sheet's remeshing rules (:mod:`.bending_remesh`): with a film, the sealed meniscus
@@ -355,6 +410,25 @@ class BendingJacobian(BorderedJacobian):
     def factor(self, c: float) -> "BendingFactor":
         return BendingFactor(self, c)
 
+    def step_arrays(self):
+        """``(jac, lu)``: this Jacobian and room for its factor in the arrays of the compiled step
+        (:mod:`.bending_step`)."""
+        n, m = self.n, self.band.shape[0] // 2
+        jac = (
+            np.ascontiguousarray(self.band, dtype=float),
+            np.array([self.g, self.u, self.w], dtype=float),
+            np.array([self.dks, *self.tail], dtype=float),
+        )
+        lu = (
+            np.empty((3 * m + 1, n)),
+            np.empty((n, 3)),
+            np.empty(n, dtype=np.int64),
+            np.empty(n),
+            np.empty(n),
+            np.empty(1),
+        )
+        return jac, lu
+
 
 class BendingFactor:
     """Solver for ``(I - c J) x = r`` with ``J = B + u t^T + (g + dks u) w^T`` (O(n) per solve).
@@ -390,6 +464,8 @@ class BendingFactor:
         if not np.isfinite(cap) or cap == 0.0:
             raise np.linalg.LinAlgError("bordered Newton matrix is singular")
         self.scale = c / cap
+        #: the ``lu`` argument of :func:`.bending_step.sheet_newton`
+        self.arrays = (ab, cd, self.piv, self.z, np.ascontiguousarray(self.w), np.array([self.scale]))
 
     def _solve_arrow(self, b):
         x = np.array(b, dtype=float)  # a contiguous copy, solved in place

@@ -1,0 +1,235 @@
+"""The sheet's integrator step in compiled calls: residual, Jacobian, factor and simplified Newton.
+
+The bending closure (:class:`.bending.BendingDiscretization`) computed its right-hand side, its
+complex-step Jacobian and the factor of ``I - c J`` (:class:`.bending.BendingFactor`) around
+compiled kernels (:mod:`.bending_kernels`) in Python, and each step of :class:`.bdf.BDF` ran its
+Newton iteration in Python: ~500 us per step on 320 cells, against ~100 us for the membrane's
+whole compiled step.  Here the same arithmetic, in the same order, is compiled:
+
+* :func:`sheet_rates`: the volume constraint for ``S``, the meniscus data of the dry annulus
+  (:func:`.bending_kernels.gap_boundary` under gap control, ``load_boundary`` under force
+  control) and :func:`.bending_kernels.bending_rates_kernel` (``BendingDiscretization._rhs_real``);
+* :func:`sheet_jacobian`: the seven colours, the ``S`` and the ``Sdot`` columns by complex step
+  (``BendingDiscretization.jacobian``), into the pieces of :class:`.bending.BendingJacobian`;
+* :func:`sheet_factor` / :func:`sheet_solve`: the arrow LU of ``I - c (B + u t^T)`` and the
+  Sherman-Morrison correction of ``(g + dks u) w^T`` (:class:`.bending.BendingFactor`);
+* :func:`sheet_newton`: the simplified Newton iteration of :meth:`.bdf.BDF._newton` (CVODE's
+  test) on them, as :func:`.newton_kernel.newton_iterate` is for the membrane (the loop is
+  repeated because that one calls the membrane's residual and solve by name, see
+  :mod:`.bdf_kernel` for why kernels are not passed as arguments).
+
+:mod:`.bdf_kernel` runs whole steps on them for the sheet under gap control with constant
+controls; force control keeps the Python step with :func:`sheet_newton` inside (as the
+membrane's).  Only the sums differ from the Python path (a loop here, numpy's pairwise ``@``
+there): the tests check the iterations, iterates and forces against the Python path.
+
+Arguments: ``problem = (par, geom, dry)`` with ``par = [mode, load, H_ref, dH_ref/dt, Gamma_ref,
+Gamma, beta, last_gap, a_eps, b_eps, film]`` (``mode`` 0 gap control, 1 force control with
+``load = Gamma L / (2 pi)``), the mesh rows ``geom = [areas, grad, grad2, 1/areas, face weights,
+faces, flux factors]`` (face rows padded to ``n``) and the dry annulus' constants ``dry`` (the
+arguments of ``gap_boundary`` after ``S``); the Jacobian ``jac = (band, border, small)`` with
+``border = [g, u, w]`` and ``small = [dks, t_{n-3}, t_{n-2}, t_{n-1}]``; the factor ``lu = (ab,
+cd, piv, z, w, fl)`` with ``fl = [c / capacitance]``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .bending_kernels import (
+    arrow_lu,
+    arrow_solve,
+    band_from_columns,
+    bending_columns,
+    bending_rates_kernel,
+    gap_boundary,
+    load_boundary,
+)
+from .newton_kernel import _update
+
+__all__ = [
+    "GAP",
+    "LOAD",
+    "sheet_rates",
+    "sheet_jacobian",
+    "sheet_factor",
+    "sheet_solve",
+    "sheet_newton",
+    "sheet_weights",
+]
+
+#: gap control and force control (``par[0]``)
+GAP, LOAD = 0, 1
+#: slots of ``par``
+_MODE, _LOAD, _HREF, _HRATE, _G, _GAMMA, _BETA, _LAST, _AEPS, _BEPS, _FILM = range(11)
+#: the band's colours (half-width 3) and its half-width
+_NCOLOURS, _HALF = 7, 3
+
+_jit = njit(cache=True, error_model="numpy")
+
+
+@_jit
+def _area(d, href, g, areas):
+    """``S = 1 / (pi (H_ref - 2 Gamma_ref sum(A_i d_i)))``, the volume constraint."""
+    s = 0.0
+    for i in range(d.shape[0]):
+        s += areas[i] * d[i]
+    return 1.0 / (np.pi * (href - 2.0 * g * s))
+
+
+@_jit
+def _boundary(d2, d1, S, par, dry):
+    """``(d_M, s_d, s_k)`` of the closure's meniscus (real, or complex for the complex step)."""
+    ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad = (
+        dry[0], dry[1], dry[2], dry[3], dry[4], dry[5], dry[6], dry[7], dry[8], dry[9], dry[10],
+    )  # fmt: skip
+    if par[_MODE] == LOAD:
+        return load_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad, par[_LOAD], par[_G])
+    return gap_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad)
+
+
+@_jit
+def _rates(d, S, d_m, s_d, s_k, sdot, par, geom, out):
+    """:func:`.bending_kernels.bending_rates_kernel` with the arguments from ``par``, ``geom``."""
+    return bending_rates_kernel(
+        d, S, d_m, s_d, s_k, sdot, par[_HREF], par[_HRATE], par[_G], par[_GAMMA], par[_BETA], geom[1], geom[2],
+        geom[3], geom[4], geom[5], geom[6], par[_LAST], par[_AEPS], par[_BEPS], par[_FILM], out,
+    )  # fmt: skip
+
+
+@_jit
+def sheet_rates(d, problem, out):
+    """Rates ``dd/dt`` of a real state into ``out``; returns ``(S, dS/dt)`` (``_rhs_real``)."""
+    par, geom, dry = problem
+    n = d.shape[0]
+    S = _area(d, par[_HREF], par[_G], geom[0])
+    d_m, s_d, s_k = _boundary(d[n - 2], d[n - 1], S, par, dry)
+    return S, _rates(d, S, d_m, s_d, s_k, np.nan, par, geom, out)
+
+
+@_jit
+def sheet_weights(y, problem, out):
+    """``out_i = min(max_j |d_j|, |H_ref - g d_i| / g)`` (the membrane's ``error_magnitude``,
+    which the sheet keeps)."""
+    par = problem[0]
+    href, g = par[_HREF], par[_G]
+    big = 0.0
+    for i in range(y.shape[0]):
+        a = abs(y[i])
+        if a > big or a != a:
+            big = a
+    for i in range(y.shape[0]):
+        h = abs(href - g * y[i]) / g
+        out[i] = h if h < big or h != h else big
+
+
+@_jit
+def sheet_jacobian(y, eps, problem, jac):
+    """``BendingDiscretization.jacobian`` at ``y`` into ``jac = (band, border, small)``: the band
+    of the seven colours, ``g = dG/dS``, ``u = dG/dSdot``, ``w = dS/dd``, ``dks = dSdot/dS`` and
+    the kinematic rate's three last-cell entries (complex steps of size ``eps``)."""
+    par, geom, dry = problem
+    band, border, small = jac
+    n, nc = y.shape[0], _NCOLOURS
+    ncol = nc + 2
+    rate = np.empty(n)
+    S0, sdot0 = sheet_rates(y, problem, rate)
+    Z = np.empty((n, ncol), dtype=np.complex128)
+    Sc = np.empty(ncol, dtype=np.complex128)
+    sd = np.empty(ncol, dtype=np.complex128)
+    d_m = np.empty(ncol, dtype=np.complex128)
+    s_d = np.empty(ncol, dtype=np.complex128)
+    s_k = np.empty(ncol, dtype=np.complex128)
+    for k in range(ncol):
+        for i in range(n):
+            Z[i, k] = complex(y[i], eps) if (k < nc and i % nc == k) else complex(y[i])
+        Sc[k] = complex(S0, eps) if k == nc else complex(S0)
+        sd[k] = complex(sdot0, eps) if k == nc + 1 else complex(sdot0)
+        d_m[k], s_d[k], s_k[k] = _boundary(Z[n - 2, k], Z[n - 1, k], Sc[k], par, dry)
+    D, dK = np.empty((n, ncol)), np.empty(ncol)
+    bending_columns(
+        Z, Sc, sd, d_m, s_d, s_k, eps, par[_HREF], par[_HRATE], par[_G], par[_GAMMA], par[_BETA], geom[1], geom[2],
+        geom[3], geom[4], geom[5], geom[6], par[_LAST], par[_AEPS], par[_BEPS], par[_FILM], D, dK,
+    )  # fmt: skip
+    band_from_columns(D, np.int64(nc), band)
+    dS = 2.0 * np.pi * par[_G] * S0 * S0
+    for i in range(n):
+        border[0, i] = D[i, nc]
+        border[1, i] = D[i, nc + 1]
+        border[2, i] = dS * geom[0, i]
+    small[0] = dK[nc]
+    for k in range(3):
+        small[1 + k] = dK[(n - 3 + k) % nc]
+
+
+@_jit
+def _dot(a, b):
+    s = 0.0
+    for i in range(a.shape[0]):
+        s += a[i] * b[i]
+    return s
+
+
+@_jit
+def sheet_factor(jac, c, lu):
+    """:class:`.bending.BendingFactor` of ``I - c J`` into ``lu``; False if singular or not finite."""
+    band, border, small = jac
+    ab, cd, piv, z, w, fl = lu
+    if arrow_lu(band, border[1], small[1:4], c, ab, cd, piv) != 0:
+        return False
+    dks = small[0]
+    for i in range(z.shape[0]):
+        z[i] = border[0, i] + dks * border[1, i]
+        w[i] = border[2, i]
+    arrow_solve(ab, cd, piv, np.int64(_HALF), z)
+    cap = 1.0 - c * _dot(w, z)
+    if not abs(cap) < math.inf or cap == 0.0:
+        return False
+    fl[0] = c / cap
+    return True
+
+
+@_jit
+def sheet_solve(lu, b, x):
+    """``x = (I - c J)^-1 b`` with the factor of :func:`sheet_factor` (``BendingFactor.solve``)."""
+    ab, cd, piv, z, w, fl = lu
+    n = b.shape[0]
+    for i in range(n):
+        x[i] = b[i]
+    arrow_solve(ab, cd, piv, np.int64(_HALF), x)
+    s = fl[0] * _dot(w, x)
+    for i in range(n):
+        x[i] += s * z[i]
+
+
+@_jit
+def sheet_newton(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, lu, problem, y, d):
+    """Simplified Newton on ``y - c f(y) = y_predict - psi`` into ``y`` and ``d = y - y_predict``:
+    :func:`.newton_kernel.newton_iterate` with the sheet's residual and factor.  Returns
+    ``(converged, iterations)``."""
+    n = y.shape[0]
+    f, r, dy = np.empty(n), np.empty(n), np.empty(n)
+    for i in range(n):
+        y[i] = y_predict[i]
+        d[i] = 0.0
+    dy_norm_old = -1.0
+    crate = 1.0
+    for k in range(maxiter):
+        sheet_rates(y, problem, f)
+        for i in range(n):
+            r[i] = c * f[i] - psi[i] - d[i]
+        sheet_solve(lu, r, dy)
+        dy_norm = _update(y, d, dy, scale)
+        if not dy_norm < math.inf:  # a non-finite residual or solve
+            return False, k + 1
+        if dy_norm_old >= 0.0:
+            if dy_norm > divergence * dy_norm_old:
+                return False, k + 1
+            crate = max(crate_down * crate, dy_norm / dy_norm_old)
+        if dy_norm * min(1.0, crate) <= tol:
+            return True, k + 1
+        dy_norm_old = dy_norm
+    return False, maxiter

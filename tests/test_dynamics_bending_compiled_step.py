@@ -1,0 +1,174 @@
+"""The sheet's compiled step (elastocap.dynamics.bending_step, bdf_kernel) against the Python it replaces.
+
+References: the bending closure's own Python path (``_rhs_real``, ``jacobian``, ``BendingFactor``,
+which the scheme's tests check against numpy, dense and finite-difference references) and the
+Python BDF step with the Python Newton loop.
+"""
+
+import numpy as np
+import pytest
+from test_dynamics_bending_scheme import MODELS, closures
+from test_dynamics_scheme import random_state
+
+from elastocap.dynamics import Mesh, Ramp, simulate
+from elastocap.dynamics.bdf import BDF
+from elastocap.dynamics.bending import BendingDiscretization, BendingFactor, BendingLoadDiscretization
+from elastocap.dynamics.bending_step import sheet_factor, sheet_jacobian, sheet_rates, sheet_solve
+from elastocap.dynamics.discretization import COMPLEX_STEP, ControlValues
+from elastocap.dynamics.force_control import simulate_load
+from elastocap.physics import Physics
+
+#: error weights of the Newton test (relative to the magnitude of the state)
+SCALE = 1e-6
+
+
+@pytest.mark.parametrize("model", MODELS, ids=str)
+def test_compiled_rates_jacobian_and_factor_are_the_closures(model):
+    """Gap and force control, a dimpled random state: the compiled residual and Jacobian are the
+    Python path's to round-off of each array's largest entry, and the compiled factor solves as
+    BendingFactor does."""
+    rng = np.random.default_rng(7)
+    for disc, at in closures(model, Mesh.graded(60), 20.0, 20.0, 4.0, 0.1):
+        y = random_state(disc, at, rng, dimple=True)
+        problem = disc.compiled_problem(at)
+        rate = np.empty(disc.n)
+        S, sdot = sheet_rates(y, problem, rate)
+        ref, S_ref, sdot_ref = disc._rhs_real(y, at)
+        assert np.max(np.abs(rate - ref)) <= 1e-13 * np.max(np.abs(ref))
+        assert S == pytest.approx(S_ref, rel=1e-14) and sdot == pytest.approx(sdot_ref, rel=1e-12)
+        J = disc.jacobian(y, at)
+        want, lu = J.step_arrays()
+        got = tuple(np.full_like(a, np.nan) for a in want)
+        sheet_jacobian(y, COMPLEX_STEP, problem, got)
+        for a, b in zip(got, want):
+            assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b))
+        for c in (1e-6, 1e-2):
+            assert sheet_factor(got, c, lu)
+            r = rng.standard_normal(disc.n)
+            x = np.empty(disc.n)
+            sheet_solve(lu, r, x)
+            x_ref = J.factor(c).solve(r)
+            assert np.max(np.abs(x - x_ref)) <= 1e-11 * np.max(np.abs(x_ref))
+
+
+def test_a_singular_newton_matrix_is_refused_by_the_compiled_factor():
+    disc = BendingDiscretization(Mesh.graded(20), 10.0, Physics(bending=1e-3))
+    at = ControlValues(10.0, 3.0)
+    jac, lu = disc.jacobian(random_state(disc, at, np.random.default_rng(0)), at).step_arrays()
+    jac[0][:] = 0.0
+    jac[0][3] = 1.0  # I - c B with B = I / c: a zero pivot
+    assert not sheet_factor(jac, 1.0, lu)
+    jac[0][3, 4] = np.nan
+    assert not sheet_factor(jac, 0.5, lu)
+
+
+def _newton_both_ways(disc, at, y, c):
+    """One simplified-Newton solve of ``y - c f(y) = y - 0`` by the compiled and the Python loop."""
+    jac = disc.jacobian(y, at)
+    results = []
+    for compiled in (True, False):
+        bdf = BDF(
+            lambda t, v: disc.rhs(v, at),
+            lambda t, v: jac,
+            0.0,
+            y,
+            1.0,
+            rtol=1e-6,
+            atol=1e-9,
+            first_step=c,
+            factor=disc.newton_factor,
+            newton=(lambda t, *a: disc.newton_iteration(at, *a)) if compiled else None,
+        )
+        lu = bdf._factor(c)
+        assert type(lu) is BendingFactor
+        scale = SCALE * (1e-3 + disc.error_magnitude(y, at))
+        results.append(bdf._newton(0.0, y, c, np.zeros_like(y), lu, scale, 14) + (bdf.nniter,))
+    return results
+
+
+@pytest.mark.parametrize("load", [False, True], ids=["gap", "load"])
+@pytest.mark.parametrize("c", [1e-4, 1e-3])
+def test_compiled_newton_iteration_is_the_python_iteration(load, c):
+    """A backward-Euler step of size ``c`` from a state of a sheet's run (t = 1), gap and force
+    control: converged, with the same iterations and iterates (to round-off of the state: the
+    increment ``d`` is ~1e-6 of it) in both loops."""
+    physics = Physics(bending=1e-4)
+    run = simulate(30.0, 3.0, 1.0, times=[1.0], physics=physics)
+    if load:
+        disc = BendingLoadDiscretization(run.mesh, 30.0, physics, href=3.0)
+        at = ControlValues(30.0, float(run.force[-1]))
+    else:
+        disc = BendingDiscretization(run.mesh, 30.0, physics)
+        at = ControlValues(30.0, 3.0)
+    y = disc.state(ControlValues(30.0, 3.0), deflection=run.deflection[-1], hinf=3.0)
+    (ok_c, k_c, y_c, d_c, n_c), (ok_p, k_p, y_p, d_p, n_p) = _newton_both_ways(disc, at, y, c)
+    assert ok_c and ok_p and k_c == k_p == n_c == n_p and k_c >= 2
+    assert np.allclose(y_c, y_p, rtol=1e-12, atol=1e-13 * np.max(np.abs(y_p)))
+    assert np.allclose(d_c, d_p, rtol=1e-8, atol=1e-13 * np.max(np.abs(y_p)))
+
+
+def _python_step(monkeypatch, newton_too):
+    monkeypatch.setattr(BendingDiscretization, "compiled_step_arguments", lambda self, at: None)
+    if newton_too:
+        monkeypatch.setattr(BendingDiscretization, "newton_iteration", lambda self, *a: None)
+
+
+@pytest.mark.parametrize("physics", [Physics(bending=1e-4, film=0.0), Physics(bending=1e-4)], ids=["sharp", "film"])
+def test_compiled_bdf_step_of_the_sheet_takes_the_steps_of_the_python_step(monkeypatch, physics):
+    """Gamma = 100, H_inf = 5 to t = 100, beta = 1e-4, sharp and default film: the whole compiled
+    step, the Python step with the compiled Newton iteration and the Python step with the Python
+    iteration take the same steps, iterations and Jacobians (to a few, from round-off), and the
+    same forces to 1e-8."""
+    times = [1e-6, 1e-2, 1.0, 100.0]
+    runs = [simulate(100.0, 5.0, 100.0, times=times, physics=physics)]
+    _python_step(monkeypatch, newton_too=False)
+    runs.append(simulate(100.0, 5.0, 100.0, times=times, physics=physics))
+    _python_step(monkeypatch, newton_too=True)
+    runs.append(simulate(100.0, 5.0, 100.0, times=times, physics=physics))
+    slow = runs[-1]
+    assert slow.status == "completed" and slow.stats["nsteps"] > 100
+    for fast in runs[:2]:
+        assert fast.status == "completed"
+        assert np.allclose(fast.force, slow.force, rtol=1e-8, atol=0)
+        for key in ("nsteps", "nniter", "njev", "nlu", "nrejected_error"):
+            assert abs(fast.stats[key] - slow.stats[key]) <= 0.01 * slow.stats[key] + 2, key
+
+
+def test_the_sheet_under_a_load_keeps_the_python_step_with_the_compiled_newton(monkeypatch):
+    """Force control of the sheet (L = 0.5 from the flat start at H_inf = 5: it detaches at
+    t ~ 1.6e-5): no whole compiled step (as for the membrane); with the compiled Newton iteration
+    inside the Python step the detachment time is that of the Python loop to 1e-6.  The steps
+    agree less closely (measured 585 against 531): the detaching run has ~20-30 Newton failures,
+    whose outcome round-off decides."""
+    calls = []
+    original = BDF._compiled_step
+
+    def spy(self):
+        calls.append(1)
+        return original(self)
+
+    monkeypatch.setattr(BDF, "_compiled_step", spy)
+    kw = dict(hinf=5.0, physics=Physics(bending=1e-4))
+    fast = simulate_load(100.0, 0.5, 1.0, **kw)
+    assert not calls
+    monkeypatch.setattr(BendingDiscretization, "newton_iteration", lambda self, *a: None)
+    slow = simulate_load(100.0, 0.5, 1.0, **kw)
+    assert fast.status == slow.status == "detached"
+    assert fast.t[-1] == pytest.approx(slow.t[-1], rel=1e-6)
+    assert abs(fast.stats["nsteps"] - slow.stats["nsteps"]) <= 0.2 * slow.stats["nsteps"]
+
+
+def test_compiled_step_of_the_sheet_only_under_constant_gap_control(monkeypatch):
+    """A ramped clamp keeps the Python step; a constant one steps in compiled calls."""
+    calls = []
+    original = BDF._compiled_step
+
+    def spy(self):
+        calls.append(1)
+        return original(self)
+
+    monkeypatch.setattr(BDF, "_compiled_step", spy)
+    simulate(100.0, Ramp(5.0, 1e-3), 1.0, times=[1.0], bending=1e-4)
+    assert not calls
+    simulate(100.0, 5.0, 1.0, times=[1.0], bending=1e-4)
+    assert len(calls) > 50
