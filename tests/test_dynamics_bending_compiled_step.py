@@ -51,6 +51,22 @@ def test_compiled_rates_jacobian_and_factor_are_the_closures(model):
             assert np.max(np.abs(x - x_ref)) <= 1e-11 * np.max(np.abs(x_ref))
 
 
+@pytest.mark.parametrize("model", MODELS, ids=str)
+def test_compiled_clamp_height_under_a_load_is_the_dry_annulus(model):
+    """``H_inf`` of the sheet under a load by the compiled kernel against DryAnnulus in numpy, and
+    the clamp height of the gap closure whose state it is (the load the gap closure's force)."""
+    rng = np.random.default_rng(5)
+    mesh = Mesh.graded(40)
+    gap = BendingDiscretization(mesh, 20.0, model)
+    at_gap = ControlValues(20.0, 4.0)
+    for _ in range(3):
+        y = random_state(gap, at_gap, rng, dimple=True)
+        load = BendingLoadDiscretization(mesh, 20.0, model, href=4.0)
+        at = ControlValues(20.0, gap.force_of(y, at_gap))
+        assert load.hinf_of(y, at) == pytest.approx(load.hinf_reference(y, at), rel=1e-12)
+        assert load.hinf_of(y, at) == pytest.approx(4.0, rel=1e-9)
+
+
 def test_a_singular_newton_matrix_is_refused_by_the_compiled_factor():
     disc = BendingDiscretization(Mesh.graded(20), 10.0, Physics(bending=1e-3))
     at = ControlValues(10.0, 3.0)
@@ -134,12 +150,7 @@ def test_compiled_bdf_step_of_the_sheet_takes_the_steps_of_the_python_step(monke
             assert abs(fast.stats[key] - slow.stats[key]) <= 0.01 * slow.stats[key] + 2, key
 
 
-def test_the_sheet_under_a_load_keeps_the_python_step_with_the_compiled_newton(monkeypatch):
-    """Force control of the sheet (L = 0.5 from the flat start at H_inf = 5: it detaches at
-    t ~ 1.6e-5): no whole compiled step (as for the membrane); with the compiled Newton iteration
-    inside the Python step the detachment time is that of the Python loop to 1e-6.  The steps
-    agree less closely (measured 585 against 531): the detaching run has ~20-30 Newton failures,
-    whose outcome round-off decides."""
+def _spy_compiled_steps(monkeypatch):
     calls = []
     original = BDF._compiled_step
 
@@ -148,27 +159,82 @@ def test_the_sheet_under_a_load_keeps_the_python_step_with_the_compiled_newton(m
         return original(self)
 
     monkeypatch.setattr(BDF, "_compiled_step", spy)
+    return calls
+
+
+def test_compiled_bdf_step_of_the_sheet_under_a_load_is_the_python_step(monkeypatch):
+    """Force control of the sheet (L = 0.5 from the flat start at H_inf = 5: it detaches at
+    t ~ 1.6e-5) steps in compiled calls, and its detachment time is that of the Python step with
+    the Python Newton loop to 1e-6.  The step counts agree less closely (measured 548 / 531; 585
+    with the compiled Newton iteration in the Python step): the detaching run has ~20-30 Newton
+    failures, whose outcome round-off decides."""
+    calls = _spy_compiled_steps(monkeypatch)
     kw = dict(hinf=5.0, physics=Physics(bending=1e-4))
     fast = simulate_load(100.0, 0.5, 1.0, **kw)
-    assert not calls
-    monkeypatch.setattr(BendingDiscretization, "newton_iteration", lambda self, *a: None)
+    assert len(calls) > 100
+    _python_step(monkeypatch, newton_too=True)
     slow = simulate_load(100.0, 0.5, 1.0, **kw)
+    assert len(calls) == fast.stats["nsteps"] + fast.stats.get("nrejected_positivity", 0)
     assert fast.status == slow.status == "detached"
     assert fast.t[-1] == pytest.approx(slow.t[-1], rel=1e-6)
     assert abs(fast.stats["nsteps"] - slow.stats["nsteps"]) <= 0.2 * slow.stats["nsteps"]
 
 
-def test_compiled_step_of_the_sheet_only_under_constant_gap_control(monkeypatch):
+def test_compiled_step_of_the_sheet_only_under_constant_controls(monkeypatch):
     """A ramped clamp keeps the Python step; a constant one steps in compiled calls."""
-    calls = []
-    original = BDF._compiled_step
-
-    def spy(self):
-        calls.append(1)
-        return original(self)
-
-    monkeypatch.setattr(BDF, "_compiled_step", spy)
+    calls = _spy_compiled_steps(monkeypatch)
     simulate(100.0, Ramp(5.0, 1e-3), 1.0, times=[1.0], bending=1e-4)
     assert not calls
     simulate(100.0, 5.0, 1.0, times=[1.0], bending=1e-4)
     assert len(calls) > 50
+
+
+def _numpy_peeling_front(mesh, H, film, r_m):
+    """The peeling front's search as it was written in numpy (the reference of the compiled one)."""
+    level = 3.0 * film
+    if not film > 0.0 or H[0] < 10.0 * level:
+        return None
+    below = np.flatnonzero(H < level)
+    if below.size == 0 or below[0] < 2 or below[0] + 3 > H.size:
+        return None
+    i = int(below[0])
+    if np.any(H[i : i + 3] >= level):
+        return None
+    x = mesh.nodes
+    xf = x[i - 1] + (H[i - 1] - level) / (H[i - 1] - H[i]) * (x[i] - x[i - 1])
+    lo = i - 1
+    while lo > 1 and H[lo - 1] < 30.0 * film:
+        lo -= 1
+    R = x * r_m
+    j = np.arange(max(lo, 1), min(i + 3, H.size - 1))
+    curvature = (
+        2.0 * ((H[j + 1] - H[j]) / (R[j + 1] - R[j]) - (H[j] - H[j - 1]) / (R[j] - R[j - 1])) / (R[j + 1] - R[j - 1])
+    )
+    kappa = float(curvature.max()) if curvature.size else 0.0
+    h_f = float(H[i : i + 10].min())
+    if not kappa > 0.0:
+        return None
+    return float(xf), float(np.sqrt(h_f / kappa))
+
+
+def test_compiled_peeling_front_is_the_numpy_search():
+    """Blisters on a film (a central bump falling onto ``eps`` at ``xi_b``, noise on the film),
+    fronts near the centre and the rim, and profiles without a front: the compiled search finds
+    the same front and tip length as the numpy one, or none where it finds none."""
+    from elastocap.dynamics.bending_remesh import peeling_front
+
+    rng = np.random.default_rng(9)
+    mesh = Mesh.graded(80)
+    x, film = mesh.nodes, 1e-3
+    found = 0
+    for xb in np.concatenate([rng.uniform(0.02, 0.98, 40), [0.0, 0.999]]):
+        for bump in (1.0, 0.05, 0.02):
+            H = film * (1.0 + 0.3 * rng.random(x.size)) + bump * np.clip(1.0 - (x / max(xb, 1e-9)) ** 2, 0, None) ** 2
+            want = _numpy_peeling_front(mesh, H, film, 0.4)
+            got = peeling_front(mesh, H, film, 0.4)
+            if want is None:
+                assert got is None
+            else:
+                found += 1
+                assert got == pytest.approx(want, rel=1e-14)
+    assert found > 20 and peeling_front(mesh, np.ones(80), 0.0, 0.4) is None

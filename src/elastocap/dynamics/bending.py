@@ -63,6 +63,7 @@ from .bending_kernels import (
     bending_rates_kernel,
     gap_boundary,
     load_boundary,
+    load_clamp_height,
 )
 from .bending_step import GAP, LOAD, sheet_newton
 from .discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
@@ -288,22 +289,18 @@ class BendingDiscretization(Discretization):
         return problem
 
     def compiled_step_arguments(self, at: ControlValues):
-        """The sheet's ``problem`` for whole compiled steps (:func:`.bdf_kernel.bdf_step`) under gap
-        control, when this closure's right-hand side, Jacobian, factor and error weights are the
-        sheet's; else ``None`` (force control keeps the Python step)."""
+        """The sheet's ``problem`` for whole compiled steps (:func:`.bdf_kernel.bdf_step`), under gap
+        or force control, when this closure's right-hand side, Jacobian, factor, error weights and
+        meniscus are the sheet's; else ``None``."""
         cls = type(self)
         own = all(
             getattr(cls, name) is getattr(BendingDiscretization, name)
-            for name in (
-                "_rhs_real",
-                "jacobian",
-                "newton_factor",
-                "error_magnitude",
-                "gaps",
-                "reference",
-                "boundary_compiled",
-            )
+            for name in ("_rhs_real", "jacobian", "newton_factor", "error_magnitude", "gaps")
         )
+        control = next(
+            (base for base in (BendingLoadDiscretization, BendingDiscretization) if isinstance(self, base)), None
+        )
+        own = own and all(getattr(cls, name) is getattr(control, name) for name in ("reference", "boundary_compiled"))
         return self.compiled_problem(at) if own else None
 
     def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
@@ -517,7 +514,15 @@ class BendingLoadDiscretization(BendingDiscretization):
         return d1 + h * s_d, s_d, s_k
 
     def hinf_of(self, y, at: ControlValues) -> float:
-        """``H_inf = H_M - D_M`` of the dry sheet carrying the load."""
+        """``H_inf = H_M - D_M`` of the dry sheet carrying the load, by the compiled kernel
+        (:func:`.bending_kernels.load_clamp_height`; :meth:`hinf_reference` is the numpy path)."""
+        d = np.asarray(y, dtype=float)
+        S = float(self.meniscus_area(d, at))
+        b, _ = self._load(at)
+        return load_clamp_height(float(d[-2]), float(d[-1]), S, *self._dry_args, b, self.gamma_ref, self.href)
+
+    def hinf_reference(self, y, at: ControlValues) -> float:
+        """:meth:`hinf_of` by :class:`~.sheet.DryAnnulus` in numpy (the reference of the tests)."""
         S, d_m, s_d, s_k = self.boundary_fluxes(y, at)
         d = np.asarray(y, dtype=float)
         kap_last = (s_d - self._q_grad * (d[-1] - d[-2])) / self._a_last

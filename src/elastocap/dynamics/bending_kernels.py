@@ -26,6 +26,7 @@ __all__ = [
     "arrow_solve",
     "gap_boundary",
     "load_boundary",
+    "load_clamp_height",
 ]
 
 
@@ -359,3 +360,22 @@ def load_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q
     s_k = (p * (sigma - q) / (a_last * S) - r * b / g) / (1.0 / (S * R) - p * h / S - p * beta / (a_last * S * S))
     s_d = sigma + beta * s_k / S
     return d1 + h * s_d, s_d, s_k
+
+
+@njit(cache=True, error_model="numpy")
+def load_clamp_height(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad, b, g, href):
+    """``H_inf = H_M - D_M`` of :meth:`.bending.BendingLoadDiscretization.hinf_of` (force ``b``):
+    the meniscus data of :func:`load_boundary`, the curvature ``kappa_M`` and
+    :meth:`.sheet.DryAnnulus.clamp_offset`, for a real state."""
+    d_m, s_d, s_k = load_boundary(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, h, q_grad, b, g)
+    kap_last = (s_d - q_grad * (d1 - d2)) / a_last
+    kappa_m = -g * (kap_last + h * s_k) / S
+    R = math.sqrt(S)
+    i_m, _, _, k_1, dk_1 = _layers(R, ell, big, i0x, k0x, k1x)
+    e1 = -beta * di1 + e
+    e2 = -beta * dk_1 + e * k_1
+    det = i_m * e2 - e1
+    c = (e2 * kappa_m - b) / det
+    d = (i_m * b - e1 * kappa_m) / det
+    offset = -beta * (c + d * k_1) + b * math.log(R) + beta * kappa_m
+    return href - g * d_m - offset

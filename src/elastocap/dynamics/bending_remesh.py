@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH, Mesh, _necks
 from .remesh import UNSEAL_LEVEL
@@ -111,9 +112,8 @@ def bending_seal_mesh(mesh: Mesh, heights, h_m: float, film: float, layer: float
     heights = np.asarray(heights, dtype=float)
     near = heights[mesh.nodes >= 1.0 - max(width, 1.0 - mesh.nodes[-1])]
     lowest = min(float(h_m), float(near.min()) if near.size else np.inf)
-    necks = _necks(spec.get("neck"))
     if not sealed and lowest < BENDING_SEAL_LEVEL * film and h_m < UNSEAL_LEVEL * film:
-        refinement = _grading(mesh.n, layer / BENDING_SEAL_CELLS, width, necks)
+        refinement = _grading(mesh.n, layer / BENDING_SEAL_CELLS, width, _necks(spec.get("neck")))
         return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=True)
     if sealed and lowest > UNSEAL_LEVEL * film:
         return Mesh.graded(
@@ -129,32 +129,53 @@ def peeling_front(mesh: Mesh, heights, film: float, r_m: float):
     (linear interpolation between nodes), the film continuing over the next three cells;
     ``l_p = sqrt(h_f/kappa)`` with ``h_f`` the thinnest gap of the next ten cells and ``kappa``
     the largest curvature ``H''`` of the sheet over the cells where it is below ``30 eps``.
+    Looked for after every step: compiled (:func:`_front`; ~50 us in numpy on 80 cells, measured,
+    a third of a map run's step).
     """
-    H = np.asarray(heights, dtype=float)
-    level = FRONT_LEVEL * film
-    if not film > 0.0 or H[0] < 10.0 * level:
+    if not film > 0.0:
         return None
-    below = np.flatnonzero(H < level)
-    if below.size == 0 or below[0] < 2 or below[0] + 3 > H.size:
-        return None
-    i = int(below[0])
-    if np.any(H[i : i + 3] >= level):
-        return None
-    x = mesh.nodes
+    H = np.ascontiguousarray(heights, dtype=float)
+    xf, l_p = _front(H, mesh.nodes, FRONT_LEVEL * float(film), float(film), float(r_m))
+    return None if xf != xf else (float(xf), float(l_p))
+
+
+@njit(cache=True, error_model="numpy")
+def _front(H, x, level, film, r_m):
+    """:func:`peeling_front`'s search (the arithmetic of its former numpy form, element by
+    element): ``(xi_f, l_p)``, NaNs if there is no front."""
+    n = H.shape[0]
+    none = (math.nan, math.nan)
+    if H[0] < 10.0 * level:
+        return none
+    i = -1
+    for k in range(n):
+        if H[k] < level:
+            i = k
+            break
+    if i < 2 or i + 3 > n:
+        return none
+    for k in range(i, i + 3):
+        if H[k] >= level:
+            return none
     xf = x[i - 1] + (H[i - 1] - level) / (H[i - 1] - H[i]) * (x[i] - x[i - 1])
     lo = i - 1
     while lo > 1 and H[lo - 1] < 30.0 * film:
         lo -= 1
-    R = x * r_m
-    j = np.arange(max(lo, 1), min(i + 3, H.size - 1))
-    curvature = (
-        2.0 * ((H[j + 1] - H[j]) / (R[j + 1] - R[j]) - (H[j] - H[j - 1]) / (R[j] - R[j - 1])) / (R[j + 1] - R[j - 1])
-    )
-    kappa = float(curvature.max()) if curvature.size else 0.0
-    h_f = float(H[i : i + 10].min())
+    kappa = -math.inf
+    for j in range(max(lo, 1), min(i + 3, n - 1)):
+        r0, r1, r2 = x[j - 1] * r_m, x[j] * r_m, x[j + 1] * r_m
+        curvature = 2.0 * ((H[j + 1] - H[j]) / (r2 - r1) - (H[j] - H[j - 1]) / (r1 - r0)) / (r2 - r0)
+        if curvature > kappa or curvature != curvature:
+            kappa = curvature
+    if kappa == -math.inf:
+        kappa = 0.0
+    h_f = math.inf
+    for k in range(i, min(i + 10, n)):
+        if H[k] < h_f or H[k] != H[k]:
+            h_f = H[k]
     if not kappa > 0.0:
-        return None
-    return float(xf), math.sqrt(h_f / kappa)
+        return none
+    return xf, math.sqrt(h_f / kappa)
 
 
 def front_mesh(mesh: Mesh, heights, film: float, r_m: float) -> Mesh | None:
