@@ -13,7 +13,8 @@ from test_dynamics_scheme import random_state
 from elastocap.dynamics import Mesh, Ramp, simulate
 from elastocap.dynamics.bdf import BDF
 from elastocap.dynamics.bending import BendingDiscretization, BendingFactor, BendingLoadDiscretization
-from elastocap.dynamics.bending_step import sheet_factor, sheet_jacobian, sheet_rates, sheet_solve
+from elastocap.dynamics.bending_kernels import band_from_columns
+from elastocap.dynamics.bending_step import sheet_factor, sheet_rates, sheet_solve
 from elastocap.dynamics.discretization import COMPLEX_STEP, ControlValues
 from elastocap.dynamics.force_control import simulate_load
 from elastocap.physics import Physics
@@ -22,11 +23,31 @@ from elastocap.physics import Physics
 SCALE = 1e-6
 
 
+def _python_jacobian(disc, y, at):
+    """The bending Jacobian assembled in Python around the kernels (as ``jacobian`` was before it
+    became one compiled call): complex columns with the meniscus data column by column."""
+    n, nc = disc.n, 7
+    _, S0, sdot0 = disc._rhs_real(y, at)
+    Z = np.repeat(y[:, None], nc + 2, axis=1).astype(complex)
+    for k in range(nc):
+        Z[k::nc, k] += 1j * COMPLEX_STEP
+    Sc = np.full(nc + 2, S0, dtype=complex)
+    Sc[nc] += 1j * COMPLEX_STEP
+    sd = np.full(nc + 2, sdot0, dtype=complex)
+    sd[nc + 1] += 1j * COMPLEX_STEP
+    D, dK = disc._columns(y, at, Z, Sc, sd)
+    band = np.empty((7, n))
+    band_from_columns(D, nc, band)
+    tail = [dK[j % nc] for j in (n - 3, n - 2, n - 1)]
+    return band, np.array([D[:, nc], D[:, nc + 1], disc._area_gradient(S0)]), np.array([dK[nc], *tail])
+
+
 @pytest.mark.parametrize("model", MODELS, ids=str)
-def test_compiled_rates_jacobian_and_factor_are_the_closures(model):
+def test_compiled_rates_jacobian_and_factor_are_the_python_ones(model):
     """Gap and force control, a dimpled random state: the compiled residual and Jacobian are the
-    Python path's to round-off of each array's largest entry, and the compiled factor solves as
-    BendingFactor does."""
+    Python path's to round-off of each array's largest entry, and the compiled factor solves
+    ``(I - c J) x = r`` with a backward error at round-off (the dense reference of the factor is
+    ``test_factor_solves_like_a_dense_lu``)."""
     rng = np.random.default_rng(7)
     for disc, at in closures(model, Mesh.graded(60), 20.0, 20.0, 4.0, 0.1):
         y = random_state(disc, at, rng, dimple=True)
@@ -37,18 +58,19 @@ def test_compiled_rates_jacobian_and_factor_are_the_closures(model):
         assert np.max(np.abs(rate - ref)) <= 1e-13 * np.max(np.abs(ref))
         assert S == pytest.approx(S_ref, rel=1e-14) and sdot == pytest.approx(sdot_ref, rel=1e-12)
         J = disc.jacobian(y, at)
-        want, lu = J.step_arrays()
-        got = tuple(np.full_like(a, np.nan) for a in want)
-        sheet_jacobian(y, COMPLEX_STEP, problem, got)
+        want = _python_jacobian(disc, y, at)
+        got, lu = J.step_arrays()
         for a, b in zip(got, want):
             assert np.max(np.abs(a - b)) <= 1e-13 * np.max(np.abs(b))
+        A0 = J.toarray()
         for c in (1e-6, 1e-2):
             assert sheet_factor(got, c, lu)
             r = rng.standard_normal(disc.n)
             x = np.empty(disc.n)
             sheet_solve(lu, r, x)
-            x_ref = J.factor(c).solve(r)
-            assert np.max(np.abs(x - x_ref)) <= 1e-11 * np.max(np.abs(x_ref))
+            A = np.eye(disc.n) - c * A0
+            backward = np.abs(A @ x - r).max() / (np.abs(A).sum(1).max() * np.abs(x).max() + np.abs(r).max())
+            assert backward < 1e-14
 
 
 @pytest.mark.parametrize("model", MODELS, ids=str)

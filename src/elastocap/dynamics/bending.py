@@ -56,16 +56,13 @@ import numpy as np
 
 from ..physics import Physics
 from .bending_kernels import (
-    arrow_lu,
-    arrow_solve,
-    band_from_columns,
     bending_columns,
     bending_rates_kernel,
     gap_boundary,
     load_boundary,
     load_clamp_height,
 )
-from .bending_step import GAP, LOAD, sheet_newton
+from .bending_step import GAP, LOAD, sheet_factor, sheet_jacobian, sheet_newton, sheet_solve
 from .discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
 from .mesh import Mesh
 from .sheet import DryAnnulus
@@ -231,23 +228,14 @@ class BendingDiscretization(Discretization):
         return D, dK
 
     def jacobian(self, y, at: ControlValues) -> "BendingJacobian":
-        """Exact Jacobian in its structure: band of half-width 3 + rank-two border (module docstring)."""
-        n, eps, nc = self.n, COMPLEX_STEP, _NCOLOURS
-        y = np.asarray(y, dtype=float)
-        _, S0, sdot0 = self._rhs_real(y, at)
-        ncol = nc + 2
-        Z = np.repeat(y[:, None], ncol, axis=1).astype(complex)
-        for k in range(nc):
-            Z[k::nc, k] += 1j * eps
-        Sc = np.full(ncol, S0, dtype=complex)
-        Sc[nc] += 1j * eps
-        sd = np.full(ncol, sdot0, dtype=complex)
-        sd[nc + 1] += 1j * eps
-        D, dK = self._columns(y, at, Z, Sc, sd)
-        band = np.empty((2 * BAND_HALF_WIDTH + 1, n))
-        band_from_columns(D, nc, band)
-        tail = np.array([dK[j % nc] for j in (n - 3, n - 2, n - 1)])
-        return BendingJacobian(band, D[:, nc], D[:, nc + 1], self._area_gradient(S0), dK[nc], tail)
+        """Exact Jacobian in its structure: band of half-width 3 + rank-two border (module
+        docstring), by one compiled call (:func:`.bending_step.sheet_jacobian`; the columns of
+        :meth:`_columns` in the same order)."""
+        n = self.n
+        band, border, small = np.empty((2 * BAND_HALF_WIDTH + 1, n)), np.empty((3, n)), np.empty(4)
+        y = np.ascontiguousarray(y, dtype=float)
+        sheet_jacobian(y, COMPLEX_STEP, self.compiled_problem(at), (band, border, small))
+        return BendingJacobian(band, border[0], border[1], border[2], small[0], small[1:])
 
     def border(self, y, at: ControlValues, jac: "BendingJacobian") -> "BendingJacobian":
         """``jac`` with its rank-two border recomputed exactly at ``y`` (five complex columns:
@@ -408,23 +396,33 @@ class BendingJacobian(BorderedJacobian):
         return BendingFactor(self, c)
 
     def step_arrays(self):
-        """``(jac, lu)``: this Jacobian and room for its factor in the arrays of the compiled step
-        (:mod:`.bending_step`)."""
-        n, m = self.n, self.band.shape[0] // 2
-        jac = (
-            np.ascontiguousarray(self.band, dtype=float),
-            np.array([self.g, self.u, self.w], dtype=float),
-            np.array([self.dks, *self.tail], dtype=float),
-        )
-        lu = (
-            np.empty((3 * m + 1, n)),
-            np.empty((n, 3)),
-            np.empty(n, dtype=np.int64),
-            np.empty(n),
-            np.empty(n),
-            np.empty(1),
-        )
-        return jac, lu
+        """``(jac, lu)``: copies of this Jacobian's pieces and room for its factor, the arrays of
+        the compiled step (:mod:`.bending_step`), which updates them in place."""
+        return tuple(a.copy() for a in self.pieces), _factor_room(self.n, self.band.shape[0] // 2)
+
+    @property
+    def pieces(self):
+        """``(band, [g, u, w], [dks, tail])``: the ``jac`` argument of :mod:`.bending_step`."""
+        got = self.__dict__.get("_pieces")
+        if got is None:
+            got = self._pieces = (
+                np.ascontiguousarray(self.band, dtype=float),
+                np.array([self.g, self.u, self.w], dtype=float),
+                np.array([self.dks, *self.tail], dtype=float),
+            )
+        return got
+
+
+def _factor_room(n: int, m: int):
+    """Room for a factor of :func:`.bending_step.sheet_factor` (band half-width ``m``)."""
+    return (
+        np.empty((3 * m + 1, n)),
+        np.empty((n, 3)),
+        np.empty(n, dtype=np.int64),
+        np.empty(n),
+        np.empty(n),
+        np.empty(1),
+    )
 
 
 class BendingFactor:
@@ -446,36 +444,20 @@ class BendingFactor:
     """
 
     def __init__(self, jac: BendingJacobian, c: float):
-        n = jac.n
-        self.c, self.n = c, n
-        self.m = jac.band.shape[0] // 2
-        ab = np.empty((3 * self.m + 1, n))
-        cd = np.empty((n, 3))
-        self.piv = np.empty(n, dtype=np.int64)
-        if arrow_lu(jac.band, jac.u, jac.tail, c, ab, cd, self.piv) != 0:
-            raise np.linalg.LinAlgError("banded Newton matrix is singular")
-        self.lu, self.cd = ab, cd
-        self.w = jac.w
-        self.z = self._solve_arrow(jac.g + jac.dks * jac.u)
-        cap = 1.0 - c * float(self.w @ self.z)
-        if not np.isfinite(cap) or cap == 0.0:
-            raise np.linalg.LinAlgError("bordered Newton matrix is singular")
-        self.scale = c / cap
+        self.c, self.n = c, jac.n
         #: the ``lu`` argument of :func:`.bending_step.sheet_newton`
-        self.arrays = (ab, cd, self.piv, self.z, np.ascontiguousarray(self.w), np.array([self.scale]))
-
-    def _solve_arrow(self, b):
-        x = np.array(b, dtype=float)  # a contiguous copy, solved in place
-        arrow_solve(self.lu, self.cd, self.piv, self.m, x)
-        return x
+        self.arrays = _factor_room(jac.n, jac.band.shape[0] // 2)
+        if not sheet_factor(jac.pieces, c, self.arrays):  # one compiled call
+            raise np.linalg.LinAlgError("the sheet's Newton matrix I - c J is singular")
 
     def rebordered(self, jac: BendingJacobian) -> "BendingFactor":
         """The factor for ``jac`` (its kinematic border is inside the banded LU: refactorised)."""
         return BendingFactor(jac, self.c)
 
     def solve(self, r) -> np.ndarray:
-        x = self._solve_arrow(r)
-        return x + (self.scale * float(self.w @ x)) * self.z
+        x = np.empty(self.n)
+        sheet_solve(self.arrays, np.ascontiguousarray(r, dtype=float), x)
+        return x
 
 
 class BendingLoadDiscretization(BendingDiscretization):
