@@ -130,7 +130,8 @@ def sheet_weights(y, problem, out):
 def sheet_jacobian(y, eps, problem, jac):
     """``BendingDiscretization.jacobian`` at ``y`` into ``jac = (band, border, small)``: the band
     of the seven colours, ``g = dG/dS``, ``u = dG/dSdot``, ``w = dS/dd``, ``dks = dSdot/dS`` and
-    the kinematic rate's three last-cell entries (complex steps of size ``eps``)."""
+    the kinematic rate's three last-cell entries (complex steps of size ``eps``; the meniscus data
+    by complex step only in the three columns that move ``d_{n-2}``, ``d_{n-1}`` or ``S``)."""
     par, geom, dry = problem
     band, border, small = jac
     n, nc = y.shape[0], _NCOLOURS
@@ -143,12 +144,16 @@ def sheet_jacobian(y, eps, problem, jac):
     d_m = np.empty(ncol, dtype=np.complex128)
     s_d = np.empty(ncol, dtype=np.complex128)
     s_k = np.empty(ncol, dtype=np.complex128)
+    real = _boundary(y[n - 2], y[n - 1], S0, par, dry)  # the columns that leave d_{n-2}, d_{n-1}, S
     for k in range(ncol):
         for i in range(n):
             Z[i, k] = complex(y[i], eps) if (k < nc and i % nc == k) else complex(y[i])
         Sc[k] = complex(S0, eps) if k == nc else complex(S0)
         sd[k] = complex(sdot0, eps) if k == nc + 1 else complex(sdot0)
-        d_m[k], s_d[k], s_k[k] = _boundary(Z[n - 2, k], Z[n - 1, k], Sc[k], par, dry)
+        if k == nc or (k < nc and (k == (n - 2) % nc or k == (n - 1) % nc)):
+            d_m[k], s_d[k], s_k[k] = _boundary(Z[n - 2, k], Z[n - 1, k], Sc[k], par, dry)
+        else:  # unperturbed: the real meniscus data (the complex step's real part, to round-off)
+            d_m[k], s_d[k], s_k[k] = real[0], real[1], real[2]
     D, dK = np.empty((n, ncol)), np.empty(ncol)
     bending_columns(
         Z, Sc, sd, d_m, s_d, s_k, eps, par[_HREF], par[_HRATE], par[_G], par[_GAMMA], par[_BETA], geom[1], geom[2],
