@@ -1,6 +1,7 @@
 """Measurements of the bending dynamics (``docs/bending.md`` quotes these tables).
 
-Sections (``python benchmarks/bending_dynamics.py [order limit seal peeling]``, all by default):
+Sections (``python benchmarks/bending_dynamics.py [order limit seal peeling speed]``, all but ``speed``
+by default):
 
 ``order``    F(t) at t = 1e-4, 1e-3, 1e-2 on 40..320 smooth graded cells (Gamma = 100, H_inf = 5,
              beta = 1e-4 and Gamma = 10, beta = 1e-3; sharp model), and the observed orders.
@@ -12,11 +13,61 @@ Sections (``python benchmarks/bending_dynamics.py [order limit seal peeling]``, 
 ``peeling``  along those runs, the speed of the blister's peeling front against the laws of
              ``elastocap.asymptotics.peeling`` (Lister, Peng & Neufeld 2013): bending with the
              measured edge curvature, and pulling with the measured slope.
+``speed``    CPU seconds of the sheet's dynamics, each in a fresh process (``speed --base DIR``:
+             also with the code of the checkout ``DIR``, alternating, medians of 3): the first and
+             the second ``simulate(100, 5, 1e-3, bending=1e-4)`` of a process (warm numba cache:
+             the first loads the kernels), and the main job's sheet runs -- the 12 adhesion-map
+             tests (``elastocap.paperdata.adhesion_map`` axes, 80 cells) and the three shipped
+             experiment protocols with the sheet -- with the outcomes.  The steps of the
+             dimple and touchdown rows are ``benchmarks/dynamics.py --cases bb,tb1000``.
+
+Recorded, ``speed --base`` against the commit before the sheet's compiled step (2-core machine
+shared with other jobs, load 2-3; CPU s, medians of 3)::
+
+    run                            cpu before [s]  outcome before  cpu after [s]  outcome after
+    -------------------------------------------------------------------------------------------
+    first                          1.991                           0.377
+    second                         0.084                           0.058
+    map W=0 film=5 nm wait=4 s     1.116           detached        0.551          detached
+    map W=0 film=5 nm wait=15 s    0.152           detached        0.076          detached
+    map W=0 film=200 nm wait=4 s   0.276           detached        0.148          detached
+    map W=0 film=200 nm wait=15 s  0.358           detached        0.171          detached
+    map W=1 film=5 nm wait=4 s     0.163           held            0.096          held
+    map W=1 film=5 nm wait=15 s    0.156           held            0.086          held
+    map W=1 film=200 nm wait=4 s   0.975           detached        0.450          detached
+    map W=1 film=200 nm wait=15 s  1.297           detached        0.582          detached
+    map W=2 film=5 nm wait=4 s     1.311           failed          0.644          failed
+    map W=2 film=5 nm wait=15 s    1.313           failed          0.636          failed
+    map W=2 film=200 nm wait=4 s   1.565           detached        0.709          detached
+    map W=2 film=200 nm wait=15 s  1.974           detached        0.878          detached
+    experiment-1 (sheet)           2.276           detached        1.841          detached
+    experiment-2 (sheet)           1.970           detached        1.774          detached
+    experiment-3 (sheet)           1.473           failed          0.907          failed
+    total of the main job's runs   16.37                           9.55
+
+("first" includes loading the cached kernels, 1.9 s of compiling before: the dry annulus' kernels
+were not cached; the first map test of a process also loads the lab's.)  The steps, iterations and
+accuracies of the dimple and touchdown rows, ``benchmarks/dynamics.py --cases b,bb,tb1000 --base``
+(the same machine, medians of 3)::
+
+    case                                       cpu before [s]  cpu after [s]  steps before/after  accuracy before/after
+    b  dimple Gamma=100, H=5, 1e4 (membrane)   0.052           0.051          562 / 562           |dF/F| vs Richardson 7.7e-07 / 7.7e-07
+    bb dimple Gamma=100, H=5, beta=1e-4        0.202           0.098          587 / 586           |dF/F| vs Richardson 4.0e-06 / 4.0e-06
+    tb touchdown Gamma=1000, H=5, beta=1e-4    1.031           0.572          2336 / 2306         |dF/F| vs 2x cells 1.5e-05 / 1.3e-05
+
+The outcomes are the same; the hold times of the map's detaching tests moved by up to 1.4 %
+(W = 2, 200 nm, 15 s: 0.0848 -> 0.0860 s), inside their own integration error: the Python step at
+rtol = 1e-6 is 1.2 % from itself at rtol = 1e-8 there, and the two steppers agree to 1.2e-4 at 1e-8.
 """
 
 from __future__ import annotations
 
+import json
+import os
+import statistics
+import subprocess
 import sys
+import time
 
 import numpy as np
 
@@ -126,8 +177,67 @@ def section_peeling(runs):
         print(f"| {beta:g} | {eps:g} | {len(fronts)} | {q(bend)} | {q(pull)} | {q(geo)} | {q(tip)} |")
 
 
+def _speed_child():
+    """One repeat of ``speed`` in this (fresh) process: JSON on the last line of stdout."""
+    out = {}
+    for key in ("first", "second"):
+        c = time.process_time()
+        simulate(100.0, 5.0, 1e-3, bending=1e-4)
+        out[key] = [time.process_time() - c, ""]
+    from elastocap.lab.adhesion_map import adhesion_map_point
+    from elastocap.paperdata import adhesion_map as am
+    from elastocap.paperdata import lab
+
+    for w in am.MAP_ADHESIONS:
+        for f in am.MAP_FILMS_NM:
+            for t in am.MAP_WAITS:
+                c = time.process_time()
+                r = adhesion_map_point(w, f, t, am.MAP_VISCOSITIES[0], cells=am.MAP_CELLS)
+                out[f"map W={w:g} film={f:g} nm wait={t:g} s"] = [time.process_time() - c, r["outcome"]]
+    for name in ("experiment-1", "experiment-2", "experiment-3"):
+        c = time.process_time()
+        r = lab.experiment_protocol_run(name, None, None, sheet_model="bending")
+        out[f"{name} (sheet)"] = [time.process_time() - c, r.status]
+    print(json.dumps(out))
+
+
+def _speed_run(src):
+    env = dict(os.environ, PYTHONPATH=src) if src else dict(os.environ)
+    cmd = [sys.executable, os.path.abspath(__file__), "--speed-child"]
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, cwd=os.path.dirname(cmd[1]))
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def section_speed(base=None, repeat=3):
+    from _timing import print_table
+
+    codes = {"after": None} if base is None else {"before": os.path.join(os.path.abspath(base), "src"), "after": None}
+    got = {k: [] for k in codes}
+    for _ in range(repeat):
+        for k, src in codes.items():
+            got[k].append(_speed_run(src))
+    names = list(got["after"][0])
+    rows, totals = [], {k: 0.0 for k in codes}
+    for name in names:
+        row = [name]
+        for k in codes:
+            cpu = statistics.median(r[name][0] for r in got[k])
+            totals[k] += cpu if name not in ("first", "second") else 0.0
+            row += [f"{cpu:.3f}", got[k][0][name][1]]
+        rows.append(row)
+    rows.append(["total of the main job's runs"] + sum(([f"{totals[k]:.2f}", ""] for k in codes), []))
+    print_table(rows, ["run"] + sum(([f"cpu {k} [s]", f"outcome {k}"] for k in codes), []))
+
+
 def main(argv=None):
-    sections = (argv if argv is not None else sys.argv[1:]) or ["order", "limit", "seal", "peeling"]
+    args = list(argv if argv is not None else sys.argv[1:])
+    if args == ["--speed-child"]:
+        return _speed_child()
+    if "speed" in args:
+        base = args[args.index("--base") + 1] if "--base" in args else None
+        section_speed(base)
+        return None
+    sections = args or ["order", "limit", "seal", "peeling"]
     if "order" in sections:
         section_order()
     if "limit" in sections:

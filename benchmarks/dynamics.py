@@ -56,8 +56,8 @@ shared with other jobs, load average 3-6)::
     d  late dimple to 1e7, 640 cells     0.411       0.199      1361 / 1361         F_inf-F vs Richardson 2.4e-02 / 2.5e-02 (*)
     t  touchdown Gamma=1000, H=5, 1e4    0.755       0.252      2804 / 2806         F/F_stat-1 -9.60e-03 / -9.60e-03; 5.1x / 5.2x row b
     t  touchdown Gamma=10000, H=10, 1e4  0.973       0.334      3602 / 3613         F/F_stat-1 -1.12e-02 / -1.12e-02
-    bb dimple, beta=1e-4 (Python step)   0.239       0.212      595 / 595           |dF/F| vs Richardson 4.2e-06 / 4.2e-06
-    tb touchdown, beta=1e-4 (Python)     1.026       0.988      2282 / 2269         |dF/F| vs 2x cells 2.6e-05 / 2.1e-05
+    bb dimple, beta=1e-4 (sheet's step)  0.202       0.098      587 / 586           |dF/F| vs Richardson 4.0e-06 / 4.0e-06
+    tb touchdown, beta=1e-4 (sheet's)    1.031       0.572      2336 / 2306         |dF/F| vs 2x cells 1.5e-05 / 1.3e-05
 
 (*) F(1e7) moved by 6e-10 (640 cells) and 8e-9 (1280 cells) relative, far inside the run's
 rtol = 1e-6; the figure is the relative error of the 3e-5 difference F_inf - F, so 2e-8 of F

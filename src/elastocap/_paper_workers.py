@@ -68,8 +68,8 @@ def compile_dynamics() -> bool:
 
     simulate(100.0, 5.0, 1.0, mesh=20)
     simulate(100.0, 5.0, 1.0, mesh=20, bending=1e-4)
-    simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20)  # force control keeps the Python step
-    simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20, physics=Physics(bending=1e-4))  # the sheet's
+    simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20)  # the membrane's force control: the Python step
+    simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20, physics=Physics(bending=1e-4))
     return True
 
 

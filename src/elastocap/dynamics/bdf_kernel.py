@@ -7,9 +7,9 @@ weights, the Jacobian's age, the factor, the error test, the rescaling of the di
 order change), ~30-40 us.  :func:`bdf_step` is the same algorithm, decision for decision,
 as one compiled call: :class:`.bdf.BDF` uses it when the closure has compiled step arguments
 and the controls are constant (the right-hand side of every attempt is then known without
-calling Python): the membrane under gap control, and the sheet with bending under gap control
-(:mod:`.bending_step`); force control and time-dependent controls keep the Python step.  The
-tests check that both steppers take the same steps to round-off.
+calling Python): the membrane under gap control, and the sheet with bending under gap or force
+control (:mod:`.bending_step`); the membrane's force control and time-dependent controls keep
+the Python step.  The tests check that both steppers take the same steps to round-off.
 
 One step logic, two closures.  The closure enters through four operations -- the error weights,
 the Jacobian, the factor of ``I - c J`` and the simplified Newton iteration -- chosen at compile

@@ -3,14 +3,15 @@
 The bending closure (:class:`.bending.BendingDiscretization`) computed its right-hand side, its
 complex-step Jacobian and the factor of ``I - c J`` (:class:`.bending.BendingFactor`) around
 compiled kernels (:mod:`.bending_kernels`) in Python, and each step of :class:`.bdf.BDF` ran its
-Newton iteration in Python: ~500 us per step on 320 cells, against ~100 us for the membrane's
+Newton iteration in Python: ~340 us per step on 320 cells, against ~90 us for the membrane's
 whole compiled step.  Here the same arithmetic, in the same order, is compiled:
 
 * :func:`sheet_rates`: the volume constraint for ``S``, the meniscus data of the dry annulus
   (:func:`.bending_kernels.gap_boundary` under gap control, ``load_boundary`` under force
   control) and :func:`.bending_kernels.bending_rates_kernel` (``BendingDiscretization._rhs_real``);
 * :func:`sheet_jacobian`: the seven colours, the ``S`` and the ``Sdot`` columns by complex step
-  (``BendingDiscretization.jacobian``), into the pieces of :class:`.bending.BendingJacobian`;
+  (``BendingDiscretization.jacobian`` is this call), into the pieces of
+  :class:`.bending.BendingJacobian`;
 * :func:`sheet_factor` / :func:`sheet_solve`: the arrow LU of ``I - c (B + u t^T)`` and the
   Sherman-Morrison correction of ``(g + dks u) w^T`` (:class:`.bending.BendingFactor`);
 * :func:`sheet_newton`: the simplified Newton iteration of :meth:`.bdf.BDF._newton` (CVODE's
@@ -18,10 +19,25 @@ whole compiled step.  Here the same arithmetic, in the same order, is compiled:
   repeated because that one calls the membrane's residual and solve by name, see
   :mod:`.bdf_kernel` for why kernels are not passed as arguments).
 
-:mod:`.bdf_kernel` runs whole steps on them for the sheet under gap control with constant
-controls; force control keeps the Python step with :func:`sheet_newton` inside (as the
-membrane's).  Only the sums differ from the Python path (a loop here, numpy's pairwise ``@``
-there): the tests check the iterations, iterates and forces against the Python path.
+:mod:`.bdf_kernel` runs whole steps on them for the sheet under constant controls, gap or force
+control; under time-dependent controls (the lab's protocols) the Python step calls them
+(:func:`sheet_newton`, the Jacobian and the factor).  Only the sums differ from the Python path
+(a loop here, numpy's pairwise ``@`` there), and the meniscus data of the six Jacobian columns
+that do not move them are the real ones: the tests check the iterations, iterates and forces
+against the Python path.
+
+Measured (``benchmarks/dynamics.py --cases b,bb,tb1000 --base``, the Python step of the commit
+before; CPU s, medians of 3, 2-core machine shared, load 2-3; 320 cells)::
+
+    case                                       cpu before  cpu after  steps before/after  accuracy before / after
+    bb dimple Gamma=100, H=5, beta=1e-4        0.202       0.098      587 / 586           |dF/F| vs Richardson 4.0e-06 / 4.0e-06
+    tb touchdown Gamma=1000, H=5, beta=1e-4    1.031       0.572      2336 / 2306         |dF/F| vs 2x cells 1.5e-05 / 1.3e-05
+
+i.e. ~170 us per step of the dimple (Jacobian 51 us, factor 37 us, a Newton iteration 12 us on
+320 cells, measured one by one); the main job's sheet runs, 16.4 -> 9.6 s CPU
+(``benchmarks/bending_dynamics.py speed``).  What is left of a step is arithmetic (the complex
+columns of the Jacobian, the arrow LU's general band loops) and the solver's per-step Python
+(the admissibility, events and remeshing checks, ~60 us).
 
 Arguments: ``problem = (par, geom, dry)`` with ``par = [mode, load, H_ref, dH_ref/dt, Gamma_ref,
 Gamma, beta, last_gap, a_eps, b_eps, film]`` (``mode`` 0 gap control, 1 force control with

@@ -5,8 +5,9 @@ numbers and mesh rows as two arrays (``compiled_arguments``), run the simplified
 iteration in one compiled call (``newton_iteration``), say whether whole steps can be compiled
 (``compiled_step_arguments``) and check an accepted state in one pass (``admissibility``).  A
 closure that replaces the membrane's right-hand side, meniscus condition, Jacobian, factor or
-error weights (the sheet of :mod:`.bending`, force control) gets ``None`` and keeps the Python
-path through the same :class:`~.bdf.BDF` interface.
+error weights (force control) gets ``None`` and keeps the Python path through the same
+:class:`~.bdf.BDF` interface; the sheet of :mod:`.bending` has hooks of its own
+(:mod:`.bending_step`).
 """
 
 from __future__ import annotations

@@ -102,6 +102,8 @@ a  Gamma=1, H=5, t<=1e-2             0.207     0.055    286    592    2.07      
 #: figure changed beyond its last digit.  The touchdown stays ~5x row b: its steps (2806 against
 #: 562) are not bought by the tolerance (rtol 1e-8 takes 3090) but by the contact front crossing
 #: cells (h/t ~ 3e-3 for 1 < t < 1e3 at rtol 1e-6 and 1e-8 alike); the step's cost is now the same.
+#: Rows bb, tb: the sheet's compiled step (:mod:`.bending_step`) against its Python step, later
+#: (load average 2-3).
 MEASURED_COMPILED = """
 case                                 cpu before [s]  cpu after [s]  steps before/after  accuracy before/after
 b  dimple Gamma=100, H=5, 1e4        0.147           0.049          562 / 562           |dF/F| vs Richardson 7.6e-07 / 7.7e-07
@@ -109,8 +111,8 @@ bd dimple, defaults (film, outputs)  0.201           0.066          567 / 568   
 a  Gamma=1, H=5, t<=1e-2             0.042           0.018          286 / 286           max |dF/F| 1.3e-06 / 1.3e-06
 t  touchdown Gamma=1000, H=5, 1e4    0.755           0.252          2804 / 2806         F/F_stat-1 -9.60e-03 / -9.60e-03 (5.1x / 5.2x row b)
 t  touchdown Gamma=10000, H=10, 1e4  0.973           0.334          3602 / 3613         F/F_stat-1 -1.12e-02 / -1.12e-02
-bb dimple, beta=1e-4 (Python step)   0.239           0.212          595 / 595           |dF/F| vs Richardson 4.2e-06 / 4.2e-06
-tb touchdown, beta=1e-4 (Python)     1.026           0.988          2282 / 2269         |dF/F| vs 2x cells 2.6e-05 / 2.1e-05
+bb dimple, beta=1e-4 (sheet's step)  0.202           0.098          587 / 586           |dF/F| vs Richardson 4.0e-06 / 4.0e-06
+tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306         |dF/F| vs 2x cells 1.5e-05 / 1.3e-05
 """
 #: Where the touchdown's steps go (Gamma = 1000, H_inf = 5, 320 cells, after): ~600 of the 2800
 #: climb back from ``FIRST_STEP`` after the four remeshes (seal at t = 1e-3, unseal at 117, seal
