@@ -46,6 +46,10 @@ Jacobian.  ``rhs_i`` depends on ``P_{i-1..i+1}``, ``P_i`` on ``kappa_{i-1..i+1}`
 membrane, ``J = B + g w^T + u vt^T`` (:class:`~.discretization.BorderedJacobian`, its banded LU of
 half-width 3 and the Woodbury formula), every piece by complex step at frozen ``S`` and ``Sdot``:
 seven colours, the ``S`` column and the ``Sdot`` column, nine complex columns in one compiled call.
+
+Integration.  Residual, Jacobian, factor (:class:`BendingFactor`) and the simplified Newton
+iteration are compiled (:mod:`.bending_step`), and under constant controls the integrator's whole
+step is one compiled call (:func:`.bdf_kernel.bdf_step`, :meth:`~BendingDiscretization.compiled_step_arguments`).
 """
 
 from __future__ import annotations
@@ -80,7 +84,6 @@ __all__ = [
 BAND_HALF_WIDTH = 3
 #: linearly implicit Euler steps that relax a remapped state (BendingDiscretization.transferred_state)
 RELAX_STEPS = (1e-12, 1e-11, 1e-10)
-_NCOLOURS = 2 * BAND_HALF_WIDTH + 1
 
 
 class BendingDiscretization(Discretization):
