@@ -55,6 +55,15 @@ accuracies of the dimple and touchdown rows, ``benchmarks/dynamics.py --cases b,
     bb dimple Gamma=100, H=5, beta=1e-4        0.202           0.098          587 / 586           |dF/F| vs Richardson 4.0e-06 / 4.0e-06
     tb touchdown Gamma=1000, H=5, beta=1e-4    1.031           0.572          2336 / 2306         |dF/F| vs 2x cells 1.5e-05 / 1.3e-05
 
+The main job, ``python -m elastocap paper -o DIR`` (default jobs, the explorer; CPU of all its
+processes), 17:33-17:45, before (``git archive`` of the commit before) and after alternately, load
+1.3-2.5: warm (each tree run before), before 66.1 / 60.0 s CPU (34.5-53.5 s wall), after 48.2 /
+50.3 / 49.5 s CPU (26.1, 42.1, 26.9 s wall); cold (fresh copies, numba compiling), before 100.4 s
+CPU / 55.7 s wall, after 104.7 s / 65.1 s: the warm-up that compiles the dynamics kernels
+(``elastocap._paper_workers.compile_dynamics``, alone in a fresh cache: 34.2 -> 56.0 s CPU, the
+sheet's whole step ~15 s of it) is on the cold job's critical path.  The figures are those of
+before (fig. 6d within 3/255 in 456 pixels), the claims page the same but for its times.
+
 The outcomes are the same; the hold times of the map's detaching tests moved by up to 1.4 %
 (W = 2, 200 nm, 15 s: 0.0848 -> 0.0860 s), inside their own integration error: the Python step at
 rtol = 1e-6 is 1.2 % from itself at rtol = 1e-8 there, and the two steppers agree to 1.2e-4 at 1e-8.
