@@ -46,6 +46,10 @@ Jacobian.  ``rhs_i`` depends on ``P_{i-1..i+1}``, ``P_i`` on ``kappa_{i-1..i+1}`
 membrane, ``J = B + g w^T + u vt^T`` (:class:`~.discretization.BorderedJacobian`, its banded LU of
 half-width 3 and the Woodbury formula), every piece by complex step at frozen ``S`` and ``Sdot``:
 seven colours, the ``S`` column and the ``Sdot`` column, nine complex columns in one compiled call.
+
+Integration.  Residual, Jacobian, factor (:class:`BendingFactor`) and the simplified Newton
+iteration are compiled (:mod:`.bending_step`), and under constant controls the integrator's whole
+step is one compiled call (:func:`.bdf_kernel.bdf_step`, :meth:`~BendingDiscretization.compiled_step_arguments`).
 """
 
 from __future__ import annotations
@@ -56,14 +60,13 @@ import numpy as np
 
 from ..physics import Physics
 from .bending_kernels import (
-    arrow_lu,
-    arrow_solve,
-    band_from_columns,
     bending_columns,
     bending_rates_kernel,
     gap_boundary,
     load_boundary,
+    load_clamp_height,
 )
+from .bending_step import GAP, LOAD, sheet_factor, sheet_jacobian, sheet_newton, sheet_solve
 from .discretization import COMPLEX_STEP, BorderedJacobian, ControlValues, Discretization
 from .mesh import Mesh
 from .sheet import DryAnnulus
@@ -81,7 +84,6 @@ __all__ = [
 BAND_HALF_WIDTH = 3
 #: linearly implicit Euler steps that relax a remapped state (BendingDiscretization.transferred_state)
 RELAX_STEPS = (1e-12, 1e-11, 1e-10)
-_NCOLOURS = 2 * BAND_HALF_WIDTH + 1
 
 
 class BendingDiscretization(Discretization):
@@ -229,23 +231,14 @@ class BendingDiscretization(Discretization):
         return D, dK
 
     def jacobian(self, y, at: ControlValues) -> "BendingJacobian":
-        """Exact Jacobian in its structure: band of half-width 3 + rank-two border (module docstring)."""
-        n, eps, nc = self.n, COMPLEX_STEP, _NCOLOURS
-        y = np.asarray(y, dtype=float)
-        _, S0, sdot0 = self._rhs_real(y, at)
-        ncol = nc + 2
-        Z = np.repeat(y[:, None], ncol, axis=1).astype(complex)
-        for k in range(nc):
-            Z[k::nc, k] += 1j * eps
-        Sc = np.full(ncol, S0, dtype=complex)
-        Sc[nc] += 1j * eps
-        sd = np.full(ncol, sdot0, dtype=complex)
-        sd[nc + 1] += 1j * eps
-        D, dK = self._columns(y, at, Z, Sc, sd)
-        band = np.empty((2 * BAND_HALF_WIDTH + 1, n))
-        band_from_columns(D, nc, band)
-        tail = np.array([dK[j % nc] for j in (n - 3, n - 2, n - 1)])
-        return BendingJacobian(band, D[:, nc], D[:, nc + 1], self._area_gradient(S0), dK[nc], tail)
+        """Exact Jacobian in its structure: band of half-width 3 + rank-two border (module
+        docstring), by one compiled call (:func:`.bending_step.sheet_jacobian`; the columns of
+        :meth:`_columns` in the same order)."""
+        n = self.n
+        band, border, small = np.empty((2 * BAND_HALF_WIDTH + 1, n)), np.empty((3, n)), np.empty(4)
+        y = np.ascontiguousarray(y, dtype=float)
+        sheet_jacobian(y, COMPLEX_STEP, self.compiled_problem(at), (band, border, small))
+        return BendingJacobian(band, border[0], border[1], border[2], small[0], small[1:])
 
     def border(self, y, at: ControlValues, jac: "BendingJacobian") -> "BendingJacobian":
         """``jac`` with its rank-two border recomputed exactly at ``y`` (five complex columns:
@@ -262,6 +255,56 @@ class BendingDiscretization(Discretization):
         sd[1] += 1j * eps
         D, dK = self._columns(y, at, Z, Sc, sd)
         return BendingJacobian(jac.band, D[:, 0], D[:, 1], self._area_gradient(S0), dK[0], dK[2:5])
+
+    # ------------------------------------------------------------ compiled step (.bending_step)
+    def compiled_problem(self, at: ControlValues):
+        """``(par, geom, dry)`` of :mod:`.bending_step` at ``at`` (cached for one ``at``)."""
+        cached = self.__dict__.get("_problem_at")
+        if cached is not None and cached[0] is at:  # Newton and the Jacobian ask at one t
+            return cached[1]
+        href, hrate = self.reference(at)
+        film, a_eps, b_eps = self._film
+        mode, load = (LOAD, self._load(at)[0]) if isinstance(self, BendingLoadDiscretization) else (GAP, 0.0)
+        par = np.array(
+            [mode, load, href, hrate, self.gamma_ref, at.gamma, self.beta, self._h, a_eps, b_eps, film], dtype=float
+        )
+        rows = self.__dict__.get("_sheet_rows")
+        if rows is None:
+            geom = np.zeros((7, self.n))
+            values = (self._areas, self._grad1, self._grad2, self._inv_a1, self._w1, self._fi1, self._flux_q)
+            for row, v in enumerate(values):
+                geom[row, : v.size] = v
+            rows = self._sheet_rows = (geom, np.array(self._dry_args, dtype=float))
+        problem = (par, *rows)
+        self._problem_at = (at, problem)
+        return problem
+
+    def compiled_step_arguments(self, at: ControlValues):
+        """The sheet's ``problem`` for whole compiled steps (:func:`.bdf_kernel.bdf_step`), under gap
+        or force control, when this closure's right-hand side, Jacobian, factor, error weights and
+        meniscus are the sheet's; else ``None``."""
+        cls = type(self)
+        own = all(
+            getattr(cls, name) is getattr(BendingDiscretization, name)
+            for name in ("_rhs_real", "jacobian", "newton_factor", "error_magnitude", "gaps")
+        )
+        control = next(
+            (base for base in (BendingLoadDiscretization, BendingDiscretization) if isinstance(self, base)), None
+        )
+        own = own and all(getattr(cls, name) is getattr(control, name) for name in ("reference", "boundary_compiled"))
+        return self.compiled_problem(at) if own else None
+
+    def newton_iteration(self, at: ControlValues, y_predict, psi, c, LU, scale, tol, maxiter, divergence, crate_down):
+        """The simplified Newton iteration of :meth:`.bdf.BDF._newton` in one compiled call
+        (:func:`.bending_step.sheet_newton`): ``(converged, iterations, y, d)``, or ``None`` for a
+        factor that is not a :class:`BendingFactor` or a closure with its own right-hand side."""
+        if type(LU) is not BendingFactor or type(self)._rhs_real is not BendingDiscretization._rhs_real:
+            return None
+        y, d = np.empty_like(y_predict), np.empty_like(y_predict)
+        converged, k = sheet_newton(
+            y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, LU.arrays, self.compiled_problem(at), y, d
+        )
+        return converged, k, y, d
 
     # ------------------------------------------------------------ remeshing
     def adapted_mesh(self, y, at: ControlValues, heights, h_m, follow=False) -> Mesh | None:
@@ -355,6 +398,35 @@ class BendingJacobian(BorderedJacobian):
     def factor(self, c: float) -> "BendingFactor":
         return BendingFactor(self, c)
 
+    def step_arrays(self):
+        """``(jac, lu)``: copies of this Jacobian's pieces and room for its factor, the arrays of
+        the compiled step (:mod:`.bending_step`), which updates them in place."""
+        return tuple(a.copy() for a in self.pieces), _factor_room(self.n, self.band.shape[0] // 2)
+
+    @property
+    def pieces(self):
+        """``(band, [g, u, w], [dks, tail])``: the ``jac`` argument of :mod:`.bending_step`."""
+        got = self.__dict__.get("_pieces")
+        if got is None:
+            got = self._pieces = (
+                np.ascontiguousarray(self.band, dtype=float),
+                np.array([self.g, self.u, self.w], dtype=float),
+                np.array([self.dks, *self.tail], dtype=float),
+            )
+        return got
+
+
+def _factor_room(n: int, m: int):
+    """Room for a factor of :func:`.bending_step.sheet_factor` (band half-width ``m``)."""
+    return (
+        np.empty((3 * m + 1, n)),
+        np.empty((n, 3)),
+        np.empty(n, dtype=np.int64),
+        np.empty(n),
+        np.empty(n),
+        np.empty(1),
+    )
+
 
 class BendingFactor:
     """Solver for ``(I - c J) x = r`` with ``J = B + u t^T + (g + dks u) w^T`` (O(n) per solve).
@@ -375,34 +447,20 @@ class BendingFactor:
     """
 
     def __init__(self, jac: BendingJacobian, c: float):
-        n = jac.n
-        self.c, self.n = c, n
-        self.m = jac.band.shape[0] // 2
-        ab = np.empty((3 * self.m + 1, n))
-        cd = np.empty((n, 3))
-        self.piv = np.empty(n, dtype=np.int64)
-        if arrow_lu(jac.band, jac.u, jac.tail, c, ab, cd, self.piv) != 0:
-            raise np.linalg.LinAlgError("banded Newton matrix is singular")
-        self.lu, self.cd = ab, cd
-        self.w = jac.w
-        self.z = self._solve_arrow(jac.g + jac.dks * jac.u)
-        cap = 1.0 - c * float(self.w @ self.z)
-        if not np.isfinite(cap) or cap == 0.0:
-            raise np.linalg.LinAlgError("bordered Newton matrix is singular")
-        self.scale = c / cap
-
-    def _solve_arrow(self, b):
-        x = np.array(b, dtype=float)  # a contiguous copy, solved in place
-        arrow_solve(self.lu, self.cd, self.piv, self.m, x)
-        return x
+        self.c, self.n = c, jac.n
+        #: the ``lu`` argument of :func:`.bending_step.sheet_newton`
+        self.arrays = _factor_room(jac.n, jac.band.shape[0] // 2)
+        if not sheet_factor(jac.pieces, c, self.arrays):  # one compiled call
+            raise np.linalg.LinAlgError("the sheet's Newton matrix I - c J is singular")
 
     def rebordered(self, jac: BendingJacobian) -> "BendingFactor":
         """The factor for ``jac`` (its kinematic border is inside the banded LU: refactorised)."""
         return BendingFactor(jac, self.c)
 
     def solve(self, r) -> np.ndarray:
-        x = self._solve_arrow(r)
-        return x + (self.scale * float(self.w @ x)) * self.z
+        x = np.empty(self.n)
+        sheet_solve(self.arrays, np.ascontiguousarray(r, dtype=float), x)
+        return x
 
 
 class BendingLoadDiscretization(BendingDiscretization):
@@ -441,7 +499,15 @@ class BendingLoadDiscretization(BendingDiscretization):
         return d1 + h * s_d, s_d, s_k
 
     def hinf_of(self, y, at: ControlValues) -> float:
-        """``H_inf = H_M - D_M`` of the dry sheet carrying the load."""
+        """``H_inf = H_M - D_M`` of the dry sheet carrying the load, by the compiled kernel
+        (:func:`.bending_kernels.load_clamp_height`; :meth:`hinf_reference` is the numpy path)."""
+        d = np.asarray(y, dtype=float)
+        S = float(self.meniscus_area(d, at))
+        b, _ = self._load(at)
+        return load_clamp_height(float(d[-2]), float(d[-1]), S, *self._dry_args, b, self.gamma_ref, self.href)
+
+    def hinf_reference(self, y, at: ControlValues) -> float:
+        """:meth:`hinf_of` by :class:`~.sheet.DryAnnulus` in numpy (the reference of the tests)."""
         S, d_m, s_d, s_k = self.boundary_fluxes(y, at)
         d = np.asarray(y, dtype=float)
         kap_last = (s_d - self._q_grad * (d[-1] - d[-2])) / self._a_last
