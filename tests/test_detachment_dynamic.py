@@ -84,9 +84,14 @@ def test_coarse_mesh_after_lift_off_keeps_the_work(monkeypatch):
     assert snap <= lifted.stats["lifted_at"] < 12.0 and "lifted_at" not in fine.stats
     assert lifted.h_star == fine.h_star == pytest.approx(12.0)
     assert lifted.work_dynamic == pytest.approx(fine.work_dynamic, rel=1e-6)
-    np.testing.assert_allclose(
-        np.interp(fine.pull_hinf, lifted.pull_hinf, lifted.pull_force), fine.pull_force, rtol=1e-4
-    )
+    got = np.interp(fine.pull_hinf, lifted.pull_hinf, lifted.pull_force)
+    # at the dynamic release (F falls by 90 % within one output spacing, H_inf = 8.55..8.58) each
+    # run is off one at rtol = 1e-9 by up to 8e-4 (the integration error of the near-singular
+    # release), elsewhere by < 2e-6: there the curves agree to the runs' accuracy
+    steep = np.abs(np.gradient(fine.pull_force)) > 0.05 * np.abs(fine.pull_force)
+    assert 1 <= steep.sum() <= 6
+    np.testing.assert_allclose(got[~steep], fine.pull_force[~steep], rtol=1e-4)
+    np.testing.assert_allclose(got[steep], fine.pull_force[steep], rtol=2e-3)
 
 
 @pytest.mark.slow

@@ -259,3 +259,39 @@ def test_compiled_bdf_step_only_under_constant_controls(monkeypatch):
     assert not calls
     simulate(100.0, 5.0, 1.0, times=[1.0])
     assert len(calls) > 50
+
+
+def _rates_in_a_frame(disc, Y, at, frame):
+    """The numpy reference's rates of the states ``Y`` (columns) in a frame moving at ``frame``."""
+    S, H, _, _, P, _ = disc.fields(Y, at)
+    return disc.cell_rates(Y, H, S, np.full(Y.shape[1], frame), P, at)
+
+
+@pytest.mark.parametrize("model", MODELS + [LoadDiscretization], ids=str)
+def test_jacobian_in_another_frame_is_the_derivative_at_that_frame_speed(model):
+    """``jacobian(y, at, frame=f)`` (the integrator's Newton matrix) is ``d/dd`` of the rates at
+    the frozen frame speed ``f`` -- a dense complex-step derivative of the numpy scheme -- plus
+    the exact rank-one coupling through the kinematic ``Sdot`` (``u vt^T``); ``frame`` = the
+    kinematic ``Sdot`` of ``y`` is the exact Jacobian.  Compiled (tangent) and complex-step
+    (force control) forms alike."""
+    if model is LoadDiscretization:
+        disc, at = LoadDiscretization(Mesh.graded(40), 10.0, href=3.0), ControlValues(10.0, 0.1)
+    else:
+        disc, at = Discretization(Mesh.graded(40), 30.0, model), ControlValues(40.0, 3.0, 0.2)
+    y = random_state(disc, at, np.random.default_rng(5), dimple=True)
+    exact = disc.jacobian(y, at)
+    sdot = disc.meniscus_speed(y, at)[1]
+    assert np.allclose(
+        disc.jacobian(y, at, frame=sdot).toarray(),
+        exact.toarray(),
+        rtol=0,
+        atol=1e-12 * np.max(np.abs(exact.toarray())),
+    )
+    frame = sdot + 3.0 * (1.0 + abs(sdot))
+    n = disc.n
+    Y = np.repeat(y[:, None], n, axis=1).astype(complex)
+    Y[np.arange(n), np.arange(n)] += 1j * COMPLEX_STEP
+    ref = _rates_in_a_frame(disc, Y, at, frame).imag / COMPLEX_STEP + np.outer(exact.U[:, 1], exact.V[:, 1])
+    got = disc.jacobian(y, at, frame=frame).toarray()
+    assert np.max(np.abs(got - ref)) <= 1e-11 * np.max(np.abs(ref))
+    assert np.max(np.abs(got - exact.toarray())) > 1e-3 * np.max(np.abs(ref))  # the frame matters

@@ -363,3 +363,19 @@ def test_sealed_stage_lasts_longer_for_thinner_films_but_not_like_a_film_flux():
         t_open.append(fs.reopen_time(simulate(1000.0, 5.0, 60.0, film=eps, mesh=mesh)))
     assert 20.0 < t_open[0] < 40.0
     assert 1.2 < t_open[1] / t_open[0] < 2.0
+
+
+@pytest.mark.slow
+def test_adhesive_touchdown_newton_matrix_in_the_frame_of_the_step_start():
+    """Gamma = 1000, H_inf = 5, W = 1, eps = 2e-3 to t = 1e4 (the hardest point of
+    ``benchmarks/dynamics_map.py``): with the Newton matrix in the frame of the step's start
+    (``solver.FRAME_FROM_STEP_START``) the simplified Newton iteration fails in < 8 % of the steps
+    (the exact Jacobian at the prediction: 17 %, 4347 in 25750 steps, most of them in the sealed
+    stage t = 1e3..2.5e3), and the force at t = 10, 1e3, 1e4 agrees with a run at rtol = 1e-8,
+    atol = 1e-9 to 5e-5 (measured 2.7e-5, 9e-7, 1.4e-5)."""
+    times = [10.0, 1e3, 1e4]
+    run = simulate(1000.0, 5.0, 1e4, times=times, film=2e-3, adhesion=1.0)
+    ref = simulate(1000.0, 5.0, 1e4, times=times, film=2e-3, adhesion=1.0, rtol=1e-8, atol=1e-9)
+    assert run.status == ref.status == "completed"
+    assert run.stats["nnewton_failures"] < 0.08 * run.stats["nsteps"]
+    np.testing.assert_allclose(run.force[1:], ref.force[1:], rtol=5e-5)

@@ -50,7 +50,7 @@ from .bdf import (
 )
 from .discretization import COMPLEX_STEP
 from .linsolve import _factor
-from .newton_kernel import error_magnitude_kernel, membrane_jacobian, newton_iterate
+from .newton_kernel import error_magnitude_kernel, membrane_jacobian_at_frame, membrane_rates, newton_iterate
 
 __all__ = ["membrane_step", "STEP_OK", "STEP_TOO_SMALL"]
 
@@ -62,10 +62,14 @@ _NCOLOURS = 5
 
 
 @njit(cache=True, error_model="numpy")
-def _jacobian(ints, y, par, geom, jac):
+def _jacobian(ints, y, y_start, par, geom, jac):
+    """The Jacobian at the prediction ``y`` in the frame of the step's start ``y_start``
+    (:func:`.newton_kernel.membrane_jacobian_at_frame`, :data:`.solver.FRAME_FROM_STEP_START`)."""
     band, U, V = jac
+    work = np.empty(y.shape[0])
+    _, frame = membrane_rates(y_start, par, geom, work)
     # typed int64 / float64 as from Python, not as literals: one compiled version serves both
-    membrane_jacobian(y, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), (par, geom), band, U, V)
+    membrane_jacobian_at_frame(y, frame, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), (par, geom), band, U, V)
     ints[_NJEV] += 1
     ints[_CURRENT], ints[_WANT], ints[_HAVE_LU] = 1, 0, 0
 
@@ -84,7 +88,7 @@ def _attempt(ints, flts, D, h, par, geom, jac, lu, work):
         scale[i] = flts[_ATOL] + flts[_RTOL] * scale[i]
     c = h / _ALPHA[order]
     if ints[_WANT]:
-        _jacobian(ints, y_predict, par, geom, jac)
+        _jacobian(ints, y_predict, D[0], par, geom, jac)
     tol = max(flts[_NTOL], NEWTON_TOL_FRACTION / _ERROR_CONST[order])
     half = np.int64(2)  # the membrane's band half-width (int64, as StructuredFactor passes it)
     while True:
@@ -104,7 +108,7 @@ def _attempt(ints, flts, D, h, par, geom, jac, lu, work):
             return True, k
         if ints[_CURRENT]:
             return False, k
-        _jacobian(ints, y_predict, par, geom, jac)
+        _jacobian(ints, y_predict, D[0], par, geom, jac)
 
 
 @njit(cache=True, error_model="numpy")

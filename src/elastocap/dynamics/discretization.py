@@ -83,6 +83,7 @@ from .mesh import Mesh
 from .newton_kernel import (
     error_magnitude_kernel,
     membrane_jacobian,
+    membrane_jacobian_at_frame,
     membrane_rates,
     state_summary,
 )
@@ -290,18 +291,24 @@ class Discretization(CompiledMembrane):
         _, S, sdot = self._rhs_real(np.asarray(y, dtype=float), at)
         return float(S), float(sdot)
 
-    def jacobian(self, y, at: ControlValues) -> "BorderedJacobian":
+    def jacobian(self, y, at: ControlValues, frame: float | None = None) -> "BorderedJacobian":
         """Exact Jacobian ``d rhs / dd`` in its structure: band + rank-two border.
 
         Seven complex-step columns at frozen ``S`` and ``Sdot`` (:func:`.kernels.jacobian_columns`):
-        five colours for the band, the ``S`` column, the ``Sdot`` column.
+        five colours for the band, the ``S`` column, the ``Sdot`` column.  ``frame``: the frame
+        speed the band and the ``S`` column are taken at instead of the kinematic ``Sdot`` of
+        ``y`` (the integrator's Newton matrix,
+        :func:`.newton_kernel.membrane_jacobian_at_frame`); ``None``: the exact Jacobian.
         """
         n, eps = self.n, COMPLEX_STEP
         y = np.ascontiguousarray(y, dtype=float)
         res = self.compiled_arguments(at)
         if res is not None:  # the same in one compiled call
             band, U, V = np.empty((2 * _KL + 1, n)), np.empty((n, 2)), np.empty((n, 2))
-            membrane_jacobian(y, eps, _NCOLOURS, res, band, U, V)
+            if frame is None:
+                membrane_jacobian(y, eps, _NCOLOURS, res, band, U, V)
+            else:
+                membrane_jacobian_at_frame(y, float(frame), eps, _NCOLOURS, res, band, U, V)
             return BorderedJacobian(band, U, V)
         href, hrate = self.reference(at)
         S0 = self.meniscus_area(y, at)
@@ -312,7 +319,7 @@ class Discretization(CompiledMembrane):
         Sb[_NCOLOURS] += 1j * eps
         d_m, slope = self.meniscus_condition(last, np.sqrt(Sb), at, href)
         args = self._kernel_args(at, href, hrate)
-        _, _, sdot0 = self._rhs_real(y, at)
+        sdot0 = self._rhs_real(y, at)[2] if frame is None else float(frame)
         band = np.empty((2 * _KL + 1, n))
         D = np.empty((n, ncol))
         dK = np.empty(ncol)

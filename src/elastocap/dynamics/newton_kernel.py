@@ -30,6 +30,7 @@ __all__ = [
     "membrane_rates",
     "newton_iterate",
     "membrane_jacobian",
+    "membrane_jacobian_at_frame",
     "membrane_jacobian_complex",
     "error_magnitude_kernel",
     "gaps_and_area",
@@ -166,12 +167,44 @@ def membrane_jacobian(y, eps, ncolours, res, band, U, V):
     band, the ``S`` and the ``Sdot`` columns at frozen ``S``, ``Sdot``, and the rank-two border
     ``U = [dG/dS, dG/dSdot]``, ``V = [dS/dd, dSdot/dd + (dSdot/dS) dS/dd]``; the columns are
     tangents in real arithmetic (:func:`.tangent_kernel.tangent_columns`; ``eps`` unused)."""
+    membrane_jacobian_at_frame(y, np.nan, eps, ncolours, res, band, U, V)
+
+
+@njit(cache=True, error_model="numpy")
+def membrane_jacobian_at_frame(y, frame, eps, ncolours, res, band, U, V):
+    """:func:`membrane_jacobian` with the band and the ``S`` column taken at the frame speed
+    ``frame`` instead of the kinematic ``Sdot`` of ``y`` (NaN: that one, the exact Jacobian).
+
+    ``G(d, S, Sdot)``, the rates at a given frame speed, is linear in ``Sdot``; the Jacobian is
+    ``G_d + G_S (dS/dd)^T + G_Sdot (dSdot/dd)^T``, and only ``G_d`` and ``G_S`` depend on the
+    ``Sdot`` they are taken at.  The integrator evaluates its Jacobian at the predicted state,
+    whose kinematic ``Sdot`` can be far off that of the step's solution (at a sealed meniscus it
+    is the curvature of cells ``~eps/90`` wide, and a predictor error of 1e-4 in their gaps
+    turned ``Sdot = 2e-5`` into ``-2.8``): the band then carries a moving-frame advection that
+    the solution does not have, and the simplified Newton iteration diverges
+    (:data:`.solver.FRAME_FROM_STEP_START`)."""
     n, ncol = y.shape[0], ncolours + 2
     rate = np.empty(n)
     S0, sdot0 = membrane_rates(y, *res, rate)
+    if frame == frame:  # not NaN: the rates at that frame speed
+        _rates_at_frame(y, S0, frame, res, rate)
+        sdot0 = frame
     D, dK = np.empty((n, ncol)), np.empty(ncol)
     tangent_columns(y, S0, sdot0, rate, ncolours, res, band, D, dK)
     _border_columns(S0, D, dK, ncolours, res, U, V)
+
+
+@njit(cache=True, error_model="numpy")
+def _rates_at_frame(d, S, frame, res, out):
+    """Rates of a real state with meniscus area ``S`` in a frame moving at ``frame`` (not the
+    kinematic ``Sdot``) into ``out``."""
+    mode, load_slope, href, hrate, g, gamma, areas, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film = (
+        unpack_arguments(*res)
+    )
+    d_m, slope = _meniscus(mode, load_slope, d[d.shape[0] - 1], np.sqrt(S), last_gap)
+    cell_rates_kernel(
+        d, S, d_m, slope, frame, href, hrate, g, gamma, grad, inv_a, w, fi, flux_q, last_gap, a_eps, b_eps, film, out
+    )
 
 
 @njit(cache=True, error_model="numpy")

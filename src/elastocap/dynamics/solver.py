@@ -53,6 +53,20 @@ __all__ = [
 #: 1235 / 2338 against 9631 / 1351 / 0 on the touchdown row -- a refresh (~34 us) costs more than
 #: the iterations and Jacobians it saves (``benchmarks/dynamics.py``)
 REFRESH_BORDER = False
+#: evaluate the Newton matrix at the predicted state but in the frame of the step's start: the
+#: band and the ``S`` column of the Jacobian at the kinematic meniscus speed ``Sdot`` of the last
+#: accepted state, not of the prediction (:func:`.newton_kernel.membrane_jacobian_at_frame`).
+#: The kinematic ``Sdot`` is the meniscus curvature, and once the meniscus has sealed (cells
+#: ``~eps/90`` wide at ``xi = 1``) a predictor error of ~1e-4 in their gaps moves it by orders of
+#: magnitude (W = 1, eps = 2e-3 at t = 2000: 2e-5 at the step's start, -0.25 to -2.8 at the
+#: predictions of steps of 0.3 to 1.3).  The exact Jacobian there carries a moving-frame
+#: advection across the steep edge of the adhered annulus that the solution does not have --
+#: eigenvalues up to +24 against <= -0.009 at the accepted state -- and the simplified Newton
+#: iteration diverged at every step longer than ~0.3, though the error test allowed 30 times more
+#: (t = 2000..2020: 45 convergence failures in 85 steps; 2 in 35 steps with the frame of the
+#: step's start).  Measured before/after in ``benchmarks/dynamics_map.py``'s docstring.  (False:
+#: the exact Jacobian at the prediction, in the Python step only, for measurements.)
+FRAME_FROM_STEP_START = True
 #: first trial step after a (re)start; the meniscus layer of the flat start is very stiff
 FIRST_STEP = 1e-12
 #: the drop floods the clamp when R_M reaches this radius
@@ -239,8 +253,15 @@ class _Stepper:
         def fun(s, v):
             return disc.rhs(v, at(s))
 
+        # the membrane's Newton matrix in the frame of the step's start (FRAME_FROM_STEP_START);
+        # a closure with its own Jacobian (the sheet) keeps it
+        framed = FRAME_FROM_STEP_START and type(disc).jacobian is Discretization.jacobian
+
         def jac(s, v):
-            return disc.jacobian(v, at(s))
+            b = self.bdf
+            if not framed or b is None:  # (the first Jacobian of a start is at the start itself)
+                return disc.jacobian(v, at(s))
+            return disc.jacobian(v, at(s), frame=disc.meniscus_speed(b.D[0], at(b.t))[1])
 
         def magnitude(v):
             return disc.error_magnitude(v, at(self.bdf.t if self.bdf else t))
@@ -254,7 +275,10 @@ class _Stepper:
         href, _ = disc.reference(at(t))
         # constant controls: every attempt's right-hand side is known, the whole step compiles
         constant = all(getattr(f, "constant", False) for f in (self.problem.gamma, self.problem.control))
-        compiled = disc.compiled_step_arguments(at(t)) if constant and not REFRESH_BORDER else None
+        # (the compiled step always takes the Newton matrix in the frame of the step's start)
+        compiled = (
+            disc.compiled_step_arguments(at(t)) if constant and not REFRESH_BORDER and FRAME_FROM_STEP_START else None
+        )
         # on d = (H_ref - H)/Gamma_ref, whose natural size is min(1/Gamma_ref, 1/(pi H_ref^2))
         atol = self.options.atol * min(1.0 / disc.gamma_ref, 1.0 / (np.pi * href * href))
         with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
