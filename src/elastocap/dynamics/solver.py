@@ -135,6 +135,23 @@ tb touchdown, beta=1e-4 (Python)     1.026           0.988          2282 / 2269 
 #: Newton failures on the film's H^-9 pressure were 180 before, almost all of them one failure
 #: repeated: the retry after a failure kept the Jacobian of the failed, too long step and halved
 #: the step ~10 times (a fresh Jacobian at every retry, :mod:`.bdf`).
+#: Measured again (per-step log, 2772 steps): after each remesh 95, 85, 127 and 97 steps lie
+#: within 1e-3 t_remesh of it, the error norm's largest entry on the meniscus layer that the new
+#: mesh resolves differently; restarting from the step before the remesh (or 0.1, 0.01 of it)
+#: instead of ``FIRST_STEP`` took 2785, 2785, 2778 steps against 2802 and 96, 82, 69 Newton
+#: failures against 8 -- the transient is resolved either way, so the restart stays at
+#: ``FIRST_STEP``.  On the front the largest entry is one cell at H = 1.5-3.6 eps (median share
+#: of the norm 0.35), weighted by ``atol`` (1e-7 on the gap).  With adhesion the front is the
+#: edge of the adhered region, leaving the film at the slope sqrt(2 Gamma W) ~ 30: ~eps / 30 ~
+#: 3e-5 wide in R against cells of ~6e-4, so it advances by snapping a cell at a time -- each
+#: cell collapses onto the film in ~5e-4 at t ~ 0.6 (the step falling to ~2e-7, an error-test
+#: rejection at most steps, a Newton failure at the bottom), then its neighbours relax over three
+#: decades of time scale (~60 steps growing 1.5x every order + 1 steps, error-limited): ~100
+#: steps per cell crossed, ~240 cells at W = 0.5 (16146 steps against 2802 without adhesion).
+#: That is the discretisation's front, not the physics: the final force of W = 0.5, eps = 1e-3
+#: (W = 1, eps = 2e-3) moves by 9 % (20 %) from 320 to 640 cells, against 2e-5 (1.4e-5) from rtol
+#: 1e-6 to 1e-8.  What remains is a resolved or sub-cell contact line (cells
+#: ~eps / sqrt(2 Gamma W) at the front), not the integrator.
 #:
 #: SUNDIALS' CVODE (scikit-sundae 1.2, ``benchmarks/dynamics.py --cases cvode``) on row b with
 #: the same residual and the same structured factor as GMRES preconditioner (exact Jacobian-vector
