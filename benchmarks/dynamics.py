@@ -62,6 +62,21 @@ shared with other jobs, load average 3-6)::
 (*) F(1e7) moved by 6e-10 (640 cells) and 8e-9 (1280 cells) relative, far inside the run's
 rtol = 1e-6; the figure is the relative error of the 3e-5 difference F_inf - F, so 2e-8 of F
 shows in its second digit.
+
+Recorded: the Newton matrix in the frame of the step's start (``elastocap.dynamics.solver``,
+``FRAME_FROM_STEP_START``) against the commit before it, ``--base``, ``--cases a,b,bd,t1000,t1e4``
+(CPU s, median of 3, same invocation alternating; 2-core machine shared, load average 1.7-2.0)::
+
+    case                                 cpu before  cpu after  steps before/after  newton fail  accuracy before / after
+    b  dimple Gamma=100, H=5, 1e4        0.051       0.051      562 / 561           0 / 0        |dF/F| vs Richardson 7.7e-07 / 7.9e-07
+    a  Gamma=1, H=5, t<=1e-2             0.018       0.018      286 / 286           0 / 0        max |dF/F| 1.3e-06 / 1.3e-06
+    bd dimple, defaults (film, outputs)  0.067       0.066      567 / 562           1 / 0        |dF/F| vs Richardson 6.7e-07 / 6.5e-07
+    t  touchdown Gamma=1000, H=5, 1e4    0.276       0.249      2802 / 2772         8 / 2        F/F_stat-1 -9.60e-03 / -9.60e-03; 5.4x / 4.9x row b
+    t  touchdown Gamma=10000, H=10, 1e4  0.324       0.318      3612 / 3583         36 / 25      F/F_stat-1 -1.12e-02 / -1.12e-02
+
+The touchdown row stays above its target (<= 3x row b): its steps go to the remesh transients
+and the contact front (``elastocap.dynamics.solver``, the paragraph after ``MEASURED_COMPILED``);
+row b's figure moved in its second digit (7.7e-7 -> 7.9e-7, both at the run's rtol = 1e-6).
 """
 
 from __future__ import annotations

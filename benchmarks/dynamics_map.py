@@ -21,6 +21,31 @@ shared 2-core machine at load 6-8: 100 runs, all completed, final force 0.370-0.
 driver 36 s (dask's scheduler over the 14 minutes).  The target (100 runs in <= 60 s) is not met:
 the runs' CPU alone is 643 s, >= 320 s of wall on two free cores.
 
+Measured 2026-12-18, before / after the Newton matrix in the frame of the step's start
+(``elastocap.dynamics.solver.FRAME_FROM_STEP_START``), the code before it imported from a copy of
+its ``src`` and run first, the same map, the same shared 2-core machine (other jobs running)::
+
+    map                         load     wall [s]       CPU [s]                         steps/run (median)  statuses
+    pool (this script)          1.8-3.1  141.8 / 127.8  per run median 1.44 / 1.30,     15420 / 14780       100 / 100 completed
+                                                        total 149.9 / 127.4
+    --sweep (dask, 2 workers)   1.8-5.2  183.5 / 164.0  workers 191.9 / 159.5,          --                  100 / 100 completed
+                                                        driver 16.0 / 14.8
+
+The three points of the map measured one by one (CPU s, steps, Newton convergence failures;
+final force against rtol = 1e-8, atol = 1e-9 and against 640 cells)::
+
+    W,   eps     cpu          steps          newton fail   F(1e4) vs rtol 1e-8    vs 640 cells
+    0,   1e-3    0.28 / 0.25  2802 / 2772    8 / 2         -1.1e-6 / +2.0e-8      --
+    0.5, 1e-3    1.83 / 1.84  16146 / 15299  688 / 287     -1.8e-5 / -2.0e-5      -8.3 % / -8.3 %
+    1,   2e-3    3.09 / 2.42  25750 / 21046  4347 / 776    -8.4e-5 / +1.4e-5      -- / -16.5 %
+
+The target (100 runs in <= 60 s) is still not met: the runs' CPU alone is ~127 s, >= 64 s of
+wall on two free cores.  With adhesion a run takes 5-8 times the steps of W = 0 because the edge
+of the adhered region is ~eps / sqrt(2 Gamma W) ~ 3e-5 wide against cells of ~6e-4 and crosses
+the mesh by snapping one cell at a time, ~100 steps a cell (``elastocap.dynamics.solver``, the
+paragraph after ``MEASURED_COMPILED``); the forces of those runs move by 8-17 % from 320 to 640
+cells, so the map's cost and its accuracy both wait for a resolved (or sub-cell) contact line.
+
 Run: ``python benchmarks/dynamics_map.py [--w 0:1:10] [--eps 5e-4:2e-3:10] [--workers 2] [--sweep]``.
 """
 
