@@ -63,7 +63,7 @@ from .bdf import (
 from .bending_step import sheet_factor, sheet_jacobian, sheet_newton, sheet_weights
 from .discretization import COMPLEX_STEP
 from .linsolve import _factor
-from .newton_kernel import error_magnitude_kernel, membrane_jacobian, newton_iterate
+from .newton_kernel import error_magnitude_kernel, membrane_jacobian_at_frame, membrane_rates, newton_iterate
 
 __all__ = ["bdf_step", "STEP_OK", "STEP_TOO_SMALL"]
 
@@ -85,8 +85,9 @@ def _weights(y, problem, out):
     """``out``: the magnitude the relative tolerance applies to (``error_magnitude``)."""
 
 
-def _evaluate_jacobian(y, problem, jac):
-    """The closure's Jacobian at ``y`` into ``jac``."""
+def _evaluate_jacobian(y, y_start, problem, jac):
+    """The closure's Jacobian at ``y`` into ``jac`` (the membrane's in the frame of the step's start
+    ``y_start``: :func:`.newton_kernel.membrane_jacobian_at_frame`, :data:`.solver.FRAME_FROM_STEP_START`)."""
 
 
 def _factorise(jac, c, lu):
@@ -105,14 +106,16 @@ def _weights_impl(y, problem, out):
 
 
 @overload(_evaluate_jacobian, jit_options=_OVERLOAD)
-def _evaluate_jacobian_impl(y, problem, jac):
+def _evaluate_jacobian_impl(y, y_start, problem, jac):
     # typed int64 / float64 as from Python, not as literals: one compiled version serves both
     if _is_sheet(problem):
-        return lambda y, problem, jac: sheet_jacobian(y, np.float64(COMPLEX_STEP), problem, jac)
+        return lambda y, y_start, problem, jac: sheet_jacobian(y, np.float64(COMPLEX_STEP), problem, jac)
 
-    def membrane(y, problem, jac):
+    def membrane(y, y_start, problem, jac):
         band, U, V = jac
-        membrane_jacobian(y, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), problem, band, U, V)
+        work = np.empty(y.shape[0])
+        _, frame = membrane_rates(y_start, problem[0], problem[1], work)
+        membrane_jacobian_at_frame(y, frame, np.float64(COMPLEX_STEP), np.int64(_NCOLOURS), problem, band, U, V)
 
     return membrane
 
@@ -155,8 +158,8 @@ def _iterate_impl(y_predict, psi, c, scale, tol, maxiter, problem, jac, lu, y, d
 
 # ------------------------------------------------------------------ the step
 @njit(cache=True, error_model="numpy")
-def _jacobian(ints, y, problem, jac):
-    _evaluate_jacobian(y, problem, jac)
+def _jacobian(ints, y, y_start, problem, jac):
+    _evaluate_jacobian(y, y_start, problem, jac)
     ints[_NJEV] += 1
     ints[_CURRENT], ints[_WANT], ints[_HAVE_LU] = 1, 0, 0
 
@@ -173,7 +176,7 @@ def _attempt(ints, flts, D, h, problem, jac, lu, work):
         scale[i] = flts[_ATOL] + flts[_RTOL] * scale[i]
     c = h / _ALPHA[order]
     if ints[_WANT]:
-        _jacobian(ints, y_predict, problem, jac)
+        _jacobian(ints, y_predict, D[0], problem, jac)
     tol = max(flts[_NTOL], NEWTON_TOL_FRACTION / _ERROR_CONST[order])
     while True:
         if not ints[_HAVE_LU]:
@@ -189,7 +192,7 @@ def _attempt(ints, flts, D, h, problem, jac, lu, work):
             return True, k
         if ints[_CURRENT]:
             return False, k
-        _jacobian(ints, y_predict, problem, jac)
+        _jacobian(ints, y_predict, D[0], problem, jac)
 
 
 @njit(cache=True, error_model="numpy")
