@@ -33,9 +33,25 @@ each row, and a target is called met only on the number measured here.
 
 Run: ``python benchmarks/targets.py [--rows grid,point,dimple,touch,map,sweep,paper,explore]``.
 
-Measured 2026-12-18 (the table this script printed; load average in the last column):
+Measured 2026-12-18 at 18:00 on the project's 2-core machine with nothing else running (the table
+this script printed; 4.5 minutes)::
 
-(filled in below by the lead engineer's run; see the closing notes)
+    work                                                          before (v0.2)                     now                                              target                      met  accuracy                                                        load
+    ------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------------
+    all equilibria, 1000 x 1000 grid (counts, forces, stability)  ~8 s (counts only, 8.4 us/point)  0.94 s CPU (0.94 s wall)                         <= 2 s                      yes  0/1500 points differ, max rel 0.0e+00                           1.1
+    one point, cold, fresh Gamma                                  176 us                            9.1 us CPU                                       <= 20 us                    yes  against equilibria_batch: 0/400 points differ, max rel 0.0e+00  1.1
+    dimple Gamma = 100, H_inf = 5 to 1e4                          0.21 s                            0.057 s CPU, 561 steps                           <= 0.08 s, F error <= 1e-5  yes  |dF/F| vs Richardson: 7.9e-07                                   1.1
+    touchdown Gamma = 1000, H_inf = 5 to 1e4                      5.4x the dimple                   4.7x (0.269 s CPU, 2772 steps)                   <= 3x the dimple            no   F/F_stat-1 = -9.60e-03                                          1.1
+    100 touchdown runs, 2 workers                                 ~2 s a run                        81.1 s wall (1.61 s CPU a run)                   <= 60 s for all             no   statuses {'completed': 100}                                     1.8
+    sweep equilibria over 1e6 points                              one task per point (632 tasks/s)  5.0 s wall (+ 2.5 s start-up; 12.4 s CPU)        <= 10 s                     yes  0/100 counts differ, max rel 0.0e+00; 0 failed                  1.8
+    elastocap paper -o DIR, fresh copy                            61 s cold, 59 s warm              83.8 s cold (152 s CPU), 35.3 s warm (64 s CPU)  <= 35 s cold, <= 30 s warm  no   13/15 claims agree, 18/18 figures                               1.9
+    elastocap explore                                             38 s                              6.9 s wall (12.7 s CPU)                          <= 8 s                      yes  (accuracy: benchmarks/explorer.py)                              1.6
+
+The paper row's fresh copy is noisier than the machine's load says: a fresh ``git clone`` measured
+right after gave 72.2 s cold and 27.7 s, 27.0 s warm (README).  Not met: the touchdown ratio (its
+steps: the contact front crossing cells, ``elastocap.dynamics.solver``), the 100 adhesive
+touchdowns (their adhered front, narrower than a cell, snaps cell by cell: ~15000 steps a run; README,
+"Known limitations") and the cold main job (numba compiles ~56 s of CPU of dynamics kernels).
 """
 
 from __future__ import annotations
