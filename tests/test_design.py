@@ -209,6 +209,34 @@ def test_a_setting_that_violates_the_model_says_so():
     assert "T/(E tau)" in d.table().warnings[0]
 
 
+def test_a_candidate_whose_release_peels_beyond_hookes_law_says_so():
+    """The load-test sheet has E tau = 200 kPa x 100 um = 20 N/m; at T = 10 N/m the optimal release
+    raises the tension to T_peel ~ 15 N/m, T_peel/(E tau) ~ 0.76 > 0.5: the candidate's warnings say it
+    (the same text as the lab's strategy_warnings, computed from the candidate's own release)."""
+    from elastocap.lab.assessment import detachment_work, strategy_warnings
+    from elastocap.lab.designer import _at
+
+    d = design(
+        LOAD,
+        max_wait="30 s",
+        base=preset("load-test"),
+        volume="20uL",
+        tension="10N/m",
+        gap="0.55mm",
+        candidates=1,
+        cells=120,
+    )
+    (s,) = d.settings
+    peel = [w for w in s.warnings if "optimal strategy raises the tension" in w]
+    assert len(peel) == 1
+    system = _at(preset("load-test"), s.volume, s.tension, s.gap)
+    tension = next(
+        r["peel_to_tension_N_per_m"] for r in detachment_work(system)["strategies"] if r["strategy"] == "optimal"
+    )
+    assert tension / 20.0 > 0.5 and f"{tension:.3g} N/m" in peel[0]
+    assert peel == strategy_warnings(system, detachment_work(system))
+
+
 @pytest.mark.parametrize(
     "command",
     [
