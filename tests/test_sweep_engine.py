@@ -1,6 +1,7 @@
 """Sweeps on dask.distributed: scheduler path == local run, failures, resume, equilibria."""
 
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -169,6 +170,38 @@ def test_worker_crash_loses_only_its_batch(tmp_path):
     assert rep.n_failed == 1 and list(ds.status.values) == ["ok", "failed", "ok", "ok"]
     assert ds.error.values[1].startswith("batch lost:")
     np.testing.assert_array_equal(ds["sum"].values, [1.0, np.nan, 3.0, 4.0])
+
+
+def test_a_server_that_is_not_a_scheduler_is_a_value_error(tmp_path):
+    """An HTTP reply read as a dask frame length asked numpy for 3 EiB: the CLI said "out of memory",
+    exit 1, and the half-built client printed an ignored TimeoutError traceback 20 s later."""
+    import gc
+    import socket
+    import sys
+
+    server = socket.create_server(("127.0.0.1", 0))
+    port = server.getsockname()[1]
+    conns = []
+
+    def answer():
+        conn, _ = server.accept()
+        conn.sendall(b"HTTP/1.1 400 Bad Request\r\nContent-Length: 0\r\n\r\n")
+        conns.append(conn)  # kept open, as a server would
+
+    thread = threading.Thread(target=answer, daemon=True)
+    thread.start()
+    unraisable = []
+    hook, sys.unraisablehook = sys.unraisablehook, unraisable.append
+    try:
+        with pytest.raises(ValueError, match="is not a dask scheduler"):
+            run_sweep("selftest", grid=GRID, store=tmp_path / "s", scheduler=f"tcp://127.0.0.1:{port}")
+        gc.collect()
+    finally:
+        sys.unraisablehook = hook
+        for c in [*conns, server]:
+            c.close()
+    assert unraisable == []
+    assert not (tmp_path / "s").exists()
 
 
 def test_unreachable_scheduler_is_a_value_error(tmp_path, monkeypatch):

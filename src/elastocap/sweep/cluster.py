@@ -345,6 +345,13 @@ def connect(workers, scheduler, meanwhile=None):
             client = Client(scheduler, set_as_default=False, timeout=SCHEDULER_TIMEOUT)
         except (OSError, TimeoutError) as exc:
             raise ValueError(f"`scheduler` {scheduler} is not reachable: {exc}") from exc
+        except Exception as exc:  # noqa: BLE001 - something else answered (an HTTP server, a proxy)
+            # its reply read as a dask frame length asks for exabytes (MemoryError) or fails to parse
+            _discard_half_built_client(exc.__traceback__)
+            raise ValueError(
+                f"`scheduler` {scheduler} is not a dask scheduler: its answer could not be read "
+                f"({type(exc).__name__}); give the address the scheduler printed (tcp://HOST:PORT)"
+            ) from None
         try:
             yield Connection(
                 client, len(client.nthreads()), time.perf_counter() - t0, idle=lambda: not client.nthreads()
@@ -352,3 +359,18 @@ def connect(workers, scheduler, meanwhile=None):
         finally:
             with contextlib.suppress(Exception):
                 client.close(timeout=2)
+
+
+def _discard_half_built_client(tb) -> None:
+    """Close the ``Client`` whose constructor raised (found in the traceback ``tb``) now, quietly:
+    left to its ``__del__`` it waits 20 s to close and prints an ignored-exception traceback."""
+    from dask.distributed import Client
+
+    while tb is not None:
+        client = tb.tb_frame.f_locals.get("self")
+        tb = tb.tb_next
+        if isinstance(client, Client):
+            with contextlib.suppress(Exception):
+                client._loop_runner.stop()  # noqa: SLF001 - no public way to drop a client never connected
+            client.status = "closed"  # its __del__ then has nothing to close
+            return
