@@ -86,13 +86,16 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m elastocap.apidoc", description=main.__doc__)
     parser.add_argument("output", nargs="?", help="file to write (default: standard output)")
     args = parser.parse_args(argv)
-    text = render()
     if args.output:
-        from .safe_write import write_text
+        from .safe_write import OutputPathError, check_output_file, write_text
 
-        write_text(args.output, text)
+        try:  # checked before the reference is rendered; a bad path is one line, exit 2
+            check_output_file(args.output, what="OUTPUT")
+        except OutputPathError as exc:
+            parser.exit(2, f"{parser.prog}: error: {exc}\n")
+        write_text(args.output, render())
     else:
-        sys.stdout.write(text)
+        sys.stdout.write(render())
     return 0
 
 
