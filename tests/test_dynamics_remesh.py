@@ -140,3 +140,18 @@ def test_a_remesh_transfer_failing_in_its_arithmetic_is_a_failed_run_with_its_da
     # the run up to the failure is the complete run's (same steps until the first remesh)
     k = np.searchsorted(complete.t, r.t[-2])
     assert complete.t[k] == r.t[-2] and abs(complete.force[k] - r.force[-2]) <= 1e-12 * abs(complete.force[k])
+
+
+def test_a_transfer_to_an_inadmissible_state_ends_the_run_on_the_last_good_one():
+    """A sheet with beta = 1e-8 (Gamma = 1000, H_inf = 0.4): the 7th remesh's transfer gave R_M = 1.09
+    and min H = -1880 (the dry annulus's Bessel layers overflow past the clamp), the integrator failed
+    on it and its last sample was that state, with a NaN force.  The transfer is now checked like an
+    accepted step: the run fails at the remesh and keeps the last admissible state."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no overflow reaches the user either
+        r = simulate(1000.0, 0.4, 1000.0, bending=1e-8)
+    assert r.status == "failed" and "remeshing failed" in r.message and "not admissible" in r.message
+    assert np.isfinite(r.force).all() and np.isfinite(r.h_m).all()
+    assert r.h_min.min() > 0.0 and r.r_m.max() < 1.0

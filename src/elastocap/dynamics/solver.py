@@ -522,10 +522,28 @@ class _Integration:
             return False
         if new is None:
             return False
+        if not _admissible(*new, self.at(self.t)):  # (a sheet with beta = 1e-8 left R_M = 1.09, min H = -1880)
+            self.finish(
+                "failed",
+                f"remeshing failed at t = {self.t:.6g}: the transferred state is not admissible (a gap "
+                f"H <= 0 or the meniscus at the clamp){_gap_report(disc, self.y, self.at(self.t))}",
+            )
+            return False
         self.stepper.stop()
         self.stepper.disc, self.y = new
         self.stats["nremesh"] += 1
         return True
+
+
+def _admissible(disc, y, at) -> bool:
+    """Whether ``y`` is a state the run may continue from: every gap positive, the meniscus inside
+    the clamp (the test of an accepted step, with flooding)."""
+    try:
+        with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+            _, h_min, s = disc.admissibility(y, at)
+    except (ArithmeticError, ValueError, np.linalg.LinAlgError):
+        return False
+    return bool(h_min > 0.0 and 0.0 < s < FLOOD_RADIUS**2)
 
 
 class _LazyDense:
