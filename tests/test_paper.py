@@ -297,6 +297,25 @@ def test_a_cold_statics_cache_is_compiled_last_by_a_worker_with_nothing_else_rea
     assert len(again) == len(plain)
 
 
+def test_a_job_of_statics_figures_compiles_nothing_in_a_cold_cache(tmp_path, monkeypatch):
+    """``--only 3a`` (statics only) with both caches cold: no dynamics compilation (it used to compile
+    ~56 s of dynamics kernels no run calls) and so no statics one beside it (a second worker started
+    only to compile, which the job would wait for)."""
+    import elastocap._paper_workers as workers
+    import elastocap.paper as paper
+    from elastocap.statics import compiled
+
+    monkeypatch.setattr(compiled, "kernels_uncached", lambda: True)
+    units, claims = paper.plan(["3a"])
+    plain, _ = paper._tasks(units, claims, False, str(tmp_path), False)
+    tasks, _ = paper._tasks(units, claims, False, str(tmp_path), False, warm_up=True, compile_statics=True)
+    assert [t.key for t in tasks] == [t.key for t in plain]
+    assert not {workers.WARM_UP, workers.STATICS_WARM_UP} & {t.key for t in tasks}
+    units, claims = paper.plan(["9a"])  # a dynamics figure: both, as in the whole job
+    tasks, _ = paper._tasks(units, claims, False, str(tmp_path), False, warm_up=True, compile_statics=True)
+    assert {workers.WARM_UP, workers.STATICS_WARM_UP} <= {t.key for t in tasks}
+
+
 @pytest.mark.slow
 def test_the_statics_warm_up_fills_an_empty_cache_and_switches_its_process(tmp_path):
     """:func:`compile_statics` in a fresh numba cache: the statics kernels are cached afterwards (a

@@ -183,11 +183,14 @@ def prepare_workers(*, load_dynamics: bool) -> None:
 
 def after_compiling_dynamics(tasks: list) -> list:
     """``tasks`` with :func:`compile_dynamics` first and every run outside :data:`STATICS_RUNS`
-    waiting for it (the statics runs, and the figures drawn from them only, fill the other workers)."""
+    waiting for it (the statics runs, and the figures drawn from them only, fill the other workers);
+    ``tasks`` unchanged when every run is a statics run."""
     from dataclasses import replace
 
     from ._parallel import Task, compute_spec
 
+    if all(isinstance(t.key, tuple) or t.key.name in STATICS_RUNS for t in tasks):
+        return tasks  # nothing calls the dynamics (``--only`` of a statics figure): nothing to compile
     out = [Task(WARM_UP, compute_spec, (WARM_UP,), COMPILE_COST, label="compile the dynamics kernels (numba)")]
     for task in tasks:
         if isinstance(task.key, tuple) or task.key.name in STATICS_RUNS:

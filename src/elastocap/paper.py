@@ -329,9 +329,9 @@ def _tasks(
     """The tasks of a reproduction: every distinct run, each claim, each figure and, with
     ``explorer``, the explorer's landscapes, runs and page; and the number of run tasks.  With
     ``warm_up``, first a task that compiles the dynamics kernels, which every run but the statics
-    runs waits for (:func:`._paper_workers.after_compiling_dynamics`); with ``compile_statics``, a
-    last task that compiles the statics kernels if numba's cache lacks them
-    (:func:`._paper_workers.with_statics_compile`)."""
+    runs waits for (:func:`._paper_workers.after_compiling_dynamics`; none if no run calls the
+    dynamics); with ``compile_statics`` and that task, a last task that compiles the statics kernels
+    if numba's cache lacks them (:func:`._paper_workers.with_statics_compile`)."""
     from ._parallel import Task, compute_spec
 
     specs = list(dict.fromkeys(s for n in units for s in units[n]))
@@ -367,7 +367,9 @@ def _tasks(
         tasks.extend(_explorer_tasks(quick, outdir))
     if warm_up:
         tasks = after_compiling_dynamics(tasks)
-    if compile_statics:
+    # only beside the dynamics' compilation, which leaves a worker idle: alone it would be a task
+    # the job waits for (``--only`` of a statics figure: a worker started just to compile)
+    if compile_statics and any(t.key == WARM_UP for t in tasks):
         tasks = with_statics_compile(tasks)
     # every task keyed by a spec is a run (the explorer's landscapes and runs too), as the index
     # counts them when they finish
