@@ -15,9 +15,9 @@ whole compiled step.  Here the same arithmetic, in the same order, is compiled:
 * :func:`sheet_factor` / :func:`sheet_solve`: the arrow LU of ``I - c (B + u t^T)`` and the
   Sherman-Morrison correction of ``(g + dks u) w^T`` (:class:`.bending.BendingFactor`);
 * :func:`sheet_newton`: the simplified Newton iteration of :meth:`.bdf.BDF._newton` (CVODE's
-  test) on them, as :func:`.newton_kernel.newton_iterate` is for the membrane (the loop is
-  repeated because that one calls the membrane's residual and solve by name, see
-  :mod:`.bdf_kernel` for why kernels are not passed as arguments).
+  test) on them: :func:`.newton_kernel.newton_iterate`, the membrane's loop, which takes the
+  sheet's residual and solve by the types of its arguments (numba overloads; kernels passed as
+  arguments are never found in numba's cache, see :mod:`.bdf_kernel`).
 
 :mod:`.bdf_kernel` runs whole steps on them for the sheet under constant controls, gap or force
 control; under time-dependent controls (the lab's protocols) the Python step calls them
@@ -64,7 +64,7 @@ from .bending_kernels import (
     gap_boundary,
     load_boundary,
 )
-from .newton_kernel import _update
+from .newton_kernel import newton_iterate
 
 __all__ = [
     "GAP",
@@ -226,31 +226,6 @@ def sheet_solve(lu, b, x):
         x[i] += s * z[i]
 
 
-@_jit
-def sheet_newton(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, lu, problem, y, d):
-    """Simplified Newton on ``y - c f(y) = y_predict - psi`` into ``y`` and ``d = y - y_predict``:
-    :func:`.newton_kernel.newton_iterate` with the sheet's residual and factor.  Returns
-    ``(converged, iterations)``."""
-    n = y.shape[0]
-    f, r, dy = np.empty(n), np.empty(n), np.empty(n)
-    for i in range(n):
-        y[i] = y_predict[i]
-        d[i] = 0.0
-    dy_norm_old = -1.0
-    crate = 1.0
-    for k in range(maxiter):
-        sheet_rates(y, problem, f)
-        for i in range(n):
-            r[i] = c * f[i] - psi[i] - d[i]
-        sheet_solve(lu, r, dy)
-        dy_norm = _update(y, d, dy, scale)
-        if not dy_norm < math.inf:  # a non-finite residual or solve
-            return False, k + 1
-        if dy_norm_old >= 0.0:
-            if dy_norm > divergence * dy_norm_old:
-                return False, k + 1
-            crate = max(crate_down * crate, dy_norm / dy_norm_old)
-        if dy_norm * min(1.0, crate) <= tol:
-            return True, k + 1
-        dy_norm_old = dy_norm
-    return False, maxiter
+#: the simplified Newton iteration on the sheet's residual and factor: the membrane's loop, which
+#: picks :func:`sheet_rates` and :func:`sheet_solve` by the types of ``problem`` and ``lu``
+sheet_newton = newton_iterate

@@ -20,11 +20,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from numba import njit, types
+from numba.extending import overload
 
 from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
 from .tangent_kernel import tangent_columns, unpack_arguments
+
+#: options of the overloads' compiled versions (cached like the kernels)
+_OVERLOAD = {"cache": True, "error_model": "numpy"}
 
 __all__ = [
     "membrane_rates",
@@ -90,29 +94,55 @@ def _update(y, d, dy, scale):
     return s if s < math.inf else math.inf
 
 
+def _rates_into(y, problem, f):
+    """The closure's right-hand side at ``y`` into ``f`` (:func:`newton_iterate`'s residual)."""
+
+
+def _solve_into(lu, b, x):
+    """``x = (I - c J)^-1 b`` with the factor arrays ``lu`` (:func:`newton_iterate`'s solve)."""
+
+
+@overload(_rates_into, jit_options=_OVERLOAD)
+def _rates_into_impl(y, problem, f):
+    if isinstance(problem, types.BaseTuple) and len(problem) == 3:  # the sheet's (par, geom, dry)
+        from .bending_step import sheet_rates
+
+        def sheet(y, problem, f):
+            sheet_rates(y, problem, f)
+
+        return sheet
+
+    def membrane(y, problem, f):
+        membrane_rates(y, problem[0], problem[1], f)
+
+    return membrane
+
+
+@overload(_solve_into, jit_options=_OVERLOAD)
+def _solve_into_impl(lu, b, x):
+    if len(lu) == 6:  # the sheet's factor (:func:`.bending_step.sheet_factor`)
+        from .bending_step import sheet_solve
+
+        return lambda lu, b, x: sheet_solve(lu, b, x)
+
+    def membrane(lu, b, x):
+        ab, kl, ku, piv, dinv, Z, K, V = lu
+        _solve(ab, kl, ku, piv, dinv, Z, K, V, b, x)
+
+    return membrane
+
+
 @njit(cache=True, error_model="numpy")
-def newton_iterate(
-    y_predict,
-    psi,
-    c,
-    scale,
-    tol,
-    maxiter,
-    divergence,
-    crate_down,
-    lu,
-    res,
-    y,
-    d,
-):
+def newton_iterate(y_predict, psi, c, scale, tol, maxiter, divergence, crate_down, lu, res, y, d):
     """Simplified Newton on ``y - c f(y) = y_predict - psi`` into ``y`` and ``d = y - y_predict``.
 
-    ``lu = (ab, kl, ku, piv, dinv, Z, K, V)`` is a :class:`~.linsolve.StructuredFactor`'s arrays,
-    ``res = (par, geom)`` the arguments of :func:`membrane_rates`.  The convergence test is that
-    of :meth:`.bdf.BDF._newton` (CVODE's, with ``divergence`` and ``crate_down``).  Returns
+    The membrane's ``lu = (ab, kl, ku, piv, dinv, Z, K, V)`` is a :class:`~.linsolve.StructuredFactor`'s
+    arrays and ``res = (par, geom)`` the arguments of :func:`membrane_rates`; the sheet's are the factor
+    of :func:`.bending_step.sheet_factor` and its ``(par, geom, dry)`` (``bending_step.sheet_newton`` is
+    this function), chosen at compile time by their types.  The convergence test is that of
+    :meth:`.bdf.BDF._newton` (CVODE's, with ``divergence`` and ``crate_down``).  Returns
     ``(converged, iterations)``.
     """
-    ab, kl, ku, piv, dinv, Z, K, V = lu
     n = y.shape[0]
     f, r, dy = np.empty(n), np.empty(n), np.empty(n)
     for i in range(n):
@@ -121,10 +151,10 @@ def newton_iterate(
     dy_norm_old = -1.0
     crate = 1.0
     for k in range(maxiter):
-        membrane_rates(y, *res, f)
+        _rates_into(y, res, f)
         for i in range(n):
             r[i] = c * f[i] - psi[i] - d[i]
-        _solve(ab, kl, ku, piv, dinv, Z, K, V, r, dy)
+        _solve_into(lu, r, dy)
         dy_norm = _update(y, d, dy, scale)
         if not dy_norm < math.inf:  # a non-finite residual or solve
             return False, k + 1
