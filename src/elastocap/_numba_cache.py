@@ -11,18 +11,90 @@ raises, removes that kernel's cache files, warns once (:class:`CacheRecoveryWarn
 directory) and lets numba compile the kernel again, which writes a fresh entry.  If the files
 cannot be removed, caching is switched off for the kernel in this process and the warning says
 which directory to delete.
+
+The same cache also **keys every entry on the source of all the kernel modules**, not only on the
+kernel's own file (numba's stamp).  A kernel inlines the jitted functions it calls and freezes the
+module constants it reads: ``bdf_kernel.bdf_step`` carries code of ``newton_kernel``, ``bending_step``
+and constants of ``bdf``, so after an edit of a callee alone (a ``git pull`` into an editable install)
+numba loaded the *stale* compiled step -- tests passed on the old code.  :func:`kernel_sources_stamp`
+hashes :data:`KERNEL_SOURCES` (every module that imports numba and the package modules those import
+from; a test checks the list against the source tree), and a change to any of them makes every
+cached kernel of the package compile again (~75 s of CPU for all of them, measured cold).
 """
 
 from __future__ import annotations
 
+import functools
 import glob
+import hashlib
 import os
 import warnings
 
 from numba.core.caching import FunctionCache
 from numba.core.dispatcher import Dispatcher
 
-__all__ = ["CacheRecoveryWarning", "RecoveringCache", "recover_damaged_entries"]
+__all__ = [
+    "CacheRecoveryWarning",
+    "RecoveringCache",
+    "recover_damaged_entries",
+    "KERNEL_SOURCES",
+    "kernel_sources_stamp",
+]
+
+#: the package's files (relative to it) whose source is compiled into its numba kernels: the modules that
+#: import numba and the package modules they import from (constants and functions frozen at compile time)
+KERNEL_SOURCES = (
+    "_numba_cache.py",
+    "_version.py",
+    "contact.py",
+    "dynamics/bdf.py",
+    "dynamics/bdf_kernel.py",
+    "dynamics/bending_kernels.py",
+    "dynamics/bending_remesh.py",
+    "dynamics/bending_step.py",
+    "dynamics/compiled_closure.py",
+    "dynamics/discretization.py",
+    "dynamics/kernels.py",
+    "dynamics/linsolve.py",
+    "dynamics/mesh.py",
+    "dynamics/newton_kernel.py",
+    "dynamics/remesh.py",
+    "dynamics/result.py",
+    "dynamics/start.py",
+    "dynamics/tangent_kernel.py",
+    "params.py",
+    "physics.py",
+    "statics/_roots.py",
+    "statics/bending/branches.py",
+    "statics/bending/kernel_forms.py",
+    "statics/bending/kernels.py",
+    "statics/bending/solution.py",
+    "statics/branches.py",
+    "statics/grid_kernels.py",
+    "statics/grid_structure.py",
+    "statics/point_kernels.py",
+    "statics/structure.py",
+)
+_PACKAGE = os.path.dirname(os.path.abspath(__file__))
+
+
+@functools.lru_cache(maxsize=4)
+def _hash_sources(stats: tuple) -> str:
+    digest = hashlib.sha256()
+    for name, _mtime, _size in stats:
+        digest.update(name.encode())
+        with open(os.path.join(_PACKAGE, name), "rb") as f:
+            digest.update(f.read())
+    return digest.hexdigest()
+
+
+def kernel_sources_stamp() -> str:
+    """A digest of the source of :data:`KERNEL_SOURCES` (re-read when a file's mtime or size changes)."""
+    stats = []
+    for name in KERNEL_SOURCES:
+        st = os.stat(os.path.join(_PACKAGE, name))
+        stats.append((name, st.st_mtime_ns, st.st_size))
+    return _hash_sources(tuple(stats))
 
 
 class CacheRecoveryWarning(UserWarning):
@@ -30,7 +102,13 @@ class CacheRecoveryWarning(UserWarning):
 
 
 class RecoveringCache(FunctionCache):
-    """numba's cache of one kernel: a damaged entry is dropped and the kernel recompiled."""
+    """numba's cache of one kernel: a damaged entry is dropped and the kernel recompiled; an entry
+    compiled from other source of the kernel modules (:func:`kernel_sources_stamp`) is stale."""
+
+    def __init__(self, py_func):
+        super().__init__(py_func)
+        own = self._cache_file._source_stamp  # numba's: the hash of the kernel's own file
+        self._cache_file._source_stamp = (own, kernel_sources_stamp())
 
     def load_overload(self, sig, target_context):
         try:
@@ -90,3 +168,13 @@ def recover_damaged_entries(namespace: dict) -> int:
             obj._cache = RecoveringCache(obj.py_func)
             count += 1
     return count
+
+
+def has_fresh_entry(dispatcher) -> bool:
+    """Whether numba's disk cache holds an entry of ``dispatcher`` compiled from the present source
+    (its index exists, is readable and carries the present stamp); False for a stale, damaged or
+    missing index."""
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:  # noqa: BLE001 - a damaged index: no fresh entry
+        return False

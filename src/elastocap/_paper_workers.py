@@ -19,8 +19,6 @@ Measured times: ``benchmarks/paper.py``.
 
 from __future__ import annotations
 
-import os
-
 from ._cache import spec
 
 __all__ = [
@@ -127,8 +125,8 @@ DYNAMICS_KERNELS = (
 
 
 def dynamics_uncached() -> bool:
-    """Whether numba's disk cache lacks the dynamics kernels (a fresh clone: then the first run in
-    each process compiles them): at most half of the disk-cached kernels of :data:`DYNAMICS_KERNELS`
+    """Whether numba's disk cache lacks the dynamics kernels (a fresh clone, or kernel source edited
+    since they were compiled: then the first run in each process compiles them): at most half of the disk-cached kernels of :data:`DYNAMICS_KERNELS`
     have an entry (a few are never called by the paper's runs).  Imports the kernel modules (and
     numba; compiling nothing) before the workers are forked, which inherit them; False when the
     cache cannot be inspected."""
@@ -138,12 +136,14 @@ def dynamics_uncached() -> bool:
         from numba.core.caching import FunctionCache
         from numba.core.dispatcher import Dispatcher
 
+        from ._numba_cache import has_fresh_entry
+
         found = []
         for name in DYNAMICS_KERNELS:
             for obj in vars(importlib.import_module(name)).values():
                 cache = getattr(obj, "_cache", None)
                 if isinstance(obj, Dispatcher) and isinstance(cache, FunctionCache):
-                    found.append(os.path.exists(cache._cache_file._index_path))
+                    found.append(has_fresh_entry(obj))
     except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
         return False
     return bool(found) and 2 * sum(found) <= len(found)

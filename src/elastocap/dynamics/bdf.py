@@ -520,3 +520,9 @@ class BDF:
             return out
 
         return interp
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

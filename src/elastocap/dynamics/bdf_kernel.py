@@ -72,7 +72,9 @@ STEP_OK, STEP_TOO_SMALL = 0, 1
 _ORDER, _NEQUAL, _CURRENT, _WANT, _HAVE_LU, _NFEV, _NJEV, _NLU, _NNITER, _NREJ, _NFAIL = range(11)
 _T, _H, _CAP, _TBOUND, _MAXSTEP, _RTOL, _ATOL, _NTOL, _TOLD = range(9)
 _NCOLOURS = 5
-_OVERLOAD = {"cache": True, "error_model": "numpy"}
+#: the overloads' options: compiled into :func:`bdf_step`'s cached entry, no entry of their own
+#: (:data:`.newton_kernel._OVERLOAD`)
+_OVERLOAD = {"error_model": "numpy"}
 
 
 # ------------------------------------------------------------------ the closure's four operations
@@ -278,3 +280,9 @@ def bdf_step(ints, flts, D, problem, jac, lu, work, y_out):
     if ints[_NEQUAL] >= order + 1:
         _change_order(ints, flts, D, work[2], error_norm, safety)
     return STEP_OK
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

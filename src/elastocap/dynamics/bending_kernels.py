@@ -379,3 +379,9 @@ def load_clamp_height(d2, d1, S, ell, big, di1, i0x, k0x, k1x, e, beta, a_last, 
     d = (i_m * b - e1 * kappa_m) / det
     offset = -beta * (c + d * k_1) + b * math.log(R) + beta * kappa_m
     return href - g * d_m - offset
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

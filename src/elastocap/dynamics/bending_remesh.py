@@ -214,3 +214,9 @@ def front_mesh(mesh: Mesh, heights, film: float, r_m: float) -> Mesh | None:
     denom = (n - 0.5) * cell - w0 * math.sqrt(2.0 * math.pi)
     fac = max((base - (n - 0.5) * cell * there) / denom, 0.0)
     return Mesh.graded(n, refinement=ref, width=width, neck=[*keep, (xf, w0, fac)], smooth=True)
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

@@ -229,3 +229,9 @@ def sheet_solve(lu, b, x):
 #: the simplified Newton iteration on the sheet's residual and factor: the membrane's loop, which
 #: picks :func:`sheet_rates` and :func:`sheet_solve` by the types of ``problem`` and ``lu``
 sheet_newton = newton_iterate
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

@@ -347,3 +347,9 @@ class BorderedFactor:
     def solve(self, r) -> np.ndarray:
         x = self.band.solve(r)
         return x + self.Z @ (self.C @ (self.V.T @ x))
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

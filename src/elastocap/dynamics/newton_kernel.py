@@ -27,8 +27,11 @@ from .kernels import cell_rates_kernel, jacobian_columns
 from .linsolve import _solve
 from .tangent_kernel import tangent_columns, unpack_arguments
 
-#: options of the overloads' compiled versions (cached like the kernels)
-_OVERLOAD = {"cache": True, "error_model": "numpy"}
+#: options of the overloads' compiled versions.  Not disk-cached: they are compiled into the cached
+#: kernels that call them (``bdf_kernel.bdf_step``), so entries of their own saved nothing (a cold
+#: compile of the dynamics 47.3 s of CPU without, 47.7 s with) and escaped the damaged-file and
+#: stale-source checks of :mod:`elastocap._numba_cache`
+_OVERLOAD = {"error_model": "numpy"}
 
 __all__ = [
     "membrane_rates",
@@ -315,3 +318,9 @@ def state_summary(d, S, par, geom):
         curv += areas[i] * ((flux - prev) * inv_a[i] * k)
         prev = flux
     return d_m, h_min, href - g * d[0], curv
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

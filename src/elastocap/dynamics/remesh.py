@@ -269,3 +269,9 @@ def _smooth_remap(x, y, at):
     from scipy.interpolate import make_interp_spline
 
     return np.exp(make_interp_spline(x, np.log(y), k=5)(at))
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

@@ -146,3 +146,9 @@ def tangent_columns(y, S0, sdot0, rate, ncolours, res, band, D, dK):
         for i in range(n):
             j = i + o
             band[half + o, i] = D[i, j % ncolours] if 0 <= j < n else 0.0
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

@@ -126,14 +126,13 @@ def kernels_uncached() -> bool:
     """Whether numba's disk cache lacks this path's kernels (the membrane's point solve, the sheet's
     curve structure): then the first compiled call compiles them.  Imports the kernel modules (and
     numba), which compiles nothing; False when the cache cannot be inspected."""
-    import os
-
     try:
+        from .._numba_cache import has_fresh_entry
         from . import point_kernels
         from .bending import kernels as bending_kernels
 
         dispatchers = (point_kernels.solve_point, bending_kernels.structure_arrays, bending_kernels.solve_point)
-        return not all(os.path.exists(d._cache._cache_file._index_path) for d in dispatchers)
+        return not all(has_fresh_entry(d) for d in dispatchers)
     except Exception:  # noqa: BLE001 - another numba's internals: assume the cache works
         return False
 

@@ -488,3 +488,9 @@ def empty_outputs(n_points: int, width: int, fill: float) -> dict:
     out |= {key: np.zeros((n_points, width), dtype=np.bool_) for key in ("stable", "contact")}
     out |= {key: np.zeros(n_points, dtype=np.int8) for key in ("n_total", "n_contact", "n_stable", "status")}
     return out
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

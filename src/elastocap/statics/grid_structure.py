@@ -280,3 +280,9 @@ def sharp_tables(gammas, code, p_lo, p_hi, h_lo, h_hi, lo_open, hi_open, stable,
             h_lo[j, k], h_hi[j, k] = row[k, 3], row[k, 4]
             lo_open[j, k], hi_open[j, k], stable[j, k] = row[k, 5] != 0.0, row[k, 6] != 0.0, row[k, 7] != 0.0
         n_pieces[j] = n
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from .._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

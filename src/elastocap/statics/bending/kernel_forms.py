@@ -535,3 +535,9 @@ def brent_contact(a, b, fa, fb, wa, wb, xtol, rtol, ctx, target):
             return x, w, False
         st[_FB], st[_PB] = h - target, w
     return st[_B], st[_PB], True
+
+
+# a damaged cache entry is recompiled, and an entry compiled from other kernel source is stale
+from ..._numba_cache import recover_damaged_entries  # noqa: E402
+
+recover_damaged_entries(globals())

@@ -1,0 +1,132 @@
+"""The numba cache's source stamp covers every file compiled into a kernel.
+
+numba keys a cached kernel on its own file only, while a kernel inlines the jitted functions it
+calls and freezes the module constants it reads (``bdf_kernel.bdf_step`` carries code of
+``newton_kernel`` and ``bending_step``): an edit of a callee alone left the stale compiled step in
+the cache, and tests passed on the old code.  :data:`elastocap._numba_cache.KERNEL_SOURCES` must be
+the modules that define jitted functions and every package module they import from (transitively,
+module level): this test derives that set from the source tree, so a new kernel module, or a new
+import of one, fails here until the list names it.
+"""
+
+from __future__ import annotations
+
+import ast
+import re
+from pathlib import Path
+
+import numba
+import pytest
+from numba import njit
+
+import elastocap
+from elastocap import _numba_cache
+from elastocap._numba_cache import KERNEL_SOURCES, kernel_sources_stamp, recover_damaged_entries
+
+PACKAGE = Path(elastocap.__file__).parent
+JITTED = re.compile(r"\b(njit|jit|overload|generated_jit)\s*\(|@(njit|jit)\b")
+
+
+def _module_file(directory: Path, level: int, module: str | None, name: str) -> Path | None:
+    base = directory
+    for _ in range(level - 1):
+        base = base.parent
+    path = base.joinpath(*module.split(".")) if module else base
+    for candidate in (path / f"{name}.py", path / name / "__init__.py", path.with_suffix(".py"), path / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _imports(path: Path) -> set[Path]:
+    found = set()
+    for node in ast.parse(path.read_text()).body:  # module level: what a kernel can reach at compile time
+        if isinstance(node, ast.ImportFrom) and node.level > 0:
+            for alias in node.names:
+                target = _module_file(path.parent, node.level, node.module, alias.name)
+                if target is not None:
+                    found.add(target.resolve())
+    return found
+
+
+def _compiled_sources() -> set[str]:
+    kernels = {p.resolve() for p in PACKAGE.rglob("*.py") if JITTED.search(p.read_text())}
+    seen, todo = set(kernels), list(kernels)
+    while todo:
+        for target in _imports(todo.pop()):
+            if target not in seen:
+                seen.add(target)
+                todo.append(target)
+    return {p.relative_to(PACKAGE.resolve()).as_posix() for p in seen}
+
+
+def test_the_stamp_covers_every_module_compiled_into_a_kernel():
+    assert set(KERNEL_SOURCES) == _compiled_sources()
+    assert {"dynamics/bdf_kernel.py", "dynamics/newton_kernel.py", "dynamics/bending_step.py"} <= set(KERNEL_SOURCES)
+
+
+def test_an_edit_of_another_kernel_module_makes_a_cached_kernel_stale(tmp_path, monkeypatch):
+    """A kernel cached under one stamp of the package's kernel sources is compiled again, not loaded,
+    once any of those sources changes (here: a copy of the sources, one file edited)."""
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    copy = tmp_path / "package"
+    for name in KERNEL_SOURCES:
+        (copy / name).parent.mkdir(parents=True, exist_ok=True)
+        (copy / name).write_bytes((PACKAGE / name).read_bytes())
+    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+
+    def fresh():
+        ns = {"kernel": njit(cache=True)(_twice)}
+        assert recover_damaged_entries(ns) == 1
+        return ns["kernel"]
+
+    first = fresh()
+    assert first(2.0) == 4.0 and sum(first.stats.cache_misses.values()) == 1
+    again = fresh()
+    assert again(2.0) == 4.0 and sum(again.stats.cache_hits.values()) == 1  # same sources: loaded
+    before = kernel_sources_stamp()
+    callee = copy / "dynamics" / "newton_kernel.py"
+    callee.write_text(callee.read_text() + "\n# an edit of a callee only\n")
+    assert kernel_sources_stamp() != before
+    stale = fresh()
+    assert stale(2.0) == 4.0
+    assert sum(stale.stats.cache_hits.values()) == 0 and sum(stale.stats.cache_misses.values()) == 1
+
+
+def _twice(x):
+    return 2.0 * x
+
+
+@pytest.mark.parametrize("name", ["dynamics.bdf_kernel", "dynamics.newton_kernel", "statics.point_kernels"])
+def test_the_package_kernels_are_keyed_on_the_kernel_sources(name):
+    import importlib
+
+    from numba.core.dispatcher import Dispatcher
+
+    module = importlib.import_module(f"elastocap.{name}")
+    dispatchers = [
+        obj
+        for obj in vars(module).values()
+        if isinstance(obj, Dispatcher) and obj._cache.__class__.__name__ != "NullCache"
+    ]
+    assert dispatchers
+    for d in dispatchers:
+        assert isinstance(d._cache, _numba_cache.RecoveringCache), d.py_func.__qualname__
+        assert d._cache._cache_file._source_stamp[1] == kernel_sources_stamp()
+
+
+def test_a_stale_entry_is_not_a_fresh_one(tmp_path, monkeypatch):
+    """The main job's cold-cache checks (:func:`elastocap._paper_workers.dynamics_uncached`) count an
+    entry compiled from other kernel source as missing: its kernels are compiled again anyway."""
+    from elastocap._numba_cache import has_fresh_entry
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    ns = {"kernel": njit(cache=True)(_twice)}
+    recover_damaged_entries(ns)
+    assert not has_fresh_entry(ns["kernel"])
+    ns["kernel"](1.0)
+    assert has_fresh_entry(ns["kernel"])
+    monkeypatch.setattr(_numba_cache, "kernel_sources_stamp", lambda: "other source")
+    ns = {"kernel": njit(cache=True)(_twice)}
+    recover_damaged_entries(ns)
+    assert not has_fresh_entry(ns["kernel"])
