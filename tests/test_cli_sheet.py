@@ -51,9 +51,21 @@ def test_membrane_is_the_default_and_bending_zero_is_the_membrane(capsys):
         (["--bending", "1e-12"], "--bending"),
         (["--poisson-ratio", "0.7"], "--poisson-ratio"),
         (["--edge", "glued"], "--edge"),
+        (["--edge", "pinned"], "--edge pinned needs --bending > 0"),  # a membrane: nothing to pin
+        (["--edge", "pinned", "--bending", "0"], "--edge pinned needs --bending > 0"),
+        (["--poisson-ratio", "0.3", "--bending", "1e-3"], "--poisson-ratio enters only a pinned"),  # clamped
+        (["--poisson-ratio", "0.3", "--edge", "pinned"], "--edge pinned needs"),
     ],
 )
 def test_bad_sheet_options_are_one_line_and_exit_2(argv, option, capsys):
     assert main(["equilibria", "--gamma", "100", "--hinf", "8", *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and option in err[0]
+
+
+def test_a_pinned_sheet_takes_a_poisson_ratio(capsys):
+    argv = ["equilibria", "--gamma", "100", "--hinf", "8", "--json", "--bending", "1e-3", "--edge", "pinned"]
+    assert main([*argv, "--poisson-ratio", "0.3"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    ref = ec.equilibria(100.0, 8.0, physics=ec.Physics(bending=1e-3, edge="pinned", poisson_ratio=0.3))
+    assert [e["force"] for e in out["equilibria"]] == pytest.approx([e.force for e in ref], rel=1e-12)

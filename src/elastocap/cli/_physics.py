@@ -53,5 +53,12 @@ def add_sheet_options(parser) -> None:
 
 
 def sheet_shorthands(args) -> dict:
-    """The ``bending``, ``edge`` and ``poisson_ratio`` keywords of the library call."""
+    """The ``bending``, ``edge`` and ``poisson_ratio`` keywords of the library call.  A support or a
+    Poisson ratio that would change nothing is refused (exit 2), not silently ignored: a membrane
+    (``--bending 0``) carries no bending moment, so ``--edge pinned`` is its clamped edge, and the
+    Poisson ratio enters only the moment-free condition of a pinned bending sheet."""
+    if args.edge == "pinned" and args.bending == 0.0:
+        raise _usage("--edge pinned needs --bending > 0: a membrane (--bending 0) has no bending moment to free")
+    if args.poisson_ratio != 0.5 and not (args.edge == "pinned" and args.bending > 0.0):
+        raise _usage("--poisson-ratio enters only a pinned bending sheet: give --edge pinned and --bending > 0")
     return {"bending": args.bending, "edge": args.edge, "poisson_ratio": args.poisson_ratio}
