@@ -163,3 +163,18 @@ def test_time_dependent_load_steps_up_at_its_breakpoint(settled):
     assert np.abs(res.hinf[before] - 1.0).max() < 1e-8
     np.testing.assert_allclose(res.force[~before], 1.5 * F, rtol=1e-10)
     assert res.params["control"] == "load"
+
+
+def test_a_continued_sheet_run_hangs_its_load_as_that_sheet():
+    """``simulate_load(initial=<a sheet's Result>)`` without ``physics`` continues the sheet (its
+    recorded bending), as ``simulate(..., controls=...)`` does -- it ran the paper's membrane on the
+    sheet's state -- and the two calls give the same run."""
+    held = simulate(100.0, 5.0, 1.0, mesh=40, bending=1e-3)
+    load = 0.8 * float(held.force[-1])
+    direct = simulate_load(100.0, load, 1.0, initial=held)
+    routed = simulate(100.0, None, 1.0, initial=held, controls={"load": load})
+    assert direct.physics.bending == held.physics.bending == 1e-3
+    assert direct.status == routed.status
+    assert direct.hinf[-1] == pytest.approx(routed.hinf[-1], rel=1e-9)
+    membrane = simulate_load(100.0, load, 1.0, initial=held, physics=held.physics.replace(bending=0.0))
+    assert abs(membrane.hinf[-1] / direct.hinf[-1] - 1) > 1e-4  # the physics matters: not the same run

@@ -120,7 +120,7 @@ def simulate_load(
     mesh=None,
     stop_hinf: float | None = None,
     progress=None,
-    physics: Physics = PAPER,
+    physics: Physics | None = None,
     wall0=None,
 ) -> Result:
     """Evolve the membrane under a hanging load ``L`` (force control, module docstring).
@@ -145,9 +145,10 @@ def simulate_load(
     stop_hinf : float, optional
         Detachment threshold on ``H_inf`` (default ``DEFAULT_STOP_FACTOR`` times the balancing
         ``H_inf`` at the start).
-    physics : Physics
-        Film, adhesion and sheet, validated by the caller (:func:`elastocap.dynamics.simulate`
-        passes the run's physics; default: the paper's model).
+    physics : Physics, optional
+        Film, adhesion and sheet (:func:`elastocap.dynamics.simulate` passes the run's, validated).
+        Default: a continued Result's own physics (a sheet's run goes on as that sheet, not as the
+        paper's membrane), an Equilibrium's sheet physics, else the paper's model.
 
     Returns
     -------
@@ -156,6 +157,10 @@ def simulate_load(
         ``"completed"``, ``"detached"``, ``"flooded"`` or ``"failed"`` (partial results kept).
     """
     wall0 = _time.perf_counter() if wall0 is None else wall0
+    if physics is None:
+        from .simulate import run_physics
+
+        physics = run_physics(initial)
     t_end = check_t_end(t_end)
     options = SolverOptions() if options is None else options
     gamma_fn, load_fn = as_control("gamma", gamma), as_control("load", load)
