@@ -105,3 +105,33 @@ def test_no_wait_from_the_flat_start_drops_at_once():
 def test_adhesion_test_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):
         adhesion_test(preset("load-test"), **kwargs)
+
+
+@pytest.mark.parametrize(
+    "h_end, outcome",
+    [
+        (47.66 * (1 - 1e-12), "failed"),
+        (47.66, "failed"),
+        (47.74, "failed"),
+        (0.95 * 47.66, "failed"),
+        (21.0, "attached"),
+    ],
+)
+def test_a_load_step_failing_in_place_is_failed_not_attached(h_end, outcome):
+    """A load step whose integrator fails with the plate where it was lifted says nothing about the
+    outcome: "failed", whichever way round-off moved ``H_inf``; only a failure after the plate was
+    pulled down (the sharp model's singular step above: 6.72 -> 2.14) counts as "attached"."""
+    from elastocap.lab.adhesion import load_step_outcome
+
+    assert load_step_outcome("failed", 47.66, h_end) == outcome
+    assert load_step_outcome("flooded", 47.66, h_end) == "attached"
+    assert load_step_outcome("completed", 47.66, h_end) == "held"
+
+
+def test_the_adhesion_map_point_whose_load_step_fails_at_once_is_failed():
+    """W = 2 on a 5 nm film: the load step's integrator fails two steps in (the plate 47.66 -> 47.74),
+    before and after any change of the step; the map records "failed" (held NaN), not a held load."""
+    from elastocap.lab.adhesion_map import adhesion_map_point
+
+    point = adhesion_map_point(2.0, 5.0, 4.0, 0.03, cells=80)
+    assert point["outcome"] == "failed" and math.isnan(point["held"]) and math.isnan(point["t_hold"])

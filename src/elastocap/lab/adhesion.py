@@ -16,7 +16,22 @@ import numpy as np
 from .protocol import DEFAULT_MAX_DURATION, Protocol, ProtocolResult
 from .system import PhysicalSystem
 
-__all__ = ["AdhesionTest", "adhesion_test", "ContactStart", "contact_start", "RESIDUAL_FILM"]
+__all__ = [
+    "AdhesionTest",
+    "adhesion_test",
+    "ContactStart",
+    "contact_start",
+    "RESIDUAL_FILM",
+    "PULLED_DOWN",
+    "load_step_outcome",
+]
+
+#: a load step that fails after pulling the plate down by at least this fraction of its height at
+#: the lift ended where the model ends -- the sheet on the substrate (the sharp model's singular
+#: step: 6.72 -> 2.14) -- and counts as "attached"; a failure with the plate near where it was (the
+#: film's integrator failing two steps into the load: 47.66 -> 47.74, or a hair below by round-off)
+#: says nothing about the outcome and stays "failed"
+PULLED_DOWN = 0.1
 
 
 @dataclass
@@ -33,7 +48,8 @@ class AdhesionTest:
     outcome : str
         ``"detached"``; ``"held"`` (attached until ``t_max``); ``"attached"`` (the load
         pulled the plate down until the sheet touched the substrate or the drop reached the
-        clamp, where the model ends: stuck, ``t_hold = inf``); ``"failed"`` (the simulation
+        clamp, where the model ends: stuck, ``t_hold = inf``; a failed load step counts only
+        once it has pulled the plate down by :data:`PULLED_DOWN`); ``"failed"`` (the simulation
         stopped before the outcome was known, e.g. during the wait).  ``message`` says why.
     force_at_lift : float
         Adhesive force [N] at the end of the wait (to compare with the load).
@@ -121,14 +137,11 @@ def adhesion_test(
         start = res.protocol._initial(initial)
         f_lift = float(s.force_to_si(getattr(start, "force", 0.0)))
     h_lift, h_end = float(seg.hinf[0]), float(seg.hinf[-1])
-    if seg.status == "detached":
-        outcome, t_hold = "detached", float(s.time_to_si(seg.t[-1])) - t_lift
-    elif seg.status == "completed":
-        outcome, t_hold = "held", math.inf
-    elif seg.status == "flooded" or (seg.status == "failed" and h_end < h_lift):
-        outcome, t_hold = "attached", math.inf
+    outcome = load_step_outcome(seg.status, h_lift, h_end)
+    if outcome == "detached":
+        t_hold = float(s.time_to_si(seg.t[-1])) - t_lift
     else:
-        outcome, t_hold = "failed", float("nan")
+        t_hold = math.inf if outcome in ("held", "attached") else float("nan")
     return AdhesionTest(
         t_wait=wait,
         t_hold=t_hold,
@@ -140,6 +153,19 @@ def adhesion_test(
         message=seg.message,
         result=res,
     )
+
+
+def load_step_outcome(status: str, h_lift: float, h_end: float) -> str:
+    """The adhesion test's outcome from its load step's ``status`` and its clamp heights at the lift
+    and at the end (:class:`AdhesionTest`): a failed step is "attached" only once the plate has been
+    pulled down by :data:`PULLED_DOWN` of its lift height."""
+    if status == "detached":
+        return "detached"
+    if status == "completed":
+        return "held"
+    if status == "flooded" or (status == "failed" and h_end < (1.0 - PULLED_DOWN) * h_lift):
+        return "attached"
+    return "failed"
 
 
 def _load_newtons(load) -> float:
