@@ -3,6 +3,7 @@
 Marked slow (~15 s: three interpreters start); run with ``pytest -m slow tests/test_sweep_remote.py``.
 """
 
+import contextlib
 import json
 import os
 import signal
@@ -27,8 +28,9 @@ def _dask(*args):
     )
 
 
-@pytest.fixture
-def remote_scheduler(tmp_path):
+@contextlib.contextmanager
+def _remote_cluster(tmp_path):
+    """``(address, processes)`` of a scheduler and a two-process worker, killed at the end."""
     sched_file = tmp_path / "scheduler.json"
     procs = [
         _dask(
@@ -57,7 +59,7 @@ def remote_scheduler(tmp_path):
 
         with Client(address, timeout=START_TIMEOUT) as c:
             c.wait_for_workers(2, timeout=START_TIMEOUT)
-        yield address
+        yield address, procs
     finally:
         for p in reversed(procs):
             try:
@@ -72,6 +74,12 @@ def remote_scheduler(tmp_path):
                 p.wait()
 
 
+@pytest.fixture
+def remote_scheduler(tmp_path):
+    with _remote_cluster(tmp_path) as (address, _):
+        yield address
+
+
 @pytest.mark.slow
 def test_separate_process_cluster_matches_local_run(tmp_path, remote_scheduler):
     grid = {"gamma": [1.0, 30.0, 100.0], "hinf": [0.5, 3.0, 7.5]}
@@ -83,3 +91,33 @@ def test_separate_process_cluster_matches_local_run(tmp_path, remote_scheduler):
         if k != "elapsed":
             np.testing.assert_array_equal(a[k].values, b[k].values, err_msg=k)
     np.testing.assert_array_equal(a.n_equilibria.sel(gamma=100.0).values, [0, 1, 3])
+
+
+@pytest.mark.slow
+def test_a_scheduler_that_dies_mid_sweep_leaves_the_rest_pending(tmp_path):
+    """The remote scheduler killed while batches run: dask closes the client once it cannot reconnect
+    and its futures never finish -- the sweep waited for ever.  It now stops with one warning, the
+    finished points saved, those in flight pending (not failed), no dask log line; a resume (here on a
+    local cluster) runs exactly the rest."""
+    import threading
+    import warnings
+
+    grid = {"x": list(range(40)), "sleep": [0.5]}
+    with _remote_cluster(tmp_path) as (address, procs):
+        killer = threading.Timer(3.0, lambda: os.killpg(procs[0].pid, signal.SIGKILL))
+        killer.start()
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            t0 = time.monotonic()
+            rep = run_sweep("selftest", grid=grid, store=tmp_path / "s", scheduler=address, batch_size=2)
+        killer.cancel()
+    assert time.monotonic() - t0 < 120
+    said = [str(w.message) for w in caught if "sweep stopped" in str(w.message)]
+    assert len(said) == 1 and "connection to the scheduler" in said[0], [str(w.message) for w in caught]
+    ds = load_sweep(tmp_path / "s")
+    status = ds.status.values.ravel()
+    assert 0 < int((status == "ok").sum()) < 40 and set(status) <= {"ok", "pending"}
+    assert rep.n_pending == int((status == "pending").sum()) and not rep.complete
+    done = run_sweep(store=tmp_path / "s", resume=True, workers=2)
+    assert done.n_run == rep.n_pending and done.n_failed == 0
+    assert set(load_sweep(tmp_path / "s").status.values.ravel()) == {"ok"}

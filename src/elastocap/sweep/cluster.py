@@ -60,9 +60,12 @@ class Connection:
     """A connected dask ``client`` with ``workers`` workers, ``startup`` seconds to connect.
 
     ``dead()`` is True once the cluster can never run a task again: a local cluster whose every
-    worker's nanny has closed (:meth:`_Local.dead`).  A remote cluster may get workers back at any
-    time, so it is never dead; ``idle()`` is True while it has no worker at all (the sweep then says
-    that it waits, see :data:`.engine.NO_WORKERS_WARN_SECONDS`), None for a local cluster.
+    worker's nanny has closed (:meth:`_Local.dead`), or a remote scheduler this client lost for good
+    (dask closes the client when it cannot reconnect within ``distributed.comm.timeouts.connect``;
+    its futures then never finish, and the sweep waited for ever).  ``gone`` says which, for the
+    sweep's warning.  A remote cluster may get workers back at any time, so losing its workers is
+    not death; ``idle()`` is True while it has no worker at all (the sweep then says that it waits,
+    see :data:`.engine.NO_WORKERS_WARN_SECONDS`), None for a local cluster.
     """
 
     client: object
@@ -70,6 +73,7 @@ class Connection:
     startup: float
     dead: object = _never
     idle: object = None
+    gone: str = "every worker of the local cluster is gone for good (dask closed them after they kept dying)"
 
 
 @contextlib.contextmanager
@@ -78,6 +82,11 @@ def quiet_dask():
     which reports the exception of a result fetch that dask abandoned when its worker was lost
     ("Task exception was never retrieved ... AllExit"): the sweep records that loss itself."""
     loggers = [logging.getLogger("distributed"), logging.getLogger("asyncio")]
+    loggers += [  # dask's config gives some a level of their own (distributed.client: "Failed to reconnect")
+        logger
+        for name, logger in list(logging.root.manager.loggerDict.items())
+        if name.startswith("distributed.") and isinstance(logger, logging.Logger) and logger.level != logging.NOTSET
+    ]
     levels = [logger.level for logger in loggers]
     for logger in loggers:
         logger.setLevel(CLUSTER_LOG_LEVEL)
@@ -354,7 +363,13 @@ def connect(workers, scheduler, meanwhile=None):
             ) from None
         try:
             yield Connection(
-                client, len(client.nthreads()), time.perf_counter() - t0, idle=lambda: not client.nthreads()
+                client,
+                len(client.nthreads()),
+                time.perf_counter() - t0,
+                dead=lambda: client.status in ("closing", "closed"),
+                idle=lambda: not client.nthreads(),
+                gone=f"the connection to the scheduler {scheduler} is lost for good (dask closed the client "
+                "after failing to reconnect)",
             )
         finally:
             with contextlib.suppress(Exception):

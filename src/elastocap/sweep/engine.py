@@ -490,6 +490,7 @@ class _Run:
 
     def __init__(self, st: SweepStore, plan: _Plan, conn):
         self.st, self.plan, self.client, self.dead, self.idle = st, plan, conn.client, conn.dead, conn.idle
+        self.gone = conn.gone
         self.checked = time.monotonic()
         self.idle_since, self.idle_warned = None, False
         self.batches = iter(plan)
@@ -505,7 +506,10 @@ class _Run:
         self.alone: set = set()  # batch ids run (or running) alone
 
     def submit(self) -> None:
-        """Fill the window with new batches; once none is left, run the suspects one at a time."""
+        """Fill the window with new batches; once none is left, run the suspects one at a time
+        (nothing once the cluster is dead: the loop then abandons it)."""
+        if self.dead():
+            return
         while len(self.inflight) < self.window:
             nxt = next(self.batches, None)
             if nxt is None:
@@ -534,6 +538,8 @@ class _Run:
             except queue.Empty:
                 break
         got = [f for f in got if f.key in self.inflight]
+        if any(f.status != "finished" for f in got) and self.dead():
+            return  # cancelled with the cluster, not lost by a point: left in flight, hence pending
         by_key = _gathered([f for f in got if f.status == "finished"])
         for fut in got:
             bid, chunk, _ = self.inflight.pop(fut.key)
@@ -644,9 +650,8 @@ class _Run:
         self.inflight.clear()
         self.suspects.clear()
         warnings.warn(
-            f"sweep stopped: every worker of the local cluster is gone for good (dask closed them after "
-            f"they kept dying); the {n} points in flight and the rest of the sweep are left pending: "
-            "resume it to run them.",
+            f"sweep stopped: {self.gone}; the {n} points in flight and the rest of the sweep are left "
+            "pending: resume it to run them.",
             RuntimeWarning,
             stacklevel=2,
         )
