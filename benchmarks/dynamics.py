@@ -77,6 +77,12 @@ Recorded: the Newton matrix in the frame of the step's start (``elastocap.dynami
 The touchdown row stays above its target (<= 3x row b): its steps go to the remesh transients
 and the contact front (``elastocap.dynamics.solver``, the paragraph after ``MEASURED_COMPILED``);
 row b's figure moved in its second digit (7.7e-7 -> 7.9e-7, both at the run's rtol = 1e-6).
+
+Row ``t1000``'s accuracy column is the distance to the statics, not an error: its force's
+time-integration error (the largest ``|dF/F|`` over 29 output times against rtol = 1e-9 with the
+same remesh times) is 1.19e-5, measured with what each lever of the integrator does to it by
+``benchmarks/touchdown_levers.py`` (recorded in ``elastocap.dynamics.solver``,
+``MEASURED_TOUCHDOWN_LEVERS``: none reaches 3x row b at that error).
 """
 
 from __future__ import annotations

@@ -49,7 +49,8 @@ this script printed; 4.5 minutes)::
 
 The paper row's fresh copy is noisier than the machine's load says: a fresh ``git clone`` measured
 right after gave 72.2 s cold and 27.7 s, 27.0 s warm (README).  Not met: the touchdown ratio (its
-steps: the contact front crossing cells, ``elastocap.dynamics.solver``), the 100 adhesive
+steps: the contact front crossing cells, ``elastocap.dynamics.solver``; no lever of the integrator
+meets it at equal accuracy, ``touchdown_levers.py``), the 100 adhesive
 touchdowns (their adhered front, narrower than a cell, snaps cell by cell: ~15000 steps a run; README,
 "Known limitations") and the cold main job (numba compiles ~56 s of CPU of dynamics kernels).
 """

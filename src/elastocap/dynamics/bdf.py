@@ -69,7 +69,11 @@ SLOW_NEWTON = 3
 #: (error-test rejections 4 -> 47); 0.003 needs 20 % fewer iterations than scipy's 1e-3 at
 #: equal steps and force.
 NEWTON_TOL_FRACTION = 0.003
-#: bounds of the step-size change factor
+#: bounds of the step-size change factor.  On the touchdown a growth cap of 2 or 4, a safety factor
+#: of 0.8 or 1.0 (0.9 in :meth:`BDF.step`) and step-size changes between order changes move the
+#: run along its work-precision curve, fewer steps for a larger force error; the best off it,
+#: changes between order changes that grow the step >= 1.5x, saves 2 % of the steps
+#: (:data:`.solver.MEASURED_TOUCHDOWN_LEVERS`)
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 #: step-size factor after a Newton convergence failure

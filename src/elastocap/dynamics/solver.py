@@ -17,7 +17,8 @@ tiny (``FIRST_STEP``) and the mesh is fine at ``xi = 1``.
 
 Measured behaviour (tables by ``benchmarks/dynamics.py``) is recorded in :data:`MEASURED` and,
 for the compiled step (:mod:`.bdf_kernel`, used for the membrane under constant controls), in
-:data:`MEASURED_COMPILED`.
+:data:`MEASURED_COMPILED`; what the integrator's levers do to the touchdown's steps and accuracy in
+:data:`MEASURED_TOUCHDOWN_LEVERS`.
 """
 
 from __future__ import annotations
@@ -164,6 +165,46 @@ tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306 
 #: 4.4e-6; rtol 1e-6, atol 1e-6: 0.49 / 2162 / 5.5e-7; rtol 1e-8, atol 1e-9: 0.82 / 4437 / 5e-9;
 #: the own BDF 0.15-0.22 / 562 / 2.3e-8; with atol 1e-4 CVODE fails (convergence failures at
 #: t = 3957).  CVODE's own C stepping is cheaper per step than this Python loop, but not 4x.
+#: The integrator's levers on the touchdown (Gamma = 1000, H_inf = 5 to 1e4, default film; the
+#: target is 3x the dimple's CPU, ~1700 steps at its cost per step), measured by
+#: ``benchmarks/touchdown_levers.py`` (table below): steps, and the force's time-integration error,
+#: the largest ``|dF/F|`` over 29 output times 1e-3..1e4 against rtol = 1e-9 with the remesh times
+#: imposed (a tight run that remeshes where its own steps land moves F(1e4) by 1.9e-6 through the
+#: remesh time alone).  The error tolerances, the film cells' weights, an error on log H and the
+#: controller's constants all move the run along one curve to within 2 % of the steps, error ~
+#: steps^-2.1 (each 10 % of steps saved costs ~25 % of accuracy): the error sits on the contact
+#: front at t = 3-18, whose cells at H = 2-100 eps (all weighted by ``atol``) all count, so no
+#: weighting of the film alone buys steps.  Off that curve only a backward-Euler step over
+#: 1e-6..1e-4 t after each remesh (jumping the remapped layer's transient instead of resolving
+#: it): 4-9 % fewer steps at the same largest error, but an uncontrolled step (at 1e-6 t without
+#: an admissibility check it landed on a state with H < 0), not adopted.  The remeshes are needed
+#: (never unsealing fails at t = 2121).  No lever reaches the target at equal accuracy;
+#: ``atol = 1e-6`` reaches 3.1x at 2.6 times the error.  For scale, the force's discretisation
+#: error on the default 320 cells is 7.5e-2 at t = 1 (against 2560 cells; 3.9e-2 on 640, 1.5e-2
+#: on 1280), ~6000 times the time integration's.
+MEASURED_TOUCHDOWN_LEVERS = """
+row           lever                                         cpu [s] (x dimple)  steps (x dimple)  rejected  newton fail  max |dF/F|  at 1e4
+baseline      defaults (rtol 1e-6, atol 1e-7)               0.243 (4.6x)        2772 (4.9x)       201       2            1.19e-05    4.8e-10
+rtol 1e-8     rtol 1e-8 (atol 1e-7)                         0.259 (4.9x)        3068 (5.5x)       181       0            8.72e-06    5.4e-10
+atol 3e-7     atol 3e-7                                     0.202 (3.8x)        2261 (4.0x)       159       2            1.54e-05    6.1e-09
+atol 1e-6     atol 1e-6                                     0.165 (3.1x)        1748 (3.1x)       87        14           3.10e-05    1.5e-08
+film x0.3     weights x0.3 on cells H < 5 eps               (Python step)       3159 (5.6x)       270       1            8.41e-06    5.1e-10
+film x3       weights x3 on cells H < 5 eps                 (Python step)       2590 (4.6x)       177       3            1.54e-05    1.3e-09
+film x10      weights x10 on cells H < 5 eps                (Python step)       2528 (4.5x)       200       7            1.33e-05    1.7e-09
+thin x10      weights x10 on cells H < 0.1                  (Python step)       2042 (3.6x)       152       5            1.82e-05    2.6e-09
+log H 2.5e-5  weights >= 2.5e-5 H (error on log H)          (Python step)       2315 (4.1x)       225       4            2.05e-05    1.2e-10
+log H 5e-5    weights >= 5e-5 H (error on log H)            (Python step)       2129 (3.8x)       204       7            2.11e-05    4.6e-09
+safety 0.8    controller safety 0.8 (0.9)                   (Python step)       3016 (5.4x)       117       0            7.56e-06    6.7e-10
+safety 1.0    controller safety 1.0 (0.9)                   (Python step)       2604 (4.6x)       434       6            1.54e-05    5.4e-10
+cap 2         growth cap 2 (10)                             (Python step)       2843 (5.1x)       195       1            1.17e-05    5.9e-10
+cap 4         growth cap 4 (10)                             (Python step)       2790 (5.0x)       192       3            1.19e-05    9.3e-10
+between 1.2   step change between order changes, >= 1.2x    (Python step)       2651 (4.7x)       229       1            1.43e-05    7.2e-10
+between 1.5   step change between order changes, >= 1.5x    (Python step)       2718 (4.8x)       199       0            1.17e-05    1.8e-11
+BE 1e-4       backward Euler over 1e-4 t after each remesh  (Python step)       2510 (4.5x)       199       1            1.16e-05    2.9e-09
+BE 1e-5       backward Euler over 1e-5 t after each remesh  (Python step)       2569 (4.6x)       190       2            1.19e-05    9.5e-10
+BE 1e-6       backward Euler over 1e-6 t after each remesh  (Python step)       2608 (4.6x)       193       2            1.19e-05    4.0e-10
+no unseal     never back to the default grading             (Python step)       21450 (38.2x)     173       10176        failed at t = 2121
+"""
 
 
 @dataclass(frozen=True)
