@@ -19,7 +19,8 @@ undone afterwards; not an option of the package): the patched rows run the Pytho
 (:meth:`elastocap.dynamics.bdf.BDF.step`, which takes the compiled step's steps to round-off:
 row ``python step`` must equal row ``baseline``), so only the compiled rows have a CPU time.
 
-Run: ``python benchmarks/touchdown_levers.py [--rows all|name,name] [--repeat 5] [--spatial]``.
+Run: ``python benchmarks/touchdown_levers.py [--rows all|name,name] [--repeat 5] [--spatial]
+[--gamma 1e4 --hinf 10]`` (the last: row ``t1e4``).
 """
 
 from __future__ import annotations
@@ -246,8 +247,8 @@ def cpu_median(fn, repeat):
 
 def dimple(repeat):
     """``(CPU median, steps)`` of the dimple (row ``b`` of ``dynamics.py``), the target's unit."""
-    res = simulate(100.0, HINF, T_END, times=[T_END], film=0)
-    return cpu_median(lambda: simulate(100.0, HINF, T_END, times=[T_END], film=0), repeat), res.stats["nsteps"]
+    res = simulate(100.0, 5.0, T_END, times=[T_END], film=0)
+    return cpu_median(lambda: simulate(100.0, 5.0, T_END, times=[T_END], film=0), repeat), res.stats["nsteps"]
 
 
 def spatial(cells=(320, 640, 1280), finest=2560):
@@ -298,13 +299,17 @@ HEADERS = [
 
 
 def main(argv=None):
+    global GAMMA, HINF
     from _timing import print_table
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rows", default="all", help="comma-separated row names, or all")
     ap.add_argument("--repeat", type=int, default=5, help="CPU timings of a compiled row (median)")
     ap.add_argument("--spatial", action="store_true", help="also the force's discretisation error (320-1280 cells)")
+    ap.add_argument("--gamma", type=float, default=GAMMA, help="Gamma of the touchdown (row t1e4: 1e4)")
+    ap.add_argument("--hinf", type=float, default=HINF, help="H_inf of the touchdown (row t1e4: 10)")
     args = ap.parse_args(argv)
+    GAMMA, HINF = args.gamma, args.hinf
     names = list(ROWS) if args.rows == "all" else [r.strip() for r in args.rows.split(",")]
     unknown = [n for n in names if n not in ROWS]
     if unknown:
