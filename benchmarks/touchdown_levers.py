@@ -202,6 +202,13 @@ def never_unseal():
         yield
 
 
+@contextlib.contextmanager
+def newton_tolerance(fraction):
+    """The Newton iteration's tolerance as a fraction of the error test's bound (0.003)."""
+    with python_step(), patched(bdf_module, "NEWTON_TOL_FRACTION", fraction):
+        yield
+
+
 def _film_weights(factor, below):
     return weights(lambda s, H: np.where(H < below, factor * s, s))
 
@@ -229,6 +236,7 @@ ROWS = {
     "cap 4": ("growth cap 4 (10)", {}, lambda: controller(growth_cap=4.0), False),
     "between 1.2": ("step change between order changes, >= 1.2x", {}, lambda: controller(change_between=1.2), False),
     "between 1.5": ("step change between order changes, >= 1.5x", {}, lambda: controller(change_between=1.5), False),
+    "newton 3e-5": ("Newton tolerance 3e-5 of the error bound (0.003)", {}, lambda: newton_tolerance(3e-5), False),
     "BE 1e-4": ("backward Euler over 1e-4 t after each remesh", {}, lambda: projected_restart(1e-4), False),
     "BE 1e-5": ("backward Euler over 1e-5 t after each remesh", {}, lambda: projected_restart(1e-5), False),
     "BE 1e-6": ("backward Euler over 1e-6 t after each remesh", {}, lambda: projected_restart(1e-6), False),

@@ -174,9 +174,10 @@ tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306 
 #: controller's constants all move the run along one curve to within 2 % of the steps, error ~
 #: steps^-2.1 (each 10 % of steps saved costs ~25 % of accuracy): the error sits on the contact
 #: front at t = 3-18, whose cells at H = 2-100 eps (all weighted by ``atol``) all count, so no
-#: weighting of the film alone buys steps.  Off that curve only a backward-Euler step over
-#: 1e-6..1e-4 t after each remesh (jumping the remapped layer's transient instead of resolving
-#: it): 4-9 % fewer steps at the same largest error, but an uncontrolled step (at 1e-6 t without
+#: weighting of the film alone buys steps; nor is the error the Newton iteration's (a tolerance
+#: 100 times tighter: 1.06e-5, at 45 % more iterations).  Off that curve only a backward-Euler
+#: step over 1e-6..1e-4 t after each remesh (jumping the remapped layer's transient instead of
+#: resolving it): 4-9 % fewer steps at the same largest error, but an uncontrolled step (at 1e-6 t without
 #: an admissibility check it landed on a state with H < 0), not adopted.  The remeshes are needed
 #: (never unsealing fails at t = 2121).  No lever reaches the target at equal accuracy;
 #: ``atol = 1e-6`` reaches 3.1x at 2.6 times the error.  For scale, the force's discretisation
@@ -203,6 +204,7 @@ cap 2         growth cap 2 (10)                             (Python step)       
 cap 4         growth cap 4 (10)                             (Python step)       2790 (5.0x)       192       3            1.19e-05    9.3e-10
 between 1.2   step change between order changes, >= 1.2x    (Python step)       2651 (4.7x)       229       1            1.43e-05    7.2e-10
 between 1.5   step change between order changes, >= 1.5x    (Python step)       2718 (4.8x)       199       0            1.17e-05    1.8e-11
+newton 3e-5   Newton tolerance 3e-5 of the error bound      (Python step)       2797 (5.0x)       175       3            1.06e-05    1.7e-10
 BE 1e-4       backward Euler over 1e-4 t after each remesh  (Python step)       2510 (4.5x)       199       1            1.16e-05    2.9e-09
 BE 1e-5       backward Euler over 1e-5 t after each remesh  (Python step)       2569 (4.6x)       190       2            1.19e-05    9.5e-10
 BE 1e-6       backward Euler over 1e-6 t after each remesh  (Python step)       2608 (4.6x)       193       2            1.19e-05    4.0e-10
