@@ -182,7 +182,8 @@ tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306 
 #: (never unsealing fails at t = 2121).  No lever reaches the target at equal accuracy;
 #: ``atol = 1e-6`` reaches 3.1x at 2.6 times the error.  For scale, the force's discretisation
 #: error on the default 320 cells is 7.5e-2 at t = 1 (against 2560 cells; 3.9e-2 on 640, 1.5e-2
-#: on 1280), ~6000 times the time integration's.  The touchdown Gamma = 1e4, H_inf = 10 alike
+#: on 1280), ~6000 times the time integration's; the steps are the front's, hardly the mesh's
+#: (2772, 2676, 2631, 2581, 2456 on 320, 400, 480, 640, 1280 cells).  The touchdown Gamma = 1e4, H_inf = 10 alike
 #: (``--gamma 1e4 --hinf 10``): 3583 steps at 7.2e-6; atol 3e-7 2988 at 1.0e-5, atol 1e-6 2397 at
 #: 3.5e-5, weights x10 on cells H < 0.1 2767 at 1.8e-5, the step change between order changes
 #: (>= 1.5x) 3533 at 7.1e-6, the backward-Euler restart (1e-6 t) 3562 at 7.1e-6.
