@@ -130,3 +130,17 @@ def test_a_stale_entry_is_not_a_fresh_one(tmp_path, monkeypatch):
     ns = {"kernel": njit(cache=True)(_twice)}
     recover_damaged_entries(ns)
     assert not has_fresh_entry(ns["kernel"])
+
+
+def test_a_missing_or_unreadable_source_changes_the_stamp_and_raises_nothing(tmp_path, monkeypatch):
+    copy = tmp_path / "package"
+    for name in KERNEL_SOURCES:
+        (copy / name).parent.mkdir(parents=True, exist_ok=True)
+        (copy / name).write_bytes((PACKAGE / name).read_bytes())
+    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+    whole = kernel_sources_stamp()
+    (copy / "dynamics" / "mesh.py").unlink()
+    missing = kernel_sources_stamp()
+    assert missing != whole
+    (copy / "dynamics" / "mesh.py").mkdir()  # stat works, open fails
+    assert kernel_sources_stamp() != whole

@@ -83,8 +83,11 @@ def _hash_sources(stats: tuple) -> str:
     digest = hashlib.sha256()
     for name, _mtime, _size in stats:
         digest.update(name.encode())
-        with open(os.path.join(_PACKAGE, name), "rb") as f:
-            digest.update(f.read())
+        try:
+            with open(os.path.join(_PACKAGE, name), "rb") as f:
+                digest.update(f.read())
+        except OSError:  # unreadable since the stat: a stamp of its own, never an import error
+            digest.update(b"\0unreadable")
     return digest.hexdigest()
 
 
@@ -92,7 +95,11 @@ def kernel_sources_stamp() -> str:
     """A digest of the source of :data:`KERNEL_SOURCES` (re-read when a file's mtime or size changes)."""
     stats = []
     for name in KERNEL_SOURCES:
-        st = os.stat(os.path.join(_PACKAGE, name))
+        try:
+            st = os.stat(os.path.join(_PACKAGE, name))
+        except OSError:  # a file missing from an unusual install: stamped as missing, not an import error
+            stats.append((name, -1, -1))
+            continue
         stats.append((name, st.st_mtime_ns, st.st_size))
     return _hash_sources(tuple(stats))
 
