@@ -182,12 +182,18 @@ class Discretization(CompiledMembrane):
 
     def adapted_mesh(self, y, at: ControlValues, heights, h_m, follow=False) -> Mesh | None:
         """The mesh the solver remeshes state ``y`` onto, or ``None`` to keep the current one:
-        the sealed meniscus grading (:func:`.remesh.seal_mesh`), else a refined closing neck
+        the sealed meniscus grading (:func:`.remesh.seal_mesh`) and, with adhesion, the refinement
+        at the edge of the adhered region (:func:`.edge_remesh.edge_mesh`), else a refined closing neck
         (:func:`.remesh.neck_mesh`, or :func:`.remesh.follow_mesh` at the scheduled times).
         ``heights`` and ``h_m`` are the state's cell gaps and meniscus height."""
+        from .edge_remesh import edge_mesh
         from .remesh import follow_mesh, neck_mesh, seal_mesh
 
         new = seal_mesh(self.mesh, heights, h_m, self.physics.film)
+        if self.physics.adhesion > 0.0:  # the edge of the adhered region (.edge_remesh)
+            r_m = float(np.sqrt(self.meniscus_area(np.asarray(y, dtype=float), at)))
+            edged = edge_mesh(self.mesh, heights, self.physics.film, self.physics.adhesion, at.gamma, r_m, onto=new)
+            new = edged if edged is not None else new
         if new is None:
             new = (follow_mesh if follow else neck_mesh)(self.mesh, heights, h_m)
         return new

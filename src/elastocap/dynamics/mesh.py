@@ -74,6 +74,7 @@ class Mesh:
         width: float = MENISCUS_WIDTH,
         neck=None,
         smooth: bool = False,
+        edge=None,
     ) -> "Mesh":
         """Mesh with ``n`` cells graded towards the meniscus.
 
@@ -95,6 +96,15 @@ class Mesh:
             graded cells the pressure of an exact wet solution was off by 0.18 and 1.1 (relative)
             next to the meniscus, growing with n (4.4e-4 and 1.3e-4 on the smooth map).  Carried
             in ``spec``, so refined and remeshed meshes keep it.
+        edge : (xi0, width, factor), optional
+            One more Gaussian refinement like a ``neck`` one, kept apart in ``spec["edge"]``: the
+            refinement that follows the edge of an adhered region (:func:`.remesh.edge_mesh`),
+            which the neck refinements of :mod:`.remesh` leave in place and vice versa.  With it
+            the nodes are placed on the exact map, as with ``smooth``: that refinement is only
+            ~12 points of the tabulated map wide, whose kinks made the cell widths jump by 5-10 %
+            between neighbours, a truncation error of the operator that every move of the
+            refinement displaced (rates of ~250 after the transfer, against 1e-3, at Gamma = 1000,
+            W = 1, eps = 2e-3 on 1280 cells).
         """
         if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 3:
             raise ValueError(f"`n` (number of cells) must be an integer >= 3, got {n!r}.")
@@ -102,7 +112,10 @@ class Mesh:
         width = check_positive("width", width)
         xi = np.linspace(0.0, 1.0, max(_MAP_POINTS, _MAP_PER_CELL * n + 1))
         rho = 1.0 + (refinement - 1.0) * np.exp((xi - 1.0) / width)
-        for x0, w0, fac in _necks(neck):
+        edges = _necks(edge)
+        if len(edges) > 1:
+            raise ValueError("`edge` must be one (xi0, width, factor) triple or None.")
+        for x0, w0, fac in _necks(neck) + edges:
             if not (0.0 < x0 < 1.0 and w0 > 0.0 and fac >= 0.0):
                 raise ValueError("`neck` must be (xi0 in (0,1), width > 0, factor >= 0) or a sequence of such triples.")
             rho = rho + fac * np.exp(-0.5 * ((xi - x0) / w0) ** 2)
@@ -115,12 +128,14 @@ class Mesh:
         nodes = np.interp(s_nodes, s, xi)
         faces = np.interp(s_faces, s, xi)
         necks = _necks(neck)
-        if smooth:
-            nodes = _exact_map(nodes, s_nodes, refinement, width, necks)
-            faces = _exact_map(faces, s_faces, refinement, width, necks)
+        if smooth or edges:  # (an edge refinement is narrow: its cells would jump at the table's points)
+            nodes = _exact_map(nodes, s_nodes, refinement, width, necks + edges)
+            faces = _exact_map(faces, s_faces, refinement, width, necks + edges)
         nodes[0], faces[0], faces[-1] = 0.0, 0.0, 1.0
         spec_neck = None if not necks else necks[0] if len(necks) == 1 else tuple(necks)
         spec = dict(refinement=refinement, width=width, neck=spec_neck)
+        if edges:
+            spec["edge"] = edges[0]
         if smooth:
             spec["smooth"] = True
         return cls(nodes, faces, spec)

@@ -114,10 +114,17 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     lowest = min(float(h_m), float(heights[first:].min()) if first < heights.size else np.inf)
     smooth = bool(spec.get("smooth", False))  # the bending scheme's exact map (Mesh.graded)
     if not sealed and lowest < SEAL_LEVEL * film:
-        return Mesh.graded(mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=smooth)
+        return Mesh.graded(
+            mesh.n, refinement=refinement, width=width, neck=spec.get("neck"), smooth=smooth, edge=spec.get("edge")
+        )
     if sealed and lowest > UNSEAL_LEVEL * film:
         return Mesh.graded(
-            mesh.n, refinement=MENISCUS_REFINEMENT, width=MENISCUS_WIDTH, neck=spec.get("neck"), smooth=smooth
+            mesh.n,
+            refinement=MENISCUS_REFINEMENT,
+            width=MENISCUS_WIDTH,
+            neck=spec.get("neck"),
+            smooth=smooth,
+            edge=spec.get("edge"),
         )
     return None
 
@@ -235,11 +242,16 @@ def _refine_at(mesh, found, target_cells, *, keep_broad, alpha=None, spread=NECK
     base += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in others)
     fac = max((target * base - n * (1.0 + there)) / denom, 0.0)
     return Mesh.graded(
-        n, refinement=ref, width=width, neck=[*others, (float(x[k]), w0, fac)], smooth=bool(spec.get("smooth", False))
+        n,
+        refinement=ref,
+        width=width,
+        neck=[*others, (float(x[k]), w0, fac)],
+        smooth=bool(spec.get("smooth", False)),
+        edge=spec.get("edge"),
     )
 
 
-def remap(old: Mesh, alpha, new: Mesh, a_m: float | None = None) -> np.ndarray:
+def remap(old: Mesh, alpha, new: Mesh, a_m: float | None = None, soft: bool = False) -> np.ndarray:
     """Conservative, positivity-preserving transfer of the state from ``old`` to ``new``.
 
     The scheme reads cell values as node values (to second order), so the node values are
@@ -248,6 +260,14 @@ def remap(old: Mesh, alpha, new: Mesh, a_m: float | None = None) -> np.ndarray:
     spline of ``log alpha``) and then rescaled by the factor that restores the volume exactly.
     Transferring cell *averages* instead would shift the node values by O(h^2 H'') where the
     meniscus curvature 2 Gamma / H_M is large, a visible jump in the force.
+
+    ``soft``: restore the volume by adding to the values in the widest cells (weights
+    ``alpha (h/h_max)^4``) instead of rescaling every value, when that keeps them positive.  For
+    a remesh that only moves a narrow refinement (:mod:`.edge_remesh`) the volume defect is a
+    few 1e-6, and rescaling every gap by it disturbs the finest, stiffest cells: measured at
+    Gamma = 1000, W = 1, eps = 2e-3 on 1280 cells, a relative change of 3e-6 in gaps of ~9 eps in
+    cells 4e-6 wide gave rates of ~250 against 1e-3, a transient the step could not follow at
+    t = 8760 (the step fell below the float spacing of t).
     """
     x = old.nodes
     y = np.asarray(alpha, dtype=float)
@@ -258,7 +278,14 @@ def remap(old: Mesh, alpha, new: Mesh, a_m: float | None = None) -> np.ndarray:
     else:
         out = PchipInterpolator(x, y, extrapolate=True)(new.nodes)
     out = np.maximum(out, np.min(y) * 0.5)
-    return out * ((old.areas @ np.asarray(alpha)) / (new.areas @ out))
+    volume = old.areas @ np.asarray(alpha)
+    if soft:
+        h = np.diff(new.faces)
+        weights = out * (h / h.max()) ** 4
+        corrected = out + (volume - new.areas @ out) / (new.areas @ weights) * weights
+        if np.all(corrected > 0.0):
+            return corrected
+    return out * (volume / (new.areas @ out))
 
 
 def _smooth_remap(x, y, at):

@@ -59,7 +59,7 @@ VERSION_ATTR = "elastocap_version"
 #: inputs a Result must record: a continuation inherits its contact model from them
 REQUIRED_PARAMS = ("film", "adhesion", "bending", "edge", "poisson_ratio")
 #: keys of the mesh specification (``mesh_*`` attributes; :meth:`Mesh.graded`'s arguments)
-_MESH_SPEC = ("refinement", "width", "neck", "smooth")
+_MESH_SPEC = ("refinement", "width", "neck", "smooth", "edge")
 #: relative agreement of the stored deflection with ``H_inf - H`` (written to ~4e-16, measured)
 _DEFLECTION_RTOL = 1e-12
 #: longest attribute text parsed as a tuple (a mesh spec needs a few dozen characters)

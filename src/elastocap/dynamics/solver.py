@@ -79,6 +79,13 @@ DEFAULT_ATOL = 1e-7
 #: neck-following remeshing (``adapt="follow"``): scheduled at FOLLOW_START * 10^(j / FOLLOW_PER_DECADE)
 FOLLOW_START = 10.0
 FOLLOW_PER_DECADE = 4
+#: first trial step after a remesh that only moved the refinement at the edge of an adhered
+#: region (:mod:`.edge_remesh`), as a fraction of the last accepted step.  ``FIRST_STEP`` is below
+#: ten float spacings of t once t > ~50 (the integrator then fails at once); measured at Gamma =
+#: 1000, W = 0.5, eps = 1e-3, 320 cells, 0.01, 1e-4, 1e-6, 1e-8 took 15694, 15710, 15732, 15612
+#: steps (~20 Newton failures and 45-130 steps after each move, whatever the fraction).  These
+#: moves do not count towards ``MAX_REMESHES``.
+EDGE_RESTART = 0.01
 #: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
 MAX_REJECTIONS = 12
 #: a run whose accepted steps stay below STALL_RATIO * t for STALL_STEPS steps in a row has met a
@@ -342,7 +349,8 @@ def _remeshed(disc, y, at, follow=False, H=None, S=None):
     if new is None:
         return None
     S = float(disc.meniscus_area(y, at) if S is None else S)
-    heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
+    soft = _grading(new) == _grading(disc.mesh)  # only the edge refinement moved (.remesh.remap)
+    heights = remap(disc.mesh, S * H, new, S * h_m, soft=soft) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
     return nd, nd.transferred_state(at, heights)  # the closure's state of the remapped gaps
 
@@ -416,7 +424,7 @@ class _Integration:
         }
         self.out.stats = self.stats
         self.stepper = _Stepper(problem, options, self.stats)
-        self.rejections = self.stalled = 0
+        self.rejections = self.stalled = self.edge_moves = 0
         self.step0 = options.first_step
         self.finish("completed", f"reached t_end = {t_end:g}")
 
@@ -433,7 +441,7 @@ class _Integration:
         while self.t < seg_end and self.running:
             self.step(seg_end)
         self.stepper.stop()
-        if follow and self.running and self.t >= seg_end and self.stats["nremesh"] < MAX_REMESHES:
+        if follow and self.running and self.t >= seg_end and self.stats["nremesh"] - self.edge_moves < MAX_REMESHES:
             self.remesh(follow=True)
 
     def step(self, seg_end: float) -> None:
@@ -502,9 +510,13 @@ class _Integration:
             self.finish(status, message)
         elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
             self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
-        elif self.options.adapt and self.stats["nremesh"] < MAX_REMESHES:
+        elif self.options.adapt and self.stats["nremesh"] - self.edge_moves < MAX_REMESHES:
+            grading = _grading(disc.mesh)
             if self.remesh(H=H, S=s_new):  # no event: y is the step's y_new
                 self.step0 = self.options.first_step  # the remapped state has a stiff layer
+                if _grading(self.stepper.disc.mesh) == grading:  # only the edge refinement moved
+                    self.edge_moves += 1  # (they follow the edge as far as it goes: not capped)
+                    self.step0 = max(self.step0, EDGE_RESTART * (t_new - t_old))
 
     def remesh(self, **where) -> bool:
         """Move to the mesh :func:`_remeshed` proposes, if any; True if it did.  A transfer that
@@ -533,6 +545,11 @@ class _Integration:
         self.stepper.disc, self.y = new
         self.stats["nremesh"] += 1
         return True
+
+
+def _grading(mesh):
+    """The meniscus grading and neck refinements of a mesh: all of its spec but the edge's."""
+    return {k: v for k, v in (mesh.spec or {}).items() if k != "edge"}
 
 
 def _admissible(disc, y, at) -> bool:
