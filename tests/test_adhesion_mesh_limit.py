@@ -1,4 +1,4 @@
-"""The adhesive touchdown converges with the mesh once the mesh follows the adhered edge.
+"""The adhesive touchdown force agrees across meshes once the mesh follows the adhered edge.
 
 With solid-solid adhesion W the membrane leaves the film at slope sqrt(2 Gamma W), so the edge of
 the adhered region is eps / sqrt(2 Gamma W) wide -- 3e-5 of the radius at Gamma = 1000, W = 0.5,
@@ -20,18 +20,19 @@ from elastocap.dynamics import simulate
 @pytest.mark.slow
 @pytest.mark.parametrize(
     "adhesion, film, forces",
-    [(0.5, 1e-3, (0.40697, 0.41044, 0.41102)), (1.0, 2e-3, (0.45308, 0.45370, 0.45378))],
+    [(0.5, 1e-3, (0.41135, 0.41127, 0.41116)), (1.0, 2e-3, (0.45405, 0.45396, 0.45387))],
 )
-def test_the_adhesive_touchdown_force_converges_with_the_mesh(adhesion, film, forces):
-    """F(1e4) on 320/640/1280 cells: differences 3.5e-3, 5.7e-4 (ratio 6.1) at W = 0.5 and
-    6.2e-4, 8.5e-5 (ratio 7.2) at W = 1 -- an observed order of 2.6-2.9."""
+def test_the_adhesive_touchdown_force_agrees_across_meshes(adhesion, film, forces):
+    """F(1e4) on 320/640/1280 cells agrees to 2.4e-4 (W = 0.5) and 1.8e-4 (W = 1), against
+    spreads of 0.13 and 0.10 before.  The differences left (7.7e-5 then 1.2e-4; 9.3e-5 then
+    8.4e-5) do not shrink: they come from the sealed stage, whose inner front (the edge of the
+    blister, swept from xi = 0.99 to 0.77 for t < 40) is not followed (README, "Known
+    limitations"; F(100) = 0.40740, 0.40662, 0.40495 at W = 0.5)."""
     got = [simulate(1000.0, 5.0, 1e4, times=[1e4], film=film, adhesion=adhesion, mesh=n) for n in (320, 640, 1280)]
     assert all(r.status == "completed" for r in got)
-    f = [float(r.force[-1]) for r in got]
-    assert f == pytest.approx(forces, abs=2e-4)  # the numbers quoted (the integrator's rtol moves them ~1e-5)
-    d1, d2 = f[1] - f[0], f[2] - f[1]
-    assert abs(d2) < 0.25 * abs(d1)  # converging at better than first order (old code: 0.061 then -0.133)
-    assert abs(d2) < 2e-3 * f[2]  # 1280 against 640 cells: 1.4e-3, 1.9e-4 relative
+    f = np.array([float(r.force[-1]) for r in got])
+    assert f == pytest.approx(forces, abs=5e-5)  # the numbers quoted (the integrator's rtol moves them ~1e-5)
+    assert np.ptp(f) < 1e-3 * f[-1]  # old code: 0.666, 0.727, 0.594 and 0.524, 0.628, 0.562
 
 
 @pytest.mark.slow

@@ -372,10 +372,11 @@ def test_adhesive_touchdown_newton_matrix_in_the_frame_of_the_step_start():
     (``solver.FRAME_FROM_STEP_START``) the simplified Newton iteration fails in < 8 % of the steps
     (the exact Jacobian at the prediction: 17 %, 4347 in 25750 steps, most of them in the sealed
     stage t = 1e3..2.5e3), and the force at t = 10, 1e3, 1e4 agrees with a run at rtol = 1e-8,
-    atol = 1e-9 to 5e-5 (measured 2.7e-5, 9e-7, 1.4e-5)."""
+    atol = 1e-9 to 1e-4 (measured 2.7e-5, 5.6e-5, 1.2e-5; 9e-7 at t = 1e3 before the mesh followed
+    the adhered edge, whose moves come at slightly different times at another tolerance)."""
     times = [10.0, 1e3, 1e4]
     run = simulate(1000.0, 5.0, 1e4, times=times, film=2e-3, adhesion=1.0)
     ref = simulate(1000.0, 5.0, 1e4, times=times, film=2e-3, adhesion=1.0, rtol=1e-8, atol=1e-9)
     assert run.status == ref.status == "completed"
     assert run.stats["nnewton_failures"] < 0.08 * run.stats["nsteps"]
-    np.testing.assert_allclose(run.force[1:], ref.force[1:], rtol=5e-5)
+    np.testing.assert_allclose(run.force[1:], ref.force[1:], rtol=1e-4)

@@ -189,11 +189,12 @@ class Discretization(CompiledMembrane):
         from .edge_remesh import edge_mesh
         from .remesh import follow_mesh, neck_mesh, seal_mesh
 
-        new = seal_mesh(self.mesh, heights, h_m, self.physics.film)
-        if self.physics.adhesion > 0.0:  # the edge of the adhered region (.edge_remesh)
+        adhesive = self.physics.adhesion > 0.0
+        following = adhesive and (self.mesh.spec or {}).get("edge") is not None
+        new = seal_mesh(self.mesh, heights, h_m, self.physics.film, keep_sealed=following)
+        if adhesive:  # the edge of the adhered region (.edge_remesh)
             r_m = float(np.sqrt(self.meniscus_area(np.asarray(y, dtype=float), at)))
-            edged = edge_mesh(self.mesh, heights, self.physics.film, self.physics.adhesion, at.gamma, r_m, onto=new)
-            new = edged if edged is not None else new
+            new = edge_mesh(self.mesh, heights, self.physics.film, self.physics.adhesion, at.gamma, r_m, onto=new)
         if new is None:
             new = (follow_mesh if follow else neck_mesh)(self.mesh, heights, h_m)
         return new

@@ -77,16 +77,23 @@ def adhered_edge(mesh: Mesh, heights, film: float) -> float | None:
 
 
 def edge_mesh(mesh: Mesh, heights, film: float, adhesion: float, gamma: float, r_m: float, onto=None):
-    """The mesh with the edge refinement where the adhered edge of state ``heights`` now is.
+    """The mesh to move to with the edge refinement where the adhered edge of ``heights`` is.
 
-    ``mesh`` is the mesh of ``heights`` (cell gaps), ``onto`` the mesh the run is about to use
-    (default ``mesh``; a new meniscus grading from :func:`.remesh.seal_mesh`).  Returns ``onto``
-    with its edge refinement added, re-centred, resized or removed, or ``None`` when ``onto``
-    needs no change.  Never acts without a film and adhesion.
+    ``mesh`` is the mesh of ``heights`` (cell gaps), ``onto`` the mesh the run would otherwise
+    move to (a new meniscus grading from :func:`.remesh.seal_mesh`; ``None``: stay on ``mesh``).
+    Returns that mesh with its edge refinement added, moved, resized or removed, or ``onto`` when
+    it needs none of that (``None``: keep ``mesh``).  Without a film and adhesion it returns
+    ``onto``.  (While an edge is followed the closure keeps the sealed meniscus grading:
+    ``seal_mesh(keep_sealed=True)``.)
     """
     if not (film > 0.0 and adhesion > 0.0):
-        return None
-    onto = mesh if onto is None else onto
+        return onto
+    changed = _edge_change(mesh, heights, film, adhesion, gamma, r_m, mesh if onto is None else onto)
+    return onto if changed is None else changed
+
+
+def _edge_change(mesh, heights, film, adhesion, gamma, r_m, onto):
+    """``onto`` with its edge refinement placed for ``heights`` (on ``mesh``), or ``None``."""
     spec = dict(onto.spec or {})
     old = spec.get("edge")
     edge = adhered_edge(mesh, heights, film)

@@ -88,7 +88,7 @@ SEAL_WIDTH = 2.0
 UNSEAL_LEVEL = 30.0
 
 
-def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
+def seal_mesh(mesh: Mesh, heights, h_m: float, film: float, keep_sealed: bool = False) -> Mesh | None:
     """Mesh (same ``n``, same neck refinements) for a meniscus that has sealed or reopened.
 
     ``heights`` are the cell gaps and ``h_m`` the meniscus height of the current state,
@@ -99,12 +99,20 @@ def seal_mesh(mesh: Mesh, heights, h_m: float, film: float) -> Mesh | None:
     and every gap within ``SEAL_WIDTH eps`` of ``xi = 1`` exceed ``UNSEAL_LEVEL eps``.  The
     hysteresis in ``h_m`` keeps the film ring that the reopened meniscus leaves behind (next to
     the meniscus, slowly moving inward) from sealing the run again.  ``None``: keep the mesh.
+
+    ``keep_sealed``: never go back to the default grading.  The closure asks for it while the
+    edge of an adhered region is followed (:mod:`.edge_remesh`): that edge recedes from the
+    meniscus only slowly (1 - xi = 4.7e-3 at t = 1e4, Gamma = 1000, W = 0.5), and the transfer
+    onto the default grading at t ~ 1e3 was a transient the step could not follow at rtol = 1e-8
+    (W = 1, eps = 2e-3: failed at t = 2421).
     """
     if not film > 0.0:
         return None
     spec = mesh.spec or {}
     refinement = SEAL_REFINEMENT * 1e-3 / film
     sealed = spec.get("refinement", 0.0) >= refinement
+    if sealed and keep_sealed:
+        return None
     # h_m alone decides most steps: lowest <= h_m (asked at every accepted step)
     if (h_m >= UNSEAL_LEVEL * film) if not sealed else not (h_m > UNSEAL_LEVEL * film):
         return None

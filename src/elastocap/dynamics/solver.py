@@ -79,12 +79,13 @@ DEFAULT_ATOL = 1e-7
 #: neck-following remeshing (``adapt="follow"``): scheduled at FOLLOW_START * 10^(j / FOLLOW_PER_DECADE)
 FOLLOW_START = 10.0
 FOLLOW_PER_DECADE = 4
-#: first trial step after a remesh that only moved the refinement at the edge of an adhered
-#: region (:mod:`.edge_remesh`), as a fraction of the last accepted step.  ``FIRST_STEP`` is below
-#: ten float spacings of t once t > ~50 (the integrator then fails at once); measured at Gamma =
-#: 1000, W = 0.5, eps = 1e-3, 320 cells, 0.01, 1e-4, 1e-6, 1e-8 took 15694, 15710, 15732, 15612
-#: steps (~20 Newton failures and 45-130 steps after each move, whatever the fraction).  These
-#: moves do not count towards ``MAX_REMESHES``.
+#: first trial step after a remesh onto or from a mesh with the refinement at the edge of an
+#: adhered region (:mod:`.edge_remesh`), as a fraction of the last accepted step.  ``FIRST_STEP``
+#: is below ten float spacings of t once t > ~50 (the integrator then fails at once: the unseal
+#: at t = 2421 of W = 1, eps = 2e-3 at rtol = 1e-8); measured at Gamma = 1000, W = 0.5,
+#: eps = 1e-3, 320 cells, 0.01, 1e-4, 1e-6, 1e-8 took 15694, 15710, 15732, 15612 steps (~20
+#: Newton failures and 45-130 steps after each move, whatever the fraction).  The moves alone
+#: (the meniscus grading and necks unchanged) do not count towards ``MAX_REMESHES``.
 EDGE_RESTART = 0.01
 #: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
 MAX_REJECTIONS = 12
@@ -511,11 +512,13 @@ class _Integration:
         elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
             self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
         elif self.options.adapt and self.stats["nremesh"] - self.edge_moves < MAX_REMESHES:
-            grading = _grading(disc.mesh)
+            old = disc.mesh
             if self.remesh(H=H, S=s_new):  # no event: y is the step's y_new
                 self.step0 = self.options.first_step  # the remapped state has a stiff layer
-                if _grading(self.stepper.disc.mesh) == grading:  # only the edge refinement moved
+                new = self.stepper.disc.mesh
+                if _grading(new) == _grading(old):  # only the edge refinement moved
                     self.edge_moves += 1  # (they follow the edge as far as it goes: not capped)
+                if "edge" in (old.spec or {}) or "edge" in (new.spec or {}):
                     self.step0 = max(self.step0, EDGE_RESTART * (t_new - t_old))
 
     def remesh(self, **where) -> bool:
