@@ -161,7 +161,10 @@ tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306 
 #: That is the discretisation's front, not the physics: the final force of W = 0.5, eps = 1e-3
 #: (W = 1, eps = 2e-3) moves by 9 % (20 %) from 320 to 640 cells, against 2e-5 (1.4e-5) from rtol
 #: 1e-6 to 1e-8.  What remains is a resolved or sub-cell contact line (cells
-#: ~eps / sqrt(2 Gamma W) at the front), not the integrator.
+#: ~eps / sqrt(2 Gamma W) at the front), not the integrator.  Since then the outer edge (next to
+#: the meniscus, which sets the force after the reopening) is followed by a refinement
+#: (:mod:`.edge_remesh`): F(1e4) agrees on 320/640/1280 cells to 6e-4 (W = 0.5) and 4e-4 (W = 1);
+#: the inner front of the sealed stage still snaps (6764 of 13963 steps at W = 0.5, 320 cells).
 #:
 #: SUNDIALS' CVODE (scikit-sundae 1.2, ``benchmarks/dynamics.py --cases cvode``) on row b with
 #: the same residual and the same structured factor as GMRES preconditioner (exact Jacobian-vector
