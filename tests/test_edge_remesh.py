@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.interpolate import PchipInterpolator
 
-from elastocap.dynamics import Mesh, simulate
+from elastocap.dynamics import Mesh, Result, simulate
 from elastocap.dynamics.edge_remesh import (
     EDGE_FRACTION,
     EDGE_LEVEL,
@@ -133,3 +133,7 @@ def test_an_adhesive_touchdown_run_refines_its_edge_after_the_reopening():
     layer = edge_layer_width(2e-3, 1.0, GAMMA, r.r_m[-1])
     assert abs(edge - x0) < EDGE_RECENTRE * w0
     assert layer / edge_cell(r.mesh, edge) >= 0.9 * EDGE_FRACTION * 160
+    # a Result on such a mesh is written and read back with it (the mesh spec's "edge")
+    back = Result.from_dataset(r.to_dataset())
+    assert back.mesh.spec["edge"] == pytest.approx(r.mesh.spec["edge"], rel=1e-15)
+    np.testing.assert_array_equal(back.mesh.nodes, r.mesh.nodes)
