@@ -80,13 +80,15 @@ DEFAULT_ATOL = 1e-7
 FOLLOW_START = 10.0
 FOLLOW_PER_DECADE = 4
 #: first trial step after a remesh onto or from a mesh with the refinement at the edge of an
-#: adhered region (:mod:`.edge_remesh`), as a fraction of the last accepted step.  ``FIRST_STEP``
-#: is below ten float spacings of t once t > ~50 (the integrator then fails at once: the unseal
-#: at t = 2421 of W = 1, eps = 2e-3 at rtol = 1e-8); measured at Gamma = 1000, W = 0.5,
-#: eps = 1e-3, 320 cells, 0.01, 1e-4, 1e-6, 1e-8 took 15694, 15710, 15732, 15612 steps (~20
-#: Newton failures and 45-130 steps after each move, whatever the fraction).  The moves alone
+#: adhered region (:mod:`.edge_remesh`), as a fraction of the last accepted step (and at least
+#: 100 float spacings of t: ``FIRST_STEP`` is below ten of them once t > ~50, where the
+#: integrator then fails at once).  Measured at Gamma = 1000, H_inf = 5, 320 cells (CPU s median
+#: of 3 / steps / Newton failures) at W = 0.5, eps = 1e-3 and W = 1, eps = 2e-3: 0.01 gave
+#: 1.73 / 13963 / 1111 and 1.91 / 16753 / 1269 (~20 failures after each move, halving the step
+#: down to ~1e-8 of it), 1e-6 1.62 / 13971 / 477 and 1.79 / 16767 / 534, 1e-8 1.63 / 13951 /
+#: 133 and 1.78 / 16749 / 138, 1e-10 1.61 / 14005 / 81 and 1.76 / 16763 / 38.  The moves alone
 #: (the meniscus grading and necks unchanged) do not count towards ``MAX_REMESHES``.
-EDGE_RESTART = 0.01
+EDGE_RESTART = 1e-8
 #: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
 MAX_REJECTIONS = 12
 #: a run whose accepted steps stay below STALL_RATIO * t for STALL_STEPS steps in a row has met a
@@ -163,8 +165,8 @@ tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306 
 #: 1e-6 to 1e-8.  What remains is a resolved or sub-cell contact line (cells
 #: ~eps / sqrt(2 Gamma W) at the front), not the integrator.  Since then the outer edge (next to
 #: the meniscus, which sets the force after the reopening) is followed by a refinement
-#: (:mod:`.edge_remesh`): F(1e4) agrees on 320/640/1280 cells to 6e-4 (W = 0.5) and 4e-4 (W = 1);
-#: the inner front of the sealed stage still snaps (6764 of 13963 steps at W = 0.5, 320 cells).
+#: (:mod:`.edge_remesh`): F(1e4) agrees on 320/640/1280 cells to 5e-4 (W = 0.5) and 4e-4 (W = 1);
+#: the inner front of the sealed stage still snaps (6764 of 13951 steps at W = 0.5, 320 cells).
 #:
 #: SUNDIALS' CVODE (scikit-sundae 1.2, ``benchmarks/dynamics.py --cases cvode``) on row b with
 #: the same residual and the same structured factor as GMRES preconditioner (exact Jacobian-vector
@@ -522,7 +524,8 @@ class _Integration:
                 if _grading(new) == _grading(old):  # only the edge refinement moved
                     self.edge_moves += 1  # (they follow the edge as far as it goes: not capped)
                 if "edge" in (old.spec or {}) or "edge" in (new.spec or {}):
-                    self.step0 = max(self.step0, EDGE_RESTART * (t_new - t_old))
+                    floor = 100.0 * abs(np.spacing(t_new))  # (the integrator refuses < 10 spacings)
+                    self.step0 = max(self.step0, EDGE_RESTART * (t_new - t_old), floor)
 
     def remesh(self, **where) -> bool:
         """Move to the mesh :func:`_remeshed` proposes, if any; True if it did.  A transfer that
