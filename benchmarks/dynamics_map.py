@@ -51,10 +51,11 @@ Measured 2026-12-18, after the mesh follows the outer edge of the adhered region
 (CPU s median of 3, steps) 0.26 / 2772, 1.61 / 13951, 1.81 / 16749 against 0.26 / 2772,
 1.39 / 15299, 1.93 / 21046 before in the same session; the forces of W = 0.5 and 1 now agree
 on 320/640/1280 cells to 5e-4 and 4e-4 (0.41136 and 0.45405 on 320).  The map (this script,
-load 1-3, other jobs running; measured with the restart after a move at 1 % of the last step,
-``solver.EDGE_RESTART``, since 1e-8, which cut the points' CPU by 6-7 %): wall 124.3 s, CPU per run median 1.62 s, total 149.3 s, steps
-per run median 13885, 100 / 100 completed, final force 0.3696 .. 0.454 (was up to 0.899: the
-runs whose outer edge snapped over coarse cells).  The target is further away: the moves of the
+load 1.4-2.6, other jobs running): wall 101.8 s, CPU per run median 1.57 s, total 146.1 s,
+steps per run median 13880, 100 / 100 completed, final force 0.3696 .. 0.4541 (was up to 0.899:
+the runs whose outer edge snapped over coarse cells); with the restart after a move at 1 % of
+the last step (``solver.EDGE_RESTART``, now 1e-8) it had been 124.3 s wall at load 1-3, CPU
+median 1.62 s, total 149.3 s.  The target is further away: the moves of the
 refinement cost about the steps they save, and the sealed stage's inner front still snaps.
 
 Run: ``python benchmarks/dynamics_map.py [--w 0:1:10] [--eps 5e-4:2e-3:10] [--workers 2] [--sweep]``.
