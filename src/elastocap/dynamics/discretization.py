@@ -182,12 +182,19 @@ class Discretization(CompiledMembrane):
 
     def adapted_mesh(self, y, at: ControlValues, heights, h_m, follow=False) -> Mesh | None:
         """The mesh the solver remeshes state ``y`` onto, or ``None`` to keep the current one:
-        the sealed meniscus grading (:func:`.remesh.seal_mesh`), else a refined closing neck
+        the sealed meniscus grading (:func:`.remesh.seal_mesh`) and, with adhesion, the refinement
+        at the edge of the adhered region (:func:`.edge_remesh.edge_mesh`), else a refined closing neck
         (:func:`.remesh.neck_mesh`, or :func:`.remesh.follow_mesh` at the scheduled times).
         ``heights`` and ``h_m`` are the state's cell gaps and meniscus height."""
+        from .edge_remesh import edge_mesh
         from .remesh import follow_mesh, neck_mesh, seal_mesh
 
-        new = seal_mesh(self.mesh, heights, h_m, self.physics.film)
+        adhesive = self.physics.adhesion > 0.0
+        following = adhesive and (self.mesh.spec or {}).get("edge") is not None
+        new = seal_mesh(self.mesh, heights, h_m, self.physics.film, keep_sealed=following)
+        if adhesive:  # the edge of the adhered region (.edge_remesh)
+            r_m = float(np.sqrt(self.meniscus_area(np.asarray(y, dtype=float), at)))
+            new = edge_mesh(self.mesh, heights, self.physics.film, self.physics.adhesion, at.gamma, r_m, onto=new)
         if new is None:
             new = (follow_mesh if follow else neck_mesh)(self.mesh, heights, h_m)
         return new

@@ -80,6 +80,16 @@ DEFAULT_ATOL = 1e-7
 #: neck-following remeshing (``adapt="follow"``): scheduled at FOLLOW_START * 10^(j / FOLLOW_PER_DECADE)
 FOLLOW_START = 10.0
 FOLLOW_PER_DECADE = 4
+#: first trial step after a remesh onto or from a mesh with the refinement at the edge of an
+#: adhered region (:mod:`.edge_remesh`), as a fraction of the last accepted step (and at least
+#: 100 float spacings of t: ``FIRST_STEP`` is below ten of them once t > ~50, where the
+#: integrator then fails at once).  Measured at Gamma = 1000, H_inf = 5, 320 cells (CPU s median
+#: of 3 / steps / Newton failures) at W = 0.5, eps = 1e-3 and W = 1, eps = 2e-3: 0.01 gave
+#: 1.73 / 13963 / 1111 and 1.91 / 16753 / 1269 (~20 failures after each move, halving the step
+#: down to ~1e-8 of it), 1e-6 1.62 / 13971 / 477 and 1.79 / 16767 / 534, 1e-8 1.63 / 13951 /
+#: 133 and 1.78 / 16749 / 138, 1e-10 1.61 / 14005 / 81 and 1.76 / 16763 / 38.  The moves alone
+#: (the meniscus grading and necks unchanged) do not count towards ``MAX_REMESHES``.
+EDGE_RESTART = 1e-8
 #: consecutive positivity rejections (each cuts the step by 4) before the run is declared failed
 MAX_REJECTIONS = 12
 #: a run whose accepted steps stay below STALL_RATIO * t for STALL_STEPS steps in a row has met a
@@ -154,7 +164,10 @@ tb touchdown, beta=1e-4 (sheet's)    1.031           0.572          2336 / 2306 
 #: That is the discretisation's front, not the physics: the final force of W = 0.5, eps = 1e-3
 #: (W = 1, eps = 2e-3) moves by 9 % (20 %) from 320 to 640 cells, against 2e-5 (1.4e-5) from rtol
 #: 1e-6 to 1e-8.  What remains is a resolved or sub-cell contact line (cells
-#: ~eps / sqrt(2 Gamma W) at the front), not the integrator.
+#: ~eps / sqrt(2 Gamma W) at the front), not the integrator.  Since then the outer edge (next to
+#: the meniscus, which sets the force after the reopening) is followed by a refinement
+#: (:mod:`.edge_remesh`): F(1e4) agrees on 320/640/1280 cells to 5e-4 (W = 0.5) and 4e-4 (W = 1);
+#: the inner front of the sealed stage still snaps (6764 of 13951 steps at W = 0.5, 320 cells).
 #:
 #: SUNDIALS' CVODE (scikit-sundae 1.2, ``benchmarks/dynamics.py --cases cvode``) on row b with
 #: the same residual and the same structured factor as GMRES preconditioner (exact Jacobian-vector
@@ -389,7 +402,8 @@ def _remeshed(disc, y, at, follow=False, H=None, S=None):
     if new is None:
         return None
     S = float(disc.meniscus_area(y, at) if S is None else S)
-    heights = remap(disc.mesh, S * H, new, S * h_m) / S  # same volume with the same R_M
+    soft = _grading(new) == _grading(disc.mesh)  # only the edge refinement moved (.remesh.remap)
+    heights = remap(disc.mesh, S * H, new, S * h_m, soft=soft) / S  # same volume with the same R_M
     nd = disc.rebuilt(new)
     return nd, nd.transferred_state(at, heights)  # the closure's state of the remapped gaps
 
@@ -463,7 +477,7 @@ class _Integration:
         }
         self.out.stats = self.stats
         self.stepper = _Stepper(problem, options, self.stats)
-        self.rejections = self.stalled = 0
+        self.rejections = self.stalled = self.edge_moves = 0
         self.step0 = options.first_step
         self.finish("completed", f"reached t_end = {t_end:g}")
 
@@ -480,7 +494,7 @@ class _Integration:
         while self.t < seg_end and self.running:
             self.step(seg_end)
         self.stepper.stop()
-        if follow and self.running and self.t >= seg_end and self.stats["nremesh"] < MAX_REMESHES:
+        if follow and self.running and self.t >= seg_end and self.stats["nremesh"] - self.edge_moves < MAX_REMESHES:
             self.remesh(follow=True)
 
     def step(self, seg_end: float) -> None:
@@ -549,9 +563,16 @@ class _Integration:
             self.finish(status, message)
         elif disc.hinf_of(self.y, at(self.t)) <= 0.0:
             self.finish("failed", f"the plate reached the substrate (H_inf <= 0) at t = {self.t:.6g}")
-        elif self.options.adapt and self.stats["nremesh"] < MAX_REMESHES:
+        elif self.options.adapt and self.stats["nremesh"] - self.edge_moves < MAX_REMESHES:
+            old = disc.mesh
             if self.remesh(H=H, S=s_new):  # no event: y is the step's y_new
                 self.step0 = self.options.first_step  # the remapped state has a stiff layer
+                new = self.stepper.disc.mesh
+                if _grading(new) == _grading(old):  # only the edge refinement moved
+                    self.edge_moves += 1  # (they follow the edge as far as it goes: not capped)
+                if "edge" in (old.spec or {}) or "edge" in (new.spec or {}):
+                    floor = 100.0 * abs(np.spacing(t_new))  # (the integrator refuses < 10 spacings)
+                    self.step0 = max(self.step0, EDGE_RESTART * (t_new - t_old), floor)
 
     def remesh(self, **where) -> bool:
         """Move to the mesh :func:`_remeshed` proposes, if any; True if it did.  A transfer that
@@ -580,6 +601,11 @@ class _Integration:
         self.stepper.disc, self.y = new
         self.stats["nremesh"] += 1
         return True
+
+
+def _grading(mesh):
+    """The meniscus grading and neck refinements of a mesh: all of its spec but the edge's."""
+    return {k: v for k, v in (mesh.spec or {}).items() if k != "edge"}
 
 
 def _admissible(disc, y, at) -> bool:
