@@ -53,6 +53,13 @@ steps: the contact front crossing cells, ``elastocap.dynamics.solver``; no lever
 meets it at equal accuracy, ``touchdown_levers.py``), the 100 adhesive
 touchdowns (their adhered front, narrower than a cell, snaps cell by cell: ~15000 steps a run; README,
 "Known limitations") and the cold main job (numba compiles ~56 s of CPU of dynamics kernels).
+
+Since then the solver follows the outer adhered edge (``elastocap.dynamics.edge_remesh``): the
+adhesive touchdown's F(1e4) agrees on 320/640/1280 cells to 5e-4 (it moved by 10-13 %), at the same
+cost (1.57 s CPU a run; the inner edge of the adhered ring still crosses cells one by one, ~50 moves of
+the refinement cost 45-130 steps each): the map row stays unmet (101.8 s wall, load 1.4-3,
+``dynamics_map.py``).  The cold row's floor is the compile, ~75 s of CPU (``compile_cost.py``): on two
+cores no schedule brings a fresh clone's job below ~(75 + 51)/2 = 63 s.
 """
 
 from __future__ import annotations
