@@ -8,6 +8,7 @@ import pytest
 from elastocap.dynamics import Mesh, simulate
 from elastocap.dynamics.discretization import ControlValues, Discretization
 from elastocap.dynamics.force_control import LoadDiscretization, hinf_under_load, load_growth_rate, simulate_load
+from elastocap.physics import Physics
 from elastocap.statics import equilibria
 
 
@@ -178,3 +179,17 @@ def test_a_continued_sheet_run_hangs_its_load_as_that_sheet():
     assert direct.hinf[-1] == pytest.approx(routed.hinf[-1], rel=1e-9)
     membrane = simulate_load(100.0, load, 1.0, initial=held, physics=held.physics.replace(bending=0.0))
     assert abs(membrane.hinf[-1] / direct.hinf[-1] - 1) > 1e-4  # the physics matters: not the same run
+
+
+@pytest.mark.parametrize(
+    "physics",
+    [Physics(film=0.0, adhesion=1.0), Physics(film=0.5), Physics(film=1e-3, adhesion=1e6)],
+    ids=["sharp-with-adhesion", "film-too-thick", "adhesion-too-strong"],
+)
+def test_a_given_physics_the_dynamics_refuse_is_refused(physics):
+    """A ``physics`` handed to ``simulate_load`` is checked as ``simulate`` checks it: it ran (and
+    recorded, e.g. an adhesion the sharp model cannot carry) physics the dynamics refuse."""
+    with pytest.raises(ValueError, match="`(film|adhesion)`"):
+        simulate_load(100.0, 1.0, 1.0, hinf=5.0, mesh=20, physics=physics)
+    with pytest.raises(ValueError, match="`(film|adhesion)`"):
+        simulate(100.0, 5.0, 1.0, mesh=20, controls={"load": 1.0}, physics=physics)

@@ -146,7 +146,7 @@ def simulate_load(
         Detachment threshold on ``H_inf`` (default ``DEFAULT_STOP_FACTOR`` times the balancing
         ``H_inf`` at the start).
     physics : Physics, optional
-        Film, adhesion and sheet (:func:`elastocap.dynamics.simulate` passes the run's, validated).
+        Film, adhesion and sheet, checked as :func:`elastocap.dynamics.simulate` checks them.
         Default: a continued Result's own physics (a sheet's run goes on as that sheet, not as the
         paper's membrane), an Equilibrium's sheet physics, else the paper's model.
 
@@ -157,10 +157,9 @@ def simulate_load(
         ``"completed"``, ``"detached"``, ``"flooded"`` or ``"failed"`` (partial results kept).
     """
     wall0 = _time.perf_counter() if wall0 is None else wall0
-    if physics is None:
-        from .simulate import run_physics
+    from .simulate import run_physics
 
-        physics = run_physics(initial)
+    physics = run_physics(initial, physics)  # a given physics is checked too, as simulate() checks it
     t_end = check_t_end(t_end)
     options = SolverOptions() if options is None else options
     gamma_fn, load_fn = as_control("gamma", gamma), as_control("load", load)
