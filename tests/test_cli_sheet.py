@@ -69,3 +69,28 @@ def test_a_pinned_sheet_takes_a_poisson_ratio(capsys):
     out = json.loads(capsys.readouterr().out)
     ref = ec.equilibria(100.0, 8.0, physics=ec.Physics(bending=1e-3, edge="pinned", poisson_ratio=0.3))
     assert [e["force"] for e in out["equilibria"]] == pytest.approx([e.force for e in ref], rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["lab", "--preset", "experiment-1", "--no-dynamics", "--no-detach", "--edge", "pinned"],
+        ["lab", "--preset", "experiment-1", "--no-dynamics", "--no-detach", "--edge", "pinned", "--json"],
+        ["design", "--preset", "load-test", "--load", "1g", "--max-wait", "10min", "--edge", "pinned"],
+    ],
+    ids=["lab", "lab-json", "design"],
+)
+def test_the_system_options_refuse_a_pinned_membrane_as_equilibria_does(argv, capsys):
+    """``--edge pinned`` on the lab's membrane (its default sheet model) is refused in one line,
+    exit 2, as ``equilibria --edge pinned`` without ``--bending`` is: the lab solved the clamped
+    membrane and reported 'sheet membrane, pinned edge' (JSON ``"edge": "pinned"``)."""
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--edge pinned needs --sheet-model bending" in err[0]
+
+
+def test_the_lab_takes_a_pinned_bending_sheet(capsys):
+    argv = ["lab", "--preset", "experiment-1", "--no-dynamics", "--no-detach", "--json"]
+    assert main([*argv, "--edge", "pinned", "--sheet-model", "bending"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (out["system"]["edge"], out["system"]["sheet_model"]) == ("pinned", "bending")

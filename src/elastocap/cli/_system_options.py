@@ -14,7 +14,14 @@ from __future__ import annotations
 from ..lab.parameters import EDGES, FIELDS, SHEET_MODELS, SYSTEM_KEYS
 from ._common import _usage
 
-__all__ = ["add_system_options", "system_changes", "build_from_args", "option_of", "in_option_names"]
+__all__ = [
+    "add_system_options",
+    "system_changes",
+    "build_from_args",
+    "check_support",
+    "option_of",
+    "in_option_names",
+]
 
 #: an example of each field, for the help
 EXAMPLES = {
@@ -138,6 +145,21 @@ def build_from_args(args, *, what: str):
 
     preset = getattr(args, "preset", None)
     try:
-        return build_system(preset=preset, liquid=args.liquid, sheet=args.sheet, **system_changes(args))
+        system = build_system(preset=preset, liquid=args.liquid, sheet=args.sheet, **system_changes(args))
     except ValueError as exc:
         raise UsageError(f"{what}: {in_option_names(str(exc)).rstrip('.')}") from None
+    return check_support(system, args, what=what)
+
+
+def check_support(system, args, *, what: str):
+    """``system``, unless ``--edge pinned`` was given for a membrane (``UsageError``, exit 2): the
+    membrane carries no bending moment, so its pinned edge is the clamped one (as ``elastocap
+    equilibria --edge pinned`` without ``--bending`` is refused).  The Poisson ratio stays allowed:
+    it sets the sheet's bending stiffness ``B`` in the validity table even for the membrane."""
+    from . import UsageError
+
+    if args.edge == "pinned" and system.sheet_model == "membrane":
+        raise UsageError(
+            f"{what}: --edge pinned needs --sheet-model bending: a membrane (the default) has no bending moment to free"
+        )
+    return system

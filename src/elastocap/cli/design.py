@@ -122,7 +122,7 @@ def _base(args, fields):
         args.preset = "load-test"
     placeholder = {"volume": Q_(10.0, "uL"), "tension": Q_(1.0, "N/m"), "gap": Q_(1.0, "mm")}
     try:
-        return build_system(
+        system = build_system(
             preset=args.preset,
             liquid=args.liquid,
             sheet=args.sheet,
@@ -130,6 +130,9 @@ def _base(args, fields):
         )
     except ValueError as exc:
         raise _option_error(str(exc)) from None
+    from ._system_options import check_support
+
+    return check_support(system, args, what="design")
 
 
 def run(args) -> int:
