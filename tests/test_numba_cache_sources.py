@@ -144,3 +144,33 @@ def test_a_missing_or_unreadable_source_changes_the_stamp_and_raises_nothing(tmp
     assert missing != whole
     (copy / "dynamics" / "mesh.py").mkdir()  # stat works, open fails
     assert kernel_sources_stamp() != whole
+
+
+def test_a_kernel_compiled_after_an_edit_in_a_running_process_is_not_saved(tmp_path, monkeypatch):
+    """A process that has kernel modules in memory, then (after a ``git pull``) imports another: its
+    kernel inlines the old callees in memory but was saved under the new sources' stamp, and the next
+    process loaded that mix as fresh.  It is compiled and run, but not written to the cache."""
+    from elastocap._numba_cache import has_fresh_entry
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    copy = tmp_path / "package"
+    for name in KERNEL_SOURCES:
+        (copy / name).parent.mkdir(parents=True, exist_ok=True)
+        (copy / name).write_bytes((PACKAGE / name).read_bytes())
+    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+
+    def fresh():
+        ns = {"kernel": njit(cache=True)(_twice)}
+        recover_damaged_entries(ns)
+        return ns["kernel"]
+
+    before = fresh()  # the process's modules, as imported (the copy has the package's sources)
+    assert before(2.0) == 4.0 and has_fresh_entry(before)
+    callee = copy / "dynamics" / "newton_kernel.py"
+    callee.write_text(callee.read_text() + "\n# a git pull while the process runs\n")
+    after = fresh()  # a module imported after the edit
+    assert after(2.0) == 4.0 and sum(after.stats.cache_misses.values()) == 1
+    assert not has_fresh_entry(after)  # nothing saved under the new stamp
+    monkeypatch.setattr(_numba_cache, "_PROCESS", {})  # a new process: stamps the edited sources first
+    new_process = fresh()
+    assert new_process(2.0) == 4.0 and has_fresh_entry(new_process)

@@ -19,7 +19,10 @@ and constants of ``bdf``, so after an edit of a callee alone (a ``git pull`` int
 numba loaded the *stale* compiled step -- tests passed on the old code.  :func:`kernel_sources_stamp`
 hashes :data:`KERNEL_SOURCES` (every module that imports numba and the package modules those import
 from; a test checks the list against the source tree), and a change to any of them makes every
-cached kernel of the package compile again (~75 s of CPU for all of them, measured cold).
+cached kernel of the package compile again (~75 s of CPU for all of them, measured cold).  A process
+writes an entry only while the sources are still those it first stamped: a kernel module imported after
+an edit (lazily, by a process that has run since before a ``git pull``) compiles the new file against
+the old callees already in memory, and that mix saved under the new stamp was loaded as fresh.
 """
 
 from __future__ import annotations
@@ -76,6 +79,8 @@ KERNEL_SOURCES = (
     "statics/structure.py",
 )
 _PACKAGE = os.path.dirname(os.path.abspath(__file__))
+#: ``{"stamp": ...}``: the kernel sources' stamp when this process first keyed a kernel on them
+_PROCESS: dict = {}
 
 
 @functools.lru_cache(maxsize=4)
@@ -115,7 +120,9 @@ class RecoveringCache(FunctionCache):
     def __init__(self, py_func):
         super().__init__(py_func)
         own = self._cache_file._source_stamp  # numba's: the hash of the kernel's own file
-        self._cache_file._source_stamp = (own, kernel_sources_stamp())
+        stamp = kernel_sources_stamp()
+        _PROCESS.setdefault("stamp", stamp)
+        self._cache_file._source_stamp = (own, stamp)
 
     def load_overload(self, sig, target_context):
         try:
@@ -125,6 +132,8 @@ class RecoveringCache(FunctionCache):
             return None
 
     def save_overload(self, sig, data):
+        if not self._sources_unchanged():
+            return  # compiled from sources of two moments (module docstring): kept in this process only
         try:
             super().save_overload(sig, data)
         except Exception as exc:  # noqa: BLE001 - e.g. an index damaged again meanwhile
@@ -136,6 +145,11 @@ class RecoveringCache(FunctionCache):
                 CacheRecoveryWarning,
                 stacklevel=2,
             )
+
+    def _sources_unchanged(self) -> bool:
+        """Whether this kernel's stamp is the one this process first took, and still the sources'."""
+        stamp = self._cache_file._source_stamp[1]
+        return stamp == _PROCESS.get("stamp") == kernel_sources_stamp()
 
     def _files(self):
         base = os.path.join(self.cache_path, self._impl.filename_base)
