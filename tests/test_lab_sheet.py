@@ -259,3 +259,18 @@ def test_the_table_shows_a_finding_as_agreement_or_disagreement():
     ]
     page = render_html(report)
     assert "DISAGREEMENT" in page and "agreement</span>" in page and page.count("(experiment; a finding)") == 2
+
+
+def test_the_map_claim_names_a_region_a_failed_run_leaves_undecided():
+    """The paper's map (80 cells) has a failed load step (W = 2, 5 nm, 4 s, 0.03 Pa s: 'failed', no
+    longer 'attached'); the table said '1 regions undecided (a run failed)' without saying where."""
+    from elastocap.paperdata.claims import CLAIMS
+
+    claim = next(c for c in CLAIMS if c.text.startswith("Adhesion test mapped"))
+    one = _map_numbers([]) | {"undecided": [(2.0, 5.0, 0.03)], "outcomes": {"detached": 15, "failed": 1}}
+    text = claim.phrased(one)
+    assert "; 1 region undecided, a deciding run failed: W = 2, film 5 nm, μ = 0.03 Pa s." in text
+    assert "1 failed" in text and not claim.agrees(one)
+    two = one | {"undecided": [(2.0, 5.0, 0.03), (2.0, 5.0, 0.15)]}
+    assert "; 2 regions undecided, a deciding run failed: W = 2, film 5 nm, μ = 0.03 Pa s; W = 2" in claim.phrased(two)
+    assert "undecided" not in claim.phrased(_map_numbers([]))

@@ -336,7 +336,13 @@ def _map_text(n: dict) -> str:
         f"(√(B/T) = {n['bending_length'] * 1e3:.3f} mm; sec:concl: in practice the adhesion fails by peeling "
         "from one edge), not sized by this model"
     )
-    undecided = f"; {len(n['undecided'])} regions undecided (a run failed)" if n["undecided"] else ""
+    k = len(n["undecided"])
+    undecided = (
+        f"; {k} region{'s' if k > 1 else ''} undecided, a deciding run failed: "
+        + "; ".join(f"W = {w:g}, film {f:g} nm, μ = {m:g} Pa s" for w, f, m in n["undecided"])
+        if k
+        else ""
+    )
     return f"{found}{undecided}. {lacks}"
 
 
