@@ -72,6 +72,52 @@ def test_a_result_that_cannot_be_gathered_is_run_again_not_swapped_with_another(
     assert run.n_run == 4 and run.n_failed == 0
 
 
+def test_a_batch_cancelled_while_run_alone_is_run_again_not_failed(tmp_path, inprocess_client):
+    """dask cancels every future when it loses the scheduler, also on a reconnect to a restarted one:
+    the batches in flight then became suspects, and the one being run alone when it happened again was
+    recorded as failed ("batch lost: result cancelled"), though none of its points had failed and a
+    resume skips it.  A cancelled batch is run again."""
+    client = inprocess_client
+    spec = SweepSpec("selftest", axes={"x": [1.0, 2.0, 3.0]}, fixed={"sleep": 0.5})
+    with SweepStore.create(tmp_path / "s", spec) as st:
+        run = engine._Run(st, engine._Plan(st, False, 1), Connection(client, 1, 0.0))
+        run.suspects.extend(run.batches)  # as if lost with others in flight: each to be run alone
+        run.submit()
+        ((bid, _, fut),) = run.inflight.values()
+        assert bid in run.alone
+        fut.cancel()  # what losing the scheduler does to it
+        run.collect(timeout=30)
+        assert not run.parts and len(run.suspects) == 3 and not run.inflight
+        run.loop(None, InterruptFlag())
+    ds = load_sweep(tmp_path / "s")
+    assert ds.attrs["n_ok"] == 3 and ds.attrs["n_failed"] == 0 and ds.attrs["n_pending"] == 0
+    assert sorted(_recorded(tmp_path / "s").values()) == [1, 1, 1]
+
+
+def test_suspects_left_when_the_cluster_is_gone_end_the_sweep_pending(tmp_path, inprocess_client):
+    """Batches waiting to be run alone, none in flight, and the client closed (dask gave up on the
+    scheduler between collecting the cancelled batches and submitting the next): nothing could be
+    submitted and nothing was waited on, so the loop spun at full CPU for ever.  It stops, one warning,
+    the suspects pending."""
+    import threading
+    import warnings
+
+    spec = SweepSpec("selftest", axes={"x": [1.0, 2.0]})
+    with SweepStore.create(tmp_path / "s", spec) as st:
+        conn = Connection(inprocess_client, 1, 0.0, dead=lambda: True, gone="the scheduler is lost")
+        run = engine._Run(st, engine._Plan(st, False, 1), conn)
+        run.suspects.extend(run.batches)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            loop = threading.Thread(target=run.loop, args=(None, InterruptFlag()), daemon=True)
+            loop.start()
+            loop.join(20)
+        assert not loop.is_alive(), "the loop spun with suspects and a dead cluster"
+    said = [str(w.message) for w in caught if "sweep stopped" in str(w.message)]
+    assert len(said) == 1 and "the scheduler is lost; the 2 points" in said[0]
+    assert load_sweep(tmp_path / "s").attrs["n_pending"] == 2
+
+
 CRASHING_SWEEP = """
 import sys
 import dask

@@ -16,7 +16,8 @@ other points of its batch and the sweep go on.  A batch lost as a whole (a worke
 is run once more on its own, with nothing else in flight: dask assigns a few tasks to a
 worker ahead of time, and a dying worker takes those with it, as well as finished results it
 still held when the driver came to gather them.  Only a batch lost again alone records all
-its points as failed (:meth:`_Run.collect`).  These errors live in the store: dask's own log
+its points as failed (:meth:`_Run.collect`); one cancelled (dask cancels every future when it
+loses the scheduler) is run again.  These errors live in the store: dask's own log
 lines about them are silenced.  Ctrl-C commits what has finished, abandons the cluster and ends the sweep
 at once (``KeyboardInterrupt``); resuming continues from there.
 
@@ -504,6 +505,7 @@ class _Run:
         self.shown_skipped = 0
         self.suspects: list = []  # batches lost with others in flight, to be run again alone
         self.alone: set = set()  # batch ids run (or running) alone
+        self.alone_runs = 0
 
     def submit(self) -> None:
         """Fill the window with new batches; once none is left, run the suspects one at a time
@@ -518,7 +520,8 @@ class _Run:
         if not self.inflight and self.suspects:
             bid, chunk = self.suspects.pop(0)
             self.alone.add(bid)
-            self._submit(bid, chunk, key=f"elastocap-sweep-{bid}-alone")
+            self.alone_runs += 1  # a fresh key each time: a cancelled run alone is run again
+            self._submit(bid, chunk, key=f"elastocap-sweep-{bid}-alone-{self.alone_runs}")
 
     def _submit(self, bid, chunk, key: str) -> None:
         task, fixed = self.plan.task, self.st.spec.fixed
@@ -543,9 +546,11 @@ class _Run:
         by_key = _gathered([f for f in got if f.status == "finished"])
         for fut in got:
             bid, chunk, _ = self.inflight.pop(fut.key)
-            if fut.key not in by_key and bid not in self.alone:
+            if fut.key not in by_key and (bid not in self.alone or fut.status == "cancelled"):
                 # erred (maybe only queued on the worker that died) or finished and then lost
-                # with that worker's memory before it was gathered: run it again alone
+                # with that worker's memory before it was gathered: run it again alone; and cancelled
+                # (dask cancels every future when it loses the scheduler, also a batch's run alone:
+                # recorded as failed, "batch lost: result cancelled", before a restarted scheduler)
                 self.suspects.append((bid, chunk))
             else:
                 self.parts.append(by_key[fut.key] if fut.key in by_key else _lost(chunk, fut))
@@ -601,6 +606,9 @@ class _Run:
                 if self._cluster_dead():
                     self._abandon_dead_cluster()
                     break
+            elif self.suspects and self.dead():  # nothing to wait on, nothing can be submitted: it spun
+                self._abandon_dead_cluster()
+                break
             self.submit()
             if self.due():
                 self.commit(bar)
