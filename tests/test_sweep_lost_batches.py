@@ -94,6 +94,24 @@ def test_a_batch_cancelled_while_run_alone_is_run_again_not_failed(tmp_path, inp
     assert sorted(_recorded(tmp_path / "s").values()) == [1, 1, 1]
 
 
+def test_a_batch_cancelled_alone_again_and_again_is_recorded_failed_in_the_end(tmp_path, inprocess_client):
+    """A cluster that cancels a batch every time it runs alone does not keep the sweep for ever: after
+    :data:`engine.CANCELLED_RERUNS` reruns its points are recorded as lost."""
+    spec = SweepSpec("selftest", axes={"x": [1.0]}, fixed={"sleep": 0.5})
+    with SweepStore.create(tmp_path / "s", spec) as st:
+        run = engine._Run(st, engine._Plan(st, False, 1), Connection(inprocess_client, 1, 0.0))
+        run.suspects.extend(run.batches)
+        for _ in range(engine.CANCELLED_RERUNS + 1):
+            run.submit()
+            ((_, _, fut),) = run.inflight.values()
+            fut.cancel()
+            run.collect(timeout=30)
+        assert not run.inflight and not run.suspects and len(run.parts) == 1
+        run.commit()
+    ds = load_sweep(tmp_path / "s")
+    assert list(ds.status.values) == ["failed"] and ds.error.values[0] == "batch lost: result cancelled"
+
+
 def test_suspects_left_when_the_cluster_is_gone_end_the_sweep_pending(tmp_path, inprocess_client):
     """Batches waiting to be run alone, none in flight, and the client closed (dask gave up on the
     scheduler between collecting the cancelled batches and submitting the next): nothing could be

@@ -85,6 +85,9 @@ DEAD_CHECK_SECONDS = 1.0
 #: a remote cluster without any worker for this long, with points waiting: the sweep says, once, that
 #: it waits for workers (it goes on when they join; Ctrl-C stops it, to be resumed)
 NO_WORKERS_WARN_SECONDS = 60.0
+#: a batch cancelled while run alone (dask cancels every future when it loses the scheduler) is run
+#: again up to this many times before its points are recorded as failed ("batch lost")
+CANCELLED_RERUNS = 3
 
 
 @dataclass(frozen=True)
@@ -506,6 +509,7 @@ class _Run:
         self.suspects: list = []  # batches lost with others in flight, to be run again alone
         self.alone: set = set()  # batch ids run (or running) alone
         self.alone_runs = 0
+        self.cancelled_alone: dict = {}  # batch id: times it was cancelled while run alone
 
     def submit(self) -> None:
         """Fill the window with new batches; once none is left, run the suspects one at a time
@@ -546,7 +550,10 @@ class _Run:
         by_key = _gathered([f for f in got if f.status == "finished"])
         for fut in got:
             bid, chunk, _ = self.inflight.pop(fut.key)
-            if fut.key not in by_key and (bid not in self.alone or fut.status == "cancelled"):
+            cancelled = fut.status == "cancelled" and self.cancelled_alone.get(bid, 0) < CANCELLED_RERUNS
+            if cancelled and bid in self.alone:
+                self.cancelled_alone[bid] = self.cancelled_alone.get(bid, 0) + 1
+            if fut.key not in by_key and (bid not in self.alone or cancelled):
                 # erred (maybe only queued on the worker that died) or finished and then lost
                 # with that worker's memory before it was gathered: run it again alone; and cancelled
                 # (dask cancels every future when it loses the scheduler, also a batch's run alone:
