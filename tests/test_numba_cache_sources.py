@@ -174,3 +174,47 @@ def test_a_kernel_compiled_after_an_edit_in_a_running_process_is_not_saved(tmp_p
     monkeypatch.setattr(_numba_cache, "_PROCESS", {})  # a new process: stamps the edited sources first
     new_process = fresh()
     assert new_process(2.0) == 4.0 and has_fresh_entry(new_process)
+
+
+STALE_MODULE = """
+from numba import njit
+
+from elastocap._numba_cache import recover_damaged_entries
+
+
+@njit(cache=True)
+def kernel(x):
+    return {factor} * x
+
+
+recover_damaged_entries(globals())
+"""
+
+
+def test_a_writer_stopped_between_index_and_data_leaves_no_stale_code(tmp_path, monkeypatch):
+    """numba writes a new entry's index before its data and reuses a stale index's data file names:
+    a process stopped between the two (killed, or another one loading in between) left the fresh index
+    naming the old compiled code, and every later process ran the old kernel.  The stale data files
+    are removed first, so the index names nothing or the new code."""
+    import importlib.util
+    import os
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    source = tmp_path / "stale_kernel_module.py"
+
+    def load(factor, mtime):
+        source.write_text(STALE_MODULE.format(factor=factor))
+        os.utime(source, ns=(mtime, mtime))
+        spec = importlib.util.spec_from_file_location("stale_kernel_module", source)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module.kernel
+
+    assert load("2.0", 10**18)(1.0) == 2.0  # compiled and saved
+    edited = load("3.0", 2 * 10**18)  # the edit (a new process); its data file is never written:
+    monkeypatch.setattr(type(edited._cache._cache_file), "_save_data", lambda self, name, data: None)
+    assert edited(1.0) == 3.0
+    monkeypatch.undo()
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    later = load("3.0", 2 * 10**18)
+    assert later(1.0) == 3.0  # the old kernel (2.0) was loaded here

@@ -135,6 +135,7 @@ class RecoveringCache(FunctionCache):
         if not self._sources_unchanged():
             return  # compiled from sources of two moments (module docstring): kept in this process only
         try:
+            self._drop_stale_data()
             super().save_overload(sig, data)
         except Exception as exc:  # noqa: BLE001 - e.g. an index damaged again meanwhile
             self.disable()
@@ -150,6 +151,18 @@ class RecoveringCache(FunctionCache):
         """Whether this kernel's stamp is the one this process first took, and still the sources'."""
         stamp = self._cache_file._source_stamp[1]
         return stamp == _PROCESS.get("stamp") == kernel_sources_stamp()
+
+    def _drop_stale_data(self) -> None:
+        """Remove the data files of a stale index before the new entry is written.  numba writes the
+        index first and reuses the data file names of a stale index (``.1.nbc`` ...): a process stopped
+        between the two writes (or one loading in between) left the fresh index naming the *old*
+        compiled code, loaded as fresh by every later process."""
+        if os.path.exists(self._files()[0]) and not has_fresh_entry_of(self):
+            for path in self._files()[1:]:
+                try:
+                    os.unlink(path)
+                except OSError:  # gone already (another process), or read-only: numba overwrites it
+                    pass
 
     def _files(self):
         base = os.path.join(self.cache_path, self._impl.filename_base)
@@ -195,7 +208,12 @@ def has_fresh_entry(dispatcher) -> bool:
     """Whether numba's disk cache holds an entry of ``dispatcher`` compiled from the present source
     (its index exists, is readable and carries the present stamp); False for a stale, damaged or
     missing index."""
+    return has_fresh_entry_of(dispatcher._cache)
+
+
+def has_fresh_entry_of(cache) -> bool:
+    """:func:`has_fresh_entry` of a dispatcher's ``cache``."""
     try:
-        return bool(dispatcher._cache._cache_file._load_index())
+        return bool(cache._cache_file._load_index())
     except Exception:  # noqa: BLE001 - a damaged index: no fresh entry
         return False
