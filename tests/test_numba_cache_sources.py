@@ -144,3 +144,77 @@ def test_a_missing_or_unreadable_source_changes_the_stamp_and_raises_nothing(tmp
     assert missing != whole
     (copy / "dynamics" / "mesh.py").mkdir()  # stat works, open fails
     assert kernel_sources_stamp() != whole
+
+
+def test_a_kernel_compiled_after_an_edit_in_a_running_process_is_not_saved(tmp_path, monkeypatch):
+    """A process that has kernel modules in memory, then (after a ``git pull``) imports another: its
+    kernel inlines the old callees in memory but was saved under the new sources' stamp, and the next
+    process loaded that mix as fresh.  It is compiled and run, but not written to the cache."""
+    from elastocap._numba_cache import has_fresh_entry
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    copy = tmp_path / "package"
+    for name in KERNEL_SOURCES:
+        (copy / name).parent.mkdir(parents=True, exist_ok=True)
+        (copy / name).write_bytes((PACKAGE / name).read_bytes())
+    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+
+    def fresh():
+        ns = {"kernel": njit(cache=True)(_twice)}
+        recover_damaged_entries(ns)
+        return ns["kernel"]
+
+    before = fresh()  # the process's modules, as imported (the copy has the package's sources)
+    assert before(2.0) == 4.0 and has_fresh_entry(before)
+    callee = copy / "dynamics" / "newton_kernel.py"
+    callee.write_text(callee.read_text() + "\n# a git pull while the process runs\n")
+    after = fresh()  # a module imported after the edit
+    assert after(2.0) == 4.0 and sum(after.stats.cache_misses.values()) == 1
+    assert not has_fresh_entry(after)  # nothing saved under the new stamp
+    monkeypatch.setattr(_numba_cache, "_PROCESS", {})  # a new process: stamps the edited sources first
+    new_process = fresh()
+    assert new_process(2.0) == 4.0 and has_fresh_entry(new_process)
+
+
+STALE_MODULE = """
+from numba import njit
+
+from elastocap._numba_cache import recover_damaged_entries
+
+
+@njit(cache=True)
+def kernel(x):
+    return {factor} * x
+
+
+recover_damaged_entries(globals())
+"""
+
+
+def test_a_writer_stopped_between_index_and_data_leaves_no_stale_code(tmp_path, monkeypatch):
+    """numba writes a new entry's index before its data and reuses a stale index's data file names:
+    a process stopped between the two (killed, or another one loading in between) left the fresh index
+    naming the old compiled code, and every later process ran the old kernel.  The stale data files
+    are removed first, so the index names nothing or the new code."""
+    import importlib.util
+    import os
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    source = tmp_path / "stale_kernel_module.py"
+
+    def load(factor, mtime):
+        source.write_text(STALE_MODULE.format(factor=factor))
+        os.utime(source, ns=(mtime, mtime))
+        spec = importlib.util.spec_from_file_location("stale_kernel_module", source)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module.kernel
+
+    assert load("2.0", 10**18)(1.0) == 2.0  # compiled and saved
+    edited = load("3.0", 2 * 10**18)  # the edit (a new process); its data file is never written:
+    monkeypatch.setattr(type(edited._cache._cache_file), "_save_data", lambda self, name, data: None)
+    assert edited(1.0) == 3.0
+    monkeypatch.undo()
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
+    later = load("3.0", 2 * 10**18)
+    assert later(1.0) == 3.0  # the old kernel (2.0) was loaded here
