@@ -225,3 +225,46 @@ def test_a_local_cluster_that_lost_every_worker_for_good_ends_the_sweep_with_the
     assert sorted(_recorded(store).values()) == [1] * 7
     ds = load_sweep(store)
     assert list(ds.status.values) == ["failed"] + ["ok"] * 6 and ds.attrs["n_pending"] == 0
+
+
+def test_an_abandoned_fetch_is_not_logged_after_the_sweep():
+    """asyncio logs "Task exception was never retrieved" for the result fetch dask abandoned when it
+    garbage-collects the task -- possibly after the sweep restored the log levels; only that record
+    is dropped (CI saw the dead-cluster sweep print it after its one warning line)."""
+    import asyncio
+    import gc
+    import logging
+
+    from distributed.client import AllExit
+
+    from elastocap.sweep.cluster import quiet_dask
+
+    with quiet_dask():
+        pass  # installs the filter for the process
+    records = []
+
+    class Keep(logging.Handler):
+        def emit(self, record):
+            records.append(record)
+
+    handler = Keep()
+    log = logging.getLogger("asyncio")
+    level = log.level
+    log.setLevel(logging.DEBUG)  # an earlier test's interrupted sweep leaves it silenced on purpose
+    log.addHandler(handler)
+    try:
+        for exc in (AllExit(), ValueError("kept")):
+            loop = asyncio.new_event_loop()
+
+            async def fail(exc=exc):
+                raise exc
+
+            task = loop.create_task(fail())
+            loop.run_until_complete(asyncio.sleep(0))
+            loop.close()
+            del task
+            gc.collect()
+    finally:
+        log.removeHandler(handler)
+        log.setLevel(level)
+    assert [type(r.exc_info[1]).__name__ for r in records if r.exc_info] == ["ValueError"]

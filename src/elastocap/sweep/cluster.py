@@ -76,6 +76,22 @@ class Connection:
     gone: str = "every worker of the local cluster is gone for good (dask closed them after they kept dying)"
 
 
+class _AbandonedFetchFilter(logging.Filter):
+    """Drops asyncio's "Task exception was never retrieved" for a result fetch that dask abandoned
+    (``distributed.client.AllExit``): asyncio logs it when the task is garbage-collected, which may be
+    after :func:`quiet_dask` has restored the log levels (while the client closes), so the sweep's one
+    warning line came with a 6-line traceback, 1 run in ~5 on a loaded machine.  Only that record."""
+
+    def filter(self, record: logging.LogRecord) -> bool:
+        exc = record.exc_info[1] if record.exc_info else None
+        return not (
+            exc is not None and type(exc).__name__ == "AllExit" and type(exc).__module__.startswith("distributed")
+        )
+
+
+_ABANDONED_FETCH = _AbandonedFetchFilter()
+
+
 @contextlib.contextmanager
 def quiet_dask():
     """Silence the driver's dask loggers (the scheduler of a local cluster runs here), and asyncio's,
@@ -87,6 +103,8 @@ def quiet_dask():
         for name, logger in list(logging.root.manager.loggerDict.items())
         if name.startswith("distributed.") and isinstance(logger, logging.Logger) and logger.level != logging.NOTSET
     ]
+    if _ABANDONED_FETCH not in logging.getLogger("asyncio").filters:
+        logging.getLogger("asyncio").addFilter(_ABANDONED_FETCH)  # for the process: see the filter
     levels = [logger.level for logger in loggers]
     for logger in loggers:
         logger.setLevel(CLUSTER_LOG_LEVEL)
