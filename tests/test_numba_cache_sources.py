@@ -60,6 +60,16 @@ def _compiled_sources() -> set[str]:
     return {p.relative_to(PACKAGE.resolve()).as_posix() for p in seen}
 
 
+def _sources_copy(tmp_path, monkeypatch) -> Path:
+    """A copy of the kernel sources that :func:`kernel_sources_stamp` reads instead of the package's."""
+    copy = tmp_path / "package"
+    for name in KERNEL_SOURCES:
+        (copy / name).parent.mkdir(parents=True, exist_ok=True)
+        (copy / name).write_bytes((PACKAGE / name).read_bytes())
+    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+    return copy
+
+
 def test_the_stamp_covers_every_module_compiled_into_a_kernel():
     assert set(KERNEL_SOURCES) == _compiled_sources()
     assert {"dynamics/bdf_kernel.py", "dynamics/newton_kernel.py", "dynamics/bending_step.py"} <= set(KERNEL_SOURCES)
@@ -69,11 +79,7 @@ def test_an_edit_of_another_kernel_module_makes_a_cached_kernel_stale(tmp_path, 
     """A kernel cached under one stamp of the package's kernel sources is compiled again, not loaded,
     once any of those sources changes (here: a copy of the sources, one file edited)."""
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
-    copy = tmp_path / "package"
-    for name in KERNEL_SOURCES:
-        (copy / name).parent.mkdir(parents=True, exist_ok=True)
-        (copy / name).write_bytes((PACKAGE / name).read_bytes())
-    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+    copy = _sources_copy(tmp_path, monkeypatch)
 
     def fresh():
         ns = {"kernel": njit(cache=True)(_twice)}
@@ -133,11 +139,7 @@ def test_a_stale_entry_is_not_a_fresh_one(tmp_path, monkeypatch):
 
 
 def test_a_missing_or_unreadable_source_changes_the_stamp_and_raises_nothing(tmp_path, monkeypatch):
-    copy = tmp_path / "package"
-    for name in KERNEL_SOURCES:
-        (copy / name).parent.mkdir(parents=True, exist_ok=True)
-        (copy / name).write_bytes((PACKAGE / name).read_bytes())
-    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+    copy = _sources_copy(tmp_path, monkeypatch)
     whole = kernel_sources_stamp()
     (copy / "dynamics" / "mesh.py").unlink()
     missing = kernel_sources_stamp()
@@ -153,11 +155,7 @@ def test_a_kernel_compiled_after_an_edit_in_a_running_process_is_not_saved(tmp_p
     from elastocap._numba_cache import has_fresh_entry
 
     monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "cache"))
-    copy = tmp_path / "package"
-    for name in KERNEL_SOURCES:
-        (copy / name).parent.mkdir(parents=True, exist_ok=True)
-        (copy / name).write_bytes((PACKAGE / name).read_bytes())
-    monkeypatch.setattr(_numba_cache, "_PACKAGE", str(copy))
+    copy = _sources_copy(tmp_path, monkeypatch)
 
     def fresh():
         ns = {"kernel": njit(cache=True)(_twice)}
