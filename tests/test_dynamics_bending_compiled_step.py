@@ -8,6 +8,7 @@ Python BDF step with the Python Newton loop.
 import numpy as np
 import pytest
 from test_dynamics_bending_scheme import MODELS, closures
+from test_dynamics_compiled_step import newton_both_ways
 from test_dynamics_scheme import random_state
 
 from elastocap.dynamics import Mesh, Ramp, simulate
@@ -18,9 +19,6 @@ from elastocap.dynamics.bending_step import sheet_factor, sheet_rates, sheet_sol
 from elastocap.dynamics.discretization import COMPLEX_STEP, ControlValues
 from elastocap.dynamics.force_control import simulate_load
 from elastocap.physics import Physics
-
-#: error weights of the Newton test (relative to the magnitude of the state)
-SCALE = 1e-6
 
 
 def _python_jacobian(disc, y, at):
@@ -100,30 +98,6 @@ def test_a_singular_newton_matrix_is_refused_by_the_compiled_factor():
     assert not sheet_factor(jac, 0.5, lu)
 
 
-def _newton_both_ways(disc, at, y, c):
-    """One simplified-Newton solve of ``y - c f(y) = y - 0`` by the compiled and the Python loop."""
-    jac = disc.jacobian(y, at)
-    results = []
-    for compiled in (True, False):
-        bdf = BDF(
-            lambda t, v: disc.rhs(v, at),
-            lambda t, v: jac,
-            0.0,
-            y,
-            1.0,
-            rtol=1e-6,
-            atol=1e-9,
-            first_step=c,
-            factor=disc.newton_factor,
-            newton=(lambda t, *a: disc.newton_iteration(at, *a)) if compiled else None,
-        )
-        lu = bdf._factor(c)
-        assert type(lu) is BendingFactor
-        scale = SCALE * (1e-3 + disc.error_magnitude(y, at))
-        results.append(bdf._newton(0.0, y, c, np.zeros_like(y), lu, scale, 14) + (bdf.nniter,))
-    return results
-
-
 @pytest.mark.parametrize("load", [False, True], ids=["gap", "load"])
 @pytest.mark.parametrize("c", [1e-4, 1e-3])
 def test_compiled_newton_iteration_is_the_python_iteration(load, c):
@@ -139,7 +113,7 @@ def test_compiled_newton_iteration_is_the_python_iteration(load, c):
         disc = BendingDiscretization(run.mesh, 30.0, physics)
         at = ControlValues(30.0, 3.0)
     y = disc.state(ControlValues(30.0, 3.0), deflection=run.deflection[-1], hinf=3.0)
-    (ok_c, k_c, y_c, d_c, n_c), (ok_p, k_p, y_p, d_p, n_p) = _newton_both_ways(disc, at, y, c)
+    (ok_c, k_c, y_c, d_c, n_c), (ok_p, k_p, y_p, d_p, n_p) = newton_both_ways(disc, at, y, c, BendingFactor)
     assert ok_c and ok_p and k_c == k_p == n_c == n_p and k_c >= 2
     assert np.allclose(y_c, y_p, rtol=1e-12, atol=1e-13 * np.max(np.abs(y_p)))
     assert np.allclose(d_c, d_p, rtol=1e-8, atol=1e-13 * np.max(np.abs(y_p)))

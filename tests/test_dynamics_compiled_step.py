@@ -61,8 +61,9 @@ def test_error_magnitude_kernel_is_the_numpy_expression_and_propagates_nan():
     assert np.all(np.isnan(out))
 
 
-def _newton_both_ways(disc, at, y, c):
-    """One simplified-Newton solve of ``y - c f(y) = y_p - psi`` by the compiled and the Python loop."""
+def newton_both_ways(disc, at, y, c, factor_type=None):
+    """One simplified-Newton solve of ``y - c f(y) = y_p - psi`` by the compiled and the Python loop
+    (also the sheet's: ``factor_type`` is then the factor both loops must get)."""
     jac = disc.jacobian(y, at)
     results = []
     for compiled in (True, False):
@@ -79,6 +80,7 @@ def _newton_both_ways(disc, at, y, c):
             newton=(lambda t, *a: disc.newton_iteration(at, *a)) if compiled else None,
         )
         lu = bdf._factor(c)
+        assert factor_type is None or type(lu) is factor_type
         psi = np.zeros_like(y)  # a backward-Euler step of size c from y
         scale = SCALE * (1e-3 + disc.error_magnitude(y, at))
         results.append(bdf._newton(0.0, y, c, psi, lu, scale, 14) + (bdf.nniter,))
@@ -94,7 +96,7 @@ def test_compiled_newton_iteration_is_the_python_iteration(model, c):
     disc = Discretization(run.mesh, 30.0, model)
     at = ControlValues(30.0, 3.0)
     y = disc.state(at, deflection=run.deflection[-1], hinf=3.0)
-    (ok_c, k_c, y_c, d_c, n_c), (ok_p, k_p, y_p, d_p, n_p) = _newton_both_ways(disc, at, y, c)
+    (ok_c, k_c, y_c, d_c, n_c), (ok_p, k_p, y_p, d_p, n_p) = newton_both_ways(disc, at, y, c)
     assert ok_c and ok_p and k_c == k_p == n_c == n_p and k_c >= 2
     assert np.allclose(y_c, y_p, rtol=1e-12, atol=1e-13 * np.max(np.abs(y_p)))
     assert np.allclose(d_c, d_p, rtol=1e-9, atol=1e-12 * np.max(np.abs(d_p)))
