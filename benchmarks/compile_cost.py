@@ -31,8 +31,9 @@ one repeat, so +-10 %)::
     0    28.6 s             4.47 s (and the kernels cannot be cached)
 
 So a fresh clone compiles ~75 s of CPU (dynamics 47, statics 27, plus the grid's ~7 s inside the
-regime map's run) before its warm ~51 s of work: on two cores the cold main job cannot finish below
-~(75 + 51)/2 = 63 s, whatever the scheduling -- the measured cold jobs take 63-72 s.  The time is
+regime map's run) before its warm ~45 s of work (a fresh clone at 21:05, README): on two cores the cold
+main job cannot finish below ~(75 + 45)/2 = 60 s, whatever the scheduling -- the measured cold jobs
+take 62-72 s.  The time is
 spread over ~110 jitted functions (the largest, ``bdf_step``, 3 s of its own; the LLVM lock holds
 31 of the dynamics' 45 s), so no single kernel is the lever; OPT = 1 would save ~16 % of the
 dynamics' compile for ~3 % of run time, and numba reads the level once per process for all of its

@@ -59,7 +59,7 @@ adhesive touchdown's F(1e4) agrees on 320/640/1280 cells to 5e-4 (it moved by 10
 cost (1.57 s CPU a run; the inner edge of the adhered ring still crosses cells one by one, ~50 moves of
 the refinement cost 45-130 steps each): the map row stays unmet (101.8 s wall, load 1.4-3,
 ``dynamics_map.py``).  The cold row's floor is the compile, ~75 s of CPU (``compile_cost.py``): on two
-cores no schedule brings a fresh clone's job below ~(75 + 51)/2 = 63 s.  A fresh ``git clone`` at
+cores no schedule brings a fresh clone's job below ~(75 + 45)/2 = 60 s (45 s: the warm job's CPU below).  A fresh ``git clone`` at
 21:05 (load 1.0, the README's command): 62.1 s cold (114 s CPU), 24.2 s and 24.4 s warm (45 s CPU).
 """
 
