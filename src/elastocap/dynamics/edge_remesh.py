@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from .mesh import Mesh, _necks
+from .mesh import Mesh, _necks, bump_factor
 
 __all__ = [
     "adhered_edge",
@@ -132,16 +132,10 @@ def _bump_factor(mesh: Mesh, x0: float, w0: float, target: float) -> float | Non
     half of the cells."""
     spec = mesh.spec or {}
     ref, width = float(spec.get("refinement", 3.0)), float(spec.get("width", 0.06))
-    necks = _necks(spec.get("neck"))
-    total = 1.0 + (ref - 1.0) * width * (1.0 - math.exp(-1.0 / width))
-    total += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in necks)
-    # the meniscus grading's density is left out: the edge recedes from the meniscus, out of it
-    here = 1.0 + sum(f * math.exp(-0.5 * ((x0 - xn) / w) ** 2) for xn, w, f in necks)
-    n = mesh.n
-    spent = target * w0 * math.sqrt(2.0 * math.pi)  # cells the Gaussian takes (whole, untruncated)
-    if spent > 0.5 * n:
+    if target * w0 * math.sqrt(2.0 * math.pi) > 0.5 * mesh.n:  # cells the Gaussian takes, whole
         return None
-    return max((target * total - n * here) / (n - spent), 0.0)
+    # the meniscus grading's density is left out: the edge recedes from the meniscus, out of it
+    return bump_factor(mesh.n, ref, width, _necks(spec.get("neck")), x0, w0, target)
 
 
 def _with_edge(mesh: Mesh, edge) -> Mesh:

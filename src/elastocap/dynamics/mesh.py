@@ -16,6 +16,7 @@ Gaussian bump refines near an interior point such as a dimple neck, so that a re
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -216,6 +217,21 @@ def _exact_map(guess, s_target, refinement, width, necks):
         if np.max(np.abs(step)) < 1e-16:
             break
     return xi
+
+
+def bump_factor(n: int, refinement: float, width: float, bumps, x0: float, w0: float, target: float):
+    """Factor of a Gaussian refinement ``(x0, w0)`` that puts ``target`` cells per unit ``xi`` at ``x0``
+    on an ``n``-cell grading with meniscus ``(refinement, width)`` and the Gaussian ``bumps`` (triples
+    ``(x, w, factor)``, kept); the meniscus grading's own density at ``x0`` is not counted (the
+    Gaussian sits away from it), each Gaussian is taken whole (untruncated).  ``None`` when the new
+    Gaussian alone would take all ``n`` cells.  Used by the neck refinements and the adhered edge's."""
+    spent = target * w0 * math.sqrt(2.0 * math.pi)  # cells the new Gaussian takes
+    if n - spent <= 0:
+        return None
+    base = 1.0 + (refinement - 1.0) * width * (1.0 - math.exp(-1.0 / width))
+    base += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in bumps)
+    there = sum(f * math.exp(-0.5 * ((x0 - xb) / w) ** 2) for xb, w, f in bumps)
+    return max((target * base - n * (1.0 + there)) / (n - spent), 0.0)
 
 
 def _necks(neck) -> list[tuple[float, float, float]]:

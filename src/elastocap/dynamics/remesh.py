@@ -27,13 +27,11 @@ about ``eps/90`` wide (:data:`SEAL_REFINEMENT`, :data:`SEAL_WIDTH`); the neck re
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 from scipy.interpolate import PchipInterpolator
 
-from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH, Mesh, _necks
+from .mesh import MENISCUS_REFINEMENT, MENISCUS_WIDTH, Mesh, _necks, bump_factor
 
 __all__ = [
     "neck_mesh",
@@ -231,13 +229,9 @@ def _refine_at(mesh, found, target_cells, *, keep_broad, alpha=None, spread=NECK
         half = max(0.5 * (right - left), 1e-6)
     spec = dict(mesh.spec or {})
     ref, width = spec.get("refinement", 3.0), spec.get("width", 0.06)
-    base = 1.0 + (ref - 1.0) * width * (1.0 - math.exp(-1.0 / width))
     w0 = spread * half
     target = target_cells / (2.0 * half)  # cells per unit xi wanted at the neck
     n = mesh.n
-    denom = n - target * w0 * math.sqrt(2.0 * math.pi)
-    if denom <= 0:
-        return None  # the neck is too narrow for this number of cells
     old = _necks(spec.get("neck"))
     if keep_broad:
         others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0) or nk[1] >= FOLLOW_BACKGROUND][
@@ -245,10 +239,10 @@ def _refine_at(mesh, found, target_cells, *, keep_broad, alpha=None, spread=NECK
         ]
     else:
         others = [nk for nk in old if abs(nk[0] - x[k]) > 2.0 * max(nk[1], w0)][-(MAX_NECKS - 1) :]
-    # density of the other refinements at the neck adds to what the new Gaussian must supply
-    there = sum(f * math.exp(-0.5 * ((x[k] - x0) / w) ** 2) for x0, w, f in others)
-    base += sum(f * w * math.sqrt(2.0 * math.pi) for _, w, f in others)
-    fac = max((target * base - n * (1.0 + there)) / denom, 0.0)
+    # the density of the other refinements at the neck adds to what the new Gaussian must supply
+    fac = bump_factor(n, ref, width, others, float(x[k]), w0, target)
+    if fac is None:
+        return None  # the neck is too narrow for this number of cells
     return Mesh.graded(
         n,
         refinement=ref,
